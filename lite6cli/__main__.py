@@ -1,0 +1,3 @@
+from lite6cli.cli.main import main
+
+main()

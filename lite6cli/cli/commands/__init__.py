@@ -1,0 +1,1 @@
+"""One module per verb; each exposes `command`, loaded only when used."""

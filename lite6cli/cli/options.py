@@ -1,0 +1,20 @@
+"""Options shared by several commands."""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+import click
+
+
+def _set_json(ctx: click.Context, _param: click.Parameter, value: bool) -> None:
+    if value and ctx.obj is not None:
+        ctx.obj.json = True
+
+
+def json_option(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """`--json` on a subcommand, same as the global flag: one JSON document on stdout."""
+    return click.option(
+        "--json", "json_", is_flag=True, expose_value=False, is_eager=True, callback=_set_json,
+        help="Print one JSON document on stdout (same as the global --json).",
+    )(fn)

@@ -1,0 +1,99 @@
+"""The one place that renders results and errors and maps outcomes to exit codes.
+
+Commands hand over data; this module prints it as JSON (--json), as rich
+tables on a terminal, or as plain aligned text when piped. Errors go to
+stderr for people and to stdout as {"error": {...}} with --json.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any, Callable, Sequence
+
+from .env import Environment
+
+Row = Sequence[Any]
+
+
+def format_value(value: Any) -> str:
+    """Compact text for a field value: fp32-precision floats, vectors comma-separated."""
+    if isinstance(value, float):
+        if math.isinf(value):
+            return "+inf" if value > 0 else "-inf"
+        if value != value:
+            return "nan"
+        text = f"{value:.7g}"
+        return "0" if text == "-0" else text
+    if isinstance(value, (tuple, list)):
+        return ", ".join(format_value(v) for v in value)
+    if isinstance(value, bytes):
+        return value.hex(" ") or "(none)"
+    if value is None:
+        return "-"
+    return str(value)
+
+
+def to_json(data: Any) -> str:
+    return json.dumps(_clean(data), separators=(", ", ": "))
+
+
+def _clean(v: Any) -> Any:
+    if isinstance(v, float) and not math.isfinite(v):
+        return None if v != v else ("inf" if v > 0 else "-inf")
+    if isinstance(v, dict):
+        return {str(k): _clean(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_clean(x) for x in v]
+    if isinstance(v, bytes):
+        return v.hex(" ")
+    return v
+
+
+def emit(env: Environment, data: Any, human: Callable[[Environment, Any], None]) -> None:
+    """Print one result: exactly one JSON document with --json, else the human rendering."""
+    if env.json:
+        env.stdout.write(to_json(data) + "\n")
+    else:
+        human(env, data)
+
+
+def print_table(
+    env: Environment, columns: Sequence[str], rows: Sequence[Row], title: str | None = None
+) -> None:
+    if env.color:
+        from rich.console import Console
+        from rich.table import Table
+
+        table = Table(title=title, title_justify="left", header_style="bold")
+        for c in columns:
+            table.add_column(c)
+        for r in rows:
+            table.add_row(*(format_value(v) for v in r))
+        Console(file=env.stdout).print(table)
+        return
+    out = env.stdout
+    if title:
+        out.write(title + "\n")
+    cells = [[format_value(v) for v in r] for r in rows]
+    widths = [max([len(c)] + [len(r[i]) for r in cells]) for i, c in enumerate(columns)]
+    lines = [columns] + cells
+    for line in lines:
+        out.write("  ".join(v.ljust(w) for v, w in zip(line, widths)).rstrip() + "\n")
+
+
+def print_lines(env: Environment, lines: Sequence[str]) -> None:
+    for line in lines:
+        env.stdout.write(line + "\n")
+
+
+def print_error(env: Environment, kind: str, message: str, hint: str | None = None) -> None:
+    if env.json:
+        err: dict[str, Any] = {"kind": kind, "message": message}
+        if hint:
+            err["hint"] = hint
+        env.stdout.write(to_json({"error": err}) + "\n")
+        return
+    env.stderr.write(f"lite6: error: {message}\n")
+    if hint:
+        env.stderr.write(f"hint: {hint}\n")

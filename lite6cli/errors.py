@@ -1,0 +1,35 @@
+"""Outcomes that end a command, each with its documented exit code (DESIGN.md 3)."""
+
+from __future__ import annotations
+
+EXIT_OK = 0
+EXIT_OTHER = 1
+EXIT_USAGE = 2  # bad usage or input; nothing was sent
+EXIT_CONNECTION = 3  # connection failed or timed out
+EXIT_CONTROLLER = 4  # the controller reported an error/warning or rejected the command
+EXIT_INTERRUPTED = 130  # interrupted, after the arm was stopped
+
+
+class Lite6Error(Exception):
+    exit_code = EXIT_OTHER
+    kind = "error"
+
+
+class BadInput(Lite6Error):
+    exit_code = EXIT_USAGE
+    kind = "bad-input"
+
+
+class ConnectionFailed(Lite6Error):
+    exit_code = EXIT_CONNECTION
+    kind = "connection"
+
+
+class ControllerError(Lite6Error):
+    exit_code = EXIT_CONTROLLER
+    kind = "controller"
+
+
+class Interrupted(Lite6Error):
+    exit_code = EXIT_INTERRUPTED
+    kind = "interrupted"

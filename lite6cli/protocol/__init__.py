@@ -1,0 +1,33 @@
+"""The shared codec of the controller's private protocol: bytes in, values out.
+
+Pure: no sockets, no Click, no rich, no numpy. See registers.py (the table),
+fields.py (types and layouts), frame.py (control frames), reports.py (report
+streams), codes.py (states, modes, error codes) and units.py (units, ranges).
+"""
+
+from .errors import CodecError, TruncatedFrame, UnknownRegister
+from .frame import (
+    Feedback,
+    FrameSplitter,
+    Request,
+    Response,
+    decode_feedback,
+    decode_request,
+    decode_response,
+    encode_feedback,
+    encode_request,
+    encode_request_payload,
+    encode_response,
+    encode_response_payload,
+    is_feedback,
+)
+from .registers import BY_NAME, BY_NUMBER, GROUPS, REGISTERS, Register, lookup
+from .reports import Report, ReportSplitter, decode_report, encode_report
+
+__all__ = [
+    "BY_NAME", "BY_NUMBER", "GROUPS", "REGISTERS", "CodecError", "Feedback", "FrameSplitter",
+    "Register", "Report", "ReportSplitter", "Request", "Response", "TruncatedFrame",
+    "UnknownRegister", "decode_feedback", "decode_report", "decode_request", "decode_response",
+    "encode_feedback", "encode_report", "encode_request", "encode_request_payload",
+    "encode_response", "encode_response_payload", "is_feedback", "lookup",
+]

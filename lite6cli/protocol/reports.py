@@ -1,0 +1,292 @@
+"""Report streams (PROTOCOL.md section 7): develop (30003), normal (30001), rich (30002).
+
+Every report frame starts with its total size (u32 BE, counting itself).
+The normal report is a prefix of the rich one; the develop report shares
+the first 87 bytes and then carries force/torque estimates. Fields beyond
+the end of a shorter frame are simply absent (None): controllers grow the
+rich report with firmware, and the length says which fields exist.
+"""
+
+from __future__ import annotations
+
+import struct
+from dataclasses import asdict, dataclass, fields
+from typing import Any
+
+from .errors import CodecError, TruncatedFrame
+from .fields import Field as F
+from .fields import PrefixLayout
+
+_COMMON = (
+    F("size", "u32"),
+    F("state_mode", "u8", note="bits 0-3 state, bits 4-7 mode"),
+    F("cmdnum", "u16"),
+    F("joints", "fp32", 7, "rad"),
+    F("pose", "fp32", 6, "mm,mm,mm,rad,rad,rad"),
+    F("torques", "fp32", 7, "N*m"),
+)
+
+DEVELOP = PrefixLayout(_COMMON + (
+    F("ft_ext_force", "fp32", 6, "N,N,N,N*m,N*m,N*m"),
+    F("ft_raw", "fp32", 6, "N,N,N,N*m,N*m,N*m"),
+))
+
+RICH = PrefixLayout(_COMMON + (
+    # -- the normal report ends at 145
+    F("brake_bits", "u8"),
+    F("enable_bits", "u8"),
+    F("error_code", "u8"),
+    F("warn_code", "u8"),
+    F("tcp_offset", "fp32", 6, "mm,mm,mm,rad,rad,rad"),
+    F("tcp_load", "fp32", 4, "kg,mm,mm,mm"),
+    F("collision_sensitivity", "u8"),
+    F("teach_sensitivity", "u8"),
+    F("gravity_direction", "fp32", 3),
+    # -- rich from here
+    F("arm_type", "u8"),
+    F("axis", "u8"),
+    F("master_id", "u8"),
+    F("slave_id", "u8"),
+    F("motor_tid", "u8"),
+    F("motor_fid", "u8"),
+    F("version", "str", 30),
+    F("tcp_limits", "fp32", 5, "mm/s^3,mm/s^2,mm/s^2,mm/s,mm/s",
+      note="jerk, min acc, max acc, min speed, max speed"),
+    F("joint_limits", "fp32", 5, "rad/s^3,rad/s^2,rad/s^2,rad/s,rad/s",
+      note="jerk, min acc, max acc, min speed, max speed"),
+    F("rotation_limits", "fp32", 2, "rad/s^3,rad/s^2", note="rotation jerk, max rotation acc"),
+    F("servo_codes", "u8", 14, note="(status, error code) for joints 1-7"),
+    F("tool_codes", "u8", 2, note="end board (status, error code)"),
+    F("temperatures", "i8", 7, "degC"),
+    F("tcp_speed", "fp32", 1, "mm/s"),
+    F("joint_speeds", "fp32", 7, "rad/s"),
+    F("counter", "u32"),
+    F("world_offset", "fp32", 6, "mm,mm,mm,rad,rad,rad"),
+    F("cgpio_reset_on_stop", "u8"),
+    F("tgpio_reset_on_stop", "u8"),
+    F("simulation", "u8"),
+    F("self_collision", "u8"),
+    F("collision_tool_type", "u8"),
+    F("collision_tool_params", "fp32", 6, "mm"),
+    F("voltages", "u16", 7, "V/100"),
+    F("currents", "fp32", 7, "A"),
+    F("cgpio_state", "u8"),
+    F("cgpio_error", "u8"),
+    F("di_functional", "u16"),
+    F("di_configurable", "u16"),
+    F("do_functional", "u16"),
+    F("do_configurable", "u16"),
+    F("analog_in", "u16", 2, "raw 0-4095 = 0-10 V"),
+    F("analog_out", "u16", 2, "raw 0-4095 = 0-10 V"),
+    F("input_functions", "u8", 8, note="CI0-CI7"),
+    F("output_functions", "u8", 8, note="CO0-CO7"),
+    F("input_config", "u8", 8, note="DI0-DI7"),
+    F("output_config", "u8", 8, note="DO0-DO7"),
+    F("ft_ext_force", "fp32", 6, "N,N,N,N*m,N*m,N*m"),
+    F("ft_raw", "fp32", 6, "N,N,N,N*m,N*m,N*m"),
+    F("iden_progress", "u8", 1, "%"),
+    F("orientation_aa", "fp32", 3, "rad"),
+    F("config_bits", "u8", note="0 reduced, 1 fence, 2 currents, 3 approx motion, 4 cartv continuous"),
+    F("reduced_mode", "u8"),
+    F("reduced_boundary", "i16", 6, "mm"),
+    F("reduced_tcp_speed", "fp32", 1, "mm/s"),
+    F("reduced_joint_speed", "fp32", 1, "rad/s"),
+    F("reduced_joint_ranges", "fp32", 14, "rad"),
+    F("fence_on", "u8"),
+    F("collision_rebound", "u8"),
+    F("cgpio_alarm", "u32"),
+    F("switch_bits", "u8"),
+    F("monitor_type", "u8"),
+    F("monitor_state", "u8"),
+    F("monitor_values", "i16", 3, note="position, speed, current"),
+))
+
+DEVELOP_SIZE = 87
+DEVELOP_FT_SIZE = DEVELOP.size  # 135
+NORMAL_SIZE = RICH.offset_of("arm_type")  # 145
+RICH_SIZE = RICH.size  # 587
+COMMON_SIZE = DEVELOP_SIZE
+STREAMS = ("develop", "normal", "rich")
+STREAM_SIZES = {"develop": DEVELOP_SIZE, "normal": NORMAL_SIZE, "rich": RICH_SIZE}
+# report ports of an arm on control port 502; other control ports shift them
+STREAM_PORTS = {"normal": 30001, "rich": 30002, "develop": 30003}
+MAX_REPORT_SIZE = 4096
+
+
+@dataclass(slots=True)
+class Report:
+    """One decoded report; fields a shorter frame does not carry are None."""
+
+    stream: str
+    size: int
+    state: int
+    mode: int
+    cmdnum: int
+    joints: tuple[float, ...]
+    pose: tuple[float, ...]
+    torques: tuple[float, ...]
+    ft_ext_force: tuple[float, ...] | None = None
+    ft_raw: tuple[float, ...] | None = None
+    brake_bits: int | None = None
+    enable_bits: int | None = None
+    error_code: int | None = None
+    warn_code: int | None = None
+    tcp_offset: tuple[float, ...] | None = None
+    tcp_load: tuple[float, ...] | None = None
+    collision_sensitivity: int | None = None
+    teach_sensitivity: int | None = None
+    gravity_direction: tuple[float, ...] | None = None
+    arm_type: int | None = None
+    axis: int | None = None
+    master_id: int | None = None
+    slave_id: int | None = None
+    motor_tid: int | None = None
+    motor_fid: int | None = None
+    version: str | None = None
+    tcp_limits: tuple[float, ...] | None = None
+    joint_limits: tuple[float, ...] | None = None
+    rotation_limits: tuple[float, ...] | None = None
+    servo_codes: tuple[int, ...] | None = None
+    tool_codes: tuple[int, ...] | None = None
+    temperatures: tuple[int, ...] | None = None
+    tcp_speed: float | None = None
+    joint_speeds: tuple[float, ...] | None = None
+    counter: int | None = None
+    world_offset: tuple[float, ...] | None = None
+    cgpio_reset_on_stop: int | None = None
+    tgpio_reset_on_stop: int | None = None
+    simulation: int | None = None
+    self_collision: int | None = None
+    collision_tool_type: int | None = None
+    collision_tool_params: tuple[float, ...] | None = None
+    voltages: tuple[int, ...] | None = None
+    currents: tuple[float, ...] | None = None
+    cgpio_state: int | None = None
+    cgpio_error: int | None = None
+    di_functional: int | None = None
+    di_configurable: int | None = None
+    do_functional: int | None = None
+    do_configurable: int | None = None
+    analog_in: tuple[int, ...] | None = None
+    analog_out: tuple[int, ...] | None = None
+    input_functions: tuple[int, ...] | None = None
+    output_functions: tuple[int, ...] | None = None
+    input_config: tuple[int, ...] | None = None
+    output_config: tuple[int, ...] | None = None
+    iden_progress: int | None = None
+    orientation_aa: tuple[float, ...] | None = None
+    config_bits: int | None = None
+    reduced_mode: int | None = None
+    reduced_boundary: tuple[int, ...] | None = None
+    reduced_tcp_speed: float | None = None
+    reduced_joint_speed: float | None = None
+    reduced_joint_ranges: tuple[float, ...] | None = None
+    fence_on: int | None = None
+    collision_rebound: int | None = None
+    cgpio_alarm: int | None = None
+    switch_bits: int | None = None
+    monitor_type: int | None = None
+    monitor_state: int | None = None
+    monitor_values: tuple[int, ...] | None = None
+
+    def as_dict(self, *, present_only: bool = True) -> dict[str, Any]:
+        d = asdict(self)
+        return {k: v for k, v in d.items() if v is not None} if present_only else d
+
+
+REPORT_FIELDS = tuple(f.name for f in fields(Report))
+
+
+def stream_of_size(size: int) -> str:
+    """Which stream a frame of `size` bytes belongs to (develop 87/135, normal 145, rich more)."""
+    if size in (DEVELOP_SIZE, DEVELOP_FT_SIZE):
+        return "develop"
+    if size == NORMAL_SIZE:
+        return "normal"
+    if size > NORMAL_SIZE:
+        return "rich"
+    raise CodecError(f"a report of {size} bytes matches no stream (87, 135, 145 or more)")
+
+
+def _size_field(frame: bytes | memoryview) -> int:
+    if len(frame) < 4:
+        raise TruncatedFrame(f"report of {len(frame)} bytes has no size field")
+    return struct.unpack_from(">I", frame, 0)[0]
+
+
+def decode_report(frame: bytes | memoryview, stream: str | None = None) -> Report:
+    """Decode one whole report frame (size field included)."""
+    size = _size_field(frame)
+    if size != len(frame):
+        raise (TruncatedFrame if size > len(frame) else CodecError)(
+            f"report size field says {size} bytes, frame has {len(frame)}"
+        )
+    if size < COMMON_SIZE:
+        raise TruncatedFrame(f"report of {size} bytes is shorter than the common block ({COMMON_SIZE})")
+    stream = stream or stream_of_size(size)
+    if stream not in STREAMS:
+        raise CodecError(f"unknown report stream {stream!r}")
+    layout = DEVELOP if stream == "develop" else RICH
+    values = layout.decode(frame, size)
+    del values["size"]
+    sm = values.pop("state_mode")
+    return Report(stream=stream, size=size, state=sm & 0x0F, mode=sm >> 4, **values)
+
+
+def encode_report(report: Report | dict[str, Any], stream: str = "rich", size: int | None = None) -> bytes:
+    """Encode a report in the layout of `stream` (default sizes 87, 145, 587)."""
+    values = report.as_dict(present_only=False) if isinstance(report, Report) else dict(report)
+    if stream not in STREAMS:
+        raise CodecError(f"unknown report stream {stream!r}")
+    size = size or STREAM_SIZES[stream]
+    if size < COMMON_SIZE or size > MAX_REPORT_SIZE:
+        raise CodecError(f"report size {size} out of range {COMMON_SIZE}..{MAX_REPORT_SIZE}")
+    state, mode = values.get("state", 0), values.get("mode", 0)
+    if not (0 <= state <= 15 and 0 <= mode <= 15):
+        raise CodecError(f"state {state} / mode {mode} do not fit a nibble")
+    values["size"] = size
+    values["state_mode"] = (mode << 4) | state
+    layout = DEVELOP if stream == "develop" else RICH
+    return layout.encode(values, size)
+
+
+class ReportSplitter:
+    """Cuts a report byte stream into frames using the 4-byte size prefix.
+
+    Old firmware announced 233 (rich) or 133 (normal) while sending 12 more
+    bytes (the gravity vector was not counted); those frames are read as
+    245 / 145 bytes, like the SDK does.
+    """
+
+    __slots__ = ("_buf", "maximum_size")
+    _QUIRKS = {233: 245, 133: 145}
+
+    def __init__(self, maximum_size: int = MAX_REPORT_SIZE):
+        self._buf = bytearray()
+        self.maximum_size = maximum_size
+
+    @property
+    def pending(self) -> int:
+        return len(self._buf)
+
+    def feed(self, data: bytes) -> list[bytes]:
+        buf = self._buf
+        buf += data
+        frames: list[bytes] = []
+        pos = 0
+        while len(buf) - pos >= 4:
+            size = int.from_bytes(buf[pos : pos + 4], "big")
+            total = self._QUIRKS.get(size, size)
+            if not COMMON_SIZE <= size <= self.maximum_size:
+                del buf[:pos]
+                raise CodecError(f"report size field {size} outside {COMMON_SIZE}..{self.maximum_size}")
+            if len(buf) - pos < total:
+                break
+            frame = bytes(buf[pos : pos + total])
+            if total != size:  # rewrite the size so the frame decodes like any other
+                frame = total.to_bytes(4, "big") + frame[4:]
+            frames.append(frame)
+            pos += total
+        if pos:
+            del buf[:pos]
+        return frames
