@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Mapping, TextIO
+from typing import TextIO
 
 TRUE_WORDS = ("1", "true", "yes", "on")
 
@@ -24,7 +25,7 @@ class Environment:
     stderr_isatty: bool = False
 
     @classmethod
-    def from_os(cls, argv: list[str] | None = None) -> "Environment":
+    def from_os(cls, argv: list[str] | None = None) -> Environment:
         env = cls()
         env.stdout_isatty = _isatty(env.stdout)
         env.stderr_isatty = _isatty(env.stderr)

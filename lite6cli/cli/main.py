@@ -13,7 +13,7 @@ import sys
 import click
 
 from .. import __version__
-from ..errors import EXIT_INTERRUPTED, EXIT_USAGE, Lite6Error
+from ..errors import EXIT_INTERRUPTED, Lite6Error
 from .env import Environment
 from .options import _set_json
 

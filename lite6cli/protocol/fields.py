@@ -13,9 +13,10 @@ little-endian, u8/i8/str/bytes have no byte order.
 from __future__ import annotations
 
 import struct
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from itertools import combinations
-from typing import Any, Iterable, Mapping
+from typing import Any
 
 from .errors import CodecError
 
@@ -117,12 +118,18 @@ class Field:
 
 
 class _Plan:
-    """A compiled layout for one concrete frame length."""
+    """A compiled layout for one concrete frame length.
 
-    __slots__ = ("fields", "segments", "size")
+    Fields are grouped into struct segments (one per run of a byte order) and
+    a specialised pack/unpack function is generated for the plan, so that a
+    frame costs a few C calls rather than a Python loop per field.
+    """
+
+    __slots__ = ("fields", "counts", "segments", "size", "unpack_from", "_pack")
 
     def __init__(self, fields: tuple[Field, ...], counts: tuple[int, ...]):
         self.fields = fields
+        self.counts = counts
         segments: list[tuple[struct.Struct, tuple[tuple[Field, int], ...]]] = []
         order = ""
         codes: list[str] = []
@@ -137,46 +144,54 @@ class _Plan:
         if members:
             segments.append((struct.Struct((order or "<") + "".join(codes)), tuple(members)))
         self.segments = tuple(segments)
-        self.size = sum(s.size for s, _ in self.segments)
+        self.size = sum(st.size for st, _ in self.segments)
+        self.unpack_from, self._pack = self._generate()
+
+    def _generate(self):
+        """Source for unpack/pack specialised to this plan (names come from the table)."""
+        ns: dict[str, Any] = {"_text_out": _text_out, "_text_in": _text_in, "CodecError": CodecError}
+        un = ["def unpack_from(data, offset=0):"]
+        items, pk_pre, pk_parts = [], [], []
+        pos = 0
+        for k, (st, members) in enumerate(self.segments):
+            ns[f"S{k}"] = st
+            un.append(f"    t{k} = S{k}.unpack_from(data, offset + {pos})")
+            pos += st.size
+            args, i = [], 0
+            for j, (f, n) in enumerate(members):
+                key = repr(f.name)
+                if f.is_text:
+                    ns[f"F{k}_{j}"] = f
+                    items.append(f"{key}: _text_out(F{k}_{j}, t{k}[{i}])")
+                    args.append(f"_text_in(F{k}_{j}, g({key}), {n})")
+                    i += 1
+                elif f.count == 1:
+                    items.append(f"{key}: t{k}[{i}]")
+                    args.append(f"g({key})")
+                    i += 1
+                else:
+                    items.append(f"{key}: t{k}[{i}:{i + n}]")
+                    var = f"v{k}_{j}"
+                    pk_pre.append(f"    {var} = g({key})")
+                    message = repr(f"field {f.name!r} needs {n} values, got %d")
+                    pk_pre.append(f"    if len({var}) != {n}: raise CodecError({message} % len({var}))")
+                    args.append(f"*{var}")
+                    i += n
+            pk_parts.append(f"S{k}.pack({', '.join(args)})")
+        un.append("    return {" + ", ".join(items) + "}")
+        pk = ["def pack(values):", "    g = values.__getitem__", *pk_pre,
+              "    return " + (" + ".join(pk_parts) or "b''")]
+        exec("\n".join(un) + "\n" + "\n".join(pk), ns)  # noqa: S102 - code built from the table only
+        return ns["unpack_from"], ns["pack"]
 
     def unpack(self, data: bytes | memoryview, offset: int = 0) -> dict[str, Any]:
-        out: dict[str, Any] = {}
-        for st, members in self.segments:
-            values = st.unpack_from(data, offset)
-            offset += st.size
-            i = 0
-            for f, n in members:
-                if f.is_text:
-                    raw = values[i]
-                    i += 1
-                    out[f.name] = _text_out(f, raw)
-                elif f.count == 1:
-                    out[f.name] = values[i]
-                    i += 1
-                else:
-                    out[f.name] = values[i : i + n]
-                    i += n
-        return out
+        return self.unpack_from(data, offset)
 
     def pack(self, values: Mapping[str, Any]) -> bytes:
-        chunks = []
-        for st, members in self.segments:
-            args: list[Any] = []
-            for f, n in members:
-                v = values[f.name]
-                if f.is_text:
-                    args.append(_text_in(f, v, n))
-                elif f.count == 1 and n == 1:
-                    args.append(v)
-                else:
-                    if len(v) != n:
-                        raise CodecError(f"field {f.name!r} needs {n} values, got {len(v)}")
-                    args.extend(v)
-            try:
-                chunks.append(st.pack(*args))
-            except (struct.error, TypeError, OverflowError) as exc:
-                raise CodecError(_explain_pack_error(members, values, exc)) from None
-        return b"".join(chunks)
+        try:
+            return self._pack(values)
+        except (struct.error, TypeError, OverflowError, KeyError) as exc:
+            raise CodecError(_explain_pack_error(self.segments, values, exc)) from None
 
 
 def _text_out(f: Field, raw: bytes) -> str | bytes:
@@ -201,8 +216,11 @@ def _text_in(f: Field, v: Any, n: int) -> bytes:
     return raw
 
 
-def _explain_pack_error(members, values, exc) -> str:
-    for f, n in members:
+def _explain_pack_error(segments, values, exc) -> str:
+    members = [m for _, ms in segments for m in ms]
+    for f, _n in members:
+        if f.name not in values or values[f.name] is None:
+            return f"missing field {f.name!r}"
         v = values.get(f.name)
         seq = v if isinstance(v, (list, tuple)) else [v]
         for item in seq:
@@ -226,7 +244,8 @@ class Layout:
     given (not None).
     """
 
-    __slots__ = ("fields", "when", "_by_size", "_variable", "_plans", "_required", "_names")
+    __slots__ = ("fields", "when", "_by_size", "_variable", "_plans", "_required", "_names",
+                 "_vectors", "_size_plans", "_key_plans")
 
     def __init__(self, fields: Iterable[Field], when: str | None = None):
         self.fields: tuple[Field, ...] = tuple(fields)
@@ -238,6 +257,11 @@ class Layout:
             raise ValueError("a layout holds at most one variable-length field")
         self._variable = var[0] if var else None
         self._plans: dict[tuple[str, ...] | int, _Plan] = {}
+        self._vectors = tuple((f.name, f.count) for f in self.fields
+                              if not f.variable and not f.is_text and f.count != 1)
+        # memos of the hot paths: payload size -> plan, value names (in order) -> plan
+        self._size_plans: dict[int, _Plan | None] = {}
+        self._key_plans: dict[tuple[str, ...], _Plan] = {}
         # payload size -> included fields, for every subset of optional fields
         self._by_size: dict[int, tuple[Field, ...]] = {}
         optional = [f for f in self.fields if f.optional]
@@ -271,14 +295,15 @@ class Layout:
 
     def accepts(self, values: Mapping[str, Any]) -> bool:
         """True when `values` names every required field and nothing unknown."""
-        keys = {k for k, v in values.items() if v is not None}
+        keys: Any = values.keys()
+        if None in values.values():
+            keys = {k for k, v in values.items() if v is not None}
         if not self._required <= keys <= self._names:
             return False
-        for f in self.fields:  # vectors must have this layout's length
-            v = values.get(f.name)
-            if v is not None and not f.variable and not f.is_text and f.count != 1:
-                if not hasattr(v, "__len__") or len(v) != f.count:
-                    return False
+        for name, count in self._vectors:  # vectors must have this layout's length
+            v = values.get(name)
+            if v is not None and (not hasattr(v, "__len__") or len(v) != count):
+                return False
         return True
 
     # -- codec -------------------------------------------------------------
@@ -292,6 +317,16 @@ class Layout:
 
     def match(self, size: int) -> _Plan | None:
         """The plan that decodes a payload of exactly `size` bytes, if any."""
+        try:
+            return self._size_plans[size]
+        except KeyError:
+            pass
+        plan = self._match(size)
+        if len(self._size_plans) < 256:  # bounded: variable layouts see many sizes
+            self._size_plans[size] = plan
+        return plan
+
+    def _match(self, size: int) -> _Plan | None:
         keep = self._by_size.get(size) if self._variable is None else None
         if keep is not None:
             return self._plan(keep)
@@ -310,6 +345,13 @@ class Layout:
         return plan.unpack(payload, offset)
 
     def encode(self, values: Mapping[str, Any]) -> bytes:
+        if self._variable is None:
+            plan = self._key_plans.get(tuple(values))
+            if plan is not None:
+                return plan.pack(values)
+        return self._encode(values)
+
+    def _encode(self, values: Mapping[str, Any]) -> bytes:
         missing = self._required - {k for k, v in values.items() if v is not None}
         if missing:
             raise CodecError(f"missing field(s): {', '.join(sorted(missing))}")
@@ -321,13 +363,16 @@ class Layout:
         if self._variable is not None:
             v = values[self._variable.name]
             var_count = len(_text_in(self._variable, v, 1 << 16)) if self._variable.is_text else len(v)
-        return self._plan(keep, var_count).pack(values)
+        plan = self._plan(keep, var_count)
+        if self._variable is None and None not in values.values():
+            self._key_plans[tuple(values)] = plan  # these names always give this plan
+        return plan.pack(values)
 
 
 class PrefixLayout:
     """A layout decoded as far as the data reaches (report frames grow with firmware)."""
 
-    __slots__ = ("fields", "_ends", "_plans")
+    __slots__ = ("fields", "_ends", "_plans", "_by_size")
 
     def __init__(self, fields: Iterable[Field]):
         self.fields = tuple(fields)
@@ -336,7 +381,8 @@ class PrefixLayout:
             pos += f.size
             ends.append(pos)
         self._ends = tuple(ends)
-        self._plans: dict[int, _Plan] = {}
+        self._plans: dict[int, tuple[_Plan, dict[str, Any]]] = {}
+        self._by_size: dict[int, tuple[_Plan, dict[str, Any]]] = {}
 
     @property
     def size(self) -> int:
@@ -348,33 +394,37 @@ class PrefixLayout:
                 return end - f.size
         raise KeyError(name)
 
-    def _plan(self, n_fields: int) -> _Plan:
-        plan = self._plans.get(n_fields)
-        if plan is None:
-            keep = self.fields[:n_fields]
-            plan = self._plans[n_fields] = _Plan(keep, tuple(int(f.count) for f in keep))
-        return plan
-
     def fields_within(self, size: int) -> int:
         n = 0
         while n < len(self._ends) and self._ends[n] <= size:
             n += 1
         return n
 
+    def _plan_for(self, size: int) -> tuple[_Plan, dict[str, Any]]:
+        """(plan of the fields that fit in `size` bytes, their zero values)."""
+        entry = self._by_size.get(size)
+        if entry is None:
+            n = self.fields_within(size)
+            entry = self._plans.get(n)
+            if entry is None:
+                keep = self.fields[:n]
+                plan = _Plan(keep, tuple(int(f.count) for f in keep))
+                entry = self._plans[n] = (plan, {f.name: _zero(f) for f in keep})
+            if len(self._by_size) < 64:
+                self._by_size[size] = entry
+        return entry
+
     def decode(self, data: bytes | memoryview, size: int | None = None) -> dict[str, Any]:
         size = len(data) if size is None else size
-        return self._plan(self.fields_within(size)).unpack(data, 0)
+        return self._plan_for(size)[0].unpack_from(data, 0)
 
     def encode(self, values: Mapping[str, Any], size: int) -> bytes:
-        """Encode the fields that fit in `size` bytes; absent values become zeros."""
-        n = self.fields_within(size)
-        plan = self._plan(n)
-        filled = {f.name: values.get(f.name) for f in plan.fields}
-        for f in plan.fields:
-            if filled[f.name] is None:
-                filled[f.name] = _zero(f)
-        body = plan.pack(filled)
-        return body + bytes(size - len(body))
+        """Encode the fields that fit in `size` bytes; absent (or None) values become zeros."""
+        plan, zeros = self._plan_for(size)
+        if None in values.values():
+            values = {k: v for k, v in values.items() if v is not None}
+        body = plan.pack({**zeros, **values})
+        return body + bytes(size - len(body)) if len(body) < size else body
 
 
 def _zero(f: Field) -> Any:

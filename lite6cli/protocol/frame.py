@@ -11,8 +11,9 @@ responses, the simulator does the opposite, over the same functions.
 from __future__ import annotations
 
 import struct
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any
 
 from .errors import CodecError, TruncatedFrame, UnknownRegister
 from .registers import BY_NUMBER, Register, lookup

@@ -14,8 +14,9 @@ Field types and byte order are explained in fields.py.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from typing import Any, Iterable, Mapping
+from typing import Any
 
 from .errors import CodecError, UnknownRegister
 from .fields import Field as F
@@ -48,15 +49,23 @@ class Register:
     def is_motion(self) -> bool:
         return self.modes is not None
 
+    @property
+    def request_layouts(self) -> tuple[Layout, ...]:
+        return (self.request, *self.request_variants)
+
+    @property
+    def response_layouts(self) -> tuple[Layout, ...]:
+        return (self.response, *self.response_variants)
+
     def layouts(self, direction: str) -> tuple[Layout, ...]:
         """All layouts of 'request' or 'response', the main one first."""
-        if direction == "request":
-            return (self.request, *self.request_variants)
-        return (self.response, *self.response_variants)
+        return self.request_layouts if direction == "request" else self.response_layouts
 
     def layout_for_size(self, direction: str, size: int) -> Layout:
         """The layout a payload of `size` bytes is in: fixed layouts win over variable ones."""
         layouts = self.layouts(direction)
+        if len(layouts) == 1 and layouts[0].match(size) is not None:
+            return layouts[0]
         for layout in sorted(layouts, key=lambda lay: not lay.fixed):
             if layout.match(size) is not None:
                 return layout
@@ -69,6 +78,8 @@ class Register:
     def layout_for_values(self, direction: str, values: Mapping[str, Any]) -> Layout:
         """The layout whose fields are exactly the given values (the main one if it fits)."""
         layouts = self.layouts(direction)
+        if len(layouts) == 1:
+            return layouts[0]
         for layout in layouts:
             if layout.accepts(values):
                 return layout
@@ -76,6 +87,12 @@ class Register:
 
     def decode(self, direction: str, payload: bytes | memoryview, offset: int = 0) -> dict[str, Any]:
         size = len(payload) - offset
+        layouts = self.request_layouts if direction == "request" else self.response_layouts
+        for layout in layouts:  # the common case: the main layout matches
+            plan = layout.match(size)
+            if plan is not None and layout.fixed:
+                return plan.unpack_from(payload, offset)
+            break
         return self.layout_for_size(direction, size).decode(payload, offset)
 
     def encode(

@@ -10,7 +10,7 @@ rich report with firmware, and the length says which fields exist.
 from __future__ import annotations
 
 import struct
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass, fields
 from typing import Any
 
 from .errors import CodecError, TruncatedFrame
@@ -190,7 +190,7 @@ class Report:
     monitor_values: tuple[int, ...] | None = None
 
     def as_dict(self, *, present_only: bool = True) -> dict[str, Any]:
-        d = asdict(self)
+        d = {name: getattr(self, name) for name in REPORT_FIELDS}
         return {k: v for k, v in d.items() if v is not None} if present_only else d
 
 

@@ -7,8 +7,8 @@ the user types (degrees unless stated) and are checked before anything is sent.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Iterable, Sequence
 
 DEG = math.pi / 180.0
 
@@ -45,7 +45,7 @@ def pose_from_wire(pose: Sequence[float], radians: bool = False) -> tuple[float,
 class OutOfRange(ValueError):
     """An argument outside the arm's range; nothing was sent."""
 
-    def __init__(self, name: str, value: float, rng: "Range"):
+    def __init__(self, name: str, value: float, rng: Range):
         self.name, self.value, self.range = name, value, rng
         super().__init__(f"{name} = {value:g} is outside the allowed range {rng.describe()}")
 
@@ -68,7 +68,7 @@ class Range:
             raise OutOfRange(name, value, self)
         return value
 
-    def scaled(self, factor: float, unit: str) -> "Range":
+    def scaled(self, factor: float, unit: str) -> Range:
         return Range(self.low * factor, self.high * factor, unit)
 
 

@@ -7,9 +7,9 @@ from typing import Any
 import click
 
 from ...errors import BadInput
+from ...protocol.errors import UnknownRegister
 from ...protocol.fields import Field, Layout
 from ...protocol.registers import GROUPS, REGISTERS, Register, lookup
-from ...protocol.errors import UnknownRegister
 from ..env import Environment
 from ..options import json_option
 from ..output import emit, print_table
