@@ -1,3 +1,3 @@
-from lite6cli.cli.main import main
+from lite6cli.cli import main
 
 main()

@@ -31,15 +31,23 @@ def test_protocol_imports_nothing_heavy():
     assert not mods & set(HEAVY), mods & set(HEAVY)
 
 
-@pytest.mark.parametrize("args", [["--help"], ["--version"]])
-def test_startup_path_imports_only_click(args):
-    code = f"import sys; sys.argv=['lite6', *{args!r}]; from lite6cli.cli.main import main; main()"
+def startup_modules(*args: str) -> set[str]:
+    code = f"import sys; sys.argv=['lite6', *{list(args)!r}]; from lite6cli.cli import main; main()"
     r = subprocess.run([sys.executable, "-X", "importtime", "-c", code], capture_output=True, text=True,
                        cwd=ROOT, timeout=60)
     assert r.returncode == 0
-    mods = {m.group(1).split(".")[0] for m in re.finditer(r"\|\s*([\w.]+)\s*$", r.stderr, re.M)}
+    return {m.group(1).split(".")[0] for m in re.finditer(r"\|\s*([\w.]+)\s*$", r.stderr, re.M)}
+
+
+def test_help_imports_click_but_nothing_heavy():
+    mods = startup_modules("--help")
     assert "click" in mods
     assert not mods & {"numpy", "rich", "prompt_toolkit", "yaml"}
+
+
+def test_version_does_not_even_import_click():
+    mods = startup_modules("--version")
+    assert "lite6cli" in mods and "click" not in mods
 
 
 def _readme_commands() -> list[str]:

@@ -1,0 +1,22 @@
+"""The `lite6` entry point.
+
+`lite6 --version` is answered before Click is imported: it is the one call
+scripts make in a loop to check the tool is there, and it should cost little
+more than starting Python.
+"""
+
+from __future__ import annotations
+
+import sys
+
+
+def main(argv: list[str] | None = None) -> None:
+    args = sys.argv[1:] if argv is None else argv
+    if args in (["--version"], ["-V"]):
+        from .. import __version__
+
+        sys.stdout.write(f"lite6 {__version__}\n")
+        sys.exit(0)
+    from .main import main as run
+
+    run(argv)
