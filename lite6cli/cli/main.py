@@ -21,6 +21,7 @@ from .options import _set_json
 COMMANDS: dict[str, tuple[str, str]] = {
     "decode": ("decode", "Decode captured frames: requests, responses or reports."),
     "registers": ("registers", "List the protocol's registers, or show one in detail."),
+    "sim": ("sim", "The controller simulator: serve it on TCP, reset it, inspect it, inject faults."),
 }
 
 

@@ -1,0 +1,391 @@
+"""The controller model: frames in, frames out, motion on a fixed tick grid.
+
+The model speaks bytes: `handle_frame` decodes a request with the shared
+codec, dispatches it to the register's handler (sim/handlers_*.py), and
+encodes the reply with the state byte computed from the arm's condition.
+Simulated time advances lazily: before each request, and whenever the server
+asks, every control tick up to "now" is processed, so results are the same
+whatever the time scale, only sooner.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Callable
+from typing import Any
+
+from .. import kinematics as kin
+from ..protocol import codes
+from ..protocol.errors import CodecError
+from ..protocol.frame import (
+    PRIVATE_PROTOCOLS,
+    STATE_ERROR,
+    STATE_NOT_READY,
+    STATE_WARNING,
+    Feedback,
+    decode_request,
+    encode_feedback,
+    encode_response_payload,
+)
+from ..protocol.registers import BY_NUMBER, Register
+from . import motion
+from .clock import ManualClock, SimClock
+from .dispatch import HANDLERS, Fault, Refused, Warn
+from .faults import Faults
+from .store import SimState
+
+TICK = motion.TICK
+QUEUE_MAX = 512
+ALL_JOINTS = 0x3F
+
+
+class Session:
+    """One client connection: its feedback mask and a way to push frames to it."""
+
+    def __init__(self, send: Callable[[bytes], None] | None = None):
+        self.send = send
+        self.feedback_mask = 0
+        self.protocol = 2
+        self.closed = False
+
+    def push(self, frame: bytes) -> None:
+        if self.send is not None and not self.closed:
+            self.send(frame)
+
+
+class Call:
+    """What a handler knows about the request besides its parameters."""
+
+    __slots__ = ("session", "tid", "protocol", "register", "payload")
+
+    def __init__(self, session: Session, req):
+        self.session = session
+        self.tid, self.protocol, self.register, self.payload = req.tid, req.protocol, req.register, req.payload
+
+    @property
+    def origin(self) -> tuple[Session, int, int]:
+        return (self.session, self.tid, self.protocol)
+
+
+class Controller:
+    def __init__(self, state: SimState | None = None, clock: SimClock | ManualClock | None = None,
+                 speed: float = 1.0, traj_dir: Any = None):
+        self.s = state or SimState()
+        self.clock = clock or SimClock(speed, start=self.s.sim_time)
+        self.tick_time = self.s.sim_time
+        self.queue: deque[motion.Task] = deque()
+        self.current: motion.Task | None = None
+        self.faults = Faults()
+        self.traj_dir = traj_dir  # where SAVE_TRAJ files go (None: kept in the state only)
+        self.listeners: list[Callable[[], None]] = []  # told after any visible change
+        self.velocity = [0.0] * 6  # actual joint speeds, for reports
+        self.tcp_speed = 0.0
+        self.servo_target: list[float] | None = None
+        self.velocity_command: tuple[str, list[float], float, int] | None = None  # kind, v, until, coord
+        self.recording: list[list[float]] | None = None
+        self.traj_status = 0
+        self.pending_io: list[Any] = []  # delayed / position-triggered IO (sim/io.py)
+        self.iden_progress = 0
+        self.last_recording: list[list[float]] | None = None
+        self.loaded_trajectory: list[list[float]] | None = None
+        self._changed = False
+        self._last_pose = None
+        from . import handlers  # noqa: F401  (registers every handler)
+
+    # -- time ------------------------------------------------------------------
+    @property
+    def now(self) -> float:
+        return self.tick_time
+
+    def advance(self, to: float | None = None) -> None:
+        """Process every control tick up to simulated time `to` (default: now)."""
+        target = self.clock.now() if to is None else to
+        if target - self.tick_time < TICK:
+            return
+        if self._idle():
+            # nothing moves and nothing is pending: jump to the last tick before target
+            n = math.floor((target - self.tick_time) / TICK)
+            self.tick_time += n * TICK
+            self.velocity = [0.0] * 6
+            self.tcp_speed = 0.0
+            self.s.sim_time = self.tick_time
+            return
+        while target - self.tick_time >= TICK:
+            self.tick_time += TICK
+            self._tick()
+        self.s.sim_time = self.tick_time
+
+    def run_until_idle(self, limit: float = 3600.0) -> None:
+        """Finish queued motion at once (the embedded target does this at exit).
+
+        Open-ended activity (a velocity command without duration, recording)
+        cannot finish by itself and is stopped.
+        """
+        if self.velocity_command is not None and self.velocity_command[2] < 0:
+            self.velocity_command = None
+        self.recording = None
+        end = self.tick_time + limit
+        while self._motion_pending() and self.tick_time < end:
+            self.advance(min(end, self.tick_time + 1.0))
+        if self.s.state == 1:
+            self.set_state(2)
+        if isinstance(self.clock, SimClock):  # simulated time continues from here
+            self.clock = SimClock(self.clock.speed, start=self.tick_time)
+
+    def _motion_pending(self) -> bool:
+        return (self.current is not None or bool(self.queue) or self.servo_target is not None
+                or self.velocity_command is not None or any(p.fire_at >= 0 for p in self.pending_io))
+
+    def _idle(self) -> bool:
+        return not self._motion_pending() and self.recording is None and self.s.state != 1
+
+    def _tick(self) -> None:
+        before = list(self.s.joints)
+        from . import io as sim_io
+
+        sim_io.tick(self)
+        try:
+            if self.s.error_code == 0 and self.s.state not in (3, 4, 5):
+                if self.s.mode == 1:
+                    motion.follow_servo_target(self)
+                elif self.s.mode in (4, 5):
+                    motion.follow_velocity(self)
+                else:
+                    self._run_queue()
+            motion.check_safety(self)
+        except Fault as f:
+            self.fault(f.code)
+        after = self.s.joints
+        self.velocity = [(a - b) / TICK for a, b in zip(after, before)]
+        if any(self.velocity):
+            p0, p1 = kin.fk(before, self.s.settings.tcp_offset), kin.fk(after, self.s.settings.tcp_offset)
+            self.tcp_speed = math.dist(p0[:3], p1[:3]) / TICK
+        else:
+            self.tcp_speed = 0.0
+        if self.recording is not None:
+            self.recording.append(list(after))
+            if len(self.recording) * TICK > 300:  # the controller records at most 5 minutes
+                self.recording = None
+                self.fault(34)
+        if any(self.velocity):
+            sim_io.on_motion(self)
+
+    def _run_queue(self) -> None:
+        while True:
+            if self.current is None:
+                if not self.queue:
+                    if self.s.state in (0, 1):
+                        self.set_state(2)
+                    return
+                self.current = self.queue.popleft()
+                self.set_state(1)
+                self.current.begin(self)
+                self.feedback(self.current, 1, 0)
+            done = self.current.step(self)
+            if not done:
+                return
+            finished, self.current = self.current, None
+            self.feedback(finished, 2, 0)
+            if finished.consumes_tick:
+                return
+
+    # -- state changes -----------------------------------------------------------
+    def changed(self) -> None:
+        self._changed = True
+
+    def set_state(self, state: int) -> None:
+        if self.s.state != state:
+            self.s.state = state
+            self.changed()
+
+    def clear_motion(self, discarded_code: int = 2) -> None:
+        """Drop the queue and the current task (STOP, errors, configuration changes)."""
+        for task in ([self.current] if self.current else []) + list(self.queue):
+            self.feedback(task, 2, discarded_code)
+        self.current = None
+        self.queue.clear()
+        self.servo_target = None
+        self.velocity_command = None
+        self.velocity = [0.0] * 6
+
+    def stop(self, state: int = 4) -> None:
+        self.clear_motion()
+        self.set_state(state)
+        from . import io as sim_io
+
+        sim_io.on_stop(self)
+
+    def fault(self, code: int) -> None:
+        """An error: stop, clear, disable the motors; recovery is clean-error, enable, state 0."""
+        if self.s.error_code == 0 or code in (1, 2, 3):
+            self.s.error_code = code
+        self.stop(4)
+        self.s.enabled = 0
+        self.changed()
+
+    def warn(self, code: int) -> None:
+        self.s.warn_code = code
+        self.changed()
+
+    @property
+    def ready(self) -> bool:
+        """Would a motion command be accepted now?"""
+        s = self.s
+        return (s.error_code == 0 and s.state not in (4, 5)
+                and s.enabled & ALL_JOINTS == ALL_JOINTS and s.mode != 2)
+
+    def enqueue(self, task: motion.Task) -> None:
+        if len(self.queue) >= QUEUE_MAX:
+            raise Warn(11, "command buffer full")
+        self.queue.append(task)
+        if self.s.state == 2 or self.s.state == 0:
+            self.set_state(1)
+        self.changed()
+
+    @property
+    def cmdnum(self) -> int:
+        return len(self.queue) + (1 if self.current is not None else 0)
+
+    def feedback(self, task: motion.Task, kind: int, code: int) -> None:
+        origin = task.origin
+        if origin is None:
+            return
+        session, tid, protocol = origin
+        if not session.feedback_mask & kind:
+            return
+        session.push(encode_feedback(Feedback(tid, protocol, kind, task.register, tid, code,
+                                              int(self.tick_time * 1e6))))
+
+    # -- kinematics in the user's frames ----------------------------------------
+    @property
+    def joints(self) -> list[float]:
+        return list(self.s.joints)
+
+    def set_joints(self, q) -> None:
+        self.s.joints = tuple(float(x) for x in q)
+
+    def joint_limits(self) -> tuple[tuple[float, float], ...]:
+        r = self.s.settings.reduced_joint_ranges
+        if self.s.settings.reduced_mode and len(r) >= 12:
+            return tuple((r[2 * i], r[2 * i + 1]) for i in range(6))
+        return kin.JOINT_LIMITS
+
+    def tcp_pose_base(self, joints=None) -> list[float]:
+        q = self.s.joints if joints is None else joints
+        return list(kin.fk(q, self.s.settings.tcp_offset))
+
+    def to_user(self, pose_base) -> list[float]:
+        w = self.s.settings.world_offset
+        if not any(w):
+            return list(pose_base)
+        T = kin.pose_to_matrix(w)
+        import numpy as np
+
+        return list(kin.matrix_to_pose(np.linalg.inv(T) @ kin.pose_to_matrix(pose_base)))
+
+    def to_base(self, pose_user) -> list[float]:
+        w = self.s.settings.world_offset
+        if not any(w):
+            return list(pose_user)
+        return list(kin.matrix_to_pose(kin.pose_to_matrix(w) @ kin.pose_to_matrix(pose_user)))
+
+    def tcp_pose(self) -> list[float]:
+        """The TCP pose as the controller reports it (user frame, TCP offset applied)."""
+        return self.to_user(self.tcp_pose_base())
+
+    def ik_base(self, pose_base, reference=None):
+        ref = self.s.joints if reference is None else reference
+        return kin.ik(pose_base, reference=ref, tcp_offset=self.s.settings.tcp_offset,
+                      limits=self.joint_limits())
+
+    def max_tcp_speed(self) -> float:
+        st = self.s.settings
+        return min(kin.MAX_TCP_SPEED, st.reduced_tcp_speed) if st.reduced_mode else kin.MAX_TCP_SPEED
+
+    def max_joint_speed(self) -> float:
+        st = self.s.settings
+        return min(kin.MAX_JOINT_SPEED, st.reduced_joint_speed) if st.reduced_mode else kin.MAX_JOINT_SPEED
+
+    # -- the wire ----------------------------------------------------------------
+    def handle_frame(self, frame: bytes, session: Session | None = None) -> bytes | None:
+        """One request frame in, one response frame out (None: no reply is due)."""
+        session = session or Session()
+        protocol = (frame[2] << 8) | frame[3] if len(frame) >= 4 else -1
+        if protocol not in PRIVATE_PROTOCOLS:
+            return None  # heartbeat (1) and standard Modbus (0) frames are not answered here
+        try:
+            req = decode_request(frame, strict=False)
+        except CodecError:
+            return None
+        session.protocol = req.protocol
+        delay = self.faults.before_reply(req.register)
+        if delay is None:
+            return None  # injected silence
+        self.advance()
+        spec = BY_NUMBER.get(req.register)
+        handler = HANDLERS.get(req.register)
+        params: dict[str, Any] | None = None
+        extra_state = 0
+        if spec is None or handler is None:
+            self.warn(13)
+        elif req.params is None:
+            self.warn(12)
+        else:
+            try:
+                params = handler(self, req.params, Call(session, req))
+            except Warn as w:
+                self.warn(w.code)
+                params = w.response
+            except Refused as r:
+                params = r.response
+                extra_state = STATE_NOT_READY
+            except Fault as f:
+                self.fault(f.code)
+        payload = self._response_payload(spec, params)
+        reply = encode_response_payload(req.register, payload, tid=req.tid, protocol=req.protocol,
+                                        state=self.state_byte() | extra_state)
+        if self._changed:
+            self._changed = False
+            for listener in self.listeners:
+                listener()
+        return reply
+
+    def _response_payload(self, spec: Register | None, params: dict[str, Any] | None) -> bytes:
+        if spec is None:
+            return b""
+        values = dict(params or {})
+        layout = spec.response
+        if values and not layout.accepts(values):
+            layout = spec.layout_for_values("response", values)
+        for f in layout.fields:
+            if f.optional or f.name in values:
+                continue
+            if f.name == "cmd_count":
+                values["cmd_count"] = min(self.cmdnum, 0xFFFF)
+            else:
+                from ..protocol.fields import _zero
+
+                values[f.name] = _zero(f) if not f.variable else (b"" if f.is_text else ())
+        return layout.encode(values)
+
+    def state_byte(self) -> int:
+        b = 0
+        if self.s.error_code:
+            b |= STATE_ERROR
+        if self.s.warn_code:
+            b |= STATE_WARNING
+        if not self.ready:
+            b |= STATE_NOT_READY
+        return b
+
+    # -- description ---------------------------------------------------------------
+    def describe(self) -> dict[str, Any]:
+        s = self.s
+        return {
+            "state": s.state, "state_name": codes.STATES.get(s.state, codes.STATES[4]).name,
+            "mode": s.mode, "mode_name": codes.MODES.get(s.mode, codes.MODES[0]).name,
+            "error_code": s.error_code, "warn_code": s.warn_code,
+            "joints": list(s.joints), "pose": self.tcp_pose(), "cmdnum": self.cmdnum,
+            "enabled": s.enabled, "sim_time": self.tick_time,
+        }

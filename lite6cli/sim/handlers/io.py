@@ -1,0 +1,181 @@
+"""Tool IO (123-130), controller GPIO (131-141), delayed and positional IO (142-147), RS-485."""
+
+from __future__ import annotations
+
+from .. import io as sim_io
+from .. import motion
+from ..dispatch import Warn, handles
+
+TOOL_HOST = 9
+ADDR_TOOL_OUT = 0x0A15
+ADDR_TOOL_IN = 0x0A14
+ADDR_TOOL_IN2 = 0x0A12
+ADDR_TOOL_OUT_READBACK = 0x0A18
+ADDR_TOOL_AI0, ADDR_TOOL_AI1 = 0x0A16, 0x0A17
+ADDR_BAUD_WRITE, ADDR_BAUD_READ = 0x1A0B, 0x0A0B
+ADDR_END_BOARD_REBOOT = 0x0607
+END_BOARD_VERSION = {0x0801: 1, 0x0802: 0, 0x0803: 0}
+
+
+def _now_or_queued(ctl, call, sync, fn) -> None:
+    """sync=1 executes in the motion queue (after queued moves); otherwise at once."""
+    if sync and (ctl.current is not None or ctl.queue):
+        ctl.enqueue(motion.CallTask(fn, call.register, call.origin))
+    else:
+        fn(ctl)
+
+
+@handles("tgpio_w16b", "tgpio_w32b")
+def tgpio_write(ctl, p, call):
+    if p["host_id"] != TOOL_HOST:
+        return  # control-box RS-485 devices are not modelled
+    addr, value = p["addr"], int(p["value"])
+    if addr == ADDR_TOOL_OUT:
+        _now_or_queued(ctl, call, p.get("sync", 0), lambda c: sim_io.write_tool_word(c, value))
+    elif addr == ADDR_BAUD_WRITE:
+        ctl.s.io.tool_baud_index = value
+    # other addresses (end-board reboot 0x0607, vendor registers) are accepted and ignored
+
+
+@handles("tgpio_r16b", "tgpio_r32b")
+def tgpio_read(ctl, p, call):
+    io = ctl.s.io
+    addr = p["addr"]
+    values = {
+        ADDR_TOOL_IN: sim_io.tool_inputs(ctl) & 0x0F,
+        ADDR_TOOL_IN2: (sim_io.tool_inputs(ctl) >> 2) & 1,
+        ADDR_TOOL_OUT_READBACK: io.tool_outputs,
+        ADDR_TOOL_AI0: io.tool_analog[0],
+        ADDR_TOOL_AI1: io.tool_analog[1],
+        ADDR_BAUD_READ: io.tool_baud_index,
+        **END_BOARD_VERSION,
+    }
+    return {"value": values.get(addr, 0)}
+
+
+@handles("tgpio_mb_tiout", "tgpio_com_tiout")
+def tool_timeouts(ctl, p, call):
+    return None  # RS-485 timeouts are accepted; no RS-485 device is attached
+
+
+@handles("rs485_rtu", "rs485_agent")
+def rs485(ctl, p, call):
+    # nothing on the bus: echo the host id with an empty reply, as a bus with no slave would
+    key = "rtu_reply" if call.register == 124 else "data"
+    return {"host_id": p["host_id"], key: b""}
+
+
+@handles("tgpio_err")
+def tgpio_err(ctl, p, call):
+    return {"err": (0, 0)}
+
+
+@handles("cgpio_get_digit")
+def cgpio_get_digit(ctl, p, call):
+    return {"inputs": ctl.s.io.controller_inputs & 0xFFFF}
+
+
+@handles("cgpio_get_analog1", "cgpio_get_analog2")
+def cgpio_get_analog(ctl, p, call):
+    return {"raw": ctl.s.io.analog_in[call.register - 132]}
+
+
+@handles("cgpio_set_digit")
+def cgpio_set_digit(ctl, p, call):
+    if "word_8_15" in p:
+        word, base = p["word_8_15"], 8
+    else:
+        word, base = p["word_0_7"], 0
+    mask, level = (word >> 8) & 0xFF, word & 0xFF
+    changes = [(base + i, (level >> i) & 1) for i in range(8) if mask >> i & 1]
+
+    def apply(c):
+        for io_index, lvl in changes:
+            sim_io.write_controller_output(c, io_index, lvl)
+
+    _now_or_queued(ctl, call, p.get("sync", 0), apply)
+
+
+@handles("cgpio_set_analog1", "cgpio_set_analog2")
+def cgpio_set_analog(ctl, p, call):
+    raw = p["raw"]
+    if raw > 4095:
+        raise Warn(12, "analog output raw value is 0-4095 (0-10 V)")
+    channel = call.register - 135
+    _now_or_queued(ctl, call, p.get("sync", 0), lambda c: sim_io.set_analog_out(c, channel, raw))
+
+
+def _set_function(ctl, p, key: str, allowed: set[int]) -> None:
+    if not 0 <= p["io"] <= 15:
+        raise Warn(12, "io is 0-15")
+    if p["function"] not in allowed:
+        raise Warn(12, f"function {p['function']} is not one of {sorted(allowed)}")
+    funcs = list(getattr(ctl.s.io, key))
+    funcs[p["io"]] = p["function"]
+    setattr(ctl.s.io, key, tuple(funcs))
+
+
+@handles("cgpio_set_in_fun")
+def cgpio_set_in_fun(ctl, p, call):
+    _set_function(ctl, p, "input_functions", {0, 1, 2, 11, 12, 13, 14, 255})
+
+
+@handles("cgpio_set_out_fun")
+def cgpio_set_out_fun(ctl, p, call):
+    _set_function(ctl, p, "output_functions", {0, 1, 2, 11, 12, 13, 14, 15, 16, 17, 18, 255})
+
+
+@handles("cgpio_get_state")
+def cgpio_get_state(ctl, p, call):
+    io = ctl.s.io
+    return {
+        "module_state": 0, "module_error": 0,
+        "di_func_state": io.controller_inputs & 0xFF, "di_config_state": io.controller_inputs & 0xFFFF,
+        "do_func_state": io.controller_outputs & 0xFF, "do_config_state": io.controller_outputs & 0xFFFF,
+        "analog_in": tuple(io.analog_in), "analog_out": tuple(io.analog_out),
+        "input_func_config_ci": tuple(io.input_functions[:8]),
+        "output_func_config_co": tuple(io.output_functions[:8]),
+        "input_config_di": tuple(io.input_functions[8:16]),
+        "output_config_do": tuple(io.output_functions[8:16]),
+    }
+
+
+def _check_io(p, top: int) -> None:
+    if not 0 <= p["io"] <= top:
+        raise Warn(12, f"io is 0-{top}")
+
+
+@handles("delayed_cgpio_set", "delayed_tgpio_set")
+def delayed_set(ctl, p, call):
+    tool = call.register == 143
+    _check_io(p, 3 if tool else 15)
+    if p["delay"] < 0:
+        raise Warn(12, "delay must not be negative")
+    sim_io.add_pending(ctl, sim_io.PendingIO("tgpio" if tool else "cgpio", p["io"], 1 if p["level"] else 0,
+                                             fire_at=ctl.now + p["delay"]))
+
+
+@handles("position_cgpio_set", "position_tgpio_set")
+def position_set(ctl, p, call):
+    tool = call.register == 145
+    _check_io(p, 3 if tool else 15)
+    sim_io.add_pending(ctl, sim_io.PendingIO("tgpio" if tool else "cgpio", p["io"], 1 if p["level"] else 0,
+                                             xyz=tuple(p["xyz"]), radius=p["tolerance_radius"]))
+
+
+@handles("position_cgpio_set_analog")
+def position_set_analog(ctl, p, call):
+    _check_io(p, 1)
+    sim_io.add_pending(ctl, sim_io.PendingIO("analog", p["io"], p["raw"], xyz=tuple(p["xyz"]),
+                                             radius=p["tolerance_radius"]))
+
+
+@handles("set_io_stop_reset")
+def set_io_stop_reset(ctl, p, call):
+    if p["io_type"] == 0:
+        ctl.s.io.cgpio_reset_on_stop = 1 if p["on"] else 0
+    elif p["io_type"] == 1:
+        ctl.s.io.tgpio_reset_on_stop = 1 if p["on"] else 0
+    else:
+        raise Warn(12, "io_type is 0 (controller) or 1 (tool)")
+    return {"cmd_count": ctl.cmdnum}

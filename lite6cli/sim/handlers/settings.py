@@ -1,0 +1,199 @@
+"""Settings registers: motion parameters, TCP offset and load, sensitivities, reduced mode,
+frames, collision model. Settings that change how the arm moves reset it like STOP."""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+
+from .. import motion
+from ..dispatch import Warn, handles
+from ..store import Settings
+
+
+def _reset(ctl) -> None:
+    """Configuration changes stop motion, clear the cache and leave state 5 (PROTOCOL.md 5.3)."""
+    ctl.stop(5)
+
+
+def _positive(name: str, value: float) -> float:
+    if not value >= 0:
+        raise Warn(12, f"{name} must not be negative")
+    return float(value)
+
+
+@handles("set_tcp_jerk")
+def set_tcp_jerk(ctl, p, call):
+    ctl.s.settings.tcp_jerk = _positive("jerk", p["jerk"])
+
+
+@handles("set_tcp_maxacc")
+def set_tcp_maxacc(ctl, p, call):
+    ctl.s.settings.tcp_maxacc = min(_positive("acc", p["acc"]), 50000.0)
+
+
+@handles("set_joint_jerk")
+def set_joint_jerk(ctl, p, call):
+    ctl.s.settings.joint_jerk = _positive("jerk", p["jerk"])
+
+
+@handles("set_joint_maxacc")
+def set_joint_maxacc(ctl, p, call):
+    ctl.s.settings.joint_maxacc = min(_positive("acc", p["acc"]), 20.0)
+
+
+@handles("set_tcp_offset")
+def set_tcp_offset(ctl, p, call):
+    ctl.s.settings.tcp_offset = tuple(p["offset"])
+    _reset(ctl)
+
+
+@handles("set_load_param")
+def set_load_param(ctl, p, call):
+    mass = p["mass"]
+    if not 0 <= mass <= 1.0:  # the Lite 6 carries at most 1 kg (PROTOCOL.md 10.3 gives 0.6 typical)
+        raise Warn(12, "payload mass outside 0-1 kg")
+    load = (mass, *p["center_of_mass"])
+
+    def apply(c):
+        c.s.settings.tcp_load = load
+        c.changed()
+
+    # queued with the motion (the manual's reply is 0x00 and the SDK checks it like a move)
+    if ctl.current is None and not ctl.queue:
+        apply(ctl)
+    else:
+        ctl.enqueue(motion.CallTask(apply, call.register, call.origin))
+
+
+@handles("set_collis_sens")
+def set_collis_sens(ctl, p, call):
+    if not 0 <= p["sensitivity"] <= 5:
+        raise Warn(12, "collision sensitivity is 0-5")
+    ctl.s.settings.collision_sensitivity = p["sensitivity"]
+    _reset(ctl)
+
+
+@handles("set_teach_sens")
+def set_teach_sens(ctl, p, call):
+    if not 1 <= p["sensitivity"] <= 5:
+        raise Warn(12, "teach sensitivity is 1-5")
+    ctl.s.settings.teach_sensitivity = p["sensitivity"]
+    _reset(ctl)
+
+
+@handles("clean_conf")
+def clean_conf(ctl, p, call):
+    ctl.s.settings = Settings()
+    _reset(ctl)
+
+
+@handles("save_conf")
+def save_conf(ctl, p, call):
+    ctl.s.saved_config = asdict(ctl.s.settings)
+
+
+@handles("set_reduced_trsv")
+def set_reduced_trsv(ctl, p, call):
+    ctl.s.settings.reduced_tcp_speed = _positive("speed", p["max_tcp_speed"])
+    return {"cmd_count": ctl.cmdnum}
+
+
+@handles("set_reduced_p2pv")
+def set_reduced_p2pv(ctl, p, call):
+    ctl.s.settings.reduced_joint_speed = _positive("speed", p["max_joint_speed"])
+    return {"cmd_count": ctl.cmdnum}
+
+
+@handles("set_reduced_mode")
+def set_reduced_mode(ctl, p, call):
+    ctl.s.settings.reduced_mode = 1 if p["on"] else 0
+    ctl.changed()
+
+
+@handles("set_limit_xyz")
+def set_limit_xyz(ctl, p, call):
+    xmax, xmin, ymax, ymin, zmax, zmin = p["limits"]
+    # the SDK swaps each pair so max >= min; accept either order the same way
+    box = (max(xmax, xmin), min(xmax, xmin), max(ymax, ymin), min(ymax, ymin),
+           max(zmax, zmin), min(zmax, zmin))
+    ctl.s.settings.reduced_boundary = box
+
+
+@handles("set_reduced_jrange")
+def set_reduced_jrange(ctl, p, call):
+    r = list(p["ranges"])
+    for i in range(7):
+        if r[2 * i] > r[2 * i + 1]:
+            raise Warn(12, f"J{i + 1} range min above max")
+    ctl.s.settings.reduced_joint_ranges = tuple(r)
+
+
+@handles("set_fence_on")
+def set_fence_on(ctl, p, call):
+    ctl.s.settings.fence_on = 1 if p["on"] else 0
+    ctl.changed()
+
+
+@handles("set_collis_reb")
+def set_collis_reb(ctl, p, call):
+    ctl.s.settings.collision_rebound = 1 if p["on"] else 0
+
+
+@handles("set_allow_approx_motion")
+def set_allow_approx_motion(ctl, p, call):
+    ctl.s.settings.allow_approx_motion = 1 if p["on"] else 0
+
+
+@handles("report_tau_or_i")
+def report_tau_or_i(ctl, p, call):
+    ctl.s.settings.report_currents = 1 if p["tau_or_i"] else 0
+
+
+@handles("set_gravity_dir")
+def set_gravity_dir(ctl, p, call):
+    g = tuple(p["direction"])
+    if sum(x * x for x in g) < 1e-6:
+        raise Warn(12, "gravity direction must not be zero")
+    ctl.s.settings.gravity_direction = g
+    _reset(ctl)
+
+
+@handles("set_world_offset")
+def set_world_offset(ctl, p, call):
+    ctl.s.settings.world_offset = tuple(p["offset"])
+    _reset(ctl)
+
+
+@handles("cnter_reset")
+def cnter_reset(ctl, p, call):
+    ctl.enqueue(motion.CallTask(lambda c: setattr(c.s.settings, "counter", 0), call.register))
+
+
+@handles("cnter_plus")
+def cnter_plus(ctl, p, call):
+    def plus(c):
+        c.s.settings.counter += 1
+
+    ctl.enqueue(motion.CallTask(plus, call.register))
+
+
+@handles("set_self_collis_check")
+def set_self_collis_check(ctl, p, call):
+    ctl.s.settings.self_collision = 1 if p["on"] else 0
+
+
+@handles("set_collis_tool")
+def set_collis_tool(ctl, p, call):
+    params = tuple(p.get("params", ()))
+    ctl.s.settings.collision_tool_type = p["tool_type"]
+    ctl.s.settings.collision_tool_params = (params + (0.0,) * 6)[:6]
+
+
+@handles("set_simulation_robot")
+def set_simulation_robot(ctl, p, call):
+    ctl.s.settings.simulation_robot = 1 if p["on"] else 0
+
+
+@handles("set_cartv_continue")
+def set_cartv_continue(ctl, p, call):
+    ctl.s.settings.cartv_continuous = 1 if p["on"] else 0

@@ -1,0 +1,194 @@
+"""System registers (1-10) and the ones that need hardware the simulator does not have."""
+
+from __future__ import annotations
+
+from ..dispatch import Warn, handles
+from ..store import ARM_SN, BOX_SN, FIRMWARE
+
+
+@handles("get_version")
+def get_version(ctl, p, call):
+    # axis 6, device type 9 = Lite 6, model prefixes of the serial numbers, firmware (feedback
+    # frames need >= 2.0.102). Full serials would fill all 40 bytes and leave no NUL, and the SDK
+    # cuts at find('\0') (-1: drops the last character, "v2.5." fails its version regex).
+    return {"version": f"6,9,{ARM_SN[:6]},{BOX_SN[:6]},v{FIRMWARE}"}
+
+
+@handles("get_robot_sn")
+def get_robot_sn(ctl, p, call):
+    return {"sn": f"{ARM_SN}\x00{BOX_SN}"}
+
+
+@handles("check_verify")
+def check_verify(ctl, p, call):
+    return {"result": 0}  # no licence check on a simulator: always verified
+
+
+@handles("reload_dynamics")
+def reload_dynamics(ctl, p, call):
+    ctl.stop(4)  # the manual's reply carries 0x10: the arm is stopped afterwards
+
+
+@handles("get_report_tau_or_i")
+def get_report_tau_or_i(ctl, p, call):
+    return {"tau_or_i": ctl.s.settings.report_currents}
+
+
+@handles("get_tcp_rotation_radius")
+def get_tcp_rotation_radius(ctl, p, call):
+    return {"radius": ctl.s.settings.tcp_rotation_radius}
+
+
+@handles("get_allow_approx_motion")
+def get_allow_approx_motion(ctl, p, call):
+    return {"on": ctl.s.settings.allow_approx_motion}
+
+
+@handles("system_control")
+def system_control(ctl, p, call):
+    if p["value"] not in (1, 2):
+        raise Warn(12, "system control takes 1 (shutdown) or 2 (reboot)")
+    # a simulator neither shuts down nor reboots; it behaves like a fresh boot: stopped, disabled
+    ctl.stop(4)
+    ctl.s.enabled = 0
+    return {"cmd_count": 0}
+
+
+@handles("servo_w16b", "servo_w32b", "servo_zero")
+def servo_write(ctl, p, call):
+    # servo-board registers are not modelled: writes are accepted and ignored
+    return None
+
+
+@handles("servo_r16b", "servo_r32b", "servo_error")
+def servo_read(ctl, p, call):
+    axis = p["axis"]
+    code = ctl.faults.servo_codes.get(axis, 0)
+    return {"value": code if call.register == 107 else 0}
+
+
+@handles("servo_dbmsg")
+def servo_dbmsg(ctl, p, call):
+    pairs = []
+    for j in range(1, 9):
+        pairs += [0, ctl.faults.servo_codes.get(j, 0)]
+    return {"status_code_pairs": tuple(pairs)}
+
+
+@handles("cali_tcp_pose", "cali_tcp_orient", "cali_wrld_orient", "cali_wrld_pose")
+def calibration(ctl, p, call):
+    # calibration needs real measurements: the simulator's geometry is exact, so offsets are zero
+    return None
+
+
+@handles("iden_fric")
+def iden_fric(ctl, p, call):
+    return {"result": 0.0}  # identification "succeeds" at once: there is no friction to measure
+
+
+@handles("get_dh")
+def get_dh(ctl, p, call):
+    from ... import kinematics as kin
+
+    rows = []
+    for alpha, a, d, theta in kin.DH_MODIFIED:
+        rows += [theta, d, alpha, a]
+    rows += [0.0] * (28 - len(rows))
+    return {"dh_params": tuple(rows)}
+
+
+@handles("set_dh")
+def set_dh(ctl, p, call):
+    return {"result": 1}  # the simulated geometry is fixed: refuse (1) to change it
+
+
+@handles("get_movement")
+def get_movement(ctl, p, call):
+    return {"movement": 1 if ctl.s.state == 1 else 0}
+
+
+@handles("set_timer", "cancel_timer")
+def timers(ctl, p, call):
+    return None  # timed function calls are accepted and never fire (SDK only)
+
+
+@handles("get_pwr_version")
+def get_pwr_version(ctl, p, call):
+    return {"version": (1, 0, 0, 1, 0, 0)}
+
+
+@handles("get_hd_types")
+def get_hd_types(ctl, p, call):
+    return {"types": (0, 0)}
+
+
+@handles("ftsensor_get_data_old", "ftsensor_get_data")
+def ft_data(ctl, p, call):
+    return {"data": (0.0,) * 6}  # no force-torque sensor on this arm: zero forces
+
+
+@handles("ftsensor_enable", "ftsensor_set_mode", "ftsensor_set_load_offset", "ftsensor_set_zero",
+         "admittance_config", "force_ctrl_pid", "force_ctrl_config", "admittance_ctrl_mkb",
+         "admittance_ctrl_config", "set_servot")
+def ft_settings(ctl, p, call):
+    return None  # accepted, no sensor to configure
+
+
+@handles("ftsensor_get_mode")
+def ft_mode(ctl, p, call):
+    return {"app_code": 0}
+
+
+@handles("ftsensor_get_config")
+def ft_config(ctl, p, call):
+    return {"config": bytes(280)}
+
+
+@handles("iden_load")
+def iden_load(ctl, p, call):
+    mass, cx, cy, cz = ctl.s.settings.tcp_load
+    if p["type"] == 0:
+        return {"result": (mass, cx, cy, cz) + (0.0,) * 6}
+    return {"result": (mass, cx, cy, cz)}  # the model knows the payload it was given
+
+
+@handles("get_traj_speeding")
+def get_traj_speeding(ctl, p, call):
+    return {"value1": 0, "value2": 0, "speed": 0.0}
+
+
+@handles("get_max_joint_velocity")
+def get_max_joint_velocity(ctl, p, call):
+    return {"max_joint_velocity": ctl.max_joint_speed()}
+
+
+@handles("set_common_param")
+def set_common_param(ctl, p, call):
+    ctl.s.settings.common_params[str(p["param_type"])] = bytes(p["value"]).hex()
+
+
+@handles("get_common_param")
+def get_common_param(ctl, p, call):
+    stored = ctl.s.settings.common_params.get(str(p["param_type"]))
+    raw = bytes.fromhex(stored) if stored else bytes(4)
+    if len(raw) == 4:  # integers go in little-endian (232) and come back big-endian (233)
+        raw = raw[::-1]
+    return {"value": raw}
+
+
+@handles("get_common_info")
+def get_common_info(ctl, p, call):
+    return {"value": bytes(4)}
+
+
+@handles("feedback_check")
+def feedback_check(ctl, p, call):
+    from ..motion import CallTask
+
+    # answered through a feedback frame once everything queued before it is done
+    ctl.enqueue(CallTask(lambda c: None, call.register, call.origin))
+
+
+@handles("set_feedback_type")
+def set_feedback_type(ctl, p, call):
+    call.session.feedback_mask = p["mask"]

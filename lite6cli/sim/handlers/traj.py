@@ -1,0 +1,81 @@
+"""Trajectory recording, save/load by name, playback (61-65)."""
+
+from __future__ import annotations
+
+import json
+import re
+
+from .. import motion
+from ..dispatch import Refused, Warn, handles
+
+# status codes of GET_TRAJ_RW_STATUS
+IDLE, LOADING, LOAD_OK, LOAD_FAILED, SAVING, SAVE_OK, SAVE_FAILED = range(7)
+_NAME = re.compile(r"^[\w.\-]{1,80}$")
+
+
+def _name(raw: str) -> str:
+    name = raw.replace("\x00", "").strip()
+    if not _NAME.match(name):
+        raise Warn(12, f"bad trajectory name {name!r}")
+    return name
+
+
+@handles("set_traj_record")
+def set_traj_record(ctl, p, call):
+    if p["on"]:
+        ctl.recording = []
+    elif ctl.recording is not None:
+        ctl.last_recording = ctl.recording
+        ctl.recording = None
+
+
+@handles("save_traj")
+def save_traj(ctl, p, call):
+    name = _name(p["filename"])
+    samples = ctl.last_recording or ctl.recording
+    if not samples:
+        ctl.traj_status = SAVE_FAILED
+        return
+    ctl.s.trajectories[name] = [list(q) for q in samples]
+    if ctl.traj_dir is not None:
+        path = ctl.traj_dir / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps({"period": motion.TICK, "joints": ctl.s.trajectories[name]}))
+    ctl.traj_status = SAVE_OK
+
+
+@handles("load_traj")
+def load_traj(ctl, p, call):
+    name = _name(p["filename"])
+    samples = ctl.s.trajectories.get(name)
+    if samples is None and ctl.traj_dir is not None and (ctl.traj_dir / name).exists():
+        try:
+            samples = json.loads((ctl.traj_dir / name).read_text())["joints"]
+        except (ValueError, KeyError):
+            samples = None
+    if not samples:
+        ctl.traj_status = LOAD_FAILED
+        return
+    ctl.loaded_trajectory = samples
+    ctl.traj_status = LOAD_OK
+
+
+@handles("get_traj_rw_status")
+def get_traj_rw_status(ctl, p, call):
+    return {"status": ctl.traj_status}
+
+
+@handles("play_traj")
+def play_traj(ctl, p, call):
+    samples = ctl.loaded_trajectory
+    if not samples:
+        raise Warn(12, "no trajectory loaded")
+    if not ctl.ready or ctl.s.mode != 0:
+        raise Refused("not ready to play")
+    times = p["times"] if p["times"] > 0 else 1
+    factor = p.get("speed_factor", 1)
+    if factor not in (1, 2, 4):
+        raise Warn(12, "speed factor is 1, 2 or 4")
+    task = motion.PlaybackTask(samples, times, factor)
+    task.origin = call.origin
+    ctl.enqueue(task)

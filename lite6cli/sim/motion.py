@@ -1,0 +1,326 @@
+"""Queued motion tasks and the streaming/velocity modes, stepped once per control tick.
+
+Every task works in the base frame with the TCP offset applied; the register
+handlers convert from the user's frame before queueing. Tasks evaluate their
+closed-form profiles (kinematics.JointMove / LineMove) at the task's own
+elapsed time, on the shared tick grid, so a move ends where and when the
+trapezoid formulas say, at any time scale.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from .. import kinematics as kin
+from .dispatch import Fault
+
+if TYPE_CHECKING:
+    from .controller import Controller
+
+TICK = 0.004  # s: the control period (250 Hz)
+STEP_SLACK = 1.5  # a tick's joint change may exceed max speed x TICK by this factor before error 24
+
+
+class Task:
+    register = 0
+    consumes_tick = True  # False: instantaneous (IO, settings); the next task starts in the same tick
+
+    def __init__(self, origin: Any = None):
+        self.origin = origin
+        self.elapsed = 0.0
+
+    def begin(self, ctl: Controller) -> None:
+        pass
+
+    def step(self, ctl: Controller) -> bool:
+        return True
+
+    def planned_end(self, joints: list[float]) -> list[float]:
+        """Joints at the end of this task if it starts from `joints` (for queue planning)."""
+        return joints
+
+
+class JointTask(Task):
+    register = 23
+
+    def __init__(self, goal, speed: float, acc: float, origin=None, radius: float = -1.0,
+                 relative: bool = False, register: int = 23):
+        super().__init__(origin)
+        self.goal = [float(x) for x in goal[:6]]
+        self.speed, self.acc, self.radius, self.relative = speed, acc, radius, relative
+        self.register = register
+        self.move: kin.JointMove | None = None
+
+    def target_from(self, start) -> list[float]:
+        return [a + b for a, b in zip(start, self.goal)] if self.relative else list(self.goal)
+
+    def planned_end(self, joints):
+        return self.target_from(joints)
+
+    def begin(self, ctl):
+        goal = self.target_from(ctl.joints)
+        check_joint_limits(ctl, goal)
+        vmax = min(self.speed, ctl.max_joint_speed()) if self.speed > 0 else ctl.max_joint_speed()
+        amax = self.acc if self.acc > 0 else kin.MAX_JOINT_ACC
+        self.move = kin.JointMove(ctl.joints, goal, vmax, min(amax, ctl.s.settings.joint_maxacc or amax))
+
+    def step(self, ctl):
+        self.elapsed += TICK
+        assert self.move is not None
+        ctl.set_joints(self.move.at(self.elapsed))
+        return self.elapsed >= self.move.duration - 1e-12
+
+
+class LineTask(Task):
+    """A straight TCP line; `resolve` gives the base-frame goal from the start pose."""
+
+    register = 21
+
+    def __init__(self, resolve: Callable[[list[float]], list[float]], speed: float, acc: float,
+                 origin=None, radius: float = -1.0, register: int = 21, joint_space: bool = False):
+        super().__init__(origin)
+        self.resolve = resolve
+        self.speed, self.acc, self.radius = speed, acc, radius
+        self.register = register
+        self.joint_space = joint_space  # motion_type 2: reach the pose by a joint move
+        self.move: kin.LineMove | None = None
+        self.goal_pose: list[float] | None = None
+        self.inner: JointTask | None = None
+
+    def planned_end(self, joints):
+        goal = self.resolve(list(kin.fk(joints)))
+        return joints if goal is None else goal
+
+    def begin(self, ctl):
+        start = ctl.tcp_pose_base()
+        goal = self.resolve(start)
+        self.goal_pose = goal
+        q_goal = ctl.ik_base(goal)
+        if q_goal is None:
+            raise Fault(21, "target has no IK solution within the joint limits")
+        if self.joint_space:
+            self.inner = JointTask(q_goal, kin.MAX_JOINT_SPEED * min(1.0, self.speed / 500.0 + 0.1),
+                                   kin.MAX_JOINT_ACC)
+            self.inner.begin(ctl)
+            return
+        speed = self.speed if self.speed > 0 else 100.0
+        acc = self.acc if self.acc > 0 else 2000.0
+        acc = min(acc, ctl.s.settings.tcp_maxacc or acc)
+        self.move = kin.LineMove(start, goal, speed, acc, max_speed=ctl.max_tcp_speed(),
+                                 max_ang_speed=ctl.max_joint_speed())
+
+    def step(self, ctl):
+        if self.inner is not None:
+            return self.inner.step(ctl)
+        assert self.move is not None
+        self.elapsed += TICK
+        s = self.move.fraction(self.elapsed)
+        q_prev = ctl.joints
+        q = self.move.line.ik_at(s, q_prev, ctl.s.settings.tcp_offset, ctl.joint_limits())
+        if q is None:
+            raise Fault(21, "no IK solution along the line")
+        limit = ctl.max_joint_speed() * TICK * STEP_SLACK
+        if max(abs(a - b) for a, b in zip(q, q_prev)) > limit:
+            raise Fault(24, "joint speed limit exceeded along the line (singularity)")
+        ctl.set_joints(q)
+        done = self.elapsed >= self.move.duration - 1e-12
+        if not done and self.radius > 0 and self._may_blend(ctl):
+            remaining = (1.0 - s) * self.move.line.length
+            done = remaining <= self.radius
+        return done
+
+    def _may_blend(self, ctl) -> bool:
+        """Blend into the next queued line: leave this one `radius` mm before its end."""
+        return bool(ctl.queue) and isinstance(ctl.queue[0], LineTask)
+
+
+class CircleTask(Task):
+    """An arc from the current pose through pose1 towards pose2, `percent` of the full circle."""
+
+    register = 27
+
+    def __init__(self, pose1, pose2, speed, acc, percent, origin=None):
+        super().__init__(origin)
+        self.pose1, self.pose2 = list(pose1), list(pose2)
+        self.speed, self.acc, self.percent = speed, acc, percent
+        self.plan: tuple | None = None
+
+    def planned_end(self, joints):
+        return joints  # the end depends on the arc; validated when it begins
+
+    def begin(self, ctl):
+        start = ctl.tcp_pose_base()
+        p0, p1, p2 = (np.array(p[:3], dtype=float) for p in (start, self.pose1, self.pose2))
+        a, b = p1 - p0, p2 - p0
+        normal = np.cross(a, b)
+        nn = float(np.linalg.norm(normal))
+        if nn < 1e-6 * max(1.0, float(np.linalg.norm(a) * np.linalg.norm(b))):
+            raise Fault(32, "the three arc points are collinear")
+        normal /= nn
+        # circumcentre of p0, p1, p2: p0 + (|a|^2 (b x c) + |b|^2 (c x a)) / (2 |c|^2), c = a x b
+        c = np.cross(a, b)
+        center = p0 + (np.dot(a, a) * np.cross(b, c) + np.dot(b, b) * np.cross(c, a)) / (2.0 * nn * nn)
+        radius = float(np.linalg.norm(p0 - center))
+        u = (p0 - center) / radius
+        v = np.cross(normal, u)
+
+        def angle_of(p):
+            d = p - center
+            ang = math.atan2(float(np.dot(d, v)), float(np.dot(d, u)))
+            return ang if ang >= 0 else ang + 2 * math.pi
+
+        a2 = angle_of(p2)
+        total = (self.percent / 100.0) * 2 * math.pi if self.percent > 0 else a2
+        speed = min(self.speed if self.speed > 0 else 100.0, ctl.max_tcp_speed())
+        acc = self.acc if self.acc > 0 else 2000.0
+        profile = kin.Trapezoid(total * radius, speed, acc)
+        rot = kin.CartesianLine(start, self.pose2)
+        self.plan = (center, radius, u, v, total, a2, profile, rot)
+
+    def pose_at(self, travelled: float) -> list[float]:
+        center, radius, u, v, total, a2, profile, rot = self.plan  # type: ignore[misc]
+        ang = travelled / radius
+        p = center + radius * (math.cos(ang) * u + math.sin(ang) * v)
+        orient = rot.pose_at(min(1.0, ang / a2) if a2 > 0 else 1.0)[3:]
+        return [*p.tolist(), *orient.tolist()]
+
+    def step(self, ctl):
+        self.elapsed += TICK
+        profile = self.plan[6]  # type: ignore[index]
+        pose = self.pose_at(profile.position(self.elapsed))
+        q = ctl.ik_base(pose)
+        if q is None:
+            raise Fault(21, "no IK solution along the arc")
+        if max(abs(a - b) for a, b in zip(q, ctl.joints)) > ctl.max_joint_speed() * TICK * STEP_SLACK:
+            raise Fault(24, "joint speed limit exceeded along the arc")
+        ctl.set_joints(q)
+        return self.elapsed >= profile.duration - 1e-12
+
+
+class SleepTask(Task):
+    register = 26
+
+    def __init__(self, seconds: float, origin=None):
+        super().__init__(origin)
+        self.seconds = max(0.0, seconds)
+
+    def step(self, ctl):
+        self.elapsed += TICK
+        return self.elapsed >= self.seconds - 1e-12
+
+
+class CallTask(Task):
+    """Something queued with the motion that takes no time (synced IO, payload, counters)."""
+
+    consumes_tick = False
+
+    def __init__(self, fn: Callable[[Controller], None], register: int, origin=None):
+        super().__init__(origin)
+        self.fn, self.register = fn, register
+
+    def step(self, ctl):
+        self.fn(ctl)
+        return True
+
+
+class PlaybackTask(Task):
+    """Replays recorded joint samples (one per tick) at an integer speed factor."""
+
+    register = 64
+
+    def __init__(self, samples: list[list[float]], times: int, factor: int, origin=None):
+        super().__init__(origin)
+        self.samples, self.factor = samples, max(1, factor)
+        self.total = len(samples) * max(1, times)
+        self.index = 0
+        self.approach: JointTask | None = None
+
+    def begin(self, ctl):
+        if self.samples:
+            self.approach = JointTask(self.samples[0], kin.MAX_JOINT_SPEED / 4, kin.MAX_JOINT_ACC / 2)
+            self.approach.begin(ctl)
+
+    def step(self, ctl):
+        if self.approach is not None:
+            if self.approach.step(ctl):
+                self.approach = None
+            return False
+        if self.index >= self.total:
+            return True
+        self.index = min(self.total, self.index + self.factor)
+        ctl.set_joints(self.samples[(self.index - 1) % len(self.samples)])
+        return self.index >= self.total
+
+
+def check_joint_limits(ctl: Controller, joints) -> None:
+    for i, (q, (lo, hi)) in enumerate(zip(joints, ctl.joint_limits())):
+        if not lo - 1e-6 <= q <= hi + 1e-6:
+            raise Fault(23, f"J{i + 1} target {math.degrees(q):.1f} deg outside its limit")
+
+
+def follow_servo_target(ctl: Controller) -> None:
+    """Mode 1: move towards the latest streamed target, at most the joint speed limit per tick."""
+    target = ctl.servo_target
+    if target is None:
+        return
+    step = ctl.max_joint_speed() * TICK
+    q = ctl.joints
+    new = [a + max(-step, min(step, t - a)) for a, t in zip(q, target)]
+    ctl.set_joints(new)
+    if new == list(target):
+        ctl.servo_target = None
+        if ctl.s.state == 1:
+            ctl.set_state(2)
+    elif ctl.s.state != 1:
+        ctl.set_state(1)
+
+
+def follow_velocity(ctl: Controller) -> None:
+    """Modes 4 and 5: integrate the commanded joint or Cartesian velocity until its duration ends."""
+    cmd = ctl.velocity_command
+    if cmd is None:
+        return
+    kind, v, until, coord = cmd
+    if until >= 0 and ctl.now > until:
+        ctl.velocity_command = None
+        ctl.set_state(2)
+        return
+    if not any(v):
+        ctl.set_state(2)
+        return
+    ctl.set_state(1)
+    if kind == "joint":
+        vmax = ctl.max_joint_speed()
+        q = [a + max(-vmax, min(vmax, w)) * TICK for a, w in zip(ctl.joints, v)]
+        check_joint_limits(ctl, q)
+        ctl.set_joints(q)
+        return
+    T = kin.fk_matrix(ctl.joints, ctl.s.settings.tcp_offset)
+    lin = np.array(v[:3]) * TICK
+    ang = np.array(v[3:6]) * TICK
+    dR = kin.axis_angle_to_matrix(*ang)
+    if coord == 1:  # tool frame
+        T[:3, 3] += T[:3, :3] @ lin
+        T[:3, :3] = T[:3, :3] @ dR
+    else:
+        T[:3, 3] += lin
+        T[:3, :3] = dR @ T[:3, :3]
+    q = ctl.ik_base(kin.matrix_to_pose(T))
+    if q is None:
+        raise Fault(21, "velocity command left the reachable workspace")
+    ctl.set_joints(q)
+
+
+def check_safety(ctl: Controller) -> None:
+    """The fence: with the safety boundary on, the TCP must stay inside the reduced box."""
+    st = ctl.s.settings
+    if not st.fence_on or ctl.s.state != 1:
+        return
+    x, y, z = ctl.tcp_pose()[:3]
+    xmax, xmin, ymax, ymin, zmax, zmin = st.reduced_boundary
+    if not (xmin <= x <= xmax and ymin <= y <= ymax and zmin <= z <= zmax):
+        raise Fault(35, "safety boundary reached")

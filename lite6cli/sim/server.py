@@ -1,0 +1,265 @@
+"""`lite6 sim serve`: the controller model on real TCP, control port plus three report ports.
+
+One asyncio loop owns the controller: requests are answered as they arrive,
+and a ticker on absolute deadlines pushes the develop report every 10 ms and
+the normal and rich reports every 200 ms (and at once after any visible
+change). Report ports are 30001-30003 shifted by (control port - 502).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import threading
+from collections.abc import Callable
+
+from ..protocol.errors import CodecError
+from ..protocol.frame import FrameSplitter
+from ..protocol.reports import STREAM_PORTS
+from . import reports
+from .controller import Controller, Session
+
+ADMIN_PORT = 30010  # loopback JSON lines for `lite6 sim fault` / tests; shifted like the reports
+DEVELOP_PERIOD = 0.010
+SLOW_EVERY = 20  # normal and rich: every 20th develop period = 5 Hz
+MAX_CLIENT_BUFFER = 1 << 20  # a report client that stops reading is dropped past this
+
+
+def report_ports(control_port: int) -> dict[str, int]:
+    shift = control_port - 502
+    return {stream: port + shift for stream, port in STREAM_PORTS.items()}
+
+
+def admin_port(control_port: int) -> int:
+    return ADMIN_PORT + control_port - 502
+
+
+class _Admin(asyncio.Protocol):
+    """One JSON object per line in, one per line out (see sim/admin.py)."""
+
+    def __init__(self, server: SimServer):
+        self.server = server
+        self.buf = b""
+
+    def connection_made(self, transport):
+        self.transport = transport
+
+    def data_received(self, data: bytes) -> None:
+        from .admin import handle_line
+
+        self.buf += data
+        while b"\n" in self.buf:
+            line, self.buf = self.buf.split(b"\n", 1)
+            self.transport.write(handle_line(self.server.controller, line) + b"\n")
+        if len(self.buf) > 65536:
+            self.transport.close()
+
+
+class _Control(asyncio.Protocol):
+    def __init__(self, server: SimServer):
+        self.server = server
+        self.splitter = FrameSplitter(minimum_length=1)
+        self.transport: asyncio.Transport | None = None
+        self.session: Session | None = None
+
+    def connection_made(self, transport):
+        self.transport = transport
+        self.session = Session(send=self._push)
+        self.server.control_clients.add(self)
+
+    def _push(self, frame: bytes) -> None:
+        if self.transport is not None and not self.transport.is_closing():
+            self.transport.write(frame)
+
+    def data_received(self, data: bytes) -> None:
+        try:
+            frames = self.splitter.feed(data)
+        except CodecError:
+            self.close()  # an impossible length field: the stream cannot be resynchronised
+            return
+        ctl = self.server.controller
+        for frame in frames:
+            reply = ctl.handle_frame(frame, self.session)
+            if reply is None:
+                continue
+            delay = ctl.faults.reply_delay
+            if delay > 0:
+                asyncio.get_running_loop().call_later(delay, self._push, reply)
+            else:
+                self._push(reply)
+
+    def close(self) -> None:
+        if self.transport is not None:
+            self.transport.close()
+
+    def connection_lost(self, exc):
+        if self.session is not None:
+            self.session.closed = True
+        self.server.control_clients.discard(self)
+
+
+class _Report(asyncio.Protocol):
+    def __init__(self, server: SimServer, stream: str):
+        self.server, self.stream = server, stream
+        self.transport: asyncio.Transport | None = None
+
+    def connection_made(self, transport):
+        self.transport = transport
+        self.server.report_clients[self.stream].add(transport)
+        # the controller starts pushing right after accept
+        transport.write(reports.encode(self.server.controller, self.stream))
+
+    def data_received(self, data: bytes) -> None:
+        pass  # clients send nothing on report sockets; anything sent is ignored
+
+    def connection_lost(self, exc):
+        self.server.report_clients[self.stream].discard(self.transport)
+
+
+class SimServer:
+    def __init__(self, controller: Controller, host: str = "127.0.0.1", port: int = 502,
+                 on_stop: Callable[[Controller], None] | None = None):
+        self.controller = controller
+        self.host, self.port = host, port
+        self.ports = report_ports(port)
+        self.on_stop = on_stop
+        self.control_clients: set[_Control] = set()
+        self.report_clients: dict[str, set[asyncio.Transport]] = {s: set() for s in self.ports}
+        self._servers: list[asyncio.base_events.Server] = []
+        self._push_now = False
+        self._stopping: asyncio.Event | None = None
+        self.loop: asyncio.AbstractEventLoop | None = None
+        controller.listeners.append(self._on_change)
+
+    def _on_change(self) -> None:
+        self._push_now = True
+
+    def describe(self) -> str:
+        p = self.ports
+        return (f"lite6 simulator listening on {self.host}:{self.port} "
+                f"(reports: normal {p['normal']}, rich {p['rich']}, develop {p['develop']}; "
+                f"admin 127.0.0.1:{admin_port(self.port)})")
+
+    async def start(self) -> None:
+        self.loop = asyncio.get_running_loop()
+        self._stopping = asyncio.Event()
+        loop = self.loop
+        self._servers.append(await loop.create_server(lambda: _Control(self), self.host, self.port,
+                                                      reuse_address=True))
+        for stream, port in self.ports.items():
+            self._servers.append(await loop.create_server(
+                lambda s=stream: _Report(self, s), self.host, port, reuse_address=True))
+        # fault injection and test inputs: loopback only, whatever the control port binds to
+        self._servers.append(await loop.create_server(lambda: _Admin(self), "127.0.0.1",
+                                                      admin_port(self.port), reuse_address=True))
+        self._ticker_task = loop.create_task(self._ticker())
+
+    async def _ticker(self) -> None:
+        loop = asyncio.get_running_loop()
+        start = loop.time()
+        k = 0
+        while True:
+            k += 1
+            deadline = start + k * DEVELOP_PERIOD
+            delay = deadline - loop.time()
+            if delay > 0:
+                await asyncio.sleep(delay)
+            elif delay < -0.5:  # far behind (machine suspended): re-anchor rather than burst
+                start, k = loop.time(), 0
+            self._tick(k % SLOW_EVERY == 0)
+
+    def _tick(self, slow: bool) -> None:
+        ctl = self.controller
+        ctl.advance()
+        if ctl.faults.drop_requested:
+            ctl.faults.drop_requested = False
+            for client in list(self.control_clients):
+                client.close()
+        self._broadcast("develop")
+        if slow or self._push_now:
+            self._push_now = False
+            self._broadcast("normal")
+            self._broadcast("rich")
+
+    def _broadcast(self, stream: str) -> None:
+        clients = self.report_clients[stream]
+        if not clients:
+            return
+        frame = reports.encode(self.controller, stream)
+        for transport in list(clients):
+            if transport.get_write_buffer_size() > MAX_CLIENT_BUFFER:
+                transport.abort()
+                clients.discard(transport)
+            else:
+                transport.write(frame)
+
+    async def serve_until_stopped(self) -> None:
+        await self.start()
+        assert self._stopping is not None
+        await self._stopping.wait()
+        await self.close()
+
+    def request_stop(self) -> None:
+        if self.loop is not None and self._stopping is not None:
+            self.loop.call_soon_threadsafe(self._stopping.set)
+
+    async def close(self) -> None:
+        self._ticker_task.cancel()
+        for srv in self._servers:
+            srv.close()
+        for client in list(self.control_clients):
+            client.close()
+        for clients in self.report_clients.values():
+            for t in list(clients):
+                t.close()
+        for srv in self._servers:
+            await srv.wait_closed()
+        if self.on_stop is not None:
+            self.on_stop(self.controller)
+
+
+class ServerThread:
+    """A SimServer on its own thread and loop (tests, and `lite6 sim serve`'s worker)."""
+
+    def __init__(self, server: SimServer):
+        self.server = server
+        self._ready = threading.Event()
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._run, name="lite6-sim", daemon=True)
+
+    def _run(self) -> None:
+        async def main():
+            try:
+                await self.server.start()
+            except BaseException as exc:  # port in use, permission denied...
+                self._error = exc
+                self._ready.set()
+                return
+            self._ready.set()
+            assert self.server._stopping is not None
+            await self.server._stopping.wait()
+            await self.server.close()
+
+        asyncio.run(main())
+
+    def start(self, timeout: float = 10.0) -> ServerThread:
+        self._thread.start()
+        if not self._ready.wait(timeout):
+            raise TimeoutError("simulator did not start")
+        if self._error is not None:
+            raise self._error
+        return self
+
+    def call(self, fn: Callable[[Controller], object]) -> object:
+        """Run `fn(controller)` on the server's loop (tests inject faults and inputs this way)."""
+        loop = self.server.loop
+        assert loop is not None
+        fut = asyncio.run_coroutine_threadsafe(_call(fn, self.server.controller), loop)
+        return fut.result(10)
+
+    def stop(self) -> None:
+        self.server.request_stop()
+        self._thread.join(10)
+
+
+async def _call(fn, ctl):
+    return fn(ctl)
