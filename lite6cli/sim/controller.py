@@ -54,6 +54,20 @@ class Session:
             self.send(frame)
 
 
+# fields where +inf means "keep this axis" (PROTOCOL.md 4); elsewhere only finite values
+_KEEP_FIELDS = frozenset({"pose", "pose1", "pose2", "joints", "pose_aa"})
+
+
+def _finite_enough(spec: Register, params: dict[str, Any]) -> bool:
+    for name, value in params.items():
+        values = value if isinstance(value, tuple) else (value,)
+        for v in values:
+            if isinstance(v, float) and not math.isfinite(v):
+                if v != v or v < 0 or name not in _KEEP_FIELDS or spec.modes is None:
+                    return False
+    return True
+
+
 class Call:
     """What a handler knows about the request besides its parameters."""
 
@@ -64,8 +78,10 @@ class Call:
         self.tid, self.protocol, self.register, self.payload = req.tid, req.protocol, req.register, req.payload
 
     @property
-    def origin(self) -> tuple[Session, int, int]:
-        return (self.session, self.tid, self.protocol)
+    def origin(self) -> tuple[Session, int, int, int]:
+        # the feedback mask is latched when the command arrives: the SDK sets 254, sends the
+        # motion, and resets 254 to 0 at once, then waits for the frame when the motion ends
+        return (self.session, self.tid, self.protocol, self.session.feedback_mask)
 
 
 class Controller:
@@ -91,7 +107,6 @@ class Controller:
         self.loaded_trajectory: list[list[float]] | None = None
         self._changed = False
         self._last_pose = None
-        from . import handlers  # noqa: F401  (registers every handler)
 
     # -- time ------------------------------------------------------------------
     @property
@@ -156,6 +171,8 @@ class Controller:
             motion.check_safety(self)
         except Fault as f:
             self.fault(f.code)
+        except (ValueError, ArithmeticError):
+            self.fault(25)  # planning error: the motion could not be computed
         after = self.s.joints
         self.velocity = [(a - b) / TICK for a, b in zip(after, before)]
         if any(self.velocity):
@@ -251,8 +268,8 @@ class Controller:
         origin = task.origin
         if origin is None:
             return
-        session, tid, protocol = origin
-        if not session.feedback_mask & kind:
+        session, tid, protocol, mask = origin
+        if not mask & kind:
             return
         session.push(encode_feedback(Feedback(tid, protocol, kind, task.register, tid, code,
                                               int(self.tick_time * 1e6))))
@@ -329,7 +346,7 @@ class Controller:
         extra_state = 0
         if spec is None or handler is None:
             self.warn(13)
-        elif req.params is None:
+        elif req.params is None or not _finite_enough(spec, req.params):
             self.warn(12)
         else:
             try:
@@ -342,14 +359,23 @@ class Controller:
                 extra_state = STATE_NOT_READY
             except Fault as f:
                 self.fault(f.code)
+            except (ValueError, ArithmeticError):
+                # values the model cannot work with (huge or degenerate): a parameter error,
+                # never a dead controller
+                self.warn(12)
+                params = None
         payload = self._response_payload(spec, params)
         reply = encode_response_payload(req.register, payload, tid=req.tid, protocol=req.protocol,
                                         state=self.state_byte() | extra_state)
+        self.notify()
+        return reply
+
+    def notify(self) -> None:
+        """Tell the listeners (the server's report pushes) about changes since the last call."""
         if self._changed:
             self._changed = False
             for listener in self.listeners:
                 listener()
-        return reply
 
     def _response_payload(self, spec: Register | None, params: dict[str, Any] | None) -> bytes:
         if spec is None:
@@ -389,3 +415,7 @@ class Controller:
             "joints": list(s.joints), "pose": self.tcp_pose(), "cmdnum": self.cmdnum,
             "enabled": s.enabled, "sim_time": self.tick_time,
         }
+
+
+# registers every handler (they import this module, so this comes last)
+from . import handlers as _handlers  # noqa: E402, F401

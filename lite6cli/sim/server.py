@@ -170,6 +170,7 @@ class SimServer:
     def _tick(self, slow: bool) -> None:
         ctl = self.controller
         ctl.advance()
+        ctl.notify()  # a motion that ended (or inputs set) between requests pushes reports now
         if ctl.faults.drop_requested:
             ctl.faults.drop_requested = False
             for client in list(self.control_clients):

@@ -1,0 +1,91 @@
+"""Trajectory recording and playback; the embedded target's persistence."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from lite6cli.protocol import decode_response, encode_request
+from lite6cli.sim.embedded import EmbeddedSim, reset, speed_from_env
+from lite6cli.sim.store import SimState, load_state, save_state
+
+from .wire import DEG, Wire
+
+
+def test_record_save_load_play(tmp_path):
+    w = Wire()
+    w.ctl.traj_dir = tmp_path
+    w.ready()
+    w("set_traj_record", on=1)
+    w.move_joint([30, 10, 20, 0, 10, 0], speed_deg=60)
+    w.settle()
+    w("set_traj_record", on=0)
+    w("save_traj", filename="square.traj")
+    assert w("get_traj_rw_status")["status"] == 5
+    assert json.loads((tmp_path / "square.traj").read_text())["joints"]
+    w("move_home", speed=math.pi, acc=10, mvtime=0)
+    w.settle()
+    w("load_traj", filename="square.traj")
+    assert w("get_traj_rw_status")["status"] == 2
+    w("play_traj", times=1, speed_factor=2)
+    w.settle()
+    assert w.joints_deg() == pytest.approx([30, 10, 20, 0, 10, 0], abs=1e-3)
+    w("load_traj", filename="missing.traj")
+    assert w("get_traj_rw_status")["status"] == 3
+
+
+def test_state_round_trips_through_the_file(tmp_path):
+    state = SimState(joints=(0.1, 0.2, 0.3, 0.0, 0.4, 0.5), mode=1, state=2, enabled=0x3F)
+    state.settings.tcp_offset = (0, 0, 60, 0, 0, 0)
+    state.io.tool_outputs = 3
+    path = tmp_path / "a" / "arm.json"
+    save_state(state, path)
+    back = load_state(path)
+    assert back == state
+    assert not list(path.parent.glob("*.tmp"))  # the temporary file was renamed
+
+
+def test_embedded_chains_between_instances_and_finishes_motion(tmp_path):
+    env = {"XDG_STATE_HOME": str(tmp_path), "LITE6_SIM_SPEED": "1"}
+    sim = EmbeddedSim("arm1", environ=env)
+    tid = 0
+
+    def call(reg, params=None):
+        nonlocal tid
+        tid += 1
+        return decode_response(sim.request(encode_request(reg, params, tid=tid)))
+
+    call(11, {"servo_id": 8, "enable": 1})
+    call(19, {"mode": 0})
+    call(12, {"state": 0})
+    call(23, {"joints": (30 * DEG, 0, 60 * DEG, 0, 60 * DEG, 0, 0), "speed": 20 * DEG,
+              "acc": 500 * DEG, "mvtime": 0})
+    sim.close()  # the move takes seconds in real time; it completes before saving
+    again = EmbeddedSim("arm1", environ=env)
+    assert [round(q / DEG, 3) for q in again.controller.s.joints] == [30, 0, 60, 0, 60, 0]
+    assert again.controller.s.state == 2 and again.controller.ready
+    assert (tmp_path / "lite6" / "sim" / "arm1.json").exists()
+
+
+def test_corrupt_state_gives_a_fresh_arm_and_a_warning(tmp_path):
+    path = tmp_path / "lite6" / "sim" / "default.json"
+    path.parent.mkdir(parents=True)
+    path.write_text("{not json")
+    sim = EmbeddedSim(environ={"XDG_STATE_HOME": str(tmp_path)})
+    assert sim.controller.s == SimState()
+    assert sim.warnings and "corrupt" in sim.warnings[0]
+
+
+def test_reset_restores_power_on(tmp_path):
+    env = {"XDG_STATE_HOME": str(tmp_path)}
+    path = reset("x", env)
+    assert load_state(path) == SimState()
+
+
+def test_speed_from_env():
+    assert speed_from_env({"LITE6_SIM_SPEED": "20"}) == 20.0
+    assert speed_from_env({}) == 1.0
+    with pytest.raises(ValueError):
+        speed_from_env({"LITE6_SIM_SPEED": "-1"})
