@@ -14,6 +14,11 @@ class Lite6Error(Exception):
     exit_code = EXIT_OTHER
     kind = "error"
 
+    def __init__(self, message: str, hint: str | None = None, code: int | None = None):
+        super().__init__(message)
+        self.hint = hint
+        self.code = code  # the controller's error or warning code, when there is one
+
 
 class BadInput(Lite6Error):
     exit_code = EXIT_USAGE

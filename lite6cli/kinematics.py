@@ -983,3 +983,25 @@ class LineMove:
     def pose_at_time(self, t: float) -> np.ndarray:
         """TCP pose at time t."""
         return self.line.pose_at(self.fraction(t))
+
+
+def arc_percent(p0: Sequence[float], p1: Sequence[float], p2: Sequence[float]) -> float | None:
+    """Percentage of the full circle through p0, p1, p2 that goes from p0 via p1 to p2
+    (None when the points are collinear)."""
+    a = np.subtract(p1, p0, dtype=float)
+    b = np.subtract(p2, p0, dtype=float)
+    c = np.cross(a, b)
+    cc = float(np.dot(c, c))
+    if cc < 1e-12 * max(1.0, float(np.dot(a, a) * np.dot(b, b))):
+        return None
+    center = np.asarray(p0, float) + (np.dot(a, a) * np.cross(b, c) + np.dot(b, b) * np.cross(c, a)) / (2 * cc)
+    u = np.asarray(p0, float) - center
+    u /= np.linalg.norm(u)
+    v = np.cross(c / math.sqrt(cc), u)
+
+    def angle(p):
+        d = np.asarray(p, float) - center
+        t = math.atan2(float(np.dot(d, v)), float(np.dot(d, u)))
+        return t if t >= 0 else t + 2 * math.pi
+
+    return angle(p2) / (2 * math.pi) * 100.0

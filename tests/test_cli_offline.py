@@ -30,7 +30,7 @@ def test_version():
 def test_help_lists_the_verbs_with_an_example():
     r = lite6("--help")
     assert r.returncode == 0
-    assert "decode" in r.stdout and "registers" in r.stdout and "Example:" in r.stdout
+    assert "decode" in r.stdout and "registers" in r.stdout and "Examples:" in r.stdout
 
 
 def test_decode_move_joint_human():

@@ -1,8 +1,8 @@
 """The `lite6` command: a Click group whose subcommands load only when used.
 
-`lite6 --help` and `lite6 --version` import nothing but Click: the command
-table below carries each verb's one-line help, so listing the tree does not
-import the verbs (nor numpy, rich or prompt-toolkit behind them).
+`lite6 --help` imports nothing but Click: the command table below carries
+each verb's one-line help, so listing the tree does not import the verbs
+(nor numpy, rich or prompt-toolkit behind them).
 """
 
 from __future__ import annotations
@@ -14,14 +14,40 @@ import click
 
 from .. import __version__
 from ..errors import EXIT_INTERRUPTED, Lite6Error
-from .env import Environment
+from .env import DEFAULT_TIMEOUT, Environment, env_flag
 from .options import _set_json
 
 # name -> (module under lite6cli.cli.commands, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
+    "completion": ("completion", "Print the shell completion script (bash, zsh or fish)."),
     "decode": ("decode", "Decode captured frames: requests, responses or reports."),
+    "disable": ("enable", "Disable the motors (all joints, or one)."),
+    "enable": ("enable", "Enable the motors and make the arm ready to move."),
+    "errors": ("errors", "Show (or clear) the controller's error and warning with their meaning."),
+    "get": ("get", "Read a value: position, joints, tcp-offset, tcp-load, reduced-state..."),
+    "gpio": ("gpio", "Tool and controller IO: digital, analog, functions, delayed and positional."),
+    "gripper": ("gripper", "The Lite 6 gripper: open, close, stop, status."),
+    "info": ("info", "Controller version, serial numbers and arm type."),
+    "kin": ("kin", "Kinematics on the controller: fk, ik, limit checks."),
+    "mode": ("mode", "Show or set the control mode."),
+    "monitor": ("monitor", "A live dashboard of state, joints, pose and IO."),
+    "move": ("move", "Motion: joint, line, home, circle, arc (waits by default)."),
+    "pause-for": ("pause_for", "Queue a pause of SECONDS in the motion buffer."),
+    "proto": ("proto", "Every protocol register as a subcommand, with typed fields."),
+    "raw": ("raw", "Send any register by number or name with raw parameter bytes."),
+    "recover": ("recover", "Clear errors and warnings, enable, set ready: the documented recovery."),
     "registers": ("registers", "List the protocol's registers, or show one in detail."),
+    "report": ("report", "Read decoded reports from a report stream."),
+    "servo": ("servo", "Servo (streaming) mode: joint or line targets, or a CSV stream."),
+    "set": ("set", "Change a setting: tcp-offset, tcp-load, sensitivities, limits, frames..."),
     "sim": ("sim", "The controller simulator: serve it on TCP, reset it, inspect it, inject faults."),
+    "state": ("state", "Show or set the motion state (ready, pause, stop)."),
+    "status": ("status", "State, mode, error and warning, joints, pose, command count."),
+    "system": ("system", "Controller system: reboot, shutdown, save or clear configuration..."),
+    "traj": ("traj", "Trajectory recording, saving, loading and playback."),
+    "vacuum": ("gripper", "The Lite 6 vacuum gripper: on, off, status."),
+    "velocity": ("velocity", "Joint or Cartesian velocity control."),
+    "warnings": ("errors", "Clear the controller's warning."),
 }
 
 
@@ -36,7 +62,8 @@ class LazyGroup(click.Group):
         if entry is None:
             return None
         module = importlib.import_module(f"lite6cli.cli.commands.{entry[0]}")
-        return module.command
+        attr = name.replace("-", "_") if hasattr(module, name.replace("-", "_")) else "command"
+        return getattr(module, attr)
 
     def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
         rows = [(name, COMMANDS[name][1]) for name in sorted(COMMANDS)]
@@ -44,18 +71,57 @@ class LazyGroup(click.Group):
             formatter.write_dl(rows)
 
 
+def _timeout_default() -> float:
+    import os
+
+    raw = os.environ.get("LITE6_TIMEOUT")
+    try:
+        return float(raw) if raw else DEFAULT_TIMEOUT
+    except ValueError:
+        return DEFAULT_TIMEOUT
+
+
 @click.group(
     cls=LazyGroup,
     context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100},
-    epilog="Example: lite6 decode 00 01 00 02 00 03 0B 08 01",
+    epilog="\b\nExamples:\n  lite6 enable\n  lite6 move joint 30 0 60 0 60 0 --speed 30\n"
+           "  lite6 move line 250 0 200 180 0 0 --speed 100\n  lite6 --json status\n"
+           "  lite6 -r tcp://192.168.1.50 info",
 )
 @click.version_option(__version__, "-V", "--version", prog_name="lite6", message="%(prog)s %(version)s")
+@click.option("-r", "--robot", metavar="TARGET", envvar="LITE6_ROBOT",
+              help="sim (default), sim://NAME, tcp://HOST[:PORT] or HOST (also LITE6_ROBOT).")
 @click.option(
     "--json", "json_", is_flag=True, expose_value=False, is_eager=True, callback=_set_json,
     help="Print exactly one JSON document on stdout (also LITE6_JSON=1).",
 )
-def cli() -> None:
-    """Command line, shell and simulator for the UFACTORY Lite 6 arm."""
+@click.option("--radians", is_flag=True, default=None, help="Angles in radians instead of degrees.")
+@click.option("--timeout", type=click.FloatRange(min=0.05), default=None, metavar="SECONDS",
+              help="Reply timeout (default 3 s, LITE6_TIMEOUT, or the config file).")
+@click.option("--trace", is_flag=True, help="Show every frame sent and received on stderr.")
+@click.option("--dry-run", is_flag=True, help="Encode and show the frames; connect to nothing.")
+@click.option("-v", "--verbose", count=True, help="More detail on stderr.")
+@click.pass_context
+def cli(ctx: click.Context, robot: str | None, radians: bool | None, timeout: float | None,
+        trace: bool, dry_run: bool, verbose: int) -> None:
+    """Command line, shell and simulator for the UFACTORY Lite 6 arm.
+
+    The default target is the embedded simulator (`sim`), whose state persists
+    between commands, so `lite6 enable` then `lite6 move joint ...` then
+    `lite6 status` work on a fresh machine. Angles are degrees unless --radians.
+    """
+    env: Environment = ctx.obj
+    env.robot = robot
+    config = env.config if not dry_run else {}
+    env.radians = bool(radians) or env_flag(env.environ, "LITE6_RADIANS") or bool(config.get("radians"))
+    env.timeout = timeout or (_timeout_default() if "LITE6_TIMEOUT" in env.environ
+                              else float(config.get("timeout", DEFAULT_TIMEOUT)))
+    env.trace = trace or env_flag(env.environ, "LITE6_TRACE")
+    env.dry_run = dry_run
+    env.verbose = verbose
+    if config.get("json"):
+        env.json = True
+    ctx.call_on_close(env.close)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -74,9 +140,11 @@ def main(argv: list[str] | None = None) -> None:
         print_error(env, "usage", exc.format_message(), hint)
         code = exc.exit_code
     except Lite6Error as exc:
-        print_error(env, exc.kind, str(exc), getattr(exc, "hint", None))
+        print_error(env, exc.kind, str(exc), exc.hint)
         code = exc.exit_code
     except (KeyboardInterrupt, click.Abort):
         print_error(env, "interrupted", "interrupted")
         code = EXIT_INTERRUPTED
+    finally:
+        env.close()
     sys.exit(code if isinstance(code, int) else 0)

@@ -19,3 +19,7 @@ def json_option(fn: Callable[..., Any]) -> Callable[..., Any]:
         "--json", "json_", is_flag=True, expose_value=False, is_eager=True, callback=_set_json,
         help="Print one JSON document on stdout (same as the global --json).",
     )(fn)
+
+
+# commands whose positional arguments are numbers: "-30" is a value, not an option
+NUMBERS = {"ignore_unknown_options": True}

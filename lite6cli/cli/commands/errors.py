@@ -1,0 +1,89 @@
+"""`lite6 errors [clear]`, `lite6 warnings clear`: codes with meanings and recovery hints."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import click
+
+from ...protocol import codes
+from ..env import Environment
+from ..options import json_option
+from ..output import emit, print_table
+
+
+def _errors_data(env: Environment) -> dict[str, Any]:
+    arm = env.arm()
+    err, warn = arm.codes()
+    servo = arm.call("servo_dbmsg")["status_code_pairs"]
+    joints = []
+    for j in range(7):
+        status, code = servo[2 * j], servo[2 * j + 1]
+        if code or status not in (0, 1):
+            c = codes.describe(codes.SERVO_ERRORS, code, "servo code")
+            joints.append({"joint": j + 1, "status": status, "code": code, "meaning": c.meaning, "hint": c.hint})
+    e, w = codes.error(err), codes.warning(warn)
+    return {"error_code": err, "error": e.meaning, "error_hint": e.hint,
+            "warn_code": warn, "warning": w.meaning, "warning_hint": w.hint, "servo": joints}
+
+
+def _render(env: Environment, d: dict[str, Any]) -> None:
+    rows = [("error", d["error_code"], d["error"], d["error_hint"]),
+            ("warning", d["warn_code"], d["warning"], d["warning_hint"])]
+    rows += [(f"joint {s['joint']} servo", s["code"], s["meaning"], s["hint"]) for s in d["servo"]]
+    print_table(env, ("what", "code", "meaning", "what to do"), rows)
+
+
+@click.group(invoke_without_command=True, epilog="\b\nExamples:\n  lite6 errors\n  lite6 errors clear\n"
+             "  lite6 errors list        # every code the controller can report")
+@json_option
+@click.pass_context
+def command(ctx: click.Context) -> None:
+    """The controller's current error and warning (and joint servo codes), with meaning and hint."""
+    if ctx.invoked_subcommand is None:
+        env: Environment = ctx.obj
+        emit(env, _errors_data(env), _render)
+
+
+@command.command("clear")
+@json_option
+@click.pass_obj
+def clear(env: Environment) -> None:
+    """Clear the error (the arm then needs `lite6 enable`; `lite6 recover` does both)."""
+    arm = env.arm()
+    arm.request("clean_err")
+    err, warn = arm.codes()
+    emit(env, {"error_code": err, "state": arm.state()},
+         lambda e, d: e.stdout.write(f"error cleared (now {d['error_code']}); state {d['state']}: "
+                                     "run `lite6 enable` to move again\n"))
+
+
+@command.command("list")
+@click.option("--kind", type=click.Choice(["error", "warning", "servo", "state", "mode"]), default=None)
+@json_option
+@click.pass_obj
+def list_codes(env: Environment, kind: str | None) -> None:
+    """Every code this tool knows, with meaning and hint (offline)."""
+    tables = {"error": codes.ERRORS, "warning": codes.WARNINGS, "servo": codes.SERVO_ERRORS,
+              "state": codes.STATES, "mode": codes.MODES}
+    chosen = {kind: tables[kind]} if kind else tables
+    data = [{"kind": k, "code": c.value, "name": c.name, "meaning": c.meaning, "hint": c.hint}
+            for k, t in chosen.items() for c in t.values()]
+    emit(env, data, lambda e, d: print_table(e, ("kind", "code", "name", "meaning", "hint"),
+                                             [(x["kind"], x["code"], x["name"], x["meaning"], x["hint"]) for x in d]))
+
+
+@click.group(epilog="\b\nExample:\n  lite6 warnings clear")
+def warnings() -> None:
+    """The controller's warning (warnings do not stop the arm)."""
+
+
+@warnings.command("clear")
+@json_option
+@click.pass_obj
+def clear_warnings(env: Environment) -> None:
+    """Clear the warning."""
+    arm = env.arm()
+    arm.request("clean_war")
+    _, warn = arm.codes()
+    emit(env, {"warn_code": warn}, lambda e, d: e.stdout.write(f"warning cleared (now {d['warn_code']})\n"))

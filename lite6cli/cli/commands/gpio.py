@@ -1,0 +1,218 @@
+"""`lite6 gpio tool|controller ...`: digital and analog IO, functions, delayed and positional IO."""
+
+from __future__ import annotations
+
+import click
+
+from ...protocol import units
+from .. import args as A
+from ..env import Environment
+from ..options import NUMBERS, json_option
+from ..output import emit, format_value, print_table
+
+LEVEL = click.IntRange(0, 1)
+TOOL_PIN = click.IntRange(0, 1)
+CTRL_PIN = click.IntRange(0, 15)
+IN_FUNCTIONS = {"general": 0, "estop": 1, "protection-reset": 2, "offline-task": 11, "teach": 12,
+                "reduced": 13, "enable": 14}
+OUT_FUNCTIONS = {"general": 0, "estop": 1, "in-motion": 2, "has-error": 11, "has-warning": 12,
+                 "in-collision": 13, "in-teach": 14, "offline-task": 15, "in-reduced": 16, "enabled": 17,
+                 "estop-pressed": 18}
+SYNC = click.option("--now", is_flag=True, help="Act at once instead of after the queued motion.")
+
+
+def _pin_name(pin: int) -> str:
+    return f"CO{pin}" if pin < 8 else f"DO{pin - 8}"
+
+
+@click.group(epilog="\b\nExamples:\n  lite6 gpio tool set 0 1\n  lite6 gpio tool get\n"
+             "  lite6 gpio controller set 9 1\n  lite6 gpio controller analog-out 0 5.0")
+def command() -> None:
+    """Tool IO (2 DI, 2 DO, 2 AI) and controller GPIO (16 DI/DO, 2 AI/AO)."""
+
+
+@command.group()
+def tool() -> None:
+    """Tool (end-effector) IO."""
+
+
+@tool.command("get")
+@json_option
+@click.pass_obj
+def tool_get(env: Environment) -> None:
+    """Tool inputs TI0/TI1, outputs TO0/TO1, analog AI0/AI1."""
+    d = env.arm().tool_io()
+    emit(env, d, lambda e, x: print_table(e, ("io", "value"), [
+        ("TI0, TI1", format_value(tuple(x["inputs"]))), ("TO0, TO1", format_value(tuple(x["outputs"]))),
+        ("AI0, AI1 (V)", format_value(tuple(x["analog_volts"])))]))
+
+
+@tool.command("set", epilog="\b\nExample:\n  lite6 gpio tool set 1 0")
+@click.argument("pin", type=TOOL_PIN)
+@click.argument("value", type=LEVEL)
+@json_option
+@click.pass_obj
+def tool_set(env: Environment, pin: int, value: int) -> None:
+    """Set tool output TO<PIN> to VALUE (0 or 1)."""
+    env.arm().set_tool_output(pin, value)
+    emit(env, {"pin": f"TO{pin}", "value": value}, lambda e, d: e.stdout.write(f"{d['pin']} = {value}\n"))
+
+
+@tool.command("delayed")
+@click.argument("pin", type=TOOL_PIN)
+@click.argument("value", type=LEVEL)
+@click.argument("seconds", type=click.FloatRange(min=0, max=3600))
+@json_option
+@click.pass_obj
+def tool_delayed(env: Environment, pin: int, value: int, seconds: float) -> None:
+    """Set TO<PIN> to VALUE after SECONDS."""
+    env.arm().call("delayed_tgpio_set", {"io": pin, "level": value, "delay": seconds})
+    emit(env, {"pin": f"TO{pin}", "value": value, "delay": seconds},
+         lambda e, d: e.stdout.write(f"TO{pin} = {value} in {seconds:g} s\n"))
+
+
+@tool.command("at-position", context_settings=NUMBERS)
+@click.argument("pin", type=TOOL_PIN)
+@click.argument("value", type=LEVEL)
+@click.argument("xyz", nargs=3, type=float, metavar="X Y Z")
+@click.option("--radius", type=click.FloatRange(min=0, max=1000), default=1.0, show_default=True)
+@json_option
+@click.pass_obj
+def tool_at(env: Environment, pin: int, value: int, xyz, radius: float) -> None:
+    """Set TO<PIN> to VALUE when the TCP passes within RADIUS mm of X Y Z."""
+    env.arm().call("position_tgpio_set", {"io": pin, "level": value, "xyz": tuple(xyz), "tolerance_radius": radius})
+    emit(env, {"pin": f"TO{pin}", "value": value, "xyz": list(xyz), "radius": radius},
+         lambda e, d: e.stdout.write(f"TO{pin} = {value} at {format_value(tuple(xyz))} (+-{radius:g} mm)\n"))
+
+
+@command.group()
+def controller() -> None:
+    """Controller GPIO: CI0-7/CO0-7 (pins 0-7) and DI0-7/DO0-7 (pins 8-15)."""
+
+
+@controller.command("get")
+@json_option
+@click.pass_obj
+def ctrl_get(env: Environment) -> None:
+    """Every controller input and output, analog values and function configuration."""
+    d = env.arm().controller_io()
+    emit(env, d, lambda e, x: print_table(e, ("io", "value"), [
+        ("inputs 0-15", "".join(map(str, x["inputs"]))), ("outputs 0-15", "".join(map(str, x["outputs"]))),
+        ("AI0, AI1 (V)", format_value(tuple(x["analog_in_volts"]))),
+        ("AO0, AO1 (V)", format_value(tuple(x["analog_out_volts"])))]))
+
+
+@controller.command("inputs")
+@json_option
+@click.pass_obj
+def ctrl_inputs(env: Environment) -> None:
+    """Just the inputs: the digital input word and both analog inputs."""
+    arm = env.arm()
+    word = arm.call("cgpio_get_digit")["inputs"]
+    ai = [arm.call("cgpio_get_analog1")["raw"], arm.call("cgpio_get_analog2")["raw"]]
+    d = {"inputs": [(word >> i) & 1 for i in range(16)], "analog_in_raw": ai,
+         "analog_in_volts": [round(units.raw_to_analog(r), 3) for r in ai]}
+    emit(env, d, lambda e, x: e.stdout.write(f"{''.join(map(str, x['inputs']))}  AI {x['analog_in_volts']}\n"))
+
+
+@controller.command("set", epilog="\b\nExamples:\n  lite6 gpio controller set 3 1   # CO3\n"
+                    "  lite6 gpio controller set 9 0   # DO1")
+@click.argument("pin", type=CTRL_PIN)
+@click.argument("value", type=LEVEL)
+@json_option
+@click.pass_obj
+def ctrl_set(env: Environment, pin: int, value: int) -> None:
+    """Set controller output PIN (0-15) to VALUE."""
+    env.arm().set_controller_output(pin, value)
+    emit(env, {"pin": _pin_name(pin), "value": value}, lambda e, d: e.stdout.write(f"{d['pin']} = {value}\n"))
+
+
+@controller.command("analog-out")
+@click.argument("channel", type=click.IntRange(0, 1))
+@click.argument("volts", type=float)
+@json_option
+@click.pass_obj
+def ctrl_analog(env: Environment, channel: int, volts: float) -> None:
+    """Set analog output AO<CHANNEL> to VOLTS (0-10 V)."""
+    A.check(units.ANALOG_OUT_V, "VOLTS", volts)
+    raw = units.analog_to_raw(volts)
+    env.arm().call("cgpio_set_analog1" if channel == 0 else "cgpio_set_analog2", {"raw": raw})
+    emit(env, {"channel": f"AO{channel}", "volts": volts, "raw": raw},
+         lambda e, d: e.stdout.write(f"AO{channel} = {volts:g} V (raw {raw})\n"))
+
+
+@controller.command("input-function")
+@click.argument("pin", type=CTRL_PIN)
+@click.argument("function", type=click.Choice(tuple(IN_FUNCTIONS)))
+@json_option
+@click.pass_obj
+def ctrl_in_fun(env: Environment, pin: int, function: str) -> None:
+    """Configure what controller input PIN does."""
+    env.arm().call("cgpio_set_in_fun", {"io": pin, "function": IN_FUNCTIONS[function]})
+    emit(env, {"pin": pin, "function": function}, lambda e, d: e.stdout.write(f"input {pin}: {function}\n"))
+
+
+@controller.command("output-function")
+@click.argument("pin", type=CTRL_PIN)
+@click.argument("function", type=click.Choice(tuple(OUT_FUNCTIONS)))
+@json_option
+@click.pass_obj
+def ctrl_out_fun(env: Environment, pin: int, function: str) -> None:
+    """Configure what controller output PIN signals."""
+    env.arm().call("cgpio_set_out_fun", {"io": pin, "function": OUT_FUNCTIONS[function]})
+    emit(env, {"pin": pin, "function": function}, lambda e, d: e.stdout.write(f"output {pin}: {function}\n"))
+
+
+@controller.command("delayed")
+@click.argument("pin", type=CTRL_PIN)
+@click.argument("value", type=LEVEL)
+@click.argument("seconds", type=click.FloatRange(min=0, max=3600))
+@json_option
+@click.pass_obj
+def ctrl_delayed(env: Environment, pin: int, value: int, seconds: float) -> None:
+    """Set controller output PIN to VALUE after SECONDS."""
+    env.arm().call("delayed_cgpio_set", {"io": pin, "level": value, "delay": seconds})
+    emit(env, {"pin": _pin_name(pin), "value": value, "delay": seconds},
+         lambda e, d: e.stdout.write(f"{d['pin']} = {value} in {seconds:g} s\n"))
+
+
+@controller.command("at-position", context_settings=NUMBERS)
+@click.argument("pin", type=CTRL_PIN)
+@click.argument("value", type=LEVEL)
+@click.argument("xyz", nargs=3, type=float, metavar="X Y Z")
+@click.option("--radius", type=click.FloatRange(min=0, max=1000), default=1.0, show_default=True)
+@json_option
+@click.pass_obj
+def ctrl_at(env: Environment, pin: int, value: int, xyz, radius: float) -> None:
+    """Set controller output PIN to VALUE when the TCP passes within RADIUS mm of X Y Z."""
+    env.arm().call("position_cgpio_set", {"io": pin, "level": value, "xyz": tuple(xyz), "tolerance_radius": radius})
+    emit(env, {"pin": _pin_name(pin), "value": value, "xyz": list(xyz), "radius": radius},
+         lambda e, d: e.stdout.write(f"{d['pin']} = {value} at {format_value(tuple(xyz))}\n"))
+
+
+@controller.command("analog-at-position", context_settings=NUMBERS)
+@click.argument("channel", type=click.IntRange(0, 1))
+@click.argument("volts", type=float)
+@click.argument("xyz", nargs=3, type=float, metavar="X Y Z")
+@click.option("--radius", type=click.FloatRange(min=0, max=1000), default=1.0, show_default=True)
+@json_option
+@click.pass_obj
+def ctrl_analog_at(env: Environment, channel: int, volts: float, xyz, radius: float) -> None:
+    """Set AO<CHANNEL> to VOLTS when the TCP passes within RADIUS mm of X Y Z."""
+    A.check(units.ANALOG_OUT_V, "VOLTS", volts)
+    env.arm().call("position_cgpio_set_analog", {"io": channel, "raw": units.analog_to_raw(volts),
+                                                 "xyz": tuple(xyz), "tolerance_radius": radius})
+    emit(env, {"channel": f"AO{channel}", "volts": volts, "xyz": list(xyz)},
+         lambda e, d: e.stdout.write(f"AO{channel} = {volts:g} V at {format_value(tuple(xyz))}\n"))
+
+
+@command.command("reset-on-stop")
+@click.argument("which", type=click.Choice(["controller", "tool"]))
+@click.argument("state", type=click.Choice(["on", "off"]))
+@json_option
+@click.pass_obj
+def reset_on_stop(env: Environment, which: str, state: str) -> None:
+    """Reset the controller's or the tool's outputs whenever the arm stops."""
+    env.arm().call("set_io_stop_reset", {"io_type": 0 if which == "controller" else 1, "on": int(state == "on")})
+    emit(env, {"io": which, "reset_on_stop": state == "on"},
+         lambda e, d: e.stdout.write(f"{which} outputs reset on stop: {state}\n"))

@@ -1,0 +1,85 @@
+"""`lite6 gripper open|close|stop|status` and `lite6 vacuum on|off|status` (tool outputs TO0/TO1)."""
+
+from __future__ import annotations
+
+import click
+
+from ...errors import ControllerError
+from ..env import Environment
+from ..options import json_option
+from ..output import emit
+
+
+def _state(env: Environment) -> dict:
+    io = env.arm().tool_io()
+    to0, to1 = io["outputs"]
+    state = {(1, 0): "open", (0, 1): "closed"}.get((to0, to1), "stopped")
+    return {"outputs": io["outputs"], "inputs": io["inputs"], "state": state}
+
+
+@click.group(epilog="\b\nExamples:\n  lite6 gripper open\n  lite6 gripper close\n  lite6 gripper status")
+def command() -> None:
+    """The Lite 6 gripper, driven by the tool outputs TO0/TO1."""
+
+
+@command.command("status")
+@json_option
+@click.pass_obj
+def gripper_status(env: Environment) -> None:
+    """Open, closed or stopped (from the tool output levels)."""
+    emit(env, _state(env), lambda e, d: e.stdout.write(f"gripper {d['state']} (TO0={d['outputs'][0]}, "
+                                                       f"TO1={d['outputs'][1]})\n"))
+
+
+def _action(name: str, doc: str):
+    @command.command(name, help=doc)
+    @json_option
+    @click.pass_obj
+    def run(env: Environment) -> None:
+        env.arm().gripper({"open": "open", "close": "close", "stop": "stop"}[name])
+        emit(env, {"gripper": name, **_state(env)},
+             lambda e, d: e.stdout.write(f"gripper {name}: {d['state']}\n"))
+
+    return run
+
+
+_action("open", "Open the gripper (TO0 on, TO1 off; queued after motion).")
+_action("close", "Close the gripper (TO0 off, TO1 on; queued after motion).")
+_action("stop", "Stop the gripper (both outputs off).")
+
+
+@click.group(epilog="\b\nExamples:\n  lite6 vacuum on --wait\n  lite6 vacuum off\n  lite6 vacuum status")
+def vacuum() -> None:
+    """The Lite 6 vacuum gripper, driven by TO0/TO1; the object sensor is TI0."""
+
+
+@vacuum.command("status")
+@json_option
+@click.pass_obj
+def vacuum_status(env: Environment) -> None:
+    """Suction on or off, and whether an object is held (TI0)."""
+    s = _state(env)
+    data = {"suction": s["state"] == "open", "object_held": bool(s["inputs"][0]), "outputs": s["outputs"]}
+    emit(env, data, lambda e, d: e.stdout.write(
+        f"suction {'on' if d['suction'] else 'off'}, object {'held' if d['object_held'] else 'not held'}\n"))
+
+
+def _vacuum(name: str, on: bool):
+    @vacuum.command(name, help=f"Suction {name}; --wait waits for the object sensor (TI0).")
+    @click.option("--wait", is_flag=True, help="Wait until TI0 says the object is held (on) or released (off).")
+    @click.option("--wait-timeout", type=click.FloatRange(min=0.1), default=3.0, show_default=True)
+    @json_option
+    @click.pass_obj
+    def run(env: Environment, wait: bool, wait_timeout: float) -> None:
+        arm = env.arm()
+        arm.gripper("on" if on else "off")
+        if wait and not arm.dry_run and not arm.wait_tool_input(0, 1 if on else 0, wait_timeout):
+            raise ControllerError(f"the object sensor did not read {'held' if on else 'released'} "
+                                  f"within {wait_timeout:g} s", hint="check the suction cup and the object")
+        emit(env, {"vacuum": name}, lambda e, d: e.stdout.write(f"vacuum {name}\n"))
+
+    return run
+
+
+_vacuum("on", True)
+_vacuum("off", False)

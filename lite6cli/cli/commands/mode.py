@@ -1,0 +1,40 @@
+"""`lite6 mode` / `lite6 mode set NAME`."""
+
+from __future__ import annotations
+
+import click
+
+from ...protocol import codes
+from ..env import Environment
+from ..options import json_option
+from ..output import emit
+
+SETTABLE = ("position", "servo", "teach", "joint-velocity", "cartesian-velocity", "joint-online",
+            "cartesian-online")
+
+
+@click.group(invoke_without_command=True,
+             epilog="\b\nExamples:\n  lite6 mode\n  lite6 mode set servo\n  lite6 mode set position")
+@json_option
+@click.pass_context
+def command(ctx: click.Context) -> None:
+    """Show the control mode; `mode set NAME` changes it (and sets state ready)."""
+    if ctx.invoked_subcommand is None:
+        env: Environment = ctx.obj
+        mode = env.arm().mode()
+        c = codes.MODES.get(mode)
+        emit(env, {"mode": mode, "name": c.name if c else "?", "meaning": c.meaning if c else ""},
+             lambda e, d: e.stdout.write(f"{d['mode']} {d['name']}: {d['meaning']}\n"))
+
+
+@command.command("set")
+@click.argument("name", type=click.Choice(SETTABLE))
+@click.option("--no-ready", is_flag=True, help="Leave the arm in state 5 (do not set state 0).")
+@json_option
+@click.pass_obj
+def set_mode(env: Environment, name: str, no_ready: bool) -> None:
+    """Change the control mode. It stops motion and clears the queue, like the controller does."""
+    arm = env.arm()
+    arm.set_mode(codes.MODE_BY_NAME[name], ready=not no_ready)
+    emit(env, {"mode": codes.MODE_BY_NAME[name], "name": name, "state": arm.state()},
+         lambda e, d: e.stdout.write(f"mode {d['mode']} {d['name']}; state {d['state']}\n"))

@@ -1,0 +1,54 @@
+"""`lite6 monitor`: a live rich dashboard of state, joints, pose and IO (Ctrl-C to leave)."""
+
+from __future__ import annotations
+
+import click
+
+from ...client.reports import read_reports
+from ...protocol import codes
+from ...protocol.reports import decode_report
+from ..args import angle_unit, joints_from_wire, pose_from_wire
+from ..env import Environment
+
+
+def _table(env: Environment, rep):
+    from rich.table import Table
+
+    unit = angle_unit(env)
+    t = Table(title=f"lite6 monitor  {env.arm().target}", title_justify="left")
+    t.add_column("field")
+    t.add_column("value")
+    state = codes.STATES.get(rep.state, codes.STATES[4])
+    mode = codes.MODES.get(rep.mode)
+    t.add_row("state", f"{rep.state} {state.name}")
+    t.add_row("mode", f"{rep.mode} {mode.name if mode else '?'}")
+    err = rep.error_code or 0
+    t.add_row("error", f"[bold red]{err} {codes.error(err).meaning}[/]" if err else "none")
+    warn = rep.warn_code or 0
+    t.add_row("warning", f"[yellow]{warn} {codes.warning(warn).meaning}[/]" if warn else "none")
+    t.add_row(f"joints ({unit})", "  ".join(f"{v:8.2f}" for v in joints_from_wire(env, rep.joints[:6])))
+    t.add_row(f"pose (mm, {unit})", "  ".join(f"{v:8.2f}" for v in pose_from_wire(env, rep.pose)))
+    t.add_row("TCP speed", f"{rep.tcp_speed or 0:.1f} mm/s")
+    t.add_row("commands queued", str(rep.cmdnum))
+    if rep.do_configurable is not None:
+        t.add_row("controller DI / DO", f"{rep.di_configurable:016b} / {rep.do_configurable:016b}")
+    return t
+
+
+@click.command(epilog="\b\nExample:\n  lite6 monitor --rate 5")
+@click.option("--rate", type=click.FloatRange(0.5, 30), default=5.0, show_default=True, help="Refreshes per second.")
+@click.option("--count", type=click.IntRange(min=1), default=None, help="Stop after this many refreshes.")
+@click.pass_obj
+def command(env: Environment, rate: float, count: int | None) -> None:
+    """A live dashboard of state, mode, errors, joints, pose, speed and IO (from the rich report)."""
+    from rich.console import Console
+    from rich.live import Live
+
+    console = Console(file=env.stdout, force_terminal=env.stdout_isatty, no_color="NO_COLOR" in env.environ)
+    arm = env.arm()
+    try:
+        with Live(console=console, refresh_per_second=rate, auto_refresh=False) as live:
+            for frame in read_reports(arm, "rich", count, interval=1.0 / rate):
+                live.update(_table(env, decode_report(frame)), refresh=True)
+    except KeyboardInterrupt:
+        pass  # leaving the dashboard moves nothing

@@ -1,0 +1,171 @@
+"""`lite6 move joint|line|home|circle|arc`: motion, validated before sending, waited by default."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import click
+
+from ...errors import BadInput
+from .. import args as A
+from ..env import Environment
+from ..options import NUMBERS, json_option
+from ..output import emit, format_value
+from ..waiting import wait_for_motion
+
+NUM = click.FloatRange(min=-1e6, max=1e6)
+
+
+def motion_options(fn):
+    fn = click.option("--wait-timeout", type=click.FloatRange(min=0.1), default=None, metavar="SECONDS",
+                      help="Give up waiting after this long (exit 3).")(fn)
+    fn = click.option("--wait/--no-wait", default=True, show_default=True,
+                      help="Wait until the motion is done.")(fn)
+    return json_option(fn)
+
+
+def finish(env: Environment, what: str, wait: bool, wait_timeout: float | None, *,
+           target_pose=None, target_joints=None, extra: dict[str, Any] | None = None) -> None:
+    arm = env.arm()
+    if wait:
+        wait_for_motion(env, arm, target_pose=target_pose, target_joints=target_joints,
+                        timeout=wait_timeout)
+    data: dict[str, Any] = {"command": what, "waited": wait, **(extra or {})}
+    if not arm.dry_run:
+        data["joints"] = [round(v, 6) for v in A.joints_from_wire(env, arm.joints())]
+        data["pose"] = [round(v, 6) for v in A.pose_from_wire(env, arm.pose())]
+    unit = A.angle_unit(env)
+
+    def human(e: Environment, d: dict[str, Any]) -> None:
+        if "joints" not in d:
+            e.stdout.write(f"{what}: frames shown above (dry run)\n")
+            return
+        verb = "done" if wait else "queued"
+        e.stdout.write(f"{what} {verb}\n  joints ({unit})   {format_value(tuple(round(v, 3) for v in d['joints']))}\n"
+                       f"  pose (mm, {unit}) {format_value(tuple(round(v, 3) for v in d['pose']))}\n")
+
+    emit(env, data, human)
+
+
+@click.group(epilog="\b\nExamples:\n  lite6 move joint 30 0 60 0 60 0 --speed 30\n"
+             "  lite6 move line 250 0 200 180 0 0 --speed 100\n  lite6 move line 0 0 20 0 0 0 --relative\n"
+             "  lite6 move home")
+def command() -> None:
+    """Motion commands (angles in degrees unless --radians; waits for the end unless --no-wait)."""
+
+
+@command.command(context_settings=NUMBERS, epilog="\b\nExamples:\n  lite6 move joint 30 0 60 0 60 0\n"
+                 "  lite6 move joint 10 0 0 0 0 0 --relative --speed 20\n"
+                 "  lite6 --radians move joint 0.5 0 1 0 1 0")
+@click.argument("joints", nargs=6, type=NUM, metavar="J1 J2 J3 J4 J5 J6")
+@click.option("--speed", type=float, help="Joint speed, deg/s (default 20, max 180).")
+@click.option("--acc", type=float, help="Joint acceleration, deg/s^2 (default 500, max 1145).")
+@click.option("--radius", type=float, help="Blend radius in mm (queued moves flow into the next).")
+@click.option("--relative", is_flag=True, help="Angles are offsets from the current joints.")
+@motion_options
+@click.pass_obj
+def joint(env: Environment, joints, speed, acc, radius, relative, wait, wait_timeout) -> None:
+    """Joint-space move: every joint starts and arrives together."""
+    q = A.joints_to_wire(env, joints, relative=relative)
+    v, a, r = A.joint_speed(env, speed), A.joint_acc(env, acc), A.radius(radius)
+    arm = env.arm()
+    if relative:
+        if not arm.dry_run:
+            A.joints_to_wire(env, A.joints_from_wire(env, [c + d for c, d in zip(arm.joints(), q)]))
+        arm.move("move_relative", {"delta": (*q, 0.0), "speed": v, "acc": a, "mvtime": 0.0, "radius": r,
+                                   "is_joint_motion": 1, "is_axis_angle": 0})
+        target = None
+    elif r >= 0:
+        arm.move("move_jointb", {"joints": (*q, 0.0), "speed": v, "acc": a, "radius": r})
+        target = q
+    else:
+        arm.move("move_joint", {"joints": (*q, 0.0), "speed": v, "acc": a, "mvtime": 0.0})
+        target = q
+    finish(env, "move joint", wait, wait_timeout, target_joints=target)
+
+
+@command.command(context_settings=NUMBERS, epilog="\b\nExamples:\n  lite6 move line 250 0 200 180 0 0 --speed 100\n"
+                 "  lite6 move line 0 0 -30 0 0 0 --tool      # 30 mm along the tool's z\n"
+                 "  lite6 move line 250 0 200 3.1416 0 0 --axis-angle --radians")
+@click.argument("pose", nargs=6, type=NUM, metavar="X Y Z ROLL PITCH YAW")
+@click.option("--speed", type=float, help="TCP speed, mm/s (default 100, max 500).")
+@click.option("--acc", type=float, help="TCP acceleration, mm/s^2 (default 2000, max 50000).")
+@click.option("--radius", type=float, help="Blend radius in mm.")
+@click.option("--relative", is_flag=True, help="Offsets from the current pose (base frame).")
+@click.option("--tool", is_flag=True, help="Offsets in the tool frame.")
+@click.option("--axis-angle", is_flag=True, help="Orientation as an axis-angle vector (rx ry rz).")
+@motion_options
+@click.pass_obj
+def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle, wait, wait_timeout) -> None:
+    """Straight-line move of the TCP."""
+    if relative and tool:
+        raise BadInput("--relative and --tool are two different frames: choose one")
+    p = A.pose_to_wire(env, pose, absolute=not (relative or tool), axis_angle=axis_angle)
+    v, a, r = A.tcp_speed(speed), A.tcp_acc(acc), A.radius(radius)
+    arm = env.arm()
+    if relative:
+        arm.move("move_relative", {"delta": (*p, 0.0), "speed": v, "acc": a, "mvtime": 0.0, "radius": r,
+                                   "is_joint_motion": 0, "is_axis_angle": 1 if axis_angle else 0})
+        target = None
+    else:
+        arm.move("move_line", {"pose": tuple(p), "speed": v, "acc": a, "mvtime": 0.0, "radius": r,
+                               "coord": 1 if tool else 0, "is_axis_angle": 1 if axis_angle else 0,
+                               "only_check_type": 0})
+        target = None if tool or axis_angle else p
+    finish(env, "move line", wait, wait_timeout, target_pose=target)
+
+
+@command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 move home --speed 30")
+@click.option("--speed", type=float, help="Joint speed, deg/s (default 20).")
+@click.option("--acc", type=float, help="Joint acceleration, deg/s^2 (default 500).")
+@motion_options
+@click.pass_obj
+def home(env: Environment, speed, acc, wait, wait_timeout) -> None:
+    """Move every joint to zero."""
+    v, a = A.joint_speed(env, speed), A.joint_acc(env, acc)
+    env.arm().move("move_home", {"speed": v, "acc": a, "mvtime": 0.0})
+    finish(env, "move home", wait, wait_timeout, target_joints=[0.0] * 6)
+
+
+def _circle(env, pose1, pose2, speed, acc, percent, wait, wait_timeout, what):
+    p1 = A.pose_to_wire(env, pose1)
+    p2 = A.pose_to_wire(env, pose2)
+    v, a = A.tcp_speed(speed), A.tcp_acc(acc)
+    arm = env.arm()
+    if percent is None:  # an arc: from here through POSE1, ending at POSE2
+        from ...kinematics import arc_percent
+
+        percent = 50.0 if arm.dry_run else arc_percent(arm.pose()[:3], p1[:3], p2[:3])
+        if percent is None:
+            raise BadInput("the current position, POSE1 and POSE2 are on one line: no arc passes through them")
+    arm.move("move_circle", {"pose1": tuple(p1), "pose2": tuple(p2), "speed": v, "acc": a, "mvtime": 0.0,
+                             "percent": percent, "coord": 0, "is_axis_angle": 0, "only_check_type": 0})
+    finish(env, what, wait, wait_timeout, extra={"percent": percent})
+
+
+@command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 move circle 250 50 200 180 0 0  250 0 250 180 0 0 --percent 100")
+@click.argument("pose1", nargs=6, type=NUM, metavar="X1 Y1 Z1 R1 P1 W1")
+@click.argument("pose2", nargs=6, type=NUM, metavar="X2 Y2 Z2 R2 P2 W2")
+@click.option("--percent", type=click.FloatRange(min=0.1, max=1000), default=100.0, show_default=True,
+              help="How much of the full circle to travel.")
+@click.option("--speed", type=float, help="TCP speed, mm/s (default 100).")
+@click.option("--acc", type=float, help="TCP acceleration, mm/s^2 (default 2000).")
+@motion_options
+@click.pass_obj
+def circle(env, pose1, pose2, percent, speed, acc, wait, wait_timeout) -> None:
+    """Circle through the current position, POSE1 and POSE2 (a percentage of the full circle)."""
+    _circle(env, pose1, pose2, speed, acc, percent, wait, wait_timeout, "move circle")
+
+
+@command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 move arc 250 50 200 180 0 0  250 100 150 180 0 0")
+@click.argument("via", nargs=6, type=NUM, metavar="X1 Y1 Z1 R1 P1 W1")
+@click.argument("end", nargs=6, type=NUM, metavar="X2 Y2 Z2 R2 P2 W2")
+@click.option("--speed", type=float, help="TCP speed, mm/s (default 100).")
+@click.option("--acc", type=float, help="TCP acceleration, mm/s^2 (default 2000).")
+@motion_options
+@click.pass_obj
+def arc(env, via, end, speed, acc, wait, wait_timeout) -> None:
+    """Arc from the current position through VIA, ending at END."""
+    _circle(env, via, end, speed, acc, None, wait, wait_timeout, "move arc")
+
+

@@ -1,0 +1,42 @@
+"""`lite6 report [--stream develop|normal|rich] [--count N]`: decoded reports (JSON lines with --json)."""
+
+from __future__ import annotations
+
+import json
+
+import click
+
+from ...client.reports import read_reports
+from ...protocol.reports import STREAMS, decode_report
+from ..args import joints_from_wire, pose_from_wire
+from ..env import Environment
+from ..options import json_option
+from ..output import _clean, format_value
+
+
+@click.command(epilog="\b\nExamples:\n  lite6 report --count 3\n  lite6 --json report --stream develop --count 100 > log.jsonl")
+@click.option("--stream", type=click.Choice(STREAMS), default="rich", show_default=True)
+@click.option("--count", type=click.IntRange(min=1), default=1, show_default=True,
+              help="How many reports (0 is not allowed; Ctrl-C ends a long run).")
+@click.option("--all-fields", is_flag=True, help="Every field of the report, not the summary.")
+@json_option
+@click.pass_obj
+def command(env: Environment, stream: str, count: int, all_fields: bool) -> None:
+    """Read decoded reports from a report stream."""
+    arm = env.arm()
+    try:
+        for frame in read_reports(arm, stream, count):
+            rep = decode_report(frame)
+            data = rep.as_dict() if all_fields else {
+                "stream": rep.stream, "state": rep.state, "mode": rep.mode, "cmdnum": rep.cmdnum,
+                "joints": [round(v, 6) for v in joints_from_wire(env, rep.joints[:6])],
+                "pose": [round(v, 6) for v in pose_from_wire(env, rep.pose)],
+                "error_code": rep.error_code, "warn_code": rep.warn_code}
+            if env.json:
+                env.stdout.write(json.dumps(_clean(data)) + "\n")  # one document per line for streams
+            else:
+                env.stdout.write("  ".join(f"{k}={format_value(tuple(round(x, 3) for x in v)) if isinstance(v, list) else format_value(v)}"
+                                           for k, v in data.items()) + "\n")
+            env.stdout.flush()
+    except KeyboardInterrupt:
+        env.info("interrupted")  # reading reports moves nothing: there is no stop to send

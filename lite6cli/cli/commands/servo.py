@@ -1,0 +1,143 @@
+"""`lite6 servo joint|line|line-aa|stream`: servo mode (1) targets, one at a time or from a CSV."""
+
+from __future__ import annotations
+
+import csv
+import statistics
+import time
+from pathlib import Path
+
+import click
+
+from ...errors import BadInput
+from .. import args as A
+from ..env import Environment
+from ..options import NUMBERS, json_option
+from ..output import emit
+from ..waiting import stop_after_interrupt
+
+NUM = click.FloatRange(min=-1e6, max=1e6)
+
+
+@click.group(epilog="\b\nExamples:\n  lite6 mode set servo\n  lite6 servo joint 10 0 20 0 20 0\n"
+             "  lite6 servo stream path.csv --rate 250")
+def command() -> None:
+    """Servo mode: the arm follows each target at once (set `lite6 mode set servo` first)."""
+
+
+@command.command(context_settings=NUMBERS)
+@click.argument("joints", nargs=6, type=NUM, metavar="J1 J2 J3 J4 J5 J6")
+@json_option
+@click.pass_obj
+def joint(env: Environment, joints) -> None:
+    """One joint target (MOVE_SERVOJ)."""
+    q = A.joints_to_wire(env, joints)
+    env.arm().move("move_servoj", {"joints": (*q, 0.0), "speed": 0.0, "acc": 0.0, "mvtime": 0.0})
+    emit(env, {"target": list(joints)}, lambda e, d: e.stdout.write("target sent\n"))
+
+
+@command.command(context_settings=NUMBERS)
+@click.argument("pose", nargs=6, type=NUM, metavar="X Y Z ROLL PITCH YAW")
+@click.option("--tool", is_flag=True, help="The target is relative to the tool frame.")
+@json_option
+@click.pass_obj
+def line(env: Environment, pose, tool) -> None:
+    """One Cartesian target (MOVE_SERVO_CART)."""
+    p = A.pose_to_wire(env, pose, absolute=not tool)
+    env.arm().move("move_servo_cart", {"pose": tuple(p), "speed": 0.0, "acc": 0.0, "coord": 1.0 if tool else 0.0})
+    emit(env, {"target": list(pose)}, lambda e, d: e.stdout.write("target sent\n"))
+
+
+@command.command("line-aa", context_settings=NUMBERS)
+@click.argument("pose", nargs=6, type=NUM, metavar="X Y Z RX RY RZ")
+@click.option("--tool", is_flag=True, help="In the tool frame.")
+@click.option("--relative", is_flag=True, help="Relative to the current pose.")
+@json_option
+@click.pass_obj
+def line_aa(env: Environment, pose, tool, relative) -> None:
+    """One Cartesian target with axis-angle orientation (MOVE_SERVO_CART_AA)."""
+    p = A.pose_to_wire(env, pose, absolute=not (tool or relative), axis_angle=True)
+    env.arm().move("move_servo_cart_aa", {"pose_aa": tuple(p), "speed": 0.0, "acc": 0.0,
+                                          "tool_coord": 1 if tool else 0, "relative": 1 if relative else 0})
+    emit(env, {"target": list(pose)}, lambda e, d: e.stdout.write("target sent\n"))
+
+
+def read_targets(env: Environment, path: Path) -> tuple[str, list[list[float]]]:
+    """A CSV of targets: six columns per row, joints (j1..j6) or poses (x,y,z,roll,pitch,yaw)."""
+    try:
+        rows = list(csv.reader(path.read_text().splitlines()))
+    except OSError as exc:
+        raise BadInput(f"cannot read {path}: {exc.strerror}") from None
+    if not rows:
+        raise BadInput(f"{path} is empty")
+    header = [h.strip().lower() for h in rows[0]]
+    kind = "pose" if header[:1] == ["x"] else "joints"
+    if header[0].replace(".", "").replace("-", "").isdigit():
+        header, body = [], rows
+    else:
+        body = rows[1:]
+    targets = []
+    for n, row in enumerate(body, start=2 if header else 1):
+        if not any(c.strip() for c in row):
+            continue
+        try:
+            values = [float(c) for c in row[:6]]
+        except ValueError:
+            raise BadInput(f"{path}:{n}: not six numbers: {','.join(row)}") from None
+        if len(values) != 6:
+            raise BadInput(f"{path}:{n}: {len(values)} columns, 6 needed")
+        try:
+            targets.append(A.joints_to_wire(env, values) if kind == "joints" else A.pose_to_wire(env, values))
+        except BadInput as exc:
+            raise BadInput(f"{path}:{n}: {exc}") from None
+    if not targets:
+        raise BadInput(f"{path} has no targets")
+    return kind, targets
+
+
+@command.command(epilog="\b\nThe CSV has six columns: j1..j6 (header optional) or x,y,z,roll,pitch,yaw\n"
+                 "(header 'x,...' required). Every row is checked before the first is sent.\n\n"
+                 "Example:\n  lite6 servo stream wave.csv --rate 250")
+@click.argument("file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--rate", type=click.FloatRange(1, 1000), default=100.0, show_default=True, help="Targets per second.")
+@json_option
+@click.pass_obj
+def stream(env: Environment, file: Path, rate: float) -> None:
+    """Stream targets from a CSV at a steady rate, with a live rate and jitter readout."""
+    kind, targets = read_targets(env, file)
+    arm = env.arm()
+    register = "move_servoj" if kind == "joints" else "move_servo_cart"
+    period = 1.0 / rate
+    sent_at: list[float] = []
+    start = time.perf_counter()
+    try:
+        for i, target in enumerate(targets):
+            deadline = start + i * period
+            while True:  # sleep most of the way, then spin: sub-millisecond timing
+                left = deadline - time.perf_counter()
+                if left <= 0:
+                    break
+                if left > 0.002:
+                    time.sleep(left - 0.0015)
+            sent_at.append(time.perf_counter())
+            params = ({"joints": (*target, 0.0), "speed": 0.0, "acc": 0.0, "mvtime": 0.0} if kind == "joints"
+                      else {"pose": tuple(target), "speed": 0.0, "acc": 0.0, "coord": 0.0})
+            arm.move(register, params)
+            if env.stderr_isatty and not env.json and i % max(1, int(rate / 4)) == 0 and i:
+                achieved = i / (sent_at[-1] - sent_at[0])
+                env.stderr.write(f"\r  {i}/{len(targets)} targets, {achieved:7.1f} Hz   ")
+                env.stderr.flush()
+    except KeyboardInterrupt:
+        stop_after_interrupt(env, arm)
+    if env.stderr_isatty and not env.json:
+        env.stderr.write("\r" + " " * 50 + "\r")
+    periods = [b - a for a, b in zip(sent_at, sent_at[1:])]
+    jitter = sorted(abs(p - period) for p in periods)
+    p99 = jitter[int(0.99 * (len(jitter) - 1))] if jitter else 0.0
+    achieved = (len(sent_at) - 1) / (sent_at[-1] - sent_at[0]) if len(sent_at) > 1 else 0.0
+    data = {"targets": len(targets), "kind": kind, "rate_requested": rate, "rate_achieved": round(achieved, 3),
+            "period_mean_ms": round(statistics.fmean(periods) * 1000, 4) if periods else None,
+            "jitter_p99_ms": round(p99 * 1000, 4)}
+    emit(env, data, lambda e, d: e.stdout.write(
+        f"streamed {d['targets']} {kind} targets at {d['rate_achieved']:.1f} Hz "
+        f"(asked {rate:g}); p99 period jitter {d['jitter_p99_ms']:.3f} ms\n"))

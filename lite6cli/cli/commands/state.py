@@ -1,0 +1,44 @@
+"""`lite6 state` / `lite6 state set ready|pause|stop`."""
+
+from __future__ import annotations
+
+import click
+
+from ...protocol import codes
+from ..env import Environment
+from ..options import json_option
+from ..output import emit
+
+SET_NAMES = {"ready": 0, "pause": 3, "stop": 4, "decelerate": 6}
+
+
+@click.group(invoke_without_command=True,
+             epilog="\b\nExamples:\n  lite6 state\n  lite6 state set pause\n  lite6 state set ready")
+@json_option
+@click.pass_context
+def command(ctx: click.Context) -> None:
+    """Show the motion state; `state set NAME` changes it."""
+    if ctx.invoked_subcommand is None:
+        env: Environment = ctx.obj
+        state = env.arm().state()
+        c = codes.STATES.get(state, codes.STATES[4])
+        emit(env, {"state": state, "name": c.name, "meaning": c.meaning},
+             lambda e, d: e.stdout.write(f"{d['state']} {d['name']}: {d['meaning']}\n"))
+
+
+@command.command("set")
+@click.argument("name", type=click.Choice(tuple(SET_NAMES)))
+@json_option
+@click.pass_obj
+def set_state(env: Environment, name: str) -> None:
+    """Set the state: ready (start/resume), pause (keep the queue), stop (clear it), decelerate."""
+    arm = env.arm()
+    if SET_NAMES[name] == 4:
+        confirmed = arm.stop()
+        state = arm.state()
+    else:
+        arm.set_state(SET_NAMES[name])
+        state, confirmed = arm.state(), True
+    emit(env, {"requested": name, "state": state, "name": codes.STATES.get(state, codes.STATES[4]).name,
+               "confirmed": confirmed},
+         lambda e, d: e.stdout.write(f"state {d['state']} {d['name']}\n"))

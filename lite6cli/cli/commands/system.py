@@ -1,0 +1,83 @@
+"""`lite6 system ...`: reboot, shutdown, configuration and other system registers."""
+
+from __future__ import annotations
+
+import click
+
+from ...errors import BadInput
+from ..env import Environment
+from ..options import json_option
+from ..output import emit
+
+
+@click.group(epilog="\b\nExamples:\n  lite6 system save-config\n  lite6 system reboot --yes")
+def command() -> None:
+    """Controller system functions."""
+
+
+def _confirm(yes: bool, what: str) -> None:
+    if not yes:
+        raise BadInput(f"{what} needs --yes (nothing was sent)")
+
+
+def _simple(name: str, register: str, doc: str, dangerous: bool = False, params=None):
+    @command.command(name, help=doc)
+    @click.option("--yes", is_flag=True, help="Confirm (required for this command)." if dangerous else "Unused.")
+    @json_option
+    @click.pass_obj
+    def run(env: Environment, yes: bool) -> None:
+        if dangerous:
+            _confirm(yes, name)
+        env.arm().call(register, params)
+        emit(env, {"done": name}, lambda e, d: e.stdout.write(f"{name}: done\n"))
+
+    return run
+
+
+_simple("reboot", "system_control", "Reboot the controller system.", True, {"value": 2})
+_simple("shutdown", "system_control", "Shut the controller system down.", True, {"value": 1})
+_simple("save-config", "save_conf", "Save the current configuration persistently.")
+_simple("clear-config", "clean_conf", "Restore the default configuration.", True)
+_simple("reload-dynamics", "reload_dynamics", "Reload the dynamics (friction) parameters.")
+_simple("counter-reset", "cnter_reset", "Reset the counter shown in the rich report.")
+_simple("counter-plus", "cnter_plus", "Increment the counter shown in the rich report.")
+
+
+@command.command("identify-load")
+@click.option("--mass", type=click.FloatRange(0, 1.0), default=0.5, show_default=True,
+              help="Estimated payload mass, kg.")
+@click.option("--yes", is_flag=True, help="Confirm: the arm moves by itself for minutes.")
+@json_option
+@click.pass_obj
+def identify_load(env: Environment, mass: float, yes: bool) -> None:
+    """Payload identification (the arm moves; takes minutes on a real controller)."""
+    _confirm(yes, "identify-load")
+    r = env.arm().call("iden_load", {"type": 1, "estimated_mass": mass}, timeout=500)["result"]
+    emit(env, {"mass": r[0], "center": list(r[1:4])},
+         lambda e, d: e.stdout.write(f"mass {d['mass']:.3f} kg, centre {d['center']}\n"))
+
+
+@command.command("identify-friction")
+@click.option("--yes", is_flag=True, help="Confirm: the arm moves by itself.")
+@json_option
+@click.pass_obj
+def identify_friction(env: Environment, yes: bool) -> None:
+    """Joint friction identification (needs the arm's serial number; the arm moves)."""
+    _confirm(yes, "identify-friction")
+    arm = env.arm()
+    sn = arm.info()["arm_sn"][:14].ljust(14, "0")
+    result = arm.call("iden_fric", {"robot_sn": sn}, timeout=500)["result"]
+    emit(env, {"result": result}, lambda e, d: e.stdout.write("friction identified\n" if result == 0
+                                                              else f"failed ({result})\n"))
+
+
+@command.command("feedback-check")
+@json_option
+@click.pass_obj
+def feedback_check(env: Environment) -> None:
+    """Ask the controller to report once every queued task is done (FEEDBACK_CHECK)."""
+    arm = env.arm()
+    arm.call("set_feedback_type", {"mask": 2})
+    arm.call("feedback_check")
+    arm.call("set_feedback_type", {"mask": 0})
+    emit(env, {"done": True}, lambda e, d: e.stdout.write("feedback check queued\n"))

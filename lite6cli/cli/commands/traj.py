@@ -1,0 +1,94 @@
+"""`lite6 traj record start|stop`, `save NAME`, `load NAME`, `play`, `status`."""
+
+from __future__ import annotations
+
+import time
+
+import click
+
+from ...errors import BadInput, ControllerError
+from ..env import Environment
+from ..options import json_option
+from ..output import emit
+from .move import finish, motion_options
+
+STATUS = {0: "idle", 1: "loading", 2: "load ok", 3: "load failed", 4: "saving", 5: "save ok", 6: "save failed"}
+
+
+def _name(name: str) -> str:
+    if not 1 <= len(name) <= 80 or not all(c.isalnum() or c in "._-" for c in name):
+        raise BadInput(f"trajectory name {name!r}: 1-80 letters, digits, '.', '_' or '-'")
+    return name
+
+
+@click.group(epilog="\b\nExamples:\n  lite6 traj record start\n  lite6 traj record stop\n"
+             "  lite6 traj save pick.traj\n  lite6 traj load pick.traj && lite6 traj play --times 2")
+def command() -> None:
+    """Trajectory recording (in teach mode or during motion), saving, loading and playback."""
+
+
+@command.command("record")
+@click.argument("action", type=click.Choice(["start", "stop"]))
+@json_option
+@click.pass_obj
+def record(env: Environment, action: str) -> None:
+    """Start or stop recording joint samples."""
+    env.arm().call("set_traj_record", {"on": 1 if action == "start" else 0})
+    emit(env, {"recording": action == "start"}, lambda e, d: e.stdout.write(f"recording {action}ed\n"))
+
+
+def _wait_status(env: Environment, ok: int, failed: int) -> int:
+    arm = env.arm()
+    deadline = time.monotonic() + 10
+    while True:
+        status = arm.call("get_traj_rw_status")["status"]
+        if status in (ok, failed) or arm.dry_run or time.monotonic() > deadline:
+            return status
+        time.sleep(0.1)
+
+
+@command.command("save")
+@click.argument("name")
+@json_option
+@click.pass_obj
+def save(env: Environment, name: str) -> None:
+    """Save the recording under NAME."""
+    env.arm().call("save_traj", {"filename": _name(name)})
+    status = _wait_status(env, 5, 6)
+    if status == 6:
+        raise ControllerError("saving failed: nothing was recorded", hint="`lite6 traj record start` first")
+    emit(env, {"saved": name, "status": STATUS.get(status)}, lambda e, d: e.stdout.write(f"saved {name}\n"))
+
+
+@command.command("load")
+@click.argument("name")
+@json_option
+@click.pass_obj
+def load(env: Environment, name: str) -> None:
+    """Load the trajectory NAME for playback."""
+    env.arm().call("load_traj", {"filename": _name(name)})
+    status = _wait_status(env, 2, 3)
+    if status == 3:
+        raise ControllerError(f"no trajectory named {name!r} on the controller")
+    emit(env, {"loaded": name, "status": STATUS.get(status)}, lambda e, d: e.stdout.write(f"loaded {name}\n"))
+
+
+@command.command("play")
+@click.option("--times", type=click.IntRange(1, 1000), default=1, show_default=True)
+@click.option("--speed", type=click.Choice(["1", "2", "4"]), default="1", show_default=True,
+              help="Playback speed factor.")
+@motion_options
+@click.pass_obj
+def play(env: Environment, times: int, speed: str, wait: bool, wait_timeout: float | None) -> None:
+    """Play the loaded trajectory."""
+    env.arm().move("play_traj", {"times": times, "speed_factor": int(speed)})
+    finish(env, "traj play", wait, wait_timeout, extra={"times": times, "speed": int(speed)})
+
+
+@command.command("status")
+@json_option
+@click.pass_obj
+def status(env: Environment) -> None:
+    """Load/save status."""
+    s = env.arm().call("get_traj_rw_status")["status"]
+    emit(env, {"status": s, "name": STATUS.get(s, "?")}, lambda e, d: e.stdout.write(f"{d['name']}\n"))

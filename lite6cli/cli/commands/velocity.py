@@ -1,0 +1,68 @@
+"""`lite6 velocity joint|line|stop`: velocity control (modes 4 and 5)."""
+
+from __future__ import annotations
+
+import math
+
+import click
+
+from .. import args as A
+from ..env import Environment
+from ..options import NUMBERS, json_option
+from ..output import emit
+
+NUM = click.FloatRange(min=-1e6, max=1e6)
+DURATION = click.option("--duration", type=click.FloatRange(min=0.001, max=3600), default=None,
+                        help="Stop by itself after this many seconds (default: until `velocity stop`).")
+
+
+@click.group(epilog="\b\nExamples:\n  lite6 mode set joint-velocity\n  lite6 velocity joint 10 0 0 0 0 0 --duration 2\n"
+             "  lite6 mode set cartesian-velocity\n  lite6 velocity line 20 0 0 0 0 0 --duration 1")
+def command() -> None:
+    """Velocity control: joint speeds (mode 4) or TCP velocity (mode 5)."""
+
+
+@command.command(context_settings=NUMBERS)
+@click.argument("speeds", nargs=6, type=NUM, metavar="V1 V2 V3 V4 V5 V6")
+@DURATION
+@json_option
+@click.pass_obj
+def joint(env: Environment, speeds, duration) -> None:
+    """Joint speeds in deg/s (rad/s with --radians), all joints in sync."""
+    for i, v in enumerate(speeds):
+        A.joint_speed(env, abs(v) or 1e-6, f"V{i + 1}")
+    w = [A.angle_to_wire(env, v) for v in speeds]
+    env.arm().move("vc_set_jointv", {"joint_speeds": (*w, 0.0), "sync": 1, "duration": duration})
+    emit(env, {"speeds": list(speeds), "duration": duration}, lambda e, d: e.stdout.write("joint velocity set\n"))
+
+
+@command.command(context_settings=NUMBERS)
+@click.argument("speeds", nargs=6, type=NUM, metavar="VX VY VZ WX WY WZ")
+@click.option("--tool", is_flag=True, help="In the tool frame.")
+@DURATION
+@json_option
+@click.pass_obj
+def line(env: Environment, speeds, tool, duration) -> None:
+    """TCP velocity: mm/s and deg/s (rad/s with --radians)."""
+    A.tcp_speed(math.sqrt(sum(v * v for v in speeds[:3])) or 1e-6, "VX VY VZ")
+    for i, v in enumerate(speeds[3:]):
+        A.joint_speed(env, abs(v) or 1e-6, ("WX", "WY", "WZ")[i])
+    w = [*speeds[:3], *(A.angle_to_wire(env, v) for v in speeds[3:])]
+    env.arm().move("vc_set_cartv", {"speeds": tuple(w), "coord": 1 if tool else 0, "duration": duration})
+    emit(env, {"speeds": list(speeds), "duration": duration}, lambda e, d: e.stdout.write("TCP velocity set\n"))
+
+
+@command.command()
+@json_option
+@click.pass_obj
+def stop(env: Environment) -> None:
+    """Zero velocity (the mode stays)."""
+    arm = env.arm()
+    mode = arm.mode()
+    if mode == 5:
+        arm.move("vc_set_cartv", {"speeds": (0.0,) * 6, "coord": 0})
+    else:
+        arm.move("vc_set_jointv", {"joint_speeds": (0.0,) * 7, "sync": 1})
+    emit(env, {"stopped": True}, lambda e, d: e.stdout.write("velocity zero\n"))
+
+

@@ -1,0 +1,46 @@
+"""Opening the arm for a command: target resolution, transport, handshake, --trace, --dry-run."""
+
+from __future__ import annotations
+
+from ..client.arm import Arm
+from ..client.connection import Connection
+from ..client.targets import open_transport, resolve_target
+from ..client.transport import DryRunTransport
+from .env import Environment
+
+
+def trace_printer(env: Environment):
+    from ..protocol.describe import describe_request, describe_response
+    from .output import format_value
+
+    def show(direction: str, frame: bytes) -> None:
+        arrow = "->" if direction == "send" else "<-"
+        try:
+            d = describe_request(frame) if direction == "send" else describe_response(frame)
+            fields = " ".join(f"{f.name}={format_value(f.value)}" for f in d.fields)
+            flags = ",".join(d.header.get("flags", [])) if direction != "send" else ""
+            text = f"{d.name}{' [' + flags + ']' if flags else ''} {fields}".rstrip()
+        except Exception as exc:  # a trace must never break the command
+            text = f"(undecoded: {exc})"
+        env.stderr.write(f"{arrow} {frame.hex(' ')}  {text}\n")
+
+    return show
+
+
+def open_arm(env: Environment) -> Arm:
+    tracer = trace_printer(env) if env.trace else None
+    if env.dry_run:
+        show = trace_printer(env)
+        transport = DryRunTransport(lambda frame: show("send", frame))
+        return Arm(Connection(transport, env.timeout), dry_run=True).connect()
+    target = resolve_target(env.robot, env.environ, env.config)
+    speed = env.config.get("sim_speed") if "LITE6_SIM_SPEED" not in env.environ else None
+    transport = open_transport(target, env.timeout, env.environ, env.warn, speed=speed)
+    arm = Arm(Connection(transport, env.timeout, tracer=tracer))
+    try:
+        arm.connect()
+    except BaseException:
+        arm.conn.close()
+        raise
+    arm.target = target
+    return arm

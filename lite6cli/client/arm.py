@@ -1,0 +1,303 @@
+"""`Arm`: typed operations over the register table, with the checks, waits and recovery
+a careful user would do by hand. Values are in wire units (mm, rad); the CLI converts.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from typing import Any
+
+from ..errors import ControllerError, Lite6Error
+from ..protocol import codes
+from ..protocol.frame import Response
+from ..protocol.registers import Register
+from .connection import Connection
+
+POLL = 0.05  # s between GET_STATE polls while waiting, as the SDK does
+STOP_CONFIRM_TIMEOUT = 3.0
+
+TOOL_HOST = 9
+TOOL_OUT_ADDR, TOOL_IN_ADDR, TOOL_OUT_READBACK = 0x0A15, 0x0A14, 0x0A18
+TOOL_AI_ADDRS = (0x0A16, 0x0A17)
+TOOL_OUTPUT_BITS = (0x01, 0x02, 0x10, 0x04, 0x08)  # TO0..TO4 in the 0x0A15 word
+
+
+class WaitTimeout(Lite6Error):
+    exit_code = 3
+    kind = "timeout"
+
+
+def describe_error(err: int, warn: int) -> tuple[str, str]:
+    """(message, hint) for the controller's current error and warning codes."""
+    if err:
+        c = codes.error(err)
+        return f"controller error {err} ({c.name}): {c.meaning}", f"{c.hint}; then `lite6 recover`"
+    c = codes.warning(warn)
+    return f"controller warning {warn} ({c.name}): {c.meaning}", c.hint or "`lite6 warnings clear`"
+
+
+class Arm:
+    def __init__(self, conn: Connection, dry_run: bool = False):
+        self.conn = conn
+        self.dry_run = dry_run
+        self._last_flags = 0
+        self.version: dict[str, Any] = {}
+        self.target: Any = None  # client.targets.Target, once connected
+
+    # -- plumbing -------------------------------------------------------------------------
+    def connect(self) -> Arm:
+        if not self.dry_run:
+            self.version = self.conn.handshake()
+        return self
+
+    def request(self, register: int | str | Register, params: dict[str, Any] | None = None, *,
+                timeout: float | None = None, variant: int | None = None) -> Response:
+        """Send and return the raw response, with no checks (for `raw` and status reads)."""
+        rsp = self.conn.request(register, params, timeout=timeout, variant=variant)
+        self._last_flags = rsp.state
+        return rsp
+
+    def call(self, register: int | str | Register, params: dict[str, Any] | None = None, *,
+             motion: bool = False, timeout: float | None = None, variant: int | None = None) -> dict:
+        """Send and check: a motion command must be accepted; any command must not raise a
+        new error or warning. Failures raise ControllerError (exit 4) with the code's meaning."""
+        previous = self._last_flags
+        rsp = self.request(register, params, timeout=timeout, variant=variant)
+        if self.dry_run:
+            return rsp.params
+        spec = rsp.spec
+        name = spec.name if spec else str(rsp.register)
+        if rsp.invalid:
+            raise ControllerError(f"{name}: the controller rejected the command (invalid)")
+        new_error = rsp.has_error and (motion or not previous & 0x40)
+        new_warning = rsp.has_warning and not previous & 0x20
+        if new_error or new_warning:
+            err, warn = self.codes()
+            message, hint = describe_error(err if new_error else 0, warn)
+            raise ControllerError(f"{name}: {message}", hint=hint, code=err if new_error else warn)
+        if motion and rsp.not_ready:
+            message, hint = self.not_ready_reason(spec)
+            raise ControllerError(f"{name}: {message}", hint=hint)
+        return rsp.params
+
+    def codes(self) -> tuple[int, int]:
+        p = self.request("get_error").params
+        return p["error_code"], p["warn_code"]
+
+    def not_ready_reason(self, register: Register | None = None) -> tuple[str, str]:
+        """Why a motion command was refused, and what to do about it."""
+        state = self.request("get_state").params["state"]
+        err, _ = self.codes()
+        if err:
+            return describe_error(err, 0)
+        if state in (4, 5):
+            name = codes.STATES[state].name
+            return f"the arm is not ready to move (state {state}, {name})", "run `lite6 enable` first"
+        mode = self.mode()
+        if register is not None and register.modes is not None and mode not in register.modes:
+            wanted = " or ".join(codes.MODES[m].name for m in register.modes)
+            current = codes.MODES.get(mode)
+            return (f"{register.name} needs {wanted} mode; the arm is in mode {mode} "
+                    f"({current.name if current else '?'})", f"`lite6 mode set {codes.MODES[register.modes[0]].name}`")
+        return f"the arm is not ready to move (state {state})", "run `lite6 enable` first"
+
+    # -- identity and state -----------------------------------------------------------------
+    def info(self) -> dict[str, Any]:
+        from .connection import parse_version
+
+        version = parse_version(self.call("get_version")["version"])
+        sn = self.call("get_robot_sn")["sn"].split("\x00")
+        return {**version, "arm_sn": sn[0].strip(), "box_sn": (sn[1] if len(sn) > 1 else "").strip(),
+                "model": "Lite 6" if version.get("device_type") == 9 else f"type {version.get('device_type')}"}
+
+    def state(self) -> int:
+        return self.request("get_state").params["state"]
+
+    def joints(self) -> list[float]:
+        return list(self.request("get_joint_pos").params["joints"][:6])
+
+    def pose(self) -> list[float]:
+        return list(self.request("get_tcp_pose").params["pose"])
+
+    def status(self) -> dict[str, Any]:
+        state = self.state()
+        err, warn = self.codes()
+        mode = self.mode()
+        return {"state": state, "mode": mode, "error_code": err, "warn_code": warn,
+                "joints": self.joints(), "pose": self.pose(),
+                "cmdnum": self.request("get_cmdnum").params["cmdnum"]}
+
+    def mode(self) -> int:
+        # the mode has no getter register: it is in the report's state byte
+        from ..protocol.reports import decode_report
+
+        report = self.report_once("normal")
+        return decode_report(report).mode if report else -1
+
+    def report_once(self, stream: str = "normal") -> bytes | None:
+        transport = self.conn.transport
+        if hasattr(transport, "sim"):
+            return transport.sim.report(stream)
+        from .reports import read_reports
+
+        for frame in read_reports(self, stream, count=1):
+            return frame
+        return None
+
+    # -- enable, state, mode --------------------------------------------------------------------
+    def enable(self, on: bool = True, servo: int = 8) -> None:
+        self.call("motion_en", {"servo_id": servo, "enable": 1 if on else 0})
+        if on:
+            self.call("set_state", {"state": 0})
+
+    def set_state(self, state: int) -> None:
+        self.call("set_state", {"state": state})
+
+    def set_mode(self, mode: int, ready: bool = True) -> None:
+        self.call("set_mode", {"mode": mode, "detection": 0})
+        if ready:
+            self.call("set_state", {"state": 0})
+
+    def stop(self) -> bool:
+        """SET_STATE 4, then confirm the arm reports stopped (True) within a few seconds."""
+        self.request("set_state", {"state": 4})
+        if self.dry_run:
+            return True
+        deadline = time.monotonic() + STOP_CONFIRM_TIMEOUT
+        while time.monotonic() < deadline:
+            if self.state() == 4:
+                return True
+            self.request("set_state", {"state": 4})
+            time.sleep(POLL)
+        return False
+
+    def recover(self) -> list[dict[str, Any]]:
+        """The documented sequence: clean error, clean warning, enable, state 0 — each step's result."""
+        steps = []
+        for what, register, params in (
+            ("clear the error", "clean_err", None),
+            ("clear the warning", "clean_war", None),
+            ("enable all motors", "motion_en", {"servo_id": 8, "enable": 1}),
+            ("set state ready (0)", "set_state", {"state": 0}),
+        ):
+            rsp = self.request(register, params)
+            steps.append({"step": what, "register": register, "state_byte": rsp.state})
+        err, warn = self.codes()
+        steps.append({"step": "check", "error_code": err, "warn_code": warn, "state": self.state()})
+        return steps
+
+    # -- motion ---------------------------------------------------------------------------------
+    def move(self, register: str, params: dict[str, Any], *, variant: int | None = None) -> dict:
+        return self.call(register, params, motion=True, variant=variant, timeout=10.0)
+
+    def wait_motion(self, timeout: float | None = None,
+                    on_poll: Callable[[Arm, int], None] | None = None) -> None:
+        """Until the queue is done (state 2). An error, a stop or the timeout ends it loudly."""
+        if self.dry_run:
+            return
+        start = time.monotonic()
+        while True:
+            rsp = self.request("get_state")
+            state = rsp.params["state"]
+            if rsp.has_error:
+                err, warn = self.codes()
+                message, hint = describe_error(err, warn)
+                raise ControllerError(f"motion stopped: {message}", hint=hint, code=err)
+            if state in (4, 5):
+                raise ControllerError(f"motion stopped: the arm is {codes.STATES[state].name} (state {state})",
+                                      hint="something stopped the arm; `lite6 status` shows why")
+            if state == 2:
+                if self.request("get_cmdnum").params["cmdnum"] == 0:
+                    return
+            if on_poll is not None:
+                on_poll(self, state)
+            if timeout is not None and time.monotonic() - start > timeout:
+                raise WaitTimeout(f"motion did not finish within {timeout:g} s (state {state})",
+                                  hint="raise --wait-timeout, or `lite6 state set stop`")
+            time.sleep(POLL)
+
+    # -- tool IO and the Lite 6 grippers ---------------------------------------------------------
+    def _sync(self) -> dict[str, int]:
+        fw = self.version.get("firmware")
+        return {"sync": 1} if fw is None or fw >= (2, 4, 101) else {}
+
+    def set_tool_output(self, pin: int, level: int) -> None:
+        bit = TOOL_OUTPUT_BITS[pin]
+        value = float((bit << 8) | (bit if level else 0))
+        self.call("tgpio_w16b", {"host_id": TOOL_HOST, "addr": TOOL_OUT_ADDR, "value": value, **self._sync()})
+
+    def tool_io(self) -> dict[str, Any]:
+        def read(addr):
+            return self.call("tgpio_r16b", {"host_id": TOOL_HOST, "addr": addr})["value"]
+
+        inputs, outputs = read(TOOL_IN_ADDR), read(TOOL_OUT_READBACK)
+        ai = [read(a) for a in TOOL_AI_ADDRS]
+        return {"inputs": [inputs & 1, (inputs >> 1) & 1], "outputs": [outputs & 1, (outputs >> 1) & 1],
+                "analog_raw": ai, "analog_volts": [round(r * 3.3 / 4095, 4) for r in ai]}
+
+    def gripper(self, action: str) -> None:
+        """Lite 6 gripper / vacuum: two TO0/TO1 writes (PROTOCOL.md 11)."""
+        levels = {"open": (1, 0), "close": (0, 1), "stop": (0, 0), "on": (1, 0), "off": (0, 1)}[action]
+        self.set_tool_output(0, levels[0])
+        self.set_tool_output(1, levels[1])
+
+    def wait_tool_input(self, pin: int, level: int, timeout: float) -> bool:
+        deadline = time.monotonic() + timeout
+        while True:
+            inputs = self.call("tgpio_r16b", {"host_id": TOOL_HOST, "addr": TOOL_IN_ADDR})["value"]
+            if (inputs >> pin) & 1 == level:
+                return True
+            if time.monotonic() > deadline:
+                return False
+            time.sleep(0.1)
+
+    # -- controller GPIO -------------------------------------------------------------------------
+    def set_controller_output(self, io: int, level: int) -> None:
+        if io < 8:
+            params = {"word_0_7": (0x0100 << io) | ((1 if level else 0) << io)}
+        else:
+            params = {"word_0_7": 0, "word_8_15": (0x0100 << (io - 8)) | ((1 if level else 0) << (io - 8))}
+        self.call("cgpio_set_digit", {**params, **self._sync()})
+
+    def controller_io(self) -> dict[str, Any]:
+        st = self.call("cgpio_get_state")
+        return {
+            "inputs": [(st["di_config_state"] >> i) & 1 for i in range(16)],
+            "outputs": [(st["do_config_state"] >> i) & 1 for i in range(16)],
+            "analog_in_raw": list(st["analog_in"]), "analog_out_raw": list(st["analog_out"]),
+            "analog_in_volts": [round(v * 10 / 4095, 3) for v in st["analog_in"]],
+            "analog_out_volts": [round(v * 10 / 4095, 3) for v in st["analog_out"]],
+            "input_functions": list(st["input_func_config_ci"]) + list(st.get("input_config_di", ())),
+            "output_functions": list(st["output_func_config_co"]) + list(st.get("output_config_do", ())),
+        }
+
+    # -- kinematics on the controller ----------------------------------------------------------
+    def fk(self, joints: list[float]) -> list[float]:
+        return list(self.call("get_fk", {"joints": (*joints[:6], 0.0)})["pose"])
+
+    def ik(self, pose: list[float], reference: list[float] | None = None) -> list[float] | None:
+        params: dict[str, Any] = {"pose": tuple(pose), "limited": 1}
+        if reference is not None:
+            params["ref_joints"] = (*reference[:6], 0.0)
+        rsp = self.request("get_ik", params)
+        if rsp.has_warning:
+            _, warn = self.codes()
+            if warn == 14:
+                self.request("clean_war")
+                self._last_flags &= ~0x20
+                return None
+        return list(rsp.params["joints"][:6])
+
+
+def distance_to(arm: Arm, target_pose: list[float] | None, target_joints: list[float] | None) -> float:
+    """What is left of a move: mm to a pose, or the largest joint gap in radians."""
+    if target_pose is not None:
+        p = arm.pose()
+        return math.dist(p[:3], target_pose[:3])
+    if target_joints is not None:
+        q = arm.joints()
+        return max(abs(a - b) for a, b in zip(q, target_joints))
+    return 0.0
+

@@ -1,0 +1,178 @@
+"""Request/response over a transport: transaction ids, timeouts, protocol id, feedback, keep-alive.
+
+Like the vendor SDK, the first request (GET_VERSION) goes out with protocol
+id 2 and, on firmware that supports it (>= 1.8.6), every later one with 3.
+Unlike the SDK, a controller that does not answer fails fast: one timeout,
+then a clear error (exit 3), never a four-minute retry loop.
+"""
+
+from __future__ import annotations
+
+import re
+import threading
+import time
+from collections.abc import Callable
+from typing import Any
+
+from ..errors import ConnectionFailed
+from ..protocol.errors import CodecError
+from ..protocol.frame import (
+    PROTOCOL_KEEPALIVE,
+    PROTOCOL_PRIVATE,
+    Feedback,
+    FrameSplitter,
+    Response,
+    decode_feedback,
+    decode_response,
+    encode_request,
+    is_feedback,
+)
+from ..protocol.registers import Register, lookup
+from .transport import Transport
+
+KEEPALIVE_IDLE = 30.0  # s without traffic before a GET_STATE, as the SDK does under protocol 3
+_VERSION = re.compile(r"v(\d+)\.(\d+)\.(\d+)")
+
+Tracer = Callable[[str, bytes], None]  # ("send" | "recv", frame)
+
+
+def parse_version(text: str) -> dict[str, Any]:
+    """axis, device type, serial numbers and firmware (major, minor, patch) from register 1."""
+    parts = text.split(",")
+    out: dict[str, Any] = {"text": text}
+    if len(parts) >= 4 and parts[0].isdigit() and parts[1].isdigit():
+        out.update(axis=int(parts[0]), device_type=int(parts[1]), arm_sn=parts[2], box_sn=parts[3])
+    m = _VERSION.search(text)
+    if m:
+        out["firmware"] = tuple(int(g) for g in m.groups())
+    return out
+
+
+class Connection:
+    def __init__(self, transport: Transport, timeout: float = 3.0, tracer: Tracer | None = None):
+        self.transport = transport
+        self.timeout = timeout
+        self.tracer = tracer
+        self.protocol = PROTOCOL_PRIVATE
+        self.version: dict[str, Any] | None = None
+        self.feedback: list[Feedback] = []
+        self._tid = 0
+        self._splitter = FrameSplitter(minimum_length=2)
+        self._frames: list[bytes] = []
+        self._lock = threading.RLock()
+        self._last_traffic = time.monotonic()
+        self._keepalive: threading.Thread | None = None
+        self._closed = False
+
+    @property
+    def description(self) -> str:
+        return self.transport.description
+
+    def next_tid(self) -> int:
+        self._tid = self._tid % 0xFFFF + 1  # 1..65535, never 0 (the SDK's rule)
+        return self._tid
+
+    def handshake(self) -> dict[str, Any]:
+        """GET_VERSION with protocol 2; then switch to protocol 3 if the firmware has it."""
+        rsp = self.request("get_version")
+        self.version = parse_version(rsp.params.get("version", ""))
+        fw = self.version.get("firmware")
+        if fw is not None and fw >= (1, 8, 6):
+            self.protocol = PROTOCOL_KEEPALIVE
+        return self.version
+
+    def request(self, register: int | str | Register, params: dict[str, Any] | None = None,
+                timeout: float | None = None, variant: int | None = None) -> Response:
+        spec = register if isinstance(register, Register) else lookup(register)
+        with self._lock:
+            tid = self.next_tid()
+            frame = encode_request(spec, params, tid=tid, protocol=self.protocol, variant=variant)
+            return self._exchange(spec, tid, frame, timeout)
+
+    def request_payload(self, spec: Register, payload: bytes, timeout: float | None = None) -> Response:
+        """A request whose parameter bytes are given as is (`lite6 raw`)."""
+        from ..protocol.frame import encode_request_payload
+
+        with self._lock:
+            tid = self.next_tid()
+            frame = encode_request_payload(spec, payload, tid=tid, protocol=self.protocol)
+            return self._exchange(spec, tid, frame, timeout)
+
+    def _exchange(self, spec: Register, tid: int, frame: bytes, timeout: float | None) -> Response:
+        if self._closed:
+            raise ConnectionFailed("the connection is closed")
+        for stale in self._frames:  # like the SDK: nothing stale answers this request
+            if is_feedback(stale):
+                try:
+                    self.feedback.append(decode_feedback(stale))
+                except CodecError:
+                    pass
+        self._frames.clear()
+        if self.tracer:
+            self.tracer("send", frame)
+        self.transport.send(frame)
+        self._last_traffic = time.monotonic()
+        deadline = time.monotonic() + (self.timeout if timeout is None else timeout)
+        while True:
+            while self._frames:
+                reply = self._frames.pop(0)
+                if self.tracer:
+                    self.tracer("recv", reply)
+                if is_feedback(reply):
+                    try:
+                        self.feedback.append(decode_feedback(reply))
+                    except CodecError:
+                        pass
+                    continue
+                if int.from_bytes(reply[:2], "big") != tid:
+                    continue  # a late answer to an earlier request
+                try:
+                    rsp = decode_response(reply)
+                except CodecError as exc:
+                    raise ConnectionFailed(f"malformed reply to {spec.name}: {exc}") from None
+                if rsp.register != spec.number:
+                    raise ConnectionFailed(f"reply names register {rsp.register}, expected {spec.number}")
+                return rsp
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise ConnectionFailed(
+                    f"no reply to {spec.name} from {self.description} within "
+                    f"{self.timeout if timeout is None else timeout:g} s")
+            try:
+                data = self.transport.recv(left)
+            except TimeoutError:
+                continue
+            if not data:
+                self._closed = True
+                raise ConnectionFailed(f"{self.description} closed the connection")
+            self._last_traffic = time.monotonic()
+            try:
+                self._frames.extend(self._splitter.feed(data))
+            except CodecError as exc:
+                raise ConnectionFailed(f"garbled stream from {self.description}: {exc}") from None
+
+    def pending_feedback(self) -> list[Feedback]:
+        out, self.feedback = self.feedback, []
+        return out
+
+    # -- keep-alive for long sessions (shell, recipes) -----------------------------------
+    def start_keepalive(self, idle: float = KEEPALIVE_IDLE) -> None:
+        if self._keepalive is not None:
+            return
+
+        def run() -> None:
+            while not self._closed:
+                time.sleep(min(idle, 1.0))
+                if time.monotonic() - self._last_traffic >= idle and not self._closed:
+                    try:
+                        self.request("get_state")
+                    except ConnectionFailed:
+                        return
+
+        self._keepalive = threading.Thread(target=run, name="lite6-keepalive", daemon=True)
+        self._keepalive.start()
+
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            self.transport.close()

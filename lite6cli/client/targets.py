@@ -1,0 +1,75 @@
+"""Target strings: `sim`, `sim://NAME`, `tcp://HOST[:PORT]` or a bare `HOST[:PORT]`."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from ..errors import BadInput
+
+DEFAULT_PORT = 502
+
+
+@dataclass(frozen=True)
+class Target:
+    kind: str  # "sim" | "tcp"
+    name: str = "default"  # simulator name
+    host: str = ""
+    port: int = DEFAULT_PORT
+
+    def __str__(self) -> str:
+        return f"sim://{self.name}" if self.kind == "sim" else f"tcp://{self.host}:{self.port}"
+
+    def report_port(self, stream: str) -> int:
+        from ..protocol.reports import STREAM_PORTS
+
+        return STREAM_PORTS[stream] + self.port - DEFAULT_PORT
+
+
+def parse_target(text: str) -> Target:
+    text = text.strip()
+    if text in ("", "sim"):
+        return Target("sim")
+    if text.startswith("sim://"):
+        name = text[len("sim://"):] or "default"
+        if "/" in name or name.startswith("."):
+            raise BadInput(f"bad simulator name in target {text!r}")
+        return Target("sim", name=name)
+    rest = text[len("tcp://"):] if text.startswith("tcp://") else text
+    if "://" in rest:
+        raise BadInput(f"unknown target scheme in {text!r} (use sim, sim://NAME or tcp://HOST[:PORT])")
+    host, sep, port_text = rest.rpartition(":")
+    if not sep:
+        host, port_text = rest, str(DEFAULT_PORT)
+    if not host:
+        raise BadInput(f"target {text!r} has no host")
+    try:
+        port = int(port_text)
+    except ValueError:
+        raise BadInput(f"target {text!r}: port {port_text!r} is not a number") from None
+    if not 1 <= port <= 65535:
+        raise BadInput(f"target {text!r}: port out of range")
+    return Target("tcp", host=host, port=port)
+
+
+def resolve_target(option: str | None, environ: Mapping[str, str], config: Mapping[str, object]) -> Target:
+    """-r/--robot, else LITE6_ROBOT, else the config file's `robot`, else the simulator."""
+    for value in (option, environ.get("LITE6_ROBOT"), config.get("robot")):
+        if value:
+            return parse_target(str(value))
+    return Target("sim")
+
+
+def open_transport(target: Target, timeout: float, environ: Mapping[str, str] | None = None,
+                   warn=None, speed: float | None = None):
+    from .transport import EmbeddedTransport, TcpTransport
+
+    if target.kind == "sim":
+        from ..sim.embedded import EmbeddedSim
+
+        try:
+            sim = EmbeddedSim(target.name, speed=speed, environ=environ, warn=warn)
+        except ValueError as exc:
+            raise BadInput(str(exc)) from None
+        return EmbeddedTransport(sim)
+    return TcpTransport(target.host, target.port, timeout)

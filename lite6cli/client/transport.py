@@ -1,0 +1,127 @@
+"""Byte transports to a controller: a TCP socket, the in-process simulator, or a dry run.
+
+All three carry the same bytes; the connection above them neither knows nor
+cares which one it has.
+"""
+
+from __future__ import annotations
+
+import socket
+import time
+from collections.abc import Callable
+from typing import Protocol
+
+from ..errors import ConnectionFailed
+
+
+class Transport(Protocol):
+    description: str
+
+    def send(self, data: bytes) -> None: ...
+
+    def recv(self, timeout: float) -> bytes:
+        """Some bytes, b"" when the peer closed; raises TimeoutError after `timeout` seconds."""
+        ...
+
+    def close(self) -> None: ...
+
+
+class TcpTransport:
+    def __init__(self, host: str, port: int, timeout: float):
+        self.description = f"tcp://{host}:{port}"
+        self.host, self.port = host, port
+        try:
+            self.sock = socket.create_connection((host, port), timeout=timeout)
+        except TimeoutError:
+            raise ConnectionFailed(f"no answer from {host}:{port} within {timeout:g} s") from None
+        except OSError as exc:
+            raise ConnectionFailed(f"cannot connect to {host}:{port}: {exc.strerror or exc}") from None
+        self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+
+    def send(self, data: bytes) -> None:
+        try:
+            self.sock.sendall(data)
+        except OSError as exc:
+            raise ConnectionFailed(f"connection to {self.description} lost: {exc.strerror or exc}") from None
+
+    def recv(self, timeout: float) -> bytes:
+        self.sock.settimeout(max(timeout, 1e-3))
+        try:
+            return self.sock.recv(65536)
+        except TimeoutError:
+            raise TimeoutError from None
+        except OSError as exc:
+            raise ConnectionFailed(f"connection to {self.description} lost: {exc.strerror or exc}") from None
+
+    def close(self) -> None:
+        try:
+            self.sock.close()
+        except OSError:
+            pass
+
+
+class EmbeddedTransport:
+    """The embedded simulator: each request frame is answered in memory with the same bytes."""
+
+    def __init__(self, sim):
+        self.sim = sim
+        self.description = f"sim://{sim.name}"
+        self._pending = bytearray()
+
+    def send(self, data: bytes) -> None:
+        from ..protocol.frame import FrameSplitter
+
+        for frame in FrameSplitter().feed(data):
+            reply = self.sim.request(frame)
+            if reply is not None:
+                self._pending += reply
+        for frame in self.sim.pushed:
+            self._pending += frame
+        self.sim.pushed.clear()
+
+    def recv(self, timeout: float) -> bytes:
+        if not self._pending:
+            for frame in self.sim.pushed:
+                self._pending += frame
+            self.sim.pushed.clear()
+        if not self._pending:
+            time.sleep(timeout)  # a silent (fault-injected) controller
+            raise TimeoutError
+        data, self._pending = bytes(self._pending), bytearray()
+        return data
+
+    def close(self) -> None:
+        self.sim.close()
+
+
+class DryRunTransport:
+    """--dry-run: frames are shown, not sent; each is answered by an all-zero reply."""
+
+    description = "dry run (nothing sent)"
+
+    def __init__(self, show: Callable[[bytes], None]):
+        self.show = show
+        self._pending = bytearray()
+        self.sent: list[bytes] = []
+
+    def send(self, data: bytes) -> None:
+        from ..protocol.frame import FrameSplitter, encode_response_payload
+        from ..protocol.registers import BY_NUMBER
+
+        for frame in FrameSplitter().feed(data):
+            self.sent.append(frame)
+            self.show(frame)
+            spec = BY_NUMBER.get(frame[6])
+            size = spec.response.sizes[0] if spec is not None else 0
+            tid, protocol = int.from_bytes(frame[:2], "big"), int.from_bytes(frame[2:4], "big")
+            self._pending += encode_response_payload(frame[6], bytes(size), tid=tid, protocol=protocol,
+                                                     state=0)
+
+    def recv(self, timeout: float) -> bytes:
+        if not self._pending:
+            raise TimeoutError
+        data, self._pending = bytes(self._pending), bytearray()
+        return data
+
+    def close(self) -> None:
+        pass
