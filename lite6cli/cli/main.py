@@ -125,7 +125,11 @@ def cli(ctx: click.Context, robot: str | None, radians: bool | None, timeout: fl
 
 
 def main(argv: list[str] | None = None) -> None:
-    env = Environment.from_os(argv)
+    sys.exit(run(argv, Environment.from_os(argv)))
+
+
+def run(argv: list[str] | None, env: Environment) -> int:
+    """Run one command line; every outcome becomes its documented exit code."""
     from .output import print_error
 
     try:
@@ -146,5 +150,8 @@ def main(argv: list[str] | None = None) -> None:
         print_error(env, "interrupted", "interrupted")
         code = EXIT_INTERRUPTED
     finally:
-        env.close()
-    sys.exit(code if isinstance(code, int) else 0)
+        try:
+            env.close()
+        except Lite6Error as exc:  # e.g. the state file could not be written
+            print_error(env, exc.kind, str(exc), exc.hint)
+    return code if isinstance(code, int) else 0

@@ -23,3 +23,13 @@ def json_option(fn: Callable[..., Any]) -> Callable[..., Any]:
 
 # commands whose positional arguments are numbers: "-30" is a value, not an option
 NUMBERS = {"ignore_unknown_options": True}
+
+
+def complete_register_names(ctx: click.Context, param: click.Parameter, incomplete: str):
+    """Shell completion of register names (and numbers) from the table."""
+    from click.shell_completion import CompletionItem
+
+    from ..protocol.registers import REGISTERS
+
+    return [CompletionItem(r.name, help=r.description) for r in REGISTERS
+            if r.name.startswith(incomplete) or str(r.number).startswith(incomplete)]

@@ -149,8 +149,11 @@ class Controller:
             self.clock = SimClock(self.clock.speed, start=self.tick_time)
 
     def _motion_pending(self) -> bool:
-        return (self.current is not None or bool(self.queue) or self.servo_target is not None
-                or self.velocity_command is not None or any(p.fire_at >= 0 for p in self.pending_io))
+        """Is there anything that simulated time would move forward?"""
+        runnable = self.s.error_code == 0 and self.s.state not in (3, 4, 5)
+        return ((runnable and (self.current is not None or bool(self.queue) or self.servo_target is not None
+                               or self.velocity_command is not None))
+                or any(p.fire_at >= 0 for p in self.pending_io))
 
     def _idle(self) -> bool:
         return not self._motion_pending() and self.recording is None and self.s.state != 1

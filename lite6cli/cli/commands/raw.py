@@ -10,13 +10,13 @@ from ...protocol.errors import CodecError, UnknownRegister
 from ...protocol.frame import encode_response_payload
 from ...protocol.registers import lookup
 from ..env import Environment
-from ..options import json_option
+from ..options import complete_register_names, json_option
 from ..output import emit, print_table
 
 
 @click.command(epilog="\b\nExamples:\n  lite6 raw 13                 # GET_STATE\n"
                "  lite6 raw get_error\n  lite6 raw motion_en 08 01\n  lite6 --trace raw 0x2A")
-@click.argument("register")
+@click.argument("register", shell_complete=complete_register_names)
 @click.argument("hex_bytes", nargs=-1, metavar="[HEX...]")
 @click.option("--force", is_flag=True, help="Send even if the bytes fit no known layout of the register.")
 @json_option

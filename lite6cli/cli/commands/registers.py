@@ -11,7 +11,7 @@ from ...protocol.errors import UnknownRegister
 from ...protocol.fields import Field, Layout
 from ...protocol.registers import GROUPS, REGISTERS, Register, lookup
 from ..env import Environment
-from ..options import json_option
+from ..options import complete_register_names, json_option
 from ..output import emit, print_table
 
 EPILOG = """\b
@@ -75,7 +75,7 @@ def register_dict(r: Register) -> dict[str, Any]:
 
 
 @click.command(epilog=EPILOG)
-@click.argument("register", required=False)
+@click.argument("register", required=False, shell_complete=complete_register_names)
 @click.option("--group", type=click.Choice(GROUPS), help="Only the registers of this group.")
 @json_option
 @click.pass_obj

@@ -1,0 +1,33 @@
+"""Run the command tree in-process (fast), capturing what it prints and sends."""
+
+from __future__ import annotations
+
+import io
+import re
+from dataclasses import dataclass
+
+from lite6cli.cli.env import Environment
+from lite6cli.cli.main import run
+
+_SENT = re.compile(r"^-> ([0-9a-f ]+?)  ", re.M)
+
+
+@dataclass
+class Result:
+    exit_code: int
+    exception: BaseException | None = None
+
+
+def invoke(args: list[str], environ: dict[str, str]):
+    """Like the `lite6` process: same error handling and exit codes, in this process."""
+    env = Environment(stdout=io.StringIO(), stderr=io.StringIO(), environ=environ)
+    env.json = "--json" in args
+    try:
+        code = run(list(args), env)
+    except BaseException as exc:  # anything escaping run() is a bug the test should show
+        return Result(-1, exc), env
+    return Result(code), env
+
+
+def sent_registers(stderr: str) -> list[int]:
+    return [bytes.fromhex(m.group(1))[6] for m in _SENT.finditer(stderr)]

@@ -1,0 +1,76 @@
+"""A recording stand-in controller: answers every request plausibly and keeps the frames."""
+
+from __future__ import annotations
+
+import socket
+import threading
+
+from lite6cli.protocol import encode_response
+from lite6cli.protocol.frame import FrameSplitter, encode_response_payload
+from lite6cli.protocol.registers import BY_NUMBER
+
+VERSION = "6,9,LI1006,DL1000,v2.5.5"
+CANNED = {1: {"version": VERSION}, 13: {"state": 2}, 14: {"cmdnum": 0}}
+
+
+class StandIn:
+    """Listens on a free loopback port; `frames` holds every request received, in order."""
+
+    def __init__(self, silent: bool = False):
+        self.frames: list[bytes] = []
+        self.silent = silent
+        self.sock = socket.socket()
+        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        self.sock.bind(("127.0.0.1", 0))
+        self.sock.listen()
+        self.port = self.sock.getsockname()[1]
+        self._stop = False
+        self.thread = threading.Thread(target=self._serve, daemon=True)
+        self.thread.start()
+
+    @property
+    def target(self) -> str:
+        return f"tcp://127.0.0.1:{self.port}"
+
+    def registers(self) -> list[int]:
+        return [f[6] for f in self.frames]
+
+    def frames_of(self, register: int) -> list[bytes]:
+        return [f for f in self.frames if f[6] == register]
+
+    def _serve(self) -> None:
+        self.sock.settimeout(0.2)
+        while not self._stop:
+            try:
+                conn, _ = self.sock.accept()
+            except OSError:
+                continue
+            threading.Thread(target=self._client, args=(conn,), daemon=True).start()
+
+    def _client(self, conn: socket.socket) -> None:
+        splitter = FrameSplitter()
+        with conn:
+            while not self._stop:
+                try:
+                    data = conn.recv(65536)
+                except OSError:
+                    return
+                if not data:
+                    return
+                for frame in splitter.feed(data):
+                    self.frames.append(frame)
+                    if self.silent:
+                        continue
+                    conn.sendall(self._reply(frame))
+
+    def _reply(self, frame: bytes) -> bytes:
+        tid, protocol, reg = int.from_bytes(frame[:2], "big"), int.from_bytes(frame[2:4], "big"), frame[6]
+        spec = BY_NUMBER.get(reg)
+        if reg in CANNED:
+            return encode_response(reg, CANNED[reg], tid=tid, protocol=protocol)
+        size = spec.response.sizes[0] if spec else 0
+        return encode_response_payload(reg, bytes(size), tid=tid, protocol=protocol, state=0)
+
+    def close(self) -> None:
+        self._stop = True
+        self.sock.close()
