@@ -72,14 +72,20 @@ def pose_to_wire(env: Environment, values: Sequence[float], *, absolute: bool = 
     return list(units.pose_to_wire(values, radians=env.radians))
 
 
+def positive(rng: Range, name: str, value: float) -> float:
+    """Within `rng` and above zero (a zero speed would never arrive)."""
+    check(rng, name, _finite(name, value))
+    if value <= 0:
+        raise BadInput(f"{name} = {value:g} must be above 0 (allowed range {rng.describe()})")
+    return value
+
+
 def tcp_speed(value: float | None, name: str = "--speed") -> float:
-    v = units.DEFAULT_TCP_SPEED if value is None else value
-    return check(Range(0.0 + 1e-9, units.TCP_SPEED.high, "mm/s"), name, _finite(name, v))
+    return positive(units.TCP_SPEED, name, units.DEFAULT_TCP_SPEED if value is None else value)
 
 
 def tcp_acc(value: float | None, name: str = "--acc") -> float:
-    v = units.DEFAULT_TCP_ACC if value is None else value
-    return check(Range(1e-9, units.TCP_ACC.high, "mm/s^2"), name, _finite(name, v))
+    return positive(units.TCP_ACC, name, units.DEFAULT_TCP_ACC if value is None else value)
 
 
 def joint_speed(env: Environment, value: float | None, name: str = "--speed") -> float:
@@ -87,7 +93,7 @@ def joint_speed(env: Environment, value: float | None, name: str = "--speed") ->
     if value is None:
         return math.radians(units.DEFAULT_JOINT_SPEED_DEG)
     rng = units.JOINT_SPEED_DEG if not env.radians else units.JOINT_SPEED_DEG.scaled(units.DEG, "rad/s")
-    check(Range(1e-9, rng.high, rng.unit), name, _finite(name, value))
+    positive(rng, name, value)
     return value if env.radians else math.radians(value)
 
 
@@ -95,7 +101,7 @@ def joint_acc(env: Environment, value: float | None, name: str = "--acc") -> flo
     if value is None:
         return math.radians(units.DEFAULT_JOINT_ACC_DEG)
     rng = units.JOINT_ACC_DEG if not env.radians else units.JOINT_ACC_DEG.scaled(units.DEG, "rad/s^2")
-    check(Range(1e-9, rng.high, rng.unit), name, _finite(name, value))
+    positive(rng, name, value)
     return value if env.radians else math.radians(value)
 
 
