@@ -21,6 +21,8 @@ def env_flag(environ: Mapping[str, str], name: str) -> bool:
 
 @dataclass
 class Environment:
+    """Streams, terminal facts and global options of one command run."""
+
     stdout: TextIO = field(default_factory=lambda: sys.stdout)
     stderr: TextIO = field(default_factory=lambda: sys.stderr)
     environ: Mapping[str, str] = field(default_factory=lambda: os.environ)

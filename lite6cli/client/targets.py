@@ -12,6 +12,8 @@ DEFAULT_PORT = 502
 
 @dataclass(frozen=True)
 class Target:
+    """Where commands go: the embedded simulator or a controller on TCP."""
+
     kind: str  # "sim" | "tcp"
     name: str = "default"  # simulator name
     host: str = ""

@@ -46,6 +46,8 @@ def parse_hex(text: str) -> bytes:
 
 @dataclass(slots=True)
 class DecodedField:
+    """A field of a decoded frame: value, wire unit, note."""
+
     name: str
     value: Any
     unit: str | None = None
@@ -54,6 +56,8 @@ class DecodedField:
 
 @dataclass(slots=True)
 class DecodedFrame:
+    """A decoded frame of any kind, ready to render or dump as JSON."""
+
     kind: str  # request | response | feedback | report | heartbeat | modbus
     raw: bytes
     header: dict[str, Any] = field(default_factory=dict)

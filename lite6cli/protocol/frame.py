@@ -46,6 +46,8 @@ def _register(key: int | str | Register) -> Register:
 
 @dataclass(slots=True)
 class Request:
+    """A decoded request frame (what a controller receives)."""
+
     tid: int
     protocol: int
     register: int
@@ -60,6 +62,8 @@ class Request:
 
 @dataclass(slots=True)
 class Response:
+    """A decoded response frame, with its state-byte flags."""
+
     tid: int
     protocol: int
     register: int

@@ -30,6 +30,8 @@ def V(when: str, fields: Iterable[F]) -> Layout:
 
 @dataclass(frozen=True, eq=False)
 class Register:
+    """One register: number, name, group, layouts of its request and response."""
+
     number: int
     name: str
     group: str

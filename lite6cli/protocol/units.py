@@ -52,6 +52,8 @@ class OutOfRange(ValueError):
 
 @dataclass(frozen=True, slots=True)
 class Range:
+    """An allowed interval of values, with its unit, for argument checks."""
+
     low: float
     high: float
     unit: str = ""

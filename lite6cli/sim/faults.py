@@ -9,6 +9,8 @@ KINDS = ("estop", "collision", "servo", "drop", "delay", "silence", "clear")
 
 @dataclass
 class Faults:
+    """Injected faults that change how the controller answers."""
+
     reply_delay: float = 0.0  # real seconds added before every reply
     silent: bool = False  # no replies at all (a hung controller)
     drop_requested: bool = False  # the server closes every client connection once

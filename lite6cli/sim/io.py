@@ -27,6 +27,8 @@ MAX_PENDING = 36
 
 @dataclass
 class PendingIO:
+    """A delayed or position-triggered output waiting to fire."""
+
     kind: str  # "cgpio" | "tgpio" | "analog"
     io: int
     value: int

@@ -22,6 +22,8 @@ BOX_SN = "DL1000SIM00001"
 
 @dataclass
 class Settings:
+    """Everything settable on the controller that persists."""
+
     tcp_offset: tuple[float, ...] = ZERO6
     tcp_load: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)  # mass kg, centre of mass mm
     gravity_direction: tuple[float, ...] = (0.0, 0.0, -1.0)
@@ -53,6 +55,8 @@ class Settings:
 
 @dataclass
 class IOState:
+    """Levels and configuration of the tool and controller IO."""
+
     tool_outputs: int = 0  # bit i = TO i (bit0 TO0, bit1 TO1, bit2..4 for 1305+ boards)
     tool_inputs: int = 0  # bit i = TI i
     tool_analog: tuple[int, ...] = (0, 0)  # raw 0-4095 = 0-3.3 V
@@ -71,6 +75,8 @@ class IOState:
 
 @dataclass
 class SimState:
+    """The whole simulated arm: what is saved between invocations."""
+
     joints: tuple[float, ...] = ZERO6
     mode: int = 0
     state: int = 4  # stopped after power-on

@@ -28,6 +28,8 @@ TOOL_MODELS = {"none": 0, "xarm-gripper": 1, "xarm-vacuum": 2, "bio": 3, "roboti
 
 @dataclass(frozen=True)
 class Setting:
+    """One `lite6 set` setting: its arguments, help and how to build the frame."""
+
     metavar: str
     help: str
     build: Callable[[Environment, Sequence[str]], tuple[str, dict[str, Any]]]
