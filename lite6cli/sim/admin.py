@@ -1,7 +1,8 @@
 """Out-of-band control of a simulator: fault injection, input levels, status.
 
 Requests are JSON objects, e.g. {"fault": "estop"}, {"fault": "servo", "joint": 2},
-{"set": {"tool_inputs": 1, "object_present": 1}}, {"status": true}; each reply is
+{"set": {"tool_inputs": 1, "object_present": 1}}, {"guide": [j1..j6 rad]} (hand-guiding in
+teach mode), {"status": true}; each reply is
 {"ok": true, ...} or {"ok": false, "error": "..."}.
 """
 
@@ -35,6 +36,19 @@ def set_inputs(ctl: Controller, values: dict[str, Any]) -> None:
     ctl.changed()
 
 
+def guide(ctl: Controller, joints_rad: list[float]) -> None:
+    """Hand-guiding in teach mode (2): the arm goes where the hand takes it, within its limits."""
+    if ctl.s.mode != 2:
+        raise ValueError("hand-guiding needs teach mode (2)")
+    if len(joints_rad) != 6:
+        raise ValueError("six joint angles (rad) are needed")
+    for i, (q, (lo, hi)) in enumerate(zip(joints_rad, ctl.joint_limits())):
+        if not lo <= q <= hi:
+            raise ValueError(f"J{i + 1} would leave its limits")
+    ctl.set_joints(joints_rad)
+    ctl.changed()
+
+
 def handle(ctl: Controller, req: dict[str, Any]) -> dict[str, Any]:
     ctl.advance()
     if "fault" in req:
@@ -42,6 +56,9 @@ def handle(ctl: Controller, req: dict[str, Any]) -> dict[str, Any]:
     if "set" in req:
         set_inputs(ctl, dict(req["set"]))
         return {"ok": True}
+    if "guide" in req:
+        guide(ctl, [float(v) for v in req["guide"]])
+        return {"ok": True, "joints": list(ctl.s.joints)}
     if "status" in req:
         return {"ok": True, "status": ctl.describe()}
     raise ValueError("request needs one of: fault, set, status")

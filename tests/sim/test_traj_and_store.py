@@ -89,3 +89,32 @@ def test_speed_from_env():
     assert speed_from_env({}) == 1.0
     with pytest.raises(ValueError):
         speed_from_env({"LITE6_SIM_SPEED": "-1"})
+
+
+def test_recording_while_hand_guiding_in_teach_mode(tmp_path):
+    from lite6cli.sim.admin import guide
+
+    w = Wire()
+    w.ctl.traj_dir = tmp_path
+    w.ready()
+    w("set_mode", mode=2)
+    w("set_state", state=0)
+    with pytest.raises(ValueError):
+        guide(w.ctl, [0, 0, -1.0, 0, 0, 0])  # beyond J3's limit
+    w("set_traj_record", on=1)
+    for k in range(50):
+        w.wait(0.02)
+        guide(w.ctl, [k * 0.01, 0, k * 0.005, 0, 0, 0])
+    w.wait(0.02)  # the last position is sampled at the next tick
+    w("set_traj_record", on=0)
+    w("save_traj", filename="taught.traj")
+    samples = json.loads((tmp_path / "taught.traj").read_text())["joints"]
+    assert samples[-1][0] == pytest.approx(0.49) and len(samples) >= 200  # one sample per tick
+    w("set_mode", mode=0)
+    w("set_state", state=0)
+    w("move_home", speed=math.pi, acc=10, mvtime=0)
+    w.settle()
+    w("load_traj", filename="taught.traj")
+    w("play_traj", times=1, speed_factor=1)
+    w.settle()
+    assert w.ctl.s.joints[0] == pytest.approx(0.49)
