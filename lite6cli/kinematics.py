@@ -841,7 +841,29 @@ def _per_joint(v: float | Sequence[float], n: int) -> list[float]:
     return out
 
 
-class JointMove:
+class _PathMove:
+    """A move along one path parameter s(t) in [0, 1], shaped by a single trapezoid with the
+    normalised limits v_s, a_s (shared by joint and straight-line moves)."""
+
+    profile: Trapezoid
+
+    def _set_profile(self, v_s: float, a_s: float) -> None:
+        # infinite limits: nothing moves (zero distance)
+        self.profile = Trapezoid(0.0, 1.0, 1.0) if math.isinf(v_s) else Trapezoid(1.0, v_s, a_s)
+
+    @property
+    def duration(self) -> float:
+        """Move time (s)."""
+        return self.profile.duration
+
+    def fraction(self, t: float) -> float:
+        """Path parameter s(t) in [0, 1]."""
+        if self.profile.distance == 0.0:
+            return 1.0 if t > 0.0 else 0.0
+        return self.profile.position(t)
+
+
+class JointMove(_PathMove):
     """Synchronised joint move (KINEMATICS.md §7 "Joint moves").
 
     Every joint follows ``q_i(t) = start_i + delta_i * s(t)`` with one shared
@@ -867,21 +889,7 @@ class JointMove:
             if d != 0.0:
                 v_s = min(v_s, v / abs(d))
                 a_s = min(a_s, a / abs(d))
-        if math.isinf(v_s):  # nothing moves
-            self.profile = Trapezoid(0.0, 1.0, 1.0)
-        else:
-            self.profile = Trapezoid(1.0, v_s, a_s)
-
-    @property
-    def duration(self) -> float:
-        """Time until every joint has arrived (s)."""
-        return self.profile.duration
-
-    def fraction(self, t: float) -> float:
-        """Shared path parameter s(t) in [0, 1]."""
-        if self.profile.distance == 0.0:
-            return 1.0 if t > 0.0 else 0.0
-        return self.profile.position(t)
+        self._set_profile(v_s, a_s)
 
     def at(self, t: float) -> np.ndarray:
         """Joint vector at time t (the goal itself once t >= duration)."""
@@ -943,7 +951,7 @@ class CartesianLine:
         return None if res is None else np.array(res[1])
 
 
-class LineMove:
+class LineMove(_PathMove):
     """Timed straight-line Cartesian move (KINEMATICS.md §7).
 
     One trapezoidal path parameter s(t): cruise at ``speed`` mm/s (capped at
@@ -964,21 +972,7 @@ class LineMove:
             v_s, a_s = v / L, float(acc) / L
         if th > 0.0:
             v_s, a_s = min(v_s, max_ang_speed / th), min(a_s, max_ang_acc / th)
-        if math.isinf(v_s):
-            self.profile = Trapezoid(0.0, 1.0, 1.0)
-        else:
-            self.profile = Trapezoid(1.0, v_s, a_s)
-
-    @property
-    def duration(self) -> float:
-        """Move time (s)."""
-        return self.profile.duration
-
-    def fraction(self, t: float) -> float:
-        """Path parameter s(t) in [0, 1]."""
-        if self.profile.distance == 0.0:
-            return 1.0 if t > 0.0 else 0.0
-        return self.profile.position(t)
+        self._set_profile(v_s, a_s)
 
     def pose_at_time(self, t: float) -> np.ndarray:
         """TCP pose at time t."""
