@@ -131,6 +131,11 @@ class Controller:
             self._tick()
         self.s.sim_time = self.tick_time
 
+    def set_speed(self, factor: float) -> None:
+        """Change the time factor from now on, without a jump in simulated time."""
+        self.advance()
+        self.clock = SimClock(factor, start=self.clock.now())
+
     def run_until_idle(self, limit: float = 3600.0) -> None:
         """Finish queued motion at once (the embedded target does this at exit).
 

@@ -94,7 +94,7 @@ def test_130_ctrl_c_during_a_move_stops_the_arm(lite6_env, served):
     base = [sys.executable, "-m", "lite6cli", "-r", served.target]
     run = lambda *a: subprocess.run([*base, *a], capture_output=True, text=True, env=lite6_env, timeout=60)  # noqa: E731
     assert run("enable").returncode == 0
-    served.call(lambda ctl: setattr(ctl.clock, "speed", 1.0))  # real time for this one
+    served.call(lambda ctl: ctl.set_speed(1.0))  # real time for this one
     proc = subprocess.Popen([*base, "move", "joint", "90", "0", "0", "0", "0", "0", "--speed", "20"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=lite6_env)
     deadline = time.monotonic() + 20

@@ -1,0 +1,604 @@
+"""The vendor SDK (xarm-python-sdk 1.18.4, ``XArmAPI``) drives our simulator over loopback TCP.
+
+The SDK must not be able to tell the simulator from a Lite 6: it connects,
+recognises the arm, moves it with ``wait=True`` (register-254 feedback frames),
+reads the report stream, streams servo targets, and drives tool and controller IO.
+
+One simulator (``ServerThread``, time factor ``SPEED``) serves the whole module on
+free ports P (control), P-502+30001..30003 (reports) and P-502+30010 (admin); the
+SDK's hard-coded ports are shifted as PROTOCOL.md section 14 shows and restored
+afterwards. Every SDK call runs under a watchdog (:func:`guarded`): a simulator
+that stops answering fails the test instead of blocking the suite for minutes.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import random
+import socket
+import statistics
+import struct
+import threading
+import time
+from collections.abc import Callable, Iterator
+from typing import Any
+
+import pytest
+
+from lite6cli import kinematics as kin
+from lite6cli.sim.controller import Controller
+from lite6cli.sim.server import ServerThread, SimServer, admin_port, report_ports
+
+SDK_VERSION = "1.18.4"  # the port patch below relies on this version's internals
+SPEED = 10.0  # simulated time factor for everything but servo streaming (which runs at 1)
+GUARD = 10.0  # s: longest any single SDK call may take before the test fails
+POS_TOL = 0.1  # mm
+ANG_TOL = 0.01  # deg
+REPORT_LAG = 0.3  # s: a report showing a finished motion may trail the SDK call's return by this
+
+HOME = [250.0, 0.0, 200.0, 180.0, 0.0, 0.0]  # a comfortable TCP pose (mm, deg)
+JOINTS_A = [10.0, 20.0, 30.0, 0.0, 10.0, 0.0]  # deg
+
+
+# -- watchdog ------------------------------------------------------------------------------
+
+def guarded(fn: Callable[..., Any], *args: Any, guard: float = GUARD, what: str = "", **kw: Any) -> Any:
+    """fn(*args, **kw) on a daemon thread; fail the test if it has not returned within `guard` s."""
+    box: dict[str, Any] = {}
+
+    def run() -> None:
+        try:
+            box["value"] = fn(*args, **kw)
+        except BaseException as exc:  # re-raised in the test's thread
+            box["error"] = exc
+
+    t = threading.Thread(target=run, name=f"sdk-call-{what or getattr(fn, '__name__', 'fn')}", daemon=True)
+    t.start()
+    t.join(guard)
+    if t.is_alive():
+        pytest.fail(f"SDK call {what or getattr(fn, '__name__', fn)!r} still blocked after {guard:g} s")
+    if "error" in box:
+        raise box["error"]
+    return box.get("value")
+
+
+class Guarded:
+    """An XArmAPI whose every method call runs under :func:`guarded`; attributes read through.
+
+    A call with the SDK's own ``timeout=T`` gets T + 5 s of watchdog.
+    """
+
+    def __init__(self, arm: Any):
+        self.sdk = arm
+
+    def __getattr__(self, name: str) -> Any:
+        value = getattr(self.sdk, name)
+        if not callable(value):
+            return value
+
+        def call(*args: Any, **kw: Any) -> Any:
+            sdk_timeout = kw.get("timeout")
+            guard = GUARD if sdk_timeout is None else float(sdk_timeout) + 5.0
+            return guarded(value, *args, guard=guard, what=name, **kw)
+
+        return call
+
+
+def wait_until(pred: Callable[[], Any], timeout: float, step: float = 0.005) -> bool:
+    deadline = time.monotonic() + timeout
+    while True:
+        if pred():
+            return True
+        if time.monotonic() >= deadline:
+            return False
+        time.sleep(step)
+
+
+# -- what the simulator saw -----------------------------------------------------------------
+
+class Trace:
+    """Requests reaching the controller and feedback frames it pushes, recorded on the server loop."""
+
+    def __init__(self, ctl: Controller):
+        self.requests: list[tuple[int, int, int, bytes]] = []  # register, tid, protocol, parameters
+        self.feedback: list[bytes] = []
+        inner = ctl.handle_frame
+
+        def handle(frame: bytes, session=None):
+            if session is not None and not getattr(session, "traced", False):
+                send = session.send
+
+                def traced_send(data: bytes) -> None:
+                    if len(data) > 6 and data[6] == 0xFF:
+                        self.feedback.append(bytes(data))
+                    if send is not None:
+                        send(data)
+
+                session.send, session.traced = traced_send, True
+            if len(frame) >= 7:
+                tid, protocol = struct.unpack(">HH", frame[:4])
+                self.requests.append((frame[6], tid, protocol, bytes(frame[7:])))
+            return inner(frame, session)
+
+        ctl.handle_frame = handle  # type: ignore[method-assign]
+
+    def mark(self) -> tuple[int, int]:
+        return len(self.requests), len(self.feedback)
+
+    def since(self, mark: tuple[int, int]) -> tuple[list[tuple[int, int, int, bytes]], list[bytes]]:
+        return self.requests[mark[0]:], self.feedback[mark[1]:]
+
+
+# -- the simulator and the SDK connected to it ------------------------------------------------
+
+def _ports(p: int) -> list[int]:
+    return [p, *report_ports(p).values(), admin_port(p)]
+
+
+def _free(port: int) -> bool:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        try:
+            s.bind(("127.0.0.1", port))
+        except OSError:
+            return False
+    return True
+
+
+def _start_server(ctl: Controller) -> tuple[ServerThread, int]:
+    rng = random.Random()
+    last: Exception | None = None
+    for _ in range(50):
+        p = rng.randrange(10000, 30000)
+        if not all(_free(q) for q in _ports(p)):
+            continue
+        try:
+            return ServerThread(SimServer(ctl, port=p)).start(), p
+        except OSError as exc:  # lost a race for one of the ports: try another P
+            last = exc
+    raise RuntimeError(f"no free port set for the simulator: {last}")
+
+
+@contextlib.contextmanager
+def sdk_ports_shifted(offset: int) -> Iterator[None]:
+    """PROTOCOL.md section 14: shift XCONF's port constants, undo the shift in the report factory."""
+    from xarm.core.config.x_config import XCONF
+    from xarm.x3 import report
+
+    names = ("TCP_CONTROL_PORT", "TCP_REPORT_RT_PORT", "TCP_REPORT_NORM_PORT",
+             "TCP_REPORT_RICH_PORT", "TCP_REPORT_REAL_PORT")
+    saved = {n: getattr(XCONF.SocketConf, n) for n in names}
+    cls = report.ReportDataStructure
+    saved_create = cls.__dict__["create"]
+    create = saved_create.__func__
+    try:
+        for n in names:
+            setattr(XCONF.SocketConf, n, saved[n] + offset)
+        cls.create = classmethod(lambda c, port, **kw: create(c, port - offset, **kw))
+        yield
+    finally:
+        for n, v in saved.items():
+            setattr(XCONF.SocketConf, n, v)
+        cls.create = saved_create
+
+
+class Sim:
+    def __init__(self, thread: ServerThread, port: int, trace: Trace):
+        self.thread, self.port, self.trace = thread, port, trace
+
+    def call(self, fn: Callable[[Controller], Any]) -> Any:
+        return self.thread.call(fn)
+
+    def admin(self, request: dict[str, Any]) -> dict[str, Any]:
+        """One JSON request on the admin port (sim/admin.py), as `lite6 sim fault` sends it."""
+        with socket.create_connection(("127.0.0.1", admin_port(self.port)), timeout=3) as s:
+            s.sendall(json.dumps(request).encode() + b"\n")
+            data = b""
+            while not data.endswith(b"\n"):
+                chunk = s.recv(65536)
+                if not chunk:
+                    break
+                data += chunk
+        reply = json.loads(data)
+        assert reply.get("ok"), reply
+        return reply
+
+    def set_speed(self, factor: float) -> None:
+        """Change the time factor without a jump in simulated time."""
+        self.call(lambda c: c.set_speed(factor))
+
+
+@pytest.fixture(scope="module")
+def sim() -> Iterator[Sim]:
+    ctl = Controller(speed=SPEED)
+    trace = Trace(ctl)
+    thread, port = _start_server(ctl)
+    try:
+        yield Sim(thread, port, trace)
+    finally:
+        thread.stop()
+
+
+@pytest.fixture(scope="module")
+def arm(sim: Sim) -> Iterator[Guarded]:
+    from xarm.version import __version__
+
+    if __version__ != SDK_VERSION:
+        pytest.fail(f"xarm-python-sdk {__version__} installed; these tests patch {SDK_VERSION}'s internals")
+    from xarm.wrapper import XArmAPI
+
+    with sdk_ports_shifted(sim.port - 502):
+        # a silent controller makes the constructor retry GET_VERSION for ~4 minutes: watchdog it
+        sdk = guarded(XArmAPI, "127.0.0.1", forbid_uds=True, guard=15.0, what="XArmAPI()")
+        try:
+            yield Guarded(sdk)
+        finally:
+            guarded(sdk.disconnect, guard=5.0, what="disconnect")
+
+
+# -- helpers ---------------------------------------------------------------------------------
+
+def angle_diff(a: float, b: float) -> float:
+    return (a - b + 180.0) % 360.0 - 180.0
+
+
+def pose_error(got, want) -> tuple[float, float]:
+    """(max position error mm, max orientation error deg) of two (x, y, z, roll, pitch, yaw) poses."""
+    pos = max(abs(g - w) for g, w in zip(got[:3], want[:3]))
+    ang = max(abs(angle_diff(g, w)) for g, w in zip(got[3:6], want[3:6]))
+    return pos, ang
+
+
+def joints_error(got, want) -> float:
+    return max(abs(g - w) for g, w in zip(got[:6], want[:6]))
+
+
+def at_pose(got, want) -> bool:
+    pos, ang = pose_error(got, want)
+    return pos <= POS_TOL and ang <= ANG_TOL
+
+
+def make_ready(arm: Guarded, mode: int = 0) -> None:
+    """Whatever a previous test left: clear errors, enable, mode, state 0, as the manual says."""
+    if arm.error_code or arm.warn_code:
+        assert arm.clean_error() == 0
+        assert arm.clean_warn() == 0
+    assert arm.motion_enable(True) == 0
+    assert arm.set_mode(mode) == 0
+    assert arm.set_state(0) == 0
+    assert wait_until(lambda: arm.mode == mode and arm.state in (0, 1, 2) and arm.error_code == 0, 2.0), \
+        (arm.mode, arm.state, arm.error_code)
+
+
+def feedback_fields(frame: bytes) -> dict[str, int]:
+    tid, _protocol, length = struct.unpack(">HHH", frame[:6])
+    return {"tid": tid, "length": length, "type": frame[8], "register": frame[9], "code": frame[12]}
+
+
+# -- connect -----------------------------------------------------------------------------------
+
+def test_connect_recognises_a_lite6(arm: Guarded, sim: Sim) -> None:
+    assert arm.connected
+    assert arm.axis == 6
+    assert arm.device_type == 9
+    assert arm.version.endswith("v2.5.5"), arm.version
+    assert arm.version_number == (2, 5, 5)
+    assert arm.version_number >= (2, 0, 102)  # so wait=True uses register-254 feedback frames
+    code, sn = arm.get_robot_sn()
+    assert (code, sn) == (0, "LI1006SIM00001")
+    # the first request is GET_VERSION with protocol 2 and tid 1; every later one carries protocol 3
+    register, tid, protocol, _ = sim.trace.requests[0]
+    assert (register, tid, protocol) == (1, 1, 2)
+    assert sim.trace.requests[1:] and all(r[2] == 3 for r in sim.trace.requests[1:])
+    # the rich report (30002) has been parsed (it sets arm type, axis and board ids) and agrees
+    assert wait_until(lambda: (arm.master_id, arm.slave_id) == (0xAA, 0x55), 1.0), (arm.master_id, arm.slave_id)
+    assert arm.axis == 6 and arm.device_type == 9
+    assert len(arm.angles) >= 6 and len(arm.position) == 6
+
+
+def test_enable_mode_state(arm: Guarded) -> None:
+    assert arm.get_state() == (0, 4)  # a fresh simulator is stopped, as after power-on
+    assert arm.motion_enable(True) == 0
+    assert wait_until(lambda: arm.motor_enable_states[:6] == [1] * 6, 1.0), arm.motor_enable_states
+    assert arm.set_mode(0) == 0
+    assert arm.get_state()[1] in (4, 5)  # a mode change leaves the arm stopped / reset
+    assert arm.set_state(0) == 0
+    code, state = arm.get_state()
+    assert code == 0 and state in (0, 2)
+    assert wait_until(lambda: arm.state in (0, 2) and arm.mode == 0, 1.0), (arm.state, arm.mode)
+    assert arm.error_code == 0 and arm.warn_code == 0
+    assert arm.get_err_warn_code() == (0, [0, 0])
+
+
+# -- motion with wait=True -----------------------------------------------------------------------
+
+def test_set_position_wait(arm: Guarded, sim: Sim) -> None:
+    make_ready(arm)
+    mark = sim.trace.mark()
+    assert arm.set_position(*HOME, speed=200, mvacc=2000, wait=True, timeout=10) == 0
+    # the motion is over when wait=True returns; the report stream shows it within a push
+    assert wait_until(lambda: at_pose(arm.position, HOME), REPORT_LAG), arm.position
+    assert arm.state == 2 and arm.mode == 0 and arm.error_code == 0
+    code, pose = arm.get_position()
+    assert code == 0 and at_pose(pose, HOME), pose
+    # it finished on the feedback frame: 254 (mask with "motion finished"), 21, 254 back to 0
+    requests, feedback = sim.trace.since(mark)
+    regs = [r[0] for r in requests]
+    move = next(r for r in requests if r[0] == 21)
+    i = regs.index(21)
+    assert regs[i - 1] == 254 and requests[i - 1][3][0] & 2 and regs[i + 1] == 254 and requests[i + 1][3] == b"\x00"
+    done = [feedback_fields(f) for f in feedback]
+    assert {"tid": move[1], "length": 15, "type": 2, "register": 21, "code": 0} in done, done
+
+
+def test_set_servo_angle_wait(arm: Guarded) -> None:
+    make_ready(arm)
+    assert arm.set_servo_angle(angle=JOINTS_A, speed=50, mvacc=500, wait=True, timeout=10) == 0
+    assert wait_until(lambda: joints_error(arm.angles, JOINTS_A) <= ANG_TOL, REPORT_LAG), arm.angles
+    assert arm.state == 2 and arm.mode == 0 and arm.error_code == 0
+    code, angles = arm.get_servo_angle()
+    assert code == 0 and joints_error(angles, JOINTS_A) <= ANG_TOL, angles
+    # and the TCP is where forward kinematics puts it
+    want = list(kin.fk([math.radians(a) for a in JOINTS_A]))
+    want = [*want[:3], *map(math.degrees, want[3:])]
+    assert at_pose(arm.position, want), (arm.position, want)
+
+
+def test_wait_true_takes_the_motion_time(arm: Guarded) -> None:
+    """wait=True returns when the move is done, not before: 100 mm at 100 mm/s is ~1 s simulated."""
+    make_ready(arm)
+    assert arm.set_position(*HOME, speed=200, wait=True, timeout=10) == 0
+    target = [HOME[0], HOME[1] + 100.0, *HOME[2:]]
+    t0 = time.monotonic()
+    assert arm.set_position(*target, speed=100, mvacc=5000, wait=True, timeout=10) == 0
+    elapsed = (time.monotonic() - t0) * SPEED  # simulated seconds
+    # the trapezoid lasts 100/100 + 100/5000 = 1.02 s; the SDK's call overhead (and this
+    # machine's occasional scheduling stall) is real time, multiplied here by SPEED
+    assert 1.02 - 0.01 <= elapsed <= 1.02 + 0.3 * SPEED, elapsed
+    assert at_pose(arm.get_position()[1], target)
+
+
+def test_report_shows_the_end_of_a_motion_at_once(arm: Guarded) -> None:
+    """wait=False, nobody polls: the report stream alone tells when the move ends (not 5 Hz later)."""
+    make_ready(arm)
+    assert arm.set_position(*HOME, speed=200, wait=True, timeout=10) == 0
+    duration = (50 / 100 + 100 / 5000) / SPEED  # real s: 50 mm at 100 mm/s, 5000 mm/s^2
+    late = []
+    for dy in (50.0, -50.0, 50.0, -50.0, 50.0):
+        target = [HOME[0], arm.position[1] + dy, *HOME[2:]]
+        assert arm.set_position(*target, speed=100, mvacc=5000, wait=False) == 0
+        sent = time.monotonic()
+        assert wait_until(lambda: arm.state == 1, 0.5)
+        assert wait_until(lambda: arm.state == 2, duration + 1.0)
+        late.append(time.monotonic() - sent - duration)
+        assert at_pose(arm.position, target), (arm.position, target)
+    # ~10 ms (one develop period) typically; pushed only at 5 Hz it would be 0-200 ms. The median
+    # of five keeps a scheduling stall of this machine (tens of ms, now and then) from failing it.
+    assert all(-0.005 <= x <= 0.5 for x in late) and statistics.median(late) <= 0.05, late
+
+
+# -- kinematics ----------------------------------------------------------------------------------
+
+FK_CASES = [
+    [0.0, 30.0, 60.0, 0.0, 30.0, 0.0],
+    [20.0, -10.0, 50.0, 30.0, 40.0, -60.0],
+    [-45.0, 45.0, 90.0, 10.0, -30.0, 90.0],
+    [120.0, 10.0, 20.0, -90.0, 70.0, 45.0],
+]
+
+
+@pytest.mark.parametrize("angles", FK_CASES, ids=lambda a: "_".join(f"{v:g}" for v in a))
+def test_forward_and_inverse_kinematics_agree(arm: Guarded, sim: Sim, angles: list[float]) -> None:
+    want = list(kin.fk([math.radians(a) for a in angles]))
+    want_deg = [*want[:3], *map(math.degrees, want[3:])]
+    code, pose = arm.get_forward_kinematics(angles)
+    assert code == 0
+    pos, ang = pose_error(pose, want_deg)
+    assert pos <= 1e-3 and ang <= 1e-3, (pose, want_deg)
+    # fw 2.5.5 < 2.7.103: the SDK sends no reference joints; the controller uses its current ones
+    reference = sim.call(lambda c: c.joints)
+    expect = kin.ik(want, reference=reference, limits=kin.JOINT_LIMITS)
+    assert expect is not None
+    code, got = arm.get_inverse_kinematics(want_deg)
+    assert code == 0
+    assert joints_error(got, [math.degrees(q) for q in expect]) <= 1e-3, (got, expect)
+    back = list(kin.fk([math.radians(a) for a in got[:6]]))
+    assert pose_error([*back[:3], *map(math.degrees, back[3:])], want_deg)[0] <= 1e-3
+
+
+# -- errors and recovery ---------------------------------------------------------------------------
+
+def test_unreachable_target_then_recovery(arm: Guarded) -> None:
+    make_ready(arm)
+    assert arm.set_position(*HOME, speed=200, wait=True, timeout=10) == 0
+    code = arm.set_position(900, 0, 200, 180, 0, 0, speed=200, wait=True, timeout=5)
+    assert code == 1  # APIState.HAS_ERROR: the reply carries the error bit
+    assert wait_until(lambda: arm.error_code == 21 and arm.state == 4, 1.0), (arm.error_code, arm.state)
+    assert arm.has_error
+    assert arm.get_err_warn_code() == (0, [21, 0])
+    assert arm.motor_enable_states[:6] == [0] * 6  # an error turns the motors off
+    # nothing moves until the error is cleared
+    assert arm.set_position(HOME[0], HOME[1] + 20, *HOME[2:], speed=200, wait=True, timeout=5) == 1
+    assert at_pose(arm.get_position()[1], HOME)
+    # the recovery sequence
+    assert arm.clean_error() == 0
+    assert arm.motion_enable(True) == 0
+    assert arm.set_state(0) == 0
+    assert wait_until(lambda: arm.error_code == 0 and arm.state in (0, 2), 1.0), (arm.error_code, arm.state)
+    target = [HOME[0], HOME[1] + 30.0, HOME[2] - 20.0, *HOME[3:]]
+    assert arm.set_position(*target, speed=200, wait=True, timeout=10) == 0
+    assert at_pose(arm.get_position()[1], target)
+    assert wait_until(lambda: at_pose(arm.position, target), REPORT_LAG)
+
+
+# -- tool IO, the Lite 6 gripper and the vacuum gripper ------------------------------------------------
+
+def test_tool_gpio(arm: Guarded, sim: Sim) -> None:
+    make_ready(arm)
+    sim.admin({"set": {"tool_inputs": 0b10, "tool_analog": [4095, 2048]}})
+    assert arm.get_tgpio_digital() == (0, [0, 1, 0, 0])
+    assert arm.get_tgpio_digital(1) == (0, 1)
+    code, analog = arm.get_tgpio_analog()
+    assert code == 0 and analog == pytest.approx([3.3, 2048 * 3.3 / 4095], abs=1e-6)
+    assert arm.get_tgpio_analog(1) == (0, pytest.approx(2048 * 3.3 / 4095, abs=1e-6))
+    for io, value, outputs in ((0, 1, [1, 0]), (1, 1, [1, 1]), (0, 0, [0, 1]), (1, 0, [0, 0])):
+        assert arm.set_tgpio_digital(io, value) == 0
+        code, levels = arm.get_tgpio_output_digital()
+        assert code == 0 and levels[:2] == outputs, (io, value, levels)
+    sim.admin({"set": {"tool_inputs": 0, "tool_analog": [0, 0]}})
+    assert arm.get_tgpio_digital() == (0, [0, 0, 0, 0])
+
+
+def test_lite6_gripper(arm: Guarded, sim: Sim) -> None:
+    make_ready(arm)
+    for action, outputs, state in ((arm.open_lite6_gripper, [1, 0], "open"),
+                                   (arm.close_lite6_gripper, [0, 1], "closed"),
+                                   (arm.stop_lite6_gripper, [0, 0], "stopped")):
+        assert action() == 0
+        assert arm.get_tgpio_output_digital()[1][:2] == outputs
+        assert sim.call(lambda c: c.s.io.gripper) == state
+
+
+def test_vacuum_gripper(arm: Guarded, sim: Sim) -> None:
+    make_ready(arm)
+    sim.admin({"set": {"object_present": 0}})
+    # nothing under the cup: the vacuum sensor never reports, the SDK times out (41)
+    assert arm.set_vacuum_gripper(True, wait=True, timeout=0.3) == 41
+    assert arm.get_vacuum_gripper() == (0, 0)
+    sim.admin({"set": {"object_present": 1}})
+    assert arm.get_vacuum_gripper() == (0, 1)
+    assert arm.set_vacuum_gripper(False, wait=True, timeout=2) == 0
+    assert arm.get_vacuum_gripper() == (0, -1)  # XArmAPI checks TO0/TO1 first: -1 = suction off
+    assert arm.get_tgpio_digital(0) == (0, 0)  # and the sensor no longer senses the object
+    assert arm.set_vacuum_gripper(True, wait=True, timeout=2) == 0
+    assert arm.get_vacuum_gripper() == (0, 1)
+    assert sim.call(lambda c: c.s.io.gripper) == "open"
+    assert arm.set_vacuum_gripper(False, wait=True, timeout=2) == 0
+    sim.admin({"set": {"object_present": 0}})
+
+
+# -- controller GPIO -------------------------------------------------------------------------------------
+
+def test_controller_gpio(arm: Guarded, sim: Sim) -> None:
+    make_ready(arm)
+    # digital inputs, as wired to the box (set through the admin port)
+    sim.admin({"set": {"controller_inputs": 0b1010_0101}})
+    assert arm.get_cgpio_digital() == (0, [1, 0, 1, 0, 0, 1, 0, 1])
+    assert arm.get_cgpio_digital(2) == (0, 1) and arm.get_cgpio_digital(3) == (0, 0)
+    # digital outputs: read back through register 139 and the rich report
+    assert arm.set_cgpio_digital(3, 1) == 0
+    assert arm.set_cgpio_digital(6, 1) == 0
+    assert arm.set_cgpio_digital(6, 0) == 0
+    code, states = arm.get_cgpio_state()
+    assert code == 0 and states[5] & 0xFF == 0b1000, states
+    assert wait_until(lambda: arm.cgpio_states[5] & 0xFF == 0b1000, 1.0), arm.cgpio_states
+    assert sim.call(lambda c: c.s.io.controller_outputs) == 0b1000
+    # analog outputs (volts -> raw 0-4095 for 0-10 V) and inputs
+    assert arm.set_cgpio_analog(0, 2.5) == 0
+    assert arm.set_cgpio_analog(1, 7.5) == 0
+    code, states = arm.get_cgpio_state()
+    assert code == 0 and states[8:10] == pytest.approx([2.5, 7.5], abs=10 / 4095), states
+    sim.admin({"set": {"analog_in": [4095, 1638]}})
+    code, analog = arm.get_cgpio_analog()
+    assert code == 0 and analog == pytest.approx([10.0, 1638 * 10 / 4095], abs=1e-6)
+    assert arm.get_cgpio_analog(0) == (0, pytest.approx(10.0, abs=1e-6))
+    assert wait_until(lambda: arm.cgpio_states[6:8] == pytest.approx([10.0, 4.0], abs=0.01), 1.0), \
+        arm.cgpio_states
+    assert arm.set_cgpio_digital(3, 0) == 0
+    sim.admin({"set": {"controller_inputs": 0, "analog_in": [0, 0]}})
+
+
+# -- servo streaming at the real rate ---------------------------------------------------------------------
+
+STREAM_HZ = 100
+STREAM_S = 5.0
+SERVO_BASE = [0.0, 20.0, 40.0, 0.0, 20.0, 0.0]  # deg
+SERVO_AMPL = [20.0, 10.0, 10.0, 20.0, 10.0, 20.0]  # deg; peak 50 deg/s = 0.5 deg per target, < 180 deg/s
+SERVO_PERIOD = 2.5  # s
+MATCH_TOL = 0.02  # deg
+
+
+def servo_target(t: float) -> list[float]:
+    s = math.sin(2 * math.pi * t / SERVO_PERIOD)
+    return [b + a * s for b, a in zip(SERVO_BASE, SERVO_AMPL)]
+
+
+def trailing(joints: list[float], t: float, sent: list[tuple[float, list[float]]], n_sent: int,
+             window: int = 30) -> float | None:
+    """For how long, at time `t`, the arm has been behind the stream (0: at the newest target).
+
+    Joint by joint: a joint is at a recent target or moving (monotonically, at most at the joint
+    speed limit) from one target towards the next, so its value lies between two consecutive
+    targets a and a+1; it has been trailing since target a+1 was sent. A pause in the stream
+    (a stalled sending thread) therefore does not count as lag, and targets sent in a burst
+    after a stall are allowed to be approached at the speed limit. None: off the stream.
+    """
+    worst = 0.0
+    for i, q in enumerate(joints[:6]):
+        if abs(q - sent[n_sent - 1][1][i]) <= MATCH_TOL:
+            continue
+        for a in range(n_sent - 2, max(-1, n_sent - 1 - window), -1):
+            lo, hi = sorted((sent[a][1][i], sent[a + 1][1][i]))
+            if lo - MATCH_TOL <= q <= hi + MATCH_TOL:
+                worst = max(worst, t - sent[a + 1][0])
+                break
+        else:
+            return None
+    return worst
+
+
+def test_servo_j_stream_followed_in_real_time(arm: Guarded, sim: Sim) -> None:
+    """Servo targets come at the wall-clock rate, so the simulator runs at factor 1 meanwhile:
+    at factor 10 it would follow any stream ten times too fast and hide a lagging follower."""
+    make_ready(arm)
+    assert arm.set_servo_angle(angle=SERVO_BASE, speed=100, wait=True, timeout=10) == 0
+    sim.set_speed(1.0)
+    try:
+        make_ready(arm, mode=1)
+        sent: list[tuple[float, list[float]]] = []  # send time, target (deg)
+        samples: list[tuple[float, int, list[float]]] = []  # time, targets sent so far, report joints
+        period = 1.0 / STREAM_HZ
+
+        def stream() -> None:
+            sdk = arm.sdk  # the whole stream runs under one watchdog below
+            t0 = time.perf_counter()
+            for k in range(int(STREAM_S * STREAM_HZ) + 1):
+                delay = t0 + k * period - time.perf_counter()  # absolute deadlines: 100 Hz on average
+                if delay > 0:
+                    time.sleep(delay)
+                samples.append((time.perf_counter(), len(sent), list(sdk.angles[:6])))
+                target = servo_target(k * period)
+                code = sdk.set_servo_angle_j(target, is_radian=False)
+                assert code == 0, (k, code)
+                sent.append((time.perf_counter(), target))
+
+        t_start = time.perf_counter()
+        guarded(stream, guard=STREAM_S + 10, what="servo stream")
+        wall = time.perf_counter() - t_start
+        assert wall < STREAM_S * 1.1, f"could not stream at {STREAM_HZ} Hz: {wall:.2f} s"
+
+        # the arm ends on the last target
+        last = sent[-1][1]
+        assert wait_until(lambda: joints_error(arm.angles, last) <= ANG_TOL, 0.2), (arm.angles, last)
+        code, angles = arm.get_servo_angle()
+        assert code == 0 and joints_error(angles, last) <= ANG_TOL, (angles, last)
+        assert arm.mode == 1 and arm.error_code == 0 and arm.state in (1, 2)
+
+        # on the way, every report sample shows the arm at (or just past) a target sent shortly before
+        lags = [trailing(joints, t, sent, n) for t, n, joints in samples[10:]]
+        off = sum(lag is None for lag in lags)
+        assert off <= len(lags) // 100, f"{off} of {len(lags)} report samples are off the stream"
+        got = sorted(lag for lag in lags if lag is not None)
+        median, p90 = statistics.median(got), got[int(0.9 * (len(got) - 1))]
+        # at the newest target when the next one is due, or one period behind (the 100 Hz report
+        # push and the stream are not in phase); the few percent of larger lags are scheduling
+        # stalls of the machine (a bare sleep loop here oversleeps by 20-100 ms about once in 100).
+        # A follower at a quarter of the real rate has ~20 % of samples over 50 ms.
+        assert median <= 1.5 * period and p90 <= 0.05 and got[-1] <= 0.5, (median, p90, got[-1])
+        # and it really travelled along the stream (a stuck arm matches no moving target anyway)
+        j1 = [sample[2][0] for sample in samples]
+        assert max(j1) - min(j1) >= 1.9 * SERVO_AMPL[0]
+    finally:
+        sim.set_speed(SPEED)
+        make_ready(arm, mode=0)
