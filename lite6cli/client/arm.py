@@ -47,6 +47,10 @@ class Arm:
         self.target: Any = None  # client.targets.Target, once connected
 
     # -- plumbing -------------------------------------------------------------------------
+    def reset_flags(self) -> None:
+        """Forget the last reply's error/warning bits: the next command judges them afresh."""
+        self._last_flags = 0
+
     def connect(self) -> Arm:
         if not self.dry_run:
             self.version = self.conn.handshake()

@@ -68,6 +68,19 @@ class Connection:
     def description(self) -> str:
         return self.transport.description
 
+    @property
+    def lock(self) -> threading.RLock:
+        """Held during each exchange; hold it to use the transport from another thread."""
+        return self._lock
+
+    @property
+    def closed(self) -> bool:
+        return self._closed
+
+    @property
+    def keepalive_running(self) -> bool:
+        return self._keepalive is not None and self._keepalive.is_alive()
+
     def next_tid(self) -> int:
         self._tid = self._tid % 0xFFFF + 1  # 1..65535, never 0 (the SDK's rule)
         return self._tid

@@ -1,0 +1,61 @@
+"""The environment one shell line runs in: a fresh `Environment` that borrows the session's arm.
+
+Each line gets its own Environment (so `--json` or `--radians` typed on one
+line last for that line only), but `arm()` hands out the connection the
+session holds, and `close()` at the end of the line leaves it open. A line
+that asks for something the held connection is not (`-r OTHER`, `--dry-run`)
+opens, and closes, its own.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from ..cli.env import Environment
+
+if TYPE_CHECKING:
+    from ..client.arm import Arm
+    from .session import ShellSession
+
+
+@dataclass
+class LineEnvironment(Environment):
+    shell: ShellSession | None = None
+    # (command path, parameters) of the command that asked for the arm: what the recorder writes down
+    invoked: tuple[str, dict[str, Any]] | None = None
+    _own: bool = False
+    _saved: tuple[Any, float] | None = None
+
+    def arm(self) -> Arm:
+        if self._arm is None:
+            self._note_invocation()
+            shell = self.shell
+            if shell is None or not shell.can_share(self):
+                self._own = True
+                return super().arm()
+            arm = shell.arm()
+            self._saved = (arm.conn.tracer, arm.conn.timeout)
+            if self.trace and arm.conn.tracer is None:
+                from ..cli.session import trace_printer
+
+                arm.conn.tracer = trace_printer(self)
+            arm.conn.timeout = self.timeout
+            arm.reset_flags()  # as for a one-off command: its own first request sets the baseline
+            self._arm = arm
+        return self._arm
+
+    def _note_invocation(self) -> None:
+        import click
+
+        ctx = click.get_current_context(silent=True)
+        if ctx is not None:
+            self.invoked = (ctx.command_path, dict(ctx.params))
+
+    def close(self) -> None:
+        if self._own:
+            super().close()
+            return
+        if self._arm is not None and self._saved is not None:
+            self._arm.conn.tracer, self._arm.conn.timeout = self._saved
+        self._arm = None

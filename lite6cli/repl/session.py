@@ -1,0 +1,305 @@
+"""The shell session: one connection for the whole session, and every line run through the Click tree.
+
+A line is the same command as on the command line without `lite6`; it runs
+through `lite6cli.cli.main.run`, so parsing, errors and exit codes are the
+one-off command's. Whatever happens in a line (bad quoting, an unknown
+command, a controller error, a bug) is printed and the session carries on.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import shlex
+import threading
+from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING, Any
+
+from ..cli.env import Environment
+from ..cli.output import print_error
+from ..errors import EXIT_INTERRUPTED, EXIT_OTHER, EXIT_USAGE, ConnectionFailed, Lite6Error
+from .lineenv import LineEnvironment
+from .paths import poses_path
+from .poses import PoseStore
+
+if TYPE_CHECKING:
+    from ..client.arm import Arm
+    from ..client.targets import Target
+    from .recorder import Recorder
+
+EXIT_WORDS = ("exit", "quit")
+# the line's environ must not override what the session decided (`:units`, `--timeout` on `shell`)
+_SESSION_VARS = ("LITE6_RADIANS", "LITE6_TIMEOUT", "LITE6_JSON")
+
+
+class ExitShell(Exception):
+    def __init__(self, code: int = 0):
+        super().__init__(code)
+        self.code = code
+
+
+class ShellSession:
+    def __init__(self, env: Environment, *, interactive: bool = False):
+        self.base = env
+        self.stdout, self.stderr = env.stdout, env.stderr
+        self.interactive = interactive
+        self.json = env.json
+        self.radians = env.radians
+        self.dry_run = env.dry_run
+        self.poses = PoseStore(poses_path(env.environ), env.warn)
+        self.recorder: Recorder | None = None
+        self.trajectories: set[str] = set()
+        self.notify: Callable[[str], None] = self.say  # the app replaces it while a prompt is shown
+        self.running: Callable[[], contextlib.AbstractContextManager[Any]] = contextlib.nullcontext
+        self._arm: Arm | None = None
+        self._lost: str | None = None
+        self._connect_lock = threading.RLock()
+        self._target: Target | None = None
+        self.stop_key_name = "F2"
+
+    # -- messages --------------------------------------------------------------------------
+    def say(self, message: str) -> None:
+        """Progress and notices: stderr, like every command's."""
+        self.stderr.write(message + "\n")
+        self.stderr.flush()
+
+    def error(self, message: str, hint: str | None = None, kind: str = "error") -> None:
+        print_error(self.line_env(), kind, message, hint)
+
+    # -- the connection ------------------------------------------------------------------------
+    @property
+    def target(self) -> Target:
+        if self._target is None:
+            from ..client.targets import resolve_target
+
+            self._target = resolve_target(self.base.robot, self.base.environ, self.base.config)
+        return self._target
+
+    def describe_target(self) -> str:
+        try:
+            return str(self.target) if not self.dry_run else "dry run"
+        except Lite6Error:
+            return str(self.base.robot)
+
+    def connect(self) -> Arm | None:
+        """Open the session's connection now (at start); a failure is printed, not fatal."""
+        try:
+            return self.arm()
+        except Lite6Error as exc:
+            self.error(str(exc), "the shell starts anyway; each command tries to connect again", exc.kind)
+            return None
+
+    def arm(self) -> Arm:
+        """The held connection; opened on first use and again (with a message) after it dropped."""
+        with self._connect_lock:
+            if self._arm is not None and self._lost is None:
+                return self._arm
+            reason = self._lost
+            if self._arm is not None:
+                old, self._arm = self._arm, None
+                with contextlib.suppress(Exception):
+                    old.conn.close()
+            if reason is not None:
+                self.notify(f"lite6: connection to {self.describe_target()} lost ({reason}); reconnecting...")
+            from ..cli.session import open_arm
+
+            arm = open_arm(self.base)
+            if not arm.dry_run:
+                arm.conn.start_keepalive()
+            self._arm, self._lost = arm, None
+            if reason is not None:
+                self.notify(f"lite6: reconnected to {self.describe_target()}")
+            return arm
+
+    def current_arm(self) -> Arm | None:
+        """The held arm if it is up; never connects."""
+        return self._arm if self._lost is None else None
+
+    def mark_lost(self, reason: str) -> None:
+        if self._arm is not None and self._lost is None:
+            self._lost = reason
+
+    @property
+    def lost(self) -> str | None:
+        return self._lost
+
+    def check_connection(self) -> None:
+        """After a connection error: is the link gone? Then reconnect now, saying so."""
+        arm = self._arm
+        if arm is None or arm.dry_run:
+            return
+        if self._lost is None:
+            try:
+                arm.conn.request("get_state", timeout=min(1.0, arm.conn.timeout))
+                return
+            except ConnectionFailed as exc:
+                self.mark_lost(str(exc))
+        try:
+            self.arm()
+        except Lite6Error as exc:
+            self.notify(f"lite6: cannot reconnect yet: {exc}; the next command tries again")
+
+    def can_share(self, env: Environment) -> bool:
+        """May this line use the held connection? Not for another target or a dry run of its own."""
+        if bool(env.dry_run) != bool(self.dry_run):
+            return False
+        if env.robot is None or env.robot == self.base.robot:
+            return True
+        from ..client.targets import resolve_target
+
+        return resolve_target(env.robot, env.environ, env.config) == self.target
+
+    def emergency_stop(self, why: str = "stop key") -> bool:
+        """SET_STATE 4 now and confirm it (any thread: requests are serialised by the connection)."""
+        arm = self.current_arm()
+        if arm is None:
+            self.notify(f"lite6: {why}: not connected, nothing to stop")
+            return False
+        try:
+            stopped = arm.stop()
+        except Lite6Error as exc:
+            self.notify(f"lite6: {why}: the stop was not confirmed: {exc}. CHECK THE ARM!")
+            return False
+        self.notify(f"lite6: {why}: the arm is stopped (state 4)" if stopped
+                    else f"lite6: {why}: the arm did not confirm the stop. CHECK THE ARM!")
+        return stopped
+
+    def close(self) -> None:
+        if self.recorder is not None:
+            from .recorder import finish_recording
+
+            try:
+                finish_recording(self, reason="the shell ended")
+            except Lite6Error as exc:
+                self.error(str(exc), "the recording is lost", exc.kind)
+        with self._connect_lock:
+            arm, self._arm = self._arm, None
+        if arm is not None:
+            try:
+                arm.conn.close()
+            except Lite6Error as exc:  # e.g. the simulator's state file could not be written
+                self.error(str(exc), exc.hint, exc.kind)
+            except OSError as exc:
+                self.error(f"closing the connection: {exc}")
+
+    # -- lines -----------------------------------------------------------------------------------
+    def line_env(self) -> LineEnvironment:
+        base = self.base
+        environ = {k: v for k, v in base.environ.items() if k not in _SESSION_VARS}
+        config = {**base.config, "radians": self.radians, "json": self.json, "timeout": base.timeout}
+        return LineEnvironment(stdout=self.stdout, stderr=self.stderr, environ=environ, json=self.json,
+                               stdout_isatty=base.stdout_isatty and self.interactive,
+                               stderr_isatty=base.stderr_isatty and self.interactive,
+                               radians=self.radians, timeout=base.timeout, _config=config, shell=self)
+
+    def execute(self, line: str) -> int:
+        """Run one line (a tree command or a :meta-command); the exit code it would have had."""
+        text = line.strip()
+        if not text or text.startswith("#"):
+            return 0
+        if text.startswith(":"):
+            from .meta import run_meta
+
+            return run_meta(self, text)
+        try:
+            args = shlex.split(text, comments=True)
+        except ValueError as exc:
+            self.error(f"bad quoting: {exc}", "close the quote, or escape it with a backslash", "usage")
+            return EXIT_USAGE
+        if args and args[0] == "lite6":  # pasted from a terminal
+            args = args[1:]
+        if not args:
+            return 0
+        if args[0] in EXIT_WORDS:
+            raise ExitShell(_exit_code(args))
+        if args[0] in ("help", "?"):
+            if len(args) == 1:
+                from .meta import run_meta
+
+                return run_meta(self, ":help")
+            args = [*args[1:], "--help"]
+        if args[0] == "shell":
+            self.error("this is the shell already", "type a command, or :help", "usage")
+            return EXIT_USAGE
+        return self.run_tree(args)
+
+    def run_tree(self, args: list[str], *,
+                 record: bool | Callable[[LineEnvironment], None] = True) -> int:
+        """Dispatch through the Click tree with the one-off command's error handling."""
+        from ..cli.main import run
+
+        env = self.line_env()
+        if self._lost is not None:
+            with contextlib.suppress(Lite6Error):
+                self.arm()  # reconnect first, with its message; if that fails the command says why
+        with self.running():
+            try:
+                code = run(list(args), env)
+            except Exception as exc:  # a bug in a command must not end the session
+                print_error(env, "internal", f"internal error: {type(exc).__name__}: {exc}",
+                            "this is a bug in lite6; the shell carries on")
+                code = EXIT_OTHER
+            except SystemExit as exc:
+                code = exc.code if isinstance(exc.code, int) else EXIT_OTHER
+        if code == 0:
+            self._remember(env)
+            if callable(record):
+                record(env)
+            elif record and self.recorder is not None:
+                self.recorder.note(self, env)
+        elif code == 3:
+            self.check_connection()
+        elif code == EXIT_INTERRUPTED:
+            self._stop_if_moving()
+        return code
+
+    def _remember(self, env: LineEnvironment) -> None:
+        if env.invoked and env.invoked[0] in ("lite6 traj save", "lite6 traj load"):
+            self.trajectories.add(str(env.invoked[1].get("name")))
+
+    def _stop_if_moving(self) -> None:
+        """Ctrl-C outside a motion wait (which stops by itself): stop anything still moving."""
+        arm = self.current_arm()
+        if arm is None or arm.dry_run:
+            return
+        try:
+            state = arm.state()
+            moving = state == 1 or (state in (0, 2) and arm.request("get_cmdnum").params["cmdnum"] > 0)
+        except Lite6Error:
+            return
+        if moving:
+            self.emergency_stop("interrupted")
+
+    def where(self) -> tuple[list[float], list[float]]:
+        """Current joints (deg) and pose (mm, deg) of the held arm."""
+        import math
+
+        arm = self.arm()
+        joints = [math.degrees(v) for v in arm.joints()]
+        p = arm.pose()
+        return joints, [*p[:3], *(math.degrees(v) for v in p[3:])]
+
+    def trajectory_names(self) -> list[str]:
+        names = set(self.trajectories)
+        arm = self.current_arm()
+        sim = getattr(getattr(arm.conn.transport, "sim", None), "controller", None) if arm else None
+        if sim is not None:  # the embedded simulator keeps them in its state and its traj directory
+            names.update(getattr(sim.s, "trajectories", {}) or {})
+            folder = getattr(sim, "traj_dir", None)
+            if folder is not None and folder.is_dir():
+                names.update(p.name for p in folder.iterdir() if p.is_file())
+        return sorted(names)
+
+    @contextlib.contextmanager
+    def recording_paused(self) -> Iterator[None]:
+        rec, self.recorder = self.recorder, None
+        try:
+            yield
+        finally:
+            if self.recorder is None:
+                self.recorder = rec
+
+
+def _exit_code(args: list[str]) -> int:
+    if len(args) > 1 and args[1].lstrip("-").isdigit():
+        return int(args[1]) & 0xFF
+    return 0
