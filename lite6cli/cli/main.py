@@ -35,11 +35,14 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "pause-for": ("pause_for", "Queue a pause of SECONDS in the motion buffer."),
     "proto": ("proto", "Every protocol register as a subcommand, with typed fields."),
     "raw": ("raw", "Send any register by number or name with raw parameter bytes."),
+    "recipe": ("recipe", "Recipe tools: check a recipe without moving the arm."),
     "recover": ("recover", "Clear errors and warnings, enable, set ready: the documented recovery."),
     "registers": ("registers", "List the protocol's registers, or show one in detail."),
     "report": ("report", "Read decoded reports from a report stream."),
+    "run": ("run", "Run a YAML recipe (a motion sequence) on the arm."),
     "servo": ("servo", "Servo (streaming) mode: joint or line targets, or a CSV stream."),
     "set": ("set", "Change a setting: tcp-offset, tcp-load, sensitivities, limits, frames..."),
+    "shell": ("shell", "Interactive shell: the same commands, with completion, history and a live status bar."),
     "sim": ("sim", "The controller simulator: serve it on TCP, reset it, inspect it, inject faults."),
     "state": ("state", "Show or set the motion state (ready, pause, stop)."),
     "status": ("status", "State, mode, error and warning, joints, pose, command count."),
@@ -135,6 +138,8 @@ def run(argv: list[str] | None, env: Environment) -> int:
     try:
         code = cli.main(args=argv, prog_name="lite6", standalone_mode=False, obj=env)
     except click.exceptions.NoArgsIsHelpError as exc:
+        if env.stdout_isatty and sys.stdin is not None and sys.stdin.isatty():
+            return run(["shell"], env)  # bare `lite6` on a terminal: the shell
         env.stdout.write(exc.ctx.get_help() + "\n")  # bare `lite6`: show the tree
         code = 0
     except click.ClickException as exc:

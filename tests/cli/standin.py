@@ -39,7 +39,10 @@ class StandIn:
         return [f for f in self.frames if f[6] == register]
 
     def _serve(self) -> None:
-        self.sock.settimeout(0.2)
+        try:
+            self.sock.settimeout(0.2)
+        except OSError:  # closed before the thread started
+            return
         while not self._stop:
             try:
                 conn, _ = self.sock.accept()

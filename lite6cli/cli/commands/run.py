@@ -1,0 +1,107 @@
+"""`lite6 run FILE`: a YAML recipe, validated completely first, run step by step, stopped safely."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from ...errors import BadInput
+from .. import args as A
+from ..env import Environment
+from ..options import json_option
+from ..output import emit
+
+ANSWERS = {"": "run", "y": "run", "yes": "run", "n": "skip", "s": "skip", "skip": "skip", "q": "quit",
+           "quit": "quit"}
+
+
+def _confirm(env: Environment, total: int):
+    stdin = click.get_text_stream("stdin")
+
+    def ask(index: int, op) -> str:
+        while True:
+            env.stderr.write(f"step {index + 1} of {total}: {op.label} ({op.where}) - run it? "
+                             "[Y]es / [s]kip / [q]uit ")
+            env.stderr.flush()
+            line = stdin.readline()
+            if not stdin.isatty():
+                env.stderr.write("\n")  # the answer was not echoed
+            if not line:
+                return "quit"
+            answer = ANSWERS.get(line.strip().lower())
+            if answer is not None:
+                return answer
+
+    return ask
+
+
+@click.command(epilog="\b\nExamples:\n  lite6 run recipes/pick_and_place.yaml\n"
+               "  lite6 run recipes/palletize.yaml --speed-scale 0.5 --step\n"
+               "  lite6 --dry-run run recipes/draw_square_circle.yaml   # show the frames only\n"
+               "  lite6 run recipes/main_cell.yaml --resume             # after a stop\n"
+               "  lite6 --json run recipes/tool_io_check.yaml           # one JSON event per step")
+@click.argument("file", type=click.Path(dir_okay=False), metavar="FILE")
+@click.option("--step", "step_mode", is_flag=True, help="Confirm each step before it runs (no blending).")
+@click.option("--start-at", type=click.IntRange(min=1), metavar="N", help="Begin at step N (setup still applies).")
+@click.option("--speed-scale", type=click.FloatRange(0, 1, min_open=True), default=1.0, show_default=True,
+              metavar="F", help="Scale every speed by F (0 < F <= 1).")
+@click.option("--checkpoint", "checkpoint_file", type=click.Path(dir_okay=False), metavar="FILE",
+              help="Where a stopped run writes its checkpoint (default: $XDG_STATE_HOME/lite6/recipes/).")
+@click.option("--resume", is_flag=True, help="Continue from the step a stopped run did not finish.")
+@json_option
+@click.pass_obj
+def command(env: Environment, file: str, step_mode: bool, start_at: int | None, speed_scale: float,
+            checkpoint_file: str | None, resume: bool) -> None:
+    """Run a YAML recipe on the arm (see recipes/ for examples).
+
+    The whole recipe, with every file it calls, is validated before the first
+    frame is sent. On a controller error, a lost connection or Ctrl-C the arm
+    is stopped first; then the step is reported and a checkpoint is written,
+    so that --resume continues from the step that did not finish.
+    """
+    from ...recipe import checkpoint as cp
+    from ...recipe.estimate import estimate
+    from ...recipe.progress import HumanProgress, JsonProgress
+    from ...recipe.runner import Options, Runner
+    from ...recipe.validate import display_path, load_plan
+
+    plan = load_plan(file)
+    total = len(plan.steps)
+    if resume and start_at:
+        raise BadInput("--resume and --start-at both choose the first step: use one")
+    if start_at and start_at > total:
+        raise BadInput(f"--start-at {start_at}: the recipe has {total} step{'s' if total != 1 else ''}")
+    where = Path(checkpoint_file) if checkpoint_file else cp.default_path(plan.path, env.environ)
+    start = cp.resume_from(where, plan) if resume else (start_at or 1) - 1
+    if env.robot is None and plan.robot:
+        env.robot = plan.robot  # the command line (and LITE6_ROBOT) win over the recipe
+    arm = env.arm()
+    estimates = estimate(plan.steps, [0.0] * 6 if arm.dry_run else arm.joints(), plan.setup, speed_scale)
+    display = display_path(plan.path)
+    events = (JsonProgress if env.json else HumanProgress)(env, plan, display)
+    again = f"lite6 run {file} --resume" + (f" --checkpoint {checkpoint_file}" if checkpoint_file else "")
+
+    def on_stop(index: int, op, reason: str) -> str:
+        cp.write(where, cp.record(plan, index, op.where, reason))
+        return f"`{again}` continues from step {index + 1} (checkpoint {where})"
+
+    def reconnect():
+        old, env._arm = env._arm, None
+        if old is not None:
+            old.conn.close()
+        return env.arm()
+
+    options = Options(start=start, scale=speed_scale, estimates=estimates,
+                      confirm=_confirm(env, total) if step_mode else None)
+    runner = Runner(arm, plan, events, options, reconnect=reconnect, on_stop=on_stop)
+    elapsed = runner.run()
+    if not arm.dry_run:
+        cp.clear(where)
+    data = {"event": "end", "recipe": plan.name, "file": display, "steps": total, "start_at": start + 1,
+            "steps_run": runner.steps_run, "elapsed": round(elapsed, 3), "ok": True}
+    if not arm.dry_run:
+        data["joints"] = [round(v, 4) for v in A.joints_from_wire(env, runner.arm.joints())]
+        data["pose"] = [round(v, 4) for v in A.pose_from_wire(env, runner.arm.pose())]
+    emit(env, data, lambda e, d: e.stdout.write(
+        f"{plan.name}: {d['steps_run']} of {total} steps done in {elapsed:.1f} s\n"))

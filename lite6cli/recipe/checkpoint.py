@@ -1,0 +1,70 @@
+"""Where a stopped run can continue: the next step to run and the recipe's digest.
+
+By default one file per recipe under $XDG_STATE_HOME/lite6/recipes/; a
+completed run removes it. `--resume` refuses a checkpoint written for a
+different recipe or for a version of this one with different contents.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import time
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from ..errors import BadInput
+from .model import Plan
+
+FORMAT = 1
+
+
+def default_path(recipe: Path, environ: Mapping[str, str]) -> Path:
+    base = environ.get("XDG_STATE_HOME") or os.path.join(os.path.expanduser("~"), ".local", "state")
+    tag = hashlib.sha256(str(recipe.resolve()).encode()).hexdigest()[:10]
+    return Path(base) / "lite6" / "recipes" / f"{recipe.stem}-{tag}.json"
+
+
+def record(plan: Plan, next_step: int, where: str, reason: str) -> dict[str, Any]:
+    return {"format": FORMAT, "recipe": str(plan.path), "digest": plan.digest, "next_step": next_step + 1,
+            "steps": len(plan.steps), "stopped_at": where, "reason": reason,
+            "written": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
+
+
+def write(path: Path, data: dict[str, Any]) -> None:
+    """Atomically: a sibling temporary file renamed over the old one."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(json.dumps(data, indent=1) + "\n")
+    os.replace(tmp, path)
+
+
+def resume_from(path: Path, plan: Plan) -> int:
+    """The 0-based step to resume from, or BadInput saying why this checkpoint cannot be used."""
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise BadInput(f"no checkpoint to resume from ({path})",
+                       hint="a checkpoint is written when a run stops early; --start-at N picks a step") from None
+    except (OSError, ValueError) as exc:
+        raise BadInput(f"cannot read the checkpoint {path}: {exc}") from None
+    if not isinstance(data, dict) or data.get("format") != FORMAT or not isinstance(data.get("next_step"), int):
+        raise BadInput(f"{path} is not a lite6 recipe checkpoint")
+    if data.get("recipe") != str(plan.path):
+        raise BadInput(f"the checkpoint {path} is for another recipe ({data.get('recipe')})")
+    if data.get("digest") != plan.digest or data.get("steps") != len(plan.steps):
+        raise BadInput("the recipe changed since the checkpoint was written: refusing to resume",
+                       hint="run it from the start, or choose a step with --start-at N")
+    step = data["next_step"]
+    if not 1 <= step <= len(plan.steps):
+        raise BadInput(f"the checkpoint names step {step}, but the recipe has {len(plan.steps)}")
+    return step - 1
+
+
+def clear(path: Path) -> None:
+    try:
+        path.unlink()
+    except FileNotFoundError:
+        pass

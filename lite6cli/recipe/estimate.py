@@ -1,0 +1,119 @@
+"""How long each step should take, from the trapezoid profiles the controller plans with.
+
+A quick forward model (KINEMATICS.md 7): it follows the predicted joints
+through the plan, times joint moves with `JointMove`, lines with `LineMove`
+and arcs with a `Trapezoid` along the arc. It is what `lite6 run` shows as
+the remaining time; `lite6 recipe check` times steps on a simulator instead.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from .. import kinematics as kin
+from .model import Op
+
+JOINT_ACC_CAP = 20.0  # rad/s^2, the controller's default joint_maxacc
+
+
+def _circumradius(p0: Sequence[float], p1: Sequence[float], p2: Sequence[float]) -> float | None:
+    a, b = np.subtract(p1, p0), np.subtract(p2, p0)
+    cross = float(np.linalg.norm(np.cross(a, b)))
+    if cross < 1e-9:
+        return None
+    return float(np.linalg.norm(a) * np.linalg.norm(b) * np.linalg.norm(a - b) / (2 * cross))
+
+
+class Predictor:
+    """The arm as the plan leaves it: joints and TCP offset."""
+
+    def __init__(self, joints: Sequence[float], tcp_offset: Sequence[float] = (0.0,) * 6):
+        self.q = list(joints)
+        self.offset = list(tcp_offset)
+
+    def pose(self) -> list[float]:
+        return list(kin.fk(self.q, self.offset))
+
+    def target_pose(self, t: dict[str, Any]) -> list[float]:
+        pose = list(t["pose"]) if "pose" in t else list(kin.fk(t["joints"], self.offset))
+        if "offset" in t:
+            pose = [p + o for p, o in zip(pose, t["offset"])]
+        return pose
+
+    def ik(self, pose: Sequence[float]) -> list[float] | None:
+        q = kin.ik(pose, reference=self.q, tcp_offset=self.offset)
+        return None if q is None else list(q)
+
+    def joint_move(self, goal: Sequence[float] | None, speed: float, acc: float) -> float:
+        if goal is None:
+            return 0.0
+        d = kin.JointMove(self.q, goal, min(speed, kin.MAX_JOINT_SPEED), min(acc, JOINT_ACC_CAP)).duration
+        self.q = list(goal)
+        return d
+
+    def line(self, goal: Sequence[float], speed: float, acc: float) -> float:
+        d = kin.LineMove(self.pose(), goal, speed, acc).duration
+        self.q = self.ik(goal) or self.q
+        return d
+
+    def arc(self, p1: Sequence[float], p2: Sequence[float], percent: float | None, speed: float,
+            acc: float) -> float:
+        start = self.pose()
+        radius = _circumradius(start[:3], p1[:3], p2[:3])
+        if radius is None:
+            return 0.0
+        if percent is None:
+            percent = kin.arc_percent(start[:3], p1[:3], p2[:3]) or 0.0
+        if abs(percent / 100.0 - round(percent / 100.0)) > 1e-6:  # ends away from the start
+            self.q = self.ik(p2) or self.q
+        length = percent / 100.0 * 2 * math.pi * radius
+        return kin.Trapezoid(length, min(speed, kin.MAX_TCP_SPEED), acc).duration
+
+    def step(self, op: Op, scale: float) -> float:
+        a, action = op.args, op.action
+        speed = a.get("speed", 0.0) * scale
+        if action == "move_home":
+            return self.joint_move([0.0] * 6, speed, a["acc"])
+        if action == "move_joint":
+            if a.get("relative"):
+                return self.joint_move([q + d for q, d in zip(self.q, a["delta"])], speed, a["acc"])
+            goal = a["joints"] if "joints" in a and "offset" not in a else self.ik(self.target_pose(a))
+            return self.joint_move(goal, speed, a["acc"])
+        if action == "move_line":
+            start = self.pose()
+            if a.get("relative"):
+                goal = [p + d for p, d in zip(start, a["delta"])]
+            elif a.get("tool"):
+                goal = list(kin.matrix_to_pose(kin.pose_to_matrix(start) @ kin.pose_to_matrix(a["delta"])))
+            else:
+                goal = self.target_pose(a)
+            return self.line(goal, speed, a["acc"])
+        if action in ("move_arc", "move_circle"):
+            first, second = (a["via"], a["to"]) if action == "move_arc" else (a["pose1"], a["pose2"])
+            return self.arc(self.target_pose(first), self.target_pose(second), a.get("percent"), speed, a["acc"])
+        if action == "wait":
+            return a["seconds"]
+        if action == "set":
+            for _name, register, params, _ in a["settings"]:
+                if register == "set_tcp_offset":
+                    self.offset = list(params["offset"])
+        return 0.0
+
+
+def estimate(steps: Sequence[Op], joints: Sequence[float], setup: Sequence[Op] = (),
+             scale: float = 1.0) -> list[float]:
+    """Seconds for each step, starting from `joints` (radians) after the setup."""
+    model = Predictor(joints)
+    for op in setup:
+        model.step(op, scale)
+    out = []
+    for op in steps:
+        try:
+            out.append(model.step(op, scale))
+        except (ValueError, ArithmeticError):
+            out.append(0.0)
+    return out

@@ -1,0 +1,204 @@
+"""`{...}` arithmetic in recipes: numbers, names, + - * / // % **, parentheses. Never eval.
+
+A tiny tokenizer and recursive-descent parser build a tree of tuples that
+`evaluate` walks over a mapping of names to numbers. Anything else (calls,
+attribute access, indexing, strings, comparisons) is a syntax error with
+the offset of the offending character, so validation can point at it.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass
+from functools import lru_cache
+
+Number = int | float
+
+_TOKEN = re.compile(r"""
+    (?P<space>\s+)
+  | (?P<number>(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?)
+  | (?P<name>[A-Za-z_][A-Za-z0-9_]*)
+  | (?P<op>\*\*|//|[-+*/%()])
+""", re.X)
+
+MAX_EXPONENT = 1000
+MAX_MAGNITUDE = 1e15
+
+
+class ExprError(ValueError):
+    """A bad expression; `offset` is where in the expression text the problem is."""
+
+    def __init__(self, message: str, offset: int = 0):
+        super().__init__(message)
+        self.offset = offset
+
+
+@dataclass(frozen=True, slots=True)
+class Expr:
+    source: str
+    tree: tuple
+    names: tuple[tuple[str, int], ...]  # every name used, with its offset
+
+    def evaluate(self, scope: Mapping[str, Number]) -> Number:
+        return _eval(self.tree, scope)
+
+
+def _bad_character(ch: str) -> str:
+    if ch == ".":
+        return "attribute access ('.') is not allowed"
+    if ch in "[]":
+        return "indexing is not allowed"
+    if ch in "'\"":
+        return "text is not allowed in an expression"
+    return f"unexpected character {ch!r}"
+
+
+def _tokens(text: str) -> list[tuple[str, str, int]]:
+    """The tokens; a character that starts none becomes an error token, raised when parsing reaches it."""
+    out, pos = [], 0
+    while pos < len(text):
+        m = _TOKEN.match(text, pos)
+        if m is None:
+            out.append(("error", _bad_character(text[pos]), pos))
+            return out
+        kind = m.lastgroup or ""
+        if kind != "space":
+            out.append((kind, m.group(), pos))
+        pos = m.end()
+    out.append(("end", "", len(text)))
+    return out
+
+
+class _Parser:
+    def __init__(self, text: str):
+        self.toks = _tokens(text)
+        self.i = 0
+        self.names: list[tuple[str, int]] = []
+
+    def peek(self) -> tuple[str, str, int]:
+        tok = self.toks[self.i]
+        if tok[0] == "error":
+            raise ExprError(tok[1], tok[2])
+        return tok
+
+    def take(self) -> tuple[str, str, int]:
+        tok = self.peek()
+        self.i += 1
+        return tok
+
+    def parse(self) -> tuple:
+        if self.peek()[0] == "end":
+            raise ExprError("empty expression", 0)
+        tree = self.sum()
+        kind, text, pos = self.peek()
+        if kind != "end":
+            raise ExprError(f"unexpected {text!r}", pos)
+        return tree
+
+    def sum(self) -> tuple:
+        left = self.product()
+        while self.peek()[1] in ("+", "-") and self.peek()[0] == "op":
+            _, op, pos = self.take()
+            left = (op, left, self.product(), pos)
+        return left
+
+    def product(self) -> tuple:
+        left = self.unary()
+        while self.peek()[0] == "op" and self.peek()[1] in ("*", "/", "//", "%"):
+            _, op, pos = self.take()
+            left = (op, left, self.unary(), pos)
+        return left
+
+    def unary(self) -> tuple:
+        kind, text, pos = self.peek()
+        if kind == "op" and text in ("+", "-"):
+            self.take()
+            return ("neg" if text == "-" else "pos", self.unary(), pos)
+        return self.power()
+
+    def power(self) -> tuple:
+        base = self.atom()
+        kind, text, pos = self.peek()
+        if kind == "op" and text == "**":
+            self.take()
+            return ("**", base, self.unary(), pos)
+        return base
+
+    def atom(self) -> tuple:
+        kind, text, pos = self.take()
+        if kind == "number":
+            value = float(text) if any(c in text for c in ".eE") else int(text)
+            return ("num", value)
+        if kind == "name":
+            if self.peek()[1] == "(":
+                raise ExprError(f"calls are not allowed ({text}(...))", pos)
+            self.names.append((text, pos))
+            return ("name", text, pos)
+        if kind == "op" and text == "(":
+            inner = self.sum()
+            k, t, p = self.take()
+            if t != ")":
+                raise ExprError("missing ')'" if k == "end" else f"expected ')', found {t!r}", p)
+            return inner
+        if kind == "end":
+            raise ExprError("the expression ends too early", pos)
+        raise ExprError(f"unexpected {text!r}", pos)
+
+
+@lru_cache(maxsize=4096)
+def compile_expr(text: str) -> Expr:
+    """Parse once (cached); ExprError on anything but arithmetic over names and numbers."""
+    p = _Parser(text)
+    tree = p.parse()
+    return Expr(text, tree, tuple(p.names))
+
+
+def _check(value: Number, pos: int) -> Number:
+    if isinstance(value, float) and not math.isfinite(value) or abs(value) > MAX_MAGNITUDE:
+        raise ExprError("the result is too large", pos)
+    return value
+
+
+def _eval(node: tuple, scope: Mapping[str, Number]) -> Number:
+    op = node[0]
+    if op == "num":
+        return node[1]
+    if op == "name":
+        try:
+            return scope[node[1]]
+        except KeyError:
+            raise ExprError(f"unknown name '{node[1]}'", node[2]) from None
+    if op == "neg":
+        return -_eval(node[1], scope)
+    if op == "pos":
+        return +_eval(node[1], scope)
+    a, b, pos = _eval(node[1], scope), _eval(node[2], scope), node[3]
+    if op == "+":
+        return _check(a + b, pos)
+    if op == "-":
+        return _check(a - b, pos)
+    if op == "*":
+        return _check(a * b, pos)
+    if op in ("/", "//", "%"):
+        if b == 0:
+            raise ExprError("division by zero", pos)
+        result = a / b if op == "/" else (a // b if op == "//" else a % b)
+        return _check(result, pos)
+    # "**"
+    if abs(b) > MAX_EXPONENT:
+        raise ExprError(f"the exponent {b:g} is too large", pos)
+    if a == 0 and b < 0:
+        raise ExprError("zero to a negative power", pos)
+    try:
+        result = a ** b
+    except OverflowError:
+        raise ExprError("the result is too large", pos) from None
+    if isinstance(result, complex):
+        raise ExprError("a negative number to a fractional power", pos)
+    return _check(result, pos)
+
+
+def evaluate(text: str, scope: Mapping[str, Number]) -> Number:
+    return compile_expr(text).evaluate(scope)

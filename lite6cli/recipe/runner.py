@@ -1,0 +1,182 @@
+"""Run a validated Plan on an Arm, step by step, and stop safely when anything goes wrong.
+
+Moves with a blend radius are queued back to back (the controller blends
+them); everything else waits for the queue to empty, so "step n of N" and
+the checkpoint always name a step that really finished. On a controller
+error, a lost connection, a timeout or Ctrl-C the arm is stopped first
+(over a fresh connection if the old one is gone), then the step and the
+reason are reported, the checkpoint is written, and the same kind of error
+is raised again for the exit code (4, 3, 130).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from ..client.arm import Arm, describe_error
+from ..errors import ConnectionFailed, ControllerError, Interrupted, Lite6Error
+from .actions import QUEUED, Context, execute
+from .model import MOTIONS, Mark, Op, Plan
+
+MAX_CHAIN = 64  # blended moves in flight before the runner lets the queue drain
+Waiter = Callable[[Callable[[Arm, int], None]], None]
+
+
+class Events:
+    """What a run reports; the command renders it (progress.py), the checker collects it."""
+
+    def begin(self, plan: Plan, start: int, estimates: list[float]) -> None: ...
+
+    def started(self, index: int, op: Op) -> None: ...
+
+    def finished(self, index: int, op: Op, duration: float) -> None: ...
+
+    def message(self, op: Op, text: str) -> None: ...
+
+    def stopped(self, index: int, op: Op, reason: str, arm_stopped: bool) -> None: ...
+
+    def end(self, elapsed: float, steps_run: int) -> None: ...
+
+
+@dataclass
+class Options:
+    start: int = 0  # index of the first step to run (0-based)
+    scale: float = 1.0  # --speed-scale
+    confirm: Callable[[int, Op], str] | None = None  # --step: "run", "skip" or "quit"
+    simulated: bool = False  # a throwaway simulator (recipe check)
+    estimates: list[float] | None = None
+
+
+class Runner:
+    def __init__(self, arm: Arm, plan: Plan, events: Events, options: Options | None = None, *,
+                 wait: Waiter | None = None, clock: Callable[[], float] = time.monotonic,
+                 reconnect: Callable[[], Arm] | None = None,
+                 on_stop: Callable[[int, Op, str], str | None] | None = None):
+        self.arm, self.plan, self.events = arm, plan, events
+        self.options = options or Options()
+        self.wait = wait or (lambda on_poll: self.arm.wait_motion(on_poll=on_poll))
+        self.clock, self.reconnect, self.on_stop = clock, reconnect, on_stop
+        self.chain: list[tuple[int, float]] = []  # (step index, when it was sent), not yet known finished
+        self.steps_run = 0
+        self.current: Op | None = None  # the step being sent (a setup step before the first)
+        self.next = 0  # the first step that has not finished
+        self.in_setup = False
+
+    # -- the run ---------------------------------------------------------------------------
+    def prepare(self) -> None:
+        """Refuse an arm in error; otherwise position mode, motors on, ready."""
+        err, _ = self.arm.codes()
+        if err:
+            message, _hint = describe_error(err, 0)
+            raise ControllerError(f"the arm is not ready: {message}",
+                                  hint="`lite6 recover` clears it; then run again (--resume continues)", code=err)
+        self.arm.set_mode(0, ready=False)
+        self.arm.enable()
+
+    def run(self) -> float:
+        """Every step from options.start; the elapsed time. Raises after a safe stop."""
+        steps, opts = self.plan.steps, self.options
+        ctx = Context(self.arm, opts.scale, opts.simulated, log=self.events.message)
+        self.prepare()
+        t0 = self.clock()
+        self.events.begin(self.plan, opts.start, opts.estimates or [])
+        index = self.next = opts.start
+        try:
+            self.in_setup = True
+            for op in self.plan.setup:
+                self.current = op
+                execute(ctx, op)
+            self.in_setup = False
+            for index in range(opts.start, len(steps)):
+                self.current = op = steps[index]
+                if opts.confirm is not None:
+                    answer = opts.confirm(index, op)
+                    if answer == "skip":
+                        self.next = index + 1
+                        continue
+                    if answer == "quit":
+                        raise Interrupted("stopped by the operator")
+                if self.chain and not self._chains(op):
+                    self.flush()
+                self.events.started(index, op)
+                sent = self.clock()
+                execute(ctx, op)
+                if op.action not in QUEUED:
+                    self._finished(index, op, self.clock() - sent)
+                    continue
+                self.chain.append((index, sent))
+                following = steps[index + 1] if index + 1 < len(steps) else None
+                if not (op.blend and opts.confirm is None and following is not None
+                        and self._chains(following) and len(self.chain) < MAX_CHAIN):
+                    self.flush()
+        except (Lite6Error, KeyboardInterrupt) as exc:
+            self.fail(index, exc)
+        elapsed = self.clock() - t0
+        self.events.end(elapsed, self.steps_run)
+        return elapsed
+
+    @staticmethod
+    def _chains(op: Op) -> bool:
+        """Can this step be queued behind a blended move? (An arc needs to know where it starts.)"""
+        return op.action in MOTIONS and op.action != "move_arc"
+
+    def _finished(self, index: int, op: Op, duration: float) -> None:
+        self.steps_run += 1
+        self.next = index + 1
+        self.events.finished(index, op, duration)
+
+    def flush(self) -> None:
+        """Wait for the queue to empty, reporting each queued step as the controller finishes it."""
+        sent = len(self.chain)
+        last = [self.chain[0][1] if self.chain else self.clock()]
+
+        def complete(n: int) -> None:
+            while self.chain and sent - len(self.chain) < n:
+                index, when = self.chain.pop(0)
+                now = self.clock()
+                self._finished(index, self.plan.steps[index], now - max(when, last[0]))
+                last[0] = now
+
+        def on_poll(arm: Arm, state: int) -> None:
+            if sent > 1:  # the last one finishes when the wait is over
+                complete(min(sent - 1, sent - arm.request("get_cmdnum").params["cmdnum"]))
+
+        self.wait(on_poll)
+        complete(sent)
+
+    # -- stopping safely -----------------------------------------------------------------
+    def stop_arm(self) -> bool:
+        """Stop and confirm; over a fresh connection when the old one is gone."""
+        try:
+            return self.arm.stop()
+        except Lite6Error:
+            if self.reconnect is None:
+                return False
+        try:
+            self.arm = self.reconnect()
+            return self.arm.stop()
+        except Lite6Error:
+            return False
+
+    def fail(self, index: int, exc: BaseException) -> None:
+        """Stop the arm, report, write the checkpoint (on_stop), raise the same kind of error."""
+        interrupted = isinstance(exc, KeyboardInterrupt)
+        arm_stopped = self.stop_arm()  # first of all
+        pending = self.chain[0][0] if self.chain else self.next
+        if self.in_setup or pending >= len(self.plan.steps):
+            op = self.current or Op("none", {}, Mark(str(self.plan.path), 1, 1), "before the first step")
+        else:
+            op = self.plan.steps[pending]
+        reason = "interrupted (Ctrl-C)" if interrupted else str(exc)
+        self.events.stopped(pending, op, reason, arm_stopped)
+        resume = self.on_stop(pending, op, reason) if self.on_stop is not None else None
+        hint = "; then ".join(h for h in (getattr(exc, "hint", None), resume) if h) or None
+        where = f"step {pending + 1} of {len(self.plan.steps)} ({op.where}, {op.label})"
+        state = "the arm is stopped" if arm_stopped else "the arm did NOT confirm the stop: check it now!"
+        kind = Interrupted if interrupted else type(exc) if isinstance(exc, Lite6Error) else Lite6Error
+        if isinstance(exc, ConnectionFailed) and not arm_stopped:
+            state = "the connection is lost and the arm could not be stopped: check it now!"
+        new = kind(f"{where}: {reason}; {state}", hint=hint, code=getattr(exc, "code", None))
+        raise new from (None if interrupted else exc)

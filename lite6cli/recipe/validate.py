@@ -1,0 +1,363 @@
+"""Validate a whole recipe (and everything it calls) before anything runs, into a `Plan`.
+
+Validation is expansion: every repeat is unrolled and every call inlined,
+with expressions evaluated over `vars` and loop variables, so each concrete
+value is range-checked and the runner gets a flat list of steps. Every
+problem is collected; `RecipeInvalid` carries them all, and `format_problems`
+shows each as `file:line:column: message` with the line and a caret.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from ..cli.env import Environment
+from ..errors import BadInput
+from . import fields as F
+from .expr import Number
+from .loader import Map, Node, Scalar, Seq, kind_of, load
+from .model import Mark, Op, Plan, RecipeInvalid
+from .steps import ACTIONS, settings
+from .targets import Defaults, PoseTable, speed_checks
+
+TOP_KEYS = ("version", "name", "description", "robot", "units", "defaults", "setup", "poses", "vars", "steps")
+STRUCTURE = ("repeat", "call")
+MAX_STEPS = 1_000_000
+MAX_CALL_DEPTH = 16
+
+
+class _TooLarge(Exception):
+    pass
+
+
+class Scope(dict):
+    """Names to numbers; `broken` names had a bad value (already reported): uses stay quiet."""
+
+    def __init__(self, *args, broken: frozenset[str] = frozenset()):
+        super().__init__(*args)
+        self.broken = broken
+
+    def with_name(self, name: str, value: Number) -> Scope:
+        out = Scope(self, broken=self.broken)
+        out[name] = value
+        return out
+
+
+@dataclass
+class RecipeFile:
+    path: Path
+    display: str
+    root: Map
+    name: str
+    robot: str | None
+    units: Environment
+    defaults: Defaults
+    var_names: dict[str, Scalar] = field(default_factory=dict)
+
+
+@dataclass
+class Frame:
+    """A recipe file being expanded: its names in scope and how we got here."""
+
+    file: RecipeFile
+    scope: Scope
+    poses: PoseTable
+    calls: tuple[Mark, ...] = ()
+    stack: tuple[Path, ...] = ()
+
+    @property
+    def units(self) -> Environment:
+        return self.file.units
+
+    @property
+    def defaults(self) -> Defaults:
+        return self.file.defaults
+
+
+def display_path(path: Path) -> str:
+    """Relative to the working directory when the file is below it, else absolute."""
+    try:
+        rel = os.path.relpath(path)
+    except ValueError:
+        return str(path)
+    return rel if not rel.startswith("..") else str(path)
+
+
+class Expander:
+    def __init__(self) -> None:
+        self.problems = F.Problems()
+        self.sources: dict[str, str] = {}
+        self.files: dict[Path, RecipeFile | None] = {}
+        self.digest = hashlib.sha256()
+        self.count = 0
+        self.out: list[Op] = []
+        self.too_large: Mark | None = None
+
+    # -- files --------------------------------------------------------------------------
+    def read(self, path: Path, at: Mark | None) -> RecipeFile | None:
+        if path in self.files:
+            return self.files[path]
+        display = display_path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+            if at is None:
+                raise BadInput(f"cannot read {display}: {reason}") from None
+            self.problems.add(at, f"cannot read {display}: {reason}")
+            self.files[path] = None
+            return None
+        self.sources[display] = text
+        self.digest.update(f"{path.name}\0{len(text)}\0".encode() + text.encode())
+        root, problems = load(text, display)
+        self.problems.extend(problems)
+        self.files[path] = rf = self._header(path, display, root) if root is not None else None
+        return rf
+
+    def _header(self, path: Path, display: str, root: Node) -> RecipeFile | None:
+        p = self.problems
+        m = F.mapping(p, root, "a recipe", ("version", "steps"), TOP_KEYS[1:-1])
+        if m is None:
+            return None
+        version = m.get("version")
+        if version is not None and not (isinstance(version, Scalar) and version.value == 1
+                                        and not isinstance(version.value, bool)):
+            p.add(version.mark, f"version: this lite6 reads recipe version 1, got {kind_of(version)}")
+        name = F.text(p, m.get("name"), "name") if m.get("name") is not None else None
+        robot = F.text(p, m.get("robot"), "robot") if m.get("robot") is not None else None
+        if m.get("description") is not None:
+            F.text(p, m.get("description"), "description")
+        units = self._units(m.get("units"))
+        rf = RecipeFile(path, display, m, name or path.stem, robot, units, self._defaults(m.get("defaults"), units))
+        vars_node = m.get("vars")
+        if vars_node is not None and F.mapping(p, vars_node, "vars") is not None:
+            assert isinstance(vars_node, Map)
+            rf.var_names = {name: key for name, (key, _) in vars_node.entries.items()}
+        return rf
+
+    def _units(self, node: Node | None) -> Environment:
+        if node is None:
+            return Environment(radians=False)
+        m = F.mapping(self.problems, node, "units", (), ("angles",))
+        angles = F.choice(self.problems, m.get("angles"), "angles", ("deg", "rad")) \
+            if m is not None and m.get("angles") is not None else "deg"
+        return Environment(radians=angles == "rad")
+
+    def _defaults(self, node: Node | None, units: Environment) -> Defaults:
+        out = Defaults()
+        if node is None:
+            return out
+        keys = ("speed", "acc", "joint_speed", "joint_acc", "radius")
+        m = F.mapping(self.problems, node, "defaults", (), keys)
+        if m is None:
+            return out
+        joint_speed, joint_acc = speed_checks(units, joint=True)
+        tcp_speed, tcp_acc = speed_checks(units, joint=False)
+        from ..cli import args as A
+
+        checks = {"speed": tcp_speed, "acc": tcp_acc, "joint_speed": joint_speed, "joint_acc": joint_acc,
+                  "radius": lambda v, _n: A.radius(v)}
+        for name, (_, value) in m.entries.items():
+            if name not in checks:
+                continue
+            v = F.number(self.problems, value, {}, name)
+            wire = F.checked(self.problems, value.mark, checks[name], v, name) if v is not None else None
+            if wire is not None:
+                setattr(out, name, wire)
+        return out
+
+    def scope_of(self, rf: RecipeFile, overrides: dict[str, Number]) -> Scope:
+        """The file's vars, in order, each a number or an expression over the ones before it."""
+        scope, broken = Scope(), set()
+        node = rf.root.get("vars")
+        for name, (key, value) in (node.entries.items() if isinstance(node, Map) else ()):
+            if not name.isidentifier():
+                self.problems.add(key.mark, f"var name '{name}' is not a name (letters, digits and _)")
+                continue
+            if name in overrides:
+                scope[name] = overrides[name]
+                continue
+            v = F.number(self.problems, value, Scope(scope, broken=frozenset(broken)), f"var '{name}'")
+            if v is None:
+                broken.add(name)
+            else:
+                scope[name] = v
+        return Scope(scope, broken=frozenset(broken))
+
+    # -- expansion ------------------------------------------------------------------------
+    def emit(self, frame: Frame, op: Op) -> None:
+        if frame.calls:
+            op.calls = frame.calls
+        self.out.append(op)
+        self.count += 1
+        if self.count > MAX_STEPS:
+            self.too_large = op.mark
+            raise _TooLarge
+
+    def frame_for(self, rf: RecipeFile, overrides: dict[str, Number], calls: tuple[Mark, ...],
+                  stack: tuple[Path, ...]) -> Frame:
+        scope = self.scope_of(rf, overrides)
+        return Frame(rf, scope, PoseTable(self.problems, rf.root.get("poses"), scope, rf.units), calls,
+                     stack + (rf.path,))
+
+    def setup(self, frame: Frame) -> Op | None:
+        node = frame.file.root.get("setup")
+        if node is None:
+            return None
+        built = settings(self, frame, node, "setup")
+        if not built:
+            return None
+        mark = frame.file.root.entries["setup"][0].mark
+        return Op("set", {"settings": built}, mark, "setup " + ", ".join(s[0] for s in built), frame.calls)
+
+    def steps(self, frame: Frame, node: Node | None) -> None:
+        if node is None:
+            return
+        if not isinstance(node, Seq):
+            self.problems.add(node.mark, f"steps: expected a list of steps, got {kind_of(node)}")
+            return
+        for item in node.items:
+            self.step(frame, item)
+
+    def step(self, frame: Frame, node: Node) -> None:
+        p = self.problems
+        if not isinstance(node, Map) or not node.entries:
+            p.add(node.mark, f"a step is a mapping with one action (e.g. `- wait: 1`), got {kind_of(node)}")
+            return
+        entries = list(node.entries.values())
+        key, value = entries[0]
+        if len(entries) > 1:
+            extra = entries[1][0]
+            p.add(extra.mark, f"a step has exactly one action; '{key.text}' and '{extra.text}' are two "
+                  f"(options go inside the action, e.g. {key.text}: {{to: ..., speed: ...}})")
+        if key.text == "repeat":
+            self.repeat(frame, value)
+        elif key.text == "call":
+            self.call(frame, value, key)
+        elif key.text in ACTIONS:
+            ACTIONS[key.text](self, frame, value, key)
+        else:
+            known = [*ACTIONS, *STRUCTURE]
+            hint = F.suggest(key.text, known) or f" (one of: {', '.join(known)})"
+            p.add(key.mark, f"unknown action '{key.text}'{hint}")
+
+    def repeat(self, frame: Frame, node: Node) -> None:
+        p = self.problems
+        m = F.mapping(p, node, "repeat", ("times", "steps"), ("as",))
+        if m is None:
+            return
+        times = F.integer(p, m.get("times"), frame.scope, "times", 0) if "times" in m.entries else None
+        var = None
+        as_node = m.get("as")
+        if as_node is not None:
+            var = F.text(p, as_node, "as")
+            if var is not None and not var.isidentifier():
+                p.add(as_node.mark, f"as: '{var}' is not a name (letters, digits and _)")
+                var = None
+            elif var is not None and var in frame.scope:
+                p.add(as_node.mark, f"as: '{var}' is already a var or an outer loop variable")
+                var = None
+        body = m.get("steps")
+        if times is None or times == 0:  # still check the body once, keeping nothing
+            kept, self.out = self.out, []
+            self.steps(replace(frame, scope=frame.scope.with_name(var, 0)) if var else frame, body)
+            self.count -= len(self.out)
+            self.out = kept
+            return
+        for i in range(times):
+            self.steps(replace(frame, scope=frame.scope.with_name(var, i)) if var else frame, body)
+
+    def call(self, frame: Frame, node: Node, key: Scalar) -> None:
+        p = self.problems
+        overrides_node: Map | None = None
+        if isinstance(node, Map):
+            m = F.mapping(p, node, "call", ("file",), ("vars",))
+            if m is None or m.get("file") is None:
+                return
+            file_node = m.get("file")
+            vars_node = m.get("vars")
+            if vars_node is not None:
+                overrides_node = F.mapping(p, vars_node, "call vars")
+        else:
+            file_node = node
+        name = F.text(p, file_node, "call")
+        if name is None:
+            return
+        path = (frame.file.path.parent / name).resolve()
+        if path in frame.stack:
+            chain = " -> ".join(display_path(s) for s in (*frame.stack, path))
+            p.add(file_node.mark, f"include cycle: {chain}")
+            return
+        if len(frame.stack) >= MAX_CALL_DEPTH:
+            p.add(file_node.mark, f"calls nest deeper than {MAX_CALL_DEPTH} files")
+            return
+        rf = self.read(path, file_node.mark)
+        if rf is None:
+            return
+        overrides: dict[str, Number] = {}
+        for var, (vkey, value) in (overrides_node.entries.items() if overrides_node else ()):
+            if var not in rf.var_names:
+                p.add(vkey.mark, f"{rf.display} has no var '{var}'{F.suggest(var, rf.var_names)}")
+                continue
+            v = F.number(p, value, frame.scope, f"var '{var}'")
+            if v is not None:
+                overrides[var] = v
+        outer, p.context = p.context, f" (called from {key.mark.where})"
+        try:
+            callee = self.frame_for(rf, overrides, frame.calls + (key.mark,), frame.stack)
+            op = self.setup(callee)
+            if op is not None:
+                self.emit(callee, op)
+            self.steps(callee, rf.root.get("steps"))
+        finally:
+            p.context = outer
+
+
+def validate(path: str | Path) -> Plan:
+    """The recipe at `path` as a Plan, or RecipeInvalid with every problem (BadInput if unreadable)."""
+    top = Path(path).resolve()
+    x = Expander()
+    rf = x.read(top, None)
+    setup: list[Op] = []
+    if rf is not None:
+        frame = x.frame_for(rf, {}, (), ())
+        try:
+            op = x.setup(frame)
+            if op is not None:
+                setup.append(op)
+            x.steps(frame, rf.root.get("steps"))
+        except _TooLarge:
+            assert x.too_large is not None
+            x.problems.add(x.too_large, f"the recipe expands to more than {MAX_STEPS:,} steps")
+    if x.problems.items or rf is None:
+        order = {name: i for i, name in enumerate(x.sources)}
+        problems = sorted(x.problems.items, key=lambda q: (order.get(q.mark.file, 0), q.mark.line, q.mark.column))
+        raise RecipeInvalid(problems, x.sources)
+    return Plan(top, rf.name, rf.robot, setup, x.out, x.digest.hexdigest(), list(x.sources))
+
+
+def format_problems(exc: RecipeInvalid) -> str:
+    """Each problem as `file:line:column: message`, the line itself, and a caret under the column."""
+    lines = []
+    for problem in exc.problems:
+        m = problem.mark
+        lines.append(f"{m}: {problem.message}")
+        source = exc.sources.get(m.file, "").splitlines()
+        if 0 < m.line <= len(source):
+            text = source[m.line - 1]
+            lines.append(f"  {text}")
+            lines.append("  " + " " * min(m.column - 1, len(text)) + "^")
+    return "\n".join(lines)
+
+
+def load_plan(path: str | Path) -> Plan:
+    """validate(), with every problem in one BadInput (exit 2) for the commands."""
+    try:
+        return validate(path)
+    except RecipeInvalid as exc:
+        n = len(exc.problems)
+        raise BadInput(f"{display_path(Path(path).resolve())} is not a valid recipe "
+                       f"({n} problem{'s' if n != 1 else ''}):\n{format_problems(exc)}") from None

@@ -1,0 +1,165 @@
+"""Faults mid-recipe: each stops the arm (seen on the simulator), reports the step, and --resume finishes."""
+
+from __future__ import annotations
+
+import json
+import math
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+
+from lite6cli.sim import faults
+from lite6cli.sim.clock import SimClock
+
+from .conftest import ROOT, events
+
+FAULTY = """
+    version: 1
+    poses:
+      a: {joints: [0, 10, 40, 0, 30, 0]}
+      b: {joints: [60, 10, 40, 0, 30, 0]}
+    steps:
+      - move_joint: {to: a, speed: 120}
+      - move_joint: {to: b, speed: 15}
+      - move_joint: {to: a, speed: 120}
+      - gripper: open
+    """
+B_J1 = math.radians(60)
+
+
+def moving_to_b(ctl) -> bool:
+    task = ctl.current
+    return task is not None and abs(getattr(task, "goal", [0])[0] - B_J1) < 1e-6 and task.elapsed > 0.3
+
+
+def when_moving_to_b(sim, action) -> threading.Thread:
+    """Run `action` as soon as step 2 is well under way on the simulator."""
+    def watch():
+        deadline = time.monotonic() + 20
+        while time.monotonic() < deadline:
+            if sim.call(moving_to_b):
+                action()
+                return
+            time.sleep(0.005)
+
+    thread = threading.Thread(target=watch, daemon=True)
+    thread.start()
+    return thread
+
+
+def assert_stopped_mid_move(sim) -> None:
+    state, cmdnum, j1 = sim.call(lambda ctl: (ctl.s.state, ctl.cmdnum, ctl.s.joints[0]))
+    assert state == 4 and cmdnum == 0
+    assert 0.05 < j1 < B_J1 - 0.05  # stopped on the way, not at either end
+    time.sleep(0.05)
+    assert sim.call(lambda ctl: ctl.s.joints[0]) == j1  # and it stays there
+
+
+def resume_fast(sim, cli) -> list[dict]:
+    sim.call(lambda ctl: setattr(ctl, "clock", SimClock(100, start=ctl.tick_time)))
+    code, out, err = cli("--json", "-r", sim.target, "run", "faulty.yaml", "--resume")
+    assert code == 0, out + err
+    assert sim.call(lambda ctl: ctl.s.joints[0]) == pytest.approx(0.0, abs=1e-6)
+    return [e["step"] for e in events(out) if e.get("event") == "step"]
+
+
+def checkpoint_step(recipe_env, path) -> int:
+    from lite6cli.recipe.checkpoint import default_path
+
+    return json.loads(default_path(path, recipe_env).read_text())["next_step"]
+
+
+def test_controller_error_mid_recipe(write, cli, slow_sim, recipe_env):
+    path = write("faulty.yaml", FAULTY)
+    watcher = when_moving_to_b(slow_sim, lambda: slow_sim.call(lambda ctl: faults.inject(ctl, "collision")))
+    code, out, err = cli("--json", "-r", slow_sim.target, "run", "faulty.yaml")
+    watcher.join(5)
+    assert code == 4, out + err
+    evs = events(out)
+    stopped = next(e for e in evs if e.get("event") == "stopped")
+    assert (stopped["step"], stopped["line"], stopped["arm_stopped"]) == (2, 7, True)
+    assert "error 31" in stopped["reason"]
+    assert evs[-1]["error"]["message"].startswith("step 2 of 4 (faulty.yaml:7, move_joint b): ")
+    assert "`lite6 recover`" in evs[-1]["error"]["hint"] and "--resume" in evs[-1]["error"]["hint"]
+    assert slow_sim.call(lambda ctl: ctl.s.error_code) == 31
+    assert_stopped_mid_move(slow_sim)
+    assert checkpoint_step(recipe_env, path) == 2
+    # the run refuses an arm in error; after the documented recovery it resumes
+    code, _, err = cli("-r", slow_sim.target, "run", "faulty.yaml", "--resume")
+    assert code == 4 and "the arm is not ready: controller error 31" in err
+    assert cli("-r", slow_sim.target, "recover")[0] == 0
+    assert resume_fast(slow_sim, cli) == [2, 3, 4]
+
+
+def test_dropped_connection_mid_recipe(write, cli, slow_sim, recipe_env):
+    path = write("faulty.yaml", FAULTY)
+    watcher = when_moving_to_b(slow_sim, lambda: slow_sim.call(lambda ctl: faults.inject(ctl, "drop")))
+    code, out, err = cli("--json", "-r", slow_sim.target, "run", "faulty.yaml")
+    watcher.join(5)
+    assert code == 3, out + err
+    stopped = next(e for e in events(out) if e.get("event") == "stopped")
+    assert (stopped["step"], stopped["arm_stopped"]) == (2, True)  # stopped over a new connection
+    assert "closed the connection" in stopped["reason"]
+    assert_stopped_mid_move(slow_sim)
+    assert checkpoint_step(recipe_env, path) == 2
+    assert resume_fast(slow_sim, cli) == [2, 3, 4]
+
+
+def test_ctrl_c_mid_recipe(write, cli, slow_sim, recipe_env):
+    path = write("faulty.yaml", FAULTY)
+    proc = subprocess.Popen([sys.executable, "-m", "lite6cli", "--json", "-r", slow_sim.target, "run", str(path)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=recipe_env, cwd=ROOT)
+    watcher = when_moving_to_b(slow_sim, lambda: proc.send_signal(signal.SIGINT))
+    out, err = proc.communicate(timeout=30)
+    watcher.join(5)
+    assert proc.returncode == 130, out + err
+    stopped = next(e for e in events(out) if e.get("event") == "stopped")
+    assert (stopped["step"], stopped["reason"], stopped["arm_stopped"]) == (2, "interrupted (Ctrl-C)", True)
+    assert_stopped_mid_move(slow_sim)
+    assert checkpoint_step(recipe_env, path) == 2
+    assert resume_fast(slow_sim, cli) == [2, 3, 4]
+
+
+UNREACHABLE = """
+    version: 1
+    poses:
+      a: {joints: [0, 10, 40, 0, 30, 0]}
+    steps:
+      - move_joint: a
+      - move_line: [250, 0, 200, 180, 0, 0]
+      - move_line: [430, 0, 600, 180, 0, 0]
+      - move_joint: a
+    """
+
+
+def test_an_unreachable_target_is_named_by_check_and_stops_the_run(write, cli, recipe_env):
+    path = write("far.yaml", UNREACHABLE)
+    code, _, err = cli("recipe", "check", "far.yaml")
+    assert code == 4
+    assert err.startswith("lite6: error: step 3 of 4 (far.yaml:7, move_line [430, 0, 600, 180, 0, 0]) fails on "
+                          "the simulator: move_line: controller error 21 (kinematics)")
+    code, out, err = cli("--json", "run", "far.yaml")
+    assert code == 4
+    assert [e["step"] for e in events(out) if e.get("event") == "step"] == [1, 2]
+    assert checkpoint_step(recipe_env, path) == 3
+    _, out, _ = cli("--json", "status")
+    assert json.loads(out)["state"] == 4
+
+
+@pytest.mark.parametrize("steps,step,needle", [
+    ("  - move_joint: [0, 0, 0, 0, 100, 0]\n  - move_joint: {to: [0, 0, 0, 0, 100, 0], relative: true}\n",
+     2, "controller error 23"),
+    ("  - set: {tcp_boundary: [300, -300, 300, -300, 500, 0], fence: on}\n"
+     "  - move_line: [250, 0, 200, 180, 0, 0]\n  - move_line: [350, 0, 200, 180, 0, 0]\n", 3, "controller error 35"),
+    ("  - move_line: [250, 0, 200, 180, 0, 0]\n  - move_arc: {via: [260, 0, 200, 180, 0, 0], "
+     "to: [270, 0, 200, 180, 0, 0]}\n", 2, "on one line: no arc passes through them"),
+])
+def test_check_catches_limits_and_boundaries(write, cli, steps, step, needle):
+    write("r.yaml", "version: 1\nsteps:\n" + steps)
+    code, _, err = cli("recipe", "check", "r.yaml")
+    assert code == 4
+    assert f"step {step} of " in err and needle in err, err
