@@ -46,6 +46,26 @@ def lite6_cmd() -> list[str]:
     return [str(script)] if script.exists() else [sys.executable, "-m", "lite6cli"]
 
 
+def bare_loop_jitter_p99(period: float, n: int) -> float:
+    """p99 period jitter (ms) of an empty loop paced like `servo stream`: the machine's floor."""
+    start = time.perf_counter()
+    stamps = []
+    for i in range(n):
+        deadline = start + i * period
+        while True:
+            left = deadline - time.perf_counter()
+            if left <= 0:
+                break
+            if left > 0.002:
+                time.sleep(left - 0.0015)
+        now = time.perf_counter()
+        if now - deadline > period:
+            start += now - deadline
+        stamps.append(now)
+    jitter = sorted(abs((b - a) - period) for a, b in zip(stamps, stamps[1:]))
+    return jitter[int(0.99 * (len(jitter) - 1))] * 1000
+
+
 def timed(cmd, env=None) -> float:
     t0 = time.perf_counter()
     subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, env=env, timeout=120)
@@ -113,9 +133,13 @@ def main() -> None:
         import json
 
         d = json.loads(out)
+        base_p99 = bare_loop_jitter_p99(0.004, 1000)
         print(f"3. servo stream: {d['targets']} targets at {d['rate_achieved']:.1f} Hz (asked 250); "
               f"mean period {d['period_mean_ms']:.3f} ms; p99 jitter {d['jitter_p99_ms']:.3f} ms "
-              f"(target < 1 ms: {'ok' if d['jitter_p99_ms'] < 1 else 'MISSED'})")
+              f"(target < 1 ms: {'ok' if d['jitter_p99_ms'] < 1 else 'MISSED'}); "
+              f"{d['late_restarts']} schedule shifts after the OS stalled us")
+        print(f"   baseline: a bare 250 Hz loop sending nothing, same machine: p99 jitter {base_p99:.3f} ms "
+              f"-> the stream's p99 is {d['jitter_p99_ms'] / max(base_p99, 1e-6):.2f}x the machine's own")
     finally:
         server.terminate()
         server.wait(10)

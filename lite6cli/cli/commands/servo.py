@@ -110,6 +110,7 @@ def stream(env: Environment, file: Path, rate: float) -> None:
     period = 1.0 / rate
     sent_at: list[float] = []
     start = time.perf_counter()
+    late = 0
     try:
         for i, target in enumerate(targets):
             deadline = start + i * period
@@ -119,7 +120,13 @@ def stream(env: Environment, file: Path, rate: float) -> None:
                     break
                 if left > 0.002:
                     time.sleep(left - 0.0015)
-            sent_at.append(time.perf_counter())
+            now = time.perf_counter()
+            if now - deadline > period:
+                # more than a period late (the OS did not run us): shift the schedule rather
+                # than fire the missed targets in a burst, which would jerk a real arm
+                late += 1
+                start += now - deadline
+            sent_at.append(now)
             params = ({"joints": (*target, 0.0), "speed": 0.0, "acc": 0.0, "mvtime": 0.0} if kind == "joints"
                       else {"pose": tuple(target), "speed": 0.0, "acc": 0.0, "coord": 0.0})
             arm.move(register, params)
@@ -137,7 +144,7 @@ def stream(env: Environment, file: Path, rate: float) -> None:
     achieved = (len(sent_at) - 1) / (sent_at[-1] - sent_at[0]) if len(sent_at) > 1 else 0.0
     data = {"targets": len(targets), "kind": kind, "rate_requested": rate, "rate_achieved": round(achieved, 3),
             "period_mean_ms": round(statistics.fmean(periods) * 1000, 4) if periods else None,
-            "jitter_p99_ms": round(p99 * 1000, 4)}
+            "jitter_p99_ms": round(p99 * 1000, 4), "late_restarts": late}
     emit(env, data, lambda e, d: e.stdout.write(
         f"streamed {d['targets']} {kind} targets at {d['rate_achieved']:.1f} Hz "
         f"(asked {rate:g}); p99 period jitter {d['jitter_p99_ms']:.3f} ms\n"))
