@@ -24,6 +24,11 @@ TOOL_AI_ADDRS = (0x0A16, 0x0A17)
 TOOL_OUTPUT_BITS = (0x01, 0x02, 0x10, 0x04, 0x08)  # TO0..TO4 in the 0x0A15 word
 
 
+class BadArc(Lite6Error):
+    exit_code = 2
+    kind = "bad-input"
+
+
 class WaitTimeout(Lite6Error):
     exit_code = 3
     kind = "timeout"
@@ -195,6 +200,48 @@ class Arm:
     # -- motion ---------------------------------------------------------------------------------
     def move(self, register: str, params: dict[str, Any], *, variant: int | None = None) -> dict:
         return self.call(register, params, motion=True, variant=variant, timeout=10.0)
+
+    # The motion registers, with the layouts the vendor SDK sends on current firmware.
+    def move_joint(self, joints: list[float], speed: float, acc: float, radius: float = -1.0) -> dict:
+        """Joint move (23), or with blending (24) when radius >= 0; rad, rad/s, rad/s^2."""
+        q = (*joints[:6], 0.0)
+        if radius >= 0:
+            return self.move("move_jointb", {"joints": q, "speed": speed, "acc": acc, "radius": radius})
+        return self.move("move_joint", {"joints": q, "speed": speed, "acc": acc, "mvtime": 0.0})
+
+    def move_line(self, pose: list[float], speed: float, acc: float, radius: float = -1.0,
+                  tool: bool = False, axis_angle: bool = False) -> dict:
+        """Straight line (21, the SDK's common form): absolute, or in the tool frame."""
+        return self.move("move_line", {"pose": tuple(pose), "speed": speed, "acc": acc, "mvtime": 0.0,
+                                       "radius": radius, "coord": 1 if tool else 0,
+                                       "is_axis_angle": 1 if axis_angle else 0, "only_check_type": 0})
+
+    def move_relative(self, delta: list[float], speed: float, acc: float, radius: float = -1.0,
+                      joint: bool = False, axis_angle: bool = False) -> dict:
+        """Relative move (83): joint offsets, or a Cartesian offset in the base frame."""
+        return self.move("move_relative", {"delta": (*delta[:6], 0.0), "speed": speed, "acc": acc,
+                                           "mvtime": 0.0, "radius": radius, "is_joint_motion": int(joint),
+                                           "is_axis_angle": int(axis_angle)})
+
+    def move_home(self, speed: float, acc: float) -> dict:
+        return self.move("move_home", {"speed": speed, "acc": acc, "mvtime": 0.0})
+
+    def move_circle(self, pose1: list[float], pose2: list[float], speed: float, acc: float,
+                    percent: float) -> dict:
+        """Circle (27, common form) through the current position, pose1 and pose2."""
+        return self.move("move_circle", {"pose1": tuple(pose1), "pose2": tuple(pose2), "speed": speed,
+                                         "acc": acc, "mvtime": 0.0, "percent": percent, "coord": 0,
+                                         "is_axis_angle": 0, "only_check_type": 0})
+
+    def arc_percent(self, via: list[float], end: list[float]) -> float:
+        """How much of the circle an arc from here through `via` to `end` is (move arc)."""
+        from ..kinematics import arc_percent
+
+        percent = 50.0 if self.dry_run else arc_percent(self.pose()[:3], via[:3], end[:3])
+        if percent is None:  # the controller would refuse it too (error 32)
+            raise BadArc("the arc's start, via and end points are on one line: no arc passes through them",
+                         hint="move the via point off the line")
+        return percent
 
     def wait_motion(self, timeout: float | None = None,
                     on_poll: Callable[[Arm, int], None] | None = None) -> None:

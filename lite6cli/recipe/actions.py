@@ -45,9 +45,7 @@ def joints_of(arm: Arm, target: dict[str, Any]) -> list[float]:
 
 
 def _relative(ctx: Context, a: dict[str, Any], joint: bool) -> None:
-    ctx.arm.move("move_relative", {"delta": (*a["delta"], 0.0), "speed": a["speed"] * ctx.scale, "acc": a["acc"],
-                                   "mvtime": 0.0, "radius": a["radius"], "is_joint_motion": int(joint),
-                                   "is_axis_angle": 0})
+    ctx.arm.move_relative(list(a["delta"]), a["speed"] * ctx.scale, a["acc"], a["radius"], joint=joint)
 
 
 def move_joint(ctx: Context, op: Op) -> None:
@@ -55,12 +53,7 @@ def move_joint(ctx: Context, op: Op) -> None:
     if a.get("relative"):
         _relative(ctx, a, joint=True)
         return
-    q = (*joints_of(ctx.arm, a), 0.0)
-    speed = a["speed"] * ctx.scale
-    if a["radius"] >= 0:
-        ctx.arm.move("move_jointb", {"joints": q, "speed": speed, "acc": a["acc"], "radius": a["radius"]})
-    else:
-        ctx.arm.move("move_joint", {"joints": q, "speed": speed, "acc": a["acc"], "mvtime": 0.0})
+    ctx.arm.move_joint(joints_of(ctx.arm, a), a["speed"] * ctx.scale, a["acc"], a["radius"])
 
 
 def move_line(ctx: Context, op: Op) -> None:
@@ -69,13 +62,11 @@ def move_line(ctx: Context, op: Op) -> None:
         _relative(ctx, a, joint=False)
         return
     pose = a["delta"] if a.get("tool") else pose_of(ctx.arm, a)
-    ctx.arm.move("move_line", {"pose": tuple(pose), "speed": a["speed"] * ctx.scale, "acc": a["acc"],
-                               "mvtime": 0.0, "radius": a["radius"], "coord": 1 if a.get("tool") else 0,
-                               "is_axis_angle": 0, "only_check_type": 0})
+    ctx.arm.move_line(list(pose), a["speed"] * ctx.scale, a["acc"], a["radius"], tool=bool(a.get("tool")))
 
 
 def move_home(ctx: Context, op: Op) -> None:
-    ctx.arm.move("move_home", {"speed": op.args["speed"] * ctx.scale, "acc": op.args["acc"], "mvtime": 0.0})
+    ctx.arm.move_home(op.args["speed"] * ctx.scale, op.args["acc"])
 
 
 def move_circle(ctx: Context, op: Op) -> None:
@@ -85,15 +76,8 @@ def move_circle(ctx: Context, op: Op) -> None:
     p1, p2 = pose_of(arm, first), pose_of(arm, second)
     percent = a.get("percent")
     if percent is None:
-        from ..kinematics import arc_percent
-
-        percent = 50.0 if arm.dry_run else arc_percent(arm.pose()[:3], p1[:3], p2[:3])
-        if percent is None:  # the controller would refuse it too (error 32)
-            raise ControllerError("the arc's start, via and end points are on one line: no arc passes "
-                                  "through them", hint="move the via point off the line")
-    arm.move("move_circle", {"pose1": tuple(p1), "pose2": tuple(p2), "speed": a["speed"] * ctx.scale,
-                             "acc": a["acc"], "mvtime": 0.0, "percent": percent, "coord": 0, "is_axis_angle": 0,
-                             "only_check_type": 0})
+        percent = arm.arc_percent(p1, p2)
+    arm.move_circle(p1, p2, a["speed"] * ctx.scale, a["acc"], percent)
 
 
 def gripper(ctx: Context, op: Op) -> None:

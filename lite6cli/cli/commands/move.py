@@ -72,15 +72,10 @@ def joint(env: Environment, joints, speed, acc, radius, relative, wait, wait_tim
     if relative:
         if not arm.dry_run:
             A.joints_to_wire(env, A.joints_from_wire(env, [c + d for c, d in zip(arm.joints(), q)]))
-        arm.move("move_relative", {"delta": (*q, 0.0), "speed": v, "acc": a, "mvtime": 0.0, "radius": r,
-                                   "is_joint_motion": 1, "is_axis_angle": 0})
-        target = None
-    elif r >= 0:
-        arm.move("move_jointb", {"joints": (*q, 0.0), "speed": v, "acc": a, "radius": r})
-        target = q
+        arm.move_relative(q, v, a, r, joint=True)
     else:
-        arm.move("move_joint", {"joints": (*q, 0.0), "speed": v, "acc": a, "mvtime": 0.0})
-        target = q
+        arm.move_joint(q, v, a, r)
+    target = None if relative else q
     finish(env, "move joint", wait, wait_timeout, target_joints=target)
 
 
@@ -104,14 +99,10 @@ def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle,
     v, a, r = A.tcp_speed(speed), A.tcp_acc(acc), A.radius(radius)
     arm = env.arm()
     if relative:
-        arm.move("move_relative", {"delta": (*p, 0.0), "speed": v, "acc": a, "mvtime": 0.0, "radius": r,
-                                   "is_joint_motion": 0, "is_axis_angle": 1 if axis_angle else 0})
-        target = None
+        arm.move_relative(p, v, a, r, axis_angle=axis_angle)
     else:
-        arm.move("move_line", {"pose": tuple(p), "speed": v, "acc": a, "mvtime": 0.0, "radius": r,
-                               "coord": 1 if tool else 0, "is_axis_angle": 1 if axis_angle else 0,
-                               "only_check_type": 0})
-        target = None if tool or axis_angle else p
+        arm.move_line(p, v, a, r, tool=tool, axis_angle=axis_angle)
+    target = None if relative or tool or axis_angle else p
     finish(env, "move line", wait, wait_timeout, target_pose=target)
 
 
@@ -123,7 +114,7 @@ def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle,
 def home(env: Environment, speed, acc, wait, wait_timeout) -> None:
     """Move every joint to zero."""
     v, a = A.joint_speed(env, speed), A.joint_acc(env, acc)
-    env.arm().move("move_home", {"speed": v, "acc": a, "mvtime": 0.0})
+    env.arm().move_home(v, a)
     finish(env, "move home", wait, wait_timeout, target_joints=[0.0] * 6)
 
 
@@ -133,13 +124,8 @@ def _circle(env, pose1, pose2, speed, acc, percent, wait, wait_timeout, what):
     v, a = A.tcp_speed(speed), A.tcp_acc(acc)
     arm = env.arm()
     if percent is None:  # an arc: from here through POSE1, ending at POSE2
-        from ...kinematics import arc_percent
-
-        percent = 50.0 if arm.dry_run else arc_percent(arm.pose()[:3], p1[:3], p2[:3])
-        if percent is None:
-            raise BadInput("the current position, POSE1 and POSE2 are on one line: no arc passes through them")
-    arm.move("move_circle", {"pose1": tuple(p1), "pose2": tuple(p2), "speed": v, "acc": a, "mvtime": 0.0,
-                             "percent": percent, "coord": 0, "is_axis_angle": 0, "only_check_type": 0})
+        percent = arm.arc_percent(p1, p2)
+    arm.move_circle(p1, p2, v, a, percent)
     finish(env, what, wait, wait_timeout, extra={"percent": percent})
 
 
