@@ -76,6 +76,10 @@ class Environment:
             self._arm = open_arm(self)
         return self._arm
 
+    def shared_simulator(self, name: str) -> Any:
+        """An embedded simulator already held open under `name` (the shell's), else None."""
+        return None
+
     def close(self) -> None:
         if self._arm is not None:
             arm, self._arm = self._arm, None

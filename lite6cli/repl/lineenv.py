@@ -45,6 +45,11 @@ class LineEnvironment(Environment):
             self._arm = arm
         return self._arm
 
+    def shared_simulator(self, name: str) -> Any:
+        arm = self.shell.current_arm() if self.shell is not None else None
+        sim = getattr(arm.conn.transport, "sim", None) if arm is not None else None
+        return sim if sim is not None and sim.name == name else None
+
     def _note_invocation(self) -> None:
         import click
 

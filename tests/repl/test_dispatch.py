@@ -114,3 +114,14 @@ def test_the_session_timeout_applies_to_every_line(environ):
     s("--timeout 1 state")
     assert s.session.current_arm().conn.timeout == 7.5  # restored after the line
     s.close()
+
+
+
+def test_sim_fault_in_the_shell_reaches_the_sessions_simulator(shell):
+    """`sim fault` on the embedded target faults the simulator the shell holds, not a copy of it."""
+    assert shell("enable") == 0
+    assert shell("sim fault estop") == 0
+    shell.take()
+    assert shell("--json status") == 0
+    assert json.loads(shell.out)["error_code"] == 1
+    assert shell("recover") == 0

@@ -163,9 +163,14 @@ def fault(env: Environment, kind: str, value: float | None, joint: int | None, t
 
         if kind in ("drop", "delay", "silence"):
             raise BadInput(f"'{kind}' needs a served simulator (--target tcp://HOST:PORT)")
-        sim = EmbeddedSim(_target_name(target), environ=env.environ)
-        message = inject(sim.controller, kind, value, joint)
-        sim.close()
+        name = _target_name(target)
+        held = env.shared_simulator(name)
+        if held is not None:  # the shell's own simulator: fault it in place
+            message = inject(held.controller, kind, value, joint)
+        else:
+            sim = EmbeddedSim(name, environ=env.environ)
+            message = inject(sim.controller, kind, value, joint)
+            sim.close()
     emit(env, {"fault": kind, "message": message}, lambda e, d: e.stdout.write(d["message"] + "\n"))
 
 
