@@ -22,7 +22,17 @@ from .frame import (
     is_feedback,
 )
 from .registers import BY_NAME, BY_NUMBER, GROUPS, REGISTERS, Register, lookup
-from .reports import Report, ReportSplitter, decode_report, encode_report
+
+_REPORT_NAMES = ("Report", "ReportSplitter", "decode_report", "encode_report")
+
+
+def __getattr__(name: str):
+    # the report layouts load on first use: most one-off commands never read a report
+    if name in _REPORT_NAMES:
+        from . import reports
+
+        return getattr(reports, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 __all__ = [
     "BY_NAME", "BY_NUMBER", "GROUPS", "REGISTERS", "CodecError", "Feedback", "FrameSplitter",

@@ -247,23 +247,34 @@ class Layout:
     __slots__ = ("fields", "when", "_by_size", "_variable", "_plans", "_required", "_names",
                  "_vectors", "_size_plans", "_key_plans")
 
+    _DERIVED = frozenset(__slots__) - {"fields", "when"}
+
     def __init__(self, fields: Iterable[Field], when: str | None = None):
+        # only the fields now: the rest is derived on first use (140 registers load at start-up)
         self.fields: tuple[Field, ...] = tuple(fields)
         self.when = when
+
+    def __getattr__(self, name: str) -> Any:
+        if name not in Layout._DERIVED:
+            raise AttributeError(name)
+        self._prepare()
+        return object.__getattribute__(self, name)
+
+    def _prepare(self) -> None:
         self._names = frozenset(f.name for f in self.fields)
         self._required = frozenset(f.name for f in self.fields if not f.optional)
         var = [f for f in self.fields if f.variable]
         if len(var) > 1:
             raise ValueError("a layout holds at most one variable-length field")
         self._variable = var[0] if var else None
-        self._plans: dict[tuple[str, ...] | int, _Plan] = {}
+        self._plans = {}
         self._vectors = tuple((f.name, f.count) for f in self.fields
                               if not f.variable and not f.is_text and f.count != 1)
         # memos of the hot paths: payload size -> plan, value names (in order) -> plan
-        self._size_plans: dict[int, _Plan | None] = {}
-        self._key_plans: dict[tuple[str, ...], _Plan] = {}
+        self._size_plans = {}
+        self._key_plans = {}
         # payload size -> included fields, for every subset of optional fields
-        self._by_size: dict[int, tuple[Field, ...]] = {}
+        self._by_size = {}
         optional = [f for f in self.fields if f.optional]
         for k in range(len(optional) + 1):
             for chosen in combinations(optional, k):

@@ -7,7 +7,6 @@ from typing import Any
 
 import click
 
-from ...protocol.reports import decode_report
 from .. import args as A
 from ..env import Environment
 from ..options import json_option
@@ -15,6 +14,8 @@ from ..output import emit, format_value, print_table
 
 
 def _report(env: Environment):
+    from ...protocol.reports import decode_report
+
     return decode_report(env.arm().report_once("rich"))
 
 
