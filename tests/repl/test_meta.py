@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import io
 import json
 from pathlib import Path
@@ -11,7 +10,7 @@ import pytest
 import yaml
 
 from lite6cli.cli.env import Environment
-from lite6cli.cli.main import COMMANDS, run
+from lite6cli.cli.main import run
 
 from .conftest import Shell
 
@@ -184,8 +183,6 @@ def test_a_recording_still_open_is_written_when_the_shell_ends(environ, tmp_path
     assert "move_joint" in (tmp_path / "left.yaml").read_text()
 
 
-@pytest.mark.skipif(importlib.util.find_spec("lite6cli.recipe") is None or "run" not in COMMANDS,
-                    reason="the recipe runner (lite6 run) is not in this tree yet")
 def test_lite6_run_accepts_the_recording_and_reproduces_the_motion(shell, environ, tmp_path):
     path = tmp_path / "job.yaml"
     end = record(shell, path)

@@ -6,14 +6,11 @@ import json
 import os
 import sys
 
-import pytest
-
-pexpect = pytest.importorskip("pexpect")
+import pexpect  # noqa: F401  (a test dependency: the real pseudo-terminal)
 
 from .pty_term import Term  # noqa: E402
 
 
-@pytest.mark.skipif(sys.platform == "win32", reason="needs a pseudo-terminal")
 def test_shell_in_a_real_terminal(tmp_path):
     env = {k: v for k, v in os.environ.items() if not k.startswith("LITE6_")}
     env.update(XDG_STATE_HOME=str(tmp_path / "state"), XDG_CONFIG_HOME=str(tmp_path / "config"),
