@@ -249,6 +249,7 @@ class Arm:
         if self.dry_run:
             return
         start = time.monotonic()
+        poll = POLL / 5  # short moves end soon: look often at first, then every POLL
         while True:
             rsp = self.request("get_state")
             state = rsp.params["state"]
@@ -267,7 +268,8 @@ class Arm:
             if timeout is not None and time.monotonic() - start > timeout:
                 raise WaitTimeout(f"motion did not finish within {timeout:g} s (state {state})",
                                   hint="raise --wait-timeout, or `lite6 state set stop`")
-            time.sleep(POLL)
+            time.sleep(poll)
+            poll = min(POLL, poll * 1.5)
 
     # -- tool IO and the Lite 6 grippers ---------------------------------------------------------
     def _sync(self) -> dict[str, int]:
