@@ -105,10 +105,11 @@ def joint_acc(env: Environment, value: float | None, name: str = "--acc") -> flo
     return value if env.radians else math.radians(value)
 
 
-def radius(value: float | None) -> float:
+def radius(value: float | None, name: str = "--radius") -> float:
+    """A blend radius in mm, or -1 (no blending) when not given."""
     if value is None:
         return -1.0
-    return check(Range(0.0, 1000.0, "mm"), "--radius", _finite("--radius", value))
+    return check(Range(0.0, 1000.0, "mm"), name, _finite(name, value))
 
 
 def angle_to_wire(env: Environment, value: float) -> float:

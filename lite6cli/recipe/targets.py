@@ -164,7 +164,7 @@ def motion_values(problems: Problems, m: Map | None, scope: Mapping[str, Number]
         if v is None:
             ok = False
             continue
-        fn = {"speed": speed_of, "acc": acc_of, "radius": lambda x, _n: A.radius(x)}[key]
+        fn = {"speed": speed_of, "acc": acc_of, "radius": A.radius}[key]
         wire = checked(problems, node.mark, fn, v, key)
         if wire is None:
             ok = False

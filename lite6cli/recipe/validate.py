@@ -159,7 +159,7 @@ class Expander:
         from ..cli import args as A
 
         checks = {"speed": tcp_speed, "acc": tcp_acc, "joint_speed": joint_speed, "joint_acc": joint_acc,
-                  "radius": lambda v, _n: A.radius(v)}
+                  "radius": A.radius}
         for name, (_, value) in m.entries.items():
             if name not in checks:
                 continue
