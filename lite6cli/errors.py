@@ -14,10 +14,12 @@ class Lite6Error(Exception):
     exit_code = EXIT_OTHER
     kind = "error"
 
-    def __init__(self, message: str, hint: str | None = None, code: int | None = None):
+    def __init__(self, message: str, hint: str | None = None, code: int | None = None,
+                 details: list | None = None):
         super().__init__(message)
         self.hint = hint
         self.code = code  # the controller's error or warning code, when there is one
+        self.details = details  # structured particulars for --json (e.g. every recipe problem)
 
 
 class BadInput(Lite6Error):

@@ -149,7 +149,7 @@ def run(argv: list[str] | None, env: Environment) -> int:
         print_error(env, "usage", exc.format_message(), hint)
         code = exc.exit_code
     except Lite6Error as exc:
-        print_error(env, exc.kind, str(exc), exc.hint)
+        print_error(env, exc.kind, str(exc), exc.hint, exc.details)
         code = exc.exit_code
     except (KeyboardInterrupt, click.Abort):
         print_error(env, "interrupted", "interrupted")

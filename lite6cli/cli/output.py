@@ -88,11 +88,14 @@ def print_lines(env: Environment, lines: Sequence[str]) -> None:
         env.stdout.write(line + "\n")
 
 
-def print_error(env: Environment, kind: str, message: str, hint: str | None = None) -> None:
+def print_error(env: Environment, kind: str, message: str, hint: str | None = None,
+                details: list | None = None) -> None:
     if env.json:
         err: dict[str, Any] = {"kind": kind, "message": message}
         if hint:
             err["hint"] = hint
+        if details:
+            err["details"] = details
         env.stdout.write(to_json({"error": err}) + "\n")
         return
     env.stderr.write(f"lite6: error: {message}\n")

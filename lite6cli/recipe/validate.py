@@ -360,4 +360,6 @@ def load_plan(path: str | Path) -> Plan:
     except RecipeInvalid as exc:
         n = len(exc.problems)
         raise BadInput(f"{display_path(Path(path).resolve())} is not a valid recipe "
-                       f"({n} problem{'s' if n != 1 else ''}):\n{format_problems(exc)}") from None
+                       f"({n} problem{'s' if n != 1 else ''}):\n{format_problems(exc)}",
+                       details=[{"file": p.mark.file, "line": p.mark.line, "column": p.mark.column,
+                                 "message": p.message} for p in exc.problems]) from None

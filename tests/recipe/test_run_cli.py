@@ -198,3 +198,19 @@ def test_step_mode_confirms_each_step(write, lite6, tmp_path):
     assert [e["step"] for e in evs if e.get("event") == "stopped"] == [3]
     assert "step 2 of 5: move_line [250, 0, 200, 180, 0, 0]" in r.stderr and "[Y]es / [s]kip / [q]uit" in r.stderr
     assert evs[-1]["error"]["message"].endswith("stopped by the operator; the arm is stopped")
+
+
+def test_json_error_lists_every_problem_with_its_place(tmp_path):
+    import json as _json
+    import subprocess
+    import sys
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("version: 1\nsteps:\n  - move_joint: [0, 0, -30, 0, 0, 0]\n  - wait: -1\n  - fly: 3\n")
+    r = subprocess.run([sys.executable, "-m", "lite6cli", "--json", "run", str(bad)], capture_output=True,
+                       text=True, env={"XDG_STATE_HOME": str(tmp_path), "PATH": "/usr/bin:/bin"}, timeout=60)
+    assert r.returncode == 2
+    err = _json.loads(r.stdout)["error"]
+    places = [(d["line"], d["column"]) for d in err["details"]]
+    assert len(places) == 3 and [line for line, _ in places] == [3, 4, 5]
+    assert all(d["file"].endswith("bad.yaml") and d["message"] for d in err["details"])
