@@ -369,8 +369,9 @@ def test_report_shows_the_end_of_a_motion_at_once(arm: Guarded) -> None:
         target = [HOME[0], arm.position[1] + dy, *HOME[2:]]
         assert arm.set_position(*target, speed=100, mvacc=5000, wait=False) == 0
         sent = time.monotonic()
-        assert wait_until(lambda: arm.state == 1, 0.5)
-        assert wait_until(lambda: arm.state == 2, duration + 1.0)
+        # moving, or (after a scheduling stall longer than the move) already there
+        assert wait_until(lambda: arm.state == 1 or at_pose(arm.position, target), 0.5)
+        assert wait_until(lambda: arm.state == 2 and at_pose(arm.position, target), duration + 1.0)
         late.append(time.monotonic() - sent - duration)
         assert at_pose(arm.position, target), (arm.position, target)
     # ~10 ms (one develop period) typically; pushed only at 5 Hz it would be 0-200 ms. The median
