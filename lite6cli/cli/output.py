@@ -36,16 +36,17 @@ def format_value(value: Any) -> str:
 
 
 def to_json(data: Any) -> str:
-    return json.dumps(_clean(data), separators=(", ", ": "))
+    return json.dumps(jsonable(data), separators=(", ", ": "))
 
 
-def _clean(v: Any) -> Any:
+def jsonable(v: Any) -> Any:
+    """Plain JSON data: tuples as lists, bytes as hex, non-finite floats as "inf"/"-inf"/"nan"."""
     if isinstance(v, float) and not math.isfinite(v):
-        return None if v != v else ("inf" if v > 0 else "-inf")
+        return "nan" if v != v else ("inf" if v > 0 else "-inf")
     if isinstance(v, dict):
-        return {str(k): _clean(x) for k, x in v.items()}
+        return {str(k): jsonable(x) for k, x in v.items()}
     if isinstance(v, (list, tuple)):
-        return [_clean(x) for x in v]
+        return [jsonable(x) for x in v]
     if isinstance(v, bytes):
         return v.hex(" ")
     return v

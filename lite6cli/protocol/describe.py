@@ -74,24 +74,11 @@ class DecodedFrame:
             **self.header,
             **({"register": self.register, "name": self.name} if self.register is not None else {}),
             **({"layout": self.layout} if self.layout else {}),
-            "fields": {f.name: ({"value": _jsonable(f.value), "unit": f.unit} if f.unit else _jsonable(f.value))
+            # values as decoded (tuples, bytes, non-finite floats): cli/output.py makes them JSON
+            "fields": {f.name: ({"value": f.value, "unit": f.unit} if f.unit else f.value)
                        for f in self.fields},
             **({"notes": self.notes} if self.notes else {}),
         }
-
-
-def _jsonable(v: Any) -> Any:
-    if isinstance(v, float):
-        if v != v:
-            return "nan"
-        if v in (float("inf"), float("-inf")):
-            return "inf" if v > 0 else "-inf"
-        return v
-    if isinstance(v, (tuple, list)):
-        return [_jsonable(x) for x in v]
-    if isinstance(v, bytes):
-        return v.hex(" ")
-    return v
 
 
 def _fields_of(layout_fields: tuple[Field, ...], values: dict[str, Any]) -> list[DecodedField]:

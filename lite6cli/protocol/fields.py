@@ -420,7 +420,7 @@ class PrefixLayout:
             if entry is None:
                 keep = self.fields[:n]
                 plan = _Plan(keep, tuple(int(f.count) for f in keep))
-                entry = self._plans[n] = (plan, {f.name: _zero(f) for f in keep})
+                entry = self._plans[n] = (plan, {f.name: zero_value(f) for f in keep})
             if len(self._by_size) < 64:
                 self._by_size[size] = entry
         return entry
@@ -438,8 +438,11 @@ class PrefixLayout:
         return body + bytes(size - len(body)) if len(body) < size else body
 
 
-def _zero(f: Field) -> Any:
+def zero_value(f: Field) -> Any:
+    """The all-zero value of a field (empty for a variable-length one)."""
     if f.is_text:
         return "" if f.type == "str" else b""
+    if f.variable:
+        return ()
     z = 0.0 if f.type == "fp32" else 0
     return z if f.count == 1 else (z,) * int(f.count)

@@ -18,6 +18,7 @@ from typing import Any
 from .. import kinematics as kin
 from ..protocol import codes
 from ..protocol.errors import CodecError
+from ..protocol.fields import zero_value
 from ..protocol.frame import (
     PRIVATE_PROTOCOLS,
     STATE_ERROR,
@@ -46,7 +47,6 @@ class Session:
     def __init__(self, send: Callable[[bytes], None] | None = None):
         self.send = send
         self.feedback_mask = 0
-        self.protocol = 2
         self.closed = False
 
     def push(self, frame: bytes) -> None:
@@ -106,7 +106,6 @@ class Controller:
         self.last_recording: list[list[float]] | None = None
         self.loaded_trajectory: list[list[float]] | None = None
         self._changed = False
-        self._last_pose = None
 
     # -- time ------------------------------------------------------------------
     @property
@@ -343,7 +342,6 @@ class Controller:
             req = decode_request(frame, strict=False)
         except CodecError:
             return None
-        session.protocol = req.protocol
         delay = self.faults.before_reply(req.register)
         if delay is None:
             return None  # injected silence
@@ -398,9 +396,7 @@ class Controller:
             if f.name == "cmd_count":
                 values["cmd_count"] = min(self.cmdnum, 0xFFFF)
             else:
-                from ..protocol.fields import _zero
-
-                values[f.name] = _zero(f) if not f.variable else (b"" if f.is_text else ())
+                values[f.name] = zero_value(f)
         return layout.encode(values)
 
     def state_byte(self) -> int:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import json
-
 import click
 
 from ...client.reports import read_reports
@@ -11,7 +9,7 @@ from ...protocol.reports import STREAMS, decode_report
 from ..args import joints_from_wire, pose_from_wire
 from ..env import Environment
 from ..options import json_option
-from ..output import _clean, format_value
+from ..output import format_value, to_json
 
 
 @click.command(epilog="\b\nExamples:\n  lite6 report --count 3\n  lite6 --json report --stream develop --count 100 > log.jsonl")
@@ -33,7 +31,7 @@ def command(env: Environment, stream: str, count: int, all_fields: bool) -> None
                 "pose": [round(v, 6) for v in pose_from_wire(env, rep.pose)],
                 "error_code": rep.error_code, "warn_code": rep.warn_code}
             if env.json:
-                env.stdout.write(json.dumps(_clean(data)) + "\n")  # one document per line for streams
+                env.stdout.write(to_json(data) + "\n")  # one document per line for streams
             else:
                 env.stdout.write("  ".join(f"{k}={format_value(tuple(round(x, 3) for x in v)) if isinstance(v, list) else format_value(v)}"
                                            for k, v in data.items()) + "\n")
