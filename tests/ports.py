@@ -5,7 +5,8 @@ from __future__ import annotations
 import random
 import socket
 
-from lite6cli.sim.server import admin_port, report_ports
+from lite6cli.sim.admin_client import admin_port
+from lite6cli.sim.server import report_ports
 
 
 def _free(port: int) -> bool:

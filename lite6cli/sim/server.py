@@ -16,9 +16,9 @@ from ..protocol.errors import CodecError
 from ..protocol.frame import FrameSplitter
 from ..protocol.reports import STREAM_PORTS
 from . import reports
+from .admin_client import admin_port
 from .controller import Controller, Session
 
-ADMIN_PORT = 30010  # loopback JSON lines for `lite6 sim fault` / tests; shifted like the reports
 DEVELOP_PERIOD = 0.010
 SLOW_EVERY = 20  # normal and rich: every 20th develop period = 5 Hz
 MAX_CLIENT_BUFFER = 1 << 20  # a report client that stops reading is dropped past this
@@ -27,10 +27,6 @@ MAX_CLIENT_BUFFER = 1 << 20  # a report client that stops reading is dropped pas
 def report_ports(control_port: int) -> dict[str, int]:
     shift = control_port - 502
     return {stream: port + shift for stream, port in STREAM_PORTS.items()}
-
-
-def admin_port(control_port: int) -> int:
-    return ADMIN_PORT + control_port - 502
 
 
 class _Admin(asyncio.Protocol):

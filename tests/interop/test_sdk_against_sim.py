@@ -14,7 +14,6 @@ that stops answering fails the test instead of blocking the suite for minutes.
 from __future__ import annotations
 
 import contextlib
-import json
 import math
 import random
 import socket
@@ -28,8 +27,9 @@ from typing import Any
 import pytest
 
 from lite6cli import kinematics as kin
+from lite6cli.sim.admin_client import admin_port, admin_request
 from lite6cli.sim.controller import Controller
-from lite6cli.sim.server import ServerThread, SimServer, admin_port, report_ports
+from lite6cli.sim.server import ServerThread, SimServer, report_ports
 
 SDK_VERSION = "1.18.4"  # the port patch below relies on this version's internals
 SPEED = 10.0  # simulated time factor for everything but servo streaming (which runs at 1)
@@ -192,15 +192,7 @@ class Sim:
 
     def admin(self, request: dict[str, Any]) -> dict[str, Any]:
         """One JSON request on the admin port (sim/admin.py), as `lite6 sim fault` sends it."""
-        with socket.create_connection(("127.0.0.1", admin_port(self.port)), timeout=3) as s:
-            s.sendall(json.dumps(request).encode() + b"\n")
-            data = b""
-            while not data.endswith(b"\n"):
-                chunk = s.recv(65536)
-                if not chunk:
-                    break
-                data += chunk
-        reply = json.loads(data)
+        reply = admin_request("127.0.0.1", self.port, request)
         assert reply.get("ok"), reply
         return reply
 
@@ -370,8 +362,8 @@ def test_report_shows_the_end_of_a_motion_at_once(arm: Guarded) -> None:
         assert arm.set_position(*target, speed=100, mvacc=5000, wait=False) == 0
         sent = time.monotonic()
         # moving, or (after a scheduling stall longer than the move) already there
-        assert wait_until(lambda: arm.state == 1 or at_pose(arm.position, target), 0.5)
-        assert wait_until(lambda: arm.state == 2 and at_pose(arm.position, target), duration + 1.0)
+        assert wait_until(lambda t=target: arm.state == 1 or at_pose(arm.position, t), 0.5)
+        assert wait_until(lambda t=target: arm.state == 2 and at_pose(arm.position, t), duration + 1.0)
         late.append(time.monotonic() - sent - duration)
         assert at_pose(arm.position, target), (arm.position, target)
     # ~10 ms (one develop period) typically; pushed only at 5 Hz it would be 0-200 ms. The median

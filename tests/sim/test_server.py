@@ -16,8 +16,9 @@ import pytest
 
 from lite6cli.protocol import ReportSplitter, decode_report, decode_response, encode_request
 from lite6cli.protocol.frame import FrameSplitter
+from lite6cli.sim.admin_client import admin_request
 from lite6cli.sim.controller import Controller
-from lite6cli.sim.server import ServerThread, SimServer, admin_port, report_ports
+from lite6cli.sim.server import ServerThread, SimServer, report_ports
 
 from ..ports import free_control_port
 
@@ -69,12 +70,7 @@ def read_reports(port: int, n: int, timeout: float = 5.0):
 
 
 def admin(port: int, request: dict) -> dict:
-    with socket.create_connection(("127.0.0.1", admin_port(port)), timeout=3) as s:
-        s.sendall(json.dumps(request).encode() + b"\n")
-        data = b""
-        while not data.endswith(b"\n"):
-            data += s.recv(4096)
-    return json.loads(data)
+    return admin_request("127.0.0.1", port, request)
 
 
 def test_two_clients_are_served_with_echoed_ids(server):

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import socket
 from pathlib import Path
 from typing import Any
 
@@ -175,22 +174,12 @@ def fault(env: Environment, kind: str, value: float | None, joint: int | None, t
 
 
 def _admin(target: str, request: dict[str, Any]) -> dict[str, Any]:
-    from ...sim.server import admin_port
+    from ...sim.admin_client import admin_port, admin_request
 
-    hostport = target[len("tcp://"):]
-    host, _, port_text = hostport.rpartition(":")
+    host, _, port_text = target[len("tcp://"):].rpartition(":")
     if not host or not port_text.isdigit():
         raise BadInput(f"target {target!r} needs tcp://HOST:PORT")
-    port = admin_port(int(port_text))
     try:
-        with socket.create_connection((host, port), timeout=3) as sock:
-            sock.sendall(json.dumps(request).encode() + b"\n")
-            data = b""
-            while not data.endswith(b"\n"):
-                chunk = sock.recv(65536)
-                if not chunk:
-                    break
-                data += chunk
+        return admin_request(host, int(port_text), request)
     except OSError as exc:
-        raise ConnectionFailed(f"no simulator admin port at {host}:{port}: {exc}") from None
-    return json.loads(data or b"{}")
+        raise ConnectionFailed(f"no simulator admin port at {host}:{admin_port(int(port_text))}: {exc}") from None

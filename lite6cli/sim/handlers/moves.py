@@ -220,6 +220,14 @@ def _servo_target(ctl, joints) -> None:
     ctl.changed()
 
 
+def _servo_pose(ctl, goal_base) -> None:
+    """A Cartesian servo target: the joints that reach it become the target."""
+    q = ctl.ik_base(goal_base)
+    if q is None:
+        raise Fault(21, "servo target has no IK solution")
+    _servo_target(ctl, q)
+
+
 @handles("move_servoj")
 def move_servoj(ctl, p, call):
     _servo_target(ctl, p["joints"])
@@ -234,10 +242,7 @@ def move_servo_cart(ctl, p, call):
         goal = list(kin.matrix_to_pose(T))
     else:
         goal = ctl.to_base(pose)
-    q = ctl.ik_base(goal)
-    if q is None:
-        raise Fault(21, "servo target has no IK solution")
-    _servo_target(ctl, q)
+    _servo_pose(ctl, goal)
 
 
 @handles("move_servo_cart_aa")
@@ -258,10 +263,7 @@ def move_servo_cart_aa(ctl, p, call):
         goal = list(kin.matrix_to_pose(T))
     else:
         goal = ctl.to_base(pose)
-    q = ctl.ik_base(goal)
-    if q is None:
-        raise Fault(21, "servo target has no IK solution")
-    _servo_target(ctl, q)
+    _servo_pose(ctl, goal)
 
 
 # -- velocity modes (4, 5) ----------------------------------------------------------------

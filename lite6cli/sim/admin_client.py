@@ -1,0 +1,33 @@
+"""The client side of a served simulator's admin port (sim/admin.py answers it).
+
+Kept apart from the simulator itself so that `lite6 sim fault --target tcp://...`
+loads neither the controller model nor numpy just to send one line.
+"""
+
+from __future__ import annotations
+
+import json
+import socket
+from typing import Any
+
+ADMIN_PORT = 30010  # loopback JSON lines; shifted like the report ports
+
+
+def admin_port(control_port: int) -> int:
+    return ADMIN_PORT + control_port - 502
+
+
+def admin_request(host: str, control_port: int, request: dict[str, Any], timeout: float = 3.0) -> dict[str, Any]:
+    """Send one JSON request to the admin port of the simulator serving `control_port`; its reply.
+
+    Raises OSError when nothing listens there.
+    """
+    with socket.create_connection((host, admin_port(control_port)), timeout=timeout) as sock:
+        sock.sendall(json.dumps(request).encode() + b"\n")
+        data = b""
+        while not data.endswith(b"\n"):
+            chunk = sock.recv(65536)
+            if not chunk:
+                break
+            data += chunk
+    return json.loads(data or b"{}")
