@@ -161,3 +161,12 @@ def test_fp32_values_survive_a_move_frame(x):
     frame = encode_request(21, {"pose": (x, 0, 0, 0, 0, 0), "speed": 1, "acc": 1, "mvtime": 0,
                                 "radius": -1, "coord": 0, "is_axis_angle": 0, "only_check_type": 0})
     assert same(decode_request(frame).params["pose"][0], x)
+
+
+def test_an_optional_field_given_as_none_is_left_out_after_it_was_given():
+    # the plan memo must not reuse the layout that included the field
+    with_duration = encode_request(81, {"joint_speeds": (0.1,) * 7, "sync": 1, "duration": 1.0})
+    without = encode_request(81, {"joint_speeds": (0.1,) * 7, "sync": 1, "duration": None})
+    assert len(with_duration) == len(without) + 4
+    assert decode_request(without).params == {"joint_speeds": decode_request(with_duration).params["joint_speeds"],
+                                              "sync": 1}

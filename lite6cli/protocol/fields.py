@@ -358,7 +358,8 @@ class Layout:
     def encode(self, values: Mapping[str, Any]) -> bytes:
         if self._variable is None:
             plan = self._key_plans.get(tuple(values))
-            if plan is not None:
+            # a None value leaves its (optional) field out: the names alone do not pick the plan
+            if plan is not None and None not in values.values():
                 return plan.pack(values)
         return self._encode(values)
 
