@@ -68,6 +68,11 @@ def _finite_enough(spec: Register, params: dict[str, Any]) -> bool:
     return True
 
 
+def _state_field(name: str) -> property:
+    """A controller attribute that is really a field of the saved state."""
+    return property(lambda self: getattr(self.s, name), lambda self, value: setattr(self.s, name, value))
+
+
 class Call:
     """What a handler knows about the request besides its parameters."""
 
@@ -99,13 +104,15 @@ class Controller:
         self.tcp_speed = 0.0
         self.servo_target: list[float] | None = None
         self.velocity_command: tuple[str, list[float], float, int] | None = None  # kind, v, until, coord
-        self.recording: list[list[float]] | None = None
-        self.traj_status = 0
         self.pending_io: list[Any] = []  # delayed / position-triggered IO (sim/io.py)
         self.iden_progress = 0
-        self.last_recording: list[list[float]] | None = None
-        self.loaded_trajectory: list[list[float]] | None = None
         self._changed = False
+
+    # trajectory recording and playback live in the saved state (see store.SimState)
+    recording = _state_field("recording")
+    last_recording = _state_field("last_recording")
+    loaded_trajectory = _state_field("loaded_trajectory")
+    traj_status = _state_field("traj_status")
 
     # -- time ------------------------------------------------------------------
     @property
@@ -138,12 +145,11 @@ class Controller:
     def run_until_idle(self, limit: float = 3600.0) -> None:
         """Finish queued motion at once (the embedded target does this at exit).
 
-        Open-ended activity (a velocity command without duration, recording)
-        cannot finish by itself and is stopped.
+        A velocity command without duration cannot finish by itself and is stopped;
+        recording stays on (it is saved with the state and goes on in the next command).
         """
         if self.velocity_command is not None and self.velocity_command[2] < 0:
             self.velocity_command = None
-        self.recording = None
         end = self.tick_time + limit
         while self._motion_pending() and self.tick_time < end:
             self.advance(min(end, self.tick_time + 1.0))

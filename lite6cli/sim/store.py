@@ -73,6 +73,9 @@ class IOState:
     object_present: int = 0  # a test sets this: the vacuum gripper then senses a held object
 
 
+_SAMPLE_LISTS = frozenset({"trajectories", "recording", "last_recording", "loaded_trajectory"})
+
+
 @dataclass
 class SimState:
     """The whole simulated arm: what is saved between invocations."""
@@ -88,6 +91,11 @@ class SimState:
     settings: Settings = field(default_factory=Settings)
     io: IOState = field(default_factory=IOState)
     trajectories: dict[str, list[list[float]]] = field(default_factory=dict)
+    # trajectory work in progress: kept here so that record / save / load / play chain across commands
+    recording: list[list[float]] | None = None  # joint samples while recording is on
+    last_recording: list[list[float]] | None = None
+    loaded_trajectory: list[list[float]] | None = None
+    traj_status: int = 0
     saved_config: dict[str, Any] | None = None  # SAVE_CONF snapshot of settings
 
     def to_json(self) -> dict[str, Any]:
@@ -106,7 +114,7 @@ class SimState:
                     v = build(Settings, v)
                 elif f.name == "io":
                     v = build(IOState, v)
-                elif isinstance(v, list) and f.name != "trajectories":
+                elif isinstance(v, list) and f.name not in _SAMPLE_LISTS:
                     v = tuple(v)
                 kw[f.name] = v
             return klass(**kw)
