@@ -47,23 +47,13 @@ def lite6_cmd() -> list[str]:
 
 
 def bare_loop_jitter_p99(period: float, n: int) -> float:
-    """p99 period jitter (ms) of an empty loop paced like `servo stream`: the machine's floor."""
-    start = time.perf_counter()
-    stamps = []
-    for i in range(n):
-        deadline = start + i * period
-        while True:
-            left = deadline - time.perf_counter()
-            if left <= 0:
-                break
-            if left > 0.002:
-                time.sleep(left - 0.0015)
-        now = time.perf_counter()
-        if now - deadline > period:
-            start += now - deadline
-        stamps.append(now)
-    jitter = sorted(abs((b - a) - period) for a, b in zip(stamps, stamps[1:]))
-    return jitter[int(0.99 * (len(jitter) - 1))] * 1000
+    """p99 period jitter (ms) of the same Pacer `servo stream` uses, sending nothing: the floor."""
+    from lite6cli.client.streaming import Pacer
+
+    pacer = Pacer(period)
+    for _ in range(n):
+        pacer.wait()
+    return pacer.stats()["jitter_p99_ms"]
 
 
 def timed(cmd, env=None) -> float:

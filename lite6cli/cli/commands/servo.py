@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import csv
-import statistics
-import time
 from pathlib import Path
 
 import click
 
+from ...client.streaming import Pacer, stream_targets
 from ...errors import BadInput
 from .. import args as A
 from ..env import Environment
@@ -106,45 +105,20 @@ def stream(env: Environment, file: Path, rate: float) -> None:
     """Stream targets from a CSV at a steady rate, with a live rate and jitter readout."""
     kind, targets = read_targets(env, file)
     arm = env.arm()
-    register = "move_servoj" if kind == "joints" else "move_servo_cart"
-    period = 1.0 / rate
-    sent_at: list[float] = []
-    start = time.perf_counter()
-    late = 0
+    every = max(1, int(rate / 4))
+
+    def show(i: int, pacer: Pacer) -> None:
+        if env.stderr_isatty and not env.json and i and i % every == 0:
+            env.stderr.write(f"\r  {i}/{len(targets)} targets, {pacer.stats()['rate_achieved']:7.1f} Hz   ")
+            env.stderr.flush()
+
     try:
-        for i, target in enumerate(targets):
-            deadline = start + i * period
-            while True:  # sleep most of the way, then spin: sub-millisecond timing
-                left = deadline - time.perf_counter()
-                if left <= 0:
-                    break
-                if left > 0.002:
-                    time.sleep(left - 0.0015)
-            now = time.perf_counter()
-            if now - deadline > period:
-                # more than a period late (the OS did not run us): shift the schedule rather
-                # than fire the missed targets in a burst, which would jerk a real arm
-                late += 1
-                start += now - deadline
-            sent_at.append(now)
-            params = ({"joints": (*target, 0.0), "speed": 0.0, "acc": 0.0, "mvtime": 0.0} if kind == "joints"
-                      else {"pose": tuple(target), "speed": 0.0, "acc": 0.0, "coord": 0.0})
-            arm.move(register, params)
-            if env.stderr_isatty and not env.json and i % max(1, int(rate / 4)) == 0 and i:
-                achieved = i / (sent_at[-1] - sent_at[0])
-                env.stderr.write(f"\r  {i}/{len(targets)} targets, {achieved:7.1f} Hz   ")
-                env.stderr.flush()
+        pacer = stream_targets(arm, kind, targets, rate, show)
     except KeyboardInterrupt:
         stop_after_interrupt(env, arm)
     if env.stderr_isatty and not env.json:
         env.stderr.write("\r" + " " * 50 + "\r")
-    periods = [b - a for a, b in zip(sent_at, sent_at[1:])]
-    jitter = sorted(abs(p - period) for p in periods)
-    p99 = jitter[int(0.99 * (len(jitter) - 1))] if jitter else 0.0
-    achieved = (len(sent_at) - 1) / (sent_at[-1] - sent_at[0]) if len(sent_at) > 1 else 0.0
-    data = {"targets": len(targets), "kind": kind, "rate_requested": rate, "rate_achieved": round(achieved, 3),
-            "period_mean_ms": round(statistics.fmean(periods) * 1000, 4) if periods else None,
-            "jitter_p99_ms": round(p99 * 1000, 4), "late_restarts": late}
+    data = {"targets": len(targets), "kind": kind, "rate_requested": rate, **pacer.stats()}
     emit(env, data, lambda e, d: e.stdout.write(
         f"streamed {d['targets']} {kind} targets at {d['rate_achieved']:.1f} Hz "
         f"(asked {rate:g}); p99 period jitter {d['jitter_p99_ms']:.3f} ms\n"))
