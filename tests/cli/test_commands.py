@@ -1,0 +1,155 @@
+"""Behaviour of the commands the other tests only reach in dry runs: results, bad input, confirmations."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from lite6cli.client.streaming import Pacer
+
+from .inprocess import invoke
+
+
+@pytest.fixture
+def sim(tmp_path):
+    environ = {"XDG_STATE_HOME": str(tmp_path / "state"), "LITE6_SIM_SPEED": "200"}
+
+    def run(*args: str):
+        result, env = invoke(list(args), environ)
+        return result.exit_code, env.stdout.getvalue(), env.stderr.getvalue()
+
+    assert run("enable")[0] == 0
+    run.tmp = tmp_path
+    return run
+
+
+def doc(sim, *args):
+    code, out, err = sim("--json", *args)
+    assert code == 0, err
+    return json.loads(out)
+
+
+def test_kin_fk_ik_round_trip(sim):
+    pose = doc(sim, "kin", "fk", "10", "20", "40", "0", "30", "-15")["pose"]
+    joints = doc(sim, "kin", "ik", *map(str, pose), "--seed", "10", "20", "40", "0", "30", "-15")["joints"]
+    assert joints == pytest.approx([10, 20, 40, 0, 30, -15], abs=1e-3)
+    assert doc(sim, "kin", "check-joints", "0", "0", "0", "0", "0", "0")["within_limits"] is True
+    assert doc(sim, "kin", "check-pose", "600", "0", "200", "180", "0", "0")["reachable"] is False
+    code, _, err = sim("kin", "ik", "700", "0", "200", "180", "0", "0")
+    assert code == 4 and "no IK solution" in err
+
+
+def test_velocity_joint_moves_for_its_duration(sim):
+    assert sim("mode", "set", "joint-velocity")[0] == 0
+    assert sim("velocity", "joint", "10", "0", "0", "0", "0", "0", "--duration", "1")[0] == 0
+    joints = doc(sim, "get", "joints")["joints"]  # the embedded target finished the command at exit
+    assert joints[0] == pytest.approx(10, abs=0.2)
+    code, _, err = sim("velocity", "joint", "500", "0", "0", "0", "0", "0")
+    assert code == 2 and "V1 = 500" in err
+    code, _, err = sim("mode", "set", "position") and sim("velocity", "joint", "5", "0", "0", "0", "0", "0")
+    assert code == 4 and "joint-velocity" in err  # the wrong mode is named
+
+
+def test_velocity_line_and_stop(sim):
+    p0 = doc(sim, "get", "position")["position"]
+    sim("move", "joint", "0", "10", "40", "0", "30", "0")
+    p0 = doc(sim, "get", "position")["position"]
+    assert sim("mode", "set", "cartesian-velocity")[0] == 0
+    assert sim("velocity", "line", "20", "0", "0", "0", "0", "0", "--duration", "0.5")[0] == 0
+    p1 = doc(sim, "get", "position")["position"]
+    assert p1[0] - p0[0] == pytest.approx(10, abs=0.3)
+    assert sim("velocity", "stop")[0] == 0
+
+
+def test_traj_record_save_load_play(sim):
+    assert sim("traj", "record", "start")[0] == 0
+    sim("move", "joint", "20", "0", "10", "0", "10", "0", "--speed", "90")
+    assert sim("traj", "record", "stop")[0] == 0
+    assert doc(sim, "traj", "save", "demo.traj")["status"] == "save ok"
+    sim("move", "home")
+    assert doc(sim, "traj", "load", "demo.traj")["status"] == "load ok"
+    assert sim("traj", "play", "--speed", "2")[0] == 0
+    assert doc(sim, "get", "joints")["joints"] == pytest.approx([20, 0, 10, 0, 10, 0], abs=1e-2)
+    code, _, err = sim("traj", "load", "nothing.traj")
+    assert code == 4 and "no trajectory" in err
+    code, _, err = sim("traj", "save", "../escape")
+    assert code == 2 and "trajectory name" in err
+
+
+def test_system_commands_that_change_the_controller_need_yes(sim):
+    for args in (["system", "reboot"], ["system", "shutdown"], ["system", "clear-config"],
+                 ["system", "identify-load"]):
+        code, _, err = sim("--trace", *args)
+        assert code == 2 and "needs --yes (nothing was sent)" in err
+        assert "-> " not in err  # not a frame
+    assert sim("system", "save-config")[0] == 0
+    load = doc(sim, "system", "identify-load", "--yes")
+    assert load["mass"] == pytest.approx(0.0)
+
+
+def test_raw_sends_bytes_and_checks_their_size(sim):
+    out = doc(sim, "raw", "get_error")
+    assert out["name"] == "get_error" and out["fields"] == {"error_code": 0, "warn_code": 0}
+    code, _, err = sim("raw", "motion_en", "08")
+    assert code == 2 and "--force sends it anyway" in err
+    code, _, err = sim("raw", "no_such")
+    assert code == 2 and "no register named" in err
+    assert doc(sim, "raw", "motion_en", "08", "01")["state"] in (0, 16)
+
+
+def test_sim_reset_and_status(sim):
+    sim("move", "joint", "10", "0", "0", "0", "0", "0")
+    assert doc(sim, "sim", "status")["joints"][0] == pytest.approx(math.radians(10), abs=1e-5)
+    assert sim("sim", "reset")[0] == 0
+    status = doc(sim, "sim", "status")
+    assert status["joints"] == [0.0] * 6 and status["state"] == 4 and status["enabled"] == 0
+    code, _, err = sim("sim", "fault", "drop")
+    assert code == 2 and "needs a served simulator" in err
+
+
+def test_monitor_draws_the_dashboard(sim):
+    code, out, _ = sim("monitor", "--count", "2", "--rate", "30")
+    assert code == 0 and "state" in out and "joints (deg)" in out
+
+
+def test_servo_stream_csv(sim):
+    csv = sim.tmp / "wave.csv"
+    csv.write_text("j1,j2,j3,j4,j5,j6\n" + "".join(f"{i * 0.1:.2f},0,20,0,20,0\n" for i in range(50)))
+    code, _, err = sim("servo", "stream", str(csv))
+    assert code == 4 and "servo" in err  # position mode: refused, with the mode to use
+    sim("mode", "set", "servo")
+    d = doc(sim, "servo", "stream", str(csv), "--rate", "200")
+    assert d["targets"] == 50 and d["kind"] == "joints" and d["rate_achieved"] > 0
+    assert doc(sim, "get", "joints")["joints"][0] == pytest.approx(4.9, abs=1e-3)
+
+
+@pytest.mark.parametrize("body,needle", [
+    ("", "is empty"),
+    ("j1,j2,j3,j4,j5,j6\n1,2,3\n", ":2: 3 columns, 6 needed"),
+    ("j1,j2,j3,j4,j5,j6\n0,0,0,0,0,0\n0,0,-30,0,0,0\n", ":3: J3 = -30"),
+    ("x,y,z,roll,pitch,yaw\n900,0,0,180,0,0\n", ":2: X = 900"),
+    ("j1,j2,j3,j4,j5,j6\n0,a,0,0,0,0\n", "not six numbers"),
+])
+def test_servo_stream_checks_every_row_before_sending(sim, body, needle):
+    csv = sim.tmp / "bad.csv"
+    csv.write_text(body)
+    sim("mode", "set", "servo")
+    code, _, err = sim("--trace", "servo", "stream", str(csv))
+    assert code == 2 and needle in err
+    assert "move_servo" not in err  # no target went out
+
+
+def test_pacer_keeps_the_period_and_shifts_after_a_stall():
+    import time
+
+    pacer = Pacer(0.005)
+    for i in range(40):
+        pacer.wait()
+        if i == 20:
+            time.sleep(0.05)  # a stall of ten periods
+    stats = pacer.stats()
+    assert stats["late_restarts"] >= 1
+    gaps = sorted(b - a for a, b in zip(pacer.ticks, pacer.ticks[1:]))
+    assert gaps[0] > 0.002  # never a burst of back-to-back sends after the stall
