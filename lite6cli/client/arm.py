@@ -288,11 +288,12 @@ class Arm:
         inputs, outputs = read(TOOL_IN_ADDR), read(TOOL_OUT_READBACK)
         ai = [read(a) for a in TOOL_AI_ADDRS]
         return {"inputs": [inputs & 1, (inputs >> 1) & 1], "outputs": [outputs & 1, (outputs >> 1) & 1],
+                "gripper": codes.gripper_state(outputs & 1, (outputs >> 1) & 1),
                 "analog_raw": ai, "analog_volts": [round(r * 3.3 / 4095, 4) for r in ai]}
 
     def gripper(self, action: str) -> None:
         """Lite 6 gripper / vacuum: two TO0/TO1 writes (PROTOCOL.md 11)."""
-        levels = {"open": (1, 0), "close": (0, 1), "stop": (0, 0), "on": (1, 0), "off": (0, 1)}[action]
+        levels = codes.GRIPPER_OUTPUTS[action]
         self.set_tool_output(0, levels[0])
         self.set_tool_output(1, levels[1])
 

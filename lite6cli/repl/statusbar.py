@@ -172,8 +172,9 @@ class StatusPoller:
 def _gripper(outputs: tuple[int, ...] | None) -> str:
     if outputs is None:
         return "gripper ?"
-    state = {(1, 0): "open", (0, 1): "closed"}.get((outputs[0], outputs[1]), "stopped")
-    return f"gripper {state}"
+    from ..protocol.codes import gripper_state
+
+    return f"gripper {gripper_state(outputs[0], outputs[1])}"
 
 
 def _numbers(values, radians: bool, start: int = 0) -> str:

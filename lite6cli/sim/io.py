@@ -13,6 +13,7 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from ..protocol.codes import gripper_state
 from .dispatch import Fault
 
 if TYPE_CHECKING:
@@ -58,7 +59,7 @@ def set_tool_output(ctl: Controller, bit: int, level: int) -> None:
 
 def update_gripper(ctl: Controller) -> None:
     to0, to1 = ctl.s.io.tool_outputs & 1, (ctl.s.io.tool_outputs >> 1) & 1
-    ctl.s.io.gripper = {(1, 0): "open", (0, 1): "closed"}.get((to0, to1), "stopped")
+    ctl.s.io.gripper = gripper_state(to0, to1)
 
 
 def tool_inputs(ctl: Controller) -> int:

@@ -12,9 +12,7 @@ from ..output import emit
 
 def _state(env: Environment) -> dict:
     io = env.arm().tool_io()
-    to0, to1 = io["outputs"]
-    state = {(1, 0): "open", (0, 1): "closed"}.get((to0, to1), "stopped")
-    return {"outputs": io["outputs"], "inputs": io["inputs"], "state": state}
+    return {"outputs": io["outputs"], "inputs": io["inputs"], "state": io["gripper"]}
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 gripper open\n  lite6 gripper close\n  lite6 gripper status")
