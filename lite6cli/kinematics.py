@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -979,23 +980,43 @@ class LineMove(_PathMove):
         return self.line.pose_at(self.fraction(t))
 
 
+class Circle(NamedTuple):
+    """The circle through three points: centre, radius, and the in-plane unit axes
+    u (centre towards the first point) and v (90 degrees on, towards the second)."""
+
+    center: np.ndarray
+    radius: float
+    u: np.ndarray
+    v: np.ndarray
+
+    def angle_of(self, p: Sequence[float]) -> float:
+        """Angle of p around the circle from the first point, in [0, 2*pi)."""
+        d = np.asarray(p, float) - self.center
+        t = math.atan2(float(np.dot(d, self.v)), float(np.dot(d, self.u)))
+        return t if t >= 0 else t + _TWO_PI
+
+    def point(self, angle: float) -> np.ndarray:
+        return self.center + self.radius * (math.cos(angle) * self.u + math.sin(angle) * self.v)
+
+
+def circle_through(p0: Sequence[float], p1: Sequence[float], p2: Sequence[float]) -> Circle | None:
+    """The circle through p0, p1, p2 (mm), or None when they are (nearly) on one line."""
+    p0 = np.asarray(p0, float)
+    a = np.asarray(p1, float) - p0
+    b = np.asarray(p2, float) - p0
+    c = np.cross(a, b)
+    cn = float(np.linalg.norm(c))
+    if cn < 1e-6 * max(1.0, float(np.linalg.norm(a) * np.linalg.norm(b))):
+        return None
+    # circumcentre: p0 + (|a|^2 (b x c) + |b|^2 (c x a)) / (2 |c|^2)
+    center = p0 + (np.dot(a, a) * np.cross(b, c) + np.dot(b, b) * np.cross(c, a)) / (2.0 * cn * cn)
+    radius = float(np.linalg.norm(p0 - center))
+    u = (p0 - center) / radius
+    return Circle(center, radius, u, np.cross(c / cn, u))
+
+
 def arc_percent(p0: Sequence[float], p1: Sequence[float], p2: Sequence[float]) -> float | None:
     """Percentage of the full circle through p0, p1, p2 that goes from p0 via p1 to p2
     (None when the points are collinear)."""
-    a = np.subtract(p1, p0, dtype=float)
-    b = np.subtract(p2, p0, dtype=float)
-    c = np.cross(a, b)
-    cc = float(np.dot(c, c))
-    if cc < 1e-12 * max(1.0, float(np.dot(a, a) * np.dot(b, b))):
-        return None
-    center = np.asarray(p0, float) + (np.dot(a, a) * np.cross(b, c) + np.dot(b, b) * np.cross(c, a)) / (2 * cc)
-    u = np.asarray(p0, float) - center
-    u /= np.linalg.norm(u)
-    v = np.cross(c / math.sqrt(cc), u)
-
-    def angle(p):
-        d = np.asarray(p, float) - center
-        t = math.atan2(float(np.dot(d, v)), float(np.dot(d, u)))
-        return t if t >= 0 else t + 2 * math.pi
-
-    return angle(p2) / (2 * math.pi) * 100.0
+    circle = circle_through(p0, p1, p2)
+    return None if circle is None else circle.angle_of(p2) / _TWO_PI * 100.0

@@ -12,20 +12,10 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-import numpy as np
-
 from .. import kinematics as kin
 from .model import Op
 
 JOINT_ACC_CAP = 20.0  # rad/s^2, the controller's default joint_maxacc
-
-
-def _circumradius(p0: Sequence[float], p1: Sequence[float], p2: Sequence[float]) -> float | None:
-    a, b = np.subtract(p1, p0), np.subtract(p2, p0)
-    cross = float(np.linalg.norm(np.cross(a, b)))
-    if cross < 1e-9:
-        return None
-    return float(np.linalg.norm(a) * np.linalg.norm(b) * np.linalg.norm(a - b) / (2 * cross))
 
 
 class Predictor:
@@ -63,11 +53,12 @@ class Predictor:
     def arc(self, p1: Sequence[float], p2: Sequence[float], percent: float | None, speed: float,
             acc: float) -> float:
         start = self.pose()
-        radius = _circumradius(start[:3], p1[:3], p2[:3])
-        if radius is None:
+        circle = kin.circle_through(start[:3], p1[:3], p2[:3])
+        if circle is None:
             return 0.0
+        radius = circle.radius
         if percent is None:
-            percent = kin.arc_percent(start[:3], p1[:3], p2[:3]) or 0.0
+            percent = circle.angle_of(p2[:3]) / (2 * math.pi) * 100.0
         if abs(percent / 100.0 - round(percent / 100.0)) > 1e-6:  # ends away from the start
             self.q = self.ik(p2) or self.q
         length = percent / 100.0 * 2 * math.pi * radius

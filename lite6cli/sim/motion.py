@@ -154,43 +154,26 @@ class CircleTask(Task):
 
     def begin(self, ctl):
         start = ctl.tcp_pose_base()
-        p0, p1, p2 = (np.array(p[:3], dtype=float) for p in (start, self.pose1, self.pose2))
-        a, b = p1 - p0, p2 - p0
-        normal = np.cross(a, b)
-        nn = float(np.linalg.norm(normal))
-        if nn < 1e-6 * max(1.0, float(np.linalg.norm(a) * np.linalg.norm(b))):
+        circle = kin.circle_through(start[:3], self.pose1[:3], self.pose2[:3])
+        if circle is None:
             raise Fault(32, "the three arc points are collinear")
-        normal /= nn
-        # circumcentre of p0, p1, p2: p0 + (|a|^2 (b x c) + |b|^2 (c x a)) / (2 |c|^2), c = a x b
-        c = np.cross(a, b)
-        center = p0 + (np.dot(a, a) * np.cross(b, c) + np.dot(b, b) * np.cross(c, a)) / (2.0 * nn * nn)
-        radius = float(np.linalg.norm(p0 - center))
-        u = (p0 - center) / radius
-        v = np.cross(normal, u)
-
-        def angle_of(p):
-            d = p - center
-            ang = math.atan2(float(np.dot(d, v)), float(np.dot(d, u)))
-            return ang if ang >= 0 else ang + 2 * math.pi
-
-        a2 = angle_of(p2)
+        a2 = circle.angle_of(self.pose2[:3])
         total = (self.percent / 100.0) * 2 * math.pi if self.percent > 0 else a2
         speed = min(self.speed if self.speed > 0 else 100.0, ctl.max_tcp_speed())
         acc = self.acc if self.acc > 0 else 2000.0
-        profile = kin.Trapezoid(total * radius, speed, acc)
+        profile = kin.Trapezoid(total * circle.radius, speed, acc)
         rot = kin.CartesianLine(start, self.pose2)
-        self.plan = (center, radius, u, v, total, a2, profile, rot)
+        self.plan = (circle, a2, profile, rot)
 
     def pose_at(self, travelled: float) -> list[float]:
-        center, radius, u, v, total, a2, profile, rot = self.plan  # type: ignore[misc]
-        ang = travelled / radius
-        p = center + radius * (math.cos(ang) * u + math.sin(ang) * v)
+        circle, a2, profile, rot = self.plan  # type: ignore[misc]
+        ang = travelled / circle.radius
         orient = rot.pose_at(min(1.0, ang / a2) if a2 > 0 else 1.0)[3:]
-        return [*p.tolist(), *orient.tolist()]
+        return [*circle.point(ang).tolist(), *orient.tolist()]
 
     def step(self, ctl):
         self.elapsed += TICK
-        profile = self.plan[6]  # type: ignore[index]
+        profile = self.plan[2]  # type: ignore[index]
         pose = self.pose_at(profile.position(self.elapsed))
         q = ctl.ik_base(pose)
         if q is None:
