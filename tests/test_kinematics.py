@@ -880,10 +880,10 @@ def test_line_through_unreachable_region_fails():
 
 
 def test_circle_through_three_points_and_arc_percent():
-    c = kin.circle_through((10.0, 0.0, 5.0), (0.0, 10.0, 5.0), (-10.0, 0.0, 5.0))
+    c = k.circle_through((10.0, 0.0, 5.0), (0.0, 10.0, 5.0), (-10.0, 0.0, 5.0))
     assert c is not None and c.radius == pytest.approx(10.0) and np.allclose(c.center, (0, 0, 5))
     assert c.angle_of((0.0, 10.0, 5.0)) == pytest.approx(math.pi / 2)
     assert np.allclose(c.point(math.pi), (-10.0, 0.0, 5.0))
-    assert kin.arc_percent((10.0, 0.0, 5.0), (0.0, 10.0, 5.0), (-10.0, 0.0, 5.0)) == pytest.approx(50.0)
-    assert kin.arc_percent((10.0, 0.0, 5.0), (0.0, 10.0, 5.0), (0.0, -10.0, 5.0)) == pytest.approx(75.0)
-    assert kin.circle_through((0, 0, 0), (1, 1, 1), (2, 2, 2)) is None
+    assert k.arc_percent((10.0, 0.0, 5.0), (0.0, 10.0, 5.0), (-10.0, 0.0, 5.0)) == pytest.approx(50.0)
+    assert k.arc_percent((10.0, 0.0, 5.0), (0.0, 10.0, 5.0), (0.0, -10.0, 5.0)) == pytest.approx(75.0)
+    assert k.circle_through((0, 0, 0), (1, 1, 1), (2, 2, 2)) is None
