@@ -3,23 +3,20 @@
 from __future__ import annotations
 
 import json
-import os
 import subprocess
-import sys
 
 import pytest
 
 from lite6cli import __version__
 from lite6cli.protocol import REGISTERS, encode_report
 
+from .helpers import private_env, run_lite6
+
 MOVE_JOINT = ("00 01 00 02 00 29 17 92 0A 86 3F" + " 00" * 24 + " C2 B8 B2 3E 58 A0 0B 41 00 00 00 00")
 
 
 def lite6(*args: str, env: dict | None = None, input: str | None = None) -> subprocess.CompletedProcess:
-    full_env = {k: v for k, v in os.environ.items() if not k.startswith("LITE6_")}
-    full_env.update(env or {})
-    return subprocess.run([sys.executable, "-m", "lite6cli", *args], capture_output=True, text=True,
-                          env=full_env, input=input, timeout=60)
+    return run_lite6(args, {**private_env(), **(env or {})}, input=input)
 
 
 def test_version():

@@ -1,19 +1,14 @@
 from __future__ import annotations
 
 import json
-import os
 import subprocess
-import sys
 import textwrap
 from pathlib import Path
 
 import pytest
 
-from lite6cli.sim.controller import Controller
-from lite6cli.sim.server import ServerThread, SimServer
-
 from ..cli.inprocess import invoke
-from ..ports import free_control_port
+from ..helpers import private_env, run_lite6, serve
 
 ROOT = Path(__file__).resolve().parents[2]
 RECIPES = ROOT / "recipes"
@@ -36,10 +31,7 @@ def write(tmp_path, monkeypatch):
 @pytest.fixture
 def recipe_env(tmp_path):
     """Private simulator state and config; motion 200x faster than real time."""
-    env = {k: v for k, v in os.environ.items() if not k.startswith("LITE6_")}
-    env.update(XDG_STATE_HOME=str(tmp_path / "state"), XDG_CONFIG_HOME=str(tmp_path / "config"),
-               LITE6_SIM_SPEED="200")
-    return env
+    return private_env(tmp_path, sim_speed=200)
 
 
 @pytest.fixture
@@ -56,17 +48,13 @@ def cli(recipe_env):
 @pytest.fixture
 def lite6(recipe_env):
     def run(*args: str, input: str | None = None, timeout: float = 60) -> subprocess.CompletedProcess:
-        return subprocess.run([sys.executable, "-m", "lite6cli", *args], capture_output=True, text=True,
-                              env=recipe_env, input=input, timeout=timeout, cwd=ROOT)
+        return run_lite6(args, recipe_env, input=input, timeout=timeout, cwd=ROOT)
 
     return run
 
 
 def _served(speed: float):
-    port = free_control_port()
-    thread = ServerThread(SimServer(Controller(speed=speed), port=port)).start()
-    thread.target = f"tcp://127.0.0.1:{port}"
-    return thread
+    return serve(speed)
 
 
 @pytest.fixture

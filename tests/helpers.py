@@ -1,0 +1,39 @@
+"""What many test modules need: a private environment, `lite6` as a process, a served simulator."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from lite6cli.sim.controller import Controller
+from lite6cli.sim.server import ServerThread, SimServer
+
+from .ports import free_control_port
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def private_env(tmp_path: Path | None = None, sim_speed: float | None = None) -> dict[str, str]:
+    """The process environment without LITE6_* settings; state and config under tmp_path."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("LITE6_")}
+    if tmp_path is not None:
+        env.update(XDG_STATE_HOME=str(tmp_path / "state"), XDG_CONFIG_HOME=str(tmp_path / "config"))
+    if sim_speed is not None:
+        env["LITE6_SIM_SPEED"] = f"{sim_speed:g}"
+    return env
+
+
+def run_lite6(args, env: dict[str, str], input: str | None = None, timeout: float = 60,
+              cwd: Path | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "lite6cli", *args], capture_output=True, text=True,
+                          env=env, input=input, timeout=timeout, cwd=cwd)
+
+
+def serve(speed: float) -> ServerThread:
+    """A simulator on free loopback ports; `.target` is its tcp:// target. Stop it with .stop()."""
+    port = free_control_port()
+    thread = ServerThread(SimServer(Controller(speed=speed), port=port)).start()
+    thread.target = f"tcp://127.0.0.1:{port}"
+    return thread
