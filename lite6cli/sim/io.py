@@ -13,7 +13,6 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from ..protocol.codes import gripper_state
 from .dispatch import Fault
 
 if TYPE_CHECKING:
@@ -49,17 +48,11 @@ def write_tool_word(ctl: Controller, value: int) -> None:
     mask, level = (value >> 8) & 0xFF, value & 0xFF
     io = ctl.s.io
     io.tool_outputs = (io.tool_outputs & ~mask) | (level & mask)
-    update_gripper(ctl)
     ctl.changed()
 
 
 def set_tool_output(ctl: Controller, bit: int, level: int) -> None:
     write_tool_word(ctl, (bit << 8) | (bit if level else 0))
-
-
-def update_gripper(ctl: Controller) -> None:
-    to0, to1 = ctl.s.io.tool_outputs & 1, (ctl.s.io.tool_outputs >> 1) & 1
-    ctl.s.io.gripper = gripper_state(to0, to1)
 
 
 def tool_inputs(ctl: Controller) -> int:
@@ -131,5 +124,4 @@ def on_stop(ctl: Controller) -> None:
         ctl.changed()
     if io.tgpio_reset_on_stop and io.tool_outputs:
         io.tool_outputs = 0
-        update_gripper(ctl)
         ctl.changed()

@@ -69,8 +69,14 @@ class IOState:
     cgpio_reset_on_stop: int = 0
     tgpio_reset_on_stop: int = 0
     tool_baud_index: int = 4  # 115200
-    gripper: str = "stopped"  # open / closed / stopped (Lite 6 gripper or vacuum, from TO0/TO1)
     object_present: int = 0  # a test sets this: the vacuum gripper then senses a held object
+
+    @property
+    def gripper(self) -> str:
+        """open / closed / stopped: the Lite 6 gripper or vacuum, as TO0/TO1 drive it."""
+        from ..protocol.codes import gripper_state
+
+        return gripper_state(self.tool_outputs & 1, (self.tool_outputs >> 1) & 1)
 
 
 _SAMPLE_LISTS = frozenset({"trajectories", "recording", "last_recording", "loaded_trajectory"})

@@ -34,7 +34,7 @@ def _action(name: str, doc: str):
     @json_option
     @click.pass_obj
     def run(env: Environment) -> None:
-        env.arm().gripper({"open": "open", "close": "close", "stop": "stop"}[name])
+        env.arm().gripper(name)
         emit(env, {"gripper": name, **_state(env)},
              lambda e, d: e.stdout.write(f"gripper {name}: {d['state']}\n"))
 
