@@ -210,6 +210,14 @@ class CallTask(Task):
         return True
 
 
+def after_queued_motion(ctl: Controller, call, fn: Callable[[Controller], None], queued: bool = True) -> None:
+    """Run `fn` behind the motion already queued (at once when nothing is queued, or not `queued`)."""
+    if queued and (ctl.current is not None or ctl.queue):
+        ctl.enqueue(CallTask(fn, call.register, call.origin))
+    else:
+        fn(ctl)
+
+
 class PlaybackTask(Task):
     """Replays recorded joint samples (one per tick) at an integer speed factor."""
 

@@ -19,10 +19,7 @@ END_BOARD_VERSION = {0x0801: 1, 0x0802: 0, 0x0803: 0}
 
 def _now_or_queued(ctl, call, sync, fn) -> None:
     """sync=1 executes in the motion queue (after queued moves); otherwise at once."""
-    if sync and (ctl.current is not None or ctl.queue):
-        ctl.enqueue(motion.CallTask(fn, call.register, call.origin))
-    else:
-        fn(ctl)
+    motion.after_queued_motion(ctl, call, fn, queued=bool(sync))
 
 
 @handles("tgpio_w16b", "tgpio_w32b")

@@ -59,7 +59,7 @@ def set_load_param(ctl, p, call):
         c.changed()
 
     # queued with the motion (the manual's reply is 0x00 and the SDK checks it like a move)
-    _queued(ctl, call, apply)
+    motion.after_queued_motion(ctl, call, apply)
 
 
 @handles("set_collis_sens")
@@ -161,17 +161,9 @@ def set_world_offset(ctl, p, call):
     _reset(ctl)
 
 
-def _queued(ctl, call, fn) -> None:
-    """Queued with the motion when motion is queued; at once otherwise."""
-    if ctl.current is None and not ctl.queue:
-        fn(ctl)
-    else:
-        ctl.enqueue(motion.CallTask(fn, call.register, call.origin))
-
-
 @handles("cnter_reset")
 def cnter_reset(ctl, p, call):
-    _queued(ctl, call, lambda c: setattr(c.s.settings, "counter", 0))
+    motion.after_queued_motion(ctl, call, lambda c: setattr(c.s.settings, "counter", 0))
 
 
 @handles("cnter_plus")
@@ -179,7 +171,7 @@ def cnter_plus(ctl, p, call):
     def plus(c):
         c.s.settings.counter += 1
 
-    _queued(ctl, call, plus)
+    motion.after_queued_motion(ctl, call, plus)
 
 
 @handles("set_self_collis_check")
