@@ -2,7 +2,8 @@
 
 `lite6 --version` is answered before Click is imported: it is the one call
 scripts make in a loop to check the tool is there, and it should cost little
-more than starting Python.
+more than starting Python. One-off reads (`get WHAT`, `status`) take the quick
+path (quick.py), also without Click; everything else goes to the Click tree.
 """
 
 from __future__ import annotations
@@ -17,6 +18,13 @@ def main(argv: list[str] | None = None) -> None:
 
         sys.stdout.write(f"lite6 {__version__}\n")
         sys.exit(0)
-    from .main import main as run
+    from .env import Environment
+    from .quick import run as run_quick
 
-    run(argv)
+    env = Environment.from_os(argv)
+    code = run_quick(args, env)  # one-off reads, without Click
+    if code is None:
+        from .main import run
+
+        code = run(argv, env)
+    sys.exit(code)

@@ -4,26 +4,30 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Mapping
-from pathlib import Path
-from typing import Any
+
+TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
+if TYPE_CHECKING:
+    from typing import Any
 
 KEYS = {"robot": str, "timeout": (int, float), "radians": bool, "json": bool, "sim_speed": (int, float)}
 
 
-def config_path(environ: Mapping[str, str]) -> Path:
+def config_path(environ: Mapping[str, str]) -> str:
+    # os.path, not pathlib: every command reads this, and pathlib costs ~5 ms to import
     base = environ.get("XDG_CONFIG_HOME") or os.path.join(os.path.expanduser("~"), ".config")
-    return Path(base) / "lite6" / "config.yaml"
+    return os.path.join(base, "lite6", "config.yaml")
 
 
 def load_config(environ: Mapping[str, str], warn: Callable[[str], None]) -> dict[str, Any]:
     """The file's settings; a missing file is empty, a bad one is a warning (and ignored)."""
     path = config_path(environ)
-    if not path.exists():
+    if not os.path.exists(path):
         return {}
     import yaml  # only when there is a file to read
 
     try:
-        data = yaml.safe_load(path.read_text()) or {}
+        with open(path, encoding="utf-8") as f:
+            data = yaml.safe_load(f.read()) or {}
     except (OSError, yaml.YAMLError) as exc:
         warn(f"ignoring {path}: {exc}")
         return {}

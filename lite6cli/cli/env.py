@@ -5,10 +5,11 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Mapping
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, TextIO
 
+TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
 if TYPE_CHECKING:
+    from typing import Any, TextIO
+
     from ..client.arm import Arm
 
 TRUE_WORDS = ("1", "true", "yes", "on")
@@ -19,24 +20,32 @@ def env_flag(environ: Mapping[str, str], name: str) -> bool:
     return environ.get(name, "").strip().lower() in TRUE_WORDS
 
 
-@dataclass
 class Environment:
-    """Streams, terminal facts and global options of one command run."""
+    """Streams, terminal facts and global options of one command run.
 
-    stdout: TextIO = field(default_factory=lambda: sys.stdout)
-    stderr: TextIO = field(default_factory=lambda: sys.stderr)
-    environ: Mapping[str, str] = field(default_factory=lambda: os.environ)
-    json: bool = False
-    stdout_isatty: bool = False
-    stderr_isatty: bool = False
-    robot: str | None = None
-    radians: bool = False
-    timeout: float = DEFAULT_TIMEOUT
-    trace: bool = False
-    dry_run: bool = False
-    verbose: int = 0
-    _config: dict[str, Any] | None = None
-    _arm: Arm | None = None
+    A plain class rather than a dataclass: `dataclasses` costs a one-off command ~12 ms to import.
+    """
+
+    def __init__(self, *, stdout: TextIO | None = None, stderr: TextIO | None = None,
+                 environ: Mapping[str, str] | None = None, json: bool = False,
+                 stdout_isatty: bool = False, stderr_isatty: bool = False, robot: str | None = None,
+                 radians: bool = False, timeout: float = DEFAULT_TIMEOUT, trace: bool = False,
+                 dry_run: bool = False, verbose: int = 0, _config: dict[str, Any] | None = None,
+                 _arm: Arm | None = None):
+        self.stdout: TextIO = sys.stdout if stdout is None else stdout
+        self.stderr: TextIO = sys.stderr if stderr is None else stderr
+        self.environ: Mapping[str, str] = os.environ if environ is None else environ
+        self.json = json
+        self.stdout_isatty = stdout_isatty
+        self.stderr_isatty = stderr_isatty
+        self.robot = robot
+        self.radians = radians
+        self.timeout = timeout
+        self.trace = trace
+        self.dry_run = dry_run
+        self.verbose = verbose
+        self._config = _config
+        self._arm = _arm
 
     @classmethod
     def from_os(cls, argv: list[str] | None = None) -> Environment:
@@ -47,6 +56,31 @@ class Environment:
         # known before parsing, so that even usage errors come out as JSON
         env.json = env_flag(env.environ, "LITE6_JSON") or "--json" in args
         return env
+
+    def apply_options(self, robot: str | None = None, radians: bool | None = None,
+                      timeout: float | None = None, trace: bool = False, dry_run: bool = False,
+                      verbose: int = 0) -> None:
+        """The global options, each over its LITE6_* variable and the config file.
+
+        (The Click group and the quick path both end here, so they cannot disagree.)
+        """
+        self.robot = robot
+        config = self.config if not dry_run else {}
+        self.radians = bool(radians) or env_flag(self.environ, "LITE6_RADIANS") or bool(config.get("radians"))
+        self.timeout = timeout or (self._timeout_from_environ() if "LITE6_TIMEOUT" in self.environ
+                                   else float(config.get("timeout", DEFAULT_TIMEOUT)))
+        self.trace = trace or env_flag(self.environ, "LITE6_TRACE")
+        self.dry_run = dry_run
+        self.verbose = verbose
+        if config.get("json"):
+            self.json = True
+
+    def _timeout_from_environ(self) -> float:
+        raw = self.environ.get("LITE6_TIMEOUT")
+        try:
+            return float(raw) if raw else DEFAULT_TIMEOUT
+        except ValueError:
+            return DEFAULT_TIMEOUT
 
     @property
     def color(self) -> bool:

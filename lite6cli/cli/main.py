@@ -13,9 +13,10 @@ import sys
 import click
 
 from .. import __version__
-from ..errors import EXIT_INTERRUPTED, Lite6Error
-from .env import DEFAULT_TIMEOUT, Environment, env_flag
+from ..errors import EXIT_INTERRUPTED
+from .env import Environment
 from .options import _set_json
+from .outcome import guarded
 
 # name -> (module under lite6cli.cli.commands, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -74,16 +75,6 @@ class LazyGroup(click.Group):
             formatter.write_dl(rows)
 
 
-def _timeout_default() -> float:
-    import os
-
-    raw = os.environ.get("LITE6_TIMEOUT")
-    try:
-        return float(raw) if raw else DEFAULT_TIMEOUT
-    except ValueError:
-        return DEFAULT_TIMEOUT
-
-
 @click.group(
     cls=LazyGroup,
     context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100},
@@ -114,16 +105,7 @@ def cli(ctx: click.Context, robot: str | None, radians: bool | None, timeout: fl
     `lite6 status` work on a fresh machine. Angles are degrees unless --radians.
     """
     env: Environment = ctx.obj
-    env.robot = robot
-    config = env.config if not dry_run else {}
-    env.radians = bool(radians) or env_flag(env.environ, "LITE6_RADIANS") or bool(config.get("radians"))
-    env.timeout = timeout or (_timeout_default() if "LITE6_TIMEOUT" in env.environ
-                              else float(config.get("timeout", DEFAULT_TIMEOUT)))
-    env.trace = trace or env_flag(env.environ, "LITE6_TRACE")
-    env.dry_run = dry_run
-    env.verbose = verbose
-    if config.get("json"):
-        env.json = True
+    env.apply_options(robot, radians, timeout, trace, dry_run, verbose)
     ctx.call_on_close(env.close)
 
 
@@ -133,6 +115,10 @@ def main(argv: list[str] | None = None) -> None:
 
 def run(argv: list[str] | None, env: Environment) -> int:
     """Run one command line; every outcome becomes its documented exit code."""
+    return guarded(env, lambda: _run_click(argv, env))
+
+
+def _run_click(argv: list[str] | None, env: Environment) -> int:
     from .output import print_error
 
     try:
@@ -141,22 +127,14 @@ def run(argv: list[str] | None, env: Environment) -> int:
         if env.stdout_isatty and sys.stdin is not None and sys.stdin.isatty():
             return run(["shell"], env)  # bare `lite6` on a terminal: the shell
         env.stdout.write(exc.ctx.get_help() + "\n")  # bare `lite6`: show the tree
-        code = 0
+        return 0
     except click.ClickException as exc:
         hint = None
         if isinstance(exc, click.UsageError) and exc.ctx is not None:
             hint = f"see '{exc.ctx.command_path} --help'"
         print_error(env, "usage", exc.format_message(), hint)
-        code = exc.exit_code
-    except Lite6Error as exc:
-        print_error(env, exc.kind, str(exc), exc.hint, exc.details)
-        code = exc.exit_code
-    except (KeyboardInterrupt, click.Abort):
+        return exc.exit_code
+    except click.Abort:  # Click's form of Ctrl-C
         print_error(env, "interrupted", "interrupted")
-        code = EXIT_INTERRUPTED
-    finally:
-        try:
-            env.close()
-        except Lite6Error as exc:  # e.g. the state file could not be written
-            print_error(env, exc.kind, str(exc), exc.hint)
+        return EXIT_INTERRUPTED
     return code if isinstance(code, int) else 0

@@ -7,14 +7,14 @@ stderr for people and to stdout as {"error": {...}} with --json.
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Callable, Sequence
-from typing import Any
 
 from .env import Environment
 
-Row = Sequence[Any]
+TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
+if TYPE_CHECKING:
+    from typing import Any
 
 
 def format_value(value: Any) -> str:
@@ -36,6 +36,8 @@ def format_value(value: Any) -> str:
 
 
 def to_json(data: Any) -> str:
+    import json  # only for --json: it brings `re` (~5 ms)
+
     return json.dumps(jsonable(data), separators=(", ", ": "))
 
 
@@ -61,7 +63,7 @@ def emit(env: Environment, data: Any, human: Callable[[Environment, Any], None])
 
 
 def print_table(
-    env: Environment, columns: Sequence[str], rows: Sequence[Row], title: str | None = None
+    env: Environment, columns: Sequence[str], rows: Sequence[Sequence[Any]], title: str | None = None
 ) -> None:
     if env.color:
         from rich.console import Console

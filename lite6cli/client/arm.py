@@ -7,13 +7,16 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from typing import Any
 
 from ..errors import ControllerError, Lite6Error
 from ..protocol import codes
 from ..protocol.frame import Response
 from ..protocol.registers import Register
 from .connection import Connection
+
+TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
+if TYPE_CHECKING:
+    from typing import Any
 
 POLL = 0.05  # s between GET_STATE polls while waiting, as the SDK does
 STOP_CONFIRM_TIMEOUT = 3.0

@@ -8,11 +8,9 @@ then a clear error (exit 3), never a four-minute retry loop.
 
 from __future__ import annotations
 
-import re
-import threading
 import time
+from _thread import RLock  # what threading.RLock is; threading itself loads only for keep-alive
 from collections.abc import Callable
-from typing import Any
 
 from ..errors import ConnectionFailed
 from ..protocol.errors import CodecError
@@ -28,10 +26,15 @@ from ..protocol.frame import (
     is_feedback,
 )
 from ..protocol.registers import Register, lookup
-from .transport import Transport
+
+TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
+if TYPE_CHECKING:
+    import threading
+    from typing import Any
+
+    from .transport import Transport
 
 KEEPALIVE_IDLE = 30.0  # s without traffic before a GET_STATE, as the SDK does under protocol 3
-_VERSION = re.compile(r"v(\d+)\.(\d+)\.(\d+)")
 
 Tracer = Callable[[str, bytes], None]  # ("send" | "recv", frame)
 
@@ -42,10 +45,23 @@ def parse_version(text: str) -> dict[str, Any]:
     out: dict[str, Any] = {"text": text}
     if len(parts) >= 4 and parts[0].isdigit() and parts[1].isdigit():
         out.update(axis=int(parts[0]), device_type=int(parts[1]), arm_sn=parts[2], box_sn=parts[3])
-    m = _VERSION.search(text)
-    if m:
-        out["firmware"] = tuple(int(g) for g in m.groups())
+    firmware = _firmware(text)
+    if firmware is not None:
+        out["firmware"] = firmware
     return out
+
+
+def _firmware(text: str) -> tuple[int, int, int] | None:
+    """(major, minor, patch) of the first `vX.Y.Z` in the text (no `re`: ~5 ms of a one-off command)."""
+    at = text.find("v")
+    while at != -1:
+        major, _, rest = text[at + 1:].partition(".")
+        minor, _, rest = rest.partition(".")
+        digits = len(rest) - len(rest.lstrip("0123456789"))
+        if major.isdecimal() and minor.isdecimal() and major.isascii() and minor.isascii() and digits:
+            return int(major), int(minor), int(rest[:digits])
+        at = text.find("v", at + 1)
+    return None
 
 
 class Connection:
@@ -59,7 +75,7 @@ class Connection:
         self._tid = 0
         self._splitter = FrameSplitter(minimum_length=2)
         self._frames: list[bytes] = []
-        self._lock = threading.RLock()
+        self._lock = RLock()
         self._last_traffic = time.monotonic()
         self._keepalive: threading.Thread | None = None
         self._closed = False
@@ -69,7 +85,7 @@ class Connection:
         return self.transport.description
 
     @property
-    def lock(self) -> threading.RLock:
+    def lock(self) -> RLock:
         """Held during each exchange; hold it to use the transport from another thread."""
         return self._lock
 
@@ -181,6 +197,8 @@ class Connection:
                         self.request("get_state")
                     except ConnectionFailed:
                         return
+
+        import threading
 
         self._keepalive = threading.Thread(target=run, name="lite6-keepalive", daemon=True)
         self._keepalive.start()

@@ -3,21 +3,23 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 
 from ..errors import BadInput
+from ..records import Record
 
 DEFAULT_PORT = 502
 
 
-@dataclass(frozen=True)
-class Target:
-    """Where commands go: the embedded simulator or a controller on TCP."""
+class Target(Record):
+    """Where commands go: the embedded simulator (kind "sim", by name) or a controller on TCP."""
 
-    kind: str  # "sim" | "tcp"
-    name: str = "default"  # simulator name
-    host: str = ""
-    port: int = DEFAULT_PORT
+    __slots__ = ("kind", "name", "host", "port")
+
+    def __init__(self, kind: str, name: str = "default", host: str = "", port: int = DEFAULT_PORT):
+        self.kind = kind
+        self.name = name
+        self.host = host
+        self.port = port
 
     def __str__(self) -> str:
         return f"sim://{self.name}" if self.kind == "sim" else f"tcp://{self.host}:{self.port}"

@@ -9,21 +9,23 @@ from __future__ import annotations
 import socket
 import time
 from collections.abc import Callable
-from typing import Protocol
 
 from ..errors import ConnectionFailed
 
+TYPE_CHECKING = False  # the interface is for type checkers: typing costs a one-off command ~3 ms
+if TYPE_CHECKING:
+    from typing import Protocol
 
-class Transport(Protocol):
-    description: str
+    class Transport(Protocol):
+        description: str
 
-    def send(self, data: bytes) -> None: ...
+        def send(self, data: bytes) -> None: ...
 
-    def recv(self, timeout: float) -> bytes:
-        """Some bytes, b"" when the peer closed; raises TimeoutError after `timeout` seconds."""
-        ...
+        def recv(self, timeout: float) -> bytes:
+            """Some bytes, b"" when the peer closed; raises TimeoutError after `timeout` seconds."""
+            ...
 
-    def close(self) -> None: ...
+        def close(self) -> None: ...
 
 
 class TcpTransport:
@@ -31,7 +33,10 @@ class TcpTransport:
         self.description = f"tcp://{host}:{port}"
         self.host, self.port = host, port
         try:
-            self.sock = socket.create_connection((host, port), timeout=timeout)
+            # an ASCII host goes to getaddrinfo as bytes: as str it is IDNA-encoded, and
+            # importing that codec (with stringprep and re) costs a one-off command ~4 ms
+            address = (host.encode("ascii") if host.isascii() else host, port)
+            self.sock = socket.create_connection(address, timeout=timeout)
         except TimeoutError:
             raise ConnectionFailed(f"no answer from {host}:{port} within {timeout:g} s") from None
         except OSError as exc:

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from collections import namedtuple
 
 
-class Code(NamedTuple):
-    value: int
-    name: str  # short machine name, usable on the command line
-    meaning: str
-    hint: str = ""  # what to do about it
+class Code(namedtuple("Code", "value name meaning hint", defaults=("",))):
+    """A code's number, short machine name (usable on the command line), meaning and what to do."""
+
+    __slots__ = ()
 
 
 def _table(*rows: tuple) -> dict[int, Code]:

@@ -14,11 +14,14 @@ from __future__ import annotations
 
 import struct
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
 from itertools import combinations
-from typing import Any
 
+from ..records import Record
 from .errors import CodecError
+
+TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
+if TYPE_CHECKING:
+    from typing import Any
 
 # type -> (struct code, element size, natural byte order or "" when it has none)
 _TYPES: dict[str, tuple[str, int, str]] = {
@@ -48,29 +51,32 @@ _INT_RANGES = {
 VARIABLE = "n"  # count of a field whose length is whatever the frame leaves for it
 
 
-@dataclass(frozen=True, slots=True)
-class Field:
+class Field(Record):
     """One named field of a layout.
 
     `count` is the number of elements (or bytes for str/bytes), or "n" for a
     field that takes whatever length the frame leaves. `unit` is the wire
     unit (comma-separated per element when they differ, e.g. a pose).
+    `endian` is "be" / "le", or None for the type's natural order.
     """
 
-    name: str
-    type: str
-    count: int | str = 1
-    unit: str | None = None
-    endian: str | None = None  # "be" / "le"; None = the type's natural order
-    optional: bool = False
-    when: str | None = None
-    note: str | None = None
+    __slots__ = ("name", "type", "count", "unit", "endian", "optional", "when", "note")
 
-    def __post_init__(self) -> None:
-        if self.type not in _TYPES:
-            raise ValueError(f"field {self.name}: unknown type {self.type!r}")
-        if self.endian not in (None, "be", "le"):
-            raise ValueError(f"field {self.name}: endian must be 'be' or 'le'")
+    def __init__(self, name: str, type: str, count: int | str = 1, unit: str | None = None,
+                 endian: str | None = None, optional: bool = False, when: str | None = None,
+                 note: str | None = None):
+        if type not in _TYPES:
+            raise ValueError(f"field {name}: unknown type {type!r}")
+        if endian not in (None, "be", "le"):
+            raise ValueError(f"field {name}: endian must be 'be' or 'le'")
+        self.name = name
+        self.type = type
+        self.count = count
+        self.unit = unit
+        self.endian = endian
+        self.optional = optional
+        self.when = when
+        self.note = note
 
     @property
     def variable(self) -> bool:

@@ -12,11 +12,14 @@ from __future__ import annotations
 
 import struct
 from collections.abc import Mapping
-from dataclasses import dataclass, field
-from typing import Any
 
+from ..records import Record
 from .errors import CodecError, TruncatedFrame, UnknownRegister
 from .registers import BY_NUMBER, Register, lookup
+
+TYPE_CHECKING = False  # typing itself costs a one-off command ~3 ms; annotations only
+if TYPE_CHECKING:
+    from typing import Any
 
 HEADER = struct.Struct(">HHHB")  # tid, protocol, length, register
 _HEADER_STATE = struct.Struct(">HHHBB")
@@ -44,32 +47,40 @@ def _register(key: int | str | Register) -> Register:
     return key if isinstance(key, Register) else lookup(key)
 
 
-@dataclass(slots=True)
-class Request:
+class Request(Record):
     """A decoded request frame (what a controller receives)."""
 
-    tid: int
-    protocol: int
-    register: int
-    payload: bytes
-    params: dict[str, Any] | None = None  # None: unknown register or undecodable payload
-    error: str | None = None  # why params is None
+    __slots__ = ("tid", "protocol", "register", "payload", "params", "error")
+    __hash__ = None  # type: ignore[assignment]  # mutable
+
+    def __init__(self, tid: int, protocol: int, register: int, payload: bytes,
+                 params: dict[str, Any] | None = None, error: str | None = None):
+        self.tid = tid
+        self.protocol = protocol
+        self.register = register
+        self.payload = payload
+        self.params = params  # None: unknown register or undecodable payload
+        self.error = error  # why params is None
 
     @property
     def spec(self) -> Register | None:
         return BY_NUMBER.get(self.register)
 
 
-@dataclass(slots=True)
-class Response:
+class Response(Record):
     """A decoded response frame, with its state-byte flags."""
 
-    tid: int
-    protocol: int
-    register: int
-    state: int
-    payload: bytes
-    params: dict[str, Any] = field(default_factory=dict)
+    __slots__ = ("tid", "protocol", "register", "state", "payload", "params")
+    __hash__ = None  # type: ignore[assignment]  # mutable
+
+    def __init__(self, tid: int, protocol: int, register: int, state: int, payload: bytes,
+                 params: dict[str, Any] | None = None):
+        self.tid = tid
+        self.protocol = protocol
+        self.register = register
+        self.state = state
+        self.payload = payload
+        self.params = {} if params is None else params
 
     @property
     def spec(self) -> Register | None:
@@ -96,17 +107,20 @@ class Response:
         return state_flags(self.state)
 
 
-@dataclass(slots=True, frozen=True)
-class Feedback:
+class Feedback(Record):
     """An unsolicited motion feedback frame (section 5.4)."""
 
-    tid: int
-    protocol: int
-    feedback_type: int
-    register: int
-    task_id: int
-    code: int
-    timestamp_us: int
+    __slots__ = ("tid", "protocol", "feedback_type", "register", "task_id", "code", "timestamp_us")
+
+    def __init__(self, tid: int, protocol: int, feedback_type: int, register: int, task_id: int,
+                 code: int, timestamp_us: int):
+        self.tid = tid
+        self.protocol = protocol
+        self.feedback_type = feedback_type
+        self.register = register
+        self.task_id = task_id
+        self.code = code
+        self.timestamp_us = timestamp_us
 
 
 _FEEDBACK = struct.Struct(">HHHBBBBHBQ")

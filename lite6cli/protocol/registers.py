@@ -15,12 +15,14 @@ Field types and byte order are explained in fields.py.
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
-from typing import Any
 
 from .errors import CodecError, UnknownRegister
 from .fields import Field as F
 from .fields import Layout
+
+TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
+if TYPE_CHECKING:
+    from typing import Any
 
 
 def V(when: str, fields: Iterable[F]) -> Layout:
@@ -28,20 +30,33 @@ def V(when: str, fields: Iterable[F]) -> Layout:
     return Layout(fields, when)
 
 
-@dataclass(frozen=True, eq=False)
 class Register:
-    """One register: number, name, group, layouts of its request and response."""
+    """One register: number, name, group, layouts of its request and response.
 
-    number: int
-    name: str
-    group: str
-    description: str
-    request: Layout
-    response: Layout
-    request_variants: tuple[Layout, ...] = ()
-    response_variants: tuple[Layout, ...] = ()
-    modes: tuple[int, ...] | None = None  # modes that accept this motion register
-    sdk_only: bool = False  # absent from the manual; known from the vendor SDK
+    `modes`: the modes that accept this motion register (None: not a motion);
+    `sdk_only`: absent from the manual, known from the vendor SDK. Compared by identity.
+    """
+
+    __slots__ = ("number", "name", "group", "description", "request", "response",
+                 "request_variants", "response_variants", "modes", "sdk_only")
+
+    def __init__(self, number: int, name: str, group: str, description: str, request: Layout,
+                 response: Layout, request_variants: tuple[Layout, ...] = (),
+                 response_variants: tuple[Layout, ...] = (), modes: tuple[int, ...] | None = None,
+                 sdk_only: bool = False):
+        self.number = number
+        self.name = name
+        self.group = group
+        self.description = description
+        self.request = request
+        self.response = response
+        self.request_variants = request_variants
+        self.response_variants = response_variants
+        self.modes = modes
+        self.sdk_only = sdk_only
+
+    def __repr__(self) -> str:
+        return f"Register({self.number}, {self.name!r})"
 
     @property
     def hex(self) -> str:

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+
+from ..records import Record
 
 DEG = math.pi / 180.0
 
@@ -50,13 +51,15 @@ class OutOfRange(ValueError):
         super().__init__(f"{name} = {value:g} is outside the allowed range {rng.describe()}")
 
 
-@dataclass(frozen=True, slots=True)
-class Range:
+class Range(Record):
     """An allowed interval of values, with its unit, for argument checks."""
 
-    low: float
-    high: float
-    unit: str = ""
+    __slots__ = ("low", "high", "unit")
+
+    def __init__(self, low: float, high: float, unit: str = ""):
+        self.low = low
+        self.high = high
+        self.unit = unit
 
     def __contains__(self, value: float) -> bool:
         return self.low <= value <= self.high

@@ -9,7 +9,6 @@ opens, and closes, its own.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from ..cli.env import Environment
@@ -19,13 +18,14 @@ if TYPE_CHECKING:
     from .session import ShellSession
 
 
-@dataclass
 class LineEnvironment(Environment):
-    shell: ShellSession | None = None
-    # (command path, parameters) of the command that asked for the arm: what the recorder writes down
-    invoked: tuple[str, dict[str, Any]] | None = None
-    _own: bool = False
-    _saved: tuple[Any, float] | None = None
+    def __init__(self, *, shell: ShellSession | None = None, **fields: Any):
+        super().__init__(**fields)
+        self.shell = shell
+        # (command path, parameters) of the command that asked for the arm: what the recorder writes down
+        self.invoked: tuple[str, dict[str, Any]] | None = None
+        self._own = False
+        self._saved: tuple[Any, float] | None = None
 
     def arm(self) -> Arm:
         if self._arm is None:

@@ -2,84 +2,11 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Any
-
 import click
 
-from .. import args as A
 from ..env import Environment
 from ..options import json_option
-from ..output import emit, format_value, print_table
-
-
-def _report(env: Environment):
-    from ...protocol.reports import decode_report
-
-    return decode_report(env.arm().report_once("rich"))
-
-
-def _angles(env, values):
-    return [round(A.angle_from_wire(env, v), 6) for v in values]
-
-
-def _pose(env, values):
-    return [round(v, 6) for v in A.pose_from_wire(env, values)]
-
-
-READERS: dict[str, tuple[str, Callable[[Environment], Any]]] = {
-    "position": ("TCP pose (mm, angles)", lambda e: _pose(e, e.arm().pose())),
-    "position-aa": ("TCP pose with axis-angle orientation",
-                    lambda e: _pose(e, e.arm().call("get_tcp_pose_aa")["pose_aa"])),
-    "joints": ("joint angles", lambda e: _angles(e, e.arm().joints())),
-    "joint-torques": ("joint torques (N*m)",
-                      lambda e: [round(v, 4) for v in e.arm().call("get_joint_tau")["torques"][:6]]),
-    "joint-speeds": ("actual joint speeds (per s)", lambda e: _angles(e, _report(e).joint_speeds[:6])),
-    "tcp-speed": ("actual TCP speed (mm/s)", lambda e: round(_report(e).tcp_speed, 4)),
-    "tcp-offset": ("TCP offset", lambda e: _pose(e, _report(e).tcp_offset)),
-    "tcp-load": ("payload: mass (kg), centre of mass (mm)",
-                 lambda e: {"mass": round(_report(e).tcp_load[0], 6),
-                            "center": [round(v, 6) for v in _report(e).tcp_load[1:]]}),
-    "gravity": ("gravity direction in the base frame", lambda e: [round(v, 6) for v in _report(e).gravity_direction]),
-    "world-offset": ("world (user) frame offset", lambda e: _pose(e, _report(e).world_offset)),
-    "collision-sensitivity": ("collision sensitivity (0 off, 1-5)", lambda e: _report(e).collision_sensitivity),
-    "teach-sensitivity": ("teach sensitivity (1-5)", lambda e: _report(e).teach_sensitivity),
-    "limits": ("TCP and joint jerk/acc/speed limits",
-               lambda e: {"tcp": dict(zip(("jerk", "min_acc", "max_acc", "min_speed", "max_speed"),
-                                          [round(v, 4) for v in _report(e).tcp_limits])),
-                          "joint": dict(zip(("jerk", "min_acc", "max_acc", "min_speed", "max_speed"),
-                                            _angles(e, _report(e).joint_limits)))}),
-    "reduced-mode": ("reduced mode on (1) or off (0)", lambda e: e.arm().call("get_reduced_mode")["on"]),
-    "reduced-state": ("reduced mode, boundary, caps, joint ranges, fence, rebound",
-                      lambda e: _reduced(e)),
-    "cmdnum": ("commands waiting in the buffer", lambda e: e.arm().call("get_cmdnum")["cmdnum"]),
-    "approx-motion": ("approximate motion allowed", lambda e: e.arm().call("get_allow_approx_motion")["on"]),
-    "report-content": ("reports carry torques (0) or currents (1)",
-                       lambda e: e.arm().call("get_report_tau_or_i")["tau_or_i"]),
-    "tcp-rotation-radius": ("TCP rotation radius (mm)",
-                            lambda e: e.arm().call("get_tcp_rotation_radius", {"value": 6})["radius"]),
-    "temperatures": ("joint temperatures (degC)", lambda e: list(_report(e).temperatures[:6])),
-    "voltages": ("joint voltages (V)", lambda e: [v / 100 for v in _report(e).voltages[:6]]),
-    "currents": ("joint currents (A)", lambda e: [round(v, 4) for v in _report(e).currents[:6]]),
-    "dh": ("DH parameters reported by the controller", lambda e: list(e.arm().call("get_dh")["dh_params"])),
-    "movement": ("movement flag", lambda e: e.arm().call("get_movement")["movement"]),
-    "power-version": ("power-board version", lambda e: list(e.arm().call("get_pwr_version")["version"])),
-    "hardware-types": ("hardware types", lambda e: list(e.arm().call("get_hd_types")["types"])),
-    "counter": ("the report counter", lambda e: _report(e).counter),
-}
-
-
-def _reduced(env: Environment) -> dict[str, Any]:
-    p = env.arm().call("get_reduced_state")
-    out = {"reduced_mode": p["reduced_on"], "tcp_boundary": list(p["tcp_boundary"]),
-           "max_tcp_speed": round(p["max_tcp_speed"], 4),
-           "max_joint_speed": round(A.angle_from_wire(env, p["max_joint_speed"]), 4)}
-    if "joint_ranges" in p:
-        out["joint_ranges"] = _angles(env, p["joint_ranges"][:12])
-        out["fence"] = p["fence_on"]
-        out["collision_rebound"] = p["collision_rebound_on"]
-    return out
-
+from ..reads import READERS, show_value
 
 HELP = "\b\n" + "\n".join(f"  {k:<22} {v[0]}" for k, v in READERS.items())
 
@@ -90,19 +17,4 @@ HELP = "\b\n" + "\n".join(f"  {k:<22} {v[0]}" for k, v in READERS.items())
 @click.pass_obj
 def command(env: Environment, what: str) -> None:
     """Read a value: position, joints, tcp-offset, tcp-load, reduced-state, ... (see below)."""
-    value = READERS[what][1](env)
-    unit = A.angle_unit(env)
-
-    def human(e: Environment, d: dict[str, Any]) -> None:
-        v = d[what.replace("-", "_")]
-        if isinstance(v, dict):
-            print_table(e, ("field", "value"), [(k, format_value(x) if not isinstance(x, dict) else
-                                                 format_value(tuple(x.values()))) for k, x in v.items()])
-        else:
-            shown = format_value(tuple(round(x, 4) if isinstance(x, float) else x for x in v)) \
-                if isinstance(v, list) else format_value(v)
-            e.stdout.write(f"{shown}\n")
-
-    emit(env, {what.replace("-", "_"): value, "units": {"angles": unit}}, human)
-
-
+    show_value(env, what)

@@ -1,0 +1,138 @@
+"""Reads that need no Click: the values of `lite6 get` and the summary of `lite6 status`.
+
+The `get` and `status` commands are thin Click wrappers around these; the quick
+path (quick.py) calls them directly, so a one-off read does not import Click.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from ..protocol import codes
+from . import args as A
+from .env import Environment
+from .output import emit, format_value, print_table
+
+TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
+if TYPE_CHECKING:
+    from typing import Any
+
+
+def _report(env: Environment):
+    from ..protocol.reports import decode_report
+
+    return decode_report(env.arm().report_once("rich"))
+
+
+def _angles(env, values):
+    return [round(A.angle_from_wire(env, v), 6) for v in values]
+
+
+def _pose(env, values):
+    return [round(v, 6) for v in A.pose_from_wire(env, values)]
+
+
+READERS: dict[str, tuple[str, Callable[[Environment], Any]]] = {
+    "position": ("TCP pose (mm, angles)", lambda e: _pose(e, e.arm().pose())),
+    "position-aa": ("TCP pose with axis-angle orientation",
+                    lambda e: _pose(e, e.arm().call("get_tcp_pose_aa")["pose_aa"])),
+    "joints": ("joint angles", lambda e: _angles(e, e.arm().joints())),
+    "joint-torques": ("joint torques (N*m)",
+                      lambda e: [round(v, 4) for v in e.arm().call("get_joint_tau")["torques"][:6]]),
+    "joint-speeds": ("actual joint speeds (per s)", lambda e: _angles(e, _report(e).joint_speeds[:6])),
+    "tcp-speed": ("actual TCP speed (mm/s)", lambda e: round(_report(e).tcp_speed, 4)),
+    "tcp-offset": ("TCP offset", lambda e: _pose(e, _report(e).tcp_offset)),
+    "tcp-load": ("payload: mass (kg), centre of mass (mm)",
+                 lambda e: {"mass": round(_report(e).tcp_load[0], 6),
+                            "center": [round(v, 6) for v in _report(e).tcp_load[1:]]}),
+    "gravity": ("gravity direction in the base frame", lambda e: [round(v, 6) for v in _report(e).gravity_direction]),
+    "world-offset": ("world (user) frame offset", lambda e: _pose(e, _report(e).world_offset)),
+    "collision-sensitivity": ("collision sensitivity (0 off, 1-5)", lambda e: _report(e).collision_sensitivity),
+    "teach-sensitivity": ("teach sensitivity (1-5)", lambda e: _report(e).teach_sensitivity),
+    "limits": ("TCP and joint jerk/acc/speed limits",
+               lambda e: {"tcp": dict(zip(("jerk", "min_acc", "max_acc", "min_speed", "max_speed"),
+                                          [round(v, 4) for v in _report(e).tcp_limits])),
+                          "joint": dict(zip(("jerk", "min_acc", "max_acc", "min_speed", "max_speed"),
+                                            _angles(e, _report(e).joint_limits)))}),
+    "reduced-mode": ("reduced mode on (1) or off (0)", lambda e: e.arm().call("get_reduced_mode")["on"]),
+    "reduced-state": ("reduced mode, boundary, caps, joint ranges, fence, rebound",
+                      lambda e: _reduced(e)),
+    "cmdnum": ("commands waiting in the buffer", lambda e: e.arm().call("get_cmdnum")["cmdnum"]),
+    "approx-motion": ("approximate motion allowed", lambda e: e.arm().call("get_allow_approx_motion")["on"]),
+    "report-content": ("reports carry torques (0) or currents (1)",
+                       lambda e: e.arm().call("get_report_tau_or_i")["tau_or_i"]),
+    "tcp-rotation-radius": ("TCP rotation radius (mm)",
+                            lambda e: e.arm().call("get_tcp_rotation_radius", {"value": 6})["radius"]),
+    "temperatures": ("joint temperatures (degC)", lambda e: list(_report(e).temperatures[:6])),
+    "voltages": ("joint voltages (V)", lambda e: [v / 100 for v in _report(e).voltages[:6]]),
+    "currents": ("joint currents (A)", lambda e: [round(v, 4) for v in _report(e).currents[:6]]),
+    "dh": ("DH parameters reported by the controller", lambda e: list(e.arm().call("get_dh")["dh_params"])),
+    "movement": ("movement flag", lambda e: e.arm().call("get_movement")["movement"]),
+    "power-version": ("power-board version", lambda e: list(e.arm().call("get_pwr_version")["version"])),
+    "hardware-types": ("hardware types", lambda e: list(e.arm().call("get_hd_types")["types"])),
+    "counter": ("the report counter", lambda e: _report(e).counter),
+}
+
+
+def _reduced(env: Environment) -> dict[str, Any]:
+    p = env.arm().call("get_reduced_state")
+    out = {"reduced_mode": p["reduced_on"], "tcp_boundary": list(p["tcp_boundary"]),
+           "max_tcp_speed": round(p["max_tcp_speed"], 4),
+           "max_joint_speed": round(A.angle_from_wire(env, p["max_joint_speed"]), 4)}
+    if "joint_ranges" in p:
+        out["joint_ranges"] = _angles(env, p["joint_ranges"][:12])
+        out["fence"] = p["fence_on"]
+        out["collision_rebound"] = p["collision_rebound_on"]
+    return out
+
+
+def show_value(env: Environment, what: str) -> None:
+    """`lite6 get WHAT`: read the value and print it (a table for a mapping, else one line)."""
+    value = READERS[what][1](env)
+    unit = A.angle_unit(env)
+
+    def human(e: Environment, d: dict[str, Any]) -> None:
+        v = d[what.replace("-", "_")]
+        if isinstance(v, dict):
+            print_table(e, ("field", "value"), [(k, format_value(x) if not isinstance(x, dict) else
+                                                 format_value(tuple(x.values()))) for k, x in v.items()])
+        else:
+            shown = format_value(tuple(round(x, 4) if isinstance(x, float) else x for x in v)) \
+                if isinstance(v, list) else format_value(v)
+            e.stdout.write(f"{shown}\n")
+
+    emit(env, {what.replace("-", "_"): value, "units": {"angles": unit}}, human)
+
+
+def status_data(env: Environment) -> dict[str, Any]:
+    """`lite6 status`: state, mode, error and warning with meanings, joints, pose, cmdnum."""
+    arm = env.arm()
+    st = arm.status()
+    return {
+        "target": str(arm.target) if arm.target else None,
+        "state": st["state"], "state_name": codes.STATES.get(st["state"], codes.STATES[4]).name,
+        "mode": st["mode"], "mode_name": codes.MODES[st["mode"]].name if st["mode"] in codes.MODES else "?",
+        "error_code": st["error_code"], "error": codes.error(st["error_code"]).meaning,
+        "warn_code": st["warn_code"], "warning": codes.warning(st["warn_code"]).meaning,
+        "joints": [round(v, 6) for v in A.joints_from_wire(env, st["joints"])],
+        "pose": [round(v, 6) for v in A.pose_from_wire(env, st["pose"])],
+        "cmdnum": st["cmdnum"], "units": {"angles": A.angle_unit(env), "lengths": "mm"},
+    }
+
+
+def render_status(env: Environment, d: dict[str, Any]) -> None:
+    unit = d["units"]["angles"]
+    err = f"{d['error_code']} ({d['error']})" if d["error_code"] else "none"
+    warn = f"{d['warn_code']} ({d['warning']})" if d["warn_code"] else "none"
+    rows = [
+        ("target", d["target"]),
+        ("state", f"{d['state']} {d['state_name']}"),
+        ("mode", f"{d['mode']} {d['mode_name']}"),
+        ("error", err), ("warning", warn),
+        (f"joints ({unit})", format_value(tuple(round(v, 3) for v in d["joints"]))),
+        (f"pose (mm, {unit})", format_value(tuple(round(v, 3) for v in d["pose"]))),
+        ("commands queued", d["cmdnum"]),
+    ]
+    print_table(env, ("field", "value"), rows)
+    if d["error_code"]:
+        env.stderr.write(f"hint: {codes.error(d['error_code']).hint}; then `lite6 recover`\n")
