@@ -8,6 +8,7 @@ then a clear error (exit 3), never a four-minute retry loop.
 
 from __future__ import annotations
 
+import struct
 import time
 from _thread import RLock  # what threading.RLock is; threading itself loads only for keep-alive
 from collections.abc import Callable
@@ -15,6 +16,8 @@ from collections.abc import Callable
 from ..errors import ConnectionFailed
 from ..protocol.errors import CodecError
 from ..protocol.frame import (
+    FEEDBACK_MARKER,
+    HEADER,
     PROTOCOL_KEEPALIVE,
     PROTOCOL_PRIVATE,
     Feedback,
@@ -33,6 +36,9 @@ if TYPE_CHECKING:
     from typing import Any
 
     from .transport import Transport
+
+_SPECS: dict[int | str, Register] = {}  # lookup() results by key (the table never changes)
+_NO_PARAMS: dict[int, tuple[int, bytes]] = {}  # register -> (length field, parameter bytes) of a bare request
 
 KEEPALIVE_IDLE = 30.0  # s without traffic before a GET_STATE, as the SDK does under protocol 3
 
@@ -112,10 +118,27 @@ class Connection:
 
     def request(self, register: int | str | Register, params: dict[str, Any] | None = None,
                 timeout: float | None = None, variant: int | None = None) -> Response:
-        spec = register if isinstance(register, Register) else lookup(register)
+        if isinstance(register, Register):
+            spec = register
+        else:
+            spec = _SPECS.get(register)
+            if spec is None:
+                spec = lookup(register)
+                _SPECS[register] = spec
         with self._lock:
             tid = self.next_tid()
-            frame = encode_request(spec, params, tid=tid, protocol=self.protocol, variant=variant)
+            if params is None and variant is None:
+                # the parameter bytes of a parameterless request never change: encode them once
+                fixed = _NO_PARAMS.get(spec.number)
+                if fixed is None:
+                    payload = spec.encode("request", None)
+                    fixed = _NO_PARAMS[spec.number] = (len(payload) + 1, payload)
+                try:
+                    frame = HEADER.pack(tid, self.protocol, fixed[0], spec.number) + fixed[1]
+                except struct.error:
+                    frame = encode_request(spec, None, tid=tid, protocol=self.protocol)  # its error
+            else:
+                frame = encode_request(spec, params, tid=tid, protocol=self.protocol, variant=variant)
             return self._exchange(spec, tid, frame, timeout)
 
     def request_payload(self, spec: Register, payload: bytes, timeout: float | None = None) -> Response:
@@ -130,30 +153,33 @@ class Connection:
     def _exchange(self, spec: Register, tid: int, frame: bytes, timeout: float | None) -> Response:
         if self._closed:
             raise ConnectionFailed("the connection is closed")
-        for stale in self._frames:  # like the SDK: nothing stale answers this request
-            if is_feedback(stale):
-                try:
-                    self.feedback.append(decode_feedback(stale))
-                except CodecError:
-                    pass
-        self._frames.clear()
-        if self.tracer:
-            self.tracer("send", frame)
+        frames = self._frames
+        if frames:
+            for stale in frames:  # like the SDK: nothing stale answers this request
+                if is_feedback(stale):
+                    try:
+                        self.feedback.append(decode_feedback(stale))
+                    except CodecError:
+                        pass
+            frames.clear()
+        tracer = self.tracer
+        if tracer:
+            tracer("send", frame)
         self.transport.send(frame)
-        self._last_traffic = time.monotonic()
-        deadline = time.monotonic() + (self.timeout if timeout is None else timeout)
+        now = self._last_traffic = time.monotonic()
+        deadline = now + (self.timeout if timeout is None else timeout)
         while True:
-            while self._frames:
-                reply = self._frames.pop(0)
-                if self.tracer:
-                    self.tracer("recv", reply)
-                if is_feedback(reply):
+            while frames:
+                reply = frames.pop(0)
+                if tracer:
+                    tracer("recv", reply)
+                if len(reply) > 6 and reply[6] == FEEDBACK_MARKER:  # is_feedback, inlined
                     try:
                         self.feedback.append(decode_feedback(reply))
                     except CodecError:
                         pass
                     continue
-                if int.from_bytes(reply[:2], "big") != tid:
+                if (reply[0] << 8) | reply[1] != tid:
                     continue  # a late answer to an earlier request
                 try:
                     rsp = decode_response(reply)
@@ -176,7 +202,7 @@ class Connection:
                 raise ConnectionFailed(f"{self.description} closed the connection")
             self._last_traffic = time.monotonic()
             try:
-                self._frames.extend(self._splitter.feed(data))
+                frames.extend(self._splitter.feed(data))
             except CodecError as exc:
                 raise ConnectionFailed(f"garbled stream from {self.description}: {exc}") from None
 

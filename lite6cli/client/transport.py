@@ -7,6 +7,8 @@ cares which one it has.
 from __future__ import annotations
 
 import socket
+import struct
+import sys
 import time
 from collections.abc import Callable
 
@@ -28,6 +30,14 @@ if TYPE_CHECKING:
         def close(self) -> None: ...
 
 
+_KERNEL_TIMEOUTS = sys.platform != "win32"  # Windows takes a DWORD of ms: keep Python's timeouts there
+
+
+def _timeval(seconds: float) -> bytes:
+    whole = int(seconds)
+    return struct.pack("@ll", whole, int((seconds - whole) * 1e6))
+
+
 class TcpTransport:
     def __init__(self, host: str, port: int, timeout: float):
         self.description = f"tcp://{host}:{port}"
@@ -42,18 +52,35 @@ class TcpTransport:
         except OSError as exc:
             raise ConnectionFailed(f"cannot connect to {host}:{port}: {exc.strerror or exc}") from None
         self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        # A blocking socket with kernel timeouts (SO_RCVTIMEO / SO_SNDTIMEO) instead of Python's
+        # timeout mode: send and recv are one syscall each, not poll() + the call (+ an ioctl
+        # per settimeout). The receive timeout is only re-set when it changes by 1 ms or more.
+        self._kernel_timeouts = _KERNEL_TIMEOUTS
+        if self._kernel_timeouts:
+            self.sock.settimeout(None)
+            self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_SNDTIMEO, _timeval(timeout))
+        self._rcvtimeo = -1.0
+        self._recv = self.sock.recv
 
     def send(self, data: bytes) -> None:
         try:
             self.sock.sendall(data)
+        except BlockingIOError:  # SO_SNDTIMEO expired: the peer stopped reading
+            raise ConnectionFailed(f"connection to {self.description} lost: send timed out") from None
         except OSError as exc:
             raise ConnectionFailed(f"connection to {self.description} lost: {exc.strerror or exc}") from None
 
     def recv(self, timeout: float) -> bytes:
-        self.sock.settimeout(max(timeout, 1e-3))
+        timeout = max(timeout, 1e-3)
+        if not 0.0 <= self._rcvtimeo - timeout < 1e-3:
+            if self._kernel_timeouts:
+                self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVTIMEO, _timeval(timeout))
+            else:
+                self.sock.settimeout(timeout)
+            self._rcvtimeo = timeout
         try:
-            return self.sock.recv(65536)
-        except TimeoutError:
+            return self._recv(65536)
+        except (BlockingIOError, TimeoutError):  # SO_RCVTIMEO expired (EAGAIN), or settimeout's
             raise TimeoutError from None
         except OSError as exc:
             raise ConnectionFailed(f"connection to {self.description} lost: {exc.strerror or exc}") from None

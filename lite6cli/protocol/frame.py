@@ -248,6 +248,18 @@ def decode_request(frame: bytes | memoryview, *, strict: bool = True) -> Request
     still gives a Request (params None, `error` saying why) so that a
     controller can answer it with a warning instead of failing.
     """
+    if len(frame) >= 7:  # the common case in one unpack: a whole frame
+        tid, protocol, length, number = HEADER.unpack_from(frame)
+        if length >= 1 and len(frame) == HEADER_SIZE + length:
+            payload = frame[7:] if type(frame) is bytes else bytes(frame[7:])
+            spec = BY_NUMBER.get(number)
+            if spec is not None:
+                try:
+                    return Request(tid, protocol, number, payload, spec.decode("request", payload))
+                except CodecError as exc:
+                    if strict:
+                        raise
+                    return Request(tid, protocol, number, payload, None, str(exc))
     tid, protocol, length = _check_frame(frame, 1)
     number = frame[6]
     payload = bytes(frame[7 : HEADER_SIZE + length])
@@ -267,6 +279,13 @@ def decode_request(frame: bytes | memoryview, *, strict: bool = True) -> Request
 
 def decode_response(frame: bytes | memoryview) -> Response:
     """Decode one response frame (not a feedback frame; see decode_feedback)."""
+    if len(frame) >= 8:  # the common case in one unpack: a whole frame of a known register
+        tid, protocol, length, number, state = _HEADER_STATE.unpack_from(frame)
+        if length >= 2 and len(frame) == HEADER_SIZE + length:
+            spec = BY_NUMBER.get(number)
+            if spec is not None:
+                payload = frame[8:] if type(frame) is bytes else bytes(frame[8:])
+                return Response(tid, protocol, number, state, payload, spec.decode("response", payload))
     tid, protocol, length = _check_frame(frame, 2)
     number = frame[6]
     state = frame[7]

@@ -392,8 +392,10 @@ class Controller:
     def _response_payload(self, spec: Register | None, params: dict[str, Any] | None) -> bytes:
         if spec is None:
             return b""
-        values = dict(params or {})
         layout = spec.response
+        if params and len(params) == len(layout.fields) and layout.accepts(params):
+            return layout.encode(params)  # every field given: nothing to fill in
+        values = dict(params or {})
         if values and not layout.accepts(values):
             layout = spec.layout_for_values("response", values)
         for f in layout.fields:

@@ -21,6 +21,7 @@ from .controller import Controller, Session
 
 DEVELOP_PERIOD = 0.010
 SLOW_EVERY = 20  # normal and rich: every 20th develop period = 5 Hz
+RECV_BUFFER = 1 << 16  # bytes read per recv_into on a control connection
 MAX_CLIENT_BUFFER = 1 << 20  # a report client that stops reading is dropped past this
 
 
@@ -50,12 +51,23 @@ class _Admin(asyncio.Protocol):
             self.transport.close()
 
 
-class _Control(asyncio.Protocol):
+class _Control(asyncio.BufferedProtocol):
+    """Reads into one preallocated buffer (recv_into). With a plain Protocol the transport
+    allocates a fresh 256 KiB bytes object per recv (then shrinks it); depending on the heap,
+    glibc serves that with mmap/munmap or heap trimming: page faults and TLB flushes per request."""
+
     def __init__(self, server: SimServer):
         self.server = server
         self.splitter = FrameSplitter(minimum_length=1)
         self.transport: asyncio.Transport | None = None
         self.session: Session | None = None
+        self._rbuf = memoryview(bytearray(RECV_BUFFER))
+
+    def get_buffer(self, sizehint: int) -> memoryview:
+        return self._rbuf
+
+    def buffer_updated(self, nbytes: int) -> None:
+        self.data_received(bytes(self._rbuf[:nbytes]))
 
     def connection_made(self, transport):
         self.transport = transport
