@@ -46,14 +46,23 @@ def lite6_cmd() -> list[str]:
     return [str(script)] if script.exists() else [sys.executable, "-m", "lite6cli"]
 
 
-def bare_loop_jitter_p99(period: float, n: int) -> float:
-    """p99 period jitter (ms) of the same Pacer `servo stream` uses, sending nothing: the floor."""
-    from lite6cli.client.streaming import Pacer
+BARE_LOOP = """
+import sys
+from lite6cli.client.streaming import Pacer
+pacer = Pacer(float(sys.argv[1]))
+for _ in range(int(sys.argv[2])):
+    pacer.wait()
+print(pacer.stats()["jitter_p99_ms"])
+"""
 
-    pacer = Pacer(period)
-    for _ in range(n):
-        pacer.wait()
-    return pacer.stats()["jitter_p99_ms"]
+
+def bare_loop_jitter_p99(period: float, n: int) -> float:
+    """p99 period jitter (ms) of the Pacer `servo stream` uses, sending nothing: the machine's floor.
+
+    In its own process, like the stream (this one still hosts the SDK's threads)."""
+    out = subprocess.run([sys.executable, "-c", BARE_LOOP, str(period), str(n)], capture_output=True,
+                         text=True, check=True, timeout=120).stdout
+    return float(out)
 
 
 def timed(cmd, env=None) -> float:
@@ -86,29 +95,32 @@ def main() -> None:
         print(f"1. get position as a process: lite6 {a * 1000:.0f} ms, SDK script {b * 1000:.0f} ms "
               f"-> {b / a:.1f}x faster (target >= 5x: {'ok' if b / a >= 5 else 'MISSED'})")
 
-        # 2. round trips in one process
+        # 2. round trips in one process, in interleaved rounds (the machine's load drifts)
         from lite6cli.client.arm import Arm
         from lite6cli.client.connection import Connection
         from lite6cli.client.transport import TcpTransport
 
-        arm = Arm(Connection(TcpTransport("127.0.0.1", port, 3.0))).connect()
-        n = 3000
-        t0 = time.perf_counter()
-        for _ in range(n):
-            arm.request("get_state")
-        ours_rate = n / (time.perf_counter() - t0)
-        arm.conn.close()
         exec(SDK_PATCH, {"OFF": port - 502})  # noqa: S102 - our own constant text
         from xarm.wrapper import XArmAPI
 
+        arm = Arm(Connection(TcpTransport("127.0.0.1", port, 3.0))).connect()
         sdk_arm = XArmAPI("127.0.0.1", forbid_uds=True)
-        t0 = time.perf_counter()
-        for _ in range(n):
-            sdk_arm.get_state()
-        sdk_rate = n / (time.perf_counter() - t0)
+        contenders = {"Arm": lambda: arm.request("get_state"), "SDK": sdk_arm.get_state}
+        n, rates, ratios = 1500, {"Arm": [], "SDK": []}, []
+        for r in range(max(runs, 3)):
+            for name in (("Arm", "SDK") if r % 2 == 0 else ("SDK", "Arm")):
+                call = contenders[name]
+                t0 = time.perf_counter()
+                for _ in range(n):
+                    call()
+                rates[name].append(n / (time.perf_counter() - t0))
+            ratios.append(rates["Arm"][-1] / rates["SDK"][-1])
+        arm.conn.close()
         sdk_arm.disconnect()
-        print(f"2. round trips: Arm {ours_rate:,.0f}/s, SDK {sdk_rate:,.0f}/s -> {ours_rate / sdk_rate:.1f}x "
-              f"(target >= 2x: {'ok' if ours_rate / sdk_rate >= 2 else 'MISSED'})")
+        ratio = statistics.median(ratios)
+        print(f"2. round trips ({len(ratios)} interleaved rounds of {n}): Arm {statistics.median(rates['Arm']):,.0f}/s, "
+              f"SDK {statistics.median(rates['SDK']):,.0f}/s; per-round ratio median {ratio:.2f}x "
+              f"[{min(ratios):.2f}-{max(ratios):.2f}] (target >= 2x: {'ok' if ratio >= 2 else 'MISSED'})")
 
         # 3. servo stream at 250 Hz for 4 s
         csv = Path(tempfile.mkdtemp()) / "wave.csv"
