@@ -6,6 +6,7 @@ cares which one it has.
 
 from __future__ import annotations
 
+import os
 import socket
 import struct
 import sys
@@ -31,6 +32,13 @@ if TYPE_CHECKING:
 
 
 _KERNEL_TIMEOUTS = sys.platform != "win32"  # Windows takes a DWORD of ms: keep Python's timeouts there
+# Poll for the reply this long before sleeping in recv: a simulator on this machine answers in
+# tens of microseconds, and being woken from sleep by a reply from another core costs more than
+# that (~100 us on a VM, where the idle vCPU is halted). After a poll that found nothing (a real
+# arm over Ethernet answers in ~1 ms) polling is off for the next SPIN_BACKOFF replies, so a slow
+# peer costs at most SPIN_WINDOW of CPU every SPIN_BACKOFF requests.
+SPIN_WINDOW = 0.0002
+SPIN_BACKOFF = 64
 
 
 def _timeval(seconds: float) -> bytes:
@@ -61,6 +69,7 @@ class TcpTransport:
             self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_SNDTIMEO, _timeval(timeout))
         self._rcvtimeo = -1.0
         self._recv = self.sock.recv
+        self._spin_skip = 0 if self._kernel_timeouts else -1  # -1: never poll (no MSG_DONTWAIT)
 
     def send(self, data: bytes) -> None:
         try:
@@ -71,6 +80,13 @@ class TcpTransport:
             raise ConnectionFailed(f"connection to {self.description} lost: {exc.strerror or exc}") from None
 
     def recv(self, timeout: float) -> bytes:
+        if self._spin_skip == 0:
+            data = self._poll(SPIN_WINDOW)
+            if data is not None:
+                return data
+            self._spin_skip = SPIN_BACKOFF
+        elif self._spin_skip > 0:
+            self._spin_skip -= 1
         timeout = max(timeout, 1e-3)
         if not 0.0 <= self._rcvtimeo - timeout < 1e-3:
             if self._kernel_timeouts:
@@ -84,6 +100,19 @@ class TcpTransport:
             raise TimeoutError from None
         except OSError as exc:
             raise ConnectionFailed(f"connection to {self.description} lost: {exc.strerror or exc}") from None
+
+    def _poll(self, window: float) -> bytes | None:
+        """Bytes that arrive within `window` seconds (None if none did), without sleeping."""
+        end = time.perf_counter() + window
+        while True:
+            try:
+                return self._recv(65536, socket.MSG_DONTWAIT)
+            except BlockingIOError:
+                if time.perf_counter() >= end:
+                    return None
+                os.sched_yield()  # let a simulator sharing this core answer
+            except OSError as exc:
+                raise ConnectionFailed(f"connection to {self.description} lost: {exc.strerror or exc}") from None
 
     def close(self) -> None:
         try:

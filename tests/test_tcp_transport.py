@@ -1,0 +1,91 @@
+"""TcpTransport: kernel timeouts, the brief poll before sleeping, and its back-off for slow peers."""
+
+from __future__ import annotations
+
+import socket
+import threading
+import time
+
+import pytest
+
+from lite6cli.client import transport as T
+from lite6cli.errors import ConnectionFailed
+
+
+@pytest.fixture
+def pair():
+    """A connected (TcpTransport, peer socket) over loopback."""
+    listener = socket.create_server(("127.0.0.1", 0))
+    tr = T.TcpTransport("127.0.0.1", listener.getsockname()[1], 2.0)
+    peer, _ = listener.accept()
+    listener.close()
+    yield tr, peer
+    tr.close()
+    peer.close()
+
+
+def _reply_after(peer: socket.socket, delay: float, data: bytes) -> threading.Thread:
+    def run() -> None:
+        peer.recv(100)
+        time.sleep(delay)
+        peer.sendall(data)
+
+    thread = threading.Thread(target=run)
+    thread.start()
+    return thread
+
+
+def test_a_reply_already_there_is_taken_by_the_poll_and_polling_stays_on(pair, monkeypatch):
+    tr, peer = pair
+    blocking = []
+    monkeypatch.setattr(tr, "_recv", lambda n, flags=0: blocking.append(flags) or tr.sock.recv(n, flags))
+    for i in range(20):
+        peer.sendall(b"r%d" % i)
+        time.sleep(0.002)  # on the wire before we look
+        assert tr.recv(1.0) == b"r%d" % i
+    assert tr._spin_skip == 0
+    assert blocking == [socket.MSG_DONTWAIT] * 20  # never a sleeping receive
+
+
+def test_a_slow_reply_turns_polling_off_for_a_while_and_still_arrives(pair):
+    tr, peer = pair
+    thread = _reply_after(peer, 0.02, b"late")
+    tr.send(b"q")
+    assert tr.recv(1.0) == b"late"
+    thread.join()
+    assert tr._spin_skip == T.SPIN_BACKOFF
+    thread = _reply_after(peer, 0.0, b"next")
+    tr.send(b"q")
+    assert tr.recv(1.0) == b"next"
+    thread.join()
+    assert tr._spin_skip == T.SPIN_BACKOFF - 1  # counting down to the next poll
+
+
+def test_the_poll_costs_at_most_its_window_per_back_off(pair, monkeypatch):
+    tr, peer = pair
+    polls = []
+    real = tr._poll
+    monkeypatch.setattr(tr, "_poll", lambda window: polls.append(window) or real(window))
+    for _ in range(T.SPIN_BACKOFF + 2):
+        with pytest.raises(TimeoutError):
+            tr.recv(0.001)  # nothing ever comes
+    assert len(polls) == 2  # the first receive, then one after SPIN_BACKOFF skipped ones
+
+
+def test_silence_still_times_out_and_a_closed_peer_reads_as_end_of_stream(pair):
+    tr, peer = pair
+    t0 = time.monotonic()
+    with pytest.raises(TimeoutError):
+        tr.recv(0.2)
+    assert 0.15 < time.monotonic() - t0 < 1.0
+    peer.close()
+    tr._spin_skip = 0
+    assert tr.recv(1.0) == b""
+
+
+def test_refused_connection_is_a_clear_failure():
+    listener = socket.create_server(("127.0.0.1", 0))
+    port = listener.getsockname()[1]
+    listener.close()
+    with pytest.raises(ConnectionFailed, match="cannot connect"):
+        T.TcpTransport("127.0.0.1", port, 1.0)
