@@ -283,6 +283,17 @@ def test_fence_stops_at_the_boundary():
     assert w.pose()[2] >= 100 - 2.0  # stopped within a tick of the boundary
 
 
+def test_a_boundary_the_reports_cannot_carry_is_a_parameter_warning_and_breaks_nothing():
+    from lite6cli.sim.reports import encode
+
+    w = Wire()
+    before = w("get_reduced_state")["tcp_boundary"]
+    rsp = w.raw("set_limit_xyz", {"limits": (40000, -300, 300, -300, 400, 100)})
+    assert rsp.has_warning and w("get_error")["warn_code"] == 12
+    assert w("get_reduced_state")["tcp_boundary"] == before  # unchanged, and still encodable
+    assert len(encode(w.ctl, "rich")) > 0
+
+
 def test_reduced_mode_caps_speed():
     w = Wire()
     w("set_reduced_trsv", max_tcp_speed=50)

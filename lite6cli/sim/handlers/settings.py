@@ -109,6 +109,10 @@ def set_reduced_mode(ctl, p, call):
 
 @handles("set_limit_xyz")
 def set_limit_xyz(ctl, p, call):
+    if any(not -0x8000 <= v <= 0x7FFF for v in p["limits"]):
+        # the request carries i32 but get_reduced_state and the rich report carry i16: a box
+        # they cannot say would break both (the report stream for every client)
+        raise Warn(12, "boundary beyond +-32767 mm")
     xmax, xmin, ymax, ymin, zmax, zmin = p["limits"]
     # the SDK swaps each pair so max >= min; accept either order the same way
     box = (max(xmax, xmin), min(xmax, xmin), max(ymax, ymin), min(ymax, ymin),
