@@ -7,6 +7,9 @@
     pipelined (batches of --window requests in flight). Target: 10k requests/s.
     Printed against a baseline measured by the same client code against a
     minimal asyncio echo server, also over loopback, also in its own process.
+    One round at a time is measured twice: with a plain blocking socket, and with
+    lite6's TcpTransport, which polls briefly for the reply before sleeping (on a
+    VM a wake-up from another core costs more than the simulator's answer).
 (c) IK solves per second (lite6cli.kinematics.ik) against a baseline loop of
     empty Python calls and one of 4x4 numpy matmuls, in this process.
 
@@ -216,7 +219,7 @@ def develop_stream(port: int, clients: int, seconds: float) -> dict[str, float]:
 
 # -- (b) request throughput -------------------------------------------------------------------------------
 
-def _read_frames(sock: socket.socket, buf: bytearray, count: int) -> None:
+def _read_frames(recv, buf: bytearray, count: int) -> None:
     """Read `count` complete frames (6-byte header, u16 length at 4) into nothing."""
     while count:
         while len(buf) >= 6:
@@ -227,17 +230,28 @@ def _read_frames(sock: socket.socket, buf: bytearray, count: int) -> None:
             count -= 1
             if not count:
                 return
-        chunk = sock.recv(1 << 16)
+        chunk = recv()
         if not chunk:
             raise RuntimeError("connection closed")
         buf += chunk
 
 
-def round_trips(port: int, seconds: float, window: int) -> float:
-    """Requests/s with `window` GET_STATE frames in flight (1 = one round trip at a time)."""
+def round_trips(port: int, seconds: float, window: int, lite6_transport: bool = False) -> float:
+    """Requests/s with `window` GET_STATE frames in flight (1 = one round trip at a time).
+
+    With `lite6_transport`, through lite6's TcpTransport (which polls briefly before sleeping)
+    instead of a plain blocking socket."""
+    from lite6cli.client.transport import TcpTransport
+
     frames = [encode_request(GET_STATE, tid=t, protocol=2 if t == 1 else 3) for t in range(1, 65536)]
-    with socket.create_connection(("127.0.0.1", port), timeout=5) as sock:
+    if lite6_transport:
+        tr = TcpTransport("127.0.0.1", port, 5.0)
+        sock, send, recv = tr.sock, tr.send, lambda: tr.recv(5.0)
+    else:
+        sock = socket.create_connection(("127.0.0.1", port), timeout=5)
         sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        send, recv = sock.sendall, lambda: sock.recv(1 << 16)
+    with sock:
         buf = bytearray()
         tid, n = 0, 0
         warm = time.perf_counter() + 0.3
@@ -245,8 +259,8 @@ def round_trips(port: int, seconds: float, window: int) -> float:
         while True:
             batch = b"".join(frames[(tid + k) % 65535] for k in range(window))
             tid = (tid + window) % 65535
-            sock.sendall(batch)
-            _read_frames(sock, buf, window)
+            send(batch)
+            _read_frames(recv, buf, window)
             now = time.perf_counter()
             if t0 is None:
                 if now >= warm:
@@ -317,12 +331,14 @@ def main() -> None:
         time.sleep(0.3)
         d = develop_stream(port, args.clients, args.seconds)
         sim_rt = round_trips(port, args.rt_seconds, 1)
+        sim_rt_lite6 = round_trips(port, args.rt_seconds, 1, lite6_transport=True)
         sim_pipe = round_trips(port, args.rt_seconds, args.window)
 
     bport = free_control_port()
     with subprocess_server([__file__, "--serve-baseline", str(bport)]):
         b = develop_stream(bport, args.clients, args.seconds)
         echo_rt = round_trips(bport, args.rt_seconds, 1)
+        echo_rt_lite6 = round_trips(bport, args.rt_seconds, 1, lite6_transport=True)
         echo_pipe = round_trips(bport, args.rt_seconds, args.window)
 
     ok_mean = abs(d["mean_period_ms"] - 10.0) <= 0.1 and abs(d["worst_client_mean_ms"] - 10.0) <= 0.1
@@ -340,7 +356,7 @@ def main() -> None:
     print(f"    p99 jitter ratio simulator / baseline: {d['p99_jitter_ms'] / max(b['p99_jitter_ms'], 1e-6):.2f}")
 
     print("\n(b) GET_STATE over loopback (baseline: asyncio echo server in its own process, same client)")
-    for label, sim, echo in (("round trip", sim_rt, echo_rt),
+    for label, sim, echo in (("round trip", sim_rt, echo_rt), ("  lite6 client", sim_rt_lite6, echo_rt_lite6),
                              (f"pipelined x{args.window}", sim_pipe, echo_pipe)):
         print(f"    {label:<14} {sim:>9,.0f} req/s   echo {echo:>9,.0f} /s   ratio {sim / echo:.2f}"
               f"   target 10k/s: {'ok' if sim >= 10_000 else 'MISSED'}")
