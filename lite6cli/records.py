@@ -4,7 +4,9 @@ Why: importing `dataclasses` pulls in `inspect` (and with it ast, dis, tokenize)
 about 12 ms of a one-off command such as `lite6 get position`, which is
 otherwise little more than starting Python. A record lists its fields in
 `__slots__` and writes its own `__init__`; this base compares, hashes and shows
-it by value, as a frozen dataclass would (records are not enforced read-only).
+it by value, as a frozen dataclass would (records are not enforced read-only,
+so treat them as values). A record class lists all of its fields: subclassing
+one record from another would compare only the subclass's own slots.
 """
 
 from __future__ import annotations

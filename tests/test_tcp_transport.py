@@ -37,14 +37,14 @@ def _reply_after(peer: socket.socket, delay: float, data: bytes) -> threading.Th
 
 def test_a_reply_already_there_is_taken_by_the_poll_and_polling_stays_on(pair, monkeypatch):
     tr, peer = pair
-    blocking = []
-    monkeypatch.setattr(tr, "_recv", lambda n, flags=0: blocking.append(flags) or tr.sock.recv(n, flags))
+    waits = []
+    monkeypatch.setattr(tr, "_readable", type("Spy", (), {"poll": lambda self, ms: waits.append(ms) or []})())
     for i in range(20):
         peer.sendall(b"r%d" % i)
         time.sleep(0.002)  # on the wire before we look
         assert tr.recv(1.0) == b"r%d" % i
     assert tr._spin_skip == 0
-    assert blocking == [socket.MSG_DONTWAIT] * 20  # never a sleeping receive
+    assert waits == []  # never a sleeping wait
 
 
 def test_a_slow_reply_turns_polling_off_for_a_while_and_still_arrives(pair):
@@ -89,3 +89,45 @@ def test_refused_connection_is_a_clear_failure():
     listener.close()
     with pytest.raises(ConnectionFailed, match="cannot connect"):
         T.TcpTransport("127.0.0.1", port, 1.0)
+
+
+def test_a_signal_every_100_ms_does_not_restart_the_receive_timeout(pair):
+    import signal
+
+    tr, peer = pair
+    ticks = []
+    old = signal.signal(signal.SIGALRM, lambda *_: ticks.append(1))
+    signal.setitimer(signal.ITIMER_REAL, 0.1, 0.1)
+    try:
+        t0 = time.monotonic()
+        with pytest.raises(TimeoutError):
+            tr.recv(0.5)
+        elapsed = time.monotonic() - t0
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+    assert len(ticks) >= 3 and 0.45 < elapsed < 0.8
+
+
+def test_a_send_the_peer_never_reads_fails_within_the_timeout():
+    listener = socket.create_server(("127.0.0.1", 0))
+    tr = T.TcpTransport("127.0.0.1", listener.getsockname()[1], 0.3)
+    peer, _ = listener.accept()
+    try:
+        t0 = time.monotonic()
+        with pytest.raises(ConnectionFailed, match="send timed out"):
+            tr.send(b"x" * (64 << 20))  # far more than the socket buffers hold
+        assert time.monotonic() - t0 < 0.6  # one timeout for the whole send, not one per chunk
+    finally:
+        tr.close()
+        peer.close()
+        listener.close()
+
+
+def test_short_timeouts_are_kept_to_the_millisecond(pair):
+    tr, _peer = pair
+    for timeout in (0.005, 0.05):
+        t0 = time.monotonic()
+        with pytest.raises(TimeoutError):
+            tr.recv(timeout)
+        assert timeout <= time.monotonic() - t0 < timeout + 0.05

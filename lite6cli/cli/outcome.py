@@ -18,6 +18,7 @@ def guarded(env: Environment, body: Callable[[], int]) -> int:
         print_error(env, exc.kind, str(exc), exc.hint, exc.details)
         code = exc.exit_code
     except KeyboardInterrupt:
+        env.stderr.write("\n")  # past the ^C the terminal echoed, as Click does
         print_error(env, "interrupted", "interrupted")
         code = EXIT_INTERRUPTED
     finally:

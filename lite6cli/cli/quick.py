@@ -112,4 +112,5 @@ def _execute(line: QuickLine, env: Environment) -> int:
         reads.show_value(env, line.what)
     else:
         reads.emit(env, reads.status_data(env), reads.render_status)
+    env.close()  # inside the guard, as Click closes its context: a failure here is an exit code
     return 0

@@ -7,9 +7,8 @@ cares which one it has.
 from __future__ import annotations
 
 import os
+import select
 import socket
-import struct
-import sys
 import time
 from collections.abc import Callable
 
@@ -31,7 +30,6 @@ if TYPE_CHECKING:
         def close(self) -> None: ...
 
 
-_KERNEL_TIMEOUTS = sys.platform != "win32"  # Windows takes a DWORD of ms: keep Python's timeouts there
 # Poll for the reply this long before sleeping in recv: a simulator on this machine answers in
 # tens of microseconds, and being woken from sleep by a reply from another core costs more than
 # that (~100 us on a VM, where the idle vCPU is halted). After a poll that found nothing (a real
@@ -39,17 +37,20 @@ _KERNEL_TIMEOUTS = sys.platform != "win32"  # Windows takes a DWORD of ms: keep 
 # peer costs at most SPIN_WINDOW of CPU every SPIN_BACKOFF requests.
 SPIN_WINDOW = 0.0002
 SPIN_BACKOFF = 64
-
-
-def _timeval(seconds: float) -> bytes:
-    whole = int(seconds)
-    return struct.pack("@ll", whole, int((seconds - whole) * 1e6))
+# Where MSG_DONTWAIT and poll() exist (POSIX) the socket stays in blocking mode and every call
+# says whether it may wait: a send and a receive are one syscall each when the data is there,
+# where Python's timeout mode adds a poll() before each (and an ioctl per settimeout). Waits
+# go through poll(), which Python restarts with the remaining time after a signal, so
+# --timeout holds. Elsewhere (Windows) the socket uses Python's timeout mode.
+_NONBLOCKING_CALLS = hasattr(socket, "MSG_DONTWAIT") and hasattr(select, "poll")
+_CHUNK = 65536
 
 
 class TcpTransport:
     def __init__(self, host: str, port: int, timeout: float):
         self.description = f"tcp://{host}:{port}"
         self.host, self.port = host, port
+        self.timeout = timeout  # bounds a send the peer does not read
         try:
             # an ASCII host goes to getaddrinfo as bytes: as str it is IDNA-encoded, and
             # importing that codec (with stringprep and re) costs a one-off command ~4 ms
@@ -60,26 +61,52 @@ class TcpTransport:
         except OSError as exc:
             raise ConnectionFailed(f"cannot connect to {host}:{port}: {exc.strerror or exc}") from None
         self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-        # A blocking socket with kernel timeouts (SO_RCVTIMEO / SO_SNDTIMEO) instead of Python's
-        # timeout mode: send and recv are one syscall each, not poll() + the call (+ an ioctl
-        # per settimeout). The receive timeout is only re-set when it changes by 1 ms or more.
-        self._kernel_timeouts = _KERNEL_TIMEOUTS
-        if self._kernel_timeouts:
+        self._spin_skip = -1  # -1: never poll before sleeping
+        if _NONBLOCKING_CALLS:
             self.sock.settimeout(None)
-            self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_SNDTIMEO, _timeval(timeout))
-        self._rcvtimeo = -1.0
-        self._recv = self.sock.recv
-        self._spin_skip = 0 if self._kernel_timeouts else -1  # -1: never poll (no MSG_DONTWAIT)
+            self._readable = select.poll()
+            self._readable.register(self.sock, select.POLLIN)
+            self._spin_skip = 0
+
+    def _lost(self, exc: OSError) -> ConnectionFailed:
+        return ConnectionFailed(f"connection to {self.description} lost: {exc.strerror or exc}")
 
     def send(self, data: bytes) -> None:
-        try:
-            self.sock.sendall(data)
-        except BlockingIOError:  # SO_SNDTIMEO expired: the peer stopped reading
-            raise ConnectionFailed(f"connection to {self.description} lost: send timed out") from None
-        except OSError as exc:
-            raise ConnectionFailed(f"connection to {self.description} lost: {exc.strerror or exc}") from None
+        if not _NONBLOCKING_CALLS:
+            try:
+                self.sock.settimeout(self.timeout)
+                self.sock.sendall(data)
+            except TimeoutError:
+                raise ConnectionFailed(f"connection to {self.description} lost: send timed out") from None
+            except OSError as exc:
+                raise self._lost(exc) from None
+            return
+        view, deadline = memoryview(data), None
+        while view:
+            try:
+                view = view[self.sock.send(view, socket.MSG_DONTWAIT):]
+                continue
+            except BlockingIOError:  # the send buffer is full: the peer is not reading
+                pass
+            except OSError as exc:
+                raise self._lost(exc) from None
+            now = time.monotonic()
+            deadline = deadline or now + self.timeout
+            writable = select.poll()
+            writable.register(self.sock, select.POLLOUT)
+            if now >= deadline or not writable.poll((deadline - now) * 1000):
+                raise ConnectionFailed(f"connection to {self.description} lost: send timed out")
 
     def recv(self, timeout: float) -> bytes:
+        """Some bytes, b"" when the peer closed; raises TimeoutError after `timeout` seconds."""
+        if not _NONBLOCKING_CALLS:
+            self.sock.settimeout(max(timeout, 1e-3))
+            try:
+                return self.sock.recv(_CHUNK)
+            except TimeoutError:
+                raise TimeoutError from None
+            except OSError as exc:
+                raise self._lost(exc) from None
         if self._spin_skip == 0:
             data = self._poll(SPIN_WINDOW)
             if data is not None:
@@ -87,32 +114,30 @@ class TcpTransport:
             self._spin_skip = SPIN_BACKOFF
         elif self._spin_skip > 0:
             self._spin_skip -= 1
-        timeout = max(timeout, 1e-3)
-        if not 0.0 <= self._rcvtimeo - timeout < 1e-3:
-            if self._kernel_timeouts:
-                self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVTIMEO, _timeval(timeout))
-            else:
-                self.sock.settimeout(timeout)
-            self._rcvtimeo = timeout
-        try:
-            return self._recv(65536)
-        except (BlockingIOError, TimeoutError):  # SO_RCVTIMEO expired (EAGAIN), or settimeout's
-            raise TimeoutError from None
-        except OSError as exc:
-            raise ConnectionFailed(f"connection to {self.description} lost: {exc.strerror or exc}") from None
+        deadline = time.monotonic() + timeout
+        while True:
+            try:
+                return self.sock.recv(_CHUNK, socket.MSG_DONTWAIT)
+            except BlockingIOError:
+                pass
+            except OSError as exc:
+                raise self._lost(exc) from None
+            left = deadline - time.monotonic()
+            if left <= 0 or not self._readable.poll(left * 1000):
+                raise TimeoutError
 
     def _poll(self, window: float) -> bytes | None:
         """Bytes that arrive within `window` seconds (None if none did), without sleeping."""
         end = time.perf_counter() + window
         while True:
             try:
-                return self._recv(65536, socket.MSG_DONTWAIT)
+                return self.sock.recv(_CHUNK, socket.MSG_DONTWAIT)
             except BlockingIOError:
                 if time.perf_counter() >= end:
                     return None
                 os.sched_yield()  # let a simulator sharing this core answer
             except OSError as exc:
-                raise ConnectionFailed(f"connection to {self.description} lost: {exc.strerror or exc}") from None
+                raise self._lost(exc) from None
 
     def close(self) -> None:
         try:

@@ -124,3 +124,33 @@ def test_a_quick_read_imports_neither_click_nor_the_heavy_standard_modules(moved
     out = subprocess.run([sys.executable, "-c", probe, target], capture_output=True, text=True, env=environ,
                          timeout=60).stdout.strip().splitlines()
     assert out[-1] == "0 -", out
+
+
+def test_a_failure_while_closing_the_arm_is_an_exit_code_both_ways(moved_arm, monkeypatch):
+    from lite6cli.errors import ConnectionFailed
+
+    target, environ = moved_arm
+    real_close = Environment.close
+
+    def failing_close(self):
+        real_close(self)
+        raise ConnectionFailed("the state could not be written")
+
+    monkeypatch.setattr(Environment, "close", failing_close)
+    fast, tree = _both(["--json", "-r", target, "get", "cmdnum"], environ)
+    assert fast[0] == tree[0] == 3
+    assert fast[1] == tree[1]  # the value, then the error document... as the tree prints them
+
+
+def test_ctrl_c_during_a_quick_read_is_130_with_the_same_message(moved_arm, monkeypatch):
+    def interrupted(env):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(Environment, "arm", interrupted)  # Ctrl-C while connecting
+    target, environ = moved_arm
+    for flags in ([], ["--json"]):
+        fast, tree = _both([*flags, "-r", target, "get", "joints"], environ)
+        assert fast[0] == tree[0] == 130
+        assert fast[1] == tree[1]
+        # Click writes its newline past the echoed ^C to the process's stderr, not env.stderr
+        assert fast[2] == "\n" + tree[2]
