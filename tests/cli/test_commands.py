@@ -153,3 +153,25 @@ def test_pacer_keeps_the_period_and_shifts_after_a_stall():
     assert stats["late_restarts"] >= 1
     after = [b - a for a, b in zip(pacer.ticks[21:30], pacer.ticks[22:31])]
     assert sorted(after)[len(after) // 2] > 0.004  # a period apart again, not the missed ticks in a burst
+
+
+@pytest.mark.parametrize("group, pin, name", [("tool", "1", "TO1"), ("controller", "9", "DO1")])
+def test_delayed_and_position_triggered_outputs(sim, group, pin, name):
+    d = doc(sim, "gpio", group, "delayed", pin, "1", "0.5")
+    assert d == {"pin": name, "value": 1, "delay": 0.5}
+    d = doc(sim, "gpio", group, "at-position", pin, "0", "250", "0", "-20", "--radius", "2.5")
+    assert d == {"pin": name, "value": 0, "xyz": [250.0, 0.0, -20.0], "radius": 2.5}
+    code, out, _ = sim("gpio", group, "delayed", pin, "1", "2")
+    assert code == 0 and out == f"{name} = 1 in 2 s\n"
+    code, out, _ = sim("gpio", group, "at-position", pin, "1", "250", "0", "200")
+    assert code == 0 and out == f"{name} = 1 at 250, 0, 200 (+-1 mm)\n"
+
+
+@pytest.mark.parametrize("args", [
+    ["gpio", "tool", "delayed", "2", "1", "1"], ["gpio", "controller", "delayed", "16", "1", "1"],
+    ["gpio", "tool", "delayed", "0", "1", "-1"], ["gpio", "controller", "at-position", "0", "2", "0", "0", "0"],
+    ["gpio", "tool", "at-position", "0", "1", "0", "0", "0", "--radius", "-1"],
+])
+def test_bad_io_arguments_are_usage_errors_with_nothing_sent(sim, args):
+    code, _, err = sim("--trace", *args)
+    assert code == 2 and "->" not in err

@@ -18,11 +18,50 @@ IN_FUNCTIONS = {"general": 0, "estop": 1, "protection-reset": 2, "offline-task":
 OUT_FUNCTIONS = {"general": 0, "estop": 1, "in-motion": 2, "has-error": 11, "has-warning": 12,
                  "in-collision": 13, "in-teach": 14, "offline-task": 15, "in-reduced": 16, "enabled": 17,
                  "estop-pressed": 18}
-SYNC = click.option("--now", is_flag=True, help="Act at once instead of after the queued motion.")
+DELAY = click.FloatRange(min=0, max=3600)
+RADIUS = click.option("--radius", type=click.FloatRange(min=0, max=1000), default=1.0, show_default=True,
+                      help="Trigger distance from X Y Z, mm.")
 
 
 def _pin_name(pin: int) -> str:
     return f"CO{pin}" if pin < 8 else f"DO{pin - 8}"
+
+
+def _tool_pin_name(pin: int) -> str:
+    return f"TO{pin}"
+
+
+def _add_triggered_outputs(group: click.Group, pin_type: click.IntRange, pin_name, delayed_register: str,
+                           position_register: str, what: str) -> None:
+    """`delayed` and `at-position` for one IO group: the same commands on their own registers."""
+
+    @group.command("delayed")
+    @click.argument("pin", type=pin_type)
+    @click.argument("value", type=LEVEL)
+    @click.argument("seconds", type=DELAY)
+    @json_option
+    @click.pass_obj
+    def delayed(env: Environment, pin: int, value: int, seconds: float) -> None:
+        env.arm().call(delayed_register, {"io": pin, "level": value, "delay": seconds})
+        emit(env, {"pin": pin_name(pin), "value": value, "delay": seconds},
+             lambda e, d: e.stdout.write(f"{d['pin']} = {value} in {seconds:g} s\n"))
+
+    @group.command("at-position", context_settings=NUMBERS)
+    @click.argument("pin", type=pin_type)
+    @click.argument("value", type=LEVEL)
+    @click.argument("xyz", nargs=3, type=float, metavar="X Y Z")
+    @RADIUS
+    @json_option
+    @click.pass_obj
+    def at_position(env: Environment, pin: int, value: int, xyz, radius: float) -> None:
+        env.arm().call(position_register, {"io": pin, "level": value, "xyz": tuple(xyz),
+                                           "tolerance_radius": radius})
+        emit(env, {"pin": pin_name(pin), "value": value, "xyz": list(xyz), "radius": radius},
+             lambda e, d: e.stdout.write(f"{d['pin']} = {value} at {format_value(tuple(xyz))} "
+                                         f"(+-{radius:g} mm)\n"))
+
+    delayed.help = f"Set {what} to VALUE after SECONDS."
+    at_position.help = f"Set {what} to VALUE when the TCP passes within RADIUS mm of X Y Z."
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 gpio tool set 0 1\n  lite6 gpio tool get\n"
@@ -55,34 +94,10 @@ def tool_get(env: Environment) -> None:
 def tool_set(env: Environment, pin: int, value: int) -> None:
     """Set tool output TO<PIN> to VALUE (0 or 1)."""
     env.arm().set_tool_output(pin, value)
-    emit(env, {"pin": f"TO{pin}", "value": value}, lambda e, d: e.stdout.write(f"{d['pin']} = {value}\n"))
+    emit(env, {"pin": _tool_pin_name(pin), "value": value}, lambda e, d: e.stdout.write(f"{d['pin']} = {value}\n"))
 
 
-@tool.command("delayed")
-@click.argument("pin", type=TOOL_PIN)
-@click.argument("value", type=LEVEL)
-@click.argument("seconds", type=click.FloatRange(min=0, max=3600))
-@json_option
-@click.pass_obj
-def tool_delayed(env: Environment, pin: int, value: int, seconds: float) -> None:
-    """Set TO<PIN> to VALUE after SECONDS."""
-    env.arm().call("delayed_tgpio_set", {"io": pin, "level": value, "delay": seconds})
-    emit(env, {"pin": f"TO{pin}", "value": value, "delay": seconds},
-         lambda e, d: e.stdout.write(f"TO{pin} = {value} in {seconds:g} s\n"))
-
-
-@tool.command("at-position", context_settings=NUMBERS)
-@click.argument("pin", type=TOOL_PIN)
-@click.argument("value", type=LEVEL)
-@click.argument("xyz", nargs=3, type=float, metavar="X Y Z")
-@click.option("--radius", type=click.FloatRange(min=0, max=1000), default=1.0, show_default=True)
-@json_option
-@click.pass_obj
-def tool_at(env: Environment, pin: int, value: int, xyz, radius: float) -> None:
-    """Set TO<PIN> to VALUE when the TCP passes within RADIUS mm of X Y Z."""
-    env.arm().call("position_tgpio_set", {"io": pin, "level": value, "xyz": tuple(xyz), "tolerance_radius": radius})
-    emit(env, {"pin": f"TO{pin}", "value": value, "xyz": list(xyz), "radius": radius},
-         lambda e, d: e.stdout.write(f"TO{pin} = {value} at {format_value(tuple(xyz))} (+-{radius:g} mm)\n"))
+_add_triggered_outputs(tool, TOOL_PIN, _tool_pin_name, "delayed_tgpio_set", "position_tgpio_set", "TO<PIN>")
 
 
 @command.group()
@@ -163,38 +178,15 @@ def ctrl_out_fun(env: Environment, pin: int, function: str) -> None:
     emit(env, {"pin": pin, "function": function}, lambda e, d: e.stdout.write(f"output {pin}: {function}\n"))
 
 
-@controller.command("delayed")
-@click.argument("pin", type=CTRL_PIN)
-@click.argument("value", type=LEVEL)
-@click.argument("seconds", type=click.FloatRange(min=0, max=3600))
-@json_option
-@click.pass_obj
-def ctrl_delayed(env: Environment, pin: int, value: int, seconds: float) -> None:
-    """Set controller output PIN to VALUE after SECONDS."""
-    env.arm().call("delayed_cgpio_set", {"io": pin, "level": value, "delay": seconds})
-    emit(env, {"pin": _pin_name(pin), "value": value, "delay": seconds},
-         lambda e, d: e.stdout.write(f"{d['pin']} = {value} in {seconds:g} s\n"))
-
-
-@controller.command("at-position", context_settings=NUMBERS)
-@click.argument("pin", type=CTRL_PIN)
-@click.argument("value", type=LEVEL)
-@click.argument("xyz", nargs=3, type=float, metavar="X Y Z")
-@click.option("--radius", type=click.FloatRange(min=0, max=1000), default=1.0, show_default=True)
-@json_option
-@click.pass_obj
-def ctrl_at(env: Environment, pin: int, value: int, xyz, radius: float) -> None:
-    """Set controller output PIN to VALUE when the TCP passes within RADIUS mm of X Y Z."""
-    env.arm().call("position_cgpio_set", {"io": pin, "level": value, "xyz": tuple(xyz), "tolerance_radius": radius})
-    emit(env, {"pin": _pin_name(pin), "value": value, "xyz": list(xyz), "radius": radius},
-         lambda e, d: e.stdout.write(f"{d['pin']} = {value} at {format_value(tuple(xyz))}\n"))
+_add_triggered_outputs(controller, CTRL_PIN, _pin_name, "delayed_cgpio_set", "position_cgpio_set",
+                       "controller output PIN")
 
 
 @controller.command("analog-at-position", context_settings=NUMBERS)
 @click.argument("channel", type=click.IntRange(0, 1))
 @click.argument("volts", type=float)
 @click.argument("xyz", nargs=3, type=float, metavar="X Y Z")
-@click.option("--radius", type=click.FloatRange(min=0, max=1000), default=1.0, show_default=True)
+@RADIUS
 @json_option
 @click.pass_obj
 def ctrl_analog_at(env: Environment, channel: int, volts: float, xyz, radius: float) -> None:
