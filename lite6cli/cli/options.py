@@ -23,6 +23,8 @@ def json_option(fn: Callable[..., Any]) -> Callable[..., Any]:
 
 # commands whose positional arguments are numbers: "-30" is a value, not an option
 NUMBERS = {"ignore_unknown_options": True}
+# a positional number of sane size; the arm's own ranges are checked in args.py
+NUMBER = click.FloatRange(min=-1e6, max=1e6)
 
 
 def complete_register_names(ctx: click.Context, param: click.Parameter, incomplete: str):

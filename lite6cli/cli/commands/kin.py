@@ -7,10 +7,8 @@ import click
 from ...errors import ControllerError
 from .. import args as A
 from ..env import Environment
-from ..options import NUMBERS, json_option
+from ..options import NUMBER, NUMBERS, json_option
 from ..output import emit, format_value
-
-NUM = click.FloatRange(min=-1e6, max=1e6)
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 kin fk 0 10 40 0 30 0\n  lite6 kin ik 250 0 200 180 0 0\n"
@@ -24,7 +22,7 @@ def _show(key: str, unit_note: str):
 
 
 @command.command(context_settings=NUMBERS)
-@click.argument("joints", nargs=6, type=NUM, metavar="J1 J2 J3 J4 J5 J6")
+@click.argument("joints", nargs=6, type=NUMBER, metavar="J1 J2 J3 J4 J5 J6")
 @json_option
 @click.pass_obj
 def fk(env: Environment, joints) -> None:
@@ -36,8 +34,8 @@ def fk(env: Environment, joints) -> None:
 
 
 @command.command(context_settings=NUMBERS)
-@click.argument("pose", nargs=6, type=NUM, metavar="X Y Z ROLL PITCH YAW")
-@click.option("--seed", nargs=6, type=NUM, default=None, metavar="J1..J6",
+@click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z ROLL PITCH YAW")
+@click.option("--seed", nargs=6, type=NUMBER, default=None, metavar="J1..J6",
               help="Reference joints: the branch nearest them is chosen (default: the current joints).")
 @json_option
 @click.pass_obj
@@ -54,7 +52,7 @@ def ik(env: Environment, pose, seed) -> None:
 
 
 @command.command("check-joints", context_settings=NUMBERS)
-@click.argument("joints", nargs=6, type=NUM, metavar="J1 J2 J3 J4 J5 J6")
+@click.argument("joints", nargs=6, type=NUMBER, metavar="J1 J2 J3 J4 J5 J6")
 @json_option
 @click.pass_obj
 def check_joints(env: Environment, joints) -> None:
@@ -66,7 +64,7 @@ def check_joints(env: Environment, joints) -> None:
 
 
 @command.command("check-pose", context_settings=NUMBERS)
-@click.argument("pose", nargs=6, type=NUM, metavar="X Y Z ROLL PITCH YAW")
+@click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z ROLL PITCH YAW")
 @json_option
 @click.pass_obj
 def check_pose(env: Environment, pose) -> None:

@@ -9,11 +9,9 @@ import click
 from ...errors import BadInput
 from .. import args as A
 from ..env import Environment
-from ..options import NUMBERS, json_option
+from ..options import NUMBER, NUMBERS, json_option
 from ..output import emit, format_value
 from ..waiting import wait_for_motion
-
-NUM = click.FloatRange(min=-1e6, max=1e6)
 
 
 def motion_options(fn):
@@ -57,7 +55,7 @@ def command() -> None:
 @command.command(context_settings=NUMBERS, epilog="\b\nExamples:\n  lite6 move joint 30 0 60 0 60 0\n"
                  "  lite6 move joint 10 0 0 0 0 0 --relative --speed 20\n"
                  "  lite6 --radians move joint 0.5 0 1 0 1 0")
-@click.argument("joints", nargs=6, type=NUM, metavar="J1 J2 J3 J4 J5 J6")
+@click.argument("joints", nargs=6, type=NUMBER, metavar="J1 J2 J3 J4 J5 J6")
 @click.option("--speed", type=float, help="Joint speed, deg/s (default 20, max 180).")
 @click.option("--acc", type=float, help="Joint acceleration, deg/s^2 (default 500, max 1145).")
 @click.option("--radius", type=float, help="Blend radius in mm (queued moves flow into the next).")
@@ -82,7 +80,7 @@ def joint(env: Environment, joints, speed, acc, radius, relative, wait, wait_tim
 @command.command(context_settings=NUMBERS, epilog="\b\nExamples:\n  lite6 move line 250 0 200 180 0 0 --speed 100\n"
                  "  lite6 move line 0 0 -30 0 0 0 --tool      # 30 mm along the tool's z\n"
                  "  lite6 move line 250 0 200 3.1416 0 0 --axis-angle --radians")
-@click.argument("pose", nargs=6, type=NUM, metavar="X Y Z ROLL PITCH YAW")
+@click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z ROLL PITCH YAW")
 @click.option("--speed", type=float, help="TCP speed, mm/s (default 100, max 500).")
 @click.option("--acc", type=float, help="TCP acceleration, mm/s^2 (default 2000, max 50000).")
 @click.option("--radius", type=float, help="Blend radius in mm.")
@@ -130,8 +128,8 @@ def _circle(env, pose1, pose2, speed, acc, percent, wait, wait_timeout, what):
 
 
 @command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 move circle 250 50 200 180 0 0  250 0 250 180 0 0 --percent 100")
-@click.argument("pose1", nargs=6, type=NUM, metavar="X1 Y1 Z1 R1 P1 W1")
-@click.argument("pose2", nargs=6, type=NUM, metavar="X2 Y2 Z2 R2 P2 W2")
+@click.argument("pose1", nargs=6, type=NUMBER, metavar="X1 Y1 Z1 R1 P1 W1")
+@click.argument("pose2", nargs=6, type=NUMBER, metavar="X2 Y2 Z2 R2 P2 W2")
 @click.option("--percent", type=click.FloatRange(min=0.1, max=1000), default=100.0, show_default=True,
               help="How much of the full circle to travel.")
 @click.option("--speed", type=float, help="TCP speed, mm/s (default 100).")
@@ -144,8 +142,8 @@ def circle(env, pose1, pose2, percent, speed, acc, wait, wait_timeout) -> None:
 
 
 @command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 move arc 250 50 200 180 0 0  250 100 150 180 0 0")
-@click.argument("via", nargs=6, type=NUM, metavar="X1 Y1 Z1 R1 P1 W1")
-@click.argument("end", nargs=6, type=NUM, metavar="X2 Y2 Z2 R2 P2 W2")
+@click.argument("via", nargs=6, type=NUMBER, metavar="X1 Y1 Z1 R1 P1 W1")
+@click.argument("end", nargs=6, type=NUMBER, metavar="X2 Y2 Z2 R2 P2 W2")
 @click.option("--speed", type=float, help="TCP speed, mm/s (default 100).")
 @click.option("--acc", type=float, help="TCP acceleration, mm/s^2 (default 2000).")
 @motion_options

@@ -11,11 +11,9 @@ from ...client.streaming import Pacer, stream_targets
 from ...errors import BadInput
 from .. import args as A
 from ..env import Environment
-from ..options import NUMBERS, json_option
+from ..options import NUMBER, NUMBERS, json_option
 from ..output import emit
 from ..waiting import stop_after_interrupt
-
-NUM = click.FloatRange(min=-1e6, max=1e6)
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 mode set servo\n  lite6 servo joint 10 0 20 0 20 0\n"
@@ -25,7 +23,7 @@ def command() -> None:
 
 
 @command.command(context_settings=NUMBERS)
-@click.argument("joints", nargs=6, type=NUM, metavar="J1 J2 J3 J4 J5 J6")
+@click.argument("joints", nargs=6, type=NUMBER, metavar="J1 J2 J3 J4 J5 J6")
 @json_option
 @click.pass_obj
 def joint(env: Environment, joints) -> None:
@@ -36,7 +34,7 @@ def joint(env: Environment, joints) -> None:
 
 
 @command.command(context_settings=NUMBERS)
-@click.argument("pose", nargs=6, type=NUM, metavar="X Y Z ROLL PITCH YAW")
+@click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z ROLL PITCH YAW")
 @click.option("--tool", is_flag=True, help="The target is relative to the tool frame.")
 @json_option
 @click.pass_obj
@@ -48,7 +46,7 @@ def line(env: Environment, pose, tool) -> None:
 
 
 @command.command("line-aa", context_settings=NUMBERS)
-@click.argument("pose", nargs=6, type=NUM, metavar="X Y Z RX RY RZ")
+@click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z RX RY RZ")
 @click.option("--tool", is_flag=True, help="In the tool frame.")
 @click.option("--relative", is_flag=True, help="Relative to the current pose.")
 @json_option

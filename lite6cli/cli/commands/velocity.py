@@ -8,10 +8,9 @@ import click
 
 from .. import args as A
 from ..env import Environment
-from ..options import NUMBERS, json_option
+from ..options import NUMBER, NUMBERS, json_option
 from ..output import emit
 
-NUM = click.FloatRange(min=-1e6, max=1e6)
 DURATION = click.option("--duration", type=click.FloatRange(min=0.001, max=3600), default=None,
                         help="Stop by itself after this many seconds (default: until `velocity stop`).")
 
@@ -23,7 +22,7 @@ def command() -> None:
 
 
 @command.command(context_settings=NUMBERS)
-@click.argument("speeds", nargs=6, type=NUM, metavar="V1 V2 V3 V4 V5 V6")
+@click.argument("speeds", nargs=6, type=NUMBER, metavar="V1 V2 V3 V4 V5 V6")
 @DURATION
 @json_option
 @click.pass_obj
@@ -37,7 +36,7 @@ def joint(env: Environment, speeds, duration) -> None:
 
 
 @command.command(context_settings=NUMBERS)
-@click.argument("speeds", nargs=6, type=NUM, metavar="VX VY VZ WX WY WZ")
+@click.argument("speeds", nargs=6, type=NUMBER, metavar="VX VY VZ WX WY WZ")
 @click.option("--tool", is_flag=True, help="In the tool frame.")
 @DURATION
 @json_option
