@@ -88,21 +88,23 @@ def tcp_acc(value: float | None, name: str = "--acc") -> float:
     return positive(units.TCP_ACC, name, units.DEFAULT_TCP_ACC if value is None else value)
 
 
+def _joint_rate(env: Environment, value: float | None, name: str, rng_deg: Range, default_deg: float,
+                rad_unit: str) -> float:
+    """A joint speed or acceleration as typed (degrees unless --radians) -> radians."""
+    if value is None:
+        return math.radians(default_deg)
+    positive(rng_deg if not env.radians else rng_deg.scaled(units.DEG, rad_unit), name, value)
+    return value if env.radians else math.radians(value)
+
+
 def joint_speed(env: Environment, value: float | None, name: str = "--speed") -> float:
     """Joint speed as typed (deg/s unless --radians) -> rad/s."""
-    if value is None:
-        return math.radians(units.DEFAULT_JOINT_SPEED_DEG)
-    rng = units.JOINT_SPEED_DEG if not env.radians else units.JOINT_SPEED_DEG.scaled(units.DEG, "rad/s")
-    positive(rng, name, value)
-    return value if env.radians else math.radians(value)
+    return _joint_rate(env, value, name, units.JOINT_SPEED_DEG, units.DEFAULT_JOINT_SPEED_DEG, "rad/s")
 
 
 def joint_acc(env: Environment, value: float | None, name: str = "--acc") -> float:
-    if value is None:
-        return math.radians(units.DEFAULT_JOINT_ACC_DEG)
-    rng = units.JOINT_ACC_DEG if not env.radians else units.JOINT_ACC_DEG.scaled(units.DEG, "rad/s^2")
-    positive(rng, name, value)
-    return value if env.radians else math.radians(value)
+    """Joint acceleration as typed (deg/s^2 unless --radians) -> rad/s^2."""
+    return _joint_rate(env, value, name, units.JOINT_ACC_DEG, units.DEFAULT_JOINT_ACC_DEG, "rad/s^2")
 
 
 def radius(value: float | None, name: str = "--radius") -> float:

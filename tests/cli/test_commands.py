@@ -175,3 +175,13 @@ def test_delayed_and_position_triggered_outputs(sim, group, pin, name):
 def test_bad_io_arguments_are_usage_errors_with_nothing_sent(sim, args):
     code, _, err = sim("--trace", *args)
     assert code == 2 and "->" not in err
+
+
+@pytest.mark.parametrize("flags, option, value, unit", [
+    ([], "--speed", "181", "deg/s"), (["--radians"], "--speed", "3.2", "rad/s"),
+    ([], "--acc", "100000", "deg/s^2"), (["--radians"], "--acc", "1000", "rad/s^2"),
+])
+def test_joint_speed_and_acc_are_checked_in_the_units_typed(sim, flags, option, value, unit):
+    code, _, err = sim("--trace", *flags, "move", "joint", "0", "0", "0", "0", "0", "0", option, value)
+    assert code == 2 and "->" not in err
+    assert option in err and unit in err
