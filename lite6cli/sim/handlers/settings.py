@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from dataclasses import asdict
 
+from ...protocol.registers import lookup
 from .. import motion
 from ..dispatch import Warn, handles
 from ..store import Settings
@@ -21,24 +22,21 @@ def _positive(name: str, value: float) -> float:
     return float(value)
 
 
-@handles("set_tcp_jerk")
-def set_tcp_jerk(ctl, p, call):
-    ctl.s.settings.tcp_jerk = _positive("jerk", p["jerk"])
+# registers that store one non-negative limit: register -> (setting, parameter, cap)
+_LIMITS = {
+    "set_tcp_jerk": ("tcp_jerk", "jerk", None),
+    "set_tcp_maxacc": ("tcp_maxacc", "acc", 50000.0),
+    "set_joint_jerk": ("joint_jerk", "jerk", None),
+    "set_joint_maxacc": ("joint_maxacc", "acc", 20.0),
+}
+_LIMIT_BY_NUMBER = {lookup(name).number: entry for name, entry in _LIMITS.items()}
 
 
-@handles("set_tcp_maxacc")
-def set_tcp_maxacc(ctl, p, call):
-    ctl.s.settings.tcp_maxacc = min(_positive("acc", p["acc"]), 50000.0)
-
-
-@handles("set_joint_jerk")
-def set_joint_jerk(ctl, p, call):
-    ctl.s.settings.joint_jerk = _positive("jerk", p["jerk"])
-
-
-@handles("set_joint_maxacc")
-def set_joint_maxacc(ctl, p, call):
-    ctl.s.settings.joint_maxacc = min(_positive("acc", p["acc"]), 20.0)
+@handles(*_LIMITS)
+def set_limit(ctl, p, call):
+    setting, key, cap = _LIMIT_BY_NUMBER[call.register]
+    value = _positive(key, p[key])
+    setattr(ctl.s.settings, setting, value if cap is None else min(value, cap))
 
 
 @handles("set_tcp_offset")
@@ -129,20 +127,26 @@ def set_reduced_jrange(ctl, p, call):
     ctl.s.settings.reduced_joint_ranges = tuple(r)
 
 
+# registers that store one on/off flag (and change nothing else): register -> setting
+_FLAGS = {
+    "set_collis_reb": "collision_rebound",
+    "set_allow_approx_motion": "allow_approx_motion",
+    "set_self_collis_check": "self_collision",
+    "set_simulation_robot": "simulation_robot",
+    "set_cartv_continue": "cartv_continuous",
+}
+_FLAG_BY_NUMBER = {lookup(name).number: setting for name, setting in _FLAGS.items()}
+
+
+@handles(*_FLAGS)
+def set_flag(ctl, p, call):
+    setattr(ctl.s.settings, _FLAG_BY_NUMBER[call.register], 1 if p["on"] else 0)
+
+
 @handles("set_fence_on")
 def set_fence_on(ctl, p, call):
     ctl.s.settings.fence_on = 1 if p["on"] else 0
     ctl.changed()
-
-
-@handles("set_collis_reb")
-def set_collis_reb(ctl, p, call):
-    ctl.s.settings.collision_rebound = 1 if p["on"] else 0
-
-
-@handles("set_allow_approx_motion")
-def set_allow_approx_motion(ctl, p, call):
-    ctl.s.settings.allow_approx_motion = 1 if p["on"] else 0
 
 
 @handles("report_tau_or_i")
@@ -178,11 +182,6 @@ def cnter_plus(ctl, p, call):
     motion.after_queued_motion(ctl, call, plus)
 
 
-@handles("set_self_collis_check")
-def set_self_collis_check(ctl, p, call):
-    ctl.s.settings.self_collision = 1 if p["on"] else 0
-
-
 @handles("set_collis_tool")
 def set_collis_tool(ctl, p, call):
     params = tuple(p.get("params", ()))
@@ -190,11 +189,3 @@ def set_collis_tool(ctl, p, call):
     ctl.s.settings.collision_tool_params = (params + (0.0,) * 6)[:6]
 
 
-@handles("set_simulation_robot")
-def set_simulation_robot(ctl, p, call):
-    ctl.s.settings.simulation_robot = 1 if p["on"] else 0
-
-
-@handles("set_cartv_continue")
-def set_cartv_continue(ctl, p, call):
-    ctl.s.settings.cartv_continuous = 1 if p["on"] else 0
