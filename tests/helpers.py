@@ -5,6 +5,8 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from lite6cli.sim.controller import Controller
@@ -37,3 +39,13 @@ def serve(speed: float) -> ServerThread:
     thread = ServerThread(SimServer(Controller(speed=speed), port=port)).start()
     thread.target = f"tcp://127.0.0.1:{port}"
     return thread
+
+
+@contextmanager
+def serving(speed: float) -> Iterator[ServerThread]:
+    """serve(speed) for the length of a with-block (a fixture's body), stopped whatever happens."""
+    thread = serve(speed)
+    try:
+        yield thread
+    finally:
+        thread.stop()

@@ -4,7 +4,7 @@ import subprocess
 
 import pytest
 
-from ..helpers import private_env, run_lite6, serve
+from ..helpers import private_env, run_lite6, serving
 from .standin import StandIn
 
 
@@ -31,6 +31,5 @@ def standin():
 
 @pytest.fixture
 def served():
-    thread = serve(50)
-    yield thread
-    thread.stop()
+    with serving(50) as thread:
+        yield thread

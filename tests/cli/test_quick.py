@@ -14,7 +14,7 @@ from lite6cli.cli.env import Environment
 from lite6cli.cli.main import run as run_click
 from lite6cli.cli.reads import READERS
 
-from ..helpers import private_env, run_lite6
+from ..helpers import private_env, run_lite6, serving
 from ..ports import free_control_port
 
 
@@ -32,16 +32,13 @@ def _both(args: list[str], environ: dict[str, str]) -> tuple[tuple, tuple]:
 @pytest.fixture(scope="module")
 def moved_arm(tmp_path_factory):
     """A served simulator whose arm has moved away from zero (so values are not all 0)."""
-    from ..helpers import serve
-
-    thread = serve(50)
-    environ = private_env(tmp_path_factory.mktemp("quick"))
-    for line in (["enable"], ["move", "joint", "20", "-10", "30", "5", "40", "-15"],
-                 ["set", "tcp-offset", "0", "0", "20", "0", "0", "0"]):
-        assert run_click(["-r", thread.target, *line],
-                         Environment(stdout=io.StringIO(), stderr=io.StringIO(), environ=environ)) == 0
-    yield thread.target, environ
-    thread.stop()
+    with serving(50) as thread:
+        environ = private_env(tmp_path_factory.mktemp("quick"))
+        for line in (["enable"], ["move", "joint", "20", "-10", "30", "5", "40", "-15"],
+                     ["set", "tcp-offset", "0", "0", "20", "0", "0", "0"]):
+            assert run_click(["-r", thread.target, *line],
+                             Environment(stdout=io.StringIO(), stderr=io.StringIO(), environ=environ)) == 0
+        yield thread.target, environ
 
 
 @pytest.mark.parametrize("what", sorted(READERS))

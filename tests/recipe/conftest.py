@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from ..cli.inprocess import invoke
-from ..helpers import private_env, run_lite6, serve
+from ..helpers import private_env, run_lite6, serving
 
 ROOT = Path(__file__).resolve().parents[2]
 RECIPES = ROOT / "recipes"
@@ -53,24 +53,18 @@ def lite6(recipe_env):
     return run
 
 
-def _served(speed: float):
-    return serve(speed)
-
-
 @pytest.fixture
 def served():
     """A simulator on loopback TCP, 100x faster than real time."""
-    thread = _served(100)
-    yield thread
-    thread.stop()
+    with serving(100) as thread:
+        yield thread
 
 
 @pytest.fixture
 def slow_sim():
     """A simulator on loopback TCP at 5x real time: moves long enough to interrupt."""
-    thread = _served(5)
-    yield thread
-    thread.stop()
+    with serving(5) as thread:
+        yield thread
 
 
 def events(stdout: str) -> list[dict]:
