@@ -185,3 +185,12 @@ def test_joint_speed_and_acc_are_checked_in_the_units_typed(sim, flags, option, 
     code, _, err = sim("--trace", *flags, "move", "joint", "0", "0", "0", "0", "0", "0", option, value)
     assert code == 2 and "->" not in err
     assert option in err and unit in err
+
+
+def test_analog_output_at_a_position_says_where_and_within_what(sim):
+    d = doc(sim, "gpio", "controller", "analog-at-position", "1", "2.5", "250", "0", "200", "--radius", "3")
+    assert d == {"channel": "AO1", "volts": 2.5, "xyz": [250.0, 0.0, 200.0], "radius": 3.0}
+    code, out, _ = sim("gpio", "controller", "analog-at-position", "0", "5", "250", "0", "200")
+    assert code == 0 and out == "AO0 = 5 V at 250, 0, 200 (+-1 mm)\n"
+    code, _, err = sim("--trace", "gpio", "controller", "analog-at-position", "0", "11", "250", "0", "200")
+    assert code == 2 and "VOLTS" in err and "->" not in err

@@ -194,8 +194,9 @@ def ctrl_analog_at(env: Environment, channel: int, volts: float, xyz, radius: fl
     A.check(units.ANALOG_OUT_V, "VOLTS", volts)
     env.arm().call("position_cgpio_set_analog", {"io": channel, "raw": units.analog_to_raw(volts),
                                                  "xyz": tuple(xyz), "tolerance_radius": radius})
-    emit(env, {"channel": f"AO{channel}", "volts": volts, "xyz": list(xyz)},
-         lambda e, d: e.stdout.write(f"AO{channel} = {volts:g} V at {format_value(tuple(xyz))}\n"))
+    emit(env, {"channel": f"AO{channel}", "volts": volts, "xyz": list(xyz), "radius": radius},
+         lambda e, d: e.stdout.write(f"AO{channel} = {volts:g} V at {format_value(tuple(xyz))} "
+                                     f"(+-{radius:g} mm)\n"))
 
 
 @command.command("reset-on-stop")
