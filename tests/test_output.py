@@ -5,8 +5,8 @@ from __future__ import annotations
 import io
 import json
 
-from lite6cli.cli.env import Environment
-from lite6cli.cli.output import emit, format_value, print_error, print_table
+from lite6cli.app.env import Environment
+from lite6cli.app.output import emit, format_value, print_error, print_table
 
 
 def make_env(tty: bool, environ: dict | None = None, json_mode: bool = False) -> Environment:

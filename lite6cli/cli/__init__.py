@@ -18,7 +18,7 @@ def main(argv: list[str] | None = None) -> None:
 
         sys.stdout.write(f"lite6 {__version__}\n")
         sys.exit(0)
-    from .env import Environment
+    from ..app.env import Environment
     from .quick import run as run_quick
 
     env = Environment.from_os(argv)

@@ -13,10 +13,10 @@ import sys
 import click
 
 from .. import __version__
+from ..app.env import Environment
+from ..app.outcome import guarded
 from ..errors import EXIT_INTERRUPTED
-from .env import Environment
 from .options import _set_json
-from .outcome import guarded
 
 # name -> (module under lite6cli.cli.commands, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -119,7 +119,7 @@ def run(argv: list[str] | None, env: Environment) -> int:
 
 
 def _run_click(argv: list[str] | None, env: Environment) -> int:
-    from .output import print_error
+    from ..app.output import print_error
 
     try:
         code = cli.main(args=argv, prog_name="lite6", standalone_mode=False, obj=env)

@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import math
 
-from .env import Environment
-from .outcome import guarded
+from ..app.env import Environment
+from ..app.outcome import guarded
 
 TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
 if TYPE_CHECKING:

@@ -8,10 +8,10 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from ..app import values as A
+from ..app.env import Environment
+from ..app.output import emit, format_value, print_table
 from ..protocol import codes
-from . import args as A
-from .env import Environment
-from .output import emit, format_value, print_table
 
 TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
 if TYPE_CHECKING:
@@ -25,11 +25,11 @@ def _report(env: Environment):
 
 
 def _angles(env, values):
-    return [round(A.angle_from_wire(env, v), 6) for v in values]
+    return [round(A.angle_from_wire(env.units, v), 6) for v in values]
 
 
 def _pose(env, values):
-    return [round(v, 6) for v in A.pose_from_wire(env, values)]
+    return [round(v, 6) for v in A.pose_from_wire(env.units, values)]
 
 
 READERS: dict[str, tuple[str, Callable[[Environment], Any]]] = {
@@ -78,7 +78,7 @@ def _reduced(env: Environment) -> dict[str, Any]:
     p = env.arm().call("get_reduced_state")
     out = {"reduced_mode": p["reduced_on"], "tcp_boundary": list(p["tcp_boundary"]),
            "max_tcp_speed": round(p["max_tcp_speed"], 4),
-           "max_joint_speed": round(A.angle_from_wire(env, p["max_joint_speed"]), 4)}
+           "max_joint_speed": round(A.angle_from_wire(env.units, p["max_joint_speed"]), 4)}
     if "joint_ranges" in p:
         out["joint_ranges"] = _angles(env, p["joint_ranges"][:12])
         out["fence"] = p["fence_on"]
@@ -89,7 +89,7 @@ def _reduced(env: Environment) -> dict[str, Any]:
 def show_value(env: Environment, what: str) -> None:
     """`lite6 get WHAT`: read the value and print it (a table for a mapping, else one line)."""
     value = READERS[what][1](env)
-    unit = A.angle_unit(env)
+    unit = A.angle_unit(env.units)
 
     def human(e: Environment, d: dict[str, Any]) -> None:
         v = d[what.replace("-", "_")]
@@ -114,9 +114,9 @@ def status_data(env: Environment) -> dict[str, Any]:
         "mode": st["mode"], "mode_name": codes.MODES[st["mode"]].name if st["mode"] in codes.MODES else "?",
         "error_code": st["error_code"], "error": codes.error(st["error_code"]).meaning,
         "warn_code": st["warn_code"], "warning": codes.warning(st["warn_code"]).meaning,
-        "joints": [round(v, 6) for v in A.joints_from_wire(env, st["joints"])],
-        "pose": [round(v, 6) for v in A.pose_from_wire(env, st["pose"])],
-        "cmdnum": st["cmdnum"], "units": {"angles": A.angle_unit(env), "lengths": "mm"},
+        "joints": [round(v, 6) for v in A.joints_from_wire(env.units, st["joints"])],
+        "pose": [round(v, 6) for v in A.pose_from_wire(env.units, st["pose"])],
+        "cmdnum": st["cmdnum"], "units": {"angles": A.angle_unit(env.units), "lengths": "mm"},
     }
 
 

@@ -6,9 +6,9 @@ import math
 import time
 from collections.abc import Callable
 
+from ..app.env import Environment
 from ..client.arm import Arm
 from ..errors import Interrupted
-from .env import Environment
 
 
 def wait_for_motion(env: Environment, arm: Arm, *, target_pose: list[float] | None = None,

@@ -62,18 +62,3 @@ def resolve_target(option: str | None, environ: Mapping[str, str], config: Mappi
         if value:
             return parse_target(str(value))
     return Target("sim")
-
-
-def open_transport(target: Target, timeout: float, environ: Mapping[str, str] | None = None,
-                   warn=None, speed: float | None = None):
-    from .transport import EmbeddedTransport, TcpTransport
-
-    if target.kind == "sim":
-        from ..sim.embedded import EmbeddedSim
-
-        try:
-            sim = EmbeddedSim(target.name, speed=speed, environ=environ, warn=warn)
-        except ValueError as exc:
-            raise BadInput(str(exc)) from None
-        return EmbeddedTransport(sim)
-    return TcpTransport(target.host, target.port, timeout)

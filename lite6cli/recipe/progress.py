@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import time
 
-from ..cli.env import Environment
-from ..cli.output import to_json
+from ..app.env import Environment
+from ..app.output import to_json
 from .model import Op, Plan
 from .runner import Events
 

@@ -10,8 +10,9 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
-from ..cli import args as A
-from ..cli.commands.gpio import CTRL_PIN, TOOL_PIN
+from ..app import values as A
+from ..app.pins import pin_range
+from ..app.settings import SETTINGS
 from ..errors import BadInput
 from ..protocol import units
 from . import fields as F
@@ -171,8 +172,8 @@ def _pin(x: Expander, frame: Frame, m: Map, what: str) -> tuple[str, int] | None
         p.add(m.mark, f"{what} names one of tool: or controller: (a pin number)")
         return None
     kind = kinds[0]
-    rng = TOOL_PIN if kind == "tool" else CTRL_PIN
-    pin = F.integer(p, m.entries[kind][1], frame.scope, f"{kind} pin", rng.min, rng.max)
+    pins = pin_range(kind)
+    pin = F.integer(p, m.entries[kind][1], frame.scope, f"{kind} pin", pins[0], pins[-1])
     return None if pin is None else (kind, pin)
 
 
@@ -221,8 +222,8 @@ def wait_for(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
                      key.mark, f"wait for {name} = {level}"))
 
 
-def _setting_words(x: Expander, frame: Frame, name: str, node: Node) -> list[str] | None:
-    """A setting's value as the words `lite6 set` takes (numbers, on/off, model names)."""
+def _setting_values(x: Expander, frame: Frame, name: str, node: Node) -> list | None:
+    """A setting's values as the settings table takes them (numbers, on/off, model names)."""
     if isinstance(node, Map):  # tcp_load: {mass: kg, center: [x, y, z]}
         m = F.mapping(x.problems, node, name, ("mass",), ("center",))
         if m is None or "mass" not in m.entries:
@@ -230,26 +231,23 @@ def _setting_words(x: Expander, frame: Frame, name: str, node: Node) -> list[str
         mass = F.number(x.problems, m.entries["mass"][1], frame.scope, "mass")
         center = F.numbers(x.problems, m.get("center"), frame.scope, "center", (3,)) if "center" in m.entries \
             else ([0.0, 0.0, 0.0], [])
-        return None if mass is None or center is None else [repr(float(mass)), *map(repr, center[0])]
+        return None if mass is None or center is None else [float(mass), *map(float, center[0])]
     items = node.items if isinstance(node, Seq) else [node]
-    words = []
+    values: list = []
     for item in items:
-        if isinstance(item, Scalar) and isinstance(item.value, str) and not item.value.strip().startswith("{"):
-            words.append(item.value)
-        elif isinstance(item, Scalar) and isinstance(item.value, bool):
-            words.append("on" if item.value else "off")
+        if isinstance(item, Scalar) and isinstance(item.value, (str, bool)) \
+                and not str(item.value).strip().startswith("{"):
+            values.append(item.value)
         else:
             v = F.number(x.problems, item, frame.scope, name)
             if v is None:
                 return None
-            words.append(repr(v))
-    return words
+            values.append(v)
+    return values
 
 
 def settings(x: Expander, frame: Frame, node: Node, what: str) -> list[tuple] | None:
-    """A mapping of settings (setup:, set:) -> [(name, register, params, resets)], via `lite6 set`'s table."""
-    from ..cli.commands.set import SETTINGS
-
+    """A mapping of settings (setup:, set:) -> [(name, register, params, resets)], via app/settings.py."""
     known = [k.replace("-", "_") for k in SETTINGS]
     if not isinstance(node, Map):
         x.problems.add(node.mark, f"{what}: expected a mapping of settings, got {kind_of(node)}")
@@ -260,11 +258,11 @@ def settings(x: Expander, frame: Frame, node: Node, what: str) -> list[tuple] | 
         if setting is None:
             x.problems.add(key.mark, f"unknown setting '{name}'{F.suggest(name, known)}")
             continue
-        words = _setting_words(x, frame, name, value)
-        if words is None:
+        values = _setting_values(x, frame, name, value)
+        if values is None:
             continue
         try:
-            register, params = setting.build(frame.units, words)
+            register, params = setting.build(frame.units, values)
         except BadInput as exc:
             message = str(exc)
             if " " not in setting.metavar:  # "N = 9 is outside ..." -> "collision_sensitivity = 9 ..."

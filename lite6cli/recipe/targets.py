@@ -1,7 +1,7 @@
 """Targets (named poses, inline lists, {joints:}/{pose:} forms), offsets and motion parameters.
 
 Values are read in the recipe's units, checked with the command line's own
-range checks (cli/args.py) and converted to wire units (mm, rad).
+range checks (app/values.py) and converted to wire units (mm, rad).
 """
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from ..cli import args as A
-from ..cli.env import Environment
+from ..app import values as A
+from ..app.values import DEGREES, Units
 from ..errors import BadInput
 from .expr import Number
 from .fields import Problems, checked, number, numbers, suggest
@@ -59,7 +59,7 @@ def explicit_form(problems: Problems, node: Map, scope: Mapping[str, Number], wh
 class PoseTable:
     """A file's named poses, each read and checked once."""
 
-    def __init__(self, problems: Problems, node: Node | None, scope: Mapping[str, Number], units: Environment):
+    def __init__(self, problems: Problems, node: Node | None, scope: Mapping[str, Number], units: Units):
         self.targets: dict[str, Target | None] = {}
         if node is None:
             return
@@ -109,7 +109,7 @@ def read_offset(problems: Problems, node: Node | None, scope: Mapping[str, Numbe
 
 
 def to_wire(problems: Problems, target: Target, offset: list[float] | None, offset_mark: Mark | None,
-            units: Environment, fallback: Mark) -> dict[str, Any] | None:
+            units: Units, fallback: Mark) -> dict[str, Any] | None:
     """{"pose": wire} or {"joints": rad} (with "offset" in wire units for a joint target)."""
     try:
         if target.form == "pose":
@@ -136,19 +136,19 @@ class Defaults:
 
     speed: float = A.tcp_speed(None)
     acc: float = A.tcp_acc(None)
-    joint_speed: float = A.joint_speed(Environment(), None)
-    joint_acc: float = A.joint_acc(Environment(), None)
+    joint_speed: float = A.joint_speed(DEGREES, None)
+    joint_acc: float = A.joint_acc(DEGREES, None)
     radius: float = -1.0
 
 
-def speed_checks(units: Environment, joint: bool):
+def speed_checks(units: Units, joint: bool):
     """(speed, acc) checkers for a joint move (deg/s or rad/s as the recipe says) or a TCP move."""
     if joint:
         return (lambda v, name: A.joint_speed(units, v, name)), (lambda v, name: A.joint_acc(units, v, name))
     return A.tcp_speed, A.tcp_acc
 
 
-def motion_values(problems: Problems, m: Map | None, scope: Mapping[str, Number], units: Environment,
+def motion_values(problems: Problems, m: Map | None, scope: Mapping[str, Number], units: Units,
                   defaults: Defaults, joint: bool) -> tuple[float, float, float] | None:
     """speed, acc and radius of a move (wire units; radius -1 = no blending)."""
     speed_of, acc_of = speed_checks(units, joint)

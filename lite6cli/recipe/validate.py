@@ -14,7 +14,7 @@ import os
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from ..cli.env import Environment
+from ..app.values import DEGREES, RADIANS, Units
 from ..errors import BadInput
 from . import fields as F
 from .expr import Number
@@ -53,7 +53,7 @@ class RecipeFile:
     root: Map
     name: str
     robot: str | None
-    units: Environment
+    units: Units
     defaults: Defaults
     var_names: dict[str, Scalar] = field(default_factory=dict)
 
@@ -69,7 +69,7 @@ class Frame:
     stack: tuple[Path, ...] = ()
 
     @property
-    def units(self) -> Environment:
+    def units(self) -> Units:
         return self.file.units
 
     @property
@@ -138,15 +138,15 @@ class Expander:
             rf.var_names = {name: key for name, (key, _) in vars_node.entries.items()}
         return rf
 
-    def _units(self, node: Node | None) -> Environment:
+    def _units(self, node: Node | None) -> Units:
         if node is None:
-            return Environment(radians=False)
+            return DEGREES
         m = F.mapping(self.problems, node, "units", (), ("angles",))
         angles = F.choice(self.problems, m.get("angles"), "angles", ("deg", "rad")) \
             if m is not None and m.get("angles") is not None else "deg"
-        return Environment(radians=angles == "rad")
+        return RADIANS if angles == "rad" else DEGREES
 
-    def _defaults(self, node: Node | None, units: Environment) -> Defaults:
+    def _defaults(self, node: Node | None, units: Units) -> Defaults:
         out = Defaults()
         if node is None:
             return out
@@ -156,7 +156,7 @@ class Expander:
             return out
         joint_speed, joint_acc = speed_checks(units, joint=True)
         tcp_speed, tcp_acc = speed_checks(units, joint=False)
-        from ..cli import args as A
+        from ..app import values as A
 
         checks = {"speed": tcp_speed, "acc": tcp_acc, "joint_speed": joint_speed, "joint_acc": joint_acc,
                   "radius": A.radius}

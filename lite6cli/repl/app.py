@@ -8,7 +8,7 @@ import threading
 from collections.abc import Iterable, Iterator
 from typing import Any, TextIO
 
-from ..cli.env import Environment
+from ..app.env import Environment
 from ..errors import EXIT_INTERRUPTED
 from .session import ExitShell, ShellSession
 

@@ -19,7 +19,7 @@ from click.shell_completion import ShellComplete, split_arg_string
 from prompt_toolkit.completion import CompleteEvent, Completer, Completion
 from prompt_toolkit.document import Document
 
-from ..cli.env import Environment
+from ..app.env import Environment
 from ..cli.main import cli
 
 if TYPE_CHECKING:

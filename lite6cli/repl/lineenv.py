@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from ..cli.env import Environment
+from ..app.env import Environment
 
 if TYPE_CHECKING:
     from ..client.arm import Arm
@@ -37,7 +37,7 @@ class LineEnvironment(Environment):
             arm = shell.arm()
             self._saved = (arm.conn.tracer, arm.conn.timeout)
             if self.trace and arm.conn.tracer is None:
-                from ..cli.session import trace_printer
+                from ..app.connect import trace_printer
 
                 arm.conn.tracer = trace_printer(self)
             arm.conn.timeout = self.timeout

@@ -198,7 +198,7 @@ def _pose_save(session: ShellSession, name: str) -> int:
 
 
 def _pose_list(session: ShellSession) -> int:
-    from ..cli.output import emit, print_table
+    from ..app.output import emit, print_table
 
     env = session.line_env()
     data = {"poses": {n: p.as_dict() for n, p in sorted(session.poses.poses.items())},

@@ -14,8 +14,8 @@ import threading
 from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Any
 
-from ..cli.env import Environment
-from ..cli.output import print_error
+from ..app.env import Environment
+from ..app.output import print_error
 from ..errors import EXIT_INTERRUPTED, EXIT_OTHER, EXIT_USAGE, ConnectionFailed, Lite6Error
 from .lineenv import LineEnvironment
 from .paths import poses_path
@@ -100,7 +100,7 @@ class ShellSession:
                     old.conn.close()
             if reason is not None:
                 self.notify(f"lite6: connection to {self.describe_target()} lost ({reason}); reconnecting...")
-            from ..cli.session import open_arm
+            from ..app.connect import open_arm
 
             arm = open_arm(self.base)
             if not arm.dry_run:

@@ -54,7 +54,7 @@ def bench_completion() -> None:
     from prompt_toolkit.completion import CompleteEvent
     from prompt_toolkit.document import Document
 
-    from lite6cli.cli.env import Environment
+    from lite6cli.app.env import Environment
     from lite6cli.cli.main import cli
     from lite6cli.repl.completer import ShellCompleter, prewarm
     from lite6cli.repl.session import ShellSession

@@ -6,7 +6,7 @@ import io
 import re
 from dataclasses import dataclass
 
-from lite6cli.cli.env import Environment
+from lite6cli.app.env import Environment
 from lite6cli.cli.main import run
 
 _SENT = re.compile(r"^-> ([0-9a-f ]+?)  ", re.M)

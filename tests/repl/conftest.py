@@ -10,7 +10,7 @@ from collections.abc import Callable
 
 import pytest
 
-from lite6cli.cli.env import Environment
+from lite6cli.app.env import Environment
 from lite6cli.repl.session import ShellSession
 
 from ..cli.conftest import served  # noqa: F401  (a `lite6 sim serve` on a free loopback port)

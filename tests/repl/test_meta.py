@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from lite6cli.cli.env import Environment
+from lite6cli.app.env import Environment
 from lite6cli.cli.main import run
 
 from .conftest import Shell

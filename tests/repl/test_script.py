@@ -11,7 +11,7 @@ import sys
 import pytest
 
 import lite6cli.repl.app as app_module
-from lite6cli.cli.env import Environment
+from lite6cli.app.env import Environment
 from lite6cli.cli.main import run
 
 
@@ -67,7 +67,7 @@ def test_json_scripts_print_one_document_per_command(environ, monkeypatch):
 
 def test_script_mode_does_not_import_prompt_toolkit(environ):
     code = ("import io, sys; sys.stdin = io.StringIO('state\\n:pose list\\n'); "
-            "from lite6cli.cli.main import run; from lite6cli.cli.env import Environment; "
+            "from lite6cli.cli.main import run; from lite6cli.app.env import Environment; "
             "run(['shell'], Environment.from_os([])); print('prompt_toolkit' in sys.modules)")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=process_env(environ),
                        timeout=60)

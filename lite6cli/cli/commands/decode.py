@@ -7,12 +7,12 @@ from typing import Any
 
 import click
 
+from ...app.env import Environment
+from ...app.output import emit, format_value, print_table
 from ...errors import BadInput
 from ...protocol.describe import KINDS, DecodedFrame, describe_bytes, parse_hex
 from ...protocol.errors import CodecError
-from ..env import Environment
 from ..options import json_option
-from ..output import emit, format_value, print_table
 
 EPILOG = """\b
 Examples:

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import click
 
-from ..env import Environment
+from ...app.env import Environment
+from ...app.output import emit
 from ..options import json_option
-from ..output import emit
 
 JOINT = click.IntRange(1, 6)
 

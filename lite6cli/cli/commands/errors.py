@@ -6,10 +6,10 @@ from typing import Any
 
 import click
 
+from ...app.env import Environment
+from ...app.output import emit, print_table
 from ...protocol import codes
-from ..env import Environment
 from ..options import json_option
-from ..output import emit, print_table
 
 
 def _errors_data(env: Environment) -> dict[str, Any]:

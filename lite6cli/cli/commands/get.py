@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from ..env import Environment
+from ...app.env import Environment
 from ..options import json_option
 from ..reads import READERS, show_value
 

@@ -4,15 +4,16 @@ from __future__ import annotations
 
 import click
 
+from ...app import values as A
+from ...app.env import Environment
+from ...app.output import emit, format_value, print_table
+from ...app.pins import CONTROLLER_PINS, TOOL_PINS
 from ...protocol import units
-from .. import args as A
-from ..env import Environment
 from ..options import NUMBERS, json_option
-from ..output import emit, format_value, print_table
 
 LEVEL = click.IntRange(0, 1)
-TOOL_PIN = click.IntRange(0, 1)
-CTRL_PIN = click.IntRange(0, 15)
+TOOL_PIN = click.IntRange(TOOL_PINS[0], TOOL_PINS[-1])
+CTRL_PIN = click.IntRange(CONTROLLER_PINS[0], CONTROLLER_PINS[-1])
 IN_FUNCTIONS = {"general": 0, "estop": 1, "protection-reset": 2, "offline-task": 11, "teach": 12,
                 "reduced": 13, "enable": 14}
 OUT_FUNCTIONS = {"general": 0, "estop": 1, "in-motion": 2, "has-error": 11, "has-warning": 12,

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import click
 
-from ..env import Environment
+from ...app.env import Environment
+from ...app.output import emit, print_table
 from ..options import json_option
-from ..output import emit, print_table
 
 
 @click.command(epilog="\b\nExample:\n  lite6 info\n  lite6 -r tcp://192.168.1.50 --json info")

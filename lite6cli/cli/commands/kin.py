@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import click
 
+from ...app import values as A
+from ...app.env import Environment
+from ...app.output import emit, format_value
 from ...errors import ControllerError
-from .. import args as A
-from ..env import Environment
 from ..options import NUMBER, NUMBERS, json_option
-from ..output import emit, format_value
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 kin fk 0 10 40 0 30 0\n  lite6 kin ik 250 0 200 180 0 0\n"
@@ -27,10 +27,10 @@ def _show(key: str, unit_note: str):
 @click.pass_obj
 def fk(env: Environment, joints) -> None:
     """The TCP pose for a joint vector."""
-    q = A.joints_to_wire(env, joints, relative=True)
-    pose = A.pose_from_wire(env, env.arm().fk(q))
+    q = A.joints_to_wire(env.units, joints, relative=True)
+    pose = A.pose_from_wire(env.units, env.arm().fk(q))
     emit(env, {"joints": list(joints), "pose": [round(v, 6) for v in pose]},
-         _show("pose", f"mm, {A.angle_unit(env)}"))
+         _show("pose", f"mm, {A.angle_unit(env.units)}"))
 
 
 @command.command(context_settings=NUMBERS)
@@ -41,14 +41,14 @@ def fk(env: Environment, joints) -> None:
 @click.pass_obj
 def ik(env: Environment, pose, seed) -> None:
     """Joint angles for a TCP pose (the solution nearest the current joints, within limits)."""
-    p = A.pose_to_wire(env, pose, absolute=False)
-    ref = A.joints_to_wire(env, seed, relative=True) if seed else None
+    p = A.pose_to_wire(env.units, pose, absolute=False)
+    ref = A.joints_to_wire(env.units, seed, relative=True) if seed else None
     q = env.arm().ik(p, ref)
     if q is None:
         raise ControllerError("no IK solution within the joint limits for that pose (warning 14)",
                               hint="choose a reachable pose; `lite6 kin check-pose` tells")
-    emit(env, {"pose": list(pose), "joints": [round(v, 6) for v in A.joints_from_wire(env, q)]},
-         _show("joints", A.angle_unit(env)))
+    emit(env, {"pose": list(pose), "joints": [round(v, 6) for v in A.joints_from_wire(env.units, q)]},
+         _show("joints", A.angle_unit(env.units)))
 
 
 @command.command("check-joints", context_settings=NUMBERS)
@@ -57,7 +57,7 @@ def ik(env: Environment, pose, seed) -> None:
 @click.pass_obj
 def check_joints(env: Environment, joints) -> None:
     """Whether a joint vector is within the joint limits (asked of the controller)."""
-    q = A.joints_to_wire(env, joints, relative=True)
+    q = A.joints_to_wire(env.units, joints, relative=True)
     out = env.arm().call("is_joint_limit", {"joints": (*q, 0.0)})["out_of_limit"]
     emit(env, {"joints": list(joints), "within_limits": not out},
          lambda e, d: e.stdout.write("within limits\n" if d["within_limits"] else "OUTSIDE the joint limits\n"))
@@ -69,7 +69,7 @@ def check_joints(env: Environment, joints) -> None:
 @click.pass_obj
 def check_pose(env: Environment, pose) -> None:
     """Whether a TCP pose is reachable and inside the Cartesian limits."""
-    p = A.pose_to_wire(env, pose, absolute=False)
+    p = A.pose_to_wire(env.units, pose, absolute=False)
     out = env.arm().call("is_tcp_limit", {"pose": tuple(p)})["out_of_limit"]
     emit(env, {"pose": list(pose), "reachable": not out},
          lambda e, d: e.stdout.write("reachable\n" if d["reachable"] else "NOT reachable / outside limits\n"))

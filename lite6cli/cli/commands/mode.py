@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import click
 
+from ...app.env import Environment
+from ...app.output import emit
 from ...protocol import codes
-from ..env import Environment
 from ..options import json_option
-from ..output import emit
 
 SETTABLE = ("position", "servo", "teach", "joint-velocity", "cartesian-velocity", "joint-online",
             "cartesian-online")

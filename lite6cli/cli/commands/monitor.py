@@ -4,17 +4,17 @@ from __future__ import annotations
 
 import click
 
+from ...app.env import Environment
+from ...app.values import angle_unit, joints_from_wire, pose_from_wire
 from ...client.reports import read_reports
 from ...protocol import codes
 from ...protocol.reports import decode_report
-from ..args import angle_unit, joints_from_wire, pose_from_wire
-from ..env import Environment
 
 
 def _table(env: Environment, rep):
     from rich.table import Table
 
-    unit = angle_unit(env)
+    unit = angle_unit(env.units)
     t = Table(title=f"lite6 monitor  {env.arm().target}", title_justify="left")
     t.add_column("field")
     t.add_column("value")
@@ -26,8 +26,8 @@ def _table(env: Environment, rep):
     t.add_row("error", f"[bold red]{err} {codes.error(err).meaning}[/]" if err else "none")
     warn = rep.warn_code or 0
     t.add_row("warning", f"[yellow]{warn} {codes.warning(warn).meaning}[/]" if warn else "none")
-    t.add_row(f"joints ({unit})", "  ".join(f"{v:8.2f}" for v in joints_from_wire(env, rep.joints[:6])))
-    t.add_row(f"pose (mm, {unit})", "  ".join(f"{v:8.2f}" for v in pose_from_wire(env, rep.pose)))
+    t.add_row(f"joints ({unit})", "  ".join(f"{v:8.2f}" for v in joints_from_wire(env.units, rep.joints[:6])))
+    t.add_row(f"pose (mm, {unit})", "  ".join(f"{v:8.2f}" for v in pose_from_wire(env.units, rep.pose)))
     t.add_row("TCP speed", f"{rep.tcp_speed or 0:.1f} mm/s")
     t.add_row("commands queued", str(rep.cmdnum))
     if rep.do_configurable is not None:

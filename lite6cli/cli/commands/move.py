@@ -6,11 +6,11 @@ from typing import Any
 
 import click
 
+from ...app import values as A
+from ...app.env import Environment
+from ...app.output import emit, format_value
 from ...errors import BadInput
-from .. import args as A
-from ..env import Environment
 from ..options import NUMBER, NUMBERS, json_option
-from ..output import emit, format_value
 from ..waiting import wait_for_motion
 
 
@@ -30,9 +30,9 @@ def finish(env: Environment, what: str, wait: bool, wait_timeout: float | None, 
                         timeout=wait_timeout)
     data: dict[str, Any] = {"command": what, "waited": wait, **(extra or {})}
     if not arm.dry_run:
-        data["joints"] = [round(v, 6) for v in A.joints_from_wire(env, arm.joints())]
-        data["pose"] = [round(v, 6) for v in A.pose_from_wire(env, arm.pose())]
-    unit = A.angle_unit(env)
+        data["joints"] = [round(v, 6) for v in A.joints_from_wire(env.units, arm.joints())]
+        data["pose"] = [round(v, 6) for v in A.pose_from_wire(env.units, arm.pose())]
+    unit = A.angle_unit(env.units)
 
     def human(e: Environment, d: dict[str, Any]) -> None:
         if "joints" not in d:
@@ -64,12 +64,12 @@ def command() -> None:
 @click.pass_obj
 def joint(env: Environment, joints, speed, acc, radius, relative, wait, wait_timeout) -> None:
     """Joint-space move: every joint starts and arrives together."""
-    q = A.joints_to_wire(env, joints, relative=relative)
-    v, a, r = A.joint_speed(env, speed), A.joint_acc(env, acc), A.radius(radius)
+    q = A.joints_to_wire(env.units, joints, relative=relative)
+    v, a, r = A.joint_speed(env.units, speed), A.joint_acc(env.units, acc), A.radius(radius)
     arm = env.arm()
     if relative:
         if not arm.dry_run:
-            A.joints_to_wire(env, A.joints_from_wire(env, [c + d for c, d in zip(arm.joints(), q)]))
+            A.joints_to_wire(env.units, A.joints_from_wire(env.units, [c + d for c, d in zip(arm.joints(), q)]))
         arm.move_relative(q, v, a, r, joint=True)
     else:
         arm.move_joint(q, v, a, r)
@@ -93,7 +93,7 @@ def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle,
     """Straight-line move of the TCP."""
     if relative and tool:
         raise BadInput("--relative and --tool are two different frames: choose one")
-    p = A.pose_to_wire(env, pose, absolute=not (relative or tool), axis_angle=axis_angle)
+    p = A.pose_to_wire(env.units, pose, absolute=not (relative or tool), axis_angle=axis_angle)
     v, a, r = A.tcp_speed(speed), A.tcp_acc(acc), A.radius(radius)
     arm = env.arm()
     if relative:
@@ -111,14 +111,14 @@ def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle,
 @click.pass_obj
 def home(env: Environment, speed, acc, wait, wait_timeout) -> None:
     """Move every joint to zero."""
-    v, a = A.joint_speed(env, speed), A.joint_acc(env, acc)
+    v, a = A.joint_speed(env.units, speed), A.joint_acc(env.units, acc)
     env.arm().move_home(v, a)
     finish(env, "move home", wait, wait_timeout, target_joints=[0.0] * 6)
 
 
 def _circle(env, pose1, pose2, speed, acc, percent, wait, wait_timeout, what):
-    p1 = A.pose_to_wire(env, pose1)
-    p2 = A.pose_to_wire(env, pose2)
+    p1 = A.pose_to_wire(env.units, pose1)
+    p2 = A.pose_to_wire(env.units, pose2)
     v, a = A.tcp_speed(speed), A.tcp_acc(acc)
     arm = env.arm()
     if percent is None:  # an arc: from here through POSE1, ending at POSE2

@@ -12,12 +12,12 @@ from typing import Any
 
 import click
 
+from ...app.env import Environment
+from ...app.output import emit, format_value, print_table
 from ...errors import BadInput
 from ...protocol import units
 from ...protocol.fields import Field
 from ...protocol.registers import BY_NAME, REGISTERS, Register
-from ..env import Environment
-from ..output import emit, format_value, print_table
 
 _UNIT_RANGES = {
     "mm/s": units.TCP_SPEED, "mm/s^2": units.TCP_ACC, "mm/s^3": units.TCP_JERK,

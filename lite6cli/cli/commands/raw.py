@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import click
 
+from ...app.env import Environment
+from ...app.output import emit, print_table
 from ...errors import BadInput
 from ...protocol.describe import describe_response, parse_hex
 from ...protocol.errors import CodecError, UnknownRegister
 from ...protocol.frame import encode_response_payload
 from ...protocol.registers import lookup
-from ..env import Environment
 from ..options import complete_register_names, json_option
-from ..output import emit, print_table
 
 
 @click.command(epilog="\b\nExamples:\n  lite6 raw 13                 # GET_STATE\n"

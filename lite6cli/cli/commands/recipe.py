@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import click
 
+from ...app.env import Environment
+from ...app.output import emit, print_table
 from ...errors import ControllerError
-from ..env import Environment
 from ..options import json_option
-from ..output import emit, print_table
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 recipe check recipes/palletize.yaml\n"

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import click
 
+from ...app.env import Environment
+from ...app.output import emit
 from ...errors import ControllerError
 from ...protocol import codes
-from ..env import Environment
 from ..options import json_option
-from ..output import emit
 
 
 @click.command(epilog="\b\nExample:\n  lite6 recover   # after an error: clean, enable, ready")

@@ -6,13 +6,13 @@ from typing import Any
 
 import click
 
+from ...app.env import Environment
+from ...app.output import emit, print_table
 from ...errors import BadInput
 from ...protocol.errors import UnknownRegister
 from ...protocol.fields import Field, Layout
 from ...protocol.registers import GROUPS, REGISTERS, Register, lookup
-from ..env import Environment
 from ..options import complete_register_names, json_option
-from ..output import emit, print_table
 
 EPILOG = """\b
 Examples:

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import click
 
+from ...app.env import Environment
+from ...app.output import format_value, to_json
+from ...app.values import joints_from_wire, pose_from_wire
 from ...client.reports import read_reports
 from ...protocol.reports import STREAMS, decode_report
-from ..args import joints_from_wire, pose_from_wire
-from ..env import Environment
 from ..options import json_option
-from ..output import format_value, to_json
 
 
 @click.command(epilog="\b\nExamples:\n  lite6 report --count 3\n  lite6 --json report --stream develop --count 100 > log.jsonl")
@@ -27,8 +27,8 @@ def command(env: Environment, stream: str, count: int, all_fields: bool) -> None
             rep = decode_report(frame)
             data = rep.as_dict() if all_fields else {
                 "stream": rep.stream, "state": rep.state, "mode": rep.mode, "cmdnum": rep.cmdnum,
-                "joints": [round(v, 6) for v in joints_from_wire(env, rep.joints[:6])],
-                "pose": [round(v, 6) for v in pose_from_wire(env, rep.pose)],
+                "joints": [round(v, 6) for v in joints_from_wire(env.units, rep.joints[:6])],
+                "pose": [round(v, 6) for v in pose_from_wire(env.units, rep.pose)],
                 "error_code": rep.error_code, "warn_code": rep.warn_code}
             if env.json:
                 env.stdout.write(to_json(data) + "\n")  # one document per line for streams

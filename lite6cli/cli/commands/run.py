@@ -6,11 +6,11 @@ from pathlib import Path
 
 import click
 
+from ...app import values as A
+from ...app.env import Environment
+from ...app.output import emit
 from ...errors import BadInput
-from .. import args as A
-from ..env import Environment
 from ..options import json_option
-from ..output import emit
 
 ANSWERS = {"": "run", "y": "run", "yes": "run", "n": "skip", "s": "skip", "skip": "skip", "q": "quit",
            "quit": "quit"}
@@ -86,22 +86,16 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
         cp.write(where, cp.record(plan, index, op.where, reason))
         return f"`{again}` continues from step {index + 1} (checkpoint {where})"
 
-    def reconnect():
-        old, env._arm = env._arm, None
-        if old is not None:
-            old.conn.close()
-        return env.arm()
-
     options = Options(start=start, scale=speed_scale, estimates=estimates,
                       confirm=_confirm(env, total) if step_mode else None)
-    runner = Runner(arm, plan, events, options, reconnect=reconnect, on_stop=on_stop)
+    runner = Runner(arm, plan, events, options, reconnect=env.reconnect, on_stop=on_stop)
     elapsed = runner.run()
     if not arm.dry_run:
         cp.clear(where)
     data = {"event": "end", "recipe": plan.name, "file": display, "steps": total, "start_at": start + 1,
             "steps_run": runner.steps_run, "elapsed": round(elapsed, 3), "ok": True}
     if not arm.dry_run:
-        data["joints"] = [round(v, 4) for v in A.joints_from_wire(env, runner.arm.joints())]
-        data["pose"] = [round(v, 4) for v in A.pose_from_wire(env, runner.arm.pose())]
+        data["joints"] = [round(v, 4) for v in A.joints_from_wire(env.units, runner.arm.joints())]
+        data["pose"] = [round(v, 4) for v in A.pose_from_wire(env.units, runner.arm.pose())]
     emit(env, data, lambda e, d: e.stdout.write(
         f"{plan.name}: {d['steps_run']} of {total} steps done in {elapsed:.1f} s\n"))

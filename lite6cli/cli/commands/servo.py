@@ -7,12 +7,12 @@ from pathlib import Path
 
 import click
 
+from ...app import values as A
+from ...app.env import Environment
+from ...app.output import emit
 from ...client.streaming import Pacer, stream_targets
 from ...errors import BadInput
-from .. import args as A
-from ..env import Environment
 from ..options import NUMBER, NUMBERS, json_option
-from ..output import emit
 from ..waiting import stop_after_interrupt
 
 
@@ -28,7 +28,7 @@ def command() -> None:
 @click.pass_obj
 def joint(env: Environment, joints) -> None:
     """One joint target (MOVE_SERVOJ)."""
-    q = A.joints_to_wire(env, joints)
+    q = A.joints_to_wire(env.units, joints)
     env.arm().move("move_servoj", {"joints": (*q, 0.0), "speed": 0.0, "acc": 0.0, "mvtime": 0.0})
     emit(env, {"target": list(joints)}, lambda e, d: e.stdout.write("target sent\n"))
 
@@ -40,7 +40,7 @@ def joint(env: Environment, joints) -> None:
 @click.pass_obj
 def line(env: Environment, pose, tool) -> None:
     """One Cartesian target (MOVE_SERVO_CART)."""
-    p = A.pose_to_wire(env, pose, absolute=not tool)
+    p = A.pose_to_wire(env.units, pose, absolute=not tool)
     env.arm().move("move_servo_cart", {"pose": tuple(p), "speed": 0.0, "acc": 0.0, "coord": 1.0 if tool else 0.0})
     emit(env, {"target": list(pose)}, lambda e, d: e.stdout.write("target sent\n"))
 
@@ -53,7 +53,7 @@ def line(env: Environment, pose, tool) -> None:
 @click.pass_obj
 def line_aa(env: Environment, pose, tool, relative) -> None:
     """One Cartesian target with axis-angle orientation (MOVE_SERVO_CART_AA)."""
-    p = A.pose_to_wire(env, pose, absolute=not (tool or relative), axis_angle=True)
+    p = A.pose_to_wire(env.units, pose, absolute=not (tool or relative), axis_angle=True)
     env.arm().move("move_servo_cart_aa", {"pose_aa": tuple(p), "speed": 0.0, "acc": 0.0,
                                           "tool_coord": 1 if tool else 0, "relative": 1 if relative else 0})
     emit(env, {"target": list(pose)}, lambda e, d: e.stdout.write("target sent\n"))
@@ -84,7 +84,7 @@ def read_targets(env: Environment, path: Path) -> tuple[str, list[list[float]]]:
         if len(values) != 6:
             raise BadInput(f"{path}:{n}: {len(values)} columns, 6 needed")
         try:
-            targets.append(A.joints_to_wire(env, values) if kind == "joints" else A.pose_to_wire(env, values))
+            targets.append(A.joints_to_wire(env.units, values) if kind == "joints" else A.pose_to_wire(env.units, values))
         except BadInput as exc:
             raise BadInput(f"{path}:{n}: {exc}") from None
     if not targets:

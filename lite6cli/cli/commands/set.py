@@ -1,189 +1,13 @@
-"""`lite6 set WHAT VALUE...`: change a setting, validated before sending.
-
-Settings that change how the arm moves (TCP offset, sensitivities, gravity,
-world offset) reset it like the controller does: state 5, then this command
-sets state ready again so the next move is accepted.
-"""
+"""`lite6 set WHAT VALUE...`: change a setting, validated before sending (the table: app/settings.py)."""
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
-from typing import Any
-
 import click
 
-from ...errors import BadInput
-from ...protocol import units
-from .. import args as A
-from ..env import Environment
+from ...app.env import Environment
+from ...app.output import emit
+from ...app.settings import SETTINGS
 from ..options import NUMBERS, json_option
-from ..output import emit
-
-ON_OFF = {"on": 1, "off": 0, "1": 1, "0": 0, "true": 1, "false": 0}
-TOOL_MODELS = {"none": 0, "xarm-gripper": 1, "xarm-vacuum": 2, "bio": 3, "robotiq-2f-85": 4,
-               "robotiq-2f-140": 5, "lite-gripper": 7, "lite-vacuum": 8, "gripper-g2": 9}
-
-
-@dataclass(frozen=True)
-class Setting:
-    """One `lite6 set` setting: its arguments, help and how to build the frame."""
-
-    metavar: str
-    help: str
-    build: Callable[[Environment, Sequence[str]], tuple[str, dict[str, Any]]]
-    resets: bool = False  # the controller leaves state 5: set ready again
-
-
-def _floats(values: Sequence[str], n: int, names: Sequence[str]) -> list[float]:
-    if len(values) != n:
-        raise BadInput(f"expected {n} value(s): {' '.join(names)}")
-    out = []
-    for name, v in zip(names, values):
-        try:
-            x = float(v)
-        except ValueError:
-            raise BadInput(f"{name} = {v!r} is not a number") from None
-        if not math.isfinite(x):
-            raise BadInput(f"{name} = {v!r} is not finite")
-        out.append(x)
-    return out
-
-
-def _switch(values: Sequence[str]) -> int:
-    if len(values) != 1 or values[0].lower() not in ON_OFF:
-        raise BadInput("expected on or off")
-    return ON_OFF[values[0].lower()]
-
-
-def _int_in(values: Sequence[str], name: str, lo: int, hi: int) -> int:
-    x = _floats(values, 1, [name])[0]
-    if x != int(x) or not lo <= x <= hi:
-        raise BadInput(f"{name} = {values[0]} is outside the allowed range {lo} .. {hi}")
-    return int(x)
-
-
-def _in(rng: units.Range, name: str, value: float) -> float:
-    return A.check(rng, name, value)
-
-
-def tcp_offset(env, v):
-    x, y, z, r, p, w = _floats(v, 6, A.POSE_NAMES)
-    for n, val in zip("XYZ", (x, y, z)):
-        _in(units.Range(-500, 500, "mm"), n, val)
-    return "set_tcp_offset", {"offset": tuple(units.pose_to_wire((x, y, z, r, p, w), env.radians))}
-
-
-def tcp_load(env, v):
-    mass, cx, cy, cz = _floats(v, 4, ("MASS", "CX", "CY", "CZ"))
-    _in(units.Range(0, 1.0, "kg"), "MASS", mass)
-    for n, val in zip(("CX", "CY", "CZ"), (cx, cy, cz)):
-        _in(units.Range(-300, 300, "mm"), n, val)
-    return "set_load_param", {"mass": mass, "center_of_mass": (cx, cy, cz)}
-
-
-def _deg_rate(env, v, name, rng_deg: units.Range):
-    x = _floats(v, 1, [name])[0]
-    rng = rng_deg if not env.radians else rng_deg.scaled(units.DEG, rng_deg.unit.replace("deg", "rad"))
-    _in(rng, name, x)
-    return A.angle_to_wire(env, x)
-
-
-def boundary(env, v):
-    names = ("X_MAX", "X_MIN", "Y_MAX", "Y_MIN", "Z_MAX", "Z_MIN")
-    vals = _floats(v, 6, names)
-    for i in range(0, 6, 2):
-        if vals[i] < vals[i + 1]:
-            raise BadInput(f"{names[i]} = {vals[i]:g} is below {names[i + 1]} = {vals[i + 1]:g}")
-    for n, val in zip(names, vals):
-        _in(units.Range(-1000, 1000, "mm"), n, val)
-    return "set_limit_xyz", {"limits": tuple(int(round(x)) for x in vals)}
-
-
-def joint_ranges(env, v):
-    names = [f"J{i // 2 + 1}_{'MIN' if i % 2 == 0 else 'MAX'}" for i in range(12)]
-    vals = _floats(v, 12, names)
-    for i in range(6):
-        lo, hi = vals[2 * i], vals[2 * i + 1]
-        if lo > hi:
-            raise BadInput(f"J{i + 1}: minimum {lo:g} is above maximum {hi:g}")
-        limit = units.JOINT_LIMITS_DEG[i] if not env.radians else units.JOINT_LIMITS_RAD[i]
-        for name, x in ((names[2 * i], lo), (names[2 * i + 1], hi)):
-            _in(limit, name, x)
-    wire = [A.angle_to_wire(env, x) for x in vals] + [0.0, 0.0]
-    return "set_reduced_jrange", {"ranges": tuple(wire)}
-
-
-def gravity(env, v):
-    g = _floats(v, 3, ("GX", "GY", "GZ"))
-    n = math.sqrt(sum(x * x for x in g))
-    if n < 1e-6:
-        raise BadInput("the gravity direction must not be zero")
-    return "set_gravity_dir", {"direction": tuple(x / n for x in g)}
-
-
-def world_offset(env, v):
-    vals = _floats(v, 6, A.POSE_NAMES)
-    return "set_world_offset", {"offset": tuple(units.pose_to_wire(vals, env.radians))}
-
-
-def tool_model(env, v):
-    if not v:
-        raise BadInput(f"expected a model: {', '.join(TOOL_MODELS)}, cylinder R H X Y Z or box X Y Z OX OY OZ")
-    kind = v[0].lower()
-    if kind in TOOL_MODELS:
-        if len(v) != 1:
-            raise BadInput(f"{kind} takes no parameters")
-        return "set_collis_tool", {"tool_type": TOOL_MODELS[kind]}
-    if kind == "cylinder":
-        return "set_collis_tool", {"params": tuple(_floats(v[1:], 5, ("RADIUS", "HEIGHT", "X", "Y", "Z"))),
-                                   "tool_type": 21}
-    if kind == "box":
-        return "set_collis_tool", {"params": tuple(_floats(v[1:], 6, ("X", "Y", "Z", "OX", "OY", "OZ"))),
-                                   "tool_type": 22}
-    raise BadInput(f"unknown tool model {v[0]!r}")
-
-
-def _flag(register: str, key: str = "on"):
-    return lambda env, v: (register, {key: _switch(v)})
-
-
-SETTINGS: dict[str, Setting] = {
-    "tcp-offset": Setting("X Y Z ROLL PITCH YAW", "tool frame relative to the flange", tcp_offset, True),
-    "tcp-load": Setting("MASS CX CY CZ", "payload: kg and centre of mass in mm", tcp_load),
-    "collision-sensitivity": Setting("N", "0 (off) to 5", lambda e, v: (
-        "set_collis_sens", {"sensitivity": _int_in(v, "N", 0, 5)}), True),
-    "teach-sensitivity": Setting("N", "1 to 5", lambda e, v: (
-        "set_teach_sens", {"sensitivity": _int_in(v, "N", 1, 5)}), True),
-    "tcp-jerk": Setting("MM/S3", "TCP jerk", lambda e, v: (
-        "set_tcp_jerk", {"jerk": _in(units.TCP_JERK, "MM/S3", _floats(v, 1, ["MM/S3"])[0])})),
-    "tcp-max-acc": Setting("MM/S2", "maximum TCP acceleration", lambda e, v: (
-        "set_tcp_maxacc", {"acc": _in(units.TCP_ACC, "MM/S2", _floats(v, 1, ["MM/S2"])[0])})),
-    "joint-jerk": Setting("DEG/S3", "joint jerk", lambda e, v: (
-        "set_joint_jerk", {"jerk": _deg_rate(e, v, "DEG/S3", units.JOINT_JERK_DEG)})),
-    "joint-max-acc": Setting("DEG/S2", "maximum joint acceleration", lambda e, v: (
-        "set_joint_maxacc", {"acc": _deg_rate(e, v, "DEG/S2", units.JOINT_ACC_DEG)})),
-    "reduced-tcp-speed": Setting("MM/S", "TCP speed cap in reduced mode", lambda e, v: (
-        "set_reduced_trsv", {"max_tcp_speed": _in(units.TCP_SPEED, "MM/S", _floats(v, 1, ["MM/S"])[0])})),
-    "reduced-joint-speed": Setting("DEG/S", "joint speed cap in reduced mode", lambda e, v: (
-        "set_reduced_p2pv", {"max_joint_speed": _deg_rate(e, v, "DEG/S", units.JOINT_SPEED_DEG)})),
-    "reduced-mode": Setting("on|off", "reduced mode", _flag("set_reduced_mode")),
-    "tcp-boundary": Setting("XMAX XMIN YMAX YMIN ZMAX ZMIN", "reduced-mode / fence box (mm)", boundary),
-    "reduced-joint-ranges": Setting("J1MIN J1MAX ... J6MAX", "joint ranges in reduced mode", joint_ranges),
-    "fence": Setting("on|off", "safety boundary", _flag("set_fence_on")),
-    "collision-rebound": Setting("on|off", "rebound after a collision", _flag("set_collis_reb")),
-    "self-collision": Setting("on|off", "self-collision checking", _flag("set_self_collis_check")),
-    "approx-motion": Setting("on|off", "approximate motion near singularities", _flag("set_allow_approx_motion")),
-    "report-currents": Setting("on|off", "reports carry currents instead of torques",
-                               _flag("report_tau_or_i", "tau_or_i")),
-    "simulation": Setting("on|off", "plan without moving the arm", _flag("set_simulation_robot")),
-    "cartesian-velocity-continuous": Setting("on|off", "continuous Cartesian velocity commands",
-                                             _flag("set_cartv_continue")),
-    "gravity": Setting("GX GY GZ", "gravity direction in the base frame (mounting)", gravity, True),
-    "world-offset": Setting("X Y Z ROLL PITCH YAW", "world (user) frame offset", world_offset, True),
-    "tool-model": Setting("MODEL [PARAMS]", "end-effector model for self-collision", tool_model),
-}
 
 HELP = "\b\n" + "\n".join(f"  {k} {s.metavar}\n      {s.help}" for k, s in SETTINGS.items())
 
@@ -198,7 +22,7 @@ HELP = "\b\n" + "\n".join(f"  {k} {s.metavar}\n      {s.help}" for k, s in SETTI
 def command(env: Environment, what: str, values: tuple[str, ...]) -> None:
     """Change a setting (see the list below); values are checked before anything is sent."""
     setting = SETTINGS[what]
-    register, params = setting.build(env, values)
+    register, params = setting.build(env.units, values)
     arm = env.arm()
     arm.call(register, params)
     if setting.resets:

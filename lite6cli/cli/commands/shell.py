@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from ..env import Environment
+from ...app.env import Environment
 
 
 @click.command(epilog="\b\nExamples:\n  lite6 shell\n  lite6 -r tcp://192.168.1.50 shell\n"

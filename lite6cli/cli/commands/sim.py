@@ -8,10 +8,10 @@ from typing import Any
 
 import click
 
+from ...app.env import Environment
+from ...app.output import emit, format_value, print_table
 from ...errors import BadInput, ConnectionFailed, Lite6Error
-from ..env import Environment
 from ..options import json_option
-from ..output import emit, format_value, print_table
 
 FAULT_KINDS = ("estop", "collision", "servo", "drop", "delay", "silence", "clear")
 

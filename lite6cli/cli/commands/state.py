@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import click
 
+from ...app.env import Environment
+from ...app.output import emit
 from ...protocol import codes
-from ..env import Environment
 from ..options import json_option
-from ..output import emit
 
 SET_NAMES = {"ready": 0, "pause": 3, "stop": 4, "decelerate": 6}
 

@@ -6,10 +6,10 @@ import time
 
 import click
 
+from ...app.env import Environment
+from ...app.output import emit
 from ...errors import BadInput, ControllerError
-from ..env import Environment
 from ..options import json_option
-from ..output import emit
 from .move import finish, motion_options
 
 STATUS = {0: "idle", 1: "loading", 2: "load ok", 3: "load failed", 4: "saving", 5: "save ok", 6: "save failed"}

@@ -6,10 +6,10 @@ import math
 
 import click
 
-from .. import args as A
-from ..env import Environment
+from ...app import values as A
+from ...app.env import Environment
+from ...app.output import emit
 from ..options import NUMBER, NUMBERS, json_option
-from ..output import emit
 
 DURATION = click.option("--duration", type=click.FloatRange(min=0.001, max=3600), default=None,
                         help="Stop by itself after this many seconds (default: until `velocity stop`).")
@@ -29,8 +29,8 @@ def command() -> None:
 def joint(env: Environment, speeds, duration) -> None:
     """Joint speeds in deg/s (rad/s with --radians), all joints in sync."""
     for i, v in enumerate(speeds):
-        A.joint_speed(env, abs(v) or 1e-6, f"V{i + 1}")
-    w = [A.angle_to_wire(env, v) for v in speeds]
+        A.joint_speed(env.units, abs(v) or 1e-6, f"V{i + 1}")
+    w = [A.angle_to_wire(env.units, v) for v in speeds]
     env.arm().move("vc_set_jointv", {"joint_speeds": (*w, 0.0), "sync": 1, "duration": duration})
     emit(env, {"speeds": list(speeds), "duration": duration}, lambda e, d: e.stdout.write("joint velocity set\n"))
 
@@ -45,8 +45,8 @@ def line(env: Environment, speeds, tool, duration) -> None:
     """TCP velocity: mm/s and deg/s (rad/s with --radians)."""
     A.tcp_speed(math.sqrt(sum(v * v for v in speeds[:3])) or 1e-6, "VX VY VZ")
     for i, v in enumerate(speeds[3:]):
-        A.joint_speed(env, abs(v) or 1e-6, ("WX", "WY", "WZ")[i])
-    w = [*speeds[:3], *(A.angle_to_wire(env, v) for v in speeds[3:])]
+        A.joint_speed(env.units, abs(v) or 1e-6, ("WX", "WY", "WZ")[i])
+    w = [*speeds[:3], *(A.angle_to_wire(env.units, v) for v in speeds[3:])]
     env.arm().move("vc_set_cartv", {"speeds": tuple(w), "coord": 1 if tool else 0, "duration": duration})
     emit(env, {"speeds": list(speeds), "duration": duration}, lambda e, d: e.stdout.write("TCP velocity set\n"))
 

@@ -1,12 +1,37 @@
-"""Opening the arm for a command: target resolution, transport, handshake, --trace, --dry-run."""
+"""Opening the arm for a command: target resolution, transport, handshake, --trace, --dry-run.
+
+The composition root: the one module above sim/ that may name both client/ and sim/
+(docs/ARCHITECTURE.md, Layers). Everything else reaches a simulator over the bytes.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 from ..client.arm import Arm
 from ..client.connection import Connection
-from ..client.targets import open_transport, resolve_target
-from ..client.transport import DryRunTransport
+from ..client.targets import Target, resolve_target
+from ..client.transport import DryRunTransport, EmbeddedTransport, TcpTransport
+from ..errors import BadInput
 from .env import Environment
+
+TYPE_CHECKING = False
+if TYPE_CHECKING:
+    from ..client.transport import Transport
+
+
+def open_transport(target: Target, timeout: float, environ: Mapping[str, str] | None = None,
+                   warn=None, speed: float | None = None) -> Transport:
+    """TCP to a controller, or the embedded simulator for `sim` / `sim://NAME`."""
+    if target.kind == "sim":
+        from ..sim.embedded import EmbeddedSim
+
+        try:
+            sim = EmbeddedSim(target.name, speed=speed, environ=environ, warn=warn)
+        except ValueError as exc:
+            raise BadInput(str(exc)) from None
+        return EmbeddedTransport(sim)
+    return TcpTransport(target.host, target.port, timeout)
 
 
 def trace_printer(env: Environment):

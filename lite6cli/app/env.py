@@ -11,6 +11,7 @@ if TYPE_CHECKING:
     from typing import Any, TextIO
 
     from ..client.arm import Arm
+    from .values import Units
 
 TRUE_WORDS = ("1", "true", "yes", "on")
 DEFAULT_TIMEOUT = 3.0
@@ -83,6 +84,13 @@ class Environment:
             return DEFAULT_TIMEOUT
 
     @property
+    def units(self) -> Units:
+        """The angle unit of typed values, for the checks in app/values.py."""
+        from .values import units_for
+
+        return units_for(self.radians)
+
+    @property
     def color(self) -> bool:
         """Pretty (rich) output: only on a terminal, and never when NO_COLOR is set."""
         return self.stdout_isatty and "NO_COLOR" not in self.environ and not self.json
@@ -105,10 +113,17 @@ class Environment:
     def arm(self) -> Arm:
         """The connected arm (opened on first use, closed when the command ends)."""
         if self._arm is None:
-            from .session import open_arm
+            from .connect import open_arm
 
             self._arm = open_arm(self)
         return self._arm
+
+    def reconnect(self) -> Arm:
+        """Drop the connection (it may be dead) and open a fresh one to the same target."""
+        old, self._arm = self._arm, None
+        if old is not None:
+            old.conn.close()
+        return self.arm()
 
     def shared_simulator(self, name: str) -> Any:
         """An embedded simulator already held open under `name` (the shell's), else None."""

@@ -1,0 +1,188 @@
+"""The settings table behind `lite6 set` and a recipe's `setup:`/`set:`: values -> one register call.
+
+A builder takes the values as typed (numbers, on/off, model names): words from the command line
+or values from YAML, checked against the arm's ranges before anything is sent. Settings that change
+how the arm moves (TCP offset, sensitivities, gravity, world offset) reset it like the controller
+does: state 5, so the caller sets state ready again (`resets`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from ..errors import BadInput
+from ..protocol import units as arm_units
+from . import values as A
+from .values import Units
+
+Value = Any  # a word typed on the command line, or a number, bool or string from YAML
+ON_OFF = {"on": 1, "off": 0, "1": 1, "0": 0, "true": 1, "false": 0}
+TOOL_MODELS = {"none": 0, "xarm-gripper": 1, "xarm-vacuum": 2, "bio": 3, "robotiq-2f-85": 4,
+               "robotiq-2f-140": 5, "lite-gripper": 7, "lite-vacuum": 8, "gripper-g2": 9}
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One `lite6 set` setting: its arguments, help and how to build the frame."""
+
+    metavar: str
+    help: str
+    build: Callable[[Units, Sequence[Value]], tuple[str, dict[str, Any]]]
+    resets: bool = False  # the controller leaves state 5: set ready again
+
+
+def _floats(values: Sequence[Value], n: int, names: Sequence[str]) -> list[float]:
+    if len(values) != n:
+        raise BadInput(f"expected {n} value(s): {' '.join(names)}")
+    out = []
+    for name, v in zip(names, values):
+        if isinstance(v, bool):  # YAML's on/off where a number belongs
+            raise BadInput(f"{name} = {'on' if v else 'off'!r} is not a number")
+        try:
+            x = float(v)
+        except (TypeError, ValueError):
+            raise BadInput(f"{name} = {v!r} is not a number") from None
+        if not math.isfinite(x):
+            raise BadInput(f"{name} = {v!r} is not finite")
+        out.append(x)
+    return out
+
+
+def _switch(values: Sequence[Value]) -> int:
+    if len(values) == 1 and isinstance(values[0], bool):
+        return int(values[0])
+    if len(values) != 1 or not isinstance(values[0], str) or values[0].lower() not in ON_OFF:
+        raise BadInput("expected on or off")
+    return ON_OFF[values[0].lower()]
+
+
+def _int_in(values: Sequence[Value], name: str, lo: int, hi: int) -> int:
+    x = _floats(values, 1, [name])[0]
+    if x != int(x) or not lo <= x <= hi:
+        raise BadInput(f"{name} = {values[0]} is outside the allowed range {lo} .. {hi}")
+    return int(x)
+
+
+def _in(rng: arm_units.Range, name: str, value: float) -> float:
+    return A.check(rng, name, value)
+
+
+def tcp_offset(units, v):
+    x, y, z, r, p, w = _floats(v, 6, A.POSE_NAMES)
+    for n, val in zip("XYZ", (x, y, z)):
+        _in(arm_units.Range(-500, 500, "mm"), n, val)
+    return "set_tcp_offset", {"offset": tuple(arm_units.pose_to_wire((x, y, z, r, p, w), units.radians))}
+
+
+def tcp_load(units, v):
+    mass, cx, cy, cz = _floats(v, 4, ("MASS", "CX", "CY", "CZ"))
+    _in(arm_units.Range(0, 1.0, "kg"), "MASS", mass)
+    for n, val in zip(("CX", "CY", "CZ"), (cx, cy, cz)):
+        _in(arm_units.Range(-300, 300, "mm"), n, val)
+    return "set_load_param", {"mass": mass, "center_of_mass": (cx, cy, cz)}
+
+
+def _deg_rate(units, v, name, rng_deg: arm_units.Range):
+    x = _floats(v, 1, [name])[0]
+    rng = rng_deg if not units.radians else rng_deg.scaled(arm_units.DEG, rng_deg.unit.replace("deg", "rad"))
+    _in(rng, name, x)
+    return A.angle_to_wire(units, x)
+
+
+def boundary(units, v):
+    names = ("X_MAX", "X_MIN", "Y_MAX", "Y_MIN", "Z_MAX", "Z_MIN")
+    vals = _floats(v, 6, names)
+    for i in range(0, 6, 2):
+        if vals[i] < vals[i + 1]:
+            raise BadInput(f"{names[i]} = {vals[i]:g} is below {names[i + 1]} = {vals[i + 1]:g}")
+    for n, val in zip(names, vals):
+        _in(arm_units.Range(-1000, 1000, "mm"), n, val)
+    return "set_limit_xyz", {"limits": tuple(int(round(x)) for x in vals)}
+
+
+def joint_ranges(units, v):
+    names = [f"J{i // 2 + 1}_{'MIN' if i % 2 == 0 else 'MAX'}" for i in range(12)]
+    vals = _floats(v, 12, names)
+    for i in range(6):
+        lo, hi = vals[2 * i], vals[2 * i + 1]
+        if lo > hi:
+            raise BadInput(f"J{i + 1}: minimum {lo:g} is above maximum {hi:g}")
+        limit = arm_units.JOINT_LIMITS_DEG[i] if not units.radians else arm_units.JOINT_LIMITS_RAD[i]
+        for name, x in ((names[2 * i], lo), (names[2 * i + 1], hi)):
+            _in(limit, name, x)
+    wire = [A.angle_to_wire(units, x) for x in vals] + [0.0, 0.0]
+    return "set_reduced_jrange", {"ranges": tuple(wire)}
+
+
+def gravity(units, v):
+    g = _floats(v, 3, ("GX", "GY", "GZ"))
+    n = math.sqrt(sum(x * x for x in g))
+    if n < 1e-6:
+        raise BadInput("the gravity direction must not be zero")
+    return "set_gravity_dir", {"direction": tuple(x / n for x in g)}
+
+
+def world_offset(units, v):
+    vals = _floats(v, 6, A.POSE_NAMES)
+    return "set_world_offset", {"offset": tuple(arm_units.pose_to_wire(vals, units.radians))}
+
+
+def tool_model(units, v):
+    if not v:
+        raise BadInput(f"expected a model: {', '.join(TOOL_MODELS)}, cylinder R H X Y Z or box X Y Z OX OY OZ")
+    kind = str(v[0]).lower()
+    if kind in TOOL_MODELS:
+        if len(v) != 1:
+            raise BadInput(f"{kind} takes no parameters")
+        return "set_collis_tool", {"tool_type": TOOL_MODELS[kind]}
+    if kind == "cylinder":
+        return "set_collis_tool", {"params": tuple(_floats(v[1:], 5, ("RADIUS", "HEIGHT", "X", "Y", "Z"))),
+                                   "tool_type": 21}
+    if kind == "box":
+        return "set_collis_tool", {"params": tuple(_floats(v[1:], 6, ("X", "Y", "Z", "OX", "OY", "OZ"))),
+                                   "tool_type": 22}
+    raise BadInput(f"unknown tool model {v[0]!r}")
+
+
+def _flag(register: str, key: str = "on"):
+    return lambda units, v: (register, {key: _switch(v)})
+
+
+SETTINGS: dict[str, Setting] = {
+    "tcp-offset": Setting("X Y Z ROLL PITCH YAW", "tool frame relative to the flange", tcp_offset, True),
+    "tcp-load": Setting("MASS CX CY CZ", "payload: kg and centre of mass in mm", tcp_load),
+    "collision-sensitivity": Setting("N", "0 (off) to 5", lambda u, v: (
+        "set_collis_sens", {"sensitivity": _int_in(v, "N", 0, 5)}), True),
+    "teach-sensitivity": Setting("N", "1 to 5", lambda u, v: (
+        "set_teach_sens", {"sensitivity": _int_in(v, "N", 1, 5)}), True),
+    "tcp-jerk": Setting("MM/S3", "TCP jerk", lambda u, v: (
+        "set_tcp_jerk", {"jerk": _in(arm_units.TCP_JERK, "MM/S3", _floats(v, 1, ["MM/S3"])[0])})),
+    "tcp-max-acc": Setting("MM/S2", "maximum TCP acceleration", lambda u, v: (
+        "set_tcp_maxacc", {"acc": _in(arm_units.TCP_ACC, "MM/S2", _floats(v, 1, ["MM/S2"])[0])})),
+    "joint-jerk": Setting("DEG/S3", "joint jerk", lambda u, v: (
+        "set_joint_jerk", {"jerk": _deg_rate(u, v, "DEG/S3", arm_units.JOINT_JERK_DEG)})),
+    "joint-max-acc": Setting("DEG/S2", "maximum joint acceleration", lambda u, v: (
+        "set_joint_maxacc", {"acc": _deg_rate(u, v, "DEG/S2", arm_units.JOINT_ACC_DEG)})),
+    "reduced-tcp-speed": Setting("MM/S", "TCP speed cap in reduced mode", lambda u, v: (
+        "set_reduced_trsv", {"max_tcp_speed": _in(arm_units.TCP_SPEED, "MM/S", _floats(v, 1, ["MM/S"])[0])})),
+    "reduced-joint-speed": Setting("DEG/S", "joint speed cap in reduced mode", lambda u, v: (
+        "set_reduced_p2pv", {"max_joint_speed": _deg_rate(u, v, "DEG/S", arm_units.JOINT_SPEED_DEG)})),
+    "reduced-mode": Setting("on|off", "reduced mode", _flag("set_reduced_mode")),
+    "tcp-boundary": Setting("XMAX XMIN YMAX YMIN ZMAX ZMIN", "reduced-mode / fence box (mm)", boundary),
+    "reduced-joint-ranges": Setting("J1MIN J1MAX ... J6MAX", "joint ranges in reduced mode", joint_ranges),
+    "fence": Setting("on|off", "safety boundary", _flag("set_fence_on")),
+    "collision-rebound": Setting("on|off", "rebound after a collision", _flag("set_collis_reb")),
+    "self-collision": Setting("on|off", "self-collision checking", _flag("set_self_collis_check")),
+    "approx-motion": Setting("on|off", "approximate motion near singularities", _flag("set_allow_approx_motion")),
+    "report-currents": Setting("on|off", "reports carry currents instead of torques",
+                               _flag("report_tau_or_i", "tau_or_i")),
+    "simulation": Setting("on|off", "plan without moving the arm", _flag("set_simulation_robot")),
+    "cartesian-velocity-continuous": Setting("on|off", "continuous Cartesian velocity commands",
+                                             _flag("set_cartv_continue")),
+    "gravity": Setting("GX GY GZ", "gravity direction in the base frame (mounting)", gravity, True),
+    "world-offset": Setting("X Y Z ROLL PITCH YAW", "world (user) frame offset", world_offset, True),
+    "tool-model": Setting("MODEL [PARAMS]", "end-effector model for self-collision", tool_model),
+}
