@@ -5,7 +5,7 @@ import subprocess
 import pytest
 
 from ..helpers import private_env, run_lite6, serving
-from .standin import StandIn
+from ..standin import StandIn
 
 
 @pytest.fixture

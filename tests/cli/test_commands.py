@@ -9,7 +9,7 @@ import pytest
 
 from lite6cli.client.streaming import Pacer
 
-from .inprocess import invoke
+from ..inprocess import invoke
 
 
 @pytest.fixture

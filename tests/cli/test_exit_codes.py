@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from .standin import StandIn
+from ..standin import StandIn
 
 
 def test_0_ok(lite6):

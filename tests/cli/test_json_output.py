@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from .inprocess import invoke
+from ..inprocess import invoke
 from .test_register_coverage import FRIENDLY
 
 SKIP_STREAMING = {"monitor"}  # a live dashboard: no JSON mode (it says so in its help)

@@ -11,7 +11,7 @@ from lite6cli.client.connection import parse_version
 from lite6cli.client.targets import parse_target
 from lite6cli.errors import BadInput
 
-from .inprocess import invoke
+from ..inprocess import invoke
 
 
 def test_trace_shows_every_frame_hex_and_decoded(lite6):

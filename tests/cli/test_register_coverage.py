@@ -5,7 +5,7 @@ from __future__ import annotations
 from lite6cli.protocol import REGISTERS
 from lite6cli.protocol.fields import Layout
 
-from .inprocess import invoke, sent_registers
+from ..inprocess import invoke, sent_registers
 
 # the friendly commands, with the registers they are expected to send
 FRIENDLY = [

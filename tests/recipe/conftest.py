@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from ..cli.inprocess import invoke
+from ..inprocess import invoke
 from ..helpers import private_env, run_lite6, serving
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -9,7 +9,7 @@ import pytest
 
 from lite6cli.recipe.checkpoint import default_path
 
-from ..cli.standin import StandIn
+from ..standin import StandIn
 from .conftest import RECIPES, events
 
 SMALL = """

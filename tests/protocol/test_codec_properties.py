@@ -23,7 +23,7 @@ from lite6cli.protocol import (
 from lite6cli.protocol.describe import describe_bytes
 from lite6cli.protocol.reports import DEVELOP, RICH, STREAM_SIZES, encode_report
 
-from .strategies import FP32, layout_values, value
+from ..strategies import FP32, layout_values, value
 
 LAYOUTS = [
     pytest.param(reg, direction, i, id=f"{reg.number}-{reg.name}-{direction}{i or ''}")

@@ -10,7 +10,7 @@ import pytest
 from lite6cli import __version__
 from lite6cli.protocol import REGISTERS, encode_report
 
-from .helpers import private_env, run_lite6
+from ..helpers import private_env, run_lite6
 
 MOVE_JOINT = ("00 01 00 02 00 29 17 92 0A 86 3F" + " 00" * 24 + " C2 B8 B2 3E 58 A0 0B 41 00 00 00 00")
 
