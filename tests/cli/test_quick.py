@@ -9,8 +9,8 @@ import sys
 
 import pytest
 
-from lite6cli.cli import quick
 from lite6cli.app.env import Environment
+from lite6cli.cli import quick
 from lite6cli.cli.main import run as run_click
 from lite6cli.cli.reads import READERS
 

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from ..inprocess import invoke
 from ..helpers import private_env, run_lite6, serving
+from ..inprocess import invoke
 
 ROOT = Path(__file__).resolve().parents[2]
 RECIPES = ROOT / "recipes"
