@@ -1,4 +1,4 @@
-"""Outcomes that end a command, each with its documented exit code (DESIGN.md 3)."""
+"""Outcomes that end a command, each with its documented exit code (docs/DESIGN.md §3)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ EXIT_OTHER = 1
 EXIT_USAGE = 2  # bad usage or input; nothing was sent
 EXIT_CONNECTION = 3  # connection failed or timed out
 EXIT_CONTROLLER = 4  # the controller reported an error/warning or rejected the command
-EXIT_INTERRUPTED = 130  # interrupted, after the arm was stopped
+EXIT_INTERRUPTED = 130  # interrupted by Ctrl-C, after the arm was stopped; 128+N for signal N
 
 
 class Lite6Error(Exception):
@@ -38,5 +38,13 @@ class ControllerError(Lite6Error):
 
 
 class Interrupted(Lite6Error):
+    """Ctrl-C (130) or another signal N (128+N) ended the command; raised after the arm was stopped."""
+
     exit_code = EXIT_INTERRUPTED
     kind = "interrupted"
+
+    def __init__(self, message: str, hint: str | None = None, code: int | None = None,
+                 details: list | None = None, exit_code: int | None = None):
+        super().__init__(message, hint, code, details)
+        if exit_code is not None:
+            self.exit_code = exit_code

@@ -50,7 +50,9 @@ class Environment:
 
     @classmethod
     def from_os(cls, argv: list[str] | None = None) -> Environment:
-        env = cls()
+        from .signals import guard_stdout
+
+        env = cls(stdout=guard_stdout())
         env.stdout_isatty = _isatty(env.stdout)
         env.stderr_isatty = _isatty(env.stderr)
         args = sys.argv[1:] if argv is None else argv

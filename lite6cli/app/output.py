@@ -93,7 +93,7 @@ def print_lines(env: Environment, lines: Sequence[str]) -> None:
 
 def print_error(env: Environment, kind: str, message: str, hint: str | None = None,
                 details: list | None = None) -> None:
-    if env.json:
+    if env.json and not getattr(env.stdout, "broken", False):  # with stdout gone, stderr still tells
         err: dict[str, Any] = {"kind": kind, "message": message}
         if hint:
             err["hint"] = hint

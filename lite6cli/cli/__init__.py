@@ -27,4 +27,8 @@ def main(argv: list[str] | None = None) -> None:
         from .main import run
 
         code = run(argv, env)
+    if code > 128:  # ended by a signal: a second one must not cut the exit short
+        from ..app.signals import ignore_during_exit
+
+        ignore_during_exit(code)
     sys.exit(code)

@@ -55,7 +55,22 @@ COMMANDS: dict[str, tuple[str, str]] = {
 }
 
 
+class _Interruption(BaseException):
+    """Carries a KeyboardInterrupt (Ctrl-C or app/signals.py's Terminated) past Click's main(),
+    which would turn it into a bare Abort after a blank line on stderr."""
+
+    def __init__(self, interruption: KeyboardInterrupt):
+        super().__init__()
+        self.interruption = interruption
+
+
 class LazyGroup(click.Group):
+    def invoke(self, ctx: click.Context):
+        try:
+            return super().invoke(ctx)
+        except KeyboardInterrupt as exc:
+            raise _Interruption(exc) from None
+
     def list_commands(self, ctx: click.Context) -> list[str]:
         return sorted(set(COMMANDS) | set(self.commands))
 
@@ -119,10 +134,15 @@ def run(argv: list[str] | None, env: Environment) -> int:
 
 
 def _run_click(argv: list[str] | None, env: Environment) -> int:
+    from ..app import signals
     from ..app.output import print_error
+
+    signals.install()  # SIGTERM and SIGHUP stop the arm as Ctrl-C does
 
     try:
         code = cli.main(args=argv, prog_name="lite6", standalone_mode=False, obj=env)
+    except _Interruption as carried:
+        raise carried.interruption from None  # guarded() tells which signal it was
     except click.exceptions.NoArgsIsHelpError as exc:
         if env.stdout_isatty and sys.stdin is not None and sys.stdin.isatty():
             return run(["shell"], env)  # bare `lite6` on a terminal: the shell
@@ -134,7 +154,8 @@ def _run_click(argv: list[str] | None, env: Environment) -> int:
             hint = f"see '{exc.ctx.command_path} --help'"
         print_error(env, "usage", exc.format_message(), hint)
         return exc.exit_code
-    except click.Abort:  # Click's form of Ctrl-C
+    except click.Abort:  # a prompt (click.confirm) answered with Ctrl-C or Ctrl-D
+        env.stderr.write("\n")
         print_error(env, "interrupted", "interrupted")
         return EXIT_INTERRUPTED
     return code if isinstance(code, int) else 0

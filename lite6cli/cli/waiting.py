@@ -6,31 +6,58 @@ import math
 import time
 from collections.abc import Callable
 
+from ..app import signals
 from ..app.env import Environment
+from ..app.stop import stop_arm
 from ..client.arm import Arm
-from ..errors import Interrupted
+from ..errors import EXIT_CONNECTION, ConnectionFailed, Interrupted, Lite6Error
 
 
 def wait_for_motion(env: Environment, arm: Arm, *, target_pose: list[float] | None = None,
                     target_joints: list[float] | None = None, timeout: float | None = None) -> None:
-    """Block until the queued motion is done; Ctrl-C sends a stop, confirms it, exits 130."""
+    """Block until the queued motion is done.
+
+    Ctrl-C or a signal sends a stop, confirms it and exits 128+N; a lost connection reconnects
+    and stops the arm, or says plainly that it may still be moving.
+    """
     show = _progress(env, target_pose, target_joints)
     try:
         arm.wait_motion(timeout=timeout, on_poll=show)
-    except KeyboardInterrupt:
-        stop_after_interrupt(env, arm)
+    except KeyboardInterrupt as exc:
+        stop_after_interrupt(env, arm, exc)
+    except Lite6Error as exc:
+        if exc.exit_code != EXIT_CONNECTION:  # the controller's own error: it has stopped
+            raise
+        stop_after_lost_connection(env, arm, exc)
     finally:
         if show is not None:
             show.finish()
 
 
-def stop_after_interrupt(env: Environment, arm: Arm) -> None:
-    env.info("interrupted: stopping the arm...")
-    stopped = arm.stop()
+def stop_after_interrupt(env: Environment, arm: Arm, exc: BaseException | None = None) -> None:
+    """Stop the arm after Ctrl-C (or a signal, `exc`), then end the command with 128+N."""
+    how = signals.describe(exc) if exc is not None else "interrupted"
+    code = signals.exit_code_of(exc) if exc is not None else None
+    env.info(f"{how}: stopping the arm...")
+    stopped, _ = stop_arm(arm, env.reconnect)
     if stopped:
-        raise Interrupted("interrupted; the arm is stopped (state 4)",
-                          hint="`lite6 enable` makes it ready again")
-    raise Interrupted("interrupted, but the arm did not confirm the stop: check it now!")
+        raise Interrupted(f"{how}; the arm is stopped (state 4)",
+                          hint="`lite6 enable` makes it ready again", exit_code=code)
+    raise Interrupted(f"{how}, but the arm did not confirm the stop: check it now!", exit_code=code)
+
+
+def stop_after_lost_connection(env: Environment, arm: Arm, exc: Lite6Error) -> None:
+    """The link failed (or the wait timed out) while the arm may be moving: stop it, or say so.
+
+    The old connection is tried first, then a new one.
+    """
+    env.info(f"{exc}: stopping the arm...")
+    stopped, _ = stop_arm(arm, env.reconnect)
+    if stopped:
+        raise ConnectionFailed(f"{exc}; the arm is stopped (state 4)",
+                               hint="`lite6 enable` makes it ready again") from exc
+    raise ConnectionFailed(f"{exc}; the arm could not be reached to stop it and may still be moving: "
+                           "check it now!") from exc
 
 
 class _Progress:

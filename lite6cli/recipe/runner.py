@@ -15,6 +15,8 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from ..app import signals
+from ..app.stop import stop_arm
 from ..client.arm import Arm, describe_error
 from ..errors import ConnectionFailed, ControllerError, Interrupted, Lite6Error
 from .actions import QUEUED, Context, execute
@@ -149,27 +151,26 @@ class Runner:
     # -- stopping safely -----------------------------------------------------------------
     def stop_arm(self) -> bool:
         """Stop and confirm; over a fresh connection when the old one is gone."""
-        try:
-            return self.arm.stop()
-        except Lite6Error:
-            if self.reconnect is None:
-                return False
-        try:
-            self.arm = self.reconnect()
-            return self.arm.stop()
-        except Lite6Error:
-            return False
+        stopped, arm = stop_arm(self.arm, self.reconnect)
+        if arm is not None:
+            self.arm = arm
+        return stopped
 
     def fail(self, index: int, exc: BaseException) -> None:
         """Stop the arm, report, write the checkpoint (on_stop), raise the same kind of error."""
         interrupted = isinstance(exc, KeyboardInterrupt)
+        with signals.stopping():  # a second signal waits until the checkpoint is written
+            self._stop_and_report(index, exc, interrupted)
+
+    def _stop_and_report(self, index: int, exc: BaseException, interrupted: bool) -> None:
         arm_stopped = self.stop_arm()  # first of all
         pending = self.chain[0][0] if self.chain else self.next
         if self.in_setup or pending >= len(self.plan.steps):
             op = self.current or Op("none", {}, Mark(str(self.plan.path), 1, 1), "before the first step")
         else:
             op = self.plan.steps[pending]
-        reason = "interrupted (Ctrl-C)" if interrupted else str(exc)
+        reason = (signals.describe(exc) + (" (Ctrl-C)" if signals.signum_of(exc) == signals.SIGINT else "")
+                  if interrupted else str(exc))
         self.events.stopped(pending, op, reason, arm_stopped)
         resume = self.on_stop(pending, op, reason) if self.on_stop is not None else None
         hint = "; then ".join(h for h in (getattr(exc, "hint", None), resume) if h) or None
@@ -179,4 +180,6 @@ class Runner:
         if isinstance(exc, ConnectionFailed) and not arm_stopped:
             state = "the connection is lost and the arm could not be stopped: check it now!"
         new = kind(f"{where}: {reason}; {state}", hint=hint, code=getattr(exc, "code", None))
+        if interrupted:
+            new.exit_code = signals.exit_code_of(exc)
         raise new from (None if interrupted else exc)

@@ -149,5 +149,5 @@ def test_ctrl_c_during_a_quick_read_is_130_with_the_same_message(moved_arm, monk
         fast, tree = _both([*flags, "-r", target, "get", "joints"], environ)
         assert fast[0] == tree[0] == 130
         assert fast[1] == tree[1]
-        # Click writes its newline past the echoed ^C to the process's stderr, not env.stderr
-        assert fast[2] == "\n" + tree[2]
+        # both paths write the newline past the echoed ^C to env.stderr (Click's own is bypassed)
+        assert fast[2] == tree[2] == "\n" + tree[2].lstrip("\n")

@@ -163,3 +163,40 @@ def test_check_catches_limits_and_boundaries(write, cli, steps, step, needle):
     code, _, err = cli("recipe", "check", "r.yaml")
     assert code == 4
     assert f"step {step} of " in err and needle in err, err
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP])
+def test_a_signal_mid_recipe_stops_checkpoints_and_resumes(write, cli, slow_sim, recipe_env, signum):
+    """kill, timeout, systemctl stop (SIGTERM) and a closed terminal (SIGHUP) do what Ctrl-C does."""
+    path = write("faulty.yaml", FAULTY)
+    proc = subprocess.Popen([sys.executable, "-m", "lite6cli", "--json", "-r", slow_sim.target, "run", str(path)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=recipe_env, cwd=ROOT)
+    watcher = when_moving_to_b(slow_sim, lambda: proc.send_signal(signum))
+    out, err = proc.communicate(timeout=30)
+    watcher.join(5)
+    assert proc.returncode == 128 + signum, out + err
+    stopped = next(e for e in events(out) if e.get("event") == "stopped")
+    name = signal.Signals(signum).name
+    assert (stopped["step"], stopped["reason"], stopped["arm_stopped"]) == (2, f"ended by {name}", True)
+    assert events(out)[-1]["error"]["kind"] == "interrupted"
+    assert_stopped_mid_move(slow_sim)
+    assert checkpoint_step(recipe_env, path) == 2
+    assert resume_fast(slow_sim, cli) == [2, 3, 4]
+
+
+def test_a_closed_stdout_mid_recipe_stops_the_arm(write, cli, slow_sim, recipe_env):
+    """`lite6 --json run ... | head -1`: the reader leaves; the next event (step 2 done) stops the arm (141)."""
+    path = write("faulty.yaml", FAULTY)
+    proc = subprocess.Popen([sys.executable, "-m", "lite6cli", "--json", "-r", slow_sim.target, "run", str(path)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=recipe_env, cwd=ROOT)
+    watcher = when_moving_to_b(slow_sim, proc.stdout.close)
+    err = proc.stderr.read()
+    proc.wait(30)
+    watcher.join(5)
+    assert proc.returncode == 128 + signal.SIGPIPE, err
+    assert "Traceback" not in err and err.startswith("lite6: error: step 3 of 4")  # told on stderr
+    assert "stdout closed (SIGPIPE); the arm is stopped" in err
+    state, j1 = slow_sim.call(lambda ctl: (ctl.s.state, ctl.s.joints[0]))
+    assert state == 4 and j1 == pytest.approx(B_J1, abs=1e-6)  # step 2 ended, step 3 never started
+    assert checkpoint_step(recipe_env, path) == 3
+    assert resume_fast(slow_sim, cli) == [3, 4]

@@ -112,8 +112,8 @@ def stream(env: Environment, file: Path, rate: float) -> None:
 
     try:
         pacer = stream_targets(arm, kind, targets, rate, show)
-    except KeyboardInterrupt:
-        stop_after_interrupt(env, arm)
+    except KeyboardInterrupt as exc:
+        stop_after_interrupt(env, arm, exc)
     if env.stderr_isatty and not env.json:
         env.stderr.write("\r" + " " * 50 + "\r")
     data = {"targets": len(targets), "kind": kind, "rate_requested": rate, **pacer.stats()}
