@@ -238,7 +238,7 @@ class Arm:
 
     def arc_percent(self, via: list[float], end: list[float]) -> float:
         """How much of the circle an arc from here through `via` to `end` is (move arc)."""
-        from ..kinematics import arc_percent
+        from ..kinematics.geometry import arc_percent
 
         percent = 50.0 if self.dry_run else arc_percent(self.pose()[:3], via[:3], end[:3])
         if percent is None:  # the controller would refuse it too (error 32)

@@ -169,7 +169,7 @@ class CircleTask(Task):
         circle, a2, profile, rot = self.plan  # type: ignore[misc]
         ang = travelled / circle.radius
         orient = rot.pose_at(min(1.0, ang / a2) if a2 > 0 else 1.0)[3:]
-        return [*circle.point(ang).tolist(), *orient.tolist()]
+        return [*circle.point(ang), *orient.tolist()]
 
     def step(self, ctl):
         self.elapsed += TICK
