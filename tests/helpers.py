@@ -9,8 +9,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from lite6cli.sim.controller import Controller
-from lite6cli.sim.server import ServerThread, SimServer
+from lite6cli.sim.server import ServerThread, served_simulator
 
 from .ports import free_control_port
 
@@ -36,7 +35,7 @@ def run_lite6(args, env: dict[str, str], input: str | None = None, timeout: floa
 def serve(speed: float) -> ServerThread:
     """A simulator on free loopback ports; `.target` is its tcp:// target. Stop it with .stop()."""
     port = free_control_port()
-    thread = ServerThread(SimServer(Controller(speed=speed), port=port)).start()
+    thread = ServerThread(served_simulator(port=port, speed=speed)).start()
     thread.target = f"tcp://127.0.0.1:{port}"
     return thread
 

@@ -11,8 +11,8 @@ from __future__ import annotations
 import json
 from typing import Any
 
-from .controller import Controller
 from .faults import inject
+from .model import Controller
 
 # inputs a test (or a user rehearsing) may set: name -> (attribute of IOState, type check)
 SETTABLE = {

@@ -1,9 +1,9 @@
 """How register handlers are declared: one function per register, found by name.
 
-A handler receives the controller, the decoded request parameters and the
+A handler receives the controller model, the decoded request parameters and the
 `Call` (session, tid, protocol of the request), and
 returns the response parameters (or None when the response has none; missing
-required fields are filled with zeros by the controller). It raises `Warn` to
+required fields are filled with zeros by sim/wire.py). It raises `Warn` to
 answer with a warning code, or `Fault` to put the arm into an error.
 """
 
@@ -15,7 +15,10 @@ from typing import TYPE_CHECKING, Any
 from ..protocol.registers import lookup
 
 if TYPE_CHECKING:
-    from .controller import Call, Controller
+    from .model import Controller
+    from .wire import Call
+
+ALL_JOINTS = 0x3F  # one bit per joint in the enabled and brakes masks: all six
 
 Handler = Callable[["Controller", dict[str, Any], "Call"], dict[str, Any] | None]
 HANDLERS: dict[int, Handler] = {}

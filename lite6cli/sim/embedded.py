@@ -12,12 +12,14 @@ import os
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
-from .clock import SimClock
-from .controller import Controller, Session
+from .clock import ManualClock, SimClock
+from .model import TICK, Controller
 from .reports import encode as encode_report
 from .store import SimState, StateFileError, load_state, save_state, state_path
+from .wire import Session, handle_frame
 
 SPEED_ENV = "LITE6_SIM_SPEED"
+MAX_RUN_SECONDS = 24 * 3600.0  # run_until_idle's default limit: a simulated day
 
 
 def speed_from_env(environ: Mapping[str, str] | None = None, default: float = 1.0) -> float:
@@ -44,16 +46,30 @@ def open_state(path: Path, warn: Callable[[str], None]) -> SimState:
 
 
 class EmbeddedSim:
+    """The controller model in process, speaking the same bytes as on TCP.
+
+    By default the arm is the saved one (``$XDG_STATE_HOME/lite6/sim/NAME.json``, or ``path``)
+    on a real-time clock scaled by ``speed`` (default LITE6_SIM_SPEED or 1), and ``close()``
+    finishes pending motion and saves it. Options for throwaway runs (``recipe check``, tests):
+    ``state`` starts from that arm instead of the saved one; ``clock`` replaces the real-time
+    clock (a ``ManualClock`` moves only in ``run_until_idle``); ``persist=False`` reads and
+    writes no file at all.
+    """
+
     def __init__(self, name: str = "default", speed: float | None = None,
                  environ: Mapping[str, str] | None = None, warn: Callable[[str], None] | None = None,
-                 path: Path | None = None):
+                 path: Path | None = None, *, state: SimState | None = None,
+                 clock: SimClock | ManualClock | None = None, persist: bool = True):
         self.name = name
-        self.path = path or state_path(name, environ)
+        self.persist = persist
+        self.path = (path or state_path(name, environ)) if persist else None
         self.warnings: list[str] = []
-        state = open_state(self.path, warn or self.warnings.append)
-        factor = speed if speed is not None else speed_from_env(environ)
-        self.controller = Controller(state, SimClock(factor, start=state.sim_time),
-                                     traj_dir=self.path.parent / f"{name}.traj")
+        if clock is None and speed is None:
+            speed = speed_from_env(environ)  # a bad setting fails before any file is read
+        if state is None:
+            state = open_state(self.path, warn or self.warnings.append) if self.path else SimState()
+        self.clock = clock if clock is not None else SimClock(speed, start=state.sim_time)
+        self.controller = Controller(state, self.clock, traj_dir=traj_dir_for(self.path) if self.path else None)
         self.session = Session(send=self._unsolicited)
         self.pushed: list[bytes] = []  # feedback frames waiting for the client to read them
         self.closed = False
@@ -63,23 +79,80 @@ class EmbeddedSim:
 
     def request(self, frame: bytes) -> bytes | None:
         """One request frame in, its reply out (None when the controller stays silent)."""
-        return self.controller.handle_frame(frame, self.session)
+        return handle_frame(self.controller, frame, self.session)
 
     def report(self, stream: str = "rich") -> bytes:
         self.controller.advance()
         return encode_report(self.controller, stream)
 
+    # -- what a caller driving simulated time needs to see ---------------------------------
+    @property
+    def now(self) -> float:
+        """Simulated seconds on the simulator's clock."""
+        return self.clock.now()
+
+    @property
+    def arm_state(self) -> int:
+        """The state number (docs/PROTOCOL.md §8.1): 1 moving, 2 sleeping, 4 stopped..."""
+        return self.controller.s.state
+
+    @property
+    def error_code(self) -> int:
+        return self.controller.s.error_code
+
+    @property
+    def cmdnum(self) -> int:
+        """Motion commands queued or running."""
+        return self.controller.cmdnum
+
+    def run_until_idle(self, on_progress: Callable[[], None] | None = None,
+                       limit: float = MAX_RUN_SECONDS) -> bool:
+        """Step a manual clock one control tick at a time until the queued motion is done.
+
+        Stops early when the arm faults or stops (see ``error_code`` / ``arm_state``), or after
+        ``limit`` simulated seconds. ``on_progress()`` is called whenever the number of queued
+        commands changes. True when the queue finished, False when it stopped early.
+        """
+        clock = self.clock
+        if not isinstance(clock, ManualClock):
+            raise TypeError("run_until_idle steps a ManualClock (EmbeddedSim(clock=ManualClock()))")
+        ctl = self.controller
+        deadline = clock.now() + limit
+        count = ctl.cmdnum
+        while True:
+            if ctl.s.error_code or ctl.s.state in (4, 5):
+                return False
+            if not (ctl.cmdnum or ctl.s.state == 1):
+                return True
+            if ctl.cmdnum != count:
+                count = ctl.cmdnum
+                if on_progress is not None:
+                    on_progress()
+            if clock.now() > deadline:
+                return False
+            clock.advance(TICK)
+            ctl.advance()
+
     def save(self) -> None:
-        save_state(self.controller.s, self.path)
+        """Write the arm's state to its file (nothing when persist=False)."""
+        if self.path is not None:
+            save_state(self.controller.s, self.path)
 
     def close(self) -> None:
-        """Finish pending motion, then save the arm's state."""
+        """Finish pending motion, then save the arm's state (a throwaway arm is just dropped)."""
         if self.closed:
             return
         self.closed = True
+        if not self.persist:
+            return
         self.controller.advance()
         self.controller.run_until_idle()
         self.save()
+
+
+def traj_dir_for(path: Path) -> Path:
+    """Where SAVE_TRAJ files of the arm saved at `path` go: NAME.traj beside NAME.json."""
+    return path.parent / (path.stem + ".traj")
 
 
 def reset(name: str = "default", environ: Mapping[str, str] | None = None) -> Path:

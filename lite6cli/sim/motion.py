@@ -19,7 +19,7 @@ from .. import kinematics as kin
 from .dispatch import Fault
 
 if TYPE_CHECKING:
-    from .controller import Controller
+    from .model import Controller
 
 TICK = 0.004  # s: the control period (250 Hz)
 STEP_SLACK = 1.5  # a tick's joint change may exceed max speed x TICK by this factor before error 24

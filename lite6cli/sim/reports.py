@@ -10,7 +10,7 @@ from ..protocol.reports import encode_report
 from .store import FIRMWARE
 
 if TYPE_CHECKING:
-    from .controller import Controller
+    from .model import Controller
 
 G = 9.81
 # a coarse mass model (kg, lever arm in mm) for plausible gravity torques on J2/J3/J5

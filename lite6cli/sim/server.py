@@ -10,14 +10,17 @@ from __future__ import annotations
 
 import asyncio
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from pathlib import Path
 
 from ..protocol.errors import CodecError
 from ..protocol.frame import FrameSplitter
 from ..protocol.reports import STREAM_PORTS
 from . import reports
 from .admin_client import admin_port
-from .controller import Controller, Session
+from .embedded import EmbeddedSim
+from .model import Controller
+from .wire import Session, handle_frame
 
 DEVELOP_PERIOD = 0.010
 SLOW_EVERY = 20  # normal and rich: every 20th develop period = 5 Hz
@@ -84,12 +87,12 @@ class _Control(asyncio.BufferedProtocol):
         except CodecError:
             self.close()  # an impossible length field: the stream cannot be resynchronised
             return
-        ctl = self.server.controller
+        server = self.server
         for frame in frames:
-            reply = ctl.handle_frame(frame, self.session)
+            reply = server.handle_frame(frame, self.session)
             if reply is None:
                 continue
-            delay = ctl.faults.reply_delay
+            delay = server.controller.faults.reply_delay
             if delay > 0:
                 asyncio.get_running_loop().call_later(delay, self._push, reply)
             else:
@@ -140,6 +143,15 @@ class SimServer:
 
     def _on_change(self) -> None:
         self._push_now = True
+
+    @property
+    def speed(self) -> float:
+        """The simulated time factor."""
+        return self.controller.clock.speed
+
+    def handle_frame(self, frame: bytes, session: Session) -> bytes | None:
+        """One request from a control connection, answered by the model (sim/wire.py)."""
+        return handle_frame(self.controller, frame, session)
 
     def describe(self) -> str:
         p = self.ports
@@ -202,7 +214,9 @@ class SimServer:
                 transport.write(frame)
 
     async def serve_until_stopped(self) -> None:
-        await self.start()
+        """Serve (starting first unless start() was awaited) until request_stop(), then close."""
+        if self._stopping is None:
+            await self.start()
         assert self._stopping is not None
         await self._stopping.wait()
         await self.close()
@@ -226,6 +240,23 @@ class SimServer:
             self.on_stop(self.controller)
 
 
+def served_simulator(host: str = "127.0.0.1", port: int = 502, *, name: str | None = None,
+                     state_file: Path | None = None, speed: float | None = None,
+                     environ: Mapping[str, str] | None = None,
+                     warn: Callable[[str], None] | None = None) -> SimServer:
+    """A simulator to serve on TCP: the embedded arm NAME, or the arm saved in `state_file`
+    (saved back there when the server stops, trajectories beside it), or with neither a
+    freshly powered-on arm that is saved nowhere. `speed` defaults to LITE6_SIM_SPEED or 1;
+    a bad LITE6_SIM_SPEED raises ValueError."""
+    if state_file is not None:
+        sim = EmbeddedSim(state_file.stem, speed=speed, environ=environ, warn=warn, path=state_file)
+    elif name is not None:
+        sim = EmbeddedSim(name, speed=speed, environ=environ, warn=warn)
+    else:
+        sim = EmbeddedSim(speed=speed, environ=environ, persist=False)
+    return SimServer(sim.controller, host, port, on_stop=lambda _ctl: sim.save())
+
+
 class ServerThread:
     """A SimServer on its own thread and loop (tests, and `lite6 sim serve`'s worker)."""
 
@@ -244,9 +275,7 @@ class ServerThread:
                 self._ready.set()
                 return
             self._ready.set()
-            assert self.server._stopping is not None
-            await self.server._stopping.wait()
-            await self.server.close()
+            await self.server.serve_until_stopped()
 
         asyncio.run(main())
 

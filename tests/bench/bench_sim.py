@@ -103,7 +103,7 @@ def simulator(port: int, in_process: bool) -> Iterator[str]:
         with subprocess_server(["-m", "lite6cli", "sim", "serve", "--port", str(port), "--speed", "1"]) as line:
             yield f"subprocess `python -m lite6cli sim serve --port {port}`: {line}"
         return
-    from lite6cli.sim.controller import Controller
+    from lite6cli.sim.model import Controller
     from lite6cli.sim.server import ServerThread, SimServer
 
     thread = ServerThread(SimServer(Controller(speed=1.0), port=port)).start()

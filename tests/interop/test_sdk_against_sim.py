@@ -28,7 +28,7 @@ import pytest
 
 from lite6cli import kinematics as kin
 from lite6cli.sim.admin_client import admin_port, admin_request
-from lite6cli.sim.controller import Controller
+from lite6cli.sim.model import Controller
 from lite6cli.sim.server import ServerThread, SimServer, report_ports
 
 SDK_VERSION = "1.18.4"  # the port patch below relies on this version's internals
@@ -101,10 +101,12 @@ def wait_until(pred: Callable[[], Any], timeout: float, step: float = 0.005) -> 
 class Trace:
     """Requests reaching the controller and feedback frames it pushes, recorded on the server loop."""
 
-    def __init__(self, ctl: Controller):
+    def __init__(self) -> None:
         self.requests: list[tuple[int, int, int, bytes]] = []  # register, tid, protocol, parameters
         self.feedback: list[bytes] = []
-        inner = ctl.handle_frame
+
+    def watch(self, server: SimServer) -> SimServer:
+        inner = server.handle_frame
 
         def handle(frame: bytes, session=None):
             if session is not None and not getattr(session, "traced", False):
@@ -122,7 +124,8 @@ class Trace:
                 self.requests.append((frame[6], tid, protocol, bytes(frame[7:])))
             return inner(frame, session)
 
-        ctl.handle_frame = handle  # type: ignore[method-assign]
+        server.handle_frame = handle  # type: ignore[method-assign]
+        return server
 
     def mark(self) -> tuple[int, int]:
         return len(self.requests), len(self.feedback)
@@ -146,7 +149,7 @@ def _free(port: int) -> bool:
     return True
 
 
-def _start_server(ctl: Controller) -> tuple[ServerThread, int]:
+def _start_server(ctl: Controller, trace: Trace) -> tuple[ServerThread, int]:
     rng = random.Random()
     last: Exception | None = None
     for _ in range(50):
@@ -154,7 +157,7 @@ def _start_server(ctl: Controller) -> tuple[ServerThread, int]:
         if not all(_free(q) for q in _ports(p)):
             continue
         try:
-            return ServerThread(SimServer(ctl, port=p)).start(), p
+            return ServerThread(trace.watch(SimServer(ctl, port=p))).start(), p
         except OSError as exc:  # lost a race for one of the ports: try another P
             last = exc
     raise RuntimeError(f"no free port set for the simulator: {last}")
@@ -204,8 +207,8 @@ class Sim:
 @pytest.fixture(scope="module")
 def sim() -> Iterator[Sim]:
     ctl = Controller(speed=SPEED)
-    trace = Trace(ctl)
-    thread, port = _start_server(ctl)
+    trace = Trace()
+    thread, port = _start_server(ctl, trace)
     try:
         yield Sim(thread, port, trace)
     finally:

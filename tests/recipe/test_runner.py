@@ -8,8 +8,9 @@ from lite6cli.client.arm import Arm
 from lite6cli.errors import ConnectionFailed, ControllerError, Interrupted
 from lite6cli.recipe.estimate import estimate
 from lite6cli.recipe.runner import Events, Options, Runner
-from lite6cli.recipe.simcheck import ThrowawaySim, check
+from lite6cli.recipe.simcheck import check, connect, throwaway_sim, wait_motion
 from lite6cli.recipe.validate import validate
+from lite6cli.sim.embedded import EmbeddedSim
 
 from .conftest import RECIPES
 
@@ -47,16 +48,16 @@ class Recorder(Events):
         self.log.append(("report", index + 1, reason, arm_stopped))
 
 
-def run_on(sim: ThrowawaySim, plan, log: list, *, arm: Arm | None = None, wait=None, **kw):
-    arm = arm or sim.arm()
+def run_on(sim: EmbeddedSim, plan, log: list, *, arm: Arm | None = None, wait=None, **kw):
+    arm = arm or connect(sim)
     runner = Runner(arm, plan, Recorder(log), Options(simulated=True, **kw.pop("options", {})),
-                    wait=wait or (lambda on_poll: sim.wait(on_poll, runner.arm)), clock=sim.clock.now, **kw)
+                    wait=wait or (lambda on_poll: wait_motion(sim, runner.arm, on_poll)), clock=sim.clock.now, **kw)
     return runner, runner.run
 
 
 def test_blended_moves_are_queued_together_and_finish_in_order(write):
     plan = validate(write("r.yaml", square(10)))
-    sim, log = ThrowawaySim(), []
+    sim, log = throwaway_sim(), []
     _, run = run_on(sim, plan, log)
     run()
     # steps 3-5 blend: all three are sent before the first of them is reported finished
@@ -90,8 +91,8 @@ def test_the_estimate_agrees_with_the_simulator(name):
 
 def test_a_fault_stops_the_arm_first_then_reports_then_checkpoints(write):
     plan = validate(write("r.yaml", square()))
-    sim, log = ThrowawaySim(), []
-    arm = sim.arm()
+    sim, log = throwaway_sim(), []
+    arm = connect(sim)
     real_stop = arm.stop
 
     def stop():
@@ -105,7 +106,7 @@ def test_a_fault_stops_the_arm_first_then_reports_then_checkpoints(write):
             sim.clock.advance(0.2)
             sim.controller.advance()
             sim.controller.fault(31)
-        sim.wait(on_poll, arm)
+        wait_motion(sim, arm, on_poll)
 
     def on_stop(index, op, reason):
         log.append(("checkpoint", index + 1, op.where))
@@ -127,8 +128,8 @@ def test_a_fault_stops_the_arm_first_then_reports_then_checkpoints(write):
 
 def test_a_lost_connection_stops_the_arm_over_a_new_one(write):
     plan = validate(write("r.yaml", square()))
-    sim, log = ThrowawaySim(), []
-    arm = sim.arm()
+    sim, log = throwaway_sim(), []
+    arm = connect(sim)
     fresh = []
 
     def dead(*a, **k):
@@ -141,10 +142,10 @@ def test_a_lost_connection_stops_the_arm_over_a_new_one(write):
             sim.controller.advance()
             assert sim.controller.s.state == 1  # still moving when the connection goes
             dead()
-        sim.wait(on_poll, arm)
+        wait_motion(sim, arm, on_poll)
 
     def reconnect():
-        fresh.append(sim.arm())
+        fresh.append(connect(sim))
         return fresh[-1]
 
     runner, run = run_on(sim, plan, log, arm=arm, wait=wait, reconnect=reconnect)
@@ -158,8 +159,8 @@ def test_a_lost_connection_stops_the_arm_over_a_new_one(write):
 
 def test_no_reconnection_means_no_confirmed_stop(write):
     plan = validate(write("r.yaml", square()))
-    sim, log = ThrowawaySim(), []
-    arm = sim.arm()
+    sim, log = throwaway_sim(), []
+    arm = connect(sim)
 
     def wait(on_poll):
         def dead(*a, **k):
@@ -175,14 +176,14 @@ def test_no_reconnection_means_no_confirmed_stop(write):
 
 def test_ctrl_c_is_interrupted_after_the_stop(write):
     plan = validate(write("r.yaml", square()))
-    sim, log = ThrowawaySim(), []
+    sim, log = throwaway_sim(), []
 
     def wait(on_poll):
         if runner.current is plan.steps[1]:
             sim.clock.advance(0.1)
             sim.controller.advance()
             raise KeyboardInterrupt
-        sim.wait(on_poll, runner.arm)
+        wait_motion(sim, runner.arm, on_poll)
 
     runner, run = run_on(sim, plan, log, wait=wait)
     with pytest.raises(Interrupted) as info:
@@ -194,7 +195,7 @@ def test_ctrl_c_is_interrupted_after_the_stop(write):
 
 def test_start_and_skip(write):
     plan = validate(write("r.yaml", square()))
-    sim, log = ThrowawaySim(), []
+    sim, log = throwaway_sim(), []
     answers = iter(["run", "skip", "run", "quit"])
     _, run = run_on(sim, plan, log, options={"start": 2, "confirm": lambda i, op: next(answers)})
     with pytest.raises(Interrupted):
@@ -205,7 +206,7 @@ def test_start_and_skip(write):
 
 def test_an_arm_in_error_is_refused_before_anything_moves(write):
     plan = validate(write("r.yaml", square()))
-    sim, log = ThrowawaySim(), []
+    sim, log = throwaway_sim(), []
     sim.controller.fault(31)
     _, run = run_on(sim, plan, log)
     with pytest.raises(ControllerError, match="the arm is not ready: controller error 31"):

@@ -8,8 +8,9 @@ from hypothesis import strategies as st
 
 from lite6cli.protocol import REGISTERS, decode_response, encode_request
 from lite6cli.sim.clock import ManualClock
-from lite6cli.sim.controller import Controller
 from lite6cli.sim.dispatch import HANDLERS
+from lite6cli.sim.model import Controller
+from lite6cli.sim.wire import handle_frame
 
 from ..strategies import layout_values
 
@@ -29,11 +30,11 @@ def test_any_valid_request_gets_a_decodable_reply(reg, data):
         for frame in (encode_request(11, {"servo_id": 8, "enable": 1}),
                       encode_request(19, {"mode": data.draw(st.sampled_from([0, 1, 4, 5, 6, 7]))}),
                       encode_request(12, {"state": 0})):
-            ctl.handle_frame(frame)
+            handle_frame(ctl, frame)
     variant = data.draw(st.integers(0, len(reg.request_layouts) - 1))
     params = data.draw(layout_values(reg.request_layouts[variant]))
     frame = encode_request(reg, params, tid=77, protocol=3, variant=variant)
-    reply = ctl.handle_frame(frame)
+    reply = handle_frame(ctl, frame)
     rsp = decode_response(reply)
     assert (rsp.tid, rsp.protocol, rsp.register) == (77, 3, reg.number)
     ctl.clock.advance(0.5)

@@ -7,7 +7,7 @@ import math
 import pytest
 
 from lite6cli.protocol import decode_report
-from lite6cli.sim import io as sim_io
+from lite6cli.sim import tool_io
 from lite6cli.sim.admin import set_inputs
 from lite6cli.sim.reports import encode as encode_report
 
@@ -43,7 +43,7 @@ def test_lite6_gripper_follows_the_two_frames(first, second, state):
     w = Wire()
     tool_write(w, first, sync=1)
     tool_write(w, second, sync=1)
-    assert sim_io.gripper_status(w.ctl)["state"] == state
+    assert tool_io.gripper_status(w.ctl)["state"] == state
 
 
 def test_vacuum_senses_a_held_object_on_ti0():
@@ -53,7 +53,7 @@ def test_vacuum_senses_a_held_object_on_ti0():
     assert tool_read(w, 0x0A14) & 1 == 0  # suction on, nothing under the cup
     set_inputs(w.ctl, {"object_present": 1})
     assert tool_read(w, 0x0A14) & 1 == 1
-    assert sim_io.gripper_status(w.ctl)["object_held"]
+    assert tool_io.gripper_status(w.ctl)["object_held"]
     tool_write(w, TO0_OFF)
     tool_write(w, TO1_ON)  # release
     assert tool_read(w, 0x0A14) & 1 == 0

@@ -17,7 +17,7 @@ import pytest
 from lite6cli.protocol import ReportSplitter, decode_report, decode_response, encode_request
 from lite6cli.protocol.frame import FrameSplitter
 from lite6cli.sim.admin_client import admin_request
-from lite6cli.sim.controller import Controller
+from lite6cli.sim.model import Controller
 from lite6cli.sim.server import ServerThread, SimServer, report_ports
 
 from ..ports import free_control_port

@@ -7,6 +7,7 @@ import math
 from lite6cli.protocol import decode_report
 from lite6cli.protocol.frame import STATE_ERROR, STATE_NOT_READY, STATE_WARNING, encode_request_payload
 from lite6cli.sim.reports import encode as encode_report
+from lite6cli.sim.wire import handle_frame
 
 from .wire import DEG, Wire
 
@@ -30,7 +31,7 @@ def test_both_protocol_ids_answered_with_echoed_tid():
 
 def test_unknown_register_gives_warning_13_and_clean_war_clears_it():
     w = Wire()
-    reply = w.ctl.handle_frame(encode_request_payload(99, b"", tid=5))
+    reply = handle_frame(w.ctl, encode_request_payload(99, b"", tid=5))
     assert reply[6] == 99 and reply[7] & STATE_WARNING and reply[:2] == b"\x00\x05"
     assert w("get_error") == {"error_code": 0, "warn_code": 13}
     w("clean_war")
@@ -39,7 +40,7 @@ def test_unknown_register_gives_warning_13_and_clean_war_clears_it():
 
 def test_bad_parameter_size_gives_warning_12():
     w = Wire()
-    reply = w.ctl.handle_frame(encode_request_payload(23, b"\x00" * 7, tid=1))
+    reply = handle_frame(w.ctl, encode_request_payload(23, b"\x00" * 7, tid=1))
     assert reply[7] & STATE_WARNING
     assert w("get_error")["warn_code"] == 12
 
@@ -130,7 +131,7 @@ def test_unreachable_pose_is_error_21_without_motion():
 def test_buffer_full_is_warning_11():
     w = Wire()
     w.ready()
-    from lite6cli.sim.controller import QUEUE_MAX
+    from lite6cli.sim.model import QUEUE_MAX
 
     for _ in range(QUEUE_MAX):
         assert w.raw("sleep_instt", {"seconds": 1.0}).state == 0

@@ -6,7 +6,8 @@ import math
 
 from lite6cli.protocol import decode_response, encode_request
 from lite6cli.sim.clock import ManualClock
-from lite6cli.sim.controller import Controller, Session
+from lite6cli.sim.model import Controller
+from lite6cli.sim.wire import Session, handle_frame
 
 DEG = math.pi / 180
 
@@ -24,7 +25,7 @@ class Wire:
     def raw(self, register, params=None, protocol: int = 2, variant=None):
         self.tid = self.tid % 65535 + 1
         frame = encode_request(register, params, tid=self.tid, protocol=protocol, variant=variant)
-        reply = self.ctl.handle_frame(frame, self.session)
+        reply = handle_frame(self.ctl, frame, self.session)
         rsp = decode_response(reply)
         assert rsp.tid == self.tid and rsp.protocol == protocol
         return rsp

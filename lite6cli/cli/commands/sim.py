@@ -37,22 +37,13 @@ def serve(env: Environment, bind: str, port: int, speed: float | None, state_fil
     import asyncio
     import signal
 
-    from ...sim.clock import SimClock
-    from ...sim.controller import Controller
-    from ...sim.embedded import open_state, speed_from_env
-    from ...sim.server import SimServer
-    from ...sim.store import SimState, save_state
+    from ...sim.server import served_simulator
 
     try:
-        factor = speed if speed is not None else speed_from_env(env.environ)
+        server = served_simulator(bind, port, state_file=state_file, speed=speed, environ=env.environ,
+                                  warn=lambda m: env.stderr.write(f"lite6: warning: {m}\n"))
     except ValueError as exc:
         raise BadInput(str(exc)) from None
-    state = open_state(state_file, lambda m: env.stderr.write(f"lite6: warning: {m}\n")) \
-        if state_file else SimState()
-    traj_dir = state_file.parent / (state_file.stem + ".traj") if state_file else None
-    ctl = Controller(state, SimClock(factor, start=state.sim_time), traj_dir=traj_dir)
-    on_stop = (lambda c: save_state(c.s, state_file)) if state_file else None
-    server = SimServer(ctl, bind, port, on_stop=on_stop)
 
     async def main() -> None:
         try:
@@ -64,13 +55,11 @@ def serve(env: Environment, bind: str, port: int, speed: float | None, state_fil
             loop.add_signal_handler(sig, server.request_stop)
         if env.json:
             env.stdout.write(json.dumps({"listening": {"host": bind, "port": port, **server.ports,
-                                                       "speed": factor}}) + "\n")
+                                                       "speed": server.speed}}) + "\n")
         else:
             env.stdout.write(server.describe() + "\n")
         env.stdout.flush()
-        assert server._stopping is not None
-        await server._stopping.wait()
-        await server.close()
+        await server.serve_until_stopped()
 
     asyncio.run(main())
 
@@ -105,8 +94,8 @@ def reset(env: Environment, name: str) -> None:
 @click.pass_obj
 def status(env: Environment, name: str) -> None:
     """Show what the embedded simulator NAME has stored (state, mode, joints, settings)."""
-    from ...sim.controller import Controller
     from ...sim.embedded import open_state
+    from ...sim.model import Controller
     from ...sim.store import state_path
 
     try:

@@ -3,4 +3,4 @@
 Importing this package registers every handler in dispatch.HANDLERS.
 """
 
-from . import control, io, moves, queries, settings, system, traj  # noqa: F401
+from . import control, moves, queries, settings, system, tool_io, traj  # noqa: F401

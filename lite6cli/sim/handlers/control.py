@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from ..controller import ALL_JOINTS
-from ..dispatch import Warn, handles
+from ..dispatch import ALL_JOINTS, Warn, handles
 
 
 def _joint_bits(servo_id: int) -> int:

@@ -1,11 +1,10 @@
-"""The controller model: frames in, frames out, motion on a fixed tick grid.
+"""The controller model: time, the motion queue, the state machine, faults, the user's frames.
 
-The model speaks bytes: `handle_frame` decodes a request with the shared
-codec, dispatches it to the register's handler (sim/handlers_*.py), and
-encodes the reply with the state byte computed from the arm's condition.
-Simulated time advances lazily: before each request, and whenever the server
-asks, every control tick up to "now" is processed, so results are the same
-whatever the time scale, only sooner.
+It knows nothing of frames or handlers: sim/wire.py decodes a request, runs the
+register's handler on this model and encodes the reply.  Simulated time
+advances lazily: before each request, and whenever the server asks, every
+control tick up to "now" is processed, so results are the same whatever the
+time scale, only sooner.
 """
 
 from __future__ import annotations
@@ -17,76 +16,20 @@ from typing import Any
 
 from .. import kinematics as kin
 from ..protocol import codes
-from ..protocol.errors import CodecError
-from ..protocol.fields import zero_value
-from ..protocol.frame import (
-    PRIVATE_PROTOCOLS,
-    STATE_ERROR,
-    STATE_NOT_READY,
-    STATE_WARNING,
-    Feedback,
-    decode_request,
-    encode_feedback,
-    encode_response_payload,
-)
-from ..protocol.registers import BY_NUMBER, Register
-from . import motion
+from ..protocol.frame import Feedback, encode_feedback
+from . import motion, tool_io
 from .clock import ManualClock, SimClock
-from .dispatch import HANDLERS, Fault, Refused, Warn
+from .dispatch import ALL_JOINTS, Fault, Warn
 from .faults import Faults
 from .store import SimState
 
 TICK = motion.TICK
 QUEUE_MAX = 512
-ALL_JOINTS = 0x3F
-
-
-class Session:
-    """One client connection: its feedback mask and a way to push frames to it."""
-
-    def __init__(self, send: Callable[[bytes], None] | None = None):
-        self.send = send
-        self.feedback_mask = 0
-        self.closed = False
-
-    def push(self, frame: bytes) -> None:
-        if self.send is not None and not self.closed:
-            self.send(frame)
-
-
-# fields where +inf means "keep this axis" (PROTOCOL.md 4); elsewhere only finite values
-_KEEP_FIELDS = frozenset({"pose", "pose1", "pose2", "joints", "pose_aa"})
-
-
-def _finite_enough(spec: Register, params: dict[str, Any]) -> bool:
-    for name, value in params.items():
-        values = value if isinstance(value, tuple) else (value,)
-        for v in values:
-            if isinstance(v, float) and not math.isfinite(v):
-                if v != v or v < 0 or name not in _KEEP_FIELDS or spec.modes is None:
-                    return False
-    return True
 
 
 def _state_field(name: str) -> property:
     """A controller attribute that is really a field of the saved state."""
     return property(lambda self: getattr(self.s, name), lambda self, value: setattr(self.s, name, value))
-
-
-class Call:
-    """What a handler knows about the request besides its parameters."""
-
-    __slots__ = ("session", "tid", "protocol", "register", "payload")
-
-    def __init__(self, session: Session, req):
-        self.session = session
-        self.tid, self.protocol, self.register, self.payload = req.tid, req.protocol, req.register, req.payload
-
-    @property
-    def origin(self) -> tuple[Session, int, int, int]:
-        # the feedback mask is latched when the command arrives: the SDK sets 254, sends the
-        # motion, and resets 254 to 0 at once, then waits for the frame when the motion ends
-        return (self.session, self.tid, self.protocol, self.session.feedback_mask)
 
 
 class Controller:
@@ -104,7 +47,7 @@ class Controller:
         self.tcp_speed = 0.0
         self.servo_target: list[float] | None = None
         self.velocity_command: tuple[str, list[float], float, int] | None = None  # kind, v, until, coord
-        self.pending_io: list[Any] = []  # delayed / position-triggered IO (sim/io.py)
+        self.pending_io: list[Any] = []  # delayed / position-triggered IO (sim/tool_io.py)
         self.iden_progress = 0
         self._changed = False
 
@@ -170,9 +113,7 @@ class Controller:
 
     def _tick(self) -> None:
         before = list(self.s.joints)
-        from . import io as sim_io
-
-        sim_io.tick(self)
+        tool_io.tick(self)
         try:
             if self.s.error_code == 0 and self.s.state not in (3, 4, 5):
                 if self.s.mode == 1:
@@ -199,7 +140,7 @@ class Controller:
                 self.recording = None
                 self.fault(34)
         if any(self.velocity):
-            sim_io.on_motion(self)
+            tool_io.on_motion(self)
 
     def _run_queue(self) -> None:
         while True:
@@ -242,9 +183,7 @@ class Controller:
     def stop(self, state: int = 4) -> None:
         self.clear_motion()
         self.set_state(state)
-        from . import io as sim_io
-
-        sim_io.on_stop(self)
+        tool_io.on_stop(self)
 
     def fault(self, code: int) -> None:
         """An error: stop, clear, disable the motors; recovery is clean-error, enable, state 0."""
@@ -337,85 +276,12 @@ class Controller:
         st = self.s.settings
         return min(kin.MAX_JOINT_SPEED, st.reduced_joint_speed) if st.reduced_mode else kin.MAX_JOINT_SPEED
 
-    # -- the wire ----------------------------------------------------------------
-    def handle_frame(self, frame: bytes, session: Session | None = None) -> bytes | None:
-        """One request frame in, one response frame out (None: no reply is due)."""
-        session = session or Session()
-        protocol = (frame[2] << 8) | frame[3] if len(frame) >= 4 else -1
-        if protocol not in PRIVATE_PROTOCOLS:
-            return None  # heartbeat (1) and standard Modbus (0) frames are not answered here
-        try:
-            req = decode_request(frame, strict=False)
-        except CodecError:
-            return None
-        delay = self.faults.before_reply(req.register)
-        if delay is None:
-            return None  # injected silence
-        self.advance()
-        spec = BY_NUMBER.get(req.register)
-        handler = HANDLERS.get(req.register)
-        params: dict[str, Any] | None = None
-        extra_state = 0
-        if spec is None or handler is None:
-            self.warn(13)
-        elif req.params is None or not _finite_enough(spec, req.params):
-            self.warn(12)
-        else:
-            try:
-                params = handler(self, req.params, Call(session, req))
-            except Warn as w:
-                self.warn(w.code)
-                params = w.response
-            except Refused as r:
-                params = r.response
-                extra_state = STATE_NOT_READY
-            except Fault as f:
-                self.fault(f.code)
-            except (ValueError, ArithmeticError):
-                # values the model cannot work with (huge or degenerate): a parameter error,
-                # never a dead controller
-                self.warn(12)
-                params = None
-        payload = self._response_payload(spec, params)
-        reply = encode_response_payload(req.register, payload, tid=req.tid, protocol=req.protocol,
-                                        state=self.state_byte() | extra_state)
-        self.notify()
-        return reply
-
     def notify(self) -> None:
         """Tell the listeners (the server's report pushes) about changes since the last call."""
         if self._changed:
             self._changed = False
             for listener in self.listeners:
                 listener()
-
-    def _response_payload(self, spec: Register | None, params: dict[str, Any] | None) -> bytes:
-        if spec is None:
-            return b""
-        layout = spec.response
-        if params and len(params) == len(layout.fields) and layout.accepts(params):
-            return layout.encode(params)  # every field given: nothing to fill in
-        values = dict(params or {})
-        if values and not layout.accepts(values):
-            layout = spec.layout_for_values("response", values)
-        for f in layout.fields:
-            if f.optional or f.name in values:
-                continue
-            if f.name == "cmd_count":
-                values["cmd_count"] = min(self.cmdnum, 0xFFFF)
-            else:
-                values[f.name] = zero_value(f)
-        return layout.encode(values)
-
-    def state_byte(self) -> int:
-        b = 0
-        if self.s.error_code:
-            b |= STATE_ERROR
-        if self.s.warn_code:
-            b |= STATE_WARNING
-        if not self.ready:
-            b |= STATE_NOT_READY
-        return b
 
     # -- description ---------------------------------------------------------------
     def describe(self) -> dict[str, Any]:
@@ -428,6 +294,3 @@ class Controller:
             "enabled": s.enabled, "sim_time": self.tick_time,
         }
 
-
-# registers every handler (they import this module, so this comes last)
-from . import handlers as _handlers  # noqa: E402, F401

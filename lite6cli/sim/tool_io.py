@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 from .dispatch import Fault
 
 if TYPE_CHECKING:
-    from .controller import Controller
+    from .model import Controller
 
 # bit of each tool output in the 0x0A15 / 0x0A18 words (TO0, TO1, TO2, TO3, TO4)
 TOOL_OUTPUT_BITS = (0x01, 0x02, 0x10, 0x04, 0x08)

@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from .. import io as sim_io
-from .. import motion
+from .. import motion, tool_io
 from ..dispatch import Warn, handles
 
 TOOL_HOST = 9
@@ -28,7 +27,7 @@ def tgpio_write(ctl, p, call):
         return  # control-box RS-485 devices are not modelled
     addr, value = p["addr"], int(p["value"])
     if addr == ADDR_TOOL_OUT:
-        _now_or_queued(ctl, call, p.get("sync", 0), lambda c: sim_io.write_tool_word(c, value))
+        _now_or_queued(ctl, call, p.get("sync", 0), lambda c: tool_io.write_tool_word(c, value))
     elif addr == ADDR_BAUD_WRITE:
         ctl.s.io.tool_baud_index = value
     # other addresses (end-board reboot 0x0607, vendor registers) are accepted and ignored
@@ -39,8 +38,8 @@ def tgpio_read(ctl, p, call):
     io = ctl.s.io
     addr = p["addr"]
     values = {
-        ADDR_TOOL_IN: sim_io.tool_inputs(ctl) & 0x0F,
-        ADDR_TOOL_IN2: (sim_io.tool_inputs(ctl) >> 2) & 1,
+        ADDR_TOOL_IN: tool_io.tool_inputs(ctl) & 0x0F,
+        ADDR_TOOL_IN2: (tool_io.tool_inputs(ctl) >> 2) & 1,
         ADDR_TOOL_OUT_READBACK: io.tool_outputs,
         ADDR_TOOL_AI0: io.tool_analog[0],
         ADDR_TOOL_AI1: io.tool_analog[1],
@@ -88,7 +87,7 @@ def cgpio_set_digit(ctl, p, call):
 
     def apply(c):
         for io_index, lvl in changes:
-            sim_io.write_controller_output(c, io_index, lvl)
+            tool_io.write_controller_output(c, io_index, lvl)
 
     _now_or_queued(ctl, call, p.get("sync", 0), apply)
 
@@ -99,7 +98,7 @@ def cgpio_set_analog(ctl, p, call):
     if raw > 4095:
         raise Warn(12, "analog output raw value is 0-4095 (0-10 V)")
     channel = call.register - 135
-    _now_or_queued(ctl, call, p.get("sync", 0), lambda c: sim_io.set_analog_out(c, channel, raw))
+    _now_or_queued(ctl, call, p.get("sync", 0), lambda c: tool_io.set_analog_out(c, channel, raw))
 
 
 def _set_function(ctl, p, key: str, allowed: set[int]) -> None:
@@ -148,7 +147,7 @@ def delayed_set(ctl, p, call):
     _check_io(p, 3 if tool else 15)
     if p["delay"] < 0:
         raise Warn(12, "delay must not be negative")
-    sim_io.add_pending(ctl, sim_io.PendingIO("tgpio" if tool else "cgpio", p["io"], 1 if p["level"] else 0,
+    tool_io.add_pending(ctl, tool_io.PendingIO("tgpio" if tool else "cgpio", p["io"], 1 if p["level"] else 0,
                                              fire_at=ctl.now + p["delay"]))
 
 
@@ -156,14 +155,14 @@ def delayed_set(ctl, p, call):
 def position_set(ctl, p, call):
     tool = call.register == 145
     _check_io(p, 3 if tool else 15)
-    sim_io.add_pending(ctl, sim_io.PendingIO("tgpio" if tool else "cgpio", p["io"], 1 if p["level"] else 0,
+    tool_io.add_pending(ctl, tool_io.PendingIO("tgpio" if tool else "cgpio", p["io"], 1 if p["level"] else 0,
                                              xyz=tuple(p["xyz"]), radius=p["tolerance_radius"]))
 
 
 @handles("position_cgpio_set_analog")
 def position_set_analog(ctl, p, call):
     _check_io(p, 1)
-    sim_io.add_pending(ctl, sim_io.PendingIO("analog", p["io"], p["raw"], xyz=tuple(p["xyz"]),
+    tool_io.add_pending(ctl, tool_io.PendingIO("analog", p["io"], p["raw"], xyz=tuple(p["xyz"]),
                                              radius=p["tolerance_radius"]))
 
 
