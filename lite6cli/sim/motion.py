@@ -19,7 +19,7 @@ from .. import kinematics as kin
 from .dispatch import Fault
 
 if TYPE_CHECKING:
-    from .controller import Controller
+    from .model import Controller
 
 TICK = 0.004  # s: the control period (250 Hz)
 STEP_SLACK = 1.5  # a tick's joint change may exceed max speed x TICK by this factor before error 24
@@ -169,7 +169,7 @@ class CircleTask(Task):
         circle, a2, profile, rot = self.plan  # type: ignore[misc]
         ang = travelled / circle.radius
         orient = rot.pose_at(min(1.0, ang / a2) if a2 > 0 else 1.0)[3:]
-        return [*circle.point(ang).tolist(), *orient.tolist()]
+        return [*circle.point(ang), *orient.tolist()]
 
     def step(self, ctl):
         self.elapsed += TICK
