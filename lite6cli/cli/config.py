@@ -5,17 +5,13 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Mapping
 
+from ..paths import config_path
+
 TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
 if TYPE_CHECKING:
     from typing import Any
 
 KEYS = {"robot": str, "timeout": (int, float), "radians": bool, "json": bool, "sim_speed": (int, float)}
-
-
-def config_path(environ: Mapping[str, str]) -> str:
-    # os.path, not pathlib: every command reads this, and pathlib costs ~5 ms to import
-    base = environ.get("XDG_CONFIG_HOME") or os.path.join(os.path.expanduser("~"), ".config")
-    return os.path.join(base, "lite6", "config.yaml")
 
 
 def load_config(environ: Mapping[str, str], warn: Callable[[str], None]) -> dict[str, Any]:

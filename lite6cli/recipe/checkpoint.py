@@ -9,22 +9,21 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import time
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 from ..errors import BadInput
+from ..paths import state_dir, write_atomically
 from .model import Plan
 
 FORMAT = 1
 
 
 def default_path(recipe: Path, environ: Mapping[str, str]) -> Path:
-    base = environ.get("XDG_STATE_HOME") or os.path.join(os.path.expanduser("~"), ".local", "state")
     tag = hashlib.sha256(str(recipe.resolve()).encode()).hexdigest()[:10]
-    return Path(base) / "lite6" / "recipes" / f"{recipe.stem}-{tag}.json"
+    return Path(state_dir(environ, "recipes")) / f"{recipe.stem}-{tag}.json"
 
 
 def record(plan: Plan, next_step: int, where: str, reason: str) -> dict[str, Any]:
@@ -35,10 +34,7 @@ def record(plan: Plan, next_step: int, where: str, reason: str) -> dict[str, Any
 
 def write(path: Path, data: dict[str, Any]) -> None:
     """Atomically: a sibling temporary file renamed over the old one."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(data, indent=1) + "\n")
-    os.replace(tmp, path)
+    write_atomically(path, json.dumps(data, indent=1) + "\n")
 
 
 def resume_from(path: Path, plan: Plan) -> int:

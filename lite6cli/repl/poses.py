@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import BadInput
-from .paths import write_atomically
+from ..paths import write_atomically
 
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_.-]{0,63}$")
 # YAML 1.1 reads these as booleans or null: a pose with such a name would not survive a recipe

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..errors import BadInput
-from .paths import write_atomically
+from ..paths import write_atomically
 
 if TYPE_CHECKING:
     from .lineenv import LineEnvironment
