@@ -86,11 +86,6 @@ def print_table(
         out.write("  ".join(v.ljust(w) for v, w in zip(line, widths)).rstrip() + "\n")
 
 
-def print_lines(env: Environment, lines: Sequence[str]) -> None:
-    for line in lines:
-        env.stdout.write(line + "\n")
-
-
 def print_error(env: Environment, kind: str, message: str, hint: str | None = None,
                 details: list | None = None) -> None:
     if env.json:

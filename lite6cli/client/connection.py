@@ -206,10 +206,6 @@ class Connection:
             except CodecError as exc:
                 raise ConnectionFailed(f"garbled stream from {self.description}: {exc}") from None
 
-    def pending_feedback(self) -> list[Feedback]:
-        out, self.feedback = self.feedback, []
-        return out
-
     # -- keep-alive for long sessions (shell, recipes) -----------------------------------
     def start_keepalive(self, idle: float = KEEPALIVE_IDLE) -> None:
         if self._keepalive is not None:

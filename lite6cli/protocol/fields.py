@@ -107,20 +107,9 @@ class Field(Record):
     def is_text(self) -> bool:
         return self.type in ("str", "bytes")
 
-    @property
-    def is_scalar(self) -> bool:
-        return not self.is_text and self.count == 1
-
     def code(self, count: int) -> str:
         letter = _TYPES[self.type][0]
         return f"{count}s" if self.is_text else letter * count
-
-    def unit_of(self, index: int) -> str | None:
-        """Unit of element `index` (per-element units are comma-separated)."""
-        if not self.unit or "," not in self.unit:
-            return self.unit
-        parts = self.unit.split(",")
-        return parts[index] if index < len(parts) else parts[-1]
 
 
 class _Plan:

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ..errors import EXIT_USAGE, BadInput, Lite6Error
+from ..errors import EXIT_INTERRUPTED, EXIT_USAGE, BadInput, Lite6Error
 
 if TYPE_CHECKING:
     from .lineenv import LineEnvironment
@@ -146,7 +146,7 @@ def _watch(session: ShellSession, args: list[str]) -> int:
                 session.say(f"every {seconds:g} s: {line}   [{left}, {time.strftime('%H:%M:%S')}; Ctrl-C stops]")
                 code = session.execute(line)
                 n += 1
-                if code == 130:
+                if code == EXIT_INTERRUPTED:
                     break
                 if count is None or n < count:
                     time.sleep(seconds)
