@@ -5,8 +5,7 @@ from __future__ import annotations
 import random
 import socket
 
-from lite6cli.sim.admin_client import admin_port
-from lite6cli.sim.server import report_ports
+from lite6cli.protocol.ports import shifted
 
 
 def _free(port: int) -> bool:
@@ -23,7 +22,7 @@ def free_control_port(rng: random.Random | None = None) -> int:
     rng = rng or random.Random()
     for _ in range(200):
         port = rng.randrange(10000, 30000)
-        wanted = [port, admin_port(port), *report_ports(port).values()]
+        wanted = [port, *shifted(port).values()]
         if all(_free(p) for p in wanted):
             return port
     raise RuntimeError("no free port set found")

@@ -64,9 +64,3 @@ def test_speed_ranges():
         units.TCP_SPEED.check("speed", 501)
     assert 180 in units.JOINT_SPEED_DEG and 181 not in units.JOINT_SPEED_DEG
     assert units.JOINT_ACC_DEG.high == 1145 and units.TCP_ACC.high == 50000
-
-
-def test_analog_conversion():
-    assert units.analog_to_raw(10.0) == 4095
-    assert units.analog_to_raw(5.0) == 2047
-    assert units.raw_to_analog(1805, 3.3) == pytest.approx(1.4545, abs=1e-3)

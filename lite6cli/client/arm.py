@@ -4,36 +4,31 @@ a careful user would do by hand. Values are in wire units (mm, rad); the CLI con
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
 
-from ..errors import ControllerError, Lite6Error
-from ..protocol import codes
-from ..protocol.frame import Response
+from ..errors import BadInput, ConnectionFailed, ControllerError
+from ..protocol import codes, toolio
+from ..protocol.frame import STATE_ERROR, STATE_WARNING, Response
 from ..protocol.registers import Register
 from .connection import Connection
 
 TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
 if TYPE_CHECKING:
+    from collections.abc import Iterator
     from typing import Any
 
 POLL = 0.05  # s between GET_STATE polls while waiting, as the SDK does
 STOP_CONFIRM_TIMEOUT = 3.0
 
-TOOL_HOST = 9
-TOOL_OUT_ADDR, TOOL_IN_ADDR, TOOL_OUT_READBACK = 0x0A15, 0x0A14, 0x0A18
-TOOL_AI_ADDRS = (0x0A16, 0x0A17)
-TOOL_OUTPUT_BITS = (0x01, 0x02, 0x10, 0x04, 0x08)  # TO0..TO4 in the 0x0A15 word
+
+class BadArc(BadInput):
+    """Start, via and end of an arc on one line: nothing was sent."""
 
 
-class BadArc(Lite6Error):
-    exit_code = 2
-    kind = "bad-input"
+class WaitTimeout(ConnectionFailed):
+    """A wait ran out of time: exit 3 like a connection that stopped answering, its own kind."""
 
-
-class WaitTimeout(Lite6Error):
-    exit_code = 3
     kind = "timeout"
 
 
@@ -83,8 +78,8 @@ class Arm:
         name = spec.name if spec else str(rsp.register)
         if rsp.invalid:
             raise ControllerError(f"{name}: the controller rejected the command (invalid)")
-        new_error = rsp.has_error and (motion or not previous & 0x40)
-        new_warning = rsp.has_warning and not previous & 0x20
+        new_error = rsp.has_error and (motion or not previous & STATE_ERROR)
+        new_warning = rsp.has_warning and not previous & STATE_WARNING
         if new_error or new_warning:
             err, warn = self.codes()
             message, hint = describe_error(err if new_error else 0, warn)
@@ -148,15 +143,14 @@ class Arm:
         report = self.report_once("normal")
         return decode_report(report).mode if report else -1
 
-    def report_once(self, stream: str = "normal") -> bytes | None:
-        transport = self.conn.transport
-        if hasattr(transport, "sim"):
-            return transport.sim.report(stream)
-        from .reports import read_reports
+    def reports(self, stream: str = "rich", count: int | None = None,
+                interval: float | None = None) -> Iterator[bytes]:
+        """Report frames from the controller's `stream`, as its transport delivers them."""
+        return self.conn.transport.reports(stream, count, interval)
 
-        for frame in read_reports(self, stream, count=1):
-            return frame
-        return None
+    def report_once(self, stream: str = "normal") -> bytes | None:
+        """The next report frame of `stream`; None when there is none (a dry run)."""
+        return next(iter(self.reports(stream, count=1)), None)
 
     # -- enable, state, mode --------------------------------------------------------------------
     def enable(self, on: bool = True, servo: int = 8) -> None:
@@ -280,31 +274,38 @@ class Arm:
         return {"sync": 1} if fw is None or fw >= (2, 4, 101) else {}
 
     def set_tool_output(self, pin: int, level: int) -> None:
-        bit = TOOL_OUTPUT_BITS[pin]
-        value = float((bit << 8) | (bit if level else 0))
-        self.call("tgpio_w16b", {"host_id": TOOL_HOST, "addr": TOOL_OUT_ADDR, "value": value, **self._sync()})
+        value = float(toolio.tool_output_word(toolio.TOOL_OUTPUT_BITS[pin], level))
+        self.call("tgpio_w16b", {"host_id": toolio.TOOL_HOST, "addr": toolio.TOOL_OUT_ADDR, "value": value,
+                                 **self._sync()})
+
+    def _tool_word(self, addr: int) -> int:
+        return self.call("tgpio_r16b", {"host_id": toolio.TOOL_HOST, "addr": addr})["value"]
 
     def tool_io(self) -> dict[str, Any]:
-        def read(addr):
-            return self.call("tgpio_r16b", {"host_id": TOOL_HOST, "addr": addr})["value"]
-
-        inputs, outputs = read(TOOL_IN_ADDR), read(TOOL_OUT_READBACK)
-        ai = [read(a) for a in TOOL_AI_ADDRS]
+        inputs, outputs = self._tool_word(toolio.TOOL_IN_ADDR), self._tool_word(toolio.TOOL_OUT_READBACK_ADDR)
+        ai = [self._tool_word(a) for a in toolio.TOOL_AI_ADDRS]
         return {"inputs": [inputs & 1, (inputs >> 1) & 1], "outputs": [outputs & 1, (outputs >> 1) & 1],
                 "gripper": codes.gripper_state(outputs & 1, (outputs >> 1) & 1),
-                "analog_raw": ai, "analog_volts": [round(r * 3.3 / 4095, 4) for r in ai]}
+                "analog_raw": ai, "analog_volts": [round(toolio.tool_raw_to_volts(r), 4) for r in ai]}
 
     def gripper(self, action: str) -> None:
         """Lite 6 gripper / vacuum: two TO0/TO1 writes (PROTOCOL.md 11)."""
-        levels = codes.GRIPPER_OUTPUTS[action]
+        levels = toolio.GRIPPER_OUTPUTS[action]
         self.set_tool_output(0, levels[0])
         self.set_tool_output(1, levels[1])
+
+    def digital_input(self, io: str, pin: int) -> int:
+        """The level of tool input TI<pin> (io "tool") or of controller input <pin> (io "controller")."""
+        if io == "tool":
+            word = self._tool_word(toolio.TOOL_IN_ADDR)
+        else:
+            word = self.call("cgpio_get_digit")["inputs"]
+        return (word >> pin) & 1
 
     def wait_tool_input(self, pin: int, level: int, timeout: float) -> bool:
         deadline = time.monotonic() + timeout
         while True:
-            inputs = self.call("tgpio_r16b", {"host_id": TOOL_HOST, "addr": TOOL_IN_ADDR})["value"]
-            if (inputs >> pin) & 1 == level:
+            if self.digital_input("tool", pin) == level:
                 return True
             if time.monotonic() > deadline:
                 return False
@@ -321,11 +322,11 @@ class Arm:
     def controller_io(self) -> dict[str, Any]:
         st = self.call("cgpio_get_state")
         return {
-            "inputs": [(st["di_config_state"] >> i) & 1 for i in range(16)],
-            "outputs": [(st["do_config_state"] >> i) & 1 for i in range(16)],
+            "inputs": [(st["di_config_state"] >> i) & 1 for i in range(toolio.CONTROLLER_INPUTS)],
+            "outputs": [(st["do_config_state"] >> i) & 1 for i in range(toolio.CONTROLLER_OUTPUTS)],
             "analog_in_raw": list(st["analog_in"]), "analog_out_raw": list(st["analog_out"]),
-            "analog_in_volts": [round(v * 10 / 4095, 3) for v in st["analog_in"]],
-            "analog_out_volts": [round(v * 10 / 4095, 3) for v in st["analog_out"]],
+            "analog_in_volts": [round(toolio.raw_to_analog(v), 3) for v in st["analog_in"]],
+            "analog_out_volts": [round(toolio.raw_to_analog(v), 3) for v in st["analog_out"]],
             "input_functions": list(st["input_func_config_ci"]) + list(st.get("input_config_di", ())),
             "output_functions": list(st["output_func_config_co"]) + list(st.get("output_config_do", ())),
         }
@@ -343,18 +344,7 @@ class Arm:
             _, warn = self.codes()
             if warn == 14:
                 self.request("clean_war")
-                self._last_flags &= ~0x20
+                self._last_flags &= ~STATE_WARNING
                 return None
         return list(rsp.params["joints"][:6])
-
-
-def distance_to(arm: Arm, target_pose: list[float] | None, target_joints: list[float] | None) -> float:
-    """What is left of a move: mm to a pose, or the largest joint gap in radians."""
-    if target_pose is not None:
-        p = arm.pose()
-        return math.dist(p[:3], target_pose[:3])
-    if target_joints is not None:
-        q = arm.joints()
-        return max(abs(a - b) for a, b in zip(q, target_joints))
-    return 0.0
 

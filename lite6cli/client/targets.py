@@ -5,9 +5,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from ..errors import BadInput
+from ..protocol.ports import CONTROL_PORT
 from ..records import Record
 
-DEFAULT_PORT = 502
+DEFAULT_PORT = CONTROL_PORT
 
 
 class Target(Record):
@@ -23,11 +24,6 @@ class Target(Record):
 
     def __str__(self) -> str:
         return f"sim://{self.name}" if self.kind == "sim" else f"tcp://{self.host}:{self.port}"
-
-    def report_port(self, stream: str) -> int:
-        from ..protocol.reports import STREAM_PORTS
-
-        return STREAM_PORTS[stream] + self.port - DEFAULT_PORT
 
 
 def parse_target(text: str) -> Target:

@@ -1,7 +1,8 @@
 """Byte transports to a controller: a TCP socket, the in-process simulator, or a dry run.
 
 All three carry the same bytes; the connection above them neither knows nor
-cares which one it has.
+cares which one it has. Each also reads the report streams (docs/PROTOCOL.md §7)
+its own way: `reports(stream, count, interval)`.
 """
 
 from __future__ import annotations
@@ -10,7 +11,8 @@ import os
 import select
 import socket
 import time
-from collections.abc import Callable
+from _thread import RLock  # what threading.RLock is, without importing threading
+from collections.abc import Callable, Iterator
 
 from ..errors import ConnectionFailed
 
@@ -18,8 +20,13 @@ TYPE_CHECKING = False  # the interface is for type checkers: typing costs a one-
 if TYPE_CHECKING:
     from typing import Protocol
 
+    from ..sim.embedded import EmbeddedSim
+
     class Transport(Protocol):
         description: str
+        # True: a report is made when asked, so reading one costs nothing; False: reports()
+        # opens the stream's own socket, worth keeping open rather than reading one at a time
+        reports_on_demand: bool
 
         def send(self, data: bytes) -> None: ...
 
@@ -27,7 +34,18 @@ if TYPE_CHECKING:
             """Some bytes, b"" when the peer closed; raises TimeoutError after `timeout` seconds."""
             ...
 
+        def reports(self, stream: str, count: int | None = None,
+                    interval: float | None = None) -> Iterator[bytes]:
+            """`count` frames of the "develop", "normal" or "rich" report stream (None: until closed)."""
+            ...
+
         def close(self) -> None: ...
+
+
+def _address(host: str, port: int) -> tuple[bytes | str, int]:
+    # an ASCII host goes to getaddrinfo as bytes: as str it is IDNA-encoded, and
+    # importing that codec (with stringprep and re) costs a one-off command ~4 ms
+    return (host.encode("ascii") if host.isascii() else host, port)
 
 
 # Poll for the reply this long before sleeping in recv: a simulator on this machine answers in
@@ -47,15 +65,14 @@ _CHUNK = 65536
 
 
 class TcpTransport:
+    reports_on_demand = False
+
     def __init__(self, host: str, port: int, timeout: float):
         self.description = f"tcp://{host}:{port}"
         self.host, self.port = host, port
-        self.timeout = timeout  # bounds a send the peer does not read
+        self.timeout = timeout  # bounds a send the peer does not read, and a silent report stream
         try:
-            # an ASCII host goes to getaddrinfo as bytes: as str it is IDNA-encoded, and
-            # importing that codec (with stringprep and re) costs a one-off command ~4 ms
-            address = (host.encode("ascii") if host.isascii() else host, port)
-            self.sock = socket.create_connection(address, timeout=timeout)
+            self.sock = socket.create_connection(_address(host, port), timeout=timeout)
         except TimeoutError:
             raise ConnectionFailed(f"no answer from {host}:{port} within {timeout:g} s") from None
         except OSError as exc:
@@ -139,6 +156,41 @@ class TcpTransport:
             except OSError as exc:
                 raise self._lost(exc) from None
 
+    def reports(self, stream: str, count: int | None = None,
+                interval: float | None = None) -> Iterator[bytes]:
+        """Frames as the controller pushes them, from the stream's port (shifted like the control
+        port, docs/PROTOCOL.md §1); the controller sets the rate, so `interval` is not used."""
+        from ..protocol.errors import CodecError
+        from ..protocol.ports import shifted
+        from ..protocol.reports import ReportSplitter
+
+        host, port = self.host, shifted(self.port)[stream]
+        try:
+            sock = socket.create_connection(_address(host, port), timeout=self.timeout)
+        except OSError as exc:
+            raise ConnectionFailed(f"cannot open the {stream} report stream on {host}:{port}: {exc}") from None
+        splitter = ReportSplitter()
+        n = 0
+        try:
+            while count is None or n < count:
+                try:
+                    data = sock.recv(_CHUNK)
+                except TimeoutError:
+                    raise ConnectionFailed(f"the {stream} report stream went silent") from None
+                if not data:
+                    raise ConnectionFailed(f"the {stream} report stream closed")
+                try:
+                    frames = splitter.feed(data)
+                except CodecError as exc:
+                    raise ConnectionFailed(f"garbled report stream: {exc}") from None
+                for frame in frames:
+                    yield frame
+                    n += 1
+                    if count is not None and n >= count:
+                        return
+        finally:
+            sock.close()
+
     def close(self) -> None:
         try:
             self.sock.close()
@@ -147,43 +199,72 @@ class TcpTransport:
 
 
 class EmbeddedTransport:
-    """The embedded simulator: each request frame is answered in memory with the same bytes."""
+    """The embedded simulator: each request frame is answered in memory with the same bytes.
 
-    def __init__(self, sim):
-        self.sim = sim
-        self.description = f"sim://{sim.name}"
+    Requests and reports may come from two threads (the shell's status bar reads reports while
+    the prompt is shown), so every use of the simulator holds this transport's lock.
+    """
+
+    reports_on_demand = True
+
+    def __init__(self, simulator: EmbeddedSim):
+        # The simulator itself, for the one use that is not bytes: the shell faulting the
+        # simulator it holds (`lite6 sim fault`) and naming its saved trajectories, in place.
+        self.simulator = simulator
+        self.description = f"sim://{simulator.name}"
         self._pending = bytearray()
+        self._lock = RLock()
+
+    def _take_pushed(self) -> None:
+        pushed = self.simulator.pushed
+        for frame in pushed:
+            self._pending += frame
+        pushed.clear()
 
     def send(self, data: bytes) -> None:
         from ..protocol.frame import FrameSplitter
 
-        for frame in FrameSplitter().feed(data):
-            reply = self.sim.request(frame)
-            if reply is not None:
-                self._pending += reply
-        for frame in self.sim.pushed:
-            self._pending += frame
-        self.sim.pushed.clear()
+        with self._lock:
+            for frame in FrameSplitter().feed(data):
+                reply = self.simulator.request(frame)
+                if reply is not None:
+                    self._pending += reply
+            self._take_pushed()
 
     def recv(self, timeout: float) -> bytes:
-        if not self._pending:
-            for frame in self.sim.pushed:
-                self._pending += frame
-            self.sim.pushed.clear()
-        if not self._pending:
-            time.sleep(timeout)  # a silent (fault-injected) controller
-            raise TimeoutError
-        data, self._pending = bytes(self._pending), bytearray()
-        return data
+        with self._lock:
+            if not self._pending:
+                self._take_pushed()
+            if self._pending:
+                data, self._pending = bytes(self._pending), bytearray()
+                return data
+        time.sleep(timeout)  # a silent (fault-injected) controller
+        raise TimeoutError
+
+    def reports(self, stream: str, count: int | None = None,
+                interval: float | None = None) -> Iterator[bytes]:
+        """Frames generated as asked: the first at once, then one every `interval` s (default:
+        the stream's own rate, develop 100 Hz, normal and rich 5 Hz)."""
+        period = interval or (0.01 if stream == "develop" else 0.2)
+        n = 0
+        while count is None or n < count:
+            if n:
+                time.sleep(period)
+            with self._lock:
+                frame = self.simulator.report(stream)
+            yield frame
+            n += 1
 
     def close(self) -> None:
-        self.sim.close()
+        with self._lock:
+            self.simulator.close()
 
 
 class DryRunTransport:
     """--dry-run: frames are shown, not sent; each is answered by an all-zero reply."""
 
     description = "dry run (nothing sent)"
+    reports_on_demand = False
 
     def __init__(self, show: Callable[[bytes], None]):
         self.show = show
@@ -208,6 +289,11 @@ class DryRunTransport:
             raise TimeoutError
         data, self._pending = bytes(self._pending), bytearray()
         return data
+
+    def reports(self, stream: str, count: int | None = None,
+                interval: float | None = None) -> Iterator[bytes]:
+        """None: no controller is there to push reports, so a dry run yields no frames."""
+        return iter(())
 
     def close(self) -> None:
         pass

@@ -2,7 +2,8 @@
 
 Pure: no sockets, no Click, no rich, no numpy. See registers.py (the table),
 fields.py (types and layouts), frame.py (control frames), reports.py (report
-streams), codes.py (states, modes, error codes) and units.py (units, ranges).
+streams), codes.py (states, modes, error codes), units.py (units, ranges),
+toolio.py (tool IO and GPIO layout, analog scaling) and ports.py (the port shift).
 """
 
 from .errors import CodecError, TruncatedFrame, UnknownRegister

@@ -126,10 +126,8 @@ def describe(table: dict[int, Code], value: int, kind: str = "code") -> Code:
     return Code(value, f"unknown-{value}", f"unknown {kind} {value}", "")
 
 
-# The Lite 6 gripper and vacuum gripper are driven by the tool outputs TO0/TO1 (PROTOCOL.md 11)
-GRIPPER_OUTPUTS = {"open": (1, 0), "close": (0, 1), "stop": (0, 0), "on": (1, 0), "off": (0, 1)}
-
-
+# The Lite 6 gripper and vacuum gripper are driven by the tool outputs TO0/TO1 (PROTOCOL.md 11);
+# the levels each action writes are toolio.GRIPPER_OUTPUTS
 def gripper_state(to0: int, to1: int) -> str:
     """open (suction on), closed (released) or stopped, from the two tool output levels."""
     return {(1, 0): "open", (0, 1): "closed"}.get((to0, to1), "stopped")

@@ -108,8 +108,6 @@ RICH_SIZE = RICH.size  # 587
 COMMON_SIZE = DEVELOP_SIZE
 STREAMS = ("develop", "normal", "rich")
 STREAM_SIZES = {"develop": DEVELOP_SIZE, "normal": NORMAL_SIZE, "rich": RICH_SIZE}
-# report ports of an arm on control port 502; other control ports shift them
-STREAM_PORTS = {"normal": 30001, "rich": 30002, "develop": 30003}
 MAX_REPORT_SIZE = 4096
 
 

@@ -7,9 +7,10 @@ the user types (degrees unless stated) and are checked before anything is sent.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 
 from ..records import Record
+from . import toolio
 
 DEG = math.pi / 180.0
 
@@ -20,14 +21,6 @@ def to_rad(deg: float) -> float:
 
 def to_deg(rad: float) -> float:
     return rad / DEG
-
-
-def vec_to_rad(values: Iterable[float]) -> tuple[float, ...]:
-    return tuple(v * DEG for v in values)
-
-
-def vec_to_deg(values: Iterable[float]) -> tuple[float, ...]:
-    return tuple(v / DEG for v in values)
 
 
 def pose_to_wire(pose: Sequence[float], radians: bool = False) -> tuple[float, ...]:
@@ -97,6 +90,8 @@ TCP_JERK = Range(0.0, 10000.0, "mm/s^3")
 JOINT_SPEED_DEG = Range(0.0, 180.0, "deg/s")
 JOINT_ACC_DEG = Range(0.0, 1145.0, "deg/s^2")
 JOINT_JERK_DEG = Range(0.0, 28647.0, "deg/s^3")
+# the controller's joint acceleration cap, rad/s^2 (1145 deg/s^2), and its default joint_maxacc
+JOINT_MAX_ACC = 20.0
 
 # defaults the vendor SDK uses (10.2)
 DEFAULT_TCP_SPEED = 100.0
@@ -113,8 +108,8 @@ REACH_MM = 440.0
 # other argument ranges (PROTOCOL.md 6)
 COLLISION_SENSITIVITY = Range(0, 5)
 TEACH_SENSITIVITY = Range(1, 5)
-ANALOG_OUT_V = Range(0.0, 10.0, "V")
-TOOL_ANALOG_V = Range(0.0, 3.3, "V")
+ANALOG_OUT_V = Range(0.0, toolio.CONTROLLER_ANALOG_FULL_SCALE, "V")
+TOOL_ANALOG_V = Range(0.0, toolio.TOOL_ANALOG_FULL_SCALE, "V")
 
 
 def check_joints_deg(joints: Sequence[float], names: Sequence[str] | None = None) -> None:
@@ -124,11 +119,3 @@ def check_joints_deg(joints: Sequence[float], names: Sequence[str] | None = None
         if not (math.isfinite(value) and rng.low - tol <= value <= rng.high + tol):
             raise OutOfRange(names[i] if names else f"J{i + 1}", value, rng)
 
-
-def analog_to_raw(volts: float, full_scale: float = 10.0) -> int:
-    """Volts -> the 12-bit raw value the controller GPIO uses (0-4095 = 0-10 V)."""
-    return int(volts / full_scale * 4095)
-
-
-def raw_to_analog(raw: int, full_scale: float = 10.0) -> float:
-    return raw * full_scale / 4095

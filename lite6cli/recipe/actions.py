@@ -12,7 +12,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..client.arm import TOOL_HOST, TOOL_IN_ADDR, Arm, WaitTimeout
+from ..client.arm import Arm, WaitTimeout
 from ..errors import ControllerError
 from .model import Op
 
@@ -105,19 +105,13 @@ def wait(ctx: Context, op: Op) -> None:
     ctx.arm.move("sleep_instt", {"seconds": op.args["seconds"]})  # the controller's queued pause
 
 
-def _input(arm: Arm, io: str, pin: int) -> int:
-    if io == "tool":
-        return (arm.call("tgpio_r16b", {"host_id": TOOL_HOST, "addr": TOOL_IN_ADDR})["value"] >> pin) & 1
-    return (arm.call("cgpio_get_digit")["inputs"] >> pin) & 1
-
-
 def wait_for(ctx: Context, op: Op) -> None:
     a, arm = op.args, ctx.arm
     if arm.dry_run or ctx.simulated:
         return
     timeout = a["timeout"] if a["timeout"] is not None else math.inf
     deadline = time.monotonic() + timeout
-    while _input(arm, a["io"], a["pin"]) != a["value"]:
+    while arm.digital_input(a["io"], a["pin"]) != a["value"]:
         if time.monotonic() > deadline:
             raise WaitTimeout(f"the input did not read {a['value']} within {timeout:g} s",
                               hint="check the sensor, or raise timeout: in the recipe")

@@ -13,9 +13,8 @@ from collections.abc import Sequence
 from typing import Any
 
 from .. import kinematics as kin
+from ..protocol.units import JOINT_MAX_ACC
 from .model import Op
-
-JOINT_ACC_CAP = 20.0  # rad/s^2, the controller's default joint_maxacc
 
 
 class Predictor:
@@ -41,7 +40,7 @@ class Predictor:
     def joint_move(self, goal: Sequence[float] | None, speed: float, acc: float) -> float:
         if goal is None:
             return 0.0
-        d = kin.JointMove(self.q, goal, min(speed, kin.MAX_JOINT_SPEED), min(acc, JOINT_ACC_CAP)).duration
+        d = kin.JointMove(self.q, goal, min(speed, kin.MAX_JOINT_SPEED), min(acc, JOINT_MAX_ACC)).duration
         self.q = list(goal)
         return d
 

@@ -176,7 +176,7 @@ class Runner:
         where = f"step {pending + 1} of {len(self.plan.steps)} ({op.where}, {op.label})"
         state = "the arm is stopped" if arm_stopped else "the arm did NOT confirm the stop: check it now!"
         kind = Interrupted if interrupted else type(exc) if isinstance(exc, Lite6Error) else Lite6Error
-        if isinstance(exc, ConnectionFailed) and not arm_stopped:
+        if isinstance(exc, ConnectionFailed) and exc.kind == "connection" and not arm_stopped:  # not a wait
             state = "the connection is lost and the arm could not be stopped: check it now!"
         new = kind(f"{where}: {reason}; {state}", hint=hint, code=getattr(exc, "code", None))
         raise new from (None if interrupted else exc)

@@ -11,9 +11,8 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from ..cli import args as A
-from ..cli.commands.gpio import CTRL_PIN, TOOL_PIN
 from ..errors import BadInput
-from ..protocol import units
+from ..protocol import toolio, units
 from . import fields as F
 from .loader import Map, Node, Scalar, Seq, flag, kind_of
 from .model import Op
@@ -163,16 +162,20 @@ def _seconds(x: Expander, frame: Frame, node: Node | None, what: str, default: f
     return float(v)
 
 
-def _pin(x: Expander, frame: Frame, m: Map, what: str) -> tuple[str, int] | None:
-    """{tool: N} or {controller: N}: which IO and the pin number, range-checked."""
+def _pin(x: Expander, frame: Frame, m: Map, what: str, inputs: bool = False) -> tuple[str, int] | None:
+    """{tool: N} or {controller: N}: which IO and the pin number, range-checked (an output's,
+    or with `inputs` an input's)."""
     p = x.problems
     kinds = [k for k in ("tool", "controller") if k in m.entries]
     if len(kinds) != 1:
         p.add(m.mark, f"{what} names one of tool: or controller: (a pin number)")
         return None
     kind = kinds[0]
-    rng = TOOL_PIN if kind == "tool" else CTRL_PIN
-    pin = F.integer(p, m.entries[kind][1], frame.scope, f"{kind} pin", rng.min, rng.max)
+    if kind == "tool":
+        pins = toolio.TOOL_INPUTS if inputs else toolio.TOOL_OUTPUTS
+    else:
+        pins = toolio.CONTROLLER_INPUTS if inputs else toolio.CONTROLLER_OUTPUTS
+    pin = F.integer(p, m.entries[kind][1], frame.scope, f"{kind} pin", 0, pins - 1)
     return None if pin is None else (kind, pin)
 
 
@@ -211,7 +214,7 @@ def wait_for(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
         return
     io = F.mapping(p, m.entries["input"][1], "wait_for input", (), ("tool", "controller"))
     known = io is not None and set(io.entries) <= {"tool", "controller"}  # else reported as unknown keys
-    pin = _pin(x, frame, io, "wait_for input") if known else None
+    pin = _pin(x, frame, io, "wait_for input", inputs=True) if known else None
     level = _level(x, frame, m.get("value"), "value")
     timeout = _seconds(x, frame, m.get("timeout"), "timeout", None, positive=True)
     if pin is None or level is None or ("timeout" in m.entries and timeout is None):

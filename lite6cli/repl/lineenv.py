@@ -15,6 +15,7 @@ from ..cli.env import Environment
 
 if TYPE_CHECKING:
     from ..client.arm import Arm
+    from ..sim.embedded import EmbeddedSim
     from .session import ShellSession
 
 
@@ -45,9 +46,8 @@ class LineEnvironment(Environment):
             self._arm = arm
         return self._arm
 
-    def shared_simulator(self, name: str) -> Any:
-        arm = self.shell.current_arm() if self.shell is not None else None
-        sim = getattr(arm.conn.transport, "sim", None) if arm is not None else None
+    def shared_simulator(self, name: str) -> EmbeddedSim | None:
+        sim = self.shell.held_simulator() if self.shell is not None else None
         return sim if sim is not None and sim.name == name else None
 
     def _note_invocation(self) -> None:

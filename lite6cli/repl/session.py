@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 from ..cli.env import Environment
 from ..cli.output import print_error
-from ..errors import EXIT_INTERRUPTED, EXIT_OTHER, EXIT_USAGE, ConnectionFailed, Lite6Error
+from ..errors import EXIT_CONNECTION, EXIT_INTERRUPTED, EXIT_OTHER, EXIT_USAGE, ConnectionFailed, Lite6Error
 from .lineenv import LineEnvironment
 from .paths import poses_path
 from .poses import PoseStore
@@ -24,6 +24,7 @@ from .poses import PoseStore
 if TYPE_CHECKING:
     from ..client.arm import Arm
     from ..client.targets import Target
+    from ..sim.embedded import EmbeddedSim
     from .recorder import Recorder
 
 EXIT_WORDS = ("exit", "quit")
@@ -246,7 +247,7 @@ class ShellSession:
                 record(env)
             elif record and self.recorder is not None:
                 self.recorder.note(self, env)
-        elif code == 3:
+        elif code == EXIT_CONNECTION:
             self.check_connection()
         elif code == EXIT_INTERRUPTED:
             self._stop_if_moving()
@@ -278,15 +279,19 @@ class ShellSession:
         p = arm.pose()
         return joints, [*p[:3], *(math.degrees(v) for v in p[3:])]
 
+    def held_simulator(self) -> EmbeddedSim | None:
+        """The embedded simulator under the held connection, if it is one (for in-place use)."""
+        from ..client.transport import EmbeddedTransport
+
+        arm = self.current_arm()
+        transport = arm.conn.transport if arm is not None else None
+        return transport.simulator if isinstance(transport, EmbeddedTransport) else None
+
     def trajectory_names(self) -> list[str]:
         names = set(self.trajectories)
-        arm = self.current_arm()
-        sim = getattr(getattr(arm.conn.transport, "sim", None), "controller", None) if arm else None
-        if sim is not None:  # the embedded simulator keeps them in its state and its traj directory
-            names.update(getattr(sim.s, "trajectories", {}) or {})
-            folder = getattr(sim, "traj_dir", None)
-            if folder is not None and folder.is_dir():
-                names.update(p.name for p in folder.iterdir() if p.is_file())
+        sim = self.held_simulator()
+        if sim is not None:  # the embedded simulator knows the ones it saved, this session or before
+            names.update(sim.trajectory_names())
         return sorted(names)
 
     @contextlib.contextmanager

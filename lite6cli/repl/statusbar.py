@@ -130,23 +130,19 @@ class StatusPoller:
     def _read_report(self, arm: Arm) -> None:
         from ..protocol.reports import decode_report
 
-        transport = arm.conn.transport
-        if hasattr(transport, "sim"):  # embedded: generated on demand, under the connection's lock
-            with arm.conn.lock:
-                frame = transport.sim.report("rich")
-            self.model.update(decode_report(frame))
+        if arm.conn.transport.reports_on_demand:  # embedded: one made now, under the transport's lock
+            self.model.update(decode_report(arm.report_once("rich")))
         elif self._stream_arm is not arm:
             self._stream_arm = arm
             threading.Thread(target=self._follow_stream, args=(arm,), name="lite6-reports", daemon=True).start()
 
     def _follow_stream(self, arm: Arm) -> None:
         """A TCP controller's rich report stream, for as long as this arm is the session's."""
-        from ..client.reports import read_reports
         from ..protocol.reports import decode_report
 
         while not self._stopped.is_set() and self._stream_arm is arm:
             try:
-                for frame in read_reports(arm, "rich"):
+                for frame in arm.reports("rich"):
                     if self._stopped.is_set() or self._stream_arm is not arm:
                         return
                     self.model.update(decode_report(frame))

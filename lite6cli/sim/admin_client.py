@@ -10,11 +10,7 @@ import json
 import socket
 from typing import Any
 
-ADMIN_PORT = 30010  # loopback JSON lines; shifted like the report ports
-
-
-def admin_port(control_port: int) -> int:
-    return ADMIN_PORT + control_port - 502
+from ..protocol.ports import shifted
 
 
 def admin_request(host: str, control_port: int, request: dict[str, Any], timeout: float = 3.0) -> dict[str, Any]:
@@ -22,7 +18,7 @@ def admin_request(host: str, control_port: int, request: dict[str, Any], timeout
 
     Raises OSError when nothing listens there.
     """
-    with socket.create_connection((host, admin_port(control_port)), timeout=timeout) as sock:
+    with socket.create_connection((host, shifted(control_port)["admin"]), timeout=timeout) as sock:
         sock.sendall(json.dumps(request).encode() + b"\n")
         data = b""
         while not data.endswith(b"\n"):

@@ -69,6 +69,14 @@ class EmbeddedSim:
         self.controller.advance()
         return encode_report(self.controller, stream)
 
+    def trajectory_names(self) -> list[str]:
+        """The trajectories this arm has saved: in its state, and as files in its directory."""
+        ctl = self.controller
+        names = set(ctl.s.trajectories)
+        if ctl.traj_dir is not None and ctl.traj_dir.is_dir():
+            names.update(p.name for p in ctl.traj_dir.iterdir() if p.is_file())
+        return sorted(names)
+
     def save(self) -> None:
         save_state(self.controller.s, self.path)
 

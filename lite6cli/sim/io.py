@@ -13,15 +13,12 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from ..protocol import toolio
 from .dispatch import Fault
 
 if TYPE_CHECKING:
     from .controller import Controller
 
-# bit of each tool output in the 0x0A15 / 0x0A18 words (TO0, TO1, TO2, TO3, TO4)
-TOOL_OUTPUT_BITS = (0x01, 0x02, 0x10, 0x04, 0x08)
-# 143/145 address tool outputs 0-3 as TO0, TO1, TO3, TO4
-TIMED_TOOL_BITS = (0x01, 0x02, 0x04, 0x08)
 MAX_PENDING = 36
 
 
@@ -52,7 +49,7 @@ def write_tool_word(ctl: Controller, value: int) -> None:
 
 
 def set_tool_output(ctl: Controller, bit: int, level: int) -> None:
-    write_tool_word(ctl, (bit << 8) | (bit if level else 0))
+    write_tool_word(ctl, toolio.tool_output_word(bit, level))
 
 
 def tool_inputs(ctl: Controller) -> int:
@@ -90,7 +87,7 @@ def _fire(ctl: Controller, item: PendingIO) -> None:
     elif item.kind == "analog":
         set_analog_out(ctl, item.io, item.value)
     else:
-        set_tool_output(ctl, TIMED_TOOL_BITS[item.io], item.value)
+        set_tool_output(ctl, toolio.TIMED_TOOL_BITS[item.io], item.value)
 
 
 def tick(ctl: Controller) -> None:

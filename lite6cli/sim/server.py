@@ -14,20 +14,14 @@ from collections.abc import Callable
 
 from ..protocol.errors import CodecError
 from ..protocol.frame import FrameSplitter
-from ..protocol.reports import STREAM_PORTS
+from ..protocol.ports import REPORT_PORTS, shifted
 from . import reports
-from .admin_client import admin_port
 from .controller import Controller, Session
 
 DEVELOP_PERIOD = 0.010
 SLOW_EVERY = 20  # normal and rich: every 20th develop period = 5 Hz
 RECV_BUFFER = 1 << 16  # bytes read per recv_into on a control connection
 MAX_CLIENT_BUFFER = 1 << 20  # a report client that stops reading is dropped past this
-
-
-def report_ports(control_port: int) -> dict[str, int]:
-    shift = control_port - 502
-    return {stream: port + shift for stream, port in STREAM_PORTS.items()}
 
 
 class _Admin(asyncio.Protocol):
@@ -128,7 +122,9 @@ class SimServer:
                  on_stop: Callable[[Controller], None] | None = None):
         self.controller = controller
         self.host, self.port = host, port
-        self.ports = report_ports(port)
+        ports = shifted(port)
+        self.ports = {stream: ports[stream] for stream in REPORT_PORTS}
+        self.admin_port = ports["admin"]
         self.on_stop = on_stop
         self.control_clients: set[_Control] = set()
         self.report_clients: dict[str, set[asyncio.Transport]] = {s: set() for s in self.ports}
@@ -145,7 +141,7 @@ class SimServer:
         p = self.ports
         return (f"lite6 simulator listening on {self.host}:{self.port} "
                 f"(reports: normal {p['normal']}, rich {p['rich']}, develop {p['develop']}; "
-                f"admin 127.0.0.1:{admin_port(self.port)})")
+                f"admin 127.0.0.1:{self.admin_port})")
 
     async def start(self) -> None:
         self.loop = asyncio.get_running_loop()
@@ -158,7 +154,7 @@ class SimServer:
                 lambda s=stream: _Report(self, s), self.host, port, reuse_address=True))
         # fault injection and test inputs: loopback only, whatever the control port binds to
         self._servers.append(await loop.create_server(lambda: _Admin(self), "127.0.0.1",
-                                                      admin_port(self.port), reuse_address=True))
+                                                      self.admin_port, reuse_address=True))
         self._ticker_task = loop.create_task(self._ticker())
 
     async def _ticker(self) -> None:

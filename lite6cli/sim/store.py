@@ -9,10 +9,12 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
+
+from .. import paths
+from ..protocol.units import JOINT_MAX_ACC
 
 ZERO6 = (0.0,) * 6
 FIRMWARE = "2.5.5"
@@ -33,7 +35,7 @@ class Settings:
     tcp_jerk: float = 1000.0
     tcp_maxacc: float = 50000.0
     joint_jerk: float = 500.0
-    joint_maxacc: float = 20.0
+    joint_maxacc: float = JOINT_MAX_ACC
     reduced_mode: int = 0
     reduced_tcp_speed: float = 250.0
     reduced_joint_speed: float = math.pi / 2
@@ -129,9 +131,7 @@ class SimState:
 
 
 def state_dir(environ: dict[str, str] | os._Environ | None = None) -> Path:
-    env = os.environ if environ is None else environ
-    base = env.get("XDG_STATE_HOME") or os.path.join(os.path.expanduser("~"), ".local", "state")
-    return Path(base) / "lite6" / "sim"
+    return Path(paths.state_dir(os.environ if environ is None else environ, "sim"))
 
 
 def state_path(name: str = "default", environ=None) -> Path:
@@ -160,17 +160,4 @@ def load_state(path: Path) -> SimState | None:
 
 def save_state(state: SimState, path: Path) -> None:
     """Write atomically: a temporary file in the same directory, then rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            json.dump(state.to_json(), fh, indent=1)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+    paths.write_atomically(path, json.dumps(state.to_json(), indent=1))

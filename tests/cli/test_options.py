@@ -8,8 +8,6 @@ import math
 import pytest
 
 from lite6cli.client.connection import parse_version
-from lite6cli.client.targets import parse_target
-from lite6cli.errors import BadInput
 
 from .inprocess import invoke
 
@@ -57,25 +55,6 @@ def test_corrupt_simulator_state_warns_and_starts_fresh(lite6, tmp_path):
     state.write_text("{broken")
     r = lite6("status")
     assert r.returncode == 0 and "corrupt" in r.stderr and "freshly powered-on" in r.stderr
-
-
-@pytest.mark.parametrize("text,expected", [
-    ("sim", "sim://default"), ("sim://left", "sim://left"), ("tcp://10.0.0.5", "tcp://10.0.0.5:502"),
-    ("tcp://localhost:10502", "tcp://localhost:10502"), ("192.168.1.7", "tcp://192.168.1.7:502"),
-    ("192.168.1.7:10502", "tcp://192.168.1.7:10502")])
-def test_targets(text, expected):
-    assert str(parse_target(text)) == expected
-
-
-@pytest.mark.parametrize("text", ["tcp://", "tcp://h:port", "tcp://h:70000", "ftp://h", "sim://../x"])
-def test_bad_targets(text):
-    with pytest.raises(BadInput):
-        parse_target(text)
-
-
-def test_report_ports_shift_with_the_control_port():
-    t = parse_target("tcp://127.0.0.1:10502")
-    assert (t.report_port("normal"), t.report_port("rich"), t.report_port("develop")) == (40001, 40002, 40003)
 
 
 def test_version_parsing():

@@ -27,9 +27,10 @@ from typing import Any
 import pytest
 
 from lite6cli import kinematics as kin
-from lite6cli.sim.admin_client import admin_port, admin_request
+from lite6cli.protocol.ports import shifted
+from lite6cli.sim.admin_client import admin_request
 from lite6cli.sim.controller import Controller
-from lite6cli.sim.server import ServerThread, SimServer, report_ports
+from lite6cli.sim.server import ServerThread, SimServer
 
 SDK_VERSION = "1.18.4"  # the port patch below relies on this version's internals
 SPEED = 10.0  # simulated time factor for everything but servo streaming (which runs at 1)
@@ -134,7 +135,7 @@ class Trace:
 # -- the simulator and the SDK connected to it ------------------------------------------------
 
 def _ports(p: int) -> list[int]:
-    return [p, *report_ports(p).values(), admin_port(p)]
+    return [p, *shifted(p).values()]
 
 
 def _free(port: int) -> bool:

@@ -39,7 +39,7 @@ def test_errors_and_warnings_are_highlighted(shell):
     model = StatusModel(target="sim://default")
     poller = StatusPoller(shell.session, model)
     shell("enable")
-    shell.session.current_arm().conn.transport.sim.controller.fault(1)  # the emergency stop
+    shell.session.current_arm().conn.transport.simulator.controller.fault(1)  # the emergency stop
     poller.refresh_now()
     bar = toolbar(model)
     assert "ERROR 1 estop-button" in styled(bar, "class:toolbar.error")

@@ -16,9 +16,10 @@ import pytest
 
 from lite6cli.protocol import ReportSplitter, decode_report, decode_response, encode_request
 from lite6cli.protocol.frame import FrameSplitter
+from lite6cli.protocol.ports import shifted
 from lite6cli.sim.admin_client import admin_request
 from lite6cli.sim.controller import Controller
-from lite6cli.sim.server import ServerThread, SimServer, report_ports
+from lite6cli.sim.server import ServerThread, SimServer
 
 from ..ports import free_control_port
 
@@ -84,7 +85,7 @@ def test_two_clients_are_served_with_echoed_ids(server):
 
 
 def test_report_streams_have_their_layouts(server):
-    ports = report_ports(server.port)
+    ports = shifted(server.port)
     assert {r.size for r in read_reports(ports["develop"], 3)} == {87}
     assert {r.size for r in read_reports(ports["normal"], 2)} == {145}
     rich = read_reports(ports["rich"], 2)
@@ -92,7 +93,7 @@ def test_report_streams_have_their_layouts(server):
 
 
 def test_develop_stream_runs_at_100_hz(server):
-    port = report_ports(server.port)["develop"]
+    port = shifted(server.port)["develop"]
     sock = socket.create_connection(("127.0.0.1", port), timeout=3)
     splitter, count = ReportSplitter(), 0
     t0 = time.monotonic()
@@ -111,7 +112,7 @@ def test_reports_track_motion(server):
     deadline = time.monotonic() + 5
     while c.call(13).params["state"] != 2 and time.monotonic() < deadline:
         time.sleep(0.02)
-    rep = read_reports(report_ports(server.port)["rich"], 1)[0]
+    rep = read_reports(shifted(server.port)["rich"], 1)[0]
     assert rep.joints[0] == pytest.approx(1.0, abs=1e-6) and rep.state == 2 and rep.error_code == 0
     c.close()
 

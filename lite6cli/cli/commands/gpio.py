@@ -4,15 +4,17 @@ from __future__ import annotations
 
 import click
 
-from ...protocol import units
+from ...protocol import toolio, units
 from .. import args as A
 from ..env import Environment
 from ..options import NUMBERS, json_option
 from ..output import emit, format_value, print_table
 
 LEVEL = click.IntRange(0, 1)
-TOOL_PIN = click.IntRange(0, 1)
-CTRL_PIN = click.IntRange(0, 15)
+# pin numbers, for inputs and outputs alike (they are numbered the same way)
+TOOL_PIN = click.IntRange(0, toolio.TOOL_OUTPUTS - 1)
+CTRL_PIN = click.IntRange(0, toolio.CONTROLLER_OUTPUTS - 1)
+ANALOG_CHANNEL = click.IntRange(0, toolio.CONTROLLER_ANALOG_OUTPUTS - 1)
 IN_FUNCTIONS = {"general": 0, "estop": 1, "protection-reset": 2, "offline-task": 11, "teach": 12,
                 "reduced": 13, "enable": 14}
 OUT_FUNCTIONS = {"general": 0, "estop": 1, "in-motion": 2, "has-error": 11, "has-warning": 12,
@@ -126,7 +128,7 @@ def ctrl_inputs(env: Environment) -> None:
     word = arm.call("cgpio_get_digit")["inputs"]
     ai = [arm.call("cgpio_get_analog1")["raw"], arm.call("cgpio_get_analog2")["raw"]]
     d = {"inputs": [(word >> i) & 1 for i in range(16)], "analog_in_raw": ai,
-         "analog_in_volts": [round(units.raw_to_analog(r), 3) for r in ai]}
+         "analog_in_volts": [round(toolio.raw_to_analog(r), 3) for r in ai]}
     emit(env, d, lambda e, x: e.stdout.write(f"{''.join(map(str, x['inputs']))}  AI {x['analog_in_volts']}\n"))
 
 
@@ -143,14 +145,14 @@ def ctrl_set(env: Environment, pin: int, value: int) -> None:
 
 
 @controller.command("analog-out")
-@click.argument("channel", type=click.IntRange(0, 1))
+@click.argument("channel", type=ANALOG_CHANNEL)
 @click.argument("volts", type=float)
 @json_option
 @click.pass_obj
 def ctrl_analog(env: Environment, channel: int, volts: float) -> None:
     """Set analog output AO<CHANNEL> to VOLTS (0-10 V)."""
     A.check(units.ANALOG_OUT_V, "VOLTS", volts)
-    raw = units.analog_to_raw(volts)
+    raw = toolio.analog_to_raw(volts)
     env.arm().call("cgpio_set_analog1" if channel == 0 else "cgpio_set_analog2", {"raw": raw})
     emit(env, {"channel": f"AO{channel}", "volts": volts, "raw": raw},
          lambda e, d: e.stdout.write(f"AO{channel} = {volts:g} V (raw {raw})\n"))
@@ -183,7 +185,7 @@ _add_triggered_outputs(controller, CTRL_PIN, _pin_name, "delayed_cgpio_set", "po
 
 
 @controller.command("analog-at-position", context_settings=NUMBERS)
-@click.argument("channel", type=click.IntRange(0, 1))
+@click.argument("channel", type=ANALOG_CHANNEL)
 @click.argument("volts", type=float)
 @click.argument("xyz", nargs=3, type=float, metavar="X Y Z")
 @RADIUS
@@ -192,7 +194,7 @@ _add_triggered_outputs(controller, CTRL_PIN, _pin_name, "delayed_cgpio_set", "po
 def ctrl_analog_at(env: Environment, channel: int, volts: float, xyz, radius: float) -> None:
     """Set AO<CHANNEL> to VOLTS when the TCP passes within RADIUS mm of X Y Z."""
     A.check(units.ANALOG_OUT_V, "VOLTS", volts)
-    env.arm().call("position_cgpio_set_analog", {"io": channel, "raw": units.analog_to_raw(volts),
+    env.arm().call("position_cgpio_set_analog", {"io": channel, "raw": toolio.analog_to_raw(volts),
                                                  "xyz": tuple(xyz), "tolerance_radius": radius})
     emit(env, {"channel": f"AO{channel}", "volts": volts, "xyz": list(xyz), "radius": radius},
          lambda e, d: e.stdout.write(f"AO{channel} = {volts:g} V at {format_value(tuple(xyz))} "

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import click
 
-from ...client.reports import read_reports
 from ...protocol import codes
 from ...protocol.reports import decode_report
 from ..args import angle_unit, joints_from_wire, pose_from_wire
@@ -48,7 +47,7 @@ def command(env: Environment, rate: float, count: int | None) -> None:
     arm = env.arm()
     try:
         with Live(console=console, refresh_per_second=rate, auto_refresh=False) as live:
-            for frame in read_reports(arm, "rich", count, interval=1.0 / rate):
+            for frame in arm.reports("rich", count, interval=1.0 / rate):
                 live.update(_table(env, decode_report(frame)), refresh=True)
     except KeyboardInterrupt:
         pass  # leaving the dashboard moves nothing

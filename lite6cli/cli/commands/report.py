@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import click
 
-from ...client.reports import read_reports
 from ...protocol.reports import STREAMS, decode_report
 from ..args import joints_from_wire, pose_from_wire
 from ..env import Environment
@@ -23,7 +22,7 @@ def command(env: Environment, stream: str, count: int, all_fields: bool) -> None
     """Read decoded reports from a report stream."""
     arm = env.arm()
     try:
-        for frame in read_reports(arm, stream, count):
+        for frame in arm.reports(stream, count):
             rep = decode_report(frame)
             data = rep.as_dict() if all_fields else {
                 "stream": rep.stream, "state": rep.state, "mode": rep.mode, "cmdnum": rep.cmdnum,

@@ -174,7 +174,8 @@ def fault(env: Environment, kind: str, value: float | None, joint: int | None, t
 
 
 def _admin(target: str, request: dict[str, Any]) -> dict[str, Any]:
-    from ...sim.admin_client import admin_port, admin_request
+    from ...protocol.ports import shifted
+    from ...sim.admin_client import admin_request
 
     host, _, port_text = target[len("tcp://"):].rpartition(":")
     if not host or not port_text.isdigit():
@@ -182,4 +183,4 @@ def _admin(target: str, request: dict[str, Any]) -> dict[str, Any]:
     try:
         return admin_request(host, int(port_text), request)
     except OSError as exc:
-        raise ConnectionFailed(f"no simulator admin port at {host}:{admin_port(int(port_text))}: {exc}") from None
+        raise ConnectionFailed(f"no simulator admin port at {host}:{shifted(int(port_text))['admin']}: {exc}") from None

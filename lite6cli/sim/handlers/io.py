@@ -2,17 +2,11 @@
 
 from __future__ import annotations
 
+from ...protocol import toolio
 from .. import io as sim_io
 from .. import motion
 from ..dispatch import Warn, handles
 
-TOOL_HOST = 9
-ADDR_TOOL_OUT = 0x0A15
-ADDR_TOOL_IN = 0x0A14
-ADDR_TOOL_IN2 = 0x0A12
-ADDR_TOOL_OUT_READBACK = 0x0A18
-ADDR_TOOL_AI0, ADDR_TOOL_AI1 = 0x0A16, 0x0A17
-ADDR_BAUD_WRITE, ADDR_BAUD_READ = 0x1A0B, 0x0A0B
 ADDR_END_BOARD_REBOOT = 0x0607
 END_BOARD_VERSION = {0x0801: 1, 0x0802: 0, 0x0803: 0}
 
@@ -24,12 +18,12 @@ def _now_or_queued(ctl, call, sync, fn) -> None:
 
 @handles("tgpio_w16b", "tgpio_w32b")
 def tgpio_write(ctl, p, call):
-    if p["host_id"] != TOOL_HOST:
+    if p["host_id"] != toolio.TOOL_HOST:
         return  # control-box RS-485 devices are not modelled
     addr, value = p["addr"], int(p["value"])
-    if addr == ADDR_TOOL_OUT:
+    if addr == toolio.TOOL_OUT_ADDR:
         _now_or_queued(ctl, call, p.get("sync", 0), lambda c: sim_io.write_tool_word(c, value))
-    elif addr == ADDR_BAUD_WRITE:
+    elif addr == toolio.TOOL_BAUD_WRITE_ADDR:
         ctl.s.io.tool_baud_index = value
     # other addresses (end-board reboot 0x0607, vendor registers) are accepted and ignored
 
@@ -39,12 +33,12 @@ def tgpio_read(ctl, p, call):
     io = ctl.s.io
     addr = p["addr"]
     values = {
-        ADDR_TOOL_IN: sim_io.tool_inputs(ctl) & 0x0F,
-        ADDR_TOOL_IN2: (sim_io.tool_inputs(ctl) >> 2) & 1,
-        ADDR_TOOL_OUT_READBACK: io.tool_outputs,
-        ADDR_TOOL_AI0: io.tool_analog[0],
-        ADDR_TOOL_AI1: io.tool_analog[1],
-        ADDR_BAUD_READ: io.tool_baud_index,
+        toolio.TOOL_IN_ADDR: sim_io.tool_inputs(ctl) & 0x0F,
+        toolio.TOOL_IN2_ADDR: (sim_io.tool_inputs(ctl) >> 2) & 1,
+        toolio.TOOL_OUT_READBACK_ADDR: io.tool_outputs,
+        toolio.TOOL_AI_ADDRS[0]: io.tool_analog[0],
+        toolio.TOOL_AI_ADDRS[1]: io.tool_analog[1],
+        toolio.TOOL_BAUD_READ_ADDR: io.tool_baud_index,
         **END_BOARD_VERSION,
     }
     return {"value": values.get(addr, 0)}
@@ -96,7 +90,7 @@ def cgpio_set_digit(ctl, p, call):
 @handles("cgpio_set_analog1", "cgpio_set_analog2")
 def cgpio_set_analog(ctl, p, call):
     raw = p["raw"]
-    if raw > 4095:
+    if raw > toolio.ANALOG_RAW_MAX:
         raise Warn(12, "analog output raw value is 0-4095 (0-10 V)")
     channel = call.register - 135
     _now_or_queued(ctl, call, p.get("sync", 0), lambda c: sim_io.set_analog_out(c, channel, raw))
@@ -145,7 +139,7 @@ def _check_io(p, top: int) -> None:
 @handles("delayed_cgpio_set", "delayed_tgpio_set")
 def delayed_set(ctl, p, call):
     tool = call.register == 143
-    _check_io(p, 3 if tool else 15)
+    _check_io(p, len(toolio.TIMED_TOOL_BITS) - 1 if tool else toolio.CONTROLLER_OUTPUTS - 1)
     if p["delay"] < 0:
         raise Warn(12, "delay must not be negative")
     sim_io.add_pending(ctl, sim_io.PendingIO("tgpio" if tool else "cgpio", p["io"], 1 if p["level"] else 0,
@@ -155,14 +149,14 @@ def delayed_set(ctl, p, call):
 @handles("position_cgpio_set", "position_tgpio_set")
 def position_set(ctl, p, call):
     tool = call.register == 145
-    _check_io(p, 3 if tool else 15)
+    _check_io(p, len(toolio.TIMED_TOOL_BITS) - 1 if tool else toolio.CONTROLLER_OUTPUTS - 1)
     sim_io.add_pending(ctl, sim_io.PendingIO("tgpio" if tool else "cgpio", p["io"], 1 if p["level"] else 0,
                                              xyz=tuple(p["xyz"]), radius=p["tolerance_radius"]))
 
 
 @handles("position_cgpio_set_analog")
 def position_set_analog(ctl, p, call):
-    _check_io(p, 1)
+    _check_io(p, toolio.CONTROLLER_ANALOG_OUTPUTS - 1)
     sim_io.add_pending(ctl, sim_io.PendingIO("analog", p["io"], p["raw"], xyz=tuple(p["xyz"]),
                                              radius=p["tolerance_radius"]))
 

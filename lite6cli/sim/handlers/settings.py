@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import asdict
 
 from ...protocol.registers import lookup
+from ...protocol.units import JOINT_MAX_ACC
 from .. import motion
 from ..dispatch import Warn, handles
 from ..store import Settings
@@ -27,7 +28,7 @@ _LIMITS = {
     "set_tcp_jerk": ("tcp_jerk", "jerk", None),
     "set_tcp_maxacc": ("tcp_maxacc", "acc", 50000.0),
     "set_joint_jerk": ("joint_jerk", "jerk", None),
-    "set_joint_maxacc": ("joint_maxacc", "acc", 20.0),
+    "set_joint_maxacc": ("joint_maxacc", "acc", JOINT_MAX_ACC),
 }
 _LIMIT_BY_NUMBER = {lookup(name).number: entry for name, entry in _LIMITS.items()}
 

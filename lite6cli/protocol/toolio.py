@@ -1,0 +1,57 @@
+"""Tool IO and controller GPIO facts: host id, word addresses, bit layout, pin counts, analog scaling.
+
+Declared once for both sides of the wire: the client builds its frames from
+these and the simulator answers them with the same numbers
+(docs/PROTOCOL.md §6.8 tool IO, §6.9 controller GPIO, §6.10 delayed and
+position-triggered IO, §11 the Lite 6 grippers).
+"""
+
+from __future__ import annotations
+
+# -- tool (end-effector) IO: registers 127-130 address words on host 9 (§6.8) ---------------------
+TOOL_HOST = 9  # the tool IO / RS-485 board; 11 is the control box's RS-485
+TOOL_OUT_ADDR = 0x0A15  # digital outputs, written as (mask << 8) | levels
+TOOL_IN_ADDR = 0x0A14  # digital inputs: bit 0 TI0, bit 1 TI1 (bits 2, 3)
+TOOL_IN2_ADDR = 0x0A12  # TI2 on bit 0 (Lite 6 and 850)
+TOOL_OUT_READBACK_ADDR = 0x0A18  # the output levels, same bits as 0x0A15
+TOOL_AI_ADDRS = (0x0A16, 0x0A17)  # AI0, AI1
+TOOL_BAUD_WRITE_ADDR, TOOL_BAUD_READ_ADDR = 0x1A0B, 0x0A0B  # tool RS-485 baud index
+# bit of each tool output TO0..TO4 in the 0x0A15 and 0x0A18 words
+TOOL_OUTPUT_BITS = (0x01, 0x02, 0x10, 0x04, 0x08)
+# delayed and position-triggered tool IO (143, 145) number outputs 0-3 as TO0, TO1, TO3, TO4 (§6.10)
+TIMED_TOOL_BITS = (0x01, 0x02, 0x04, 0x08)
+
+# -- pin counts of a Lite 6 (inputs and outputs are numbered alike) --------------------------------
+TOOL_INPUTS = 2  # TI0, TI1
+TOOL_OUTPUTS = 2  # TO0, TO1
+CONTROLLER_INPUTS = 16  # 0-7 CI0-CI7, 8-15 DI0-DI7 (§6.9)
+CONTROLLER_OUTPUTS = 16  # 0-7 CO0-CO7, 8-15 DO0-DO7
+CONTROLLER_ANALOG_OUTPUTS = 2  # AO0, AO1
+
+# -- the Lite 6 gripper and vacuum gripper: (TO0, TO1) levels for each action (§11) ---------------
+GRIPPER_OUTPUTS = {"open": (1, 0), "close": (0, 1), "stop": (0, 0), "on": (1, 0), "off": (0, 1)}
+
+# -- analog values: 12-bit raw words ----------------------------------------------------------------
+ANALOG_RAW_MAX = 4095
+CONTROLLER_ANALOG_FULL_SCALE = 10.0  # V at raw 4095, controller AI and AO (§6.9)
+TOOL_ANALOG_FULL_SCALE = 3.3  # V at raw 4095, tool AI0/AI1 (§6.8)
+
+
+def tool_output_word(bit: int, level: int) -> int:
+    """The 0x0A15 value that sets the output on `bit` to `level` and leaves the others alone."""
+    return (bit << 8) | (bit if level else 0)
+
+
+def analog_to_raw(volts: float, full_scale: float = CONTROLLER_ANALOG_FULL_SCALE) -> int:
+    """Volts -> the 12-bit raw value (controller GPIO by default: 0-4095 = 0-10 V)."""
+    return int(volts / full_scale * ANALOG_RAW_MAX)
+
+
+def raw_to_analog(raw: int, full_scale: float = CONTROLLER_ANALOG_FULL_SCALE) -> float:
+    """The 12-bit raw value -> volts (controller GPIO by default: 0-4095 = 0-10 V)."""
+    return raw * full_scale / ANALOG_RAW_MAX
+
+
+def tool_raw_to_volts(raw: int) -> float:
+    """A tool analog input's raw value -> volts (0-4095 = 0-3.3 V)."""
+    return raw_to_analog(raw, TOOL_ANALOG_FULL_SCALE)
