@@ -1,15 +1,21 @@
 """The digital pin numbers a user may name, per IO group (the command line and recipes share them).
 
-Plain `range`s, no Click: cli/commands/gpio.py wraps them in click.IntRange, recipes check
-against them directly.
+Plain `range`s from the protocol's pin counts (protocol/toolio.py), no Click: cli/commands/gpio.py
+wraps them in click.IntRange, recipes check against them directly.
 """
 
 from __future__ import annotations
 
-TOOL_PINS = range(0, 2)  # TI0/TI1 and TO0/TO1 on the end effector
-CONTROLLER_PINS = range(0, 16)  # CI0-7/DI0-7 and CO0-7/DO0-7 in the control box
+from ..protocol import toolio
+
+TOOL_PINS = range(toolio.TOOL_OUTPUTS)  # TO0/TO1 (and TI0/TI1) on the end effector
+CONTROLLER_PINS = range(toolio.CONTROLLER_OUTPUTS)  # CO0-7/DO0-7 (and CI0-7/DI0-7) in the control box
+TOOL_INPUT_PINS = range(toolio.TOOL_INPUTS)
+CONTROLLER_INPUT_PINS = range(toolio.CONTROLLER_INPUTS)
 
 
-def pin_range(io: str) -> range:
-    """The pins of `io` ("tool" or "controller")."""
-    return TOOL_PINS if io == "tool" else CONTROLLER_PINS
+def pin_range(io: str, inputs: bool = False) -> range:
+    """The pins of `io` ("tool" or "controller"), its inputs' with `inputs`."""
+    if io == "tool":
+        return TOOL_INPUT_PINS if inputs else TOOL_PINS
+    return CONTROLLER_INPUT_PINS if inputs else CONTROLLER_PINS

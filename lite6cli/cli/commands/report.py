@@ -7,7 +7,6 @@ import click
 from ...app.env import Environment
 from ...app.output import format_value, to_json
 from ...app.values import joints_from_wire, pose_from_wire
-from ...client.reports import read_reports
 from ...protocol.reports import STREAMS, decode_report
 from ..options import json_option
 
@@ -23,7 +22,7 @@ def command(env: Environment, stream: str, count: int, all_fields: bool) -> None
     """Read decoded reports from a report stream."""
     arm = env.arm()
     try:
-        for frame in read_reports(arm, stream, count):
+        for frame in arm.reports(stream, count):
             rep = decode_report(frame)
             data = rep.as_dict() if all_fields else {
                 "stream": rep.stream, "state": rep.state, "mode": rep.mode, "cmdnum": rep.cmdnum,
