@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from .. import kinematics as kin
+from . import vocab, vocabulary  # noqa: F401  (importing vocab registers every action)
 from .model import Op
 
 JOINT_ACC_CAP = 20.0  # rad/s^2, the controller's default joint_maxacc
@@ -64,35 +65,13 @@ class Predictor:
         length = percent / 100.0 * 2 * math.pi * radius
         return kin.Trapezoid(length, min(speed, kin.MAX_TCP_SPEED), acc).duration
 
+    def in_tool_frame(self, delta: Sequence[float]) -> list[float]:
+        """The pose `delta` (a displacement in the tool frame) leads to from here."""
+        return list(kin.matrix_to_pose(kin.pose_to_matrix(self.pose()) @ kin.pose_to_matrix(delta)))
+
     def step(self, op: Op, scale: float) -> float:
-        a, action = op.args, op.action
-        speed = a.get("speed", 0.0) * scale
-        if action == "move_home":
-            return self.joint_move([0.0] * 6, speed, a["acc"])
-        if action == "move_joint":
-            if a.get("relative"):
-                return self.joint_move([q + d for q, d in zip(self.q, a["delta"])], speed, a["acc"])
-            goal = a["joints"] if "joints" in a and "offset" not in a else self.ik(self.target_pose(a))
-            return self.joint_move(goal, speed, a["acc"])
-        if action == "move_line":
-            start = self.pose()
-            if a.get("relative"):
-                goal = [p + d for p, d in zip(start, a["delta"])]
-            elif a.get("tool"):
-                goal = list(kin.matrix_to_pose(kin.pose_to_matrix(start) @ kin.pose_to_matrix(a["delta"])))
-            else:
-                goal = self.target_pose(a)
-            return self.line(goal, speed, a["acc"])
-        if action in ("move_arc", "move_circle"):
-            first, second = (a["via"], a["to"]) if action == "move_arc" else (a["pose1"], a["pose2"])
-            return self.arc(self.target_pose(first), self.target_pose(second), a.get("percent"), speed, a["acc"])
-        if action == "wait":
-            return a["seconds"]
-        if action == "set":
-            for _name, register, params, _ in a["settings"]:
-                if register == "set_tcp_offset":
-                    self.offset = list(params["offset"])
-        return 0.0
+        """Seconds for one step (each action's own estimate, in recipe/vocab/); the model follows it."""
+        return vocabulary.get(op.action).estimate(self, op, scale)
 
 
 def estimate(steps: Sequence[Op], joints: Sequence[float], setup: Sequence[Op] = (),

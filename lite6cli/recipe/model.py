@@ -46,10 +46,6 @@ class RecipeInvalid(Exception):
         self.sources = sources
 
 
-# actions that put motion into the controller's queue; only these may blend into the next
-MOTIONS = frozenset({"move_joint", "move_line", "move_home", "move_arc", "move_circle"})
-
-
 @dataclass(slots=True)
 class Op:
     """One step to run: an action and its concrete arguments (wire units)."""

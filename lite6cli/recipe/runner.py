@@ -17,8 +17,9 @@ from dataclasses import dataclass
 
 from ..client.arm import Arm, describe_error
 from ..errors import ConnectionFailed, ControllerError, Interrupted, Lite6Error
-from .actions import QUEUED, Context, execute
-from .model import MOTIONS, Mark, Op, Plan
+from . import vocab, vocabulary  # noqa: F401  (importing vocab registers every action)
+from .actions import Context, execute
+from .model import Mark, Op, Plan
 
 MAX_CHAIN = 64  # blended moves in flight before the runner lets the queue drain
 Waiter = Callable[[Callable[[Arm, int], None]], None]
@@ -103,7 +104,7 @@ class Runner:
                 self.events.started(index, op)
                 sent = self.clock()
                 execute(ctx, op)
-                if op.action not in QUEUED:
+                if not vocabulary.get(op.action).queued:
                     self._finished(index, op, self.clock() - sent)
                     continue
                 self.chain.append((index, sent))
@@ -120,7 +121,7 @@ class Runner:
     @staticmethod
     def _chains(op: Op) -> bool:
         """Can this step be queued behind a blended move? (An arc needs to know where it starts.)"""
-        return op.action in MOTIONS and op.action != "move_arc"
+        return vocabulary.get(op.action).motion and op.action != "move_arc"
 
     def _finished(self, index: int, op: Op, duration: float) -> None:
         self.steps_run += 1

@@ -17,11 +17,13 @@ from pathlib import Path
 from ..cli.env import Environment
 from ..errors import BadInput
 from . import fields as F
+from . import vocab  # noqa: F401  (registers every action)
 from .expr import Number
 from .loader import Map, Node, Scalar, Seq, kind_of, load
 from .model import Mark, Op, Plan, RecipeInvalid
-from .steps import ACTIONS, settings
+from .steps import settings
 from .targets import Defaults, PoseTable, speed_checks
+from .vocabulary import ACTIONS
 
 TOP_KEYS = ("version", "name", "description", "robot", "units", "defaults", "setup", "poses", "vars", "steps")
 STRUCTURE = ("repeat", "call")
@@ -238,7 +240,7 @@ class Expander:
         elif key.text == "call":
             self.call(frame, value, key)
         elif key.text in ACTIONS:
-            ACTIONS[key.text](self, frame, value, key)
+            ACTIONS[key.text].read(self, frame, value, key)
         else:
             known = [*ACTIONS, *STRUCTURE]
             hint = F.suggest(key.text, known) or f" (one of: {', '.join(known)})"

@@ -1,0 +1,219 @@
+"""move_joint, move_line, move_home, move_arc, move_circle: the actions that queue motion."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from ...cli import args as A
+from ...protocol import units
+from .. import fields as F
+from ..actions import Context, joints_of, pose_of
+from ..loader import Map, Node, Scalar
+from ..model import Op
+from ..steps import flag_option
+from ..targets import FORMS, motion_values, read_offset, read_target, to_wire
+from ..vocabulary import Action, register
+
+if TYPE_CHECKING:
+    from ..estimate import Predictor
+    from ..validate import Expander, Frame
+
+PERCENT = units.Range(0.1, 1000.0, "%")
+MOVE_OPTIONS = {"move_joint": ("offset", "speed", "acc", "radius", "relative"),
+                "move_line": ("offset", "speed", "acc", "radius", "relative", "tool")}
+
+
+# -- reading ---------------------------------------------------------------------------------------
+def _options_form(node: Node) -> bool:
+    """`{to: ..., speed: ...}` rather than an inline `{joints: [...]}` / `{pose: [...]}` target."""
+    return isinstance(node, Map) and not (node.entries and set(node.entries) <= set(FORMS))
+
+
+def read_move(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
+    """move_joint / move_line: a target, or {to:, offset:, speed:, acc:, radius:, relative:, tool:}."""
+    action, p = key.text, x.problems
+    joint = action == "move_joint"
+    m = F.mapping(p, node, action, ("to",), MOVE_OPTIONS[action]) if _options_form(node) else None
+    to = m.get("to") if m is not None else (None if _options_form(node) else node)
+    relative, tool = flag_option(x, m, "relative"), flag_option(x, m, "tool")
+    if relative and tool and m is not None:
+        p.add(m.entries["tool"][0].mark, "relative and tool are two different frames: choose one")
+        return
+    motion = motion_values(p, m, frame.scope, frame.units, frame.defaults, joint)
+    if to is None or motion is None:
+        return
+    args: dict[str, Any]
+    if relative or tool:
+        if m is not None and "offset" in m.entries:
+            p.add(m.entries["offset"][0].mark, "offset applies to a target, not to a relative or tool move")
+            return
+        got = F.numbers(p, to, frame.scope, f"{action} to", (6,))
+        if got is None:
+            return
+        convert = ((lambda v: A.joints_to_wire(frame.units, v, relative=True)) if joint
+                   else (lambda v: A.pose_to_wire(frame.units, v, absolute=False)))
+        delta = F.checked(p, to.mark, convert, got[0])
+        if delta is None:
+            return
+        args = {"delta": delta, "relative": relative, "tool": tool}
+        label = f"{'by' if relative else 'tool'} [{', '.join(f'{v:g}' for v in got[0])}]"
+    else:
+        target = read_target(p, to, frame.scope, frame.poses, f"{action} to", "joints" if joint else "pose")
+        offset_node = m.get("offset") if m is not None else None
+        offset = read_offset(p, offset_node, frame.scope)
+        if target is None or (offset_node is not None and offset is None):
+            return
+        wire = to_wire(p, target, offset, offset_node.mark if offset_node else None, frame.units, to.mark)
+        if wire is None:
+            return
+        args = dict(wire)
+        shown = offset[:3] if offset and not any(offset[3:]) else offset
+        label = target.label + (f" + [{', '.join(f'{v:g}' for v in shown)}]" if shown else "")
+    speed, acc, radius = motion
+    args.update(speed=speed, acc=acc, radius=radius)
+    x.emit(frame, Op(action, args, key.mark, f"{action} {label}", blend=radius >= 0))
+
+
+def read_home(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
+    m = None
+    if not (isinstance(node, Scalar) and node.value is None):
+        m = F.mapping(x.problems, node, "move_home", (), ("speed", "acc"))
+        if m is None:
+            return
+    motion = motion_values(x.problems, m, frame.scope, frame.units, frame.defaults, joint=True)
+    if motion is not None:
+        x.emit(frame, Op("move_home", {"speed": motion[0], "acc": motion[1]}, key.mark, "move_home"))
+
+
+def read_arc(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
+    """move_arc {via:, to:} (from here through via to to) or move_circle {pose1:, pose2:, percent:}."""
+    action, p = key.text, x.problems
+    names = ("via", "to") if action == "move_arc" else ("pose1", "pose2")
+    optional = ("speed", "acc") + (("percent",) if action == "move_circle" else ())
+    m = F.mapping(p, node, action, names, optional)
+    if m is None or any(n not in m.entries for n in names):
+        return
+    points = []
+    for name in names:
+        sub = m.get(name)
+        target = read_target(p, sub, frame.scope, frame.poses, f"{action} {name}", "pose")
+        wire = to_wire(p, target, None, None, frame.units, sub.mark) if target is not None else None
+        points.append((wire, target.label if target else ""))
+    args: dict[str, Any] = {}
+    if "percent" in m.entries:
+        pct = F.number(p, m.entries["percent"][1], frame.scope, "percent")
+        pct = F.checked(p, m.entries["percent"][1].mark, A.check, PERCENT, "percent", pct) if pct is not None else None
+        if pct is None:
+            return
+        args["percent"] = pct
+    elif action == "move_circle":
+        args["percent"] = 100.0
+    motion = motion_values(p, m, frame.scope, frame.units, frame.defaults, joint=False)
+    if motion is None or any(w is None for w, _ in points):
+        return
+    args.update({names[0]: points[0][0], names[1]: points[1][0], "speed": motion[0], "acc": motion[1]})
+    label = f"{action} {names[0]} {points[0][1]} {names[1]} {points[1][1]}"
+    x.emit(frame, Op(action, args, key.mark, label))
+
+
+# -- running ---------------------------------------------------------------------------------------
+def _relative(ctx: Context, a: dict[str, Any], joint: bool) -> None:
+    ctx.arm.move_relative(list(a["delta"]), a["speed"] * ctx.scale, a["acc"], a["radius"], joint=joint)
+
+
+def move_joint(ctx: Context, op: Op) -> None:
+    a = op.args
+    if a.get("relative"):
+        _relative(ctx, a, joint=True)
+        return
+    ctx.arm.move_joint(joints_of(ctx.arm, a), a["speed"] * ctx.scale, a["acc"], a["radius"])
+
+
+def move_line(ctx: Context, op: Op) -> None:
+    a = op.args
+    if a.get("relative"):
+        _relative(ctx, a, joint=False)
+        return
+    pose = a["delta"] if a.get("tool") else pose_of(ctx.arm, a)
+    ctx.arm.move_line(list(pose), a["speed"] * ctx.scale, a["acc"], a["radius"], tool=bool(a.get("tool")))
+
+
+def move_home(ctx: Context, op: Op) -> None:
+    ctx.arm.move_home(op.args["speed"] * ctx.scale, op.args["acc"])
+
+
+def move_circle(ctx: Context, op: Op) -> None:
+    """move_circle: through pose1 and pose2, `percent` of the circle; move_arc: from here via `via` to `to`."""
+    a, arm = op.args, ctx.arm
+    first, second = (a["pose1"], a["pose2"]) if op.action == "move_circle" else (a["via"], a["to"])
+    p1, p2 = pose_of(arm, first), pose_of(arm, second)
+    percent = a.get("percent")
+    if percent is None:
+        percent = arm.arc_percent(p1, p2)
+    arm.move_circle(p1, p2, a["speed"] * ctx.scale, a["acc"], percent)
+
+
+# -- estimating ------------------------------------------------------------------------------------
+def estimate_home(m: Predictor, op: Op, scale: float) -> float:
+    return m.joint_move([0.0] * 6, op.args["speed"] * scale, op.args["acc"])
+
+
+def estimate_joint(m: Predictor, op: Op, scale: float) -> float:
+    a = op.args
+    if a.get("relative"):
+        return m.joint_move([q + d for q, d in zip(m.q, a["delta"])], a["speed"] * scale, a["acc"])
+    goal = a["joints"] if "joints" in a and "offset" not in a else m.ik(m.target_pose(a))
+    return m.joint_move(goal, a["speed"] * scale, a["acc"])
+
+
+def estimate_line(m: Predictor, op: Op, scale: float) -> float:
+    a = op.args
+    if a.get("relative"):
+        goal = [p + d for p, d in zip(m.pose(), a["delta"])]
+    elif a.get("tool"):
+        goal = m.in_tool_frame(a["delta"])
+    else:
+        goal = m.target_pose(a)
+    return m.line(goal, a["speed"] * scale, a["acc"])
+
+
+def estimate_arc(m: Predictor, op: Op, scale: float) -> float:
+    a = op.args
+    first, second = (a["via"], a["to"]) if op.action == "move_arc" else (a["pose1"], a["pose2"])
+    return m.arc(m.target_pose(first), m.target_pose(second), a.get("percent"), a["speed"] * scale, a["acc"])
+
+
+# -- recording (values in the recipe's units: mm, deg) ---------------------------------------------
+def _options(speed: float | None, acc: float | None, radius: float | None = None) -> dict[str, float]:
+    return {k: v for k, v in (("speed", speed), ("acc", acc), ("radius", radius)) if v is not None}
+
+
+def write_move(to: Any, *, relative: bool = False, tool: bool = False, speed: float | None = None,
+               acc: float | None = None, radius: float | None = None) -> Any:
+    """A target (a pose name or six numbers); relative/tool: `to` is the offset."""
+    options = _options(speed, acc, radius)
+    if relative or tool:
+        return {"to": to, "relative" if relative else "tool": True, **options}
+    return {"to": to, **options} if options else to
+
+
+def write_home(*, speed: float | None = None, acc: float | None = None) -> dict[str, float]:
+    return _options(speed, acc)
+
+
+def write_arc(via: Any, to: Any, *, speed: float | None = None, acc: float | None = None) -> dict[str, Any]:
+    return {"via": via, "to": to, **_options(speed, acc)}
+
+
+def write_circle(pose1: Any, pose2: Any, percent: float, *, speed: float | None = None,
+                 acc: float | None = None) -> dict[str, Any]:
+    return {"pose1": pose1, "pose2": pose2, "percent": percent, **_options(speed, acc)}
+
+
+register(
+    Action("move_joint", read_move, move_joint, estimate_joint, queued=True, motion=True, write=write_move),
+    Action("move_line", read_move, move_line, estimate_line, queued=True, motion=True, write=write_move),
+    Action("move_home", read_home, move_home, estimate_home, queued=True, motion=True, write=write_home),
+    Action("move_arc", read_arc, move_circle, estimate_arc, queued=True, motion=True, write=write_arc),
+    Action("move_circle", read_arc, move_circle, estimate_arc, queued=True, motion=True, write=write_circle),
+)
