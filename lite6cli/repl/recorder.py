@@ -13,10 +13,13 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..errors import BadInput
+from ..recipe import vocab, vocabulary  # noqa: F401  (importing vocab registers every action)
+from ..recipe.vocabulary import flow, quote, rounded
 from .paths import write_atomically
 
 if TYPE_CHECKING:
@@ -38,7 +41,7 @@ class Recorder:
     def pose_name(self, kind: str, values: list[float], preferred: str | None = None,
                   reserved: frozenset[str] = frozenset()) -> str:
         """The pose's name in the recipe: `preferred` (a saved pose's) or p1, p2...; same values, same name."""
-        values = [_round(v) for v in values]
+        values = [rounded(v) for v in values]
         if preferred:
             names = [preferred, f"{preferred}_{kind}", *(f"{preferred}_{kind}{n}" for n in range(2, 10000))]
         else:
@@ -52,8 +55,12 @@ class Recorder:
                 return name
         raise BadInput("too many poses in one recording")
 
-    def add(self, action: str, value: Any) -> None:
-        self.steps.append((action, value))
+    def add(self, action: str, *values: Any, **options: Any) -> None:
+        """A step, as the action's own writer puts it (recipe/vocab/); values in mm and degrees."""
+        write = vocabulary.get(action).write
+        if write is None:
+            raise BadInput(f"a recording cannot hold {action} steps")
+        self.steps.append((action, write(*values, **options)))
 
     def note(self, session: ShellSession, env: LineEnvironment) -> None:
         """A line succeeded: record it if it is motion, gripper, IO or a motion setting."""
@@ -62,12 +69,12 @@ class Recorder:
         path, params = env.invoked
         handler = HANDLERS.get(path.removeprefix("lite6 "))
         if handler is not None:
-            handler(self, session, params, env.radians)
+            handler.write(self, session, Params(params, handler.reads), env.radians)
 
     def go(self, name: str, kind: str, values: list[float], options: dict[str, float]) -> None:
         """`:pose go NAME`: a step to the saved pose, by its name."""
         pose = self.pose_name(kind, values, preferred=name)
-        self.add("move_joint" if kind == "joints" else "move_line", _target(pose, options))
+        self.add("move_joint" if kind == "joints" else "move_line", pose, **options)
 
     # -- writing ---------------------------------------------------------------------------
     def text(self, saved: dict[str, tuple[list[float], list[float]]]) -> str:
@@ -75,15 +82,15 @@ class Recorder:
         poses = dict(self.poses)
         for name, (joints, _pose) in sorted(saved.items()):
             if not any(n == name or n.startswith(name + "_") for n in poses):
-                poses[name] = ("joints", [_round(v) for v in joints])
+                poses[name] = ("joints", [rounded(v) for v in joints])
         lines = [f"# Recorded by `lite6 shell` from {self.started} to {time.strftime('%H:%M:%S')}.",
                  "# Check it with `lite6 recipe check FILE`, run it with `lite6 run FILE`.",
-                 "version: 1", f"name: {_quote(self.path.stem)}", "units: {angles: deg}"]
+                 "version: 1", f"name: {quote(self.path.stem)}", "units: {angles: deg}"]
         if poses:
             lines.append("poses:")
-            lines += [f"  {name}: {{{kind}: {_flow(values)}}}" for name, (kind, values) in poses.items()]
+            lines += [f"  {name}: {{{kind}: {flow(values)}}}" for name, (kind, values) in poses.items()]
         lines.append("steps:" if self.steps else "steps: []")
-        lines += [f"  - {action}: {_flow(value)}" for action, value in self.steps]
+        lines += [vocabulary.get(action).step_text(value) for action, value in self.steps]
         return "\n".join(lines) + "\n"
 
     def write(self, saved: dict[str, tuple[list[float], list[float]]]) -> int:
@@ -109,6 +116,27 @@ def finish_recording(session: ShellSession, reason: str = "") -> int:
 
 
 # -- one handler per recordable command ------------------------------------------------------------
+# A handler turns a command's Click parameters into the values of one step and hands them to the
+# action's writer. It sees only the parameters it declares (`reads`); `ignores` names the command's
+# other parameters, which do not change the step. tests/repl/test_recorder.py checks both against
+# the Click tree, so a renamed option fails a test instead of vanishing from recordings.
+class Params(dict):
+    """The Click parameters a handler declared; any other is a bug in the handler, not a None."""
+
+    def __init__(self, params: dict[str, Any], names: tuple[str, ...]):
+        super().__init__((n, params[n]) for n in names if n in params)
+
+    def __missing__(self, name: str) -> Any:
+        raise KeyError(f"the recorder reads Click parameter {name!r} without declaring it")
+
+
+@dataclass(frozen=True)
+class Handler:
+    write: Callable[[Recorder, ShellSession, Params, bool], None]
+    reads: tuple[str, ...] = ()
+    ignores: tuple[str, ...] = ()
+
+
 def _deg(values, radians: bool) -> list[float]:
     return [math.degrees(v) for v in values] if radians else list(values)
 
@@ -132,12 +160,8 @@ def _saved(session: ShellSession) -> frozenset[str]:
     return frozenset(session.poses.poses)
 
 
-def _target(name: str, options: dict[str, float]) -> Any:
-    return {"to": name, **options} if options else name
-
-
-def _reached(session: ShellSession, params: dict[str, Any], what: str) -> list[float] | None:
-    if not params.get("wait", True):
+def _reached(session: ShellSession, params: Params, what: str) -> list[float] | None:
+    if not params["wait"]:
         session.say(f"not recorded: {what} with --no-wait (where it ends is not known yet)")
         return None
     from .poses import _wrap
@@ -146,117 +170,92 @@ def _reached(session: ShellSession, params: dict[str, Any], what: str) -> list[f
     return [*pose[:3], *(_wrap(v) for v in pose[3:])]
 
 
-def _move_joint(rec: Recorder, session: ShellSession, p: dict[str, Any], radians: bool) -> None:
+def _move_joint(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
     options = _options(p, radians, True)
-    if p.get("relative"):
-        rec.add("move_joint", {"to": [_round(v) for v in _deg(p["joints"], radians)], "relative": True, **options})
+    if p["relative"]:
+        rec.add("move_joint", [rounded(v) for v in _deg(p["joints"], radians)], relative=True, **options)
         return
     name = rec.pose_name("joints", _deg(p["joints"], radians), reserved=_saved(session))
-    rec.add("move_joint", _target(name, options))
+    rec.add("move_joint", name, **options)
 
 
-def _move_line(rec: Recorder, session: ShellSession, p: dict[str, Any], radians: bool) -> None:
+def _move_line(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
     options = _options(p, radians, False)
-    if p.get("axis_angle"):  # recipes have no axis-angle form: the pose it reached, in roll/pitch/yaw
+    if p["axis_angle"]:  # recipes have no axis-angle form: the pose it reached, in roll/pitch/yaw
         pose = _reached(session, p, "move line --axis-angle")
         if pose is None:
             return
-    elif p.get("relative") or p.get("tool"):
-        frame = "relative" if p.get("relative") else "tool"
-        rec.add("move_line", {"to": [_round(v) for v in _pose_deg(p["pose"], radians)], frame: True, **options})
+    elif p["relative"] or p["tool"]:
+        offset = [rounded(v) for v in _pose_deg(p["pose"], radians)]
+        rec.add("move_line", offset, relative=p["relative"], tool=p["tool"], **options)
         return
     else:
         pose = _pose_deg(p["pose"], radians)
-    rec.add("move_line", _target(rec.pose_name("pose", pose, reserved=_saved(session)), options))
+    rec.add("move_line", rec.pose_name("pose", pose, reserved=_saved(session)), **options)
 
 
-def _move_home(rec: Recorder, session: ShellSession, p: dict[str, Any], radians: bool) -> None:
-    rec.add("move_home", _options(p, radians, True))
+def _move_home(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
+    rec.add("move_home", **_options(p, radians, True))
 
 
-def _move_arc(rec: Recorder, session: ShellSession, p: dict[str, Any], radians: bool) -> None:
+def _move_arc(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
     names = [rec.pose_name("pose", _pose_deg(p[k], radians), reserved=_saved(session)) for k in ("via", "end")]
-    rec.add("move_arc", {"via": names[0], "to": names[1], **_options(p, radians, False)})
+    rec.add("move_arc", *names, **_options(p, radians, False))
 
 
-def _move_circle(rec: Recorder, session: ShellSession, p: dict[str, Any], radians: bool) -> None:
+def _move_circle(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
     names = [rec.pose_name("pose", _pose_deg(p[k], radians), reserved=_saved(session)) for k in ("pose1", "pose2")]
-    rec.add("move_circle", {"pose1": names[0], "pose2": names[1], "percent": p["percent"],
-                            **_options(p, radians, False)})
+    rec.add("move_circle", *names, p["percent"], **_options(p, radians, False))
 
 
-def _simple(action: str, value: Any) -> Callable[..., None]:
-    def handler(rec: Recorder, session: ShellSession, p: dict[str, Any], radians: bool) -> None:
-        rec.add(action, value)
-
-    return handler
+def _gripper(action: str) -> Handler:
+    return Handler(lambda rec, session, p, radians: rec.add("gripper", action))
 
 
-def _gpio(which: str) -> Callable[..., None]:
-    def handler(rec: Recorder, session: ShellSession, p: dict[str, Any], radians: bool) -> None:
-        rec.add("gpio", {which: p["pin"], "value": p["value"]})
+def _vacuum(on: bool) -> Handler:
+    def write(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
+        rec.add("vacuum", on, wait=p["wait"], timeout=p["wait_timeout"])
 
-    return handler
+    return Handler(write, reads=("wait", "wait_timeout"))
 
 
-def _pause(rec: Recorder, session: ShellSession, p: dict[str, Any], radians: bool) -> None:
+def _gpio(io: str) -> Handler:
+    def write(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
+        rec.add("gpio", io, p["pin"], p["value"])
+
+    return Handler(write, reads=("pin", "value"))
+
+
+def _pause(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
     rec.add("wait", p["seconds"])
 
 
-def _set(rec: Recorder, session: ShellSession, p: dict[str, Any], radians: bool) -> None:
-    values = [float(v) for v in p.get("values", ())]
+def _set(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
+    """The settings that change where the arm goes; the others are not motion and not recorded."""
+    if p["what"] not in ("tcp-offset", "tcp-load"):  # their values may be words (on, off): not numbers
+        return
+    values = [float(v) for v in p["values"]]
     if p["what"] == "tcp-offset":
-        rec.add("set", {"tcp_offset": _pose_deg(values, radians)})
-    elif p["what"] == "tcp-load":
-        rec.add("set", {"tcp_load": {"mass": values[0], "center": values[1:4]}})
+        rec.add("set", tcp_offset=_pose_deg(values, radians))
+    else:
+        rec.add("set", tcp_load={"mass": values[0], "center": values[1:4]})
 
 
-HANDLERS: dict[str, Callable[..., None]] = {
-    "move joint": _move_joint,
-    "move line": _move_line,
-    "move home": _move_home,
-    "move circle": _move_circle,
-    "move arc": _move_arc,
-    "gripper open": _simple("gripper", "open"),
-    "gripper close": _simple("gripper", "close"),
-    "gripper stop": _simple("gripper", "stop"),
-    "vacuum on": _simple("vacuum", "on"),
-    "vacuum off": _simple("vacuum", "off"),
+QUEUE = ("wait", "wait_timeout")  # a recipe always waits for each step: --no-wait does not change it
+HANDLERS: dict[str, Handler] = {
+    "move joint": Handler(_move_joint, ("joints", "speed", "acc", "radius", "relative"), QUEUE),
+    "move line": Handler(_move_line, ("pose", "speed", "acc", "radius", "relative", "tool", "axis_angle", "wait"),
+                         ("wait_timeout",)),
+    "move home": Handler(_move_home, ("speed", "acc"), QUEUE),
+    "move circle": Handler(_move_circle, ("pose1", "pose2", "percent", "speed", "acc"), QUEUE),
+    "move arc": Handler(_move_arc, ("via", "end", "speed", "acc"), QUEUE),
+    "gripper open": _gripper("open"),
+    "gripper close": _gripper("close"),
+    "gripper stop": _gripper("stop"),
+    "vacuum on": _vacuum(True),
+    "vacuum off": _vacuum(False),
     "gpio tool set": _gpio("tool"),
     "gpio controller set": _gpio("controller"),
-    "pause-for": _pause,
-    "set": _set,
+    "pause-for": Handler(_pause, ("seconds",), QUEUE),
+    "set": Handler(_set, ("what", "values")),
 }
-
-
-# -- a small YAML emitter: flow style, plain data only ----------------------------------------
-def _round(v: float) -> float:
-    r = round(float(v), 6)
-    return 0.0 if r == 0 else r
-
-
-def _number(v: float | int) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    r = _round(v)
-    return str(int(r)) if r == int(r) and abs(r) < 1e15 else repr(r)
-
-
-def _quote(s: str) -> str:
-    import json
-
-    return json.dumps(s)  # a JSON string is a YAML string
-
-
-def _flow(value: Any) -> str:
-    if isinstance(value, dict):
-        return "{" + ", ".join(f"{k}: {_flow(v)}" for k, v in value.items()) + "}"
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(_flow(v) for v in value) + "]"
-    if isinstance(value, (int, float)):
-        return _number(value)
-    if isinstance(value, str) and value.replace("_", "a").replace("-", "a").replace(".", "a").isalnum():
-        return value
-    return _quote(str(value))
