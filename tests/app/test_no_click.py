@@ -20,7 +20,7 @@ def test_loading_and_validating_a_recipe_imports_no_click():
                         "plan = load_plan('recipes/pick_and_place.yaml')\nassert plan.steps")
     assert "lite6cli.recipe.validate" in mods and "lite6cli.app.settings" in mods
     assert "click" not in mods
-    assert not {m for m in mods if m.startswith("lite6cli.cli")}
+    assert not {m for m in mods if m == "lite6cli.cli" or m.startswith("lite6cli.cli.")}
 
 
 def test_the_application_layer_imports_no_click():
