@@ -124,9 +124,9 @@ def _run_click(argv: list[str] | None, env: Environment) -> int:
     try:
         code = cli.main(args=argv, prog_name="lite6", standalone_mode=False, obj=env)
     except click.exceptions.NoArgsIsHelpError as exc:
-        if env.stdout_isatty and sys.stdin is not None and sys.stdin.isatty():
-            return run(["shell"], env)  # bare `lite6` on a terminal: the shell
-        env.stdout.write(exc.ctx.get_help() + "\n")  # bare `lite6`: show the tree
+        # a group without its subcommand (bare `lite6` too): that group's help, on a terminal or not;
+        # bare `lite6` on a terminal never gets here (the entry point makes it `shell`)
+        env.stdout.write(exc.ctx.get_help() + "\n")
         return 0
     except click.ClickException as exc:
         hint = None

@@ -74,7 +74,17 @@ def test_script_mode_does_not_import_prompt_toolkit(environ):
     assert r.stdout.strip().endswith("False"), r.stderr
 
 
-def test_bare_lite6_opens_the_shell_on_a_terminal_only(environ, monkeypatch):
+def test_bare_lite6_opens_the_shell_on_a_terminal_only(environ):
+    """Piped, bare `lite6` prints the tree; on a terminal it is the shell (test_pty.py has both a
+    terminal and a terminal whose stdin is not one)."""
+    r = subprocess.run([sys.executable, "-m", "lite6cli"], stdin=subprocess.DEVNULL, capture_output=True,
+                       text=True, env=process_env(environ), timeout=60)
+    assert r.returncode == 0 and "Commands:" in r.stdout and "shell" in r.stdout, r.stderr
+
+
+def test_run_never_starts_a_shell(environ, monkeypatch):
+    """`run` also runs every shell line: no arguments on a terminal is the help there, not a shell
+    (bare `lite6` becomes `lite6 shell` in the entry point, before `run`)."""
     started = []
     monkeypatch.setattr(app_module, "start", lambda env, **kw: started.append(kw) or 0)
 
@@ -83,14 +93,11 @@ def test_bare_lite6_opens_the_shell_on_a_terminal_only(environ, monkeypatch):
             return True
 
     monkeypatch.setattr(sys, "stdin", Tty())
-    env = Environment(stdout=io.StringIO(), stderr=io.StringIO(), environ=environ, stdout_isatty=True)
-    assert run([], env) == 0 and len(started) == 1
-    env = Environment(stdout=io.StringIO(), stderr=io.StringIO(), environ=environ, stdout_isatty=False)
-    assert run([], env) == 0 and len(started) == 1  # piped stdout: the help, as before
-    assert "Commands:" in env.stdout.getvalue() and "shell" in env.stdout.getvalue()
-    monkeypatch.setattr(sys, "stdin", io.StringIO())
-    env = Environment(stdout=io.StringIO(), stderr=io.StringIO(), environ=environ, stdout_isatty=True)
-    assert run([], env) == 0 and len(started) == 1  # stdin not a terminal: the help
+    for args in ([], ["move"], ["gpio", "tool"]):
+        env = Environment(stdout=io.StringIO(), stderr=io.StringIO(), environ=environ, stdout_isatty=True)
+        assert run(args, env) == 0
+        assert f"Usage: lite6 {' '.join(args)}".rstrip() + " [OPTIONS] COMMAND" in env.stdout.getvalue()
+    assert started == []
 
 
 def test_a_bad_stop_key_is_a_usage_error(environ, monkeypatch):
