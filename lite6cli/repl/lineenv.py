@@ -1,10 +1,14 @@
 """The environment one shell line runs in: a fresh `Environment` that borrows the session's arm.
 
-Each line gets its own Environment (so `--json` or `--radians` typed on one
-line last for that line only), but `arm()` hands out the connection the
-session holds, and `close()` at the end of the line leaves it open. A line
-that asks for something the held connection is not (`-r OTHER`, `--dry-run`)
-opens, and closes, its own.
+Each line gets its own Environment (so `--json`, `--radians`, `--timeout`,
+`--trace`, `-v` or `--dry-run` typed on one line last for that line only), but
+`arm()` hands out the connection the session holds, and `close()` at the end of
+the line leaves it open. A `--dry-run` line opens (and closes) its own, which
+connects to nothing.
+
+The target is the session's and no line can change it: `-r/--robot` naming
+another arm is refused, and LITE6_ROBOT (which Click reads again for every
+line) is ignored, so every line drives the arm the prompt names.
 """
 
 from __future__ import annotations
@@ -12,6 +16,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from ..cli.env import Environment
+from ..errors import BadInput
 
 if TYPE_CHECKING:
     from ..client.arm import Arm
@@ -26,6 +31,18 @@ class LineEnvironment(Environment):
         self.invoked: tuple[str, dict[str, Any]] | None = None
         self._own = False
         self._saved: tuple[Any, float] | None = None
+
+    def apply_options(self, robot: str | None = None, radians: bool | None = None,
+                      timeout: float | None = None, trace: bool = False, dry_run: bool = False,
+                      verbose: int = 0) -> None:
+        shell = self.shell
+        if shell is not None:
+            if _typed("robot") and robot is not None and not shell.is_own_target(robot):
+                raise BadInput(f"-r/--robot cannot change the target inside the shell "
+                               f"(it runs on {shell.describe_target()})",
+                               f"leave the shell and start `lite6 -r {robot} shell` for that arm")
+            robot = shell.base.robot
+        super().apply_options(robot, radians, timeout, trace, dry_run, verbose)
 
     def arm(self) -> Arm:
         if self._arm is None:
@@ -64,3 +81,12 @@ class LineEnvironment(Environment):
         if self._arm is not None and self._saved is not None:
             self._arm.conn.tracer, self._arm.conn.timeout = self._saved
         self._arm = None
+
+
+def _typed(name: str) -> bool:
+    """Was the global option `name` typed on the line (not taken from its environment variable)?"""
+    import click
+    from click.core import ParameterSource
+
+    ctx = click.get_current_context(silent=True)
+    return ctx is not None and ctx.get_parameter_source(name) is ParameterSource.COMMANDLINE

@@ -139,14 +139,19 @@ class ShellSession:
             self.notify(f"lite6: cannot reconnect yet: {exc}; the next command tries again")
 
     def can_share(self, env: Environment) -> bool:
-        """May this line use the held connection? Not for another target or a dry run of its own."""
-        if bool(env.dry_run) != bool(self.dry_run):
-            return False
-        if env.robot is None or env.robot == self.base.robot:
+        """May this line use the held connection? Not for a dry run of its own (the target is pinned)."""
+        return bool(env.dry_run) == bool(self.dry_run)
+
+    def is_own_target(self, robot: str) -> bool:
+        """Does `robot` (typed as `-r` on a line) name the session's own target?"""
+        if robot == self.base.robot:
             return True
         from ..client.targets import resolve_target
 
-        return resolve_target(env.robot, env.environ, env.config) == self.target
+        try:
+            return resolve_target(robot, self.base.environ, self.base.config) == self.target
+        except Lite6Error:
+            return False
 
     def emergency_stop(self, why: str = "stop key") -> bool:
         """SET_STATE 4 now and confirm it (any thread: requests are serialised by the connection)."""
@@ -217,9 +222,6 @@ class ShellSession:
 
                 return run_meta(self, ":help")
             args = [*args[1:], "--help"]
-        if args[0] == "shell":
-            self.error("this is the shell already", "type a command, or :help", "usage")
-            return EXIT_USAGE
         return self.run_tree(args)
 
     def run_tree(self, args: list[str], *,

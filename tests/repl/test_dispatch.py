@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import io
 import json
+from pathlib import Path
 
+import click
 import pytest
 
 from lite6cli.repl.session import ExitShell
@@ -68,19 +71,30 @@ def test_exit_and_quit_end_the_session(shell):
         assert info.value.code == code
 
 
-def test_a_line_for_another_target_uses_its_own_connection(shell, environ):
+def test_a_line_cannot_change_the_target(shell, environ):
     shell("enable")
     arm = shell.session.current_arm()
-    assert shell("-r sim://other enable") == 0
-    assert shell("-r sim://other move joint 5 0 0 0 0 0 --speed 90") == 0
+    for line in ("-r sim://other enable", "--robot sim://other move joint 5 0 0 0 0 0 --speed 90",
+                 "--robot=tcp://127.0.0.1:24002 info", "-r not//a:target state"):
+        shell.take()
+        assert shell(line) == 2, line
+        assert "-r/--robot cannot change the target inside the shell (it runs on sim://default)" in shell.err
+        assert "lite6 -r " in shell.err  # the hint: start a shell on that arm instead
     assert shell.session.current_arm() is arm and not arm.conn.closed
+    assert not (Path(environ["XDG_STATE_HOME"]) / "lite6" / "sim" / "other.json").exists()  # never opened
     shell.take()
-    shell("--json get joints")
-    assert json.loads(shell.out)["joints"][0] == pytest.approx(0, abs=1e-6)  # the session's arm did not move
-    other = Shell(environ)
-    other("-r sim://other --json get joints")
-    assert json.loads(other.out)["joints"][0] == pytest.approx(5, abs=1e-3)
-    other.close()
+    assert shell("-r sim://default --json status") == 0  # naming the shell's own target is fine
+    assert json.loads(shell.out)["target"] == "sim://default"
+
+
+def test_lite6_robot_in_the_process_environment_does_not_redirect_lines(environ, monkeypatch):
+    """Click reads LITE6_ROBOT again for every line; the line still runs on the session's target."""
+    s = Shell(environ, robot="sim://mine")
+    monkeypatch.setenv("LITE6_ROBOT", "sim://elsewhere")
+    assert s("--json status") == 0
+    assert json.loads(s.out)["target"] == "sim://mine"
+    assert s.session.current_arm() is not None  # on the held connection
+    s.close()
 
 
 def test_dry_run_on_one_line_never_moves_the_held_arm(shell):
@@ -103,8 +117,65 @@ def test_trace_on_one_line(shell):
 
 
 def test_the_shell_is_not_nested(shell):
-    assert shell("shell") == 2
-    assert "already" in shell.err
+    for line in ("shell", "--json shell", "-v shell", "lite6 shell --keep-going"):
+        shell.take()
+        assert shell(line) == 2, line
+        assert "this is the shell already" in shell.out + shell.err
+    assert shell("shell --help") == 0  # its help is still there
+
+
+def _groups(cmd: click.Group, path: tuple[str, ...] = ()) -> list[tuple[str, ...]]:
+    ctx = click.Context(cmd)
+    out = []
+    for name in cmd.list_commands(ctx):
+        sub = cmd.get_command(ctx, name)
+        if isinstance(sub, click.Group):
+            out += [(*path, name), *_groups(sub, (*path, name))]
+    return out
+
+
+def test_a_group_alone_prints_its_help_even_on_a_terminal(environ, monkeypatch):
+    """On a terminal too, a group name alone is that group's help (or, for `mode`, `state` and
+    `errors`, their reading), as in a script: never another shell."""
+    from lite6cli.cli.main import cli
+
+    monkeypatch.setattr("sys.stdin", io.StringIO())
+    monkeypatch.setattr("sys.stdin.isatty", lambda: True)
+    s = Shell(environ, interactive=True, stdout_isatty=True, stderr_isatty=True)
+    groups = _groups(cli)
+    assert ("gpio", "tool") in groups and ("move",) in groups  # the walk reaches nested groups
+    started = []
+    monkeypatch.setattr("lite6cli.repl.app.start", lambda *a, **k: started.append(a) or 0)
+    for path in groups:
+        s.take()
+        assert s(" ".join(path)) == 0, path
+        group = cli
+        for name in path:
+            group = group.get_command(click.Context(group), name)
+        if not group.invoke_without_command:
+            assert f"Usage: lite6 {' '.join(path)} [OPTIONS] COMMAND [ARGS]..." in s.out
+    assert started == []
+    s.close()
+
+
+def test_the_other_global_options_apply_to_their_line_only(environ):
+    """--json, --radians, --trace and --dry-run have their own tests above; --timeout is the
+    line's while it runs, and -v is accepted (it changes nothing yet)."""
+    s = Shell(environ, timeout=7.5)
+    s("state")
+    conn = s.session.current_arm().conn
+    seen = []
+    real = conn.request
+
+    def request(*args, **kwargs):
+        seen.append(conn.timeout)
+        return real(*args, **kwargs)
+
+    conn.request = request
+    assert s("--timeout 1.5 state") == 0
+    assert s("-v state") == 0
+    assert seen[0] == 1.5 and seen[-1] == 7.5 and conn.timeout == 7.5
+    s.close()
 
 
 def test_the_session_timeout_applies_to_every_line(environ):

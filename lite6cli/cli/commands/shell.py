@@ -27,6 +27,11 @@ def command(env: Environment, keep_going: bool, stop_key: str, no_status: bool) 
     as a script: no prompt, no colour, and the first failing line ends it with
     its exit code.
     """
+    from ...errors import BadInput
+    from ...repl.lineenv import LineEnvironment
+
+    if isinstance(env, LineEnvironment):  # a line of a shell (however it is spelt: `--json shell`, ...)
+        raise BadInput("this is the shell already", "type a command, or :help")
     from ...repl.app import start
 
     return start(env, keep_going=keep_going, stop_key=stop_key, status=not no_status)
