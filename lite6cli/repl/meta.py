@@ -76,7 +76,9 @@ def _help(session: ShellSession, args: list[str]) -> int:
 
     out = session.stdout
     out.write("Commands are lite6's, without `lite6`:  move line 250 0 200 180 0 0 --speed 50\n"
-              "  COMMAND --help shows a command's help; help COMMAND too.\n\n")
+              "  COMMAND --help shows a command's help; help COMMAND too (a group's name alone as well).\n"
+              "  Every line runs on this shell's target: -r/--robot for another arm is refused.\n"
+              "  --json, --radians, --timeout, --trace and --dry-run last one line.\n\n")
     width = max(len(n) for n in COMMANDS)
     for name, (_mod, text) in sorted(COMMANDS.items()):
         if name != "shell":
