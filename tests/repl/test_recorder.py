@@ -7,8 +7,8 @@ import io
 import click
 import pytest
 import yaml
-from lite6cli.app.env import Environment
 
+from lite6cli.app.env import Environment
 from lite6cli.cli.main import cli, run
 from lite6cli.recipe import vocabulary
 from lite6cli.recipe.validate import validate
