@@ -287,7 +287,6 @@ REGISTERS: tuple[Register, ...] = (
           F('check_result', 'u8', optional=True, when='only_check_type > 0'),
       ),
       modes=(0,),
-      sdk_only=True,
     ),
     R(23, 'move_joint', 'motion', 'Joint-space move to a joint vector.',
       request=(
