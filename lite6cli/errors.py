@@ -1,4 +1,4 @@
-"""Outcomes that end a command, each with its documented exit code (DESIGN.md 3)."""
+"""Outcomes that end a command, each with its documented exit code (docs/DESIGN.md §3)."""
 
 from __future__ import annotations
 

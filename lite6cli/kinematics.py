@@ -3,7 +3,7 @@
 Pure functions, no I/O.  Lengths are millimetres, angles radians.  A *pose* is
 ``(x, y, z, roll, pitch, yaw)`` in the base frame with
 ``R = Rz(yaw) @ Ry(pitch) @ Rx(roll)``.  The reference for every formula is
-``KINEMATICS.md`` (DH table §2, TCP offset §3, closed-form IK §6, motion §7).
+docs/KINEMATICS.md §2 (DH table), §3 (TCP offset), §6 (closed-form IK), §7 (motion).
 
 The hot paths (:func:`fk`, :func:`ik`) are written with :mod:`math` on plain
 floats; numpy is only used to hand back arrays and for the matrix helpers.
@@ -65,7 +65,7 @@ __all__ = [
 ]
 
 # --------------------------------------------------------------------------
-# Geometry (KINEMATICS.md §2)
+# Geometry (docs/KINEMATICS.md §2)
 
 D1 = 243.3  #: base to shoulder (J2 axis height), mm
 A2 = 200.0  #: upper arm, mm
@@ -91,7 +91,7 @@ DH_MODIFIED: tuple[tuple[float, float, float, float], ...] = (
 )
 
 # --------------------------------------------------------------------------
-# Limits (PROTOCOL.md §10)
+# Limits (docs/PROTOCOL.md §10)
 
 # The limit table lives in lite6cli.protocol.units (pure, numpy-free); this
 # module only turns it into plain (low, high) radian pairs.
@@ -532,13 +532,13 @@ def wrap_to_limits(joints: Sequence[float] | np.ndarray,
 def joint_step_ok(q_prev: Sequence[float] | np.ndarray, q_next: Sequence[float] | np.ndarray,
                   dt: float, vmax: float = MAX_JOINT_SPEED, rel_tol: float = 1e-6) -> bool:
     """True if no joint moves faster than ``vmax`` over one tick of ``dt`` s
-    (KINEMATICS.md §7 step 6: catches singularities and branch flips)."""
+    (docs/KINEMATICS.md §7 step 6: catches singularities and branch flips)."""
     lim = vmax * dt * (1.0 + rel_tol)
     return all(abs(b - a) <= lim for a, b in zip(_floats(q_prev), _floats(q_next), strict=True))
 
 
 # --------------------------------------------------------------------------
-# Inverse kinematics (KINEMATICS.md §6)
+# Inverse kinematics (docs/KINEMATICS.md §6)
 
 _L2SQ_L3SQ = L2 * L2 + L3 * L3
 _2L2L3 = 2.0 * L2 * L3
@@ -745,7 +745,7 @@ def ik_all(pose6: Sequence[float] | np.ndarray,
 
 
 # --------------------------------------------------------------------------
-# Motion generation (KINEMATICS.md §7)
+# Motion generation (docs/KINEMATICS.md §7)
 
 
 def trapezoid_duration(distance: float, vmax: float, amax: float) -> float:
@@ -865,7 +865,7 @@ class _PathMove:
 
 
 class JointMove(_PathMove):
-    """Synchronised joint move (KINEMATICS.md §7 "Joint moves").
+    """Synchronised joint move (docs/KINEMATICS.md §7 "Joint moves").
 
     Every joint follows ``q_i(t) = start_i + delta_i * s(t)`` with one shared
     trapezoid s(t) from 0 to 1, normalised limits v_s = min(vmax_i/|delta_i|),
@@ -953,7 +953,7 @@ class CartesianLine:
 
 
 class LineMove(_PathMove):
-    """Timed straight-line Cartesian move (KINEMATICS.md §7).
+    """Timed straight-line Cartesian move (docs/KINEMATICS.md §7).
 
     One trapezoidal path parameter s(t): cruise at ``speed`` mm/s (capped at
     ``max_speed``) with ``acc`` mm/s²; the rotation is limited to

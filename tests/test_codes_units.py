@@ -1,4 +1,4 @@
-"""Codes (PROTOCOL.md 8, 9) and units/ranges (PROTOCOL.md 10) as data."""
+"""Codes (docs/PROTOCOL.md §8, §9) and units/ranges (docs/PROTOCOL.md §10) as data."""
 
 from __future__ import annotations
 

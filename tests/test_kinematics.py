@@ -1,4 +1,4 @@
-"""Tests for lite6cli.kinematics against KINEMATICS.md.
+"""Tests for lite6cli.kinematics against docs/KINEMATICS.md.
 
 Reference helpers here (elementary rotations, the literal DH chains, the
 rotation-angle metric) are written independently of the module under test.
@@ -69,7 +69,7 @@ def rot_angle(Ra, Rb):
     return math.atan2(0.5 * np.linalg.norm(v), 0.5 * (np.trace(M) - 1.0))
 
 
-MDH = [  # alpha_{i-1}, a_{i-1}, d_i, theta_off_i  (KINEMATICS.md §2 table)
+MDH = [  # alpha_{i-1}, a_{i-1}, d_i, theta_off_i  (docs/KINEMATICS.md §2 table)
     (0.0, 0.0, 243.3, 0.0),
     (-PI / 2, 0.0, 0.0, -PI / 2),
     (PI, 200.0, 0.0, -PI / 2),
@@ -304,7 +304,7 @@ def test_ik_beyond_reach():
 
 
 def test_ik_reachable_but_outside_limits():
-    # the manual's xArm 6 IK vector, on Lite 6 geometry (KINEMATICS.md §5)
+    # the manual's xArm 6 IK vector, on Lite 6 geometry (docs/KINEMATICS.md §5)
     xarm6 = (0, 0.081803, -0.641152, 0, 0.559349, 0)
     assert not k.within_limits(xarm6)
     pose = k.fk(xarm6)

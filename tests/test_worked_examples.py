@@ -1,4 +1,4 @@
-"""Every worked example of PROTOCOL.md that gives bytes, byte for byte.
+"""Every worked example of docs/PROTOCOL.md that gives bytes, byte for byte.
 
 Each case: encoding the values gives exactly the bytes, and decoding the bytes
 gives back the values (floats to fp32 precision). Where the manual and the
@@ -15,7 +15,7 @@ import pytest
 from lite6cli.protocol import decode_request, decode_response, encode_request, encode_response
 
 PI = math.pi
-# fp32 little-endian constants that recur in the manual (PROTOCOL.md 3)
+# fp32 little-endian constants that recur in the manual (docs/PROTOCOL.md §3)
 F_PI = "DB 0F 49 40"
 F_0 = "00 00 00 00"
 F_1 = "00 00 80 3F"
@@ -176,7 +176,7 @@ CASES = [
     rsp(115, {"result": 0.0}, f"00 01 00 02 00 06 73 00 {F_0}"),
     # --- 123-130 tool IO (the manual prints 04 15 for the address: OCR of 0A 15)
     req(127, {"host_id": 9, "addr": 0x0A15, "value": 257.0}, "00 01 00 02 00 08 7F 09 0A 15 00 80 80 43"),
-    # gripper open on fw >= 2.4.101 with protocol 3: sync byte appended (PROTOCOL.md 11)
+    # gripper open on fw >= 2.4.101 with protocol 3: sync byte appended (docs/PROTOCOL.md §11)
     req(127, {"host_id": 9, "addr": 0x0A15, "value": 257.0, "sync": 1},
         "00 05 00 03 00 09 7F 09 0A 15 00 80 80 43 01", tid=5, protocol=3),
     req(127, {"host_id": 9, "addr": 0x0A15, "value": 512.0, "sync": 1},
@@ -271,7 +271,7 @@ def test_state_byte_flags():
 
 
 def test_recurring_constants_decode_as_little_endian_fp32():
-    # PROTOCOL.md 3
+    # docs/PROTOCOL.md §3
     for hexstr, value in [("92 0A 86 3F", PI / 3), ("DB 0F 49 C0", -PI), ("DB 0F C9 40", 2 * PI),
                           ("C2 B8 B2 3E", 0.3490658), ("58 A0 0B 41", 8.7266464),
                           ("00 00 4F 43", 207.0), ("00 00 E0 42", 112.0)]:

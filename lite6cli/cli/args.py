@@ -1,4 +1,4 @@
-"""Argument checks against the arm's ranges (PROTOCOL.md 10), before anything is sent.
+"""Argument checks against the arm's ranges (docs/PROTOCOL.md §10), before anything is sent.
 
 Every failure is a BadInput (exit 2) naming the argument, its value and the
 allowed range; conversions to wire units (radians) happen here too.

@@ -1,4 +1,4 @@
-"""How a command's outcome becomes its exit code (DESIGN.md 3): one place for both entry paths."""
+"""How a command's outcome becomes its exit code (docs/DESIGN.md §3): one place for both entry paths."""
 
 from __future__ import annotations
 

@@ -295,7 +295,7 @@ class Arm:
                 "analog_raw": ai, "analog_volts": [round(r * 3.3 / 4095, 4) for r in ai]}
 
     def gripper(self, action: str) -> None:
-        """Lite 6 gripper / vacuum: two TO0/TO1 writes (PROTOCOL.md 11)."""
+        """Lite 6 gripper / vacuum: two TO0/TO1 writes (docs/PROTOCOL.md §11)."""
         levels = codes.GRIPPER_OUTPUTS[action]
         self.set_tool_output(0, levels[0])
         self.set_tool_output(1, levels[1])

@@ -1,4 +1,4 @@
-"""States, modes, error, warning and joint (servo) codes as data (PROTOCOL.md 8 and 9)."""
+"""States, modes, error, warning and joint (servo) codes as data (docs/PROTOCOL.md §8 and §9)."""
 
 from __future__ import annotations
 
@@ -126,7 +126,7 @@ def describe(table: dict[int, Code], value: int, kind: str = "code") -> Code:
     return Code(value, f"unknown-{value}", f"unknown {kind} {value}", "")
 
 
-# The Lite 6 gripper and vacuum gripper are driven by the tool outputs TO0/TO1 (PROTOCOL.md 11)
+# The Lite 6 gripper and vacuum gripper are driven by the tool outputs TO0/TO1 (docs/PROTOCOL.md §11)
 GRIPPER_OUTPUTS = {"open": (1, 0), "close": (0, 1), "stop": (0, 0), "on": (1, 0), "off": (0, 1)}
 
 

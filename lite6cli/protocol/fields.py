@@ -4,7 +4,7 @@ A *layout* is an ordered tuple of `Field`s. Layouts are compiled once into
 `struct.Struct` segments (one per run of fields sharing a byte order), so that
 encoding and decoding a frame costs a handful of C calls.
 
-Byte order follows PROTOCOL.md section 3: integers of 16 bits and more are
+Byte order follows docs/PROTOCOL.md §3: integers of 16 bits and more are
 big-endian unless a field says otherwise (i32 request parameters are
 little-endian and say so in the register table), fp32 is always
 little-endian, u8/i8/str/bytes have no byte order.

@@ -1,4 +1,4 @@
-"""Control-socket frames (PROTOCOL.md section 2): requests, responses, feedback.
+"""Control-socket frames (docs/PROTOCOL.md §2): requests, responses, feedback.
 
 Request:  tid u16 | protocol u16 | length u16 (= 1 + n) | register u8 | n parameter bytes
 Response: tid u16 | protocol u16 | length u16 (= 2 + n) | register u8 | state u8 | n bytes

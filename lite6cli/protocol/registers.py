@@ -1,6 +1,6 @@
 """THE register table of the controller's private protocol.
 
-Every register of ../shared/protocol/registers.yaml (140, grouped as there),
+Every register of docs/registers.yaml (140, grouped as there),
 converted to Python so that importing it is cheap. Each entry gives the
 number, snake_case name, group, a one-line description, the request
 parameters (after the register byte) and response parameters (after the
@@ -9,7 +9,8 @@ registers, the modes that accept them.
 
 This table is the single source of layouts: the codec, the simulator's
 dispatch, `lite6 registers`, `lite6 raw` and frame tracing all read it.
-Field types and byte order are explained in fields.py.
+Field types and byte order are explained in fields.py; tests/protocol/test_registers_yaml.py
+keeps this table and docs/registers.yaml in step.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Report streams (PROTOCOL.md section 7): develop (30003), normal (30001), rich (30002).
+"""Report streams (docs/PROTOCOL.md §7): develop (30003), normal (30001), rich (30002).
 
 Every report frame starts with its total size (u32 BE, counting itself).
 The normal report is a prefix of the rich one; the develop report shares

@@ -1,4 +1,4 @@
-"""Unit helpers and the Lite 6 ranges that arguments are checked against (PROTOCOL.md 10).
+"""Unit helpers and the Lite 6 ranges that arguments are checked against (docs/PROTOCOL.md §10).
 
 The wire carries radians; people type degrees. Ranges here are in the units
 the user types (degrees unless stated) and are checked before anything is sent.
@@ -110,7 +110,7 @@ WORKSPACE_Z = Range(-165.0, 683.5, "mm")
 ORIENTATION_DEG = Range(-180.0, 180.0, "deg")
 REACH_MM = 440.0
 
-# other argument ranges (PROTOCOL.md 6)
+# other argument ranges (docs/PROTOCOL.md §6)
 COLLISION_SENSITIVITY = Range(0, 5)
 TEACH_SENSITIVITY = Range(1, 5)
 ANALOG_OUT_V = Range(0.0, 10.0, "V")

@@ -1,6 +1,6 @@
 """How long each step should take, from the trapezoid profiles the controller plans with.
 
-A quick forward model (KINEMATICS.md 7): it follows the predicted joints
+A quick forward model (docs/KINEMATICS.md §7): it follows the predicted joints
 through the plan, times joint moves with `JointMove`, lines with `LineMove`
 and arcs with a `Trapezoid` along the arc. It is what `lite6 run` shows as
 the remaining time; `lite6 recipe check` times steps on a simulator instead.

@@ -1,4 +1,4 @@
-"""`:record FILE` ... `:record stop`: the motion typed meanwhile, written as a recipe (issue 6 format).
+"""`:record FILE` ... `:record stop`: the motion typed meanwhile, written as a recipe (recipes/README.md).
 
 Each motion line that succeeded becomes one step; its absolute targets
 become named poses, so the file reads like a hand-written recipe and

@@ -54,7 +54,7 @@ class Session:
             self.send(frame)
 
 
-# fields where +inf means "keep this axis" (PROTOCOL.md 4); elsewhere only finite values
+# fields where +inf means "keep this axis" (docs/PROTOCOL.md §4); elsewhere only finite values
 _KEEP_FIELDS = frozenset({"pose", "pose1", "pose2", "joints", "pose_aa"})
 
 

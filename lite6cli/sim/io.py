@@ -1,7 +1,7 @@
 """Tool and controller IO, the Lite 6 gripper and vacuum gripper, timed and positional IO.
 
 The Lite 6 gripper and vacuum gripper are driven only by the tool outputs
-TO0/TO1 (PROTOCOL.md 11): TO0=1,TO1=0 opens the gripper / turns suction on,
+TO0/TO1 (docs/PROTOCOL.md §11): TO0=1,TO1=0 opens the gripper / turns suction on,
 TO0=0,TO1=1 closes it / releases, both 0 stops. With suction on and an object
 under the cup (`object_present`, set by a test or `lite6 sim fault`), the
 vacuum sensor on TI0 reads 1.

@@ -26,7 +26,7 @@ sys.path.insert(0, str(ROOT))
 
 from tests.ports import free_control_port  # noqa: E402
 
-# the port shift of PROTOCOL.md 14 (OFF = control port - 502)
+# the port shift of docs/PROTOCOL.md §14 (OFF = control port - 502)
 SDK_PATCH = """
 from xarm.core.config.x_config import XCONF
 from xarm.x3 import report, base

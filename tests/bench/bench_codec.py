@@ -1,6 +1,6 @@
 """Codec throughput: encode+decode of a MOVE_LINE frame and of a rich report.
 
-Targets (issue 2): at least 100k frames/s and 20k reports/s on one core.
+Targets: at least 100k frames/s and 20k reports/s on one core.
 The baseline is a bare struct pack+unpack of the same bytes in the same
 process, so the ratio shows the codec's own overhead whatever the machine.
 Run: python tests/bench/bench_codec.py [--seconds S]

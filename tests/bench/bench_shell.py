@@ -1,8 +1,8 @@
 """The shell's completion latency and its start-up time to the first prompt.
 
 Completion: 100 partial lines through the shell's completer (prompt-toolkit
-Completions, as Tab produces them), after the start-up prewarm. Targets
-(issue 5): median under 10 ms, worst under 50 ms. The baseline, in the same
+Completions, as Tab produces them), after the start-up prewarm. Targets:
+median under 10 ms, worst under 50 ms. The baseline, in the same
 process, is Click's own `ShellComplete.get_completions` for the same words
 (what a bash completion request costs once the process is up).
 

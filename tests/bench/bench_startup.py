@@ -1,6 +1,6 @@
 """Start-up time of `lite6 --version` and `lite6 --help`, as ratios to `python -c pass`.
 
-Targets (issue 2): help within 6x, version within 4x. Runs are interleaved and
+Targets: help within 6x, version within 4x. Runs are interleaved and
 the median of each is taken, so load on a shared machine hits all alike.
 Run: python tests/bench/bench_startup.py [--runs N]
 """

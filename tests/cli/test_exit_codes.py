@@ -1,4 +1,4 @@
-"""Every exit code of DESIGN.md 3, each one provoked for real."""
+"""Every exit code of docs/DESIGN.md §3, each one provoked for real."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Commands put exactly the frames PROTOCOL.md gives on the wire (recorded by a stand-in)."""
+"""Commands put exactly the frames docs/PROTOCOL.md gives on the wire (recorded by a stand-in)."""
 
 from __future__ import annotations
 
@@ -30,7 +30,7 @@ def test_move_joint_frame(lite6, standin):
               "--acc", "500")
     assert r.returncode == 0, r.stderr
     (frame,) = standin.frames_of(23)
-    # PROTOCOL.md 6.3 manual example, protocol 3 after the handshake
+    # docs/PROTOCOL.md §6.3 manual example, protocol 3 after the handshake
     assert body(frame) == ("00 03 00 29 17 92 0A 86 3F" + " 00" * 24 + " C2 B8 B2 3E 58 A0 0B 41 00 00 00 00")
 
 
@@ -67,7 +67,7 @@ def test_gripper_open_frames(lite6, standin):
     r = lite6("-r", standin.target, "gripper", "open")
     assert r.returncode == 0, r.stderr
     writes = standin.frames_of(127)
-    # PROTOCOL.md 11: TO0 = 1 then TO1 = 0, each with the sync byte
+    # docs/PROTOCOL.md §11: TO0 = 1 then TO1 = 0, each with the sync byte
     assert [body(f) for f in writes] == ["00 03 00 09 7F 09 0A 15 00 80 80 43 01",
                                         "00 03 00 09 7F 09 0A 15 00 00 00 44 01"]
 

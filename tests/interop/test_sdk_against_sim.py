@@ -6,7 +6,7 @@ reads the report stream, streams servo targets, and drives tool and controller I
 
 One simulator (``ServerThread``, time factor ``SPEED``) serves the whole module on
 free ports P (control), P-502+30001..30003 (reports) and P-502+30010 (admin); the
-SDK's hard-coded ports are shifted as PROTOCOL.md section 14 shows and restored
+SDK's hard-coded ports are shifted as docs/PROTOCOL.md §14 shows and restored
 afterwards. Every SDK call runs under a watchdog (:func:`guarded`): a simulator
 that stops answering fails the test instead of blocking the suite for minutes.
 """
@@ -162,7 +162,7 @@ def _start_server(ctl: Controller) -> tuple[ServerThread, int]:
 
 @contextlib.contextmanager
 def sdk_ports_shifted(offset: int) -> Iterator[None]:
-    """PROTOCOL.md section 14: shift XCONF's port constants, undo the shift in the report factory."""
+    """docs/PROTOCOL.md §14: shift XCONF's port constants, undo the shift in the report factory."""
     from xarm.core.config.x_config import XCONF
     from xarm.x3 import report
 

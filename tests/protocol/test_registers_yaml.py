@@ -18,7 +18,7 @@ import yaml
 from lite6cli.protocol.fields import Field
 from lite6cli.protocol.registers import REGISTERS, Register
 
-YAML_PATH = Path(__file__).resolve().parents[2] / "docs" / "registers.yaml"
+YAML_PATH = Path(__file__).resolve().parents[2] / "docs/registers.yaml"
 # the byte order a type has when no endian is given (docs/PROTOCOL.md §3); registers.py omits it
 NATURAL = {"u16": "be", "i16": "be", "u32": "be", "i32": "be", "u64": "be", "fp32": "le"}
 

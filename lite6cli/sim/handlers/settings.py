@@ -12,7 +12,7 @@ from ..store import Settings
 
 
 def _reset(ctl) -> None:
-    """Configuration changes stop motion, clear the cache and leave state 5 (PROTOCOL.md 5.3)."""
+    """Configuration changes stop motion, clear the cache and leave state 5 (docs/PROTOCOL.md §5.3)."""
     ctl.stop(5)
 
 
@@ -48,7 +48,7 @@ def set_tcp_offset(ctl, p, call):
 @handles("set_load_param")
 def set_load_param(ctl, p, call):
     mass = p["mass"]
-    if not 0 <= mass <= 1.0:  # the Lite 6 carries at most 1 kg (PROTOCOL.md 10.3 gives 0.6 typical)
+    if not 0 <= mass <= 1.0:  # the Lite 6 carries at most 1 kg (docs/PROTOCOL.md §10.3 gives 0.6 typical)
         raise Warn(12, "payload mass outside 0-1 kg")
     load = (mass, *p["center_of_mass"])
 
