@@ -2,5 +2,5 @@
 
 Environment, output rendering, outcomes and exit codes, the config file, opening an arm from a
 target (the composition root: the one module that names both client/ and sim/), value checks and
-unit conversion, the typed settings table. See docs/ARCHITECTURE.md.
+unit conversion, the typed settings table. See docs/ARCHITECTURE.md §1.
 """

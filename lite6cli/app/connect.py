@@ -1,7 +1,7 @@
 """Opening the arm for a command: target resolution, transport, handshake, --trace, --dry-run.
 
 The composition root: the one module above sim/ that may name both client/ and sim/
-(docs/ARCHITECTURE.md, Layers). Everything else reaches a simulator over the bytes.
+(docs/ARCHITECTURE.md §1). Everything else reaches a simulator over the bytes.
 """
 
 from __future__ import annotations

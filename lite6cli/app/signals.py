@@ -1,4 +1,4 @@
-"""Every way a command can be ended stops the arm as Ctrl-C does (docs/DESIGN.md §3, Exit codes).
+"""Every way a command can be ended stops the arm as Ctrl-C does (docs/DESIGN.md §3).
 
 SIGTERM (`kill`, `timeout`, `systemctl stop`, `docker stop`), SIGHUP (a closed terminal, a dropped
 ssh) and a closed stdout (`lite6 run ... | head`, SIGPIPE's case: Python ignores the signal and

@@ -289,7 +289,7 @@ class Arm:
                 "analog_raw": ai, "analog_volts": [round(toolio.tool_raw_to_volts(r), 4) for r in ai]}
 
     def gripper(self, action: str) -> None:
-        """Lite 6 gripper / vacuum: two TO0/TO1 writes (PROTOCOL.md 11)."""
+        """Lite 6 gripper / vacuum: two TO0/TO1 writes (docs/PROTOCOL.md §11)."""
         levels = toolio.GRIPPER_OUTPUTS[action]
         self.set_tool_output(0, levels[0])
         self.set_tool_output(1, levels[1])

@@ -20,7 +20,18 @@ TYPE_CHECKING = False  # the interface is for type checkers: typing costs a one-
 if TYPE_CHECKING:
     from typing import Protocol
 
-    from ..sim.embedded import EmbeddedSim
+    class InProcessSimulator(Protocol):
+        """What EmbeddedTransport needs of the in-process simulator (sim/embedded.py), by shape:
+        the client does not import sim/ (docs/ARCHITECTURE.md §1)."""
+
+        name: str
+        pushed: list[bytes]  # feedback frames waiting for the client
+
+        def request(self, frame: bytes) -> bytes | None: ...
+
+        def report(self, stream: str) -> bytes: ...
+
+        def close(self) -> None: ...
 
     class Transport(Protocol):
         description: str
@@ -207,7 +218,7 @@ class EmbeddedTransport:
 
     reports_on_demand = True
 
-    def __init__(self, simulator: EmbeddedSim):
+    def __init__(self, simulator: InProcessSimulator):
         # The simulator itself, for the one use that is not bytes: the shell faulting the
         # simulator it holds (`lite6 sim fault`) and naming its saved trajectories, in place.
         self.simulator = simulator

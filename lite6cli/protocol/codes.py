@@ -1,4 +1,4 @@
-"""States, modes, error, warning and joint (servo) codes as data (PROTOCOL.md 8 and 9)."""
+"""States, modes, error, warning and joint (servo) codes as data (docs/PROTOCOL.md §8 and §9)."""
 
 from __future__ import annotations
 
@@ -126,7 +126,7 @@ def describe(table: dict[int, Code], value: int, kind: str = "code") -> Code:
     return Code(value, f"unknown-{value}", f"unknown {kind} {value}", "")
 
 
-# The Lite 6 gripper and vacuum gripper are driven by the tool outputs TO0/TO1 (PROTOCOL.md 11);
+# The Lite 6 gripper and vacuum gripper are driven by the tool outputs TO0/TO1 (docs/PROTOCOL.md §11);
 # the levels each action writes are toolio.GRIPPER_OUTPUTS
 def gripper_state(to0: int, to1: int) -> str:
     """open (suction on), closed (released) or stopped, from the two tool output levels."""

@@ -17,9 +17,7 @@ from ..client.connection import Connection
 from ..client.transport import EmbeddedTransport
 from ..errors import ControllerError, Lite6Error
 from ..protocol import codes
-from ..sim.clock import ManualClock
 from ..sim.embedded import EmbeddedSim
-from ..sim.store import SimState
 from .model import Op, Plan
 from .runner import Events, Options, Runner
 
@@ -28,8 +26,7 @@ MAX_SIM_SECONDS = 24 * 3600.0  # a step that has not finished after a simulated 
 
 def throwaway_sim(joints: Sequence[float] | None = None) -> EmbeddedSim:
     """A freshly powered-on simulated arm in memory (at `joints`, if given), saved nowhere."""
-    state = SimState() if joints is None else SimState(joints=tuple(float(q) for q in joints))
-    return EmbeddedSim("check", state=state, clock=ManualClock(), persist=False)
+    return EmbeddedSim.throwaway(joints)
 
 
 def connect(sim: EmbeddedSim) -> Arm:

@@ -9,7 +9,7 @@ between commands) before the state is saved.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 from .clock import ManualClock, SimClock
@@ -73,6 +73,13 @@ class EmbeddedSim:
         self.session = Session(send=self._unsolicited)
         self.pushed: list[bytes] = []  # feedback frames waiting for the client to read them
         self.closed = False
+
+    @classmethod
+    def throwaway(cls, joints: Sequence[float] | None = None, name: str = "check") -> EmbeddedSim:
+        """A freshly powered-on arm in memory (at `joints`, radians, if given) on a ManualClock,
+        saved nowhere: `recipe check`'s rehearsal."""
+        state = SimState() if joints is None else SimState(joints=tuple(float(q) for q in joints))
+        return cls(name, state=state, clock=ManualClock(), persist=False)
 
     def _unsolicited(self, frame: bytes) -> None:
         self.pushed.append(frame)

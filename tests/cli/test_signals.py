@@ -1,4 +1,4 @@
-"""Every way a one-off command can end stops the arm, as Ctrl-C does (docs/DESIGN.md §3, Exit codes)."""
+"""Every way a one-off command can end stops the arm, as Ctrl-C does (docs/DESIGN.md §3)."""
 
 from __future__ import annotations
 

@@ -65,7 +65,7 @@ def rot_angle(Ra, Rb):
     return math.atan2(0.5 * np.linalg.norm(v), 0.5 * (np.trace(M) - 1.0))
 
 
-MDH = [  # alpha_{i-1}, a_{i-1}, d_i, theta_off_i  (KINEMATICS.md §2 table)
+MDH = [  # alpha_{i-1}, a_{i-1}, d_i, theta_off_i  (docs/KINEMATICS.md §2 table)
     (0.0, 0.0, 243.3, 0.0),
     (-PI / 2, 0.0, 0.0, -PI / 2),
     (PI, 200.0, 0.0, -PI / 2),

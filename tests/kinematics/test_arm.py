@@ -199,7 +199,7 @@ def test_ik_beyond_reach():
 
 
 def test_ik_reachable_but_outside_limits():
-    # the manual's xArm 6 IK vector, on Lite 6 geometry (KINEMATICS.md §5)
+    # the manual's xArm 6 IK vector, on Lite 6 geometry (docs/KINEMATICS.md §5)
     xarm6 = (0, 0.081803, -0.641152, 0, 0.559349, 0)
     assert not k.within_limits(xarm6)
     pose = k.fk(xarm6)
