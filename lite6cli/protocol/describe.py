@@ -74,7 +74,7 @@ class DecodedFrame:
             **self.header,
             **({"register": self.register, "name": self.name} if self.register is not None else {}),
             **({"layout": self.layout} if self.layout else {}),
-            # values as decoded (tuples, bytes, non-finite floats): cli/output.py makes them JSON
+            # values as decoded (tuples, bytes, non-finite floats): app/output.py makes them JSON
             "fields": {f.name: ({"value": f.value, "unit": f.unit} if f.unit else f.value)
                        for f in self.fields},
             **({"notes": self.notes} if self.notes else {}),

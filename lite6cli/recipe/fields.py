@@ -46,7 +46,7 @@ def suggest(word: str, choices: Iterable[str]) -> str:
 
 
 def checked(problems: Problems, mark: Mark, fn: Callable[..., T], *args: Any) -> T | None:
-    """Run one of cli/args.py's checks; its BadInput becomes a problem at `mark`."""
+    """Run one of app/values.py's checks; its BadInput becomes a problem at `mark`."""
     try:
         return fn(*args)
     except BadInput as exc:
