@@ -15,8 +15,6 @@ from __future__ import annotations
 
 import os
 import sys
-from collections.abc import Iterator
-from contextlib import contextmanager
 
 SIGINT = 2  # POSIX numbers; the names come from `signal` when it is loaded
 NAMES = {1: "SIGHUP", 2: "SIGINT", 13: "SIGPIPE", 15: "SIGTERM"}
@@ -74,13 +72,13 @@ def install() -> None:
             signal.signal(number, _handle)
 
 
-@contextmanager
-def stopping() -> Iterator[None]:
+class stopping:  # a class, not @contextmanager: contextlib costs a one-off read ~1 ms
     """Hold further signals while the arm is being stopped and confirmed."""
-    _state["stopping"] += 1
-    try:
-        yield
-    finally:
+
+    def __enter__(self) -> None:
+        _state["stopping"] += 1
+
+    def __exit__(self, *exc_info: object) -> None:
         _state["stopping"] -= 1
 
 

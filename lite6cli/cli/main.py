@@ -119,6 +119,9 @@ def cli(ctx: click.Context, robot: str | None, radians: bool | None, timeout: fl
     between commands, so `lite6 enable` then `lite6 move joint ...` then
     `lite6 status` work on a fresh machine. Angles are degrees unless --radians.
     """
+    from ..app import signals
+
+    signals.install()  # SIGTERM and SIGHUP stop the arm as Ctrl-C does (not needed for --help)
     env: Environment = ctx.obj
     env.apply_options(robot, radians, timeout, trace, dry_run, verbose)
     ctx.call_on_close(env.close)
@@ -134,10 +137,7 @@ def run(argv: list[str] | None, env: Environment) -> int:
 
 
 def _run_click(argv: list[str] | None, env: Environment) -> int:
-    from ..app import signals
     from ..app.output import print_error
-
-    signals.install()  # SIGTERM and SIGHUP stop the arm as Ctrl-C does
 
     try:
         code = cli.main(args=argv, prog_name="lite6", standalone_mode=False, obj=env)
