@@ -99,3 +99,9 @@ def print_error(env: Environment, kind: str, message: str, hint: str | None = No
     env.stderr.write(f"lite6: error: {message}\n")
     if hint:
         env.stderr.write(f"hint: {hint}\n")
+
+
+def emit_code(env: Environment, field: str, value: int, name: str, meaning: str) -> None:
+    """A state or mode number with its name and meaning: `4 stopped: ...`, or one JSON object."""
+    emit(env, {field: value, "name": name, "meaning": meaning},
+         lambda e, d: e.stdout.write(f"{d[field]} {d['name']}: {d['meaning']}\n"))

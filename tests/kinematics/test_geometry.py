@@ -55,19 +55,21 @@ def test_circle_passes_through_its_three_points_in_order(p0, p1, p2):
     assert k.arc_percent(p0, p1, p2) == pytest.approx(a2 / (2 * math.pi) * 100.0)
 
 
-def test_importing_geometry_loads_no_numpy():
-    code = ("import sys, lite6cli.kinematics.geometry as g; "
-            "assert g.arc_percent((1, 0, 0), (0, 1, 0), (-1, 0, 0)) == 50.0; "
-            "print('numpy' in sys.modules)")
+def _fresh_interpreter(code: str) -> list[str]:
+    """What `code` prints, run in a new interpreter (so sys.modules shows only what it loaded)."""
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=60)
     assert r.returncode == 0, r.stderr
-    assert r.stdout.strip() == "False"
+    return r.stdout.split()
+
+
+def test_importing_geometry_loads_no_numpy():
+    assert _fresh_interpreter("import sys, lite6cli.kinematics.geometry as g; "
+                              "assert g.arc_percent((1, 0, 0), (0, 1, 0), (-1, 0, 0)) == 50.0; "
+                              "print('numpy' in sys.modules)") == ["False"]
 
 
 def test_the_clients_arc_percentage_loads_no_numpy():
-    code = ("import sys; from lite6cli.client.arm import Arm; "
-            "arm = Arm.__new__(Arm); arm.dry_run = False; arm.pose = lambda: [10.0, 0.0, 5.0, 0.0, 0.0, 0.0]; "
-            "print(arm.arc_percent([0.0, 10.0, 5.0], [0.0, -10.0, 5.0]), 'numpy' in sys.modules)")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=60)
-    assert r.returncode == 0, r.stderr
-    assert r.stdout.split() == ["75.0", "False"]
+    assert _fresh_interpreter(
+        "import sys; from lite6cli.client.arm import Arm; "
+        "arm = Arm.__new__(Arm); arm.dry_run = False; arm.pose = lambda: [10.0, 0.0, 5.0, 0.0, 0.0, 0.0]; "
+        "print(arm.arc_percent([0.0, 10.0, 5.0], [0.0, -10.0, 5.0]), 'numpy' in sys.modules)") == ["75.0", "False"]

@@ -24,6 +24,14 @@ class Term:
         self.text = ""
         self.mark = 0  # searches start here
 
+    def __enter__(self) -> Term:
+        return self
+
+    def __exit__(self, *exc_info: object) -> None:
+        """The child never outlives its test."""
+        if self.child.isalive():
+            self.child.terminate(force=True)
+
     def _pump(self, wait: float) -> None:
         try:
             data = self.child.read_nonblocking(65536, timeout=wait)

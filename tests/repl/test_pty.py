@@ -19,8 +19,7 @@ def test_shell_in_a_real_terminal(tmp_path):
     env.update(XDG_STATE_HOME=str(tmp_path / "state"), XDG_CONFIG_HOME=str(tmp_path / "config"),
                LITE6_SIM_SPEED="5", TERM="xterm", HOME=str(tmp_path))
     env.pop("NO_COLOR", None)
-    term = Term([sys.executable, "-m", "lite6cli", "shell"], env)
-    try:
+    with Term([sys.executable, "-m", "lite6cli", "shell"], env) as term:
         # the first prompt names the target and the state; the status bar says the same
         term.expect(r"lite6 shell on sim://default")
         term.expect(r"sim://default stopped>")
@@ -57,9 +56,6 @@ def test_shell_in_a_real_terminal(tmp_path):
         term.expect(r"stopped>")
         term.send("\x04")
         assert term.wait_exit() == 0
-    finally:
-        if term.child.isalive():
-            term.child.terminate(force=True)
 
 
 def _groups(cmd: click.Group, path: tuple[str, ...] = ()) -> list[tuple[tuple[str, ...], click.Group]]:
@@ -88,9 +84,8 @@ def test_every_line_stays_on_the_shells_target(tmp_path):
     from lite6cli.cli.main import cli
 
     prompt = r"sim://ptyx (stopped|standby)>"
-    term = Term([sys.executable, "-m", "lite6cli", "-r", "sim://ptyx", "shell"],
-                _pty_env(tmp_path, LITE6_ROBOT="sim://elsewhere"), cols=140)
-    try:
+    with Term([sys.executable, "-m", "lite6cli", "-r", "sim://ptyx", "shell"],
+                _pty_env(tmp_path, LITE6_ROBOT="sim://elsewhere"), cols=140) as term:
         term.expect(r"lite6 shell on sim://ptyx")
         term.expect(prompt)
         for path, group in _groups(cli):
@@ -127,9 +122,6 @@ def test_every_line_stays_on_the_shells_target(tmp_path):
         assert not re.search(r"sim://(elsewhere|default) (stopped|standby)>", term.text)
         term.send("\x04")
         assert term.wait_exit() == 0
-    finally:
-        if term.child.isalive():
-            term.child.terminate(force=True)
     assert (tmp_path / "state" / "lite6" / "sim" / "ptyx.json").exists()  # the shell's simulator saved...
     assert not (tmp_path / "state" / "lite6" / "sim" / "elsewhere.json").exists()  # ...and no other
 
@@ -141,12 +133,8 @@ def test_bare_lite6_on_a_terminal_is_the_shell(tmp_path):
     term.expect(r"Commands:")
     assert term.wait_exit() == 0
     assert "lite6 shell on" not in term.text
-    term = Term([sys.executable, "-m", "lite6cli"], _pty_env(tmp_path, LITE6_ROBOT="sim://bare"), cols=140)
-    try:
+    with Term([sys.executable, "-m", "lite6cli"], _pty_env(tmp_path, LITE6_ROBOT="sim://bare"), cols=140) as term:
         term.expect(r"lite6 shell on sim://bare")
         term.expect(r"sim://bare stopped>")
         term.send("\x04")
         assert term.wait_exit() == 0
-    finally:
-        if term.child.isalive():
-            term.child.terminate(force=True)

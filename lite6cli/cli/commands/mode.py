@@ -5,7 +5,7 @@ from __future__ import annotations
 import click
 
 from ...app.env import Environment
-from ...app.output import emit
+from ...app.output import emit, emit_code
 from ...protocol import codes
 from ..options import json_option
 
@@ -23,8 +23,7 @@ def command(ctx: click.Context) -> None:
         env: Environment = ctx.obj
         mode = env.arm().mode()
         c = codes.MODES.get(mode)
-        emit(env, {"mode": mode, "name": c.name if c else "?", "meaning": c.meaning if c else ""},
-             lambda e, d: e.stdout.write(f"{d['mode']} {d['name']}: {d['meaning']}\n"))
+        emit_code(env, "mode", mode, c.name if c else "?", c.meaning if c else "")
 
 
 @command.command("set")

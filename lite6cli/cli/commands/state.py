@@ -5,7 +5,7 @@ from __future__ import annotations
 import click
 
 from ...app.env import Environment
-from ...app.output import emit
+from ...app.output import emit, emit_code
 from ...protocol import codes
 from ..options import json_option
 
@@ -22,8 +22,7 @@ def command(ctx: click.Context) -> None:
         env: Environment = ctx.obj
         state = env.arm().state()
         c = codes.STATES.get(state, codes.STATES[4])
-        emit(env, {"state": state, "name": c.name, "meaning": c.meaning},
-             lambda e, d: e.stdout.write(f"{d['state']} {d['name']}: {d['meaning']}\n"))
+        emit_code(env, "state", state, c.name, c.meaning)
 
 
 @command.command("set")
