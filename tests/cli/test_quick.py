@@ -110,17 +110,49 @@ def test_a_usage_error_still_comes_from_click(tmp_path):
     assert proc.returncode == 2 and "Invalid value for 'WHAT'" in proc.stderr
 
 
+QUICK_PATH_FORBIDDEN = ("click", "dataclasses", "typing", "inspect", "re", "json", "pathlib", "numpy", "rich",
+                        "yaml", "encodings.idna")
+
+
+def importers(importtime_stderr: str, names: set[str]) -> dict[str, str]:
+    """For each module in `names`, the lite6cli module whose import loaded it (from -X importtime).
+
+    importtime lists each module after the ones it imported, one indent deeper; the first
+    shallower line after a module is its importer.
+    """
+    rows = []
+    for line in importtime_stderr.splitlines():
+        if line.startswith("import time:") and line.count("|") == 2:
+            name = line.split("|")[2]
+            rows.append((len(name) - len(name.lstrip()), name.strip()))
+    found = {}
+    for i, (depth, name) in enumerate(rows):
+        if name in names:
+            chain = [n for d, n in rows[i + 1:] if d < depth]
+            found[name] = next((n for n in chain if n.startswith("lite6cli")), "?")
+    return found
+
+
 def test_a_quick_read_imports_neither_click_nor_the_heavy_standard_modules(moved_arm):
+    """The quick-path rule (docs/ARCHITECTURE.md §2): a failure names the lite6cli module to fix."""
     target, environ = moved_arm
     # modules the interpreter had before (an editable install's finder loads some at start-up) don't count
     probe = ("import sys\nbefore = set(sys.modules)\nfrom lite6cli.cli import main\ntry:\n"
              "    main(['-r', sys.argv[1], 'get', 'position'])\nexcept SystemExit as e:\n    code = e.code\n"
-             "heavy = sorted(m for m in ('click', 'dataclasses', 'typing', 'inspect', 're', 'json', 'pathlib',"
-             " 'numpy', 'rich', 'yaml', 'encodings.idna') if m in sys.modules and m not in before)\n"
+             f"heavy = sorted(m for m in {QUICK_PATH_FORBIDDEN!r} if m in sys.modules and m not in before)\n"
              "print(code, ' '.join(heavy) or '-')\n")
-    out = subprocess.run([sys.executable, "-c", probe, target], capture_output=True, text=True, env=environ,
-                         timeout=60).stdout.strip().splitlines()
-    assert out[-1] == "0 -", out
+    r = subprocess.run([sys.executable, "-X", "importtime", "-c", probe, target], capture_output=True,
+                       text=True, env=environ, timeout=60)
+    out = r.stdout.strip().splitlines()
+    heavy = set(out[-1].split()[1:]) - {"-"}
+    assert out[-1] == "0 -", {m: f"imported by {by}" for m, by in importers(r.stderr, heavy).items()}
+
+
+def test_the_quick_path_check_names_the_importer():
+    sample = ("import time:       100 |        100 |     typing\n"
+              "import time:       200 |        300 |   lite6cli.cli.args\n"
+              "import time:       300 |        600 | lite6cli.cli.reads\n")
+    assert importers(sample, {"typing"}) == {"typing": "lite6cli.cli.args"}
 
 
 def test_a_failure_while_closing_the_arm_is_an_exit_code_both_ways(moved_arm, monkeypatch):
