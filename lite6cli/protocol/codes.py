@@ -37,6 +37,7 @@ MODES = _table(
     (5, "cartesian-velocity", "Cartesian velocity control", ""),
     (6, "joint-online", "joint online trajectory planning", ""),
     (7, "cartesian-online", "Cartesian online trajectory planning", ""),
+    (11, "playback", "trajectory playback (reported, not settable)", ""),
 )
 MODE_BY_NAME = {c.name: c.value for c in MODES.values()}
 

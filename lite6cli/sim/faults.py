@@ -31,8 +31,9 @@ def inject(ctl, kind: str, value: float | None = None, joint: int | None = None)
     """Apply a fault to a controller; returns a one-line description of what happened."""
     f = ctl.faults
     if kind == "estop":
+        ctl.s.estop_pressed = 1  # held until `clear` releases it (docs/PROTOCOL.md §9.1)
         ctl.fault(1)
-        return "emergency stop pressed (error 1)"
+        return "emergency stop pressed (error 1; `sim fault clear` releases it)"
     if kind == "collision":
         ctl.fault(31)
         return "collision detected (error 31)"
@@ -54,5 +55,9 @@ def inject(ctl, kind: str, value: float | None = None, joint: int | None = None)
         return "controller silent (no replies)"
     if kind == "clear":
         f.clear()
-        return "injected faults cleared (errors still need clean-error)"
+        released = ctl.s.estop_pressed
+        ctl.s.estop_pressed = 0
+        ctl.changed()
+        return ("emergency stop released; " if released else "") + \
+            "injected faults cleared (errors still need clean-error)"
     raise ValueError(f"unknown fault {kind!r}; one of {', '.join(KINDS)}")

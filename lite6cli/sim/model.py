@@ -24,7 +24,8 @@ from .faults import Faults
 from .store import SimState
 
 TICK = motion.TICK
-QUEUE_MAX = 512
+# the SDK queues up to its max_cmdnum (at most 1024) without waiting (docs/PROTOCOL.md §15.14)
+QUEUE_MAX = 1024
 
 
 def _state_field(name: str) -> property:
@@ -244,20 +245,21 @@ class Controller:
         q = self.s.joints if joints is None else joints
         return list(kin.fk(q, self.s.settings.tcp_offset))
 
+    # The world offset is the robot base's pose in the user's frame (docs/PROTOCOL.md §15.15):
+    # user = W . base, so an offset of +100 mm in x reports every pose 100 mm further in x.
     def to_user(self, pose_base) -> list[float]:
         w = self.s.settings.world_offset
         if not any(w):
             return list(pose_base)
-        T = kin.pose_to_matrix(w)
-        import numpy as np
-
-        return list(kin.matrix_to_pose(np.linalg.inv(T) @ kin.pose_to_matrix(pose_base)))
+        return list(kin.matrix_to_pose(kin.pose_to_matrix(w) @ kin.pose_to_matrix(pose_base)))
 
     def to_base(self, pose_user) -> list[float]:
         w = self.s.settings.world_offset
         if not any(w):
             return list(pose_user)
-        return list(kin.matrix_to_pose(kin.pose_to_matrix(w) @ kin.pose_to_matrix(pose_user)))
+        import numpy as np
+
+        return list(kin.matrix_to_pose(np.linalg.inv(kin.pose_to_matrix(w)) @ kin.pose_to_matrix(pose_user)))
 
     def tcp_pose(self) -> list[float]:
         """The TCP pose as the controller reports it (user frame, TCP offset applied)."""

@@ -22,6 +22,7 @@ if TYPE_CHECKING:
     from .model import Controller
 
 TICK = 0.004  # s: the control period (250 Hz)
+PLAYBACK_MODE = 11
 STEP_SLACK = 1.5  # a tick's joint change may exceed max speed x TICK by this factor before error 24
 
 
@@ -120,11 +121,12 @@ class LineTask(Task):
         self.elapsed += TICK
         s = self.move.fraction(self.elapsed)
         q_prev = ctl.joints
-        q = self.move.line.ik_at(s, q_prev, ctl.s.settings.tcp_offset, ctl.joint_limits())
-        if q is None:
-            raise Fault(21, "no IK solution along the line")
-        limit = ctl.max_joint_speed() * TICK * STEP_SLACK
-        if max(abs(a - b) for a, b in zip(q, q_prev)) > limit:
+        line, offset = self.move.line, ctl.s.settings.tcp_offset
+        q = line.ik_at(s, q_prev, offset, ctl.joint_limits())
+        if q is None or _jump(ctl, q, q_prev):
+            _at_limit(ctl, line.ik_at(s, q_prev, offset, None), q_prev, "line")
+            if q is None:
+                raise Fault(21, "no IK solution along the line")
             raise Fault(24, "joint speed limit exceeded along the line (singularity)")
         ctl.set_joints(q)
         done = self.elapsed >= self.move.duration - 1e-12
@@ -176,9 +178,11 @@ class CircleTask(Task):
         profile = self.plan[2]  # type: ignore[index]
         pose = self.pose_at(profile.position(self.elapsed))
         q = ctl.ik_base(pose)
-        if q is None:
-            raise Fault(21, "no IK solution along the arc")
-        if max(abs(a - b) for a, b in zip(q, ctl.joints)) > ctl.max_joint_speed() * TICK * STEP_SLACK:
+        if q is None or _jump(ctl, q, ctl.joints):
+            _at_limit(ctl, kin.ik(pose, reference=ctl.joints, tcp_offset=ctl.s.settings.tcp_offset, limits=None),
+                      ctl.joints, "arc")
+            if q is None:
+                raise Fault(21, "no IK solution along the arc")
             raise Fault(24, "joint speed limit exceeded along the arc")
         ctl.set_joints(q)
         return self.elapsed >= profile.duration - 1e-12
@@ -231,6 +235,9 @@ class PlaybackTask(Task):
         self.approach: JointTask | None = None
 
     def begin(self, ctl):
+        # mode 11 from the start of a playback until a client sets another (docs/PROTOCOL.md §15.13)
+        ctl.s.mode = PLAYBACK_MODE
+        ctl.changed()
         if self.samples:
             self.approach = JointTask(self.samples[0], kin.MAX_JOINT_SPEED / 4, kin.MAX_JOINT_ACC / 2)
             self.approach.begin(ctl)
@@ -245,6 +252,22 @@ class PlaybackTask(Task):
         self.index = min(self.total, self.index + self.factor)
         ctl.set_joints(self.samples[(self.index - 1) % len(self.samples)])
         return self.index >= self.total
+
+
+def _jump(ctl: Controller, q, q_prev) -> bool:
+    """Would going from q_prev to q in one tick exceed the joint speed limit?"""
+    return max(abs(a - b) for a, b in zip(q, q_prev)) > ctl.max_joint_speed() * TICK * STEP_SLACK
+
+
+def _at_limit(ctl: Controller, free, q_prev, what: str) -> None:
+    """A path that leaves the limited solutions: if the unlimited solution goes on smoothly,
+    a joint has reached its limit (error 23), as when J6 turns past 360 deg, not a
+    speed excess (24) or an unreachable pose (21)."""
+    if free is None or _jump(ctl, free, q_prev):
+        return
+    for i, (q, (lo, hi)) in enumerate(zip(free, ctl.joint_limits())):
+        if not lo - 1e-6 <= q <= hi + 1e-6:
+            raise Fault(23, f"J{i + 1} reached its limit ({math.degrees(q):.1f} deg) along the {what}")
 
 
 def check_joint_limits(ctl: Controller, joints) -> None:

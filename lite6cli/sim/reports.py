@@ -13,6 +13,8 @@ if TYPE_CHECKING:
     from .model import Controller
 
 G = 9.81
+# the joints run from the Lite 6's 24 V DC supply (docs/PROTOCOL.md §10.3); reports carry V x 100
+JOINT_VOLTS_X100 = 2400
 # a coarse mass model (kg, lever arm in mm) for plausible gravity torques on J2/J3/J5
 _UPPER_ARM = (1.2, 100.0)
 _FOREARM = (1.0, 150.0)
@@ -66,7 +68,7 @@ def report_values(ctl: Controller) -> dict[str, Any]:
         "simulation": st.simulation_robot, "self_collision": st.self_collision,
         "collision_tool_type": st.collision_tool_type,
         "collision_tool_params": tuple(st.collision_tool_params),
-        "voltages": (4800,) * 6 + (0,), "currents": tuple(currents),
+        "voltages": (JOINT_VOLTS_X100,) * 6 + (0,), "currents": tuple(currents),
         "cgpio_state": 0, "cgpio_error": 0,
         "di_functional": io.controller_inputs & 0xFF, "di_configurable": io.controller_inputs & 0xFFFF,
         "do_functional": io.controller_outputs & 0xFF, "do_configurable": io.controller_outputs & 0xFFFF,

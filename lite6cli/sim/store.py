@@ -95,6 +95,7 @@ class SimState:
     warn_code: int = 0
     enabled: int = 0  # bit per joint
     brakes_released: int = 0  # bit per joint (1 = released)
+    estop_pressed: int = 0  # the e-stop button stays pressed until released (`sim fault clear`)
     sim_time: float = 0.0
     settings: Settings = field(default_factory=Settings)
     io: IOState = field(default_factory=IOState)

@@ -79,6 +79,9 @@ def test_fault_injection_command_against_a_served_simulator(lite6, served):
 def test_recover_explains_each_step(lite6):
     lite6("enable")
     lite6("sim", "fault", "estop")
+    pressed = lite6("recover")  # refused while the e-stop is pressed, as on the controller
+    assert pressed.returncode == 4 and "error 1" in pressed.stderr
+    assert "released" in lite6("sim", "fault", "clear").stdout
     r = lite6("recover")
     assert r.returncode == 0, r.stderr
     assert "error 1:" in r.stdout and "clear the error" in r.stdout and "state 2 standby" in r.stdout

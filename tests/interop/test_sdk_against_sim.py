@@ -545,6 +545,36 @@ def trailing(joints: list[float], t: float, sent: list[tuple[float, list[float]]
     return worst
 
 
+def test_playback_waits_on_mode_11_without_feedback(arm: Guarded, sim: Sim) -> None:
+    """Without register-254 feedback the SDK's playback wait watches the reported mode for 11
+    (docs/PROTOCOL.md §15.13): it must return 0 at the end, not time out."""
+    make_ready(arm)
+    assert arm.set_servo_angle(angle=[0.0] * 6, speed=100, wait=True, timeout=10) == 0
+    assert arm.start_record_trajectory() == 0
+    assert arm.set_servo_angle(angle=[30.0, 0.0, 10.0, 0.0, 0.0, 0.0], speed=30, wait=True, timeout=10) == 0
+    assert arm.stop_record_trajectory() == 0
+    assert arm.save_record_trajectory("sdk_mode11", wait=True, timeout=5) == 0
+    assert arm.set_servo_angle(angle=[0.0] * 6, speed=100, wait=True, timeout=10) == 0
+    sim.set_speed(1.0)  # a playback of about a second: long enough for the SDK's 0.1 s polling
+    arm.sdk._support_feedback = False  # what the SDK does with firmware before 2.0.102
+    try:
+        seen: list[int] = []
+        watcher = threading.Thread(target=lambda: [seen.append(arm.sdk.mode) or time.sleep(0.02)
+                                                   for _ in range(100)], daemon=True)
+        watcher.start()
+        t0 = time.monotonic()
+        assert arm.playback_trajectory(times=1, filename="sdk_mode11", wait=True) == 0
+        assert time.monotonic() - t0 < 4.0  # ended by the arm stopping, not by a 5 s timeout
+        watcher.join(3)
+        assert 11 in seen
+        assert joints_error(arm.angles, [30.0, 0.0, 10.0, 0.0, 0.0, 0.0]) <= ANG_TOL
+        assert wait_until(lambda: arm.mode == 0, 1.0)  # the SDK sets mode 0 itself afterwards
+    finally:
+        arm.sdk._support_feedback = True
+        sim.set_speed(SPEED)
+        make_ready(arm)
+
+
 def test_servo_j_stream_followed_in_real_time(arm: Guarded, sim: Sim) -> None:
     """Servo targets come at the wall-clock rate, so the simulator runs at factor 1 meanwhile:
     at factor 10 it would follow any stream ten times too fast and hide a lagging follower."""

@@ -11,7 +11,7 @@ from lite6cli.protocol import codes, units
 
 def test_states_and_modes_are_complete():
     assert sorted(codes.STATES) == [0, 1, 2, 3, 4, 5, 6]
-    assert sorted(codes.MODES) == [0, 1, 2, 3, 4, 5, 6, 7]
+    assert sorted(codes.MODES) == [0, 1, 2, 3, 4, 5, 6, 7, 11]  # 11: playback, reported only
     assert codes.STATES[4].name == "stopped" and codes.STATES[4].hint
     assert codes.MODE_BY_NAME["cartesian-online"] == 7
     assert codes.STATE_COMMANDS == {"ready": 0, "pause": 3, "stop": 4, "decelerate": 6}

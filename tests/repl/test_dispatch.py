@@ -195,4 +195,6 @@ def test_sim_fault_in_the_shell_reaches_the_sessions_simulator(shell):
     shell.take()
     assert shell("--json status") == 0
     assert json.loads(shell.out)["error_code"] == 1
+    assert shell("recover") == 4  # the button is still pressed
+    assert shell("sim fault clear") == 0
     assert shell("recover") == 0

@@ -266,7 +266,7 @@ def test_tcp_offset_changes_the_reported_pose_and_targets():
 def test_world_offset_shifts_the_user_frame():
     w = Wire()
     w("set_world_offset", offset=(100, 0, 0, 0, 0, 0))
-    assert w("get_tcp_pose")["pose"][0] == pytest.approx(87 - 100, abs=1e-3)
+    assert w("get_tcp_pose")["pose"][0] == pytest.approx(87 + 100, abs=1e-3)  # the base sits at +100 in x
 
 
 def test_fence_stops_at_the_boundary():

@@ -10,6 +10,7 @@ from ...app.env import Environment
 from ...app.output import emit
 from ...errors import BadInput, ControllerError
 from ..options import json_option
+from ..waiting import wait_for_motion
 from .move import finish, motion_options
 
 STATUS = {0: "idle", 1: "loading", 2: "load ok", 3: "load failed", 4: "saving", 5: "save ok", 6: "save failed"}
@@ -80,8 +81,12 @@ def load(env: Environment, name: str) -> None:
 @motion_options
 @click.pass_obj
 def play(env: Environment, times: int, speed: str, wait: bool, wait_timeout: float | None) -> None:
-    """Play the loaded trajectory."""
-    env.arm().move("play_traj", {"times": times, "speed_factor": int(speed)})
+    """Play the loaded trajectory (the arm is in mode 11 meanwhile; after waiting, back in position mode)."""
+    arm = env.arm()
+    arm.move("play_traj", {"times": times, "speed_factor": int(speed)})
+    if wait and not arm.dry_run:
+        wait_for_motion(env, arm, timeout=wait_timeout)
+        arm.set_mode(0)  # playback leaves the arm in mode 11; the SDK returns to 0 too (docs/PROTOCOL.md §15.13)
     finish(env, "traj play", wait, wait_timeout, extra={"times": times, "speed": int(speed)})
 
 

@@ -74,7 +74,8 @@ def get_error(ctl, p, call):
 
 @handles("clean_err")
 def clean_err(ctl, p, call):
-    ctl.s.error_code = 0
+    # a pressed e-stop cannot be cleared: release it first (docs/PROTOCOL.md §9.1)
+    ctl.s.error_code = 1 if ctl.s.estop_pressed else 0
     ctl.faults.servo_codes.clear()
     ctl.stop(4)
     ctl.changed()

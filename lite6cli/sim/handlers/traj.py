@@ -70,7 +70,7 @@ def play_traj(ctl, p, call):
     samples = ctl.loaded_trajectory
     if not samples:
         raise Warn(12, "no trajectory loaded")
-    if not ctl.ready or ctl.s.mode != 0:
+    if not ctl.ready or ctl.s.mode not in (0, motion.PLAYBACK_MODE):
         raise Refused("not ready to play")
     times = p["times"] if p["times"] > 0 else 1
     factor = p.get("speed_factor", 1)
