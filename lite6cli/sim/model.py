@@ -50,6 +50,10 @@ class Controller:
         self.velocity_command: tuple[str, list[float], float, int] | None = None  # kind, v, until, coord
         self.pending_io: list[Any] = []  # delayed / position-triggered IO (sim/tool_io.py)
         self.iden_progress = 0
+        # inputs set from outside at a simulated time (sim/admin.py): (time, sequence, action)
+        self.scheduled: list[tuple[float, int, Callable[[], None]]] = []
+        self.schedule_errors: list[str] = []  # what a scheduled action could not do, and when
+        self._schedule_seq = 0
         self._changed = False
 
     # trajectory recording and playback live in the saved state (see store.SimState)
@@ -66,20 +70,38 @@ class Controller:
     def advance(self, to: float | None = None) -> None:
         """Process every control tick up to simulated time `to` (default: now)."""
         target = self.clock.now() if to is None else to
-        if target - self.tick_time < TICK:
-            return
-        if self._idle():
-            # nothing moves and nothing is pending: jump to the last tick before target
-            n = math.floor((target - self.tick_time) / TICK)
-            self.tick_time += n * TICK
-            self.velocity = [0.0] * 6
-            self.tcp_speed = 0.0
-            self.s.sim_time = self.tick_time
-            return
         while target - self.tick_time >= TICK:
+            if self._idle():
+                # nothing moves and nothing is pending: jump to the last tick before target,
+                # or before the next scheduled input (which the tick after the jump fires)
+                due = self.scheduled[0][0] if self.scheduled else math.inf
+                if due <= self.tick_time + TICK + 1e-9:
+                    self.tick_time += TICK
+                    self._tick()
+                    continue
+                n = math.floor((min(target, due) - self.tick_time) / TICK)
+                self.tick_time += n * TICK
+                self.velocity = [0.0] * 6
+                self.tcp_speed = 0.0
+                continue
             self.tick_time += TICK
             self._tick()
         self.s.sim_time = self.tick_time
+
+    def schedule(self, at: float, action: Callable[[], None]) -> None:
+        """Run `action` at simulated time `at` (the first tick at or after it), in order."""
+        self._schedule_seq += 1
+        self.scheduled.append((at, self._schedule_seq, action))
+        self.scheduled.sort(key=lambda item: item[:2])
+
+    def _fire_scheduled(self) -> None:
+        while self.scheduled and self.scheduled[0][0] <= self.tick_time + 1e-9:
+            at, _, action = self.scheduled.pop(0)
+            try:
+                action()
+            except ValueError as exc:  # e.g. hand-guiding when the arm is no longer in teach mode
+                self.schedule_errors.append(f"at {at:.3f} s: {exc}")
+                del self.schedule_errors[:-20]
 
     def set_speed(self, factor: float) -> None:
         """Change the time factor from now on, without a jump in simulated time."""
@@ -114,6 +136,7 @@ class Controller:
 
     def _tick(self) -> None:
         before = list(self.s.joints)
+        self._fire_scheduled()
         tool_io.tick(self)
         try:
             if self.s.error_code == 0 and self.s.state not in (3, 4, 5):

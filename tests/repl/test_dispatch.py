@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import json
+import time
 from pathlib import Path
 
 import click
@@ -186,6 +187,19 @@ def test_the_session_timeout_applies_to_every_line(environ):
     assert s.session.current_arm().conn.timeout == 7.5  # restored after the line
     s.close()
 
+
+
+def test_sim_inputs_in_the_shell_reach_the_sessions_simulator(shell):
+    """`sim input` / `sim object` change the simulator the shell holds (and a timed one comes later)."""
+    assert shell("sim input controller 3 1") == 0
+    shell.take()
+    assert shell("--json gpio controller get") == 0
+    assert json.loads(shell.out)["inputs"][3] == 1
+    assert shell("sim object on --after 0.01") == 0  # the shell's simulator keeps its clock
+    shell.take()
+    time.sleep(0.05)
+    assert shell("enable") == 0
+    assert shell("vacuum on --wait") == 0
 
 
 def test_sim_fault_in_the_shell_reaches_the_sessions_simulator(shell):

@@ -10,7 +10,7 @@ import click
 
 from ...app.env import Environment
 from ...app.output import emit, format_value, print_table
-from ...errors import BadInput, ConnectionFailed, Lite6Error
+from ...errors import BadInput, ConnectionFailed, ControllerError
 from ..options import json_option
 
 FAULT_KINDS = ("estop", "collision", "servo", "drop", "delay", "silence", "clear")
@@ -140,36 +140,99 @@ def _render_status(env: Environment, d: dict[str, Any]) -> None:
 @click.pass_obj
 def fault(env: Environment, kind: str, value: float | None, joint: int | None, target: str) -> None:
     """Inject a fault: estop, collision, servo error, dropped connection, delayed replies, silence."""
+    target = normal_target(target)
+    if kind in ("drop", "delay", "silence") and not target.startswith("tcp://"):
+        raise BadInput(f"'{kind}' needs a served simulator (--target tcp://HOST:PORT)")
+    reply = admin_call(env, target, {"fault": kind, "value": value, "joint": joint}, "sim fault")
+    emit(env, {"fault": kind, "message": reply["message"]}, lambda e, d: e.stdout.write(d["message"] + "\n"))
+
+
+# requests that need the simulator's clock to keep running after the command returns
+TIMED = ("after", "script")
+
+
+def admin_call(env: Environment, target: str | None, request: dict[str, Any], verb: str) -> dict[str, Any]:
+    """One admin request (sim/admin.py) to the simulator behind `target`; its reply.
+
+    The one place that maps a target to a simulator's admin channel: `tcp://HOST:PORT` is a
+    served simulator's admin port (a controller without one is refused: it is no simulator);
+    `sim` / `sim://NAME` is the shell's simulator when it holds one, else the saved embedded
+    arm (opened, changed, saved). None is the command's target (-r, LITE6_ROBOT, config).
+    A request the simulator refuses raises ControllerError.
+    """
+    if target is None:
+        from ...client.targets import resolve_target
+
+        target = str(resolve_target(env.robot, env.environ, env.config))
+    target = normal_target(target)
     if target.startswith("tcp://"):
-        reply = _admin(target, {"fault": kind, "value": value, "joint": joint})
-        if not reply.get("ok"):
-            raise Lite6Error(reply.get("error", "the simulator refused"))
-        message = reply["message"]
+        reply = _admin(target, request, verb)
     else:
-        from ...sim.embedded import EmbeddedSim
-        from ...sim.faults import inject
-
-        if kind in ("drop", "delay", "silence"):
-            raise BadInput(f"'{kind}' needs a served simulator (--target tcp://HOST:PORT)")
-        name = _target_name(target)
-        held = env.shared_simulator(name)
-        if held is not None:  # the shell's own simulator: fault it in place
-            message = inject(held.controller, kind, value, joint)
-        else:
-            sim = EmbeddedSim(name, environ=env.environ)
-            message = inject(sim.controller, kind, value, joint)
-            sim.close()
-    emit(env, {"fault": kind, "message": message}, lambda e, d: e.stdout.write(d["message"] + "\n"))
+        reply = _embedded_admin(env, _target_name(target), request, verb)
+    if not reply.get("ok"):
+        raise ControllerError(f"the simulator refused: {reply.get('error', 'no reason given')}")
+    return reply
 
 
-def _admin(target: str, request: dict[str, Any]) -> dict[str, Any]:
+def normal_target(target: str) -> str:
+    """`sim`, `sim://NAME`, `tcp://HOST:PORT` or a bare HOST[:PORT], written out in full."""
+    from ...client.targets import parse_target
+
+    return str(parse_target(target))
+
+
+def _embedded_admin(env: Environment, name: str, request: dict[str, Any], verb: str) -> dict[str, Any]:
+    from ...sim.admin import handle
+    from ...sim.embedded import EmbeddedSim
+
+    held = env.shared_simulator(name)
+    if held is not None:  # the shell's own simulator: change it in place
+        return _answer(handle, held.controller, request)
+    if any(k in request for k in TIMED):
+        raise BadInput(f"`{verb}` with a time needs a running simulator whose clock goes on: "
+                       "`lite6 sim serve --port P`, then --target tcp://127.0.0.1:P")
+    try:
+        sim = EmbeddedSim(name, environ=env.environ)
+    except ValueError as exc:
+        raise BadInput(str(exc)) from None
+    try:
+        return _answer(handle, sim.controller, request)
+    finally:
+        sim.close()
+
+
+def _answer(handle, ctl, request: dict[str, Any]) -> dict[str, Any]:
+    try:
+        return handle(ctl, request)
+    except (ValueError, TypeError) as exc:
+        return {"ok": False, "error": str(exc)}
+
+
+def _admin(target: str, request: dict[str, Any], verb: str = "sim") -> dict[str, Any]:
+    import socket
+
     from ...protocol.ports import shifted
     from ...sim.admin_client import admin_request
 
     host, _, port_text = target[len("tcp://"):].rpartition(":")
     if not host or not port_text.isdigit():
         raise BadInput(f"target {target!r} needs tcp://HOST:PORT")
+    port = int(port_text)
+    admin_port = shifted(port)["admin"]
     try:
-        return admin_request(host, int(port_text), request)
-    except OSError as exc:
-        raise ConnectionFailed(f"no simulator admin port at {host}:{shifted(int(port_text))['admin']}: {exc}") from None
+        return admin_request(host, port, request)
+    except (OSError, OverflowError, ValueError) as exc:
+        why = exc
+    try:  # is it a controller without an admin port (a real arm), or is nothing there at all?
+        socket.create_connection((host, port), timeout=1.0).close()
+    except OSError:
+        raise ConnectionFailed(f"nothing answers at {host}:{port}: {why}",
+                               hint="start one with `lite6 sim serve --port PORT`") from None
+    raise BadInput(f"{target} is not a lite6 simulator (no admin port answers at {host}:{admin_port}); "
+                   f"`{verb}` works only on a simulator, never on a real arm") from None
+
+
+from .sim_inputs import COMMANDS as _INPUT_COMMANDS  # noqa: E402  (they use admin_call above)
+
+for _cmd in _INPUT_COMMANDS:
+    command.add_command(_cmd)
