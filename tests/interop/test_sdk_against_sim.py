@@ -545,6 +545,25 @@ def trailing(joints: list[float], t: float, sent: list[tuple[float, list[float]]
     return worst
 
 
+def test_the_sdk_queues_up_to_its_largest_max_cmdnum(arm: Guarded) -> None:
+    """XArmAPI(max_cmdnum=1024) queues without waiting until 1024 commands are buffered: the
+    controller must take them all without warning 11 (docs/PROTOCOL.md §15.14)."""
+    make_ready(arm)
+    saved = arm.sdk._arm._max_cmd_num
+    arm.sdk._arm._max_cmd_num = 1024  # what the constructor's max_cmdnum=1024 sets
+    try:
+        codes = guarded(lambda: [arm.sdk.set_pause_time(1.0) for _ in range(1000)], guard=60.0, what="queue")
+        assert set(codes) == {0}
+        code, (err, warn) = arm.get_err_warn_code()
+        assert (code, err, warn) == (0, 0, 0)
+        code, cmdnum = arm.get_cmdnum()
+        assert code == 0 and cmdnum > 900  # a few have run meanwhile (1 simulated s each)
+    finally:
+        arm.sdk._arm._max_cmd_num = saved
+        assert arm.set_state(4) == 0
+        make_ready(arm)
+
+
 def test_playback_waits_on_mode_11_without_feedback(arm: Guarded, sim: Sim) -> None:
     """Without register-254 feedback the SDK's playback wait watches the reported mode for 11
     (docs/PROTOCOL.md §15.13): it must return 0 at the end, not time out."""
@@ -556,7 +575,7 @@ def test_playback_waits_on_mode_11_without_feedback(arm: Guarded, sim: Sim) -> N
     assert arm.save_record_trajectory("sdk_mode11", wait=True, timeout=5) == 0
     assert arm.set_servo_angle(angle=[0.0] * 6, speed=100, wait=True, timeout=10) == 0
     sim.set_speed(1.0)  # a playback of about a second: long enough for the SDK's 0.1 s polling
-    arm.sdk._support_feedback = False  # what the SDK does with firmware before 2.0.102
+    arm.sdk._arm._support_feedback = False  # what the SDK does with firmware before 2.0.102
     try:
         seen: list[int] = []
         watcher = threading.Thread(target=lambda: [seen.append(arm.sdk.mode) or time.sleep(0.02)
@@ -570,7 +589,7 @@ def test_playback_waits_on_mode_11_without_feedback(arm: Guarded, sim: Sim) -> N
         assert joints_error(arm.angles, [30.0, 0.0, 10.0, 0.0, 0.0, 0.0]) <= ANG_TOL
         assert wait_until(lambda: arm.mode == 0, 1.0)  # the SDK sets mode 0 itself afterwards
     finally:
-        arm.sdk._support_feedback = True
+        arm.sdk._arm._support_feedback = True
         sim.set_speed(SPEED)
         make_ready(arm)
 
