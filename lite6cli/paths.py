@@ -50,3 +50,77 @@ def write_atomically(path: str | os.PathLike[str], data: str | bytes) -> None:
         except FileNotFoundError:
             pass
         raise
+
+
+# -- a running simulator's record: NAME.run beside its state NAME.json (docs/DESIGN.md §3) ---------
+# Plain `key=value` lines, written by the simulator (sim/daemon.py) once it listens and removed
+# when it exits, read by every command on the default target (app/simhost.py): no json import.
+RECORD_FIELDS = {"pid": int, "port": int, "started": float, "speed": float, "idle": float}
+
+
+def read_record(path: str) -> dict[str, float] | None:
+    """The record at `path` (pid, port, started, speed, idle), None if missing or unreadable."""
+    try:
+        with open(path, encoding="ascii") as fh:
+            text = fh.read()
+    except (OSError, ValueError):
+        return None
+    out: dict[str, float] = {}
+    for line in text.splitlines():
+        key, sep, value = line.partition("=")
+        kind = RECORD_FIELDS.get(key)
+        if sep and kind is not None:
+            try:
+                out[key] = kind(value)
+            except ValueError:
+                return None
+    return out if "pid" in out and "port" in out else None
+
+
+def format_record(values: Mapping[str, float]) -> str:
+    return "".join(f"{key}={values[key]}\n" for key in RECORD_FIELDS if key in values)
+
+
+def sim_file(environ: Mapping[str, str], name: str, ext: str) -> str:
+    """$XDG_STATE_HOME/lite6/sim/NAME.EXT: the simulator NAME's state (.json), record (.run),
+    lock (.lock) and log (.log)."""
+    return os.path.join(state_dir(environ, "sim"), name + ext)
+
+
+def lock_file(path: str, wait: float) -> int | None:
+    """An exclusive lock (flock) on `path`, created if need be: its descriptor (close it to
+    release), or None if another process held it for `wait` seconds. Without fcntl (Windows),
+    a descriptor without a lock."""
+    import time
+
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - POSIX only
+        return fd
+    deadline = time.monotonic() + wait
+    while True:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return fd
+        except BlockingIOError:
+            if time.monotonic() >= deadline:
+                os.close(fd)
+                return None
+            time.sleep(0.01)
+
+
+def process_alive(pid: int) -> bool:
+    """Is the process a record names still running (not exited, not a zombie)?"""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # someone else's process: alive
+        return True
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().rpartition(")")[2].split()[0] != "Z"
+    except (OSError, IndexError):
+        return True

@@ -16,11 +16,22 @@ from .ports import free_control_port
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def private_env(tmp_path: Path | None = None, sim_speed: float | None = None) -> dict[str, str]:
-    """The process environment without LITE6_* settings; state and config under tmp_path."""
+def private_env(tmp_path: Path | None = None, sim_speed: float | None = None,
+                background: bool = False, idle: float = 20) -> dict[str, str]:
+    """The process environment without LITE6_* settings; state and config under tmp_path.
+
+    The default target is the in-process simulator (LITE6_SIM_INPROCESS=1): a background one
+    per test would cost the suite minutes. `background=True` gives the real default, a
+    background simulator that exits after `idle` seconds with no client (tests/sim/test_daemon.py;
+    tests/conftest.py stops any left running).
+    """
     env = {k: v for k, v in os.environ.items() if not k.startswith("LITE6_")}
     if tmp_path is not None:
         env.update(XDG_STATE_HOME=str(tmp_path / "state"), XDG_CONFIG_HOME=str(tmp_path / "config"))
+    if background:
+        env["LITE6_SIM_IDLE"] = f"{idle:g}"
+    else:
+        env["LITE6_SIM_INPROCESS"] = "1"
     if sim_speed is not None:
         env["LITE6_SIM_SPEED"] = f"{sim_speed:g}"
     return env

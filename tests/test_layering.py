@@ -92,9 +92,6 @@ EXTRA = {
     "cli.commands.run": {"recipe"},
     "cli.commands.recipe": {"recipe"},
     "recipe.simcheck": {"sim.embedded"},  # the throwaway rehearsal of `recipe check`
-    # the shell holds the embedded simulator it opened and faults it in place (`sim fault`)
-    "repl.session": {"sim.embedded"},
-    "repl.lineenv": {"sim.embedded"},
 }
 
 

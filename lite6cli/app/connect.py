@@ -12,7 +12,7 @@ from ..client.arm import Arm
 from ..client.connection import Connection
 from ..client.targets import Target, resolve_target
 from ..client.transport import DryRunTransport, EmbeddedTransport, TcpTransport
-from ..errors import BadInput
+from ..errors import BadInput, ConnectionFailed
 from .env import Environment
 
 TYPE_CHECKING = False
@@ -21,17 +21,46 @@ if TYPE_CHECKING:
 
 
 def open_transport(target: Target, timeout: float, environ: Mapping[str, str] | None = None,
-                   warn=None, speed: float | None = None) -> Transport:
-    """TCP to a controller, or the embedded simulator for `sim` / `sim://NAME`."""
+                   warn=None, speed: float | None = None, config: Mapping[str, object] | None = None,
+                   retry: bool = False) -> Transport:
+    """TCP to a controller; for `sim` / `sim://NAME` TCP to NAME's simulator on loopback, started
+    if need be (app/simhost.py), or the in-process one when asked for or when none can start.
+    `retry`: the last connection to the recorded simulator failed; look again under the lock."""
     if target.kind == "sim":
-        from ..sim.embedded import EmbeddedSim
+        from . import simhost
 
-        try:
-            sim = EmbeddedSim(target.name, speed=speed, environ=environ, warn=warn)
-        except ValueError as exc:
-            raise BadInput(str(exc)) from None
-        return EmbeddedTransport(sim)
+        environ = {} if environ is None else environ
+        config = {} if config is None else config
+        warn = warn or (lambda _m: None)
+        if not simhost.in_process(environ, config):
+            record = None if retry else simhost.running(target.name, environ)
+            if record is not None:
+                try:
+                    transport = TcpTransport("127.0.0.1", int(record["port"]), timeout)
+                    simhost.check_speed(target.name, record, environ, config, warn)
+                    return transport
+                except ConnectionFailed:
+                    pass  # gone since it wrote its record, or exiting: look again under the lock
+            port = simhost.ensure(target.name, environ, config, warn)
+            if port is not None:
+                transport = TcpTransport("127.0.0.1", port, timeout)
+                record = simhost.running(target.name, environ)
+                if record is not None:
+                    simhost.check_speed(target.name, record, environ, config, warn)
+                return transport
+        return in_process_transport(target, environ, warn, speed)
     return TcpTransport(target.host, target.port, timeout)
+
+
+def in_process_transport(target: Target, environ: Mapping[str, str], warn, speed: float | None) -> Transport:
+    """The simulator NAME in this process: it replays the saved arm and saves it at exit."""
+    from ..sim.embedded import EmbeddedSim
+
+    try:
+        sim = EmbeddedSim(target.name, speed=speed, environ=environ, warn=warn)
+    except ValueError as exc:
+        raise BadInput(str(exc)) from None
+    return EmbeddedTransport(sim)
 
 
 def trace_printer(env: Environment):
@@ -60,12 +89,20 @@ def open_arm(env: Environment) -> Arm:
         return Arm(Connection(transport, env.timeout), dry_run=True).connect()
     target = resolve_target(env.robot, env.environ, env.config)
     speed = env.config.get("sim_speed") if "LITE6_SIM_SPEED" not in env.environ else None
-    transport = open_transport(target, env.timeout, env.environ, env.warn, speed=speed)
-    arm = Arm(Connection(transport, env.timeout, tracer=tracer))
-    try:
-        arm.connect()
-    except BaseException:
-        arm.conn.close()
-        raise
+    for retry in (False, True):
+        transport = open_transport(target, env.timeout, env.environ, env.warn, speed=speed,
+                                   config=env.config, retry=retry)
+        arm = Arm(Connection(transport, env.timeout, tracer=tracer))
+        try:
+            arm.connect()
+            break
+        except ConnectionFailed:
+            arm.conn.close()
+            # a simulator that exited idle just as this command connected: start it again, once
+            if retry or target.kind != "sim" or isinstance(transport, EmbeddedTransport):
+                raise
+        except BaseException:
+            arm.conn.close()
+            raise
     arm.target = target
     return arm

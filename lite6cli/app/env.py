@@ -127,10 +127,6 @@ class Environment:
             old.conn.close()
         return self.arm()
 
-    def shared_simulator(self, name: str) -> Any:
-        """An embedded simulator already held open under `name` (the shell's), else None."""
-        return None
-
     def close(self) -> None:
         if self._arm is not None:
             arm, self._arm = self._arm, None

@@ -31,6 +31,8 @@ if TYPE_CHECKING:
 
         def report(self, stream: str) -> bytes: ...
 
+        def admin(self, request: dict) -> dict: ...
+
         def close(self) -> None: ...
 
     class Transport(Protocol):
@@ -219,8 +221,6 @@ class EmbeddedTransport:
     reports_on_demand = True
 
     def __init__(self, simulator: InProcessSimulator):
-        # The simulator itself, for the one use that is not bytes: the shell faulting the
-        # simulator it holds (`lite6 sim fault`) and naming its saved trajectories, in place.
         self.simulator = simulator
         self.description = f"sim://{simulator.name}"
         self._pending = bytearray()
@@ -265,6 +265,11 @@ class EmbeddedTransport:
                 frame = self.simulator.report(stream)
             yield frame
             n += 1
+
+    def admin(self, request: dict) -> dict:
+        """The simulator's admin channel (a served one has it on a port), answered in place."""
+        with self._lock:
+            return self.simulator.admin(request)
 
     def close(self) -> None:
         with self._lock:

@@ -20,7 +20,6 @@ from ..errors import BadInput
 
 if TYPE_CHECKING:
     from ..client.arm import Arm
-    from ..sim.embedded import EmbeddedSim
     from .session import ShellSession
 
 
@@ -62,10 +61,6 @@ class LineEnvironment(Environment):
             arm.reset_flags()  # as for a one-off command: its own first request sets the baseline
             self._arm = arm
         return self._arm
-
-    def shared_simulator(self, name: str) -> EmbeddedSim | None:
-        sim = self.shell.held_simulator() if self.shell is not None else None
-        return sim if sim is not None and sim.name == name else None
 
     def _note_invocation(self) -> None:
         import click

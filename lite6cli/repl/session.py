@@ -24,7 +24,6 @@ from .poses import PoseStore
 if TYPE_CHECKING:
     from ..client.arm import Arm
     from ..client.targets import Target
-    from ..sim.embedded import EmbeddedSim
     from .recorder import Recorder
 
 EXIT_WORDS = ("exit", "quit")
@@ -281,20 +280,8 @@ class ShellSession:
         p = arm.pose()
         return joints, [*p[:3], *(math.degrees(v) for v in p[3:])]
 
-    def held_simulator(self) -> EmbeddedSim | None:
-        """The embedded simulator under the held connection, if it is one (for in-place use)."""
-        from ..client.transport import EmbeddedTransport
-
-        arm = self.current_arm()
-        transport = arm.conn.transport if arm is not None else None
-        return transport.simulator if isinstance(transport, EmbeddedTransport) else None
-
     def trajectory_names(self) -> list[str]:
-        names = set(self.trajectories)
-        sim = self.held_simulator()
-        if sim is not None:  # the embedded simulator knows the ones it saved, this session or before
-            names.update(sim.trajectory_names())
-        return sorted(names)
+        return sorted(self.trajectories)
 
     @contextlib.contextmanager
     def recording_paused(self) -> Iterator[None]:

@@ -15,7 +15,8 @@ from pathlib import Path
 from .clock import ManualClock, SimClock
 from .model import TICK, Controller
 from .reports import encode as encode_report
-from .store import SimState, StateFileError, load_state, save_state, state_path
+from .store import (SimState, StateFileError, load_state, remove_stale_temporaries, save_state, set_aside,
+                    state_path)
 from .wire import Session, handle_frame
 
 SPEED_ENV = "LITE6_SIM_SPEED"
@@ -36,11 +37,20 @@ def speed_from_env(environ: Mapping[str, str] | None = None, default: float = 1.
 
 
 def open_state(path: Path, warn: Callable[[str], None]) -> SimState:
-    """The saved arm, or a freshly powered-on one (with a warning if the file was unusable)."""
+    """The saved arm, or a freshly powered-on one.
+
+    A file unusable in any way (syntax, types, ranges: sim/store.py) is renamed aside with a
+    warning; temporaries left by an interrupted save are removed.
+    """
+    remove_stale_temporaries(path)
     try:
         state = load_state(path)
     except StateFileError as exc:
-        warn(f"{exc}; starting a freshly powered-on simulated arm")
+        try:
+            note = f"; set aside as {set_aside(path).name}"
+        except OSError:
+            note = ""
+        warn(f"{exc}{note}; starting a freshly powered-on simulated arm")
         return SimState()
     return state or SimState()
 
@@ -87,6 +97,15 @@ class EmbeddedSim:
     def request(self, frame: bytes) -> bytes | None:
         """One request frame in, its reply out (None when the controller stays silent)."""
         return handle_frame(self.controller, frame, self.session)
+
+    def admin(self, request: dict) -> dict:
+        """One admin-channel request (sim/admin.py), answered in place."""
+        from .admin import handle
+
+        try:
+            return handle(self.controller, request)
+        except (ValueError, TypeError) as exc:
+            return {"ok": False, "error": str(exc)}
 
     def report(self, stream: str = "rich") -> bytes:
         self.controller.advance()

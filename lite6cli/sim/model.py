@@ -51,6 +51,15 @@ class Controller:
         self.iden_progress = 0
         self._changed = False
 
+    def power_on_reset(self) -> None:
+        """A freshly powered-on arm in place (`lite6 sim reset` of a running simulator): state,
+        queue and faults as at power-on; the clock and who listens stay."""
+        listeners, clock, traj_dir = self.listeners, self.clock, self.traj_dir
+        self.advance()
+        self.__init__(SimState(sim_time=self.tick_time), clock, traj_dir=traj_dir)
+        self.listeners = listeners
+        self.changed()
+
     # trajectory recording and playback live in the saved state (see store.SimState)
     recording = _state_field("recording")
     last_recording = _state_field("last_recording")
@@ -291,6 +300,6 @@ class Controller:
             "mode": s.mode, "mode_name": codes.MODES.get(s.mode, codes.MODES[0]).name,
             "error_code": s.error_code, "warn_code": s.warn_code,
             "joints": list(s.joints), "pose": self.tcp_pose(), "cmdnum": self.cmdnum,
-            "enabled": s.enabled, "sim_time": self.tick_time,
+            "enabled": s.enabled, "sim_time": self.tick_time, "tcp_offset": list(s.settings.tcp_offset),
         }
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import asyncio
 import threading
+import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
@@ -36,6 +37,7 @@ class _Admin(asyncio.Protocol):
 
     def connection_made(self, transport):
         self.transport = transport
+        self.server.admin_clients.add(self)
 
     def data_received(self, data: bytes) -> None:
         from .admin import handle_line
@@ -43,9 +45,13 @@ class _Admin(asyncio.Protocol):
         self.buf += data
         while b"\n" in self.buf:
             line, self.buf = self.buf.split(b"\n", 1)
-            self.transport.write(handle_line(self.server.controller, line) + b"\n")
+            reply = self.server.admin_line(line)
+            self.transport.write((reply if reply is not None else handle_line(self.server.controller, line)) + b"\n")
         if len(self.buf) > 65536:
             self.transport.close()
+
+    def connection_lost(self, exc):
+        self.server.admin_clients.discard(self)
 
 
 class _Control(asyncio.BufferedProtocol):
@@ -130,6 +136,10 @@ class SimServer:
         self.admin_port = ports["admin"]
         self.on_stop = on_stop
         self.control_clients: set[_Control] = set()
+        self.admin_clients: set[_Admin] = set()
+        self.started = time.time()
+        self.stop_requested: Callable[[], None] = self.request_stop  # {"stop": true}; sim/daemon.py locks first
+        self.last_client = time.monotonic()  # when the last client left (the idle exit counts from it)
         self.report_clients: dict[str, set[asyncio.Transport]] = {s: set() for s in self.ports}
         self._servers: list[asyncio.base_events.Server] = []
         self._push_now = False
@@ -145,6 +155,55 @@ class SimServer:
         """The simulated time factor."""
         return self.controller.clock.speed
 
+    def clients(self) -> int:
+        """Connections open now: control, report streams and admin."""
+        n = len(self.control_clients) + len(self.admin_clients) + sum(map(len, self.report_clients.values()))
+        if n:
+            self.last_client = time.monotonic()
+        return n
+
+    def admin_line(self, line: bytes) -> bytes | None:
+        """The server's own admin requests ({"server": true}, {"stop": true}, {"reset": true});
+        None for the controller's (sim/admin.py)."""
+        import json
+
+        try:
+            req = json.loads(line)
+        except ValueError:
+            return None
+        if not isinstance(req, dict):
+            return None
+        if req.get("server"):
+            reply = {"ok": True, **self.info()}
+        elif req.get("stop"):
+            self.stop_requested()
+            reply = {"ok": True, "message": "stopping"}
+        elif req.get("reset"):
+            self.controller.power_on_reset()
+            reply = {"ok": True, "message": "reset to a freshly powered-on arm"}
+        elif req.get("trajectories"):
+            reply = {"ok": True, "trajectories": self.trajectory_names()}
+        else:
+            return None
+        return json.dumps(reply).encode()
+
+    def info(self) -> dict:
+        import os
+
+        ctl = self.controller
+        ctl.advance()
+        return {"pid": os.getpid(), "host": self.host, "port": self.port, "uptime": time.time() - self.started,
+                "clients": max(0, self.clients() - 1), "speed": self.speed,  # not counting the asker
+                "state": ctl.s.state, "mode": ctl.s.mode, "error_code": ctl.s.error_code}
+
+    def trajectory_names(self) -> list[str]:
+        """Trajectories this arm saved: in its state, and as files in its directory."""
+        ctl = self.controller
+        names = set(ctl.s.trajectories)
+        if ctl.traj_dir is not None and ctl.traj_dir.is_dir():
+            names.update(p.name for p in ctl.traj_dir.iterdir() if p.is_file())
+        return sorted(names)
+
     def handle_frame(self, frame: bytes, session: Session) -> bytes | None:
         """One request from a control connection, answered by the model (sim/wire.py)."""
         return handle_frame(self.controller, frame, session)
@@ -159,14 +218,20 @@ class SimServer:
         self.loop = asyncio.get_running_loop()
         self._stopping = asyncio.Event()
         loop = self.loop
-        self._servers.append(await loop.create_server(lambda: _Control(self), self.host, self.port,
-                                                      reuse_address=True))
-        for stream, port in self.ports.items():
-            self._servers.append(await loop.create_server(
-                lambda s=stream: _Report(self, s), self.host, port, reuse_address=True))
-        # fault injection and test inputs: loopback only, whatever the control port binds to
-        self._servers.append(await loop.create_server(lambda: _Admin(self), "127.0.0.1",
-                                                      self.admin_port, reuse_address=True))
+        try:
+            self._servers.append(await loop.create_server(lambda: _Control(self), self.host, self.port,
+                                                          reuse_address=True))
+            for stream, port in self.ports.items():
+                self._servers.append(await loop.create_server(
+                    lambda s=stream: _Report(self, s), self.host, port, reuse_address=True))
+            # fault injection and test inputs: loopback only, whatever the control port binds to
+            self._servers.append(await loop.create_server(lambda: _Admin(self), "127.0.0.1",
+                                                          self.admin_port, reuse_address=True))
+        except OSError:  # one port of the set is taken: release the others (the caller may try more)
+            for srv in self._servers:
+                srv.close()
+            self._servers.clear()
+            raise
         self._ticker_task = loop.create_task(self._ticker())
 
     async def _ticker(self) -> None:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import MISSING, asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
@@ -111,23 +111,9 @@ class SimState:
 
     @classmethod
     def from_json(cls, data: dict[str, Any]) -> SimState:
-        """Rebuild from saved data; unknown keys are ignored, missing ones take defaults."""
-        def build(klass, d):
-            kw = {}
-            for f in fields(klass):
-                if f.name not in d:
-                    continue
-                v = d[f.name]
-                if f.name == "settings":
-                    v = build(Settings, v)
-                elif f.name == "io":
-                    v = build(IOState, v)
-                elif isinstance(v, list) and f.name not in _SAMPLE_LISTS:
-                    v = tuple(v)
-                kw[f.name] = v
-            return klass(**kw)
-
-        return build(cls, data)
+        """Rebuild from saved data, every field checked; unknown keys are ignored, missing ones
+        take defaults. StateFileError (a ValueError) names the first bad field."""
+        return state_from_json(data)
 
 
 def state_dir(environ: dict[str, str] | os._Environ | None = None) -> Path:
@@ -140,24 +126,170 @@ def state_path(name: str = "default", environ=None) -> Path:
     return state_dir(environ) / f"{name}.json"
 
 
-class StateFileError(Exception):
-    """The state file exists but cannot be read; the caller starts a fresh arm."""
+class StateFileError(ValueError):
+    """The state file exists but cannot be used; the caller sets it aside and starts a fresh arm."""
+
+
+# -- validation: every saved field is checked for type and range before the arm is built ----------
+# A file that fails any check is set aside whole: a half-trusted arm is worse than a fresh one.
+_BIG = 1e9  # a generous bound for lengths, speeds and accelerations (mm, mm/s, rad/s...)
+_JOINT_MAX = 2 * math.pi + 0.01  # no Lite 6 joint turns further than ±360°
+# name -> (length, or None for any; low, high; int?) for the tuple fields
+_TUPLES: dict[str, tuple[int | None, float, float, bool]] = {
+    "joints": (6, -_JOINT_MAX, _JOINT_MAX, False),
+    "tcp_offset": (6, -_BIG, _BIG, False), "tcp_load": (4, -_BIG, _BIG, False),
+    "gravity_direction": (3, -_BIG, _BIG, False), "world_offset": (6, -_BIG, _BIG, False),
+    "reduced_boundary": (6, -_BIG, _BIG, True), "reduced_joint_ranges": (None, -_JOINT_MAX, _JOINT_MAX, False),
+    "collision_tool_params": (6, -_BIG, _BIG, False),
+    "tool_analog": (2, 0, 4095, True), "analog_in": (2, 0, 4095, True), "analog_out": (2, 0, 4095, True),
+    "input_functions": (16, 0, 255, True), "output_functions": (16, 0, 255, True),
+}
+# name -> (low, high) for the int fields; an int field not named here takes 0..2**31-1
+_INTS: dict[str, tuple[int, int]] = {
+    "mode": (0, 15), "state": (0, 6), "error_code": (0, 255), "warn_code": (0, 255),
+    "enabled": (0, 255), "brakes_released": (0, 255), "traj_status": (0, 255),
+    "collision_sensitivity": (0, 5), "teach_sensitivity": (0, 5), "reduced_mode": (0, 1),
+    "fence_on": (0, 1), "collision_rebound": (0, 1), "self_collision": (0, 1),
+    "tool_outputs": (0, 0xFFFF), "tool_inputs": (0, 0xFFFF), "controller_outputs": (0, 0xFFFF),
+    "controller_inputs": (0, 0xFFFF), "tool_baud_index": (0, 31), "object_present": (0, 1),
+}
+# float fields that must be positive (the rest only finite, within ±_BIG; sim_time at least 0)
+_POSITIVE = frozenset({"tcp_jerk", "tcp_maxacc", "joint_jerk", "joint_maxacc", "reduced_tcp_speed",
+                       "reduced_joint_speed"})
+
+
+def _number(where: str, v: Any, lo: float, hi: float, integer: bool) -> float | int:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or (integer and not isinstance(v, int)):
+        raise StateFileError(f"{where}: {'an integer' if integer else 'a number'} is expected, not {v!r}")
+    if not (math.isfinite(v) and lo <= v <= hi):
+        raise StateFileError(f"{where}: {v!r} is out of range ({lo:g} to {hi:g})")
+    return v
+
+
+def _samples(where: str, v: Any) -> list[list[float]]:
+    if not isinstance(v, list):
+        raise StateFileError(f"{where}: a list of joint samples is expected")
+    for i, sample in enumerate(v):
+        if not (isinstance(sample, list) and len(sample) == 6):
+            raise StateFileError(f"{where}[{i}]: six joint angles are expected")
+        for q in sample:
+            _number(f"{where}[{i}]", q, -_JOINT_MAX, _JOINT_MAX, False)
+    return v
+
+
+def _check(where: str, name: str, default: Any, v: Any) -> Any:
+    """`v` as the field `name` (whose default is `default`) takes it, or StateFileError."""
+    where = f"{where}{name}"
+    if name in _TUPLES:
+        length, lo, hi, integer = _TUPLES[name]
+        if not isinstance(v, list) or (length is not None and len(v) != length):
+            raise StateFileError(f"{where}: a list of {length or 'some'} numbers is expected, not {v!r:.60}")
+        if name == "reduced_joint_ranges" and len(v) not in (0, 12):
+            raise StateFileError(f"{where}: 0 or 12 numbers are expected")
+        return tuple(_number(where, x, lo, hi, integer) for x in v)
+    if name == "trajectories":
+        return {str(k): _samples(f"{where}.{k}", s) for k, s in _dict(where, v).items()}
+    if name in _SAMPLE_LISTS:
+        return None if v is None else _samples(where, v)
+    if isinstance(default, int):
+        lo, hi = _INTS.get(name, (0, 2**31 - 1))
+        return _number(where, v, lo, hi, True)
+    if isinstance(default, float):
+        lo = 0.0 if name == "sim_time" else (1e-12 if name in _POSITIVE else -_BIG)
+        return float(_number(where, v, lo, 1e12 if name == "sim_time" else _BIG, False))
+    if name == "common_params":
+        d = _dict(where, v)
+        if not all(isinstance(x, str) and all(c in "0123456789abcdef" for c in x) for x in d.values()):
+            raise StateFileError(f"{where}: hex strings are expected")
+        return {str(k): x for k, x in d.items()}
+    if name == "saved_config":
+        return None if v is None else _build(Settings, _dict(where, v), f"{where}.")
+    raise StateFileError(f"{where}: unexpected field")  # pragma: no cover - every field is listed
+
+
+def _dict(where: str, v: Any) -> dict:
+    if not isinstance(v, dict):
+        raise StateFileError(f"{where}: an object is expected, not {v!r:.60}")
+    return v
+
+
+def _build(klass, data: Any, where: str = ""):
+    data = _dict(where.rstrip(".") or "the state", data)
+    kw: dict[str, Any] = {}
+    for f in fields(klass):
+        if f.name not in data:
+            continue  # missing fields take their defaults (older files)
+        v = data[f.name]
+        if f.name == "settings":
+            kw[f.name] = _build(Settings, v, "settings.")
+        elif f.name == "io":
+            kw[f.name] = _build(IOState, v, "io.")
+        else:
+            default = f.default if f.default_factory is MISSING else f.default_factory()
+            kw[f.name] = _check(where, f.name, default, v)
+    return klass(**kw)
+
+
+def state_from_json(data: Any) -> SimState:
+    """The arm saved as `data`, every field checked (StateFileError names the first bad one)."""
+    state = _build(SimState, data)
+    if state.saved_config is not None:  # SAVE_CONF keeps a plain dict of settings
+        state.saved_config = asdict(state.saved_config)
+    return state
 
 
 def load_state(path: Path) -> SimState | None:
-    """The saved state, None if there is none; StateFileError if it is corrupt."""
+    """The saved state, None if there is none; StateFileError if it is unusable in any way."""
     try:
         text = path.read_text()
     except FileNotFoundError:
         return None
-    except OSError as exc:
+    except (OSError, UnicodeDecodeError) as exc:
         raise StateFileError(f"cannot read {path}: {exc}") from None
     try:
-        return SimState.from_json(json.loads(text))
-    except (ValueError, TypeError, AttributeError) as exc:
-        raise StateFileError(f"{path} is corrupt ({exc})") from None
+        data = json.loads(text)
+    except (ValueError, RecursionError) as exc:
+        raise StateFileError(f"{path} is not valid JSON ({exc})") from None
+    try:
+        return state_from_json(data)
+    except StateFileError as exc:
+        raise StateFileError(f"{path}: {exc}") from None
+
+
+def set_aside(path: Path) -> Path:
+    """Rename an unusable state file out of the way (NAME.json.bad-TIMESTAMP), keeping it to look at."""
+    import time
+
+    aside = path.with_name(f"{path.name}.bad-{time.strftime('%Y%m%d-%H%M%S')}")
+    os.replace(path, aside)
+    return aside
+
+
+STALE_TMP_AGE = 60.0  # seconds: an atomic write takes milliseconds; older ones were interrupted
+
+
+def remove_stale_temporaries(path: Path, age: float = STALE_TMP_AGE) -> list[Path]:
+    """Delete temporaries an interrupted save of `path` left behind (paths.write_atomically)."""
+    import time
+
+    removed = []
+    if not path.parent.is_dir():
+        return removed
+    cutoff = time.time() - age
+    for tmp in path.parent.glob(f".{path.name}.*.tmp"):
+        try:
+            if tmp.stat().st_mtime < cutoff:
+                tmp.unlink()
+                removed.append(tmp)
+        except FileNotFoundError:
+            pass
+    return removed
 
 
 def save_state(state: SimState, path: Path) -> None:
     """Write atomically: a temporary file in the same directory, then rename."""
-    paths.write_atomically(path, json.dumps(state.to_json(), indent=1))
+    paths.write_atomically(path, state_text(state))
+
+
+def state_text(state: SimState) -> str:
+    return json.dumps(state.to_json(), indent=1)

@@ -14,7 +14,7 @@ from ..inprocess import invoke
 
 @pytest.fixture
 def sim(tmp_path):
-    environ = {"XDG_STATE_HOME": str(tmp_path / "state"), "LITE6_SIM_SPEED": "200"}
+    environ = {"XDG_STATE_HOME": str(tmp_path / "state"), "LITE6_SIM_SPEED": "200", "LITE6_SIM_INPROCESS": "1"}
 
     def run(*args: str):
         result, env = invoke(list(args), environ)
@@ -101,10 +101,12 @@ def test_raw_sends_bytes_and_checks_their_size(sim):
 
 def test_sim_reset_and_status(sim):
     sim("move", "joint", "10", "0", "0", "0", "0", "0")
-    assert doc(sim, "sim", "status")["joints"][0] == pytest.approx(math.radians(10), abs=1e-5)
+    assert doc(sim, "sim", "status", "default")["joints"][0] == pytest.approx(math.radians(10), abs=1e-5)
     assert sim("sim", "reset")[0] == 0
-    status = doc(sim, "sim", "status")
+    status = doc(sim, "sim", "status", "default")
     assert status["joints"] == [0.0] * 6 and status["state"] == 4 and status["enabled"] == 0
+    assert status["running"] is False  # in process: no background simulator was started
+    assert doc(sim, "sim", "status") == {"simulators": []}
     code, _, err = sim("sim", "fault", "drop")
     assert code == 2 and "needs a served simulator" in err
 

@@ -14,7 +14,8 @@ SKIP_STREAMING = {"monitor"}  # a live dashboard: no JSON mode (it says so in it
 
 @pytest.fixture(scope="module")
 def environ(tmp_path_factory):
-    return {"XDG_STATE_HOME": str(tmp_path_factory.mktemp("state")), "LITE6_SIM_SPEED": "1000"}
+    return {"XDG_STATE_HOME": str(tmp_path_factory.mktemp("state")), "LITE6_SIM_SPEED": "1000",
+            "LITE6_SIM_INPROCESS": "1"}
 
 
 @pytest.mark.parametrize("argv", FRIENDLY + [["registers"], ["errors", "list"], ["decode", "00010002000113"],

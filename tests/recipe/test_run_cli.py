@@ -208,7 +208,7 @@ def test_json_error_lists_every_problem_with_its_place(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("version: 1\nsteps:\n  - move_joint: [0, 0, -30, 0, 0, 0]\n  - wait: -1\n  - fly: 3\n")
     r = subprocess.run([sys.executable, "-m", "lite6cli", "--json", "run", str(bad)], capture_output=True,
-                       text=True, env={"XDG_STATE_HOME": str(tmp_path), "PATH": "/usr/bin:/bin"}, timeout=60)
+                       text=True, env={"XDG_STATE_HOME": str(tmp_path), "PATH": "/usr/bin:/bin", "LITE6_SIM_INPROCESS": "1"}, timeout=60)
     assert r.returncode == 2
     err = _json.loads(r.stdout)["error"]
     places = [(d["line"], d["column"]) for d in err["details"]]

@@ -76,7 +76,8 @@ def environ(tmp_path, monkeypatch) -> dict[str, str]:
         if name.startswith("LITE6_"):
             monkeypatch.delenv(name)  # Click reads LITE6_ROBOT from the process environment
     return {"XDG_STATE_HOME": str(tmp_path / "state"), "XDG_CONFIG_HOME": str(tmp_path / "config"),
-            "LITE6_SIM_SPEED": "50", "HOME": str(tmp_path)}
+            "LITE6_SIM_SPEED": "50", "HOME": str(tmp_path),
+            "LITE6_SIM_INPROCESS": "1"}  # the background simulator has its own tests (tests/sim/test_daemon.py)
 
 
 @pytest.fixture

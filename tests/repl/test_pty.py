@@ -17,7 +17,7 @@ from .pty_term import Term  # noqa: E402
 def test_shell_in_a_real_terminal(tmp_path):
     env = {k: v for k, v in os.environ.items() if not k.startswith("LITE6_")}
     env.update(XDG_STATE_HOME=str(tmp_path / "state"), XDG_CONFIG_HOME=str(tmp_path / "config"),
-               LITE6_SIM_SPEED="5", TERM="xterm", HOME=str(tmp_path))
+               LITE6_SIM_SPEED="5", TERM="xterm", HOME=str(tmp_path), LITE6_SIM_INPROCESS="1")
     env.pop("NO_COLOR", None)
     term = Term([sys.executable, "-m", "lite6cli", "shell"], env)
     try:
@@ -76,7 +76,7 @@ def _groups(cmd: click.Group, path: tuple[str, ...] = ()) -> list[tuple[tuple[st
 def _pty_env(tmp_path, **extra: str) -> dict[str, str]:
     env = {k: v for k, v in os.environ.items() if not k.startswith("LITE6_")}
     env.update(XDG_STATE_HOME=str(tmp_path / "state"), XDG_CONFIG_HOME=str(tmp_path / "config"),
-               LITE6_SIM_SPEED="50", TERM="xterm", HOME=str(tmp_path), **extra)
+               LITE6_SIM_SPEED="50", TERM="xterm", HOME=str(tmp_path), LITE6_SIM_INPROCESS="1", **extra)
     env.pop("NO_COLOR", None)
     return env
 

@@ -16,7 +16,7 @@ from lite6cli.cli.main import run
 
 
 def process_env(environ: dict[str, str]) -> dict[str, str]:
-    return {k: v for k, v in os.environ.items() if not k.startswith("LITE6_")} | environ
+    return {k: v for k, v in os.environ.items() if not k.startswith("LITE6_")} | {"LITE6_SIM_INPROCESS": "1"} | environ
 
 
 def run_script(script: str, environ: dict[str, str], argv: list[str] = ("shell",), *,

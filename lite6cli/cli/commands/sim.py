@@ -30,14 +30,36 @@ def command() -> None:
               help="Simulated time factor (default LITE6_SIM_SPEED or 1).")
 @click.option("--state", "state_file", type=click.Path(dir_okay=False, path_type=Path),
               help="Load the arm from this file and save it there on exit.")
+@click.option("--name", help="Serve the default target's arm NAME (sim://NAME) on a free low port, "
+              "where every command finds it.")
+@click.option("--idle", type=click.FloatRange(min=0), default=None,
+              help="With --name: exit after this many seconds with no client.")
+@click.option("--ready-fd", type=int, hidden=True)  # the command that started it waits on this pipe
 @json_option
 @click.pass_obj
-def serve(env: Environment, bind: str, port: int, speed: float | None, state_file: Path | None) -> None:
+def serve(env: Environment, bind: str, port: int, speed: float | None, state_file: Path | None,
+          name: str | None, idle: float | None, ready_fd: int | None) -> None:
     """Serve the simulator on TCP until interrupted (Ctrl-C)."""
     import asyncio
     import signal
 
     from ...sim.server import served_simulator
+
+    if name is not None:
+        from ...sim.daemon import serve_named
+
+        if state_file is not None:
+            raise BadInput("--name and --state cannot go together (NAME's state is its own file)")
+        explicit = click.get_current_context().get_parameter_source("port").name == "COMMANDLINE"
+        try:
+            serve_named(_target_name(name), env.environ, speed=speed, idle=idle, bind=bind,
+                        port=port if explicit else None, ready_fd=ready_fd,
+                        say=lambda m: (env.stdout.write(m + "\n"), env.stdout.flush()))
+        except ValueError as exc:
+            raise BadInput(str(exc)) from None
+        except (OSError, RuntimeError) as exc:
+            raise ConnectionFailed(str(exc)) from None
+        return
 
     try:
         server = served_simulator(bind, port, state_file=state_file, speed=speed, environ=env.environ,
@@ -72,43 +94,174 @@ def _target_name(target: str) -> str:
     return target
 
 
-@command.command()
+def _running_port(env: Environment, name: str) -> int | None:
+    """The control port of NAME's background simulator if it runs and answers (app/simhost.py)."""
+    from ...app.simhost import running
+
+    record = running(name, env.environ)
+    if record is None:
+        return None
+    try:
+        _admin_port(int(record["port"]), {"server": True})
+    except ConnectionFailed:
+        return None
+    return int(record["port"])
+
+
+def _admin_port(port: int, request: dict[str, Any]) -> dict[str, Any]:
+    from ...sim.admin_client import admin_request
+
+    try:
+        return admin_request("127.0.0.1", port, request)
+    except (OSError, ValueError) as exc:
+        raise ConnectionFailed(f"the simulator on port {port} does not answer its admin port: {exc}") from None
+
+
+def _checked_name(name: str) -> str:
+    from ...sim.store import state_path
+
+    name = _target_name(name)
+    try:
+        state_path(name)
+    except ValueError as exc:
+        raise BadInput(str(exc)) from None
+    return name
+
+
+@command.command(epilog="\b\nExample:\n  lite6 sim reset            # the default arm, running or not")
 @click.argument("name", default="default")
 @json_option
 @click.pass_obj
 def reset(env: Environment, name: str) -> None:
     """Restore a freshly powered-on arm (stopped, motors off, zero joints, default settings)."""
+    from ...paths import lock_file, sim_file
     from ...sim.embedded import reset as do_reset
 
-    try:
-        path = do_reset(_target_name(name), env.environ)
-    except ValueError as exc:
-        raise BadInput(str(exc)) from None
-    emit(env, {"reset": _target_name(name), "path": str(path)},
+    name = _checked_name(name)
+    port = _running_port(env, name)
+    if port is not None:  # the running simulator resets in place (and saves it)
+        _admin_port(port, {"reset": True})
+        path = sim_file(env.environ, name, ".json")
+    else:
+        lock = lock_file(sim_file(env.environ, name, ".lock"), 15)  # no simulator starts meanwhile
+        try:
+            path = do_reset(name, env.environ)
+        finally:
+            if lock is not None:
+                import os
+
+                os.close(lock)
+    emit(env, {"reset": name, "path": str(path), "running": port is not None},
          lambda e, d: e.stdout.write(f"simulator '{d['reset']}' reset ({d['path']})\n"))
 
 
-@command.command()
-@click.argument("name", default="default")
+def _running_simulators(env: Environment) -> list[dict[str, Any]]:
+    """Every simulator with a live record in the state directory, as its admin port describes it."""
+    import os
+
+    from ...app.simhost import running
+    from ...paths import state_dir
+
+    folder = state_dir(env.environ, "sim")
+    out = []
+    names = sorted(f[:-4] for f in os.listdir(folder) if f.endswith(".run")) if os.path.isdir(folder) else []
+    for name in names:
+        record = running(name, env.environ)
+        if record is None:
+            continue
+        entry: dict[str, Any] = {"name": name, "pid": int(record["pid"]), "port": int(record["port"])}
+        try:
+            info = _admin_port(entry["port"], {"server": True})
+            entry.update(uptime=round(info["uptime"], 1), clients=info["clients"], speed=info["speed"],
+                         state=info["state"], mode=info["mode"], error_code=info["error_code"])
+        except (ConnectionFailed, KeyError):
+            entry.update(uptime=None, clients=None, speed=record.get("speed"), state=None, mode=None,
+                         error_code=None)
+        out.append(entry)
+    return out
+
+
+def _uptime(seconds: float | None) -> str:
+    if seconds is None:
+        return "?"
+    m, s = divmod(int(seconds), 60)
+    h, m = divmod(m, 60)
+    return f"{h}:{m:02d}:{s:02d}" if h else f"{m}:{s:02d}"
+
+
+@command.command(epilog="\b\nExamples:\n  lite6 sim status           # the running simulators\n"
+                 "  lite6 sim status default   # one arm: live if it runs, else as saved")
+@click.argument("name", required=False)
 @json_option
 @click.pass_obj
-def status(env: Environment, name: str) -> None:
-    """Show what the embedded simulator NAME has stored (state, mode, joints, settings)."""
+def status(env: Environment, name: str | None) -> None:
+    """List the running simulators, or show the arm NAME (state, mode, joints, settings)."""
+    from ...protocol.codes import STATES
+
+    if name is None:
+        sims = _running_simulators(env)
+
+        def render(e: Environment, d: dict[str, Any]) -> None:
+            if not d["simulators"]:
+                e.stdout.write("no simulator is running\n")
+                return
+            print_table(e, ("name", "pid", "port", "uptime", "clients", "state"),
+                        [(x["name"], x["pid"], x["port"], _uptime(x["uptime"]), x["clients"],
+                          "?" if x["state"] is None else f"{x['state']} {STATES[x['state']].name if x['state'] in STATES else ''}")
+                         for x in d["simulators"]])
+
+        emit(env, {"simulators": sims}, render)
+        return
     from ...sim.embedded import open_state
     from ...sim.model import Controller
     from ...sim.store import state_path
 
-    try:
-        path = state_path(_target_name(name), env.environ)
-    except ValueError as exc:
-        raise BadInput(str(exc)) from None
+    name = _checked_name(name)
+    path = state_path(name, env.environ)
+    port = _running_port(env, name)
     warnings: list[str] = []
     stored = path.exists()
-    ctl = Controller(open_state(path, warnings.append))
-    data: dict[str, Any] = {"name": _target_name(name), "path": str(path), "stored": stored,
-                            **ctl.describe(), "tcp_offset": list(ctl.s.settings.tcp_offset),
-                            "warnings": warnings}
+    if port is not None:
+        live = _admin_port(port, {"status": True})["status"]
+        data: dict[str, Any] = {"name": name, "path": str(path), "stored": stored, "running": True,
+                                "port": port, **live, "warnings": warnings}
+    else:
+        ctl = Controller(open_state(path, warnings.append))
+        data = {"name": name, "path": str(path), "stored": stored, "running": False,
+                **ctl.describe(), "warnings": warnings}
     emit(env, data, _render_status)
+
+
+@command.command(epilog="\b\nExamples:\n  lite6 sim stop             # the default arm's simulator\n"
+                 "  lite6 sim stop --all")
+@click.argument("name", required=False)
+@click.option("--all", "every", is_flag=True, help="Stop every running simulator.")
+@json_option
+@click.pass_obj
+def stop(env: Environment, name: str | None, every: bool) -> None:
+    """Stop a running simulator cleanly (it saves its arm); the next command starts it again."""
+    import time
+
+    from ...paths import process_alive
+
+    if every and name:
+        raise BadInput("give a NAME or --all, not both")
+    names = [x["name"] for x in _running_simulators(env)] if every else [_checked_name(name or "default")]
+    stopped = []
+    for n in names:
+        port = _running_port(env, n)
+        if port is None:
+            continue
+        from ...app.simhost import running
+
+        record = running(n, env.environ) or {}
+        _admin_port(port, {"stop": True})
+        deadline = time.monotonic() + 10
+        while record and process_alive(int(record["pid"])) and time.monotonic() < deadline:
+            time.sleep(0.02)
+        stopped.append(n)
+    emit(env, {"stopped": stopped}, lambda e, d: e.stdout.write(
+        (f"stopped {', '.join(d['stopped'])}" if d["stopped"] else "no simulator was running") + "\n"))
 
 
 def _render_status(env: Environment, d: dict[str, Any]) -> None:
@@ -146,20 +299,39 @@ def fault(env: Environment, kind: str, value: float | None, joint: int | None, t
             raise Lite6Error(reply.get("error", "the simulator refused"))
         message = reply["message"]
     else:
-        from ...sim.embedded import EmbeddedSim
-        from ...sim.faults import inject
-
-        if kind in ("drop", "delay", "silence"):
-            raise BadInput(f"'{kind}' needs a served simulator (--target tcp://HOST:PORT)")
-        name = _target_name(target)
-        held = env.shared_simulator(name)
-        if held is not None:  # the shell's own simulator: fault it in place
-            message = inject(held.controller, kind, value, joint)
-        else:
-            sim = EmbeddedSim(name, environ=env.environ)
-            message = inject(sim.controller, kind, value, joint)
-            sim.close()
+        message = _fault_simulator(env, _checked_name(target), {"fault": kind, "value": value, "joint": joint})
     emit(env, {"fault": kind, "message": message}, lambda e, d: e.stdout.write(d["message"] + "\n"))
+
+
+def _fault_simulator(env: Environment, name: str, request: dict[str, Any]) -> str:
+    """A fault for the default target's simulator NAME: over its admin port (started if need
+    be), or, in process, on the arm this command (or the shell) has open."""
+    from ...app import simhost
+    from ...client.targets import Target, resolve_target
+
+    port = None
+    if not simhost.in_process(env.environ, env.config):
+        port = simhost.ensure(name, env.environ, env.config, env.warn)
+    if port is not None:
+        reply = _admin_port(port, request)
+    else:
+        if request["fault"] in ("drop", "delay", "silence"):
+            raise BadInput(f"'{request['fault']}' needs a served simulator (the in-process one cannot "
+                           f"drop or delay; --target tcp://HOST:PORT)")
+        own = resolve_target(env.robot, env.environ, env.config)
+        if own.kind == "sim" and own.name == name:
+            reply = env.arm().conn.transport.admin(request)
+        else:
+            from ...app.connect import in_process_transport
+
+            transport = in_process_transport(Target("sim", name=name), env.environ, env.warn, None)
+            try:
+                reply = transport.admin(request)
+            finally:
+                transport.close()
+    if not reply.get("ok"):
+        raise Lite6Error(reply.get("error", "the simulator refused"))
+    return reply["message"]
 
 
 def _admin(target: str, request: dict[str, Any]) -> dict[str, Any]:

@@ -1,0 +1,239 @@
+"""Where the default target's simulator runs: find it, or start it (docs/DESIGN.md §3).
+
+`sim` / `sim://NAME` is a `lite6 sim serve --name NAME` on loopback (sim/daemon.py). Its
+record NAME.run beside the state says its pid and port; a command reads it and connects (the
+quick path: one file read). When there is none, or it names a process that is gone or does
+not answer, the command takes NAME.lock (so that two first commands start one simulator),
+looks again, and starts one detached: its own session, stdin from /dev/null, stdout and
+stderr to NAME.log, waiting on a pipe for its "ready PORT". A record left by a simulator
+that did not exit cleanly means it crashed or was killed: the new one carries on from the
+last saved state, with a warning.
+
+Where no background process can be started, the caller falls back to the in-process
+simulator with a warning; LITE6_SIM_INPROCESS=1 (or `sim_inprocess: true`) chooses it.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+from .. import paths
+from ..errors import ConnectionFailed
+
+TYPE_CHECKING = False
+if TYPE_CHECKING:
+    from collections.abc import Callable, Mapping
+    from typing import Any
+
+INPROCESS_ENV = "LITE6_SIM_INPROCESS"
+IDLE_ENV = "LITE6_SIM_IDLE"
+SPEED_ENV = "LITE6_SIM_SPEED"
+IDLE_DEFAULT = 300.0  # as sim/daemon.py's
+START_TIMEOUT = 10.0  # seconds for a new simulator to say it listens
+LOCK_WAIT = 15.0  # seconds to wait for another command that is starting one
+MAX_LOG = 1 << 20  # a log past this size starts afresh
+
+_started: list[Any] = []  # the simulators this process started (reaped when they exit)
+
+
+def in_process(environ: Mapping[str, str], config: Mapping[str, Any]) -> bool:
+    """Is the in-process simulator asked for (LITE6_SIM_INPROCESS, else `sim_inprocess`)?"""
+    raw = environ.get(INPROCESS_ENV)
+    if raw is not None and raw.strip():
+        return raw.strip().lower() in ("1", "true", "yes", "on")
+    return bool(config.get("sim_inprocess"))
+
+
+def idle_time(environ: Mapping[str, str], config: Mapping[str, Any]) -> float:
+    """Seconds a started simulator waits with no client before it exits."""
+    raw = environ.get(IDLE_ENV)
+    if raw:
+        try:
+            value = float(raw)
+        except ValueError:
+            raise ConnectionFailed(f"{IDLE_ENV}={raw!r} is not a number of seconds") from None
+    else:
+        value = float(config.get("sim_idle", IDLE_DEFAULT))
+    if not value >= 0:
+        raise ConnectionFailed(f"{IDLE_ENV} must be 0 or more seconds")
+    return value
+
+
+def requested_speed(environ: Mapping[str, str], config: Mapping[str, Any]) -> float | None:
+    """The time factor asked for (LITE6_SIM_SPEED, else `sim_speed`), None if neither says."""
+    raw = environ.get(SPEED_ENV)
+    if raw:
+        try:
+            return float(raw)
+        except ValueError:
+            return None  # the simulator refuses it with its own message
+    value = config.get("sim_speed")
+    return float(value) if value is not None else None
+
+
+def running(name: str, environ: Mapping[str, str]) -> dict[str, float] | None:
+    """The record of NAME's simulator if its process is alive (it may still not answer)."""
+    record = paths.read_record(paths.sim_file(environ, name, ".run"))
+    if record is None or not paths.process_alive(int(record["pid"])):
+        return None
+    return record
+
+
+def check_speed(name: str, record: Mapping[str, float], environ: Mapping[str, str],
+                config: Mapping[str, Any], warn: Callable[[str], None]) -> None:
+    """A running simulator keeps its time factor: say so when this command asked for another."""
+    wanted = requested_speed(environ, config)
+    have = record.get("speed")
+    if wanted is not None and have is not None and abs(wanted - have) > 1e-9 * max(1.0, have):
+        warn(f"simulator {name!r} runs at speed {have:g}, not {wanted:g}; "
+             f"`lite6 sim stop {name}` and the next command starts it at {wanted:g}")
+
+
+def ensure(name: str, environ: Mapping[str, str], config: Mapping[str, Any],
+           warn: Callable[[str], None]) -> int | None:
+    """The control port of NAME's simulator, started if need be; None: it cannot be started here
+    (the warning is given), the caller uses the in-process simulator."""
+    lock = paths.lock_file(paths.sim_file(environ, name, ".lock"), LOCK_WAIT)
+    if lock is None:
+        raise ConnectionFailed(f"another command has been starting simulator {name!r} for "
+                               f"{LOCK_WAIT:g} s; see {paths.sim_file(environ, name, '.log')}")
+    try:
+        record_path = paths.sim_file(environ, name, ".run")
+        record = paths.read_record(record_path)
+        if record is not None:
+            pid, port = int(record["pid"]), int(record["port"])
+            if paths.process_alive(pid) and _answers(port):
+                return port
+            if paths.process_alive(pid) and _is_simulator(pid):
+                _terminate(pid)  # alive but deaf: it must not write the state beside a new one
+            warn(f"simulator {name!r} (pid {pid}) ended without a clean exit (crashed or killed); "
+                 f"restarting it from its last saved state")
+            try:
+                os.unlink(record_path)
+            except FileNotFoundError:
+                pass
+        return _start(name, environ, config, warn)
+    finally:
+        os.close(lock)
+
+
+def _answers(port: int) -> bool:
+    import socket
+
+    try:
+        socket.create_connection(("127.0.0.1", port), timeout=1.0).close()
+        return True
+    except OSError:
+        return False
+
+
+def _is_simulator(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/cmdline", "rb") as fh:
+            argv = fh.read().split(b"\0")
+    except OSError:
+        return False
+    return b"serve" in argv and b"--name" in argv and any(b"lite6" in a for a in argv)
+
+
+def _terminate(pid: int) -> None:
+    import signal
+    import time
+
+    try:
+        os.kill(pid, signal.SIGTERM)
+    except OSError:
+        return
+    deadline = time.monotonic() + 3.0
+    while paths.process_alive(pid) and time.monotonic() < deadline:
+        time.sleep(0.02)
+    if paths.process_alive(pid):
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except OSError:
+            pass
+
+
+def command(name: str, environ: Mapping[str, str], config: Mapping[str, Any], ready_fd: int) -> list[str]:
+    """The command line of NAME's background simulator."""
+    argv = [sys.executable, "-m", "lite6cli", "sim", "serve", "--name", name,
+            "--idle", f"{idle_time(environ, config):g}", "--ready-fd", str(ready_fd)]
+    if SPEED_ENV not in environ and config.get("sim_speed") is not None:
+        argv += ["--speed", f"{float(config['sim_speed']):g}"]
+    return argv
+
+
+def _start(name: str, environ: Mapping[str, str], config: Mapping[str, Any],
+           warn: Callable[[str], None]) -> int | None:
+    import subprocess
+
+    log_path = paths.sim_file(environ, name, ".log")
+    read_end, write_end = os.pipe()
+    child_env = dict(environ)
+    # the package as this process imported it, wherever the child starts (cwd is /)
+    here = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    child_env["PYTHONPATH"] = os.pathsep.join(p for p in (here, environ.get("PYTHONPATH")) if p)
+    child_env.pop(INPROCESS_ENV, None)
+    try:
+        os.makedirs(os.path.dirname(log_path), exist_ok=True)
+        big = os.path.exists(log_path) and os.path.getsize(log_path) > MAX_LOG
+        log = open(log_path, "wb" if big else "ab")
+        try:
+            proc = subprocess.Popen(command(name, environ, config, write_end), stdin=subprocess.DEVNULL,
+                                    stdout=log, stderr=log, pass_fds=(write_end,), cwd="/",
+                                    env=child_env, start_new_session=True)
+        finally:
+            log.close()
+            os.close(write_end)
+    except OSError as exc:
+        os.close(read_end)
+        warn(f"cannot start a background simulator ({exc.strerror or exc}); "
+             f"using an in-process one for this command")
+        return None
+    _started.append(proc)
+    lines = _read_ready(read_end, START_TIMEOUT)
+    port = None
+    for line in lines:
+        if line.startswith("warning: "):
+            warn(line[len("warning: "):])
+        elif line.startswith("ready "):
+            port = int(line.split()[1])
+    if port is None:
+        if proc.poll() is None:
+            proc.kill()
+        proc.wait()
+        warn(f"the background simulator did not start (see {log_path}); "
+             f"using an in-process one for this command")
+        return None
+    return port
+
+
+def _read_ready(fd: int, timeout: float) -> list[str]:
+    """What the new simulator says on its pipe, until it closes it or `timeout` passes."""
+    import select
+    import time
+
+    data = b""
+    deadline = time.monotonic() + timeout
+    try:
+        while True:
+            left = deadline - time.monotonic()
+            if left <= 0 or not select.select([fd], [], [], left)[0]:
+                break
+            chunk = os.read(fd, 4096)
+            if not chunk:
+                break
+            data += chunk
+            if b"ready " in data and data.endswith(b"\n"):
+                break
+    finally:
+        os.close(fd)
+    return data.decode(errors="replace").splitlines()
+
+
+def reap() -> None:
+    """Collect the exit status of simulators this process started that have since exited."""
+    for proc in list(_started):
+        if proc.poll() is not None:
+            _started.remove(proc)
