@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import os
+import signal
 import subprocess
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+from lite6cli import paths
 from lite6cli.sim.server import ServerThread, served_simulator
 
 from .ports import free_control_port
@@ -59,3 +61,24 @@ def serving(speed: float) -> Iterator[ServerThread]:
         yield thread
     finally:
         thread.stop()
+
+
+def stop_simulators(base: Path) -> list[str]:
+    """Stop (SIGTERM, then SIGKILL) every background simulator with a live record under `base`;
+    their names and pids."""
+    import time
+
+    left = []
+    for record_path in sorted(base.glob("**/lite6/sim/*.run")):
+        record = paths.read_record(str(record_path))
+        if record is None or not paths.process_alive(int(record["pid"])):
+            continue
+        pid = int(record["pid"])
+        left.append(f"{record_path.stem} (pid {pid})")
+        os.kill(pid, signal.SIGTERM)
+        deadline = time.monotonic() + 5
+        while paths.process_alive(pid) and time.monotonic() < deadline:
+            time.sleep(0.02)
+        if paths.process_alive(pid):
+            os.kill(pid, signal.SIGKILL)
+    return left

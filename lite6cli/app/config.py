@@ -11,7 +11,8 @@ TYPE_CHECKING = False  # annotations only: importing typing costs a one-off comm
 if TYPE_CHECKING:
     from typing import Any
 
-KEYS = {"robot": str, "timeout": (int, float), "radians": bool, "json": bool, "sim_speed": (int, float)}
+KEYS = {"robot": str, "timeout": (int, float), "radians": bool, "json": bool, "sim_speed": (int, float),
+        "sim_idle": (int, float), "sim_inprocess": bool}
 
 
 def load_config(environ: Mapping[str, str], warn: Callable[[str], None]) -> dict[str, Any]:

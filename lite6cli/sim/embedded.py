@@ -1,4 +1,5 @@
-"""The embedded default target `sim` / `sim://NAME`: the controller model in process.
+"""The in-process simulator: the controller model in this process (tests, `recipe check`, and `sim`
+where no background simulator can start, docs/DESIGN.md §3).
 
 Requests and replies are the same bytes as on TCP, handed over in memory.
 The arm's state persists in $XDG_STATE_HOME/lite6/sim/NAME.json between
@@ -15,8 +16,15 @@ from pathlib import Path
 from .clock import ManualClock, SimClock
 from .model import TICK, Controller
 from .reports import encode as encode_report
-from .store import (SimState, StateFileError, load_state, remove_stale_temporaries, save_state, set_aside,
-                    state_path)
+from .store import (
+    SimState,
+    StateFileError,
+    load_state,
+    remove_stale_temporaries,
+    save_state,
+    set_aside,
+    state_path,
+)
 from .wire import Session, handle_frame
 
 SPEED_ENV = "LITE6_SIM_SPEED"

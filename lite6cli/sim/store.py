@@ -184,8 +184,8 @@ def _check(where: str, name: str, default: Any, v: Any) -> Any:
         length, lo, hi, integer = _TUPLES[name]
         if not isinstance(v, list) or (length is not None and len(v) != length):
             raise StateFileError(f"{where}: a list of {length or 'some'} numbers is expected, not {v!r:.60}")
-        if name == "reduced_joint_ranges" and len(v) not in (0, 12):
-            raise StateFileError(f"{where}: 0 or 12 numbers are expected")
+        if name == "reduced_joint_ranges" and len(v) > 14:  # the register's 7 (low, high) pairs
+            raise StateFileError(f"{where}: at most 14 numbers are expected")
         return tuple(_number(where, x, lo, hi, integer) for x in v)
     if name == "trajectories":
         return {str(k): _samples(f"{where}.{k}", s) for k, s in _dict(where, v).items()}
