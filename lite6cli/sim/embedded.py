@@ -166,14 +166,6 @@ class EmbeddedSim:
                 return False
             clock.advance(TICK)
             ctl.advance()
-    def trajectory_names(self) -> list[str]:
-        """The trajectories this arm has saved: in its state, and as files in its directory."""
-        ctl = self.controller
-        names = set(ctl.s.trajectories)
-        if ctl.traj_dir is not None and ctl.traj_dir.is_dir():
-            names.update(p.name for p in ctl.traj_dir.iterdir() if p.is_file())
-        return sorted(names)
-
     def save(self) -> None:
         """Write the arm's state to its file (nothing when persist=False)."""
         if self.path is not None:

@@ -94,13 +94,13 @@ def test_a_move_runs_on_between_commands_and_stops_short(bg):
 def test_an_at_position_trigger_fires_between_commands(bg):
     bg("enable")
     pose = jdoc(bg("--json", "get", "position"))
-    assert bg("move", "joint", "30", "0", "0", "0", "0", "0", "--speed", "60", "--no-wait").returncode == 0
+    assert bg("move", "joint", "30", "0", "0", "0", "0", "0", "--speed", "10", "--no-wait").returncode == 0
     # CO2 goes high when the TCP passes the pose of the 30° target: armed after the move started
     xyz = [str(v) for v in jdoc(bg("--json", "kin", "fk", "30", "0", "0", "0", "0", "0"))["pose"][:3]]
     assert pose["position"] != [float(v) for v in xyz]
     assert bg("gpio", "controller", "at-position", "2", "1", *xyz, "--radius", "5").returncode == 0
-    assert co(bg, 2) == 0  # not yet there
-    time.sleep(1.5)
+    assert co(bg, 2) == 0  # not yet there (3 s of motion)
+    time.sleep(4)
     assert co(bg, 2) == 1  # fired in the simulator while no command ran
 
 
