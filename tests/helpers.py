@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import os
+import signal
 import subprocess
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+from lite6cli import paths
 from lite6cli.sim.server import ServerThread, served_simulator
 
 from .ports import free_control_port
@@ -16,11 +18,22 @@ from .ports import free_control_port
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def private_env(tmp_path: Path | None = None, sim_speed: float | None = None) -> dict[str, str]:
-    """The process environment without LITE6_* settings; state and config under tmp_path."""
+def private_env(tmp_path: Path | None = None, sim_speed: float | None = None,
+                background: bool = False, idle: float = 20) -> dict[str, str]:
+    """The process environment without LITE6_* settings; state and config under tmp_path.
+
+    The default target is the in-process simulator (LITE6_SIM_INPROCESS=1): a background one
+    per test would cost the suite minutes. `background=True` gives the real default, a
+    background simulator that exits after `idle` seconds with no client (tests/sim/test_daemon.py;
+    tests/conftest.py stops any left running).
+    """
     env = {k: v for k, v in os.environ.items() if not k.startswith("LITE6_")}
     if tmp_path is not None:
         env.update(XDG_STATE_HOME=str(tmp_path / "state"), XDG_CONFIG_HOME=str(tmp_path / "config"))
+    if background:
+        env["LITE6_SIM_IDLE"] = f"{idle:g}"
+    else:
+        env["LITE6_SIM_INPROCESS"] = "1"
     if sim_speed is not None:
         env["LITE6_SIM_SPEED"] = f"{sim_speed:g}"
     return env
@@ -48,3 +61,24 @@ def serving(speed: float) -> Iterator[ServerThread]:
         yield thread
     finally:
         thread.stop()
+
+
+def stop_simulators(base: Path) -> list[str]:
+    """Stop (SIGTERM, then SIGKILL) every background simulator with a live record under `base`;
+    their names and pids."""
+    import time
+
+    left = []
+    for record_path in sorted(base.glob("**/lite6/sim/*.run")):
+        record = paths.read_record(str(record_path))
+        if record is None or not paths.process_alive(int(record["pid"])):
+            continue
+        pid = int(record["pid"])
+        left.append(f"{record_path.stem} (pid {pid})")
+        os.kill(pid, signal.SIGTERM)
+        deadline = time.monotonic() + 5
+        while paths.process_alive(pid) and time.monotonic() < deadline:
+            time.sleep(0.02)
+        if paths.process_alive(pid):
+            os.kill(pid, signal.SIGKILL)
+    return left

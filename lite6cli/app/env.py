@@ -24,8 +24,13 @@ def env_flag(environ: Mapping[str, str], name: str) -> bool:
 class Environment:
     """Streams, terminal facts and global options of one command run.
 
+    `arm_outlives_command`: the connection (and an in-process simulator's clock) goes on after
+    the command ends — true in the shell, whose lines share one held arm.
+
     A plain class rather than a dataclass: `dataclasses` costs a one-off command ~12 ms to import.
     """
+
+    arm_outlives_command = False
 
     def __init__(self, *, stdout: TextIO | None = None, stderr: TextIO | None = None,
                  environ: Mapping[str, str] | None = None, json: bool = False,
@@ -126,10 +131,6 @@ class Environment:
         if old is not None:
             old.conn.close()
         return self.arm()
-
-    def shared_simulator(self, name: str) -> Any:
-        """An embedded simulator already held open under `name` (the shell's), else None."""
-        return None
 
     def close(self) -> None:
         if self._arm is not None:
