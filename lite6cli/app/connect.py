@@ -34,9 +34,15 @@ def open_transport(target: Target, timeout: float, environ: Mapping[str, str] | 
     return TcpTransport(target.host, target.port, timeout)
 
 
-def trace_printer(env: Environment):
+def trace_printer(env: Environment, stamps: bool = False):
+    """Print each frame on stderr, hex and decoded; with `stamps` (--trace), when it went or came:
+    the wall-clock time and the seconds since the first frame (monotonic)."""
+    import time
+
     from ..protocol.describe import describe_request, describe_response
     from .output import format_value
+
+    first: list[float] = []
 
     def show(direction: str, frame: bytes) -> None:
         arrow = "->" if direction == "send" else "<-"
@@ -47,13 +53,20 @@ def trace_printer(env: Environment):
             text = f"{d.name}{' [' + flags + ']' if flags else ''} {fields}".rstrip()
         except Exception as exc:  # a trace must never break the command
             text = f"(undecoded: {exc})"
-        env.stderr.write(f"{arrow} {frame.hex(' ')}  {text}\n")
+        when = ""
+        if stamps:
+            now = time.monotonic()
+            if not first:
+                first.append(now)
+            wall = time.time()
+            when = f"  @{time.strftime('%H:%M:%S', time.localtime(wall))}.{int(wall % 1 * 1e6):06d} +{now - first[0]:.6f}s"
+        env.stderr.write(f"{arrow} {frame.hex(' ')}  {text}{when}\n")
 
     return show
 
 
 def open_arm(env: Environment) -> Arm:
-    tracer = trace_printer(env) if env.trace else None
+    tracer = trace_printer(env, stamps=True) if env.trace else None
     if env.dry_run:
         show = trace_printer(env)
         transport = DryRunTransport(lambda frame: show("send", frame))

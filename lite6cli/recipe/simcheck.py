@@ -17,6 +17,7 @@ from ..client.connection import Connection
 from ..client.transport import EmbeddedTransport
 from ..errors import ControllerError, Lite6Error
 from ..protocol import codes
+from ..protocol.reports import decode_report
 from ..sim.embedded import EmbeddedSim
 from .model import Op, Plan
 from .runner import Events, Options, Runner
@@ -34,9 +35,11 @@ def connect(sim: EmbeddedSim) -> Arm:
     return Arm(Connection(EmbeddedTransport(sim), 3.0)).connect()
 
 
-def wait_motion(sim: EmbeddedSim, arm: Arm, on_poll: Callable[[Arm, int], None]) -> None:
+def wait_motion(sim: EmbeddedSim, arm: Arm, on_poll: Callable[[Arm, int], None],
+                on_tick: Callable[[], None] | None = None) -> None:
     """Run simulated time until the queue is done; errors as Arm.wait_motion raises them."""
-    finished = sim.run_until_idle(lambda: on_poll(arm, sim.arm_state), limit=MAX_SIM_SECONDS)
+    finished = sim.run_until_idle(lambda: on_poll(arm, sim.arm_state), limit=MAX_SIM_SECONDS,
+                                  on_tick=on_tick)
     if sim.error_code:
         message, hint = describe_error(sim.error_code, 0)
         raise ControllerError(f"motion stopped: {message}", hint=hint, code=sim.error_code)
@@ -47,33 +50,86 @@ def wait_motion(sim: EmbeddedSim, arm: Arm, on_poll: Callable[[Arm, int], None])
 
 
 @dataclass
+class Trace:
+    """What the rehearsal's arm did, sampled at every control tick in which it moved: the path
+    `recipe plot` draws is this, not a line between the targets."""
+
+    t: list[float] = field(default_factory=list)  # simulated seconds from the first step
+    joints: list[tuple[float, ...]] = field(default_factory=list)  # rad
+    pose: list[list[float]] = field(default_factory=list)  # TCP, user frame: mm, rad
+    step: list[int] = field(default_factory=list)  # the step moving the arm (-1: the start)
+    ends: dict[int, tuple[float, list[float]]] = field(default_factory=dict)  # step -> (t, TCP pose) at its end
+    fence: tuple[int, ...] | None = None  # the safety boundary (x max/min, y, z; mm) when it is on
+
+
+@dataclass
 class CheckResult:
     durations: dict[int, float] = field(default_factory=dict)  # step index -> simulated seconds
     failure: Lite6Error | None = None
     failed_step: int | None = None
     total: float = 0.0
+    trace: Trace | None = None  # check(..., trace=True)
 
 
 class _Collect(Events):
-    def __init__(self, result: CheckResult):
-        self.result = result
+    def __init__(self, result: CheckResult, sim: EmbeddedSim):
+        self.result, self.sim = result, sim
+        self.running: list[int] = []  # steps sent and not finished, oldest first
+        self.last = -1
+        self.t0 = 0.0
+
+    def begin(self, plan: Plan, start: int, estimates: list[float]) -> None:
+        self.t0 = self.sim.now
+        if self.result.trace is not None:
+            self._sample(-1)
+
+    def started(self, index: int, op: Op) -> None:
+        self.running.append(index)
 
     def finished(self, index: int, op: Op, duration: float) -> None:
         self.result.durations[index] = duration
+        if index in self.running:
+            self.running.remove(index)
+        self.last = index
+        trace = self.result.trace
+        if trace is not None:
+            trace.ends[index] = (self.sim.now - self.t0, self.sim.tcp_pose())
 
     def stopped(self, index: int, op: Op, reason: str, arm_stopped: bool) -> None:
         self.result.failed_step = index
 
+    def _sample(self, step: int) -> None:
+        trace = self.result.trace
+        trace.t.append(self.sim.now - self.t0)
+        trace.joints.append(self.sim.joints)
+        trace.pose.append(self.sim.tcp_pose())
+        trace.step.append(step)
 
-def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None) -> CheckResult:
-    """Run every step on a throwaway simulator; the durations, and the first failure if any."""
+    def on_tick(self) -> None:
+        """After every control tick: a sample when the arm moved (a wait adds none)."""
+        if self.sim.joints != self.result.trace.joints[-1]:
+            self._sample(self.running[0] if self.running else self.last)
+
+
+def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
+          trace: bool = False) -> CheckResult:
+    """Run every step on a throwaway simulator; the durations, and the first failure if any;
+    with `trace`, the path the arm took (CheckResult.trace)."""
     sim = throwaway_sim(joints)
     arm = connect(sim)
-    result = CheckResult()
-    runner = Runner(arm, plan, _Collect(result), Options(scale=scale, simulated=True),
-                    wait=lambda on_poll: wait_motion(sim, arm, on_poll), clock=lambda: sim.now)
+    result = CheckResult(trace=Trace() if trace else None)
+    events = _Collect(result, sim)
+    on_tick = events.on_tick if trace else None
+    runner = Runner(arm, plan, events, Options(scale=scale, simulated=True),
+                    wait=lambda on_poll: wait_motion(sim, arm, on_poll, on_tick), clock=lambda: sim.now)
     try:
         result.total = runner.run()
     except Lite6Error as exc:
         result.failure = exc
+    if trace:
+        frame = arm.report_once("rich")
+        if frame is not None:  # the boundary as the controller reports it (docs/PROTOCOL.md §7)
+            rep = decode_report(frame)
+            if rep.fence_on and rep.reduced_boundary:
+                result.trace.fence = tuple(rep.reduced_boundary)
     return result

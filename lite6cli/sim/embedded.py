@@ -112,13 +112,23 @@ class EmbeddedSim:
         """Motion commands queued or running."""
         return self.controller.cmdnum
 
+    @property
+    def joints(self) -> tuple[float, ...]:
+        """The joint angles now (rad)."""
+        return self.controller.s.joints
+
+    def tcp_pose(self) -> list[float]:
+        """The TCP pose as the controller reports it (mm, rad; user frame, TCP offset applied)."""
+        return self.controller.tcp_pose()
+
     def run_until_idle(self, on_progress: Callable[[], None] | None = None,
-                       limit: float = MAX_RUN_SECONDS) -> bool:
+                       limit: float = MAX_RUN_SECONDS, on_tick: Callable[[], None] | None = None) -> bool:
         """Step a manual clock one control tick at a time until the queued motion is done.
 
         Stops early when the arm faults or stops (see ``error_code`` / ``arm_state``), or after
         ``limit`` simulated seconds. ``on_progress()`` is called whenever the number of queued
-        commands changes. True when the queue finished, False when it stopped early.
+        commands changes, ``on_tick()`` after every control tick (a rehearsal sampling the
+        path). True when the queue finished, False when it stopped early.
         """
         clock = self.clock
         if not isinstance(clock, ManualClock):
@@ -139,6 +149,9 @@ class EmbeddedSim:
                 return False
             clock.advance(TICK)
             ctl.advance()
+            if on_tick is not None:
+                on_tick()
+
     def trajectory_names(self) -> list[str]:
         """The trajectories this arm has saved: in its state, and as files in its directory."""
         ctl = self.controller

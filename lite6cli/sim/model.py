@@ -50,6 +50,7 @@ class Controller:
         self.pending_io: list[Any] = []  # delayed / position-triggered IO (sim/tool_io.py)
         self.iden_progress = 0
         self._changed = False
+        self._fk_memo: list[tuple[tuple, tuple[float, ...]]] = []
 
     # trajectory recording and playback live in the saved state (see store.SimState)
     recording = _state_field("recording")
@@ -130,7 +131,7 @@ class Controller:
         after = self.s.joints
         self.velocity = [(a - b) / TICK for a, b in zip(after, before)]
         if any(self.velocity):
-            p0, p1 = kin.fk(before, self.s.settings.tcp_offset), kin.fk(after, self.s.settings.tcp_offset)
+            p0, p1 = self._fk(before), self._fk(after)
             self.tcp_speed = math.dist(p0[:3], p1[:3]) / TICK
         else:
             self.tcp_speed = 0.0
@@ -240,9 +241,21 @@ class Controller:
             return tuple((r[2 * i], r[2 * i + 1]) for i in range(6))
         return kin.JOINT_LIMITS
 
+    def _fk(self, joints) -> tuple[float, ...]:
+        """FK with the TCP offset, remembering the last two answers: a tick asks for the pose
+        before and after it, and the next tick's "before" is this one's "after"."""
+        key = (tuple(joints), self.s.settings.tcp_offset)
+        memo = self._fk_memo
+        for k, v in memo:
+            if k == key:
+                return v
+        value = tuple(kin.fk(key[0], key[1]))
+        memo.insert(0, (key, value))
+        del memo[2:]
+        return value
+
     def tcp_pose_base(self, joints=None) -> list[float]:
-        q = self.s.joints if joints is None else joints
-        return list(kin.fk(q, self.s.settings.tcp_offset))
+        return list(self._fk(self.s.joints if joints is None else joints))
 
     def to_user(self, pose_base) -> list[float]:
         w = self.s.settings.world_offset

@@ -6,6 +6,7 @@ import click
 
 from ...app.env import Environment
 from ...app.output import format_value, to_json
+from ...app.reportlog import Stamper, wall_text
 from ...app.values import joints_from_wire, pose_from_wire
 from ...protocol.reports import STREAMS, decode_report
 from ..options import json_option
@@ -19,16 +20,24 @@ from ..options import json_option
 @json_option
 @click.pass_obj
 def command(env: Environment, stream: str, count: int, all_fields: bool) -> None:
-    """Read decoded reports from a report stream."""
+    """Read decoded reports from a report stream.
+
+    Each report carries `t`, monotonic seconds since the first report
+    arrived, and `wall`, the wall-clock time it arrived (ISO 8601).
+    `lite6 log` writes the same to a CSV or JSON-lines file.
+    """
     arm = env.arm()
+    stamp = Stamper()
     try:
         for frame in arm.reports(stream, count):
+            t, wall = stamp()
             rep = decode_report(frame)
-            data = rep.as_dict() if all_fields else {
+            data = {"t": round(t, 6), "wall": wall_text(wall)}
+            data.update(rep.as_dict() if all_fields else {
                 "stream": rep.stream, "state": rep.state, "mode": rep.mode, "cmdnum": rep.cmdnum,
                 "joints": [round(v, 6) for v in joints_from_wire(env.units, rep.joints[:6])],
                 "pose": [round(v, 6) for v in pose_from_wire(env.units, rep.pose)],
-                "error_code": rep.error_code, "warn_code": rep.warn_code}
+                "error_code": rep.error_code, "warn_code": rep.warn_code})
             if env.json:
                 env.stdout.write(to_json(data) + "\n")  # one document per line for streams
             else:

@@ -49,10 +49,13 @@ def _confirm(env: Environment, total: int):
 @click.option("--checkpoint", "checkpoint_file", type=click.Path(dir_okay=False), metavar="FILE",
               help="Where a stopped run writes its checkpoint (default: $XDG_STATE_HOME/lite6/recipes/).")
 @click.option("--resume", is_flag=True, help="Continue from the step a stopped run did not finish.")
+@click.option("--log", "log_file", type=click.Path(dir_okay=False), metavar="FILE",
+              help="Record the report stream to FILE meanwhile, as `lite6 log FILE` does.")
+@click.option("--log-fields", metavar="LIST", help="The fields --log records (as `lite6 log --fields`).")
 @json_option
 @click.pass_obj
 def command(env: Environment, file: str, step_mode: bool, start_at: int | None, speed_scale: float,
-            checkpoint_file: str | None, resume: bool) -> None:
+            checkpoint_file: str | None, resume: bool, log_file: str | None, log_fields: str | None) -> None:
     """Run a YAML recipe on the arm (see recipes/ for examples).
 
     The whole recipe, with every file it calls, is validated before the first
@@ -60,6 +63,7 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
     is stopped first; then the step is reported and a checkpoint is written,
     so that --resume continues from the step that did not finish.
     """
+    from ...app.reportlog import Background, Recording, parse_fields
     from ...recipe import checkpoint as cp
     from ...recipe.estimate import estimate
     from ...recipe.progress import HumanProgress, JsonProgress
@@ -89,7 +93,17 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
     options = Options(start=start, scale=speed_scale, estimates=estimates,
                       confirm=_confirm(env, total) if step_mode else None)
     runner = Runner(arm, plan, events, options, reconnect=env.reconnect, on_stop=on_stop)
-    elapsed = runner.run()
+    recording = Recording(log_file, parse_fields(log_fields), env.units) if log_file else None
+    logger = Background(recording, arm.reports(recording.stream)).start() if recording else None
+    try:
+        elapsed = runner.run()
+    finally:
+        if logger is not None:
+            writer = logger.stop()  # after the arm has stopped: the last row is where it ended
+            if logger.error is not None:
+                env.info(f"log: stopped early: {logger.error}")
+            if writer is not None:
+                env.info(writer.summary(log_file))
     if not arm.dry_run:
         cp.clear(where)
     data = {"event": "end", "recipe": plan.name, "file": display, "steps": total, "start_at": start + 1,
