@@ -77,10 +77,12 @@ ALLOWED = {
     "client": {"protocol", "errors", "records", "kinematics.geometry"},
     "sim": {"protocol", "kinematics", "errors", "records", "paths"},
     "app": {"protocol", "client", "errors", "records", "paths"},
-    "cli": {"app", "client", "protocol", "errors", "records", "paths"},
+    "cli": {"app", "client", "protocol", "errors", "records", "paths", "plot"},
     "repl": {"app", "client", "protocol", "errors", "records", "paths", "cli.main",
              "recipe.vocabulary", "recipe.vocab"},  # the tree, by design; :record writes recipe steps
-    "recipe": {"app", "client", "protocol", "kinematics", "errors", "records", "paths"},
+    "recipe": {"app", "client", "protocol", "kinematics", "errors", "records", "paths", "plot"},
+    # pictures below the front ends: `plot` and `recipe plot` draw with it (matplotlib, lazily)
+    "plot": {"app", "kinematics", "errors", "records"},
     "__init__": set(),
     "__main__": {"cli"},
 }

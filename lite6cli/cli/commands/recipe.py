@@ -11,9 +11,10 @@ from ..options import json_option
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 recipe check recipes/palletize.yaml\n"
-             "  lite6 --json recipe check recipes/pick_and_place.yaml")
+             "  lite6 --json recipe check recipes/pick_and_place.yaml\n"
+             "  lite6 recipe plot recipes/pick_and_place.yaml -o path.svg")
 def command() -> None:
-    """Recipe tools: check a recipe without moving the arm."""
+    """Recipe tools: check or plot a recipe without moving the arm."""
 
 
 @command.command("check", epilog="\b\nExamples:\n  lite6 recipe check recipes/draw_square_circle.yaml\n"
@@ -58,3 +59,61 @@ def check(env: Environment, file: str, speed_scale: float) -> None:
         e.stdout.write(f"total {d['total']:.2f} s (simulated)\n")
 
     emit(env, data, human)
+
+
+@command.command("plot", epilog="\b\nExamples:\n  lite6 recipe plot recipes/pick_and_place.yaml -o path.svg\n"
+                 "  lite6 recipe plot recipes/palletize.yaml -o part.png --steps 3-10\n"
+                 "  lite6 recipe plot recipes/draw_square_circle.yaml -o joints.pdf --joints\n"
+                 "  lite6 recipe plot recipes/pick_and_place.yaml -o both.svg --log arm.csv")
+@click.argument("file", type=click.Path(dir_okay=False), metavar="FILE")
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), metavar="PICTURE",
+              help="The picture to write: .svg, .png or .pdf.")
+@click.option("--steps", "steps_text", metavar="A-B", help="Only steps A to B (numbers as `recipe check` lists them).")
+@click.option("--joints", is_flag=True, help="Joint angles over time against their limits, instead of the path.")
+@click.option("--log", "log_file", type=click.Path(dir_okay=False, exists=True), metavar="LOG",
+              help="Draw a `lite6 log` file's TCP path too, over the planned one.")
+@click.option("--speed-scale", type=click.FloatRange(0, 1, min_open=True), default=1.0, show_default=True,
+              metavar="F", help="Rehearse as `lite6 run --speed-scale F` would move.")
+@json_option
+@click.pass_obj
+def plot(env: Environment, file: str, output: str, steps_text: str | None, joints: bool, log_file: str | None,
+         speed_scale: float) -> None:
+    """Draw the TCP path FILE makes, as rehearsed on a throwaway simulator.
+
+    The path is the simulated controller's own (blends, arcs and joint moves
+    as the arm moves them), in top, front and side views and in 3D, with the
+    Lite 6's reach, the safety boundary when the recipe turns it on, named
+    poses, where the gripper, vacuum or outputs switch, the start and the end;
+    line style shows the kind of move. A step that would fail is drawn red with
+    its file:line (and the command exits 4). Nothing is sent to the arm.
+    Needs matplotlib: pip install 'lite6cli[plot]'.
+    """
+    from ...plot.draw import draw, format_of, load_matplotlib
+    from ...plot.scene import parse_steps
+    from ...recipe.pathplot import scene as plan_scene
+    from ...recipe.simcheck import check as simulate
+    from ...recipe.validate import display_path, load_plan
+
+    format_of(output)
+    load_matplotlib()  # before the rehearsal: a missing extra is said at once
+    plan = load_plan(file)
+    first, last = parse_steps(steps_text, len(plan.steps))
+    result = simulate(plan, speed_scale, trace=True)
+    picture = plan_scene(plan, result, first, last, display_path(plan.path), joints=joints)
+    if log_file:
+        from ...app.reportlog import read_log
+        from ...plot.logscene import path_segment
+
+        seg = path_segment(read_log(log_file))
+        if seg is not None:
+            picture.segments.append(seg)
+    draw(picture, output, views=not joints)
+    data = {"recipe": plan.name, "file": display_path(plan.path), "picture": output,
+            "steps": [first + 1, last + 1], "points": len(picture.points()), "digest": picture.digest(),
+            "ok": result.failure is None}
+    if result.failure is not None:
+        data["failure"] = picture.notes[0] if picture.notes else str(result.failure)
+    emit(env, data, lambda e, d: e.stdout.write(f"{d['file']}: drew {d['points']} points to {output}\n"))
+    if result.failure is not None:
+        raise ControllerError(data["failure"] + f" (drawn in red in {output})",
+                              hint="change the step (or what comes before it); `lite6 run` would stop there")

@@ -1,0 +1,217 @@
+"""Draw a Scene (plot/scene.py) to SVG, PNG or PDF with matplotlib, an optional extra.
+
+The TCP path in top (x-y), front (x-z) and side (y-z) views and in 3D, with the
+Lite 6's reach (the wrist centre's sphere, docs/KINEMATICS.md §2), the safety
+boundary when it is on, markers, and any series (joint angles against their
+limits, values over time) below. matplotlib is imported here only, when a picture
+is drawn: `lite6 --help` and every other command never load it.
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..errors import BadInput, Lite6Error
+from .scene import KIND_NAMES, LINE_STYLES, Scene
+
+EXTRA = "pip install 'lite6cli[plot]'"
+FORMATS = ("svg", "png", "pdf")
+DPI = 100
+KIND_COLOURS = {"move_line": "tab:blue", "move_joint": "tab:green", "move_arc": "tab:purple",
+                "move_circle": "tab:purple", "move_home": "tab:olive", "logged": "tab:orange"}
+MARKERS = {"start": ("o", "tab:green", "start"), "end": ("s", "black", "end"),
+           "pose": ("^", "tab:blue", "named pose"), "io": ("D", "tab:orange", "gripper / vacuum / IO switch"),
+           "fail": ("X", "red", "fails here")}
+VIEWS = (("top (x-y)", 0, 1), ("front (x-z)", 0, 2), ("side (y-z)", 1, 2))
+DIGEST_PREFIX = "lite6 path sha256:"
+
+
+class MissingExtra(Lite6Error):
+    """matplotlib is not installed: the message names the extra that brings it."""
+
+
+def load_matplotlib():
+    """matplotlib.pyplot on the file-only Agg backend, or MissingExtra naming the extra."""
+    try:
+        import matplotlib
+    except ImportError:
+        raise MissingExtra("drawing a picture needs matplotlib, which is not installed",
+                           hint=f"install the plot extra: {EXTRA}") from None
+    matplotlib.use("Agg")
+    matplotlib.rcParams["svg.hashsalt"] = "lite6"  # the same scene writes the same SVG
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def format_of(path: str) -> str:
+    ext = path.rsplit(".", 1)[-1].lower() if "." in path else ""
+    if ext not in FORMATS:
+        raise BadInput(f"-o {path}: the picture's format comes from its name: .svg, .png or .pdf")
+    return ext
+
+
+def _reach() -> tuple[float, float]:
+    from ..kinematics import arm
+
+    return arm.L2 + arm.L3, arm.D1  # radius about the shoulder, the shoulder's height
+
+
+def _broken(scene: Scene, kind: str, failed: bool) -> tuple[list[float], list[float], list[float]] | None:
+    """Every segment of one kind as one line with NaN breaks: one artist, however many moves."""
+    xs: list[float] = []
+    ys: list[float] = []
+    zs: list[float] = []
+    for s in scene.segments:
+        if s.kind == kind and s.failed == failed and s.points:
+            for p in s.points:
+                xs.append(p[0])
+                ys.append(p[1])
+                zs.append(p[2])
+            xs.append(math.nan)
+            ys.append(math.nan)
+            zs.append(math.nan)
+    return (xs, ys, zs) if xs else None
+
+
+def _lines(scene: Scene):
+    for kind in dict.fromkeys(s.kind for s in scene.segments):
+        for failed in (False, True):
+            data = _broken(scene, kind, failed)
+            if data is not None:
+                colour = "red" if failed else KIND_COLOURS.get(kind, "tab:gray")
+                label = KIND_NAMES.get(kind, kind) + (" (failing step)" if failed else "")
+                yield data, LINE_STYLES.get(kind, "-"), colour, label
+
+
+def _unique_markers(scene: Scene):
+    seen = set()
+    for m in scene.markers:
+        key = (m.kind, m.label, tuple(round(v) for v in m.at))
+        if key not in seen:
+            seen.add(key)
+            yield m
+
+
+def _fence_edges(f: tuple[float, ...]):
+    xmax, xmin, ymax, ymin, zmax, zmin = f
+    corners = [(x, y, z) for x in (xmin, xmax) for y in (ymin, ymax) for z in (zmin, zmax)]
+    for i, a in enumerate(corners):
+        for b in corners[i + 1:]:
+            if sum(u != v for u, v in zip(a, b)) == 1:
+                yield a, b
+
+
+def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
+    from matplotlib.patches import Circle, Rectangle
+
+    radius, shoulder = _reach()
+    markers = list(_unique_markers(scene))
+    for ax, (title, i, j) in zip(axes2d, VIEWS):
+        ax.set_title(title)
+        ax.set_xlabel("xyz"[i] + " (mm)")
+        ax.set_ylabel("xyz"[j] + " (mm)")
+        centre = (0.0, 0.0) if j != 2 else (0.0, shoulder)
+        ax.add_patch(Circle(centre, radius, fill=False, ls=":", lw=0.8, color="gray",
+                            label="reach (wrist centre)"))
+        if scene.fence:
+            f = scene.fence
+            lo = (f[1], f[3], f[5])
+            hi = (f[0], f[2], f[4])
+            ax.add_patch(Rectangle((lo[i], lo[j]), hi[i] - lo[i], hi[j] - lo[j], fill=False, color="tab:red",
+                                   ls="--", lw=1.0, label="safety boundary"))
+        for (xs, ys, zs), style, colour, label in _lines(scene):
+            cols = (xs, ys, zs)
+            ax.plot(cols[i], cols[j], ls=style, color=colour, lw=1.2, label=label)
+        for m in markers:
+            shape, colour, _ = MARKERS[m.kind]
+            ax.plot([m.at[i]], [m.at[j]], marker=shape, color=colour, ms=7 if m.kind != "fail" else 11, ls="")
+            if m.label and m.kind in ("pose", "fail", "io"):
+                ax.annotate(m.label, (m.at[i], m.at[j]), textcoords="offset points", xytext=(5, 4), fontsize=7,
+                            color="red" if m.kind == "fail" else "black")
+        pts = scene.points() + [m.at for m in markers]
+        if pts:  # the path fills the view; the reach and the boundary show where they are near
+            lo_i, hi_i = min(p[i] for p in pts), max(p[i] for p in pts)
+            lo_j, hi_j = min(p[j] for p in pts), max(p[j] for p in pts)
+            pad = max(60.0, 0.25 * max(hi_i - lo_i, hi_j - lo_j))
+            ax.set_xlim(lo_i - pad, hi_i + pad)
+            ax.set_ylim(lo_j - pad, hi_j + pad)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(True, lw=0.3)
+    ax3d.set_title("3D")
+    for (xs, ys, zs), style, colour, _label in _lines(scene):
+        ax3d.plot(xs, ys, zs, ls=style, color=colour, lw=1.0)
+    for m in markers:
+        shape, colour, _ = MARKERS[m.kind]
+        ax3d.plot([m.at[0]], [m.at[1]], [m.at[2]], marker=shape, color=colour, ls="")
+    if scene.fence:
+        for a, b in _fence_edges(scene.fence):
+            ax3d.plot(*zip(a, b), color="tab:red", ls="--", lw=0.6)
+    ax3d.set_xlabel("x (mm)")
+    ax3d.set_ylabel("y (mm)")
+    ax3d.set_zlabel("z (mm)")
+    pts = scene.points() or [(0.0, 0.0, 0.0)]
+    span = max(max(p[k] for p in pts) - min(p[k] for p in pts) for k in range(3)) / 2 or 50.0
+    for k, setter in enumerate((ax3d.set_xlim, ax3d.set_ylim, ax3d.set_zlim)):
+        mid = (max(p[k] for p in pts) + min(p[k] for p in pts)) / 2
+        setter(mid - span * 1.1, mid + span * 1.1)
+    # one legend for the figure: line styles and marker kinds
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], ls=style, color=colour, label=label) for _, style, colour, label in _lines(scene)]
+    handles += [Line2D([], [], marker=MARKERS[k][0], color=MARKERS[k][1], ls="", label=MARKERS[k][2])
+                for k in dict.fromkeys(m.kind for m in markers)]
+    handles.append(Line2D([], [], ls=":", color="gray", label="reach (wrist centre)"))
+    if scene.fence:
+        handles.append(Line2D([], [], ls="--", color="tab:red", label="safety boundary"))
+    fig.legend(handles=handles, loc="upper right", fontsize=8)
+
+
+def _draw_series(axes, scene: Scene) -> None:
+    for ax, s in zip(axes, scene.series):
+        for n, (name, values) in enumerate(s.lines.items()):
+            colour = f"C{n % 10}"
+            if s.steps:
+                ax.step(s.t, values, where="post", color=colour, lw=1.0, label=name)
+            else:
+                ax.plot(s.t, values, color=colour, lw=1.0, label=name)
+            if name in s.limits:
+                for v in s.limits[name]:
+                    ax.axhline(v, color=colour, ls="--", lw=0.6)
+        ax.set_ylabel(f"{s.title} ({s.unit})" if s.unit else s.title)
+        ax.grid(True, lw=0.3)
+        ax.legend(loc="upper right", fontsize=7, ncol=min(6, len(s.lines)))
+    if axes:
+        axes[-1].set_xlabel("time (s)")
+
+
+def draw(scene: Scene, path: str, views: bool = True) -> str:
+    """Write the picture to `path` (format from its extension); the digest kept in its metadata."""
+    fmt = format_of(path)
+    plt = load_matplotlib()
+    n = len(scene.series)
+    rows = (2 if views else 0) + n
+    fig = plt.figure(figsize=(14, (9 if views else 0) + 2.4 * n), dpi=DPI)
+    grid = fig.add_gridspec(rows, 2, height_ratios=[3] * (2 if views else 0) + [1] * n)
+    if views:
+        axes2d = [fig.add_subplot(grid[0, 0]), fig.add_subplot(grid[0, 1]), fig.add_subplot(grid[1, 0])]
+        ax3d = fig.add_subplot(grid[1, 1], projection="3d")
+        _draw_views(plt, fig, axes2d, ax3d, scene)
+    first = 2 if views else 0
+    series_axes = [fig.add_subplot(grid[first + k, :]) for k in range(n)]
+    _draw_series(series_axes, scene)
+    fig.suptitle("\n".join([scene.title, *scene.notes]), fontsize=11, x=0.02, ha="left",
+                 color="red" if any(m.kind == "fail" for m in scene.markers) else "black")
+    fig.tight_layout(rect=(0, 0, 0.86 if views else 1, 0.95 - 0.02 * len(scene.notes)))
+    description = DIGEST_PREFIX + scene.digest()
+    metadata = {"svg": {"Title": scene.title, "Description": description, "Creator": "lite6", "Date": None},
+                "png": {"Title": scene.title, "Description": description, "Software": "lite6"},
+                "pdf": {"Title": scene.title, "Subject": description, "Creator": "lite6",
+                        "CreationDate": None}}[fmt]
+    try:
+        fig.savefig(path, format=fmt, metadata=metadata)
+    except OSError as exc:
+        raise BadInput(f"cannot write {path}: {exc.strerror or exc}") from None
+    finally:
+        plt.close(fig)
+    return fmt

@@ -1,0 +1,108 @@
+"""What a picture shows, as plain data: paths, markers, the boundary, joint angles over time.
+
+`recipe plot` fills a Scene from the rehearsal (recipe/pathplot.py), `plot` from a
+log file (plot/logscene.py); plot/draw.py draws any Scene with matplotlib. The
+Scene's digest is over the data drawn, so a committed picture can be checked
+against the recipe it claims to show.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass, field
+
+# motion kind -> matplotlib line style: the kind shows even in black and white
+LINE_STYLES = {"move_line": "-", "move_joint": "--", "move_arc": "-.", "move_circle": "-.",
+               "move_home": ":", "logged": "-"}
+KIND_NAMES = {"move_line": "line", "move_joint": "joint move", "move_arc": "arc", "move_circle": "circle",
+              "move_home": "home", "logged": "logged"}
+
+Point = tuple[float, float, float]
+
+
+@dataclass
+class Segment:
+    """A stretch of the TCP path moved by one step (or logged), in mm, user frame."""
+
+    kind: str  # a motion action, or "logged"
+    points: list[Point]
+    step: int | None = None  # 0-based step index (None for a log)
+    failed: bool = False
+
+
+@dataclass
+class Marker:
+    kind: str  # "start", "end", "pose" (a named pose), "io" (gripper/vacuum/outputs switch), "fail"
+    at: Point
+    label: str
+
+
+@dataclass
+class Series:
+    """Values over time: one line per name (e.g. j1..j6), with optional (low, high) limits."""
+
+    title: str
+    unit: str
+    t: list[float]
+    lines: dict[str, list[float]]
+    limits: dict[str, tuple[float, float]] = field(default_factory=dict)
+    steps: bool = False  # drawn as a step plot (IO bits)
+
+
+@dataclass
+class Scene:
+    title: str
+    segments: list[Segment] = field(default_factory=list)
+    markers: list[Marker] = field(default_factory=list)
+    fence: tuple[float, ...] | None = None  # x max, x min, y max, y min, z max, z min (mm)
+    series: list[Series] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)  # lines under the title (e.g. the failure)
+
+    def digest(self) -> str:
+        """sha256 of the drawn data, rounded to 0.01 mm: the same recipe draws the same digest."""
+        h = hashlib.sha256()
+        for s in self.segments:
+            h.update(f"S{s.kind}:{s.step}:{int(s.failed)}\n".encode())
+            for p in s.points:
+                h.update(f"{p[0]:.2f},{p[1]:.2f},{p[2]:.2f}\n".encode())
+        for m in self.markers:
+            h.update(f"M{m.kind}:{m.label}:{m.at[0]:.2f},{m.at[1]:.2f},{m.at[2]:.2f}\n".encode())
+        h.update(f"F{self.fence}\n".encode())
+        return h.hexdigest()
+
+    def points(self) -> list[Point]:
+        return [p for s in self.segments for p in s.points]
+
+
+def thin(points: list[Point], spacing: float) -> list[Point]:
+    """Points at least `spacing` mm apart (the first and last always kept): a 250 Hz path is
+    thousands of points a picture cannot show, and half a millimetre is finer than a line."""
+    if len(points) <= 2:
+        return list(points)
+    out = [points[0]]
+    lx, ly, lz = points[0]
+    s2 = spacing * spacing
+    for p in points[1:-1]:
+        dx, dy, dz = p[0] - lx, p[1] - ly, p[2] - lz
+        if dx * dx + dy * dy + dz * dz >= s2:
+            out.append(p)
+            lx, ly, lz = p
+    out.append(points[-1])
+    return out
+
+
+def parse_steps(text: str | None, total: int) -> tuple[int, int]:
+    """`--steps A-B` (1-based, inclusive; `A-`, `-B` and `N` too) -> 0-based (first, last)."""
+    from ..errors import BadInput
+
+    if not text:
+        return 0, total - 1
+    a, sep, b = text.partition("-")
+    try:
+        first = int(a) if a.strip() else 1
+        last = (int(b) if b.strip() else total) if sep else first
+    except ValueError:
+        raise BadInput(f"--steps {text}: expected A-B (step numbers, e.g. 3-10)") from None
+    if not 1 <= first <= last <= total:
+        raise BadInput(f"--steps {text}: the recipe has steps 1-{total}")
+    return first - 1, last - 1
