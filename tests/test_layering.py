@@ -40,7 +40,7 @@ def startup_modules(*args: str) -> set[str]:
 def test_help_imports_click_but_nothing_heavy():
     mods = startup_modules("--help")
     assert "click" in mods
-    assert not mods & {"numpy", "rich", "prompt_toolkit", "yaml"}
+    assert not mods & {"numpy", "rich", "prompt_toolkit", "yaml", "matplotlib"}
 
 
 def test_version_does_not_even_import_click():

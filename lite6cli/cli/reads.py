@@ -116,7 +116,11 @@ def status_data(env: Environment) -> dict[str, Any]:
         "warn_code": st["warn_code"], "warning": codes.warning(st["warn_code"]).meaning,
         "joints": [round(v, 6) for v in A.joints_from_wire(env.units, st["joints"])],
         "pose": [round(v, 6) for v in A.pose_from_wire(env.units, st["pose"])],
-        "cmdnum": st["cmdnum"], "units": {"angles": A.angle_unit(env.units), "lengths": "mm"},
+        "cmdnum": st["cmdnum"],
+        "tcp_offset": _pose(env, st["tcp_offset"]) if st.get("tcp_offset") else None,
+        "payload": {"mass": round(st["tcp_load"][0], 6), "center": [round(v, 6) for v in st["tcp_load"][1:4]]}
+        if st.get("tcp_load") else None,
+        "units": {"angles": A.angle_unit(env.units), "lengths": "mm"},
     }
 
 
@@ -133,6 +137,11 @@ def render_status(env: Environment, d: dict[str, Any]) -> None:
         (f"pose (mm, {unit})", format_value(tuple(round(v, 3) for v in d["pose"]))),
         ("commands queued", d["cmdnum"]),
     ]
+    if d.get("tcp_offset") is not None:
+        rows.append((f"TCP offset (mm, {unit})", format_value(tuple(round(v, 3) for v in d["tcp_offset"]))))
+    if d.get("payload") is not None:
+        p = d["payload"]
+        rows.append(("payload", f"{round(p['mass'], 3):g} kg at {format_value(tuple(round(v, 1) for v in p['center']))} mm"))
     print_table(env, ("field", "value"), rows)
     if d["error_code"]:
         env.stderr.write(f"hint: {codes.error(d['error_code']).hint}; then `lite6 recover`\n")

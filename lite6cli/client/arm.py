@@ -129,12 +129,18 @@ class Arm:
         return list(self.request("get_tcp_pose").params["pose"])
 
     def status(self) -> dict[str, Any]:
+        """State, mode, codes, joints, pose, cmdnum; the TCP offset and payload (mm, rad, kg) from
+        the normal report that also gives the mode (None where there is no report: a dry run)."""
+        from ..protocol.reports import decode_report
+
         state = self.state()
         err, warn = self.codes()
-        mode = self.mode()
-        return {"state": state, "mode": mode, "error_code": err, "warn_code": warn,
+        frame = self.report_once("normal")
+        rep = decode_report(frame) if frame else None
+        return {"state": state, "mode": rep.mode if rep else -1, "error_code": err, "warn_code": warn,
                 "joints": self.joints(), "pose": self.pose(),
-                "cmdnum": self.request("get_cmdnum").params["cmdnum"]}
+                "cmdnum": self.request("get_cmdnum").params["cmdnum"],
+                "tcp_offset": rep.tcp_offset if rep else None, "tcp_load": rep.tcp_load if rep else None}
 
     def mode(self) -> int:
         # the mode has no getter register: it is in the report's state byte

@@ -39,6 +39,7 @@ def load_matplotlib():
                            hint=f"install the plot extra: {EXTRA}") from None
     matplotlib.use("Agg")
     matplotlib.rcParams["svg.hashsalt"] = "lite6"  # the same scene writes the same SVG
+    matplotlib.rcParams["svg.fonttype"] = "none"  # text stays text: labels can be searched
     import matplotlib.pyplot as plt
 
     return plt
@@ -133,10 +134,10 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
         if pts:  # the path fills the view; the reach and the boundary show where they are near
             lo_i, hi_i = min(p[i] for p in pts), max(p[i] for p in pts)
             lo_j, hi_j = min(p[j] for p in pts), max(p[j] for p in pts)
-            pad = max(60.0, 0.25 * max(hi_i - lo_i, hi_j - lo_j))
-            ax.set_xlim(lo_i - pad, hi_i + pad)
-            ax.set_ylim(lo_j - pad, hi_j + pad)
-        ax.set_aspect("equal", adjustable="datalim")
+            half = max(hi_i - lo_i, hi_j - lo_j) / 2 + max(60.0, 0.25 * max(hi_i - lo_i, hi_j - lo_j))
+            ax.set_xlim((lo_i + hi_i) / 2 - half, (lo_i + hi_i) / 2 + half)
+            ax.set_ylim((lo_j + hi_j) / 2 - half, (lo_j + hi_j) / 2 + half)
+        ax.set_aspect("equal", adjustable="box")
         ax.grid(True, lw=0.3)
     ax3d.set_title("3D")
     for (xs, ys, zs), style, colour, _label in _lines(scene):

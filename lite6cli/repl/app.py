@@ -77,7 +77,14 @@ def run_interactive(session: ShellSession, *, stop_key: str = "f2", status: bool
         if poller is None:
             return [("class:toolbar.target", f" {model.target} "),
                     ("class:toolbar.key", f" | {label} stop" if not session.dry_run else "")]
-        return sb.toolbar(model, radians=session.radians, recording=rec, stop_key=label, json=session.json)
+        try:
+            from prompt_toolkit.application import get_app
+
+            width = get_app().output.get_size().columns
+        except Exception:  # no running application (a test): the whole bar
+            width = None
+        return sb.toolbar(model, radians=session.radians, recording=rec, stop_key=label, json=session.json,
+                          width=width)
 
     def message() -> Any:
         if poller is None:

@@ -46,6 +46,8 @@ class StatusModel:
     tool_inputs: tuple[int, ...] | None = None
     controller_do: int | None = None
     controller_di: int | None = None
+    tcp_offset: tuple[float, ...] | None = None  # mm, rad (normal and rich reports)
+    tcp_load: tuple[float, ...] | None = None  # kg, mm
     show_pose: bool = False
     updated: float = field(default_factory=time.monotonic)
 
@@ -57,6 +59,8 @@ class StatusModel:
         self.joints, self.pose = tuple(report.joints[:6]), tuple(report.pose)
         if report.do_configurable is not None:
             self.controller_do, self.controller_di = report.do_configurable, report.di_configurable
+        if report.tcp_offset is not None:
+            self.tcp_offset, self.tcp_load = tuple(report.tcp_offset), tuple(report.tcp_load or ())
         self.updated = time.monotonic()
 
 
@@ -182,46 +186,68 @@ def _numbers(values, radians: bool, start: int = 0) -> str:
 
 
 def toolbar(model: StatusModel, *, radians: bool = False, recording: str | None = None,
-            stop_key: str = "F2", json: bool = False) -> Fragments:
-    sep = ("class:toolbar.sep", " | ")
-    out: Fragments = [("class:toolbar.target", f" {model.target} ")]
+            stop_key: str = "F2", json: bool = False, width: int | None = None) -> Fragments:
+    """The bar's fields in order; when they do not fit in `width` columns (the terminal's), the
+    least important go first: payload, TCP offset, json, queue, IO, then the joints or pose."""
+    groups: list[tuple[int, Fragments]] = [(10, [("class:toolbar.target", f" {model.target} ")])]
     if not model.connected:
-        out += [sep, ("class:toolbar.error", f" {model.problem or 'not connected'} ")]
+        groups.append((9, [("class:toolbar.error", f" {model.problem or 'not connected'} ")]))
     elif model.state is not None:
         state = codes.STATES.get(model.state)
         mode = codes.MODES.get(model.mode or 0)
         state_style = "class:toolbar.moving" if model.state == 1 else "class:toolbar.state"
-        out += [sep, (state_style, f"state {model.state} {state.name if state else '?'}")]
+        groups.append((9, [(state_style, f"state {model.state} {state.name if state else '?'}")]))
         mode_style = "class:toolbar.warning" if model.mode == 2 else "class:toolbar.mode"
-        out += [sep, (mode_style, f"mode {model.mode} {mode.name if mode else '?'}")]
-        out.append(sep)
+        groups.append((7, [(mode_style, f"mode {model.mode} {mode.name if mode else '?'}")]))
+        codes_: Fragments = []
         if model.error:
-            out.append(("class:toolbar.error", f" ERROR {model.error} {codes.error(model.error).name} "))
+            codes_.append(("class:toolbar.error", f" ERROR {model.error} {codes.error(model.error).name} "))
         else:
-            out.append(("class:toolbar", "err 0"))
-        out.append(("class:toolbar", " "))
+            codes_.append(("class:toolbar", "err 0"))
+        codes_.append(("class:toolbar", " "))
         if model.warning:
-            out.append(("class:toolbar.warning", f" WARN {model.warning} {codes.warning(model.warning).name} "))
+            codes_.append(("class:toolbar.warning", f" WARN {model.warning} {codes.warning(model.warning).name} "))
         else:
-            out.append(("class:toolbar", "warn 0"))
+            codes_.append(("class:toolbar", "warn 0"))
+        groups.append((9, codes_))
         unit = "rad" if radians else "deg"
         if model.show_pose and model.pose:
-            out += [sep, ("class:toolbar.values", f"pose (mm,{unit}) {_numbers(model.pose, radians, start=3)}")]
+            groups.append((6, [("class:toolbar.values", f"pose (mm,{unit}) {_numbers(model.pose, radians, start=3)}")]))
         elif model.joints:
-            out += [sep, ("class:toolbar.values", f"J ({unit}) {_numbers(model.joints, radians)}")]
+            groups.append((6, [("class:toolbar.values", f"J ({unit}) {_numbers(model.joints, radians)}")]))
         io = _gripper(model.tool_outputs)
         if model.tool_inputs is not None:
             io += f" TI {''.join(map(str, model.tool_inputs))}"
         if model.controller_do is not None:
             io += f" DO {model.controller_do:04X} DI {model.controller_di or 0:04X}"
-        out += [sep, ("class:toolbar.io", io)]
+        groups.append((5, [("class:toolbar.io", io)]))
         if model.cmdnum:
-            out += [sep, ("class:toolbar", f"queued {model.cmdnum}")]
+            groups.append((4, [("class:toolbar", f"queued {model.cmdnum}")]))
+        if model.tcp_offset is not None:
+            groups.append((2, [("class:toolbar", f"TCP {_numbers(model.tcp_offset, radians, start=3)}")]))
+        if model.tcp_load:
+            m, *c = model.tcp_load[:4]
+            groups.append((1, [("class:toolbar", f"load {m:g} kg @{' '.join(f'{v:g}' for v in c)}")]))
     if recording:
-        out += [sep, ("class:toolbar.error", f" REC {recording} ")]
+        groups.append((8, [("class:toolbar.error", f" REC {recording} ")]))
     if json:
-        out += [sep, ("class:toolbar", "json")]
-    out += [sep, ("class:toolbar.key", f"{stop_key} stop ")]
+        groups.append((3, [("class:toolbar", "json")]))
+    groups.append((10, [("class:toolbar.key", f"{stop_key} stop ")]))
+    if width is not None:
+        def length(gs) -> int:
+            return sum(len(t) for _, frags in gs for _, t in frags) + 3 * (len(gs) - 1)
+
+        while length(groups) > width:
+            least = min(range(len(groups)), key=lambda i: (groups[i][0], -i))
+            if groups[least][0] >= 9:
+                break  # the target, the state, the codes and the stop key always show
+            del groups[least]
+    sep = ("class:toolbar.sep", " | ")
+    out: Fragments = []
+    for k, (_, frags) in enumerate(groups):
+        if k:
+            out.append(sep)
+        out += frags
     return out
 
 

@@ -194,3 +194,19 @@ def test_analog_output_at_a_position_says_where_and_within_what(sim):
     assert code == 0 and out == "AO0 = 5 V at 250, 0, 200 (+-1 mm)\n"
     code, _, err = sim("--trace", "gpio", "controller", "analog-at-position", "0", "11", "250", "0", "200")
     assert code == 2 and "VOLTS" in err and "->" not in err
+
+
+def test_status_and_monitor_show_the_tcp_offset_payload_and_tool_io(sim):
+    sim("set", "tcp-offset", "0", "0", "60", "0", "0", "0")
+    sim("set", "tcp-load", "0.3", "0", "0", "30")
+    sim("gripper", "close")
+    sim("gpio", "controller", "set", "2", "1")
+    d = doc(sim, "status")
+    assert d["tcp_offset"] == [0, 0, 60, 0, 0, 0] and d["payload"] == {"mass": 0.3, "center": [0, 0, 30]}
+    code, out, _ = sim("status")
+    assert "TCP offset (mm, deg)  0, 0, 60, 0, 0, 0" in out and "payload               0.3 kg at 0, 0, 30 mm" in out
+    code, out, _ = sim("monitor", "--count", "1")
+    assert code == 0 and "0.300 kg at 0.0, 0.0, 30.0 mm" in out and "60.00" in out
+    assert "gripper closed" in out and "0 0 / 0 1" in out  # TI0 TI1 / TO0 TO1
+    outputs = doc(sim, "gpio", "controller", "get")["outputs"]
+    assert "".join(map(str, outputs)) in out and outputs[2] == 1  # bit 0 first, as gpio get prints them

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import json
+import re
 import subprocess
 import sys
 
@@ -62,6 +63,8 @@ def test_status_and_option_forms_print_the_same(moved_arm, line):
     if not any(a.startswith("--robot=") for a in args):
         args = ["-r", target, *args]
     fast, tree = _both(args, environ)
+    # --trace stamps each frame with when it went (app/connect.py): the rest is byte-identical
+    fast, tree = [(code, out, re.sub(r"  @\S+ \+\S+s$", "", err, flags=re.M)) for code, out, err in (fast, tree)]
     assert fast == tree and fast[0] == 0
 
 

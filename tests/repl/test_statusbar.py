@@ -134,3 +134,24 @@ def test_a_target_that_is_down_at_start_is_not_fatal(environ):
     assert s("state") == 3
     assert s(":json on") == 0  # meta-commands still work
     s.close()
+
+
+def test_the_bar_fits_the_terminal_dropping_the_least_important_fields_first():
+    model = StatusModel(target="sim://default", connected=True, state=2, mode=0, cmdnum=3,
+                        joints=(0.5, 0, 0.5, 0, 0.5, 0), tool_outputs=(1, 0), tool_inputs=(0, 1),
+                        controller_do=1, controller_di=0, tcp_offset=(0, 0, 60, 0, 0, 0),
+                        tcp_load=(0.3, 0, 0, 30))
+    full = text(toolbar(model, json=True))
+    assert "TCP 0.0 0.0 60.0 0.0 0.0 0.0" in full and "load 0.3 kg @0 0 30" in full
+    widths = [len(full), len(full) - 1, 120, 100, 80, 60, 40]
+    bars = [text(toolbar(model, json=True, width=w)) for w in widths]
+    kept = text(toolbar(model, json=True, width=1))  # what always shows
+    for w, bar in zip(widths, bars):
+        assert len(bar) <= max(w, len(kept))
+        assert "sim://default" in bar and "state 2" in bar and "F2 stop" in bar and "err 0" in bar
+    assert bars[0] == full
+    assert "load" not in bars[1] and "TCP 0.0" in bars[1]  # the payload goes first
+    order = ["load", "TCP 0.0", "json", "queued", "gripper", "J (deg)", "mode 0"]
+    gone = [next(i for i, bar in enumerate(bars) if name not in bar) for name in order]
+    assert gone == sorted(gone)  # and then the others, least important first
+    assert "J (deg) 28.6" in bars[2] and "J (deg)" not in bars[-1]

@@ -6,11 +6,24 @@ import click
 
 from ...app.env import Environment
 from ...app.values import angle_unit, joints_from_wire, pose_from_wire
+from ...errors import Lite6Error
 from ...protocol import codes
 from ...protocol.reports import decode_report
 
 
-def _table(env: Environment, rep):
+def bits(word: int, count: int = 16) -> str:
+    """Bit 0 first, as `lite6 gpio controller get` prints them."""
+    return "".join(str((word >> i) & 1) for i in range(count))
+
+
+def _tool(env: Environment) -> dict | None:
+    try:
+        return env.arm().tool_io()
+    except Lite6Error:  # a controller without an end board: the rest of the dashboard still shows
+        return None
+
+
+def _table(env: Environment, rep, tool: dict | None = None):
     from rich.table import Table
 
     unit = angle_unit(env.units)
@@ -29,8 +42,20 @@ def _table(env: Environment, rep):
     t.add_row(f"pose (mm, {unit})", "  ".join(f"{v:8.2f}" for v in pose_from_wire(env.units, rep.pose)))
     t.add_row("TCP speed", f"{rep.tcp_speed or 0:.1f} mm/s")
     t.add_row("commands queued", str(rep.cmdnum))
+    if rep.tcp_offset is not None:
+        t.add_row(f"TCP offset (mm, {unit})", "  ".join(f"{v:8.2f}" for v in pose_from_wire(env.units, rep.tcp_offset)))
+    if rep.tcp_load is not None:
+        m, cx, cy, cz = rep.tcp_load[:4]
+        t.add_row("payload", f"{m:.3f} kg at {cx:.1f}, {cy:.1f}, {cz:.1f} mm")
+    if tool is not None:
+        t.add_row("tool TI0 TI1 / TO0 TO1", f"{tool['inputs'][0]} {tool['inputs'][1]} / "
+                  f"{tool['outputs'][0]} {tool['outputs'][1]}")
+        state = tool["gripper"]
+        t.add_row("gripper / vacuum", f"gripper {state} / suction {'on' if state == 'open' else 'off'}, "
+                  f"object {'held' if tool['inputs'][0] else 'not held'}")
     if rep.do_configurable is not None:
-        t.add_row("controller DI / DO", f"{rep.di_configurable:016b} / {rep.do_configurable:016b}")
+        t.add_row("controller inputs 0-15", bits(rep.di_configurable))
+        t.add_row("controller outputs 0-15", bits(rep.do_configurable))
     return t
 
 
@@ -39,7 +64,8 @@ def _table(env: Environment, rep):
 @click.option("--count", type=click.IntRange(min=1), default=None, help="Stop after this many refreshes.")
 @click.pass_obj
 def command(env: Environment, rate: float, count: int | None) -> None:
-    """A live dashboard of state, mode, errors, joints, pose, speed and IO (from the rich report)."""
+    """A live dashboard of state, mode, errors, joints, pose, speed, TCP offset, payload, tool IO,
+    the gripper/vacuum and controller IO (bit 0 first, as `gpio controller get`)."""
     from rich.console import Console
     from rich.live import Live
 
@@ -48,6 +74,6 @@ def command(env: Environment, rate: float, count: int | None) -> None:
     try:
         with Live(console=console, refresh_per_second=rate, auto_refresh=False) as live:
             for frame in arm.reports("rich", count, interval=1.0 / rate):
-                live.update(_table(env, decode_report(frame)), refresh=True)
+                live.update(_table(env, decode_report(frame), _tool(env)), refresh=True)
     except KeyboardInterrupt:
         pass  # leaving the dashboard moves nothing
