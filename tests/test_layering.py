@@ -40,7 +40,7 @@ def startup_modules(*args: str) -> set[str]:
 def test_help_imports_click_but_nothing_heavy():
     mods = startup_modules("--help")
     assert "click" in mods
-    assert not mods & {"numpy", "rich", "prompt_toolkit", "yaml"}
+    assert not mods & {"numpy", "rich", "prompt_toolkit", "yaml", "matplotlib"}
 
 
 def test_version_does_not_even_import_click():
@@ -77,10 +77,12 @@ ALLOWED = {
     "client": {"protocol", "errors", "records", "kinematics.geometry"},
     "sim": {"protocol", "kinematics", "errors", "records", "paths"},
     "app": {"protocol", "client", "errors", "records", "paths"},
-    "cli": {"app", "client", "protocol", "errors", "records", "paths"},
+    "cli": {"app", "client", "protocol", "errors", "records", "paths", "plot"},
     "repl": {"app", "client", "protocol", "errors", "records", "paths", "cli.main",
              "recipe.vocabulary", "recipe.vocab"},  # the tree, by design; :record writes recipe steps
-    "recipe": {"app", "client", "protocol", "kinematics", "errors", "records", "paths"},
+    "recipe": {"app", "client", "protocol", "kinematics", "errors", "records", "paths", "plot"},
+    # pictures below the front ends: `plot` and `recipe plot` draw with it (matplotlib, lazily)
+    "plot": {"app", "kinematics", "errors", "records"},
     "__init__": set(),
     "__main__": {"cli"},
 }
