@@ -81,6 +81,7 @@ ALLOWED = {
     "repl": {"app", "client", "protocol", "errors", "records", "paths", "cli.main",
              "recipe.vocabulary", "recipe.vocab"},  # the tree, by design; :record writes recipe steps
     "recipe": {"app", "client", "protocol", "kinematics", "errors", "records", "paths"},
+    "gcode": {"app", "client", "protocol", "kinematics.geometry", "errors", "records"},
     "__init__": set(),
     "__main__": {"cli"},
 }
@@ -91,6 +92,7 @@ EXTRA = {
     "cli.commands.shell": {"repl"},
     "cli.commands.run": {"recipe"},
     "cli.commands.recipe": {"recipe"},
+    "cli.commands.gcode": {"gcode"},  # the verb that starts the G-code front end
     "recipe.simcheck": {"sim.embedded"},  # the throwaway rehearsal of `recipe check`
     # the shell holds the embedded simulator it opened and faults it in place (`sim fault`)
     "repl.session": {"sim.embedded"},

@@ -25,6 +25,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "disable": ("enable", "Disable the motors (all joints, or one)."),
     "enable": ("enable", "Enable the motors and make the arm ready to move."),
     "errors": ("errors", "Show (or clear) the controller's error and warning with their meaning."),
+    "gcode": ("gcode", "Run a UFACTORY G-code program, validated completely first."),
     "get": ("get", "Read a value: position, joints, tcp-offset, tcp-load, reduced-state..."),
     "gpio": ("gpio", "Tool and controller IO: digital, analog, functions, delayed and positional."),
     "gripper": ("gripper", "The Lite 6 gripper: open, close, stop, status."),

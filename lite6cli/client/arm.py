@@ -241,8 +241,9 @@ class Arm:
         return percent
 
     def wait_motion(self, timeout: float | None = None,
-                    on_poll: Callable[[Arm, int], None] | None = None) -> None:
-        """Until the queue is done (state 2). An error, a stop or the timeout ends it loudly."""
+                    on_poll: Callable[[Arm, int], None] | None = None, leave: int = 0) -> None:
+        """Until the queue is done (state 2), or holds at most `leave` commands (a sender keeping
+        it topped up). An error, a stop or the timeout ends it loudly."""
         if self.dry_run:
             return
         start = time.monotonic()
@@ -257,8 +258,8 @@ class Arm:
             if state in (4, 5):
                 raise ControllerError(f"motion stopped: the arm is {codes.STATES[state].name} (state {state})",
                                       hint="something stopped the arm; `lite6 status` shows why")
-            if state == 2:
-                if self.request("get_cmdnum").params["cmdnum"] == 0:
+            if state == 2 or leave:
+                if self.request("get_cmdnum").params["cmdnum"] <= leave:
                     return
             if on_poll is not None:
                 on_poll(self, state)
@@ -269,6 +270,10 @@ class Arm:
             poll = min(POLL, poll * 1.5)
 
     # -- tool IO and the Lite 6 grippers ---------------------------------------------------------
+    def io_sync_field(self) -> bool:
+        """Whether IO writes carry the sync byte (firmware 2.4.101 on): "with the motion" or "now"."""
+        return bool(self._sync())
+
     def _sync(self) -> dict[str, int]:
         fw = self.version.get("firmware")
         return {"sync": 1} if fw is None or fw >= (2, 4, 101) else {}

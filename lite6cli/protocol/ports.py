@@ -1,8 +1,9 @@
 """The controller's TCP ports, and how they move with the control port (docs/PROTOCOL.md §1, §14).
 
-An arm listens on 502 and pushes reports on 30001-30003. A simulator served
-on another control port P moves every other port by P - 502, so several can
-run at once without privileges; its admin port moves the same way.
+An arm listens on 502, pushes reports on 30001-30003 and takes G-code on 504
+(docs/PROTOCOL.md §16). A simulator served on another control port P moves
+every other port by P - 502, so several can run at once without privileges;
+its admin port moves the same way.
 """
 
 from __future__ import annotations
@@ -10,12 +11,14 @@ from __future__ import annotations
 CONTROL_PORT = 502
 # the report streams of a controller on CONTROL_PORT (docs/PROTOCOL.md §7)
 REPORT_PORTS = {"normal": 30001, "rich": 30002, "develop": 30003}
+GCODE_PORT = 504  # UFACTORY G-code, one line in, five bytes back (docs/PROTOCOL.md §16)
 ADMIN_PORT = 30010  # a served simulator's loopback admin port (JSON lines); a real arm has none
 
 
 def shifted(control_port: int) -> dict[str, int]:
-    """The ports that go with `control_port`: "normal", "rich" and "develop" reports, and "admin"."""
+    """The ports that go with `control_port`: "normal", "rich" and "develop" reports, "gcode" and "admin"."""
     shift = control_port - CONTROL_PORT
     ports = {stream: port + shift for stream, port in REPORT_PORTS.items()}
+    ports["gcode"] = GCODE_PORT + shift
     ports["admin"] = ADMIN_PORT + shift
     return ports

@@ -102,6 +102,26 @@ class _Control(asyncio.BufferedProtocol):
         self.server.control_clients.discard(self)
 
 
+class _Gcode(asyncio.Protocol):
+    """The G-code port (504 shifted): one line in, five bytes out (sim/gcode.py)."""
+
+    def __init__(self, server: SimServer):
+        from .gcode import GcodeSession
+
+        self.server, self.buf = server, b""
+        self.session = GcodeSession(server.controller)
+
+    def connection_made(self, transport):
+        self.transport = transport
+
+    def data_received(self, data: bytes) -> None:
+        from .gcode import feed
+
+        self.buf, replies = feed(self.session, self.buf, data)
+        for reply in replies:
+            self.transport.write(reply)
+
+
 class _Report(asyncio.Protocol):
     def __init__(self, server: SimServer, stream: str):
         self.server, self.stream = server, stream
@@ -128,6 +148,7 @@ class SimServer:
         ports = shifted(port)
         self.ports = {stream: ports[stream] for stream in REPORT_PORTS}
         self.admin_port = ports["admin"]
+        self.gcode_port = ports["gcode"]
         self.on_stop = on_stop
         self.control_clients: set[_Control] = set()
         self.report_clients: dict[str, set[asyncio.Transport]] = {s: set() for s in self.ports}
@@ -153,6 +174,7 @@ class SimServer:
         p = self.ports
         return (f"lite6 simulator listening on {self.host}:{self.port} "
                 f"(reports: normal {p['normal']}, rich {p['rich']}, develop {p['develop']}; "
+                f"G-code {self.gcode_port}; "
                 f"admin 127.0.0.1:{self.admin_port})")
 
     async def start(self) -> None:
@@ -164,6 +186,8 @@ class SimServer:
         for stream, port in self.ports.items():
             self._servers.append(await loop.create_server(
                 lambda s=stream: _Report(self, s), self.host, port, reuse_address=True))
+        self._servers.append(await loop.create_server(lambda: _Gcode(self), self.host, self.gcode_port,
+                                                      reuse_address=True))
         # fault injection and test inputs: loopback only, whatever the control port binds to
         self._servers.append(await loop.create_server(lambda: _Admin(self), "127.0.0.1",
                                                       self.admin_port, reuse_address=True))

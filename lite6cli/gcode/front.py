@@ -1,0 +1,101 @@
+"""What `lite6 gcode` does, without Click: read, validate completely, then send (or only check).
+
+Validation runs twice: first the language alone, before any connection (a typo
+never reaches the arm), then from the arm's current pose, which fixes every
+target, with the workspace checks. Only reads are sent until both pass.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+
+from ..app.env import Environment
+from ..errors import BadInput, ConnectionFailed
+from .program import Program, compile_program, refuse
+from .runner import Sender
+
+
+def validate(name: str, lines: Sequence[str], start: Sequence[float] | None) -> Program:
+    program = compile_program(name, lines, start)
+    refuse(program)
+    return program
+
+
+def start_pose(env: Environment) -> list[float]:
+    """The arm's TCP pose in mm and degrees (all zero in a dry run, which reads nothing)."""
+    arm = env.arm()
+    if arm.dry_run:
+        return [0.0] * 6
+    pose = arm.pose()
+    return [*pose[:3], *(math.degrees(v) for v in pose[3:6])]
+
+
+class _Line:
+    """The progress line on stderr (a terminal only): the line sent and how much is queued."""
+
+    def __init__(self, env: Environment, total: int):
+        self.env, self.total = env, total
+        self.start = time.monotonic()
+        self.last = 0.0
+        self.shown = False
+
+    def __call__(self, line: int, queued: int) -> None:
+        now = time.monotonic()
+        if now - self.last < 0.2:
+            return
+        self.last = now
+        bar = "#" * int(20 * line / self.total) if self.total else ""
+        self.env.stderr.write(f"\r  line {line:>6} of {self.total} [{bar:<20}] {queued:3d} queued "
+                              f"{now - self.start:6.1f} s   ")
+        self.env.stderr.flush()
+        self.shown = True
+
+    def finish(self) -> None:
+        if self.shown:
+            self.env.stderr.write("\r" + " " * 72 + "\r")
+            self.env.stderr.flush()
+
+
+def run(env: Environment, name: str, lines: Sequence[str], *, check: bool = False, via_port: bool = False,
+        wait_timeout: float | None = None) -> dict:
+    """Validate `lines` and run them; the summary for `--json` and people."""
+    if via_port and env.dry_run:
+        raise BadInput("--via-port and --dry-run: the G-code port is on the controller, a dry run sends nothing")
+    language = compile_program(name, lines, None)
+    if language.problems:
+        try:  # the workspace problems too, in the same report, if the arm can say where it is
+            refuse(compile_program(name, lines, start_pose(env)))
+        except ConnectionFailed:
+            pass
+        refuse(language)
+    program = validate(name, lines, start_pose(env))
+    data = {"file": name, "lines": len(program.lines), "moves": program.moves(), "actions": len(program.actions),
+            "ok": True}
+    if check:
+        return {**data, "checked": True}
+    arm = env.arm()
+    port = None
+    if via_port:
+        target = arm.target
+        if target is None or target.kind != "tcp":
+            raise BadInput("--via-port needs a tcp:// target (an arm, or `lite6 sim serve`): "
+                           "the embedded simulator has no G-code port")
+        from ..client.gcode_port import GcodePort
+
+        port = GcodePort(target.host, target.port, env.timeout)
+    show = _Line(env, len(program.lines)) if env.stderr_isatty and not env.json else None
+    sender = Sender(arm, program, progress=show, reconnect=env.reconnect, wait_timeout=wait_timeout)
+    try:
+        elapsed = sender.run((lambda: sender.send_via_port(port)) if port is not None else None)
+    finally:
+        if show is not None:
+            show.finish()
+        if port is not None:
+            port.close()
+    data.update(sent=sender.sent, elapsed=round(elapsed, 3), via_port=via_port)
+    if not arm.dry_run:
+        final = sender.arm.pose()
+        data["pose"] = [round(v, 4) for v in (*final[:3], *(math.degrees(a) for a in final[3:6]))]
+    return data

@@ -1,0 +1,99 @@
+"""A G-code program read and validated completely before anything moves (docs/PROTOCOL.md §16).
+
+Every line goes through the shared interpreter (protocol/gcode.py); every resolved
+target, and the points along every arc, pass the same workspace checks as
+`lite6 move` (app/values.py). All problems are collected, each with its line and
+column, so one run of the checker shows all of them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+
+from ..app import values
+from ..errors import BadInput
+from ..protocol import gcode as G
+from ..records import Record
+
+MAX_SHOWN = 20  # problems printed for people (--json carries all of them)
+_AXIS_OF = {"X": "X", "Y": "Y", "Z": "Z", "ROLL": "A", "PITCH": "B", "YAW": "C"}
+
+
+class Program(Record):
+    """The actions of a program, its problems, and its lines (the text, for progress)."""
+
+    __slots__ = ("name", "actions", "problems", "lines", "end_line")
+
+    def __init__(self, name: str, actions: list[G.Action], problems: list[G.Problem], lines: list[str],
+                 end_line: int | None):
+        self.name, self.actions, self.problems, self.lines = name, actions, problems, lines
+        self.end_line = end_line  # the M2/M30 line, if the program has one
+
+    def moves(self) -> int:
+        return sum(1 for a in self.actions if a.kind in G.QUEUED)
+
+
+def compile_program(name: str, lines: Iterable[str], start: Sequence[float] | None) -> Program:
+    """Interpret every line from `start` (mm, degrees); with `start` None, the language only
+    (no workspace checks: the arm's position is not known yet)."""
+    interp = G.Interpreter(start if start is not None else (0.0,) * 6)
+    actions: list[G.Action] = []
+    problems: list[G.Problem] = []
+    text: list[str] = []
+    end_line = None
+    for number, line in enumerate(lines, 1):
+        line = line.rstrip("\r\n")
+        text.append(line)
+        if end_line is not None:
+            continue  # the program has ended: the rest is not G-code to the controller either
+        found, bad = interp.run(line, number)
+        if bad:
+            problems.extend(bad)
+            continue
+        for action in found:
+            if start is not None:
+                problems.extend(_workspace(action))
+            if action.kind == "end":
+                end_line = number
+            actions.append(action)
+    return Program(name, actions, problems, text, end_line)
+
+
+def _workspace(action: G.Action) -> list[G.Problem]:
+    """The motion's target (and an arc's path) inside the Lite 6 workspace, as `move` checks it."""
+    if action.kind == "line":
+        return _check(action, action.values["pose"], "the target")
+    if action.kind != "arc":
+        return []
+    for point in (action.values["target"], *G.arc_points(action)):
+        found = _check(action, point, "the arc" if point is not action.values["target"] else "the target")
+        if found:
+            return found
+    return []
+
+
+def _check(action: G.Action, pose: Sequence[float], what: str) -> list[G.Problem]:
+    try:
+        values.pose_to_wire(values.DEGREES, pose)
+    except BadInput as exc:
+        message = str(exc)
+        name = message.split(" ", 1)[0].rstrip(",")
+        letter = _AXIS_OF.get(name)
+        on_path = what == "the arc"  # a point of the path, not a word of the line: the motion code's column
+        col = action.values["axes"].get(letter, action.col) if letter and not on_path else action.col
+        where = ", ".join(f"{v:.3f}".rstrip("0").rstrip(".") for v in pose[:3])
+        return [G.Problem(action.line, col, f"{what} ({where}) is outside the workspace: {message}")]
+    return []
+
+
+def refuse(program: Program) -> None:
+    """BadInput (exit 2) listing every problem with line and column; nothing has been sent."""
+    if not program.problems:
+        return
+    n = len(program.problems)
+    shown = "\n".join(f"  {program.name}:{p.line}:{p.col}: {p.message}" for p in program.problems[:MAX_SHOWN])
+    more = f"\n  ... and {n - MAX_SHOWN} more" if n > MAX_SHOWN else ""
+    raise BadInput(f"{program.name} is not a program the Lite 6 can run ({n} problem{'s' if n != 1 else ''}); "
+                   f"nothing was sent:\n{shown}{more}",
+                   details=[{"file": program.name, "line": p.line, "column": p.col, "message": p.message}
+                            for p in program.problems])
