@@ -13,6 +13,7 @@ from collections.abc import Iterable, Sequence
 from ..app import values
 from ..errors import BadInput
 from ..protocol import gcode as G
+from ..protocol import units
 from ..records import Record
 
 MAX_SHOWN = 20  # problems printed for people (--json carries all of them)
@@ -62,14 +63,26 @@ def compile_program(name: str, lines: Iterable[str], start: Sequence[float] | No
 def _workspace(action: G.Action) -> list[G.Problem]:
     """The motion's target (and an arc's path) inside the Lite 6 workspace, as `move` checks it."""
     if action.kind == "line":
-        return _check(action, action.values["pose"], "the target")
+        return [] if _inside(action.values["pose"]) else _check(action, action.values["pose"], "the target")
     if action.kind != "arc":
         return []
-    for point in (action.values["target"], *G.arc_points(action)):
-        found = _check(action, point, "the arc" if point is not action.values["target"] else "the target")
-        if found:
-            return found
+    if not _inside(action.values["target"]):
+        return _check(action, action.values["target"], "the target")
+    for p in G.arc_points(action):  # the path keeps the target's orientation
+        if not _inside(p):
+            found = _check(action, p, "the arc")
+            if found:
+                return found
     return []
+
+
+def _inside(p: Sequence[float]) -> bool:
+    """The quick form of values.pose_to_wire's checks (10,000 lines validate in well under a
+    second); a pose it doubts gets the full check, which words the problem."""
+    xy, z, rot = units.WORKSPACE_XY, units.WORKSPACE_Z, units.ORIENTATION_DEG
+    return (xy.low <= p[0] <= xy.high and xy.low <= p[1] <= xy.high and z.low <= p[2] <= z.high
+            and p[0] * p[0] + p[1] * p[1] <= units.REACH_MM * units.REACH_MM
+            and rot.low <= p[3] <= rot.high and rot.low <= p[4] <= rot.high and rot.low <= p[5] <= rot.high)
 
 
 def _check(action: G.Action, pose: Sequence[float], what: str) -> list[G.Problem]:

@@ -236,7 +236,8 @@ class Interpreter:
     """The modal state of a G-code program, from a start pose (mm, degrees)."""
 
     def __init__(self, start: Sequence[float]):
-        self.position = [float(v) for v in start[:6]]
+        self.position: list[float] = []
+        self.place(start)
         self.scale = 1.0  # G21 mm; G20 inch = 25.4
         self.absolute = True  # G90 / G91
         self.arc_absolute = False  # G90.1 / G91.1 (incremental I J K by default)
@@ -245,21 +246,34 @@ class Interpreter:
         self.feed: float | None = None  # mm/s, from F (units per minute)
         self.ended = False
 
+    def place(self, pose: Sequence[float]) -> None:
+        """The programmed position is `pose` (mm, degrees; angles as the arm reports them, fp32 and all)."""
+        self.position = [float(v) for v in pose[:3]] + [_wrap_deg(float(v)) for v in pose[3:6]]
+
     def run(self, text: str, line: int) -> tuple[list[Action], list[Problem]]:
         """Lex and interpret one line."""
         words, problems = lex(text, line)
-        actions, more = self.block(words, line)
-        if problems:  # every problem of the line at once; the words it could read are checked too
-            return [], sorted(problems + more, key=lambda p: p.col)
-        return actions, more
+        if not problems:
+            return self.block(words, line)
+        saved = self._state()
+        _, more = self.block(words, line)  # every problem of the line at once: the words it could read too
+        self._restore(saved)
+        return [], sorted(problems + more, key=lambda p: p.col)
+
+    def _state(self) -> tuple:
+        return (list(self.position), self.scale, self.absolute, self.arc_absolute, self.plane, self.motion,
+                self.feed, self.ended)
+
+    def _restore(self, saved: tuple) -> None:
+        (self.position, self.scale, self.absolute, self.arc_absolute, self.plane, self.motion, self.feed,
+         self.ended) = saved
 
     def block(self, words: Sequence[tuple[str, float, int]], line: int) -> tuple[list[Action], list[Problem]]:
         """The actions of one line, or its problems (then the modal state is as before the line)."""
         b = _Block(line, words)
         if b.problems:
             return [], b.problems
-        saved = (list(self.position), self.scale, self.absolute, self.arc_absolute, self.plane, self.motion,
-                 self.feed)
+        saved = self._state()
         actions: list[Action] = []
         n = b.take("N")
         if n is not None and (n != int(n) or n < 0):
@@ -290,9 +304,7 @@ class Interpreter:
         for letter in b.params:
             b.bad(b.cols[letter], f"{letter}{_fmt(b.params[letter])} has no meaning on this line")
         if b.problems:
-            (self.position, self.scale, self.absolute, self.arc_absolute, self.plane, self.motion,
-             self.feed) = saved
-            self.ended = False
+            self._restore(saved)
             return [], b.problems
         return actions, []
 

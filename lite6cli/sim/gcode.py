@@ -46,7 +46,7 @@ class GcodeSession:
         if self.interp is None:
             self.interp = G.Interpreter(self._position())
         elif idle:  # nothing queued: the programmed position is where the arm is
-            self.interp.position = self._position()
+            self.interp.place(self._position())
         actions, problems = self.interp.run(G.clean(text), 1)
         self.problems = problems
         code = CODE_BAD_LINE if problems else CODE_OK

@@ -10,10 +10,10 @@ from ..options import json_option
 
 
 @click.command(epilog="\b\nExamples:\n"
-               "  lite6 gcode examples/gcode/square.ngc --check   # validate from the arm's pose, move nothing\n"
-               "  lite6 gcode examples/gcode/square.ngc\n"
+               "  lite6 gcode recipes/gcode/square.ngc --check   # validate from the arm's pose, move nothing\n"
+               "  lite6 gcode recipes/gcode/square.ngc\n"
                "  printf 'G0 X200 Y0 Z200\\nG91 G1 Z20 F600\\n' | lite6 gcode -\n"
-               "  lite6 -r tcp://127.0.0.1:10502 gcode examples/gcode/circle.ngc --via-port")
+               "  lite6 -r tcp://127.0.0.1:10502 gcode recipes/gcode/circle.ngc --via-port")
 @click.argument("file", type=click.File("r", encoding="utf-8", errors="replace"), metavar="FILE|-")
 @click.option("--check", is_flag=True, help="Validate from the arm's current pose; send nothing that moves it.")
 @click.option("--via-port", is_flag=True,
