@@ -83,6 +83,7 @@ ALLOWED = {
     "recipe": {"app", "client", "protocol", "kinematics", "errors", "records", "paths", "plot"},
     # pictures below the front ends: `plot` and `recipe plot` draw with it (matplotlib, lazily)
     "plot": {"app", "kinematics", "errors", "records"},
+    "gcode": {"app", "client", "protocol", "kinematics.geometry", "errors", "records"},
     "__init__": set(),
     "__main__": {"cli"},
 }
@@ -93,6 +94,7 @@ EXTRA = {
     "cli.commands.shell": {"repl"},
     "cli.commands.run": {"recipe"},
     "cli.commands.recipe": {"recipe"},
+    "cli.commands.gcode": {"gcode"},  # the verb that starts the G-code front end
     "recipe.simcheck": {"sim.embedded"},  # the throwaway rehearsal of `recipe check`
 }
 
