@@ -76,7 +76,7 @@ ALLOWED = {
     "kinematics": {"protocol.units"},
     "client": {"protocol", "errors", "records", "kinematics.geometry"},
     "sim": {"protocol", "kinematics", "errors", "records", "paths"},
-    "app": {"protocol", "client", "errors", "records", "paths"},
+    "app": {"protocol", "client", "errors", "records", "paths", "kinematics.geometry"},
     "cli": {"app", "client", "protocol", "errors", "records", "paths"},
     "repl": {"app", "client", "protocol", "errors", "records", "paths", "cli.main",
              "recipe.vocabulary", "recipe.vocab"},  # the tree, by design; :record writes recipe steps

@@ -70,20 +70,34 @@ class Environment:
         self.robot = robot
         config = self.config if not dry_run else {}
         self.radians = bool(radians) or env_flag(self.environ, "LITE6_RADIANS") or bool(config.get("radians"))
-        self.timeout = timeout or (self._timeout_from_environ() if "LITE6_TIMEOUT" in self.environ
-                                   else float(config.get("timeout", DEFAULT_TIMEOUT)))
+        self.timeout = timeout or self._timeout(config)
+        self._check_sim_speed(config)
         self.trace = trace or env_flag(self.environ, "LITE6_TRACE")
         self.dry_run = dry_run
         self.verbose = verbose
         if config.get("json"):
             self.json = True
 
-    def _timeout_from_environ(self) -> float:
+    def _timeout(self, config: Mapping[str, Any]) -> float:
+        """LITE6_TIMEOUT, else the config file's timeout, else 3 s: a bad value is exit 2, not ignored."""
+        from .values import MAX_TIMEOUT, MIN_TIMEOUT, setting_number
+
         raw = self.environ.get("LITE6_TIMEOUT")
-        try:
-            return float(raw) if raw else DEFAULT_TIMEOUT
-        except ValueError:
-            return DEFAULT_TIMEOUT
+        if raw is not None and raw.strip():
+            return setting_number("LITE6_TIMEOUT", raw, MIN_TIMEOUT, MAX_TIMEOUT, "s")
+        if "timeout" in config:
+            return setting_number("timeout (config file)", config["timeout"], MIN_TIMEOUT, MAX_TIMEOUT, "s")
+        return DEFAULT_TIMEOUT
+
+    def _check_sim_speed(self, config: Mapping[str, Any]) -> None:
+        """LITE6_SIM_SPEED and the config file's sim_speed, checked before anything connects."""
+        from .values import MAX_SIM_SPEED, setting_number
+
+        raw = self.environ.get("LITE6_SIM_SPEED")
+        if raw is not None and raw.strip():
+            setting_number("LITE6_SIM_SPEED", raw, 0.0, MAX_SIM_SPEED, low_open=True)
+        elif "sim_speed" in config:
+            setting_number("sim_speed (config file)", config["sim_speed"], 0.0, MAX_SIM_SPEED, low_open=True)
 
     @property
     def units(self) -> Units:

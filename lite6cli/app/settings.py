@@ -43,7 +43,7 @@ def _floats(values: Sequence[Value], n: int, names: Sequence[str]) -> list[float
             raise BadInput(f"{name} = {'on' if v else 'off'!r} is not a number")
         try:
             x = float(v)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             raise BadInput(f"{name} = {v!r} is not a number") from None
         if not math.isfinite(x):
             raise BadInput(f"{name} = {v!r} is not finite")
@@ -74,6 +74,7 @@ def tcp_offset(units, v):
     x, y, z, r, p, w = _floats(v, 6, A.POSE_NAMES)
     for n, val in zip("XYZ", (x, y, z)):
         _in(arm_units.Range(-500, 500, "mm"), n, val)
+    _orientation(units, A.POSE_NAMES[3:], (r, p, w))
     return "set_tcp_offset", {"offset": tuple(arm_units.pose_to_wire((x, y, z, r, p, w), units.radians))}
 
 
@@ -119,15 +120,42 @@ def joint_ranges(units, v):
 
 def gravity(units, v):
     g = _floats(v, 3, ("GX", "GY", "GZ"))
+    for n, val in zip(("GX", "GY", "GZ"), g):
+        _in(arm_units.Range(-1e6, 1e6), n, val)
+    big = max(abs(x) for x in g)
+    if big > 0:  # scale first: squaring 1e200 overflows to inf, and x / inf is a zero vector
+        g = [x / big for x in g]
     n = math.sqrt(sum(x * x for x in g))
-    if n < 1e-6:
+    if big < 1e-6 or n < 1e-6:
         raise BadInput("the gravity direction must not be zero")
     return "set_gravity_dir", {"direction": tuple(x / n for x in g)}
 
 
+OFFSET_MM = arm_units.Range(-1000, 1000, "mm")  # a frame offset farther than this is a typo
+
+
+def _orientation(units, names, values) -> None:
+    rng = arm_units.ORIENTATION_DEG if not units.radians else arm_units.ORIENTATION_DEG.scaled(arm_units.DEG, "rad")
+    for n, val in zip(names, values):
+        _in(rng, n, val)
+
+
 def world_offset(units, v):
     vals = _floats(v, 6, A.POSE_NAMES)
+    for n, val in zip("XYZ", vals[:3]):
+        _in(OFFSET_MM, n, val)
+    _orientation(units, A.POSE_NAMES[3:], vals[3:])
     return "set_world_offset", {"offset": tuple(arm_units.pose_to_wire(vals, units.radians))}
+
+
+def _dimensions(values, names, sizes: int) -> tuple[float, ...]:
+    """A tool model's sizes (the first `sizes`, above 0) and offsets, in mm within OFFSET_MM."""
+    out = _floats(values, len(names), names)
+    for i, (n, val) in enumerate(zip(names, out)):
+        _in(OFFSET_MM, n, val)
+        if i < sizes and val <= 0:
+            raise BadInput(f"{n} = {val:g} must be above 0 mm")
+    return tuple(out)
 
 
 def tool_model(units, v):
@@ -139,10 +167,10 @@ def tool_model(units, v):
             raise BadInput(f"{kind} takes no parameters")
         return "set_collis_tool", {"tool_type": TOOL_MODELS[kind]}
     if kind == "cylinder":
-        return "set_collis_tool", {"params": tuple(_floats(v[1:], 5, ("RADIUS", "HEIGHT", "X", "Y", "Z"))),
+        return "set_collis_tool", {"params": _dimensions(v[1:], ("RADIUS", "HEIGHT", "X", "Y", "Z"), 2),
                                    "tool_type": 21}
     if kind == "box":
-        return "set_collis_tool", {"params": tuple(_floats(v[1:], 6, ("X", "Y", "Z", "OX", "OY", "OZ"))),
+        return "set_collis_tool", {"params": _dimensions(v[1:], ("X", "Y", "Z", "OX", "OY", "OZ"), 3),
                                    "tool_type": 22}
     raise BadInput(f"unknown tool model {v[0]!r}")
 

@@ -35,6 +35,28 @@ def units_for(radians: bool) -> Units:
     return RADIANS if radians else DEGREES
 
 
+# the sane ranges of the numbers that are not the arm's (docs/DESIGN.md §3, "Numbers")
+MIN_TIMEOUT, MAX_TIMEOUT = 0.05, 3600.0  # --timeout, LITE6_TIMEOUT, the config file's timeout
+MAX_SIM_SPEED = 10000.0  # --speed of `sim serve`, LITE6_SIM_SPEED, the config file's sim_speed
+MAX_PAUSE = 3600.0  # pause-for, a recipe's wait, delayed outputs
+
+
+def setting_number(name: str, raw: object, low: float, high: float, unit: str = "",
+                   low_open: bool = False) -> float:
+    """A number from the environment or the config file (text or a number), finite and within
+    [low, high] (above low when `low_open`), or BadInput (exit 2) naming where it came from."""
+    if isinstance(raw, bool):
+        raise BadInput(f"{name} = {raw!r} is not a number")
+    try:
+        value = float(raw)  # type: ignore[arg-type]
+    except (TypeError, ValueError, OverflowError):
+        raise BadInput(f"{name} = {raw!r} is not a number") from None
+    if not math.isfinite(value) or not low <= value <= high or (low_open and value == low):
+        shown = f"{'more than ' if low_open else ''}{low:g} .. {high:g}{' ' + unit if unit else ''}"
+        raise BadInput(f"{name} = {raw!r} is outside the allowed range {shown}")
+    return value
+
+
 def _finite(name: str, value: float) -> float:
     if not math.isfinite(value):
         raise BadInput(f"{name} = {value} is not a finite number")

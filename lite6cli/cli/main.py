@@ -16,7 +16,7 @@ from .. import __version__
 from ..app.env import Environment
 from ..app.outcome import guarded
 from ..errors import EXIT_INTERRUPTED
-from .options import _set_json
+from .options import _set_json, number
 
 # name -> (module under lite6cli.cli.commands, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -105,7 +105,7 @@ class LazyGroup(click.Group):
     help="Print exactly one JSON document on stdout (also LITE6_JSON=1).",
 )
 @click.option("--radians", is_flag=True, default=None, help="Angles in radians instead of degrees.")
-@click.option("--timeout", type=click.FloatRange(min=0.05), default=None, metavar="SECONDS",
+@click.option("--timeout", type=number(min=0.05, max=3600), default=None, metavar="SECONDS",
               help="Reply timeout (default 3 s, LITE6_TIMEOUT, or the config file).")
 @click.option("--trace", is_flag=True, help="Show every frame sent and received on stderr.")
 @click.option("--dry-run", is_flag=True, help="Encode and show the frames; connect to nothing.")

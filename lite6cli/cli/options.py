@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import Any
 
@@ -23,8 +24,31 @@ def json_option(fn: Callable[..., Any]) -> Callable[..., Any]:
 
 # commands whose positional arguments are numbers: "-30" is a value, not an option
 NUMBERS = {"ignore_unknown_options": True}
-# a positional number of sane size; the arm's own ranges are checked in args.py
-NUMBER = click.FloatRange(min=-1e6, max=1e6)
+# no number typed on a command line is larger than this (the arm's own ranges are checked in app/)
+SANE = 1e6
+
+
+class Finite(click.FloatRange):
+    """A finite number in a range: Click's FloatRange lets nan through (every comparison with it is
+    false) and, without a bound, inf and 1e309. Every float a command takes is one of these
+    (tests/cli/test_numbers.py walks the tree), so nothing non-finite or absurd reaches the wire."""
+
+    name = "number"
+
+    def convert(self, value, param, ctx):
+        number = click.FLOAT.convert(value, param, ctx)
+        if not math.isfinite(number):
+            self.fail(f"{value!r} is not a finite number.", param, ctx)
+        return super().convert(number, param, ctx)
+
+
+def number(min: float | None = -SANE, max: float | None = SANE, **kw: Any) -> Finite:
+    """A finite number within [min, max] (each bound at most SANE away: None means SANE)."""
+    return Finite(-SANE if min is None else min, SANE if max is None else max, **kw)
+
+
+# a positional number of sane size
+NUMBER = number()
 
 
 def complete_register_names(ctx: click.Context, param: click.Parameter, incomplete: str):

@@ -24,7 +24,7 @@ if TYPE_CHECKING:
 
 FLAGS = {"--json": "json", "--radians": "radians", "--trace": "trace", "--dry-run": "dry_run"}
 VALUED = {"-r": "robot", "--robot": "robot", "--timeout": "timeout"}
-MIN_TIMEOUT = 0.05  # as the group's --timeout FloatRange
+MIN_TIMEOUT, MAX_TIMEOUT = 0.05, 3600.0  # as the group's --timeout
 
 
 class QuickLine:
@@ -88,7 +88,7 @@ def _accept(line: QuickLine, option: str, value: str) -> bool:
         seconds = float(value)
     except ValueError:
         return False
-    if not math.isfinite(seconds) or seconds < MIN_TIMEOUT:
+    if not math.isfinite(seconds) or not MIN_TIMEOUT <= seconds <= MAX_TIMEOUT:
         return False  # Click says why
     line.options["timeout"] = seconds
     return True

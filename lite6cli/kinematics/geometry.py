@@ -80,3 +80,22 @@ def arc_percent(p0: Sequence[float], p1: Sequence[float], p2: Sequence[float]) -
     (None when the points are collinear)."""
     circle = circle_through(p0, p1, p2)
     return None if circle is None else circle.angle_of(p2) / _TWO_PI * 100.0
+
+
+def rotate_rpy(rpy: Sequence[float], v: Sequence[float]) -> Vec3:
+    """v turned by R = Rz(yaw) Ry(pitch) Rx(roll) (docs/KINEMATICS.md §1): a tool-frame offset
+    in the base frame."""
+    cr, sr = math.cos(rpy[0]), math.sin(rpy[0])
+    cp, sp = math.cos(rpy[1]), math.sin(rpy[1])
+    cy, sy = math.cos(rpy[2]), math.sin(rpy[2])
+    x, y, z = v[0], v[1], v[2]
+    return (cy * cp * x + (cy * sp * sr - sy * cr) * y + (cy * sp * cr + sy * sr) * z,
+            sy * cp * x + (sy * sp * sr + cy * cr) * y + (sy * sp * cr - cy * sr) * z,
+            -sp * x + cp * sr * y + cp * cr * z)
+
+
+def arc_points(circle: Circle, sweep: float, step: float = math.radians(2.0)) -> list[Vec3]:
+    """Points along `circle` from its first point through `sweep` radians, at most `step` apart
+    (and the end): enough to tell whether the whole arc stays inside a box."""
+    n = max(1, math.ceil(abs(sweep) / step))
+    return [circle.point(sweep * i / n) for i in range(n + 1)]

@@ -26,6 +26,32 @@ class Context:
     scale: float = 1.0  # --speed-scale: every speed is multiplied by this
     simulated: bool = False  # a throwaway simulator: inputs from outside are not waited for
     log: Callable[[Op, str], None] = field(default=lambda op, text: None)
+    # where the motion queued so far ends ("pose", mm/rad) or ("joints", rad), when known: a
+    # relative move or an arc queued behind a blended move starts there, not where the arm is now
+    planned: tuple[str, list[float]] | None = None
+
+
+def queue_empty(arm: Arm) -> bool:
+    return arm.request("get_cmdnum").params["cmdnum"] == 0
+
+
+def start_pose(ctx: Context) -> list[float]:
+    """The TCP pose the next queued move starts from (motion_checks resolves offsets against it)."""
+    arm, planned = ctx.arm, ctx.planned
+    if planned is None or queue_empty(arm):
+        return arm.pose()
+    return list(planned[1]) if planned[0] == "pose" else arm.fk(planned[1])
+
+
+def start_joints(ctx: Context) -> list[float]:
+    arm, planned = ctx.arm, ctx.planned
+    if planned is not None and planned[0] == "joints" and not queue_empty(arm):
+        return list(planned[1])
+    if planned is not None and planned[0] == "pose" and not queue_empty(arm):
+        q = arm.ik(planned[1], reference=arm.joints())
+        if q is not None:
+            return q
+    return arm.joints()
 
 
 def pose_of(arm: Arm, target: dict[str, Any]) -> list[float]:

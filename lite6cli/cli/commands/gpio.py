@@ -9,7 +9,7 @@ from ...app.env import Environment
 from ...app.output import emit, format_value, print_table
 from ...app.pins import CONTROLLER_PINS, TOOL_PINS
 from ...protocol import toolio, units
-from ..options import NUMBERS, json_option
+from ..options import NUMBER, NUMBERS, json_option, number
 
 LEVEL = click.IntRange(0, 1)
 # pin numbers, for inputs and outputs alike (they are numbered the same way)
@@ -21,8 +21,8 @@ IN_FUNCTIONS = {"general": 0, "estop": 1, "protection-reset": 2, "offline-task":
 OUT_FUNCTIONS = {"general": 0, "estop": 1, "in-motion": 2, "has-error": 11, "has-warning": 12,
                  "in-collision": 13, "in-teach": 14, "offline-task": 15, "in-reduced": 16, "enabled": 17,
                  "estop-pressed": 18}
-DELAY = click.FloatRange(min=0, max=3600)
-RADIUS = click.option("--radius", type=click.FloatRange(min=0, max=1000), default=1.0, show_default=True,
+DELAY = number(min=0, max=3600)
+RADIUS = click.option("--radius", type=number(min=0, max=1000), default=1.0, show_default=True,
                       help="Trigger distance from X Y Z, mm.")
 
 
@@ -52,7 +52,7 @@ def _add_triggered_outputs(group: click.Group, pin_type: click.IntRange, pin_nam
     @group.command("at-position", context_settings=NUMBERS)
     @click.argument("pin", type=pin_type)
     @click.argument("value", type=LEVEL)
-    @click.argument("xyz", nargs=3, type=float, metavar="X Y Z")
+    @click.argument("xyz", nargs=3, type=NUMBER, metavar="X Y Z")
     @RADIUS
     @json_option
     @click.pass_obj
@@ -147,7 +147,7 @@ def ctrl_set(env: Environment, pin: int, value: int) -> None:
 
 @controller.command("analog-out")
 @click.argument("channel", type=ANALOG_CHANNEL)
-@click.argument("volts", type=float)
+@click.argument("volts", type=NUMBER)
 @json_option
 @click.pass_obj
 def ctrl_analog(env: Environment, channel: int, volts: float) -> None:
@@ -187,8 +187,8 @@ _add_triggered_outputs(controller, CTRL_PIN, _pin_name, "delayed_cgpio_set", "po
 
 @controller.command("analog-at-position", context_settings=NUMBERS)
 @click.argument("channel", type=ANALOG_CHANNEL)
-@click.argument("volts", type=float)
-@click.argument("xyz", nargs=3, type=float, metavar="X Y Z")
+@click.argument("volts", type=NUMBER)
+@click.argument("xyz", nargs=3, type=NUMBER, metavar="X Y Z")
 @RADIUS
 @json_option
 @click.pass_obj

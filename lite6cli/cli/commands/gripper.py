@@ -7,7 +7,7 @@ import click
 from ...app.env import Environment
 from ...app.output import emit
 from ...errors import ControllerError
-from ..options import json_option
+from ..options import json_option, number
 
 
 def _state(env: Environment) -> dict:
@@ -65,7 +65,7 @@ def vacuum_status(env: Environment) -> None:
 def _vacuum(name: str, on: bool):
     @vacuum.command(name, help=f"Suction {name}; --wait waits for the object sensor (TI0).")
     @click.option("--wait", is_flag=True, help="Wait until TI0 says the object is held (on) or released (off).")
-    @click.option("--wait-timeout", type=click.FloatRange(min=0.1), default=3.0, show_default=True)
+    @click.option("--wait-timeout", type=number(min=0.1), default=3.0, show_default=True)
     @json_option
     @click.pass_obj
     def run(env: Environment, wait: bool, wait_timeout: float) -> None:

@@ -8,6 +8,7 @@ from ...app.env import Environment
 from ...app.values import angle_unit, joints_from_wire, pose_from_wire
 from ...protocol import codes
 from ...protocol.reports import decode_report
+from ..options import number
 
 
 def _table(env: Environment, rep):
@@ -35,7 +36,7 @@ def _table(env: Environment, rep):
 
 
 @click.command(epilog="\b\nExample:\n  lite6 monitor --rate 5")
-@click.option("--rate", type=click.FloatRange(0.5, 30), default=5.0, show_default=True, help="Refreshes per second.")
+@click.option("--rate", type=number(0.5, 30), default=5.0, show_default=True, help="Refreshes per second.")
 @click.option("--count", type=click.IntRange(min=1), default=None, help="Stop after this many refreshes.")
 @click.pass_obj
 def command(env: Environment, rate: float, count: int | None) -> None:

@@ -8,14 +8,15 @@ import click
 
 from ...app import values as A
 from ...app.env import Environment
+from ...app.motion_checks import check_relative, check_relative_joints, circle_end
 from ...app.output import emit, format_value
 from ...errors import BadInput
-from ..options import NUMBER, NUMBERS, json_option
+from ..options import NUMBER, NUMBERS, json_option, number
 from ..waiting import wait_for_motion
 
 
 def motion_options(fn):
-    fn = click.option("--wait-timeout", type=click.FloatRange(min=0.1), default=None, metavar="SECONDS",
+    fn = click.option("--wait-timeout", type=number(min=0.1), default=None, metavar="SECONDS",
                       help="Give up waiting after this long (exit 3).")(fn)
     fn = click.option("--wait/--no-wait", default=True, show_default=True,
                       help="Wait until the motion is done.")(fn)
@@ -56,9 +57,9 @@ def command() -> None:
                  "  lite6 move joint 10 0 0 0 0 0 --relative --speed 20\n"
                  "  lite6 --radians move joint 0.5 0 1 0 1 0")
 @click.argument("joints", nargs=6, type=NUMBER, metavar="J1 J2 J3 J4 J5 J6")
-@click.option("--speed", type=float, help="Joint speed, deg/s (default 20, max 180).")
-@click.option("--acc", type=float, help="Joint acceleration, deg/s^2 (default 500, max 1145).")
-@click.option("--radius", type=float, help="Blend radius in mm (queued moves flow into the next).")
+@click.option("--speed", type=NUMBER, help="Joint speed, deg/s (default 20, max 180).")
+@click.option("--acc", type=NUMBER, help="Joint acceleration, deg/s^2 (default 500, max 1145).")
+@click.option("--radius", type=NUMBER, help="Blend radius in mm (queued moves flow into the next).")
 @click.option("--relative", is_flag=True, help="Angles are offsets from the current joints.")
 @motion_options
 @click.pass_obj
@@ -69,7 +70,7 @@ def joint(env: Environment, joints, speed, acc, radius, relative, wait, wait_tim
     arm = env.arm()
     if relative:
         if not arm.dry_run:
-            A.joints_to_wire(env.units, A.joints_from_wire(env.units, [c + d for c, d in zip(arm.joints(), q)]))
+            check_relative_joints(arm.joints(), q)
         arm.move_relative(q, v, a, r, joint=True)
     else:
         arm.move_joint(q, v, a, r)
@@ -81,9 +82,9 @@ def joint(env: Environment, joints, speed, acc, radius, relative, wait, wait_tim
                  "  lite6 move line 0 0 -30 0 0 0 --tool      # 30 mm along the tool's z\n"
                  "  lite6 move line 250 0 200 3.1416 0 0 --axis-angle --radians")
 @click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z ROLL PITCH YAW")
-@click.option("--speed", type=float, help="TCP speed, mm/s (default 100, max 500).")
-@click.option("--acc", type=float, help="TCP acceleration, mm/s^2 (default 2000, max 50000).")
-@click.option("--radius", type=float, help="Blend radius in mm.")
+@click.option("--speed", type=NUMBER, help="TCP speed, mm/s (default 100, max 500).")
+@click.option("--acc", type=NUMBER, help="TCP acceleration, mm/s^2 (default 2000, max 50000).")
+@click.option("--radius", type=NUMBER, help="Blend radius in mm.")
 @click.option("--relative", is_flag=True, help="Offsets from the current pose (base frame).")
 @click.option("--tool", is_flag=True, help="Offsets in the tool frame.")
 @click.option("--axis-angle", is_flag=True, help="Orientation as an axis-angle vector (rx ry rz).")
@@ -96,6 +97,8 @@ def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle,
     p = A.pose_to_wire(env.units, pose, absolute=not (relative or tool), axis_angle=axis_angle)
     v, a, r = A.tcp_speed(speed), A.tcp_acc(acc), A.radius(radius)
     arm = env.arm()
+    if (relative or tool) and not arm.dry_run:  # where it ends, from where the arm is
+        check_relative(arm.pose(), p, tool=tool)
     if relative:
         arm.move_relative(p, v, a, r, axis_angle=axis_angle)
     else:
@@ -105,8 +108,8 @@ def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle,
 
 
 @command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 move home --speed 30")
-@click.option("--speed", type=float, help="Joint speed, deg/s (default 20).")
-@click.option("--acc", type=float, help="Joint acceleration, deg/s^2 (default 500).")
+@click.option("--speed", type=NUMBER, help="Joint speed, deg/s (default 20).")
+@click.option("--acc", type=NUMBER, help="Joint acceleration, deg/s^2 (default 500).")
 @motion_options
 @click.pass_obj
 def home(env: Environment, speed, acc, wait, wait_timeout) -> None:
@@ -121,6 +124,8 @@ def _circle(env, pose1, pose2, speed, acc, percent, wait, wait_timeout, what):
     p2 = A.pose_to_wire(env.units, pose2)
     v, a = A.tcp_speed(speed), A.tcp_acc(acc)
     arm = env.arm()
+    if not arm.dry_run:  # the whole path, from where the arm is
+        circle_end(arm.pose(), p1, p2, percent)
     if percent is None:  # an arc: from here through POSE1, ending at POSE2
         percent = arm.arc_percent(p1, p2)
     arm.move_circle(p1, p2, v, a, percent)
@@ -130,10 +135,10 @@ def _circle(env, pose1, pose2, speed, acc, percent, wait, wait_timeout, what):
 @command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 move circle 250 50 200 180 0 0  250 0 250 180 0 0 --percent 100")
 @click.argument("pose1", nargs=6, type=NUMBER, metavar="X1 Y1 Z1 R1 P1 W1")
 @click.argument("pose2", nargs=6, type=NUMBER, metavar="X2 Y2 Z2 R2 P2 W2")
-@click.option("--percent", type=click.FloatRange(min=0.1, max=1000), default=100.0, show_default=True,
+@click.option("--percent", type=number(min=0.1, max=1000), default=100.0, show_default=True,
               help="How much of the full circle to travel.")
-@click.option("--speed", type=float, help="TCP speed, mm/s (default 100).")
-@click.option("--acc", type=float, help="TCP acceleration, mm/s^2 (default 2000).")
+@click.option("--speed", type=NUMBER, help="TCP speed, mm/s (default 100).")
+@click.option("--acc", type=NUMBER, help="TCP acceleration, mm/s^2 (default 2000).")
 @motion_options
 @click.pass_obj
 def circle(env, pose1, pose2, percent, speed, acc, wait, wait_timeout) -> None:
@@ -144,8 +149,8 @@ def circle(env, pose1, pose2, percent, speed, acc, wait, wait_timeout) -> None:
 @command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 move arc 250 50 200 180 0 0  250 100 150 180 0 0")
 @click.argument("via", nargs=6, type=NUMBER, metavar="X1 Y1 Z1 R1 P1 W1")
 @click.argument("end", nargs=6, type=NUMBER, metavar="X2 Y2 Z2 R2 P2 W2")
-@click.option("--speed", type=float, help="TCP speed, mm/s (default 100).")
-@click.option("--acc", type=float, help="TCP acceleration, mm/s^2 (default 2000).")
+@click.option("--speed", type=NUMBER, help="TCP speed, mm/s (default 100).")
+@click.option("--acc", type=NUMBER, help="TCP acceleration, mm/s^2 (default 2000).")
 @motion_options
 @click.pass_obj
 def arc(env, via, end, speed, acc, wait, wait_timeout) -> None:

@@ -7,7 +7,7 @@ import click
 from ...app.env import Environment
 from ...app.output import emit, print_table
 from ...errors import ControllerError
-from ..options import json_option
+from ..options import json_option, number
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 recipe check recipes/palletize.yaml\n"
@@ -19,7 +19,7 @@ def command() -> None:
 @command.command("check", epilog="\b\nExamples:\n  lite6 recipe check recipes/draw_square_circle.yaml\n"
                  "  lite6 recipe check recipes/palletize.yaml --speed-scale 0.5")
 @click.argument("file", type=click.Path(dir_okay=False), metavar="FILE")
-@click.option("--speed-scale", type=click.FloatRange(0, 1, min_open=True), default=1.0, show_default=True,
+@click.option("--speed-scale", type=number(0, 1, min_open=True), default=1.0, show_default=True,
               metavar="F", help="Time the run as `lite6 run --speed-scale F` would.")
 @json_option
 @click.pass_obj

@@ -10,7 +10,7 @@ from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit
 from ...errors import BadInput
-from ..options import json_option
+from ..options import json_option, number
 
 ANSWERS = {"": "run", "y": "run", "yes": "run", "n": "skip", "s": "skip", "skip": "skip", "q": "quit",
            "quit": "quit"}
@@ -44,7 +44,7 @@ def _confirm(env: Environment, total: int):
 @click.argument("file", type=click.Path(dir_okay=False), metavar="FILE")
 @click.option("--step", "step_mode", is_flag=True, help="Confirm each step before it runs (no blending).")
 @click.option("--start-at", type=click.IntRange(min=1), metavar="N", help="Begin at step N (setup still applies).")
-@click.option("--speed-scale", type=click.FloatRange(0, 1, min_open=True), default=1.0, show_default=True,
+@click.option("--speed-scale", type=number(0, 1, min_open=True), default=1.0, show_default=True,
               metavar="F", help="Scale every speed by F (0 < F <= 1).")
 @click.option("--checkpoint", "checkpoint_file", type=click.Path(dir_okay=False), metavar="FILE",
               help="Where a stopped run writes its checkpoint (default: $XDG_STATE_HOME/lite6/recipes/).")

@@ -12,7 +12,7 @@ from ...app.env import Environment
 from ...app.output import emit
 from ...client.streaming import Pacer, stream_targets
 from ...errors import BadInput
-from ..options import NUMBER, NUMBERS, json_option
+from ..options import NUMBER, NUMBERS, json_option, number
 from ..waiting import stop_after_interrupt
 
 
@@ -96,7 +96,7 @@ def read_targets(env: Environment, path: Path) -> tuple[str, list[list[float]]]:
                  "(header 'x,...' required). Every row is checked before the first is sent.\n\n"
                  "Example:\n  lite6 servo stream wave.csv --rate 250")
 @click.argument("file", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--rate", type=click.FloatRange(1, 1000), default=100.0, show_default=True, help="Targets per second.")
+@click.option("--rate", type=number(1, 1000), default=100.0, show_default=True, help="Targets per second.")
 @json_option
 @click.pass_obj
 def stream(env: Environment, file: Path, rate: float) -> None:

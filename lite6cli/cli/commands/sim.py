@@ -10,8 +10,9 @@ import click
 
 from ...app.env import Environment
 from ...app.output import emit, format_value, print_table
+from ...app.values import MAX_SIM_SPEED
 from ...errors import BadInput, ConnectionFailed, Lite6Error
-from ..options import json_option
+from ..options import NUMBER, json_option, number
 
 FAULT_KINDS = ("estop", "collision", "servo", "drop", "delay", "silence", "clear")
 
@@ -26,7 +27,7 @@ def command() -> None:
 @click.option("--bind", default="127.0.0.1", show_default=True, help="Address to listen on.")
 @click.option("--port", type=click.IntRange(1, 65535 - 30010 + 502), default=502, show_default=True,
               help="Control port; report ports are 30001-30003 shifted by PORT-502.")
-@click.option("--speed", type=click.FloatRange(min=0, min_open=True), default=None,
+@click.option("--speed", type=number(min=0, max=MAX_SIM_SPEED, min_open=True), default=None,
               help="Simulated time factor (default LITE6_SIM_SPEED or 1).")
 @click.option("--state", "state_file", type=click.Path(dir_okay=False, path_type=Path),
               help="Load the arm from this file and save it there on exit.")
@@ -132,7 +133,7 @@ def _render_status(env: Environment, d: dict[str, Any]) -> None:
 
 @command.command()
 @click.argument("kind", type=click.Choice(FAULT_KINDS))
-@click.option("--value", type=float, help="delay seconds (delay) or servo error code (servo).")
+@click.option("--value", type=NUMBER, help="delay seconds (delay) or servo error code (servo).")
 @click.option("--joint", type=click.IntRange(1, 6), help="Joint for a servo error.")
 @click.option("--target", default="sim", show_default=True,
               help="sim, sim://NAME, or tcp://HOST:PORT of a running `lite6 sim serve`.")

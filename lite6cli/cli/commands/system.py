@@ -7,7 +7,7 @@ import click
 from ...app.env import Environment
 from ...app.output import emit
 from ...errors import BadInput
-from ..options import json_option
+from ..options import json_option, number
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 system save-config\n  lite6 system reboot --yes")
@@ -44,7 +44,7 @@ _simple("counter-plus", "cnter_plus", "Increment the counter shown in the rich r
 
 
 @command.command("identify-load")
-@click.option("--mass", type=click.FloatRange(0, 1.0), default=0.5, show_default=True,
+@click.option("--mass", type=number(0, 1.0), default=0.5, show_default=True,
               help="Estimated payload mass, kg.")
 @click.option("--yes", is_flag=True, help="Confirm: the arm moves by itself for minutes.")
 @json_option

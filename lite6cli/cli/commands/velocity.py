@@ -9,9 +9,9 @@ import click
 from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit
-from ..options import NUMBER, NUMBERS, json_option
+from ..options import NUMBER, NUMBERS, json_option, number
 
-DURATION = click.option("--duration", type=click.FloatRange(min=0.001, max=3600), default=None,
+DURATION = click.option("--duration", type=number(min=0.001, max=3600), default=None,
                         help="Stop by itself after this many seconds (default: until `velocity stop`).")
 
 

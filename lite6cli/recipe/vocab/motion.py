@@ -5,9 +5,10 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from ...app import values as A
+from ...app.motion_checks import check_relative, check_relative_joints, circle_end
 from ...protocol import units
 from .. import fields as F
-from ..actions import Context, joints_of, pose_of
+from ..actions import Context, joints_of, pose_of, start_joints, start_pose
 from ..loader import Map, Node, Scalar
 from ..model import Op
 from ..steps import flag_option
@@ -117,7 +118,14 @@ def read_arc(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
 
 
 # -- running ---------------------------------------------------------------------------------------
+# Each executor checks where a move given as an offset or through-points goes before sending it
+# (app/motion_checks.py), from where the queued motion ends, and notes where this one ends.
 def _relative(ctx: Context, a: dict[str, Any], joint: bool) -> None:
+    if not ctx.arm.dry_run:
+        if joint:
+            ctx.planned = ("joints", check_relative_joints(start_joints(ctx), a["delta"]))
+        else:
+            ctx.planned = ("pose", check_relative(start_pose(ctx), a["delta"]))
     ctx.arm.move_relative(list(a["delta"]), a["speed"] * ctx.scale, a["acc"], a["radius"], joint=joint)
 
 
@@ -126,7 +134,9 @@ def move_joint(ctx: Context, op: Op) -> None:
     if a.get("relative"):
         _relative(ctx, a, joint=True)
         return
-    ctx.arm.move_joint(joints_of(ctx.arm, a), a["speed"] * ctx.scale, a["acc"], a["radius"])
+    q = joints_of(ctx.arm, a)
+    ctx.arm.move_joint(q, a["speed"] * ctx.scale, a["acc"], a["radius"])
+    ctx.planned = ("joints", list(q))
 
 
 def move_line(ctx: Context, op: Op) -> None:
@@ -134,12 +144,19 @@ def move_line(ctx: Context, op: Op) -> None:
     if a.get("relative"):
         _relative(ctx, a, joint=False)
         return
-    pose = a["delta"] if a.get("tool") else pose_of(ctx.arm, a)
-    ctx.arm.move_line(list(pose), a["speed"] * ctx.scale, a["acc"], a["radius"], tool=bool(a.get("tool")))
+    tool = bool(a.get("tool"))
+    if tool:
+        pose = list(a["delta"])
+        end = check_relative(start_pose(ctx), pose, tool=True) if not ctx.arm.dry_run else None
+    else:
+        pose = end = pose_of(ctx.arm, a)
+    ctx.arm.move_line(list(pose), a["speed"] * ctx.scale, a["acc"], a["radius"], tool=tool)
+    ctx.planned = ("pose", list(end)) if end is not None else None
 
 
 def move_home(ctx: Context, op: Op) -> None:
     ctx.arm.move_home(op.args["speed"] * ctx.scale, op.args["acc"])
+    ctx.planned = ("joints", [0.0] * 6)
 
 
 def move_circle(ctx: Context, op: Op) -> None:
@@ -148,9 +165,11 @@ def move_circle(ctx: Context, op: Op) -> None:
     first, second = (a["pose1"], a["pose2"]) if op.action == "move_circle" else (a["via"], a["to"])
     p1, p2 = pose_of(arm, first), pose_of(arm, second)
     percent = a.get("percent")
+    end = circle_end(start_pose(ctx), p1, p2, percent) if not arm.dry_run else None
     if percent is None:
         percent = arm.arc_percent(p1, p2)
     arm.move_circle(p1, p2, a["speed"] * ctx.scale, a["acc"], percent)
+    ctx.planned = ("pose", end) if end is not None else None
 
 
 # -- estimating ------------------------------------------------------------------------------------
