@@ -81,7 +81,8 @@ def circle_end(start: Sequence[float], p1: Sequence[float], p2: Sequence[float],
     position it ends at (p2's orientation)."""
     circle = circle_through(start[:3], p1[:3], p2[:3])
     if circle is None:
-        raise BadArc("the start, and the two points are on one line: no arc passes through them",
+        raise BadArc("the start and the two points are on one line: no arc passes through them; "
+                     "nothing was sent",
                      hint="move the middle point off the line")
     sweep = circle.angle_of(p2[:3]) if percent is None else percent / 100.0 * TWO_PI
     what = "the arc" if percent is None else "the circle"

@@ -25,6 +25,8 @@ _TOKEN = re.compile(r"""
 
 MAX_EXPONENT = 1000
 MAX_MAGNITUDE = 1e15
+MAX_LENGTH = 500  # characters: bounds the digits of a number and the depth of the tree
+MAX_DEPTH = 64  # nested parentheses, signs and powers (the parser recurses on them)
 
 
 class ExprError(ValueError):
@@ -76,6 +78,7 @@ class _Parser:
         self.toks = _tokens(text)
         self.i = 0
         self.names: list[tuple[str, int]] = []
+        self.depth = 0
 
     def peek(self) -> tuple[str, str, int]:
         tok = self.toks[self.i]
@@ -113,6 +116,15 @@ class _Parser:
 
     def unary(self) -> tuple:
         kind, text, pos = self.peek()
+        self.depth += 1
+        try:
+            if self.depth > MAX_DEPTH:
+                raise ExprError(f"the expression nests deeper than {MAX_DEPTH} levels", pos)
+            return self._unary(kind, text, pos)
+        finally:
+            self.depth -= 1
+
+    def _unary(self, kind: str, text: str, pos: int) -> tuple:
         if kind == "op" and text in ("+", "-"):
             self.take()
             return ("neg" if text == "-" else "pos", self.unary(), pos)
@@ -150,6 +162,8 @@ class _Parser:
 @lru_cache(maxsize=4096)
 def compile_expr(text: str) -> Expr:
     """Parse once (cached); ExprError on anything but arithmetic over names and numbers."""
+    if len(text) > MAX_LENGTH:
+        raise ExprError(f"the expression is longer than {MAX_LENGTH} characters", MAX_LENGTH)
     p = _Parser(text)
     tree = p.parse()
     return Expr(text, tree, tuple(p.names))

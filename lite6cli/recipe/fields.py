@@ -7,11 +7,12 @@ node's mark; callers carry on, so one validation pass reports everything.
 from __future__ import annotations
 
 import difflib
+import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any, TypeVar
 
 from ..errors import BadInput
-from .expr import ExprError, Number, compile_expr
+from .expr import MAX_MAGNITUDE, ExprError, Number, compile_expr
 from .loader import Map, Node, Scalar, Seq, flag, kind_of
 from .model import Mark, Problem
 
@@ -86,12 +87,23 @@ def expression_problem(problems: Problems, node: Scalar, offset: int, exc: ExprE
     problems.add(node.mark.shifted(offset + exc.offset) if one_line else node.mark, f"bad expression: {exc}")
 
 
+def _sane(problems: Problems, node: Scalar, v: Number, what: str) -> Number | None:
+    """A finite number of a sane size (`.inf`, `.nan` and 1e400 are YAML numbers too)."""
+    if isinstance(v, float) and not math.isfinite(v):
+        problems.add(node.mark, f"{what}: expected a finite number, got {node.text.strip()}")
+        return None
+    if abs(v) > MAX_MAGNITUDE:
+        problems.add(node.mark, f"{what} = {float(v):g} is too large (at most {MAX_MAGNITUDE:g})")
+        return None
+    return v
+
+
 def number(problems: Problems, node: Node, scope: Mapping[str, Number], what: str) -> float | None:
     """A number, or a "{expression}" over the names in scope."""
     if isinstance(node, Scalar):
         v = node.value
         if isinstance(v, (int, float)) and not isinstance(v, bool):
-            return v
+            return _sane(problems, node, v, what)
         if isinstance(v, str):
             found = _expression(node)
             if found is not None:
@@ -101,7 +113,7 @@ def number(problems: Problems, node: Node, scope: Mapping[str, Number], what: st
                     broken = getattr(scope, "broken", ())
                     if broken and any(name in broken for name, _ in expr.names):
                         return None  # a var with a bad value, already reported
-                    return expr.evaluate(scope)
+                    return _sane(problems, node, expr.evaluate(scope), what)
                 except ExprError as exc:
                     if str(exc).startswith("unknown name"):
                         name = str(exc).split("'")[1]

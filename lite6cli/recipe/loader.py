@@ -31,6 +31,7 @@ FLAG_WORDS = {"true": True, "false": False, "on": True, "off": False, "yes": Tru
 _INT = re.compile(r"[-+]?(0|[1-9][0-9]*)$")
 _HEX = re.compile(r"0x[0-9a-fA-F]+$")
 _FLOAT = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?$")
+MAX_NUMBER_TEXT = 100
 _SPECIAL = {".inf": math.inf, "+.inf": math.inf, "-.inf": -math.inf, ".nan": math.nan}
 
 
@@ -140,6 +141,11 @@ class _Builder:
         quoted = event.style not in (None, "")
         text = event.value
         plain = not quoted and event.tag is None
+        if plain and len(text) > MAX_NUMBER_TEXT and (_INT.match(text) or _HEX.match(text) or _FLOAT.match(text)):
+            # int() of 4,300+ digits raises, and no value of the arm needs more than a few
+            self.problems.append(Problem(self.mark(event), f"a number written with {len(text)} characters "
+                                         f"is too long (at most {MAX_NUMBER_TEXT})"))
+            return Scalar(self.mark(event), None, text, quoted)
         return Scalar(self.mark(event), resolve(text) if plain else text, text, quoted)
 
     def build(self, parser: Any) -> Node | None:

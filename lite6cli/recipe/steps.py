@@ -24,8 +24,12 @@ def flag_option(x: Expander, m: Map | None, name: str) -> bool:
     return bool(F.switch(x.problems, node, name)) if node is not None else False
 
 
+MAX_TIMEOUT = 24 * 3600.0  # a wait for an input, at most a day
+
+
 def seconds(x: Expander, frame: Frame, node: Node | None, what: str, default: float | None,
-            positive: bool = False) -> float | None:
+            positive: bool = False, high: float = MAX_TIMEOUT) -> float | None:
+    """A duration in seconds, finite, at least (or with `positive` above) 0, at most `high`."""
     if node is None:
         return default
     v = F.number(x.problems, node, frame.scope, what)
@@ -33,6 +37,9 @@ def seconds(x: Expander, frame: Frame, node: Node | None, what: str, default: fl
         return None
     if v < 0 or (positive and v == 0):
         x.problems.add(node.mark, f"{what} = {v:g} must be {'more than' if positive else 'at least'} 0 seconds")
+        return None
+    if v > high:
+        x.problems.add(node.mark, f"{what} = {v:g} is outside the allowed range 0 .. {high:g} s")
         return None
     return float(v)
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import stat
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -29,6 +30,9 @@ TOP_KEYS = ("version", "name", "description", "robot", "units", "defaults", "set
 STRUCTURE = ("repeat", "call")
 MAX_STEPS = 1_000_000
 MAX_CALL_DEPTH = 16
+MAX_WORK = 2_000_000  # steps read, repeat rounds and calls while expanding, empty ones too
+MAX_FILE_BYTES = 1 << 20  # one recipe file
+MAX_TOTAL_BYTES = 8 << 20  # every file a recipe reads, together
 
 
 class _TooLarge(Exception):
@@ -97,6 +101,9 @@ class Expander:
         self.count = 0
         self.out: list[Op] = []
         self.too_large: Mark | None = None
+        self.too_large_why = f"the recipe expands to more than {MAX_STEPS:,} steps"
+        self.work = 0
+        self.bytes_read = 0
 
     # -- files --------------------------------------------------------------------------
     def read(self, path: Path, at: Mark | None) -> RecipeFile | None:
@@ -104,8 +111,8 @@ class Expander:
             return self.files[path]
         display = display_path(path)
         try:
-            text = path.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
+            text = self._read_text(path)
+        except (OSError, UnicodeDecodeError, ValueError) as exc:
             reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
             if at is None:
                 raise BadInput(f"cannot read {display}: {reason}") from None
@@ -118,6 +125,29 @@ class Expander:
         self.problems.extend(problems)
         self.files[path] = rf = self._header(path, display, root) if root is not None else None
         return rf
+
+    def _read_text(self, path: Path) -> str:
+        """A regular file of at most MAX_FILE_BYTES (a FIFO would block, /dev/zero never end)."""
+        info = os.stat(path)
+        if not stat.S_ISREG(info.st_mode):
+            raise ValueError("not a regular file")
+        with open(path, "rb") as f:
+            data = f.read(MAX_FILE_BYTES + 1)
+        if len(data) > MAX_FILE_BYTES:
+            raise ValueError(f"larger than {MAX_FILE_BYTES // 1024} KiB")
+        self.bytes_read += len(data)
+        if self.bytes_read > MAX_TOTAL_BYTES:
+            raise ValueError(f"the files read come to more than {MAX_TOTAL_BYTES >> 20} MiB")
+        return data.decode("utf-8")
+
+    def spend(self, mark: Mark) -> None:
+        """One unit of expansion work; too much of it ends validation (empty repeats count too)."""
+        self.work += 1
+        if self.work > MAX_WORK:
+            self.too_large = mark
+            self.too_large_why = (f"the recipe takes more than {MAX_WORK:,} steps, repeat rounds and calls "
+                                  "to expand (empty ones count too)")
+            raise _TooLarge
 
     def _header(self, path: Path, display: str, root: Node) -> RecipeFile | None:
         p = self.problems
@@ -226,6 +256,7 @@ class Expander:
 
     def step(self, frame: Frame, node: Node) -> None:
         p = self.problems
+        self.spend(node.mark)
         if not isinstance(node, Map) or not node.entries:
             p.add(node.mark, f"a step is a mapping with one action (e.g. `- wait: 1`), got {kind_of(node)}")
             return
@@ -270,6 +301,7 @@ class Expander:
             self.out = kept
             return
         for i in range(times):
+            self.spend(m.mark)
             self.steps(replace(frame, scope=frame.scope.with_name(var, i)) if var else frame, body)
 
     def call(self, frame: Frame, node: Node, key: Scalar) -> None:
@@ -288,6 +320,10 @@ class Expander:
         name = F.text(p, file_node, "call")
         if name is None:
             return
+        if "\0" in name:
+            p.add(file_node.mark, "call: a file name cannot hold a NUL character")
+            return
+        self.spend(file_node.mark)
         path = (frame.file.path.parent / name).resolve()
         if path in frame.stack:
             chain = " -> ".join(display_path(s) for s in (*frame.stack, path))
@@ -333,7 +369,7 @@ def validate(path: str | Path) -> Plan:
             x.steps(frame, rf.root.get("steps"))
         except _TooLarge:
             assert x.too_large is not None
-            x.problems.add(x.too_large, f"the recipe expands to more than {MAX_STEPS:,} steps")
+            x.problems.add(x.too_large, x.too_large_why)
     if x.problems.items or rf is None:
         order = {name: i for i, name in enumerate(x.sources)}
         problems = sorted(x.problems.items, key=lambda q: (order.get(q.mark.file, 0), q.mark.line, q.mark.column))

@@ -8,12 +8,14 @@ between commands) before the state is saved.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 from .clock import ManualClock, SimClock
 from .model import TICK, Controller
+from .motion import SleepTask
 from .reports import encode as encode_report
 from .store import SimState, StateFileError, load_state, save_state, state_path
 from .wire import Session, handle_frame
@@ -43,6 +45,24 @@ def open_state(path: Path, warn: Callable[[str], None]) -> SimState:
         warn(f"{exc}; starting a freshly powered-on simulated arm")
         return SimState()
     return state or SimState()
+
+
+def _skip_pause(ctl: Controller, most: float) -> float:
+    """In a queued pause with nothing else going on (no pending IO, no recording, still arm):
+    move its clock on to two ticks before the end, at most `most` seconds; how far it moved.
+    A rehearsal then takes no longer for `wait: 3600` than for `wait: 1`."""
+    task = ctl.current
+    if (not isinstance(task, SleepTask) or ctl.recording is not None or any(ctl.velocity)
+            or any(p.fire_at >= 0 for p in ctl.pending_io)):
+        return 0.0
+    ticks = min(math.floor((task.seconds - task.elapsed) / TICK), math.floor(most / TICK)) - 2
+    if ticks <= 0:
+        return 0.0
+    dt = ticks * TICK
+    task.elapsed += dt
+    ctl.tick_time += dt
+    ctl.s.sim_time = ctl.tick_time
+    return dt
 
 
 class EmbeddedSim:
@@ -137,6 +157,7 @@ class EmbeddedSim:
                     on_progress()
             if clock.now() > deadline:
                 return False
+            clock.advance(_skip_pause(ctl, deadline - clock.now() + TICK))
             clock.advance(TICK)
             ctl.advance()
     def trajectory_names(self) -> list[str]:

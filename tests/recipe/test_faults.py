@@ -152,7 +152,7 @@ def test_an_unreachable_target_is_named_by_check_and_stops_the_run(write, cli, r
 
 @pytest.mark.parametrize("steps,step,needle", [
     ("  - move_joint: [0, 0, 0, 0, 100, 0]\n  - move_joint: {to: [0, 0, 0, 0, 100, 0], relative: true}\n",
-     2, "controller error 23"),
+     2, "the move would end with J5 = 200.0 deg, outside the allowed range -124 .. 124 deg; nothing was sent"),
     ("  - set: {tcp_boundary: [300, -300, 300, -300, 500, 0], fence: on}\n"
      "  - move_line: [250, 0, 200, 180, 0, 0]\n  - move_line: [350, 0, 200, 180, 0, 0]\n", 3, "controller error 35"),
     ("  - move_line: [250, 0, 200, 180, 0, 0]\n  - move_arc: {via: [260, 0, 200, 180, 0, 0], "

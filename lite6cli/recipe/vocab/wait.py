@@ -6,6 +6,7 @@ import math
 import time
 from typing import TYPE_CHECKING
 
+from ...app.values import MAX_PAUSE
 from ...client.arm import WaitTimeout
 from .. import fields as F
 from ..actions import Context
@@ -22,7 +23,7 @@ POLL = 0.1  # s between input reads while waiting for one
 
 
 def read_wait(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
-    value = seconds(x, frame, node, "wait", None)
+    value = seconds(x, frame, node, "wait", None, high=MAX_PAUSE)  # as `lite6 pause-for`
     if value is not None:
         x.emit(frame, Op("wait", {"seconds": value}, key.mark, f"wait {value:g} s"))
 
