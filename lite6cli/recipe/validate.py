@@ -31,6 +31,7 @@ STRUCTURE = ("repeat", "call")
 MAX_STEPS = 1_000_000
 MAX_CALL_DEPTH = 16
 MAX_WORK = 2_000_000  # steps read, repeat rounds and calls while expanding, empty ones too
+CALL_WORK = 100  # a call reads the callee's vars, poses and setup again: it counts as this many steps
 MAX_FILE_BYTES = 1 << 20  # one recipe file
 MAX_TOTAL_BYTES = 8 << 20  # every file a recipe reads, together
 
@@ -140,9 +141,9 @@ class Expander:
             raise ValueError(f"the files read come to more than {MAX_TOTAL_BYTES >> 20} MiB")
         return data.decode("utf-8")
 
-    def spend(self, mark: Mark) -> None:
-        """One unit of expansion work; too much of it ends validation (empty repeats count too)."""
-        self.work += 1
+    def spend(self, mark: Mark, units: int = 1) -> None:
+        """Units of expansion work; too much of it ends validation (empty repeats count too)."""
+        self.work += units
         if self.work > MAX_WORK:
             self.too_large = mark
             self.too_large_why = (f"the recipe takes more than {MAX_WORK:,} steps, repeat rounds and calls "
@@ -323,7 +324,7 @@ class Expander:
         if "\0" in name:
             p.add(file_node.mark, "call: a file name cannot hold a NUL character")
             return
-        self.spend(file_node.mark)
+        self.spend(file_node.mark, CALL_WORK)
         path = (frame.file.path.parent / name).resolve()
         if path in frame.stack:
             chain = " -> ".join(display_path(s) for s in (*frame.stack, path))

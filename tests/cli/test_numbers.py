@@ -118,3 +118,29 @@ def test_gravity_of_huge_components_keeps_its_direction():
         SETTINGS["gravity"].build(DEGREES, ["1.7976931348623157e308", "0", "-1"])
     _, params = SETTINGS["gravity"].build(DEGREES, ["0", "3e5", "-4e5"])
     assert params["direction"] == pytest.approx((0.0, 0.6, -0.8))
+
+
+# -- fuzz: random command lines (dry run: nothing connects) -------------------------------------------
+HEADS = ["move joint", "move line", "move line --relative", "move line --tool", "move circle", "move arc",
+         "move home", "pause-for", "set tcp-offset", "set gravity", "set world-offset", "set tool-model box",
+         "set collision-sensitivity", "gpio tool delayed 0 1", "gpio controller at-position 3 1",
+         "kin ik", "velocity joint", "servo line", "proto move_joint --joints", "--timeout"]
+TOKENS = st.one_of(st.sampled_from(BAD + ["0", "-30", "250", "1e6", "1e7", "--speed", "--acc", "--radius",
+                                          "--percent", "--radians", "x", "", "-", "--", "0x10", "1_0"]),
+                   st.floats().map(repr), st.integers(-10**30, 10**30).map(str))
+
+
+@settings(max_examples=120, deadline=3000, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(head=st.sampled_from(HEADS), tail=st.lists(TOKENS, max_size=14))
+def test_fuzzed_command_lines_end_in_a_named_refusal_or_a_sane_frame(environ, head, tail):
+    args = ["--dry-run", *head.split(), *tail]
+    result, env = invoke(args, environ)
+    err = env.stderr.getvalue()
+    assert result.exception is None, (args, result.exception)
+    assert "Traceback" not in err
+    assert result.exit_code in (0, 2), (args, err)
+    if result.exit_code == 2:
+        assert "lite6: error: " in err and sent_registers(err) == [], (args, err)
+    for token in ("nan", "inf"):  # the frames as the trace decodes them carry no non-finite number
+        assert not any(token in line.split("  ", 1)[-1] for line in err.splitlines() if line.startswith("->")), \
+            (args, err)

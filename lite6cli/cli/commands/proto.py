@@ -18,9 +18,7 @@ from ...errors import BadInput
 from ...protocol import units
 from ...protocol.fields import Field
 from ...protocol.registers import BY_NAME, REGISTERS, Register
-from ..options import Finite
-
-FP32_MAX = 3.4028234e38
+from ..options import NUMBER
 
 _UNIT_RANGES = {
     "mm/s": units.TCP_SPEED, "mm/s^2": units.TCP_ACC, "mm/s^3": units.TCP_JERK,
@@ -41,8 +39,8 @@ def _param(f: Field) -> click.Option:
     if f.type in ("str", "bytes"):
         return click.Option([_option_name(f), f.name], type=str, required=not f.optional,
                             help=help_ + ("; hex" if f.type == "bytes" else ""))
-    # an fp32 field takes any finite number that fits 32 bits (no nan, no inf: nothing unchecked on the wire)
-    kind = Finite(-FP32_MAX, FP32_MAX) if f.type == "fp32" else int
+    # an fp32 field takes a finite number of sane size, as every command does (no nan, no inf, no 1e29)
+    kind = NUMBER if f.type == "fp32" else int
     if f.variable:
         return click.Option([_option_name(f), f.name], type=kind, multiple=True, help=help_ + "; repeat the option")
     return click.Option([_option_name(f), f.name], type=kind, nargs=int(f.count), required=not f.optional,
