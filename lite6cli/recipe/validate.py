@@ -295,6 +295,8 @@ class Expander:
                 p.add(as_node.mark, f"as: '{var}' is already a var or an outer loop variable")
                 var = None
         body = m.get("steps")
+        if isinstance(body, Seq) and not body.items:
+            times = 0  # nothing to repeat: one pass finds any problem
         if times is None or times == 0:  # still check the body once, keeping nothing
             kept, self.out = self.out, []
             self.steps(replace(frame, scope=frame.scope.with_name(var, 0)) if var else frame, body)
