@@ -6,7 +6,7 @@ import click
 
 from ...app.env import Environment
 from ...app.output import emit
-from ..options import json_option
+from ..options import json_option, number
 
 
 @click.command(epilog="\b\nExamples:\n"
@@ -19,7 +19,7 @@ from ..options import json_option
 @click.option("--via-port", is_flag=True,
               help="Send the lines to the controller's G-code port (504, shifted like the report ports) "
                    "instead of translating them here.")
-@click.option("--wait-timeout", type=click.FloatRange(min=0, min_open=True), metavar="S",
+@click.option("--wait-timeout", type=number(0, 86400, min_open=True), metavar="S",
               help="Give up waiting for the queue after S seconds (the arm is then stopped).")
 @json_option
 @click.pass_obj

@@ -7,6 +7,7 @@ import click
 from ...app.env import Environment
 from ...app.reportlog import FIELDS, Recording, parse_fields
 from ...protocol.reports import STREAMS
+from ..options import number
 
 FIELD_LIST = ", ".join(FIELDS)
 
@@ -20,9 +21,9 @@ FIELD_LIST = ", ".join(FIELDS)
               help=f"Comma-separated fields (default state,joints,pose; `all`): {FIELD_LIST}.")
 @click.option("--stream", type=click.Choice(STREAMS), default=None,
               help="The report stream (default: the fastest that carries the fields; develop is 100 Hz).")
-@click.option("--rate", type=click.FloatRange(0, min_open=True), default=None, metavar="HZ",
+@click.option("--rate", type=number(0, 1000, min_open=True), default=None, metavar="HZ",
               help="Down-sample to about HZ rows per second (default: every report).")
-@click.option("--duration", type=click.FloatRange(0, min_open=True), default=None, metavar="SECONDS",
+@click.option("--duration", type=number(0, 30 * 86400, min_open=True), default=None, metavar="SECONDS",
               help="Stop after SECONDS (default: until Ctrl-C or SIGTERM).")
 @click.option("--format", "fmt", type=click.Choice(("csv", "jsonl")), default=None,
               help="File format (default: from the name, .jsonl/.ndjson is JSON lines, else CSV).")

@@ -15,7 +15,7 @@ from ...app import siminputs as S
 from ...app.env import Environment
 from ...app.output import emit
 from ...errors import BadInput
-from ..options import NUMBER, NUMBERS, json_option
+from ..options import NUMBER, NUMBERS, json_option, number
 
 LEVEL = click.IntRange(0, 1)
 PIN = click.IntRange(0, 15)  # the full check (which pins exist) is S.digital / S.analog
@@ -25,7 +25,7 @@ target_option = click.option(
     "--target", default=None,
     help="sim, sim://NAME or tcp://HOST:PORT of a running `lite6 sim serve` (default: the command's target).")
 after_option = click.option(
-    "--after", type=click.FloatRange(0, S.MAX_AFTER), default=None, metavar="SECONDS",
+    "--after", type=number(0, S.MAX_AFTER), default=None, metavar="SECONDS",
     help="Do it SECONDS later on the simulator's own clock (simulated seconds; needs a running simulator).")
 
 
@@ -80,7 +80,7 @@ def input_tool(env: Environment, pin: int, level: int, after: float | None, targ
                      "  lite6 sim input analog tool 1 1.2   # tool AI1, 0-3.3 V")
 @click.argument("io", type=IO)
 @click.argument("pin", type=click.IntRange(0, 1))
-@click.argument("volts", type=float)
+@click.argument("volts", type=number(-1000, 1000))
 @after_option
 @target_option
 @json_option
