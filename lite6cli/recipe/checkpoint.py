@@ -3,12 +3,20 @@
 By default one file per recipe under $XDG_STATE_HOME/lite6/recipes/; a
 completed run removes it. `--resume` refuses a checkpoint written for a
 different recipe or for a version of this one with different contents.
+
+For a motion step the checkpoint also carries `target`, what the step
+means absolutely as resolved when it started (`{"joints": [...]}` or
+`{"pose": [...]}` in wire units, mm and rad; `{"arc_start": pose}` for an
+arc), and `finished`: "no", or "unknown" when the connection was lost and
+the step may have ended meanwhile. The resumed run decides from the arm's
+pose (recipe/runner.py).
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import math
 import time
 from collections.abc import Mapping
 from pathlib import Path
@@ -26,10 +34,17 @@ def default_path(recipe: Path, environ: Mapping[str, str]) -> Path:
     return Path(state_dir(environ, "recipes")) / f"{recipe.stem}-{tag}.json"
 
 
-def record(plan: Plan, next_step: int, where: str, reason: str) -> dict[str, Any]:
-    return {"format": FORMAT, "recipe": str(plan.path), "digest": plan.digest, "next_step": next_step + 1,
-            "steps": len(plan.steps), "stopped_at": where, "reason": reason,
+TARGETS = ("joints", "pose", "arc_start")
+
+
+def record(plan: Plan, next_step: int, where: str, reason: str, *, finished: str = "no",
+           target: dict[str, list[float]] | None = None) -> dict[str, Any]:
+    data = {"format": FORMAT, "recipe": str(plan.path), "digest": plan.digest, "next_step": next_step + 1,
+            "steps": len(plan.steps), "stopped_at": where, "reason": reason, "finished": finished,
             "written": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
+    if target is not None:
+        data["target"] = {k: [float(v) for v in vs] for k, vs in target.items()}
+    return data
 
 
 def write(path: Path, data: dict[str, Any]) -> None:
@@ -57,6 +72,26 @@ def resume_from(path: Path, plan: Plan) -> int:
     if not 1 <= step <= len(plan.steps):
         raise BadInput(f"the checkpoint names step {step}, but the recipe has {len(plan.steps)}")
     return step - 1
+
+
+def carried(path: Path) -> dict[str, Any]:
+    """The interrupted step's `target` and `finished` (after resume_from accepted the file)."""
+    data = json.loads(path.read_text())
+    out: dict[str, Any] = {"finished": "unknown" if data.get("finished") == "unknown" else "no"}
+    target = data.get("target")
+    if target is None:
+        return out
+    if not (isinstance(target, dict) and len(target) == 1 and set(target) <= set(TARGETS)
+            and all(isinstance(vs, list) and len(vs) == 6 and all(_finite(v) for v in vs)
+                    for vs in target.values())):
+        raise BadInput(f"the checkpoint {path} has a malformed target: {json.dumps(target)[:80]}",
+                       hint="run it from the start, or choose a step with --start-at N")
+    out["target"] = {k: [float(v) for v in vs] for k, vs in target.items()}
+    return out
+
+
+def _finite(v: object) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
 def clear(path: Path) -> None:

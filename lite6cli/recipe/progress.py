@@ -77,6 +77,9 @@ class JsonProgress(_Timed):
         self._event({"event": "start", "recipe": plan.name, "file": self.display, "steps": len(plan.steps),
                      "start_at": start + 1, "estimate": round(sum(estimates[start:]), 3)})
 
+    def message(self, op: Op, text: str) -> None:
+        self.env.info(text)  # stderr: stdout holds the events only
+
     def finished(self, index: int, op: Op, duration: float) -> None:
         left = self.remaining(index + 1)
         event = {"event": "step", "step": index + 1, "of": len(self.plan.steps), **op.describe(),

@@ -7,22 +7,31 @@ error, a lost connection, a timeout or Ctrl-C the arm is stopped first
 (over a fresh connection if the old one is gone), then the step and the
 reason are reported, the checkpoint is written, and the same kind of error
 is raised again for the exit code (4, 3, 130).
+
+Each motion step is resolved when it starts (a relative step to the absolute
+target it leads to, an arc to where it begins); the checkpoint carries that
+target and whether the step may have finished (a lost connection cannot
+tell), and a resumed run decides from the arm's pose: a step already at its
+target is done, a relative step finishes at its target instead of running
+its offset again, and an arc stopped partway is refused rather than redrawn.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
 from ..app import signals
 from ..app.stop import stop_arm
-from ..client.arm import Arm, describe_error
+from ..client.arm import Arm, WaitTimeout, describe_error
 from ..errors import ConnectionFailed, ControllerError, Interrupted, Lite6Error
 from . import vocab, vocabulary  # noqa: F401  (importing vocab registers every action)
-from .actions import Context, execute
+from .actions import Context, execute, pose_of
 from .model import Mark, Op, Plan
 
+AT_TARGET_MM, AT_TARGET_RAD = 0.1, 2e-3  # a resumed step this close to its target is done
 MAX_CHAIN = 64  # blended moves in flight before the runner lets the queue drain
 Waiter = Callable[[Callable[[Arm, int], None]], None]
 
@@ -50,6 +59,11 @@ class Options:
     confirm: Callable[[int, Op], str] | None = None  # --step: "run", "skip" or "quit"
     simulated: bool = False  # a throwaway simulator (recipe check)
     estimates: list[float] | None = None
+    resume: dict | None = None  # the checkpoint's word on the first step: "target", "finished"
+
+
+class ResumeRefused(Lite6Error):
+    """Resuming would not follow the recipe's path (an arc stopped partway); the arm did not move."""
 
 
 class Runner:
@@ -66,6 +80,9 @@ class Runner:
         self.current: Op | None = None  # the step being sent (a setup step before the first)
         self.next = 0  # the first step that has not finished
         self.in_setup = False
+        self.targets: dict[int, dict] = {}  # step index -> its target, resolved when it was sent
+        self.sent = -1  # the last step whose frames went out
+        self.finished = "no"  # whether the step a stop names may have finished: "no" or "unknown"
 
     # -- the run ---------------------------------------------------------------------------
     def prepare(self) -> None:
@@ -92,8 +109,10 @@ class Runner:
                 self.current = op
                 execute(ctx, op)
             self.in_setup = False
-            for index in range(opts.start, len(steps)):
-                self.current = op = steps[index]
+            first, replaced = self._resume_point(opts.start)
+            index = self.next = first
+            for index in range(first, len(steps)):
+                self.current = op = replaced if index == opts.start and replaced else steps[index]
                 if opts.confirm is not None:
                     answer = opts.confirm(index, op)
                     if answer == "skip":
@@ -104,7 +123,9 @@ class Runner:
                 if self.chain and not self._chains(op):
                     self.flush()
                 self.events.started(index, op)
+                self._resolve(ctx, index, op)
                 sent = self.clock()
+                self.sent = index
                 execute(ctx, op)
                 if not vocabulary.get(op.action).queued:
                     self._finished(index, op, self.clock() - sent)
@@ -114,11 +135,66 @@ class Runner:
                 if not (op.blend and opts.confirm is None and following is not None
                         and self._chains(following) and len(self.chain) < MAX_CHAIN):
                     self.flush()
+        except ResumeRefused:
+            raise  # nothing moved: the checkpoint stays as it is
         except (Lite6Error, KeyboardInterrupt) as exc:
             self.fail(index, exc)
         elapsed = self.clock() - t0
         self.events.end(elapsed, self.steps_run)
         return elapsed
+
+    # -- resolving and resuming -----------------------------------------------------------
+    def _resolve(self, ctx: Context, index: int, op: Op) -> None:
+        """Fix the step's absolute target now, from the queued move before it or the arm's pose."""
+        action = vocabulary.get(op.action)
+        if action.resolve is None or self.arm.dry_run:
+            return
+        before = self.targets.get(self.chain[-1][0]) if self.chain else None
+        self.targets[index] = action.resolve(ctx, op, before)
+
+    def checkpoint_fields(self, index: int) -> dict:
+        """What a checkpoint needs to finish step `index` as the recipe meant it (wire units)."""
+        out: dict = {"finished": self.finished}
+        if index in self.targets:
+            out["target"] = self.targets[index]
+        return out
+
+    def _resume_point(self, start: int) -> tuple[int, Op | None]:
+        """(the first step to run, the step to send in its place), decided from the arm's pose."""
+        info, steps = self.options.resume, self.plan.steps
+        if info is None or self.arm.dry_run or start >= len(steps):
+            return start, None
+        op, target = steps[start], info.get("target")
+        action, n = vocabulary.get(op.action), start + 1
+        name = f"step {n} ({op.where}, {op.label})"
+        if target is None:
+            if info.get("finished") == "unknown" and (op.args.get("relative") or op.args.get("tool")):
+                raise ResumeRefused(f"{name} may have finished before the connection was lost, and the "
+                                    "checkpoint does not say where it was going: resuming could move past it",
+                                    hint=f"check the arm's pose, then --start-at {n} or {n + 1}")
+            return start, None
+        if "arc_start" in target:
+            here = self.arm.pose()
+            if _near(here, target["arc_start"]):
+                return start, None
+            if op.action == "move_arc" and _near(here, pose_of(self.arm, op.args["to"])):
+                return self._done(op, start)
+            x, y, z = (round(v, 1) for v in target["arc_start"][:3])
+            raise ResumeRefused(f"{name} stopped partway along its arc: resuming from here would draw "
+                                "a different arc", hint=f"move the arm back to where the arc began ({x}, {y}, "
+                                f"{z} mm) and --resume, or --start-at {n + 1} to continue after it")
+        if "joints" in target:
+            at = _near_joints(self.arm.joints(), target["joints"])
+        else:
+            at = _near(self.arm.pose(), target["pose"])
+        if at:
+            return self._done(op, start)
+        return start, action.resume(op, target) if action.resume is not None else None
+
+    def _done(self, op: Op, index: int) -> tuple[int, None]:
+        self.events.message(op, f"step {index + 1} had reached its target before the run stopped: "
+                                f"continuing with step {index + 2}")
+        return index + 1, None
 
     @staticmethod
     def _chains(op: Op) -> bool:
@@ -166,6 +242,9 @@ class Runner:
     def _stop_and_report(self, index: int, exc: BaseException, interrupted: bool) -> None:
         arm_stopped = self.stop_arm()  # first of all
         pending = self.chain[0][0] if self.chain else self.next
+        # a lost connection (a drop, silence, a stall) hides whether a step that was sent finished
+        lost = isinstance(exc, ConnectionFailed) and not isinstance(exc, WaitTimeout)
+        self.finished = "unknown" if lost and self.sent >= pending else "no"
         if self.in_setup or pending >= len(self.plan.steps):
             op = self.current or Op("none", {}, Mark(str(self.plan.path), 1, 1), "before the first step")
         else:
@@ -184,3 +263,14 @@ class Runner:
         if interrupted:
             new.exit_code = signals.exit_code_of(exc)
         raise new from (None if interrupted else exc)
+
+
+def _near(pose: list[float], target: list[float]) -> bool:
+    """Within 0.1 mm and 2 mrad on every axis (angles compared modulo a turn)."""
+    return (all(abs(a - b) <= AT_TARGET_MM for a, b in zip(pose[:3], target[:3]))
+            and all(abs(math.remainder(a - b, 2 * math.pi)) <= AT_TARGET_RAD
+                    for a, b in zip(pose[3:6], target[3:6])))
+
+
+def _near_joints(joints: list[float], target: list[float]) -> bool:
+    return all(abs(a - b) <= AT_TARGET_RAD for a, b in zip(joints[:6], target[:6]))

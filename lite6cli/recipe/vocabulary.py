@@ -31,6 +31,8 @@ Reader = Callable[["Expander", "Frame", "Node", "Scalar"], None]  # records prob
 Executor = Callable[["Context", "Op"], None]
 Estimator = Callable[["Predictor", "Op", float], float]  # (the model, the step, --speed-scale) -> seconds
 Writer = Callable[..., Any]  # typed values -> the step's value in the recipe format (plain data)
+Resolver = Callable[["Context", "Op", "dict[str, Any] | None"], "dict[str, Any]"]  # (ctx, step, start) -> target
+Resumer = Callable[["Op", "dict[str, Any]"], "Op"]  # (step, its resolved target) -> the step that finishes it
 NOT_RECORDABLE = None  # `Action.write` of an action the shell has no command for
 
 
@@ -43,6 +45,11 @@ class Action:
     queued: bool  # goes through the controller's queue: the runner waits for the queue after it
     motion: bool  # puts motion into the queue; only these may blend into the next
     write: Writer | None  # a recording's step value from typed values, or NOT_RECORDABLE
+    # motion: what the step means absolutely, resolved when it starts from `start` (the target of
+    # the move queued before it, or None: the arm's pose), written to a checkpoint ...
+    resolve: Resolver | None = None
+    # ... and the step a resumed run sends instead, to finish it as the recipe meant
+    resume: Resumer | None = None
 
     def step_text(self, value: Any) -> str:
         """One line of a recipe's `steps:` list, in YAML flow style."""

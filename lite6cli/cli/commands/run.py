@@ -83,11 +83,22 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
     again = f"lite6 run {file} --resume" + (f" --checkpoint {checkpoint_file}" if checkpoint_file else "")
 
     def on_stop(index: int, op, reason: str) -> str:
-        cp.write(where, cp.record(plan, index, op.where, reason))
+        fields = runner.checkpoint_fields(index)
+        try:
+            cp.write(where, cp.record(plan, index, op.where, reason, **fields))
+        except OSError as exc:  # a full disk, a parent that is a file: the stop's reason still comes first
+            again_at = f"lite6 run {file} --start-at {index + 1}"
+            relative = op.args.get("relative") or op.args.get("tool")
+            moved = " (its whole offset again, from where the arm is)" if relative else ""
+            why = f"{where.parent} is not a directory" if isinstance(exc, (FileExistsError, NotADirectoryError)) \
+                else f"{where}: {exc.strerror or exc}"
+            return (f"the checkpoint could not be written ({why}); "
+                    f"`{again_at}` runs step {index + 1} again{moved}")
         return f"`{again}` continues from step {index + 1} (checkpoint {where})"
 
     options = Options(start=start, scale=speed_scale, estimates=estimates,
-                      confirm=_confirm(env, total) if step_mode else None)
+                      confirm=_confirm(env, total) if step_mode else None,
+                      resume=cp.carried(where) if resume else None)
     runner = Runner(arm, plan, events, options, reconnect=env.reconnect, on_stop=on_stop)
     elapsed = runner.run()
     if not arm.dry_run:

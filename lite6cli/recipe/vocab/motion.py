@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 from ...app import values as A
+from ...errors import ControllerError
 from ...protocol import units
 from .. import fields as F
 from ..actions import Context, joints_of, pose_of
@@ -153,6 +155,70 @@ def move_circle(ctx: Context, op: Op) -> None:
     arm.move_circle(p1, p2, a["speed"] * ctx.scale, a["acc"], percent)
 
 
+# -- resolving: what a step means in absolute terms, fixed when it starts -------------------------
+# A relative or tool-frame step is resolved against where it starts (the arm's pose, or the target
+# of the blended move queued before it), so that a resumed run finishes the step the recipe meant
+# instead of running the whole offset again from wherever the arm stopped (docs/DESIGN.md §3).
+def _start_joints(ctx: Context, start: dict[str, Any] | None) -> list[float]:
+    if start is None:
+        return ctx.arm.joints()
+    if "joints" in start:
+        return list(start["joints"])
+    q = ctx.arm.ik(list(start["pose"]), reference=ctx.arm.joints())
+    if q is None:
+        raise ControllerError("the previous target has no IK solution within the joint limits")
+    return q
+
+
+def _start_pose(ctx: Context, start: dict[str, Any] | None) -> list[float]:
+    if start is None:
+        return ctx.arm.pose()
+    return list(start["pose"]) if "pose" in start else ctx.arm.fk(list(start["joints"]))
+
+
+def wrap(angle: float) -> float:
+    """An angle in (-pi, pi]."""
+    return math.pi - (math.pi - angle) % (2 * math.pi)
+
+
+def resolve_move(ctx: Context, op: Op, start: dict[str, Any] | None) -> dict[str, Any]:
+    """{"joints": [...]} or {"pose": [...]} (wire units) where the step ends."""
+    a = op.args
+    if op.action == "move_home":
+        return {"joints": [0.0] * 6}
+    if a.get("relative") and op.action == "move_joint":
+        return {"joints": [q + d for q, d in zip(_start_joints(ctx, start), a["delta"])]}
+    if a.get("relative"):
+        here = _start_pose(ctx, start)
+        return {"pose": [p + d for p, d in zip(here[:3], a["delta"][:3])]
+                + [wrap(p + d) for p, d in zip(here[3:6], a["delta"][3:6])]}
+    if a.get("tool"):
+        from ...kinematics import rotations as rot
+
+        T = rot.pose_to_matrix(_start_pose(ctx, start)) @ rot.pose_to_matrix(a["delta"])
+        return {"pose": [float(v) for v in rot.matrix_to_pose(T)]}
+    if "pose" in a or "offset" in a:
+        return {"pose": pose_of(ctx.arm, a)}
+    return {"joints": list(a["joints"])}
+
+
+def resolve_arc(ctx: Context, op: Op, start: dict[str, Any] | None) -> dict[str, Any]:
+    """An arc is drawn from where it starts: {"arc_start": pose}."""
+    return {"arc_start": _start_pose(ctx, start)}
+
+
+def resume_move(op: Op, target: dict[str, Any]) -> Op:
+    """The step as an absolute move to its resolved target (a relative or tool step); else as it is."""
+    a = op.args
+    if not (a.get("relative") or a.get("tool")):
+        return op
+    args = {k: v for k, v in a.items() if k not in ("delta", "relative", "tool")}
+    args.update(target)
+    shown = ", ".join(f"{v:.1f}" for v in target.get("pose", [])[:3])
+    to = f"[{shown}] mm" if shown else "the joints it was going to"
+    return Op(op.action, args, op.mark, f"{op.label}, finishing at {to}", op.calls, op.blend)
+
+
 # -- estimating ------------------------------------------------------------------------------------
 def estimate_home(m: Predictor, op: Op, scale: float) -> float:
     return m.joint_move([0.0] * 6, op.args["speed"] * scale, op.args["acc"])
@@ -211,9 +277,14 @@ def write_circle(pose1: Any, pose2: Any, percent: float, *, speed: float | None 
 
 
 register(
-    Action("move_joint", read_move, move_joint, estimate_joint, queued=True, motion=True, write=write_move),
-    Action("move_line", read_move, move_line, estimate_line, queued=True, motion=True, write=write_move),
-    Action("move_home", read_home, move_home, estimate_home, queued=True, motion=True, write=write_home),
-    Action("move_arc", read_arc, move_circle, estimate_arc, queued=True, motion=True, write=write_arc),
-    Action("move_circle", read_arc, move_circle, estimate_arc, queued=True, motion=True, write=write_circle),
+    Action("move_joint", read_move, move_joint, estimate_joint, queued=True, motion=True, write=write_move,
+           resolve=resolve_move, resume=resume_move),
+    Action("move_line", read_move, move_line, estimate_line, queued=True, motion=True, write=write_move,
+           resolve=resolve_move, resume=resume_move),
+    Action("move_home", read_home, move_home, estimate_home, queued=True, motion=True, write=write_home,
+           resolve=resolve_move, resume=resume_move),
+    Action("move_arc", read_arc, move_circle, estimate_arc, queued=True, motion=True, write=write_arc,
+           resolve=resolve_arc),
+    Action("move_circle", read_arc, move_circle, estimate_arc, queued=True, motion=True, write=write_circle,
+           resolve=resolve_arc),
 )
