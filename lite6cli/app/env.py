@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 import sys
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
 if TYPE_CHECKING:
@@ -47,6 +47,7 @@ class Environment:
         self.verbose = verbose
         self._config = _config
         self._arm = _arm
+        self.typed: Callable[[], str | None] | None = None  # the front end's "which command is this?"
 
     @classmethod
     def from_os(cls, argv: list[str] | None = None) -> Environment:
@@ -118,7 +119,13 @@ class Environment:
             from .connect import open_arm
 
             self._arm = open_arm(self)
+            self.name_command(self._arm)
         return self._arm
+
+    def name_command(self, arm: Arm) -> None:
+        """Messages from the arm name the command as typed, not the register behind it."""
+        if self.typed is not None:
+            arm.command = self.typed()
 
     def reconnect(self) -> Arm:
         """Drop the connection (it may be dead) and open a fresh one to the same target."""

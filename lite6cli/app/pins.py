@@ -19,3 +19,8 @@ def pin_range(io: str, inputs: bool = False) -> range:
     if io == "tool":
         return TOOL_INPUT_PINS if inputs else TOOL_PINS
     return CONTROLLER_INPUT_PINS if inputs else CONTROLLER_PINS
+
+
+def pin_bits(word: int, count: int = toolio.CONTROLLER_OUTPUTS) -> str:
+    """Pin 0 first, as `gpio controller get` and `monitor` both show IO words."""
+    return "".join(str((word >> i) & 1) for i in range(count))

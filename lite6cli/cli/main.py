@@ -130,7 +130,14 @@ def main(argv: list[str] | None = None) -> None:
 
 def run(argv: list[str] | None, env: Environment) -> int:
     """Run one command line; every outcome becomes its documented exit code."""
+    env.typed = _typed_command
     return guarded(env, lambda: _run_click(argv, env))
+
+
+def _typed_command() -> str | None:
+    """The command being run, as typed without the program name: "gripper open"."""
+    ctx = click.get_current_context(silent=True)
+    return ctx.command_path.partition(" ")[2] or None if ctx is not None else None
 
 
 def _run_click(argv: list[str] | None, env: Environment) -> int:

@@ -66,12 +66,29 @@ READERS: dict[str, tuple[str, Callable[[Environment], Any]]] = {
     "temperatures": ("joint temperatures (degC)", lambda e: list(_report(e).temperatures[:6])),
     "voltages": ("joint voltages (V)", lambda e: [v / 100 for v in _report(e).voltages[:6]]),
     "currents": ("joint currents (A)", lambda e: [round(v, 4) for v in _report(e).currents[:6]]),
-    "dh": ("DH parameters reported by the controller", lambda e: list(e.arm().call("get_dh")["dh_params"])),
+    "dh": ("DH parameters reported by the controller", lambda e: _dh(e)),
     "movement": ("movement flag", lambda e: e.arm().call("get_movement")["movement"]),
     "power-version": ("power-board version", lambda e: list(e.arm().call("get_pwr_version")["version"])),
     "hardware-types": ("hardware types", lambda e: list(e.arm().call("get_hd_types")["types"])),
     "counter": ("the report counter", lambda e: _report(e).counter),
 }
+
+
+DH_COLUMNS = ("theta_offset", "d", "alpha", "a")  # per joint, as get_dh lists them (angles rad on the wire)
+
+
+def _dh(env: Environment) -> dict[str, Any]:
+    """One row per joint, angles in the command's unit (the wire carries radians), lengths mm."""
+    values = list(env.arm().call("get_dh")["dh_params"])
+    rows = [values[i:i + 4] for i in range(0, len(values), 4)]
+    out, places = {}, 6 if env.radians else 4  # fp32 on the wire: -90.000003 deg is -90
+    for n, (theta, d, alpha, a) in enumerate(rows, 1):
+        if n > 6 and not any((theta, d, alpha, a)):
+            continue  # the unused tail of the 28 values
+        out[f"J{n}" if n <= 6 else f"row {n}"] = dict(zip(DH_COLUMNS, (
+            round(A.angle_from_wire(env.units, theta), places), round(d, 4),
+            round(A.angle_from_wire(env.units, alpha), places), round(a, 4))))
+    return out
 
 
 def _reduced(env: Environment) -> dict[str, Any]:
@@ -93,7 +110,12 @@ def show_value(env: Environment, what: str) -> None:
 
     def human(e: Environment, d: dict[str, Any]) -> None:
         v = d[what.replace("-", "_")]
-        if isinstance(v, dict):
+        rows = list(v.values()) if isinstance(v, dict) else []
+        if rows and all(isinstance(x, dict) and x.keys() == rows[0].keys() for x in rows):
+            # a mapping of records (limits, dh): one row each, its fields as named columns
+            header, label = _columns(what, unit, list(rows[0]))
+            print_table(e, header, [(label(k), *(format_value(y) for y in x.values())) for k, x in v.items()])
+        elif isinstance(v, dict):
             print_table(e, ("field", "value"), [(k, format_value(x) if not isinstance(x, dict) else
                                                  format_value(tuple(x.values()))) for k, x in v.items()])
         else:
@@ -101,7 +123,20 @@ def show_value(env: Environment, what: str) -> None:
                 if isinstance(v, list) else format_value(v)
             e.stdout.write(f"{shown}\n")
 
-    emit(env, {what.replace("-", "_"): value, "units": {"angles": unit}}, human)
+    units = {"angles": unit, **({"lengths": "mm"} if what in ("limits", "dh") else {})}
+    emit(env, {what.replace("-", "_"): value, "units": units}, human)
+
+
+def _columns(what: str, unit: str, keys: list[str]) -> tuple[tuple[str, ...], Callable[[str], str]]:
+    """A table's header (each column with its unit) and its row labels."""
+    if what == "limits":  # rows in mm (tcp) or the angle unit (joint), columns per s, s^2, s^3
+        per = {"jerk": "/s^3", "min_acc": "/s^2", "max_acc": "/s^2", "min_speed": "/s", "max_speed": "/s"}
+        return (("limit", *(f"{k.replace('_', ' ')} {per.get(k, '')}".rstrip() for k in keys)),
+                lambda k: f"{k} ({'mm' if k == 'tcp' else unit})")
+    if what == "dh":
+        units = {"theta_offset": unit, "d": "mm", "alpha": unit, "a": "mm"}
+        return ("joint", *(f"{k.replace('_', ' ')} ({units[k]})" for k in keys)), str
+    return ("field", *(k.replace("_", " ") for k in keys)), str
 
 
 def status_data(env: Environment) -> dict[str, Any]:
@@ -117,6 +152,7 @@ def status_data(env: Environment) -> dict[str, Any]:
         "joints": [round(v, 6) for v in A.joints_from_wire(env.units, st["joints"])],
         "pose": [round(v, 6) for v in A.pose_from_wire(env.units, st["pose"])],
         "cmdnum": st["cmdnum"], "units": {"angles": A.angle_unit(env.units), "lengths": "mm"},
+        **({"dry_run": True} if arm.dry_run else {}),
     }
 
 
@@ -134,5 +170,7 @@ def render_status(env: Environment, d: dict[str, Any]) -> None:
         ("commands queued", d["cmdnum"]),
     ]
     print_table(env, ("field", "value"), rows)
+    if d.get("dry_run"):
+        env.stdout.write("dry run: nothing was read from an arm; these are placeholder values\n")
     if d["error_code"]:
         env.stderr.write(f"hint: {codes.error(d['error_code']).hint}; then `lite6 recover`\n")

@@ -4,6 +4,7 @@ a careful user would do by hand. Values are in wire units (mm, rad); the CLI con
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 
@@ -20,6 +21,10 @@ if TYPE_CHECKING:
 
 POLL = 0.05  # s between GET_STATE polls while waiting, as the SDK does
 STOP_CONFIRM_TIMEOUT = 3.0
+SPEED_LIMIT = 24  # the controller's error for a move too fast, and for a line that winds a joint to its end
+AT_LIMIT = 0.01  # rad (0.6 deg): a joint this close to the end of its range stands at its limit
+# reads that diagnose an error: an error the arm is already in is what they are asked about
+DIAGNOSTIC = frozenset({"get_error", "get_state", "servo_dbmsg", "servo_error", "servo_r16b", "servo_r32b"})
 
 
 class BadArc(BadInput):
@@ -46,17 +51,21 @@ class Arm:
         self.conn = conn
         self.dry_run = dry_run
         self._last_flags = 0
+        self._start_flags = 0  # the error/warning bits known when this command began
+        self.command: str | None = None  # the command as typed ("gripper open"): messages name it
         self.version: dict[str, Any] = {}
         self.target: Any = None  # client.targets.Target, once connected
 
     # -- plumbing -------------------------------------------------------------------------
     def reset_flags(self) -> None:
-        """Forget the last reply's error/warning bits: the next command judges them afresh."""
-        self._last_flags = 0
+        """Forget the last reply's error/warning bits: the next command judges them afresh
+        (and an error already there is reported as one from before it)."""
+        self._start_flags, self._last_flags = self._last_flags, 0
 
     def connect(self) -> Arm:
         if not self.dry_run:
             self.version = self.conn.handshake()
+            self._start_flags = getattr(self.conn, "handshake_state", 0)
         return self
 
     def request(self, register: int | str | Register, params: dict[str, Any] | None = None, *,
@@ -75,19 +84,55 @@ class Arm:
         if self.dry_run:
             return rsp.params
         spec = rsp.spec
-        name = spec.name if spec else str(rsp.register)
+        name = self.command or (spec.name if spec else str(rsp.register))
         if rsp.invalid:
             raise ControllerError(f"{name}: the controller rejected the command (invalid)")
         new_error = rsp.has_error and (motion or not previous & STATE_ERROR)
+        if new_error and not motion and spec is not None and spec.name in DIAGNOSTIC:
+            new_error = not self._start_flags & STATE_ERROR  # only one that arose during this command
         new_warning = rsp.has_warning and not previous & STATE_WARNING
         if new_error or new_warning:
             err, warn = self.codes()
-            message, hint = describe_error(err if new_error else 0, warn)
+            message, hint = self.describe_codes(err if new_error else 0, warn)
             raise ControllerError(f"{name}: {message}", hint=hint, code=err if new_error else warn)
         if motion and rsp.not_ready:
             message, hint = self.not_ready_reason(spec)
             raise ControllerError(f"{name}: {message}", hint=hint)
         return rsp.params
+
+    def describe_codes(self, err: int, warn: int) -> tuple[str, str]:
+        """describe_error, saying so when the code was there before this command began."""
+        if err and self._start_flags & STATE_ERROR:
+            c = codes.error(err)
+            return (f"the arm has been in error {err} ({c.name}) since before this command; "
+                    "`lite6 recover` clears it", f"{c.meaning}: {c.hint}")
+        if not err and warn and self._start_flags & STATE_WARNING:
+            c = codes.warning(warn)
+            return (f"the arm has had warning {warn} ({c.name}) since before this command; "
+                    "`lite6 warnings clear` clears it", c.meaning)
+        if err == SPEED_LIMIT:
+            at = self._joint_at_limit()
+            if at is not None:  # a line asking a joint past its range trips the speed check
+                joint, limit = at
+                return (f"controller error {err} (speed limit) as J{joint} reached its {limit:+g} deg limit: "
+                        "a straight line cannot turn it further, whatever the speed",
+                        f"turn J{joint} back with a joint move (`lite6 move joint`), or reach the pose with "
+                        "the wrist turned the other way; then `lite6 recover`")
+        return describe_error(err, warn)
+
+    def _joint_at_limit(self) -> tuple[int, float] | None:
+        """(joint, limit in degrees) of a joint standing at its range's end, if one does."""
+        from ..protocol.units import JOINT_LIMITS_RAD
+
+        try:
+            q = self.joints()
+        except (ConnectionFailed, ControllerError):
+            return None
+        for i, (v, rng) in enumerate(zip(q, JOINT_LIMITS_RAD)):
+            for end in (rng.low, rng.high):
+                if abs(v - end) <= AT_LIMIT:
+                    return i + 1, round(math.degrees(end), 1)
+        return None
 
     def codes(self) -> tuple[int, int]:
         p = self.request("get_error").params
@@ -98,7 +143,7 @@ class Arm:
         state = self.request("get_state").params["state"]
         err, _ = self.codes()
         if err:
-            return describe_error(err, 0)
+            return self.describe_codes(err, 0)
         if state in (4, 5):
             name = codes.STATES[state].name
             return f"the arm is not ready to move (state {state}, {name})", "run `lite6 enable` first"
@@ -106,7 +151,7 @@ class Arm:
         if register is not None and register.modes is not None and mode not in register.modes:
             wanted = " or ".join(codes.MODES[m].name for m in register.modes)
             current = codes.MODES.get(mode)
-            return (f"{register.name} needs {wanted} mode; the arm is in mode {mode} "
+            return (f"{self.command or register.name} needs {wanted} mode; the arm is in mode {mode} "
                     f"({current.name if current else '?'})", f"`lite6 mode set {codes.MODES[register.modes[0]].name}`")
         return f"the arm is not ready to move (state {state})", "run `lite6 enable` first"
 
@@ -252,7 +297,7 @@ class Arm:
             state = rsp.params["state"]
             if rsp.has_error:
                 err, warn = self.codes()
-                message, hint = describe_error(err, warn)
+                message, hint = self.describe_codes(err, warn)
                 raise ControllerError(f"motion stopped: {message}", hint=hint, code=err)
             if state in (4, 5):
                 raise ControllerError(f"motion stopped: the arm is {codes.STATES[state].name} (state {state})",
@@ -334,6 +379,35 @@ class Arm:
     # -- kinematics on the controller ----------------------------------------------------------
     def fk(self, joints: list[float]) -> list[float]:
         return list(self.call("get_fk", {"joints": (*joints[:6], 0.0)})["pose"])
+
+    def joint_limits(self) -> list[tuple[float, float]]:
+        """The joint ranges the controller applies now (reduced mode's when it is on), rad."""
+        from ..protocol.units import JOINT_LIMITS_RAD
+
+        p = self.call("get_reduced_state")
+        r = p.get("joint_ranges")
+        if p["reduced_on"] and r:
+            return [(r[2 * i], r[2 * i + 1]) for i in range(6)]
+        return [(rng.low, rng.high) for rng in JOINT_LIMITS_RAD]
+
+    def joints_outside(self, joints: list[float]) -> list[tuple[int, float, float, float]]:
+        """(joint 1-6, value, low, high) for each joint outside those ranges (rad)."""
+        tol = 1e-6
+        return [(i + 1, q, lo, hi) for i, (q, (lo, hi)) in enumerate(zip(joints[:6], self.joint_limits()))
+                if not lo - tol <= q <= hi + tol]
+
+    def pose_outside(self, pose: list[float]) -> str | None:
+        """Which limit a pose the controller calls out of limits breaks (None: cannot tell)."""
+        if self.ik(pose) is None:
+            return "no IK solution within the joint limits (out of reach)"
+        p = self.call("get_reduced_state")
+        if p["reduced_on"] or p.get("fence_on"):
+            xmax, xmin, ymax, ymin, zmax, zmin = p["tcp_boundary"]
+            for axis, v, lo, hi in (("x", pose[0], xmin, xmax), ("y", pose[1], ymin, ymax),
+                                    ("z", pose[2], zmin, zmax)):
+                if not lo <= v <= hi:
+                    return f"{axis} = {v:g} mm is outside the TCP boundary {lo:g} .. {hi:g} mm"
+        return None
 
     def ik(self, pose: list[float], reference: list[float] | None = None) -> list[float] | None:
         params: dict[str, Any] = {"pose": tuple(pose), "limited": 1}

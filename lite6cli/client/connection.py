@@ -110,6 +110,7 @@ class Connection:
     def handshake(self) -> dict[str, Any]:
         """GET_VERSION with protocol 2; then switch to protocol 3 if the firmware has it."""
         rsp = self.request("get_version")
+        self.handshake_state = rsp.state  # the arm's error/warning bits before the command's first request
         self.version = parse_version(rsp.params.get("version", ""))
         fw = self.version.get("firmware")
         if fw is not None and fw >= (1, 8, 6):

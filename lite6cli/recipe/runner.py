@@ -107,6 +107,7 @@ class Runner:
             self.in_setup = True
             for op in self.plan.setup:
                 self.current = op
+                self.arm.command = op.action  # the arm's messages name the step's action
                 execute(ctx, op)
             self.in_setup = False
             first, replaced = self._resume_point(opts.start)
@@ -123,6 +124,7 @@ class Runner:
                 if self.chain and not self._chains(op):
                     self.flush()
                 self.events.started(index, op)
+                self.arm.command = op.action
                 self._resolve(ctx, index, op)
                 sent = self.clock()
                 self.sent = index

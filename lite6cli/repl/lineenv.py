@@ -60,6 +60,7 @@ class LineEnvironment(Environment):
                 arm.conn.tracer = trace_printer(self)
             arm.conn.timeout = self.timeout
             arm.reset_flags()  # as for a one-off command: its own first request sets the baseline
+            self.name_command(arm)
             self._arm = arm
         return self._arm
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 KINDS = ("estop", "collision", "servo", "drop", "delay", "silence", "clear")
 
@@ -14,7 +14,6 @@ class Faults:
     reply_delay: float = 0.0  # real seconds added before every reply
     silent: bool = False  # no replies at all (a hung controller)
     drop_requested: bool = False  # the server closes every client connection once
-    servo_codes: dict[int, int] = field(default_factory=dict)  # joint (1-7) -> servo error code
 
     def before_reply(self, register: int) -> float | None:
         """Seconds to wait before replying, or None to stay silent."""
@@ -24,7 +23,6 @@ class Faults:
         self.reply_delay = 0.0
         self.silent = False
         self.drop_requested = False
-        self.servo_codes.clear()
 
 
 def inject(ctl, kind: str, value: float | None = None, joint: int | None = None) -> str:
@@ -40,9 +38,10 @@ def inject(ctl, kind: str, value: float | None = None, joint: int | None = None)
         j = joint or 1
         if not 1 <= j <= 6:
             raise ValueError("joint must be 1..6")
-        f.servo_codes[j] = int(value) if value else 23
-        ctl.fault(10 + j)
-        return f"servo error {f.servo_codes[j]} on joint {j} (error {10 + j})"
+        code = int(value) if value else 23
+        ctl.s.servo_codes = tuple(code if i == j - 1 else c for i, c in enumerate(ctl.s.servo_codes))
+        ctl.fault(10 + j)  # the servo code stays with the arm's state until clean-error, as the error does
+        return f"servo error {code} on joint {j} (error {10 + j})"
     if kind == "drop":
         f.drop_requested = True
         return "client connections dropped"
@@ -54,5 +53,5 @@ def inject(ctl, kind: str, value: float | None = None, joint: int | None = None)
         return "controller silent (no replies)"
     if kind == "clear":
         f.clear()
-        return "injected faults cleared (errors still need clean-error)"
+        return "injected faults cleared (an error the arm is in stays: `lite6 recover` clears it)"
     raise ValueError(f"unknown fault {kind!r}; one of {', '.join(KINDS)}")

@@ -38,8 +38,8 @@ def report_values(ctl: Controller) -> dict[str, Any]:
     torques = gravity_torques(ctl)
     currents = [t / 2.0 for t in torques] + [0.0]  # ~2 N*m per A through the gearing
     servo_codes = []
-    for j in range(1, 8):
-        servo_codes += [0, ctl.faults.servo_codes.get(j, 0)]
+    for code in ctl.s.servo_codes[:7]:
+        servo_codes += [0, code]
     limits = ctl.joint_limits()
     config_bits = (st.reduced_mode | st.fence_on << 1 | st.report_currents << 2
                    | st.allow_approx_motion << 3 | st.cartv_continuous << 4)

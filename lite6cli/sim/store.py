@@ -105,6 +105,8 @@ class SimState:
     loaded_trajectory: list[list[float]] | None = None
     traj_status: int = 0
     saved_config: dict[str, Any] | None = None  # SAVE_CONF snapshot of settings
+    # each servo's error code (joints 1-8), kept until clean-error like the error it caused
+    servo_codes: tuple[int, ...] = (0,) * 8
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)

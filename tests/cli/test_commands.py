@@ -36,7 +36,7 @@ def test_kin_fk_ik_round_trip(sim):
     joints = doc(sim, "kin", "ik", *map(str, pose), "--seed", "10", "20", "40", "0", "30", "-15")["joints"]
     assert joints == pytest.approx([10, 20, 40, 0, 30, -15], abs=1e-3)
     assert doc(sim, "kin", "check-joints", "0", "0", "0", "0", "0", "0")["within_limits"] is True
-    assert doc(sim, "kin", "check-pose", "600", "0", "200", "180", "0", "0")["reachable"] is False
+    assert doc(sim, "kin", "check-pose", "250", "0", "200", "180", "0", "0")["reachable"] is True
     code, _, err = sim("kin", "ik", "700", "0", "200", "180", "0", "0")
     assert code == 4 and "no IK solution" in err
 

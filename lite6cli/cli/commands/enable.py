@@ -20,6 +20,11 @@ def command(env: Environment, joint: int | None) -> None:
     """Enable the motors and set state ready (0), so the arm accepts motion."""
     arm = env.arm()
     arm.enable(True, servo=joint or 8)
+    if arm.dry_run:
+        emit(env, {"enabled": joint or "all", "dry_run": True},
+             lambda e, d: e.stdout.write(f"dry run: the frames above would enable the motors ({d['enabled']}) "
+                                         "and set state ready; nothing was sent\n"))
+        return
     emit(env, {"enabled": joint or "all", "state": arm.state()},
          lambda e, d: e.stdout.write(f"motors enabled ({d['enabled']}); state {d['state']}\n"))
 

@@ -7,12 +7,12 @@ import click
 from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit, format_value
-from ...errors import ControllerError
+from ...errors import EXIT_OTHER, ControllerError
 from ..options import NUMBER, NUMBERS, json_option
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 kin fk 0 10 40 0 30 0\n  lite6 kin ik 250 0 200 180 0 0\n"
-             "  lite6 kin check-pose 600 0 200 180 0 0")
+             "  lite6 kin check-pose 250 0 200 180 0 0   # exit 1 when not, naming the limit")
 def command() -> None:
     """Forward and inverse kinematics and limit checks, asked of the controller."""
 
@@ -55,21 +55,42 @@ def ik(env: Environment, pose, seed) -> None:
 @click.argument("joints", nargs=6, type=NUMBER, metavar="J1 J2 J3 J4 J5 J6")
 @json_option
 @click.pass_obj
-def check_joints(env: Environment, joints) -> None:
-    """Whether a joint vector is within the joint limits (asked of the controller)."""
+def check_joints(env: Environment, joints) -> int:
+    """Whether a joint vector is within the joint limits (asked of the controller).
+
+    Exits 1 when it is not (like `test`), naming each joint outside its limit.
+    """
+    arm = env.arm()
     q = A.joints_to_wire(env.units, joints, relative=True)
-    out = env.arm().call("is_joint_limit", {"joints": (*q, 0.0)})["out_of_limit"]
-    emit(env, {"joints": list(joints), "within_limits": not out},
-         lambda e, d: e.stdout.write("within limits\n" if d["within_limits"] else "OUTSIDE the joint limits\n"))
+    out = arm.call("is_joint_limit", {"joints": (*q, 0.0)})["out_of_limit"]
+    data: dict = {"joints": list(joints), "within_limits": not out}
+    if out and not arm.dry_run:
+        unit = A.angle_unit(env.units)
+        shown = [(n, *(round(A.angle_from_wire(env.units, v), 4) for v in vals))
+                 for n, *vals in arm.joints_outside(q)]
+        data["outside"] = [{"joint": n, "value": v, "low": lo, "high": hi} for n, v, lo, hi in shown]
+        data["limit"] = "; ".join(f"J{n} = {v:g} {unit} is outside {lo:g} .. {hi:g} {unit}"
+                                  for n, v, lo, hi in shown) or "the controller did not say which joint"
+    emit(env, data, lambda e, d: e.stdout.write(
+        "within limits\n" if d["within_limits"] else f"OUTSIDE the joint limits: {d.get('limit', '?')}\n"))
+    return 0 if data["within_limits"] or arm.dry_run else EXIT_OTHER
 
 
 @command.command("check-pose", context_settings=NUMBERS)
 @click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z ROLL PITCH YAW")
 @json_option
 @click.pass_obj
-def check_pose(env: Environment, pose) -> None:
-    """Whether a TCP pose is reachable and inside the Cartesian limits."""
+def check_pose(env: Environment, pose) -> int:
+    """Whether a TCP pose is reachable and inside the Cartesian limits.
+
+    Exits 1 when it is not (like `test`), naming the limit.
+    """
+    arm = env.arm()
     p = A.pose_to_wire(env.units, pose, absolute=False)
-    out = env.arm().call("is_tcp_limit", {"pose": tuple(p)})["out_of_limit"]
-    emit(env, {"pose": list(pose), "reachable": not out},
-         lambda e, d: e.stdout.write("reachable\n" if d["reachable"] else "NOT reachable / outside limits\n"))
+    out = arm.call("is_tcp_limit", {"pose": tuple(p)})["out_of_limit"]
+    data: dict = {"pose": list(pose), "reachable": not out}
+    if out and not arm.dry_run:
+        data["limit"] = arm.pose_outside(p) or "outside the controller's limits (it did not say which)"
+    emit(env, data, lambda e, d: e.stdout.write(
+        "reachable\n" if d["reachable"] else f"NOT reachable: {d.get('limit', '?')}\n"))
+    return 0 if data["reachable"] or arm.dry_run else EXIT_OTHER

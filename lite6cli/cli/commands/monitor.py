@@ -5,6 +5,7 @@ from __future__ import annotations
 import click
 
 from ...app.env import Environment
+from ...app.pins import pin_bits
 from ...app.values import angle_unit, joints_from_wire, pose_from_wire
 from ...protocol import codes
 from ...protocol.reports import decode_report
@@ -30,7 +31,8 @@ def _table(env: Environment, rep):
     t.add_row("TCP speed", f"{rep.tcp_speed or 0:.1f} mm/s")
     t.add_row("commands queued", str(rep.cmdnum))
     if rep.do_configurable is not None:
-        t.add_row("controller DI / DO", f"{rep.di_configurable:016b} / {rep.do_configurable:016b}")
+        t.add_row("controller inputs 0-15", pin_bits(rep.di_configurable))
+        t.add_row("controller outputs 0-15", pin_bits(rep.do_configurable))
     return t
 
 

@@ -15,16 +15,23 @@ from ..options import json_option
 @click.option("--stream", type=click.Choice(STREAMS), default="rich", show_default=True)
 @click.option("--count", type=click.IntRange(min=1), default=1, show_default=True,
               help="How many reports (0 is not allowed; Ctrl-C ends a long run).")
-@click.option("--all-fields", is_flag=True, help="Every field of the report, not the summary.")
+@click.option("--all-fields", is_flag=True,
+              help="Every field of the report, in wire units (mm, rad) as sent, each with the time it arrived.")
 @json_option
 @click.pass_obj
 def command(env: Environment, stream: str, count: int, all_fields: bool) -> None:
-    """Read decoded reports from a report stream."""
+    """Read decoded reports from a report stream.
+
+    The summary is in the command's units (degrees unless --radians); --all-fields
+    shows every field in wire units (mm, rad), each report with the time it arrived.
+    """
     arm = env.arm()
+    if all_fields and not env.json:
+        env.info("every field in wire units (mm, rad, as the controller sends them); time: when it arrived")
     try:
         for frame in arm.reports(stream, count):
             rep = decode_report(frame)
-            data = rep.as_dict() if all_fields else {
+            data = _every_field(rep.as_dict()) if all_fields else {
                 "stream": rep.stream, "state": rep.state, "mode": rep.mode, "cmdnum": rep.cmdnum,
                 "joints": [round(v, 6) for v in joints_from_wire(env.units, rep.joints[:6])],
                 "pose": [round(v, 6) for v in pose_from_wire(env.units, rep.pose)],
@@ -37,3 +44,12 @@ def command(env: Environment, stream: str, count: int, all_fields: bool) -> None
             env.stdout.flush()
     except KeyboardInterrupt:
         env.info("interrupted")  # reading reports moves nothing: there is no stop to send
+
+
+def _every_field(fields: dict) -> dict:
+    """The whole report, stamped with the time it arrived and labelled as wire units."""
+    import time
+
+    now = time.time()
+    stamp = time.strftime("%Y-%m-%dT%H:%M:%S", time.localtime(now)) + f".{int(now % 1 * 1000):03d}"
+    return {"time": stamp, "units": "wire (mm, rad)", **fields}

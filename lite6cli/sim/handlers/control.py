@@ -75,7 +75,7 @@ def get_error(ctl, p, call):
 @handles("clean_err")
 def clean_err(ctl, p, call):
     ctl.s.error_code = 0
-    ctl.faults.servo_codes.clear()
+    ctl.s.servo_codes = (0,) * 8
     ctl.stop(4)
     ctl.changed()
 

@@ -63,15 +63,15 @@ def servo_write(ctl, p, call):
 @handles("servo_r16b", "servo_r32b", "servo_error")
 def servo_read(ctl, p, call):
     axis = p["axis"]
-    code = ctl.faults.servo_codes.get(axis, 0)
+    code = ctl.s.servo_codes[axis - 1] if 1 <= axis <= len(ctl.s.servo_codes) else 0
     return {"value": code if call.register == 107 else 0}
 
 
 @handles("servo_dbmsg")
 def servo_dbmsg(ctl, p, call):
     pairs = []
-    for j in range(1, 9):
-        pairs += [0, ctl.faults.servo_codes.get(j, 0)]
+    for code in ctl.s.servo_codes[:8]:
+        pairs += [0, code]
     return {"status_code_pairs": tuple(pairs)}
 
 
