@@ -58,7 +58,8 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
     The whole recipe, with every file it calls, is validated before the first
     frame is sent. On a controller error, a lost connection or Ctrl-C the arm
     is stopped first; then the step is reported and a checkpoint is written,
-    so that --resume continues from the step that did not finish.
+    so that --resume continues from the step that did not finish (a relative
+    step ends at the target it had when it started, never past it).
     """
     from ...recipe import checkpoint as cp
     from ...recipe.estimate import estimate
