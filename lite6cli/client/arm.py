@@ -21,7 +21,7 @@ if TYPE_CHECKING:
 
 POLL = 0.05  # s between GET_STATE polls while waiting, as the SDK does
 STOP_CONFIRM_TIMEOUT = 3.0
-SPEED_LIMIT = 24  # the controller's error for a move too fast, and for a line that winds a joint to its end
+JOINT_LIMIT, SPEED_LIMIT = 23, 24  # firmware reports a line winding a joint to its end as 24 (too fast)
 AT_LIMIT = 0.01  # rad (0.6 deg): a joint this close to the end of its range stands at its limit
 # reads that diagnose an error: an error the arm is already in is what they are asked about
 DIAGNOSTIC = frozenset({"get_error", "get_state", "servo_dbmsg", "servo_error", "servo_r16b", "servo_r32b"})
@@ -110,14 +110,14 @@ class Arm:
             c = codes.warning(warn)
             return (f"the arm has had warning {warn} ({c.name}) since before this command; "
                     "`lite6 warnings clear` clears it", c.meaning)
-        if err == SPEED_LIMIT:
-            at = self._joint_at_limit()
-            if at is not None:  # a line asking a joint past its range trips the speed check
-                joint, limit = at
-                return (f"controller error {err} (speed limit) as J{joint} reached its {limit:+g} deg limit: "
-                        "a straight line cannot turn it further, whatever the speed",
-                        f"turn J{joint} back with a joint move (`lite6 move joint`), or reach the pose with "
-                        "the wrist turned the other way; then `lite6 recover`")
+        at = self._joint_at_limit() if err in (JOINT_LIMIT, SPEED_LIMIT) else None
+        if at is not None:  # a line asking a joint past its range (firmware reports it as error 24)
+            joint, limit = at
+            what = "speed limit" if err == SPEED_LIMIT else codes.error(err).name
+            return (f"controller error {err} ({what}) as J{joint} reached its {limit:+g} deg limit: "
+                    "a straight line cannot turn it further, whatever the speed",
+                    f"turn J{joint} back with a joint move (`lite6 move joint`), or reach the pose with "
+                    "the wrist turned the other way; then `lite6 recover`")
         return describe_error(err, warn)
 
     def _joint_at_limit(self) -> tuple[int, float] | None:

@@ -56,13 +56,34 @@ def test_an_error_that_arises_during_the_command_is_not_called_a_leftover(lite6)
     assert "since before this command" not in err
 
 
-def test_j6_wound_to_its_limit_by_a_line_is_not_called_a_speed_problem(lite6):
+def test_j6_wound_to_its_limit_by_a_line_is_named(lite6):
     assert lite6("move", "joint", "0", "20", "40", "0", "20", "350")[0] == 0
     code, _, err = lite6("move", "line", "0", "0", "0", "0", "0", "-30", "--relative", "--speed", "5")
     assert code == 4
-    assert "controller error 24 (speed limit) as J6 reached its +360 deg limit: a straight line cannot turn it " \
-           "further, whatever the speed" in err
+    assert "as J6 reached its +360 deg limit: a straight line cannot turn it further, whatever the speed" in err
     assert "turn J6 back with a joint move" in err and "reduce speed" not in err
+
+
+def test_error_24_with_j6_at_its_limit_is_not_called_a_speed_problem():
+    """The firmware reports a line that winds J6 to +-360 deg as error 24 (speed)."""
+    import math
+
+    from lite6cli.client.arm import Arm
+
+    class AtLimit(Arm):
+        def joints(self):
+            return [0.0, 0.3, 0.8, 0.0, 0.4, -2 * math.pi + 0.001]
+
+    message, hint = AtLimit(None).describe_codes(24, 0)
+    assert message == ("controller error 24 (speed limit) as J6 reached its -360 deg limit: a straight line "
+                       "cannot turn it further, whatever the speed")
+    assert hint.startswith("turn J6 back with a joint move") and "reduce speed" not in hint
+
+    class Free(Arm):
+        def joints(self):
+            return [0.0, 0.3, 0.8, 0.0, 0.4, 1.0]
+
+    assert "reduce speed" in Free(None).describe_codes(24, 0)[1]
 
 
 def test_a_real_speed_error_still_says_reduce_speed(lite6):

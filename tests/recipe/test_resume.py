@@ -92,6 +92,7 @@ def resume_and_check(sim, cli) -> tuple[list[int], str]:
 
 
 def recover(sim, cli) -> None:
+    sim.call(lambda ctl: faults.inject(ctl, "clear"))  # releases a pressed e-stop
     assert cli("-r", sim.target, "recover")[0] == 0
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import json
+import time
 from pathlib import Path
 
 import click
@@ -188,6 +189,19 @@ def test_the_session_timeout_applies_to_every_line(environ):
 
 
 
+def test_sim_inputs_in_the_shell_reach_the_sessions_simulator(shell):
+    """`sim input` / `sim object` change the simulator the shell holds (and a timed one comes later)."""
+    assert shell("sim input controller 3 1") == 0
+    shell.take()
+    assert shell("--json gpio controller get") == 0
+    assert json.loads(shell.out)["inputs"][3] == 1
+    assert shell("sim object on --after 0.01") == 0  # the shell's simulator keeps its clock
+    shell.take()
+    time.sleep(0.05)
+    assert shell("enable") == 0
+    assert shell("vacuum on --wait") == 0
+
+
 def test_sim_fault_in_the_shell_reaches_the_sessions_simulator(shell):
     """`sim fault` on the embedded target faults the simulator the shell holds, not a copy of it."""
     assert shell("enable") == 0
@@ -195,4 +209,6 @@ def test_sim_fault_in_the_shell_reaches_the_sessions_simulator(shell):
     shell.take()
     assert shell("--json status") == 0
     assert json.loads(shell.out)["error_code"] == 1
+    assert shell("recover") == 4  # the button is still pressed
+    assert shell("sim fault clear") == 0
     assert shell("recover") == 0
