@@ -106,6 +106,8 @@ class SimState:
     loaded_trajectory: list[list[float]] | None = None
     traj_status: int = 0
     saved_config: dict[str, Any] | None = None  # SAVE_CONF snapshot of settings
+    # each servo's error code (joints 1-8), kept until clean-error like the error it caused
+    servo_codes: tuple[int, ...] = (0,) * 8
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
@@ -144,6 +146,7 @@ _TUPLES: dict[str, tuple[int | None, float, float, bool]] = {
     "collision_tool_params": (6, -_BIG, _BIG, False),
     "tool_analog": (2, 0, 4095, True), "analog_in": (2, 0, 4095, True), "analog_out": (2, 0, 4095, True),
     "input_functions": (16, 0, 255, True), "output_functions": (16, 0, 255, True),
+    "servo_codes": (8, 0, 255, True),
 }
 # name -> (low, high) for the int fields; an int field not named here takes 0..2**31-1
 _INTS: dict[str, tuple[int, int]] = {
@@ -153,6 +156,7 @@ _INTS: dict[str, tuple[int, int]] = {
     "fence_on": (0, 1), "collision_rebound": (0, 1), "self_collision": (0, 1),
     "tool_outputs": (0, 0xFFFF), "tool_inputs": (0, 0xFFFF), "controller_outputs": (0, 0xFFFF),
     "controller_inputs": (0, 0xFFFF), "tool_baud_index": (0, 31), "object_present": (0, 1),
+    "estop_pressed": (0, 1),
 }
 # float fields that must be positive (the rest only finite, within ±_BIG; sim_time at least 0)
 _POSITIVE = frozenset({"tcp_jerk", "tcp_maxacc", "joint_jerk", "joint_maxacc", "reduced_tcp_speed",

@@ -55,3 +55,19 @@ def test_temporaries_of_an_interrupted_save_are_removed(tmp_path):
     os.utime(old, (1, 1))
     open_state(path, lambda m: None)
     assert not old.exists() and new.exists()
+
+
+def test_every_field_of_the_state_has_a_rule():
+    """A field added to SimState (or its settings and IO) must be readable back: each field,
+    as saved, passes its check (a new field without a rule would set every saved arm aside)."""
+    import dataclasses
+
+    from lite6cli.sim import store
+
+    for klass, prefix in ((store.SimState, ""), (store.Settings, "settings."), (store.IOState, "io.")):
+        for f in dataclasses.fields(klass):
+            default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
+            if dataclasses.is_dataclass(default):
+                continue  # the nested records are walked in their own right
+            saved = json.loads(json.dumps(default))
+            store._check(prefix, f.name, default, saved)  # raises StateFileError without a rule

@@ -5,16 +5,12 @@ from __future__ import annotations
 import click
 
 from ...app.env import Environment
+from ...app.pins import pin_bits
 from ...app.values import angle_unit, joints_from_wire, pose_from_wire
 from ...errors import Lite6Error
 from ...protocol import codes
 from ...protocol.reports import decode_report
 from ..options import number
-
-
-def bits(word: int, count: int = 16) -> str:
-    """Bit 0 first, as `lite6 gpio controller get` prints them."""
-    return "".join(str((word >> i) & 1) for i in range(count))
 
 
 def _tool(env: Environment) -> dict | None:
@@ -55,8 +51,8 @@ def _table(env: Environment, rep, tool: dict | None = None):
         t.add_row("gripper / vacuum", f"gripper {state} / suction {'on' if state == 'open' else 'off'}, "
                   f"object {'held' if tool['inputs'][0] else 'not held'}")
     if rep.do_configurable is not None:
-        t.add_row("controller inputs 0-15", bits(rep.di_configurable))
-        t.add_row("controller outputs 0-15", bits(rep.do_configurable))
+        t.add_row("controller inputs 0-15", pin_bits(rep.di_configurable))
+        t.add_row("controller outputs 0-15", pin_bits(rep.do_configurable))
     return t
 
 

@@ -11,12 +11,15 @@ from ...app.values import joints_from_wire, pose_from_wire
 from ...protocol.reports import STREAMS, decode_report
 from ..options import json_option
 
+WIRE_UNITS = "wire (mm, rad)"  # --all-fields: the report as the controller sends it
+
 
 @click.command(epilog="\b\nExamples:\n  lite6 report --count 3\n  lite6 --json report --stream develop --count 100 > log.jsonl")
 @click.option("--stream", type=click.Choice(STREAMS), default="rich", show_default=True)
 @click.option("--count", type=click.IntRange(min=1), default=1, show_default=True,
               help="How many reports (0 is not allowed; Ctrl-C ends a long run).")
-@click.option("--all-fields", is_flag=True, help="Every field of the report, not the summary.")
+@click.option("--all-fields", is_flag=True,
+              help="Every field of the report, in wire units (mm, rad) as sent, each with the time it arrived.")
 @json_option
 @click.pass_obj
 def command(env: Environment, stream: str, count: int, all_fields: bool) -> None:
@@ -24,15 +27,19 @@ def command(env: Environment, stream: str, count: int, all_fields: bool) -> None
 
     Each report carries `t`, monotonic seconds since the first report
     arrived, and `wall`, the wall-clock time it arrived (ISO 8601).
-    `lite6 log` writes the same to a CSV or JSON-lines file.
+    `lite6 log` writes the same to a CSV or JSON-lines file. The summary is in
+    the command's units (degrees unless --radians); --all-fields shows every
+    field in wire units (mm, rad), as the controller sends them.
     """
     arm = env.arm()
     stamp = Stamper()
+    if all_fields and not env.json:
+        env.info("every field in wire units (mm, rad, as the controller sends them); t, wall: when it arrived")
     try:
         for frame in arm.reports(stream, count):
             t, wall = stamp()
             rep = decode_report(frame)
-            data = {"t": round(t, 6), "wall": wall_text(wall)}
+            data = {"t": round(t, 6), "wall": wall_text(wall), **({"units": WIRE_UNITS} if all_fields else {})}
             data.update(rep.as_dict() if all_fields else {
                 "stream": rep.stream, "state": rep.state, "mode": rep.mode, "cmdnum": rep.cmdnum,
                 "joints": [round(v, 6) for v in joints_from_wire(env.units, rep.joints[:6])],

@@ -61,7 +61,8 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
     The whole recipe, with every file it calls, is validated before the first
     frame is sent. On a controller error, a lost connection or Ctrl-C the arm
     is stopped first; then the step is reported and a checkpoint is written,
-    so that --resume continues from the step that did not finish.
+    so that --resume continues from the step that did not finish (a relative
+    step ends at the target it had when it started, never past it).
     """
     from ...app.reportlog import Background, Recording, parse_fields
     from ...recipe import checkpoint as cp
@@ -87,11 +88,22 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
     again = f"lite6 run {file} --resume" + (f" --checkpoint {checkpoint_file}" if checkpoint_file else "")
 
     def on_stop(index: int, op, reason: str) -> str:
-        cp.write(where, cp.record(plan, index, op.where, reason))
+        fields = runner.checkpoint_fields(index)
+        try:
+            cp.write(where, cp.record(plan, index, op.where, reason, **fields))
+        except OSError as exc:  # a full disk, a parent that is a file: the stop's reason still comes first
+            again_at = f"lite6 run {file} --start-at {index + 1}"
+            relative = op.args.get("relative") or op.args.get("tool")
+            moved = " (its whole offset again, from where the arm is)" if relative else ""
+            why = f"{where.parent} is not a directory" if isinstance(exc, (FileExistsError, NotADirectoryError)) \
+                else f"{where}: {exc.strerror or exc}"
+            return (f"the checkpoint could not be written ({why}); "
+                    f"`{again_at}` runs step {index + 1} again{moved}")
         return f"`{again}` continues from step {index + 1} (checkpoint {where})"
 
     options = Options(start=start, scale=speed_scale, estimates=estimates,
-                      confirm=_confirm(env, total) if step_mode else None)
+                      confirm=_confirm(env, total) if step_mode else None,
+                      resume=cp.carried(where) if resume else None)
     runner = Runner(arm, plan, events, options, reconnect=env.reconnect, on_stop=on_stop)
     recording = Recording(log_file, parse_fields(log_fields), env.units) if log_file else None
     logger = Background(recording, arm.reports(recording.stream)).start() if recording else None
