@@ -1,9 +1,15 @@
-"""A recording stand-in controller: answers every request plausibly and keeps the frames."""
+"""A recording stand-in controller: answers every request plausibly and keeps the frames.
+
+Scriptable: `script(request, reply)` returns the bytes to send instead of `reply` (b"" for
+none), so that a test can pad, garble, flood or corrupt what a controller sends.
+"""
 
 from __future__ import annotations
 
 import socket
+import struct
 import threading
+from collections.abc import Callable
 
 from lite6cli.protocol import encode_response
 from lite6cli.protocol.frame import FrameSplitter, encode_response_payload
@@ -16,9 +22,10 @@ CANNED = {1: {"version": VERSION}, 13: {"state": 2}, 14: {"cmdnum": 0}}
 class StandIn:
     """Listens on a free loopback port; `frames` holds every request received, in order."""
 
-    def __init__(self, silent: bool = False):
+    def __init__(self, silent: bool = False, script: Callable[[bytes, bytes], bytes] | None = None):
         self.frames: list[bytes] = []
         self.silent = silent
+        self.script = script
         self.sock = socket.socket()
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         self.sock.bind(("127.0.0.1", 0))
@@ -64,7 +71,13 @@ class StandIn:
                     self.frames.append(frame)
                     if self.silent:
                         continue
-                    conn.sendall(self._reply(frame))
+                    reply = self._reply(frame)
+                    if self.script is not None:
+                        reply = self.script(frame, reply)
+                    try:
+                        conn.sendall(reply)
+                    except OSError:  # the client went away mid-flood
+                        return
 
     def _reply(self, frame: bytes) -> bytes:
         tid, protocol, reg = int.from_bytes(frame[:2], "big"), int.from_bytes(frame[2:4], "big"), frame[6]
@@ -77,3 +90,19 @@ class StandIn:
     def close(self) -> None:
         self._stop = True
         self.sock.close()
+
+
+def with_trailing(reply: bytes, extra: bytes) -> bytes:
+    """`reply` with `extra` bytes after its parameters (its length field counts them)."""
+    return reply[:4] + struct.pack(">H", len(reply) - 6 + len(extra)) + reply[6:] + extra
+
+
+def with_floats(reply: bytes, *values: float) -> bytes:
+    """`reply` with its first parameters overwritten by little-endian fp32 values (NaN, inf...)."""
+    packed = struct.pack(f"<{len(values)}f", *values)
+    return reply[:8] + packed + reply[8 + len(packed):]
+
+
+def feedback(tid: int = 0) -> bytes:
+    """One motion feedback frame (docs/PROTOCOL.md §5.4)."""
+    return struct.pack(">HHHBBBBHBQ", tid, 3, 15, 0xFF, 0, 2, 21, 1, 0, 0)

@@ -45,6 +45,8 @@ def trace_printer(env: Environment):
             fields = " ".join(f"{f.name}={format_value(f.value)}" for f in d.fields)
             flags = ",".join(d.header.get("flags", [])) if direction != "send" else ""
             text = f"{d.name}{' [' + flags + ']' if flags else ''} {fields}".rstrip()
+            if d.notes:
+                text += "  (" + "; ".join(d.notes) + ")"
         except Exception as exc:  # a trace must never break the command
             text = f"(undecoded: {exc})"
         env.stderr.write(f"{arrow} {frame.hex(' ')}  {text}\n")

@@ -196,7 +196,7 @@ class Arm:
 
     # -- motion ---------------------------------------------------------------------------------
     def move(self, register: str, params: dict[str, Any], *, variant: int | None = None) -> dict:
-        return self.call(register, params, motion=True, variant=variant, timeout=10.0)
+        return self.call(register, params, motion=True, variant=variant)  # --timeout, as every request
 
     # The motion registers, with the layouts the vendor SDK sends on current firmware.
     def move_joint(self, joints: list[float], speed: float, acc: float, radius: float = -1.0) -> dict:

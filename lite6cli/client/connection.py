@@ -11,6 +11,7 @@ from __future__ import annotations
 import struct
 import time
 from _thread import RLock  # what threading.RLock is; threading itself loads only for keep-alive
+from collections import deque
 from collections.abc import Callable
 
 from ..errors import ConnectionFailed
@@ -35,12 +36,16 @@ if TYPE_CHECKING:
     import threading
     from typing import Any
 
+    from ..protocol.fields import Layout
     from .transport import Transport
 
 _SPECS: dict[int | str, Register] = {}  # lookup() results by key (the table never changes)
 _NO_PARAMS: dict[int, tuple[int, bytes]] = {}  # register -> (length field, parameter bytes) of a bare request
 
 KEEPALIVE_IDLE = 30.0  # s without traffic before a GET_STATE, as the SDK does under protocol 3
+# Feedback frames kept for a caller: a controller that floods them costs a bounded buffer
+# (the newest are kept), like every other buffer of a connection (docs/PROTOCOL.md §5.4).
+MAX_FEEDBACK = 256
 
 Tracer = Callable[[str, bytes], None]  # ("send" | "recv", frame)
 
@@ -70,6 +75,45 @@ def _firmware(text: str) -> tuple[int, int, int] | None:
     return None
 
 
+def _reply_layout(spec: Register, params: dict[str, Any] | None, variant: int | None) -> Layout | None:
+    """The response layout this request asks for, when the table pairs them (get_joint_pos with
+    `num` is answered in its own layout; without it, bytes after the joints are trailing)."""
+    if not spec.response_variants:
+        return None
+    if variant is None:
+        variant = spec.request_layouts.index(spec.layout_for_values("request", params or {}))
+    return spec.reply_layout(variant)
+
+
+def _non_finite(params: dict[str, Any]) -> str | None:
+    """The first field holding NaN or an infinity (x - x is 0.0 for every finite float)."""
+    for name, value in params.items():
+        if type(value) is float:
+            if value - value != 0.0:
+                return name
+        elif type(value) is tuple:
+            for x in value:
+                if type(x) is float and x - x != 0.0:
+                    return name
+    return None
+
+
+def _instead(received: int, stray: int, feedback: int, pending: int) -> str:
+    """What came instead of the reply: nothing, frames answering other requests, or bytes
+    that never made a whole frame."""
+    if not received:
+        return " (nothing was received)"
+    parts = []
+    if stray:
+        parts.append(f"{stray} frame{'s' * (stray != 1)} with other transaction ids")
+    if feedback:
+        parts.append(f"{feedback} feedback frame{'s' * (feedback != 1)}")
+    if pending:
+        parts.append(f"{pending} bytes that do not complete a frame")
+    what = ", ".join(parts) or "no frame answering it"
+    return f" (received {received} bytes: {what})"
+
+
 class Connection:
     def __init__(self, transport: Transport, timeout: float = 3.0, tracer: Tracer | None = None):
         self.transport = transport
@@ -77,7 +121,7 @@ class Connection:
         self.tracer = tracer
         self.protocol = PROTOCOL_PRIVATE
         self.version: dict[str, Any] | None = None
-        self.feedback: list[Feedback] = []
+        self.feedback: deque[Feedback] = deque(maxlen=MAX_FEEDBACK)
         self._tid = 0
         self._splitter = FrameSplitter(minimum_length=2)
         self._frames: list[bytes] = []
@@ -139,10 +183,17 @@ class Connection:
                     frame = encode_request(spec, None, tid=tid, protocol=self.protocol)  # its error
             else:
                 frame = encode_request(spec, params, tid=tid, protocol=self.protocol, variant=variant)
-            return self._exchange(spec, tid, frame, timeout)
+            rsp = self._exchange(spec, tid, frame, timeout, _reply_layout(spec, params, variant))
+        bad = _non_finite(rsp.params)
+        if bad is not None:
+            raise ConnectionFailed(
+                f"malformed reply to {spec.name} from {self.description}: {bad} is not a finite number",
+                hint="the controller sent a value no arm has; check its firmware and the connection")
+        return rsp
 
     def request_payload(self, spec: Register, payload: bytes, timeout: float | None = None) -> Response:
-        """A request whose parameter bytes are given as is (`lite6 raw`)."""
+        """A request whose parameter bytes are given as is (`lite6 raw`): the reply is shown as
+        it came, non-finite numbers included."""
         from ..protocol.frame import encode_request_payload
 
         with self._lock:
@@ -150,7 +201,8 @@ class Connection:
             frame = encode_request_payload(spec, payload, tid=tid, protocol=self.protocol)
             return self._exchange(spec, tid, frame, timeout)
 
-    def _exchange(self, spec: Register, tid: int, frame: bytes, timeout: float | None) -> Response:
+    def _exchange(self, spec: Register, tid: int, frame: bytes, timeout: float | None,
+                  layout: Layout | None = None) -> Response:
         if self._closed:
             raise ConnectionFailed("the connection is closed")
         frames = self._frames
@@ -167,22 +219,26 @@ class Connection:
             tracer("send", frame)
         self.transport.send(frame)
         now = self._last_traffic = time.monotonic()
-        deadline = now + (self.timeout if timeout is None else timeout)
+        wait = self.timeout if timeout is None else timeout
+        deadline = now + wait
+        received = stray = feedback = 0  # what came instead of the reply, for the timeout message
         while True:
             while frames:
                 reply = frames.pop(0)
                 if tracer:
                     tracer("recv", reply)
                 if len(reply) > 6 and reply[6] == FEEDBACK_MARKER:  # is_feedback, inlined
+                    feedback += 1
                     try:
                         self.feedback.append(decode_feedback(reply))
                     except CodecError:
                         pass
                     continue
                 if (reply[0] << 8) | reply[1] != tid:
+                    stray += 1
                     continue  # a late answer to an earlier request
                 try:
-                    rsp = decode_response(reply)
+                    rsp = decode_response(reply, layout)
                 except CodecError as exc:
                     raise ConnectionFailed(f"malformed reply to {spec.name}: {exc}") from None
                 if rsp.register != spec.number:
@@ -191,8 +247,8 @@ class Connection:
             left = deadline - time.monotonic()
             if left <= 0:
                 raise ConnectionFailed(
-                    f"no reply to {spec.name} from {self.description} within "
-                    f"{self.timeout if timeout is None else timeout:g} s")
+                    f"no reply to {spec.name} from {self.description} within {wait:g} s"
+                    + _instead(received, stray, feedback, self._splitter.pending))
             try:
                 data = self.transport.recv(left)
             except TimeoutError:
@@ -201,6 +257,7 @@ class Connection:
                 self._closed = True
                 raise ConnectionFailed(f"{self.description} closed the connection")
             self._last_traffic = time.monotonic()
+            received += len(data)
             try:
                 frames.extend(self._splitter.feed(data))
             except CodecError as exc:

@@ -119,13 +119,16 @@ def describe_response(frame: bytes) -> DecodedFrame:
         )
     rsp = decode_response(frame)
     spec = BY_NUMBER[rsp.register]
-    layout = spec.layout_for_size("response", len(rsp.payload))
+    layout = spec.layout_for_size("response", rsp.used)
+    trailing = rsp.trailing
+    notes = [f"{len(trailing)} trailing bytes not in the register's layout (ignored): "
+             f"{trailing.hex(' ')}"] if trailing else []
     return DecodedFrame(
         "response", bytes(frame),
         {"tid": rsp.tid, "protocol": rsp.protocol, "length": len(frame) - HEADER_SIZE,
          "state": rsp.state, "flags": state_flags(rsp.state)},
         spec.number, spec.name, _layout_label(spec, "response", layout),
-        _fields_of(layout.fields, rsp.params),
+        _fields_of(layout.fields, rsp.params), notes,
     )
 
 

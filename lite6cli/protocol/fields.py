@@ -343,6 +343,25 @@ class Layout:
                     return self._plan(keep, rest // self._variable.element_size)
         return None
 
+    def match_prefix(self, size: int) -> _Plan | None:
+        """The plan that decodes the most of a `size`-byte payload from its start, if any.
+
+        What is left after it are trailing bytes this table does not know (a newer firmware
+        may append fields: docs/PROTOCOL.md §15.13); None when the payload is shorter than
+        every form of the layout.
+        """
+        best: tuple[Field, ...] | None = None
+        best_size, best_count = -1, 0
+        element = self._variable.element_size if self._variable is not None else 0
+        for fixed_size, keep in self._by_size.items():
+            if fixed_size > size:
+                continue
+            count = (size - fixed_size) // element if element else 0
+            covered = fixed_size + count * element
+            if covered > best_size:
+                best, best_size, best_count = keep, covered, count
+        return None if best is None else self._plan(best, best_count)
+
     def decode(self, payload: bytes | memoryview, offset: int = 0) -> dict[str, Any]:
         size = len(payload) - offset
         plan = self.match(size)

@@ -15,6 +15,7 @@ from collections.abc import Mapping
 
 from ..records import Record
 from .errors import CodecError, TruncatedFrame, UnknownRegister
+from .fields import Layout
 from .registers import BY_NUMBER, Register, lookup
 
 TYPE_CHECKING = False  # typing itself costs a one-off command ~3 ms; annotations only
@@ -70,17 +71,23 @@ class Request(Record):
 class Response(Record):
     """A decoded response frame, with its state-byte flags."""
 
-    __slots__ = ("tid", "protocol", "register", "state", "payload", "params")
+    __slots__ = ("tid", "protocol", "register", "state", "payload", "params", "used")
     __hash__ = None  # type: ignore[assignment]  # mutable
 
     def __init__(self, tid: int, protocol: int, register: int, state: int, payload: bytes,
-                 params: dict[str, Any] | None = None):
+                 params: dict[str, Any] | None = None, used: int | None = None):
         self.tid = tid
         self.protocol = protocol
         self.register = register
         self.state = state
         self.payload = payload
         self.params = {} if params is None else params
+        self.used = len(payload) if used is None else used  # payload bytes the params came from
+
+    @property
+    def trailing(self) -> bytes:
+        """Payload bytes after the register's known fields (docs/PROTOCOL.md §15.13)."""
+        return bytes(self.payload[self.used:])
 
     @property
     def spec(self) -> Register | None:
@@ -277,15 +284,20 @@ def decode_request(frame: bytes | memoryview, *, strict: bool = True) -> Request
     return Request(tid, protocol, number, payload, params)
 
 
-def decode_response(frame: bytes | memoryview) -> Response:
-    """Decode one response frame (not a feedback frame; see decode_feedback)."""
+def decode_response(frame: bytes | memoryview, layout: Layout | None = None) -> Response:
+    """Decode one response frame (not a feedback frame; see decode_feedback).
+
+    Liberal in what the controller sends (Register.decode_reply): bytes after the known fields
+    are kept in `Response.trailing`; `layout` is the response layout the request asked for.
+    """
     if len(frame) >= 8:  # the common case in one unpack: a whole frame of a known register
         tid, protocol, length, number, state = _HEADER_STATE.unpack_from(frame)
         if length >= 2 and len(frame) == HEADER_SIZE + length:
             spec = BY_NUMBER.get(number)
             if spec is not None:
                 payload = frame[8:] if type(frame) is bytes else bytes(frame[8:])
-                return Response(tid, protocol, number, state, payload, spec.decode("response", payload))
+                params, used = spec.decode_reply(payload, 0, layout)
+                return Response(tid, protocol, number, state, payload, params, used)
     tid, protocol, length = _check_frame(frame, 2)
     number = frame[6]
     state = frame[7]
@@ -293,7 +305,8 @@ def decode_response(frame: bytes | memoryview) -> Response:
     spec = BY_NUMBER.get(number)
     if spec is None:
         raise UnknownRegister(f"response for unknown register {number}")
-    return Response(tid, protocol, number, state, payload, spec.decode("response", payload))
+    params, used = spec.decode_reply(payload, 0, layout)
+    return Response(tid, protocol, number, state, payload, params, used)
 
 
 def is_feedback(frame: bytes | memoryview) -> bool:

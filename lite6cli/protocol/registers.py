@@ -113,6 +113,46 @@ class Register:
             break
         return self.layout_for_size(direction, size).decode(payload, offset)
 
+    def reply_layout(self, request_index: int) -> Layout | None:
+        """The response layout that answers request layout `request_index`, when the table pairs
+        them (as many response as request layouts, e.g. get_joint_pos with `num`); else None."""
+        if self.response_variants and len(self.response_variants) == len(self.request_variants):
+            return self.response_layouts[request_index]
+        return None
+
+    def decode_reply(self, payload: bytes | memoryview, offset: int = 0,
+                     layout: Layout | None = None) -> tuple[dict[str, Any], int]:
+        """Response parameters and how many bytes they used: liberal in what the controller sends.
+
+        One rule for every register (docs/PROTOCOL.md §15.13): a payload that is exactly one of
+        the layouts decodes as that layout; a longer one decodes as the layout that uses the
+        most of it, and the bytes after it are left over (the caller keeps them, `--trace` shows
+        them); a payload shorter than every layout is a CodecError that says so. `layout`
+        restricts the choice to the one the request asked for.
+        """
+        size = len(payload) - offset
+        main = self.response if layout is None else layout
+        plan = main.match(size)
+        if plan is not None and main.fixed:  # the common case: exactly the main layout
+            return plan.unpack_from(payload, offset), size
+        layouts = self.response_layouts if layout is None else (layout,)
+        for lay in sorted(layouts, key=lambda lay: not lay.fixed):
+            plan = lay.match(size)
+            if plan is not None:
+                return plan.unpack_from(payload, offset), size
+        best = None
+        for lay in sorted(layouts, key=lambda lay: not lay.fixed):  # a tie: fixed, then main first
+            plan = lay.match_prefix(size)
+            if plan is not None and (best is None or plan.size > best.size):
+                best = plan
+        if best is None:
+            sizes = "; ".join(lay.describe_sizes() for lay in layouts)
+            raise CodecError(
+                f"register {self.number} ({self.name}): a reply of {size} parameter bytes is "
+                f"shorter than any form it has (sizes {sizes})"
+            )
+        return best.unpack_from(payload, offset), best.size
+
     def encode(
         self, direction: str, values: Mapping[str, Any] | None = None, variant: int | None = None
     ) -> bytes:

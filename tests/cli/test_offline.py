@@ -94,13 +94,22 @@ def test_decode_feedback_frame():
     (["zz"], "not a hex digit"),
     (["0 01"], "odd number"),
     (["00 01 00 02 00 25 15 00"], "truncated"),
-    (["00 01 00 02 00 05 0D 00 00 00 00"], "fit"),  # GET_STATE takes no parameters
+    (["--as", "request", "00 01 00 02 00 05 0D 00 00 00 00"], "fit"),  # GET_STATE takes no parameters
+    (["--as", "response", "00 01 00 02 00 02 29 00"], "shorter"),  # GET_TCP_POSE answers 24 bytes
     (["--as", "report", "00 00 00 57 00"], "truncated"),
 ])
 def test_decode_bad_input_exits_2_with_a_message(args, needle):
     r = lite6("decode", *args)
     assert r.returncode == 2
     assert needle in r.stderr and r.stdout == ""
+
+
+def test_decode_names_trailing_bytes_of_a_reply():
+    # as a request GET_STATE takes no parameters; as a reply its state is followed by two bytes
+    # a newer firmware might append (docs/PROTOCOL.md §15.13)
+    r = lite6("decode", "00 01 00 02 00 05 0D 00 02 00 00")
+    assert r.returncode == 0, r.stderr
+    assert "state  2" in r.stdout and "2 trailing bytes not in the register's layout (ignored): 00 00" in r.stdout
 
 
 def test_decode_bad_input_json_error_document():
