@@ -16,7 +16,7 @@ from .. import __version__
 from ..app.env import Environment
 from ..app.outcome import guarded
 from ..errors import EXIT_INTERRUPTED
-from .options import _set_json
+from .options import GLOBALS_KEY, _set_json, accept_global_options
 
 # name -> (module under lite6cli.cli.commands, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -82,7 +82,7 @@ class LazyGroup(click.Group):
             return None
         module = importlib.import_module(f"lite6cli.cli.commands.{entry[0]}")
         attr = name.replace("-", "_") if hasattr(module, name.replace("-", "_")) else "command"
-        return getattr(module, attr)
+        return accept_global_options(getattr(module, attr))
 
     def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
         rows = [(name, COMMANDS[name][1]) for name in sorted(COMMANDS)]
@@ -120,6 +120,8 @@ def cli(ctx: click.Context, robot: str | None, radians: bool | None, timeout: fl
     `lite6 status` work on a fresh machine. Angles are degrees unless --radians.
     """
     env: Environment = ctx.obj
+    ctx.meta[GLOBALS_KEY] = {"robot": robot, "radians": radians, "timeout": timeout, "trace": trace,
+                             "dry_run": dry_run, "verbose": verbose}  # options after the verb add to these
     env.apply_options(robot, radians, timeout, trace, dry_run, verbose)
     ctx.call_on_close(env.close)
 

@@ -21,6 +21,48 @@ def json_option(fn: Callable[..., Any]) -> Callable[..., Any]:
     )(fn)
 
 
+GLOBALS_KEY = "lite6.global_options"  # ctx.meta: the group's own values of the global options
+
+
+def _apply_global(ctx: click.Context, param: click.Parameter, value: Any) -> None:
+    """A global option given after the verb: as if it had come before it (app/env.py applies it)."""
+    if value is None or value is False or value == 0 or ctx.obj is None:
+        return
+    given = ctx.meta.setdefault(GLOBALS_KEY, {})
+    given[param.name] = value
+    ctx.obj.apply_options(**given)
+
+
+_GLOBAL_OPTIONS = (
+    (("-r", "--robot"), {"metavar": "TARGET", "default": None}),
+    (("--radians",), {"is_flag": True, "default": False}),
+    (("--timeout",), {"type": click.FloatRange(min=0.05), "default": None}),
+    (("--trace",), {"is_flag": True, "default": False}),
+    (("--dry-run",), {"is_flag": True, "default": False}),
+    (("-v", "--verbose"), {"count": True, "default": 0}),
+)
+
+
+def accept_global_options(command: click.Command) -> click.Command:
+    """Let the global options follow the verb too (`lite6 move line ... --radians`), like --json.
+
+    Hidden (`lite6 --help` documents them); an option a command has of its own (a `proto` field
+    named `timeout`) keeps its meaning there. Groups pass it on to their subcommands.
+    """
+    if getattr(command, "_lite6_globals", False):
+        return command
+    command._lite6_globals = True  # type: ignore[attr-defined]
+    taken = {opt for p in command.params for opt in getattr(p, "opts", ())}
+    for opts, kw in _GLOBAL_OPTIONS:
+        if not taken.intersection(opts):
+            command.params.append(click.Option(opts, hidden=True, expose_value=False,
+                                               callback=_apply_global, **kw))
+    if isinstance(command, click.Group):
+        for sub in command.commands.values():
+            accept_global_options(sub)
+    return command
+
+
 # commands whose positional arguments are numbers: "-30" is a value, not an option
 NUMBERS = {"ignore_unknown_options": True}
 # a positional number of sane size; the arm's own ranges are checked in args.py

@@ -84,12 +84,17 @@ def run_interactive(session: ShellSession, *, stop_key: str = "f2", status: bool
             return [("class:prompt.target", model.target), ("class:prompt", "> ")]
         return sb.prompt(model)
 
+    typed = b""
+    if pt_output is None and pt_input is None:
+        pt_output, typed = _terminal_output()
     ps: PromptSession = PromptSession(
         message=message, bottom_toolbar=toolbar, refresh_interval=0.3 if poller else 0,
         completer=ShellCompleter(session), complete_while_typing=False, complete_style=CompleteStyle.COLUMN,
         history=SafeFileHistory(history_path(env.environ), env.warn), auto_suggest=AutoSuggestFromHistory(),
         enable_history_search=False, key_bindings=key_bindings(session, model, stop_key),
         style=Style.from_dict(sb.STYLE), input=pt_input, output=pt_output, mouse_support=False)
+    if typed:
+        _type_ahead(ps, typed)
     notes = _Notes(session, ps)
     session.notify = notes.notify
     listener = _listener(session, stop_key, label) if pt_input is None else None
@@ -136,6 +141,26 @@ def _greet(session: ShellSession, arm: Any, label: str) -> None:
     about = f" (firmware {'.'.join(map(str, fw))})" if fw else ""
     session.say(f"lite6 shell on {session.describe_target()}{about}. Tab completes, :help explains, "
                 f"{label} stops the arm, Ctrl-D leaves.")
+
+
+def _terminal_output() -> tuple[Any, bytes]:
+    """prompt-toolkit's output for this terminal, told not to ask for the cursor position when
+    the terminal does not answer (asked once: repl/keys.py probe_cpr); and keys typed meanwhile."""
+    from prompt_toolkit.output.defaults import create_output
+
+    from .keys import probe_cpr
+
+    output = create_output()
+    if not getattr(output, "responds_to_cpr", False):
+        return output, b""
+    try:
+        fd_in, fd_out = sys.stdin.fileno(), output.fileno()
+    except (AttributeError, ValueError, OSError):
+        return output, b""
+    answers, typed = probe_cpr(fd_in, fd_out)
+    if not answers:
+        output.enable_cpr = False
+    return output, typed
 
 
 def _listener(session: ShellSession, stop_key: str, label: str) -> Any:

@@ -142,3 +142,45 @@ class StopKeyListener:
                 self.pressed = True
                 self.on_key()
             tail = tail[-longest:]
+
+
+CPR_REQUEST = b"\x1b[6n"
+CPR_WAIT = 0.5  # s a terminal has to answer; a terminal answers in milliseconds, ssh in a round trip
+
+
+def probe_cpr(fd_in: int, fd_out: int, wait: float = CPR_WAIT) -> tuple[bool, bytes]:
+    """Whether the terminal answers a cursor-position request, and the keys typed meanwhile.
+
+    prompt-toolkit asks at every prompt and, until it has waited 2 s for an answer, waits up
+    to 1 s after each line for one: a terminal that never answers (a pexpect pty, a serial
+    console) costs a second per prompt. Asked once here, such a terminal is never asked again.
+    """
+    import re
+    import termios
+    import time
+    import tty
+
+    try:
+        saved = termios.tcgetattr(fd_in)
+    except termios.error:
+        return False, b""
+    answer = re.compile(rb"\x1b\[\d+;\d+R")
+    data = b""
+    try:
+        tty.setcbreak(fd_in, termios.TCSANOW)  # no echo of the answer, no waiting for Enter
+        os.write(fd_out, CPR_REQUEST)
+        deadline = time.monotonic() + wait
+        while not answer.search(data):
+            left = deadline - time.monotonic()
+            if left <= 0 or not select.select([fd_in], [], [], left)[0]:
+                break
+            chunk = os.read(fd_in, 1024)
+            if not chunk:
+                break
+            data += chunk
+    finally:
+        termios.tcsetattr(fd_in, termios.TCSANOW, saved)
+    found = answer.search(data)
+    if found is None:
+        return False, data
+    return True, data[:found.start()] + data[found.end():]

@@ -17,7 +17,10 @@ def clean(text: str) -> str:
 
 
 class Term:
-    def __init__(self, argv: list[str], env: dict[str, str], rows: int = 30, cols: int = 200):
+    def __init__(self, argv: list[str], env: dict[str, str], rows: int = 30, cols: int = 200,
+                 answer_cpr: bool = True):
+        self.answer_cpr = answer_cpr  # False: a terminal that never answers (a serial console)
+        self.cpr_requests = 0
         self.child = pexpect.spawn(argv[0], argv[1:], env=env, dimensions=(rows, cols), encoding="utf-8",
                                    timeout=10)
         self.raw = ""
@@ -30,7 +33,8 @@ class Term:
         except pexpect.TIMEOUT:
             return
         self.raw += data
-        if CPR_REQUEST in data:
+        self.cpr_requests += data.count(CPR_REQUEST)
+        if CPR_REQUEST in data and self.answer_cpr:
             for _ in range(data.count(CPR_REQUEST)):
                 self.child.send("\x1b[1;1R")
         self.text = clean(self.raw)

@@ -18,6 +18,7 @@ from ...errors import BadInput
 from ...protocol import units
 from ...protocol.fields import Field
 from ...protocol.registers import BY_NAME, REGISTERS, Register
+from ..options import accept_global_options
 
 _UNIT_RANGES = {
     "mm/s": units.TCP_SPEED, "mm/s^2": units.TCP_ACC, "mm/s^3": units.TCP_JERK,
@@ -107,7 +108,7 @@ class ProtoGroup(click.Group):
 
     def get_command(self, ctx, name):
         spec = BY_NAME.get(name.replace("-", "_"))
-        return _make(spec) if spec else None
+        return accept_global_options(_make(spec)) if spec else None
 
 
 @click.group(cls=ProtoGroup, epilog="\b\nExamples:\n  lite6 proto get_state\n"

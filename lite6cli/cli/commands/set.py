@@ -9,12 +9,13 @@ from ...app.output import emit
 from ...app.settings import SETTINGS
 from ..options import NUMBERS, json_option
 
-HELP = "\b\n" + "\n".join(f"  {k} {s.metavar}\n      {s.help}" for k, s in SETTINGS.items())
+# one line per setting, kept as written: "\b" must open its paragraph for Click not to reflow it
+HELP = "\b\nSettings:\n" + "\n".join(f"  {k} {s.metavar}\n      {s.help}" for k, s in SETTINGS.items())
 
 
 @click.command(context_settings=NUMBERS,
                epilog="\b\nExamples:\n  lite6 set tcp-offset 0 0 60 0 0 0\n  lite6 set tcp-load 0.3 0 0 30\n"
-                      "  lite6 set collision-sensitivity 3\n  lite6 set fence on\n\nSettings:\n" + HELP)
+                      "  lite6 set collision-sensitivity 3\n  lite6 set fence on\n\n" + HELP)
 @click.argument("what", type=click.Choice(tuple(SETTINGS)), metavar="WHAT")
 @click.argument("values", nargs=-1, metavar="VALUE...")
 @json_option
