@@ -20,3 +20,16 @@ def no_simulator_left(tmp_path_factory):
         yield
     left = stop_simulators(tmp_path_factory.getbasetemp())
     assert not left, f"tests left simulators running: {', '.join(left)}"
+
+
+@pytest.fixture(autouse=True)
+def this_test_leaves_no_simulator(request):
+    """Per test: a background simulator it started under its own tmp_path is stopped by the end
+    (so a leak is blamed on the test that made it, not on the run)."""
+    # asked for before the test runs, so that tmp_path is still there when this one ends
+    home = request.getfixturevalue("tmp_path") if "tmp_path" in request.fixturenames else None
+    yield
+    if home is None:
+        return
+    left = stop_simulators(home)
+    assert not left, f"{request.node.nodeid} left simulators running: {', '.join(left)}"

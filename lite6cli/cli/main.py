@@ -16,7 +16,7 @@ from .. import __version__
 from ..app.env import Environment
 from ..app.outcome import guarded
 from ..errors import EXIT_INTERRUPTED
-from .options import _set_json, number
+from .options import GLOBALS_KEY, TIMEOUT, _set_json, accept_global_options
 
 # name -> (module under lite6cli.cli.commands, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -85,7 +85,7 @@ class LazyGroup(click.Group):
             return None
         module = importlib.import_module(f"lite6cli.cli.commands.{entry[0]}")
         attr = name.replace("-", "_") if hasattr(module, name.replace("-", "_")) else "command"
-        return getattr(module, attr)
+        return accept_global_options(getattr(module, attr))
 
     def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
         rows = [(name, COMMANDS[name][1]) for name in sorted(COMMANDS)]
@@ -108,7 +108,7 @@ class LazyGroup(click.Group):
     help="Print exactly one JSON document on stdout (also LITE6_JSON=1).",
 )
 @click.option("--radians", is_flag=True, default=None, help="Angles in radians instead of degrees.")
-@click.option("--timeout", type=number(min=0.05, max=3600), default=None, metavar="SECONDS",
+@click.option("--timeout", type=TIMEOUT, default=None, metavar="SECONDS",
               help="Reply timeout (default 3 s, LITE6_TIMEOUT, or the config file).")
 @click.option("--trace", is_flag=True, help="Show every frame sent and received on stderr.")
 @click.option("--dry-run", is_flag=True, help="Encode and show the frames; connect to nothing.")
@@ -126,6 +126,8 @@ def cli(ctx: click.Context, robot: str | None, radians: bool | None, timeout: fl
 
     signals.install()  # SIGTERM and SIGHUP stop the arm as Ctrl-C does (not needed for --help)
     env: Environment = ctx.obj
+    ctx.meta[GLOBALS_KEY] = {"robot": robot, "radians": radians, "timeout": timeout, "trace": trace,
+                             "dry_run": dry_run, "verbose": verbose}  # options after the verb add to these
     env.apply_options(robot, radians, timeout, trace, dry_run, verbose)
     ctx.call_on_close(env.close)
 

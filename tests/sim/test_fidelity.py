@@ -1,4 +1,4 @@
-"""Behaviour checked against the vendor's SDK and documentation (docs/PROTOCOL.md §15.13-§15.16)."""
+"""Behaviour checked against the vendor's SDK and documentation (docs/PROTOCOL.md §15.13-§15.15)."""
 
 from __future__ import annotations
 

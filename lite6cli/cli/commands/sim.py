@@ -18,7 +18,8 @@ FAULT_KINDS = ("estop", "collision", "servo", "drop", "delay", "silence", "clear
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 sim serve --port 10502 --speed 10\n"
-             "  lite6 sim status\n  lite6 sim fault estop --target tcp://127.0.0.1:10502")
+             "  lite6 sim status\n  lite6 sim fault estop --target tcp://127.0.0.1:10502\n"
+             "  lite6 sim fault clear --target tcp://127.0.0.1:10502   # the button stays pressed until then")
 def command() -> None:
     """The controller simulator: the default target of every command."""
 

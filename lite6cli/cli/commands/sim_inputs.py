@@ -133,7 +133,7 @@ def guide_pose(env: Environment, pose, after: float | None, target: str | None) 
     _send(env, target, S.guide_pose(env.units, list(pose)), "sim guide", "guided", after)
 
 
-@click.command("script", epilog="\b\nExample:\n  lite6 sim script recipes/sensor_script.yaml --target tcp://127.0.0.1:10502")
+@click.command("script", epilog="\b\nExample:\n  lite6 sim script recipes/rehearsal/wait_for_part.inputs.yaml --target tcp://127.0.0.1:10502")
 @click.argument("file", type=click.Path(dir_okay=False, path_type=Path))
 @target_option
 @json_option
