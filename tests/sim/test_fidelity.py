@@ -16,13 +16,7 @@ from .wire import DEG, Wire
 
 
 def _recorded(w: Wire, tmp_path) -> None:
-    w.ctl.traj_dir = tmp_path
-    w.ready()
-    w("set_traj_record", on=1)
-    w.move_joint([30, 10, 20, 0, 10, 0], speed_deg=60)
-    w.settle()
-    w("set_traj_record", on=0)
-    w("save_traj", filename="t.traj")
+    w.record_trajectory(tmp_path, "t.traj")
     w("move_home", speed=math.pi, acc=10, mvtime=0)
     w.settle()
     w("load_traj", filename="t.traj")

@@ -16,13 +16,7 @@ from .wire import DEG, Wire
 
 def test_record_save_load_play(tmp_path):
     w = Wire()
-    w.ctl.traj_dir = tmp_path
-    w.ready()
-    w("set_traj_record", on=1)
-    w.move_joint([30, 10, 20, 0, 10, 0], speed_deg=60)
-    w.settle()
-    w("set_traj_record", on=0)
-    w("save_traj", filename="square.traj")
+    w.record_trajectory(tmp_path, "square.traj")
     assert w("get_traj_rw_status")["status"] == 5
     assert json.loads((tmp_path / "square.traj").read_text())["joints"]
     w("move_home", speed=math.pi, acc=10, mvtime=0)

@@ -46,6 +46,16 @@ class Wire:
         self.clock.advance(seconds)
         self.ctl.advance()
 
+    def record_trajectory(self, directory, filename: str) -> None:
+        """Record a joint move to [30, 10, 20, 0, 10, 0] and save it as `filename` in `directory`."""
+        self.ctl.traj_dir = directory
+        self.ready()
+        self("set_traj_record", on=1)
+        self.move_joint([30, 10, 20, 0, 10, 0], speed_deg=60)
+        self.settle()
+        self("set_traj_record", on=0)
+        self("save_traj", filename=filename)
+
     def settle(self, limit: float = 120.0) -> float:
         """Advance until the queue is done; returns the simulated time it took."""
         t0 = self.ctl.now

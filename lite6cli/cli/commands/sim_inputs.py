@@ -52,28 +52,29 @@ def input_group() -> None:
     """Set a simulated input: a controller or tool digital input, or an analog input in volts."""
 
 
-@input_group.command("controller", epilog="\b\nExample:\n  lite6 sim input controller 2 1   # CI2 reads 1")
-@click.argument("pin", type=PIN)
-@click.argument("level", type=LEVEL)
-@after_option
-@target_option
-@json_option
-@click.pass_obj
-def input_controller(env: Environment, pin: int, level: int, after: float | None, target: str | None) -> None:
-    """Set controller digital input PIN (0-7 CI0-CI7, 8-15 DI0-DI7) to LEVEL."""
-    _send(env, target, S.digital("controller", pin, level), "sim input", f"controller input {pin} = {level}", after)
+def _digital_input(io: str, example: str, help_text: str, names_pin) -> click.Command:
+    """`sim input controller|tool PIN LEVEL`: one shape, two IO groups."""
+
+    @input_group.command(io, help=help_text, epilog=f"\b\nExample:\n  {example}")
+    @click.argument("pin", type=PIN)
+    @click.argument("level", type=LEVEL)
+    @after_option
+    @target_option
+    @json_option
+    @click.pass_obj
+    def set_input(env: Environment, pin: int, level: int, after: float | None, target: str | None) -> None:
+        _send(env, target, S.digital(io, pin, level), "sim input", f"{names_pin(pin)} = {level}", after)
+
+    return set_input
 
 
-@input_group.command("tool", epilog="\b\nExample:\n  lite6 sim input tool 1 1   # TI1 reads 1")
-@click.argument("pin", type=PIN)
-@click.argument("level", type=LEVEL)
-@after_option
-@target_option
-@json_option
-@click.pass_obj
-def input_tool(env: Environment, pin: int, level: int, after: float | None, target: str | None) -> None:
-    """Set tool digital input TI<PIN> (0 or 1) to LEVEL (TI0 also reads the vacuum sensor)."""
-    _send(env, target, S.digital("tool", pin, level), "sim input", f"tool input TI{pin} = {level}", after)
+input_controller = _digital_input(
+    "controller", "lite6 sim input controller 2 1   # CI2 reads 1",
+    "Set controller digital input PIN (0-7 CI0-CI7, 8-15 DI0-DI7) to LEVEL.", lambda pin: f"controller input {pin}")
+input_tool = _digital_input(
+    "tool", "lite6 sim input tool 1 1   # TI1 reads 1",
+    "Set tool digital input TI<PIN> (0 or 1) to LEVEL (TI0 also reads the vacuum sensor).",
+    lambda pin: f"tool input TI{pin}")
 
 
 @input_group.command("analog", epilog="\b\nExamples:\n  lite6 sim input analog controller 0 4.5   # AI0, 0-10 V\n"
