@@ -121,10 +121,7 @@ def test_delayed_output_fires_on_time():
 
 
 def test_position_triggered_output_fires_when_passing():
-    w = Wire()
-    w.ready()
-    w.move_joint([0, 10, 40, 0, 30, 0])
-    w.settle()
+    w = Wire.at_work_pose()
     x, y, z, *rpy = w.pose()
     w("position_cgpio_set", io=0, level=1, xyz=(x + 50, y, z), tolerance_radius=2.0)
     w("position_tgpio_set", io=0, level=1, xyz=(x + 200, y, z), tolerance_radius=2.0)  # never reached

@@ -65,10 +65,7 @@ def test_speed_is_capped_at_the_joint_limit():
 
 
 def test_straight_line_stays_on_the_line():
-    w = Wire()
-    w.ready()
-    w.move_joint([0, 10, 40, 0, 30, 0])
-    w.settle()
+    w = Wire.at_work_pose()
     start = np.array(w.pose()[:3])
     goal = (250.0, 120.0, 180.0, 180.0, 0.0, 30.0)
     w.move_line(goal, speed=200, acc=3000)
@@ -86,10 +83,7 @@ def test_straight_line_stays_on_the_line():
 
 
 def test_line_duration_follows_speed():
-    w = Wire()
-    w.ready()
-    w.move_joint([0, 10, 40, 0, 30, 0])
-    w.settle()
+    w = Wire.at_work_pose()
     x, y, z, *rpy = w.pose()
     w.move_line((x + 100, y, z, *(r / DEG for r in rpy)), speed=50, acc=500)
     n = len(run_sampled(w))
@@ -98,10 +92,7 @@ def test_line_duration_follows_speed():
 
 
 def test_keep_axis_with_infinity():
-    w = Wire()
-    w.ready()
-    w.move_joint([0, 10, 40, 0, 30, 0])
-    w.settle()
+    w = Wire.at_work_pose()
     x, y, z, *rpy = w.pose()
     w.move_line((x, y, math.inf, math.inf, math.inf, math.inf), speed=100)  # x/y only; here none change
     w.move_line((x + 20, math.inf, math.inf, math.inf, math.inf, math.inf))
@@ -111,10 +102,7 @@ def test_keep_axis_with_infinity():
 
 
 def test_tool_frame_move_goes_along_the_tool_z():
-    w = Wire()
-    w.ready()
-    w.move_joint([0, 10, 40, 0, 30, 0])
-    w.settle()
+    w = Wire.at_work_pose()
     T0 = kin.fk_matrix(w.ctl.s.joints)
     w.move_line((0, 0, 30, 0, 0, 0), coord=1)
     w.settle()
@@ -123,10 +111,7 @@ def test_tool_frame_move_goes_along_the_tool_z():
 
 
 def test_relative_cartesian_and_joint_moves():
-    w = Wire()
-    w.ready()
-    w.move_joint([0, 10, 40, 0, 30, 0])
-    w.settle()
+    w = Wire.at_work_pose()
     p0 = w.pose()
     w("move_relative", delta=(10, -5, 20, 0, 0, 0, 0), speed=100, acc=2000, mvtime=0, radius=-1,
       is_joint_motion=0, is_axis_angle=0)
@@ -140,10 +125,7 @@ def test_relative_cartesian_and_joint_moves():
 
 
 def test_axis_angle_target():
-    w = Wire()
-    w.ready()
-    w.move_joint([0, 10, 40, 0, 30, 0])
-    w.settle()
+    w = Wire.at_work_pose()
     rx, ry, rz = kin.rpy_to_axis_angle(math.pi, 0.2, 0.3)
     w.move_line((220, 30, 190, rx, ry, rz), axis_angle=1)
     w.settle()
@@ -169,10 +151,7 @@ def test_go_home_and_sleep_instruction():
 
 
 def test_blended_lines_cut_the_corner_within_the_radius():
-    w = Wire()
-    w.ready()
-    w.move_joint([0, 10, 40, 0, 30, 0])
-    w.settle()
+    w = Wire.at_work_pose()
     x, y, z, *rpy = w.pose()
     r = [v / DEG for v in rpy]
     corner = (x + 60, y, z)
@@ -184,10 +163,7 @@ def test_blended_lines_cut_the_corner_within_the_radius():
 
 
 def test_circle_stays_on_the_circle():
-    w = Wire()
-    w.ready()
-    w.move_joint([0, 10, 40, 0, 30, 0])
-    w.settle()
+    w = Wire.at_work_pose()
     x, y, z, *rpy = w.pose()
     r = [v / DEG for v in rpy]
     p1 = (x + 30, y + 30, z)
@@ -226,10 +202,7 @@ def test_joint_velocity_with_duration():
 
 
 def test_cartesian_velocity_moves_the_tcp():
-    w = Wire()
-    w.ready()
-    w.move_joint([0, 10, 40, 0, 30, 0])
-    w.settle()
+    w = Wire.at_work_pose()
     p0 = w.pose()
     w("set_mode", mode=5)
     w("set_state", state=0)

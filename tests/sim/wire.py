@@ -46,6 +46,15 @@ class Wire:
         self.clock.advance(seconds)
         self.ctl.advance()
 
+    @classmethod
+    def at_work_pose(cls, **kwargs) -> Wire:
+        """A ready arm settled at joints [0, 10, 40, 0, 30, 0] (TCP in front, pointing down)."""
+        w = cls(**kwargs)
+        w.ready()
+        w.move_joint([0, 10, 40, 0, 30, 0])
+        w.settle()
+        return w
+
     def record_trajectory(self, directory, filename: str) -> None:
         """Record a joint move to [30, 10, 20, 0, 10, 0] and save it as `filename` in `directory`."""
         self.ctl.traj_dir = directory
