@@ -82,3 +82,21 @@ def stop_simulators(base: Path) -> list[str]:
         if paths.process_alive(pid):
             os.kill(pid, signal.SIGKILL)
     return left
+
+
+def every_command(root=None):
+    """Every command of the Click tree (groups too, at any depth), the top-level one first."""
+    import click
+
+    if root is None:
+        from lite6cli.cli.main import cli as root
+
+    def walk(command, ctx):
+        yield command
+        if isinstance(command, click.Group):
+            for name in command.list_commands(ctx):
+                sub = command.get_command(ctx, name)
+                if sub is not None:
+                    yield from walk(sub, click.Context(sub, parent=ctx, info_name=name))
+
+    yield from walk(root, click.Context(root, info_name="lite6"))

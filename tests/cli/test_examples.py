@@ -19,13 +19,11 @@ import sys
 import time
 from pathlib import Path
 
-import click
 import pytest
 
-from lite6cli.app.env import Environment
 from lite6cli.cli.main import cli
 
-from ..helpers import ROOT, private_env
+from ..helpers import ROOT, every_command, private_env
 from ..inprocess import invoke
 from ..ports import free_control_port
 
@@ -47,19 +45,11 @@ _COMMENT = re.compile(r"\s+#\s.*$")
 _SHELL = re.compile(r"[<>|&$;]")
 
 
-def _walk(cmd: click.Command, ctx: click.Context):
-    yield cmd
-    if isinstance(cmd, click.Group):
-        for name in cmd.list_commands(ctx):
-            sub = cmd.get_command(ctx, name)
-            if sub is not None:
-                yield from _walk(sub, ctx)
 
 
 def help_examples() -> list[str]:
-    ctx = click.Context(cli, obj=Environment())
     out = []
-    for cmd in _walk(cli, ctx):
+    for cmd in every_command(cli):
         for line in (cmd.epilog or "").splitlines():
             text = _COMMENT.sub("", line.strip())
             if text.startswith("lite6 ") and text not in out:

@@ -10,25 +10,18 @@ from hypothesis import strategies as st
 from lite6cli.cli.main import cli
 from lite6cli.cli.options import Finite
 
-from ..helpers import private_env
+from ..helpers import every_command, private_env
 from ..inprocess import invoke, sent_registers
 
 BAD = ["nan", "-nan", "inf", "-inf", "1e309", "1.8e308", "1.7976931348623157e308", "1e29", "NaN", "Infinity"]
 
 
-def _walk(command: click.Command, ctx: click.Context):
-    yield command
-    if isinstance(command, click.Group):
-        for name in command.list_commands(ctx):
-            sub = command.get_command(ctx, name)
-            if sub is not None:
-                yield from _walk(sub, click.Context(sub, parent=ctx, info_name=name))
 
 
 def test_every_float_parameter_in_the_tree_is_finite():
     """Click's FLOAT and FloatRange take nan (and inf without a bound): none is left in the tree."""
     loose = []
-    for command in _walk(cli, click.Context(cli, info_name="lite6")):
+    for command in every_command(cli):
         for p in command.params:
             if isinstance(p.type, click.types.FloatParamType) and not isinstance(p.type, Finite):
                 loose.append(f"{command.name} {p.name}")
