@@ -15,11 +15,13 @@ class Lite6Error(Exception):
     kind = "error"
 
     def __init__(self, message: str, hint: str | None = None, code: int | None = None,
-                 details: list | None = None):
+                 details: list | None = None, exit_code: int | None = None):
         super().__init__(message)
         self.hint = hint
         self.code = code  # the controller's error or warning code, when there is one
         self.details = details  # structured particulars for --json (e.g. every recipe problem)
+        if exit_code is not None:  # e.g. an interruption by signal N: 128+N
+            self.exit_code = exit_code
 
 
 class BadInput(Lite6Error):
@@ -42,9 +44,3 @@ class Interrupted(Lite6Error):
 
     exit_code = EXIT_INTERRUPTED
     kind = "interrupted"
-
-    def __init__(self, message: str, hint: str | None = None, code: int | None = None,
-                 details: list | None = None, exit_code: int | None = None):
-        super().__init__(message, hint, code, details)
-        if exit_code is not None:
-            self.exit_code = exit_code
