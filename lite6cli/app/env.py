@@ -126,11 +126,15 @@ class Environment:
         return self._config
 
     def warn(self, message: str) -> None:
-        self.stderr.write(f"lite6: warning: {message}\n")
+        self.info(f"lite6: warning: {message}")
 
     def info(self, message: str) -> None:
-        """Progress and logs: stderr, never stdout."""
-        self.stderr.write(message + "\n")
+        """Progress and logs: stderr, never stdout. A terminal that has gone (a closed window, a
+        dropped ssh: EIO) must not turn into an error on the way to stopping the arm."""
+        try:
+            self.stderr.write(message + "\n")
+        except OSError:
+            pass
 
     def arm(self) -> Arm:
         """The connected arm (opened on first use, closed when the command ends)."""

@@ -38,8 +38,8 @@ def stop_after_interrupt(env: Environment, arm: Arm, exc: BaseException | None =
     """Stop the arm after Ctrl-C (or a signal, `exc`), then end the command with 128+N."""
     how = signals.describe(exc) if exc is not None else "interrupted"
     code = signals.exit_code_of(exc) if exc is not None else None
+    stopped, _ = stop_arm(arm, env.reconnect)  # before saying anything: the terminal may be gone
     env.info(f"{how}: stopping the arm...")
-    stopped, _ = stop_arm(arm, env.reconnect)
     if stopped:
         raise Interrupted(f"{how}; the arm is stopped (state 4)",
                           hint="`lite6 enable` makes it ready again", exit_code=code)
@@ -51,8 +51,8 @@ def stop_after_lost_connection(env: Environment, arm: Arm, exc: Lite6Error) -> N
 
     The old connection is tried first, then a new one.
     """
-    env.info(f"{exc}: stopping the arm...")
     stopped, _ = stop_arm(arm, env.reconnect)
+    env.info(f"{exc}: stopping the arm...")
     if stopped:
         raise ConnectionFailed(f"{exc}; the arm is stopped (state 4)",
                                hint="`lite6 enable` makes it ready again") from exc

@@ -9,6 +9,7 @@ from collections.abc import Iterable, Iterator
 from typing import Any, TextIO
 
 from ..app.env import Environment
+from ..app.signals import Terminated
 from ..errors import EXIT_INTERRUPTED
 from .session import ExitShell, ShellSession
 
@@ -36,7 +37,10 @@ def run_script(session: ShellSession, lines: Iterable[str], *, keep_going: bool 
                 code = session.execute(line)
             except ExitShell as exc:
                 return exc.code or first_failure
-            except KeyboardInterrupt:
+            except KeyboardInterrupt as exc:
+                if isinstance(exc, Terminated):  # between lines: nothing is waiting to be stopped
+                    session.stop_if_moving()
+                    return 128 + exc.signum
                 session.say("lite6: interrupted")
                 code = EXIT_INTERRUPTED
             if code:
@@ -121,7 +125,11 @@ def run_interactive(session: ShellSession, *, stop_key: str = "f2", status: bool
                 text = ps.prompt()
             except EOFError:
                 break
-            except KeyboardInterrupt:  # only if a binding let one through: never leave for it
+            except KeyboardInterrupt as exc:  # only if a binding let one through: never leave for it
+                if isinstance(exc, Terminated):  # SIGTERM, SIGHUP (the terminal closed): leave
+                    session.stop_if_moving()
+                    code = 128 + exc.signum
+                    break
                 continue
             finally:
                 if poller is not None:
@@ -132,7 +140,11 @@ def run_interactive(session: ShellSession, *, stop_key: str = "f2", status: bool
             except ExitShell as exc:
                 code = exc.code
                 break
-            except KeyboardInterrupt:
+            except KeyboardInterrupt as exc:
+                if isinstance(exc, Terminated):
+                    session.stop_if_moving()
+                    code = 128 + exc.signum
+                    break
                 session.say("lite6: interrupted")
             notes.flush()
     finally:

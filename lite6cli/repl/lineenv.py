@@ -65,6 +65,14 @@ class LineEnvironment(Environment):
             self._arm = arm
         return self._arm
 
+    def reconnect(self) -> Arm:
+        """A new connection: for the shell's shared arm, the shell reconnects (and says so)."""
+        if self._own or self.shell is None or self._arm is None:
+            return super().reconnect()
+        self.shell.mark_lost("the connection failed during a command")
+        self._arm = None
+        return self.arm()
+
     def _note_invocation(self) -> None:
         import click
 

@@ -251,14 +251,17 @@ class ShellSession:
         elif code == EXIT_CONNECTION:
             self.check_connection()
         elif code == EXIT_INTERRUPTED:
-            self._stop_if_moving()
+            self.stop_if_moving()
+        elif code > 128:  # SIGTERM, SIGHUP, a closed stdout: the shell ends as a one-off command would
+            self.stop_if_moving()
+            raise ExitShell(code)
         return code
 
     def _remember(self, env: LineEnvironment) -> None:
         if env.invoked and env.invoked[0] in ("lite6 traj save", "lite6 traj load"):
             self.trajectories.add(str(env.invoked[1].get("name")))
 
-    def _stop_if_moving(self) -> None:
+    def stop_if_moving(self) -> None:
         """Ctrl-C outside a motion wait (which stops by itself): stop anything still moving."""
         arm = self.current_arm()
         if arm is None or arm.dry_run:
