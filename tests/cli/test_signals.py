@@ -118,3 +118,24 @@ def test_a_reader_that_left_early_ends_the_command_quietly(lite6_env, args):
     err = proc.stderr.read()
     proc.wait(30)
     assert (proc.returncode, err) == (128 + signal.SIGPIPE, "")
+
+
+def test_a_signal_during_a_servo_stream_stops_the_arm(slow_sim, lite6_env, tmp_path):
+    """`servo stream` at 50 Hz for 10 s of targets, SIGTERM after about half a second."""
+    path = tmp_path / "wave.csv"
+    path.write_text("".join(f"{20 * math.sin(i / 50):.4f},0,0,0,0,0\n" for i in range(500)))
+    for args in (["enable"], ["mode", "set", "servo"]):
+        assert subprocess.run([sys.executable, "-m", "lite6cli", "-r", slow_sim.target, *args], env=lite6_env,
+                              cwd=ROOT, capture_output=True, timeout=30).returncode == 0
+    proc = subprocess.Popen([sys.executable, "-m", "lite6cli", "-r", slow_sim.target, "servo", "stream",
+                             str(path), "--rate", "50"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=lite6_env, cwd=ROOT)
+    deadline = time.monotonic() + 20
+    while abs(slow_sim.call(lambda ctl: ctl.s.joints[0])) < math.radians(2):  # streaming has begun
+        assert time.monotonic() < deadline and proc.poll() is None, "the stream never moved the arm"
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGTERM)
+    out, err = proc.communicate(timeout=30)
+    assert proc.returncode == 128 + signal.SIGTERM, out + err
+    assert "ended by SIGTERM; the arm is stopped" in err
+    assert slow_sim.call(lambda ctl: ctl.s.state) == 4
