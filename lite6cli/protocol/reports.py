@@ -10,12 +10,15 @@ rich report with firmware, and the length says which fields exist.
 from __future__ import annotations
 
 import struct
-from dataclasses import dataclass, fields
-from typing import Any
 
+from ..records import Record
 from .errors import CodecError, TruncatedFrame
 from .fields import Field as F
 from .fields import PrefixLayout
+
+TYPE_CHECKING = False  # annotations only: typing and dataclasses cost `lite6 status` ~10 ms
+if TYPE_CHECKING:
+    from typing import Any
 
 _COMMON = (
     F("size", "u32"),
@@ -111,10 +114,7 @@ STREAM_SIZES = {"develop": DEVELOP_SIZE, "normal": NORMAL_SIZE, "rich": RICH_SIZ
 MAX_REPORT_SIZE = 4096
 
 
-@dataclass(slots=True)
-class Report:
-    """One decoded report; fields a shorter frame does not carry are None."""
-
+class _Schema:  # the fields, in order (their annotations); Report holds them
     stream: str
     size: int
     state: int
@@ -123,76 +123,97 @@ class Report:
     joints: tuple[float, ...]
     pose: tuple[float, ...]
     torques: tuple[float, ...]
-    ft_ext_force: tuple[float, ...] | None = None
-    ft_raw: tuple[float, ...] | None = None
-    brake_bits: int | None = None
-    enable_bits: int | None = None
-    error_code: int | None = None
-    warn_code: int | None = None
-    tcp_offset: tuple[float, ...] | None = None
-    tcp_load: tuple[float, ...] | None = None
-    collision_sensitivity: int | None = None
-    teach_sensitivity: int | None = None
-    gravity_direction: tuple[float, ...] | None = None
-    arm_type: int | None = None
-    axis: int | None = None
-    master_id: int | None = None
-    slave_id: int | None = None
-    motor_tid: int | None = None
-    motor_fid: int | None = None
-    version: str | None = None
-    tcp_limits: tuple[float, ...] | None = None
-    joint_limits: tuple[float, ...] | None = None
-    rotation_limits: tuple[float, ...] | None = None
-    servo_codes: tuple[int, ...] | None = None
-    tool_codes: tuple[int, ...] | None = None
-    temperatures: tuple[int, ...] | None = None
-    tcp_speed: float | None = None
-    joint_speeds: tuple[float, ...] | None = None
-    counter: int | None = None
-    world_offset: tuple[float, ...] | None = None
-    cgpio_reset_on_stop: int | None = None
-    tgpio_reset_on_stop: int | None = None
-    simulation: int | None = None
-    self_collision: int | None = None
-    collision_tool_type: int | None = None
-    collision_tool_params: tuple[float, ...] | None = None
-    voltages: tuple[int, ...] | None = None
-    currents: tuple[float, ...] | None = None
-    cgpio_state: int | None = None
-    cgpio_error: int | None = None
-    di_functional: int | None = None
-    di_configurable: int | None = None
-    do_functional: int | None = None
-    do_configurable: int | None = None
-    analog_in: tuple[int, ...] | None = None
-    analog_out: tuple[int, ...] | None = None
-    input_functions: tuple[int, ...] | None = None
-    output_functions: tuple[int, ...] | None = None
-    input_config: tuple[int, ...] | None = None
-    output_config: tuple[int, ...] | None = None
-    iden_progress: int | None = None
-    orientation_aa: tuple[float, ...] | None = None
-    config_bits: int | None = None
-    reduced_mode: int | None = None
-    reduced_boundary: tuple[int, ...] | None = None
-    reduced_tcp_speed: float | None = None
-    reduced_joint_speed: float | None = None
-    reduced_joint_ranges: tuple[float, ...] | None = None
-    fence_on: int | None = None
-    collision_rebound: int | None = None
-    cgpio_alarm: int | None = None
-    switch_bits: int | None = None
-    monitor_type: int | None = None
-    monitor_state: int | None = None
-    monitor_values: tuple[int, ...] | None = None
+    ft_ext_force: tuple[float, ...] | None
+    ft_raw: tuple[float, ...] | None
+    brake_bits: int | None
+    enable_bits: int | None
+    error_code: int | None
+    warn_code: int | None
+    tcp_offset: tuple[float, ...] | None
+    tcp_load: tuple[float, ...] | None
+    collision_sensitivity: int | None
+    teach_sensitivity: int | None
+    gravity_direction: tuple[float, ...] | None
+    arm_type: int | None
+    axis: int | None
+    master_id: int | None
+    slave_id: int | None
+    motor_tid: int | None
+    motor_fid: int | None
+    version: str | None
+    tcp_limits: tuple[float, ...] | None
+    joint_limits: tuple[float, ...] | None
+    rotation_limits: tuple[float, ...] | None
+    servo_codes: tuple[int, ...] | None
+    tool_codes: tuple[int, ...] | None
+    temperatures: tuple[int, ...] | None
+    tcp_speed: float | None
+    joint_speeds: tuple[float, ...] | None
+    counter: int | None
+    world_offset: tuple[float, ...] | None
+    cgpio_reset_on_stop: int | None
+    tgpio_reset_on_stop: int | None
+    simulation: int | None
+    self_collision: int | None
+    collision_tool_type: int | None
+    collision_tool_params: tuple[float, ...] | None
+    voltages: tuple[int, ...] | None
+    currents: tuple[float, ...] | None
+    cgpio_state: int | None
+    cgpio_error: int | None
+    di_functional: int | None
+    di_configurable: int | None
+    do_functional: int | None
+    do_configurable: int | None
+    analog_in: tuple[int, ...] | None
+    analog_out: tuple[int, ...] | None
+    input_functions: tuple[int, ...] | None
+    output_functions: tuple[int, ...] | None
+    input_config: tuple[int, ...] | None
+    output_config: tuple[int, ...] | None
+    iden_progress: int | None
+    orientation_aa: tuple[float, ...] | None
+    config_bits: int | None
+    reduced_mode: int | None
+    reduced_boundary: tuple[int, ...] | None
+    reduced_tcp_speed: float | None
+    reduced_joint_speed: float | None
+    reduced_joint_ranges: tuple[float, ...] | None
+    fence_on: int | None
+    collision_rebound: int | None
+    cgpio_alarm: int | None
+    switch_bits: int | None
+    monitor_type: int | None
+    monitor_state: int | None
+    monitor_values: tuple[int, ...] | None
+
+
+REPORT_FIELDS = tuple(_Schema.__annotations__)
+_REQUIRED = REPORT_FIELDS[:REPORT_FIELDS.index("torques") + 1]
+
+
+class Report(Record):
+    """One decoded report; fields a shorter frame does not carry are None.
+
+    A Record, not a dataclass: `lite6 status` reads a report, and dataclasses (with inspect)
+    would cost it ~10 ms of imports (docs/ARCHITECTURE.md §2).
+    """
+
+    __slots__ = REPORT_FIELDS
+
+    def __init__(self, **values: Any):
+        missing = [name for name in _REQUIRED if name not in values]
+        unknown = set(values) - set(REPORT_FIELDS)
+        if missing or unknown:
+            raise TypeError(f"Report: missing {missing}, unknown {sorted(unknown)}")
+        for name in REPORT_FIELDS:
+            setattr(self, name, values.get(name))
 
     def as_dict(self, *, present_only: bool = True) -> dict[str, Any]:
         d = {name: getattr(self, name) for name in REPORT_FIELDS}
         return {k: v for k, v in d.items() if v is not None} if present_only else d
 
 
-REPORT_FIELDS = tuple(f.name for f in fields(Report))
 
 
 def stream_of_size(size: int) -> str:

@@ -136,12 +136,13 @@ def importers(importtime_stderr: str, names: set[str]) -> dict[str, str]:
     return found
 
 
-def test_a_quick_read_imports_neither_click_nor_the_heavy_standard_modules(moved_arm):
+@pytest.mark.parametrize("read", [["get", "position"], ["status"]])
+def test_a_quick_read_imports_neither_click_nor_the_heavy_standard_modules(moved_arm, read):
     """The quick-path rule (docs/ARCHITECTURE.md §2): a failure names the lite6cli module to fix."""
     target, environ = moved_arm
     # modules the interpreter had before (an editable install's finder loads some at start-up) don't count
     probe = ("import sys\nbefore = set(sys.modules)\nfrom lite6cli.cli import main\ntry:\n"
-             "    main(['-r', sys.argv[1], 'get', 'position'])\nexcept SystemExit as e:\n    code = e.code\n"
+             f"    main(['-r', sys.argv[1], *{read!r}])\nexcept SystemExit as e:\n    code = e.code\n"
              f"heavy = sorted(m for m in {QUICK_PATH_FORBIDDEN!r} if m in sys.modules and m not in before)\n"
              "print(code, ' '.join(heavy) or '-')\n")
     r = subprocess.run([sys.executable, "-X", "importtime", "-c", probe, target], capture_output=True,
