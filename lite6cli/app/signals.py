@@ -9,6 +9,10 @@ the shell) stops it on these too, and the exit code is 128 + the signal's number
 While the arm is being stopped (`stopping()`), and after SIGTERM/SIGHUP, a further signal is
 remembered, not raised: a second Ctrl-C or `kill` does not abandon the stop or cut the exit short. Cheap to import (no `signal`, whose enums
 cost a one-off read a few ms): `install()` imports it when a command that may move starts.
+
+SIGUSR1 is a request, not an interruption: while a recipe runs (`listen_for_cycle_end`) it asks
+for a stop at the end of the current cycle, and with `--until-cycle-end` the first Ctrl-C asks
+the same (the second one stops at once).
 """
 
 from __future__ import annotations
@@ -20,7 +24,8 @@ from contextlib import contextmanager
 
 SIGINT = 2  # POSIX numbers; the names come from `signal` when it is loaded
 NAMES = {1: "SIGHUP", 2: "SIGINT", 13: "SIGPIPE", 15: "SIGTERM"}
-_state = {"stopping": 0, "pending": [], "ending": False}
+_state = {"stopping": 0, "pending": [], "ending": False, "cycle_end": False, "listening": False,
+          "ctrl_c": False, "on_request": None}
 
 
 class Terminated(KeyboardInterrupt):
@@ -51,6 +56,9 @@ def describe(exc: BaseException) -> str:
 
 
 def _handle(signum: int, frame: object) -> None:
+    if signum == SIGINT and _state["ctrl_c"] and not _state["cycle_end"] and not _state["stopping"]:
+        _request(signum, frame)  # --until-cycle-end: the first Ctrl-C asks for the end of the cycle
+        return
     if _state["stopping"] or _state["ending"]:  # the first one is being acted on
         _state["pending"].append(signum)
         return
@@ -72,6 +80,37 @@ def install() -> None:
         if number is not None and signal.getsignal(number) in (signal.SIG_DFL, signal.default_int_handler,
                                                                 _handle):
             signal.signal(number, _handle)
+
+
+def _request(signum: int, frame: object) -> None:
+    first = not _state["cycle_end"]
+    _state["cycle_end"] = True
+    callback = _state["on_request"]
+    if first and callback is not None:
+        callback()
+
+
+def listen_for_cycle_end(ctrl_c: bool = False, on_request=None, off: bool = False) -> None:
+    """SIGUSR1 (and with `ctrl_c` the first Ctrl-C) asks for a stop at the end of the cycle; `off`
+    puts SIGUSR1 back."""
+    import signal
+    import threading
+
+    _state.update(cycle_end=False, ctrl_c=ctrl_c and not off, on_request=None if off else on_request)
+    number = getattr(signal, "SIGUSR1", None)
+    if number is None or threading.current_thread() is not threading.main_thread():
+        return
+    if off:
+        if _state["listening"]:
+            signal.signal(number, signal.SIG_DFL)
+        _state["listening"] = False
+        return
+    signal.signal(number, _request)
+    _state["listening"] = True
+
+
+def cycle_end_requested() -> bool:
+    return bool(_state["cycle_end"])
 
 
 @contextmanager

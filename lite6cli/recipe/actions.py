@@ -26,6 +26,7 @@ class Context:
     scale: float = 1.0  # --speed-scale: every speed is multiplied by this
     simulated: bool = False  # a throwaway simulator: inputs from outside are not waited for
     log: Callable[[Op, str], None] = field(default=lambda op, text: None)
+    allow_recover: bool = False  # `recover` steps may clear an error (lite6 run --allow-recover)
 
 
 def pose_of(arm: Arm, target: dict[str, Any]) -> list[float]:

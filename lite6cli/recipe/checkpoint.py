@@ -3,6 +3,11 @@
 By default one file per recipe under $XDG_STATE_HOME/lite6/recipes/; a
 completed run removes it. `--resume` refuses a checkpoint written for a
 different recipe or for a version of this one with different contents.
+
+Inside loops, branches and procedures the step number alone does not say
+where the run was: `pc` (the instruction in Plan.code), `vars` (the run-time
+variables and loop counts) and `path` (`main:12 > repeat 3 of 12 > pick:4`)
+say it; a checkpoint without them resumes at `next_step` as before.
 """
 
 from __future__ import annotations
@@ -26,10 +31,15 @@ def default_path(recipe: Path, environ: Mapping[str, str]) -> Path:
     return Path(state_dir(environ, "recipes")) / f"{recipe.stem}-{tag}.json"
 
 
-def record(plan: Plan, next_step: int, where: str, reason: str) -> dict[str, Any]:
-    return {"format": FORMAT, "recipe": str(plan.path), "digest": plan.digest, "next_step": next_step + 1,
+def record(plan: Plan, next_step: int, where: str, reason: str,
+           state: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """`state`: the runner's stop_state (pc, store, path), kept when the recipe has control flow."""
+    data = {"format": FORMAT, "recipe": str(plan.path), "digest": plan.digest, "next_step": next_step + 1,
             "steps": len(plan.steps), "stopped_at": where, "reason": reason,
             "written": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
+    if state and "pc" in state:
+        data.update(pc=state["pc"], vars=dict(state.get("store") or {}), path=state.get("path"))
+    return data
 
 
 def write(path: Path, data: dict[str, Any]) -> None:
@@ -39,6 +49,11 @@ def write(path: Path, data: dict[str, Any]) -> None:
 
 def resume_from(path: Path, plan: Plan) -> int:
     """The 0-based step to resume from, or BadInput saying why this checkpoint cannot be used."""
+    return resume_state(path, plan)[0]
+
+
+def resume_state(path: Path, plan: Plan) -> tuple[int, int | None, dict[str, Any] | None]:
+    """The 0-based step, the instruction and the run-time variables to resume with (BadInput if not)."""
     try:
         data = json.loads(path.read_text())
     except FileNotFoundError:
@@ -54,9 +69,13 @@ def resume_from(path: Path, plan: Plan) -> int:
         raise BadInput("the recipe changed since the checkpoint was written: refusing to resume",
                        hint="run it from the start, or choose a step with --start-at N")
     step = data["next_step"]
-    if not 1 <= step <= len(plan.steps):
+    if not 1 <= step <= len(plan.steps) + (1 if "pc" in data else 0):
         raise BadInput(f"the checkpoint names step {step}, but the recipe has {len(plan.steps)}")
-    return step - 1
+    pc, store = data.get("pc"), data.get("vars")
+    if pc is not None and not (isinstance(pc, int) and 0 <= pc <= len(plan.code) and isinstance(store, dict)
+                               and set(store) <= set(plan.initial) | set(store)):
+        raise BadInput(f"{path} is not a lite6 recipe checkpoint (its pc or vars are damaged)")
+    return step - 1, pc, store
 
 
 def clear(path: Path) -> None:

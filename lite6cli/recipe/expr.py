@@ -4,17 +4,23 @@ A tiny tokenizer and recursive-descent parser build a tree of tuples that
 `evaluate` walks over a mapping of names to numbers. Anything else (calls,
 attribute access, indexing, strings, comparisons) is a syntax error with
 the offset of the offending character, so validation can point at it.
+
+Conditions (`compile_cond`: `if:`, `while:`, `set_var:`) add comparisons,
+`and`/`or`/`not`, `true`/`false` and calls of the fixed reads in `READS`
+(`controller_input(3)`, `pose(3)`...), answered at run time by a `reads`
+function the runner passes in; nothing else can be called.
 """
 
 from __future__ import annotations
 
 import math
 import re
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from functools import lru_cache
 
 Number = int | float
+Reads = Callable[[str, list, int], Number]  # (read name, arguments, offset) -> its value
 
 _TOKEN = re.compile(r"""
     (?P<space>\s+)
@@ -22,6 +28,22 @@ _TOKEN = re.compile(r"""
   | (?P<name>[A-Za-z_][A-Za-z0-9_]*)
   | (?P<op>\*\*|//|[-+*/%()])
 """, re.X)
+_LOGIC_TOKEN = re.compile(r"""
+    (?P<space>\s+)
+  | (?P<number>(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?)
+  | (?P<name>[A-Za-z_][A-Za-z0-9_]*)
+  | (?P<op>\*\*|//|==|!=|<=|>=|[-+*/%()<>,])
+""", re.X)
+COMPARISONS = ("==", "!=", "<", "<=", ">", ">=")
+KEYWORDS = ("and", "or", "not", "true", "false")
+# the reads a condition may call: name -> (arguments, what it gives: "bool" or "number")
+READS = {
+    "controller_input": (1, "bool"), "tool_input": (1, "bool"),
+    "controller_output": (1, "bool"), "tool_output": (1, "bool"),
+    "analog_input": (1, "number"), "tool_analog": (1, "number"),
+    "object_detected": (0, "bool"), "pose": (1, "number"), "joint": (1, "number"),
+    "error_code": (0, "number"), "warning_code": (0, "number"),
+}
 
 MAX_EXPONENT = 1000
 MAX_MAGNITUDE = 1e15
@@ -41,8 +63,15 @@ class Expr:
     tree: tuple
     names: tuple[tuple[str, int], ...]  # every name used, with its offset
 
-    def evaluate(self, scope: Mapping[str, Number]) -> Number:
-        return _eval(self.tree, scope)
+    calls: tuple[tuple[str, int], ...] = ()  # every read called, with its offset
+
+    def evaluate(self, scope: Mapping[str, Number], reads: Reads | None = None) -> Number:
+        return _eval(self.tree, scope, reads)
+
+    @property
+    def kind(self) -> str:
+        """"bool", "number" or "any" (a name): a condition must not be a "number"."""
+        return _kind(self.tree)
 
 
 def _bad_character(ch: str) -> str:
@@ -55,11 +84,12 @@ def _bad_character(ch: str) -> str:
     return f"unexpected character {ch!r}"
 
 
-def _tokens(text: str) -> list[tuple[str, str, int]]:
+def _tokens(text: str, logic: bool = False) -> list[tuple[str, str, int]]:
     """The tokens; a character that starts none becomes an error token, raised when parsing reaches it."""
     out, pos = [], 0
+    pattern = _LOGIC_TOKEN if logic else _TOKEN
     while pos < len(text):
-        m = _TOKEN.match(text, pos)
+        m = pattern.match(text, pos)
         if m is None:
             out.append(("error", _bad_character(text[pos]), pos))
             return out
@@ -72,10 +102,12 @@ def _tokens(text: str) -> list[tuple[str, str, int]]:
 
 
 class _Parser:
-    def __init__(self, text: str):
-        self.toks = _tokens(text)
+    def __init__(self, text: str, logic: bool = False):
+        self.toks = _tokens(text, logic)
         self.i = 0
+        self.logic = logic
         self.names: list[tuple[str, int]] = []
+        self.calls: list[tuple[str, int]] = []
 
     def peek(self) -> tuple[str, str, int]:
         tok = self.toks[self.i]
@@ -91,11 +123,46 @@ class _Parser:
     def parse(self) -> tuple:
         if self.peek()[0] == "end":
             raise ExprError("empty expression", 0)
-        tree = self.sum()
+        tree = self.either() if self.logic else self.sum()
         kind, text, pos = self.peek()
         if kind != "end":
             raise ExprError(f"unexpected {text!r}", pos)
         return tree
+
+    def _word(self, word: str) -> bool:
+        kind, text, _ = self.peek()
+        return kind == "name" and text == word
+
+    def either(self) -> tuple:
+        left = self.both()
+        while self._word("or"):
+            pos = self.take()[2]
+            left = ("or", left, self.both(), pos)
+        return left
+
+    def both(self) -> tuple:
+        left = self.negation()
+        while self._word("and"):
+            pos = self.take()[2]
+            left = ("and", left, self.negation(), pos)
+        return left
+
+    def negation(self) -> tuple:
+        if self._word("not"):
+            pos = self.take()[2]
+            return ("not", self.negation(), pos)
+        return self.comparison()
+
+    def comparison(self) -> tuple:
+        left = self.sum()
+        kind, text, pos = self.peek()
+        if kind == "op" and text in COMPARISONS:
+            self.take()
+            left = (text, left, self.sum(), pos)
+            k, t, p = self.peek()
+            if k == "op" and t in COMPARISONS:
+                raise ExprError("comparisons do not chain: write a < b and b < c", p)
+        return left
 
     def sum(self) -> tuple:
         left = self.product()
@@ -132,12 +199,19 @@ class _Parser:
             value = float(text) if any(c in text for c in ".eE") else int(text)
             return ("num", value)
         if kind == "name":
+            if self.logic and text in ("true", "false"):
+                return ("num", text == "true")
+            if self.logic and text in KEYWORDS:
+                raise ExprError(f"unexpected '{text}'", pos)
             if self.peek()[1] == "(":
-                raise ExprError(f"calls are not allowed ({text}(...))", pos)
+                if self.logic and text in READS:
+                    return self.call(text, pos)
+                known = f" (a condition can call {', '.join(READS)})" if self.logic else ""
+                raise ExprError(f"calls are not allowed ({text}(...)){known}", pos)
             self.names.append((text, pos))
             return ("name", text, pos)
         if kind == "op" and text == "(":
-            inner = self.sum()
+            inner = self.either() if self.logic else self.sum()
             k, t, p = self.take()
             if t != ")":
                 raise ExprError("missing ')'" if k == "end" else f"expected ')', found {t!r}", p)
@@ -145,6 +219,24 @@ class _Parser:
         if kind == "end":
             raise ExprError("the expression ends too early", pos)
         raise ExprError(f"unexpected {text!r}", pos)
+
+
+    def call(self, name: str, pos: int) -> tuple:
+        self.take()  # "("
+        args: list[tuple] = []
+        while self.peek()[1] != ")":
+            args.append(self.sum())
+            if self.peek()[1] == ",":
+                self.take()
+            elif self.peek()[1] != ")":
+                k, t, p = self.peek()
+                raise ExprError("missing ')'" if k == "end" else f"expected ')', found {t!r}", p)
+        self.take()
+        want = READS[name][0]
+        if len(args) != want:
+            raise ExprError(f"{name}() takes {want} argument{'s' if want != 1 else ''}, got {len(args)}", pos)
+        self.calls.append((name, pos))
+        return ("call", name, tuple(args), pos)
 
 
 @lru_cache(maxsize=4096)
@@ -155,13 +247,34 @@ def compile_expr(text: str) -> Expr:
     return Expr(text, tree, tuple(p.names))
 
 
+@lru_cache(maxsize=4096)
+def compile_cond(text: str) -> Expr:
+    """A condition or value: arithmetic plus comparisons, and/or/not, true/false and `READS`."""
+    p = _Parser(text, logic=True)
+    tree = p.parse()
+    return Expr(text, tree, tuple(p.names), tuple(p.calls))
+
+
+def _kind(node: tuple) -> str:
+    op = node[0]
+    if op == "num":
+        return "bool" if isinstance(node[1], bool) else "number"
+    if op == "name":
+        return "any"
+    if op == "call":
+        return READS[node[1]][1]
+    if op in ("and", "or", "not") or op in COMPARISONS:
+        return "bool"
+    return "number"
+
+
 def _check(value: Number, pos: int) -> Number:
     if isinstance(value, float) and not math.isfinite(value) or abs(value) > MAX_MAGNITUDE:
         raise ExprError("the result is too large", pos)
     return value
 
 
-def _eval(node: tuple, scope: Mapping[str, Number]) -> Number:
+def _eval(node: tuple, scope: Mapping[str, Number], reads: Reads | None = None) -> Number:
     op = node[0]
     if op == "num":
         return node[1]
@@ -171,10 +284,23 @@ def _eval(node: tuple, scope: Mapping[str, Number]) -> Number:
         except KeyError:
             raise ExprError(f"unknown name '{node[1]}'", node[2]) from None
     if op == "neg":
-        return -_eval(node[1], scope)
+        return -_eval(node[1], scope, reads)
     if op == "pos":
-        return +_eval(node[1], scope)
-    a, b, pos = _eval(node[1], scope), _eval(node[2], scope), node[3]
+        return +_eval(node[1], scope, reads)
+    if op == "not":
+        return not _eval(node[1], scope, reads)
+    if op == "call":
+        if reads is None:
+            raise ExprError(f"{node[1]}() reads the arm: only a running recipe can", node[3])
+        return reads(node[1], [_eval(a, scope, reads) for a in node[2]], node[3])
+    if op == "and":
+        return bool(_eval(node[1], scope, reads)) and bool(_eval(node[2], scope, reads))
+    if op == "or":
+        return bool(_eval(node[1], scope, reads)) or bool(_eval(node[2], scope, reads))
+    a, b, pos = _eval(node[1], scope, reads), _eval(node[2], scope, reads), node[3]
+    if op in COMPARISONS:
+        return (a == b if op == "==" else a != b if op == "!=" else a < b if op == "<" else a <= b if op == "<="
+                else a > b if op == ">" else a >= b)
     if op == "+":
         return _check(a + b, pos)
     if op == "-":

@@ -2,7 +2,9 @@
 
 Validation expands every repeat and call into `Op`s with concrete values in
 wire units (mm, rad), so the runner, the checker and the estimator only ever
-see plain data, and "step n of N" counts these.
+see plain data, and "step n of N" counts these. Control flow that depends on
+the arm (`if`, `while`, variables a step sets) is compiled around them into
+`Plan.code` (recipe/program.py); a straight-line recipe's code is its steps.
 """
 
 from __future__ import annotations
@@ -56,6 +58,10 @@ class Op:
     label: str
     calls: tuple[Mark, ...] = ()  # the `call:` steps that led here, outermost first
     blend: bool = False  # a move with a blend radius: the next move is queued behind it
+    index: int = -1  # its place in Plan.steps (-1 in a handler)
+    pc: int = -1  # its place in the code it belongs to
+    trail: tuple = ()  # the loops and calls around it, outermost first (program.describe_path)
+    reread: Any = None  # (reader, frame, node, key) when its values depend on run-time variables
 
     @property
     def where(self) -> str:
@@ -80,3 +86,21 @@ class Plan:
     steps: list[Op]
     digest: str  # sha256 over every file the recipe reads: a changed recipe cannot be resumed
     files: list[str] = field(default_factory=list)
+    code: list[Any] = field(default_factory=list)  # steps and control instructions (program.py)
+    initial: dict[str, Any] = field(default_factory=dict)  # run-time variables and their first values
+    handlers: dict[str, list[Any]] = field(default_factory=dict)  # on_error / finally code
+    events: list[Any] = field(default_factory=list)  # program.Event: input events between steps
+    stop_input: Any = None  # program.Watch: a controller input that asks for a stop at cycle end
+    unattended: bool = False
+    units: Any = None  # the recipe's angle unit (app.values.Units): what pose() and joint() read in
+    loops: list[Any] = field(default_factory=list)  # program.LoopInfo of every run-time loop
+
+    def __post_init__(self) -> None:
+        if not self.code:
+            self.code = list(self.steps)
+        for i, op in enumerate(self.steps):
+            op.index = i
+        for code in (self.code, *self.handlers.values(), *(e.code for e in self.events)):
+            for pc, op in enumerate(code):
+                if type(op) is Op:
+                    op.pc = pc

@@ -7,6 +7,14 @@ error, a lost connection, a timeout or Ctrl-C the arm is stopped first
 (over a fresh connection if the old one is gone), then the step and the
 reason are reported, the checkpoint is written, and the same kind of error
 is raised again for the exit code (4, 3, 130).
+
+The runner walks `Plan.code` (recipe/program.py): steps, and the control
+instructions between them, over a store of run-time variables. A condition
+is evaluated only when the queue is empty, and an input event (`on:`) runs
+between two steps, never while a move is queued. After an error (not after
+a signal: the operator's stop wins) the `on_error:` steps run on the stopped
+arm, then `finally:`; the checkpoint names the instruction and the store,
+so `--resume` continues inside a loop, a branch or a procedure.
 """
 
 from __future__ import annotations
@@ -17,13 +25,36 @@ from dataclasses import dataclass
 
 from ..app import signals
 from ..app.stop import stop_arm
+from ..app.values import DEGREES
 from ..client.arm import Arm, describe_error
 from ..errors import ConnectionFailed, ControllerError, Interrupted, Lite6Error
+from . import fields as F
+from . import program as P
 from . import vocab, vocabulary  # noqa: F401  (importing vocab registers every action)
 from .actions import Context, execute
+from .expr import ExprError
 from .model import Mark, Op, Plan
+from .reads import ArmReads
 
 MAX_CHAIN = 64  # blended moves in flight before the runner lets the queue drain
+MAX_RESUMES = 1000  # on_error's `resume`s in one run before the run gives up
+REHEARSAL_LOOPS = 3  # a loop on a condition is taken this many times in a rehearsal (recipe check)
+
+
+class RecipeStopped(Exception):
+    """A `stop` step: the recipe ends here, cleanly, with its message and exit code."""
+
+    def __init__(self, message: str, code: int):
+        super().__init__(message)
+        self.code = code
+
+
+class LoopLimit(Lite6Error):
+    """A loop ran more iterations than its `max:`."""
+
+
+class _Resumed(Exception):
+    """on_error said `resume`."""
 Waiter = Callable[[Callable[[Arm, int], None]], None]
 
 
@@ -42,6 +73,12 @@ class Events:
 
     def end(self, elapsed: float, steps_run: int) -> None: ...
 
+    def handler(self, kind: str, op: Op, duration: float) -> None:
+        """A step of on_error, finally or an input event finished."""
+
+    def note(self, text: str) -> None:
+        """Something the run decided that is not a step (a rehearsal leaving a loop, a cycle-end stop)."""
+
 
 @dataclass
 class Options:
@@ -50,6 +87,10 @@ class Options:
     confirm: Callable[[int, Op], str] | None = None  # --step: "run", "skip" or "quit"
     simulated: bool = False  # a throwaway simulator (recipe check)
     estimates: list[float] | None = None
+    pc: int | None = None  # --resume: the instruction to continue at (wins over start)
+    store: dict | None = None  # --resume: the run-time variables as they were
+    allow_recover: bool = False  # `recover` steps may clear an error
+    cycle_end: Callable[[], bool] | None = None  # asked at each cycle's end: stop here?
 
 
 class Runner:
@@ -61,11 +102,21 @@ class Runner:
         self.options = options or Options()
         self.wait = wait or (lambda on_poll: self.arm.wait_motion(on_poll=on_poll))
         self.clock, self.reconnect, self.on_stop = clock, reconnect, on_stop
-        self.chain: list[tuple[int, float]] = []  # (step index, when it was sent), not yet known finished
+        self.chain: list[tuple[Op, float]] = []  # (step, when it was sent), not yet known finished
         self.steps_run = 0
         self.current: Op | None = None  # the step being sent (a setup step before the first)
         self.next = 0  # the first step that has not finished
         self.in_setup = False
+        self.store: dict = {}
+        self.pc = 0  # the instruction being run in the main code
+        self.mode = "main"  # or the handler being run
+        self.stop_state: dict = {}  # where a stopped run can continue: pc, store, path (for the checkpoint)
+        self.ended_by: RecipeStopped | None = None  # a `stop` step ended the run
+        self.cycle_stop = False  # the run ended at the end of a cycle, on request
+        self.notes: list[str] = []
+        self.loop_counts: dict[str, int] = {}  # the most iterations each run-time loop took
+        self.events_last: list[int] = []
+        self.reads = ArmReads(lambda: self.arm, plan.units or DEGREES)
 
     # -- the run ---------------------------------------------------------------------------
     def prepare(self) -> None:
@@ -80,55 +131,217 @@ class Runner:
 
     def run(self) -> float:
         """Every step from options.start; the elapsed time. Raises after a safe stop."""
-        steps, opts = self.plan.steps, self.options
-        ctx = Context(self.arm, opts.scale, opts.simulated, log=self.events.message)
+        plan, opts = self.plan, self.options
+        self.ctx = ctx = Context(self.arm, opts.scale, opts.simulated, log=self.events.message,
+                                 allow_recover=opts.allow_recover or opts.simulated)
         self.prepare()
         t0 = self.clock()
-        self.events.begin(self.plan, opts.start, opts.estimates or [])
-        index = self.next = opts.start
+        self.events.begin(plan, opts.start, opts.estimates or [])
+        self.next = opts.start
+        self.store = {**plan.initial, **(opts.store or {})}
+        if opts.pc is not None:
+            pc = opts.pc
+        elif opts.start == 0:
+            pc = 0
+        else:
+            pc = plan.steps[opts.start].pc if opts.start < len(plan.steps) else len(plan.code)
+        self.pc = pc
+        resumes = 0
         try:
             self.in_setup = True
-            for op in self.plan.setup:
+            for op in plan.setup:
                 self.current = op
                 execute(ctx, op)
             self.in_setup = False
-            for index in range(opts.start, len(steps)):
-                self.current = op = steps[index]
-                if opts.confirm is not None:
-                    answer = opts.confirm(index, op)
+            if plan.events:
+                self.events_last = [self.arm.digital_input(e.io, e.pin) for e in plan.events]
+            while True:
+                try:
+                    self.run_code(plan.code, pc)
+                    break
+                except RecipeStopped as stop:
+                    self.ended_by = stop
+                    break
+                except (Lite6Error, KeyboardInterrupt) as exc:
+                    pc = self.fail(self.pc, exc)  # returns only when on_error said resume
+                    resumes += 1
+                    if resumes > MAX_RESUMES:
+                        raise Lite6Error(f"on_error resumed the recipe {MAX_RESUMES} times: giving up") from exc
+                    self.prepare()
+        except _Failed as failed:
+            raise failed.error from failed.error.__cause__
+        except (Lite6Error, KeyboardInterrupt) as exc:
+            try:
+                self.fail(self.pc, exc, handlers=not self.in_setup)
+            except _Failed as failed:
+                raise failed.error from failed.error.__cause__
+        self.run_finally(None)
+        elapsed = self.clock() - t0
+        self.events.end(elapsed, self.steps_run)
+        return elapsed
+
+    # -- the code ------------------------------------------------------------------------------
+    def run_code(self, code: list, pc: int, mode: str = "main") -> None:
+        """Run `code` from `pc` to its end (RecipeStopped and _Resumed leave early)."""
+        opts, main = self.options, mode == "main"
+        while pc < len(code):
+            ins = code[pc]
+            if main:
+                self.pc = pc
+            if type(ins) is Op:
+                if main and self.plan.events and not self.chain:
+                    self.input_events()
+                op = self.resolved(ins)
+                self.current = op
+                if main and opts.confirm is not None:
+                    answer = opts.confirm(op.index, op)
                     if answer == "skip":
-                        self.next = index + 1
+                        self.next = op.index + 1
+                        pc += 1
                         continue
                     if answer == "quit":
                         raise Interrupted("stopped by the operator")
                 if self.chain and not self._chains(op):
                     self.flush()
-                self.events.started(index, op)
+                if main:
+                    self.events.started(op.index, op)
                 sent = self.clock()
-                execute(ctx, op)
+                execute(self.ctx, op)
                 if not vocabulary.get(op.action).queued:
-                    self._finished(index, op, self.clock() - sent)
+                    self._finished(op, self.clock() - sent)
+                    pc += 1
                     continue
-                self.chain.append((index, sent))
-                following = steps[index + 1] if index + 1 < len(steps) else None
-                if not (op.blend and opts.confirm is None and following is not None
+                self.chain.append((op, sent))
+                following = self._following(code, pc + 1)
+                if not (op.blend and (opts.confirm is None or not main) and following is not None
                         and self._chains(following) and len(self.chain) < MAX_CHAIN):
                     self.flush()
-        except (Lite6Error, KeyboardInterrupt) as exc:
-            self.fail(index, exc)
-        elapsed = self.clock() - t0
-        self.events.end(elapsed, self.steps_run)
-        return elapsed
+                pc += 1
+                continue
+            kind = type(ins)
+            if kind is P.CycleEnd:
+                if self.cycle_requested():
+                    self.flush()
+                    self.cycle_stop = True
+                    self.stop_state = {"pc": pc + 1, "store": dict(self.store), "path": "the end of a cycle"}
+                    self.next = self.op_at(code, pc + 1)
+                    raise RecipeStopped("stopped at the end of the cycle, as asked", 0)
+                pc += 1
+                continue
+            if self.chain:
+                self.flush()
+            if kind is P.Jump:
+                pc = ins.target
+            elif kind is P.Branch:
+                pc = ins.target if bool(self.evaluate(ins.cond, ins.scope, ins.mark)) == ins.jump_if else pc + 1
+            elif kind is P.Assign:
+                self.store[ins.key] = self.evaluate(ins.expr, ins.scope, ins.mark)
+                pc += 1
+            elif kind is P.LoopStart:
+                self.store[ins.key] = 0
+                pc += 1
+            elif kind is P.LoopNext:
+                pc = self.loop_next(ins, pc)
+            elif kind is P.Stop:
+                raise RecipeStopped(ins.message, ins.code)
+            elif kind is P.Resume:
+                raise _Resumed()
+            else:  # pragma: no cover - validation emits nothing else
+                raise AssertionError(f"unknown instruction {ins!r}")
+
+    def op_at(self, code: list, pc: int) -> int:
+        """The index of the step the run reaches next from `pc` (past jumps and markers)."""
+        for _ in range(len(code) + 1):
+            ins = code[pc] if pc < len(code) else None
+            if type(ins) is Op:
+                return ins.index
+            if type(ins) is P.Jump:
+                pc = ins.target
+            elif type(ins) in (P.CycleEnd, P.LoopStart, P.Assign):
+                pc += 1
+            else:
+                break
+        return next((op.index for op in code[pc:] if type(op) is Op), len(self.plan.steps))
+
+    def _following(self, code: list, pc: int) -> Op | None:
+        while pc < len(code) and type(code[pc]) is P.CycleEnd:
+            pc += 1
+        nxt = code[pc] if pc < len(code) else None
+        return nxt if type(nxt) is Op else None
+
+    def resolved(self, op: Op) -> Op:
+        """The step with its run-time values (read again over the store), or as validated."""
+        if op.reread is None:
+            return op
+        reader, frame, node, key = op.reread
+        capture = _Capture()
+        from dataclasses import replace
+
+        reader(capture, replace(frame, scope=P.Bound(frame.scope, self.store)), node, key)
+        if capture.problems.items or capture.op is None:
+            problem = capture.problems.items[0] if capture.problems.items else None
+            raise Lite6Error(f"{problem.mark if problem else op.mark}: with the values the run reached: "
+                             f"{problem.message if problem else 'the step cannot be read'}")
+        new = capture.op
+        new.index, new.pc, new.trail, new.calls = op.index, op.pc, op.trail, op.calls
+        return new
+
+    def evaluate(self, expr, scope: dict, mark: Mark):
+        try:
+            return expr.evaluate(P.Bound(scope, self.store), self.reads)
+        except ExprError as exc:
+            raise Lite6Error(f"{mark}: {exc}") from None
+
+    def loop_next(self, ins: P.LoopNext, pc: int) -> int:
+        info = ins.info
+        n = self.store[info.key] = self.store.get(info.key, 0) + 1
+        self.loop_counts[info.key] = max(self.loop_counts.get(info.key, 0), n)
+        if ins.index_key is not None:
+            self.store[ins.index_key] = n - 1
+        if self.options.simulated and not info.counted and n > REHEARSAL_LOOPS:
+            self.notes.append(f"{info.mark.where}: the {info.kind} loop was taken {REHEARSAL_LOOPS} times in "
+                              "the rehearsal, then left (its condition did not end it)")
+            return ins.end
+        if info.max is not None and n > info.max:
+            raise LoopLimit(f"the {info.kind} loop at {info.mark.where} reached its max: {info.max} iterations",
+                            hint="raise max:, or check why its condition never ended it")
+        return pc + 1
+
+    def cycle_requested(self) -> bool:
+        if self.options.cycle_end is not None and self.options.cycle_end():
+            return True
+        w = self.plan.stop_input
+        return w is not None and self.arm.digital_input(w.io, w.pin) == w.value
+
+    def input_events(self) -> None:
+        """Each on: whose input has just reached its level runs now, between two steps."""
+        for i, event in enumerate(self.plan.events):
+            level = self.arm.digital_input(event.io, event.pin)
+            fired = level == event.value and self.events_last[i] != event.value
+            self.events_last[i] = level
+            if fired:
+                self.events.note(f"input event {event.mark.where}: {event.io} input {event.pin} = {event.value}")
+                saved, self.mode = self.mode, "on"
+                try:
+                    self.run_code(event.code, 0, "on")
+                    if self.chain:
+                        self.flush()
+                finally:
+                    self.mode = saved
 
     @staticmethod
     def _chains(op: Op) -> bool:
         """Can this step be queued behind a blended move? (An arc needs to know where it starts.)"""
         return vocabulary.get(op.action).motion and op.action != "move_arc"
 
-    def _finished(self, index: int, op: Op, duration: float) -> None:
+    def _finished(self, op: Op, duration: float) -> None:
+        if self.mode != "main" or op.index < 0:
+            self.events.handler(self.mode, op, duration)
+            return
         self.steps_run += 1
-        self.next = index + 1
-        self.events.finished(index, op, duration)
+        self.next = op.index + 1
+        self.pc = op.pc + 1  # a stop from here on continues after it
+        self.events.finished(op.index, op, duration)
 
     def flush(self) -> None:
         """Wait for the queue to empty, reporting each queued step as the controller finishes it."""
@@ -137,9 +350,9 @@ class Runner:
 
         def complete(n: int) -> None:
             while self.chain and sent - len(self.chain) < n:
-                index, when = self.chain.pop(0)
+                op, when = self.chain.pop(0)
                 now = self.clock()
-                self._finished(index, self.plan.steps[index], now - max(when, last[0]))
+                self._finished(op, now - max(when, last[0]))
                 last[0] = now
 
         def on_poll(arm: Arm, state: int) -> None:
@@ -155,27 +368,87 @@ class Runner:
         stopped, arm = stop_arm(self.arm, self.reconnect)
         if arm is not None:
             self.arm = arm
+            if hasattr(self, "ctx"):
+                self.ctx.arm = arm
         return stopped
 
-    def fail(self, index: int, exc: BaseException) -> None:
-        """Stop the arm, report, write the checkpoint (on_stop), raise the same kind of error."""
+    def fail(self, index: int, exc: BaseException, handlers: bool = True) -> int:
+        """Stop the arm, report, write the checkpoint (on_stop), run on_error; raise the same kind of
+        error, or return the instruction to continue at when on_error said `resume`."""
         interrupted = isinstance(exc, KeyboardInterrupt)
         with signals.stopping():  # a second signal waits until the checkpoint is written
-            self._stop_and_report(index, exc, interrupted)
+            new, resume_pc = self._stop_and_report(exc, interrupted)
+        if handlers and not interrupted and "on_error" in self.plan.handlers and self.mode == "main":
+            self.chain = []
+            try:
+                self.run_handler("on_error")
+            except _Resumed:
+                self.events.note(f"on_error resumed the recipe at {self.stop_state.get('path')}")
+                return resume_pc
+            except _Failed:
+                raise
+            except RecipeStopped as stop:
+                self.ended_by = stop
+            except (Lite6Error, KeyboardInterrupt) as second:
+                self.handler_failed("on_error", second)
+        if not interrupted:
+            self.run_finally(new)
+        raise _Failed(new) from (None if interrupted else exc)
 
-    def _stop_and_report(self, index: int, exc: BaseException, interrupted: bool) -> None:
+    def run_handler(self, kind: str) -> None:
+        saved, self.mode = self.mode, kind
+        try:
+            self.run_code(self.plan.handlers[kind], 0, kind)
+            if self.chain:
+                self.flush()
+        finally:
+            self.mode = saved
+
+    def handler_failed(self, kind: str, exc: BaseException) -> None:
+        with signals.stopping():
+            arm_stopped = self.stop_arm()
+        self.chain = []
+        state = "the arm is stopped" if arm_stopped else "the arm did NOT confirm the stop: check it now!"
+        self.events.note(f"{kind} failed: {signals.describe(exc) if isinstance(exc, KeyboardInterrupt) else exc}; "
+                         f"{state}")
+
+    def run_finally(self, error: Lite6Error | None) -> None:
+        if "finally" not in self.plan.handlers or getattr(self, "_in_finally", False):
+            return
+        self._in_finally = True
+        try:
+            self.run_handler("finally")
+        except RecipeStopped:
+            pass
+        except (Lite6Error, KeyboardInterrupt) as exc:
+            self.handler_failed("finally", exc)
+            if error is None:
+                raise
+        finally:
+            self._in_finally = False
+
+    def _stop_and_report(self, exc: BaseException, interrupted: bool) -> tuple[Lite6Error, int]:
         arm_stopped = self.stop_arm()  # first of all
-        pending = self.chain[0][0] if self.chain else self.next
-        if self.in_setup or pending >= len(self.plan.steps):
+        steps, code = self.plan.steps, self.plan.code
+        resume_pc = self.chain[0][0].pc if self.chain else self.pc
+        at = next((code[i] for i in range(resume_pc, len(code)) if type(code[i]) is Op), None)
+        pending = self.chain[0][0].index if self.chain else (at.index if at is not None else len(steps))
+        if self.in_setup or pending >= len(steps):
             op = self.current or Op("none", {}, Mark(str(self.plan.path), 1, 1), "before the first step")
         else:
-            op = self.plan.steps[pending]
+            op = at if not self.chain else self.chain[0][0]
+            op = steps[op.index] if op.reread is None else op
+        self.chain = []
         reason = (signals.describe(exc) + (" (Ctrl-C)" if signals.signum_of(exc) == signals.SIGINT else "")
                   if interrupted else str(exc))
+        path = P.describe_path(op.trail, op.mark.line, self.store) if op.trail else op.where
+        self.stop_state = {"pc": resume_pc, "store": dict(self.store), "path": path}
         self.events.stopped(pending, op, reason, arm_stopped)
         resume = self.on_stop(pending, op, reason) if self.on_stop is not None else None
         hint = "; then ".join(h for h in (getattr(exc, "hint", None), resume) if h) or None
-        where = f"step {pending + 1} of {len(self.plan.steps)} ({op.where}, {op.label})"
+        where = f"step {pending + 1} of {len(steps)} ({op.where}, {op.label})"
+        if op.trail and len(op.trail) > 1:
+            where += f" at {path}"
         state = "the arm is stopped" if arm_stopped else "the arm did NOT confirm the stop: check it now!"
         kind = Interrupted if interrupted else type(exc) if isinstance(exc, Lite6Error) else Lite6Error
         if isinstance(exc, ConnectionFailed) and exc.kind == "connection" and not arm_stopped:  # not a wait
@@ -183,4 +456,24 @@ class Runner:
         new = kind(f"{where}: {reason}; {state}", hint=hint, code=getattr(exc, "code", None))
         if interrupted:
             new.exit_code = signals.exit_code_of(exc)
-        raise new from (None if interrupted else exc)
+        new.__cause__ = None if interrupted else exc
+        return new, resume_pc
+
+
+class _Failed(Lite6Error):
+    """Carries the reported error out of the handlers (raised as the error itself by run())."""
+
+    def __init__(self, error: Lite6Error):
+        super().__init__(str(error))
+        self.error = error
+
+
+class _Capture:
+    """What a step reader needs to read a step again at run time: problems, and the Op it emits."""
+
+    def __init__(self) -> None:
+        self.problems = F.Problems()
+        self.op: Op | None = None
+
+    def emit(self, frame, op: Op) -> None:
+        self.op = op

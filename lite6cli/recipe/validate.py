@@ -2,9 +2,12 @@
 
 Validation is expansion: every repeat is unrolled and every call inlined,
 with expressions evaluated over `vars` and loop variables, so each concrete
-value is range-checked and the runner gets a flat list of steps. Every
-problem is collected; `RecipeInvalid` carries them all, and `format_problems`
-shows each as `file:line:column: message` with the line and a caret.
+value is range-checked and the runner gets a flat list of steps. Control
+flow that depends on the arm compiles around the steps (recipe/control.py,
+recipe/program.py); every branch, handler and procedure is still read and
+checked. Every problem is collected; `RecipeInvalid` carries them all, and
+`format_problems` shows each as `file:line:column: message` with the line
+and a caret.
 """
 
 from __future__ import annotations
@@ -16,17 +19,22 @@ from pathlib import Path
 
 from ..app.values import DEGREES, RADIANS, Units
 from ..errors import BadInput
+from . import (
+    control,
+    vocab,  # noqa: F401  (registers every action)
+)
 from . import fields as F
-from . import vocab  # noqa: F401  (registers every action)
 from .expr import Number
 from .loader import Map, Node, Scalar, Seq, kind_of, load
 from .model import Mark, Op, Plan, RecipeInvalid
+from .program import Dyn
 from .steps import settings
 from .targets import Defaults, PoseTable, speed_checks
 from .vocabulary import ACTIONS
 
-TOP_KEYS = ("version", "name", "description", "robot", "units", "defaults", "setup", "poses", "vars", "steps")
-STRUCTURE = ("repeat", "call")
+TOP_KEYS = ("version", "name", "description", "robot", "units", "defaults", "setup", "poses", "vars",
+            "procedures", "on_error", "finally", "on", "stop_when", "unattended", "steps")
+STRUCTURE = ("repeat", "call", *control.CONSTRUCTS)
 MAX_STEPS = 1_000_000
 MAX_CALL_DEPTH = 16
 
@@ -36,15 +44,26 @@ class _TooLarge(Exception):
 
 
 class Scope(dict):
-    """Names to numbers; `broken` names had a bad value (already reported): uses stay quiet."""
+    """Names to numbers; `broken` names had a bad value (already reported): uses stay quiet.
+
+    A run-time variable is a `Dyn` here and reads as the value it starts with."""
 
     def __init__(self, *args, broken: frozenset[str] = frozenset()):
         super().__init__(*args)
         self.broken = broken
+        self.dynamic = any(type(v) is Dyn for v in self.values())
 
-    def with_name(self, name: str, value: Number) -> Scope:
+    def __getitem__(self, name: str) -> Number:
+        v = dict.__getitem__(self, name)
+        return v.initial if type(v) is Dyn else v
+
+    def get(self, name: str, default=None):
+        return self[name] if name in self else default
+
+    def with_name(self, name: str, value: Number | Dyn) -> Scope:
         out = Scope(self, broken=self.broken)
-        out[name] = value
+        dict.__setitem__(out, name, value)
+        out.dynamic = self.dynamic or type(value) is Dyn
         return out
 
 
@@ -58,6 +77,8 @@ class RecipeFile:
     units: Units
     defaults: Defaults
     var_names: dict[str, Scalar] = field(default_factory=dict)
+    procedures: dict[str, tuple[Scalar, Node]] = field(default_factory=dict)
+    assigned: dict[str, Scalar] = field(default_factory=dict)  # names some step sets: run-time variables
 
 
 @dataclass
@@ -95,8 +116,17 @@ class Expander:
         self.files: dict[Path, RecipeFile | None] = {}
         self.digest = hashlib.sha256()
         self.count = 0
-        self.out: list[Op] = []
+        self.out: list = []  # the code being compiled: Ops and program.py's instructions
         self.too_large: Mark | None = None
+        self.initial: dict[str, Number] = {}  # run-time variables' store keys and first values
+        self.loops: list[control.LoopContext] = []  # the loops `break` and `continue` may leave
+        self.loop_depth = 0  # loops around here, across calls (0: the next loop is outermost)
+        self.handler: str | None = None  # on_error / finally / on while one is compiled
+        self.procs: tuple[str, ...] = ()  # the procedures being expanded (a cycle is refused)
+        self.parts: tuple = ()  # how we got here, for checkpoint paths (program.describe_path)
+        self.trail: tuple = ()
+        self.runtime_loops: list = []
+        self.top: RecipeFile | None = None
 
     # -- files --------------------------------------------------------------------------
     def read(self, path: Path, at: Mark | None) -> RecipeFile | None:
@@ -134,6 +164,8 @@ class Expander:
             F.text(p, m.get("description"), "description")
         units = self._units(m.get("units"))
         rf = RecipeFile(path, display, m, name or path.stem, robot, units, self._defaults(m.get("defaults"), units))
+        rf.procedures = control.procedures(self, m.get("procedures"))
+        rf.assigned = control.assigned_names(m)
         vars_node = m.get("vars")
         if vars_node is not None and F.mapping(p, vars_node, "vars") is not None:
             assert isinstance(vars_node, Map)
@@ -187,17 +219,46 @@ class Expander:
                 broken.add(name)
             else:
                 scope[name] = v
+        return self.dynamic_vars(rf, scope, broken, rf.assigned)
+
+    def dynamic_vars(self, rf: RecipeFile, scope: dict, broken: set, names: dict, tag: str = "") -> Scope:
+        """The names some step sets become run-time variables, starting from their vars: value (or 0)."""
+        for name in names:
+            if name in broken:
+                continue
+            key = f"{rf.path.name}{tag}:{name}"
+            first = scope[name] if name in scope and not isinstance(scope[name], Dyn) else 0
+            scope[name] = Dyn(key, first)
+            self.initial[key] = first
         return Scope(scope, broken=frozenset(broken))
 
     # -- expansion ------------------------------------------------------------------------
     def emit(self, frame: Frame, op: Op) -> None:
         if frame.calls:
             op.calls = frame.calls
+        op.trail = self.trail
         self.out.append(op)
         self.count += 1
         if self.count > MAX_STEPS:
             self.too_large = op.mark
             raise _TooLarge
+
+    def control(self, instruction):
+        """Append a control instruction; its index (for jumps to patch)."""
+        self.out.append(instruction)
+        return len(self.out) - 1
+
+    def enter(self, part: object | None, context: str | None = None) -> tuple:
+        """Push a path part (and a new innermost name); the state `leave` restores."""
+        saved = self.parts, self.trail
+        if part is not None:
+            self.parts = self.parts + (part,)
+        name = context if context is not None else (self.trail[-1] if self.trail else "?")
+        self.trail = self.parts + (name,)
+        return saved
+
+    def leave(self, saved: tuple) -> None:
+        self.parts, self.trail = saved
 
     def frame_for(self, rf: RecipeFile, overrides: dict[str, Number], calls: tuple[Mark, ...],
                   stack: tuple[Path, ...]) -> Frame:
@@ -226,6 +287,8 @@ class Expander:
 
     def step(self, frame: Frame, node: Node) -> None:
         p = self.problems
+        if isinstance(node, Scalar) and isinstance(node.value, str) and node.value in control.BARE:
+            node = Map(node.mark, {node.value: (node, Scalar(node.mark, None, ""))})  # `- break`
         if not isinstance(node, Map) or not node.entries:
             p.add(node.mark, f"a step is a mapping with one action (e.g. `- wait: 1`), got {kind_of(node)}")
             return
@@ -236,19 +299,29 @@ class Expander:
             p.add(extra.mark, f"a step has exactly one action; '{key.text}' and '{extra.text}' are two "
                   f"(options go inside the action, e.g. {key.text}: {{to: ..., speed: ...}})")
         if key.text == "repeat":
-            self.repeat(frame, value)
+            self.repeat(frame, value, key)
         elif key.text == "call":
             self.call(frame, value, key)
+        elif key.text in control.CONSTRUCTS:
+            control.CONSTRUCTS[key.text](self, frame, value, key)
         elif key.text in ACTIONS:
+            before = len(self.out)
             ACTIONS[key.text].read(self, frame, value, key)
+            if frame.scope.dynamic and len(self.out) > before and control.uses_dyn(value, frame.scope):
+                self.out[-1].reread = (ACTIONS[key.text].read, frame, value, key)  # its values: at run time
         else:
             known = [*ACTIONS, *STRUCTURE]
             hint = F.suggest(key.text, known) or f" (one of: {', '.join(known)})"
             p.add(key.mark, f"unknown action '{key.text}'{hint}")
 
-    def repeat(self, frame: Frame, node: Node) -> None:
+    def repeat(self, frame: Frame, node: Node, key: Scalar) -> None:
         p = self.problems
-        m = F.mapping(p, node, "repeat", ("times", "steps"), ("as",))
+        if isinstance(node, Map) and ("until" in node.entries or "max" in node.entries
+                                      or (node.get("times") is not None and control.uses_dyn(node.get("times"),
+                                                                                             frame.scope))):
+            control.repeat_at_run_time(self, frame, node, key)
+            return
+        m = F.mapping(p, node, "repeat", ("times", "steps"), ("as", "until", "max"))
         if m is None:
             return
         times = F.integer(p, m.get("times"), frame.scope, "times", 0) if "times" in m.entries else None
@@ -263,18 +336,41 @@ class Expander:
                 p.add(as_node.mark, f"as: '{var}' is already a var or an outer loop variable")
                 var = None
         body = m.get("steps")
-        if times is None or times == 0:  # still check the body once, keeping nothing
-            kept, self.out = self.out, []
-            self.steps(replace(frame, scope=frame.scope.with_name(var, 0)) if var else frame, body)
-            self.count -= len(self.out)
-            self.out = kept
-            return
-        for i in range(times):
-            self.steps(replace(frame, scope=frame.scope.with_name(var, i)) if var else frame, body)
+        ctx = control.LoopContext()
+        outermost = self.loop_depth == 0 and self.handler is None
+        self.loops.append(ctx)
+        self.loop_depth += 1
+        site = f"{self.trail[-1] if self.trail else '?'}:{key.mark.line}"
+        try:
+            if times is None or times == 0:  # still check the body once, keeping nothing
+                kept, self.out = self.out, []
+                self.steps(replace(frame, scope=frame.scope.with_name(var, 0)) if var else frame, body)
+                self.count -= sum(1 for op in self.out if type(op) is Op)
+                self.out = kept
+                return
+            after = []
+            for i in range(times):
+                saved = self.enter(site)
+                self.enter(f"repeat {i + 1} of {times}")
+                self.steps(replace(frame, scope=frame.scope.with_name(var, i)) if var else frame, body)
+                self.leave(saved)
+                ctx.close_iteration(self.out)
+                if outermost:
+                    self.control(control.CycleEnd())
+            after = ctx.breaks
+            for jump in after:
+                jump.target = len(self.out)
+        finally:
+            self.loops.pop()
+            self.loop_depth -= 1
 
     def call(self, frame: Frame, node: Node, key: Scalar) -> None:
         p = self.problems
         overrides_node: Map | None = None
+        if (isinstance(node, Map) and "procedure" in node.entries) or (
+                isinstance(node, Scalar) and isinstance(node.value, str) and node.value in frame.file.procedures):
+            control.call_procedure(self, frame, node, key)
+            return
         if isinstance(node, Map):
             m = F.mapping(p, node, "call", ("file",), ("vars",))
             if m is None or m.get("file") is None:
@@ -308,14 +404,19 @@ class Expander:
             if v is not None:
                 overrides[var] = v
         outer, p.context = p.context, f" (called from {key.mark.where})"
+        loops, self.loops = self.loops, []  # break and continue do not leave a called file
+        saved = self.enter(f"{self.trail[-1] if self.trail else '?'}:{key.mark.line}", rf.path.stem)
         try:
             callee = self.frame_for(rf, overrides, frame.calls + (key.mark,), frame.stack)
+            control.only_at_the_top(self, rf)
             op = self.setup(callee)
             if op is not None:
                 self.emit(callee, op)
             self.steps(callee, rf.root.get("steps"))
         finally:
             p.context = outer
+            self.loops = loops
+            self.leave(saved)
 
 
 def validate(path: str | Path) -> Plan:
@@ -324,13 +425,17 @@ def validate(path: str | Path) -> Plan:
     x = Expander()
     rf = x.read(top, None)
     setup: list[Op] = []
+    extra: dict = {}
     if rf is not None:
+        x.top = rf
+        x.enter(None, rf.path.stem)
         frame = x.frame_for(rf, {}, (), ())
         try:
             op = x.setup(frame)
             if op is not None:
                 setup.append(op)
             x.steps(frame, rf.root.get("steps"))
+            extra = control.top_level(x, frame)
         except _TooLarge:
             assert x.too_large is not None
             x.problems.add(x.too_large, f"the recipe expands to more than {MAX_STEPS:,} steps")
@@ -338,7 +443,10 @@ def validate(path: str | Path) -> Plan:
         order = {name: i for i, name in enumerate(x.sources)}
         problems = sorted(x.problems.items, key=lambda q: (order.get(q.mark.file, 0), q.mark.line, q.mark.column))
         raise RecipeInvalid(problems, x.sources)
-    return Plan(top, rf.name, rf.robot, setup, x.out, x.digest.hexdigest(), list(x.sources))
+    code = x.out
+    steps = [op for op in code if type(op) is Op]
+    return Plan(top, rf.name, rf.robot, setup, steps, x.digest.hexdigest(), list(x.sources), code=code,
+                initial=x.initial, loops=x.runtime_loops, **extra)
 
 
 def format_problems(exc: RecipeInvalid) -> str:

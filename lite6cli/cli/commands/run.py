@@ -6,6 +6,7 @@ from pathlib import Path
 
 import click
 
+from ...app import signals
 from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit
@@ -49,16 +50,24 @@ def _confirm(env: Environment, total: int):
 @click.option("--checkpoint", "checkpoint_file", type=click.Path(dir_okay=False), metavar="FILE",
               help="Where a stopped run writes its checkpoint (default: $XDG_STATE_HOME/lite6/recipes/).")
 @click.option("--resume", is_flag=True, help="Continue from the step a stopped run did not finish.")
+@click.option("--until-cycle-end", is_flag=True,
+              help="Ctrl-C asks for a stop at the end of the cycle (a second one stops at once); SIGUSR1 "
+                   "always does.")
+@click.option("--allow-recover", is_flag=True, help="Let the recipe's `recover` steps clear a controller error.")
 @json_option
 @click.pass_obj
 def command(env: Environment, file: str, step_mode: bool, start_at: int | None, speed_scale: float,
-            checkpoint_file: str | None, resume: bool) -> None:
+            checkpoint_file: str | None, resume: bool, until_cycle_end: bool, allow_recover: bool) -> None:
     """Run a YAML recipe on the arm (see recipes/ for examples).
 
     The whole recipe, with every file it calls, is validated before the first
     frame is sent. On a controller error, a lost connection or Ctrl-C the arm
     is stopped first; then the step is reported and a checkpoint is written,
     so that --resume continues from the step that did not finish.
+
+    SIGUSR1 (`kill -USR1 PID`) asks for a stop at the end of the current
+    cycle (an iteration of the outermost loop): the run ends there with a
+    checkpoint, exit 0, and --resume continues with the next cycle.
     """
     from ...recipe import checkpoint as cp
     from ...recipe.estimate import estimate
@@ -73,7 +82,11 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
     if start_at and start_at > total:
         raise BadInput(f"--start-at {start_at}: the recipe has {total} step{'s' if total != 1 else ''}")
     where = Path(checkpoint_file) if checkpoint_file else cp.default_path(plan.path, env.environ)
-    start = cp.resume_from(where, plan) if resume else (start_at or 1) - 1
+    pc = store = None
+    if resume:
+        start, pc, store = cp.resume_state(where, plan)
+    else:
+        start = (start_at or 1) - 1
     if env.robot is None and plan.robot:
         env.robot = plan.robot  # the command line (and LITE6_ROBOT) win over the recipe
     arm = env.arm()
@@ -83,19 +96,41 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
     again = f"lite6 run {file} --resume" + (f" --checkpoint {checkpoint_file}" if checkpoint_file else "")
 
     def on_stop(index: int, op, reason: str) -> str:
-        cp.write(where, cp.record(plan, index, op.where, reason))
+        cp.write(where, cp.record(plan, index, op.where, reason, runner.stop_state))
         return f"`{again}` continues from step {index + 1} (checkpoint {where})"
 
-    options = Options(start=start, scale=speed_scale, estimates=estimates,
-                      confirm=_confirm(env, total) if step_mode else None)
+    options = Options(start=start, scale=speed_scale, estimates=estimates, pc=pc, store=store,
+                      confirm=_confirm(env, total) if step_mode else None, allow_recover=allow_recover,
+                      cycle_end=signals.cycle_end_requested)
     runner = Runner(arm, plan, events, options, reconnect=env.reconnect, on_stop=on_stop)
-    elapsed = runner.run()
+    signals.listen_for_cycle_end(ctrl_c=until_cycle_end, on_request=lambda: env.info(
+        "a stop at the end of the cycle is asked for: the current cycle finishes first"))
+    try:
+        elapsed = runner.run()
+    finally:
+        signals.listen_for_cycle_end(off=True)
     if not arm.dry_run:
-        cp.clear(where)
+        if runner.cycle_stop:
+            state = {**runner.stop_state, "path": runner.stop_state.get("path")}
+            cp.write(where, cp.record(plan, runner.next, "the end of a cycle", "stopped at the end of a cycle",
+                                      state))
+        else:
+            cp.clear(where)
     data = {"event": "end", "recipe": plan.name, "file": display, "steps": total, "start_at": start + 1,
             "steps_run": runner.steps_run, "elapsed": round(elapsed, 3), "ok": True}
+    if runner.cycle_stop:
+        data["stopped"] = "end of cycle"
+        data["resume"] = again
+    elif runner.ended_by is not None:
+        data["stopped"] = str(runner.ended_by)
+        data["exit"] = runner.ended_by.code
     if not arm.dry_run:
         data["joints"] = [round(v, 4) for v in A.joints_from_wire(env.units, runner.arm.joints())]
         data["pose"] = [round(v, 4) for v in A.pose_from_wire(env.units, runner.arm.pose())]
-    emit(env, data, lambda e, d: e.stdout.write(
-        f"{plan.name}: {d['steps_run']} of {total} steps done in {elapsed:.1f} s\n"))
+    done = (f"{d_run} of {total} steps" if (d_run := runner.steps_run) <= total and not plan.loops
+            else f"{d_run} steps run ({total} in the recipe)")
+    note = (f"; stopped at the end of a cycle: `{again}` continues" if runner.cycle_stop
+            else f"; {runner.ended_by}" if runner.ended_by is not None else "")
+    emit(env, data, lambda e, d: e.stdout.write(f"{plan.name}: {done} done in {elapsed:.1f} s{note}\n"))
+    if runner.ended_by is not None and runner.ended_by.code:
+        raise click.exceptions.Exit(runner.ended_by.code)  # the recipe's `stop: {exit: N}`
