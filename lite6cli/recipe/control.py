@@ -37,7 +37,7 @@ from .steps import level, pin
 if TYPE_CHECKING:
     from .validate import Expander, Frame, RecipeFile
 
-BARE = ("break", "continue", "stop", "resume")  # steps that may be written without a value
+BARE = ("break", "continue", "stop", "resume", "recover")  # steps that may be written without a value
 SETS = ("set_var", "count", "read")
 HANDLERS = ("on_error", "finally", "on", "stop_when", "unattended")
 PIN_READS = {"controller_input": ("controller", True), "tool_input": ("tool", True),
