@@ -66,6 +66,12 @@ class HumanProgress(_Timed):
         state = "the arm is stopped" if arm_stopped else "the arm did NOT confirm the stop"
         self.env.info(f"stopped at step {index + 1} of {len(self.plan.steps)} ({op.where}): {state}")
 
+    def handler(self, kind: str, op: Op, duration: float) -> None:
+        self.env.info(f"{kind}: {op.label}  ({op.where})")
+
+    def note(self, text: str) -> None:
+        self.env.info(text)
+
 
 class JsonProgress(_Timed):
     def _event(self, data: dict) -> None:
@@ -85,6 +91,15 @@ class JsonProgress(_Timed):
         if op.action == "log":
             event["message"] = op.args["message"]
         self._event(event)
+
+    def handler(self, kind: str, op: Op, duration: float) -> None:
+        event = {"event": "handler", "handler": kind, **op.describe(), "duration": round(duration, 4)}
+        if op.action == "log":
+            event["message"] = op.args["message"]
+        self._event(event)
+
+    def note(self, text: str) -> None:
+        self._event({"event": "note", "message": text})
 
     def stopped(self, index: int, op: Op, reason: str, arm_stopped: bool) -> None:
         self._event({"event": "stopped", "step": index + 1, "of": len(self.plan.steps), **op.describe(),

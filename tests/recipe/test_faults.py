@@ -12,6 +12,7 @@ import time
 
 import pytest
 
+from lite6cli.recipe.checkpoint import default_path
 from lite6cli.sim import faults
 from lite6cli.sim.clock import SimClock
 
@@ -200,3 +201,76 @@ def test_a_closed_stdout_mid_recipe_stops_the_arm(write, cli, slow_sim, recipe_e
     assert state == 4 and j1 == pytest.approx(B_J1, abs=1e-6)  # step 2 ended, step 3 never started
     assert checkpoint_step(recipe_env, path) == 3
     assert resume_fast(slow_sim, cli) == [3, 4]
+
+
+IN_LOOP = """
+    version: 1
+    vars: {parts: 0}
+    poses:
+      a: {joints: [0, 10, 40, 0, 30, 0]}
+    procedures:
+      pick:
+        params: [slot]
+        steps:
+          - move_joint: {to: ["{slot * 30}", 10, 40, 0, 30, 0], speed: 15}
+          - count: parts
+          - move_joint: {to: a, speed: 120}
+    on_error:
+      - gpio: {controller: 0, value: 1}
+    steps:
+      - repeat:
+          until: parts >= 3
+          max: 5
+          as: i
+          steps:
+            - call: {procedure: pick, vars: {slot: "{i}"}}
+      - log: "parts {parts}"
+    """
+
+
+def test_an_error_in_a_procedure_in_a_loop_runs_on_error_and_resumes_exactly(write, cli, slow_sim, recipe_env):
+    """The second iteration's first move collides: stop first, on_error, checkpoint; --resume finishes."""
+    path = write("faulty.yaml", IN_LOOP)
+
+    def second_pick(ctl) -> bool:
+        task = ctl.current
+        return task is not None and abs(getattr(task, "goal", [0])[0] - math.radians(30)) < 1e-6 \
+            and task.elapsed > 0.3
+
+    def watch():
+        deadline = time.monotonic() + 20
+        while time.monotonic() < deadline:
+            if slow_sim.call(second_pick):
+                slow_sim.call(lambda ctl: faults.inject(ctl, "collision"))
+                return
+            time.sleep(0.005)
+
+    watcher = threading.Thread(target=watch, daemon=True)
+    watcher.start()
+    code, out, err = cli("--json", "-r", slow_sim.target, "run", "faulty.yaml")
+    watcher.join(5)
+    assert code == 4, out + err
+    evs = events(out)
+    stopped = next(e for e in evs if e.get("event") == "stopped")
+    assert (stopped["step"], stopped["line"], stopped["arm_stopped"]) == (1, 9, True)
+    assert "at faulty:15 > repeat 2 > faulty:20 > pick:9" in evs[-1]["error"]["message"]
+    state, j1, lamp = slow_sim.call(lambda ctl: (ctl.s.state, ctl.s.joints[0], ctl.s.io.controller_outputs & 1))
+    assert state == 4 and 0.01 < j1 < math.radians(30) - 0.01  # stopped on the way
+    assert lamp == 1  # on_error ran, after the stop
+    kinds = [e.get("event") for e in evs]
+    assert kinds.index("stopped") < kinds.index("handler")
+    assert next(e for e in evs if e.get("event") == "handler")["label"] == "gpio controller 0 = 1"
+    data = json.loads(default_path(path, recipe_env).read_text())
+    assert data["path"] == "faulty:15 > repeat 2 > faulty:20 > pick:9"
+    assert data["vars"]["faulty.yaml:parts"] == 1 and data["next_step"] == 1
+    done_before = [e["step"] for e in evs if e.get("event") == "step"]
+    assert done_before == [1, 2]  # the first pick: both moves
+    assert cli("-r", slow_sim.target, "recover")[0] == 0
+    slow_sim.call(lambda ctl: setattr(ctl, "clock", SimClock(100, start=ctl.tick_time)))
+    code, out, err = cli("--json", "-r", slow_sim.target, "run", "faulty.yaml", "--resume")
+    assert code == 0, out + err
+    evs = events(out)
+    assert [e["step"] for e in evs if e.get("event") == "step"] == [1, 2, 1, 2, 3]  # picks 2 and 3, the log
+    assert evs[-2]["message"] == "parts 3"
+    assert slow_sim.call(lambda ctl: ctl.s.joints[0]) == pytest.approx(0.0, abs=1e-6)
+    assert not default_path(path, recipe_env).exists()
