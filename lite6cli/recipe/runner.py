@@ -116,6 +116,7 @@ class Runner:
         self.notes: list[str] = []
         self.loop_counts: dict[str, int] = {}  # the most iterations each run-time loop took
         self.events_last: list[int] = []
+        self.halted = False  # a handler runs on an arm in error or stopped
         self.reads = ArmReads(lambda: self.arm, plan.units or DEGREES)
 
     # -- the run ---------------------------------------------------------------------------
@@ -207,6 +208,8 @@ class Runner:
                     self.events.started(op.index, op)
                 sent = self.clock()
                 execute(self.ctx, op)
+                if op.action == "recover":
+                    self.halted = False
                 if not vocabulary.get(op.action).queued:
                     self._finished(op, self.clock() - sent)
                     pc += 1
@@ -359,6 +362,9 @@ class Runner:
             if sent > 1:  # the last one finishes when the wait is over
                 complete(min(sent - 1, sent - arm.request("get_cmdnum").params["cmdnum"]))
 
+        if self.mode != "main" and self.halted and not any(vocabulary.get(op.action).motion for op, _ in self.chain):
+            complete(sent)  # a stopped arm still sets outputs; there is no motion to wait for
+            return
         self.wait(on_poll)
         complete(sent)
 
@@ -397,6 +403,8 @@ class Runner:
 
     def run_handler(self, kind: str) -> None:
         saved, self.mode = self.mode, kind
+        err, _ = self.arm.codes()
+        self.halted = bool(err) or self.arm.state() in (4, 5)  # stopped: its queue runs IO, not motion
         try:
             self.run_code(self.plan.handlers[kind], 0, kind)
             if self.chain:
