@@ -9,7 +9,7 @@ simulator refuses, the check reports, with the step.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from ..client.arm import Arm, describe_error
@@ -52,6 +52,8 @@ class CheckResult:
     failure: Lite6Error | None = None
     failed_step: int | None = None
     total: float = 0.0
+    loops: dict[str, int] = field(default_factory=dict)  # "file:line kind" -> iterations rehearsed
+    notes: list[str] = field(default_factory=list)
 
 
 class _Collect(Events):
@@ -59,15 +61,29 @@ class _Collect(Events):
         self.result = result
 
     def finished(self, index: int, op: Op, duration: float) -> None:
-        self.result.durations[index] = duration
+        self.result.durations[index] = self.result.durations.get(index, 0.0) + duration
 
     def stopped(self, index: int, op: Op, reason: str, arm_stopped: bool) -> None:
         self.result.failed_step = index
 
 
-def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None) -> CheckResult:
-    """Run every step on a throwaway simulator; the durations, and the first failure if any."""
+def set_inputs(sim: EmbeddedSim, inputs: Mapping[tuple[str, int], int]) -> None:
+    """`--input controller.3=1`: the rehearsal's simulator reads these levels."""
+    io = sim.controller.s.io
+    for (kind, pin), level in inputs.items():
+        bit = 1 << pin
+        if kind == "controller":
+            io.controller_inputs = (io.controller_inputs & ~bit) | (bit if level else 0)
+        else:
+            io.tool_inputs = (io.tool_inputs & ~bit) | (bit if level else 0)
+
+
+def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
+          inputs: Mapping[tuple[str, int], int] | None = None) -> CheckResult:
+    """Run every step on a throwaway simulator; the durations, and the first failure if any.
+    A loop that ends on a condition is taken at most runner.REHEARSAL_LOOPS times."""
     sim = throwaway_sim(joints)
+    set_inputs(sim, inputs or {})
     arm = connect(sim)
     result = CheckResult()
     runner = Runner(arm, plan, _Collect(result), Options(scale=scale, simulated=True),
@@ -76,4 +92,7 @@ def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None)
         result.total = runner.run()
     except Lite6Error as exc:
         result.failure = exc
+    for info in plan.loops:
+        result.loops[f"{info.mark.where} {info.kind}"] = runner.loop_counts.get(info.key, 0)
+    result.notes = list(runner.notes)
     return result
