@@ -102,10 +102,21 @@ def _texts(node: Node):
             stack.extend(v for _, v in n.entries.values())
 
 
-def uses_dyn(node: Node | None, scope: dict) -> bool:
-    """Does any {expression} in this node name a run-time variable?"""
+def uses_dyn(node: Node | None, scope: dict, cache: dict | None = None) -> bool:
+    """Does any {expression} in this node name a run-time variable? (`cache`: names by node, for
+    the body of a loop that is read once per iteration.)"""
     if node is None:
         return False
+    if cache is not None:
+        names = cache.get(id(node))
+        if names is None:
+            names = cache[id(node)] = _names_in(node)
+        return any(type(dict.get(scope, n)) is Dyn for n in names)
+    return any(type(dict.get(scope, n)) is Dyn for n in _names_in(node))
+
+
+def _names_in(node: Node) -> frozenset[str]:
+    found: set[str] = set()
     for text in _texts(node):
         i = 0
         while (start := text.find("{", i)) >= 0:
@@ -113,13 +124,11 @@ def uses_dyn(node: Node | None, scope: dict) -> bool:
             if end < 0:
                 break
             try:
-                names = compile_expr(text[start + 1:end]).names
+                found.update(n for n, _ in compile_expr(text[start + 1:end]).names)
             except ExprError:
-                names = ()
-            if any(type(dict.get(scope, n)) is Dyn for n, _ in names):
-                return True
+                pass
             i = end + 1
-    return False
+    return frozenset(found)
 
 
 # -- conditions and values -------------------------------------------------------------------------
@@ -163,7 +172,8 @@ def expression(x: Expander, frame: Frame, node: Node | None, what: str, boolean:
             F.expression_problem(p, node, offset, ExprError(f"unknown name '{name}'{F.suggest(name, frame.scope)}",
                                                             pos))
             ok = False
-    ok = _check_reads(x, node, offset, expr.tree) and ok
+    if expr.calls:
+        ok = _check_reads(x, node, offset, expr.tree) and ok
     if ok and boolean and expr.kind == "number":
         p.add(node.mark, f"{what}: '{text.strip()}' is a number, not a condition (compare it: {text.strip()} > 0)")
         return None

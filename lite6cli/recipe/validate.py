@@ -127,6 +127,7 @@ class Expander:
         self.trail: tuple = ()
         self.runtime_loops: list = []
         self.top: RecipeFile | None = None
+        self.names: dict[int, frozenset[str]] = {}  # the names each step node uses (control.uses_dyn)
 
     # -- files --------------------------------------------------------------------------
     def read(self, path: Path, at: Mark | None) -> RecipeFile | None:
@@ -307,7 +308,7 @@ class Expander:
         elif key.text in ACTIONS:
             before = len(self.out)
             ACTIONS[key.text].read(self, frame, value, key)
-            if frame.scope.dynamic and len(self.out) > before and control.uses_dyn(value, frame.scope):
+            if frame.scope.dynamic and len(self.out) > before and control.uses_dyn(value, frame.scope, self.names):
                 self.out[-1].reread = (ACTIONS[key.text].read, frame, value, key)  # its values: at run time
         else:
             known = [*ACTIONS, *STRUCTURE]
