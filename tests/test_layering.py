@@ -40,7 +40,7 @@ def startup_modules(*args: str) -> set[str]:
 def test_help_imports_click_but_nothing_heavy():
     mods = startup_modules("--help")
     assert "click" in mods
-    assert not mods & {"numpy", "rich", "prompt_toolkit", "yaml"}
+    assert not mods & {"numpy", "rich", "prompt_toolkit", "yaml", "matplotlib"}
 
 
 def test_version_does_not_even_import_click():
@@ -76,11 +76,14 @@ ALLOWED = {
     "kinematics": {"protocol.units"},
     "client": {"protocol", "errors", "records", "kinematics.geometry"},
     "sim": {"protocol", "kinematics", "errors", "records", "paths"},
-    "app": {"protocol", "client", "errors", "records", "paths"},
-    "cli": {"app", "client", "protocol", "errors", "records", "paths"},
+    "app": {"protocol", "client", "errors", "records", "paths", "kinematics.geometry"},
+    "cli": {"app", "client", "protocol", "errors", "records", "paths", "plot"},
     "repl": {"app", "client", "protocol", "errors", "records", "paths", "cli.main",
              "recipe.vocabulary", "recipe.vocab"},  # the tree, by design; :record writes recipe steps
-    "recipe": {"app", "client", "protocol", "kinematics", "errors", "records", "paths"},
+    "recipe": {"app", "client", "protocol", "kinematics", "errors", "records", "paths", "plot"},
+    # pictures below the front ends: `plot` and `recipe plot` draw with it (matplotlib, lazily)
+    "plot": {"app", "kinematics", "errors", "records"},
+    "gcode": {"app", "client", "protocol", "kinematics.geometry", "errors", "records"},
     "__init__": set(),
     "__main__": {"cli"},
 }
@@ -91,10 +94,8 @@ EXTRA = {
     "cli.commands.shell": {"repl"},
     "cli.commands.run": {"recipe"},
     "cli.commands.recipe": {"recipe"},
+    "cli.commands.gcode": {"gcode"},  # the verb that starts the G-code front end
     "recipe.simcheck": {"sim.embedded"},  # the throwaway rehearsal of `recipe check`
-    # the shell holds the embedded simulator it opened and faults it in place (`sim fault`)
-    "repl.session": {"sim.embedded"},
-    "repl.lineenv": {"sim.embedded"},
 }
 
 

@@ -12,7 +12,7 @@ from ..client.arm import Arm
 from ..client.connection import Connection
 from ..client.targets import Target, resolve_target
 from ..client.transport import DryRunTransport, EmbeddedTransport, TcpTransport
-from ..errors import BadInput
+from ..errors import BadInput, ConnectionFailed
 from .env import Environment
 
 TYPE_CHECKING = False
@@ -21,22 +21,57 @@ if TYPE_CHECKING:
 
 
 def open_transport(target: Target, timeout: float, environ: Mapping[str, str] | None = None,
-                   warn=None, speed: float | None = None) -> Transport:
-    """TCP to a controller, or the embedded simulator for `sim` / `sim://NAME`."""
+                   warn=None, speed: float | None = None, config: Mapping[str, object] | None = None,
+                   retry: bool = False) -> Transport:
+    """TCP to a controller; for `sim` / `sim://NAME` TCP to NAME's simulator on loopback, started
+    if need be (app/simhost.py), or the in-process one when asked for or when none can start.
+    `retry`: the last connection to the recorded simulator failed; look again under the lock."""
     if target.kind == "sim":
-        from ..sim.embedded import EmbeddedSim
+        from . import simhost
 
-        try:
-            sim = EmbeddedSim(target.name, speed=speed, environ=environ, warn=warn)
-        except ValueError as exc:
-            raise BadInput(str(exc)) from None
-        return EmbeddedTransport(sim)
+        environ = {} if environ is None else environ
+        config = {} if config is None else config
+        warn = warn or (lambda _m: None)
+        if not simhost.in_process(environ, config):
+            record = None if retry else simhost.running(target.name, environ)
+            if record is not None:
+                try:
+                    transport = TcpTransport("127.0.0.1", int(record["port"]), timeout)
+                    simhost.check_speed(target.name, record, environ, config, warn)
+                    return transport
+                except ConnectionFailed:
+                    pass  # gone since it wrote its record, or exiting: look again under the lock
+            port = simhost.ensure(target.name, environ, config, warn)
+            if port is not None:
+                transport = TcpTransport("127.0.0.1", port, timeout)
+                record = simhost.running(target.name, environ)
+                if record is not None:
+                    simhost.check_speed(target.name, record, environ, config, warn)
+                return transport
+        return in_process_transport(target, environ, warn, speed)
     return TcpTransport(target.host, target.port, timeout)
 
 
-def trace_printer(env: Environment):
+def in_process_transport(target: Target, environ: Mapping[str, str], warn, speed: float | None) -> Transport:
+    """The simulator NAME in this process: it replays the saved arm and saves it at exit."""
+    from ..sim.embedded import EmbeddedSim
+
+    try:
+        sim = EmbeddedSim(target.name, speed=speed, environ=environ, warn=warn)
+    except ValueError as exc:
+        raise BadInput(str(exc)) from None
+    return EmbeddedTransport(sim)
+
+
+def trace_printer(env: Environment, stamps: bool = False):
+    """Print each frame on stderr, hex and decoded; with `stamps` (--trace), when it went or came:
+    the wall-clock time and the seconds since the first frame (monotonic)."""
+    import time
+
     from ..protocol.describe import describe_request, describe_response
     from .output import format_value
+
+    first: list[float] = []
 
     def show(direction: str, frame: bytes) -> None:
         arrow = "->" if direction == "send" else "<-"
@@ -45,27 +80,44 @@ def trace_printer(env: Environment):
             fields = " ".join(f"{f.name}={format_value(f.value)}" for f in d.fields)
             flags = ",".join(d.header.get("flags", [])) if direction != "send" else ""
             text = f"{d.name}{' [' + flags + ']' if flags else ''} {fields}".rstrip()
+            if d.notes:
+                text += "  (" + "; ".join(d.notes) + ")"
         except Exception as exc:  # a trace must never break the command
             text = f"(undecoded: {exc})"
-        env.stderr.write(f"{arrow} {frame.hex(' ')}  {text}\n")
+        when = ""
+        if stamps:
+            now = time.monotonic()
+            if not first:
+                first.append(now)
+            wall = time.time()
+            when = f"  @{time.strftime('%H:%M:%S', time.localtime(wall))}.{int(wall % 1 * 1e6):06d} +{now - first[0]:.6f}s"
+        env.stderr.write(f"{arrow} {frame.hex(' ')}  {text}{when}\n")
 
     return show
 
 
 def open_arm(env: Environment) -> Arm:
-    tracer = trace_printer(env) if env.trace else None
+    tracer = trace_printer(env, stamps=True) if env.trace else None
     if env.dry_run:
         show = trace_printer(env)
         transport = DryRunTransport(lambda frame: show("send", frame))
         return Arm(Connection(transport, env.timeout), dry_run=True).connect()
     target = resolve_target(env.robot, env.environ, env.config)
     speed = env.config.get("sim_speed") if "LITE6_SIM_SPEED" not in env.environ else None
-    transport = open_transport(target, env.timeout, env.environ, env.warn, speed=speed)
-    arm = Arm(Connection(transport, env.timeout, tracer=tracer))
-    try:
-        arm.connect()
-    except BaseException:
-        arm.conn.close()
-        raise
+    for retry in (False, True):
+        transport = open_transport(target, env.timeout, env.environ, env.warn, speed=speed,
+                                   config=env.config, retry=retry)
+        arm = Arm(Connection(transport, env.timeout, tracer=tracer))
+        try:
+            arm.connect()
+            break
+        except ConnectionFailed:
+            arm.conn.close()
+            # a simulator that exited idle just as this command connected: start it again, once
+            if retry or target.kind != "sim" or isinstance(transport, EmbeddedTransport):
+                raise
+        except BaseException:
+            arm.conn.close()
+            raise
     arm.target = target
     return arm

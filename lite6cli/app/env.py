@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 import sys
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
 if TYPE_CHECKING:
@@ -24,8 +24,13 @@ def env_flag(environ: Mapping[str, str], name: str) -> bool:
 class Environment:
     """Streams, terminal facts and global options of one command run.
 
+    `arm_outlives_command`: the connection (and an in-process simulator's clock) goes on after
+    the command ends — true in the shell, whose lines share one held arm.
+
     A plain class rather than a dataclass: `dataclasses` costs a one-off command ~12 ms to import.
     """
+
+    arm_outlives_command = False
 
     def __init__(self, *, stdout: TextIO | None = None, stderr: TextIO | None = None,
                  environ: Mapping[str, str] | None = None, json: bool = False,
@@ -47,6 +52,7 @@ class Environment:
         self.verbose = verbose
         self._config = _config
         self._arm = _arm
+        self.typed: Callable[[], str | None] | None = None  # the front end's "which command is this?"
 
     @classmethod
     def from_os(cls, argv: list[str] | None = None) -> Environment:
@@ -70,20 +76,34 @@ class Environment:
         self.robot = robot
         config = self.config if not dry_run else {}
         self.radians = bool(radians) or env_flag(self.environ, "LITE6_RADIANS") or bool(config.get("radians"))
-        self.timeout = timeout or (self._timeout_from_environ() if "LITE6_TIMEOUT" in self.environ
-                                   else float(config.get("timeout", DEFAULT_TIMEOUT)))
+        self.timeout = timeout or self._timeout(config)
+        self._check_sim_speed(config)
         self.trace = trace or env_flag(self.environ, "LITE6_TRACE")
         self.dry_run = dry_run
         self.verbose = verbose
         if config.get("json"):
             self.json = True
 
-    def _timeout_from_environ(self) -> float:
+    def _timeout(self, config: Mapping[str, Any]) -> float:
+        """LITE6_TIMEOUT, else the config file's timeout, else 3 s: a bad value is exit 2, not ignored."""
+        from .values import MAX_TIMEOUT, MIN_TIMEOUT, setting_number
+
         raw = self.environ.get("LITE6_TIMEOUT")
-        try:
-            return float(raw) if raw else DEFAULT_TIMEOUT
-        except ValueError:
-            return DEFAULT_TIMEOUT
+        if raw is not None and raw.strip():
+            return setting_number("LITE6_TIMEOUT", raw, MIN_TIMEOUT, MAX_TIMEOUT, "s")
+        if "timeout" in config:
+            return setting_number("timeout (config file)", config["timeout"], MIN_TIMEOUT, MAX_TIMEOUT, "s")
+        return DEFAULT_TIMEOUT
+
+    def _check_sim_speed(self, config: Mapping[str, Any]) -> None:
+        """LITE6_SIM_SPEED and the config file's sim_speed, checked before anything connects."""
+        from .values import MAX_SIM_SPEED, setting_number
+
+        raw = self.environ.get("LITE6_SIM_SPEED")
+        if raw is not None and raw.strip():
+            setting_number("LITE6_SIM_SPEED", raw, 0.0, MAX_SIM_SPEED, low_open=True)
+        elif "sim_speed" in config:
+            setting_number("sim_speed (config file)", config["sim_speed"], 0.0, MAX_SIM_SPEED, low_open=True)
 
     @property
     def units(self) -> Units:
@@ -118,7 +138,13 @@ class Environment:
             from .connect import open_arm
 
             self._arm = open_arm(self)
+            self.name_command(self._arm)
         return self._arm
+
+    def name_command(self, arm: Arm) -> None:
+        """Messages from the arm name the command as typed, not the register behind it."""
+        if self.typed is not None:
+            arm.command = self.typed()
 
     def reconnect(self) -> Arm:
         """Drop the connection (it may be dead) and open a fresh one to the same target."""
@@ -126,10 +152,6 @@ class Environment:
         if old is not None:
             old.conn.close()
         return self.arm()
-
-    def shared_simulator(self, name: str) -> Any:
-        """An embedded simulator already held open under `name` (the shell's), else None."""
-        return None
 
     def close(self) -> None:
         if self._arm is not None:

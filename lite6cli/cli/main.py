@@ -16,7 +16,7 @@ from .. import __version__
 from ..app.env import Environment
 from ..app.outcome import guarded
 from ..errors import EXIT_INTERRUPTED
-from .options import _set_json
+from .options import GLOBALS_KEY, TIMEOUT, _set_json, accept_global_options
 
 # name -> (module under lite6cli.cli.commands, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -25,18 +25,21 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "disable": ("enable", "Disable the motors (all joints, or one)."),
     "enable": ("enable", "Enable the motors and make the arm ready to move."),
     "errors": ("errors", "Show (or clear) the controller's error and warning with their meaning."),
+    "gcode": ("gcode", "Run a UFACTORY G-code program, validated completely first."),
     "get": ("get", "Read a value: position, joints, tcp-offset, tcp-load, reduced-state..."),
     "gpio": ("gpio", "Tool and controller IO: digital, analog, functions, delayed and positional."),
     "gripper": ("gripper", "The Lite 6 gripper: open, close, stop, status."),
     "info": ("info", "Controller version, serial numbers and arm type."),
     "kin": ("kin", "Kinematics on the controller: fk, ik, limit checks."),
+    "log": ("log", "Record the report stream to a CSV or JSON-lines file."),
     "mode": ("mode", "Show or set the control mode."),
     "monitor": ("monitor", "A live dashboard of state, joints, pose and IO."),
     "move": ("move", "Motion: joint, line, home, circle, arc (waits by default)."),
     "pause-for": ("pause_for", "Queue a pause of SECONDS in the motion buffer."),
+    "plot": ("plot", "Draw a `lite6 log` file: joints, pose, speed, IO over time, and the TCP path."),
     "proto": ("proto", "Every protocol register as a subcommand, with typed fields."),
     "raw": ("raw", "Send any register by number or name with raw parameter bytes."),
-    "recipe": ("recipe", "Recipe tools: check a recipe without moving the arm."),
+    "recipe": ("recipe", "Recipe tools: check or plot a recipe without moving the arm."),
     "recover": ("recover", "Clear errors and warnings, enable, set ready: the documented recovery."),
     "registers": ("registers", "List the protocol's registers, or show one in detail."),
     "report": ("report", "Read decoded reports from a report stream."),
@@ -82,7 +85,7 @@ class LazyGroup(click.Group):
             return None
         module = importlib.import_module(f"lite6cli.cli.commands.{entry[0]}")
         attr = name.replace("-", "_") if hasattr(module, name.replace("-", "_")) else "command"
-        return getattr(module, attr)
+        return accept_global_options(getattr(module, attr))
 
     def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
         rows = [(name, COMMANDS[name][1]) for name in sorted(COMMANDS)]
@@ -105,7 +108,7 @@ class LazyGroup(click.Group):
     help="Print exactly one JSON document on stdout (also LITE6_JSON=1).",
 )
 @click.option("--radians", is_flag=True, default=None, help="Angles in radians instead of degrees.")
-@click.option("--timeout", type=click.FloatRange(min=0.05), default=None, metavar="SECONDS",
+@click.option("--timeout", type=TIMEOUT, default=None, metavar="SECONDS",
               help="Reply timeout (default 3 s, LITE6_TIMEOUT, or the config file).")
 @click.option("--trace", is_flag=True, help="Show every frame sent and received on stderr.")
 @click.option("--dry-run", is_flag=True, help="Encode and show the frames; connect to nothing.")
@@ -119,7 +122,12 @@ def cli(ctx: click.Context, robot: str | None, radians: bool | None, timeout: fl
     between commands, so `lite6 enable` then `lite6 move joint ...` then
     `lite6 status` work on a fresh machine. Angles are degrees unless --radians.
     """
+    from ..app import signals
+
+    signals.install()  # SIGTERM and SIGHUP stop the arm as Ctrl-C does (not needed for --help)
     env: Environment = ctx.obj
+    ctx.meta[GLOBALS_KEY] = {"robot": robot, "radians": radians, "timeout": timeout, "trace": trace,
+                             "dry_run": dry_run, "verbose": verbose}  # options after the verb add to these
     env.apply_options(robot, radians, timeout, trace, dry_run, verbose)
     ctx.call_on_close(env.close)
 
@@ -130,14 +138,18 @@ def main(argv: list[str] | None = None) -> None:
 
 def run(argv: list[str] | None, env: Environment) -> int:
     """Run one command line; every outcome becomes its documented exit code."""
+    env.typed = _typed_command
     return guarded(env, lambda: _run_click(argv, env))
 
 
-def _run_click(argv: list[str] | None, env: Environment) -> int:
-    from ..app import signals
-    from ..app.output import print_error
+def _typed_command() -> str | None:
+    """The command being run, as typed without the program name: "gripper open"."""
+    ctx = click.get_current_context(silent=True)
+    return ctx.command_path.partition(" ")[2] or None if ctx is not None else None
 
-    signals.install()  # SIGTERM and SIGHUP stop the arm as Ctrl-C does
+
+def _run_click(argv: list[str] | None, env: Environment) -> int:
+    from ..app.output import print_error
 
     try:
         code = cli.main(args=argv, prog_name="lite6", standalone_mode=False, obj=env)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import Any
 
@@ -23,8 +24,76 @@ def json_option(fn: Callable[..., Any]) -> Callable[..., Any]:
 
 # commands whose positional arguments are numbers: "-30" is a value, not an option
 NUMBERS = {"ignore_unknown_options": True}
-# a positional number of sane size; the arm's own ranges are checked in args.py
-NUMBER = click.FloatRange(min=-1e6, max=1e6)
+# no number typed on a command line is larger than this (the arm's own ranges are checked in app/)
+SANE = 1e6
+
+
+class Finite(click.FloatRange):
+    """A finite number in a range: Click's FloatRange lets nan through (every comparison with it is
+    false) and, without a bound, inf and 1e309. Every float a command takes is one of these
+    (tests/cli/test_numbers.py walks the tree), so nothing non-finite or absurd reaches the wire."""
+
+    name = "number"
+
+    def convert(self, value, param, ctx):
+        number = click.FLOAT.convert(value, param, ctx)
+        if not math.isfinite(number):
+            self.fail(f"{value!r} is not a finite number.", param, ctx)
+        return super().convert(number, param, ctx)
+
+
+def number(min: float | None = -SANE, max: float | None = SANE, **kw: Any) -> Finite:
+    """A finite number within [min, max] (each bound at most SANE away: None means SANE)."""
+    return Finite(-SANE if min is None else min, SANE if max is None else max, **kw)
+
+
+# a positional number of sane size
+NUMBER = number()
+# the global --timeout, before or after the verb
+TIMEOUT = number(min=0.05, max=3600)
+
+
+GLOBALS_KEY = "lite6.global_options"  # ctx.meta: the group's own values of the global options
+
+
+def _apply_global(ctx: click.Context, param: click.Parameter, value: Any) -> None:
+    """A global option given after the verb: as if it had come before it (app/env.py applies it)."""
+    if value is None or value is False or value == 0 or ctx.obj is None:
+        return
+    given = ctx.meta.setdefault(GLOBALS_KEY, {})
+    given[param.name] = value
+    ctx.obj.apply_options(**given)
+
+
+_GLOBAL_OPTIONS = (
+    (("-r", "--robot"), {"metavar": "TARGET", "default": None}),
+    (("--radians",), {"is_flag": True, "default": False}),
+    (("--timeout",), {"type": TIMEOUT, "default": None}),
+    (("--trace",), {"is_flag": True, "default": False}),
+    (("--dry-run",), {"is_flag": True, "default": False}),
+    (("-v", "--verbose"), {"count": True, "default": 0}),
+)
+
+
+def accept_global_options(command: click.Command) -> click.Command:
+    """Let the global options follow the verb too (`lite6 move line ... --radians`), like --json.
+
+    Hidden (`lite6 --help` documents them); an option a command has of its own (a `proto` field
+    named `timeout`) keeps its meaning there. Groups pass it on to their subcommands.
+    """
+    if getattr(command, "_lite6_globals", False):
+        return command
+    command._lite6_globals = True  # type: ignore[attr-defined]
+    taken = {opt for p in command.params for opt in getattr(p, "opts", ())}
+    for opts, kw in _GLOBAL_OPTIONS:
+        if not taken.intersection(opts):
+            command.params.append(click.Option(opts, hidden=True, expose_value=False,
+                                               callback=_apply_global, **kw))
+    if isinstance(command, click.Group):
+        for sub in command.commands.values():
+            accept_global_options(sub)
+    return command
+
 
 
 def complete_register_names(ctx: click.Context, param: click.Parameter, incomplete: str):

@@ -8,12 +8,20 @@ Inside loops, branches and procedures the step number alone does not say
 where the run was: `pc` (the instruction in Plan.code), `vars` (the run-time
 variables and loop counts) and `path` (`main:12 > repeat 3 of 12 > pick:4`)
 say it; a checkpoint without them resumes at `next_step` as before.
+
+For a motion step the checkpoint also carries `target`, what the step
+means absolutely as resolved when it started (`{"joints": [...]}` or
+`{"pose": [...]}` in wire units, mm and rad; `{"arc_start": pose}` for an
+arc), and `finished`: "no", or "unknown" when the connection was lost and
+the step may have ended meanwhile. The resumed run decides from the arm's
+pose (recipe/runner.py).
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import math
 import time
 from collections.abc import Mapping
 from pathlib import Path
@@ -31,14 +39,20 @@ def default_path(recipe: Path, environ: Mapping[str, str]) -> Path:
     return Path(state_dir(environ, "recipes")) / f"{recipe.stem}-{tag}.json"
 
 
+TARGETS = ("joints", "pose", "arc_start")
+
+
 def record(plan: Plan, next_step: int, where: str, reason: str,
-           state: Mapping[str, Any] | None = None) -> dict[str, Any]:
+           state: Mapping[str, Any] | None = None, *, finished: str = "no",
+           target: dict[str, list[float]] | None = None) -> dict[str, Any]:
     """`state`: the runner's stop_state (pc, store, path), kept when the recipe has control flow."""
     data = {"format": FORMAT, "recipe": str(plan.path), "digest": plan.digest, "next_step": next_step + 1,
-            "steps": len(plan.steps), "stopped_at": where, "reason": reason,
+            "steps": len(plan.steps), "stopped_at": where, "reason": reason, "finished": finished,
             "written": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
     if state and "pc" in state:
         data.update(pc=state["pc"], vars=dict(state.get("store") or {}), path=state.get("path"))
+    if target is not None:
+        data["target"] = {k: [float(v) for v in vs] for k, vs in target.items()}
     return data
 
 
@@ -76,6 +90,26 @@ def resume_state(path: Path, plan: Plan) -> tuple[int, int | None, dict[str, Any
                                and set(store) <= set(plan.initial) | set(store)):
         raise BadInput(f"{path} is not a lite6 recipe checkpoint (its pc or vars are damaged)")
     return step - 1, pc, store
+
+
+def carried(path: Path) -> dict[str, Any]:
+    """The interrupted step's `target` and `finished` (after resume_from accepted the file)."""
+    data = json.loads(path.read_text())
+    out: dict[str, Any] = {"finished": "unknown" if data.get("finished") == "unknown" else "no"}
+    target = data.get("target")
+    if target is None:
+        return out
+    if not (isinstance(target, dict) and len(target) == 1 and set(target) <= set(TARGETS)
+            and all(isinstance(vs, list) and len(vs) == 6 and all(_finite(v) for v in vs)
+                    for vs in target.values())):
+        raise BadInput(f"the checkpoint {path} has a malformed target: {json.dumps(target)[:80]}",
+                       hint="run it from the start, or choose a step with --start-at N")
+    out["target"] = {k: [float(v) for v in vs] for k, vs in target.items()}
+    return out
+
+
+def _finite(v: object) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
 def clear(path: Path) -> None:

@@ -47,6 +47,8 @@ READS = {
 
 MAX_EXPONENT = 1000
 MAX_MAGNITUDE = 1e15
+MAX_LENGTH = 500  # characters: bounds the digits of a number and the depth of the tree
+MAX_DEPTH = 64  # nested parentheses, signs and powers (the parser recurses on them)
 
 
 class ExprError(ValueError):
@@ -108,6 +110,7 @@ class _Parser:
         self.logic = logic
         self.names: list[tuple[str, int]] = []
         self.calls: list[tuple[str, int]] = []
+        self.depth = 0
 
     def peek(self) -> tuple[str, str, int]:
         tok = self.toks[self.i]
@@ -150,7 +153,13 @@ class _Parser:
     def negation(self) -> tuple:
         if self._word("not"):
             pos = self.take()[2]
-            return ("not", self.negation(), pos)
+            self.depth += 1  # `not not ...` recurses like a sign: the same bound
+            try:
+                if self.depth > MAX_DEPTH:
+                    raise ExprError(f"the expression nests deeper than {MAX_DEPTH} levels", pos)
+                return ("not", self.negation(), pos)
+            finally:
+                self.depth -= 1
         return self.comparison()
 
     def comparison(self) -> tuple:
@@ -180,6 +189,15 @@ class _Parser:
 
     def unary(self) -> tuple:
         kind, text, pos = self.peek()
+        self.depth += 1
+        try:
+            if self.depth > MAX_DEPTH:
+                raise ExprError(f"the expression nests deeper than {MAX_DEPTH} levels", pos)
+            return self._unary(kind, text, pos)
+        finally:
+            self.depth -= 1
+
+    def _unary(self, kind: str, text: str, pos: int) -> tuple:
         if kind == "op" and text in ("+", "-"):
             self.take()
             return ("neg" if text == "-" else "pos", self.unary(), pos)
@@ -242,6 +260,8 @@ class _Parser:
 @lru_cache(maxsize=4096)
 def compile_expr(text: str) -> Expr:
     """Parse once (cached); ExprError on anything but arithmetic over names and numbers."""
+    if len(text) > MAX_LENGTH:
+        raise ExprError(f"the expression is longer than {MAX_LENGTH} characters", MAX_LENGTH)
     p = _Parser(text)
     tree = p.parse()
     return Expr(text, tree, tuple(p.names))
@@ -250,6 +270,8 @@ def compile_expr(text: str) -> Expr:
 @lru_cache(maxsize=4096)
 def compile_cond(text: str) -> Expr:
     """A condition or value: arithmetic plus comparisons, and/or/not, true/false and `READS`."""
+    if len(text) > MAX_LENGTH:
+        raise ExprError(f"the expression is longer than {MAX_LENGTH} characters", MAX_LENGTH)
     p = _Parser(text, logic=True)
     tree = p.parse()
     return Expr(text, tree, tuple(p.names), tuple(p.calls))

@@ -15,10 +15,19 @@ between two steps, never while a move is queued. After an error (not after
 a signal: the operator's stop wins) the `on_error:` steps run on the stopped
 arm, then `finally:`; the checkpoint names the instruction and the store,
 so `--resume` continues inside a loop, a branch or a procedure.
+
+Each motion step is resolved when it starts (a relative step to the absolute
+target it leads to, an arc to where it begins); the checkpoint carries that
+target and whether the step may have finished (a lost connection cannot
+tell), and a resumed run decides from the arm's pose: a step already at its
+target is done, a relative step finishes at its target instead of running
+its offset again (inside a loop too: the checkpoint's pc names the step),
+and an arc stopped partway is refused rather than redrawn.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -26,16 +35,17 @@ from dataclasses import dataclass
 from ..app import signals
 from ..app.stop import stop_arm
 from ..app.values import DEGREES
-from ..client.arm import Arm, describe_error
+from ..client.arm import Arm, WaitTimeout, describe_error
 from ..errors import ConnectionFailed, ControllerError, Interrupted, Lite6Error
 from . import fields as F
 from . import program as P
 from . import vocab, vocabulary  # noqa: F401  (importing vocab registers every action)
-from .actions import Context, execute
+from .actions import Context, execute, pose_of
 from .expr import ExprError
 from .model import Mark, Op, Plan
 from .reads import ArmReads
 
+AT_TARGET_MM, AT_TARGET_RAD = 0.1, 2e-3  # a resumed step this close to its target is done
 MAX_CHAIN = 64  # blended moves in flight before the runner lets the queue drain
 MAX_RESUMES = 1000  # on_error's `resume`s in one run before the run gives up
 REHEARSAL_LOOPS = 3  # a loop on a condition is taken this many times in a rehearsal (recipe check)
@@ -55,6 +65,12 @@ class LoopLimit(Lite6Error):
 
 class _Resumed(Exception):
     """on_error said `resume`."""
+
+
+class ResumeRefused(Lite6Error):
+    """Resuming would not follow the recipe's path (an arc stopped partway); the arm did not move."""
+
+
 Waiter = Callable[[Callable[[Arm, int], None]], None]
 
 
@@ -91,6 +107,7 @@ class Options:
     store: dict | None = None  # --resume: the run-time variables as they were
     allow_recover: bool = False  # `recover` steps may clear an error
     cycle_end: Callable[[], bool] | None = None  # asked at each cycle's end: stop here?
+    resume: dict | None = None  # the checkpoint's word on the first step: "target", "finished"
 
 
 class Runner:
@@ -118,6 +135,10 @@ class Runner:
         self.events_last: list[int] = []
         self.halted = False  # a handler runs on an arm in error or stopped
         self.reads = ArmReads(lambda: self.arm, plan.units or DEGREES)
+        self.targets: dict[int, dict] = {}  # step index -> its target, resolved when it was sent (until it finishes)
+        self.in_flight: set[int] = set()  # steps whose frames went out and that have not finished
+        self.finished = "no"  # whether the step a stop names may have finished: "no" or "unknown"
+        self.first: tuple[int, Op | None] | None = None  # --resume: (pc, the step to send there, or None: done)
 
     # -- the run ---------------------------------------------------------------------------
     def prepare(self) -> None:
@@ -152,8 +173,10 @@ class Runner:
             self.in_setup = True
             for op in plan.setup:
                 self.current = op
+                self.arm.command = op.action  # the arm's messages name the step's action
                 execute(ctx, op)
             self.in_setup = False
+            self.first = self._resume_point(pc)
             if plan.events:
                 self.events_last = [self.arm.digital_input(e.io, e.pin) for e in plan.events]
             while True:
@@ -171,6 +194,8 @@ class Runner:
                     self.prepare()
         except _Failed as failed:
             raise failed.error from failed.error.__cause__
+        except ResumeRefused:
+            raise  # nothing moved: the checkpoint stays as it is
         except (Lite6Error, KeyboardInterrupt) as exc:
             try:
                 self.fail(self.pc, exc, handlers=not self.in_setup)
@@ -193,6 +218,13 @@ class Runner:
                 if main and self.plan.events and not self.chain:
                     self.input_events()
                 op = self.resolved(ins)
+                if main and self.first is not None and self.first[0] == pc:
+                    replaced, self.first = self.first[1], None
+                    if replaced is None:  # --resume: it had reached its target
+                        self._done(op)
+                        pc += 1
+                        continue
+                    op = replaced
                 self.current = op
                 if main and opts.confirm is not None:
                     answer = opts.confirm(op.index, op)
@@ -206,7 +238,12 @@ class Runner:
                     self.flush()
                 if main:
                     self.events.started(op.index, op)
+                self.arm.command = op.action
+                if main:
+                    self._resolve(op)
                 sent = self.clock()
+                if main:
+                    self.in_flight.add(op.index)
                 execute(self.ctx, op)
                 if op.action == "recover":
                     self.halted = False
@@ -332,6 +369,71 @@ class Runner:
                 finally:
                     self.mode = saved
 
+    # -- resolving and resuming -----------------------------------------------------------
+    def _resolve(self, op: Op) -> None:
+        """Fix the step's absolute target now, from the queued move before it or the arm's pose."""
+        action = vocabulary.get(op.action)
+        if action.resolve is None or self.arm.dry_run:
+            return
+        before = self.targets.get(self.chain[-1][0].index) if self.chain else None
+        self.targets[op.index] = action.resolve(self.ctx, op, before)
+
+    def checkpoint_fields(self, index: int) -> dict:
+        """What a checkpoint needs to finish step `index` as the recipe meant it (wire units)."""
+        out: dict = {"finished": self.finished}
+        if index in self.targets:
+            out["target"] = self.targets[index]
+        return out
+
+    def _resume_point(self, pc: int) -> tuple[int, Op | None] | None:
+        """--resume: (the pc of the interrupted step, the step to send in its place or None when it is
+        done), decided from the arm's pose; None to run the code as it is."""
+        info, code = self.options.resume, self.plan.code
+        if info is None or self.arm.dry_run or pc >= len(code) or type(code[pc]) is not Op:
+            return None
+        op = code[pc]
+        target, action, n = info.get("target"), vocabulary.get(op.action), op.index + 1
+        name = f"step {n} ({op.where}, {op.label})"
+        if target is None:
+            if info.get("finished") == "unknown" and (op.args.get("relative") or op.args.get("tool")):
+                raise ResumeRefused(f"{name} may have finished before the connection was lost, and the "
+                                    "checkpoint does not say where it was going: resuming could move past it",
+                                    hint=f"check the arm's pose, then --start-at {n} or {n + 1}")
+            return None
+        if op.reread is not None:
+            op = self.resolved(op)
+        if "arc_start" in target:
+            here = self.arm.pose()
+            if _near(here, target["arc_start"]):
+                return None
+            if op.action == "move_arc" and _near(here, pose_of(self.arm, op.args["to"])):
+                return pc, None
+            x, y, z = (round(v, 1) for v in target["arc_start"][:3])
+            raise ResumeRefused(f"{name} stopped partway along its arc: resuming from here would draw "
+                                "a different arc", hint=f"move the arm back to where the arc began ({x}, {y}, "
+                                f"{z} mm) and --resume, or --start-at {n + 1} to continue after it")
+        if "joints" in target:
+            at = _near_joints(self.arm.joints(), target["joints"])
+        else:
+            at = _near(self.arm.pose(), target["pose"])
+        if at:
+            return pc, None
+        if action.resume is None:
+            return None
+        new = action.resume(op, target)
+        if new is not op:
+            new.index, new.pc, new.trail = op.index, op.pc, op.trail
+        return pc, new
+
+    def _done(self, op: Op) -> None:
+        code = self.plan.code
+        after = code[op.pc + 1] if op.pc + 1 < len(code) else None
+        then = (f"continuing with step {after.index + 1}" if type(after) is Op
+                else "the recipe is done" if after is None else "continuing after it")  # a loop, a branch
+        self.events.message(op, f"step {op.index + 1} had reached its target before the run stopped: {then}")
+        self.next = op.index + 1
+        self.pc = op.pc + 1
+
     @staticmethod
     def _chains(op: Op) -> bool:
         """Can this step be queued behind a blended move? (An arc needs to know where it starts.)"""
@@ -342,6 +444,8 @@ class Runner:
             self.events.handler(self.mode, op, duration)
             return
         self.steps_run += 1
+        self.targets.pop(op.index, None)
+        self.in_flight.discard(op.index)
         self.next = op.index + 1
         self.pc = op.pc + 1  # a stop from here on continues after it
         self.events.finished(op.index, op, duration)
@@ -441,6 +545,11 @@ class Runner:
         resume_pc = self.chain[0][0].pc if self.chain else self.pc
         at = next((code[i] for i in range(resume_pc, len(code)) if type(code[i]) is Op), None)
         pending = self.chain[0][0].index if self.chain else (at.index if at is not None else len(steps))
+        # a lost connection (a drop, silence, a stall) hides whether a step that was sent finished
+        lost = isinstance(exc, ConnectionFailed) and not isinstance(exc, WaitTimeout)
+        self.finished = "unknown" if lost and pending in self.in_flight else "no"
+        if self.mode == "main":
+            self.in_flight.clear()  # nothing is queued any more: the stop ended it
         if self.in_setup or pending >= len(steps):
             op = self.current or Op("none", {}, Mark(str(self.plan.path), 1, 1), "before the first step")
         else:
@@ -453,6 +562,7 @@ class Runner:
         self.stop_state = {"pc": resume_pc, "store": dict(self.store), "path": path}
         self.events.stopped(pending, op, reason, arm_stopped)
         resume = self.on_stop(pending, op, reason) if self.on_stop is not None else None
+        self.targets.clear()  # written: a step run again (on_error's resume) is resolved again
         hint = "; then ".join(h for h in (getattr(exc, "hint", None), resume) if h) or None
         where = f"step {pending + 1} of {len(steps)} ({op.where}, {op.label})"
         if op.trail and len(op.trail) > 1:
@@ -474,6 +584,17 @@ class _Failed(Lite6Error):
     def __init__(self, error: Lite6Error):
         super().__init__(str(error))
         self.error = error
+
+
+def _near(pose: list[float], target: list[float]) -> bool:
+    """Within 0.1 mm and 2 mrad on every axis (angles compared modulo a turn)."""
+    return (all(abs(a - b) <= AT_TARGET_MM for a, b in zip(pose[:3], target[:3]))
+            and all(abs(math.remainder(a - b, 2 * math.pi)) <= AT_TARGET_RAD
+                    for a, b in zip(pose[3:6], target[3:6])))
+
+
+def _near_joints(joints: list[float], target: list[float]) -> bool:
+    return all(abs(a - b) <= AT_TARGET_RAD for a, b in zip(joints[:6], target[:6]))
 
 
 class _Capture:

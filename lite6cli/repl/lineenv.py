@@ -20,11 +20,12 @@ from ..errors import BadInput
 
 if TYPE_CHECKING:
     from ..client.arm import Arm
-    from ..sim.embedded import EmbeddedSim
     from .session import ShellSession
 
 
 class LineEnvironment(Environment):
+    arm_outlives_command = True  # the shell holds its arm between lines
+
     def __init__(self, *, shell: ShellSession | None = None, **fields: Any):
         super().__init__(**fields)
         self.shell = shell
@@ -60,12 +61,9 @@ class LineEnvironment(Environment):
                 arm.conn.tracer = trace_printer(self)
             arm.conn.timeout = self.timeout
             arm.reset_flags()  # as for a one-off command: its own first request sets the baseline
+            self.name_command(arm)
             self._arm = arm
         return self._arm
-
-    def shared_simulator(self, name: str) -> EmbeddedSim | None:
-        sim = self.shell.held_simulator() if self.shell is not None else None
-        return sim if sim is not None and sim.name == name else None
 
     def _note_invocation(self) -> None:
         import click

@@ -1,4 +1,5 @@
-"""The embedded default target `sim` / `sim://NAME`: the controller model in process.
+"""The in-process simulator: the controller model in this process (tests, `recipe check`, and `sim`
+where no background simulator can start, docs/DESIGN.md §3).
 
 Requests and replies are the same bytes as on TCP, handed over in memory.
 The arm's state persists in $XDG_STATE_HOME/lite6/sim/NAME.json between
@@ -8,14 +9,24 @@ between commands) before the state is saved.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 from .clock import ManualClock, SimClock
 from .model import TICK, Controller
+from .motion import SleepTask
 from .reports import encode as encode_report
-from .store import SimState, StateFileError, load_state, save_state, state_path
+from .store import (
+    SimState,
+    StateFileError,
+    load_state,
+    remove_stale_temporaries,
+    save_state,
+    set_aside,
+    state_path,
+)
 from .wire import Session, handle_frame
 
 SPEED_ENV = "LITE6_SIM_SPEED"
@@ -36,13 +47,40 @@ def speed_from_env(environ: Mapping[str, str] | None = None, default: float = 1.
 
 
 def open_state(path: Path, warn: Callable[[str], None]) -> SimState:
-    """The saved arm, or a freshly powered-on one (with a warning if the file was unusable)."""
+    """The saved arm, or a freshly powered-on one.
+
+    A file unusable in any way (syntax, types, ranges: sim/store.py) is renamed aside with a
+    warning; temporaries left by an interrupted save are removed.
+    """
+    remove_stale_temporaries(path)
     try:
         state = load_state(path)
     except StateFileError as exc:
-        warn(f"{exc}; starting a freshly powered-on simulated arm")
+        try:
+            note = f"; set aside as {set_aside(path).name}"
+        except OSError:
+            note = ""
+        warn(f"{exc}{note}; starting a freshly powered-on simulated arm")
         return SimState()
     return state or SimState()
+
+
+def _skip_pause(ctl: Controller, most: float) -> float:
+    """In a queued pause with nothing else going on (no pending IO, no recording, still arm):
+    move its clock on to two ticks before the end, at most `most` seconds; how far it moved.
+    A rehearsal then takes no longer for `wait: 3600` than for `wait: 1`."""
+    task = ctl.current
+    if (not isinstance(task, SleepTask) or ctl.recording is not None or any(ctl.velocity)
+            or any(p.fire_at >= 0 for p in ctl.pending_io)):
+        return 0.0
+    ticks = min(math.floor((task.seconds - task.elapsed) / TICK), math.floor(most / TICK)) - 2
+    if ticks <= 0:
+        return 0.0
+    dt = ticks * TICK
+    task.elapsed += dt
+    ctl.tick_time += dt
+    ctl.s.sim_time = ctl.tick_time
+    return dt
 
 
 class EmbeddedSim:
@@ -88,6 +126,15 @@ class EmbeddedSim:
         """One request frame in, its reply out (None when the controller stays silent)."""
         return handle_frame(self.controller, frame, self.session)
 
+    def admin(self, request: dict) -> dict:
+        """One admin-channel request (sim/admin.py), answered in place."""
+        from .admin import handle
+
+        try:
+            return handle(self.controller, request)
+        except (ValueError, TypeError) as exc:
+            return {"ok": False, "error": str(exc)}
+
     def report(self, stream: str = "rich") -> bytes:
         self.controller.advance()
         return encode_report(self.controller, stream)
@@ -112,13 +159,23 @@ class EmbeddedSim:
         """Motion commands queued or running."""
         return self.controller.cmdnum
 
+    @property
+    def joints(self) -> tuple[float, ...]:
+        """The joint angles now (rad)."""
+        return self.controller.s.joints
+
+    def tcp_pose(self) -> list[float]:
+        """The TCP pose as the controller reports it (mm, rad; user frame, TCP offset applied)."""
+        return self.controller.tcp_pose()
+
     def run_until_idle(self, on_progress: Callable[[], None] | None = None,
-                       limit: float = MAX_RUN_SECONDS) -> bool:
+                       limit: float = MAX_RUN_SECONDS, on_tick: Callable[[], None] | None = None) -> bool:
         """Step a manual clock one control tick at a time until the queued motion is done.
 
         Stops early when the arm faults or stops (see ``error_code`` / ``arm_state``), or after
         ``limit`` simulated seconds. ``on_progress()`` is called whenever the number of queued
-        commands changes. True when the queue finished, False when it stopped early.
+        commands changes, ``on_tick()`` after every control tick (a rehearsal sampling the
+        path). True when the queue finished, False when it stopped early.
         """
         clock = self.clock
         if not isinstance(clock, ManualClock):
@@ -137,15 +194,11 @@ class EmbeddedSim:
                     on_progress()
             if clock.now() > deadline:
                 return False
+            clock.advance(_skip_pause(ctl, deadline - clock.now() + TICK))
             clock.advance(TICK)
             ctl.advance()
-    def trajectory_names(self) -> list[str]:
-        """The trajectories this arm has saved: in its state, and as files in its directory."""
-        ctl = self.controller
-        names = set(ctl.s.trajectories)
-        if ctl.traj_dir is not None and ctl.traj_dir.is_dir():
-            names.update(p.name for p in ctl.traj_dir.iterdir() if p.is_file())
-        return sorted(names)
+            if on_tick is not None:
+                on_tick()
 
     def save(self) -> None:
         """Write the arm's state to its file (nothing when persist=False)."""

@@ -13,6 +13,8 @@ if TYPE_CHECKING:
     from .model import Controller
 
 G = 9.81
+# the joints run from the Lite 6's 24 V DC supply (docs/PROTOCOL.md §10.3); reports carry V x 100
+JOINT_VOLTS_X100 = 2400
 # a coarse mass model (kg, lever arm in mm) for plausible gravity torques on J2/J3/J5
 _UPPER_ARM = (1.2, 100.0)
 _FOREARM = (1.0, 150.0)
@@ -38,8 +40,8 @@ def report_values(ctl: Controller) -> dict[str, Any]:
     torques = gravity_torques(ctl)
     currents = [t / 2.0 for t in torques] + [0.0]  # ~2 N*m per A through the gearing
     servo_codes = []
-    for j in range(1, 8):
-        servo_codes += [0, ctl.faults.servo_codes.get(j, 0)]
+    for code in ctl.s.servo_codes[:7]:
+        servo_codes += [0, code]
     limits = ctl.joint_limits()
     config_bits = (st.reduced_mode | st.fence_on << 1 | st.report_currents << 2
                    | st.allow_approx_motion << 3 | st.cartv_continuous << 4)
@@ -66,7 +68,7 @@ def report_values(ctl: Controller) -> dict[str, Any]:
         "simulation": st.simulation_robot, "self_collision": st.self_collision,
         "collision_tool_type": st.collision_tool_type,
         "collision_tool_params": tuple(st.collision_tool_params),
-        "voltages": (4800,) * 6 + (0,), "currents": tuple(currents),
+        "voltages": (JOINT_VOLTS_X100,) * 6 + (0,), "currents": tuple(currents),
         "cgpio_state": 0, "cgpio_error": 0,
         "di_functional": io.controller_inputs & 0xFF, "di_configurable": io.controller_inputs & 0xFFFF,
         "do_functional": io.controller_outputs & 0xFF, "do_configurable": io.controller_outputs & 0xFFFF,

@@ -14,7 +14,7 @@ from ..inprocess import invoke
 
 @pytest.fixture
 def sim(tmp_path):
-    environ = {"XDG_STATE_HOME": str(tmp_path / "state"), "LITE6_SIM_SPEED": "200"}
+    environ = {"XDG_STATE_HOME": str(tmp_path / "state"), "LITE6_SIM_SPEED": "200", "LITE6_SIM_INPROCESS": "1"}
 
     def run(*args: str):
         result, env = invoke(list(args), environ)
@@ -36,7 +36,7 @@ def test_kin_fk_ik_round_trip(sim):
     joints = doc(sim, "kin", "ik", *map(str, pose), "--seed", "10", "20", "40", "0", "30", "-15")["joints"]
     assert joints == pytest.approx([10, 20, 40, 0, 30, -15], abs=1e-3)
     assert doc(sim, "kin", "check-joints", "0", "0", "0", "0", "0", "0")["within_limits"] is True
-    assert doc(sim, "kin", "check-pose", "600", "0", "200", "180", "0", "0")["reachable"] is False
+    assert doc(sim, "kin", "check-pose", "250", "0", "200", "180", "0", "0")["reachable"] is True
     code, _, err = sim("kin", "ik", "700", "0", "200", "180", "0", "0")
     assert code == 4 and "no IK solution" in err
 
@@ -101,10 +101,12 @@ def test_raw_sends_bytes_and_checks_their_size(sim):
 
 def test_sim_reset_and_status(sim):
     sim("move", "joint", "10", "0", "0", "0", "0", "0")
-    assert doc(sim, "sim", "status")["joints"][0] == pytest.approx(math.radians(10), abs=1e-5)
+    assert doc(sim, "sim", "status", "default")["joints"][0] == pytest.approx(math.radians(10), abs=1e-5)
     assert sim("sim", "reset")[0] == 0
-    status = doc(sim, "sim", "status")
+    status = doc(sim, "sim", "status", "default")
     assert status["joints"] == [0.0] * 6 and status["state"] == 4 and status["enabled"] == 0
+    assert status["running"] is False  # in process: no background simulator was started
+    assert doc(sim, "sim", "status") == {"simulators": []}
     code, _, err = sim("sim", "fault", "drop")
     assert code == 2 and "needs a served simulator" in err
 
@@ -194,3 +196,19 @@ def test_analog_output_at_a_position_says_where_and_within_what(sim):
     assert code == 0 and out == "AO0 = 5 V at 250, 0, 200 (+-1 mm)\n"
     code, _, err = sim("--trace", "gpio", "controller", "analog-at-position", "0", "11", "250", "0", "200")
     assert code == 2 and "VOLTS" in err and "->" not in err
+
+
+def test_status_and_monitor_show_the_tcp_offset_payload_and_tool_io(sim):
+    sim("set", "tcp-offset", "0", "0", "60", "0", "0", "0")
+    sim("set", "tcp-load", "0.3", "0", "0", "30")
+    sim("gripper", "close")
+    sim("gpio", "controller", "set", "2", "1")
+    d = doc(sim, "status")
+    assert d["tcp_offset"] == [0, 0, 60, 0, 0, 0] and d["payload"] == {"mass": 0.3, "center": [0, 0, 30]}
+    code, out, _ = sim("status")
+    assert "TCP offset (mm, deg)  0, 0, 60, 0, 0, 0" in out and "payload               0.3 kg at 0, 0, 30 mm" in out
+    code, out, _ = sim("monitor", "--count", "1")
+    assert code == 0 and "0.300 kg at 0.0, 0.0, 30.0 mm" in out and "60.00" in out
+    assert "gripper closed" in out and "0 0 / 0 1" in out  # TI0 TI1 / TO0 TO1
+    outputs = doc(sim, "gpio", "controller", "get")["outputs"]
+    assert "".join(map(str, outputs)) in out and outputs[2] == 1  # bit 0 first, as gpio get prints them

@@ -200,14 +200,16 @@ class Order(Log):
         self.order.append((text, self.sim_of().controller.s.state))
 
 
+# a controller error the checks before sending cannot foresee: the safety boundary (error 35)
 LIMIT = """
     version: 1
     vars: {tries: 0}
     on_error: ON_ERROR
     finally: [{log: finally}]
+    setup: {tcp_boundary: [300, -300, 300, -300, 500, 0], fence: on}
     steps:
-      - move_joint: [0, 0, 0, 0, 100, 0]
-      - move_joint: {to: [0, 0, 0, 0, "{100 - tries * 100}", 0], relative: true}
+      - move_line: [250, 0, 200, 180, 0, 0]
+      - move_line: {to: ["{100 - tries * 100}", 0, 0, 0, 0, 0], relative: true}
       - log: "done after {tries}"
     """
 
@@ -230,13 +232,13 @@ def test_on_error_runs_on_the_stopped_arm_then_finally_and_the_error_ends_the_ru
                 log=log)
     finally:
         globals()["throwaway_sim"] = real
-    assert "step 2 of 3" in str(info.value) and "controller error 23" in str(info.value)
+    assert "step 2 of 3" in str(info.value) and "controller error 35" in str(info.value)
     # the arm was stopped (state 4) and reported before the handler ran; then finally; the step never ran
     assert log.order == [("stopped", 2, True), ("handled", 4), ("tries 1", 4), ("finally", 4)]
 
 
 def test_on_error_resume_continues_from_the_failed_step_with_its_new_values(write):
-    log, runner, sim = run(write, LIMIT.replace("ON_ERROR", "[{count: tries}, recover, {log: 'retry {tries}'}, resume]"),
+    log, runner, sim = run(write, LIMIT.replace("ON_ERROR", "[{count: tries}, recover, {set: {fence: off}}, {log: 'retry {tries}'}, resume]"),
                            allow_recover=True)
     assert log.messages == ["retry 1", "done after 1", "finally"]
     assert log.steps == [1, 2, 3] and sim.controller.s.error_code == 0
@@ -244,7 +246,7 @@ def test_on_error_resume_continues_from_the_failed_step_with_its_new_values(writ
 
 def test_recover_needs_the_operators_leave(write):
     log = Log()
-    with pytest.raises(ControllerError, match="controller error 23"):  # the error stands
+    with pytest.raises(ControllerError, match="controller error 35"):  # the error stands
         run(write, LIMIT.replace("ON_ERROR", "[recover, resume]"), log=log)
     assert log.notes[0].startswith("on_error failed: recover: clearing an error needs `lite6 run --allow-recover`; "
                                    "the arm is stopped")

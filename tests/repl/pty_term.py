@@ -17,12 +17,23 @@ def clean(text: str) -> str:
 
 
 class Term:
-    def __init__(self, argv: list[str], env: dict[str, str], rows: int = 30, cols: int = 200):
+    def __init__(self, argv: list[str], env: dict[str, str], rows: int = 30, cols: int = 200,
+                 answer_cpr: bool = True):
+        self.answer_cpr = answer_cpr  # False: a terminal that never answers (a serial console)
+        self.cpr_requests = 0
         self.child = pexpect.spawn(argv[0], argv[1:], env=env, dimensions=(rows, cols), encoding="utf-8",
                                    timeout=10)
         self.raw = ""
         self.text = ""
         self.mark = 0  # searches start here
+
+    def __enter__(self) -> Term:
+        return self
+
+    def __exit__(self, *exc_info: object) -> None:
+        """The child never outlives its test."""
+        if self.child.isalive():
+            self.child.terminate(force=True)
 
     def _pump(self, wait: float) -> None:
         try:
@@ -30,7 +41,8 @@ class Term:
         except pexpect.TIMEOUT:
             return
         self.raw += data
-        if CPR_REQUEST in data:
+        self.cpr_requests += data.count(CPR_REQUEST)
+        if CPR_REQUEST in data and self.answer_cpr:
             for _ in range(data.count(CPR_REQUEST)):
                 self.child.send("\x1b[1;1R")
         self.text = clean(self.raw)

@@ -11,7 +11,7 @@ from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit
 from ...errors import BadInput
-from ..options import json_option
+from ..options import json_option, number
 
 ANSWERS = {"": "run", "y": "run", "yes": "run", "n": "skip", "s": "skip", "skip": "skip", "q": "quit",
            "quit": "quit"}
@@ -45,7 +45,7 @@ def _confirm(env: Environment, total: int):
 @click.argument("file", type=click.Path(dir_okay=False), metavar="FILE")
 @click.option("--step", "step_mode", is_flag=True, help="Confirm each step before it runs (no blending).")
 @click.option("--start-at", type=click.IntRange(min=1), metavar="N", help="Begin at step N (setup still applies).")
-@click.option("--speed-scale", type=click.FloatRange(0, 1, min_open=True), default=1.0, show_default=True,
+@click.option("--speed-scale", type=number(0, 1, min_open=True), default=1.0, show_default=True,
               metavar="F", help="Scale every speed by F (0 < F <= 1).")
 @click.option("--checkpoint", "checkpoint_file", type=click.Path(dir_okay=False), metavar="FILE",
               help="Where a stopped run writes its checkpoint (default: $XDG_STATE_HOME/lite6/recipes/).")
@@ -54,21 +54,28 @@ def _confirm(env: Environment, total: int):
               help="Ctrl-C asks for a stop at the end of the cycle (a second one stops at once); SIGUSR1 "
                    "always does.")
 @click.option("--allow-recover", is_flag=True, help="Let the recipe's `recover` steps clear a controller error.")
+@click.option("--log", "log_file", type=click.Path(dir_okay=False), metavar="FILE",
+              help="Record the report stream to FILE meanwhile, as `lite6 log FILE` does.")
+@click.option("--log-fields", metavar="LIST", help="The fields --log records (as `lite6 log --fields`).")
 @json_option
 @click.pass_obj
 def command(env: Environment, file: str, step_mode: bool, start_at: int | None, speed_scale: float,
-            checkpoint_file: str | None, resume: bool, until_cycle_end: bool, allow_recover: bool) -> None:
+            checkpoint_file: str | None, resume: bool, until_cycle_end: bool, allow_recover: bool,
+            log_file: str | None, log_fields: str | None) -> None:
     """Run a YAML recipe on the arm (see recipes/ for examples).
 
     The whole recipe, with every file it calls, is validated before the first
     frame is sent. On a controller error, a lost connection or Ctrl-C the arm
     is stopped first; then the step is reported and a checkpoint is written,
-    so that --resume continues from the step that did not finish.
+    so that --resume continues from the step that did not finish (a relative
+    step ends at the target it had when it started, never past it, inside a
+    loop too).
 
     SIGUSR1 (`kill -USR1 PID`) asks for a stop at the end of the current
     cycle (an iteration of the outermost loop): the run ends there with a
     checkpoint, exit 0, and --resume continues with the next cycle.
     """
+    from ...app.reportlog import Background, Recording, parse_fields
     from ...recipe import checkpoint as cp
     from ...recipe.estimate import estimate
     from ...recipe.progress import HumanProgress, JsonProgress
@@ -96,24 +103,46 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
     again = f"lite6 run {file} --resume" + (f" --checkpoint {checkpoint_file}" if checkpoint_file else "")
 
     def on_stop(index: int, op, reason: str) -> str:
-        cp.write(where, cp.record(plan, index, op.where, reason, runner.stop_state))
+        fields = runner.checkpoint_fields(index)
+        try:
+            cp.write(where, cp.record(plan, index, op.where, reason, runner.stop_state, **fields))
+        except OSError as exc:  # a full disk, a parent that is a file: the stop's reason still comes first
+            again_at = f"lite6 run {file} --start-at {index + 1}"
+            relative = op.args.get("relative") or op.args.get("tool")
+            moved = " (its whole offset again, from where the arm is)" if relative else ""
+            why = f"{where.parent} is not a directory" if isinstance(exc, (FileExistsError, NotADirectoryError)) \
+                else f"{where}: {exc.strerror or exc}"
+            return (f"the checkpoint could not be written ({why}); "
+                    f"`{again_at}` runs step {index + 1} again{moved}")
         return f"`{again}` continues from step {index + 1} (checkpoint {where})"
 
     options = Options(start=start, scale=speed_scale, estimates=estimates, pc=pc, store=store,
                       confirm=_confirm(env, total) if step_mode else None, allow_recover=allow_recover,
-                      cycle_end=signals.cycle_end_requested)
+                      cycle_end=signals.cycle_end_requested, resume=cp.carried(where) if resume else None)
     runner = Runner(arm, plan, events, options, reconnect=env.reconnect, on_stop=on_stop)
+    recording = Recording(log_file, parse_fields(log_fields), env.units) if log_file else None
+    logger = Background(recording, arm.reports(recording.stream)).start() if recording else None
     signals.listen_for_cycle_end(ctrl_c=until_cycle_end, on_request=lambda: env.info(
         "a stop at the end of the cycle is asked for: the current cycle finishes first"))
     try:
         elapsed = runner.run()
     finally:
         signals.listen_for_cycle_end(off=True)
+        if logger is not None:
+            writer = logger.stop()  # after the arm has stopped: the last row is where it ended
+            if logger.error is not None:
+                env.info(f"log: stopped early: {logger.error}")
+            if writer is not None:
+                env.info(writer.summary(log_file))
     if not arm.dry_run:
         if runner.cycle_stop:
             state = {**runner.stop_state, "path": runner.stop_state.get("path")}
-            cp.write(where, cp.record(plan, runner.next, "the end of a cycle", "stopped at the end of a cycle",
-                                      state))
+            try:
+                cp.write(where, cp.record(plan, runner.next, "the end of a cycle", "stopped at the end of a cycle",
+                                          state))
+            except OSError as exc:  # the run itself ended well: say so, and that --resume cannot continue
+                env.info(f"the checkpoint could not be written ({where}: {exc.strerror or exc}): "
+                         "--resume cannot continue from this cycle")
         else:
             cp.clear(where)
     data = {"event": "end", "recipe": plan.name, "file": display, "steps": total, "start_at": start + 1,
