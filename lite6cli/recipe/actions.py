@@ -26,6 +26,7 @@ class Context:
     scale: float = 1.0  # --speed-scale: every speed is multiplied by this
     simulated: bool = False  # a throwaway simulator: inputs from outside are not waited for
     log: Callable[[Op, str], None] = field(default=lambda op, text: None)
+    allow_recover: bool = False  # `recover` steps may clear an error (lite6 run --allow-recover)
     # where the motion queued so far ends ("pose", mm/rad) or ("joints", rad), when known: a
     # relative move or an arc queued behind a blended move starts there, not where the arm is now
     planned: tuple[str, list[float]] | None = None

@@ -34,6 +34,9 @@ EXCLUDED = {
 # an example that waits until stopped -> the command that is run instead, bounded
 VARIANTS = {
     "lite6 monitor --rate 5": "lite6 monitor --rate 5 --count 2",
+    # a cell that runs until its stop input: SIGUSR1 asks for the end of the cycle, exit 0
+    "lite6 run recipes/control/guarded_cell.yaml --allow-recover":
+        "timeout --preserve-status -s USR1 15 lite6 run recipes/control/guarded_cell.yaml --allow-recover",
 }
 # examples that start from where the arm is: the start their points were chosen for
 STARTS = {"circle": ("move", "line", "250", "0", "200", "180", "0", "0"),

@@ -256,3 +256,47 @@ def test_a_full_disk_is_reported_with_the_stops_reason(write, cli, slow_sim, mon
     watcher.join(5)
     assert code == 4 and "Traceback" not in err
     assert "error 1" in err and "could not be written" in err and "No space left on device" in err
+
+
+IN_A_LOOP = """
+    version: 1
+    vars: {rounds: 0}
+    steps:
+      - move_joint: {pose: [250, 0, 200, 180, 0, 0]}
+      - repeat:
+          until: rounds >= 2
+          max: 5
+          steps:
+            - move_line: {to: [0, 20, 0, 0, 0, 0], relative: true, speed: 5}
+            - count: rounds
+      - gripper: open
+    """
+
+
+def test_a_relative_step_in_a_loop_resumes_at_the_target_it_had(write, cli, slow_sim, recipe_env):
+    """A fault in the loop's second round: the checkpoint keeps pc, vars, path and the step's target."""
+    path = write("r.yaml", IN_A_LOOP)
+
+    def watch():
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            if tcp(slow_sim)[1] > 28:  # halfway along the second round (y 20 -> 40)
+                slow_sim.call(lambda ctl: faults.inject(ctl, "collision"))
+                return
+            time.sleep(0.005)
+
+    watcher = threading.Thread(target=watch, daemon=True)
+    watcher.start()
+    got, out, err = cli("--json", "-r", slow_sim.target, "run", "r.yaml")
+    watcher.join(5)
+    assert got == 4, out + err
+    y = tcp(slow_sim)[1]
+    assert 28 < y < 39, y
+    saved = checkpoint(recipe_env, path)
+    assert saved["next_step"] == 2 and saved["finished"] == "no"
+    assert saved["target"]["pose"][:3] == pytest.approx(GOAL, abs=1e-3)  # where round 2 was going
+    assert isinstance(saved["pc"], int) and saved["vars"]["r.yaml:rounds"] == 1
+    assert saved["path"] == "r:5 > repeat 2 > r:9"
+    recover(slow_sim, cli)
+    steps, _ = resume_and_check(slow_sim, cli)  # not 20 mm more from where it stopped: y ends at 40
+    assert steps == [2, 3]  # `count` is not a step
