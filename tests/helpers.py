@@ -100,3 +100,22 @@ def every_command(root=None):
                     yield from walk(sub, click.Context(sub, parent=ctx, info_name=name))
 
     yield from walk(root, click.Context(root, info_name="lite6"))
+
+
+def when_sim(sim, condition, action, timeout: float = 20.0):
+    """Run `action()` (in a thread) as soon as `condition(controller)` holds on the served
+    simulator `sim`; the thread, to join."""
+    import threading
+    import time
+
+    def watch():
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if sim.call(condition):
+                action()
+                return
+            time.sleep(0.005)
+
+    thread = threading.Thread(target=watch, daemon=True)
+    thread.start()
+    return thread

@@ -13,7 +13,7 @@ import pytest
 
 from lite6cli.sim import faults
 
-from ..helpers import ROOT, serving
+from ..helpers import ROOT, serving, when_sim
 
 GOAL_J1 = 60.0
 
@@ -34,17 +34,7 @@ def start_move(sim, env) -> subprocess.Popen:
 
 
 def when_under_way(sim, action) -> threading.Thread:
-    def watch():
-        deadline = time.monotonic() + 20
-        while time.monotonic() < deadline:
-            if sim.call(lambda ctl: ctl.current is not None and ctl.current.elapsed > 0.3):
-                action()
-                return
-            time.sleep(0.005)
-
-    thread = threading.Thread(target=watch, daemon=True)
-    thread.start()
-    return thread
+    return when_sim(sim, lambda ctl: ctl.current is not None and ctl.current.elapsed > 0.3, action)
 
 
 def assert_stopped_short(sim) -> None:

@@ -16,6 +16,7 @@ from lite6cli.recipe.checkpoint import default_path
 from lite6cli.sim import faults
 from lite6cli.sim.clock import SimClock
 
+from ..helpers import when_sim
 from .conftest import ROOT, events
 
 FAULTY = """
@@ -39,17 +40,7 @@ def moving_to_b(ctl) -> bool:
 
 def when_moving_to_b(sim, action) -> threading.Thread:
     """Run `action` as soon as step 2 is well under way on the simulator."""
-    def watch():
-        deadline = time.monotonic() + 20
-        while time.monotonic() < deadline:
-            if sim.call(moving_to_b):
-                action()
-                return
-            time.sleep(0.005)
-
-    thread = threading.Thread(target=watch, daemon=True)
-    thread.start()
-    return thread
+    return when_sim(sim, moving_to_b, action)
 
 
 def assert_stopped_mid_move(sim) -> None:
@@ -110,21 +101,6 @@ def test_dropped_connection_mid_recipe(write, cli, slow_sim, recipe_env):
     assert resume_fast(slow_sim, cli) == [2, 3, 4]
 
 
-def test_ctrl_c_mid_recipe(write, cli, slow_sim, recipe_env):
-    path = write("faulty.yaml", FAULTY)
-    proc = subprocess.Popen([sys.executable, "-m", "lite6cli", "--json", "-r", slow_sim.target, "run", str(path)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=recipe_env, cwd=ROOT)
-    watcher = when_moving_to_b(slow_sim, lambda: proc.send_signal(signal.SIGINT))
-    out, err = proc.communicate(timeout=30)
-    watcher.join(5)
-    assert proc.returncode == 130, out + err
-    stopped = next(e for e in events(out) if e.get("event") == "stopped")
-    assert (stopped["step"], stopped["reason"], stopped["arm_stopped"]) == (2, "interrupted (Ctrl-C)", True)
-    assert_stopped_mid_move(slow_sim)
-    assert checkpoint_step(recipe_env, path) == 2
-    assert resume_fast(slow_sim, cli) == [2, 3, 4]
-
-
 UNREACHABLE = """
     version: 1
     poses:
@@ -166,9 +142,10 @@ def test_check_catches_limits_and_boundaries(write, cli, steps, step, needle):
     assert f"step {step} of " in err and needle in err, err
 
 
-@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP])
-def test_a_signal_mid_recipe_stops_checkpoints_and_resumes(write, cli, slow_sim, recipe_env, signum):
-    """kill, timeout, systemctl stop (SIGTERM) and a closed terminal (SIGHUP) do what Ctrl-C does."""
+@pytest.mark.parametrize("signum, reason", [(signal.SIGINT, "interrupted (Ctrl-C)"),
+                                            (signal.SIGTERM, "ended by SIGTERM"), (signal.SIGHUP, "ended by SIGHUP")])
+def test_a_signal_mid_recipe_stops_checkpoints_and_resumes(write, cli, slow_sim, recipe_env, signum, reason):
+    """Ctrl-C, and what does the same: kill, timeout, systemctl stop (SIGTERM), a closed terminal (SIGHUP)."""
     path = write("faulty.yaml", FAULTY)
     proc = subprocess.Popen([sys.executable, "-m", "lite6cli", "--json", "-r", slow_sim.target, "run", str(path)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=recipe_env, cwd=ROOT)
@@ -177,8 +154,7 @@ def test_a_signal_mid_recipe_stops_checkpoints_and_resumes(write, cli, slow_sim,
     watcher.join(5)
     assert proc.returncode == 128 + signum, out + err
     stopped = next(e for e in events(out) if e.get("event") == "stopped")
-    name = signal.Signals(signum).name
-    assert (stopped["step"], stopped["reason"], stopped["arm_stopped"]) == (2, f"ended by {name}", True)
+    assert (stopped["step"], stopped["reason"], stopped["arm_stopped"]) == (2, reason, True)
     assert events(out)[-1]["error"]["kind"] == "interrupted"
     assert_stopped_mid_move(slow_sim)
     assert checkpoint_step(recipe_env, path) == 2

@@ -21,6 +21,7 @@ from lite6cli.recipe.checkpoint import default_path
 from lite6cli.sim import faults
 from lite6cli.sim.clock import SimClock
 
+from ..helpers import when_sim
 from .conftest import ROOT, events
 
 GOAL = (250.0, 40.0, 200.0)  # where both recipes end
@@ -43,17 +44,7 @@ def when_halfway(sim, register: int, action) -> threading.Thread:
         task = ctl.current
         return task is not None and getattr(task, "register", None) == register and task.elapsed > 1.5
 
-    def watch():
-        deadline = time.monotonic() + 20
-        while time.monotonic() < deadline:
-            if sim.call(halfway):
-                action()
-                return
-            time.sleep(0.005)
-
-    thread = threading.Thread(target=watch, daemon=True)
-    thread.start()
-    return thread
+    return when_sim(sim, halfway, action)
 
 
 def tcp(sim) -> list[float]:
