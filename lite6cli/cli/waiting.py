@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable
 
 from ..app import signals
 from ..app.env import Environment
+from ..app.progress import ProgressLine, bar
 from ..app.stop import stop_arm
 from ..client.arm import Arm
 from ..errors import EXIT_CONNECTION, ConnectionFailed, Interrupted, Lite6Error
@@ -60,36 +60,23 @@ def stop_after_lost_connection(env: Environment, arm: Arm, exc: Lite6Error) -> N
                            "check it now!") from exc
 
 
-class _Progress:
-    """One line on stderr, rewritten in place, only when stderr is a terminal."""
+class _Progress(ProgressLine):
+    """How far the queued motion has to go, with a bar (a terminal only)."""
 
     def __init__(self, env: Environment, measure: Callable[[Arm], tuple[float, str]]):
-        self.env, self.measure = env, measure
-        self.start = time.monotonic()
+        super().__init__(env, width=70)
+        self.measure = measure
         self.first: float | None = None
-        self.last = 0.0
-        self.shown = False
 
     def __call__(self, arm: Arm, state: int) -> None:
-        now = time.monotonic()
-        if now - self.last < 0.2:
+        if not self.due():
             return
-        self.last = now
         left, unit = self.measure(arm)
         if self.first is None or left > self.first:
             self.first = left
-        done = 1.0 - (left / self.first if self.first else 0.0)
-        bar = "#" * int(done * 20)
         paused = "  (paused)" if state == 3 else ""
-        self.env.stderr.write(f"\r  moving [{bar:<20}] {left:8.1f} {unit} to go  "
-                              f"{now - self.start:5.1f} s{paused}   ")
-        self.env.stderr.flush()
-        self.shown = True
-
-    def finish(self) -> None:
-        if self.shown:
-            self.env.stderr.write("\r" + " " * 70 + "\r")
-            self.env.stderr.flush()
+        self.show(f"moving {bar(1.0 - (left / self.first if self.first else 0.0))} {left:8.1f} {unit} to go  "
+                  f"{self.elapsed():5.1f} s{paused}")
 
 
 def _progress(env: Environment, target_pose, target_joints) -> _Progress | None:

@@ -8,10 +8,10 @@ target, with the workspace checks. Only reads are sent until both pass.
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Sequence
 
 from ..app.env import Environment
+from ..app.progress import ProgressLine, bar
 from ..errors import BadInput, ConnectionFailed
 from .program import Program, compile_program, refuse
 from .runner import Sender
@@ -32,30 +32,17 @@ def start_pose(env: Environment) -> list[float]:
     return [*pose[:3], *(math.degrees(v) for v in pose[3:6])]
 
 
-class _Line:
-    """The progress line on stderr (a terminal only): the line sent and how much is queued."""
+class _Line(ProgressLine):
+    """The line sent and how much is queued (a terminal only)."""
 
     def __init__(self, env: Environment, total: int):
-        self.env, self.total = env, total
-        self.start = time.monotonic()
-        self.last = 0.0
-        self.shown = False
+        super().__init__(env)
+        self.total = total
 
     def __call__(self, line: int, queued: int) -> None:
-        now = time.monotonic()
-        if now - self.last < 0.2:
-            return
-        self.last = now
-        bar = "#" * int(20 * line / self.total) if self.total else ""
-        self.env.stderr.write(f"\r  line {line:>6} of {self.total} [{bar:<20}] {queued:3d} queued "
-                              f"{now - self.start:6.1f} s   ")
-        self.env.stderr.flush()
-        self.shown = True
-
-    def finish(self) -> None:
-        if self.shown:
-            self.env.stderr.write("\r" + " " * 72 + "\r")
-            self.env.stderr.flush()
+        if self.due():
+            self.show(f"line {line:>6} of {self.total} {bar(line / self.total if self.total else 0.0)} "
+                      f"{queued:3d} queued {self.elapsed():6.1f} s")
 
 
 def run(env: Environment, name: str, lines: Sequence[str], *, check: bool = False, via_port: bool = False,
