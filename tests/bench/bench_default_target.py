@@ -39,12 +39,25 @@ def median_ms(argv: list[str], env: dict[str, str], runs: int) -> float:
     return statistics.median(timed(argv, env) for _ in range(runs)) * 1000
 
 
+def interleaved_ms(a: list[str], b: list[str], env: dict[str, str], runs: int) -> tuple[float, float]:
+    """Medians of a and b run in turns, so that a change in the machine's load hits both."""
+    timed(a, env), timed(b, env)
+    times: tuple[list[float], list[float]] = ([], [])
+    for _ in range(runs):
+        times[0].append(timed(a, env))
+        times[1].append(timed(b, env))
+    return statistics.median(times[0]) * 1000, statistics.median(times[1]) * 1000
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=15)
     runs = ap.parse_args().runs
     home = Path(tempfile.mkdtemp(prefix="lite6-bench-"))
-    env = {k: v for k, v in os.environ.items() if not k.startswith("LITE6_")}
+    # An installed package has its bytecode compiled; with PYTHONDONTWRITEBYTECODE set, every
+    # module changed since its last .pyc is compiled again on each run (~13 ms for status).
+    env = {k: v for k, v in os.environ.items()
+           if not k.startswith("LITE6_") and k != "PYTHONDONTWRITEBYTECODE"}
     env.update(XDG_STATE_HOME=str(home / "state"), XDG_CONFIG_HOME=str(home / "config"), LITE6_SIM_IDLE="60")
     port = free_control_port()
     serve = subprocess.Popen([*LITE6, "sim", "serve", "--port", str(port)], env=env, cwd=ROOT,
@@ -59,8 +72,7 @@ def main() -> None:
         first = statistics.median(firsts) * 1000
         default = median_ms([*LITE6, "get", "position"], env, runs)
         served = median_ms([*LITE6, "-r", f"tcp://127.0.0.1:{port}", "get", "position"], env, runs)
-        status = median_ms([*LITE6, "status"], env, runs)
-        python = median_ms([sys.executable, "-c", "pass"], env, runs)
+        status, python = interleaved_ms([*LITE6, "status"], [sys.executable, "-c", "pass"], env, runs)
         rows = [
             ("get position, default target", f"{default:.1f} ms", f"sim serve {served:.1f} ms",
              f"{default / served:.2f}x (target <= 1.5x)"),
