@@ -22,6 +22,22 @@ def json_option(fn: Callable[..., Any]) -> Callable[..., Any]:
     )(fn)
 
 
+def showing_group(examples: str) -> Callable[[Callable[[Any], None]], click.Group]:
+    """A group whose bare form shows a value (`lite6 mode`) and whose subcommands change it.
+
+    The decorated function takes the Environment and shows the value; its docstring is the
+    group's help, `examples` (indented lines) its epilog.
+    """
+    def make(show: Callable[[Any], None]) -> click.Group:
+        def group(ctx: click.Context) -> None:
+            if ctx.invoked_subcommand is None:
+                show(ctx.obj)
+        group.__doc__ = show.__doc__
+        return click.group(name=show.__name__, invoke_without_command=True,
+                           epilog="\b\nExamples:\n" + examples)(json_option(click.pass_context(group)))
+    return make
+
+
 # commands whose positional arguments are numbers: "-30" is a value, not an option
 NUMBERS = {"ignore_unknown_options": True}
 # no number typed on a command line is larger than this (the arm's own ranges are checked in app/)

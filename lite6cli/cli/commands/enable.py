@@ -2,20 +2,23 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import click
 
 from ...app.env import Environment
 from ...app.output import emit
 from ..options import json_option
 
-JOINT = click.IntRange(1, 6)
+def _one_joint_or_all(epilog: str) -> Callable[[Callable[..., None]], click.Command]:
+    def make(fn: Callable[..., None]) -> click.Command:
+        option = click.option("--joint", type=click.IntRange(1, 6), help="Only this joint (1-6); default all.")
+        return click.command(name=fn.__name__, epilog=epilog)(option(json_option(click.pass_obj(fn))))
+    return make
 
 
-@click.command(epilog="\b\nExamples:\n  lite6 enable          # all joints, then state ready\n"
-               "  lite6 enable --joint 3")
-@click.option("--joint", type=JOINT, help="Only this joint (1-6); default all.")
-@json_option
-@click.pass_obj
+@_one_joint_or_all("\b\nExamples:\n  lite6 enable          # all joints, then state ready\n"
+                   "  lite6 enable --joint 3")
 def command(env: Environment, joint: int | None) -> None:
     """Enable the motors and set state ready (0), so the arm accepts motion."""
     arm = env.arm()
@@ -29,10 +32,7 @@ def command(env: Environment, joint: int | None) -> None:
          lambda e, d: e.stdout.write(f"motors enabled ({d['enabled']}); state {d['state']}\n"))
 
 
-@click.command(epilog="\b\nExample:\n  lite6 disable   # all joints: the arm is held by its brakes")
-@click.option("--joint", type=JOINT, help="Only this joint (1-6); default all.")
-@json_option
-@click.pass_obj
+@_one_joint_or_all("\b\nExample:\n  lite6 disable   # all joints: the arm is held by its brakes")
 def disable(env: Environment, joint: int | None) -> None:
     """Disable the motors (all joints, or one)."""
     arm = env.arm()

@@ -7,22 +7,17 @@ import click
 from ...app.env import Environment
 from ...app.output import emit, emit_code
 from ...protocol import codes
-from ..options import json_option
+from ..options import json_option, showing_group
 
 SET_NAMES = {"ready": 0, "pause": 3, "stop": 4, "decelerate": 6}
 
 
-@click.group(invoke_without_command=True,
-             epilog="\b\nExamples:\n  lite6 state\n  lite6 state set pause\n  lite6 state set ready")
-@json_option
-@click.pass_context
-def command(ctx: click.Context) -> None:
+@showing_group("  lite6 state\n  lite6 state set pause\n  lite6 state set ready")
+def command(env: Environment) -> None:
     """Show the motion state; `state set NAME` changes it."""
-    if ctx.invoked_subcommand is None:
-        env: Environment = ctx.obj
-        state = env.arm().state()
-        c = codes.STATES.get(state, codes.STATES[4])
-        emit_code(env, "state", state, c.name, c.meaning)
+    state = env.arm().state()
+    c = codes.STATES.get(state, codes.STATES[4])
+    emit_code(env, "state", state, c.name, c.meaning)
 
 
 @command.command("set")
