@@ -324,26 +324,30 @@ def decode_feedback(frame: bytes | memoryview) -> Feedback:
     return Feedback(tid, protocol, ftype, reg, task, code, ts)
 
 
-class FrameSplitter:
-    """Cuts a TCP byte stream into whole frames at `length + 6`.
+class StreamSplitter:
+    """Cuts a byte stream into whole frames; a subclass says how long the frame at `pos` is.
 
-    Tolerates any segmentation: feed it whatever recv() returned and it
-    returns the frames completed so far, keeping the remainder. A length
-    field below `minimum_length` or above `maximum_length` cannot be
-    resynchronised and raises CodecError; the caller drops the connection.
+    Tolerates any segmentation: feed it whatever recv() returned and it returns the frames
+    completed so far, keeping the remainder. A size that cannot be resynchronised raises
+    CodecError; the caller drops the connection.
     """
 
-    __slots__ = ("_buf", "minimum_length", "maximum_length")
+    __slots__ = ("_buf",)
+    prefix_size = HEADER_SIZE  # bytes needed to know a frame's size
 
-    def __init__(self, minimum_length: int = 1, maximum_length: int = MAX_LENGTH):
+    def __init__(self) -> None:
         self._buf = bytearray()
-        self.minimum_length = minimum_length
-        self.maximum_length = maximum_length
 
     @property
     def pending(self) -> int:
         """Bytes held back waiting for the rest of a frame."""
         return len(self._buf)
+
+    def frame_size(self, buf: bytearray, pos: int) -> int:
+        raise NotImplementedError
+
+    def take(self, buf: bytearray, pos: int, total: int) -> bytes:
+        return bytes(buf[pos : pos + total])
 
     def feed(self, data: bytes) -> list[bytes]:
         buf = self._buf
@@ -351,18 +355,36 @@ class FrameSplitter:
         frames: list[bytes] = []
         pos = 0
         end = len(buf)
-        while end - pos >= HEADER_SIZE:
-            length = (buf[pos + 4] << 8) | buf[pos + 5]
-            if not self.minimum_length <= length <= self.maximum_length:
+        while end - pos >= self.prefix_size:
+            try:
+                total = self.frame_size(buf, pos)
+            except CodecError:
                 del buf[:pos]
-                raise CodecError(
-                    f"frame length field {length} outside {self.minimum_length}..{self.maximum_length}"
-                )
-            total = HEADER_SIZE + length
+                raise
             if end - pos < total:
                 break
-            frames.append(bytes(buf[pos : pos + total]))
+            frames.append(self.take(buf, pos, total))
             pos += total
         if pos:
             del buf[:pos]
         return frames
+
+
+class FrameSplitter(StreamSplitter):
+    """Cuts a TCP byte stream into whole frames at `length + 6`.
+
+    A length field below `minimum_length` or above `maximum_length` raises CodecError.
+    """
+
+    __slots__ = ("minimum_length", "maximum_length")
+
+    def __init__(self, minimum_length: int = 1, maximum_length: int = MAX_LENGTH):
+        super().__init__()
+        self.minimum_length = minimum_length
+        self.maximum_length = maximum_length
+
+    def frame_size(self, buf: bytearray, pos: int) -> int:
+        length = (buf[pos + 4] << 8) | buf[pos + 5]
+        if not self.minimum_length <= length <= self.maximum_length:
+            raise CodecError(f"frame length field {length} outside {self.minimum_length}..{self.maximum_length}")
+        return HEADER_SIZE + length

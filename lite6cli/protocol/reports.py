@@ -15,6 +15,7 @@ from ..records import Record
 from .errors import CodecError, TruncatedFrame
 from .fields import Field as F
 from .fields import PrefixLayout
+from .frame import StreamSplitter
 
 TYPE_CHECKING = False  # annotations only: typing and dataclasses cost `lite6 status` ~10 ms
 if TYPE_CHECKING:
@@ -269,7 +270,7 @@ def encode_report(report: Report | dict[str, Any], stream: str = "rich", size: i
     return layout.encode(values, size)
 
 
-class ReportSplitter:
+class ReportSplitter(StreamSplitter):
     """Cuts a report byte stream into frames using the 4-byte size prefix.
 
     Old firmware announced 233 (rich) or 133 (normal) while sending 12 more
@@ -277,35 +278,22 @@ class ReportSplitter:
     245 / 145 bytes, like the SDK does.
     """
 
-    __slots__ = ("_buf", "maximum_size")
+    __slots__ = ("maximum_size",)
     _QUIRKS = {233: 245, 133: 145}
+    prefix_size = 4
 
     def __init__(self, maximum_size: int = MAX_REPORT_SIZE):
-        self._buf = bytearray()
+        super().__init__()
         self.maximum_size = maximum_size
 
-    @property
-    def pending(self) -> int:
-        return len(self._buf)
+    def frame_size(self, buf: bytearray, pos: int) -> int:
+        size = int.from_bytes(buf[pos : pos + 4], "big")
+        if not COMMON_SIZE <= size <= self.maximum_size:
+            raise CodecError(f"report size field {size} outside {COMMON_SIZE}..{self.maximum_size}")
+        return self._QUIRKS.get(size, size)
 
-    def feed(self, data: bytes) -> list[bytes]:
-        buf = self._buf
-        buf += data
-        frames: list[bytes] = []
-        pos = 0
-        while len(buf) - pos >= 4:
-            size = int.from_bytes(buf[pos : pos + 4], "big")
-            total = self._QUIRKS.get(size, size)
-            if not COMMON_SIZE <= size <= self.maximum_size:
-                del buf[:pos]
-                raise CodecError(f"report size field {size} outside {COMMON_SIZE}..{self.maximum_size}")
-            if len(buf) - pos < total:
-                break
-            frame = bytes(buf[pos : pos + total])
-            if total != size:  # rewrite the size so the frame decodes like any other
-                frame = total.to_bytes(4, "big") + frame[4:]
-            frames.append(frame)
-            pos += total
-        if pos:
-            del buf[:pos]
-        return frames
+    def take(self, buf: bytearray, pos: int, total: int) -> bytes:
+        frame = bytes(buf[pos : pos + total])
+        if int.from_bytes(frame[:4], "big") != total:  # rewrite the size so the frame decodes like any other
+            frame = total.to_bytes(4, "big") + frame[4:]
+        return frame

@@ -10,6 +10,7 @@ from ...app.env import Environment
 from ...app.output import emit
 from ..options import json_option
 
+
 def _one_joint_or_all(epilog: str) -> Callable[[Callable[..., None]], click.Command]:
     def make(fn: Callable[..., None]) -> click.Command:
         option = click.option("--joint", type=click.IntRange(1, 6), help="Only this joint (1-6); default all.")
