@@ -110,28 +110,27 @@ def guide_group() -> None:
     """Hand-guide the arm in teach mode: move it as a hand would (refused in other modes)."""
 
 
-@guide_group.command("joint", context_settings=NUMBERS,
-                     epilog="\b\nExample:\n  lite6 sim guide joint 10 0 20 0 20 0")
-@click.argument("joints", nargs=6, type=NUMBER, metavar="J1 J2 J3 J4 J5 J6")
-@after_option
-@target_option
-@json_option
-@click.pass_obj
-def guide_joint(env: Environment, joints, after: float | None, target: str | None) -> None:
-    """Take the arm to these joint angles by hand (deg unless --radians)."""
-    _send(env, target, S.guide_joints(env.units, list(joints)), "sim guide", "guided", after)
+def _guide(kind: str, metavar: str, example: str, help_text: str, request) -> click.Command:
+    """`sim guide joint|pose SIX NUMBERS`: one shape, two ways to say where the hand takes the arm."""
+
+    @guide_group.command(kind, context_settings=NUMBERS, help=help_text,
+                         epilog=f"\b\nExample:\n  lite6 sim guide {kind} {example}")
+    @click.argument("values", nargs=6, type=NUMBER, metavar=metavar)
+    @after_option
+    @target_option
+    @json_option
+    @click.pass_obj
+    def guide(env: Environment, values, after: float | None, target: str | None) -> None:
+        _send(env, target, request(env.units, list(values)), "sim guide", "guided", after)
+
+    return guide
 
 
-@guide_group.command("pose", context_settings=NUMBERS,
-                     epilog="\b\nExample:\n  lite6 sim guide pose 250 0 200 180 0 0")
-@click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z ROLL PITCH YAW")
-@after_option
-@target_option
-@json_option
-@click.pass_obj
-def guide_pose(env: Environment, pose, after: float | None, target: str | None) -> None:
-    """Take the TCP to this pose by hand (mm; deg unless --radians; the frame the arm reports)."""
-    _send(env, target, S.guide_pose(env.units, list(pose)), "sim guide", "guided", after)
+guide_joint = _guide("joint", "J1 J2 J3 J4 J5 J6", "10 0 20 0 20 0",
+                     "Take the arm to these joint angles by hand (deg unless --radians).", S.guide_joints)
+guide_pose = _guide("pose", "X Y Z ROLL PITCH YAW", "250 0 200 180 0 0",
+                    "Take the TCP to this pose by hand (mm; deg unless --radians; the frame the arm reports).",
+                    S.guide_pose)
 
 
 @click.command("script", epilog="\b\nExample:\n  lite6 sim script recipes/rehearsal/wait_for_part.inputs.yaml --target tcp://127.0.0.1:10502")
