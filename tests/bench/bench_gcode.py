@@ -11,12 +11,12 @@ from __future__ import annotations
 import argparse
 import re
 import sys
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from lite6cli.gcode.program import compile_program  # noqa: E402
+from tests.bench.timing import best  # noqa: E402
 
 START = [250.0, 0.0, 200.0, 180.0, 0.0, 0.0]
 BLOCK = [  # ten lines: lines, an arc by R, a full circle by I/J, IO, a dwell, comments
@@ -35,15 +35,6 @@ BLOCK = [  # ten lines: lines, an arc by R, a full circle by I/J, IO, a dwell, c
 
 def program(lines: int) -> list[str]:
     return [f"N{i} {BLOCK[i % len(BLOCK)]}" for i in range(lines)]
-
-
-def best(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def sdk_like(lines: list[str]) -> int:

@@ -33,6 +33,7 @@ from lite6cli.recipe.reads import ArmReads  # noqa: E402
 from lite6cli.recipe.runner import Events, Options, Runner  # noqa: E402
 from lite6cli.recipe.simcheck import connect, throwaway_sim, wait_motion  # noqa: E402
 from lite6cli.recipe.validate import validate  # noqa: E402
+from tests.bench.timing import best  # noqa: E402
 
 NESTED = """version: 1
 vars: {n: 0, dz: 5}
@@ -64,15 +65,6 @@ def straight(count: int) -> str:
                       "  - move_joint: home", "  - gripper: close",
                       f'  - move_line: {{to: [250, 0, "{{150 + dz * {i % 7}}}", 180, 0, 0], radius: 5}}'][i % 4])
     return "\n".join(lines) + "\n"
-
-
-def best(fn, rounds: int = 3) -> float:
-    times = []
-    for _ in range(rounds):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def bench_validation(tmp: Path) -> None:

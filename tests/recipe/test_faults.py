@@ -43,6 +43,15 @@ def when_moving_to_b(sim, action) -> threading.Thread:
     return when_sim(sim, moving_to_b, action)
 
 
+def run_faulty(write, cli, sim, fault: str):
+    """Run FAULTY with `fault` injected during step 2: its path, exit code, stdout, stderr."""
+    path = write("faulty.yaml", FAULTY)
+    watcher = when_moving_to_b(sim, lambda: sim.call(lambda ctl: faults.inject(ctl, fault)))
+    code, out, err = cli("--json", "-r", sim.target, "run", "faulty.yaml")
+    watcher.join(5)
+    return path, code, out, err
+
+
 def assert_stopped_mid_move(sim) -> None:
     state, cmdnum, j1 = sim.call(lambda ctl: (ctl.s.state, ctl.cmdnum, ctl.s.joints[0]))
     assert state == 4 and cmdnum == 0
@@ -66,10 +75,7 @@ def checkpoint_step(recipe_env, path) -> int:
 
 
 def test_controller_error_mid_recipe(write, cli, slow_sim, recipe_env):
-    path = write("faulty.yaml", FAULTY)
-    watcher = when_moving_to_b(slow_sim, lambda: slow_sim.call(lambda ctl: faults.inject(ctl, "collision")))
-    code, out, err = cli("--json", "-r", slow_sim.target, "run", "faulty.yaml")
-    watcher.join(5)
+    path, code, out, err = run_faulty(write, cli, slow_sim, "collision")
     assert code == 4, out + err
     evs = events(out)
     stopped = next(e for e in evs if e.get("event") == "stopped")
@@ -88,10 +94,7 @@ def test_controller_error_mid_recipe(write, cli, slow_sim, recipe_env):
 
 
 def test_dropped_connection_mid_recipe(write, cli, slow_sim, recipe_env):
-    path = write("faulty.yaml", FAULTY)
-    watcher = when_moving_to_b(slow_sim, lambda: slow_sim.call(lambda ctl: faults.inject(ctl, "drop")))
-    code, out, err = cli("--json", "-r", slow_sim.target, "run", "faulty.yaml")
-    watcher.join(5)
+    path, code, out, err = run_faulty(write, cli, slow_sim, "drop")
     assert code == 3, out + err
     stopped = next(e for e in events(out) if e.get("event") == "stopped")
     assert (stopped["step"], stopped["arm_stopped"]) == (2, True)  # stopped over a new connection
@@ -213,16 +216,7 @@ def test_an_error_in_a_procedure_in_a_loop_runs_on_error_and_resumes_exactly(wri
         return task is not None and abs(getattr(task, "goal", [0])[0] - math.radians(30)) < 1e-6 \
             and task.elapsed > 0.3
 
-    def watch():
-        deadline = time.monotonic() + 20
-        while time.monotonic() < deadline:
-            if slow_sim.call(second_pick):
-                slow_sim.call(lambda ctl: faults.inject(ctl, "collision"))
-                return
-            time.sleep(0.005)
-
-    watcher = threading.Thread(target=watch, daemon=True)
-    watcher.start()
+    watcher = when_sim(slow_sim, second_pick, lambda: slow_sim.call(lambda ctl: faults.inject(ctl, "collision")))
     code, out, err = cli("--json", "-r", slow_sim.target, "run", "faulty.yaml")
     watcher.join(5)
     assert code == 4, out + err

@@ -268,16 +268,8 @@ def test_a_relative_step_in_a_loop_resumes_at_the_target_it_had(write, cli, slow
     """A fault in the loop's second round: the checkpoint keeps pc, vars, path and the step's target."""
     path = write("r.yaml", IN_A_LOOP)
 
-    def watch():
-        deadline = time.monotonic() + 30
-        while time.monotonic() < deadline:
-            if tcp(slow_sim)[1] > 28:  # halfway along the second round (y 20 -> 40)
-                slow_sim.call(lambda ctl: faults.inject(ctl, "collision"))
-                return
-            time.sleep(0.005)
-
-    watcher = threading.Thread(target=watch, daemon=True)
-    watcher.start()
+    watcher = when_sim(slow_sim, lambda ctl: ctl.tcp_pose()[1] > 28,  # halfway along round 2 (y 20 -> 40)
+                       lambda: slow_sim.call(lambda ctl: faults.inject(ctl, "collision")), timeout=30)
     got, out, err = cli("--json", "-r", slow_sim.target, "run", "r.yaml")
     watcher.join(5)
     assert got == 4, out + err
