@@ -61,20 +61,20 @@ def set_load_param(ctl, p, call):
     motion.after_queued_motion(ctl, call, apply)
 
 
-@handles("set_collis_sens")
-def set_collis_sens(ctl, p, call):
-    if not 0 <= p["sensitivity"] <= 5:
-        raise Warn(12, "collision sensitivity is 0-5")
-    ctl.s.settings.collision_sensitivity = p["sensitivity"]
-    _reset(ctl)
+def _sensitivity(register: str, setting: str, lowest: int) -> None:
+    """A sensitivity setter: `lowest`..5, stored, then the arm resets like the controller's."""
+    what = setting.replace("_", " ")
+
+    @handles(register)
+    def set_sensitivity(ctl, p, call):
+        if not lowest <= p["sensitivity"] <= 5:
+            raise Warn(12, f"{what} is {lowest}-5")
+        setattr(ctl.s.settings, setting, p["sensitivity"])
+        _reset(ctl)
 
 
-@handles("set_teach_sens")
-def set_teach_sens(ctl, p, call):
-    if not 1 <= p["sensitivity"] <= 5:
-        raise Warn(12, "teach sensitivity is 1-5")
-    ctl.s.settings.teach_sensitivity = p["sensitivity"]
-    _reset(ctl)
+_sensitivity("set_collis_sens", "collision_sensitivity", 0)
+_sensitivity("set_teach_sens", "teach_sensitivity", 1)
 
 
 @handles("clean_conf")
