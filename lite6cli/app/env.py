@@ -145,6 +145,10 @@ class Environment:
             self.name_command(self._arm)
         return self._arm
 
+    def held_arm(self) -> Arm | None:
+        """The arm if this command has opened it, without opening it."""
+        return self._arm
+
     def name_command(self, arm: Arm) -> None:
         """Messages from the arm name the command as typed, not the register behind it."""
         if self.typed is not None:

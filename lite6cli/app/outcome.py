@@ -9,6 +9,30 @@ from . import signals
 from .env import Environment
 
 
+def stop_if_moved(env: Environment, exc: KeyboardInterrupt) -> tuple[str, str]:
+    """A signal between sending a move and waiting for it (or after a --no-wait move) still
+    stops the arm (docs/DESIGN.md §3): the message and hint to end with.
+
+    Once per interruption: the Click tree calls it before its context closes the connection,
+    and guarded() after; the second call returns what the first one found.
+    """
+    done = getattr(exc, "arm_stop", None)
+    if done is not None:
+        return done
+    how, hint = signals.describe(exc), ""
+    arm = env.held_arm()
+    if arm is not None and arm.motion_sent:
+        from .stop import stop_arm
+
+        stopped, _ = stop_arm(arm, env.reconnect)
+        if stopped:
+            how, hint = f"{how}; the arm is stopped (state 4)", "`lite6 enable` makes it ready again"
+        else:
+            how = f"{how}, but the arm did not confirm the stop: check it now!"
+    exc.arm_stop = (how, hint)  # type: ignore[attr-defined]
+    return how, hint
+
+
 def guarded(env: Environment, body: Callable[[], int]) -> int:
     """Run `body`; a Lite6Error or Ctrl-C is reported and becomes its exit code; the arm is closed."""
     from .output import print_error
@@ -18,12 +42,13 @@ def guarded(env: Environment, body: Callable[[], int]) -> int:
     except Lite6Error as exc:
         print_error(env, exc.kind, str(exc), exc.hint, exc.details)
         code = exc.exit_code
-    except KeyboardInterrupt as exc:  # Ctrl-C or a signal where no motion needed stopping
+    except KeyboardInterrupt as exc:  # Ctrl-C or a signal outside a wait that stops the arm itself
         code = signals.exit_code_of(exc)
+        message, hint = stop_if_moved(env, exc)
         if signals.signum_of(exc) == signals.SIGINT:
             env.stderr.write("\n")  # past the ^C the terminal echoed, as Click does
         if signals.signum_of(exc) != 13:  # a closed stdout ends quietly, as coreutils do
-            print_error(env, "interrupted", signals.describe(exc))
+            print_error(env, "interrupted", message, hint)
     finally:
         try:
             env.close()

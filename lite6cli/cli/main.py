@@ -14,7 +14,7 @@ import click
 
 from .. import __version__
 from ..app.env import Environment
-from ..app.outcome import guarded
+from ..app.outcome import guarded, stop_if_moved
 from ..errors import EXIT_INTERRUPTED
 from .options import GLOBALS_KEY, TIMEOUT, _set_json, accept_global_options
 
@@ -72,6 +72,8 @@ class LazyGroup(click.Group):
         try:
             return super().invoke(ctx)
         except KeyboardInterrupt as exc:
+            if isinstance(ctx.obj, Environment):  # now: closing the context closes the arm's connection
+                stop_if_moved(ctx.obj, exc)
             raise _Interruption(exc) from None
 
     def list_commands(self, ctx: click.Context) -> list[str]:

@@ -55,12 +55,14 @@ class Arm:
         self.command: str | None = None  # the command as typed ("gripper open"): messages name it
         self.version: dict[str, Any] = {}
         self.target: Any = None  # client.targets.Target, once connected
+        self.motion_sent = False  # a motion command went out during this command: a signal must stop it
 
     # -- plumbing -------------------------------------------------------------------------
     def reset_flags(self) -> None:
         """Forget the last reply's error/warning bits: the next command judges them afresh
         (and an error already there is reported as one from before it)."""
         self._start_flags, self._last_flags = self._last_flags, 0
+        self.motion_sent = False
 
     def connect(self) -> Arm:
         if not self.dry_run:
@@ -80,6 +82,8 @@ class Arm:
         """Send and check: a motion command must be accepted; any command must not raise a
         new error or warning. Failures raise ControllerError (exit 4) with the code's meaning."""
         previous = self._last_flags
+        if motion and not self.dry_run:
+            self.motion_sent = True  # before the reply: a signal may come while it is on its way
         rsp = self.request(register, params, timeout=timeout, variant=variant)
         if self.dry_run:
             return rsp.params
