@@ -52,6 +52,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "status": ("status", "State, mode, error and warning, joints, pose, command count."),
     "system": ("system", "Controller system: reboot, shutdown, save or clear configuration..."),
     "traj": ("traj", "Trajectory recording, saving, loading and playback."),
+    "tool": ("tool", "The tool's RS-485: baud rate, timeout, raw frames and Modbus-RTU requests."),
     "vacuum": ("gripper", "The Lite 6 vacuum gripper: on, off, status."),
     "velocity": ("velocity", "Joint or Cartesian velocity control."),
     "warnings": ("errors", "Clear the controller's warning."),

@@ -100,6 +100,11 @@ class Arm:
             raise ControllerError(f"{name}: {message}", hint=hint)
         return rsp.params
 
+    @property
+    def error_at_start(self) -> bool:
+        """Whether the arm was already in error when this command began."""
+        return bool(self._start_flags & STATE_ERROR)
+
     def describe_codes(self, err: int, warn: int) -> tuple[str, str]:
         """describe_error, saying so when the code was there before this command began."""
         if err and self._start_flags & STATE_ERROR:

@@ -15,7 +15,8 @@ TOOL_IN_ADDR = 0x0A14  # digital inputs: bit 0 TI0, bit 1 TI1 (bits 2, 3)
 TOOL_IN2_ADDR = 0x0A12  # TI2 on bit 0 (Lite 6 and 850)
 TOOL_OUT_READBACK_ADDR = 0x0A18  # the output levels, same bits as 0x0A15
 TOOL_AI_ADDRS = (0x0A16, 0x0A17)  # AI0, AI1
-TOOL_BAUD_WRITE_ADDR, TOOL_BAUD_READ_ADDR = 0x1A0B, 0x0A0B  # tool RS-485 baud index
+TOOL_BAUD_WRITE_ADDR, TOOL_BAUD_READ_ADDR = 0x1A0B, 0x0A0B  # tool RS-485 baud index (modbus_rtu.BAUD_RATES)
+TOOL_REBOOT_ADDR = 0x0607  # write 1: the end board's soft reboot, after a new baud rate
 # bit of each tool output TO0..TO4 in the 0x0A15 and 0x0A18 words
 TOOL_OUTPUT_BITS = (0x01, 0x02, 0x10, 0x04, 0x08)
 # delayed and position-triggered tool IO (143, 145) number outputs 0-3 as TO0, TO1, TO3, TO4 (§6.10)

@@ -10,6 +10,8 @@ Requests are JSON objects, one action each; each reply is {"ok": true, ...} or
 - {"guide": [j1..j6 rad]}, {"guide_pose": [x, y, z mm, roll, pitch, yaw rad]}  hand-guiding,
   in teach mode only (the pose is in the user's frame, as the arm reports it)
 - {"set": {"tool_inputs": 1, ...}}  raw IOState fields (tests)
+- {"modbus": {"unit": 2, "baud": 115200, "input": {"0": 42}, ...}}  the tool's Modbus-RTU device
+  (sim/modbus_device.py; {} changes nothing): the reply shows the device
 - {"status": true}
 - any action with "after": S runs S simulated seconds later, on the simulator's own clock;
   {"script": [{"after": S, "input": ...}, ...]} schedules several at once, each S from now.
@@ -23,6 +25,7 @@ from collections.abc import Callable
 from typing import Any
 
 from ..protocol import toolio
+from . import modbus_device
 from .faults import inject
 from .model import Controller
 
@@ -36,7 +39,7 @@ _IO = {
     "controller": (toolio.CONTROLLER_INPUTS, "controller_inputs", 2, toolio.CONTROLLER_ANALOG_FULL_SCALE, "analog_in"),
     "tool": (toolio.TOOL_INPUTS, "tool_inputs", 2, toolio.TOOL_ANALOG_FULL_SCALE, "tool_analog"),
 }
-ACTIONS = ("fault", "input", "analog", "object", "guide", "guide_pose", "set")
+ACTIONS = ("fault", "input", "analog", "object", "guide", "guide_pose", "modbus", "set")
 MAX_AFTER = 7 * 24 * 3600.0  # s: a week of simulated time is the furthest an input is scheduled
 MAX_SCRIPT = 1000  # actions in one script
 
@@ -155,6 +158,9 @@ def action(ctl: Controller, req: dict[str, Any]) -> Callable[[], Any]:
     if kind == "guide":
         joints = _floats(arg, 6, "guide")
         return lambda: guide(ctl, joints)
+    if kind == "modbus":
+        modbus_device.changes(ctl, arg)  # checked now; worked out again when applied (tables move on)
+        return lambda: {"modbus": modbus_device.apply(ctl, modbus_device.changes(ctl, arg))}
     if kind == "guide_pose":
         pose = _floats(arg, 6, "guide_pose")
         return lambda: guide_pose(ctl, pose)

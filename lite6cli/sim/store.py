@@ -70,7 +70,16 @@ class IOState:
     output_functions: tuple[int, ...] = (0,) * 16
     cgpio_reset_on_stop: int = 0
     tgpio_reset_on_stop: int = 0
-    tool_baud_index: int = 4  # 115200
+    tool_baud_index: int = 11  # the tool RS-485's rate, an index into modbus_rtu.BAUD_RATES: 2 Mbit/s
+    # the Modbus-RTU device on the tool's RS-485 (sim/modbus_device.py, docs/PROTOCOL.md §6.15)
+    tool_rtu_timeout: int = 100  # ms, register 123 (read back as common parameter 4)
+    tool_tt_timeout: int = 100  # ms, register 240 (common parameter 5)
+    modbus_unit: int = 1
+    modbus_baud_index: int = 11  # the device's own rate: 2 Mbit/s; another tool rate gets no reply
+    modbus_holding: tuple[int, ...] = (0,) * 8
+    modbus_input: tuple[int, ...] = (100, 200, 300, 400, 500, 600, 700, 800)
+    modbus_coils: tuple[int, ...] = (0,) * 8
+    modbus_discrete: tuple[int, ...] = (1, 0, 1, 0, 0, 0, 0, 0)
     object_present: int = 0  # a test sets this: the vacuum gripper then senses a held object
 
     @property
@@ -147,6 +156,8 @@ _TUPLES: dict[str, tuple[int | None, float, float, bool]] = {
     "tool_analog": (2, 0, 4095, True), "analog_in": (2, 0, 4095, True), "analog_out": (2, 0, 4095, True),
     "input_functions": (16, 0, 255, True), "output_functions": (16, 0, 255, True),
     "servo_codes": (8, 0, 255, True),
+    "modbus_holding": (8, 0, 0xFFFF, True), "modbus_input": (8, 0, 0xFFFF, True),
+    "modbus_coils": (8, 0, 1, True), "modbus_discrete": (8, 0, 1, True),
 }
 # name -> (low, high) for the int fields; an int field not named here takes 0..2**31-1
 _INTS: dict[str, tuple[int, int]] = {
@@ -156,6 +167,8 @@ _INTS: dict[str, tuple[int, int]] = {
     "fence_on": (0, 1), "collision_rebound": (0, 1), "self_collision": (0, 1),
     "tool_outputs": (0, 0xFFFF), "tool_inputs": (0, 0xFFFF), "controller_outputs": (0, 0xFFFF),
     "controller_inputs": (0, 0xFFFF), "tool_baud_index": (0, 31), "object_present": (0, 1),
+    "tool_rtu_timeout": (0, 0xFFFF), "tool_tt_timeout": (0, 0xFFFF), "modbus_unit": (1, 247),
+    "modbus_baud_index": (0, 12),
     "estop_pressed": (0, 1),
 }
 # float fields that must be positive (the rest only finite, within ±_BIG; sim_time at least 0)

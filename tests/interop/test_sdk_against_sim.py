@@ -506,6 +506,63 @@ def test_controller_gpio(arm: Guarded, sim: Sim) -> None:
     sim.admin({"set": {"controller_inputs": 0, "analog_in": [0, 0]}})
 
 
+# -- the tool's RS-485 and its Modbus-RTU device (docs/PROTOCOL.md §6.15) ---------------------------------
+
+def test_tool_modbus_rtu(arm: Guarded, sim: Sim) -> None:
+    make_ready(arm)
+    assert arm.get_tgpio_modbus_baudrate() == (0, 2000000)  # the simulator's default, the device's too
+    # write three holding registers (16), read them back (3), the device's echo and data as the SDK returns them
+    assert arm.getset_tgpio_modbus_data([0x01, 0x10, 0x00, 0x01, 0x00, 0x03, 0x06, 0, 10, 0, 20, 0x12, 0x34]) == \
+        (0, [0x01, 0x10, 0x00, 0x01, 0x00, 0x03])
+    assert arm.getset_tgpio_modbus_data([0x01, 0x03, 0x00, 0x00, 0x00, 0x04]) == \
+        (0, [0x01, 0x03, 0x08, 0, 0, 0, 10, 0, 20, 0x12, 0x34])
+    assert sim.call(lambda c: c.s.io.modbus_holding[:4]) == (0, 10, 20, 0x1234)
+    # input registers (4), coils (5, then 1), and an exception: address 7 + 2 runs past the map
+    assert arm.getset_tgpio_modbus_data([0x01, 0x04, 0x00, 0x00, 0x00, 0x02]) == (0, [1, 4, 4, 0, 100, 0, 200])
+    assert arm.getset_tgpio_modbus_data([0x01, 0x05, 0x00, 0x02, 0xFF, 0x00])[0] == 0
+    assert arm.getset_tgpio_modbus_data([0x01, 0x01, 0x00, 0x00, 0x00, 0x08]) == (0, [1, 1, 1, 0b100])
+    assert arm.getset_tgpio_modbus_data([0x01, 0x03, 0x00, 0x07, 0x00, 0x02]) == (0, [1, 0x83, 2])
+    assert arm.getset_tgpio_modbus_data([0x01, 0x2B, 0x0E, 0x01, 0x00]) == (0, [1, 0xAB, 1])
+    # transparent transmission: the SDK adds the CRC (auto_crc), the reply carries the device's
+    code, reply = arm.getset_tgpio_modbus_data([0x01, 0x04, 0x00, 0x07, 0x00, 0x01],
+                                               is_transparent_transmission=True, auto_crc=True)
+    assert code == 0 and reply == [1, 4, 2, 0x03, 0x20, *_crc([1, 4, 2, 0x03, 0x20])]
+    # the timeouts, Modbus-RTU (123 / common parameter 4) and transparent (240 / 5)
+    assert arm.set_tgpio_modbus_timeout(20) == 0
+    assert arm.set_tgpio_modbus_timeout(30, is_transparent_transmission=True) == 0
+    assert arm.get_tgpio_modbus_timeout() == (0, 20)
+    assert arm.get_tgpio_modbus_timeout(is_transparent_transmission=True) == (0, 30)
+    assert arm.set_tgpio_modbus_timeout(100) == 0
+
+
+def _crc(data: list[int]) -> list[int]:
+    from lite6cli.protocol.modbus_rtu import with_crc
+
+    return list(with_crc(bytes(data))[-2:])
+
+
+def test_tool_modbus_rtu_at_the_wrong_baud_rate_gets_no_reply(arm: Guarded, sim: Sim) -> None:
+    make_ready(arm)
+    assert arm.set_tgpio_modbus_baudrate(115200) == 0  # index 5 to 0x1A0B, the end board's soft reboot
+    assert arm.get_tgpio_modbus_baudrate() == (0, 115200)
+    assert sim.call(lambda c: c.s.io.tool_baud_index) == 5
+    # the device still listens at 2 Mbit/s: no reply, the controller's error 19 as the SDK sees it
+    assert arm.getset_tgpio_modbus_data([0x01, 0x03, 0x00, 0x00, 0x00, 0x01]) == (1, [])
+    assert arm.error_code == 19
+    assert arm.clean_error() == 0
+    assert arm.set_tgpio_modbus_baudrate(2000000) == 0
+    make_ready(arm)
+    assert arm.getset_tgpio_modbus_data([0x01, 0x03, 0x00, 0x00, 0x00, 0x01])[0] == 0
+    # a timeout shorter than the bus time gets no reply either
+    assert arm.set_tgpio_modbus_timeout(1) == 0
+    assert arm.getset_tgpio_modbus_data([0x01, 0x03, 0x00, 0x00, 0x00, 0x01]) == (1, [])
+    assert arm.error_code == 19
+    assert arm.clean_error() == 0
+    assert arm.set_tgpio_modbus_timeout(100) == 0
+    make_ready(arm)
+    assert arm.getset_tgpio_modbus_data([0x01, 0x03, 0x00, 0x00, 0x00, 0x01])[0] == 0
+
+
 # -- servo streaming at the real rate ---------------------------------------------------------------------
 
 STREAM_HZ = 100

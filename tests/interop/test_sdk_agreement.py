@@ -13,7 +13,7 @@ import pytest
 
 from lite6cli.protocol import encode_request, encode_response
 
-from .sdk_frames import capture_full, capture_one, hexs
+from .sdk_frames import capture, capture_full, capture_one, hexs
 
 PI = math.pi
 POSE = [400.0, 0.0, 200.0, PI, 0.0, 0.0]
@@ -120,6 +120,15 @@ CASES = [
          {"host_id": 9, "addr": 0x0A15, "value": 512.0, "sync": 1}, protocol=3, tid=33),
     case(lambda c: c.tgpio_addr_r16(0x0A14), 128, {"host_id": 9, "addr": 0x0A14}),
     case(lambda c: c.tgpio_addr_r16(0x0A17), 128, {"host_id": 9, "addr": 0x0A17}),
+    case(lambda c: c.tgpio_addr_r16(0x0A0B), 128, {"host_id": 9, "addr": 0x0A0B}),
+    case(lambda c: c.tgpio_addr_w16(0x1A0B, 5), 127, {"host_id": 9, "addr": 0x1A0B, "value": 5.0}),
+    case(lambda c: c.set_modbus_timeout(100), 123, {"timeout": 100}),
+    case(lambda c: c.set_modbus_timeout(50, is_transparent_transmission=True), 240, {"timeout": 50}),
+    case(lambda c: c.get_common_param(4), 233, {"param_type": 4}),
+    case(lambda c: c.tgpio_set_modbus([1, 3, 0, 0, 0, 2], 6), 124,
+         {"host_id": 9, "rtu_frame": bytes([1, 3, 0, 0, 0, 2])}),
+    case(lambda c: c.tgpio_set_modbus([1, 3, 0, 0, 0, 2, 0xC4, 0x0B], 8, is_transparent_transmission=True), 241,
+         {"host_id": 9, "data": bytes([1, 3, 0, 0, 0, 2, 0xC4, 0x0B])}),
     case(lambda c: c.cgpio_get_auxdigit(), 131),
     case(lambda c: c.cgpio_get_analog1(), 132),
     case(lambda c: c.cgpio_get_analog2(), 133),
@@ -178,3 +187,41 @@ def test_sdk_reads_our_version_string():
     ret = _sdk_reads(lambda c: c.get_version(), 1, {"version": "6,9,LI1006,DL1000,v2.5.5"})
     text = bytes(ret[1:]).rstrip(b"\x00").decode() if isinstance(ret[1], int) else str(ret[1:])
     assert "6,9,LI1006,DL1000,v2.5.5" in text
+
+
+# -- `lite6 tool`: the frames our client sends are the SDK's for the same call (docs/PROTOCOL.md §6.15)
+
+def _our_frames(*args: str) -> list[bytes]:
+    """The frames `lite6 --dry-run --trace ARGS` would send, tid and protocol left out."""
+    from ..helpers import private_env
+    from ..inprocess import invoke
+
+    result, env = invoke(["--dry-run", "--trace", *args], private_env())
+    assert result.exit_code == 0, env.stderr.getvalue()
+    return [bytes.fromhex(line[3:].split("  ")[0])[4:] for line in env.stderr.getvalue().splitlines()
+            if line.startswith("-> ")]
+
+
+@pytest.mark.parametrize("args,sdk_call", [
+    (["tool", "modbus", "read-holding", "0", "2"], lambda c: c.tgpio_set_modbus([1, 3, 0, 0, 0, 2], 6)),
+    (["tool", "modbus", "read-input", "5", "3", "-u", "7"], lambda c: c.tgpio_set_modbus([7, 4, 0, 5, 0, 3], 6)),
+    (["tool", "modbus", "write-coil", "2", "on"], lambda c: c.tgpio_set_modbus([1, 5, 0, 2, 0xFF, 0], 6)),
+    (["tool", "modbus", "write-holding", "1", "10", "0x1234"],
+     lambda c: c.tgpio_set_modbus([1, 16, 0, 1, 0, 2, 4, 0, 10, 0x12, 0x34], 11)),
+    (["tool", "modbus", "read-holding", "0", "2", "--transparent"],
+     lambda c: c.tgpio_set_modbus([1, 3, 0, 0, 0, 2, 0xC4, 0x0B], 8, is_transparent_transmission=True)),
+    (["tool", "rs485", "send", "01", "03", "00", "00", "00", "02"],
+     lambda c: c.tgpio_set_modbus([1, 3, 0, 0, 0, 2, 0xC4, 0x0B], 8, is_transparent_transmission=True)),
+    (["tool", "rs485", "timeout", "100"], lambda c: c.set_modbus_timeout(100)),
+    (["tool", "rs485", "timeout", "50", "--transparent"],
+     lambda c: c.set_modbus_timeout(50, is_transparent_transmission=True)),
+    (["tool", "rs485", "timeout"], lambda c: c.get_common_param(4)),
+])
+def test_lite6_tool_sends_the_sdks_frames(args, sdk_call):
+    assert [hexs(f) for f in _our_frames(*args)] == [hexs(f[4:]) for f in capture(sdk_call)]
+
+
+def test_setting_the_tool_baud_rate_writes_what_the_sdk_writes():
+    """set_modbus_baudrate: the index to 0x1A0B, then 1 to 0x0607 (the end board's soft reboot)."""
+    theirs = capture(lambda c: c.set_modbus_baudrate(115200))[1:]  # after its read of the present rate
+    assert [hexs(f) for f in _our_frames("tool", "rs485", "baud", "115200")] == [hexs(f[4:]) for f in theirs]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ...protocol import modbus_rtu
 from ..dispatch import Warn, handles
 from ..store import ARM_SN, BOX_SN, FIRMWARE
 
@@ -169,6 +170,10 @@ def set_common_param(ctl, p, call):
 
 @handles("get_common_param")
 def get_common_param(ctl, p, call):
+    timeouts = {modbus_rtu.TIMEOUT_PARAM["rtu"]: ctl.s.io.tool_rtu_timeout,
+                modbus_rtu.TIMEOUT_PARAM["transparent"]: ctl.s.io.tool_tt_timeout}
+    if p["param_type"] in timeouts:  # the tool's RS-485 timeouts, set by 123 / 240
+        return {"value": timeouts[p["param_type"]].to_bytes(4, "big")}
     stored = ctl.s.settings.common_params.get(str(p["param_type"]))
     raw = bytes.fromhex(stored) if stored else bytes(4)
     if len(raw) == 4:  # integers go in little-endian (232) and come back big-endian (233)

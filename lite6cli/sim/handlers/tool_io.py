@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 from ...protocol import toolio
-from .. import motion, tool_io
+from .. import modbus_device, motion, tool_io
 from ..dispatch import Warn, handles
 
-ADDR_END_BOARD_REBOOT = 0x0607
 END_BOARD_VERSION = {0x0801: 1, 0x0802: 0, 0x0803: 0}
 
 
@@ -45,14 +44,21 @@ def tgpio_read(ctl, p, call):
 
 @handles("tgpio_mb_tiout", "tgpio_com_tiout")
 def tool_timeouts(ctl, p, call):
-    return None  # RS-485 timeouts are accepted; no RS-485 device is attached
+    # the tool's RS-485 timeouts (ms): Modbus-RTU (123) and transparent (240), read back by 233
+    if call.register == 123:
+        ctl.s.io.tool_rtu_timeout = p["timeout"]
+    else:
+        ctl.s.io.tool_tt_timeout = p["timeout"]
 
 
 @handles("rs485_rtu", "rs485_agent")
 def rs485(ctl, p, call):
-    # nothing on the bus: echo the host id with an empty reply, as a bus with no slave would
-    key = "rtu_reply" if call.register == 124 else "data"
-    return {"host_id": p["host_id"], key: b""}
+    # the tool's bus has the simulated Modbus-RTU device (docs/PROTOCOL.md §6.15); the
+    # control box's RS-485 (host 11) has nothing on it: an empty reply
+    transparent = call.register != 124
+    frame = bytes(p["data"] if transparent else p["rtu_frame"])
+    reply = modbus_device.exchange(ctl, frame, transparent) if p["host_id"] == toolio.TOOL_HOST else b""
+    return {"host_id": p["host_id"], "data" if transparent else "rtu_reply": reply}
 
 
 @handles("tgpio_err")

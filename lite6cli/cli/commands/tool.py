@@ -1,0 +1,232 @@
+"""`lite6 tool rs485 baud|timeout|send` and `lite6 tool modbus read-*|write-*`: the tool's RS-485.
+
+Modbus-RTU frames are built, CRC-checked and decoded by protocol/modbus_rtu.py and sent by
+client/rs485.py over the registers the vendor SDK uses (docs/PROTOCOL.md §6.15).
+"""
+
+from __future__ import annotations
+
+import click
+
+from ...app.env import Environment
+from ...app.output import emit
+from ...client import rs485
+from ...errors import BadInput, ControllerError
+from ...protocol import modbus_rtu as M
+from ..options import NUMBERS, json_option
+
+CHANNELS = ("rtu", "transparent")
+TABLES = {M.READ_HOLDING: "holding", M.READ_INPUT: "input", M.READ_COILS: "coil", M.READ_DISCRETE: "discrete"}
+
+
+class Integer(click.ParamType):
+    """A whole number, decimal or 0x-hex, within [low, high]."""
+
+    name = "integer"
+
+    def __init__(self, low: int, high: int):
+        self.low, self.high = low, high
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, int):
+            n = value
+        else:
+            text = str(value).strip().lower()
+            try:
+                n = int(text, 16) if text.startswith("0x") else int(text, 10)
+            except ValueError:
+                self.fail(f"{value!r} is not a whole number (decimal or 0x-hex).", param, ctx)
+        if not self.low <= n <= self.high:
+            self.fail(f"{value} is not in the range {self.low}-{self.high}.", param, ctx)
+        return n
+
+
+ADDRESS = Integer(0, 0xFFFF)
+WORD = Integer(0, 0xFFFF)
+UNIT = Integer(*M.UNITS)
+
+
+def _unit_option(fn):
+    fn = click.option("--unit", "-u", type=UNIT, default=1, show_default=True,
+                      help="The device's slave address (1-247).")(fn)
+    return click.option("--transparent", is_flag=True,
+                        help="Send through transparent transmission (register 241): the CRC is added "
+                             "and checked here, not by the controller.")(fn)
+
+
+@click.group(epilog="\b\nExamples:\n  lite6 tool rs485 baud\n  lite6 tool modbus read-holding 0 4\n"
+                    "  lite6 tool modbus write-single 0 1234")
+def command() -> None:
+    """The tool's RS-485 port: its baud rate and timeout, raw frames, and Modbus-RTU requests."""
+
+
+# -- lite6 tool rs485 ------------------------------------------------------------------------------
+
+@command.group("rs485", epilog="\b\nExamples:\n  lite6 tool rs485 baud\n  lite6 tool rs485 baud 2000000\n"
+                               "  lite6 tool rs485 timeout 100\n  lite6 tool rs485 send 01 03 00 00 00 02")
+def rs485_group() -> None:
+    """The tool's RS-485 port: baud rate, timeout, raw frames."""
+
+
+@rs485_group.command("baud", epilog="\b\nExamples:\n  lite6 tool rs485 baud\n  lite6 tool rs485 baud 2000000")
+@click.argument("rate", type=int, required=False)
+@json_option
+@click.pass_obj
+def baud(env: Environment, rate: int | None) -> None:
+    """Show the tool's RS-485 baud rate, or set it to RATE bit/s (4800 ... 2500000).
+
+    Setting it writes the rate's index and soft-reboots the end board, as the vendor SDK does.
+    """
+    if rate is not None:
+        M.baud_index(rate)  # an unsupported rate is refused before connecting
+    arm = env.arm()
+    if rate is None:
+        now = rs485.baud(arm)
+        data = {"baud": now, "index": None if now is None else M.BAUD_RATES.index(now)}
+        emit(env, data, lambda e, d: e.stdout.write(f"tool RS-485: {d['baud']} bit/s\n"))
+        return
+    changed = rs485.set_baud(arm, rate)
+    data = {"baud": rate, "index": M.BAUD_RATES.index(rate), "changed": changed}
+    emit(env, data, lambda e, d: e.stdout.write(
+        f"tool RS-485: {rate} bit/s{'' if changed else ' (unchanged)'}\n"))
+
+
+@rs485_group.command("timeout", epilog="\b\nExamples:\n  lite6 tool rs485 timeout\n"
+                                       "  lite6 tool rs485 timeout 100\n  lite6 tool rs485 timeout 50 --transparent")
+@click.argument("ms", type=Integer(1, M.MAX_TIMEOUT_MS), required=False)
+@click.option("--transparent", is_flag=True, help="The transparent-transmission timeout (240) instead of Modbus-RTU's (123).")
+@json_option
+@click.pass_obj
+def timeout(env: Environment, ms: int | None, transparent: bool) -> None:
+    """Show the tool's RS-485 reply timeout, or set it to MS milliseconds (1-65535)."""
+    channel = "transparent" if transparent else "rtu"
+    arm = env.arm()
+    if ms is not None:
+        rs485.set_timeout(arm, ms, channel)
+    else:
+        ms = rs485.timeout(arm, channel)
+    emit(env, {"timeout_ms": ms, "channel": channel},
+         lambda e, d: e.stdout.write(f"tool RS-485 {channel} timeout: {d['timeout_ms']} ms\n"))
+
+
+@rs485_group.command("send", context_settings=NUMBERS,
+                     epilog="\b\nExamples:\n  lite6 tool rs485 send 01 03 00 00 00 02\n"
+                            "  lite6 tool rs485 send --no-crc 01 03 00 00 00 02 c4 0b")
+@click.argument("hex_bytes", nargs=-1, required=True, metavar="HEX...")
+@click.option("--no-crc", is_flag=True, help="Send the bytes as typed (they carry their own CRC).")
+@json_option
+@click.pass_obj
+def send(env: Environment, hex_bytes: tuple[str, ...], no_crc: bool) -> None:
+    """Send raw bytes on the tool's RS-485 (transparent transmission) and show the reply.
+
+    The Modbus CRC is appended unless --no-crc; the reply's CRC is checked.
+    """
+    frame = M.parse_hex(hex_bytes)
+    if not no_crc:
+        frame = M.with_crc(frame)
+    arm = env.arm()
+    reply = rs485.exchange(arm, frame, transparent=True)
+    data = {"sent": M.hexs(frame), "reply": None if arm.dry_run else M.hexs(reply),
+            "crc_ok": None if arm.dry_run or not reply else M.crc_ok(reply)}
+
+    def human(e: Environment, d: dict) -> None:
+        e.stdout.write(f"sent  {d['sent']}\n")
+        if d["reply"] is not None:
+            check = "" if d["crc_ok"] is None else ("  (CRC ok)" if d["crc_ok"] else "  (CRC does NOT match)")
+            e.stdout.write(f"reply {d['reply'] or '(none)'}{check}\n")
+
+    emit(env, data, human)
+
+
+# -- lite6 tool modbus ------------------------------------------------------------------------------
+
+@command.group("modbus", epilog="\b\nExamples:\n  lite6 tool modbus read-holding 0 4\n"
+                                "  lite6 tool modbus read-coils 0 8 --unit 1\n  lite6 tool modbus write-holding 0 10 20 30")
+def modbus_group() -> None:
+    """Modbus-RTU requests to a device on the tool's RS-485, framed and decoded for you."""
+
+
+def _run(env: Environment, unit: int, transparent: bool, request: bytes, count: int) -> None:
+    arm = env.arm()
+    function, address = request[1], int.from_bytes(request[2:4], "big")
+    sent = M.with_crc(request) if transparent else request
+    data = {"unit": unit, "function": function, "address": address, "count": count,
+            "channel": "transparent" if transparent else "rtu", "request": M.hexs(sent)}
+    reply = rs485.modbus(arm, request, transparent)
+    if reply is None:  # a dry run: the frame only
+        emit(env, {**data, "dry_run": True}, lambda e, d: e.stdout.write(f"would send {d['request']}\n"))
+        return
+    if reply.exception is not None:
+        name, meaning = M.exception_info(reply.exception)
+        raise ControllerError(
+            f"unit {unit} refused {M.FUNCTION_NAMES[function]} at {address}: Modbus exception "
+            f"{reply.exception} ({name}): {meaning}",
+            hint="the device's manual lists its register map and functions",
+            details=[{"exception": reply.exception, "name": name, "meaning": meaning}])
+    emit(env, {**data, "values": reply.values}, _human_reply)
+
+
+def _human_reply(e: Environment, d: dict) -> None:
+    fn, values = d["function"], d["values"]
+    table = TABLES.get(fn) or ("coil" if fn == M.WRITE_COIL else "holding")
+    verb = "" if fn in TABLES else " written"
+    for i, v in enumerate(values):
+        shown = str(v) if table in ("coil", "discrete") else f"{v} (0x{v:04x})"
+        e.stdout.write(f"unit {d['unit']} {table}[{d['address'] + i}]{verb} = {shown}\n")
+
+
+def _read(name: str, function: int, what: str, limit: int, example: str):
+    @modbus_group.command(name, epilog=f"\b\nExamples:\n  {example}")
+    @click.argument("address", type=ADDRESS)
+    @click.argument("count", type=Integer(1, limit), default=1, required=False)
+    @_unit_option
+    @json_option
+    @click.pass_obj
+    def run(env: Environment, address: int, count: int, unit: int, transparent: bool) -> None:
+        _run(env, unit, transparent, M.read_request(unit, function, address, count), count)
+
+    run.help = f"Read COUNT {what} from ADDRESS on (function {function}; COUNT 1-{limit}, default 1)."
+    return run
+
+
+_read("read-holding", M.READ_HOLDING, "holding registers", M.MAX_READ_REGISTERS, "lite6 tool modbus read-holding 0 4")
+_read("read-input", M.READ_INPUT, "input registers", M.MAX_READ_REGISTERS, "lite6 tool modbus read-input 0 8")
+_read("read-coils", M.READ_COILS, "coils", M.MAX_READ_BITS, "lite6 tool modbus read-coils 0 8 --unit 1")
+_read("read-discrete", M.READ_DISCRETE, "discrete inputs", M.MAX_READ_BITS, "lite6 tool modbus read-discrete 0 4")
+
+
+@modbus_group.command("write-holding", context_settings=NUMBERS,
+                      epilog="\b\nExamples:\n  lite6 tool modbus write-holding 0 10 20 30\n"
+                             "  lite6 tool modbus write-holding 2 0xffff --unit 1")
+@click.argument("address", type=ADDRESS)
+@click.argument("values", type=WORD, nargs=-1, required=True)
+@_unit_option
+@json_option
+@click.pass_obj
+def write_holding(env: Environment, address: int, values: tuple[int, ...], unit: int, transparent: bool) -> None:
+    """Write VALUES (0-65535 each) to holding registers from ADDRESS on (function 16)."""
+    if len(values) > M.MAX_WRITE_REGISTERS:
+        raise BadInput(f"at most {M.MAX_WRITE_REGISTERS} registers in one write, not {len(values)}")
+    _run(env, unit, transparent, M.write_multiple_request(unit, address, list(values)), len(values))
+
+
+@modbus_group.command("write-single", epilog="\b\nExamples:\n  lite6 tool modbus write-single 0 1234")
+@click.argument("address", type=ADDRESS)
+@click.argument("value", type=WORD)
+@_unit_option
+@json_option
+@click.pass_obj
+def write_single(env: Environment, address: int, value: int, unit: int, transparent: bool) -> None:
+    """Write VALUE (0-65535) to the holding register at ADDRESS (function 6)."""
+    _run(env, unit, transparent, M.write_single_request(unit, address, value), 1)
+
+
+@modbus_group.command("write-coil", epilog="\b\nExamples:\n  lite6 tool modbus write-coil 3 on")
+@click.argument("address", type=ADDRESS)
+@click.argument("level", type=click.Choice(["on", "off", "1", "0"]))
+@_unit_option
+@json_option
+@click.pass_obj
+def write_coil(env: Environment, address: int, level: str, unit: int, transparent: bool) -> None:
+    """Switch the coil at ADDRESS on or off (function 5)."""
+    _run(env, unit, transparent, M.write_coil_request(unit, address, level in ("on", "1")), 1)

@@ -1,0 +1,99 @@
+"""`lite6 tool rs485 ...` and `lite6 tool modbus ...` on the simulator's Modbus-RTU device."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from ..helpers import private_env
+from ..inprocess import invoke, sent_registers
+
+
+@pytest.fixture
+def environ(tmp_path):
+    return private_env(tmp_path)
+
+
+def run(environ, *args: str, code: int = 0):
+    result, env = invoke(["--trace", *args], environ)
+    out, err = env.stdout.getvalue(), env.stderr.getvalue()
+    assert result.exception is None, result.exception
+    assert result.exit_code == code, (args, out, err)
+    return out, err
+
+
+def as_json(environ, *args: str, code: int = 0):
+    out, err = run(environ, "--json", *args, code=code)
+    return json.loads(out), err
+
+
+def test_json_shapes(environ):
+    assert as_json(environ, "tool", "rs485", "baud")[0] == {"baud": 2000000, "index": 11}
+    assert as_json(environ, "tool", "rs485", "baud", "2000000")[0] == {"baud": 2000000, "index": 11, "changed": False}
+    assert as_json(environ, "tool", "rs485", "timeout")[0] == {"timeout_ms": 100, "channel": "rtu"}
+    assert as_json(environ, "tool", "rs485", "timeout", "40", "--transparent")[0] == \
+        {"timeout_ms": 40, "channel": "transparent"}
+    assert as_json(environ, "tool", "rs485", "timeout", "--transparent")[0]["timeout_ms"] == 40
+    data, err = as_json(environ, "tool", "modbus", "write-holding", "1", "10", "0x14")
+    assert data == {"unit": 1, "function": 16, "address": 1, "count": 2, "channel": "rtu",
+                    "request": "01 10 00 01 00 02 04 00 0a 00 14", "values": [10, 20]}
+    assert sent_registers(err) == [1, 124]  # the version, then the request
+    data, _ = as_json(environ, "tool", "modbus", "read-holding", "0", "3", "--transparent")
+    assert data["values"] == [0, 10, 20] and data["channel"] == "transparent"
+    assert data["request"] == "01 03 00 00 00 03 05 cb"
+    assert as_json(environ, "tool", "modbus", "read-input", "6", "2")[0]["values"] == [700, 800]
+    assert as_json(environ, "tool", "modbus", "write-coil", "1", "on")[0]["values"] == [1]
+    assert as_json(environ, "tool", "modbus", "read-coils", "0", "3")[0]["values"] == [0, 1, 0]
+    assert as_json(environ, "tool", "modbus", "read-discrete", "0", "3", "-u", "1")[0]["values"] == [1, 0, 1]
+    assert as_json(environ, "tool", "modbus", "write-single", "7", "65535")[0]["values"] == [65535]
+    data, err = as_json(environ, "tool", "rs485", "send", "01", "04", "00", "00", "00", "01")
+    assert data == {"sent": "01 04 00 00 00 01 31 ca", "reply": "01 04 02 00 64 b8 db", "crc_ok": True}
+    assert sent_registers(err) == [1, 241]
+
+
+def test_human_output(environ):
+    out, _ = run(environ, "tool", "modbus", "read-input", "0", "2")
+    assert out == "unit 1 input[0] = 100 (0x0064)\nunit 1 input[1] = 200 (0x00c8)\n"
+    out, _ = run(environ, "tool", "rs485", "send", "01", "04", "00", "00", "00", "01")
+    assert out == "sent  01 04 00 00 00 01 31 ca\nreply 01 04 02 00 64 b8 db  (CRC ok)\n"
+
+
+def test_an_exception_is_named_exit_4(environ):
+    data, _ = as_json(environ, "tool", "modbus", "read-holding", "6", "4", code=4)
+    assert "illegal-data-address" in data["error"]["message"]
+    assert data["error"]["details"] == [{"exception": 2, "name": "illegal-data-address",
+                                         "meaning": "the address (or address + count) is outside the device's map"}]
+    _, err = run(environ, "tool", "modbus", "read-holding", "0", "1", "--unit", "5", code=4)
+    assert "no reply from the tool's RS-485 device at 2000000 bit/s" in err
+
+
+def test_another_baud_rate_gets_no_reply_until_set_back(environ):
+    _, err = run(environ, "tool", "rs485", "baud", "115200")
+    # as the SDK: read the rate, write its index to 0x1A0B, soft-reboot the end board (0x0607), read back
+    assert sent_registers(err)[-4:] == [128, 127, 127, 128]
+    assert "1a 0b 00 00 a0 40" in err and "06 07 00 00 80 3f" in err
+    _, err = run(environ, "tool", "modbus", "read-holding", "0", "1", code=4)
+    assert "no reply" in err and "115200 bit/s" in err and "error 19" in err
+    run(environ, "recover")
+    run(environ, "tool", "rs485", "baud", "2000000")
+    assert as_json(environ, "tool", "modbus", "read-holding", "0", "1")[0]["values"] == [0]
+
+
+@pytest.mark.parametrize("args", [
+    "tool rs485 baud 1234", "tool rs485 baud fast", "tool rs485 timeout 0", "tool rs485 timeout 70000",
+    "tool rs485 send zz", "tool rs485 send 123", "tool rs485 send",
+    "tool modbus read-holding 0 126", "tool modbus read-coils 0 2001", "tool modbus read-holding 0 0",
+    "tool modbus read-holding 65535 2", "tool modbus read-holding -1", "tool modbus read-input 0x1g",
+    "tool modbus read-holding 0 --unit 0", "tool modbus read-holding 0 -u 248",
+    "tool modbus write-single 0 65536", "tool modbus write-holding 0", "tool modbus write-holding 0 1 -2",
+    "tool modbus write-holding 0 " + " ".join(["1"] * 124), "tool modbus write-coil 0 maybe",
+])
+def test_bad_input_is_exit_2_and_nothing_is_sent(environ, args):
+    _, err = run(environ, *args.split(), code=2)
+    assert "lite6: error: " in err and sent_registers(err) == [], err
+
+
+def test_dry_run_shows_the_frame(environ):
+    out, err = run(environ, "--dry-run", "tool", "modbus", "read-holding", "0", "2")
+    assert out == "would send 01 03 00 00 00 02\n" and sent_registers(err) == [124]
