@@ -59,12 +59,17 @@ def set_inputs(ctl: Controller, values: dict[str, Any]) -> None:
     ctl.changed()
 
 
-def guide(ctl: Controller, joints_rad: list[float]) -> None:
-    """Hand-guiding in teach mode (2): the arm goes where the hand takes it, within its limits."""
+def _guided(ctl: Controller, values: list[float], needed: str) -> None:
+    """Hand-guiding needs teach mode (2) and six finite numbers (`needed` says which)."""
     if ctl.s.mode != 2:
         raise ValueError("hand-guiding needs teach mode (2): `lite6 mode set teach`")
-    if len(joints_rad) != 6 or not all(math.isfinite(q) for q in joints_rad):
-        raise ValueError("six joint angles (rad) are needed")
+    if len(values) != 6 or not all(math.isfinite(v) for v in values):
+        raise ValueError(needed)
+
+
+def guide(ctl: Controller, joints_rad: list[float]) -> None:
+    """Hand-guiding in teach mode (2): the arm goes where the hand takes it, within its limits."""
+    _guided(ctl, joints_rad, "six joint angles (rad) are needed")
     for i, (q, (lo, hi)) in enumerate(zip(joints_rad, ctl.joint_limits())):
         if not lo <= q <= hi:
             raise ValueError(f"J{i + 1} would leave its limits")
@@ -74,10 +79,7 @@ def guide(ctl: Controller, joints_rad: list[float]) -> None:
 
 def guide_pose(ctl: Controller, pose_user: list[float]) -> None:
     """Hand-guiding the TCP to a pose (user frame): the joints nearest the present ones that reach it."""
-    if ctl.s.mode != 2:
-        raise ValueError("hand-guiding needs teach mode (2): `lite6 mode set teach`")
-    if len(pose_user) != 6 or not all(math.isfinite(v) for v in pose_user):
-        raise ValueError("a pose is six numbers (mm, rad)")
+    _guided(ctl, pose_user, "a pose is six numbers (mm, rad)")
     q = ctl.ik_base(ctl.to_base(pose_user))
     if q is None:
         raise ValueError("the arm cannot reach that pose within its joint limits")

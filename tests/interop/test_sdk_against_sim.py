@@ -541,26 +541,29 @@ def _crc(data: list[int]) -> list[int]:
     return list(with_crc(bytes(data))[-2:])
 
 
+READ_ONE = [0x01, 0x03, 0x00, 0x00, 0x00, 0x01]  # holding register 0 of unit 1
+
+
+def _no_reply_then_recover(arm: Guarded, undo: Callable[[], int]) -> None:
+    """No reply: the controller's error 19 as the SDK sees it; clear it, undo the cause, read again."""
+    assert arm.getset_tgpio_modbus_data(READ_ONE) == (1, [])
+    assert arm.error_code == 19
+    assert arm.clean_error() == 0
+    assert undo() == 0
+    make_ready(arm)
+    assert arm.getset_tgpio_modbus_data(READ_ONE)[0] == 0
+
+
 def test_tool_modbus_rtu_at_the_wrong_baud_rate_gets_no_reply(arm: Guarded, sim: Sim) -> None:
     make_ready(arm)
     assert arm.set_tgpio_modbus_baudrate(115200) == 0  # index 5 to 0x1A0B, the end board's soft reboot
     assert arm.get_tgpio_modbus_baudrate() == (0, 115200)
     assert sim.call(lambda c: c.s.io.tool_baud_index) == 5
-    # the device still listens at 2 Mbit/s: no reply, the controller's error 19 as the SDK sees it
-    assert arm.getset_tgpio_modbus_data([0x01, 0x03, 0x00, 0x00, 0x00, 0x01]) == (1, [])
-    assert arm.error_code == 19
-    assert arm.clean_error() == 0
-    assert arm.set_tgpio_modbus_baudrate(2000000) == 0
-    make_ready(arm)
-    assert arm.getset_tgpio_modbus_data([0x01, 0x03, 0x00, 0x00, 0x00, 0x01])[0] == 0
+    # the device still listens at 2 Mbit/s
+    _no_reply_then_recover(arm, lambda: arm.set_tgpio_modbus_baudrate(2000000))
     # a timeout shorter than the bus time gets no reply either
     assert arm.set_tgpio_modbus_timeout(1) == 0
-    assert arm.getset_tgpio_modbus_data([0x01, 0x03, 0x00, 0x00, 0x00, 0x01]) == (1, [])
-    assert arm.error_code == 19
-    assert arm.clean_error() == 0
-    assert arm.set_tgpio_modbus_timeout(100) == 0
-    make_ready(arm)
-    assert arm.getset_tgpio_modbus_data([0x01, 0x03, 0x00, 0x00, 0x00, 0x01])[0] == 0
+    _no_reply_then_recover(arm, lambda: arm.set_tgpio_modbus_timeout(100))
 
 
 # -- servo streaming at the real rate ---------------------------------------------------------------------
