@@ -10,6 +10,8 @@ Requests are JSON objects, one action each; each reply is {"ok": true, ...} or
 - {"guide": [j1..j6 rad]}, {"guide_pose": [x, y, z mm, roll, pitch, yaw rad]}  hand-guiding,
   in teach mode only (the pose is in the user's frame, as the arm reports it)
 - {"set": {"tool_inputs": 1, ...}}  raw IOState fields (tests)
+- {"modbus": {"unit": 2, "baud": 115200, "input": {"0": 42}, ...}}  the tool's Modbus-RTU device
+  (sim/modbus_device.py; {} changes nothing): the reply shows the device
 - {"status": true}
 - any action with "after": S runs S simulated seconds later, on the simulator's own clock;
   {"script": [{"after": S, "input": ...}, ...]} schedules several at once, each S from now.
@@ -23,6 +25,7 @@ from collections.abc import Callable
 from typing import Any
 
 from ..protocol import toolio
+from . import modbus_device
 from .faults import inject
 from .model import Controller
 
@@ -36,7 +39,7 @@ _IO = {
     "controller": (toolio.CONTROLLER_INPUTS, "controller_inputs", 2, toolio.CONTROLLER_ANALOG_FULL_SCALE, "analog_in"),
     "tool": (toolio.TOOL_INPUTS, "tool_inputs", 2, toolio.TOOL_ANALOG_FULL_SCALE, "tool_analog"),
 }
-ACTIONS = ("fault", "input", "analog", "object", "guide", "guide_pose", "set")
+ACTIONS = ("fault", "input", "analog", "object", "guide", "guide_pose", "modbus", "set")
 MAX_AFTER = 7 * 24 * 3600.0  # s: a week of simulated time is the furthest an input is scheduled
 MAX_SCRIPT = 1000  # actions in one script
 
@@ -56,12 +59,17 @@ def set_inputs(ctl: Controller, values: dict[str, Any]) -> None:
     ctl.changed()
 
 
-def guide(ctl: Controller, joints_rad: list[float]) -> None:
-    """Hand-guiding in teach mode (2): the arm goes where the hand takes it, within its limits."""
+def _guided(ctl: Controller, values: list[float], needed: str) -> None:
+    """Hand-guiding needs teach mode (2) and six finite numbers (`needed` says which)."""
     if ctl.s.mode != 2:
         raise ValueError("hand-guiding needs teach mode (2): `lite6 mode set teach`")
-    if len(joints_rad) != 6 or not all(math.isfinite(q) for q in joints_rad):
-        raise ValueError("six joint angles (rad) are needed")
+    if len(values) != 6 or not all(math.isfinite(v) for v in values):
+        raise ValueError(needed)
+
+
+def guide(ctl: Controller, joints_rad: list[float]) -> None:
+    """Hand-guiding in teach mode (2): the arm goes where the hand takes it, within its limits."""
+    _guided(ctl, joints_rad, "six joint angles (rad) are needed")
     for i, (q, (lo, hi)) in enumerate(zip(joints_rad, ctl.joint_limits())):
         if not lo <= q <= hi:
             raise ValueError(f"J{i + 1} would leave its limits")
@@ -71,10 +79,7 @@ def guide(ctl: Controller, joints_rad: list[float]) -> None:
 
 def guide_pose(ctl: Controller, pose_user: list[float]) -> None:
     """Hand-guiding the TCP to a pose (user frame): the joints nearest the present ones that reach it."""
-    if ctl.s.mode != 2:
-        raise ValueError("hand-guiding needs teach mode (2): `lite6 mode set teach`")
-    if len(pose_user) != 6 or not all(math.isfinite(v) for v in pose_user):
-        raise ValueError("a pose is six numbers (mm, rad)")
+    _guided(ctl, pose_user, "a pose is six numbers (mm, rad)")
     q = ctl.ik_base(ctl.to_base(pose_user))
     if q is None:
         raise ValueError("the arm cannot reach that pose within its joint limits")
@@ -155,6 +160,9 @@ def action(ctl: Controller, req: dict[str, Any]) -> Callable[[], Any]:
     if kind == "guide":
         joints = _floats(arg, 6, "guide")
         return lambda: guide(ctl, joints)
+    if kind == "modbus":
+        modbus_device.changes(ctl, arg)  # checked now; worked out again when applied (tables move on)
+        return lambda: {"modbus": modbus_device.apply(ctl, modbus_device.changes(ctl, arg))}
     if kind == "guide_pose":
         pose = _floats(arg, 6, "guide_pose")
         return lambda: guide_pose(ctl, pose)
