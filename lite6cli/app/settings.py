@@ -131,6 +131,16 @@ def gravity(units, v):
     return "set_gravity_dir", {"direction": tuple(x / n for x in g)}
 
 
+def mount(units, v):
+    """Mounting by angles: the gravity direction the SDK's set_mount_direction computes."""
+    tilt, rotation = _floats(v, 2, ("TILT", "ROTATION"))
+    for name, rng, val in (("TILT", arm_units.MOUNT_TILT_DEG, tilt),
+                           ("ROTATION", arm_units.MOUNT_ROTATION_DEG, rotation)):
+        _in(rng if not units.radians else rng.scaled(arm_units.DEG, "rad"), name, val)
+    g = arm_units.mount_gravity(A.angle_to_wire(units, tilt), A.angle_to_wire(units, rotation))
+    return "set_gravity_dir", {"direction": g}
+
+
 OFFSET_MM = arm_units.Range(-1000, 1000, "mm")  # a frame offset farther than this is a typo
 
 
@@ -211,6 +221,8 @@ SETTINGS: dict[str, Setting] = {
     "cartesian-velocity-continuous": Setting("on|off", "continuous Cartesian velocity commands",
                                              _flag("set_cartv_continue")),
     "gravity": Setting("GX GY GZ", "gravity direction in the base frame (mounting)", gravity, True),
+    "mount": Setting("TILT ROTATION", "mounting by angles: base tilt and rotation (or --tilt, --rotation)",
+                     mount, True),
     "world-offset": Setting("X Y Z ROLL PITCH YAW", "world (user) frame offset", world_offset, True),
     "tool-model": Setting("MODEL [PARAMS]", "end-effector model for self-collision", tool_model),
 }

@@ -46,6 +46,7 @@ READERS: dict[str, tuple[str, Callable[[Environment], Any]]] = {
                  lambda e: {"mass": round(_report(e).tcp_load[0], 6),
                             "center": [round(v, 6) for v in _report(e).tcp_load[1:]]}),
     "gravity": ("gravity direction in the base frame", lambda e: [round(v, 6) for v in _report(e).gravity_direction]),
+    "mount": ("mount tilt and rotation, worked out from the gravity direction", lambda e: _mount(e)),
     "world-offset": ("world (user) frame offset", lambda e: _pose(e, _report(e).world_offset)),
     "collision-sensitivity": ("collision sensitivity (0 off, 1-5)", lambda e: _report(e).collision_sensitivity),
     "teach-sensitivity": ("teach sensitivity (1-5)", lambda e: _report(e).teach_sensitivity),
@@ -72,6 +73,18 @@ READERS: dict[str, tuple[str, Callable[[Environment], Any]]] = {
     "hardware-types": ("hardware types", lambda e: list(e.arm().call("get_hd_types")["types"])),
     "counter": ("the report counter", lambda e: _report(e).counter),
 }
+
+
+def _mount(env: Environment) -> dict[str, Any]:
+    """The controller keeps only the gravity vector (the SDK reads the angles from Studio's HTTP
+    service, docs/PROTOCOL.md §6.6): the angles that give it, the rotation 0 when untilted."""
+    from ..protocol.units import gravity_mount
+
+    g = _report(env).gravity_direction
+    tilt, rotation = gravity_mount(g)
+    return {"tilt": round(A.angle_from_wire(env.units, tilt), 4),
+            "rotation": round(A.angle_from_wire(env.units, rotation), 4),
+            "gravity": [round(v, 6) + 0.0 for v in g], "from": "gravity direction"}
 
 
 DH_COLUMNS = ("theta_offset", "d", "alpha", "a")  # per joint, as get_dh lists them (angles rad on the wire)

@@ -24,7 +24,14 @@ STOP_CONFIRM_TIMEOUT = 3.0
 JOINT_LIMIT, SPEED_LIMIT = 23, 24  # firmware reports a line winding a joint to its end as 24 (too fast)
 AT_LIMIT = 0.01  # rad (0.6 deg): a joint this close to the end of its range stands at its limit
 # reads that diagnose an error: an error the arm is already in is what they are asked about
-DIAGNOSTIC = frozenset({"get_error", "get_state", "servo_dbmsg", "servo_error", "servo_r16b", "servo_r32b"})
+DIAGNOSTIC = frozenset({"get_error", "get_state", "servo_dbmsg", "servo_error", "servo_r16b", "servo_r32b",
+                        "get_common_info"})
+CHECK_ONLY = 1  # only_check_type 1: judge the move from where the arm is now, move nothing (§6.3)
+
+
+def _check(check_only: bool) -> dict[str, int]:
+    """The optional only_check_type byte, sent only when set (as the SDK leaves it out)."""
+    return {"only_check_type": CHECK_ONLY} if check_only else {}
 
 
 class BadArc(BadInput):
@@ -133,6 +140,20 @@ class Arm:
                 if abs(v - end) <= AT_LIMIT:
                     return i + 1, round(math.degrees(end), 1)
         return None
+
+    def error_details(self, err: int) -> dict[str, Any] | None:
+        """What the controller says caused error `err` (which joint, which limit), decoded in wire
+        units; None for an error without details or a controller that gives none (§6.12)."""
+        from ..protocol import errorinfo
+
+        info = errorinfo.INFO_TYPES.get(err)
+        if info is None or self.dry_run:
+            return None
+        try:
+            value = self.call("get_common_info", {"info_type": info})["value"]
+        except ControllerError:  # firmware before 2.3.0 refuses the read
+            return None
+        return errorinfo.decode(info, bytes(value))
 
     def codes(self) -> tuple[int, int]:
         p = self.request("get_error").params
@@ -250,36 +271,40 @@ class Arm:
         return self.call(register, params, motion=True, variant=variant)  # --timeout, as every request
 
     # The motion registers, with the layouts the vendor SDK sends on current firmware.
-    def move_joint(self, joints: list[float], speed: float, acc: float, radius: float = -1.0) -> dict:
+    def move_joint(self, joints: list[float], speed: float, acc: float, radius: float = -1.0,
+                   check_only: bool = False) -> dict:
         """Joint move (23), or with blending (24) when radius >= 0; rad, rad/s, rad/s^2."""
         q = (*joints[:6], 0.0)
         if radius >= 0:
-            return self.move("move_jointb", {"joints": q, "speed": speed, "acc": acc, "radius": radius})
-        return self.move("move_joint", {"joints": q, "speed": speed, "acc": acc, "mvtime": 0.0})
+            return self.move("move_jointb", {"joints": q, "speed": speed, "acc": acc, "radius": radius,
+                                             **_check(check_only)})
+        return self.move("move_joint", {"joints": q, "speed": speed, "acc": acc, "mvtime": 0.0,
+                                        **_check(check_only)})
 
     def move_line(self, pose: list[float], speed: float, acc: float, radius: float = -1.0,
-                  tool: bool = False, axis_angle: bool = False) -> dict:
+                  tool: bool = False, axis_angle: bool = False, check_only: bool = False) -> dict:
         """Straight line (21, the SDK's common form): absolute, or in the tool frame."""
         return self.move("move_line", {"pose": tuple(pose), "speed": speed, "acc": acc, "mvtime": 0.0,
                                        "radius": radius, "coord": 1 if tool else 0,
-                                       "is_axis_angle": 1 if axis_angle else 0, "only_check_type": 0})
+                                       "is_axis_angle": 1 if axis_angle else 0,
+                                       "only_check_type": CHECK_ONLY if check_only else 0})
 
     def move_relative(self, delta: list[float], speed: float, acc: float, radius: float = -1.0,
-                      joint: bool = False, axis_angle: bool = False) -> dict:
+                      joint: bool = False, axis_angle: bool = False, check_only: bool = False) -> dict:
         """Relative move (83): joint offsets, or a Cartesian offset in the base frame."""
         return self.move("move_relative", {"delta": (*delta[:6], 0.0), "speed": speed, "acc": acc,
                                            "mvtime": 0.0, "radius": radius, "is_joint_motion": int(joint),
-                                           "is_axis_angle": int(axis_angle)})
+                                           "is_axis_angle": int(axis_angle), **_check(check_only)})
 
-    def move_home(self, speed: float, acc: float) -> dict:
-        return self.move("move_home", {"speed": speed, "acc": acc, "mvtime": 0.0})
+    def move_home(self, speed: float, acc: float, check_only: bool = False) -> dict:
+        return self.move("move_home", {"speed": speed, "acc": acc, "mvtime": 0.0, **_check(check_only)})
 
     def move_circle(self, pose1: list[float], pose2: list[float], speed: float, acc: float,
-                    percent: float) -> dict:
+                    percent: float, check_only: bool = False) -> dict:
         """Circle (27, common form) through the current position, pose1 and pose2."""
         return self.move("move_circle", {"pose1": tuple(pose1), "pose2": tuple(pose2), "speed": speed,
                                          "acc": acc, "mvtime": 0.0, "percent": percent, "coord": 0,
-                                         "is_axis_angle": 0, "only_check_type": 0})
+                                         "is_axis_angle": 0, "only_check_type": CHECK_ONLY if check_only else 0})
 
     def arc_percent(self, via: list[float], end: list[float]) -> float:
         """How much of the circle an arc from here through `via` to `end` is (move arc)."""
@@ -325,14 +350,21 @@ class Arm:
         """Whether IO writes carry the sync byte (firmware 2.4.101 on): "with the motion" or "now"."""
         return bool(self._sync())
 
-    def _sync(self) -> dict[str, int]:
+    def _sync(self, now: bool = False) -> dict[str, int]:
+        """The sync byte: 1 "with the motion" (the SDK's default), 0 "now, even mid-move"
+        (docs/PROTOCOL.md §6.9). Firmware before 2.4.101 has no such byte and always waits."""
         fw = self.version.get("firmware")
-        return {"sync": 1} if fw is None or fw >= (2, 4, 101) else {}
+        if fw is not None and fw < (2, 4, 101):
+            if now:
+                raise BadInput(f"firmware {'.'.join(map(str, fw))} cannot switch an output at once "
+                               "(that needs 2.4.101 or later)", hint="leave out --now: it then waits for the motion")
+            return {}
+        return {"sync": 0 if now else 1}
 
-    def set_tool_output(self, pin: int, level: int) -> None:
+    def set_tool_output(self, pin: int, level: int, now: bool = False) -> None:
         value = float(toolio.tool_output_word(toolio.TOOL_OUTPUT_BITS[pin], level))
         self.call("tgpio_w16b", {"host_id": toolio.TOOL_HOST, "addr": toolio.TOOL_OUT_ADDR, "value": value,
-                                 **self._sync()})
+                                 **self._sync(now)})
 
     def _tool_word(self, addr: int) -> int:
         return self.call("tgpio_r16b", {"host_id": toolio.TOOL_HOST, "addr": addr})["value"]
@@ -344,11 +376,14 @@ class Arm:
                 "gripper": codes.gripper_state(outputs & 1, (outputs >> 1) & 1),
                 "analog_raw": ai, "analog_volts": [round(toolio.tool_raw_to_volts(r), 4) for r in ai]}
 
-    def gripper(self, action: str) -> None:
-        """Lite 6 gripper / vacuum: two TO0/TO1 writes (docs/PROTOCOL.md §11)."""
-        levels = toolio.GRIPPER_OUTPUTS[action]
-        self.set_tool_output(0, levels[0])
-        self.set_tool_output(1, levels[1])
+    def gripper(self, action: str, now: bool = False, delay: float = 0.0) -> None:
+        """Lite 6 gripper / vacuum: two TO0/TO1 writes (docs/PROTOCOL.md §11); with a delay, two
+        delayed writes instead (143, which numbers TO0/TO1 as 0/1, §6.10), as the SDK sends them."""
+        for pin, level in enumerate(toolio.GRIPPER_OUTPUTS[action]):
+            if delay > 0:
+                self.call("delayed_tgpio_set", {"io": pin, "level": level, "delay": delay})
+            else:
+                self.set_tool_output(pin, level, now)
 
     def digital_input(self, io: str, pin: int) -> int:
         """The level of tool input TI<pin> (io "tool") or of controller input <pin> (io "controller")."""
@@ -368,12 +403,12 @@ class Arm:
             time.sleep(0.1)
 
     # -- controller GPIO -------------------------------------------------------------------------
-    def set_controller_output(self, io: int, level: int) -> None:
-        if io < 8:
-            params = {"word_0_7": (0x0100 << io) | ((1 if level else 0) << io)}
-        else:
-            params = {"word_0_7": 0, "word_8_15": (0x0100 << (io - 8)) | ((1 if level else 0) << (io - 8))}
-        self.call("cgpio_set_digit", {**params, **self._sync()})
+    def set_controller_output(self, io: int, level: int, now: bool = False) -> None:
+        self.call("cgpio_set_digit", {**toolio.controller_output_words(io, level), **self._sync(now)})
+
+    def set_analog_output(self, channel: int, raw: int, now: bool = False) -> None:
+        """AO0 (135) or AO1 (136): a raw 0-4095 value, with the motion or at once."""
+        self.call("cgpio_set_analog1" if channel == 0 else "cgpio_set_analog2", {"raw": raw, **self._sync(now)})
 
     def controller_io(self) -> dict[str, Any]:
         st = self.call("cgpio_get_state")

@@ -555,12 +555,7 @@ def requests(action: Action, acc: float, sync_field: bool = True) -> list[tuple[
     if kind == "dwell":
         return [("sleep_instt", {"seconds": v["seconds"]})]
     if kind == "digital":
-        io, level = v["io"], v["level"]
-        if io < 8:
-            word = {"word_0_7": (0x0100 << io) | (level << io)}
-        else:
-            word = {"word_0_7": 0, "word_8_15": (0x0100 << (io - 8)) | (level << (io - 8))}
-        return [("cgpio_set_digit", {**word, **sync(v["sync"])})]
+        return [("cgpio_set_digit", {**toolio.controller_output_words(v["io"], v["level"]), **sync(v["sync"])})]
     if kind == "analog":
         register = "cgpio_set_analog1" if v["io"] == 0 else "cgpio_set_analog2"
         return [(register, {"raw": toolio.analog_to_raw(v["volts"]), **sync(v["sync"])})]

@@ -42,6 +42,13 @@ def tool_output_word(bit: int, level: int) -> int:
     return (bit << 8) | (bit if level else 0)
 
 
+def controller_output_words(io: int, level: int) -> dict[str, int]:
+    """CGPIO_SET_DIGIT's words that set controller output `io` (0-15) to `level`, the others alone:
+    (mask << 8) | levels in the first word for 0-7, in a second one (the first 0) for 8-15 (§6.9)."""
+    word = (0x0100 << (io % 8)) | ((1 if level else 0) << (io % 8))
+    return {"word_0_7": word} if io < 8 else {"word_0_7": 0, "word_8_15": word}
+
+
 def analog_to_raw(volts: float, full_scale: float = CONTROLLER_ANALOG_FULL_SCALE) -> int:
     """Volts -> the 12-bit raw value (controller GPIO by default: 0-4095 = 0-10 V)."""
     return int(volts / full_scale * ANALOG_RAW_MAX)

@@ -23,6 +23,24 @@ def to_deg(rad: float) -> float:
     return rad / DEG
 
 
+def mount_gravity(tilt: float, rotation: float) -> tuple[float, float, float]:
+    """The gravity direction (SET_GRAVITY_DIR, 51) of an arm mounted with its base tilted by `tilt`
+    and turned by `rotation` (rad): the floor's (0, 0, -1) turned by -tilt about y, then by
+    -rotation about z, as the SDK's set_mount_direction computes it (docs/PROTOCOL.md §6.6)."""
+    s = math.sin(tilt)
+    return (s * math.cos(rotation), -s * math.sin(rotation), -math.cos(tilt))
+
+
+def gravity_mount(g: Sequence[float]) -> tuple[float, float]:
+    """(tilt, rotation) in rad back from a gravity direction; the rotation of an untilted (or
+    upside-down) arm is undefined and given as 0."""
+    n = math.sqrt(sum(v * v for v in g)) or 1.0
+    x, y, z = (v / n for v in g)
+    tilt = math.acos(max(-1.0, min(1.0, -z)))
+    rotation = math.atan2(-y, x) if math.hypot(x, y) > 1e-9 else 0.0
+    return tilt, rotation
+
+
 def pose_to_wire(pose: Sequence[float], radians: bool = False) -> tuple[float, ...]:
     """(x, y, z mm, roll, pitch, yaw in degrees or radians) -> wire pose (radians)."""
     if radians:
@@ -103,6 +121,8 @@ DEFAULT_JOINT_ACC_DEG = 500.0
 WORKSPACE_XY = Range(-440.0, 440.0, "mm")
 WORKSPACE_Z = Range(-165.0, 683.5, "mm")
 ORIENTATION_DEG = Range(-180.0, 180.0, "deg")
+MOUNT_TILT_DEG = Range(-180.0, 180.0, "deg")  # the base's tilt from the floor (90: on a wall)
+MOUNT_ROTATION_DEG = Range(-360.0, 360.0, "deg")  # and its turn about the vertical
 REACH_MM = 440.0
 
 # other argument ranges (docs/PROTOCOL.md §6)

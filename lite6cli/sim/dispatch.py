@@ -48,9 +48,10 @@ class Warn(Exception):
 class Fault(Exception):
     """Put the arm into an error: motion stops, the queue clears, recovery is needed."""
 
-    def __init__(self, code: int, message: str = ""):
+    def __init__(self, code: int, message: str = "", info: tuple[int, bytes] | None = None):
         super().__init__(message or f"error {code}")
         self.code = code
+        self.info = info  # (info type, bytes): the error's details, as GET_COMMON_INFO answers them
 
 
 class Refused(Exception):

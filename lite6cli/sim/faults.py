@@ -25,6 +25,20 @@ class Faults:
         self.drop_requested = False
 
 
+def _collision(ctl, joint: int, excess: float | None) -> str:
+    """Error 31 on `joint`, its details the model's expected torque and one `excess` N*m above
+    it (default 8), as GET_COMMON_INFO 101 gives them (docs/PROTOCOL.md §6.12)."""
+    from ..protocol import errorinfo
+    from .reports import gravity_torques
+
+    if not 1 <= joint <= 6:
+        raise ValueError("joint must be 1..6")
+    expected = gravity_torques(ctl)[joint - 1]
+    actual = expected + (excess if excess else 8.0)
+    ctl.fault(31, (101, errorinfo.encode(101, joint, expected, actual)))
+    return f"collision detected on joint {joint} (error 31)"
+
+
 def inject(ctl, kind: str, value: float | None = None, joint: int | None = None) -> str:
     """Apply a fault to a controller; returns a one-line description of what happened."""
     f = ctl.faults
@@ -33,8 +47,7 @@ def inject(ctl, kind: str, value: float | None = None, joint: int | None = None)
         ctl.fault(1)
         return "emergency stop pressed (error 1; `sim fault clear` releases it)"
     if kind == "collision":
-        ctl.fault(31)
-        return "collision detected (error 31)"
+        return _collision(ctl, joint or 2, value)
     if kind == "servo":
         j = joint or 1
         if not 1 <= j <= 6:

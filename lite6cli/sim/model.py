@@ -158,7 +158,7 @@ class Controller:
                     self._run_queue()
             motion.check_safety(self)
         except Fault as f:
-            self.fault(f.code)
+            self.fault(f.code, f.info)
         except (ValueError, ArithmeticError):
             self.fault(25)  # planning error: the motion could not be computed
         after = self.s.joints
@@ -219,10 +219,12 @@ class Controller:
         self.set_state(state)
         tool_io.on_stop(self)
 
-    def fault(self, code: int) -> None:
-        """An error: stop, clear, disable the motors; recovery is clean-error, enable, state 0."""
+    def fault(self, code: int, info: tuple[int, bytes] | None = None) -> None:
+        """An error: stop, clear, disable the motors; recovery is clean-error, enable, state 0.
+        `info` is the error's details (info type, bytes), kept with it until clean-error."""
         if self.s.error_code == 0 or code in (1, 2, 3):
             self.s.error_code = code
+            self.s.error_info = {str(info[0]): info[1].hex()} if info else {}
         self.stop(4)
         self.s.enabled = 0
         self.changed()

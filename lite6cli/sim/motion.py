@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .. import kinematics as kin
+from ..protocol import errorinfo
 from .dispatch import Fault
 
 if TYPE_CHECKING:
@@ -127,7 +128,7 @@ class LineTask(Task):
             _at_limit(ctl, line.ik_at(s, q_prev, offset, None), q_prev, "line")
             if q is None:
                 raise Fault(21, "no IK solution along the line")
-            raise Fault(24, "joint speed limit exceeded along the line (singularity)")
+            raise speed_fault("joint speed limit exceeded along the line (singularity)", _step_speeds(q, q_prev))
         ctl.set_joints(q)
         done = self.elapsed >= self.move.duration - 1e-12
         if not done and self.radius > 0 and self._may_blend(ctl):
@@ -183,7 +184,7 @@ class CircleTask(Task):
                       ctl.joints, "arc")
             if q is None:
                 raise Fault(21, "no IK solution along the arc")
-            raise Fault(24, "joint speed limit exceeded along the arc")
+            raise speed_fault("joint speed limit exceeded along the arc", _step_speeds(q, ctl.joints))
         ctl.set_joints(q)
         return self.elapsed >= profile.duration - 1e-12
 
@@ -254,6 +255,22 @@ class PlaybackTask(Task):
         return self.index >= self.total
 
 
+def limit_fault(message: str, angles: dict[int, float]) -> Fault:
+    """Error 23 naming the joints past their limits and their angles (details 103, §6.12)."""
+    return Fault(23, message, (103, errorinfo.encode(103, *errorinfo.joint_angles(angles))))
+
+
+def speed_fault(message: str, speeds) -> Fault:
+    """Error 24 naming the fastest joint and its speed in rad/s (details 104, §6.12)."""
+    fastest = [abs(v) for v in speeds]
+    i = fastest.index(max(fastest))
+    return Fault(24, message, (104, errorinfo.encode(104, i + 1, fastest[i])))
+
+
+def _step_speeds(q, q_prev) -> list[float]:
+    return [(a - b) / TICK for a, b in zip(q, q_prev)]
+
+
 def _jump(ctl: Controller, q, q_prev) -> bool:
     """Would going from q_prev to q in one tick exceed the joint speed limit?"""
     return max(abs(a - b) for a, b in zip(q, q_prev)) > ctl.max_joint_speed() * TICK * STEP_SLACK
@@ -267,13 +284,16 @@ def _at_limit(ctl: Controller, free, q_prev, what: str) -> None:
         return
     for i, (q, (lo, hi)) in enumerate(zip(free, ctl.joint_limits())):
         if not lo - 1e-6 <= q <= hi + 1e-6:
-            raise Fault(23, f"J{i + 1} reached its limit ({math.degrees(q):.1f} deg) along the {what}")
+            raise limit_fault(f"J{i + 1} reached its limit ({math.degrees(q):.1f} deg) along the {what}",
+                              {i + 1: q})
 
 
 def check_joint_limits(ctl: Controller, joints) -> None:
-    for i, (q, (lo, hi)) in enumerate(zip(joints, ctl.joint_limits())):
-        if not lo - 1e-6 <= q <= hi + 1e-6:
-            raise Fault(23, f"J{i + 1} target {math.degrees(q):.1f} deg outside its limit")
+    outside = {i + 1: q for i, (q, (lo, hi)) in enumerate(zip(joints, ctl.joint_limits()))
+               if not lo - 1e-6 <= q <= hi + 1e-6}
+    if outside:
+        j, q = next(iter(outside.items()))
+        raise limit_fault(f"J{j} target {math.degrees(q):.1f} deg outside its limit", outside)
 
 
 def follow_servo_target(ctl: Controller) -> None:

@@ -108,6 +108,8 @@ class SimState:
     saved_config: dict[str, Any] | None = None  # SAVE_CONF snapshot of settings
     # each servo's error code (joints 1-8), kept until clean-error like the error it caused
     servo_codes: tuple[int, ...] = (0,) * 8
+    # the current error's details (GET_COMMON_INFO type -> hex of its answer), kept until clean-error
+    error_info: dict[str, str] = field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
@@ -202,7 +204,7 @@ def _check(where: str, name: str, default: Any, v: Any) -> Any:
     if isinstance(default, float):
         lo = 0.0 if name == "sim_time" else (1e-12 if name in _POSITIVE else -_BIG)
         return float(_number(where, v, lo, 1e12 if name == "sim_time" else _BIG, False))
-    if name == "common_params":
+    if name in ("common_params", "error_info"):
         d = _dict(where, v)
         if not all(isinstance(x, str) and all(c in "0123456789abcdef" for c in x) for x in d.values()):
             raise StateFileError(f"{where}: hex strings are expected")

@@ -105,7 +105,7 @@ def handle_frame(ctl: Controller, frame: bytes, session: Session | None = None) 
             params = r.response
             extra_state = STATE_NOT_READY
         except Fault as f:
-            ctl.fault(f.code)
+            ctl.fault(f.code, f.info)
         except (ValueError, ArithmeticError):
             # values the model cannot work with (huge or degenerate): a parameter error,
             # never a dead controller

@@ -6,6 +6,7 @@ from typing import Any
 
 import click
 
+from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit, print_table
 from ...protocol import codes
@@ -24,22 +25,60 @@ def _errors_data(env: Environment) -> dict[str, Any]:
             joints.append({"joint": j + 1, "status": status, "code": code, "meaning": c.meaning, "hint": c.hint})
     e, w = codes.error(err), codes.warning(warn)
     return {"error_code": err, "error": e.meaning, "error_hint": e.hint,
+            "error_details": _details(env, arm.error_details(err)) if err else None,
             "warn_code": warn, "warning": w.meaning, "warning_hint": w.hint, "servo": joints}
 
 
+def _details(env: Environment, d: dict[str, Any] | None) -> dict[str, Any] | None:
+    """The controller's details of the error in user units, with a line saying them."""
+    if d is None:
+        return None
+    unit, out = A.angle_unit(env.units), dict(d)
+
+    def angle(v: float) -> float:
+        return round(A.angle_from_wire(env.units, v), 3)
+
+    if "joints" in d:  # 23, 38: every joint past its limit
+        out["joints"] = [{"joint": j["joint"], "angle": angle(j["angle"])} for j in d["joints"]]
+        said = ", ".join(f"J{j['joint']} at {j['angle']:g} {unit}" for j in out["joints"])
+        text = f"{said} (past its {'hard ' if d['kind'] == 'joint-hard-limit' else ''}limit)"
+    elif d["kind"] == "collision":
+        text = (f"J{d['joint']}: torque {d['actual_torque']:.2f} N*m where {d['expected_torque']:.2f} "
+                "N*m was expected")
+    elif d["kind"] == "payload":
+        out["angle"] = angle(d["angle"])
+        text = f"J{d['joint']} at {out['angle']:g} {unit}"
+    elif d["kind"] == "joint-speed":
+        out["speed"] = angle(d["speed"])
+        text = f"J{d['joint']} at {out['speed']:g} {unit}/s"
+    elif d["kind"] == "tcp-speed":
+        text = f"TCP at {d['speed']:.1f} mm/s, the limit {d['max_speed']:.1f} mm/s"
+    else:  # force-torque collision
+        text = f"direction {d['direction']}: {d['actual']:.2f} beyond the threshold {d['threshold']:.2f}"
+    out["unit"] = unit
+    out["text"] = text
+    return out
+
+
 def _render(env: Environment, d: dict[str, Any]) -> None:
-    rows = [("error", d["error_code"], d["error"], d["error_hint"]),
-            ("warning", d["warn_code"], d["warning"], d["warning_hint"])]
+    rows = [("error", d["error_code"], d["error"], d["error_hint"])]
+    if d["error_details"]:
+        rows.append(("error details", d["error_details"]["info_type"], d["error_details"]["text"], ""))
+    rows.append(("warning", d["warn_code"], d["warning"], d["warning_hint"]))
     rows += [(f"joint {s['joint']} servo", s["code"], s["meaning"], s["hint"]) for s in d["servo"]]
     print_table(env, ("what", "code", "meaning", "what to do"), rows)
 
 
-@click.group(invoke_without_command=True, epilog="\b\nExamples:\n  lite6 errors\n  lite6 errors clear\n"
+@click.group(invoke_without_command=True, epilog="\b\nExamples:\n  lite6 errors\n  lite6 --json errors\n"
+             "  lite6 errors clear\n"
              "  lite6 errors list        # every code the controller can report")
 @json_option
 @click.pass_context
 def command(ctx: click.Context) -> None:
-    """The controller's current error and warning (and joint servo codes), with meaning and hint."""
+    """The controller's current error and warning (and joint servo codes), with meaning and hint.
+
+    For errors 23, 24, 31, 37, 38, 54 and 60 the controller's details follow: which joint or limit
+    caused it (angles and speeds in degrees unless --radians)."""
     if ctx.invoked_subcommand is None:
         env: Environment = ctx.obj
         emit(env, _errors_data(env), _render)

@@ -22,6 +22,8 @@ OUT_FUNCTIONS = {"general": 0, "estop": 1, "in-motion": 2, "has-error": 11, "has
                  "in-collision": 13, "in-teach": 14, "offline-task": 15, "in-reduced": 16, "enabled": 17,
                  "estop-pressed": 18}
 DELAY = number(min=0, max=3600)
+# the SDK's sync=False: the write does not wait for the queued motion (docs/PROTOCOL.md §6.9)
+NOW = click.option("--now", is_flag=True, help="Switch at once, even mid-move (default: after the queued motion).")
 RADIUS = click.option("--radius", type=number(min=0, max=1000), default=1.0, show_default=True,
                       help="Trigger distance from X Y Z, mm.")
 
@@ -32,6 +34,10 @@ def _pin_name(pin: int) -> str:
 
 def _tool_pin_name(pin: int) -> str:
     return f"TO{pin}"
+
+
+def _said_set(env: Environment, d: dict) -> None:
+    env.stdout.write(f"{d['pin']} = {d['value']}{' now' if d['now'] else ''}\n")
 
 
 def _add_triggered_outputs(group: click.Group, pin_type: click.IntRange, pin_name, delayed_register: str,
@@ -89,15 +95,16 @@ def tool_get(env: Environment) -> None:
         ("AI0, AI1 (V)", format_value(tuple(x["analog_volts"])))]))
 
 
-@tool.command("set", epilog="\b\nExample:\n  lite6 gpio tool set 1 0")
+@tool.command("set", epilog="\b\nExamples:\n  lite6 gpio tool set 1 0\n  lite6 gpio tool set 0 1 --now")
 @click.argument("pin", type=TOOL_PIN)
 @click.argument("value", type=LEVEL)
+@NOW
 @json_option
 @click.pass_obj
-def tool_set(env: Environment, pin: int, value: int) -> None:
-    """Set tool output TO<PIN> to VALUE (0 or 1)."""
-    env.arm().set_tool_output(pin, value)
-    emit(env, {"pin": _tool_pin_name(pin), "value": value}, lambda e, d: e.stdout.write(f"{d['pin']} = {value}\n"))
+def tool_set(env: Environment, pin: int, value: int, now: bool) -> None:
+    """Set tool output TO<PIN> to VALUE (0 or 1), after the queued motion unless --now."""
+    env.arm().set_tool_output(pin, value, now)
+    emit(env, {"pin": _tool_pin_name(pin), "value": value, "now": now}, _said_set)
 
 
 _add_triggered_outputs(tool, TOOL_PIN, _tool_pin_name, "delayed_tgpio_set", "position_tgpio_set", "TO<PIN>")
@@ -134,29 +141,33 @@ def ctrl_inputs(env: Environment) -> None:
 
 
 @controller.command("set", epilog="\b\nExamples:\n  lite6 gpio controller set 3 1   # CO3\n"
-                    "  lite6 gpio controller set 9 0   # DO1")
+                    "  lite6 gpio controller set 9 0   # DO1\n"
+                    "  lite6 gpio controller set 3 0 --now   # even while the arm moves")
 @click.argument("pin", type=CTRL_PIN)
 @click.argument("value", type=LEVEL)
+@NOW
 @json_option
 @click.pass_obj
-def ctrl_set(env: Environment, pin: int, value: int) -> None:
-    """Set controller output PIN (0-15) to VALUE."""
-    env.arm().set_controller_output(pin, value)
-    emit(env, {"pin": _pin_name(pin), "value": value}, lambda e, d: e.stdout.write(f"{d['pin']} = {value}\n"))
+def ctrl_set(env: Environment, pin: int, value: int, now: bool) -> None:
+    """Set controller output PIN (0-15) to VALUE, after the queued motion unless --now."""
+    env.arm().set_controller_output(pin, value, now)
+    emit(env, {"pin": _pin_name(pin), "value": value, "now": now}, _said_set)
 
 
-@controller.command("analog-out")
+@controller.command("analog-out", epilog="\b\nExamples:\n  lite6 gpio controller analog-out 1 2.5\n"
+                    "  lite6 gpio controller analog-out 0 0 --now")
 @click.argument("channel", type=ANALOG_CHANNEL)
 @click.argument("volts", type=NUMBER)
+@NOW
 @json_option
 @click.pass_obj
-def ctrl_analog(env: Environment, channel: int, volts: float) -> None:
-    """Set analog output AO<CHANNEL> to VOLTS (0-10 V)."""
+def ctrl_analog(env: Environment, channel: int, volts: float, now: bool) -> None:
+    """Set analog output AO<CHANNEL> to VOLTS (0-10 V), after the queued motion unless --now."""
     A.check(units.ANALOG_OUT_V, "VOLTS", volts)
     raw = toolio.analog_to_raw(volts)
-    env.arm().call("cgpio_set_analog1" if channel == 0 else "cgpio_set_analog2", {"raw": raw})
-    emit(env, {"channel": f"AO{channel}", "volts": volts, "raw": raw},
-         lambda e, d: e.stdout.write(f"AO{channel} = {volts:g} V (raw {raw})\n"))
+    env.arm().set_analog_output(channel, raw, now)
+    emit(env, {"channel": f"AO{channel}", "volts": volts, "raw": raw, "now": now},
+         lambda e, d: e.stdout.write(f"AO{channel} = {volts:g} V (raw {raw}){' now' if now else ''}\n"))
 
 
 @controller.command("input-function")

@@ -6,7 +6,7 @@ import click
 
 from ...app.env import Environment
 from ...app.output import emit
-from ...errors import ControllerError
+from ...errors import BadInput, ControllerError
 from ..options import json_option, number
 
 
@@ -46,7 +46,8 @@ _action("close", "Close the gripper (TO0 off, TO1 on; queued after motion).")
 _action("stop", "Stop the gripper (both outputs off).")
 
 
-@click.group(epilog="\b\nExamples:\n  lite6 vacuum on --wait\n  lite6 vacuum off\n  lite6 vacuum status")
+@click.group(epilog="\b\nExamples:\n  lite6 vacuum on --wait\n  lite6 vacuum off\n  lite6 vacuum status\n"
+             "  lite6 vacuum off --delay 0.5   # release half a second from now\n  lite6 vacuum on --now")
 def vacuum() -> None:
     """The Lite 6 vacuum gripper, driven by TO0/TO1; the object sensor is TI0."""
 
@@ -63,18 +64,27 @@ def vacuum_status(env: Environment) -> None:
 
 
 def _vacuum(name: str, on: bool):
-    @vacuum.command(name, help=f"Suction {name}; --wait waits for the object sensor (TI0).")
+    @vacuum.command(name, help=f"Suction {name}, after the queued motion unless --now or --delay; "
+                    "--wait waits for the object sensor (TI0).")
     @click.option("--wait", is_flag=True, help="Wait until TI0 says the object is held (on) or released (off).")
-    @click.option("--wait-timeout", type=number(min=0.1), default=3.0, show_default=True)
+    @click.option("--wait-timeout", type=number(min=0.1), default=3.0, show_default=True,
+                  help="Seconds to wait (after the delay).")
+    @click.option("--now", is_flag=True, help="Switch at once, even mid-move.")
+    @click.option("--delay", type=number(min=0, max=3600), default=0.0, metavar="SECONDS",
+                  help="Switch SECONDS from now, whatever the motion does (the delayed-IO register).")
     @json_option
     @click.pass_obj
-    def run(env: Environment, wait: bool, wait_timeout: float) -> None:
+    def run(env: Environment, wait: bool, wait_timeout: float, now: bool, delay: float) -> None:
+        if now and delay:
+            raise BadInput("--now and --delay contradict each other: choose one")
         arm = env.arm()
-        arm.gripper("on" if on else "off")
-        if wait and not arm.dry_run and not arm.wait_tool_input(0, 1 if on else 0, wait_timeout):
+        arm.gripper("on" if on else "off", now=now, delay=delay)
+        # as the SDK: a delayed switch gets its delay on top of the wait
+        if wait and not arm.dry_run and not arm.wait_tool_input(0, 1 if on else 0, wait_timeout + delay):
             raise ControllerError(f"the object sensor did not read {'held' if on else 'released'} "
-                                  f"within {wait_timeout:g} s", hint="check the suction cup and the object")
-        emit(env, {"vacuum": name}, lambda e, d: e.stdout.write(f"vacuum {name}\n"))
+                                  f"within {wait_timeout + delay:g} s", hint="check the suction cup and the object")
+        emit(env, {"vacuum": name, "now": now, "delay": delay}, lambda e, d: e.stdout.write(
+            f"vacuum {name}" + (f" in {delay:g} s" if delay else " now" if now else "") + "\n"))
 
     return run
 

@@ -10,7 +10,8 @@ from ...app import values as A
 from ...app.env import Environment
 from ...app.motion_checks import check_relative, check_relative_joints, circle_end
 from ...app.output import emit, format_value
-from ...errors import BadInput
+from ...errors import EXIT_OTHER, BadInput
+from ...protocol import codes
 from ..options import NUMBER, NUMBERS, json_option, number
 from ..waiting import wait_for_motion
 
@@ -21,6 +22,35 @@ def motion_options(fn):
     fn = click.option("--wait/--no-wait", default=True, show_default=True,
                       help="Wait until the motion is done.")(fn)
     return json_option(fn)
+
+
+def check_option(fn):
+    return click.option("--check-only", is_flag=True,
+                        help="Ask the controller whether it can make this move from where the arm is; "
+                             "move nothing (exit 1 when it cannot).")(fn)
+
+
+def ask_first(env: Environment, check_only: bool, wait: bool, wait_timeout: float | None) -> None:
+    """Before a check-only move, let queued motion end (unless --no-wait), as the SDK does: the
+    controller judges the move from where the arm stands (docs/PROTOCOL.md §6.3)."""
+    if check_only and wait:
+        wait_for_motion(env, env.arm(), timeout=wait_timeout)
+
+
+def checked(env: Environment, what: str, reply: dict[str, Any]) -> int:
+    """A check-only move's answer: 0 it can, 1 it cannot (the error it would raise named)."""
+    arm = env.arm()
+    result = reply.get("check_result", 0) if not arm.dry_run else 0
+    data: dict[str, Any] = {"command": what, "check_only": True, "can_move": result == 0,
+                            "check_result": result}
+    if result:
+        c = codes.error(result)
+        data.update(error=c.name, meaning=c.meaning)
+    emit(env, data, lambda e, d: e.stdout.write(
+        f"{what}: the controller can make this move (nothing moved)\n" if d["can_move"] else
+        f"{what}: the controller cannot make this move: error {result} ({d['error']}): {d['meaning']} "
+        "(nothing moved)\n"))
+    return 0 if result == 0 else EXIT_OTHER
 
 
 def finish(env: Environment, what: str, wait: bool, wait_timeout: float | None, *,
@@ -61,26 +91,32 @@ def command() -> None:
 @click.option("--acc", type=NUMBER, help="Joint acceleration, deg/s^2 (default 500, max 1145).")
 @click.option("--radius", type=NUMBER, help="Blend radius in mm (queued moves flow into the next).")
 @click.option("--relative", is_flag=True, help="Angles are offsets from the current joints.")
+@check_option
 @motion_options
 @click.pass_obj
-def joint(env: Environment, joints, speed, acc, radius, relative, wait, wait_timeout) -> None:
+def joint(env: Environment, joints, speed, acc, radius, relative, check_only, wait, wait_timeout) -> int | None:
     """Joint-space move: every joint starts and arrives together."""
     q = A.joints_to_wire(env.units, joints, relative=relative)
     v, a, r = A.joint_speed(env.units, speed), A.joint_acc(env.units, acc), A.radius(radius)
     arm = env.arm()
+    ask_first(env, check_only, wait, wait_timeout)
     if relative:
         if not arm.dry_run:
             check_relative_joints(arm.joints(), q)
-        arm.move_relative(q, v, a, r, joint=True)
+        reply = arm.move_relative(q, v, a, r, joint=True, check_only=check_only)
     else:
-        arm.move_joint(q, v, a, r)
+        reply = arm.move_joint(q, v, a, r, check_only=check_only)
+    if check_only:
+        return checked(env, "move joint", reply)
     target = None if relative else q
     finish(env, "move joint", wait, wait_timeout, target_joints=target)
+    return None
 
 
 @command.command(context_settings=NUMBERS, epilog="\b\nExamples:\n  lite6 move line 250 0 200 180 0 0 --speed 100\n"
                  "  lite6 move line 0 0 -30 0 0 0 --tool      # 30 mm along the tool's z\n"
-                 "  lite6 move line 250 0 200 3.1416 0 0 --axis-angle --radians")
+                 "  lite6 move line 250 0 200 3.1416 0 0 --axis-angle --radians\n"
+                 "  lite6 move line 250 0 150 180 0 0 --check-only   # can it? nothing moves")
 @click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z ROLL PITCH YAW")
 @click.option("--speed", type=NUMBER, help="TCP speed, mm/s (default 100, max 500).")
 @click.option("--acc", type=NUMBER, help="TCP acceleration, mm/s^2 (default 2000, max 50000).")
@@ -88,48 +124,63 @@ def joint(env: Environment, joints, speed, acc, radius, relative, wait, wait_tim
 @click.option("--relative", is_flag=True, help="Offsets from the current pose (base frame).")
 @click.option("--tool", is_flag=True, help="Offsets in the tool frame.")
 @click.option("--axis-angle", is_flag=True, help="Orientation as an axis-angle vector (rx ry rz).")
+@check_option
 @motion_options
 @click.pass_obj
-def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle, wait, wait_timeout) -> None:
+def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle, check_only, wait,
+         wait_timeout) -> int | None:
     """Straight-line move of the TCP."""
     if relative and tool:
         raise BadInput("--relative and --tool are two different frames: choose one")
     p = A.pose_to_wire(env.units, pose, absolute=not (relative or tool), axis_angle=axis_angle)
     v, a, r = A.tcp_speed(speed), A.tcp_acc(acc), A.radius(radius)
     arm = env.arm()
+    ask_first(env, check_only, wait, wait_timeout)
     if (relative or tool) and not arm.dry_run:  # where it ends, from where the arm is
         check_relative(arm.pose(), p, tool=tool)
     if relative:
-        arm.move_relative(p, v, a, r, axis_angle=axis_angle)
+        reply = arm.move_relative(p, v, a, r, axis_angle=axis_angle, check_only=check_only)
     else:
-        arm.move_line(p, v, a, r, tool=tool, axis_angle=axis_angle)
+        reply = arm.move_line(p, v, a, r, tool=tool, axis_angle=axis_angle, check_only=check_only)
+    if check_only:
+        return checked(env, "move line", reply)
     target = None if relative or tool or axis_angle else p
     finish(env, "move line", wait, wait_timeout, target_pose=target)
+    return None
 
 
 @command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 move home --speed 30")
 @click.option("--speed", type=NUMBER, help="Joint speed, deg/s (default 20).")
 @click.option("--acc", type=NUMBER, help="Joint acceleration, deg/s^2 (default 500).")
+@check_option
 @motion_options
 @click.pass_obj
-def home(env: Environment, speed, acc, wait, wait_timeout) -> None:
+def home(env: Environment, speed, acc, check_only, wait, wait_timeout) -> int | None:
     """Move every joint to zero."""
     v, a = A.joint_speed(env.units, speed), A.joint_acc(env.units, acc)
-    env.arm().move_home(v, a)
+    ask_first(env, check_only, wait, wait_timeout)
+    reply = env.arm().move_home(v, a, check_only=check_only)
+    if check_only:
+        return checked(env, "move home", reply)
     finish(env, "move home", wait, wait_timeout, target_joints=[0.0] * 6)
+    return None
 
 
-def _circle(env, pose1, pose2, speed, acc, percent, wait, wait_timeout, what):
+def _circle(env, pose1, pose2, speed, acc, percent, check_only, wait, wait_timeout, what) -> int | None:
     p1 = A.pose_to_wire(env.units, pose1)
     p2 = A.pose_to_wire(env.units, pose2)
     v, a = A.tcp_speed(speed), A.tcp_acc(acc)
     arm = env.arm()
+    ask_first(env, check_only, wait, wait_timeout)
     if not arm.dry_run:  # the whole path, from where the arm is
         circle_end(arm.pose(), p1, p2, percent)
     if percent is None:  # an arc: from here through POSE1, ending at POSE2
         percent = arm.arc_percent(p1, p2)
-    arm.move_circle(p1, p2, v, a, percent)
+    reply = arm.move_circle(p1, p2, v, a, percent, check_only=check_only)
+    if check_only:
+        return checked(env, what, reply)
     finish(env, what, wait, wait_timeout, extra={"percent": percent})
+    return None
 
 
 @command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 move circle 250 50 200 180 0 0  250 0 250 180 0 0 --percent 100")
@@ -139,11 +190,12 @@ def _circle(env, pose1, pose2, speed, acc, percent, wait, wait_timeout, what):
               help="How much of the full circle to travel.")
 @click.option("--speed", type=NUMBER, help="TCP speed, mm/s (default 100).")
 @click.option("--acc", type=NUMBER, help="TCP acceleration, mm/s^2 (default 2000).")
+@check_option
 @motion_options
 @click.pass_obj
-def circle(env, pose1, pose2, percent, speed, acc, wait, wait_timeout) -> None:
+def circle(env, pose1, pose2, percent, speed, acc, check_only, wait, wait_timeout) -> int | None:
     """Circle through the current position, POSE1 and POSE2 (a percentage of the full circle)."""
-    _circle(env, pose1, pose2, speed, acc, percent, wait, wait_timeout, "move circle")
+    return _circle(env, pose1, pose2, speed, acc, percent, check_only, wait, wait_timeout, "move circle")
 
 
 @command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 move arc 250 50 200 180 0 0  250 100 150 180 0 0")
@@ -151,10 +203,11 @@ def circle(env, pose1, pose2, percent, speed, acc, wait, wait_timeout) -> None:
 @click.argument("end", nargs=6, type=NUMBER, metavar="X2 Y2 Z2 R2 P2 W2")
 @click.option("--speed", type=NUMBER, help="TCP speed, mm/s (default 100).")
 @click.option("--acc", type=NUMBER, help="TCP acceleration, mm/s^2 (default 2000).")
+@check_option
 @motion_options
 @click.pass_obj
-def arc(env, via, end, speed, acc, wait, wait_timeout) -> None:
+def arc(env, via, end, speed, acc, check_only, wait, wait_timeout) -> int | None:
     """Arc from the current position through VIA, ending at END."""
-    _circle(env, via, end, speed, acc, None, wait, wait_timeout, "move arc")
+    return _circle(env, via, end, speed, acc, None, check_only, wait, wait_timeout, "move arc")
 
 

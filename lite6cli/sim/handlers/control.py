@@ -77,6 +77,7 @@ def clean_err(ctl, p, call):
     # a pressed e-stop cannot be cleared: release it first (docs/PROTOCOL.md §9.1)
     ctl.s.error_code = 1 if ctl.s.estop_pressed else 0
     ctl.s.servo_codes = (0,) * 8
+    ctl.s.error_info = {}
     ctl.stop(4)
     ctl.changed()
 

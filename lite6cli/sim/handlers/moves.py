@@ -54,11 +54,14 @@ def _line_resolver(ctl, pose, coord: int, axis_angle: bool):
 
 
 def _check_now(ctl, resolve, only_check: int) -> int:
-    """Reachability of the goal from where the queue will start it (0 ok, 1 not)."""
-    if ctl.current is not None or ctl.queue:
-        return 0  # judged when the move begins
+    """The error a line's goal raises (0 none, 21 no IK within the joint limits). A check-only
+    move (only_check_type > 0) is judged from where the arm stands, even behind queued motion,
+    and answers this code as its check result (docs/PROTOCOL.md §6.3); a real one behind queued
+    motion is judged when it begins."""
+    if not only_check and (ctl.current is not None or ctl.queue):
+        return 0
     goal = resolve(ctl.tcp_pose_base())
-    return 0 if ctl.ik_base(goal) is not None else 1
+    return 0 if ctl.ik_base(goal) is not None else 21
 
 
 def _line(ctl, call, pose, speed, acc, radius, coord=0, axis_angle=False, only_check=0,
@@ -122,12 +125,12 @@ def _joint(ctl, call, joints, speed, acc, radius=-1.0, relative=False, only_chec
     if not relative:
         goal = _keep(goal, current)
     task = motion.JointTask(goal, speed, acc, radius=radius, relative=relative, register=call.register)
-    if not ctl.current and not ctl.queue:
+    if only_check or (not ctl.current and not ctl.queue):
         try:
             motion.check_joint_limits(ctl, task.target_from(current))
-        except Fault:
+        except Fault as f:
             if only_check:
-                return {"check_result": 1}
+                return {"check_result": f.code}
             raise
     if only_check:
         return {"check_result": 0}
@@ -170,7 +173,7 @@ def move_circle(ctl, p, call):
     for pose in (pose1, pose2):
         if ctl.ik_base(pose) is None:
             if p.get("only_check_type", 0):
-                return _with_count(ctl, {"check_result": 1})
+                return _with_count(ctl, {"check_result": 21})
             raise Fault(21, "arc point has no IK solution")
     if p.get("only_check_type", 0):
         return _with_count(ctl, {"check_result": 0})
@@ -277,7 +280,7 @@ def vc_set_jointv(ctl, p, call):
     _accept(ctl, (4,))
     v = [float(x) for x in p["joint_speeds"][:6]]
     if any(abs(x) > ctl.max_joint_speed() * 1.0001 for x in v):
-        raise Fault(24, "joint velocity above the limit")
+        raise motion.speed_fault("joint velocity above the limit", v)
     ctl.velocity_command = ("joint", v, _duration_end(ctl, p.get("duration")), 0)
     ctl.changed()
 

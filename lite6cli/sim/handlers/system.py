@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ...protocol import errorinfo
 from ..dispatch import Warn, handles
 from ..store import ARM_SN, BOX_SN, FIRMWARE
 
@@ -178,7 +179,9 @@ def get_common_param(ctl, p, call):
 
 @handles("get_common_info")
 def get_common_info(ctl, p, call):
-    return {"value": bytes(4)}
+    # the current error's details when it has them (docs/PROTOCOL.md §6.12); zeros otherwise
+    stored = ctl.s.error_info.get(str(p["info_type"]))
+    return {"value": bytes.fromhex(stored) if stored else bytes(errorinfo.size(p["info_type"]))}
 
 
 @handles("feedback_check")
