@@ -287,8 +287,9 @@ def _render_status(env: Environment, d: dict[str, Any]) -> None:
 
 @command.command()
 @click.argument("kind", type=click.Choice(FAULT_KINDS))
-@click.option("--value", type=NUMBER, help="delay seconds (delay) or servo error code (servo).")
-@click.option("--joint", type=click.IntRange(1, 6), help="Joint for a servo error.")
+@click.option("--value", type=NUMBER, help="delay seconds (delay), servo error code (servo), or the torque "
+              "above the expected one, N*m (collision, default 8).")
+@click.option("--joint", type=click.IntRange(1, 6), help="Joint for a servo error or a collision (default 2).")
 @click.option("--target", default="sim", show_default=True,
               help="sim, sim://NAME, or tcp://HOST:PORT of a running `lite6 sim serve`.")
 @json_option
