@@ -67,6 +67,8 @@ class Recorder:
         if env.invoked is None:
             return
         path, params = env.invoked
+        if params.get("check_only"):  # the controller was asked; nothing moved
+            return
         handler = HANDLERS.get(path.removeprefix("lite6 "))
         if handler is not None:
             handler.write(self, session, Params(params, handler.reads), env.radians)
@@ -214,16 +216,21 @@ def _gripper(action: str) -> Handler:
 
 def _vacuum(on: bool) -> Handler:
     def write(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
+        if p["delay"]:  # a recipe's step switches when it runs: a later switch would change the timing
+            session.say("not recorded: a recording cannot hold `vacuum --delay` (record it without "
+                        "--delay, or add a wait step to the recipe)")
+            return
         rec.add("vacuum", on, wait=p["wait"], timeout=p["wait_timeout"])
 
-    return Handler(write, reads=("wait", "wait_timeout"))
+    # --now: a recipe waits for each step, so its outputs switch when the step runs anyway
+    return Handler(write, reads=("wait", "wait_timeout", "delay"), ignores=("now",))
 
 
 def _gpio(io: str) -> Handler:
     def write(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
         rec.add("gpio", io, p["pin"], p["value"])
 
-    return Handler(write, reads=("pin", "value"))
+    return Handler(write, reads=("pin", "value"), ignores=("now",))
 
 
 def _pause(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
@@ -241,14 +248,17 @@ def _set(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None
         rec.add("set", tcp_load={"mass": values[0], "center": values[1:4]})
 
 
-QUEUE = ("wait", "wait_timeout")  # a recipe always waits for each step: --no-wait does not change it
+# a recipe always waits for each step: --no-wait does not change it; a check-only move is not
+# recorded at all (Recorder.note)
+QUEUE = ("wait", "wait_timeout")
+MOVE = (*QUEUE, "check_only")
 HANDLERS: dict[str, Handler] = {
-    "move joint": Handler(_move_joint, ("joints", "speed", "acc", "radius", "relative"), QUEUE),
+    "move joint": Handler(_move_joint, ("joints", "speed", "acc", "radius", "relative"), MOVE),
     "move line": Handler(_move_line, ("pose", "speed", "acc", "radius", "relative", "tool", "axis_angle", "wait"),
-                         ("wait_timeout",)),
-    "move home": Handler(_move_home, ("speed", "acc"), QUEUE),
-    "move circle": Handler(_move_circle, ("pose1", "pose2", "percent", "speed", "acc"), QUEUE),
-    "move arc": Handler(_move_arc, ("via", "end", "speed", "acc"), QUEUE),
+                         ("wait_timeout", "check_only")),
+    "move home": Handler(_move_home, ("speed", "acc"), MOVE),
+    "move circle": Handler(_move_circle, ("pose1", "pose2", "percent", "speed", "acc"), MOVE),
+    "move arc": Handler(_move_arc, ("via", "end", "speed", "acc"), MOVE),
     "gripper open": _gripper("open"),
     "gripper close": _gripper("close"),
     "gripper stop": _gripper("stop"),
@@ -257,5 +267,5 @@ HANDLERS: dict[str, Handler] = {
     "gpio tool set": _gpio("tool"),
     "gpio controller set": _gpio("controller"),
     "pause-for": Handler(_pause, ("seconds",), QUEUE),
-    "set": Handler(_set, ("what", "values")),
+    "set": Handler(_set, ("what", "values"), ("tilt", "rotation")),
 }

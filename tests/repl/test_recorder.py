@@ -107,3 +107,15 @@ def test_a_recording_in_radians_is_written_in_degrees(shell, tmp_path):
     steps = yaml.safe_load(path.read_text())["steps"]
     assert steps[0] == {"set": {"tcp_offset": [0, 0, 60, 0, 0, 90]}}
     assert steps[1]["move_joint"]["speed"] == pytest.approx(57.29578)
+
+
+def test_a_check_only_move_is_not_recorded_and_a_delayed_vacuum_is_refused(shell, tmp_path):
+    path = tmp_path / "checks.yaml"
+    shell("enable")
+    assert shell(f":record {path}") == 0
+    assert shell("move line 250 0 150 180 0 0 --check-only") == 0
+    assert shell("gpio controller set 3 1 --now") == 0  # a recipe's step switches when it runs anyway
+    assert shell("vacuum on --delay 0.5") == 0  # done, and said not recorded
+    assert "not recorded: a recording cannot hold `vacuum --delay`" in shell.err
+    assert shell(":record stop") == 0
+    assert yaml.safe_load(path.read_text())["steps"] == [{"gpio": {"controller": 3, "value": 1}}]
