@@ -21,6 +21,7 @@ from .options import GLOBALS_KEY, TIMEOUT, _set_json, accept_global_options
 # name -> (module under lite6cli.cli.commands, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
     "completion": ("completion", "Print the shell completion script (bash, zsh or fish)."),
+    "brake": ("brake", "Release or engage a joint's brake (release asks first: the joint falls)."),
     "decode": ("decode", "Decode captured frames: requests, responses or reports."),
     "disable": ("enable", "Disable the motors (all joints, or one)."),
     "enable": ("enable", "Enable the motors and make the arm ready to move."),
@@ -36,6 +37,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "monitor": ("monitor", "A live dashboard of state, joints, pose and IO."),
     "move": ("move", "Motion: joint, line, home, circle, arc (waits by default)."),
     "pause-for": ("pause_for", "Queue a pause of SECONDS in the motion buffer."),
+    "ping": ("ping", "Check the connection: round-trip times of a few requests (exit 3 if none)."),
     "plot": ("plot", "Draw a `lite6 log` file: joints, pose, speed, IO over time, and the TCP path."),
     "proto": ("proto", "Every protocol register as a subcommand, with typed fields."),
     "raw": ("raw", "Send any register by number or name with raw parameter bytes."),

@@ -71,7 +71,37 @@ READERS: dict[str, tuple[str, Callable[[Environment], Any]]] = {
     "power-version": ("power-board version", lambda e: list(e.arm().call("get_pwr_version")["version"])),
     "hardware-types": ("hardware types", lambda e: list(e.arm().call("get_hd_types")["types"])),
     "counter": ("the report counter", lambda e: _report(e).counter),
+    "joint-states": ("positions, speeds and torques of the joints in one read", lambda e: _joint_states(e)),
+    "reset-on-stop": ("outputs reset when the arm stops: controller, tool", lambda e: _reset_on_stop(e)),
+    "simulation": ("simulation robot on (1: plans without moving) or off (0)", lambda e: _report(e).simulation),
+    "self-collision": ("self-collision check, tool model and its parameters (mm)", lambda e: _self_collision(e)),
+    "cart-continuous": ("Cartesian velocity commands continuous (1) or not (0)",
+                        lambda e: (_report(e).config_bits or 0) >> 4 & 1),
+    "master-slave-ids": ("the arm's master and slave bus ids", lambda e: _ids(e)),
 }
+
+
+def _joint_states(env: Environment) -> dict[str, Any]:
+    """GET_JOINT_POS with num 3, as the SDK's get_joint_states: 7 positions, speeds, torques."""
+    values = list(env.arm().call("get_joint_pos", {"num": 3}, variant=1)["values"])
+    return {"positions": _angles(env, values[0:6]), "speeds": _angles(env, values[7:13]),
+            "torques": [round(v, 4) for v in values[14:20]]}
+
+
+def _reset_on_stop(env: Environment) -> dict[str, Any]:
+    rep = _report(env)
+    return {"controller_outputs": rep.cgpio_reset_on_stop, "tool_outputs": rep.tgpio_reset_on_stop}
+
+
+def _self_collision(env: Environment) -> dict[str, Any]:
+    rep = _report(env)
+    return {"on": rep.self_collision, "tool_type": rep.collision_tool_type,
+            "tool_params": [round(v, 4) for v in rep.collision_tool_params or ()]}
+
+
+def _ids(env: Environment) -> dict[str, Any]:
+    rep = _report(env)
+    return {"master_id": rep.master_id, "slave_id": rep.slave_id}
 
 
 DH_COLUMNS = ("theta_offset", "d", "alpha", "a")  # per joint, as get_dh lists them (angles rad on the wire)
@@ -155,9 +185,25 @@ def status_data(env: Environment) -> dict[str, Any]:
         "tcp_offset": _pose(env, st["tcp_offset"]) if st.get("tcp_offset") else None,
         "payload": {"mass": round(st["tcp_load"][0], 6), "center": [round(v, 6) for v in st["tcp_load"][1:4]]}
         if st.get("tcp_load") else None,
+        "motors": _motors(st.get("enable_bits"), st.get("brake_bits")),
         "units": {"angles": A.angle_unit(env.units), "lengths": "mm"},
         **({"dry_run": True} if arm.dry_run else {}),
     }
+
+
+def _motors(enable_bits: int | None, brake_bits: int | None) -> dict[str, list[bool]] | None:
+    """Per joint J1-J6: motor enabled, brake released (bit i = joint i+1, 1 = yes: §7.3)."""
+    if enable_bits is None or brake_bits is None:
+        return None
+    return {"enabled": [bool(enable_bits >> i & 1) for i in range(6)],
+            "brake_released": [bool(brake_bits >> i & 1) for i in range(6)]}
+
+
+def _which(flags: list[bool], yes: str, no: str) -> str:
+    """"all", "none", or the joints that are (J1, J3) when only some are."""
+    if all(flags) or not any(flags):
+        return yes if all(flags) else no
+    return ", ".join(f"J{i + 1}" for i, f in enumerate(flags) if f)
 
 
 def render_status(env: Environment, d: dict[str, Any]) -> None:
@@ -178,6 +224,9 @@ def render_status(env: Environment, d: dict[str, Any]) -> None:
     if d.get("payload") is not None:
         p = d["payload"]
         rows.append(("payload", f"{round(p['mass'], 3):g} kg at {format_value(tuple(round(v, 1) for v in p['center']))} mm"))
+    if d.get("motors") is not None:
+        rows.append(("motors enabled", _which(d["motors"]["enabled"], "all", "none")))
+        rows.append(("brakes released", _which(d["motors"]["brake_released"], "all", "none (all held)")))
     print_table(env, ("field", "value"), rows)
     if d.get("dry_run"):
         env.stdout.write("dry run: nothing was read from an arm; these are placeholder values\n")

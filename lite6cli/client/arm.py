@@ -164,6 +164,23 @@ class Arm:
         return {**version, "arm_sn": sn[0].strip(), "box_sn": (sn[1] if len(sn) > 1 else "").strip(),
                 "model": "Lite 6" if version.get("device_type") == 9 else f"type {version.get('device_type')}"}
 
+    def versions(self) -> dict[str, str]:
+        """Firmware versions of the joints' servos, the tool board and the base board, "major.minor.patch"
+        from three 16-bit reads each, "*" for a part that did not answer with a number (§6.8)."""
+        def version(register: str, params: dict[str, int]) -> str:
+            parts = []
+            for addr in toolio.VERSION_ADDRS:
+                rsp = self.request(register, {**params, "addr": addr})
+                value = rsp.params.get("value")
+                ok = not rsp.invalid and isinstance(value, int) and abs(value) < toolio.VERSION_WORD_MAX
+                parts.append(str(value) if ok else "*")
+            return ".".join(parts)
+
+        out = {f"J{n}": version("servo_r16b", {"axis": n}) for n in range(1, 7)}
+        out["tool_board"] = version("tgpio_r16b", {"host_id": toolio.TOOL_HOST})
+        out["base_board"] = version("tgpio_r16b", {"host_id": toolio.BASE_BOARD_HOST})
+        return out
+
     def state(self) -> int:
         return self.request("get_state").params["state"]
 
@@ -174,8 +191,9 @@ class Arm:
         return list(self.request("get_tcp_pose").params["pose"])
 
     def status(self) -> dict[str, Any]:
-        """State, mode, codes, joints, pose, cmdnum; the TCP offset and payload (mm, rad, kg) from
-        the normal report that also gives the mode (None where there is no report: a dry run)."""
+        """State, mode, codes, joints, pose, cmdnum; the TCP offset and payload (mm, rad, kg) and the
+        per-joint brake and enable bits (docs/PROTOCOL.md §7.3) from the normal report that also
+        gives the mode (None where there is no report: a dry run)."""
         from ..protocol.reports import decode_report
 
         state = self.state()
@@ -185,7 +203,8 @@ class Arm:
         return {"state": state, "mode": rep.mode if rep else -1, "error_code": err, "warn_code": warn,
                 "joints": self.joints(), "pose": self.pose(),
                 "cmdnum": self.request("get_cmdnum").params["cmdnum"],
-                "tcp_offset": rep.tcp_offset if rep else None, "tcp_load": rep.tcp_load if rep else None}
+                "tcp_offset": rep.tcp_offset if rep else None, "tcp_load": rep.tcp_load if rep else None,
+                "brake_bits": rep.brake_bits if rep else None, "enable_bits": rep.enable_bits if rep else None}
 
     def mode(self) -> int:
         # the mode has no getter register: it is in the report's state byte
@@ -202,6 +221,43 @@ class Arm:
     def report_once(self, stream: str = "normal") -> bytes | None:
         """The next report frame of `stream`; None when there is none (a dry run)."""
         return next(iter(self.reports(stream, count=1)), None)
+
+    # -- trajectories on the Studio HTTP service (not the private protocol: docs/PROTOCOL.md §17) --
+    def _studio(self, path: str, body: bytes) -> tuple[int, bytes] | None:
+        """POST to the Studio service over the arm's transport; None in a dry run (nothing sent)."""
+        if self.dry_run:
+            return None
+        send = getattr(self.conn.transport, "studio", None)
+        if send is None:
+            raise ConnectionFailed("this connection has no Studio HTTP service")
+        status, raw = send(path, body)
+        if status != 200:
+            raise ConnectionFailed(f"the Studio service answered HTTP {status} to {path}",
+                                   hint="trajectory list and delete need UFACTORY Studio 1.2.0 or later")
+        return status, raw
+
+    def trajectories(self) -> list[dict[str, Any]]:
+        """The saved trajectories, [{"name", "samples", "seconds"}], as Studio lists them."""
+        from ..protocol import studio
+
+        reply = self._studio(studio.LIST_PATH, studio.list_body())
+        if reply is None:
+            return []
+        code, items = studio.parse_list(reply[1])
+        if code != 0:
+            raise ControllerError(f"the Studio service could not list the trajectories (code {code})")
+        return items
+
+    def delete_trajectory(self, name: str) -> None:
+        from ..protocol import studio
+
+        reply = self._studio(studio.API_PATH, studio.delete_body(name))
+        if reply is None:
+            return
+        code, data = studio.parse_api(reply[1])
+        if code != 0:
+            raise ControllerError(f"could not delete trajectory {name!r}: {data or f'code {code}'}",
+                                  hint="`lite6 traj list` shows the saved names")
 
     # -- enable, state, mode --------------------------------------------------------------------
     def enable(self, on: bool = True, servo: int = 8) -> None:
@@ -339,8 +395,9 @@ class Arm:
 
     def tool_io(self) -> dict[str, Any]:
         inputs, outputs = self._tool_word(toolio.TOOL_IN_ADDR), self._tool_word(toolio.TOOL_OUT_READBACK_ADDR)
+        ti2 = self._tool_word(toolio.TOOL_IN2_ADDR) & 1  # its own word, as the SDK reads it (§6.8)
         ai = [self._tool_word(a) for a in toolio.TOOL_AI_ADDRS]
-        return {"inputs": [inputs & 1, (inputs >> 1) & 1], "outputs": [outputs & 1, (outputs >> 1) & 1],
+        return {"inputs": [inputs & 1, (inputs >> 1) & 1, ti2], "outputs": [outputs & 1, (outputs >> 1) & 1],
                 "gripper": codes.gripper_state(outputs & 1, (outputs >> 1) & 1),
                 "analog_raw": ai, "analog_volts": [round(toolio.tool_raw_to_volts(r), 4) for r in ai]}
 
@@ -352,6 +409,8 @@ class Arm:
 
     def digital_input(self, io: str, pin: int) -> int:
         """The level of tool input TI<pin> (io "tool") or of controller input <pin> (io "controller")."""
+        if io == "tool" and pin == 2:
+            return self._tool_word(toolio.TOOL_IN2_ADDR) & 1  # TI2 has a word of its own (§6.8)
         if io == "tool":
             word = self._tool_word(toolio.TOOL_IN_ADDR)
         else:

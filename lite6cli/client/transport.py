@@ -33,6 +33,8 @@ if TYPE_CHECKING:
 
         def admin(self, request: dict) -> dict: ...
 
+        def studio(self, path: str, body: bytes) -> tuple[int, bytes]: ...
+
         def close(self) -> None: ...
 
     class Transport(Protocol):
@@ -204,6 +206,29 @@ class TcpTransport:
         finally:
             sock.close()
 
+    def studio(self, path: str, body: bytes) -> tuple[int, bytes]:
+        """POST `body` to the controller's Studio HTTP service (docs/PROTOCOL.md §17), on the
+        control host, at 18333 shifted like the report ports: (HTTP status, reply bytes)."""
+        import urllib.error
+        import urllib.request
+
+        from ..protocol.ports import shifted
+
+        port = shifted(self.port)["studio"]
+        req = urllib.request.Request(f"http://{self.host}:{port}{path}", data=body,
+                                     headers={"Content-Type": "application/json"})
+        try:
+            with urllib.request.urlopen(req, timeout=self.timeout) as rsp:
+                return rsp.status, rsp.read()
+        except urllib.error.HTTPError as exc:
+            return exc.code, exc.read()
+        except (urllib.error.URLError, OSError) as exc:
+            reason = getattr(exc, "reason", exc)
+            raise ConnectionFailed(
+                f"the controller's Studio service does not answer on {self.host}:{port} ({reason})",
+                hint="trajectory list and delete go through UFACTORY Studio on the controller (1.2.0 or "
+                     "later), not the arm's protocol; is Studio running there?") from None
+
     def close(self) -> None:
         try:
             self.sock.close()
@@ -265,6 +290,11 @@ class EmbeddedTransport:
                 frame = self.simulator.report(stream)
             yield frame
             n += 1
+
+    def studio(self, path: str, body: bytes) -> tuple[int, bytes]:
+        """The simulator's Studio HTTP API (a served one has it on a port), answered in place."""
+        with self._lock:
+            return self.simulator.studio(path, body)
 
     def admin(self, request: dict) -> dict:
         """The simulator's admin channel (a served one has it on a port), answered in place."""

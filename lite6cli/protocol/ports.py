@@ -1,7 +1,7 @@
 """The controller's TCP ports, and how they move with the control port (docs/PROTOCOL.md §1, §14).
 
-An arm listens on 502, pushes reports on 30001-30003 and takes G-code on 504
-(docs/PROTOCOL.md §16). A simulator served on another control port P moves
+An arm listens on 502, pushes reports on 30001-30003, takes G-code on 504
+(docs/PROTOCOL.md §16) and serves Studio's HTTP API on 18333 (§17). A simulator served on another control port P moves
 every other port by P - 502, so several can run at once without privileges;
 its admin port moves the same way.
 """
@@ -13,12 +13,15 @@ CONTROL_PORT = 502
 REPORT_PORTS = {"normal": 30001, "rich": 30002, "develop": 30003}
 GCODE_PORT = 504  # UFACTORY G-code, one line in, five bytes back (docs/PROTOCOL.md §16)
 ADMIN_PORT = 30010  # a served simulator's loopback admin port (JSON lines); a real arm has none
+STUDIO_PORT = 18333  # UFACTORY Studio's HTTP service: trajectory list and delete (docs/PROTOCOL.md §17)
 
 
 def shifted(control_port: int) -> dict[str, int]:
-    """The ports that go with `control_port`: "normal", "rich" and "develop" reports, "gcode" and "admin"."""
+    """The ports that go with `control_port`: "normal", "rich" and "develop" reports, "gcode", "studio"
+    and "admin"."""
     shift = control_port - CONTROL_PORT
     ports = {stream: port + shift for stream, port in REPORT_PORTS.items()}
     ports["gcode"] = GCODE_PORT + shift
+    ports["studio"] = STUDIO_PORT + shift
     ports["admin"] = ADMIN_PORT + shift
     return ports

@@ -11,18 +11,23 @@ from __future__ import annotations
 # -- tool (end-effector) IO: registers 127-130 address words on host 9 (§6.8) ---------------------
 TOOL_HOST = 9  # the tool IO / RS-485 board; 11 is the control box's RS-485
 TOOL_OUT_ADDR = 0x0A15  # digital outputs, written as (mask << 8) | levels
-TOOL_IN_ADDR = 0x0A14  # digital inputs: bit 0 TI0, bit 1 TI1 (bits 2, 3)
+TOOL_IN_ADDR = 0x0A14  # digital inputs: bit 0 TI0, bit 1 TI1 (bits 2, 3: TI3, TI4 of other arms)
 TOOL_IN2_ADDR = 0x0A12  # TI2 on bit 0 (Lite 6 and 850)
 TOOL_OUT_READBACK_ADDR = 0x0A18  # the output levels, same bits as 0x0A15
 TOOL_AI_ADDRS = (0x0A16, 0x0A17)  # AI0, AI1
 TOOL_BAUD_WRITE_ADDR, TOOL_BAUD_READ_ADDR = 0x1A0B, 0x0A0B  # tool RS-485 baud index
+# firmware version words (major, minor, patch) of a board: the tool board on host 9, the base board
+# on host 10 (both via 128), each joint's servo by its id (via 102); a word of 1000 or more is no number
+VERSION_ADDRS = (0x0801, 0x0802, 0x0803)
+BASE_BOARD_HOST = 10
+VERSION_WORD_MAX = 1000
 # bit of each tool output TO0..TO4 in the 0x0A15 and 0x0A18 words
 TOOL_OUTPUT_BITS = (0x01, 0x02, 0x10, 0x04, 0x08)
 # delayed and position-triggered tool IO (143, 145) number outputs 0-3 as TO0, TO1, TO3, TO4 (§6.10)
 TIMED_TOOL_BITS = (0x01, 0x02, 0x04, 0x08)
 
 # -- pin counts of a Lite 6 (inputs and outputs are numbered alike) --------------------------------
-TOOL_INPUTS = 2  # TI0, TI1
+TOOL_INPUTS = 3  # TI0, TI1 (at 0x0A14) and TI2 (at 0x0A12, a Lite 6 and 850 input)
 TOOL_OUTPUTS = 2  # TO0, TO1
 CONTROLLER_INPUTS = 16  # 0-7 CI0-CI7, 8-15 DI0-DI7 (§6.9)
 CONTROLLER_OUTPUTS = 16  # 0-7 CO0-CO7, 8-15 DO0-DO7

@@ -135,6 +135,13 @@ class EmbeddedSim:
         except (ValueError, TypeError) as exc:
             return {"ok": False, "error": str(exc)}
 
+    def studio(self, path: str, body: bytes) -> tuple[int, bytes]:
+        """One POST to the Studio HTTP API (sim/studio.py), answered in place."""
+        from .studio import answer
+
+        self.controller.advance()
+        return answer(self.controller, path, body)
+
     def report(self, stream: str = "rich") -> bytes:
         self.controller.advance()
         return encode_report(self.controller, stream)

@@ -1,4 +1,5 @@
-"""`lite6 sim serve`: the controller model on real TCP, control port plus three report ports.
+"""`lite6 sim serve`: the controller model on real TCP, control port plus three report ports,
+the G-code port and the Studio HTTP port.
 
 One asyncio loop owns the controller: requests are answered as they arrive,
 and a ticker on absolute deadlines pushes the develop report every 10 ms and
@@ -128,6 +129,47 @@ class _Gcode(asyncio.Protocol):
             self.transport.write(reply)
 
 
+class _Studio(asyncio.Protocol):
+    """The Studio HTTP port (18333 shifted): one POST per connection, a JSON reply (sim/studio.py)."""
+
+    MAX_REQUEST = 1 << 16
+
+    def __init__(self, server: SimServer):
+        self.server, self.buf = server, b""
+
+    def connection_made(self, transport):
+        self.transport = transport
+
+    def data_received(self, data: bytes) -> None:
+        from .studio import answer
+
+        self.buf += data
+        head, sep, body = self.buf.partition(b"\r\n\r\n")
+        if not sep:
+            if len(self.buf) > self.MAX_REQUEST:
+                self.transport.close()
+            return
+        lines = head.decode("latin-1").split("\r\n")
+        method, _, rest = lines[0].partition(" ")
+        path = rest.partition(" ")[0].partition("?")[0]
+        length = 0
+        for line in lines[1:]:
+            key, _, value = line.partition(":")
+            if key.strip().lower() == "content-length" and value.strip().isdigit():
+                length = int(value.strip())
+        if length > self.MAX_REQUEST:
+            self.transport.close()
+            return
+        if len(body) < length:
+            return  # the rest of the body is on its way
+        status, reply = answer(self.server.controller, path, body[:length]) if method == "POST" else \
+            (405, b'{"code": 1, "data": "POST only"}')
+        reason = {200: "OK", 400: "Bad Request", 404: "Not Found", 405: "Method Not Allowed"}[status]
+        self.transport.write(f"HTTP/1.1 {status} {reason}\r\nContent-Type: application/json\r\n"
+                             f"Content-Length: {len(reply)}\r\nConnection: close\r\n\r\n".encode() + reply)
+        self.transport.close()
+
+
 class _Report(asyncio.Protocol):
     def __init__(self, server: SimServer, stream: str):
         self.server, self.stream = server, stream
@@ -155,6 +197,7 @@ class SimServer:
         self.ports = {stream: ports[stream] for stream in REPORT_PORTS}
         self.admin_port = ports["admin"]
         self.gcode_port = ports["gcode"]
+        self.studio_port = ports["studio"]
         self.on_stop = on_stop
         self.control_clients: set[_Control] = set()
         self.admin_clients: set[_Admin] = set()
@@ -219,11 +262,9 @@ class SimServer:
 
     def trajectory_names(self) -> list[str]:
         """Trajectories this arm saved: in its state, and as files in its directory."""
-        ctl = self.controller
-        names = set(ctl.s.trajectories)
-        if ctl.traj_dir is not None and ctl.traj_dir.is_dir():
-            names.update(p.name for p in ctl.traj_dir.iterdir() if p.is_file())
-        return sorted(names)
+        from .studio import trajectory_names
+
+        return trajectory_names(self.controller)
 
     def handle_frame(self, frame: bytes, session: Session) -> bytes | None:
         """One request from a control connection, answered by the model (sim/wire.py)."""
@@ -233,7 +274,7 @@ class SimServer:
         p = self.ports
         return (f"lite6 simulator listening on {self.host}:{self.port} "
                 f"(reports: normal {p['normal']}, rich {p['rich']}, develop {p['develop']}; "
-                f"G-code {self.gcode_port}; "
+                f"G-code {self.gcode_port}; Studio HTTP {self.studio_port}; "
                 f"admin 127.0.0.1:{self.admin_port})")
 
     async def start(self) -> None:
@@ -247,6 +288,8 @@ class SimServer:
                 self._servers.append(await loop.create_server(
                     lambda s=stream: _Report(self, s), self.host, port, reuse_address=True))
             self._servers.append(await loop.create_server(lambda: _Gcode(self), self.host, self.gcode_port,
+                                                          reuse_address=True))
+            self._servers.append(await loop.create_server(lambda: _Studio(self), self.host, self.studio_port,
                                                           reuse_address=True))
             # fault injection and test inputs: loopback only, whatever the control port binds to
             self._servers.append(await loop.create_server(lambda: _Admin(self), "127.0.0.1",

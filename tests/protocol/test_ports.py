@@ -13,7 +13,7 @@ def test_report_ports_shift_with_the_control_port():
 
 def test_an_arm_on_the_standard_control_port_has_the_documented_ports():
     assert shifted(CONTROL_PORT) == {"normal": 30001, "rich": 30002, "develop": 30003, "gcode": 504,
-                                     "admin": 30010}
+                                     "studio": 18333, "admin": 30010}
 
 
 def test_the_admin_port_moves_with_the_others():

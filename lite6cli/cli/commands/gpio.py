@@ -70,7 +70,7 @@ def _add_triggered_outputs(group: click.Group, pin_type: click.IntRange, pin_nam
 @click.group(epilog="\b\nExamples:\n  lite6 gpio tool set 0 1\n  lite6 gpio tool get\n"
              "  lite6 gpio controller set 9 1\n  lite6 gpio controller analog-out 0 5.0")
 def command() -> None:
-    """Tool IO (2 DI, 2 DO, 2 AI) and controller GPIO (16 DI/DO, 2 AI/AO)."""
+    """Tool IO (3 DI, 2 DO, 2 AI) and controller GPIO (16 DI/DO, 2 AI/AO)."""
 
 
 @command.group()
@@ -82,10 +82,10 @@ def tool() -> None:
 @json_option
 @click.pass_obj
 def tool_get(env: Environment) -> None:
-    """Tool inputs TI0/TI1, outputs TO0/TO1, analog AI0/AI1."""
+    """Tool inputs TI0/TI1/TI2, outputs TO0/TO1, analog AI0/AI1."""
     d = env.arm().tool_io()
     emit(env, d, lambda e, x: print_table(e, ("io", "value"), [
-        ("TI0, TI1", format_value(tuple(x["inputs"]))), ("TO0, TO1", format_value(tuple(x["outputs"]))),
+        ("TI0, TI1, TI2", format_value(tuple(x["inputs"]))), ("TO0, TO1", format_value(tuple(x["outputs"]))),
         ("AI0, AI1 (V)", format_value(tuple(x["analog_volts"])))]))
 
 

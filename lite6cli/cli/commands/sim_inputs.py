@@ -73,7 +73,7 @@ input_controller = _digital_input(
     "Set controller digital input PIN (0-7 CI0-CI7, 8-15 DI0-DI7) to LEVEL.", lambda pin: f"controller input {pin}")
 input_tool = _digital_input(
     "tool", "lite6 sim input tool 1 1   # TI1 reads 1",
-    "Set tool digital input TI<PIN> (0 or 1) to LEVEL (TI0 also reads the vacuum sensor).",
+    "Set tool digital input TI<PIN> (0-2) to LEVEL (TI0 also reads the vacuum sensor).",
     lambda pin: f"tool input TI{pin}")
 
 

@@ -1,4 +1,5 @@
-"""`lite6 traj record start|stop`, `save NAME`, `load NAME`, `play`, `status`."""
+"""`lite6 traj record start|stop`, `save NAME`, `load NAME`, `play`, `status`; `list`, `length NAME`
+and `delete NAME` through the controller's Studio HTTP service, as the SDK does (docs/PROTOCOL.md §17)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ import time
 import click
 
 from ...app.env import Environment
-from ...app.output import emit
+from ...app.output import emit, print_table
 from ...errors import BadInput, ControllerError
 from ..options import json_option
 from ..waiting import wait_for_motion
@@ -22,8 +23,23 @@ def _name(name: str) -> str:
     return name
 
 
+def complete_names(ctx: click.Context, param: click.Parameter, incomplete: str):
+    """Tab completion of saved names: asks the target's Studio service, quietly nothing if it cannot."""
+    from click.shell_completion import CompletionItem
+
+    env = ctx.find_object(Environment)
+    try:
+        names = [t["name"] for t in env.arm().trajectories()] if env is not None else []
+    except Exception:  # completion must never fail the shell
+        return []
+    return [CompletionItem(n) for n in names if n.startswith(incomplete)]
+
+
 @click.group(epilog="\b\nExamples:\n  lite6 traj record start\n  lite6 traj record stop\n"
-             "  lite6 traj save pick.traj\n  lite6 traj load pick.traj && lite6 traj play --times 2")
+             "  lite6 traj save pick.traj\n  lite6 traj load pick.traj && lite6 traj play --times 2\n"
+             "  lite6 traj list\n\n"
+             "list, length and delete use the controller's Studio HTTP service (port 18333), as the\n"
+             "vendor SDK does: not the arm's protocol, and only where Studio runs.")
 def command() -> None:
     """Trajectory recording (in teach mode or during motion), saving, loading and playback."""
 
@@ -62,7 +78,7 @@ def save(env: Environment, name: str) -> None:
 
 
 @command.command("load")
-@click.argument("name")
+@click.argument("name", shell_complete=complete_names)
 @json_option
 @click.pass_obj
 def load(env: Environment, name: str) -> None:
@@ -97,3 +113,52 @@ def status(env: Environment) -> None:
     """Load/save status."""
     s = env.arm().call("get_traj_rw_status")["status"]
     emit(env, {"status": s, "name": STATUS.get(s, "?")}, lambda e, d: e.stdout.write(f"{d['name']}\n"))
+
+
+def _listed(env: Environment) -> list[dict]:
+    return env.arm().trajectories()
+
+
+@command.command("list", epilog="\b\nExamples:\n  lite6 traj list\n  lite6 --json traj list")
+@json_option
+@click.pass_obj
+def list_(env: Environment) -> None:
+    """The trajectories saved on the controller, with their lengths (Studio HTTP service)."""
+    items = _listed(env)
+
+    def human(e: Environment, d: dict) -> None:
+        if not d["trajectories"]:
+            e.stdout.write("no trajectories saved\n" if not env.dry_run else "dry run: nothing was asked\n")
+            return
+        print_table(e, ("name", "length (s)"), [(t["name"], f"{t['seconds']:g}") for t in d["trajectories"]])
+
+    emit(env, {"trajectories": items, **({"dry_run": True} if env.dry_run else {})}, human)
+
+
+@command.command("length", epilog="\b\nExample:\n  lite6 traj length pick.traj")
+@click.argument("name", shell_complete=complete_names)
+@json_option
+@click.pass_obj
+def length(env: Environment, name: str) -> None:
+    """How long the saved trajectory NAME plays, in seconds (its 100 Hz samples / 100, as Studio lists it)."""
+    _name(name)
+    if env.dry_run:
+        emit(env, {"name": name, "dry_run": True}, lambda e, d: e.stdout.write("dry run: nothing was asked\n"))
+        return
+    found = [t for t in _listed(env) if t["name"] == name]
+    if not found:
+        raise ControllerError(f"no trajectory named {name!r} on the controller", hint="`lite6 traj list`")
+    t = found[0]
+    emit(env, {"name": name, "seconds": t["seconds"], "samples": t["samples"]},
+         lambda e, d: e.stdout.write(f"{d['seconds']:g} s\n"))
+
+
+@command.command("delete", epilog="\b\nExample:\n  lite6 traj delete pick.traj")
+@click.argument("name", shell_complete=complete_names)
+@json_option
+@click.pass_obj
+def delete(env: Environment, name: str) -> None:
+    """Delete the saved trajectory NAME from the controller (Studio HTTP service)."""
+    env.arm().delete_trajectory(_name(name))
+    emit(env, {"deleted": name, **({"dry_run": True} if env.dry_run else {})},
+         lambda e, d: e.stdout.write(f"deleted {name}\n" if not env.dry_run else "dry run: nothing was sent\n"))

@@ -34,11 +34,11 @@ def motion_en(ctl, p, call):
 def set_brake(ctl, p, call):
     bits = _joint_bits(p["servo_id"])
     ctl.stop(4)
-    if p["value"]:
+    if p["value"]:  # detached, as the SDK's set_servo_detach means it: brake open, motor off
         ctl.s.brakes_released |= bits
     else:
         ctl.s.brakes_released &= ~bits
-        ctl.s.enabled &= ~bits
+    ctl.s.enabled &= ~bits  # either way the motor no longer holds the joint (docs/PROTOCOL.md §6.2)
     ctl.changed()
 
 

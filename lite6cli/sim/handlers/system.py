@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ...protocol import toolio
 from ..dispatch import Warn, handles
 from ..store import ARM_SN, BOX_SN, FIRMWARE
 
@@ -60,10 +61,15 @@ def servo_write(ctl, p, call):
     return None
 
 
+SERVO_VERSION = dict(zip(toolio.VERSION_ADDRS, (2, 3, 0)))  # every simulated joint's servo: 2.3.0
+
+
 @handles("servo_r16b", "servo_r32b", "servo_error")
 def servo_read(ctl, p, call):
     axis = p["axis"]
     code = ctl.s.servo_codes[axis - 1] if 1 <= axis <= len(ctl.s.servo_codes) else 0
+    if call.register == 102 and 1 <= axis <= 6:
+        return {"value": SERVO_VERSION.get(p["addr"], 0)}
     return {"value": code if call.register == 107 else 0}
 
 

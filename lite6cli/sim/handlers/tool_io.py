@@ -7,7 +7,8 @@ from .. import motion, tool_io
 from ..dispatch import Warn, handles
 
 ADDR_END_BOARD_REBOOT = 0x0607
-END_BOARD_VERSION = {0x0801: 1, 0x0802: 0, 0x0803: 0}
+END_BOARD_VERSION = dict(zip(toolio.VERSION_ADDRS, (1, 0, 0)))  # the simulated tool board: 1.0.0
+BASE_BOARD_VERSION = dict(zip(toolio.VERSION_ADDRS, (1, 1, 0)))  # and base board (host 10): 1.1.0
 
 
 def _now_or_queued(ctl, call, sync, fn) -> None:
@@ -31,8 +32,10 @@ def tgpio_write(ctl, p, call):
 def tgpio_read(ctl, p, call):
     io = ctl.s.io
     addr = p["addr"]
+    if p["host_id"] == toolio.BASE_BOARD_HOST:
+        return {"value": BASE_BOARD_VERSION.get(addr, 0)}
     values = {
-        toolio.TOOL_IN_ADDR: tool_io.tool_inputs(ctl) & 0x0F,
+        toolio.TOOL_IN_ADDR: tool_io.tool_inputs(ctl) & 0x03,  # TI0, TI1; a Lite 6 has no TI3/TI4
         toolio.TOOL_IN2_ADDR: (tool_io.tool_inputs(ctl) >> 2) & 1,
         toolio.TOOL_OUT_READBACK_ADDR: io.tool_outputs,
         toolio.TOOL_AI_ADDRS[0]: io.tool_analog[0],

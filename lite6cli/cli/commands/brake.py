@@ -1,0 +1,87 @@
+"""`lite6 brake release|engage JOINT|all`: SET_BRAKE (18), as the SDK's set_servo_detach sends it."""
+
+from __future__ import annotations
+
+import click
+
+from ...app.env import Environment
+from ...app.output import emit
+from ...errors import BadInput
+from ..options import json_option
+
+ALL = 8  # SET_BRAKE's servo id for every joint (docs/PROTOCOL.md §6.2)
+
+
+class JointOrAll(click.ParamType):
+    name = "JOINT|all"
+
+    def convert(self, value, param, ctx):
+        text = str(value).strip().lower()
+        if text == "all":
+            return ALL
+        if text.upper().startswith("J"):
+            text = text[1:]
+        if text.isdigit() and 1 <= int(text) <= 6:
+            return int(text)
+        self.fail(f"{value!r} is not a joint: 1-6 (or J1-J6), or 'all'", param, ctx)
+
+
+JOINT = JointOrAll()
+
+
+def _named(servo: int) -> str:
+    return "all joints" if servo == ALL else f"J{servo}"
+
+
+def _confirm(env: Environment, servo: int, yes: bool) -> None:
+    """Releasing a brake lets the joint fall: ask on a terminal, refuse without one unless --yes."""
+    if yes or env.dry_run:
+        return
+    stdin = click.get_text_stream("stdin")
+    if not stdin.isatty():
+        raise BadInput(f"releasing the brake of {_named(servo)} lets it fall under gravity: "
+                       "confirm with --yes (nothing was sent)")
+    env.stderr.write(f"Releasing the brake of {_named(servo)} lets it fall under gravity: support the arm. "
+                     "Release? [y/N] ")
+    env.stderr.flush()
+    if stdin.readline().strip().lower() not in ("y", "yes"):
+        raise BadInput("not confirmed: nothing was sent")
+
+
+@click.group(epilog="\b\nExamples:\n  lite6 brake release 6 --yes   # J6 turns freely by hand\n"
+             "  lite6 brake engage 6          # held by its brake again\n"
+             "  lite6 brake release all       # asks first: every joint falls")
+def command() -> None:
+    """Release or engage the joints' brakes (per-joint state: `lite6 status`)."""
+
+
+@command.command("release", epilog="\b\nExample:\n  lite6 brake release 6 --yes")
+@click.argument("joint", type=JOINT)
+@click.option("--yes", "-y", is_flag=True, help="Do not ask (required without a terminal).")
+@json_option
+@click.pass_obj
+def release(env: Environment, joint: int, yes: bool) -> None:
+    """Release the brake of JOINT (1-6) or all: the motor lets go and the joint moves freely.
+
+    As the SDK's set_servo_detach: SET_BRAKE with value 1. The arm stops first, as on any
+    brake change; `lite6 enable` (or `brake engage`) holds the joint again.
+    """
+    _confirm(env, joint, yes)
+    env.arm().call("set_brake", {"servo_id": joint, "value": 1})
+    emit(env, {"brake": "released", "joint": "all" if joint == ALL else joint},
+         lambda e, d: e.stdout.write(f"brake released: {_named(joint)} free; `lite6 enable` holds it again\n"))
+
+
+@command.command("engage", epilog="\b\nExample:\n  lite6 brake engage all")
+@click.argument("joint", type=JOINT)
+@json_option
+@click.pass_obj
+def engage(env: Environment, joint: int) -> None:
+    """Engage the brake of JOINT (1-6) or all: SET_BRAKE with value 0 (the motor is off meanwhile).
+
+    The SDK's set_servo_attach re-enables the motor instead (MOTION_EN, then state 0): that is
+    `lite6 enable --joint N`.
+    """
+    env.arm().call("set_brake", {"servo_id": joint, "value": 0})
+    emit(env, {"brake": "engaged", "joint": "all" if joint == ALL else joint},
+         lambda e, d: e.stdout.write(f"brake engaged: {_named(joint)} held; `lite6 enable` to move again\n"))

@@ -1,0 +1,61 @@
+"""The controller's Studio HTTP service, where the SDK lists and deletes trajectories (docs/PROTOCOL.md §17).
+
+Not the private protocol: UFACTORY Studio on the controller answers JSON over HTTP on port
+18333 (protocol/ports.py shifts it like the others for a simulator). The SDK lists with
+POST /cmd {"cmd": "xarm_list_trajs"} and deletes with POST /v2/api {"cmd":
+"Core.command.xarm_delete_traj", "args": [], "kwargs": {"filename": NAME}}. Pure: bodies and
+replies as bytes, no sockets (client/studio.py sends them, sim/studio.py answers them).
+"""
+
+from __future__ import annotations
+
+from ..errors import ConnectionFailed
+
+TYPE_CHECKING = False
+if TYPE_CHECKING:
+    from typing import Any
+
+LIST_PATH, LIST_CMD = "/cmd", "xarm_list_trajs"
+API_PATH, DELETE_CMD = "/v2/api", "Core.command.xarm_delete_traj"
+SAMPLES_PER_SECOND = 100  # a listed trajectory's "count" is of 100 Hz samples (the SDK divides by 100)
+
+
+def list_body() -> bytes:
+    import json
+
+    return json.dumps({"cmd": LIST_CMD}).encode()
+
+
+def delete_body(name: str) -> bytes:
+    import json
+
+    return json.dumps({"cmd": DELETE_CMD, "args": [], "kwargs": {"filename": name}}).encode()
+
+
+def _json(raw: bytes) -> Any:
+    import json
+
+    try:
+        return json.loads(raw.decode("utf-8"))
+    except (UnicodeDecodeError, ValueError):
+        raise ConnectionFailed("the Studio service answered something that is not JSON") from None
+
+
+def parse_list(raw: bytes) -> tuple[int, list[dict[str, Any]]]:
+    """(code, [{"name", "samples", "seconds"}]) from the list reply {"res": [code, [{"name", "count"}]]}."""
+    reply = _json(raw)
+    try:
+        code, items = reply["res"][0], reply["res"][1]
+        out = [{"name": str(i["name"]), "samples": int(i["count"]),
+                "seconds": round(int(i["count"]) / SAMPLES_PER_SECOND, 2)} for i in items]
+    except (KeyError, IndexError, TypeError, ValueError):
+        raise ConnectionFailed("the Studio service's trajectory list is not in the expected shape") from None
+    return int(code), out
+
+
+def parse_api(raw: bytes) -> tuple[int, Any]:
+    """(code, data) of a /v2/api reply {"code": N, "data": ...}."""
+    reply = _json(raw)
+    if not isinstance(reply, dict) or not isinstance(reply.get("code"), int):
+        raise ConnectionFailed("the Studio service's reply has no code")
+    return reply["code"], reply.get("data")

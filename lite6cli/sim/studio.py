@@ -1,0 +1,65 @@
+"""The simulator's Studio HTTP API: the trajectory list and delete the SDK asks a controller's
+Studio service for (docs/PROTOCOL.md §17), over the trajectories SAVE_TRAJ stored.
+
+`answer` is the whole API, bytes in and out; server.py serves it on the shifted Studio port,
+sim/embedded.py answers it in place for the in-process simulator.
+"""
+
+from __future__ import annotations
+
+import json
+
+from ..protocol import studio
+from . import motion
+from .model import Controller
+
+
+def trajectory_names(ctl: Controller) -> list[str]:
+    """Trajectories this arm saved: in its state, and as files in its directory."""
+    names = set(ctl.s.trajectories)
+    if ctl.traj_dir is not None and ctl.traj_dir.is_dir():
+        names.update(p.name for p in ctl.traj_dir.iterdir() if p.is_file())
+    return sorted(names)
+
+
+def _seconds(ctl: Controller, name: str) -> float:
+    samples, period = ctl.s.trajectories.get(name), motion.TICK
+    if samples is None and ctl.traj_dir is not None:
+        try:
+            saved = json.loads((ctl.traj_dir / name).read_text())
+            samples, period = saved["joints"], float(saved.get("period", motion.TICK))
+        except (OSError, ValueError, KeyError, TypeError):
+            samples = []
+    return len(samples or ()) * period
+
+
+def _delete(ctl: Controller, name: str) -> bool:
+    found = ctl.s.trajectories.pop(name, None) is not None
+    if ctl.traj_dir is not None and "/" not in name and name not in ("", ".", ".."):
+        path = ctl.traj_dir / name
+        if path.is_file():
+            path.unlink()
+            found = True
+    if found:
+        ctl.changed()
+    return found
+
+
+def answer(ctl: Controller, path: str, body: bytes) -> tuple[int, bytes]:
+    """(HTTP status, JSON reply) for a POST of `body` to `path`."""
+    try:
+        req = json.loads(body.decode("utf-8"))
+    except (UnicodeDecodeError, ValueError):
+        return 400, b'{"code": 1, "data": "not JSON"}'
+    cmd = req.get("cmd") if isinstance(req, dict) else None
+    if path == studio.LIST_PATH and cmd == studio.LIST_CMD:
+        items = [{"name": n, "count": round(_seconds(ctl, n) * studio.SAMPLES_PER_SECOND)}
+                 for n in trajectory_names(ctl)]
+        return 200, json.dumps({"res": [0, items]}).encode()
+    if path == studio.API_PATH and cmd == studio.DELETE_CMD:
+        kwargs = req.get("kwargs")
+        name = kwargs.get("filename") if isinstance(kwargs, dict) else None
+        if not isinstance(name, str) or not _delete(ctl, name):
+            return 200, json.dumps({"code": 1, "data": f"no trajectory named {name!r}"}).encode()
+        return 200, json.dumps({"code": 0, "data": name}).encode()
+    return 404, json.dumps({"code": 1, "data": f"unknown command {cmd!r} at {path}"}).encode()
