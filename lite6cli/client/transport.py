@@ -215,6 +215,9 @@ class TcpTransport:
         from ..protocol.ports import shifted
 
         port = shifted(self.port)["studio"]
+        if not 0 < port < 65536:
+            raise ConnectionFailed(f"no Studio service port goes with control port {self.port}",
+                                   hint="Studio answers on 18333 of a controller on 502 (docs/PROTOCOL.md §17)")
         req = urllib.request.Request(f"http://{self.host}:{port}{path}", data=body,
                                      headers={"Content-Type": "application/json"})
         try:

@@ -1,9 +1,9 @@
 """The controller's TCP ports, and how they move with the control port (docs/PROTOCOL.md §1, §14).
 
 An arm listens on 502, pushes reports on 30001-30003, takes G-code on 504
-(docs/PROTOCOL.md §16) and serves Studio's HTTP API on 18333 (§17). A simulator served on another control port P moves
-every other port by P - 502, so several can run at once without privileges;
-its admin port moves the same way.
+(docs/PROTOCOL.md §16) and serves Studio's HTTP API on 18333 (docs/PROTOCOL.md §17).
+A simulator served on another control port P moves every other port by P - 502, so
+several can run at once without privileges; its admin port moves the same way.
 """
 
 from __future__ import annotations

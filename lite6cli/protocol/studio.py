@@ -3,7 +3,7 @@
 Not the private protocol: UFACTORY Studio on the controller answers JSON over HTTP on port
 18333 (protocol/ports.py shifts it like the others for a simulator). The SDK lists with
 POST /cmd {"cmd": "xarm_list_trajs"} and deletes with POST /v2/api {"cmd":
-"Core.command.xarm_delete_traj", "args": [], "kwargs": {"filename": NAME}}. Pure: bodies and
+"Core.command.xarm_delete_traj", "args": [{"filename": NAME}], "kwargs": {}}. Pure: bodies and
 replies as bytes, no sockets (client/studio.py sends them, sim/studio.py answers them).
 """
 
@@ -27,9 +27,10 @@ def list_body() -> bytes:
 
 
 def delete_body(name: str) -> bytes:
+    """The name goes as the one positional argument, a mapping, as the SDK sends it."""
     import json
 
-    return json.dumps({"cmd": DELETE_CMD, "args": [], "kwargs": {"filename": name}}).encode()
+    return json.dumps({"cmd": DELETE_CMD, "args": [{"filename": name}], "kwargs": {}}).encode()
 
 
 def _json(raw: bytes) -> Any:

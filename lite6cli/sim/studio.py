@@ -57,8 +57,9 @@ def answer(ctl: Controller, path: str, body: bytes) -> tuple[int, bytes]:
                  for n in trajectory_names(ctl)]
         return 200, json.dumps({"res": [0, items]}).encode()
     if path == studio.API_PATH and cmd == studio.DELETE_CMD:
-        kwargs = req.get("kwargs")
-        name = kwargs.get("filename") if isinstance(kwargs, dict) else None
+        args = req.get("args")
+        first = args[0] if isinstance(args, list) and args else None
+        name = first.get("filename") if isinstance(first, dict) else None
         if not isinstance(name, str) or not _delete(ctl, name):
             return 200, json.dumps({"code": 1, "data": f"no trajectory named {name!r}"}).encode()
         return 200, json.dumps({"code": 0, "data": name}).encode()

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 import click
 
 from ...app.env import Environment
@@ -37,7 +39,7 @@ def _confirm(env: Environment, servo: int, yes: bool) -> None:
     """Releasing a brake lets the joint fall: ask on a terminal, refuse without one unless --yes."""
     if yes or env.dry_run:
         return
-    stdin = click.get_text_stream("stdin")
+    stdin = sys.stdin
     if not stdin.isatty():
         raise BadInput(f"releasing the brake of {_named(servo)} lets it fall under gravity: "
                        "confirm with --yes (nothing was sent)")
@@ -48,9 +50,17 @@ def _confirm(env: Environment, servo: int, yes: bool) -> None:
         raise BadInput("not confirmed: nothing was sent")
 
 
+def _set(env: Environment, servo: int, released: bool) -> None:
+    """SET_BRAKE: 1 releases, 0 engages (docs/PROTOCOL.md §6.2)."""
+    env.arm().call("set_brake", {"servo_id": servo, "value": 1 if released else 0})
+    after = "free; `lite6 enable` holds it again" if released else "held; `lite6 enable` to move again"
+    emit(env, {"brake": "released" if released else "engaged", "joint": "all" if servo == ALL else servo},
+         lambda e, d: e.stdout.write(f"brake {d['brake']}: {_named(servo)} {after}\n"))
+
+
 @click.group(epilog="\b\nExamples:\n  lite6 brake release 6 --yes   # J6 turns freely by hand\n"
              "  lite6 brake engage 6          # held by its brake again\n"
-             "  lite6 brake release all       # asks first: every joint falls")
+             "  lite6 brake release all --yes # every joint falls: support the arm")
 def command() -> None:
     """Release or engage the joints' brakes (per-joint state: `lite6 status`)."""
 
@@ -67,9 +77,7 @@ def release(env: Environment, joint: int, yes: bool) -> None:
     brake change; `lite6 enable` (or `brake engage`) holds the joint again.
     """
     _confirm(env, joint, yes)
-    env.arm().call("set_brake", {"servo_id": joint, "value": 1})
-    emit(env, {"brake": "released", "joint": "all" if joint == ALL else joint},
-         lambda e, d: e.stdout.write(f"brake released: {_named(joint)} free; `lite6 enable` holds it again\n"))
+    _set(env, joint, released=True)
 
 
 @command.command("engage", epilog="\b\nExample:\n  lite6 brake engage all")
@@ -82,6 +90,4 @@ def engage(env: Environment, joint: int) -> None:
     The SDK's set_servo_attach re-enables the motor instead (MOTION_EN, then state 0): that is
     `lite6 enable --joint N`.
     """
-    env.arm().call("set_brake", {"servo_id": joint, "value": 0})
-    emit(env, {"brake": "engaged", "joint": "all" if joint == ALL else joint},
-         lambda e, d: e.stdout.write(f"brake engaged: {_named(joint)} held; `lite6 enable` to move again\n"))
+    _set(env, joint, released=False)

@@ -153,12 +153,13 @@ def length(env: Environment, name: str) -> None:
          lambda e, d: e.stdout.write(f"{d['seconds']:g} s\n"))
 
 
-@command.command("delete", epilog="\b\nExample:\n  lite6 traj delete pick.traj")
+@command.command("delete", epilog="\b\nExample:\n  lite6 traj save old.traj && lite6 traj delete old.traj")
 @click.argument("name", shell_complete=complete_names)
 @json_option
 @click.pass_obj
 def delete(env: Environment, name: str) -> None:
     """Delete the saved trajectory NAME from the controller (Studio HTTP service)."""
-    env.arm().delete_trajectory(_name(name))
+    _name(name)  # checked before anything connects
+    env.arm().delete_trajectory(name)
     emit(env, {"deleted": name, **({"dry_run": True} if env.dry_run else {})},
          lambda e, d: e.stdout.write(f"deleted {name}\n" if not env.dry_run else "dry run: nothing was sent\n"))
