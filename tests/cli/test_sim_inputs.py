@@ -74,7 +74,7 @@ def test_inputs_land_on_a_served_simulator(lite6, served):
     ctl = json.loads(lite6("-r", t, "--json", "gpio", "controller", "get").stdout)
     assert ctl["inputs"][9] == 1 and ctl["analog_in_volts"][1] == pytest.approx(2.5, abs=0.01)
     tool = json.loads(lite6("-r", t, "--json", "gpio", "tool", "get").stdout)
-    assert tool["inputs"] == [0, 1] and tool["analog_volts"][0] == pytest.approx(3.3, abs=0.01)
+    assert tool["inputs"] == [0, 1, 0] and tool["analog_volts"][0] == pytest.approx(3.3, abs=0.01)
     assert lite6("sim", "input", "controller", "9", "0", "--target", t).returncode == 0
     assert _inputs(lite6, t)[9] == 0
 
@@ -131,7 +131,7 @@ def test_inputs_and_hands_on_the_embedded_default(lite6):
 
 @pytest.mark.parametrize("args", [
     ["input", "controller", "16", "1"], ["input", "controller", "2", "2"], ["input", "controller", "x", "1"],
-    ["input", "tool", "2", "1"], ["input", "tool", "0", "-1"], ["input", "controller", "2"],
+    ["input", "tool", "3", "1"], ["input", "tool", "0", "-1"], ["input", "controller", "2"],
     ["input", "analog", "controller", "0", "10.5"], ["input", "analog", "tool", "0", "3.4"],
     ["input", "analog", "tool", "2", "1"], ["input", "analog", "box", "0", "1"],
     ["input", "analog", "controller", "0", "nan"], ["input", "analog", "controller", "0", "-0.1"],

@@ -50,5 +50,5 @@ def test_gripper_actions_drive_to0_and_to1():
 
 
 def test_pin_counts_of_a_lite6():
-    assert (toolio.TOOL_INPUTS, toolio.TOOL_OUTPUTS) == (2, 2)
+    assert (toolio.TOOL_INPUTS, toolio.TOOL_OUTPUTS) == (3, 2)  # TI0, TI1 and the Lite 6's TI2; TO0, TO1
     assert (toolio.CONTROLLER_INPUTS, toolio.CONTROLLER_OUTPUTS, toolio.CONTROLLER_ANALOG_OUTPUTS) == (16, 16, 2)

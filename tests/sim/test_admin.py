@@ -26,7 +26,7 @@ def test_digital_and_analog_inputs():
 
 
 @pytest.mark.parametrize("req", [
-    {"input": {"io": "controller", "pin": 16, "value": 1}}, {"input": {"io": "tool", "pin": 2, "value": 1}},
+    {"input": {"io": "controller", "pin": 16, "value": 1}}, {"input": {"io": "tool", "pin": 3, "value": 1}},
     {"input": {"io": "tool", "pin": 0, "value": 2}}, {"input": {"io": "box", "pin": 0, "value": 1}},
     {"input": {"io": "tool", "pin": True, "value": 1}}, {"analog": {"io": "tool", "pin": 0, "volts": 3.4}},
     {"analog": {"io": "controller", "pin": 2, "volts": 1}}, {"object": 2}, {"object": "yes"},
