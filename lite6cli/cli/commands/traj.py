@@ -23,18 +23,6 @@ def _name(name: str) -> str:
     return name
 
 
-def complete_names(ctx: click.Context, param: click.Parameter, incomplete: str):
-    """Tab completion of saved names: asks the target's Studio service, quietly nothing if it cannot."""
-    from click.shell_completion import CompletionItem
-
-    env = ctx.find_object(Environment)
-    try:
-        names = [t["name"] for t in env.arm().trajectories()] if env is not None else []
-    except Exception:  # completion must never fail the shell
-        return []
-    return [CompletionItem(n) for n in names if n.startswith(incomplete)]
-
-
 @click.group(epilog="\b\nExamples:\n  lite6 traj record start\n  lite6 traj record stop\n"
              "  lite6 traj save pick.traj\n  lite6 traj load pick.traj && lite6 traj play --times 2\n"
              "  lite6 traj list\n\n"
@@ -78,7 +66,7 @@ def save(env: Environment, name: str) -> None:
 
 
 @command.command("load")
-@click.argument("name", shell_complete=complete_names)
+@click.argument("name")
 @json_option
 @click.pass_obj
 def load(env: Environment, name: str) -> None:
@@ -136,7 +124,7 @@ def list_(env: Environment) -> None:
 
 
 @command.command("length", epilog="\b\nExample:\n  lite6 traj length pick.traj")
-@click.argument("name", shell_complete=complete_names)
+@click.argument("name")
 @json_option
 @click.pass_obj
 def length(env: Environment, name: str) -> None:
@@ -154,7 +142,7 @@ def length(env: Environment, name: str) -> None:
 
 
 @command.command("delete", epilog="\b\nExample:\n  lite6 traj save old.traj && lite6 traj delete old.traj")
-@click.argument("name", shell_complete=complete_names)
+@click.argument("name")
 @json_option
 @click.pass_obj
 def delete(env: Environment, name: str) -> None:
