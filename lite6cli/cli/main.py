@@ -20,6 +20,7 @@ from .options import GLOBALS_KEY, TIMEOUT, _set_json, accept_global_options
 
 # name -> (module under lite6cli.cli.commands, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
+    "calibrate": ("calibrate", "TCP and user-frame calibration: capture poses, compute on the controller, apply."),
     "completion": ("completion", "Print the shell completion script (bash, zsh or fish)."),
     "decode": ("decode", "Decode captured frames: requests, responses or reports."),
     "disable": ("enable", "Disable the motors (all joints, or one)."),

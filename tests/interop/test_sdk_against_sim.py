@@ -648,3 +648,32 @@ def test_servo_j_stream_followed_in_real_time(arm: Guarded, sim: Sim) -> None:
     finally:
         sim.set_speed(SPEED)
         make_ready(arm, mode=0)
+
+
+# -- calibration (docs/PROTOCOL.md §6.15) ----------------------------------------------------------
+
+def test_sdk_calibrations_recover_a_known_tool_and_frame(arm: Guarded) -> None:
+    make_ready(arm)
+    tool, tip = [10.0, -5.0, 70.0], [250.0, 20.0, 90.0]
+    four = []
+    for tilt in [(180, 0, 0), (160, 0, 10), (180, 20, -20), (170, -15, 30)]:
+        R = kin.rpy_to_matrix(*map(math.radians, tilt))
+        four.append([*(float(v) for v in tip - R @ tool), *tilt])  # the flange's pose, degrees
+    code, xyz = arm.calibrate_tcp_coordinate_offset(four)
+    assert code == 0 and xyz == pytest.approx(tool, abs=0.01), (code, xyz)
+    code, rpy = arm.calibrate_tcp_orientation_offset([180, 0, 0], [180, 0, 90])
+    assert code == 0 and [angle_diff(a, b) for a, b in zip(rpy, [0, 0, -90])] == pytest.approx([0, 0, 0], abs=1e-3)
+    # a frame turned 90 deg about z at (300, -100, 50): +x along the base's +y
+    three = [[300, -100, 50, 180, 0, 0], [300, 0, 50, 180, 0, 0], [250, -100, 50, 180, 0, 0]]
+    code, rpy_ub = arm.calibrate_user_orientation_offset(three)
+    assert code == 0 and rpy_ub == pytest.approx([0, 0, -90], abs=1e-3), (code, rpy_ub)
+    code, xyz = arm.calibrate_user_coordinate_offset(rpy_ub, [300, -100, 50])
+    assert code == 0 and xyz == pytest.approx([100, 300, -50], abs=0.01), (code, xyz)
+
+
+def test_sdk_calibration_from_alike_poses_is_refused(arm: Guarded) -> None:
+    make_ready(arm)
+    # the SDK passes a warning on a read as code 0: the answer is zeros and the warning is 12
+    code, xyz = arm.calibrate_tcp_coordinate_offset([[250, 0, 160, 180, 0, 0]] * 4)
+    assert list(xyz) == [0, 0, 0] and wait_until(lambda: arm.warn_code == 12, 1.0), (code, xyz, arm.warn_code)
+    assert arm.clean_warn() == 0

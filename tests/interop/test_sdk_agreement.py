@@ -112,6 +112,12 @@ CASES = [
     case(lambda c: c.move_servo_cart_aa(POSE, 0, 0, 1, 0), 93,
          {"pose_aa": POSE, "speed": 0, "acc": 0, "tool_coord": 1, "relative": 0}),
     case(lambda c: c.servo_addr_r16(2, 0x0A14), 102, {"axis": 2, "addr": 0x0A14}),
+    case(lambda c: c.cali_tcp_pose([POSE, POSE2, POSE, POSE2]), 111, {"four_poses": (POSE + POSE2) * 2}),
+    case(lambda c: c.cali_tcp_orient([PI, 0, 0], [PI, 0, PI / 2]), 112, {"rpy_be_rpy_bt": [PI, 0, 0, PI, 0, PI / 2]}),
+    case(lambda c: c.cali_user_orient([POSE, POSE2, POSE], mode=0, trust_ind=1), 113,
+         {"three_poses": POSE + POSE2 + POSE, "mode": 0, "trust_ind": 1}),
+    case(lambda c: c.cali_user_pos([0, 0, PI / 2], [300, -100, 50]), 114,
+         {"rpy_ub_pos_b_uorg": [0, 0, PI / 2, 300, -100, 50]}),
     case(lambda c: c.iden_joint_friction("XI120307201L1B"), 115, {"robot_sn": "XI120307201L1B"}),
     case(lambda c: c.tgpio_addr_w16(0x0A15, 257.0), 127, {"host_id": 9, "addr": 0x0A15, "value": 257.0}),
     case(lambda c: c.tgpio_set_digital(1, 1, sync=1), 127,
@@ -167,6 +173,13 @@ def test_sdk_reads_our_pose_response():
 def test_sdk_reads_our_big_endian_tool_register():
     ret = _sdk_reads(lambda c: c.tgpio_addr_r16(0x0A17), 128, {"value": 1805})
     assert ret[0] == 0 and ret[1] == 1805
+
+
+def test_sdk_reads_our_calibration_results():
+    ret = _sdk_reads(lambda c: c.cali_tcp_pose([POSE] * 4), 111, {"tcp_xyz": (1.5, -2.0, 60.25)})
+    assert ret[0] == 0 and ret[1:] == pytest.approx([1.5, -2.0, 60.25])
+    ret = _sdk_reads(lambda c: c.cali_user_orient([POSE] * 3), 113, {"rpy": (0.0, 0.5, -1.25)})
+    assert ret[0] == 0 and ret[1:] == pytest.approx([0.0, 0.5, -1.25])
 
 
 def test_sdk_reads_our_error_codes():

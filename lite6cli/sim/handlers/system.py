@@ -1,4 +1,4 @@
-"""System registers (1-10) and the ones that need hardware the simulator does not have."""
+"""System registers (1-10), calibration (111-114) and the ones that need hardware the simulator does not have."""
 
 from __future__ import annotations
 
@@ -75,10 +75,50 @@ def servo_dbmsg(ctl, p, call):
     return {"status_code_pairs": tuple(pairs)}
 
 
-@handles("cali_tcp_pose", "cali_tcp_orient", "cali_wrld_orient", "cali_wrld_pose")
-def calibration(ctl, p, call):
-    # calibration needs real measurements: the simulator's geometry is exact, so offsets are zero
-    return None
+def _calibrated(compute):
+    """The calibration's answer, or warning 12 (parameter error) when the poses do not determine it
+    (docs/PROTOCOL.md §6.15)."""
+    from ...kinematics.calibration import CalibrationError
+
+    try:
+        return tuple(compute())
+    except CalibrationError as exc:
+        raise Warn(12, str(exc)) from None
+
+
+@handles("cali_tcp_pose")
+def cali_tcp_pose(ctl, p, call):
+    from ...kinematics import calibration as cal
+
+    v = p["four_poses"]
+    return {"tcp_xyz": _calibrated(lambda: cal.tcp_position([v[i:i + 6] for i in range(0, 24, 6)])[0])}
+
+
+@handles("cali_tcp_orient")
+def cali_tcp_orient(ctl, p, call):
+    from ...kinematics import calibration as cal
+
+    v = p["rpy_be_rpy_bt"]
+    return {"rpy": _calibrated(lambda: cal.tcp_orientation(v[:3], v[3:]))}
+
+
+@handles("cali_wrld_orient")
+def cali_wrld_orient(ctl, p, call):
+    from ...kinematics import calibration as cal
+
+    if p["mode"] != 0 or p["trust_ind"] not in (0, 1):
+        raise Warn(12, "mode 0 (x+ then y+) with trust_ind 0 (x) or 1 (y) only")
+    v = p["three_poses"]
+    return {"rpy": _calibrated(lambda: cal.user_orientation([v[i:i + 6] for i in range(0, 18, 6)],
+                                                            trust_y=p["trust_ind"] == 1))}
+
+
+@handles("cali_wrld_pose")
+def cali_wrld_pose(ctl, p, call):
+    from ...kinematics import calibration as cal
+
+    v = p["rpy_ub_pos_b_uorg"]
+    return {"xyz": _calibrated(lambda: cal.user_position(v[:3], v[3:]))}
 
 
 @handles("iden_fric")
