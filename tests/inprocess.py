@@ -31,3 +31,15 @@ def invoke(args: list[str], environ: dict[str, str]):
 
 def sent_registers(stderr: str) -> list[int]:
     return [bytes.fromhex(m.group(1))[6] for m in _SENT.finditer(stderr)]
+
+
+def runner(environ: dict[str, str]):
+    """`run(*args)`: `lite6 ARGS` in this process on `environ`'s private embedded simulator, as
+    (exit code, stdout, stderr); anything escaping the command fails the test."""
+
+    def run(*args: str) -> tuple[int, str, str]:
+        result, env = invoke(list(args), environ)
+        assert result.exception is None, result.exception
+        return result.exit_code, env.stdout.getvalue(), env.stderr.getvalue()
+
+    return run

@@ -53,6 +53,26 @@ NUMBER = number()
 TIMEOUT = number(min=0.05, max=3600)
 
 
+def code_group(field: str, read: Callable[[Any], int], table: dict, fallback: Any, doc: str,
+               epilog: str) -> click.Group:
+    """A verb that shows a code (`lite6 mode`, `lite6 state`: number, name, meaning) when given
+    no subcommand, and has subcommands that change it."""
+
+    @click.group(invoke_without_command=True, help=doc, epilog=epilog)
+    @json_option
+    @click.pass_context
+    def group(ctx: click.Context) -> None:
+        if ctx.invoked_subcommand is None:
+            from ..app.output import emit_code
+
+            env = ctx.obj
+            value = read(env.arm())
+            c = table.get(value, fallback)
+            emit_code(env, field, value, c.name if c else "?", c.meaning if c else "")
+
+    return group
+
+
 GLOBALS_KEY = "lite6.global_options"  # ctx.meta: the group's own values of the global options
 
 

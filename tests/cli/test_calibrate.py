@@ -14,7 +14,7 @@ from lite6cli import kinematics as kin
 from lite6cli.cli.commands.calibrate import FRAME_POSES, TCP_POSES
 
 from ..helpers import private_env
-from ..inprocess import invoke, sent_registers
+from ..inprocess import runner, sent_registers
 from ..interop.sdk_frames import capture_one
 
 TOOL, TIP = (12.0, -8.0, 70.0), (240.0, 30.0, 90.0)
@@ -23,15 +23,7 @@ TILTS = [(180, 0, 0), (160, 0, 10), (180, 20, -20), (170, -15, 30)]
 
 @pytest.fixture
 def run(tmp_path):
-    environ = private_env(tmp_path, sim_speed=200)
-
-    def call(*args: str):
-        result, env = invoke(list(args), environ)
-        assert result.exception is None, result.exception
-        return result.exit_code, env.stdout.getvalue(), env.stderr.getvalue()
-
-    call.environ = environ
-    return call
+    return runner(private_env(tmp_path, sim_speed=200))
 
 
 def _poses(option: str) -> list[list[float]]:

@@ -7,19 +7,13 @@ import json
 import pytest
 
 from ..helpers import private_env
-from ..inprocess import invoke
+from ..inprocess import runner
 
 
 @pytest.fixture
 def lite6(tmp_path):
     """`lite6 ARGS` in-process on a private embedded simulator: (exit code, stdout, stderr)."""
-    environ = private_env(tmp_path, sim_speed=200)
-
-    def run(*args: str):
-        result, env = invoke(list(args), environ)
-        assert result.exception is None, result.exception
-        return result.exit_code, env.stdout.getvalue(), env.stderr.getvalue()
-
+    run = runner(private_env(tmp_path, sim_speed=200))
     assert run("enable")[0] == 0
     return run
 

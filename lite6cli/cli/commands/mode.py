@@ -5,25 +5,17 @@ from __future__ import annotations
 import click
 
 from ...app.env import Environment
-from ...app.output import emit, emit_code
+from ...app.output import emit
 from ...protocol import codes
-from ..options import json_option
+from ..options import code_group, json_option
 
 SETTABLE = ("position", "servo", "teach", "joint-velocity", "cartesian-velocity", "joint-online",
             "cartesian-online")
 
 
-@click.group(invoke_without_command=True,
-             epilog="\b\nExamples:\n  lite6 mode\n  lite6 mode set servo\n  lite6 mode set position")
-@json_option
-@click.pass_context
-def command(ctx: click.Context) -> None:
-    """Show the control mode; `mode set NAME` changes it (and sets state ready)."""
-    if ctx.invoked_subcommand is None:
-        env: Environment = ctx.obj
-        mode = env.arm().mode()
-        c = codes.MODES.get(mode)
-        emit_code(env, "mode", mode, c.name if c else "?", c.meaning if c else "")
+command = code_group("mode", lambda arm: arm.mode(), codes.MODES, None,
+                     "Show the control mode; `mode set NAME` changes it (and sets state ready).",
+                     "\b\nExamples:\n  lite6 mode\n  lite6 mode set servo\n  lite6 mode set position")
 
 
 @command.command("set")

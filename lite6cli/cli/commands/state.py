@@ -5,24 +5,16 @@ from __future__ import annotations
 import click
 
 from ...app.env import Environment
-from ...app.output import emit, emit_code
+from ...app.output import emit
 from ...protocol import codes
-from ..options import json_option
+from ..options import code_group, json_option
 
 SET_NAMES = {"ready": 0, "pause": 3, "stop": 4, "decelerate": 6}
 
 
-@click.group(invoke_without_command=True,
-             epilog="\b\nExamples:\n  lite6 state\n  lite6 state set pause\n  lite6 state set ready")
-@json_option
-@click.pass_context
-def command(ctx: click.Context) -> None:
-    """Show the motion state; `state set NAME` changes it."""
-    if ctx.invoked_subcommand is None:
-        env: Environment = ctx.obj
-        state = env.arm().state()
-        c = codes.STATES.get(state, codes.STATES[4])
-        emit_code(env, "state", state, c.name, c.meaning)
+command = code_group("state", lambda arm: arm.state(), codes.STATES, codes.STATES[4],
+                     "Show the motion state; `state set NAME` changes it.",
+                     "\b\nExamples:\n  lite6 state\n  lite6 state set pause\n  lite6 state set ready")
 
 
 @command.command("set")

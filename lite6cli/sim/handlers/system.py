@@ -75,50 +75,33 @@ def servo_dbmsg(ctl, p, call):
     return {"status_code_pairs": tuple(pairs)}
 
 
-def _calibrated(compute):
-    """The calibration's answer, or warning 12 (parameter error) when the poses do not determine it
-    (docs/PROTOCOL.md §6.15)."""
-    from ...kinematics.calibration import CalibrationError
-
-    try:
-        return tuple(compute())
-    except CalibrationError as exc:
-        raise Warn(12, str(exc)) from None
+def _poses(values, n: int) -> list:
+    return [values[i:i + 6] for i in range(0, 6 * n, 6)]
 
 
-@handles("cali_tcp_pose")
-def cali_tcp_pose(ctl, p, call):
+# register -> (request field, response field, what to compute from the request), docs/PROTOCOL.md §6.15
+CALIBRATIONS = {
+    "cali_tcp_pose": ("four_poses", "tcp_xyz", lambda cal, v, p: cal.tcp_position(_poses(v, 4))[0]),
+    "cali_tcp_orient": ("rpy_be_rpy_bt", "rpy", lambda cal, v, p: cal.tcp_orientation(v[:3], v[3:])),
+    "cali_wrld_orient": ("three_poses", "rpy",
+                         lambda cal, v, p: cal.user_orientation(_poses(v, 3), trust_y=p["trust_ind"] == 1)),
+    "cali_wrld_pose": ("rpy_ub_pos_b_uorg", "xyz", lambda cal, v, p: cal.user_position(v[:3], v[3:])),
+}
+
+
+@handles(*CALIBRATIONS)
+def calibration(ctl, p, call):
+    # poses that do not determine the answer get warning 12 (parameter error) and zeros
     from ...kinematics import calibration as cal
+    from ...protocol.registers import lookup
 
-    v = p["four_poses"]
-    return {"tcp_xyz": _calibrated(lambda: cal.tcp_position([v[i:i + 6] for i in range(0, 24, 6)])[0])}
-
-
-@handles("cali_tcp_orient")
-def cali_tcp_orient(ctl, p, call):
-    from ...kinematics import calibration as cal
-
-    v = p["rpy_be_rpy_bt"]
-    return {"rpy": _calibrated(lambda: cal.tcp_orientation(v[:3], v[3:]))}
-
-
-@handles("cali_wrld_orient")
-def cali_wrld_orient(ctl, p, call):
-    from ...kinematics import calibration as cal
-
-    if p["mode"] != 0 or p["trust_ind"] not in (0, 1):
+    source, answer, compute = CALIBRATIONS[lookup(call.register).name]
+    if "mode" in p and (p["mode"] != 0 or p["trust_ind"] not in (0, 1)):
         raise Warn(12, "mode 0 (x+ then y+) with trust_ind 0 (x) or 1 (y) only")
-    v = p["three_poses"]
-    return {"rpy": _calibrated(lambda: cal.user_orientation([v[i:i + 6] for i in range(0, 18, 6)],
-                                                            trust_y=p["trust_ind"] == 1))}
-
-
-@handles("cali_wrld_pose")
-def cali_wrld_pose(ctl, p, call):
-    from ...kinematics import calibration as cal
-
-    v = p["rpy_ub_pos_b_uorg"]
-    return {"xyz": _calibrated(lambda: cal.user_position(v[:3], v[3:]))}
+    try:
+        return {answer: tuple(compute(cal, p[source], p))}
+    except cal.CalibrationError as exc:
+        raise Warn(12, str(exc)) from None
 
 
 @handles("iden_fric")
