@@ -1,4 +1,4 @@
-"""System registers (1-10) and the ones that need hardware the simulator does not have."""
+"""System registers (1-10), calibration (111-114) and the ones that need hardware the simulator does not have."""
 
 from __future__ import annotations
 
@@ -81,10 +81,33 @@ def servo_dbmsg(ctl, p, call):
     return {"status_code_pairs": tuple(pairs)}
 
 
-@handles("cali_tcp_pose", "cali_tcp_orient", "cali_wrld_orient", "cali_wrld_pose")
+def _poses(values, n: int) -> list:
+    return [values[i:i + 6] for i in range(0, 6 * n, 6)]
+
+
+# register -> (request field, response field, what to compute from the request), docs/PROTOCOL.md §6.16
+CALIBRATIONS = {
+    "cali_tcp_pose": ("four_poses", "tcp_xyz", lambda cal, v, p: cal.tcp_position(_poses(v, 4))[0]),
+    "cali_tcp_orient": ("rpy_be_rpy_bt", "rpy", lambda cal, v, p: cal.tcp_orientation(v[:3], v[3:])),
+    "cali_wrld_orient": ("three_poses", "rpy",
+                         lambda cal, v, p: cal.user_orientation(_poses(v, 3), trust_y=p["trust_ind"] == 1)),
+    "cali_wrld_pose": ("rpy_ub_pos_b_uorg", "xyz", lambda cal, v, p: cal.user_position(v[:3], v[3:])),
+}
+
+
+@handles(*CALIBRATIONS)
 def calibration(ctl, p, call):
-    # calibration needs real measurements: the simulator's geometry is exact, so offsets are zero
-    return None
+    # poses that do not determine the answer get warning 12 (parameter error) and zeros
+    from ...kinematics import calibration as cal
+    from ...protocol.registers import lookup
+
+    source, answer, compute = CALIBRATIONS[lookup(call.register).name]
+    if "mode" in p and (p["mode"] != 0 or p["trust_ind"] not in (0, 1)):
+        raise Warn(12, "mode 0 (x+ then y+) with trust_ind 0 (x) or 1 (y) only")
+    try:
+        return {answer: tuple(compute(cal, p[source], p))}
+    except cal.CalibrationError as exc:
+        raise Warn(12, str(exc)) from None
 
 
 @handles("iden_fric")
