@@ -31,6 +31,7 @@ class Environment:
     """
 
     arm_outlives_command = False
+    cycle_key: str | None = None  # the shell's key that asks a running recipe to end after its cycle
 
     def __init__(self, *, stdout: TextIO | None = None, stderr: TextIO | None = None,
                  environ: Mapping[str, str] | None = None, json: bool = False,

@@ -12,7 +12,7 @@ cost a one-off read a few ms): `install()` imports it when a command that may mo
 
 SIGUSR1 is a request, not an interruption: while a recipe runs (`listen_for_cycle_end`) it asks
 for a stop at the end of the current cycle, and with `--until-cycle-end` the first Ctrl-C asks
-the same (the second one stops at once).
+the same (the second one stops at once), as does the shell's key (`request_cycle_end`).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ import sys
 SIGINT = 2  # POSIX numbers; the names come from `signal` when it is loaded
 NAMES = {1: "SIGHUP", 2: "SIGINT", 13: "SIGPIPE", 15: "SIGTERM"}
 _state = {"stopping": 0, "pending": [], "ending": False, "cycle_end": False, "listening": False,
-          "ctrl_c": False, "on_request": None}
+          "ctrl_c": False, "on_request": None, "recipe": False}
 
 
 class Terminated(KeyboardInterrupt):
@@ -94,7 +94,8 @@ def listen_for_cycle_end(ctrl_c: bool = False, on_request=None, off: bool = Fals
     import signal
     import threading
 
-    _state.update(cycle_end=False, ctrl_c=ctrl_c and not off, on_request=None if off else on_request)
+    _state.update(cycle_end=False, ctrl_c=ctrl_c and not off, on_request=None if off else on_request,
+                  recipe=not off)
     number = getattr(signal, "SIGUSR1", None)
     if number is None or threading.current_thread() is not threading.main_thread():
         return
@@ -109,6 +110,15 @@ def listen_for_cycle_end(ctrl_c: bool = False, on_request=None, off: bool = Fals
 
 def cycle_end_requested() -> bool:
     return bool(_state["cycle_end"])
+
+
+def request_cycle_end() -> bool:
+    """The shell's key (any thread): a stop at the end of the cycle, as SIGUSR1 asks; False when no
+    recipe is running to hear it."""
+    if not _state["recipe"]:
+        return False
+    _request(0, None)
+    return True
 
 
 class stopping:  # a class, not @contextmanager: contextlib costs a one-off read ~1 ms

@@ -95,6 +95,10 @@ class Events:
     def note(self, text: str) -> None:
         """Something the run decided that is not a step (a rehearsal leaving a loop, a cycle-end stop)."""
 
+    def problem(self, text: str) -> None:
+        """A note that is an error (a handler failed): shown even when notes are not."""
+        self.note(text)
+
 
 @dataclass
 class Options:
@@ -521,8 +525,8 @@ class Runner:
             arm_stopped = self.stop_arm()
         self.chain = []
         state = "the arm is stopped" if arm_stopped else "the arm did NOT confirm the stop: check it now!"
-        self.events.note(f"{kind} failed: {signals.describe(exc) if isinstance(exc, KeyboardInterrupt) else exc}; "
-                         f"{state}")
+        self.events.problem(f"{kind} failed: "
+                            f"{signals.describe(exc) if isinstance(exc, KeyboardInterrupt) else exc}; {state}")
 
     def run_finally(self, error: Lite6Error | None) -> None:
         if "finally" not in self.plan.handlers or getattr(self, "_in_finally", False):

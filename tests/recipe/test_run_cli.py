@@ -56,12 +56,16 @@ def test_one_json_event_per_step(write, cli):
     assert evs[-1]["steps_run"] == 5 and evs[-1]["joints"] == pytest.approx([30, 10, 40, 0, 30, 0], abs=0.01)
 
 
-def test_progress_goes_to_stderr(write, cli):
+def test_progress_goes_to_stderr_and_a_line_per_step_with_v(write, cli):
     write("small.yaml", SMALL)
     code, out, err = cli("run", "small.yaml")
     assert code == 0
     assert out.startswith("Small: 5 of 5 steps done in ")
-    assert "running Small (small.yaml): 5 steps, about " in err
+    assert "running Small (small.yaml): 5 steps, about " in err and "  done with 4 moves" in err
+    assert "step 2 of 5" not in err and "\r" not in err  # not a terminal: no bar, no step lines without -v
+    code, out, err = cli("run", "small.yaml", "-v")
+    assert code == 0 and out.startswith("Small: 5 of 5 steps done in ")
+    assert "running Small (small.yaml): 5 steps, about " in err and "\r" not in err
     assert re.search(r"step 2 of 5  move_line \[250, 0, 200, 180, 0, 0\]  \(small\.yaml:9\)  "
                      r"\d+\.\d s elapsed, ~\d+\.\d s left", err)
     assert "  done with 4 moves" in err

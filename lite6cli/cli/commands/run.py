@@ -41,6 +41,8 @@ def _confirm(env: Environment, total: int):
                "  lite6 run recipes/palletize.yaml --speed-scale 0.5 --step\n"
                "  lite6 --dry-run run recipes/draw_square_circle.yaml   # show the frames only\n"
                "  lite6 run recipes/main_cell.yaml --resume             # after a stop\n"
+               "  lite6 run recipes/palletize.yaml -v                   # a line per step\n"
+               "  lite6 run recipes/palletize.yaml --quiet              # the result only\n"
                "  lite6 --json run recipes/tool_io_check.yaml           # one JSON event per step")
 @click.argument("file", type=click.Path(dir_okay=False), metavar="FILE")
 @click.option("--step", "step_mode", is_flag=True, help="Confirm each step before it runs (no blending).")
@@ -54,6 +56,7 @@ def _confirm(env: Environment, total: int):
               help="Ctrl-C asks for a stop at the end of the cycle (a second one stops at once); SIGUSR1 "
                    "always does.")
 @click.option("--allow-recover", is_flag=True, help="Let the recipe's `recover` steps clear a controller error.")
+@click.option("-q", "--quiet", is_flag=True, help="Nothing on stderr but errors; stdout keeps the result.")
 @click.option("--log", "log_file", type=click.Path(dir_okay=False), metavar="FILE",
               help="Record the report stream to FILE meanwhile, as `lite6 log FILE` does.")
 @click.option("--log-fields", metavar="LIST", help="The fields --log records (as `lite6 log --fields`).")
@@ -61,7 +64,7 @@ def _confirm(env: Environment, total: int):
 @click.pass_obj
 def command(env: Environment, file: str, step_mode: bool, start_at: int | None, speed_scale: float,
             checkpoint_file: str | None, resume: bool, until_cycle_end: bool, allow_recover: bool,
-            log_file: str | None, log_fields: str | None) -> None:
+            quiet: bool, log_file: str | None, log_fields: str | None) -> None:
     """Run a YAML recipe on the arm (see recipes/ for examples).
 
     The whole recipe, with every file it calls, is validated before the first
@@ -73,7 +76,12 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
 
     SIGUSR1 (`kill -USR1 PID`) asks for a stop at the end of the current
     cycle (an iteration of the outermost loop): the run ends there with a
-    checkpoint, exit 0, and --resume continues with the next cycle.
+    checkpoint, exit 0, and --resume continues with the next cycle. In the
+    shell, F4 asks the same.
+
+    On a terminal one line shows the run's progress: a bar, the elapsed and
+    the estimated remaining time, the cycle and the step (by its path).
+    -v adds a line per step; --quiet leaves errors and the result only.
     """
     from ...app.reportlog import Background, Recording, parse_fields
     from ...recipe import checkpoint as cp
@@ -99,7 +107,12 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
     arm = env.arm()
     estimates = estimate(plan.steps, [0.0] * 6 if arm.dry_run else arm.joints(), plan.setup, speed_scale)
     display = display_path(plan.path)
-    events = (JsonProgress if env.json else HumanProgress)(env, plan, display)
+    if env.json:
+        events = JsonProgress(env, plan, display, quiet=quiet)
+    else:
+        live = env.stderr_isatty and not step_mode  # --step asks its questions on stderr
+        events = HumanProgress(env, plan, display, steps=env.verbose > 0, quiet=quiet, live=live,
+                               key=env.cycle_key, store=lambda: runner.store)
     again = f"lite6 run {file} --resume" + (f" --checkpoint {checkpoint_file}" if checkpoint_file else "")
 
     def on_stop(index: int, op, reason: str) -> str:
@@ -122,17 +135,17 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
     runner = Runner(arm, plan, events, options, reconnect=env.reconnect, on_stop=on_stop)
     recording = Recording(log_file, parse_fields(log_fields), env.units) if log_file else None
     logger = Background(recording, arm.reports(recording.stream)).start() if recording else None
-    signals.listen_for_cycle_end(ctrl_c=until_cycle_end, on_request=lambda: env.info(
-        "a stop at the end of the cycle is asked for: the current cycle finishes first"))
+    signals.listen_for_cycle_end(ctrl_c=until_cycle_end, on_request=events.cycle_end_asked)
     try:
         elapsed = runner.run()
     finally:
+        events.close()  # the progress line goes before anything else is said
         signals.listen_for_cycle_end(off=True)
         if logger is not None:
             writer = logger.stop()  # after the arm has stopped: the last row is where it ended
             if logger.error is not None:
                 env.info(f"log: stopped early: {logger.error}")
-            if writer is not None:
+            if writer is not None and not quiet:
                 env.info(writer.summary(log_file))
     if not arm.dry_run:
         if runner.cycle_stop:
