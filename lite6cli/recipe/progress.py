@@ -166,14 +166,14 @@ class HumanProgress(_Timed):
 
 class RunLine(ProgressLine):
     """The run's one line on a terminal, redrawn by a thread (a step may wait for minutes):
-    `[#####     ] 0:12 ~0:31 left  cycle 2 of 4  step 7 of 20  pick:4 move_line place`."""
+    `[####      ] 0:12 ~0:31 left  cycle 2 of 4  step 7 of 20  main:3 > repeat 2 of 4 > pick:4 move_line place`."""
 
     def __init__(self, env: Environment, progress: HumanProgress):
         self.columns = _columns(env)
         super().__init__(env, width=self.columns - 1)
         self.progress = progress
         self.lock = threading.RLock()  # RLock: a signal handler may write while the main thread draws
-        self.head: tuple[int, str, str | None] | None = None  # (step index, path and label, cycle)
+        self.head: tuple[int, tuple[str, ...], str | None] | None = None  # (step index, what it is, cycle)
         self.left: float | None = None  # estimated seconds left when the step started ...
         self.since = 0.0  # ... at this time
         self.last_cycle = False
@@ -192,8 +192,9 @@ class RunLine(ProgressLine):
 
     def step(self, index: int, op: Op, left: float | None, store: Mapping) -> None:
         path = P.describe_path(op.trail, op.mark.line, store) if op.trail else op.where
+        what = (f"{path} {op.label}", f"{path.rsplit(' > ', 1)[-1]} {op.label}", op.label)
         with self.lock:
-            self.head = (index, f"{path} {op.label}", cycle_of(op.trail, store))
+            self.head = (index, what, cycle_of(op.trail, store))
             self.left, self.since = left, time.monotonic()
         self.tick()
 
@@ -204,7 +205,7 @@ class RunLine(ProgressLine):
 
     def text(self) -> str:
         p = self.progress
-        index, what, cycle = self.head or (0, "", None)
+        index, what, cycle = self.head or (0, ("",), None)
         elapsed = p.elapsed()
         left = None if self.left is None else max(0.0, self.left - (time.monotonic() - self.since))
         total = len(p.plan.steps)
@@ -213,14 +214,19 @@ class RunLine(ProgressLine):
         else:
             done = index / total if total else 0.0
         times = f"{clock(elapsed)} ~{clock(left)} left" if left is not None else clock(elapsed)
-        if cycle is not None and (p.key or self.last_cycle):
-            cycle += " (the last)" if self.last_cycle else f" ({p.key} ends it)"
-        head = "  ".join(part for part in (f"{bar(done, 12)} {times}", cycle, f"step {index + 1} of {total}")
-                         if part)
-        room = self.columns - 6 - len(head) - 2  # "\r  " before, "   " after: one row, or \r cannot go back
-        if len(what) > room:  # the innermost part of the path and the label say most
-            what = "..." + what[len(what) - room + 3:] if room > 12 else ""
-        return f"{head}  {what}" if what else head[:self.columns - 6]
+        step = f"step {index + 1} of {total}"
+        width = self.columns - 6  # "\r  " before, "   " after: one row, or \r cannot go back to its start
+        hints = [" (the last)"] if self.last_cycle else [f" ({p.key} ends it)", ""] if p.key else [""]
+        for hint in hints:  # the key's hint goes first when the row is short (the start line names it too)
+            head = "  ".join(part for part in (f"{bar(done, 10)} {times}", cycle and cycle + hint, step) if part)
+            room = width - len(head) - 2
+            if hint == hints[-1] or len(what[-1]) <= room:
+                break
+        # the whole path and the label, or the innermost part of the path, or the label alone
+        text = next((w for w in what if len(w) <= room), what[-1])
+        if len(text) > room:
+            text = text[:room - 3] + "..." if room > 8 else ""
+        return f"{head}  {text}" if text else head[:width]
 
     def show(self, text: str) -> None:
         super().show(text.ljust(self.columns - 6))  # over what a longer line left
