@@ -183,13 +183,24 @@ def _terminal_output() -> tuple[Any, bytes]:
 
 
 def _listener(session: ShellSession, stop_key: str, label: str) -> Any:
-    from .keys import StopKeyListener, key_sequences
+    from .keys import CYCLE_KEY, StopKeyListener, key_label, key_sequences
 
     try:
         fd = sys.stdin.fileno()
     except (AttributeError, ValueError, OSError):
         return None
-    return StopKeyListener(fd, key_sequences(stop_key), lambda: session.emergency_stop(label))
+    session.cycle_key_name = key_label(CYCLE_KEY)
+    return StopKeyListener(fd, key_sequences(stop_key), lambda: session.emergency_stop(label),
+                           others=((key_sequences(CYCLE_KEY), lambda: _cycle_end(session)),))
+
+
+def _cycle_end(session: ShellSession) -> None:
+    """The cycle key while a command runs: a recipe's graceful stop (the run says it heard it)."""
+    from ..app.signals import request_cycle_end
+
+    if not request_cycle_end():
+        session.notify(f"lite6: {session.cycle_key_name}: no recipe is running (it asks `run FILE` to stop "
+                       "at the end of its cycle)")
 
 
 class _Running:

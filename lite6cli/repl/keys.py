@@ -1,5 +1,6 @@
 """Keys: Ctrl-C clears the line; the stop key (default F2) stops the arm at the prompt *and* while a
-command runs (a small reader on the terminal, since prompt-toolkit is not reading keys then)."""
+command runs (a small reader on the terminal, since prompt-toolkit is not reading keys then); F4,
+while a recipe runs, asks it to stop at the end of the current cycle (as `kill -USR1` does)."""
 
 from __future__ import annotations
 
@@ -16,7 +17,8 @@ if TYPE_CHECKING:
     from .statusbar import StatusModel
 
 # keys the terminal or the prompt already give a meaning to
-RESERVED = {"c-c", "c-d", "c-h", "c-i", "c-j", "c-m", "c-q", "c-r", "c-s", "c-z", "c-\\", "f3"}
+RESERVED = {"c-c", "c-d", "c-h", "c-i", "c-j", "c-m", "c-q", "c-r", "c-s", "c-z", "c-\\", "f3", "f4"}
+CYCLE_KEY = "f4"  # while `run` runs a recipe: stop at the end of the current cycle
 
 
 def check_stop_key(key: str) -> str:
@@ -29,7 +31,8 @@ def check_stop_key(key: str) -> str:
     except ValueError:
         raise BadInput(f"--stop-key {key!r}: not a key name (use f1..f12, or c-LETTER such as c-x)") from None
     if name in RESERVED or not (name.startswith("f") or name.startswith("c-")):
-        raise BadInput(f"--stop-key {key!r} is taken (Ctrl-C, Ctrl-D, Tab, Enter, Ctrl-R, F3...); try f2 or f12")
+        raise BadInput(f"--stop-key {key!r} is taken (Ctrl-C, Ctrl-D, Tab, Enter, Ctrl-R, F3, F4...); "
+                       "try f2 or f12")
     return name
 
 
@@ -71,18 +74,25 @@ def key_bindings(session: ShellSession, model: StatusModel, stop_key: str) -> An
         model.show_pose = not model.show_pose
         event.app.invalidate()
 
+    @kb.add(CYCLE_KEY)
+    def _cycle_end(event) -> None:
+        session.notify(f"lite6: {key_label(CYCLE_KEY)} asks a running recipe (`run FILE`) to stop at the end "
+                       "of its cycle; no recipe is running")
+
     return kb
 
 
 class StopKeyListener:
-    """While a command runs: watch the terminal for the stop key (Ctrl-C still raises SIGINT).
+    """While a command runs: watch the terminal for the stop key (Ctrl-C still raises SIGINT), and
+    for the `others` (the bytes of a key, what it does): F4 asks a recipe for the end of its cycle.
 
     Whatever else is typed meanwhile is kept in `typed`, for the next prompt, unless the stop key
     was pressed (`pressed`): after a stop, typed-ahead commands are dropped, not run.
     """
 
-    def __init__(self, fd: int, sequences: list[bytes], on_key: Callable[[], None]):
-        self.fd, self.sequences, self.on_key = fd, sequences, on_key
+    def __init__(self, fd: int, sequences: list[bytes], on_key: Callable[[], None],
+                 others: tuple[tuple[list[bytes], Callable[[], None]], ...] = ()):
+        self.fd, self.sequences, self.on_key, self.others = fd, sequences, on_key, others
         self.typed = bytearray()
         self.pressed = False
         self._stop = threading.Event()
@@ -123,7 +133,8 @@ class StopKeyListener:
 
     def _run(self) -> None:
         tail = b""
-        longest = max((len(s) for s in self.sequences), default=1)
+        longest = max((len(s) for s in (*self.sequences, *(q for seqs, _ in self.others for q in seqs))),
+                      default=1)
         while not self._stop.is_set():
             try:
                 ready, _, _ = select.select([self.fd], [], [], 0.05)
@@ -136,6 +147,12 @@ class StopKeyListener:
                 return
             tail += data
             self.typed += data
+            for seqs, action in self.others:
+                seq = next((q for q in seqs if q in tail), None)
+                if seq is not None:  # acted on here, not typed ahead
+                    tail = tail.replace(seq, b"")
+                    self.typed = self.typed.replace(seq, b"")
+                    action()
             if any(seq in tail for seq in self.sequences):
                 tail = b""
                 self.typed.clear()

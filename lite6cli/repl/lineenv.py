@@ -29,6 +29,8 @@ class LineEnvironment(Environment):
     def __init__(self, *, shell: ShellSession | None = None, **fields: Any):
         super().__init__(**fields)
         self.shell = shell
+        if shell is not None:
+            self.cycle_key = shell.cycle_key_name  # `run` names it on its progress line
         # (command path, parameters) of the command that asked for the arm: what the recorder writes down
         self.invoked: tuple[str, dict[str, Any]] | None = None
         self._own = False

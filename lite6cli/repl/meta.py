@@ -68,6 +68,7 @@ KEYS = (("Tab", "complete commands, options, values, pose and trajectory names")
         ("Ctrl-C", "clear the line; while a command waits for motion: stop the arm"),
         ("{stop}", "stop the arm now, at any time"),
         ("F3", "status bar: joints / pose"),
+        ("F4", "while `run FILE` runs: stop at the end of the current cycle (checkpoint, exit 0)"),
         ("Ctrl-D", "leave (also exit, quit)"))
 
 

@@ -55,6 +55,7 @@ class ShellSession:
         self._connect_lock = threading.RLock()
         self._target: Target | None = None
         self.stop_key_name = "F2"
+        self.cycle_key_name: str | None = None  # a recipe's stop at the end of its cycle (a terminal only)
 
     # -- messages --------------------------------------------------------------------------
     def say(self, message: str) -> None:
