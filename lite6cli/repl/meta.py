@@ -259,7 +259,7 @@ def _fmt(values: list[float]) -> str:
 
 # -- :record -----------------------------------------------------------------------------------------
 def _record(session: ShellSession, args: list[str]) -> int:
-    from .recorder import Recorder, finish_recording
+    from .recorder import Recorder, finish_recording, tool_in_force
 
     if not args:
         rec = session.recorder
@@ -278,6 +278,7 @@ def _record(session: ShellSession, args: list[str]) -> int:
     if path.is_dir():
         raise BadInput(f"cannot record to {path}: it is a directory")
     session.recorder = Recorder(path)
+    session.recorder.setup = tool_in_force(session)
     note = " (it will be overwritten)" if path.exists() else ""
     session.say(f"recording motion to {path}{note}; `:record stop` writes the recipe")
     return 0

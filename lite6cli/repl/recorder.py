@@ -5,7 +5,9 @@ become named poses, so the file reads like a hand-written recipe and
 `lite6 run` repeats it. Angles are always written in degrees
 (`units: {angles: deg}`), whatever the session's units were. Relative and
 tool-frame moves keep their offsets (`relative: true`, `tool: true`); an
-axis-angle move is written as the roll/pitch/yaw pose it reached.
+axis-angle move is written as the roll/pitch/yaw pose it reached. The TCP
+offset and payload in force when the recording started (read from the arm)
+become the recipe's `setup:`, so that a replay moves the same tool.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..errors import BadInput
+from ..errors import BadInput, Lite6Error
 from ..paths import write_atomically
 from ..recipe import vocab, vocabulary  # noqa: F401  (importing vocab registers every action)
 from ..recipe.vocabulary import flow, quote, rounded
@@ -36,6 +38,7 @@ class Recorder:
         self.poses: dict[str, tuple[str, list[float]]] = {}  # name -> ("joints"|"pose", values)
         self.saved_names: set[str] = set()  # poses saved (`:pose save`) while recording
         self.started = time.strftime("%Y-%m-%d %H:%M:%S")
+        self.setup: dict[str, Any] | None = None  # the tool in force at the start (tool_in_force)
 
     # -- building --------------------------------------------------------------------------
     def pose_name(self, kind: str, values: list[float], preferred: str | None = None,
@@ -86,6 +89,8 @@ class Recorder:
         lines = [f"# Recorded by `lite6 shell` from {self.started} to {time.strftime('%H:%M:%S')}.",
                  "# Check it with `lite6 recipe check FILE`, run it with `lite6 run FILE`.",
                  "version: 1", f"name: {quote(self.path.stem)}", "units: {angles: deg}"]
+        if self.setup:
+            lines.append(f"setup: {flow(self.setup)}")
         if poses:
             lines.append("poses:")
             lines += [f"  {name}: {{{kind}: {flow(values)}}}" for name, (kind, values) in poses.items()]
@@ -96,6 +101,27 @@ class Recorder:
     def write(self, saved: dict[str, tuple[list[float], list[float]]]) -> int:
         write_atomically(self.path, self.text(saved))
         return len(self.steps)
+
+
+def tool_in_force(session: ShellSession) -> dict[str, Any] | None:
+    """The TCP offset (mm, deg) and payload (kg, mm) the arm reports, as `setup:` settings (the same
+    reading as a `set` step); None, said, when the arm cannot tell (not connected, a dry run)."""
+    try:
+        arm = session.arm()
+        status = None if arm.dry_run else arm.status()
+    except Lite6Error as exc:
+        session.say(f"the recipe gets no setup: (the TCP offset and payload could not be read: {exc})")
+        return None
+    if status is None or status["tcp_offset"] is None or status["tcp_load"] is None:
+        return None
+
+    def near(v: float) -> float:  # the report's float32, without its last digits
+        return rounded(round(v, 4))
+
+    offset, load = status["tcp_offset"], status["tcp_load"]
+    return vocabulary.get("set").write(
+        tcp_offset=[near(v) for v in (*offset[:3], *(math.degrees(a) for a in offset[3:6]))],
+        tcp_load={"mass": near(load[0]), "center": [near(v) for v in load[1:4]]})
 
 
 def finish_recording(session: ShellSession, reason: str = "") -> int:

@@ -107,3 +107,24 @@ def test_a_recording_in_radians_is_written_in_degrees(shell, tmp_path):
     steps = yaml.safe_load(path.read_text())["steps"]
     assert steps[0] == {"set": {"tcp_offset": [0, 0, 60, 0, 0, 90]}}
     assert steps[1]["move_joint"]["speed"] == pytest.approx(57.29578)
+
+
+def test_a_recording_starts_with_the_tool_in_force_and_its_replay_sets_it_again(shell, tmp_path):
+    import json
+
+    path = tmp_path / "tool.yaml"
+    shell("enable")
+    assert shell("set tcp-offset 0 0 60 0 0 90") == 0 and shell("set tcp-load 0.5 0 0 20") == 0
+    assert shell(f":record {path}") == 0
+    assert shell("move joint 0 10 40 0 30 0 --speed 120") == 0
+    assert shell(":record stop") == 0
+    recipe = yaml.safe_load(path.read_text())
+    assert recipe["setup"] == {"tcp_offset": [0, 0, 60, 0, 0, 90], "tcp_load": {"mass": 0.5, "center": [0, 0, 20]}}
+    assert recipe["steps"] == [{"move_joint": {"to": "p1", "speed": 120}}]  # the setup is no step
+    assert shell("set tcp-offset 0 0 0 0 0 0") == 0 and shell("set tcp-load 0 0 0 0") == 0  # another tool
+    assert shell(f"run {path}") == 0, shell.err
+    shell.take()
+    assert shell("--json get tcp-offset") == 0 and shell("--json get tcp-load") == 0
+    offset, load = (json.loads(line) for line in shell.out.splitlines())
+    assert offset["tcp_offset"] == pytest.approx([0, 0, 60, 0, 0, 90], abs=1e-4)
+    assert load["tcp_load"] == {"mass": pytest.approx(0.5), "center": pytest.approx([0, 0, 20])}
