@@ -17,19 +17,25 @@ from ..repl.pty_term import Term
 from .conftest import ROOT, events
 from .test_run_cli import SMALL, WAITS
 
-CYCLES = """
+
+def cycles(name: str, times: int) -> str:
+    """A recipe of `times` cycles of two joint moves (lines 10 and 11 in the outermost loop, line 7)."""
+    return f"""
     version: 1
-    name: Three cycles
+    name: {name}
     poses:
-      a: {joints: [0, 10, 40, 0, 30, 0]}
-      b: {joints: [30, 10, 40, 0, 30, 0]}
+      a: {{joints: [0, 10, 40, 0, 30, 0]}}
+      b: {{joints: [30, 10, 40, 0, 30, 0]}}
     steps:
       - repeat:
-          times: 3
+          times: {times}
           steps:
-            - move_joint: {to: a, speed: 30}
-            - move_joint: {to: b, speed: 30}
+            - move_joint: {{to: a, speed: 30}}
+            - move_joint: {{to: b, speed: 30}}
     """
+
+
+CYCLES = cycles("Three cycles", 3)
 
 UNTIL = """
     version: 1

@@ -10,22 +10,11 @@ import textwrap
 
 from lite6cli.recipe.checkpoint import default_path
 
+from ..recipe.test_progress import cycles
 from .pty_term import Term
 
 F4 = "\x1bOS"  # what xterm sends for F4
-RECIPE = """
-    version: 1
-    name: Four cycles
-    poses:
-      a: {joints: [0, 10, 40, 0, 30, 0]}
-      b: {joints: [30, 10, 40, 0, 30, 0]}
-    steps:
-      - repeat:
-          times: 4
-          steps:
-            - move_joint: {to: a, speed: 30}
-            - move_joint: {to: b, speed: 30}
-    """
+RECIPE = cycles("Four cycles", 4)
 
 
 def test_f4_during_a_run_ends_it_at_the_cycle_boundary_with_a_checkpoint(tmp_path):

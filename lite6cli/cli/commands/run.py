@@ -110,7 +110,8 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
     if env.json:
         events = JsonProgress(env, plan, display, quiet=quiet)
     else:
-        live = env.stderr_isatty and not step_mode  # --step asks its questions on stderr
+        # --step asks its questions on stderr, --trace and --dry-run print every frame there
+        live = env.stderr_isatty and not (step_mode or env.trace or arm.dry_run)
         events = HumanProgress(env, plan, display, steps=env.verbose > 0, quiet=quiet, live=live,
                                key=env.cycle_key, store=lambda: runner.store)
     again = f"lite6 run {file} --resume" + (f" --checkpoint {checkpoint_file}" if checkpoint_file else "")
