@@ -68,6 +68,7 @@ KEYS = (("Tab", "complete commands, options, values, pose and trajectory names")
         ("Ctrl-C", "clear the line; while a command waits for motion: stop the arm"),
         ("{stop}", "stop the arm now, at any time"),
         ("F3", "status bar: joints / pose"),
+        ("F4", "while `run FILE` runs: stop at the end of the current cycle (checkpoint, exit 0)"),
         ("Ctrl-D", "leave (also exit, quit)"))
 
 
@@ -258,7 +259,7 @@ def _fmt(values: list[float]) -> str:
 
 # -- :record -----------------------------------------------------------------------------------------
 def _record(session: ShellSession, args: list[str]) -> int:
-    from .recorder import Recorder, finish_recording
+    from .recorder import Recorder, finish_recording, tool_in_force
 
     if not args:
         rec = session.recorder
@@ -277,6 +278,7 @@ def _record(session: ShellSession, args: list[str]) -> int:
     if path.is_dir():
         raise BadInput(f"cannot record to {path}: it is a directory")
     session.recorder = Recorder(path)
+    session.recorder.setup = tool_in_force(session)
     note = " (it will be overwritten)" if path.exists() else ""
     session.say(f"recording motion to {path}{note}; `:record stop` writes the recipe")
     return 0
