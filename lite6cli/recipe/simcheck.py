@@ -21,6 +21,7 @@ from ..protocol.reports import decode_report
 from ..sim.embedded import EmbeddedSim
 from .model import Op, Plan
 from .runner import Events, Options, Runner
+from .startpoint import Start, seed
 
 MAX_SIM_SECONDS = 24 * 3600.0  # a step that has not finished after a simulated day never will
 
@@ -71,6 +72,8 @@ class CheckResult:
     loops: dict[str, int] = field(default_factory=dict)  # "file:line kind" -> iterations rehearsed
     notes: list[str] = field(default_factory=list)
     trace: Trace | None = None  # check(..., trace=True)
+    end_joints: tuple[float, ...] = ()  # where the rehearsal left the arm (rad)
+    end_pose: list[float] = field(default_factory=list)  # its TCP pose then (mm, rad; user frame)
 
 
 class _Collect(Events):
@@ -125,13 +128,17 @@ def set_inputs(sim: EmbeddedSim, inputs: Mapping[tuple[str, int], int]) -> None:
 
 
 def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
-          inputs: Mapping[tuple[str, int], int] | None = None, trace: bool = False) -> CheckResult:
+          inputs: Mapping[tuple[str, int], int] | None = None, trace: bool = False,
+          start: Start | None = None) -> CheckResult:
     """Run every step on a throwaway simulator; the durations, and the first failure if any;
-    with `trace`, the path the arm took (CheckResult.trace). A loop that ends on a condition is
-    taken at most runner.REHEARSAL_LOOPS times."""
-    sim = throwaway_sim(joints)
+    with `trace`, the path the arm took (CheckResult.trace). The throwaway starts as `start`
+    (an arm's joints and settings, recipe/startpoint.py), else at `joints`, else freshly
+    powered on. A loop that ends on a condition is taken at most runner.REHEARSAL_LOOPS times."""
+    sim = throwaway_sim(start.joints if start is not None else joints)
     set_inputs(sim, inputs or {})
     arm = connect(sim)
+    if start is not None:
+        seed(arm, start)
     result = CheckResult(trace=Trace() if trace else None)
     events = _Collect(result, sim)
     on_tick = events.on_tick if trace else None
@@ -144,6 +151,7 @@ def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
     for info in plan.loops:
         result.loops[f"{info.mark.where} {info.kind}"] = runner.loop_counts.get(info.key, 0)
     result.notes = list(runner.notes)
+    result.end_joints, result.end_pose = sim.joints, sim.tcp_pose()
     if trace:
         frame = arm.report_once("rich")
         if frame is not None:  # the boundary as the controller reports it (docs/PROTOCOL.md §7)

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import click
 
+from ...app import values as A
 from ...app.env import Environment
-from ...app.output import emit, print_table
+from ...app.output import emit, format_value, print_table
 from ...errors import ControllerError
 from ..options import json_option, number
 
@@ -31,20 +32,25 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
     """Validate FILE (and every file it calls), then run it on a throwaway, fast simulator.
 
     Every target must be reachable and no joint limit, speed limit or safety
-    boundary may be hit, starting from a freshly powered-on arm (all joints at
-    zero). Inputs that wait_for steps wait for are taken as arrived. Prints the
-    simulated duration of each step and of the whole; exit 2 for an invalid
-    recipe, 4 when a step fails on the simulator. Conditions read the
-    simulator's inputs (all 0 unless --input sets them); a loop that ends on
-    a condition is taken at most 3 times, and the check says how often each
-    was taken.
+    boundary may be hit, starting from the target's current joints and
+    settings (TCP offset, payload, limits, reduced mode, boundary, world
+    offset, gravity: read over the protocol, nothing written), or from a
+    freshly powered-on arm with --dry-run or when the target cannot be
+    reached (said on stderr). Inputs that wait_for steps wait for are taken
+    as arrived. Prints the simulated duration of each step and of the whole,
+    and the pose the arm ends at; exit 2 for an invalid recipe, 4 when a step
+    fails on the simulator. Conditions read the simulator's inputs (all 0
+    unless --input sets them); a loop that ends on a condition is taken at
+    most 3 times, and the check says how often each was taken.
     """
     from ...recipe.simcheck import check as simulate
+    from ...recipe.startpoint import describe, from_target
     from ...recipe.validate import display_path, load_plan
 
     levels = _inputs(inputs)
     plan = load_plan(file)
-    result = simulate(plan, speed_scale, inputs=levels)
+    start = from_target(env, plan.robot)
+    result = simulate(plan, speed_scale, inputs=levels, start=start)
     total = len(plan.steps)
     if result.failure is not None:
         index = result.failed_step if result.failed_step is not None else 0
@@ -56,13 +62,16 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
     steps = [{"step": i + 1, **op.describe(), "duration": round(result.durations.get(i, 0.0), 3)}
              for i, op in enumerate(plan.steps)]
     data = {"recipe": plan.name, "file": display_path(plan.path), "valid": True, "simulated": True,
-            "steps": steps, "total": round(result.total, 3)}
+            "start": describe(env, start), "steps": steps, "total": round(result.total, 3),
+            "end": {"joints": [round(v, 6) for v in A.joints_from_wire(env.units, result.end_joints)],
+                    "pose": [round(v, 6) for v in A.pose_from_wire(env.units, result.end_pose)]}}
     if result.loops:
         data["loops"] = result.loops
         data["notes"] = result.notes
 
     def human(e: Environment, d: dict) -> None:
         e.stdout.write(f"{d['file']}: valid; {total} steps, every one runs on the simulator\n")
+        e.stdout.write(f"start: {_start_line(d['start'])}\n")
         print_table(e, ("step", "action", "where", "duration", "what"),
                     [(s["step"], s["action"], f"{s['file']}:{s['line']}", f"{s['duration']:.2f} s", s["label"])
                      for s in d["steps"]])
@@ -70,9 +79,19 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
             e.stdout.write(f"loop {where}: taken {n} time{'s' if n != 1 else ''} in the rehearsal\n")
         for note in d.get("notes", ()):
             e.stdout.write(f"note: {note}\n")
+        unit = A.angle_unit(e.units)
+        e.stdout.write(f"end: pose (mm, {unit}) {format_value(tuple(round(v, 3) for v in d['end']['pose']))}\n")
         e.stdout.write(f"total {d['total']:.2f} s (simulated)\n")
 
     emit(env, data, human)
+
+
+def _start_line(start: dict) -> str:
+    if start["from"] == "fresh":
+        return "a freshly powered-on arm"
+    copied = start["settings_copied"]
+    settings = f"its {', '.join(copied)}" if copied else "settings as on a fresh arm"
+    return f"{start['target']} as it is now (its joints, {settings})"
 
 
 def _inputs(given: tuple[str, ...]) -> dict[tuple[str, int], int]:
@@ -93,7 +112,8 @@ def _inputs(given: tuple[str, ...]) -> dict[tuple[str, int], int]:
 @command.command("plot", epilog="\b\nExamples:\n  lite6 recipe plot recipes/pick_and_place.yaml -o path.svg\n"
                  "  lite6 recipe plot recipes/palletize.yaml -o part.png --steps 3-10\n"
                  "  lite6 recipe plot recipes/draw_square_circle.yaml -o joints.pdf --joints\n"
-                 "  lite6 recipe plot recipes/pick_and_place.yaml -o both.svg --log arm.csv")
+                 "  lite6 recipe plot recipes/pick_and_place.yaml -o both.svg --log arm.csv\n"
+                 "  lite6 recipe plot recipes/pick_and_place.yaml -o now.svg --from-target")
 @click.argument("file", type=click.Path(dir_okay=False), metavar="FILE")
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), metavar="PICTURE",
               help="The picture to write: .svg, .png or .pdf.")
@@ -103,10 +123,12 @@ def _inputs(given: tuple[str, ...]) -> dict[tuple[str, int], int]:
               help="Draw a `lite6 log` file's TCP path too, over the planned one.")
 @click.option("--speed-scale", type=number(0, 1, min_open=True), default=1.0, show_default=True,
               metavar="F", help="Rehearse as `lite6 run --speed-scale F` would move.")
+@click.option("--from-target", is_flag=True,
+              help="Start from the target's joints and settings, as `recipe check` does (read only).")
 @json_option
 @click.pass_obj
 def plot(env: Environment, file: str, output: str, steps_text: str | None, joints: bool, log_file: str | None,
-         speed_scale: float) -> None:
+         speed_scale: float, from_target: bool) -> None:
     """Draw the TCP path FILE makes, as rehearsed on a throwaway simulator.
 
     The path is the simulated controller's own (blends, arcs and joint moves
@@ -114,8 +136,11 @@ def plot(env: Environment, file: str, output: str, steps_text: str | None, joint
     Lite 6's reach, the safety boundary when the recipe turns it on, named
     poses, where the gripper, vacuum or outputs switch, the start and the end;
     line style shows the kind of move. A step that would fail is drawn red with
-    its file:line (and the command exits 4). Nothing is sent to the arm.
-    Needs matplotlib: pip install 'lite6cli[plot]'.
+    its file:line (and the command exits 4). The rehearsal starts from a
+    freshly powered-on arm and nothing is sent to the arm; with --from-target
+    it starts from the target's joints and settings, as `recipe check` does
+    (those are read; nothing is written). Needs matplotlib: pip install
+    'lite6cli[plot]'.
     """
     from ...plot.draw import draw, format_of, load_matplotlib
     from ...plot.scene import parse_steps
@@ -127,7 +152,12 @@ def plot(env: Environment, file: str, output: str, steps_text: str | None, joint
     load_matplotlib()  # before the rehearsal: a missing extra is said at once
     plan = load_plan(file)
     first, last = parse_steps(steps_text, len(plan.steps))
-    result = simulate(plan, speed_scale, trace=True)
+    start = None
+    if from_target:
+        from ...recipe.startpoint import from_target as read_start
+
+        start = read_start(env, plan.robot, "the plot")
+    result = simulate(plan, speed_scale, trace=True, start=start)
     picture = plan_scene(plan, result, first, last, display_path(plan.path), joints=joints)
     if log_file:
         from ...app.reportlog import read_log
