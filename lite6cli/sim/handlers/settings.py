@@ -40,9 +40,14 @@ def set_limit(ctl, p, call):
     setattr(ctl.s.settings, setting, value if cap is None else min(value, cap))
 
 
-@handles("set_tcp_offset")
-def set_tcp_offset(ctl, p, call):
-    ctl.s.settings.tcp_offset = tuple(p["offset"])
+# registers that store a frame offset (a pose) and reset the arm: register -> setting
+_FRAMES = {"set_tcp_offset": "tcp_offset", "set_world_offset": "world_offset"}
+_FRAME_BY_NUMBER = {lookup(name).number: setting for name, setting in _FRAMES.items()}
+
+
+@handles(*_FRAMES)
+def set_frame_offset(ctl, p, call):
+    setattr(ctl.s.settings, _FRAME_BY_NUMBER[call.register], tuple(p["offset"]))
     _reset(ctl)
 
 
@@ -61,19 +66,17 @@ def set_load_param(ctl, p, call):
     motion.after_queued_motion(ctl, call, apply)
 
 
-@handles("set_collis_sens")
-def set_collis_sens(ctl, p, call):
-    if not 0 <= p["sensitivity"] <= 5:
-        raise Warn(12, "collision sensitivity is 0-5")
-    ctl.s.settings.collision_sensitivity = p["sensitivity"]
-    _reset(ctl)
+# registers that store a sensitivity (lowest .. 5) and reset the arm: register -> (setting, lowest)
+_SENSITIVITIES = {"set_collis_sens": ("collision_sensitivity", 0), "set_teach_sens": ("teach_sensitivity", 1)}
+_SENSITIVITY_BY_NUMBER = {lookup(name).number: entry for name, entry in _SENSITIVITIES.items()}
 
 
-@handles("set_teach_sens")
-def set_teach_sens(ctl, p, call):
-    if not 1 <= p["sensitivity"] <= 5:
-        raise Warn(12, "teach sensitivity is 1-5")
-    ctl.s.settings.teach_sensitivity = p["sensitivity"]
+@handles(*_SENSITIVITIES)
+def set_sensitivity(ctl, p, call):
+    setting, lowest = _SENSITIVITY_BY_NUMBER[call.register]
+    if not lowest <= p["sensitivity"] <= 5:
+        raise Warn(12, f"{setting.replace('_', ' ')} is {lowest}-5")
+    setattr(ctl.s.settings, setting, p["sensitivity"])
     _reset(ctl)
 
 
@@ -100,12 +103,6 @@ def set_reduced_p2pv(ctl, p, call):
     return {"cmd_count": ctl.cmdnum}
 
 
-@handles("set_reduced_mode")
-def set_reduced_mode(ctl, p, call):
-    ctl.s.settings.reduced_mode = 1 if p["on"] else 0
-    ctl.changed()
-
-
 @handles("set_limit_xyz")
 def set_limit_xyz(ctl, p, call):
     if any(not -0x8000 <= v <= 0x7FFF for v in p["limits"]):
@@ -128,26 +125,25 @@ def set_reduced_jrange(ctl, p, call):
     ctl.s.settings.reduced_joint_ranges = tuple(r)
 
 
-# registers that store one on/off flag (and change nothing else): register -> setting
+# registers that store one on/off flag: register -> (setting, whether the report listeners hear of it at once)
 _FLAGS = {
-    "set_collis_reb": "collision_rebound",
-    "set_allow_approx_motion": "allow_approx_motion",
-    "set_self_collis_check": "self_collision",
-    "set_simulation_robot": "simulation_robot",
-    "set_cartv_continue": "cartv_continuous",
+    "set_reduced_mode": ("reduced_mode", True),
+    "set_fence_on": ("fence_on", True),
+    "set_collis_reb": ("collision_rebound", False),
+    "set_allow_approx_motion": ("allow_approx_motion", False),
+    "set_self_collis_check": ("self_collision", False),
+    "set_simulation_robot": ("simulation_robot", False),
+    "set_cartv_continue": ("cartv_continuous", False),
 }
-_FLAG_BY_NUMBER = {lookup(name).number: setting for name, setting in _FLAGS.items()}
+_FLAG_BY_NUMBER = {lookup(name).number: entry for name, entry in _FLAGS.items()}
 
 
 @handles(*_FLAGS)
 def set_flag(ctl, p, call):
-    setattr(ctl.s.settings, _FLAG_BY_NUMBER[call.register], 1 if p["on"] else 0)
-
-
-@handles("set_fence_on")
-def set_fence_on(ctl, p, call):
-    ctl.s.settings.fence_on = 1 if p["on"] else 0
-    ctl.changed()
+    setting, pushed = _FLAG_BY_NUMBER[call.register]
+    setattr(ctl.s.settings, setting, 1 if p["on"] else 0)
+    if pushed:
+        ctl.changed()
 
 
 @handles("report_tau_or_i")
@@ -161,12 +157,6 @@ def set_gravity_dir(ctl, p, call):
     if sum(x * x for x in g) < 1e-6:
         raise Warn(12, "gravity direction must not be zero")
     ctl.s.settings.gravity_direction = g
-    _reset(ctl)
-
-
-@handles("set_world_offset")
-def set_world_offset(ctl, p, call):
-    ctl.s.settings.world_offset = tuple(p["offset"])
     _reset(ctl)
 
 
