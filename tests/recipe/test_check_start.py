@@ -251,3 +251,15 @@ def test_recipe_plot_from_target_draws_from_where_the_arm_is(target, recipe, tmp
     plan = load_plan(path)
     assert scene(plan, simulate(plan, joints=joints, trace=True), display=display_path(plan.path)).digest() \
         == here["digest"]
+
+
+def test_an_arm_still_moving_is_said(recipe):
+    with serving(1) as sim:
+        target = Target("served", private_env(), ["-r", sim.target], sim)
+        target.ok("enable")
+        target.ok("move", "joint", "60", "10", "40", "0", "30", "0", "--speed", "5", "--no-wait")
+        code, data, err = check(target, recipe("version: 1\nsteps:\n  - move_joint: [0, 10, 40, 0, 30, 0]\n"))
+        assert code == 0, err
+        assert "is moving: the check starts from where it is now" in err, err
+        assert 0 < data["start"]["joints"][0] < 60
+        target.ok("state", "set", "stop")
