@@ -97,12 +97,17 @@ def read(arm: Arm, target: str = "") -> Start:
     err, warn = arm.codes()
     joints = tuple(arm.joints())
     cmdnum = arm.request("get_cmdnum").params["cmdnum"]
-    frame = arm.report_once("rich")
+    unread = []
+    try:
+        frame = arm.report_once("rich")
+    except ConnectionFailed as exc:  # the report port, not the control port: go on without it
+        frame = None
+        unread.append(f"tcp-offset, tcp-load, limits, gravity, world-offset, sensitivities (no report: {exc})")
     rep = decode_report(frame) if frame else None
     reduced = _optional(lambda: arm.call("get_reduced_state"))
     approx = _optional(lambda: arm.call("get_allow_approx_motion"))
     return Start(target, joints, state, rep.mode if rep else -1, err, warn, cmdnum,
-                 _settings(rep, reduced, approx["on"] if approx else None))
+                 _settings(rep, reduced, approx["on"] if approx else None), not_copied=unread)
 
 
 def seed(arm: Arm, start: Start) -> None:
@@ -142,6 +147,12 @@ def from_target(env: Environment, robot: str | None, what: str = "the check") ->
     elif start.state == 1 or start.cmdnum:
         env.warn(f"{start.target} is moving: {what} starts from where it is now, not where it stops")
     return start
+
+
+def say_not_copied(env: Environment, start: Start | None) -> None:
+    """A warning for each setting the rehearsal could not take from the target."""
+    for note in start.not_copied if start is not None else ():
+        env.warn(f"the rehearsal keeps a fresh arm's {note}")
 
 
 def describe(env: Environment, start: Start | None) -> dict[str, Any]:

@@ -263,3 +263,16 @@ def test_an_arm_still_moving_is_said(recipe):
         assert "is moving: the check starts from where it is now" in err, err
         assert 0 < data["start"]["joints"][0] < 60
         target.ok("state", "set", "stop")
+
+
+def test_a_setting_the_rehearsal_cannot_take_is_said(recipe):
+    """A controller reporting a value the simulator refuses (teach sensitivity 0): a fresh arm's."""
+    with serving(SPEED) as sim:
+        target = Target("served", private_env(), ["-r", sim.target], sim)
+        target.ok("set", "tcp-offset", "0", "0", "20", "0", "0", "0")
+        sim.call(lambda c: setattr(c.s.settings, "teach_sensitivity", 0))
+        code, data, err = check(target, recipe("version: 1\nsteps:\n  - move_joint: [0, 10, 40, 0, 30, 0]\n"))
+        assert code == 0, err
+        assert data["start"]["settings_copied"] == ["tcp-offset"]
+        assert "the rehearsal keeps a fresh arm's teach-sensitivity" in err, err
+        assert data["start"]["settings_not_copied"][0].startswith("teach-sensitivity: ")

@@ -44,13 +44,14 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
     most 3 times, and the check says how often each was taken.
     """
     from ...recipe.simcheck import check as simulate
-    from ...recipe.startpoint import describe, from_target
+    from ...recipe.startpoint import describe, from_target, say_not_copied
     from ...recipe.validate import display_path, load_plan
 
     levels = _inputs(inputs)
     plan = load_plan(file)
     start = from_target(env, plan.robot)
     result = simulate(plan, speed_scale, inputs=levels, start=start)
+    say_not_copied(env, start)
     total = len(plan.steps)
     if result.failure is not None:
         index = result.failed_step if result.failed_step is not None else 0
@@ -158,6 +159,10 @@ def plot(env: Environment, file: str, output: str, steps_text: str | None, joint
 
         start = read_start(env, plan.robot, "the plot")
     result = simulate(plan, speed_scale, trace=True, start=start)
+    if start is not None:
+        from ...recipe.startpoint import say_not_copied
+
+        say_not_copied(env, start)
     picture = plan_scene(plan, result, first, last, display_path(plan.path), joints=joints)
     if log_file:
         from ...app.reportlog import read_log
