@@ -253,9 +253,9 @@ def test_recipe_plot_from_target_draws_from_where_the_arm_is(target, recipe, tmp
         == here["digest"]
 
 
-def test_an_arm_still_moving_is_said(recipe):
+def test_an_arm_still_moving_is_said(recipe, tmp_path):
     with serving(1) as sim:
-        target = Target("served", private_env(), ["-r", sim.target], sim)
+        target = Target("served", private_env(tmp_path), ["-r", sim.target], sim)
         target.ok("enable")
         target.ok("move", "joint", "60", "10", "40", "0", "30", "0", "--speed", "5", "--no-wait")
         code, data, err = check(target, recipe("version: 1\nsteps:\n  - move_joint: [0, 10, 40, 0, 30, 0]\n"))
@@ -265,10 +265,10 @@ def test_an_arm_still_moving_is_said(recipe):
         target.ok("state", "set", "stop")
 
 
-def test_a_setting_the_rehearsal_cannot_take_is_said(recipe):
+def test_a_setting_the_rehearsal_cannot_take_is_said(recipe, tmp_path):
     """A controller reporting a value the simulator refuses (teach sensitivity 0): a fresh arm's."""
     with serving(SPEED) as sim:
-        target = Target("served", private_env(), ["-r", sim.target], sim)
+        target = Target("served", private_env(tmp_path), ["-r", sim.target], sim)
         target.ok("set", "tcp-offset", "0", "0", "20", "0", "0", "0")
         sim.call(lambda c: setattr(c.s.settings, "teach_sensitivity", 0))
         code, data, err = check(target, recipe("version: 1\nsteps:\n  - move_joint: [0, 10, 40, 0, 30, 0]\n"))
