@@ -1,11 +1,13 @@
 """Lite 6 kinematics: rotation algebra, the arm's FK/IK and limits, motion profiles, circle geometry.
 
-Four modules, one job each (docs/KINEMATICS.md):
+Five modules, one job each (docs/KINEMATICS.md):
 
 - :mod:`.rotations`: roll/pitch/yaw, rotation vectors, quaternions, poses <-> 4x4 transforms;
 - :mod:`.arm`: DH geometry, joint and speed limits, forward and closed-form inverse kinematics;
 - :mod:`.profiles`: trapezoids, synchronised joint moves, straight Cartesian lines;
-- :mod:`.geometry`: the circle through three points (plain math, no numpy).
+- :mod:`.geometry`: the circle through three points (plain math, no numpy);
+- :mod:`.batch`: arm's FK and IK over a whole stretch of ticks at once (the simulator's
+  rehearsals; not re-exported here).
 
 Every public name is re-exported here (``kin.fk``, ``from lite6cli.kinematics import ik``), but
 loaded on first use: ``import lite6cli.kinematics.geometry`` runs this file first, and the client

@@ -36,10 +36,12 @@ def connect(sim: EmbeddedSim) -> Arm:
 
 
 def wait_motion(sim: EmbeddedSim, arm: Arm, on_poll: Callable[[Arm, int], None],
-                on_tick: Callable[[], None] | None = None) -> None:
-    """Run simulated time until the queue is done; errors as Arm.wait_motion raises them."""
+                events: _Collect | None = None) -> None:
+    """Run simulated time until the queue is done (sampled into `events`' trace, if given);
+    errors as Arm.wait_motion raises them."""
     finished = sim.run_until_idle(lambda: on_poll(arm, sim.arm_state), limit=MAX_SIM_SECONDS,
-                                  on_tick=on_tick)
+                                  on_tick=events.on_tick if events else None,
+                                  on_moves=events.on_moves if events else None)
     if sim.error_code:
         message, hint = describe_error(sim.error_code, 0)
         raise ControllerError(f"motion stopped: {message}", hint=hint, code=sim.error_code)
@@ -112,6 +114,20 @@ class _Collect(Events):
         if self.sim.joints != self.result.trace.joints[-1]:
             self._sample(self.running[0] if self.running else self.last)
 
+    def on_moves(self, times: list[float], rows) -> None:
+        """A stretch of a move run at once: the samples on_tick would have taken, tick by tick."""
+        trace = self.result.trace
+        step = self.running[0] if self.running else self.last
+        poses = self.sim.tcp_poses(rows).tolist()
+        last = trace.joints[-1]
+        for t, q, pose in zip(times, map(tuple, rows.tolist()), poses):
+            if q != last:
+                trace.t.append(t - self.t0)
+                trace.joints.append(q)
+                trace.pose.append(pose)
+                trace.step.append(step)
+                last = q
+
 
 def set_inputs(sim: EmbeddedSim, inputs: Mapping[tuple[str, int], int]) -> None:
     """`--input controller.3=1`: the rehearsal's simulator reads these levels."""
@@ -134,9 +150,9 @@ def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
     arm = connect(sim)
     result = CheckResult(trace=Trace() if trace else None)
     events = _Collect(result, sim)
-    on_tick = events.on_tick if trace else None
+    sampled = events if trace else None
     runner = Runner(arm, plan, events, Options(scale=scale, simulated=True),
-                    wait=lambda on_poll: wait_motion(sim, arm, on_poll, on_tick), clock=lambda: sim.now)
+                    wait=lambda on_poll: wait_motion(sim, arm, on_poll, sampled), clock=lambda: sim.now)
     try:
         result.total = runner.run()
     except Lite6Error as exc:

@@ -14,6 +14,8 @@ import os
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
+import numpy as np
+
 from .clock import ManualClock, SimClock
 from .model import TICK, Controller
 from .motion import SleepTask
@@ -31,6 +33,7 @@ from .wire import Session, handle_frame
 
 SPEED_ENV = "LITE6_SIM_SPEED"
 MAX_RUN_SECONDS = 24 * 3600.0  # run_until_idle's default limit: a simulated day
+AHEAD = 2500  # ticks of a move computed at once (10 s)
 
 
 def speed_from_env(environ: Mapping[str, str] | None = None, default: float = 1.0) -> float:
@@ -169,13 +172,17 @@ class EmbeddedSim:
         return self.controller.tcp_pose()
 
     def run_until_idle(self, on_progress: Callable[[], None] | None = None,
-                       limit: float = MAX_RUN_SECONDS, on_tick: Callable[[], None] | None = None) -> bool:
+                       limit: float = MAX_RUN_SECONDS, on_tick: Callable[[], None] | None = None,
+                       on_moves: Callable[[list[float], np.ndarray], None] | None = None) -> bool:
         """Step a manual clock one control tick at a time until the queued motion is done.
 
         Stops early when the arm faults or stops (see ``error_code`` / ``arm_state``), or after
         ``limit`` simulated seconds. ``on_progress()`` is called whenever the number of queued
-        commands changes, ``on_tick()`` after every control tick (a rehearsal sampling the
-        path). True when the queue finished, False when it stopped early.
+        commands changes, ``on_tick()`` after every round of one control tick. With ``on_moves``
+        (or with neither), a stretch of a move in which nothing else happens is computed at once
+        (Controller.steady_ticks), and for its rounds ``on_moves(times, joints)`` is told, instead
+        of ``on_tick``, the clock after each and the joints (rows) it ended on: a rehearsal
+        sampling the path. True when the queue finished, False when it stopped early.
         """
         clock = self.clock
         if not isinstance(clock, ManualClock):
@@ -195,10 +202,47 @@ class EmbeddedSim:
             if clock.now() > deadline:
                 return False
             clock.advance(_skip_pause(ctl, deadline - clock.now() + TICK))
+            if (on_tick is None or on_moves is not None) and self._run_steady(deadline, on_moves):
+                continue
             clock.advance(TICK)
             ctl.advance()
             if on_tick is not None:
                 on_tick()
+
+    def _run_steady(self, deadline: float, on_moves) -> bool:
+        """As many rounds of run_until_idle's loop as a steady stretch of the move fills (the same
+        clock sums, so the same ticks in each round); False when there is none."""
+        ctl, clock = self.controller, self.clock
+        plan = ctl.steady_ticks(AHEAD)
+        if plan is None:
+            return False
+        times, rows = plan
+        t, tick_time, used = clock.t, ctl.tick_time, 0
+        seen: list[float] = []  # the clock after each round that ran a tick
+        last: list[int] = []  # the row that round ended on
+        while t <= deadline:
+            after, ran = t + TICK, 0
+            tt = tick_time
+            while after - tt >= TICK:  # Controller.advance's test
+                tt += TICK
+                ran += 1
+            if used + ran > len(rows):
+                break
+            t, tick_time, used = after, tt, used + ran
+            if ran:
+                seen.append(t)
+                last.append(used - 1)
+        if not used:
+            return False
+        clock.t = t
+        ctl.take_ticks(times[:used], rows[:used])
+        if on_moves is not None and seen:
+            on_moves(seen, rows[last])
+        return True
+
+    def tcp_poses(self, joints: np.ndarray) -> np.ndarray:
+        """tcp_pose() of each row of joint angles (N, 6) at once."""
+        return self.controller.tcp_poses(joints)
 
     def save(self) -> None:
         """Write the arm's state to its file (nothing when persist=False)."""

@@ -14,7 +14,10 @@ from collections import deque
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
+
 from .. import kinematics as kin
+from ..kinematics import batch as kin_batch
 from ..protocol import codes
 from ..protocol.frame import Feedback, encode_feedback
 from . import motion, tool_io
@@ -175,6 +178,57 @@ class Controller:
                 self.fault(34)
         if any(self.velocity):
             tool_io.on_motion(self)
+
+    # -- many ticks at once (a rehearsal on a manual clock, sim/embedded.py) ------------
+    def steady_ticks(self, most: int) -> tuple[list[float], np.ndarray] | None:
+        """The next ticks (at most `most`) in which nothing happens but the current move's joints
+        changing, computed at once and not yet taken: (the task's elapsed time after each, the
+        joints after each); None when a tick must be run by `_tick` (IO or an input pending,
+        recording, streaming modes, the tick that ends the move or faults)."""
+        s = self.s
+        if (self.current is None or self.scheduled or self.pending_io or self.recording is not None
+                or s.error_code or s.state != 1 or s.mode in (1, 4, 5)):
+            return None
+        plan = self.current.ahead(self, most)
+        if plan is None or not len(plan[1]):
+            return None
+        times, rows = plan
+        if s.settings.fence_on:  # up to the tick that reaches the boundary, or too near to tell
+            xmax, xmin, ymax, ymin, zmax, zmin = s.settings.reduced_boundary
+            x, y, z = self.tcp_poses(rows)[:, :3].T
+            m = 1e-6
+            out = ((x < xmin + m) | (x > xmax - m) | (y < ymin + m) | (y > ymax - m)
+                   | (z < zmin + m) | (z > zmax - m))
+            if out.any():
+                k = int(np.argmax(out))
+                times, rows = times[:k], rows[:k]
+        return (times, rows) if len(rows) else None
+
+    def take_ticks(self, times: list[float], rows: np.ndarray) -> None:
+        """Run the ticks `steady_ticks` gave: the same end state as `_tick` once per row."""
+        for _ in rows:
+            self.tick_time += TICK
+        self.s.sim_time = self.tick_time
+        self.current.elapsed = times[-1]
+        before = list(self.s.joints) if len(rows) == 1 else rows[-2].tolist()
+        self.set_joints(rows[-1].tolist())
+        after = self.s.joints
+        self.velocity = [(a - b) / TICK for a, b in zip(after, before)]
+        if any(self.velocity):
+            p0, p1 = self._fk(before), self._fk(after)
+            self.tcp_speed = math.dist(p0[:3], p1[:3]) / TICK
+        else:
+            self.tcp_speed = 0.0
+
+    def tcp_poses(self, rows: np.ndarray) -> np.ndarray:
+        """tcp_pose() of every joint row (N, 6) at once: (N, 6) poses, user frame."""
+        R, p = kin_batch.fk_many(rows, self.s.settings.tcp_offset)
+        w = self.s.settings.world_offset
+        if any(w):
+            W = kin.pose_to_matrix(w)
+            R = (W[:3, :3] @ R.reshape(-1, 3, 3)).reshape(-1, 9)
+            p = p @ W[:3, :3].T + W[:3, 3]
+        return kin_batch.poses(R, p)
 
     def _run_queue(self) -> None:
         while True:

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .. import kinematics as kin
+from ..kinematics import batch as kin_batch
 from .dispatch import Fault
 
 if TYPE_CHECKING:
@@ -43,6 +44,24 @@ class Task:
     def planned_end(self, joints: list[float]) -> list[float]:
         """Joints at the end of this task if it starts from `joints` (for queue planning)."""
         return joints
+
+    def ahead(self, ctl: Controller, most: int) -> tuple[list[float], np.ndarray] | None:
+        """The task's next ticks (at most `most`) computed at once, as `step` would run them one by
+        one: (elapsed after each, joints after each). Only ticks that end nothing and fault
+        nothing are given; the one that does is left to `step`. None: only `step` knows."""
+        return None
+
+
+def _elapsed_after(elapsed: float, most: int, until: float) -> list[float]:
+    """`elapsed` after each of the next ticks (the same sums as `self.elapsed += TICK`), stopping
+    before the first that reaches `until`."""
+    out = []
+    for _ in range(most):
+        elapsed += TICK
+        if elapsed >= until:
+            break
+        out.append(elapsed)
+    return out
 
 
 class JointTask(Task):
@@ -74,6 +93,16 @@ class JointTask(Task):
         assert self.move is not None
         ctl.set_joints(self.move.at(self.elapsed))
         return self.elapsed >= self.move.duration - 1e-12
+
+    def ahead(self, ctl, most):
+        move = self.move
+        if move is None or move.profile.distance == 0.0:
+            return None
+        times = _elapsed_after(self.elapsed, most, move.duration - 1e-12)
+        if not times:
+            return None
+        s = kin_batch.positions(move.profile, np.array(times))
+        return times, move.start[None, :] + move.delta[None, :] * s[:, None]
 
 
 class LineTask(Task):
@@ -134,6 +163,31 @@ class LineTask(Task):
             remaining = (1.0 - s) * self.move.line.length
             done = remaining <= self.radius
         return done
+
+    def ahead(self, ctl, most):
+        if self.inner is not None:
+            return self.inner.ahead(ctl, most)
+        move = self.move
+        if move is None or move.profile.distance == 0.0:
+            return None
+        times = _elapsed_after(self.elapsed, most, move.duration - 1e-12)
+        if not times:
+            return None
+        s = kin_batch.positions(move.profile, np.array(times))
+        if self.radius > 0 and self._may_blend(ctl):  # the tick that comes within the radius ends it
+            near = (1.0 - s) * move.line.length <= self.radius
+            if near.any():
+                s = s[:int(np.argmax(near))]
+                if not len(s):
+                    return None
+        start = ctl.joints
+        q = kin_batch.ik_path(*kin_batch.line_frames(move.line, s), start, ctl.s.settings.tcp_offset,
+                              ctl.joint_limits())
+        if len(q):  # up to the first tick too fast for the joints (step raises the fault)
+            fast = _too_fast(ctl, np.abs(np.diff(q, axis=0, prepend=[start])).max(axis=1))
+            if fast.any():
+                q = q[:int(np.argmax(fast))]
+        return times[:len(q)], q
 
     def _may_blend(self, ctl) -> bool:
         """Blend into the next queued line: leave this one `radius` mm before its end."""
@@ -256,7 +310,12 @@ class PlaybackTask(Task):
 
 def _jump(ctl: Controller, q, q_prev) -> bool:
     """Would going from q_prev to q in one tick exceed the joint speed limit?"""
-    return max(abs(a - b) for a, b in zip(q, q_prev)) > ctl.max_joint_speed() * TICK * STEP_SLACK
+    return _too_fast(ctl, max(abs(a - b) for a, b in zip(q, q_prev)))
+
+
+def _too_fast(ctl: Controller, largest_step):
+    """Is a tick's largest joint change (or each of an array of them) over the joint speed limit?"""
+    return largest_step > ctl.max_joint_speed() * TICK * STEP_SLACK
 
 
 def _at_limit(ctl: Controller, free, q_prev, what: str) -> None:
