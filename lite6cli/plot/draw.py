@@ -9,8 +9,6 @@ is drawn: `lite6 --help` and every other command never load it.
 
 from __future__ import annotations
 
-import math
-
 from ..errors import BadInput, Lite6Error
 from .scene import KIND_NAMES, LINE_STYLES, Scene
 
@@ -58,31 +56,40 @@ def _reach() -> tuple[float, float]:
     return arm.L2 + arm.L3, arm.D1  # radius about the shoulder, the shoulder's height
 
 
-def _broken(scene: Scene, kind: str, failed: bool) -> tuple[list[float], list[float], list[float]] | None:
-    """Every segment of one kind as one line with NaN breaks: one artist, however many moves."""
-    xs: list[float] = []
-    ys: list[float] = []
-    zs: list[float] = []
-    for s in scene.segments:
-        if s.kind == kind and s.failed == failed and s.points:
-            for p in s.points:
-                xs.append(p[0])
-                ys.append(p[1])
-                zs.append(p[2])
-            xs.append(math.nan)
-            ys.append(math.nan)
-            zs.append(math.nan)
-    return (xs, ys, zs) if xs else None
+def _broken(scene: Scene, kind: str, failed: bool):
+    """Every segment of one kind as one line with NaN breaks (x, y, z columns): one artist,
+    however many moves."""
+    import numpy as np
+
+    parts = [np.asarray(s.points, dtype=float) for s in scene.segments
+             if s.kind == kind and s.failed == failed and s.points]
+    if not parts:
+        return None
+    gap = np.full((1, 3), np.nan)
+    return np.concatenate([row for part in parts for row in (part, gap)]).T
 
 
-def _lines(scene: Scene):
+def _lines(scene: Scene) -> list:
+    out = []
     for kind in dict.fromkeys(s.kind for s in scene.segments):
         for failed in (False, True):
             data = _broken(scene, kind, failed)
             if data is not None:
                 colour = "red" if failed else KIND_COLOURS.get(kind, "tab:gray")
                 label = KIND_NAMES.get(kind, kind) + (" (failing step)" if failed else "")
-                yield data, LINE_STYLES.get(kind, "-"), colour, label
+                out.append((data, LINE_STYLES.get(kind, "-"), colour, label))
+    return out
+
+
+def _extent(lines: list, markers: list):
+    """The lowest and highest x, y, z of everything drawn (None when nothing is)."""
+    import numpy as np
+
+    cols = [np.asarray(data, dtype=float) for data, *_ in lines]
+    cols += [np.asarray([m.at for m in markers], dtype=float).reshape(-1, 3).T]
+    allc = np.concatenate(cols, axis=1)
+    allc = allc[:, ~np.isnan(allc).any(axis=0)]
+    return (allc.min(axis=1), allc.max(axis=1)) if allc.size else None
 
 
 def _unique_markers(scene: Scene):
@@ -108,6 +115,8 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
 
     radius, shoulder = _reach()
     markers = list(_unique_markers(scene))
+    lines = _lines(scene)
+    extent = _extent(lines, markers)
     for ax, (title, i, j) in zip(axes2d, VIEWS):
         ax.set_title(title)
         ax.set_xlabel("xyz"[i] + " (mm)")
@@ -121,8 +130,7 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
             hi = (f[0], f[2], f[4])
             ax.add_patch(Rectangle((lo[i], lo[j]), hi[i] - lo[i], hi[j] - lo[j], fill=False, color="tab:red",
                                    ls="--", lw=1.0, label="safety boundary"))
-        for (xs, ys, zs), style, colour, label in _lines(scene):
-            cols = (xs, ys, zs)
+        for cols, style, colour, label in lines:
             ax.plot(cols[i], cols[j], ls=style, color=colour, lw=1.2, label=label)
         for m in markers:
             shape, colour, _ = MARKERS[m.kind]
@@ -130,17 +138,15 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
             if m.label and m.kind in ("pose", "fail", "io"):
                 ax.annotate(m.label, (m.at[i], m.at[j]), textcoords="offset points", xytext=(5, 4), fontsize=7,
                             color="red" if m.kind == "fail" else "black")
-        pts = scene.points() + [m.at for m in markers]
-        if pts:  # the path fills the view; the reach and the boundary show where they are near
-            lo_i, hi_i = min(p[i] for p in pts), max(p[i] for p in pts)
-            lo_j, hi_j = min(p[j] for p in pts), max(p[j] for p in pts)
+        if extent is not None:  # the path fills the view; the reach and the boundary show where they are near
+            (lo_i, lo_j), (hi_i, hi_j) = extent[0][[i, j]], extent[1][[i, j]]
             half = max(hi_i - lo_i, hi_j - lo_j) / 2 + max(60.0, 0.25 * max(hi_i - lo_i, hi_j - lo_j))
             ax.set_xlim((lo_i + hi_i) / 2 - half, (lo_i + hi_i) / 2 + half)
             ax.set_ylim((lo_j + hi_j) / 2 - half, (lo_j + hi_j) / 2 + half)
         ax.set_aspect("equal", adjustable="box")
         ax.grid(True, lw=0.3)
     ax3d.set_title("3D")
-    for (xs, ys, zs), style, colour, _label in _lines(scene):
+    for (xs, ys, zs), style, colour, _label in lines:
         ax3d.plot(xs, ys, zs, ls=style, color=colour, lw=1.0)
     for m in markers:
         shape, colour, _ = MARKERS[m.kind]
@@ -151,15 +157,16 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
     ax3d.set_xlabel("x (mm)")
     ax3d.set_ylabel("y (mm)")
     ax3d.set_zlabel("z (mm)")
-    pts = scene.points() or [(0.0, 0.0, 0.0)]
-    span = max(max(p[k] for p in pts) - min(p[k] for p in pts) for k in range(3)) / 2 or 50.0
+    path = _extent(lines, [])
+    lo, hi = path if path is not None else ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+    span = max(float(hi[k] - lo[k]) for k in range(3)) / 2 or 50.0
     for k, setter in enumerate((ax3d.set_xlim, ax3d.set_ylim, ax3d.set_zlim)):
-        mid = (max(p[k] for p in pts) + min(p[k] for p in pts)) / 2
+        mid = float(hi[k] + lo[k]) / 2
         setter(mid - span * 1.1, mid + span * 1.1)
     # one legend for the figure: line styles and marker kinds
     from matplotlib.lines import Line2D
 
-    handles = [Line2D([], [], ls=style, color=colour, label=label) for _, style, colour, label in _lines(scene)]
+    handles = [Line2D([], [], ls=style, color=colour, label=label) for _, style, colour, label in lines]
     handles += [Line2D([], [], marker=MARKERS[k][0], color=MARKERS[k][1], ls="", label=MARKERS[k][2])
                 for k in dict.fromkeys(m.kind for m in markers)]
     handles.append(Line2D([], [], ls=":", color="gray", label="reach (wrist centre)"))

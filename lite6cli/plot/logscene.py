@@ -5,9 +5,9 @@ from __future__ import annotations
 import math
 
 from ..app.reportlog import Log
-from .scene import Marker, Scene, Segment, Series, thin
+from .scene import Marker, Scene, Segment, Series, simplify
 
-SPACING = 0.5  # mm between drawn points
+TOLERANCE = 0.1  # mm: every logged position lies this near the path drawn
 
 
 def path_segment(log: Log) -> Segment | None:
@@ -16,7 +16,7 @@ def path_segment(log: Log) -> Segment | None:
         return None
     c = log.columns
     points = [(float(x), float(y), float(z)) for x, y, z in zip(c["x"], c["y"], c["z"])]
-    return Segment("logged", thin(points, SPACING)) if points else None
+    return Segment("logged", simplify(points, [(0, len(points))], TOLERANCE)[0]) if points else None
 
 
 def _limits(unit: str) -> dict[str, tuple[float, float]]:

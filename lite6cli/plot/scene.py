@@ -74,21 +74,37 @@ class Scene:
         return [p for s in self.segments for p in s.points]
 
 
-def thin(points: list[Point], spacing: float) -> list[Point]:
-    """Points at least `spacing` mm apart (the first and last always kept): a 250 Hz path is
-    thousands of points a picture cannot show, and half a millimetre is finer than a line."""
-    if len(points) <= 2:
-        return list(points)
-    out = [points[0]]
-    lx, ly, lz = points[0]
-    s2 = spacing * spacing
-    for p in points[1:-1]:
-        dx, dy, dz = p[0] - lx, p[1] - ly, p[2] - lz
-        if dx * dx + dy * dy + dz * dz >= s2:
-            out.append(p)
-            lx, ly, lz = p
-    out.append(points[-1])
-    return out
+def simplify(points, runs: list[tuple[int, int]], tolerance: float) -> list[list[Point]]:
+    """Each run [a, b) of `points` (N, 3) drawn with as few of its points as keep every point of
+    it within `tolerance` mm of the line drawn (its first and last always kept): a 250 Hz path is
+    thousands of points a picture cannot show. The lines between kept points are split at the
+    point farthest from them until none is farther than `tolerance` (Douglas-Peucker), every
+    line of every run at once."""
+    import numpy as np
+
+    p = np.asarray(points, dtype=float).reshape(-1, 3)
+    keep = np.zeros(len(p), dtype=bool)
+    for a, b in runs:
+        if b > a:
+            keep[a] = keep[b - 1] = True
+    everywhere = np.arange(len(p))
+    while len(p):
+        kept = np.flatnonzero(keep)
+        seg = np.searchsorted(kept, everywhere, side="right") - 1  # the kept point at or before each
+        A = p[kept[seg]]
+        v = p[kept[np.minimum(seg + 1, len(kept) - 1)]] - A
+        w = p - A
+        vv = (v * v).sum(axis=1)
+        t = np.clip(np.divide((w * v).sum(axis=1), vv, out=np.zeros_like(vv), where=vv > 0), 0.0, 1.0)
+        d = np.linalg.norm(w - t[:, None] * v, axis=1)
+        d[keep] = -1.0
+        worst = np.maximum.reduceat(d, kept)  # per line between kept points
+        split = worst > tolerance
+        if not split.any():
+            break
+        at = np.flatnonzero(split[seg] & (d == worst[seg]))
+        keep[at[np.unique(seg[at], return_index=True)[1]]] = True  # the first farthest of each line
+    return [[tuple(q) for q in p[a:b][keep[a:b]].tolist()] for a, b in runs]
 
 
 def parse_steps(text: str | None, total: int) -> tuple[int, int]:

@@ -11,12 +11,14 @@ from __future__ import annotations
 import math
 import re
 
+import numpy as np
+
 from ..kinematics.arm import JOINT_LIMITS
-from ..plot.scene import Marker, Scene, Segment, Series, thin
+from ..plot.scene import Marker, Scene, Segment, Series, simplify
 from .model import Plan
 from .simcheck import CheckResult
 
-SPACING = 0.5  # mm between drawn points
+TOLERANCE = 0.1  # mm: every sample of the rehearsal lies this near the path drawn
 SWITCHES = ("gripper", "vacuum", "gpio")
 _NAME = re.compile(r"[A-Za-z_][\w.-]*")
 
@@ -47,20 +49,21 @@ def scene(plan: Plan, result: CheckResult, first: int = 0, last: int | None = No
         out.notes.append(f"step {failed + 1} ({op.where if op else 'setup'}, {op.label if op else ''}) "
                          f"fails: {cause}")
     # the samples of the steps shown, each step's stretch starting where the one before ended
-    picked = [k for k, s in enumerate(trace.step) if first <= s <= last]
-    before = [k for k, s in enumerate(trace.step) if s < first]
-    start_k = before[-1] if before else (picked[0] if picked else 0)
-    runs: list[tuple[int, list]] = []
-    prev = trace.pose[start_k] if trace.pose else None
-    for k in picked:
-        s = trace.step[k]
-        if not runs or runs[-1][0] != s:
-            runs.append((s, [_xyz(prev)] if prev is not None else []))
-        runs[-1][1].append(_xyz(trace.pose[k]))
-        prev = trace.pose[k]
-    for s, points in runs:
-        out.segments.append(Segment(steps[s].action if steps[s].action.startswith("move_") else "move_line",
-                                    thin(points, SPACING), s, failed=(s == failed and result.failure is not None)))
+    step = np.asarray(trace.step, dtype=int)
+    picked = np.flatnonzero((step >= first) & (step <= last))
+    before = np.flatnonzero(step < first)
+    start_k = int(before[-1]) if len(before) else (int(picked[0]) if len(picked) else 0)
+    if len(picked):
+        runs = np.flatnonzero(np.diff(step[picked])) + 1  # where a run of one step's samples begins
+        heads = np.concatenate(([start_k], picked[runs - 1]))  # the sample before each run
+        order = np.insert(picked, np.concatenate(([0], runs)), heads)
+        bounds = [*(runs + np.arange(1, len(runs) + 1)), len(order)]
+        spans = list(zip([0, *bounds[:-1]], bounds))
+        xyz = np.asarray(trace.pose, dtype=float)[:, :3]
+        for (a, _), points in zip(spans, simplify(xyz[order], spans, TOLERANCE)):
+            s = int(step[order[a + 1]])
+            out.segments.append(Segment(steps[s].action if steps[s].action.startswith("move_") else "move_line",
+                                        points, s, failed=(s == failed and result.failure is not None)))
     if trace.pose:
         out.markers.append(Marker("start", _xyz(trace.pose[start_k]), "start"))
     for index in range(first, last + 1):
@@ -81,13 +84,14 @@ def scene(plan: Plan, result: CheckResult, first: int = 0, last: int | None = No
         target = op.args.get("pose") if op is not None else None
         if target is not None:  # where it was going: the target it could not reach
             out.markers.append(Marker("fail", _xyz(target), f"target of {op.where}"))
-    elif picked:
+    elif len(picked):
         out.markers.append(Marker("end", _xyz(trace.pose[picked[-1]]), "end"))
     out.fence = tuple(float(v) for v in trace.fence) if trace.fence else None
     if joints:
-        ks = [start_k] + picked if picked else [start_k]
-        t = [trace.t[k] for k in ks]
-        lines = {f"j{j + 1}": [math.degrees(trace.joints[k][j]) for k in ks] for j in range(6)}
+        ks = np.concatenate(([start_k], picked)).astype(int)
+        t = np.asarray(trace.t)[ks].tolist()
+        deg = np.degrees(np.asarray(trace.joints, dtype=float).reshape(-1, 6)[ks]).T.tolist()
+        lines = {f"j{j + 1}": deg[j] for j in range(6)}
         limits = {f"j{j + 1}": (math.degrees(lo), math.degrees(hi)) for j, (lo, hi) in enumerate(JOINT_LIMITS)}
         out.series = [Series(f"J{j + 1}", "deg", t, {f"j{j + 1}": lines[f"j{j + 1}"]},
                              {f"j{j + 1}": limits[f"j{j + 1}"]}) for j in range(6)]

@@ -3,17 +3,17 @@
 from __future__ import annotations
 
 import json
-import math
 import struct
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from lite6cli.plot.draw import DIGEST_PREFIX, draw
-from lite6cli.recipe.pathplot import scene
+from lite6cli.recipe.pathplot import TOLERANCE, scene
 from lite6cli.recipe.simcheck import check
 from lite6cli.recipe.validate import load_plan
 
@@ -36,8 +36,21 @@ def square(tmp_path: Path, radius: float | None = RADIUS, extra: str = "") -> Pa
     return path
 
 
-def _near(points, corner):
-    return min(math.dist((p[0], p[1], p[2]), (*corner, Z)) for p in points)
+def _to_line(p, a, b) -> float:
+    """Distance (mm) from point p to the line segment a-b."""
+    p, a, b = (np.asarray(v, dtype=float)[:3] for v in (p, a, b))
+    v = b - a
+    t = 0.0 if not v.any() else min(1.0, max(0.0, float((p - a) @ v / (v @ v))))
+    return float(np.linalg.norm(p - a - t * v))
+
+
+def _to_path(p, segments) -> float:
+    """Distance (mm) from p to the path drawn (the lines between each segment's points)."""
+    return min(_to_line(p, a, b) for s in segments for a, b in zip(s.points, s.points[1:] or s.points))
+
+
+def _near(pic, corner):
+    return _to_path((*corner, Z), pic.segments)
 
 
 def test_a_blended_square_cuts_each_corner_within_the_radius_and_never_through_it(tmp_path):
@@ -45,13 +58,11 @@ def test_a_blended_square_cuts_each_corner_within_the_radius_and_never_through_i
     result = check(plan, trace=True)
     assert result.failure is None
     pic = scene(plan, result)
-    points = pic.points()
-    assert len(points) > 100
     for corner in CORNERS[1:]:  # the three blended corners
-        d = _near(points, corner)
+        d = _near(pic, corner)
         assert 1.0 < d < RADIUS, (corner, d)
     # the unblended corner where the square starts and ends is passed through
-    assert _near(points, CORNERS[0]) < 0.01
+    assert _near(pic, CORNERS[0]) < 0.01
     # and the picture written is of these data: its digest is the scene's
     out = tmp_path / "square.svg"
     draw(pic, str(out))
@@ -60,8 +71,26 @@ def test_a_blended_square_cuts_each_corner_within_the_radius_and_never_through_i
 
 def test_without_a_radius_the_square_goes_through_every_corner(tmp_path):
     plan = load_plan(str(square(tmp_path, radius=None)))
-    points = scene(plan, check(plan, trace=True)).points()
-    assert all(_near(points, c) < 0.01 for c in CORNERS)
+    pic = scene(plan, check(plan, trace=True))
+    assert all(_near(pic, c) < 0.01 for c in CORNERS)
+
+
+@pytest.mark.parametrize("recipe", ["square", "recipes/pick_and_place.yaml", "recipes/draw_square_circle.yaml"])
+def test_the_path_drawn_is_the_rehearsals_samples_within_the_tolerance(tmp_path, recipe):
+    """Every point drawn is a sample of the rehearsal, and every sample lies within
+    pathplot.TOLERANCE of the path drawn: only points a picture cannot show are left out."""
+    plan = load_plan(str(square(tmp_path) if recipe == "square" else ROOT / recipe))
+    result = check(plan, trace=True)
+    pic = scene(plan, result)
+    samples = np.asarray(result.trace.pose)[:, :3]
+    drawn = np.asarray(pic.points())
+    assert np.abs(drawn[:, None, :] - samples[None, :, :]).max(axis=2).min(axis=1).max() == 0.0
+    assert len(drawn) < len(samples) / 5  # far fewer than the 250 Hz samples
+    by_step = {s.step: s for s in pic.segments}
+    for k in range(0, len(samples), 7):  # each sample against the stretch of its own step
+        segment = by_step.get(result.trace.step[k])
+        if segment is not None:
+            assert _to_path(samples[k], [segment]) <= TOLERANCE + 1e-9
 
 
 def _cli(args, tmp_path, **kw):
