@@ -116,17 +116,19 @@ class _Collect(Events):
 
     def on_moves(self, times: list[float], rows) -> None:
         """A stretch of a move run at once: the samples on_tick would have taken, tick by tick."""
+        import numpy as np
+
         trace = self.result.trace
         step = self.running[0] if self.running else self.last
-        poses = self.sim.tcp_poses(rows).tolist()
-        last = trace.joints[-1]
-        for t, q, pose in zip(times, map(tuple, rows.tolist()), poses):
-            if q != last:
-                trace.t.append(t - self.t0)
-                trace.joints.append(q)
-                trace.pose.append(pose)
-                trace.step.append(step)
-                last = q
+        moved = np.concatenate(([True], (rows[1:] != rows[:-1]).any(axis=1)))
+        moved[0] = tuple(rows[0].tolist()) != trace.joints[-1]
+        if not moved.all():  # a tick that left the arm where it was adds no sample
+            rows = rows[moved]
+            times = [t for t, keep in zip(times, moved) if keep]
+        trace.t.extend((np.asarray(times) - self.t0).tolist())
+        trace.joints.extend(map(tuple, rows.tolist()))
+        trace.pose.extend(self.sim.tcp_poses(rows).tolist())
+        trace.step.extend([step] * len(rows))
 
 
 def set_inputs(sim: EmbeddedSim, inputs: Mapping[tuple[str, int], int]) -> None:
