@@ -86,13 +86,14 @@ def _fk_flange(q1: float, q2: float, q3: float,
     the arm plane at radius L2 sin q2 + A3 cos b + D4 sin b and height
     D1 + L2 cos q2 + A3 sin b - D4 cos b, with b = q3 - q2.
     """
-    c1, s1 = _cos(q1), _sin(q1)
     b = q3 - q2
-    cb, sb = _cos(b), _sin(b)
-    c2, s2 = _cos(q2), _sin(q2)
-    c4, s4 = _cos(q4), _sin(q4)
-    c5, s5 = _cos(q5), _sin(q5)
-    c6, s6 = _cos(q6), _sin(q6)
+    return _flange_of(_cos(q1), _sin(q1), _cos(b), _sin(b), _cos(q2), _sin(q2),
+                     _cos(q4), _sin(q4), _cos(q5), _sin(q5), _cos(q6), _sin(q6))
+
+
+def _flange_of(c1, s1, cb, sb, c2, s2, c4, s4, c5, s5, c6, s6):
+    """_fk_flange from the joints' cosines and sines (b = q3 - q2): plain arithmetic, so the
+    same formulas serve floats and numpy arrays of many ticks (kinematics.batch)."""
     # W = Rz(q4) Ry(-q5) Rz(q6)
     w00 = c4 * c5 * c6 - s4 * s6
     w01 = -c4 * c5 * s6 - s4 * c6
@@ -330,13 +331,7 @@ def _ik_solutions(px: float, py: float, pz: float, R: Sequence[float],
                 continue
             # N = Ry(q2 - q3) Rx(pi) Rz(-q1) R = Rz(q4) Ry(-q5) Rz(q6)
             th = q2 - q3
-            ct, st = _cos(th), _sin(th)
-            n00 = ct * m00 - st * m20
-            n10 = -m10
-            n20 = -st * m00 - ct * m20
-            n02 = ct * m02 - st * m22
-            n12 = -m12
-            n22 = -st * m02 - ct * m22
+            n00, n10, n20, n02, n12, n22 = _wrist_of(_cos(th), _sin(th), m00, m10, m20, m02, m12, m22)
             sq = math.hypot(n02, n12)
             if sq < _WRIST_EPS:
                 wrists = ((ref4, 0.0 if n22 > 0.0 else _PI),)
@@ -376,6 +371,13 @@ def _ik_solutions(px: float, py: float, pz: float, R: Sequence[float],
     if best_only:
         return None if best is None else (best_d, best)
     return found
+
+
+def _wrist_of(ct, st, m00, m10, m20, m02, m12, m22):
+    """Columns 0 and 2 of N = Ry(q2 - q3) Rx(pi) M (ct, st: cos and sin of q2 - q3; M's columns 0
+    and 2 given): the wrist's rotation Rz(q4) Ry(-q5) Rz(q6). Floats or arrays alike."""
+    return (ct * m00 - st * m20, -m10, -st * m00 - ct * m20,
+            ct * m02 - st * m22, -m12, -st * m02 - ct * m22)
 
 
 def _flange_target(R: Rot9, p: Vec3, tcp_offset) -> tuple[Rot9, Vec3]:

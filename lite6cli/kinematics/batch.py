@@ -26,16 +26,17 @@ from .arm import (
     _LIMIT_TOL,
     _SHOULDER_EPS,
     _WRIST_EPS,
-    A3,
     D1,
-    D4,
     D6,
     L2,
     L3,
     PHI,
+    _flange_of,
     _offset_parts,
+    _wrist_of,
 )
 from .profiles import CartesianLine, Trapezoid
+from .rotations import _mul9, _mul9t, _rotv
 
 _PI = math.pi
 _TWO_PI = 2.0 * math.pi
@@ -87,67 +88,28 @@ def line_frames(line: CartesianLine, s: np.ndarray) -> tuple[np.ndarray, np.ndar
     return R, p
 
 
-def _mul(a: np.ndarray, b: Sequence[float]) -> np.ndarray:
-    """Every row of `a` (N, 9) times the one rotation `b` (9,)."""
-    a0, a1, a2, a3, a4, a5, a6, a7, a8 = a.T
-    b0, b1, b2, b3, b4, b5, b6, b7, b8 = b
-    return np.stack((a0 * b0 + a1 * b3 + a2 * b6, a0 * b1 + a1 * b4 + a2 * b7, a0 * b2 + a1 * b5 + a2 * b8,
-                     a3 * b0 + a4 * b3 + a5 * b6, a3 * b1 + a4 * b4 + a5 * b7, a3 * b2 + a4 * b5 + a5 * b8,
-                     a6 * b0 + a7 * b3 + a8 * b6, a6 * b1 + a7 * b4 + a8 * b7, a6 * b2 + a7 * b5 + a8 * b8),
-                    axis=1)
-
-
-def _rotv(R: np.ndarray, v: Sequence[float]) -> np.ndarray:
-    x, y, z = v
-    return np.stack((R[:, 0] * x + R[:, 1] * y + R[:, 2] * z,
-                     R[:, 3] * x + R[:, 4] * y + R[:, 5] * z,
-                     R[:, 6] * x + R[:, 7] * y + R[:, 8] * z), axis=1)
-
-
 def flange_targets(R: np.ndarray, p: np.ndarray, tcp_offset) -> tuple[np.ndarray, np.ndarray]:
     """Where the flange must be for the TCP at (R, p): arm._flange_target, row by row."""
     off = _offset_parts(tcp_offset)
     if off is None:
         return R, p
     Ro, po = off
-    t = (Ro[0], Ro[3], Ro[6], Ro[1], Ro[4], Ro[7], Ro[2], Ro[5], Ro[8])  # R_o transposed
-    Rf = _mul(R, t)
-    return Rf, p - _rotv(Rf, po)
+    Rf = np.stack(_mul9t(R.T, Ro), axis=1)  # the rotations' columns: each row's R @ R_o.T
+    return Rf, p - np.stack(_rotv(Rf.T, po), axis=1)
 
 
 def fk_many(q: np.ndarray, tcp_offset=None) -> tuple[np.ndarray, np.ndarray]:
     """The TCP rotation (N, 9) and position (N, 3) of every joint row in `q` (N, 6): arm.fk."""
     q1, q2, q3, q4, q5, q6 = q.T
-    c1, s1 = np.cos(q1), np.sin(q1)
     b = q3 - q2
-    cb, sb = np.cos(b), np.sin(b)
-    c2, s2 = np.cos(q2), np.sin(q2)
-    c4, s4 = np.cos(q4), np.sin(q4)
-    c5, s5 = np.cos(q5), np.sin(q5)
-    c6, s6 = np.cos(q6), np.sin(q6)
-    w00 = c4 * c5 * c6 - s4 * s6
-    w01 = -c4 * c5 * s6 - s4 * c6
-    w02 = -c4 * s5
-    w10 = s4 * c5 * c6 + c4 * s6
-    w11 = -s4 * c5 * s6 + c4 * c6
-    w12 = -s4 * s5
-    w20 = s5 * c6
-    w21 = -s5 * s6
-    w22 = c5
-    n00, n01, n02 = cb * w00 + sb * w20, cb * w01 + sb * w21, cb * w02 + sb * w22
-    n10, n11, n12 = -w10, -w11, -w12
-    n20, n21, n22 = sb * w00 - cb * w20, sb * w01 - cb * w21, sb * w02 - cb * w22
-    R = np.stack((c1 * n00 - s1 * n10, c1 * n01 - s1 * n11, c1 * n02 - s1 * n12,
-                  s1 * n00 + c1 * n10, s1 * n01 + c1 * n11, s1 * n02 + c1 * n12,
-                  n20, n21, n22), axis=1)
-    r = L2 * s2 + A3 * cb + D4 * sb
-    z = D1 + L2 * c2 + A3 * sb - D4 * cb
-    p = np.stack((r * c1 + D6 * R[:, 2], r * s1 + D6 * R[:, 5], z + D6 * R[:, 8]), axis=1)
+    R, p = _flange_of(np.cos(q1), np.sin(q1), np.cos(b), np.sin(b), np.cos(q2), np.sin(q2),
+                      np.cos(q4), np.sin(q4), np.cos(q5), np.sin(q5), np.cos(q6), np.sin(q6))
+    R, p = np.stack(R, axis=1), np.stack(p, axis=1)
     off = _offset_parts(tcp_offset)
     if off is not None:
         Ro, po = off
-        p = p + _rotv(R, po)
-        R = _mul(R, Ro)
+        p = p + np.stack(_rotv(R.T, po), axis=1)
+        R = np.stack(_mul9(R.T, Ro), axis=1)
     return R, p
 
 
@@ -214,13 +176,7 @@ class _Branches:
         B = L3 * np.sin(delta)
         q2 = np.arctan2(A * r - B * h, B * r + A * h)
         th = q2 - q3
-        ct, st = np.cos(th), np.sin(th)
-        n00 = ct * m00 - st * r20
-        n10 = -m10
-        n20 = -st * m00 - ct * r20
-        n02 = ct * m02 - st * r22
-        n12 = -m12
-        n22 = -st * m02 - ct * r22
+        n00, n10, n20, n02, n12, n22 = _wrist_of(np.cos(th), np.sin(th), m00, m10, r20, m02, m12, r22)
         sq = np.hypot(n02, n12)
         a4 = np.arctan2(n12, n02)
         beta = np.arctan2(sq, n22)

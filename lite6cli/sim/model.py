@@ -165,12 +165,7 @@ class Controller:
         except (ValueError, ArithmeticError):
             self.fault(25)  # planning error: the motion could not be computed
         after = self.s.joints
-        self.velocity = [(a - b) / TICK for a, b in zip(after, before)]
-        if any(self.velocity):
-            p0, p1 = self._fk(before), self._fk(after)
-            self.tcp_speed = math.dist(p0[:3], p1[:3]) / TICK
-        else:
-            self.tcp_speed = 0.0
+        self._moved(before, after)
         if self.recording is not None:
             self.recording.append(list(after))
             if len(self.recording) * TICK > 300:  # the controller records at most 5 minutes
@@ -212,7 +207,10 @@ class Controller:
         self.current.elapsed = times[-1]
         before = list(self.s.joints) if len(rows) == 1 else rows[-2].tolist()
         self.set_joints(rows[-1].tolist())
-        after = self.s.joints
+        self._moved(before, self.s.joints)
+
+    def _moved(self, before, after) -> None:
+        """The joint and TCP speeds (for reports) of a tick from `before` to `after`."""
         self.velocity = [(a - b) / TICK for a, b in zip(after, before)]
         if any(self.velocity):
             p0, p1 = self._fk(before), self._fk(after)

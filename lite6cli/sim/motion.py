@@ -52,16 +52,19 @@ class Task:
         return None
 
 
-def _elapsed_after(elapsed: float, most: int, until: float) -> list[float]:
-    """`elapsed` after each of the next ticks (the same sums as `self.elapsed += TICK`), stopping
-    before the first that reaches `until`."""
-    out = []
+def _path_ahead(move, elapsed: float, most: int) -> tuple[list[float], np.ndarray] | None:
+    """A move's next ticks before the one that ends it (at most `most`): the task's elapsed time
+    after each (the same sums as `self.elapsed += TICK`) and the path fraction there."""
+    if move is None or move.profile.distance == 0.0:
+        return None
+    until = move.duration - 1e-12
+    times = []
     for _ in range(most):
         elapsed += TICK
         if elapsed >= until:
             break
-        out.append(elapsed)
-    return out
+        times.append(elapsed)
+    return (times, kin_batch.positions(move.profile, np.array(times))) if times else None
 
 
 class JointTask(Task):
@@ -95,14 +98,11 @@ class JointTask(Task):
         return self.elapsed >= self.move.duration - 1e-12
 
     def ahead(self, ctl, most):
-        move = self.move
-        if move is None or move.profile.distance == 0.0:
+        plan = _path_ahead(self.move, self.elapsed, most)
+        if plan is None:
             return None
-        times = _elapsed_after(self.elapsed, most, move.duration - 1e-12)
-        if not times:
-            return None
-        s = kin_batch.positions(move.profile, np.array(times))
-        return times, move.start[None, :] + move.delta[None, :] * s[:, None]
+        times, s = plan
+        return times, self.move.start[None, :] + self.move.delta[None, :] * s[:, None]
 
 
 class LineTask(Task):
@@ -167,13 +167,10 @@ class LineTask(Task):
     def ahead(self, ctl, most):
         if self.inner is not None:
             return self.inner.ahead(ctl, most)
-        move = self.move
-        if move is None or move.profile.distance == 0.0:
+        move, plan = self.move, _path_ahead(self.move, self.elapsed, most)
+        if plan is None:
             return None
-        times = _elapsed_after(self.elapsed, most, move.duration - 1e-12)
-        if not times:
-            return None
-        s = kin_batch.positions(move.profile, np.array(times))
+        times, s = plan
         if self.radius > 0 and self._may_blend(ctl):  # the tick that comes within the radius ends it
             near = (1.0 - s) * move.line.length <= self.radius
             if near.any():

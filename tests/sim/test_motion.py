@@ -244,13 +244,7 @@ def test_world_offset_shifts_the_user_frame():
 
 def test_fence_stops_at_the_boundary():
     w = Wire()
-    w("set_limit_xyz", limits=(300, -300, 300, -300, 400, 100))
-    w("set_fence_on", on=1)
-    w.ready()
-    w.move_joint([0, 10, 40, 0, 30, 0])
-    w.settle()
-    x, y, z, *rpy = w.pose()
-    w.move_line((x, y, 50, *(v / DEG for v in rpy)))
+    w.line_into_the_fence()
     w.settle()
     assert w("get_error")["error_code"] == 35
     assert w.pose()[2] >= 100 - 2.0  # stopped within a tick of the boundary

@@ -35,13 +35,7 @@ def _offsets(w: Wire) -> None:
 
 
 def _fence(w: Wire) -> None:
-    w("set_limit_xyz", limits=(300, -300, 300, -300, 400, 100))
-    w("set_fence_on", on=1)
-    w.ready()
-    w.move_joint([0, 10, 40, 0, 30, 0])
-    w.settle()
-    x, y, z, *rpy = w.pose()
-    w.move_line((x, y, 50, *(np.degrees(rpy))))
+    w.line_into_the_fence()
 
 
 def _joint_limit(w: Wire) -> None:  # J6 reaches 360 deg along the line: error 23

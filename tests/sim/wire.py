@@ -55,6 +55,17 @@ class Wire:
         w.settle()
         return w
 
+    def line_into_the_fence(self) -> None:
+        """The safety boundary on (z 100..400 mm), the arm at the work pose, and a line queued from
+        there straight down to z = 50 mm, through the boundary's floor."""
+        self("set_limit_xyz", limits=(300, -300, 300, -300, 400, 100))
+        self("set_fence_on", on=1)
+        self.ready()
+        self.move_joint([0, 10, 40, 0, 30, 0])
+        self.settle()
+        x, y, z, *rpy = self.pose()
+        self.move_line((x, y, 50, *(v / DEG for v in rpy)))
+
     def record_trajectory(self, directory, filename: str) -> None:
         """Record a joint move to [30, 10, 20, 0, 10, 0] and save it as `filename` in `directory`."""
         self.ctl.traj_dir = directory
