@@ -1,7 +1,7 @@
 """Pictures and logs: `recipe plot` of a 1,000-move recipe, `lite6 log`'s CPU at 100 Hz.
 
 (a) `lite6 recipe plot` of a generated recipe of 1,000 blended move_line steps (a
-    100 x 100 mm square at 200 mm/s, radius 10: the rehearsal runs ~70 k control
+    100 x 100 mm square at 200 mm/s, radius 10: the rehearsal runs ~125 k control
     ticks), to PNG and SVG, wall time of the whole command. Target: < 5 s. The
     rehearsal alone (`recipe check`) is timed too, to show what drawing adds.
 (b) `lite6 log` on the develop stream (100 Hz) of a simulator served in another
