@@ -14,13 +14,14 @@ import click
 
 from .. import __version__
 from ..app.env import Environment
-from ..app.outcome import guarded
+from ..app.outcome import guarded, stop_if_moved
 from ..errors import EXIT_INTERRUPTED
 from .options import GLOBALS_KEY, TIMEOUT, _set_json, accept_global_options
 
 # name -> (module under lite6cli.cli.commands, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
     "completion": ("completion", "Print the shell completion script (bash, zsh or fish)."),
+    "brake": ("brake", "Release or engage a joint's brake (release asks first: the joint falls)."),
     "decode": ("decode", "Decode captured frames: requests, responses or reports."),
     "disable": ("enable", "Disable the motors (all joints, or one)."),
     "enable": ("enable", "Enable the motors and make the arm ready to move."),
@@ -36,6 +37,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "monitor": ("monitor", "A live dashboard of state, joints, pose and IO."),
     "move": ("move", "Motion: joint, line, home, circle, arc (waits by default)."),
     "pause-for": ("pause_for", "Queue a pause of SECONDS in the motion buffer."),
+    "ping": ("ping", "Check the connection: round-trip times of a few requests (exit 3 if none)."),
     "plot": ("plot", "Draw a `lite6 log` file: joints, pose, speed, IO over time, and the TCP path."),
     "proto": ("proto", "Every protocol register as a subcommand, with typed fields."),
     "raw": ("raw", "Send any register by number or name with raw parameter bytes."),
@@ -52,6 +54,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "status": ("status", "State, mode, error and warning, joints, pose, command count."),
     "system": ("system", "Controller system: reboot, shutdown, save or clear configuration..."),
     "traj": ("traj", "Trajectory recording, saving, loading and playback."),
+    "tool": ("tool", "The tool's RS-485: baud rate, timeout, raw frames and Modbus-RTU requests."),
     "vacuum": ("gripper", "The Lite 6 vacuum gripper: on, off, status."),
     "velocity": ("velocity", "Joint or Cartesian velocity control."),
     "warnings": ("errors", "Clear the controller's warning."),
@@ -72,6 +75,8 @@ class LazyGroup(click.Group):
         try:
             return super().invoke(ctx)
         except KeyboardInterrupt as exc:
+            if isinstance(ctx.obj, Environment):  # now: closing the context closes the arm's connection
+                stop_if_moved(ctx.obj, exc)
             raise _Interruption(exc) from None
 
     def list_commands(self, ctx: click.Context) -> list[str]:

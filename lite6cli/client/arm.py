@@ -24,7 +24,14 @@ STOP_CONFIRM_TIMEOUT = 3.0
 JOINT_LIMIT, SPEED_LIMIT = 23, 24  # firmware reports a line winding a joint to its end as 24 (too fast)
 AT_LIMIT = 0.01  # rad (0.6 deg): a joint this close to the end of its range stands at its limit
 # reads that diagnose an error: an error the arm is already in is what they are asked about
-DIAGNOSTIC = frozenset({"get_error", "get_state", "servo_dbmsg", "servo_error", "servo_r16b", "servo_r32b"})
+DIAGNOSTIC = frozenset({"get_error", "get_state", "servo_dbmsg", "servo_error", "servo_r16b", "servo_r32b",
+                        "get_common_info"})
+CHECK_ONLY = 1  # only_check_type 1: judge the move from where the arm is now, move nothing (§6.3)
+
+
+def _check(check_only: bool) -> dict[str, int]:
+    """The optional only_check_type byte, sent only when set (as the SDK leaves it out)."""
+    return {"only_check_type": CHECK_ONLY} if check_only else {}
 
 
 class BadArc(BadInput):
@@ -55,12 +62,14 @@ class Arm:
         self.command: str | None = None  # the command as typed ("gripper open"): messages name it
         self.version: dict[str, Any] = {}
         self.target: Any = None  # client.targets.Target, once connected
+        self.motion_sent = False  # a motion command went out during this command: a signal must stop it
 
     # -- plumbing -------------------------------------------------------------------------
     def reset_flags(self) -> None:
         """Forget the last reply's error/warning bits: the next command judges them afresh
         (and an error already there is reported as one from before it)."""
         self._start_flags, self._last_flags = self._last_flags, 0
+        self.motion_sent = False
 
     def connect(self) -> Arm:
         if not self.dry_run:
@@ -80,6 +89,8 @@ class Arm:
         """Send and check: a motion command must be accepted; any command must not raise a
         new error or warning. Failures raise ControllerError (exit 4) with the code's meaning."""
         previous = self._last_flags
+        if motion and not self.dry_run:
+            self.motion_sent = True  # before the reply: a signal may come while it is on its way
         rsp = self.request(register, params, timeout=timeout, variant=variant)
         if self.dry_run:
             return rsp.params
@@ -99,6 +110,11 @@ class Arm:
             message, hint = self.not_ready_reason(spec)
             raise ControllerError(f"{name}: {message}", hint=hint)
         return rsp.params
+
+    @property
+    def error_at_start(self) -> bool:
+        """Whether the arm was already in error when this command began."""
+        return bool(self._start_flags & STATE_ERROR)
 
     def describe_codes(self, err: int, warn: int) -> tuple[str, str]:
         """describe_error, saying so when the code was there before this command began."""
@@ -134,6 +150,20 @@ class Arm:
                     return i + 1, round(math.degrees(end), 1)
         return None
 
+    def error_details(self, err: int) -> dict[str, Any] | None:
+        """What the controller says caused error `err` (which joint, which limit), decoded in wire
+        units; None for an error without details or a controller that gives none (§6.12)."""
+        from ..protocol import errorinfo
+
+        info = errorinfo.INFO_TYPES.get(err)
+        if info is None or self.dry_run:
+            return None
+        try:
+            value = self.call("get_common_info", {"info_type": info})["value"]
+        except ControllerError:  # firmware before 2.3.0 refuses the read
+            return None
+        return errorinfo.decode(info, bytes(value))
+
     def codes(self) -> tuple[int, int]:
         p = self.request("get_error").params
         return p["error_code"], p["warn_code"]
@@ -164,6 +194,23 @@ class Arm:
         return {**version, "arm_sn": sn[0].strip(), "box_sn": (sn[1] if len(sn) > 1 else "").strip(),
                 "model": "Lite 6" if version.get("device_type") == 9 else f"type {version.get('device_type')}"}
 
+    def versions(self) -> dict[str, str]:
+        """Firmware versions of the joints' servos, the tool board and the base board, "major.minor.patch"
+        from three 16-bit reads each, "*" for a part that did not answer with a number (§6.8)."""
+        def version(register: str, params: dict[str, int]) -> str:
+            parts = []
+            for addr in toolio.VERSION_ADDRS:
+                rsp = self.request(register, {**params, "addr": addr})
+                value = rsp.params.get("value")
+                ok = not rsp.invalid and isinstance(value, int) and abs(value) < toolio.VERSION_WORD_MAX
+                parts.append(str(value) if ok else "*")
+            return ".".join(parts)
+
+        out = {f"J{n}": version("servo_r16b", {"axis": n}) for n in range(1, 7)}
+        out["tool_board"] = version("tgpio_r16b", {"host_id": toolio.TOOL_HOST})
+        out["base_board"] = version("tgpio_r16b", {"host_id": toolio.BASE_BOARD_HOST})
+        return out
+
     def state(self) -> int:
         return self.request("get_state").params["state"]
 
@@ -174,8 +221,9 @@ class Arm:
         return list(self.request("get_tcp_pose").params["pose"])
 
     def status(self) -> dict[str, Any]:
-        """State, mode, codes, joints, pose, cmdnum; the TCP offset and payload (mm, rad, kg) from
-        the normal report that also gives the mode (None where there is no report: a dry run)."""
+        """State, mode, codes, joints, pose, cmdnum; the TCP offset and payload (mm, rad, kg) and the
+        per-joint brake and enable bits (docs/PROTOCOL.md §7.3) from the normal report that also
+        gives the mode (None where there is no report: a dry run)."""
         from ..protocol.reports import decode_report
 
         state = self.state()
@@ -185,7 +233,8 @@ class Arm:
         return {"state": state, "mode": rep.mode if rep else -1, "error_code": err, "warn_code": warn,
                 "joints": self.joints(), "pose": self.pose(),
                 "cmdnum": self.request("get_cmdnum").params["cmdnum"],
-                "tcp_offset": rep.tcp_offset if rep else None, "tcp_load": rep.tcp_load if rep else None}
+                "tcp_offset": rep.tcp_offset if rep else None, "tcp_load": rep.tcp_load if rep else None,
+                "brake_bits": rep.brake_bits if rep else None, "enable_bits": rep.enable_bits if rep else None}
 
     def mode(self) -> int:
         # the mode has no getter register: it is in the report's state byte
@@ -202,6 +251,43 @@ class Arm:
     def report_once(self, stream: str = "normal") -> bytes | None:
         """The next report frame of `stream`; None when there is none (a dry run)."""
         return next(iter(self.reports(stream, count=1)), None)
+
+    # -- trajectories on the Studio HTTP service (not the private protocol: docs/PROTOCOL.md §17) --
+    def _studio(self, path: str, body: bytes) -> tuple[int, bytes] | None:
+        """POST to the Studio service over the arm's transport; None in a dry run (nothing sent)."""
+        if self.dry_run:
+            return None
+        send = getattr(self.conn.transport, "studio", None)
+        if send is None:
+            raise ConnectionFailed("this connection has no Studio HTTP service")
+        status, raw = send(path, body)
+        if status != 200:
+            raise ConnectionFailed(f"the Studio service answered HTTP {status} to {path}",
+                                   hint="trajectory list and delete need UFACTORY Studio 1.2.0 or later")
+        return status, raw
+
+    def trajectories(self) -> list[dict[str, Any]]:
+        """The saved trajectories, [{"name", "samples", "seconds"}], as Studio lists them."""
+        from ..protocol import studio
+
+        reply = self._studio(studio.LIST_PATH, studio.list_body())
+        if reply is None:
+            return []
+        code, items = studio.parse_list(reply[1])
+        if code != 0:
+            raise ControllerError(f"the Studio service could not list the trajectories (code {code})")
+        return items
+
+    def delete_trajectory(self, name: str) -> None:
+        from ..protocol import studio
+
+        reply = self._studio(studio.API_PATH, studio.delete_body(name))
+        if reply is None:
+            return
+        code, data = studio.parse_api(reply[1])
+        if code != 0:
+            raise ControllerError(f"could not delete trajectory {name!r}: {data or f'code {code}'}",
+                                  hint="`lite6 traj list` shows the saved names")
 
     # -- enable, state, mode --------------------------------------------------------------------
     def enable(self, on: bool = True, servo: int = 8) -> None:
@@ -250,36 +336,40 @@ class Arm:
         return self.call(register, params, motion=True, variant=variant)  # --timeout, as every request
 
     # The motion registers, with the layouts the vendor SDK sends on current firmware.
-    def move_joint(self, joints: list[float], speed: float, acc: float, radius: float = -1.0) -> dict:
+    def move_joint(self, joints: list[float], speed: float, acc: float, radius: float = -1.0,
+                   check_only: bool = False) -> dict:
         """Joint move (23), or with blending (24) when radius >= 0; rad, rad/s, rad/s^2."""
         q = (*joints[:6], 0.0)
         if radius >= 0:
-            return self.move("move_jointb", {"joints": q, "speed": speed, "acc": acc, "radius": radius})
-        return self.move("move_joint", {"joints": q, "speed": speed, "acc": acc, "mvtime": 0.0})
+            return self.move("move_jointb", {"joints": q, "speed": speed, "acc": acc, "radius": radius,
+                                             **_check(check_only)})
+        return self.move("move_joint", {"joints": q, "speed": speed, "acc": acc, "mvtime": 0.0,
+                                        **_check(check_only)})
 
     def move_line(self, pose: list[float], speed: float, acc: float, radius: float = -1.0,
-                  tool: bool = False, axis_angle: bool = False) -> dict:
+                  tool: bool = False, axis_angle: bool = False, check_only: bool = False) -> dict:
         """Straight line (21, the SDK's common form): absolute, or in the tool frame."""
         return self.move("move_line", {"pose": tuple(pose), "speed": speed, "acc": acc, "mvtime": 0.0,
                                        "radius": radius, "coord": 1 if tool else 0,
-                                       "is_axis_angle": 1 if axis_angle else 0, "only_check_type": 0})
+                                       "is_axis_angle": 1 if axis_angle else 0,
+                                       "only_check_type": CHECK_ONLY if check_only else 0})
 
     def move_relative(self, delta: list[float], speed: float, acc: float, radius: float = -1.0,
-                      joint: bool = False, axis_angle: bool = False) -> dict:
+                      joint: bool = False, axis_angle: bool = False, check_only: bool = False) -> dict:
         """Relative move (83): joint offsets, or a Cartesian offset in the base frame."""
         return self.move("move_relative", {"delta": (*delta[:6], 0.0), "speed": speed, "acc": acc,
                                            "mvtime": 0.0, "radius": radius, "is_joint_motion": int(joint),
-                                           "is_axis_angle": int(axis_angle)})
+                                           "is_axis_angle": int(axis_angle), **_check(check_only)})
 
-    def move_home(self, speed: float, acc: float) -> dict:
-        return self.move("move_home", {"speed": speed, "acc": acc, "mvtime": 0.0})
+    def move_home(self, speed: float, acc: float, check_only: bool = False) -> dict:
+        return self.move("move_home", {"speed": speed, "acc": acc, "mvtime": 0.0, **_check(check_only)})
 
     def move_circle(self, pose1: list[float], pose2: list[float], speed: float, acc: float,
-                    percent: float) -> dict:
+                    percent: float, check_only: bool = False) -> dict:
         """Circle (27, common form) through the current position, pose1 and pose2."""
         return self.move("move_circle", {"pose1": tuple(pose1), "pose2": tuple(pose2), "speed": speed,
                                          "acc": acc, "mvtime": 0.0, "percent": percent, "coord": 0,
-                                         "is_axis_angle": 0, "only_check_type": 0})
+                                         "is_axis_angle": 0, "only_check_type": CHECK_ONLY if check_only else 0})
 
     def arc_percent(self, via: list[float], end: list[float]) -> float:
         """How much of the circle an arc from here through `via` to `end` is (move arc)."""
@@ -325,33 +415,46 @@ class Arm:
         """Whether IO writes carry the sync byte (firmware 2.4.101 on): "with the motion" or "now"."""
         return bool(self._sync())
 
-    def _sync(self) -> dict[str, int]:
+    def _sync(self, now: bool = False) -> dict[str, int]:
+        """The sync byte: 1 "with the motion" (the SDK's default), 0 "now, even mid-move"
+        (docs/PROTOCOL.md §6.9). Firmware before 2.4.101 has no such byte and always waits."""
         fw = self.version.get("firmware")
-        return {"sync": 1} if fw is None or fw >= (2, 4, 101) else {}
+        if fw is not None and fw < (2, 4, 101):
+            if now:
+                raise BadInput(f"firmware {'.'.join(map(str, fw))} cannot switch an output at once "
+                               "(that needs 2.4.101 or later)", hint="leave out --now: it then waits for the motion")
+            return {}
+        return {"sync": 0 if now else 1}
 
-    def set_tool_output(self, pin: int, level: int) -> None:
+    def set_tool_output(self, pin: int, level: int, now: bool = False) -> None:
         value = float(toolio.tool_output_word(toolio.TOOL_OUTPUT_BITS[pin], level))
         self.call("tgpio_w16b", {"host_id": toolio.TOOL_HOST, "addr": toolio.TOOL_OUT_ADDR, "value": value,
-                                 **self._sync()})
+                                 **self._sync(now)})
 
     def _tool_word(self, addr: int) -> int:
         return self.call("tgpio_r16b", {"host_id": toolio.TOOL_HOST, "addr": addr})["value"]
 
     def tool_io(self) -> dict[str, Any]:
         inputs, outputs = self._tool_word(toolio.TOOL_IN_ADDR), self._tool_word(toolio.TOOL_OUT_READBACK_ADDR)
+        ti2 = self._tool_word(toolio.TOOL_IN2_ADDR) & 1  # its own word, as the SDK reads it (§6.8)
         ai = [self._tool_word(a) for a in toolio.TOOL_AI_ADDRS]
-        return {"inputs": [inputs & 1, (inputs >> 1) & 1], "outputs": [outputs & 1, (outputs >> 1) & 1],
+        return {"inputs": [inputs & 1, (inputs >> 1) & 1, ti2], "outputs": [outputs & 1, (outputs >> 1) & 1],
                 "gripper": codes.gripper_state(outputs & 1, (outputs >> 1) & 1),
                 "analog_raw": ai, "analog_volts": [round(toolio.tool_raw_to_volts(r), 4) for r in ai]}
 
-    def gripper(self, action: str) -> None:
-        """Lite 6 gripper / vacuum: two TO0/TO1 writes (docs/PROTOCOL.md §11)."""
-        levels = toolio.GRIPPER_OUTPUTS[action]
-        self.set_tool_output(0, levels[0])
-        self.set_tool_output(1, levels[1])
+    def gripper(self, action: str, now: bool = False, delay: float = 0.0) -> None:
+        """Lite 6 gripper / vacuum: two TO0/TO1 writes (docs/PROTOCOL.md §11); with a delay, two
+        delayed writes instead (143, which numbers TO0/TO1 as 0/1, §6.10), as the SDK sends them."""
+        for pin, level in enumerate(toolio.GRIPPER_OUTPUTS[action]):
+            if delay > 0:
+                self.call("delayed_tgpio_set", {"io": pin, "level": level, "delay": delay})
+            else:
+                self.set_tool_output(pin, level, now)
 
     def digital_input(self, io: str, pin: int) -> int:
         """The level of tool input TI<pin> (io "tool") or of controller input <pin> (io "controller")."""
+        if io == "tool" and pin == 2:
+            return self._tool_word(toolio.TOOL_IN2_ADDR) & 1  # TI2 has a word of its own (§6.8)
         if io == "tool":
             word = self._tool_word(toolio.TOOL_IN_ADDR)
         else:
@@ -368,12 +471,12 @@ class Arm:
             time.sleep(0.1)
 
     # -- controller GPIO -------------------------------------------------------------------------
-    def set_controller_output(self, io: int, level: int) -> None:
-        if io < 8:
-            params = {"word_0_7": (0x0100 << io) | ((1 if level else 0) << io)}
-        else:
-            params = {"word_0_7": 0, "word_8_15": (0x0100 << (io - 8)) | ((1 if level else 0) << (io - 8))}
-        self.call("cgpio_set_digit", {**params, **self._sync()})
+    def set_controller_output(self, io: int, level: int, now: bool = False) -> None:
+        self.call("cgpio_set_digit", {**toolio.controller_output_words(io, level), **self._sync(now)})
+
+    def set_analog_output(self, channel: int, raw: int, now: bool = False) -> None:
+        """AO0 (135) or AO1 (136): a raw 0-4095 value, with the motion or at once."""
+        self.call("cgpio_set_analog1" if channel == 0 else "cgpio_set_analog2", {"raw": raw, **self._sync(now)})
 
     def controller_io(self) -> dict[str, Any]:
         st = self.call("cgpio_get_state")

@@ -34,11 +34,11 @@ def motion_en(ctl, p, call):
 def set_brake(ctl, p, call):
     bits = _joint_bits(p["servo_id"])
     ctl.stop(4)
-    if p["value"]:
+    if p["value"]:  # detached, as the SDK's set_servo_detach means it: brake open, motor off
         ctl.s.brakes_released |= bits
     else:
         ctl.s.brakes_released &= ~bits
-        ctl.s.enabled &= ~bits
+    ctl.s.enabled &= ~bits  # either way the motor no longer holds the joint (docs/PROTOCOL.md §6.2)
     ctl.changed()
 
 
@@ -77,6 +77,7 @@ def clean_err(ctl, p, call):
     # a pressed e-stop cannot be cleared: release it first (docs/PROTOCOL.md §9.1)
     ctl.s.error_code = 1 if ctl.s.estop_pressed else 0
     ctl.s.servo_codes = (0,) * 8
+    ctl.s.error_info = {}
     ctl.stop(4)
     ctl.changed()
 

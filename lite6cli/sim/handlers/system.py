@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ...protocol import errorinfo, modbus_rtu, toolio
 from ..dispatch import Warn, handles
 from ..store import ARM_SN, BOX_SN, FIRMWARE
 
@@ -60,10 +61,15 @@ def servo_write(ctl, p, call):
     return None
 
 
+SERVO_VERSION = dict(zip(toolio.VERSION_ADDRS, (2, 3, 0)))  # every simulated joint's servo: 2.3.0
+
+
 @handles("servo_r16b", "servo_r32b", "servo_error")
 def servo_read(ctl, p, call):
     axis = p["axis"]
     code = ctl.s.servo_codes[axis - 1] if 1 <= axis <= len(ctl.s.servo_codes) else 0
+    if call.register == 102 and 1 <= axis <= 6:
+        return {"value": SERVO_VERSION.get(p["addr"], 0)}
     return {"value": code if call.register == 107 else 0}
 
 
@@ -169,6 +175,10 @@ def set_common_param(ctl, p, call):
 
 @handles("get_common_param")
 def get_common_param(ctl, p, call):
+    timeouts = {modbus_rtu.TIMEOUT_PARAM["rtu"]: ctl.s.io.tool_rtu_timeout,
+                modbus_rtu.TIMEOUT_PARAM["transparent"]: ctl.s.io.tool_tt_timeout}
+    if p["param_type"] in timeouts:  # the tool's RS-485 timeouts, set by 123 / 240
+        return {"value": timeouts[p["param_type"]].to_bytes(4, "big")}
     stored = ctl.s.settings.common_params.get(str(p["param_type"]))
     raw = bytes.fromhex(stored) if stored else bytes(4)
     if len(raw) == 4:  # integers go in little-endian (232) and come back big-endian (233)
@@ -178,7 +188,9 @@ def get_common_param(ctl, p, call):
 
 @handles("get_common_info")
 def get_common_info(ctl, p, call):
-    return {"value": bytes(4)}
+    # the current error's details when it has them (docs/PROTOCOL.md §6.12); zeros otherwise
+    stored = ctl.s.error_info.get(str(p["info_type"]))
+    return {"value": bytes.fromhex(stored) if stored else bytes(errorinfo.size(p["info_type"]))}
 
 
 @handles("feedback_check")

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 from ...protocol import toolio
-from .. import motion, tool_io
+from .. import modbus_device, motion, tool_io
 from ..dispatch import Warn, handles
 
-ADDR_END_BOARD_REBOOT = 0x0607
-END_BOARD_VERSION = {0x0801: 1, 0x0802: 0, 0x0803: 0}
+END_BOARD_VERSION = dict(zip(toolio.VERSION_ADDRS, (1, 0, 0)))  # the simulated tool board: 1.0.0
+BASE_BOARD_VERSION = dict(zip(toolio.VERSION_ADDRS, (1, 1, 0)))  # and base board (host 10): 1.1.0
 
 
 def _now_or_queued(ctl, call, sync, fn) -> None:
@@ -31,8 +31,10 @@ def tgpio_write(ctl, p, call):
 def tgpio_read(ctl, p, call):
     io = ctl.s.io
     addr = p["addr"]
+    if p["host_id"] == toolio.BASE_BOARD_HOST:
+        return {"value": BASE_BOARD_VERSION.get(addr, 0)}
     values = {
-        toolio.TOOL_IN_ADDR: tool_io.tool_inputs(ctl) & 0x0F,
+        toolio.TOOL_IN_ADDR: tool_io.tool_inputs(ctl) & 0x03,  # TI0, TI1; a Lite 6 has no TI3/TI4
         toolio.TOOL_IN2_ADDR: (tool_io.tool_inputs(ctl) >> 2) & 1,
         toolio.TOOL_OUT_READBACK_ADDR: io.tool_outputs,
         toolio.TOOL_AI_ADDRS[0]: io.tool_analog[0],
@@ -45,14 +47,21 @@ def tgpio_read(ctl, p, call):
 
 @handles("tgpio_mb_tiout", "tgpio_com_tiout")
 def tool_timeouts(ctl, p, call):
-    return None  # RS-485 timeouts are accepted; no RS-485 device is attached
+    # the tool's RS-485 timeouts (ms): Modbus-RTU (123) and transparent (240), read back by 233
+    if call.register == 123:
+        ctl.s.io.tool_rtu_timeout = p["timeout"]
+    else:
+        ctl.s.io.tool_tt_timeout = p["timeout"]
 
 
 @handles("rs485_rtu", "rs485_agent")
 def rs485(ctl, p, call):
-    # nothing on the bus: echo the host id with an empty reply, as a bus with no slave would
-    key = "rtu_reply" if call.register == 124 else "data"
-    return {"host_id": p["host_id"], key: b""}
+    # the tool's bus has the simulated Modbus-RTU device (docs/PROTOCOL.md §6.15); the
+    # control box's RS-485 (host 11) has nothing on it: an empty reply
+    transparent = call.register != 124
+    frame = bytes(p["data"] if transparent else p["rtu_frame"])
+    reply = modbus_device.exchange(ctl, frame, transparent) if p["host_id"] == toolio.TOOL_HOST else b""
+    return {"host_id": p["host_id"], "data" if transparent else "rtu_reply": reply}
 
 
 @handles("tgpio_err")
