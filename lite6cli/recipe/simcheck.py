@@ -37,10 +37,12 @@ def connect(sim: EmbeddedSim) -> Arm:
 
 
 def wait_motion(sim: EmbeddedSim, arm: Arm, on_poll: Callable[[Arm, int], None],
-                on_tick: Callable[[], None] | None = None) -> None:
-    """Run simulated time until the queue is done; errors as Arm.wait_motion raises them."""
+                events: _Collect | None = None) -> None:
+    """Run simulated time until the queue is done (sampled into `events`' trace, if given);
+    errors as Arm.wait_motion raises them."""
     finished = sim.run_until_idle(lambda: on_poll(arm, sim.arm_state), limit=MAX_SIM_SECONDS,
-                                  on_tick=on_tick)
+                                  on_tick=events.on_tick if events else None,
+                                  on_moves=events.on_moves if events else None)
     if sim.error_code:
         message, hint = describe_error(sim.error_code, 0)
         raise ControllerError(f"motion stopped: {message}", hint=hint, code=sim.error_code)
@@ -115,6 +117,22 @@ class _Collect(Events):
         if self.sim.joints != self.result.trace.joints[-1]:
             self._sample(self.running[0] if self.running else self.last)
 
+    def on_moves(self, times: list[float], rows) -> None:
+        """A stretch of a move run at once: the samples on_tick would have taken, tick by tick."""
+        import numpy as np
+
+        trace = self.result.trace
+        step = self.running[0] if self.running else self.last
+        moved = np.concatenate(([True], (rows[1:] != rows[:-1]).any(axis=1)))
+        moved[0] = tuple(rows[0].tolist()) != trace.joints[-1]
+        if not moved.all():  # a tick that left the arm where it was adds no sample
+            rows = rows[moved]
+            times = [t for t, keep in zip(times, moved) if keep]
+        trace.t.extend((np.asarray(times) - self.t0).tolist())
+        trace.joints.extend(map(tuple, rows.tolist()))
+        trace.pose.extend(self.sim.tcp_poses(rows).tolist())
+        trace.step.extend([step] * len(rows))
+
 
 def set_inputs(sim: EmbeddedSim, inputs: Mapping[tuple[str, int], int]) -> None:
     """`--input controller.3=1`: the rehearsal's simulator reads these levels."""
@@ -141,9 +159,9 @@ def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
         seed(arm, start)
     result = CheckResult(trace=Trace() if trace else None)
     events = _Collect(result, sim)
-    on_tick = events.on_tick if trace else None
+    sampled = events if trace else None
     runner = Runner(arm, plan, events, Options(scale=scale, simulated=True),
-                    wait=lambda on_poll: wait_motion(sim, arm, on_poll, on_tick), clock=lambda: sim.now)
+                    wait=lambda on_poll: wait_motion(sim, arm, on_poll, sampled), clock=lambda: sim.now)
     try:
         result.total = runner.run()
     except Lite6Error as exc:
