@@ -87,6 +87,16 @@ def script_requests(text: str, source: str, units: Units) -> list[dict[str, Any]
     return out
 
 
+def read_script(path: str, units: Units) -> list[dict[str, Any]]:
+    """A schedule file's admin requests (`lite6 sim script`, `recipe check --input-script`)."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise BadInput(f"cannot read {path}: {getattr(exc, 'strerror', None) or exc}") from None
+    return script_requests(text, path, units)
+
+
 def _number(value: Any, what: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise BadInput(f"{what} must be a number, not {value!r}")

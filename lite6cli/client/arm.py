@@ -375,6 +375,31 @@ class Arm:
             params = {"word_0_7": 0, "word_8_15": (0x0100 << (io - 8)) | ((1 if level else 0) << (io - 8))}
         self.call("cgpio_set_digit", {**params, **self._sync()})
 
+    def set_analog_output(self, channel: int, volts: float) -> int:
+        """Controller analog output AO<channel> (0-10 V); the raw word sent."""
+        raw = toolio.analog_to_raw(volts)
+        self.call("cgpio_set_analog1" if channel == 0 else "cgpio_set_analog2", {"raw": raw})
+        return raw
+
+    def set_output_delayed(self, io: str, pin: int, level: int, delay: float) -> None:
+        """A tool ("tool") or controller digital output that changes `delay` seconds from now."""
+        register = "delayed_tgpio_set" if io == "tool" else "delayed_cgpio_set"
+        self.call(register, {"io": pin, "level": level, "delay": delay})
+
+    def set_output_at(self, io: str, pin: int, level: int, xyz: tuple[float, float, float],
+                      radius: float) -> None:
+        """A digital output that changes when the TCP passes within `radius` mm of `xyz` (mm)."""
+        register = "position_tgpio_set" if io == "tool" else "position_cgpio_set"
+        self.call(register, {"io": pin, "level": level, "xyz": tuple(xyz), "tolerance_radius": radius})
+
+    def set_analog_output_at(self, channel: int, volts: float, xyz: tuple[float, float, float],
+                             radius: float) -> int:
+        """AO<channel> changes to `volts` when the TCP passes within `radius` mm of `xyz`; the raw word."""
+        raw = toolio.analog_to_raw(volts)
+        self.call("position_cgpio_set_analog", {"io": channel, "raw": raw, "xyz": tuple(xyz),
+                                                "tolerance_radius": radius})
+        return raw
+
     def controller_io(self) -> dict[str, Any]:
         st = self.call("cgpio_get_state")
         return {

@@ -50,9 +50,10 @@ class Pacer:
 
 
 def stream_targets(arm, kind: str, targets: Sequence[Sequence[float]], rate: float,
-                   progress: Callable[[int, Pacer], None] | None = None) -> Pacer:
-    """Send joint (rad) or pose (mm, rad) targets in servo mode at `rate` per second."""
-    pacer = Pacer(1.0 / rate)
+                   progress: Callable[[int, Pacer], None] | None = None, pacer: Pacer | None = None) -> Pacer:
+    """Send joint (rad) or pose (mm, rad) targets in servo mode at `rate` per second (on `pacer`'s
+    clock: a rehearsal passes one that runs a simulator on instead of sleeping)."""
+    pacer = pacer or Pacer(1.0 / rate)
     for i, target in enumerate(targets):
         pacer.wait()
         if kind == "joints":

@@ -12,7 +12,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any, TypeVar
 
 from ..errors import BadInput
-from .expr import MAX_MAGNITUDE, ExprError, Number, compile_expr
+from .expr import MAX_MAGNITUDE, ExprError, Number, compile_cond, compile_expr
 from .loader import Map, Node, Scalar, Seq, flag, kind_of
 from .model import Mark, Problem
 
@@ -191,10 +191,17 @@ def choice(problems: Problems, node: Node, what: str, choices: Sequence[str]) ->
     return None
 
 
-def interpolate(problems: Problems, node: Scalar, scope: Mapping[str, Number]) -> str | None:
-    """Text with {expression} parts replaced by their values ({{ and }} for braces)."""
+def _no_reads(name: str, args: list, offset: int) -> Number:
+    return 0  # validation: a read is checked for its form; its value comes at run time
+
+
+def template(problems: Problems, node: Scalar, scope: Mapping[str, Number],
+             reads: bool = False) -> list | None:
+    """Text with {expression} parts ({{ and }} for braces): a list of text and, with `reads`, of
+    (Expr, scope) for parts that read the arm (`{pose(3)}`), evaluated when the step runs."""
     raw = node.text
-    out, i, base = [], 0, 1 if node.quoted else 0
+    out: list = []
+    i, base = 0, 1 if node.quoted else 0
     while i < len(raw):
         ch = raw[i]
         if raw.startswith("{{", i) or raw.startswith("}}", i):
@@ -210,10 +217,24 @@ def interpolate(problems: Problems, node: Scalar, scope: Mapping[str, Number]) -
             problems.add(node.mark.shifted(base + i), "bad expression: missing '}'")
             return None
         try:
-            value = compile_expr(raw[i + 1:end]).evaluate(scope)
+            expr = compile_cond(raw[i + 1:end]) if reads else compile_expr(raw[i + 1:end])
+            if reads and expr.calls:
+                expr.evaluate(scope, _no_reads)  # every name known, the arithmetic sound
+                out.append((expr, scope))
+            else:
+                out.append(show(expr.evaluate(scope)))
         except ExprError as exc:
             expression_problem(problems, node, base + i + 1, exc)
             return None
-        out.append(f"{value:g}" if isinstance(value, float) else str(value))
         i = end + 1
-    return "".join(out)
+    return out
+
+
+def show(value: Number) -> str:
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def interpolate(problems: Problems, node: Scalar, scope: Mapping[str, Number]) -> str | None:
+    """Text with {expression} parts replaced by their values ({{ and }} for braces)."""
+    parts = template(problems, node, scope)
+    return None if parts is None else "".join(parts)

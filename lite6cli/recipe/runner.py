@@ -49,6 +49,8 @@ AT_TARGET_MM, AT_TARGET_RAD = 0.1, 2e-3  # a resumed step this close to its targ
 MAX_CHAIN = 64  # blended moves in flight before the runner lets the queue drain
 MAX_RESUMES = 1000  # on_error's `resume`s in one run before the run gives up
 REHEARSAL_LOOPS = 3  # a loop on a condition is taken this many times in a rehearsal (recipe check)
+MAX_SCRIPTED_LOOPS = 100_000  # ... and at most this many while an input script still runs
+POLL = 0.1  # s of simulated time an iteration takes at least, in a rehearsal with an input script
 
 
 class RecipeStopped(Exception):
@@ -114,11 +116,16 @@ class Runner:
     def __init__(self, arm: Arm, plan: Plan, events: Events, options: Options | None = None, *,
                  wait: Waiter | None = None, clock: Callable[[], float] = time.monotonic,
                  reconnect: Callable[[], Arm] | None = None,
-                 on_stop: Callable[[int, Op, str], str | None] | None = None):
+                 on_stop: Callable[[int, Op, str], str | None] | None = None,
+                 sleep: Callable[[float], None] = time.sleep,
+                 inputs_pending: Callable[[], bool] | None = None):
         self.arm, self.plan, self.events = arm, plan, events
         self.options = options or Options()
         self.wait = wait or (lambda on_poll: self.arm.wait_motion(on_poll=on_poll))
         self.clock, self.reconnect, self.on_stop = clock, reconnect, on_stop
+        self.sleep, self.inputs_pending = sleep, inputs_pending  # a rehearsal's simulated time and script
+        self.idle_rounds: dict[str, int] = {}  # a rehearsal: iterations since the input script ended
+        self.loop_clock: dict[str, float] = {}  # ... and the simulated time each loop last went round
         self.chain: list[tuple[Op, float]] = []  # (step, when it was sent), not yet known finished
         self.steps_run = 0
         self.current: Op | None = None  # the step being sent (a setup step before the first)
@@ -139,6 +146,9 @@ class Runner:
         self.in_flight: set[int] = set()  # steps whose frames went out and that have not finished
         self.finished = "no"  # whether the step a stop names may have finished: "no" or "unknown"
         self.first: tuple[int, Op | None] | None = None  # --resume: (pc, the step to send there, or None: done)
+        self.starts: dict[int, dict] = {}  # a relative or tool step -> where it started (as resolved)
+        self.stopped_at: tuple[int, dict | None, dict | None] = (-1, None, None)  # (step, target, start)
+        self.resume_info: dict | None = None  # on_error's resume: the failed step's word, as a checkpoint's
 
     # -- the run ---------------------------------------------------------------------------
     def prepare(self) -> None:
@@ -155,7 +165,9 @@ class Runner:
         """Every step from options.start; the elapsed time. Raises after a safe stop."""
         plan, opts = self.plan, self.options
         self.ctx = ctx = Context(self.arm, opts.scale, opts.simulated, log=self.events.message,
-                                 allow_recover=opts.allow_recover or opts.simulated)
+                                 allow_recover=opts.allow_recover or opts.simulated, clock=self.clock,
+                                 sleep=self.sleep, wait=lambda: self.wait(lambda arm, state: None),
+                                 note=self._note, inputs_pending=self.inputs_pending, reads=self.reads)
         self.prepare()
         t0 = self.clock()
         self.events.begin(plan, opts.start, opts.estimates or [])
@@ -192,6 +204,8 @@ class Runner:
                     if resumes > MAX_RESUMES:
                         raise Lite6Error(f"on_error resumed the recipe {MAX_RESUMES} times: giving up") from exc
                     self.prepare()
+                    info, self.resume_info = self.resume_info, None
+                    self.first = self._resume_point(pc, info) if info is not None else None
         except _Failed as failed:
             raise failed.error from failed.error.__cause__
         except ResumeRefused:
@@ -338,7 +352,7 @@ class Runner:
         self.loop_counts[info.key] = max(self.loop_counts.get(info.key, 0), n)
         if ins.index_key is not None:
             self.store[ins.index_key] = n - 1
-        if self.options.simulated and not info.counted and n > REHEARSAL_LOOPS:
+        if self.options.simulated and not info.counted and self._rehearsed_enough(info.key, n):
             self.notes.append(f"{info.mark.where}: the {info.kind} loop was taken {REHEARSAL_LOOPS} times in "
                               "the rehearsal, then left (its condition did not end it)")
             return ins.end
@@ -346,6 +360,26 @@ class Runner:
             raise LoopLimit(f"the {info.kind} loop at {info.mark.where} reached its max: {info.max} iterations",
                             hint="raise max:, or check why its condition never ended it")
         return pc + 1
+
+    def _rehearsed_enough(self, key: str, n: int) -> bool:
+        """A rehearsal leaves a loop on a condition after REHEARSAL_LOOPS iterations; with an input
+        script, after that many once the script has nothing more to change (until then each
+        iteration takes at least one poll of simulated time, so the script moves on)."""
+        if self.inputs_pending is None:
+            return n > REHEARSAL_LOOPS
+        if n == 1:
+            self.idle_rounds[key] = 0
+        if self.inputs_pending():
+            if self.clock() == self.loop_clock.get(key):  # no time passed: it polls the arm
+                self.sleep(POLL)
+            self.loop_clock[key] = self.clock()
+            return n > MAX_SCRIPTED_LOOPS
+        self.idle_rounds[key] = self.idle_rounds.get(key, 0) + 1
+        return self.idle_rounds[key] > REHEARSAL_LOOPS
+
+    def _note(self, text: str) -> None:
+        self.notes.append(text)
+        self.events.note(text)
 
     def cycle_requested(self) -> bool:
         if self.options.cycle_end is not None and self.options.cycle_end():
@@ -376,6 +410,10 @@ class Runner:
         if action.resolve is None or self.arm.dry_run:
             return
         before = self.targets.get(self.chain[-1][0].index) if self.chain else None
+        if before is None and _offset(op):  # where it starts: what it is resolved against, kept
+            before = {"joints": self.arm.joints()} if op.action == "move_joint" else {"pose": self.arm.pose()}
+        if _offset(op):
+            self.starts[op.index] = before
         self.targets[op.index] = action.resolve(self.ctx, op, before)
 
     def checkpoint_fields(self, index: int) -> dict:
@@ -385,10 +423,25 @@ class Runner:
             out["target"] = self.targets[index]
         return out
 
-    def _resume_point(self, pc: int) -> tuple[int, Op | None] | None:
-        """--resume: (the pc of the interrupted step, the step to send in its place or None when it is
-        done), decided from the arm's pose; None to run the code as it is."""
-        info, code = self.options.resume, self.plan.code
+    def _partway(self, pc: int) -> dict | None:
+        """on_error's resume: a relative or tool step that stopped away from where it started
+        finishes at the target it had (a checkpoint's word on it); None: it runs again as read now
+        (it never moved, e.g. the controller refused it: the handler may have changed its values)."""
+        index, target, start = self.stopped_at
+        op = self.plan.code[pc] if pc < len(self.plan.code) else None
+        if type(op) is not Op or op.index != index or target is None or start is None:
+            return None
+        if "joints" in start:
+            moved = not _near_joints(self.arm.joints(), start["joints"])
+        else:
+            moved = not _near(self.arm.pose(), start["pose"])
+        return {"target": target, "finished": "no"} if moved else None
+
+    def _resume_point(self, pc: int, info: dict | None = None) -> tuple[int, Op | None] | None:
+        """--resume (or on_error's resume, `info`): (the pc of the interrupted step, the step to send in
+        its place or None when it is done), decided from the arm's pose; None to run the code as it is."""
+        info = self.options.resume if info is None else info
+        code = self.plan.code
         if info is None or self.arm.dry_run or pc >= len(code) or type(code[pc]) is not Op:
             return None
         op = code[pc]
@@ -494,6 +547,7 @@ class Runner:
                 self.run_handler("on_error")
             except _Resumed:
                 self.events.note(f"on_error resumed the recipe at {self.stop_state.get('path')}")
+                self.resume_info = self._partway(resume_pc)
                 return resume_pc
             except _Failed:
                 raise
@@ -562,7 +616,9 @@ class Runner:
         self.stop_state = {"pc": resume_pc, "store": dict(self.store), "path": path}
         self.events.stopped(pending, op, reason, arm_stopped)
         resume = self.on_stop(pending, op, reason) if self.on_stop is not None else None
-        self.targets.clear()  # written: a step run again (on_error's resume) is resolved again
+        self.stopped_at = (pending, self.targets.get(pending), self.starts.get(pending))
+        self.targets.clear()  # written: a step run again (on_error's resume) is resolved again ...
+        self.starts.clear()  # ... unless it stopped partway (_partway)
         hint = "; then ".join(h for h in (getattr(exc, "hint", None), resume) if h) or None
         where = f"step {pending + 1} of {len(steps)} ({op.where}, {op.label})"
         if op.trail and len(op.trail) > 1:
@@ -591,6 +647,11 @@ def _near(pose: list[float], target: list[float]) -> bool:
     return (all(abs(a - b) <= AT_TARGET_MM for a, b in zip(pose[:3], target[:3]))
             and all(abs(math.remainder(a - b, 2 * math.pi)) <= AT_TARGET_RAD
                     for a, b in zip(pose[3:6], target[3:6])))
+
+
+def _offset(op: Op) -> bool:
+    """A step given as an offset from where it starts (relative, or in the tool frame)."""
+    return bool(op.args.get("relative") or op.args.get("tool"))
 
 
 def _near_joints(joints: list[float], target: list[float]) -> bool:

@@ -15,10 +15,10 @@ from dataclasses import dataclass, field
 from ..client.arm import Arm, describe_error
 from ..client.connection import Connection
 from ..client.transport import EmbeddedTransport
-from ..errors import ControllerError, Lite6Error
+from ..errors import BadInput, ControllerError, Lite6Error
 from ..protocol import codes
 from ..protocol.reports import decode_report
-from ..sim.embedded import EmbeddedSim
+from ..sim.embedded import TICK, EmbeddedSim
 from .model import Op, Plan
 from .runner import Events, Options, Runner
 
@@ -47,6 +47,26 @@ def wait_motion(sim: EmbeddedSim, arm: Arm, on_poll: Callable[[Arm, int], None],
         raise ControllerError(f"motion stopped: the arm is {codes.STATES[sim.arm_state].name}")
     if not finished:
         raise ControllerError("a step did not finish within a simulated day")
+
+
+def sleep(sim: EmbeddedSim, seconds: float, on_tick: Callable[[], None] | None = None) -> None:
+    """Run simulated time on by `seconds` (a velocity move, a servo stream, polling an input)."""
+    if on_tick is None:
+        sim.clock.advance(seconds)
+        sim.controller.advance()
+        return
+    end = sim.now + seconds
+    while sim.now < end - 1e-9:  # tick by tick: the trace samples the path
+        sim.clock.advance(min(TICK, end - sim.now))
+        sim.controller.advance()
+        on_tick()
+
+
+def schedule(sim: EmbeddedSim, script: Sequence[dict]) -> None:
+    """An input script's actions (app/siminputs.py), each `after` seconds from now."""
+    answer = sim.admin({"script": list(script)})
+    if not answer.get("ok"):
+        raise BadInput(f"the input script: {answer.get('error')}")
 
 
 @dataclass
@@ -125,18 +145,25 @@ def set_inputs(sim: EmbeddedSim, inputs: Mapping[tuple[str, int], int]) -> None:
 
 
 def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
-          inputs: Mapping[tuple[str, int], int] | None = None, trace: bool = False) -> CheckResult:
+          inputs: Mapping[tuple[str, int], int] | None = None, trace: bool = False,
+          script: Sequence[dict] | None = None) -> CheckResult:
     """Run every step on a throwaway simulator; the durations, and the first failure if any;
     with `trace`, the path the arm took (CheckResult.trace). A loop that ends on a condition is
-    taken at most runner.REHEARSAL_LOOPS times."""
+    taken at most runner.REHEARSAL_LOOPS times. With an input `script` (timed actions, as
+    app/siminputs.py reads them) the inputs change on the simulator's clock: `wait_for` waits for
+    them, and a loop on a condition runs until the script has nothing more to change."""
     sim = throwaway_sim(joints)
     set_inputs(sim, inputs or {})
     arm = connect(sim)
+    if script:
+        schedule(sim, script)
     result = CheckResult(trace=Trace() if trace else None)
     events = _Collect(result, sim)
     on_tick = events.on_tick if trace else None
     runner = Runner(arm, plan, events, Options(scale=scale, simulated=True),
-                    wait=lambda on_poll: wait_motion(sim, arm, on_poll, on_tick), clock=lambda: sim.now)
+                    wait=lambda on_poll: wait_motion(sim, arm, on_poll, on_tick), clock=lambda: sim.now,
+                    sleep=lambda seconds: sleep(sim, seconds, on_tick),
+                    inputs_pending=(lambda: bool(sim.controller.scheduled)) if script else None)
     try:
         result.total = runner.run()
     except Lite6Error as exc:

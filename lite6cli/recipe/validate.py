@@ -119,6 +119,7 @@ class Expander:
         self.problems = F.Problems()
         self.sources: dict[str, str] = {}
         self.files: dict[Path, RecipeFile | None] = {}
+        self.data: dict[Path, str] = {}  # data files steps read (read_data)
         self.digest = hashlib.sha256()
         self.count = 0
         self.out: list = []  # the code being compiled: Ops and program.py's instructions
@@ -142,13 +143,8 @@ class Expander:
         if path in self.files:
             return self.files[path]
         display = display_path(path)
-        try:
-            text = self._read_text(path)
-        except (OSError, UnicodeDecodeError, ValueError) as exc:
-            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
-            if at is None:
-                raise BadInput(f"cannot read {display}: {reason}") from None
-            self.problems.add(at, f"cannot read {display}: {reason}")
+        text = self._text_or_problem(path, at)
+        if text is None:
             self.files[path] = None
             return None
         self.sources[display] = text
@@ -157,6 +153,29 @@ class Expander:
         self.problems.extend(problems)
         self.files[path] = rf = self._header(path, display, root) if root is not None else None
         return rf
+
+    def read_data(self, path: Path, at: Mark) -> str | None:
+        """A data file a step reads (a CSV of servo targets): bounded like a recipe file, and part
+        of the digest, so a changed one cannot be resumed; None after a problem at `at`."""
+        if path in self.data:
+            return self.data[path]
+        text = self._text_or_problem(path, at)
+        if text is None:
+            return None
+        self.digest.update(f"{path.name}\0{len(text)}\0".encode() + text.encode())
+        self.data[path] = text
+        return text
+
+    def _text_or_problem(self, path: Path, at: Mark | None) -> str | None:
+        """The file's text, or None after a problem at `at` (BadInput without one: the top file)."""
+        try:
+            return self._read_text(path)
+        except (OSError, UnicodeDecodeError, ValueError) as exc:
+            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+            if at is None:
+                raise BadInput(f"cannot read {display_path(path)}: {reason}") from None
+            self.problems.add(at, f"cannot read {display_path(path)}: {reason}")
+            return None
 
     def _read_text(self, path: Path) -> str:
         """A regular file of at most MAX_FILE_BYTES (a FIFO would block, /dev/zero never end)."""

@@ -144,7 +144,8 @@ def test_every_problem_at_once_in_file_order(write):
         "r.yaml:8:11: wait = -1 must be at least 0 seconds",
         "r.yaml:9:17: unknown pose 'hom' (did you mean 'home'?)",
         "r.yaml:10:5: unknown action 'frob' (one of: move_joint, move_line, move_home, move_arc, move_circle, "
-        "gripper, vacuum, gpio, wait, wait_for, set, log, recover, repeat, call, if, while, until, forever, break, continue, stop, resume, set_var, count, read)",
+        "gripper, vacuum, gpio, analog, wait, wait_for, set, log, recover, traj, servo_stream, velocity, repeat, call, if, "
+            "while, until, forever, break, continue, stop, resume, set_var, count, read)",
     ]
 
 

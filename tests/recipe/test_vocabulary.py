@@ -29,7 +29,8 @@ def test_queued_and_motion_actions():
     motion = {n for n, a in vocabulary.ACTIONS.items() if a.motion}
     assert motion == {"move_joint", "move_line", "move_home", "move_arc", "move_circle"}
     assert queued == motion | {"gripper", "vacuum", "gpio", "wait"}
-    assert {n for n, a in vocabulary.ACTIONS.items() if a.write is vocabulary.NOT_RECORDABLE} == {"wait_for", "log", "recover"}
+    assert {n for n, a in vocabulary.ACTIONS.items() if a.write is vocabulary.NOT_RECORDABLE} == {
+        "wait_for", "log", "recover", "analog", "traj", "servo_stream", "velocity"}  # the shell has no recorder for these
 
 
 def test_an_action_registers_once_and_an_unknown_one_is_named():

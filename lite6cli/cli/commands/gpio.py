@@ -34,8 +34,7 @@ def _tool_pin_name(pin: int) -> str:
     return f"TO{pin}"
 
 
-def _add_triggered_outputs(group: click.Group, pin_type: click.IntRange, pin_name, delayed_register: str,
-                           position_register: str, what: str) -> None:
+def _add_triggered_outputs(group: click.Group, pin_type: click.IntRange, pin_name, io: str, what: str) -> None:
     """`delayed` and `at-position` for one IO group: the same commands on their own registers."""
 
     @group.command("delayed")
@@ -45,7 +44,7 @@ def _add_triggered_outputs(group: click.Group, pin_type: click.IntRange, pin_nam
     @json_option
     @click.pass_obj
     def delayed(env: Environment, pin: int, value: int, seconds: float) -> None:
-        env.arm().call(delayed_register, {"io": pin, "level": value, "delay": seconds})
+        env.arm().set_output_delayed(io, pin, value, seconds)
         emit(env, {"pin": pin_name(pin), "value": value, "delay": seconds},
              lambda e, d: e.stdout.write(f"{d['pin']} = {value} in {seconds:g} s\n"))
 
@@ -57,8 +56,7 @@ def _add_triggered_outputs(group: click.Group, pin_type: click.IntRange, pin_nam
     @json_option
     @click.pass_obj
     def at_position(env: Environment, pin: int, value: int, xyz, radius: float) -> None:
-        env.arm().call(position_register, {"io": pin, "level": value, "xyz": tuple(xyz),
-                                           "tolerance_radius": radius})
+        env.arm().set_output_at(io, pin, value, tuple(xyz), radius)
         emit(env, {"pin": pin_name(pin), "value": value, "xyz": list(xyz), "radius": radius},
              lambda e, d: e.stdout.write(f"{d['pin']} = {value} at {format_value(tuple(xyz))} "
                                          f"(+-{radius:g} mm)\n"))
@@ -100,7 +98,7 @@ def tool_set(env: Environment, pin: int, value: int) -> None:
     emit(env, {"pin": _tool_pin_name(pin), "value": value}, lambda e, d: e.stdout.write(f"{d['pin']} = {value}\n"))
 
 
-_add_triggered_outputs(tool, TOOL_PIN, _tool_pin_name, "delayed_tgpio_set", "position_tgpio_set", "TO<PIN>")
+_add_triggered_outputs(tool, TOOL_PIN, _tool_pin_name, "tool", "TO<PIN>")
 
 
 @command.group()
@@ -153,8 +151,7 @@ def ctrl_set(env: Environment, pin: int, value: int) -> None:
 def ctrl_analog(env: Environment, channel: int, volts: float) -> None:
     """Set analog output AO<CHANNEL> to VOLTS (0-10 V)."""
     A.check(units.ANALOG_OUT_V, "VOLTS", volts)
-    raw = toolio.analog_to_raw(volts)
-    env.arm().call("cgpio_set_analog1" if channel == 0 else "cgpio_set_analog2", {"raw": raw})
+    raw = env.arm().set_analog_output(channel, volts)
     emit(env, {"channel": f"AO{channel}", "volts": volts, "raw": raw},
          lambda e, d: e.stdout.write(f"AO{channel} = {volts:g} V (raw {raw})\n"))
 
@@ -181,8 +178,7 @@ def ctrl_out_fun(env: Environment, pin: int, function: str) -> None:
     emit(env, {"pin": pin, "function": function}, lambda e, d: e.stdout.write(f"output {pin}: {function}\n"))
 
 
-_add_triggered_outputs(controller, CTRL_PIN, _pin_name, "delayed_cgpio_set", "position_cgpio_set",
-                       "controller output PIN")
+_add_triggered_outputs(controller, CTRL_PIN, _pin_name, "controller", "controller output PIN")
 
 
 @controller.command("analog-at-position", context_settings=NUMBERS)
@@ -195,8 +191,7 @@ _add_triggered_outputs(controller, CTRL_PIN, _pin_name, "delayed_cgpio_set", "po
 def ctrl_analog_at(env: Environment, channel: int, volts: float, xyz, radius: float) -> None:
     """Set AO<CHANNEL> to VOLTS when the TCP passes within RADIUS mm of X Y Z."""
     A.check(units.ANALOG_OUT_V, "VOLTS", volts)
-    env.arm().call("position_cgpio_set_analog", {"io": channel, "raw": toolio.analog_to_raw(volts),
-                                                 "xyz": tuple(xyz), "tolerance_radius": radius})
+    env.arm().set_analog_output_at(channel, volts, tuple(xyz), radius)
     emit(env, {"channel": f"AO{channel}", "volts": volts, "xyz": list(xyz), "radius": radius},
          lambda e, d: e.stdout.write(f"AO{channel} = {volts:g} V at {format_value(tuple(xyz))} "
                                      f"(+-{radius:g} mm)\n"))

@@ -19,15 +19,19 @@ def command() -> None:
 
 @command.command("check", epilog="\b\nExamples:\n  lite6 recipe check recipes/draw_square_circle.yaml\n"
                  "  lite6 recipe check recipes/palletize.yaml --speed-scale 0.5\n"
-                 "  lite6 recipe check recipes/control/until_input.yaml --input controller.3=1")
+                 "  lite6 recipe check recipes/control/until_input.yaml --input controller.3=1\n"
+                 "  lite6 recipe check recipes/rehearsal/wait_for_part.yaml "
+                 "--input-script recipes/rehearsal/wait_for_part.inputs.yaml")
 @click.argument("file", type=click.Path(dir_okay=False), metavar="FILE")
 @click.option("--speed-scale", type=number(0, 1, min_open=True), default=1.0, show_default=True,
               metavar="F", help="Time the run as `lite6 run --speed-scale F` would.")
 @click.option("--input", "inputs", multiple=True, metavar="IO.N=L",
               help="An input level for the rehearsal: controller.3=1, tool.0=1 (repeatable).")
+@click.option("--input-script", "script_file", type=click.Path(dir_okay=False, exists=True), metavar="SCRIPT",
+              help="Timed inputs for the rehearsal: a schedule as `lite6 sim script` plays.")
 @json_option
 @click.pass_obj
-def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ...]) -> None:
+def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ...], script_file: str | None) -> None:
     """Validate FILE (and every file it calls), then run it on a throwaway, fast simulator.
 
     Every target must be reachable and no joint limit, speed limit or safety
@@ -37,14 +41,19 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
     recipe, 4 when a step fails on the simulator. Conditions read the
     simulator's inputs (all 0 unless --input sets them); a loop that ends on
     a condition is taken at most 3 times, and the check says how often each
-    was taken.
+    was taken. With --input-script the inputs change on the simulator's clock
+    as the schedule says (`{after: 2, input: {controller: 3, value: 1}}`, the
+    format of `lite6 sim script`): wait_for waits for them, and a loop on a
+    condition runs until the schedule has nothing more to change.
     """
+    from ...app.siminputs import read_script
     from ...recipe.simcheck import check as simulate
     from ...recipe.validate import display_path, load_plan
 
     levels = _inputs(inputs)
+    script = read_script(script_file, env.units) if script_file else None
     plan = load_plan(file)
-    result = simulate(plan, speed_scale, inputs=levels)
+    result = simulate(plan, speed_scale, inputs=levels, script=script)
     total = len(plan.steps)
     if result.failure is not None:
         index = result.failed_step if result.failed_step is not None else 0

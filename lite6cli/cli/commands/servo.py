@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 import click
@@ -10,6 +9,7 @@ import click
 from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit
+from ...app.servocsv import parse_targets
 from ...client.streaming import Pacer, stream_targets
 from ...errors import BadInput
 from ..options import NUMBER, NUMBERS, json_option, number
@@ -60,36 +60,12 @@ def line_aa(env: Environment, pose, tool, relative) -> None:
 
 
 def read_targets(env: Environment, path: Path) -> tuple[str, list[list[float]]]:
-    """A CSV of targets: six columns per row, joints (j1..j6) or poses (x,y,z,roll,pitch,yaw)."""
+    """A CSV of targets (app/servocsv.py), every row checked."""
     try:
-        rows = list(csv.reader(path.read_text().splitlines()))
+        text = path.read_text()
     except OSError as exc:
         raise BadInput(f"cannot read {path}: {exc.strerror}") from None
-    if not rows:
-        raise BadInput(f"{path} is empty")
-    header = [h.strip().lower() for h in rows[0]]
-    kind = "pose" if header[:1] == ["x"] else "joints"
-    if header[0].replace(".", "").replace("-", "").isdigit():
-        header, body = [], rows
-    else:
-        body = rows[1:]
-    targets = []
-    for n, row in enumerate(body, start=2 if header else 1):
-        if not any(c.strip() for c in row):
-            continue
-        try:
-            values = [float(c) for c in row[:6]]
-        except ValueError:
-            raise BadInput(f"{path}:{n}: not six numbers: {','.join(row)}") from None
-        if len(values) != 6:
-            raise BadInput(f"{path}:{n}: {len(values)} columns, 6 needed")
-        try:
-            targets.append(A.joints_to_wire(env.units, values) if kind == "joints" else A.pose_to_wire(env.units, values))
-        except BadInput as exc:
-            raise BadInput(f"{path}:{n}: {exc}") from None
-    if not targets:
-        raise BadInput(f"{path} has no targets")
-    return kind, targets
+    return parse_targets(text, str(path), env.units)
 
 
 @command.command(epilog="\b\nThe CSV has six columns: j1..j6 (header optional) or x,y,z,roll,pitch,yaw\n"

@@ -14,7 +14,6 @@ import click
 from ...app import siminputs as S
 from ...app.env import Environment
 from ...app.output import emit
-from ...errors import BadInput
 from ..options import NUMBER, NUMBERS, json_option, number
 
 LEVEL = click.IntRange(0, 1)
@@ -141,11 +140,7 @@ def guide_pose(env: Environment, pose, after: float | None, target: str | None) 
 @click.pass_obj
 def script(env: Environment, file: Path, target: str | None) -> None:
     """Schedule timed inputs from a YAML file; the simulator plays them on its own clock."""
-    try:
-        text = file.read_text()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise BadInput(f"cannot read {file}: {getattr(exc, 'strerror', None) or exc}") from None
-    items = S.script_requests(text, str(file), env.units)
+    items = S.read_script(str(file), env.units)
     from .sim import admin_call
 
     reply = admin_call(env, target, {"script": items}, "sim script")

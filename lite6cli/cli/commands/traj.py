@@ -2,24 +2,14 @@
 
 from __future__ import annotations
 
-import time
-
 import click
 
+from ...app import trajectory as T
 from ...app.env import Environment
 from ...app.output import emit
-from ...errors import BadInput, ControllerError
 from ..options import json_option
 from ..waiting import wait_for_motion
 from .move import finish, motion_options
-
-STATUS = {0: "idle", 1: "loading", 2: "load ok", 3: "load failed", 4: "saving", 5: "save ok", 6: "save failed"}
-
-
-def _name(name: str) -> str:
-    if not 1 <= len(name) <= 80 or not all(c.isalnum() or c in "._-" for c in name):
-        raise BadInput(f"trajectory name {name!r}: 1-80 letters, digits, '.', '_' or '-'")
-    return name
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 traj record start\n  lite6 traj record stop\n"
@@ -34,18 +24,8 @@ def command() -> None:
 @click.pass_obj
 def record(env: Environment, action: str) -> None:
     """Start or stop recording joint samples."""
-    env.arm().call("set_traj_record", {"on": 1 if action == "start" else 0})
+    T.record(env.arm(), action == "start")
     emit(env, {"recording": action == "start"}, lambda e, d: e.stdout.write(f"recording {action}ed\n"))
-
-
-def _wait_status(env: Environment, ok: int, failed: int) -> int:
-    arm = env.arm()
-    deadline = time.monotonic() + 10
-    while True:
-        status = arm.call("get_traj_rw_status")["status"]
-        if status in (ok, failed) or arm.dry_run or time.monotonic() > deadline:
-            return status
-        time.sleep(0.1)
 
 
 @command.command("save")
@@ -54,11 +34,8 @@ def _wait_status(env: Environment, ok: int, failed: int) -> int:
 @click.pass_obj
 def save(env: Environment, name: str) -> None:
     """Save the recording under NAME."""
-    env.arm().call("save_traj", {"filename": _name(name)})
-    status = _wait_status(env, 5, 6)
-    if status == 6:
-        raise ControllerError("saving failed: nothing was recorded", hint="`lite6 traj record start` first")
-    emit(env, {"saved": name, "status": STATUS.get(status)}, lambda e, d: e.stdout.write(f"saved {name}\n"))
+    status = T.save(env.arm(), name)
+    emit(env, {"saved": name, "status": T.STATUS.get(status)}, lambda e, d: e.stdout.write(f"saved {name}\n"))
 
 
 @command.command("load")
@@ -67,11 +44,8 @@ def save(env: Environment, name: str) -> None:
 @click.pass_obj
 def load(env: Environment, name: str) -> None:
     """Load the trajectory NAME for playback."""
-    env.arm().call("load_traj", {"filename": _name(name)})
-    status = _wait_status(env, 2, 3)
-    if status == 3:
-        raise ControllerError(f"no trajectory named {name!r} on the controller")
-    emit(env, {"loaded": name, "status": STATUS.get(status)}, lambda e, d: e.stdout.write(f"loaded {name}\n"))
+    status = T.load(env.arm(), name)
+    emit(env, {"loaded": name, "status": T.STATUS.get(status)}, lambda e, d: e.stdout.write(f"loaded {name}\n"))
 
 
 @command.command("play")
@@ -83,7 +57,7 @@ def load(env: Environment, name: str) -> None:
 def play(env: Environment, times: int, speed: str, wait: bool, wait_timeout: float | None) -> None:
     """Play the loaded trajectory (the arm is in mode 11 meanwhile; after waiting, back in position mode)."""
     arm = env.arm()
-    arm.move("play_traj", {"times": times, "speed_factor": int(speed)})
+    T.play(arm, times, int(speed))
     if wait and not arm.dry_run:
         wait_for_motion(env, arm, timeout=wait_timeout)
         arm.set_mode(0)  # playback leaves the arm in mode 11; the SDK returns to 0 too (docs/PROTOCOL.md §15.13)
@@ -96,4 +70,4 @@ def play(env: Environment, times: int, speed: str, wait: bool, wait_timeout: flo
 def status(env: Environment) -> None:
     """Load/save status."""
     s = env.arm().call("get_traj_rw_status")["status"]
-    emit(env, {"status": s, "name": STATUS.get(s, "?")}, lambda e, d: e.stdout.write(f"{d['name']}\n"))
+    emit(env, {"status": s, "name": T.STATUS.get(s, "?")}, lambda e, d: e.stdout.write(f"{d['name']}\n"))

@@ -2,16 +2,14 @@
 
 from __future__ import annotations
 
-import math
-
 import click
 
-from ...app import values as A
+from ...app import velocity as V
 from ...app.env import Environment
 from ...app.output import emit
 from ..options import NUMBER, NUMBERS, json_option, number
 
-DURATION = click.option("--duration", type=number(min=0.001, max=3600), default=None,
+DURATION = click.option("--duration", type=number(min=0.001, max=V.MAX_DURATION), default=None,
                         help="Stop by itself after this many seconds (default: until `velocity stop`).")
 
 
@@ -28,10 +26,7 @@ def command() -> None:
 @click.pass_obj
 def joint(env: Environment, speeds, duration) -> None:
     """Joint speeds in deg/s (rad/s with --radians), all joints in sync."""
-    for i, v in enumerate(speeds):
-        A.joint_speed(env.units, abs(v) or 1e-6, f"V{i + 1}")
-    w = [A.angle_to_wire(env.units, v) for v in speeds]
-    env.arm().move("vc_set_jointv", {"joint_speeds": (*w, 0.0), "sync": 1, "duration": duration})
+    env.arm().move(*V.joint(env.units, speeds, duration))
     emit(env, {"speeds": list(speeds), "duration": duration}, lambda e, d: e.stdout.write("joint velocity set\n"))
 
 
@@ -43,11 +38,7 @@ def joint(env: Environment, speeds, duration) -> None:
 @click.pass_obj
 def line(env: Environment, speeds, tool, duration) -> None:
     """TCP velocity: mm/s and deg/s (rad/s with --radians)."""
-    A.tcp_speed(math.sqrt(sum(v * v for v in speeds[:3])) or 1e-6, "VX VY VZ")
-    for i, v in enumerate(speeds[3:]):
-        A.joint_speed(env.units, abs(v) or 1e-6, ("WX", "WY", "WZ")[i])
-    w = [*speeds[:3], *(A.angle_to_wire(env.units, v) for v in speeds[3:])]
-    env.arm().move("vc_set_cartv", {"speeds": tuple(w), "coord": 1 if tool else 0, "duration": duration})
+    env.arm().move(*V.cartesian(env.units, speeds, tool, duration))
     emit(env, {"speeds": list(speeds), "duration": duration}, lambda e, d: e.stdout.write("TCP velocity set\n"))
 
 
@@ -57,11 +48,7 @@ def line(env: Environment, speeds, tool, duration) -> None:
 def stop(env: Environment) -> None:
     """Zero velocity (the mode stays)."""
     arm = env.arm()
-    mode = arm.mode()
-    if mode == 5:
-        arm.move("vc_set_cartv", {"speeds": (0.0,) * 6, "coord": 0})
-    else:
-        arm.move("vc_set_jointv", {"joint_speeds": (0.0,) * 7, "sync": 1})
+    arm.move(*V.zero(arm.mode()))
     emit(env, {"stopped": True}, lambda e, d: e.stdout.write("velocity zero\n"))
 
 

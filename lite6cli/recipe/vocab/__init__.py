@@ -6,4 +6,4 @@ The import order is the order validation lists the actions in its hints.
 """
 
 # isort: off
-from . import motion, tool, gpio, wait, settings, log, recover  # noqa: F401
+from . import motion, tool, gpio, wait, settings, log, recover, traj, servo, velocity  # noqa: F401

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from ...errors import Lite6Error
 from .. import fields as F
 from ..actions import Context
+from ..expr import ExprError
 from ..loader import Node, Scalar, kind_of
 from ..model import Op
 from ..vocabulary import NOT_RECORDABLE, Action, instant, register
@@ -15,17 +17,32 @@ if TYPE_CHECKING:
 
 
 def read_log(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
-    """log: "text with {expressions}"."""
+    """log: "text with {expressions}"; an expression may read the arm ("z = {pose(3)} mm")."""
     if not isinstance(node, Scalar) or node.value is None:
         x.problems.add(node.mark, f"log: expected text, got {kind_of(node)}")
         return
-    message = F.interpolate(x.problems, node, frame.scope)
-    if message is not None:
+    parts = F.template(x.problems, node, frame.scope, reads=True)
+    if parts is None:
+        return
+    if all(isinstance(part, str) for part in parts):
+        message = "".join(parts)
         x.emit(frame, Op("log", {"message": message}, key.mark, f"log {message}"))
+    else:
+        shown = "".join(part if isinstance(part, str) else "{" + part[0].source + "}" for part in parts)
+        x.emit(frame, Op("log", {"parts": parts}, key.mark, f"log {shown}"))
 
 
 def log(ctx: Context, op: Op) -> None:
-    ctx.log(op, op.args["message"])
+    a = op.args
+    if "message" in a:
+        ctx.log(op, a["message"])
+        return
+    try:
+        text = "".join(part if isinstance(part, str) else F.show(part[0].evaluate(part[1], ctx.reads))
+                       for part in a["parts"])
+    except ExprError as exc:
+        raise Lite6Error(f"{op.mark}: {exc}") from None
+    ctx.log(op, text)
 
 
 # the shell prints its own lines: nothing to record

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Any
 
 from ...errors import ControllerError
 from .. import fields as F
-from ..actions import Context
+from ..actions import Context, wait_input
 from ..loader import Map, Node, Scalar
 from ..model import Op
 from ..steps import flag_option, seconds
@@ -54,8 +54,8 @@ def read_vacuum(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
 def vacuum(ctx: Context, op: Op) -> None:
     a, arm = op.args, ctx.arm
     arm.gripper("on" if a["on"] else "off")
-    if a["wait"] and not (arm.dry_run or ctx.simulated):  # the queue is empty: the suction is on now
-        if not arm.wait_tool_input(0, int(a["on"]), a["timeout"]):
+    if a["wait"]:  # the queue is empty: the suction is on now
+        if not wait_input(ctx, "tool", 0, int(a["on"]), a["timeout"]):
             raise ControllerError(f"the object sensor (TI0) did not read {'held' if a['on'] else 'released'} "
                                   f"within {a['timeout']:g} s", hint="check the suction cup and the object")
 

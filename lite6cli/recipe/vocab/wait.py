@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import math
-import time
 from typing import TYPE_CHECKING
 
 from ...app.values import MAX_PAUSE
 from ...client.arm import WaitTimeout
 from .. import fields as F
-from ..actions import Context
+from ..actions import Context, wait_input
 from ..loader import Node, Scalar
 from ..model import Op
 from ..steps import level, pin, seconds
@@ -18,8 +16,6 @@ from ..vocabulary import NOT_RECORDABLE, Action, instant, register
 if TYPE_CHECKING:
     from ..estimate import Predictor
     from ..validate import Expander, Frame
-
-POLL = 0.1  # s between input reads while waiting for one
 
 
 def read_wait(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
@@ -59,16 +55,10 @@ def read_wait_for(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
 
 
 def wait_for(ctx: Context, op: Op) -> None:
-    a, arm = op.args, ctx.arm
-    if arm.dry_run or ctx.simulated:
-        return
-    timeout = a["timeout"] if a["timeout"] is not None else math.inf
-    deadline = time.monotonic() + timeout
-    while arm.digital_input(a["io"], a["pin"]) != a["value"]:
-        if time.monotonic() > deadline:
-            raise WaitTimeout(f"the input did not read {a['value']} within {timeout:g} s",
-                              hint="check the sensor, or raise timeout: in the recipe")
-        time.sleep(POLL)
+    a = op.args
+    if not wait_input(ctx, a["io"], a["pin"], a["value"], a["timeout"]):
+        raise WaitTimeout(f"the input did not read {a['value']} within {a['timeout']:g} s",
+                          hint="check the sensor, or raise timeout: in the recipe")
 
 
 register(

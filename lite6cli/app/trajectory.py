@@ -1,0 +1,70 @@
+"""Trajectories on the controller: record, save and load by name, play (what `lite6 traj` and a
+recipe's `traj:` step both do).
+
+Saving and loading run in the background on the controller; GET_TRAJ_RW_STATUS says when they
+are done. Playback puts the arm in mode 11 (docs/PROTOCOL.md §15.13): after it, the caller sets
+position mode again.
+"""
+
+from __future__ import annotations
+
+import time
+
+from ..client.arm import Arm
+from ..errors import BadInput, ControllerError
+
+STATUS = {0: "idle", 1: "loading", 2: "load ok", 3: "load failed", 4: "saving", 5: "save ok", 6: "save failed"}
+LOAD_OK, LOAD_FAILED, SAVE_OK, SAVE_FAILED = 2, 3, 5, 6
+SPEEDS = (1, 2, 4)  # the playback speed factors the controller takes
+MAX_TIMES = 1000
+STATUS_TIMEOUT = 10.0  # s a save or a load may take
+
+
+def check_name(name: str) -> str:
+    if not 1 <= len(name) <= 80 or not all(c.isalnum() or c in "._-" for c in name):
+        raise BadInput(f"trajectory name {name!r}: 1-80 letters, digits, '.', '_' or '-'")
+    return name
+
+
+def check_play(times: int, speed: int) -> None:
+    if not 1 <= times <= MAX_TIMES:
+        raise BadInput(f"times = {times} is outside the allowed range 1 .. {MAX_TIMES}")
+    if speed not in SPEEDS:
+        raise BadInput(f"speed = {speed} is not a playback speed factor (1, 2 or 4)")
+
+
+def record(arm: Arm, on: bool) -> None:
+    arm.call("set_traj_record", {"on": 1 if on else 0})
+
+
+def wait_status(arm: Arm, ok: int, failed: int) -> int:
+    deadline = time.monotonic() + STATUS_TIMEOUT
+    while True:
+        status = arm.call("get_traj_rw_status")["status"]
+        if status in (ok, failed) or arm.dry_run or time.monotonic() > deadline:
+            return status
+        time.sleep(0.1)
+
+
+def save(arm: Arm, name: str) -> int:
+    """Save the last recording as `name`; the final status. ControllerError when nothing was recorded."""
+    arm.call("save_traj", {"filename": check_name(name)})
+    status = wait_status(arm, SAVE_OK, SAVE_FAILED)
+    if status == SAVE_FAILED:
+        raise ControllerError("saving failed: nothing was recorded", hint="`lite6 traj record start` first")
+    return status
+
+
+def load(arm: Arm, name: str) -> int:
+    """Load `name` for playback; the final status. ControllerError when the controller has no such one."""
+    arm.call("load_traj", {"filename": check_name(name)})
+    status = wait_status(arm, LOAD_OK, LOAD_FAILED)
+    if status == LOAD_FAILED:
+        raise ControllerError(f"no trajectory named {name!r} on the controller")
+    return status
+
+
+def play(arm: Arm, times: int, speed: int) -> None:
+    """Queue the loaded trajectory's playback (the arm goes to mode 11)."""
+    check_play(times, speed)
+    arm.move("play_traj", {"times": times, "speed_factor": speed})
