@@ -99,8 +99,10 @@ def servo_stream(ctx: Context, op: Op) -> None:
     if not arm.dry_run:
         _check_start(ctx, a["kind"], a["targets"][0])
     arm.set_mode(SERVO_MODE)
-    pacer = SimulatedPacer(ctx, 1.0 / a["rate"]) if ctx.simulated else None
+    pacer = SimulatedPacer(ctx, 1.0 / a["rate"]) if ctx.simulated else Pacer(1.0 / a["rate"])
     stream_targets(arm, a["kind"], a["targets"], a["rate"], pacer=pacer)
+    if not arm.dry_run:
+        pacer.wait()  # the last target's period: the arm gets there before the mode changes
     arm.set_mode(0)
     ctx.planned = None
 
@@ -110,7 +112,7 @@ def estimate_servo_stream(m: Predictor, op: Op, scale: float) -> float:
     a = op.args
     last = a["targets"][-1]
     m.q = list(last) if a["kind"] == "joints" else (m.ik(last) or m.q)
-    return (len(a["targets"]) - 1) / a["rate"]
+    return len(a["targets"]) / a["rate"]
 
 
 register(Action("servo_stream", read_servo_stream, servo_stream, estimate_servo_stream, queued=False,
