@@ -42,6 +42,7 @@ def log(ctx: Context, op: Op) -> None:
                        for part in a["parts"])
     except ExprError as exc:
         raise Lite6Error(f"{op.mark}: {exc}") from None
+    a["message"] = text  # what was said, for the step's JSON event
     ctx.log(op, text)
 
 

@@ -66,9 +66,11 @@ def velocity(ctx: Context, op: Op) -> None:
     a, arm = op.args, ctx.arm
     arm.set_mode(a["mode"])
     arm.move(a["register"], a["params"])
-    end = ctx.clock() + a["duration"]
-    while not arm.dry_run and ctx.clock() < end:  # the controller stops by itself at the end
-        ctx.sleep(min(CHECK_EVERY, end - ctx.clock()))
+    end, slept = ctx.clock() + a["duration"], 0.0
+    while not arm.dry_run and ctx.clock() < end and slept < a["duration"]:  # it stops by itself at the end
+        step = min(CHECK_EVERY, end - ctx.clock())
+        ctx.sleep(step)
+        slept += step  # bounded even on a clock that does not move with sleep
         err, _ = arm.codes()
         if err:
             message, hint = describe_error(err, 0)
