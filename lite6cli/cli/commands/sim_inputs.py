@@ -14,7 +14,6 @@ import click
 from ...app import siminputs as S
 from ...app.env import Environment
 from ...app.output import emit
-from ...errors import BadInput
 from ..options import NUMBER, NUMBERS, json_option, number
 
 LEVEL = click.IntRange(0, 1)
@@ -140,11 +139,7 @@ guide_pose = _guide("pose", "X Y Z ROLL PITCH YAW", "250 0 200 180 0 0",
 @click.pass_obj
 def script(env: Environment, file: Path, target: str | None) -> None:
     """Schedule timed inputs from a YAML file; the simulator plays them on its own clock."""
-    try:
-        text = file.read_text()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise BadInput(f"cannot read {file}: {getattr(exc, 'strerror', None) or exc}") from None
-    items = S.script_requests(text, str(file), env.units)
+    items = S.read_script(str(file), env.units)
     from .sim import admin_call
 
     reply = admin_call(env, target, {"script": items}, "sim script")

@@ -3,24 +3,15 @@ and `delete NAME` through the controller's Studio HTTP service, as the SDK does 
 
 from __future__ import annotations
 
-import time
-
 import click
 
+from ...app import trajectory as T
 from ...app.env import Environment
 from ...app.output import emit, print_table
-from ...errors import BadInput, ControllerError
+from ...errors import ControllerError
 from ..options import json_option
 from ..waiting import wait_for_motion
 from .move import finish, motion_options
-
-STATUS = {0: "idle", 1: "loading", 2: "load ok", 3: "load failed", 4: "saving", 5: "save ok", 6: "save failed"}
-
-
-def _name(name: str) -> str:
-    if not 1 <= len(name) <= 80 or not all(c.isalnum() or c in "._-" for c in name):
-        raise BadInput(f"trajectory name {name!r}: 1-80 letters, digits, '.', '_' or '-'")
-    return name
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 traj record start\n  lite6 traj record stop\n"
@@ -38,18 +29,8 @@ def command() -> None:
 @click.pass_obj
 def record(env: Environment, action: str) -> None:
     """Start or stop recording joint samples."""
-    env.arm().call("set_traj_record", {"on": 1 if action == "start" else 0})
+    T.record(env.arm(), action == "start")
     emit(env, {"recording": action == "start"}, lambda e, d: e.stdout.write(f"recording {action}ed\n"))
-
-
-def _wait_status(env: Environment, ok: int, failed: int) -> int:
-    arm = env.arm()
-    deadline = time.monotonic() + 10
-    while True:
-        status = arm.call("get_traj_rw_status")["status"]
-        if status in (ok, failed) or arm.dry_run or time.monotonic() > deadline:
-            return status
-        time.sleep(0.1)
 
 
 @command.command("save")
@@ -58,11 +39,8 @@ def _wait_status(env: Environment, ok: int, failed: int) -> int:
 @click.pass_obj
 def save(env: Environment, name: str) -> None:
     """Save the recording under NAME."""
-    env.arm().call("save_traj", {"filename": _name(name)})
-    status = _wait_status(env, 5, 6)
-    if status == 6:
-        raise ControllerError("saving failed: nothing was recorded", hint="`lite6 traj record start` first")
-    emit(env, {"saved": name, "status": STATUS.get(status)}, lambda e, d: e.stdout.write(f"saved {name}\n"))
+    status = T.save(env.arm(), name)
+    emit(env, {"saved": name, "status": T.STATUS.get(status)}, lambda e, d: e.stdout.write(f"saved {name}\n"))
 
 
 @command.command("load")
@@ -71,11 +49,8 @@ def save(env: Environment, name: str) -> None:
 @click.pass_obj
 def load(env: Environment, name: str) -> None:
     """Load the trajectory NAME for playback."""
-    env.arm().call("load_traj", {"filename": _name(name)})
-    status = _wait_status(env, 2, 3)
-    if status == 3:
-        raise ControllerError(f"no trajectory named {name!r} on the controller")
-    emit(env, {"loaded": name, "status": STATUS.get(status)}, lambda e, d: e.stdout.write(f"loaded {name}\n"))
+    status = T.load(env.arm(), name)
+    emit(env, {"loaded": name, "status": T.STATUS.get(status)}, lambda e, d: e.stdout.write(f"loaded {name}\n"))
 
 
 @command.command("play")
@@ -87,7 +62,7 @@ def load(env: Environment, name: str) -> None:
 def play(env: Environment, times: int, speed: str, wait: bool, wait_timeout: float | None) -> None:
     """Play the loaded trajectory (the arm is in mode 11 meanwhile; after waiting, back in position mode)."""
     arm = env.arm()
-    arm.move("play_traj", {"times": times, "speed_factor": int(speed)})
+    T.play(arm, times, int(speed))
     if wait and not arm.dry_run:
         wait_for_motion(env, arm, timeout=wait_timeout)
         arm.set_mode(0)  # playback leaves the arm in mode 11; the SDK returns to 0 too (docs/PROTOCOL.md §15.13)
@@ -100,7 +75,7 @@ def play(env: Environment, times: int, speed: str, wait: bool, wait_timeout: flo
 def status(env: Environment) -> None:
     """Load/save status."""
     s = env.arm().call("get_traj_rw_status")["status"]
-    emit(env, {"status": s, "name": STATUS.get(s, "?")}, lambda e, d: e.stdout.write(f"{d['name']}\n"))
+    emit(env, {"status": s, "name": T.STATUS.get(s, "?")}, lambda e, d: e.stdout.write(f"{d['name']}\n"))
 
 
 def _listed(env: Environment) -> list[dict]:
@@ -129,7 +104,7 @@ def list_(env: Environment) -> None:
 @click.pass_obj
 def length(env: Environment, name: str) -> None:
     """How long the saved trajectory NAME plays, in seconds (its 100 Hz samples / 100, as Studio lists it)."""
-    _name(name)
+    T.check_name(name)
     if env.dry_run:
         emit(env, {"name": name, "dry_run": True}, lambda e, d: e.stdout.write("dry run: nothing was asked\n"))
         return
@@ -147,7 +122,7 @@ def length(env: Environment, name: str) -> None:
 @click.pass_obj
 def delete(env: Environment, name: str) -> None:
     """Delete the saved trajectory NAME from the controller (Studio HTTP service)."""
-    _name(name)  # checked before anything connects
+    T.check_name(name)  # checked before anything connects
     env.arm().delete_trajectory(name)
     emit(env, {"deleted": name, **({"dry_run": True} if env.dry_run else {})},
          lambda e, d: e.stdout.write(f"deleted {name}\n" if not env.dry_run else "dry run: nothing was sent\n"))
