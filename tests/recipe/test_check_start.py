@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import math
 import textwrap
+import time
 from dataclasses import asdict
 
 import pytest
@@ -258,6 +259,10 @@ def test_an_arm_still_moving_is_said(recipe, tmp_path):
         target = Target("served", private_env(tmp_path), ["-r", sim.target], sim)
         target.ok("enable")
         target.ok("move", "joint", "60", "10", "40", "0", "30", "0", "--speed", "5", "--no-wait")
+        deadline = time.monotonic() + 10
+        while json.loads(target.ok("--json", "get", "joints"))["joints"][0] < 0.5:  # under way
+            assert time.monotonic() < deadline, "the move never started"
+            time.sleep(0.05)
         code, data, err = check(target, recipe("version: 1\nsteps:\n  - move_joint: [0, 10, 40, 0, 30, 0]\n"))
         assert code == 0, err
         assert "is moving: the check starts from where it is now" in err, err

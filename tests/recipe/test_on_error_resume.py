@@ -6,6 +6,8 @@ The fault (a collision) comes halfway through the step, on the rehearsal simulat
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import pytest
 
 from lite6cli.recipe.runner import Options, Runner
@@ -35,9 +37,10 @@ def run_with_collision(write, move: str) -> tuple[Log, object]:
         if not fired and task is not None and getattr(task, "register", None) in (21, 83) and task.elapsed > 1.5:
             fired.append(faults.inject(sim.controller, "collision"))
 
+    ticks = SimpleNamespace(on_tick=on_tick, on_moves=None)  # tick by tick: the collision comes mid-move
     log = Log()
     runner = Runner(connect(sim), plan, log, Options(allow_recover=True),
-                    wait=lambda on_poll: wait_motion(sim, runner.arm, on_poll, on_tick), clock=lambda: sim.now,
+                    wait=lambda on_poll: wait_motion(sim, runner.arm, on_poll, ticks), clock=lambda: sim.now,
                     sleep=lambda seconds: sleep(sim, seconds))
     runner.run()
     assert fired, "the collision never came"

@@ -110,7 +110,7 @@ def test_set_takes_every_setting_of_the_table(write):
               "tcp-max-acc": "5000", "joint-jerk": "2000", "joint-max-acc": "500", "reduced-tcp-speed": "100",
               "reduced-joint-speed": "50", "tcp-boundary": "[500, -500, 500, -500, 600, -100]",
               "reduced-joint-ranges": "[-360, 360, -150, 150, -3, 300, -360, 360, -124, 124, -360, 360]",
-              "gravity": "[0, 0, -1]", "world-offset": "[0, 0, 0, 0, 0, 0]",
+              "gravity": "[0, 0, -1]", "mount": "[0, 0]", "world-offset": "[0, 0, 0, 0, 0, 0]",
               "tool-model": "[cylinder, 20, 50, 0, 0, 0]"}
     names = [n for n in SETTINGS if n not in values]  # the rest are on/off
     body = "\n".join(f"        {n.replace('-', '_')}: {values.get(n, 'off')}" for n in SETTINGS)
