@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import BadInput
+from ..protocol import common
 from ..protocol import units as arm_units
 from . import values as A
 from .values import Units
@@ -32,6 +33,7 @@ class Setting:
     help: str
     build: Callable[[Units, Sequence[Value]], tuple[str, dict[str, Any]]]
     resets: bool = False  # the controller leaves state 5: set ready again
+    confirm: str = ""  # what it risks (lower case): `lite6 set` asks or takes --yes; recipes refuse it
 
 
 def _floats(values: Sequence[Value], n: int, names: Sequence[str]) -> list[float]:
@@ -185,6 +187,63 @@ def tool_model(units, v):
     raise BadInput(f"unknown tool model {v[0]!r}")
 
 
+def _common(param_type: int, *values: int) -> tuple[str, dict[str, Any]]:
+    """SET_COMMON_PARAM with integers, as the SDK sends them (docs/PROTOCOL.md §6.12)."""
+    return "set_common_param", {"param_type": param_type, "value": common.encode_ints(values)}
+
+
+def history(param_type: int):
+    return lambda units, v: _common(param_type, _int_in(v, "N", 0, common.INT32_MAX))
+
+
+def device_monitor(units, v):
+    """The external device the controller reports through port 30000, and how often (Hz)."""
+    names = ", ".join(common.MONITOR_DEVICES)
+    if not v or str(v[0]).lower() not in common.MONITOR_DEVICES:
+        raise BadInput(f"expected a device: {names}" + (f", not {v[0]!r}" if v else ""))
+    device = common.MONITOR_DEVICES[str(v[0]).lower()]
+    if device == 0:
+        if len(v) > 2:
+            raise BadInput("off takes at most a frequency")
+        return _common(common.EXTERNAL_DEVICE_MONITOR, 0, _int_in(v[1:], "HZ", 0, common.INT32_MAX) if v[1:] else 0)
+    return _common(common.EXTERNAL_DEVICE_MONITOR, device, _int_in(v[1:], "HZ", 1, common.INT32_MAX))
+
+
+def tgpio_monitor(units, v):
+    """The tool IO monitoring reported through port 30000: on with a frequency (Hz), or off."""
+    on = _switch(v[:1])
+    if not on:
+        return _common(common.TGPIO_MONITOR, 0, _int_in(v[1:], "HZ", 0, common.INT32_MAX) if v[1:] else 0)
+    return _common(common.TGPIO_MONITOR, 1, _int_in(v[1:], "HZ", 1, common.INT32_MAX))
+
+
+DH_FLAGS = {"": 0, "save": 1, "default": 3, "default delete": 4}  # SET_DH's flag (docs/PROTOCOL.md §6.6)
+DH_VALUES = 24  # theta offset, d, alpha, a for each of the six joints (the SDK pads to 28)
+
+
+def dh(units, v):
+    """SET_DH: 24 values in `get dh`'s order (angles in the command's unit), or `default`."""
+    words = [str(x).lower() for x in v]
+    if words[:1] == ["default"]:
+        flag = DH_FLAGS.get(" ".join(words))
+        if flag is None:
+            raise BadInput("expected `default` or `default delete`")
+        return "set_dh", {"dh_params": (0.0,) * 28, "flag": flag}
+    flag = 0
+    if words[-1:] == ["save"]:
+        v, flag = v[:-1], DH_FLAGS["save"]
+    names = [f"J{j}_{n}" for j in range(1, 7) for n in ("THETA", "D", "ALPHA", "A")]
+    vals = _floats(v, DH_VALUES, names)
+    rng = arm_units.ORIENTATION_DEG if not units.radians else arm_units.ORIENTATION_DEG.scaled(arm_units.DEG, "rad")
+    wire = []
+    for i, (n, x) in enumerate(zip(names, vals)):
+        if i % 2 == 0:  # theta offset and alpha: angles
+            wire.append(A.angle_to_wire(units, _in(rng, n, x)))
+        else:
+            wire.append(_in(OFFSET_MM, n, x))
+    return "set_dh", {"dh_params": tuple(wire) + (0.0,) * (28 - DH_VALUES), "flag": flag}
+
+
 def _flag(register: str, key: str = "on"):
     return lambda units, v: (register, {key: _switch(v)})
 
@@ -225,4 +284,14 @@ SETTINGS: dict[str, Setting] = {
                      mount, True),
     "world-offset": Setting("X Y Z ROLL PITCH YAW", "world (user) frame offset", world_offset, True),
     "tool-model": Setting("MODEL [PARAMS]", "end-effector model for self-collision", tool_model),
+    "cmd-mat-history": Setting("N", "command matrices kept in the history (common parameter 2)",
+                               history(common.CMD_MAT_HISTORY)),
+    "fdb-mat-history": Setting("N", "feedback matrices kept in the history (common parameter 3)",
+                               history(common.FDB_MAT_HISTORY)),
+    "external-device-monitor": Setting("DEVICE HZ", "report a gripper's state on port 30000: "
+                                       + "|".join(common.MONITOR_DEVICES), device_monitor),
+    "tgpio-monitor": Setting("on|off [HZ]", "report the tool IO on port 30000, HZ times a second", tgpio_monitor),
+    "dh": Setting("J1_THETA J1_D J1_ALPHA J1_A ... J6_A [save] | default [delete]",
+                  "the DH parameters (get dh's order): changes the kinematics", dh,
+                  confirm="new DH parameters change how the controller computes every pose and move"),
 }

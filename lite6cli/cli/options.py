@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Callable
 from typing import Any
 
 import click
+
+from ..errors import BadInput
 
 
 def _set_json(ctx: click.Context, _param: click.Parameter, value: bool) -> None:
@@ -120,3 +123,17 @@ def complete_register_names(ctx: click.Context, param: click.Parameter, incomple
 
     return [CompletionItem(r.name, help=r.description) for r in REGISTERS
             if r.name.startswith(incomplete) or str(r.number).startswith(incomplete)]
+
+
+def confirm(env: Any, yes: bool, risk: str, question: str) -> None:
+    """Ask before something risky (`risk`: what it does, lower case): on a terminal ask
+    `question`, without one refuse unless --yes; a dry run sends nothing, so it does not ask."""
+    if yes or env.dry_run:
+        return
+    stdin = sys.stdin
+    if stdin is None or not stdin.isatty():
+        raise BadInput(f"{risk}: confirm with --yes (nothing was sent)")
+    env.stderr.write(f"{risk[:1].upper()}{risk[1:]}: {question} [y/N] ")
+    env.stderr.flush()
+    if stdin.readline().strip().lower() not in ("y", "yes"):
+        raise BadInput("not confirmed: nothing was sent")

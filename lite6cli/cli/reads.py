@@ -11,7 +11,7 @@ from collections.abc import Callable
 from ..app import values as A
 from ..app.env import Environment
 from ..app.output import emit, format_value, print_table
-from ..protocol import codes
+from ..protocol import codes, common
 
 TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
 if TYPE_CHECKING:
@@ -79,7 +79,33 @@ READERS: dict[str, tuple[str, Callable[[Environment], Any]]] = {
     "cart-continuous": ("Cartesian velocity commands continuous (1) or not (0)",
                         lambda e: (_report(e).config_bits or 0) >> 4 & 1),
     "master-slave-ids": ("the arm's master and slave bus ids", lambda e: _ids(e)),
+    "cmd-mat-history": ("command matrices kept in the history", lambda e: _ints(e, common.CMD_MAT_HISTORY, 1)[0]),
+    "fdb-mat-history": ("feedback matrices kept in the history", lambda e: _ints(e, common.FDB_MAT_HISTORY, 1)[0]),
+    "external-device-monitor": ("the gripper reported on port 30000, and how often", lambda e: _device_monitor(e)),
+    "tgpio-monitor": ("tool IO reported on port 30000 (1) or not (0), and how often",
+                      lambda e: dict(zip(("on", "frequency"), _ints(e, common.TGPIO_MONITOR, 2)))),
+    "iden-status": ("an identification in progress (1) or not (0)", lambda e: _info(e, common.IDEN_STATUS)),
+    "poe-status": ("PoE valid (1) or not (0)", lambda e: _info(e, common.POE_STATUS)),
+    "verification": ("the controller's verification check: 0 verified, else not",
+                     lambda e: e.arm().call("check_verify")["result"]),
 }
+
+
+def _ints(env: Environment, param_type: int, n: int) -> list[int]:
+    """GET_COMMON_PARAM's integers, u32 big-endian (docs/PROTOCOL.md §6.12); zeros past a short answer."""
+    raw = bytes(env.arm().call("get_common_param", {"param_type": param_type})["value"])
+    return (common.decode_ints(raw) + [0] * n)[:n]
+
+
+def _device_monitor(env: Environment) -> dict[str, Any]:
+    device, hz = _ints(env, common.EXTERNAL_DEVICE_MONITOR, 2)
+    names = {v: k for k, v in common.MONITOR_DEVICES.items()}
+    return {"device": names.get(device, f"type {device}"), "device_type": device, "frequency": hz}
+
+
+def _info(env: Environment, info_type: int) -> int:
+    raw = bytes(env.arm().call("get_common_info", {"info_type": info_type})["value"])
+    return raw[0] if raw else 0
 
 
 def _mount(env: Environment) -> dict[str, Any]:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import time
 
 from ..errors import ControllerError
+from ..protocol import common as C
 from ..protocol import modbus_rtu as M
 from ..protocol import toolio
 
@@ -61,6 +62,21 @@ def timeout(arm: Arm, channel: str = "rtu") -> int:
 
 def set_timeout(arm: Arm, ms: int, channel: str = "rtu") -> None:
     arm.call(M.TIMEOUT_REGISTER[channel], {"timeout": ms})
+
+
+def params(arm: Arm) -> dict:
+    """The controller's Modbus-RTU settings (common parameter 26, as the SDK's get_modbusrtu_params
+    reads them): slave id, baud rate (None when the index is outside the table), stop bits, parity."""
+    raw = bytes(arm.call("get_common_param", {"param_type": C.MODBUS_RTU})["value"]).ljust(4, b"\0")
+    slave, index, stop, parity = raw[:4]
+    return {"slave_id": slave, "baud": M.BAUD_RATES[index] if index < len(M.BAUD_RATES) else None,
+            "baud_index": index, "stop_bits": stop, "parity": parity}
+
+
+def set_params(arm: Arm, slave_id: int, rate: int, stop_bits: int = 1, parity: int = 0) -> None:
+    """Common parameter 26 as the SDK's set_modbusrtu_params writes it: four single bytes."""
+    value = bytes((slave_id, M.baud_index(rate), stop_bits, parity))
+    arm.call("set_common_param", {"param_type": C.MODBUS_RTU, "value": value})
 
 
 def exchange(arm: Arm, frame: bytes, transparent: bool = False) -> bytes:

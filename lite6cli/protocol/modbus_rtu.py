@@ -22,14 +22,17 @@ MAX_TIMEOUT_MS = 0xFFFF  # a u16 on the wire
 
 READ_COILS, READ_DISCRETE, READ_HOLDING, READ_INPUT = 0x01, 0x02, 0x03, 0x04
 WRITE_COIL, WRITE_SINGLE, WRITE_MULTIPLE = 0x05, 0x06, 0x10
+WRITE_COILS, MASK_WRITE, READ_WRITE = 0x0F, 0x16, 0x17
 BIT_READS = (READ_COILS, READ_DISCRETE)
 REGISTER_READS = (READ_HOLDING, READ_INPUT)
 FUNCTION_NAMES = {READ_COILS: "read coils", READ_DISCRETE: "read discrete inputs",
                   READ_HOLDING: "read holding registers", READ_INPUT: "read input registers",
                   WRITE_COIL: "write single coil", WRITE_SINGLE: "write single register",
-                  WRITE_MULTIPLE: "write multiple registers"}
+                  WRITE_MULTIPLE: "write multiple registers", WRITE_COILS: "write multiple coils",
+                  MASK_WRITE: "mask write register", READ_WRITE: "read/write multiple registers"}
 # the Modbus application protocol's limits on one request
 MAX_READ_BITS, MAX_READ_REGISTERS, MAX_WRITE_REGISTERS = 2000, 125, 123
+MAX_WRITE_BITS, MAX_READ_WRITE_WRITES = 1968, 121  # 0x0F's coils, 0x17's written registers
 UNITS = (1, 247)  # slave addresses a request may name (0 is broadcast: no device answers it)
 COIL_ON, COIL_OFF = 0xFF00, 0x0000
 
@@ -168,6 +171,52 @@ def write_multiple_request(unit: int, address: int, values: list[int]) -> bytes:
             + b"".join(_u16(v) for v in values))
 
 
+def write_coils_request(unit: int, address: int, bits: list[int]) -> bytes:
+    """Function 15: the coils packed eight a byte, the first in bit 0 (as the SDK packs them)."""
+    _check("unit", unit, *UNITS)
+    _check_span(address, len(bits), MAX_WRITE_BITS)
+    data = _pack_bits(bits)
+    return bytes((unit, WRITE_COILS)) + _u16(address) + _u16(len(bits)) + bytes((len(data),)) + data
+
+
+def mask_write_request(unit: int, address: int, and_mask: int, or_mask: int) -> bytes:
+    """Function 22: the register becomes (value AND and_mask) OR (or_mask AND NOT and_mask)."""
+    _check("unit", unit, *UNITS)
+    _check("address", address, 0, 0xFFFF)
+    _check("AND mask", and_mask, 0, 0xFFFF)
+    _check("OR mask", or_mask, 0, 0xFFFF)
+    return bytes((unit, MASK_WRITE)) + _u16(address) + _u16(and_mask) + _u16(or_mask)
+
+
+def read_write_request(unit: int, read_address: int, read_count: int, write_address: int,
+                       values: list[int]) -> bytes:
+    """Function 23: write `values` from write_address on, then read read_count from read_address."""
+    _check("unit", unit, *UNITS)
+    _check_span(read_address, read_count, MAX_READ_REGISTERS)
+    _check_span(write_address, len(values), MAX_READ_WRITE_WRITES)
+    for v in values:
+        _check("value", v, 0, 0xFFFF)
+    return (bytes((unit, READ_WRITE)) + _u16(read_address) + _u16(read_count) + _u16(write_address)
+            + _u16(len(values)) + bytes((2 * len(values),)) + b"".join(_u16(v) for v in values))
+
+
+def masked(value: int, and_mask: int, or_mask: int) -> int:
+    """A register after a mask write (the Modbus application protocol's rule)."""
+    return (value & and_mask) | (or_mask & ~and_mask & 0xFFFF)
+
+
+def _pack_bits(bits: list[int]) -> bytes:
+    data = bytearray((len(bits) + 7) // 8)
+    for i, b in enumerate(bits):
+        if b:
+            data[i // 8] |= 1 << (i % 8)
+    return bytes(data)
+
+
+def unpack_bits(data: bytes, count: int) -> list[int]:
+    return [(data[i // 8] >> (i % 8)) & 1 for i in range(count)]
+
+
 # -- replies, as the client reads them -------------------------------------------------------------
 
 class Reply(Record):
@@ -199,19 +248,25 @@ def decode_reply(request: bytes, reply: bytes) -> Reply:
     if reply[1] != function:
         raise _bad(f"function {reply[1]} answers function {function}", reply)
     address = int.from_bytes(request[2:4], "big")
-    if function in BIT_READS or function in REGISTER_READS:
+    if function in BIT_READS or function in REGISTER_READS or function == READ_WRITE:
         count = int.from_bytes(request[4:6], "big")
         size = (count + 7) // 8 if function in BIT_READS else 2 * count
         if len(reply) < 3 or reply[2] != size or len(reply) != 3 + size:
             raise _bad(f"{size} data bytes expected", reply)
         data = reply[3:]
         if function in BIT_READS:
-            values = [(data[i // 8] >> (i % 8)) & 1 for i in range(count)]
+            values = unpack_bits(data, count)
         else:
             values = [int.from_bytes(data[i:i + 2], "big") for i in range(0, size, 2)]
         return Reply(unit, function, address, values)
+    if function == MASK_WRITE:  # echoes the whole request
+        if reply != request:
+            raise _bad("the echo differs from the request", reply)
+        return Reply(unit, function, address, [int.from_bytes(request[4:6], "big"), int.from_bytes(request[6:8], "big")])
     if reply[:6] != request[:6] or len(reply) != 6:  # writes echo the address and value (or count)
         raise _bad("the echo differs from the request", reply)
+    if function == WRITE_COILS:
+        return Reply(unit, function, address, unpack_bits(request[7:], int.from_bytes(request[4:6], "big")))
     if function == WRITE_MULTIPLE:
         return Reply(unit, function, address, [int.from_bytes(request[7 + i:9 + i], "big")
                                                for i in range(0, request[6], 2)])
@@ -230,8 +285,5 @@ def registers_reply(unit: int, function: int, values: list[int]) -> bytes:
 
 
 def bits_reply(unit: int, function: int, bits: list[int]) -> bytes:
-    data = bytearray((len(bits) + 7) // 8)
-    for i, b in enumerate(bits):
-        if b:
-            data[i // 8] |= 1 << (i % 8)
-    return bytes((unit, function, len(data))) + bytes(data)
+    data = _pack_bits(bits)
+    return bytes((unit, function, len(data))) + data

@@ -103,6 +103,9 @@ def settings(x: Expander, frame: Frame, node: Node, what: str) -> list[tuple] | 
         if setting is None:
             x.problems.add(key.mark, f"unknown setting '{name}'{F.suggest(name, known)}")
             continue
+        if setting.confirm:  # a recipe cannot ask: `lite6 set` does
+            x.problems.add(key.mark, f"'{name}' is not a recipe setting ({setting.confirm}): use `lite6 set`")
+            continue
         values = _setting_values(x, frame, name, value)
         if values is None:
             continue

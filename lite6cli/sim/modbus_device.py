@@ -2,7 +2,8 @@
 
 One slave (unit 1 by default) with eight of each table: holding registers, input registers,
 coils and discrete inputs, addresses 0-7; anything past them is an illegal data address, a
-function it lacks an illegal function. Its state lives in IOState (sim/store.py), so it is
+function it lacks an illegal function. It answers functions 1-6, 15 (write coils), 16, 22 (mask
+write) and 23 (write then read holding registers). Its state lives in IOState (sim/store.py), so it is
 saved with the arm. The bus matters as on a real tool: when the tool's baud rate differs from
 the device's (2 Mbit/s unless changed), the device hears noise and stays silent; when the reply
 would take longer than the tool's timeout (registers 123 / 240), the controller gives up. Either
@@ -87,10 +88,49 @@ def respond(ctl: Any, frame: bytes) -> bytes:
             return M.exception_reply(unit, fc, M.ILLEGAL_VALUE)
         if address + count > len(io.modbus_holding):
             return M.exception_reply(unit, fc, M.ILLEGAL_ADDRESS)
-        _store(ctl, "modbus_holding", address, [int.from_bytes(frame[7 + i:9 + i], "big")
-                                                for i in range(0, 2 * count, 2)])
+        _store(ctl, "modbus_holding", address, _words(frame[7:]))
         return bytes(frame[:6])
+    if fc == M.WRITE_COILS:
+        count = int.from_bytes(frame[4:6], "big")
+        if (len(frame) < 7 or not 1 <= count <= M.MAX_WRITE_BITS or frame[6] != (count + 7) // 8
+                or len(frame) != 7 + frame[6]):
+            return M.exception_reply(unit, fc, M.ILLEGAL_VALUE)
+        if address + count > len(io.modbus_coils):
+            return M.exception_reply(unit, fc, M.ILLEGAL_ADDRESS)
+        _store(ctl, "modbus_coils", address, M.unpack_bits(frame[7:], count))
+        return bytes(frame[:6])
+    if fc == M.MASK_WRITE:
+        if len(frame) != 8:
+            return M.exception_reply(unit, fc, M.ILLEGAL_VALUE)
+        if address >= len(io.modbus_holding):
+            return M.exception_reply(unit, fc, M.ILLEGAL_ADDRESS)
+        and_mask, or_mask = int.from_bytes(frame[4:6], "big"), int.from_bytes(frame[6:8], "big")
+        _store(ctl, "modbus_holding", address, [M.masked(io.modbus_holding[address], and_mask, or_mask)])
+        return bytes(frame)
+    if fc == M.READ_WRITE:
+        return _read_write(ctl, frame)
     return M.exception_reply(unit, fc, M.ILLEGAL_FUNCTION)
+
+
+def _words(data: bytes) -> list[int]:
+    return [int.from_bytes(data[i:i + 2], "big") for i in range(0, len(data) - 1, 2)]
+
+
+def _read_write(ctl: Any, frame: bytes) -> bytes:
+    """Function 23: the write goes first, the read sees it (the Modbus application protocol)."""
+    io = ctl.s.io
+    unit, fc = frame[0], frame[1]
+    read_at, read_count = int.from_bytes(frame[2:4], "big"), int.from_bytes(frame[4:6], "big")
+    write_at, write_count = int.from_bytes(frame[6:8], "big"), int.from_bytes(frame[8:10], "big")
+    if (len(frame) < 11 or not 1 <= read_count <= M.MAX_READ_REGISTERS
+            or not 1 <= write_count <= M.MAX_READ_WRITE_WRITES or frame[10] != 2 * write_count
+            or len(frame) != 11 + 2 * write_count):
+        return M.exception_reply(unit, fc, M.ILLEGAL_VALUE)
+    size = len(io.modbus_holding)
+    if read_at + read_count > size or write_at + write_count > size:
+        return M.exception_reply(unit, fc, M.ILLEGAL_ADDRESS)
+    _store(ctl, "modbus_holding", write_at, _words(frame[11:]))
+    return M.registers_reply(unit, fc, list(ctl.s.io.modbus_holding[read_at:read_at + read_count]))
 
 
 def _store(ctl: Any, name: str, address: int, values: list[int]) -> None:

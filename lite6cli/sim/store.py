@@ -53,6 +53,7 @@ class Settings:
     tcp_rotation_radius: float = 0.0
     counter: int = 0
     common_params: dict[str, str] = field(default_factory=dict)  # type -> hex of the value
+    dh_params: tuple[float, ...] = ()  # SET_DH's 28 values in use; empty: the Lite 6's own
 
 
 @dataclass
@@ -154,7 +155,7 @@ _TUPLES: dict[str, tuple[int | None, float, float, bool]] = {
     "tcp_offset": (6, -_BIG, _BIG, False), "tcp_load": (4, -_BIG, _BIG, False),
     "gravity_direction": (3, -_BIG, _BIG, False), "world_offset": (6, -_BIG, _BIG, False),
     "reduced_boundary": (6, -_BIG, _BIG, True), "reduced_joint_ranges": (None, -_JOINT_MAX, _JOINT_MAX, False),
-    "collision_tool_params": (6, -_BIG, _BIG, False),
+    "collision_tool_params": (6, -_BIG, _BIG, False), "dh_params": (None, -_BIG, _BIG, False),
     "tool_analog": (2, 0, 4095, True), "analog_in": (2, 0, 4095, True), "analog_out": (2, 0, 4095, True),
     "input_functions": (16, 0, 255, True), "output_functions": (16, 0, 255, True),
     "servo_codes": (8, 0, 255, True),
@@ -206,6 +207,8 @@ def _check(where: str, name: str, default: Any, v: Any) -> Any:
             raise StateFileError(f"{where}: a list of {length or 'some'} numbers is expected, not {v!r:.60}")
         if name == "reduced_joint_ranges" and len(v) > 14:  # the register's 7 (low, high) pairs
             raise StateFileError(f"{where}: at most 14 numbers are expected")
+        if name == "dh_params" and len(v) not in (0, 28):  # SET_DH's 28 values, or none
+            raise StateFileError(f"{where}: 28 numbers (or none) are expected")
         return tuple(_number(where, x, lo, hi, integer) for x in v)
     if name == "trajectories":
         return {str(k): _samples(f"{where}.{k}", s) for k, s in _dict(where, v).items()}

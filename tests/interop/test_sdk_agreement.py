@@ -133,6 +133,13 @@ CASES = [
     case(lambda c: c.set_modbus_timeout(100), 123, {"timeout": 100}),
     case(lambda c: c.set_modbus_timeout(50, is_transparent_transmission=True), 240, {"timeout": 50}),
     case(lambda c: c.get_common_param(4), 233, {"param_type": 4}),
+    case(lambda c: c.check_verification(), 3),
+    case(lambda c: c.get_traj_speeding(2), 230, {"rate": 2}),
+    case(lambda c: c.set_common_param(2, 5), 232, {"param_type": 2, "value": bytes([5, 0, 0, 0])}),
+    case(lambda c: c.set_common_param(15, [1, 20]), 232, {"param_type": 15, "value": bytes([1, 0, 0, 0, 20, 0, 0, 0])}),
+    case(lambda c: c.set_common_param(26, [2, 1, 2, 1]), 232, {"param_type": 26, "value": bytes([2, 1, 2, 1])}),
+    case(lambda c: c.get_common_info(2), 234, {"info_type": 2}),
+    case(lambda c: c.set_dh_params([0.5] * 24 + [0] * 4, 1), 68, {"dh_params": [0.5] * 24 + [0] * 4, "flag": 1}),
     case(lambda c: c.tgpio_set_modbus([1, 3, 0, 0, 0, 2], 6), 124,
          {"host_id": 9, "rtu_frame": bytes([1, 3, 0, 0, 0, 2])}),
     case(lambda c: c.tgpio_set_modbus([1, 3, 0, 0, 0, 2, 0xC4, 0x0B], 8, is_transparent_transmission=True), 241,
@@ -242,3 +249,75 @@ def test_setting_the_tool_baud_rate_writes_what_the_sdk_writes():
     """set_modbus_baudrate: the index to 0x1A0B, then 1 to 0x0607 (the end board's soft reboot)."""
     theirs = capture(lambda c: c.set_modbus_baudrate(115200))[1:]  # after its read of the present rate
     assert [hexs(f) for f in _our_frames("tool", "rs485", "baud", "115200")] == [hexs(f[4:]) for f in theirs]
+
+
+# -- the common parameters and the rest that were only `lite6 proto` (docs/PROTOCOL.md §6.12)
+
+# XArmAPI.set_dh_params pads to 28 before the command layer (whose own padding would fail)
+DH = [0, 243.3, 0, 0, -PI / 2, 0, -PI / 2, 0, -PI / 2, 0, PI, 200, 0, 227.6, PI / 2, 87, 0, 0, PI / 2, 0,
+      0, 61.5, -PI / 2, 0]
+
+
+def _words(values) -> list[str]:
+    return [repr(float(v)) for v in values]
+
+
+@pytest.mark.parametrize("args,sdk_call", [
+    (["get", "verification"], lambda c: c.check_verification()),
+    (["traj", "speeding", "--speed", "2"], lambda c: c.get_traj_speeding(2)),
+    (["--radians", "kin", "pose-offset", *_words(POSE), *_words(POSE2)], lambda c: c.get_pose_offset(POSE, POSE2)),
+    (["--radians", "kin", "pose-offset", *_words(POSE), *_words(POSE2), "--axis-angle-in", "--axis-angle-out"],
+     lambda c: c.get_pose_offset(POSE, POSE2, 1, 1)),
+    (["get", "cmd-mat-history"], lambda c: c.get_common_param(2)),
+    (["set", "cmd-mat-history", "5"], lambda c: c.set_common_param(2, 5)),
+    (["get", "fdb-mat-history"], lambda c: c.get_common_param(3)),
+    (["set", "fdb-mat-history", "300"], lambda c: c.set_common_param(3, 300)),
+    # set_external_device_monitor_params(dev_type, frequency) / set_tgpio_monitor_params(io_type, frequency)
+    (["get", "external-device-monitor"], lambda c: c.get_common_param(15)),
+    (["set", "external-device-monitor", "robotiq", "100"], lambda c: c.set_common_param(15, [4, 100])),
+    (["set", "external-device-monitor", "off"], lambda c: c.set_common_param(15, [0, 0])),
+    (["get", "tgpio-monitor"], lambda c: c.get_common_param(16)),
+    (["set", "tgpio-monitor", "on", "50"], lambda c: c.set_common_param(16, [1, 50])),
+    (["get", "iden-status"], lambda c: c.get_common_info(2)),
+    (["get", "poe-status"], lambda c: c.get_common_info(1)),
+    # set_modbusrtu_params(slave_id, baudrate, stopbits, parity): the rate as its table index
+    (["tool", "rs485", "params"], lambda c: c.get_common_param(26)),
+    (["tool", "rs485", "params", "2", "9600", "--stop-bits", "2", "--parity", "1"],
+     lambda c: c.set_common_param(26, [2, 1, 2, 1])),
+    (["tool", "rs485", "params", "1", "115200"], lambda c: c.set_common_param(26, [1, 5, 1, 0])),
+    (["--radians", "set", "dh", *_words(DH), "save"], lambda c: c.set_dh_params(DH + [0] * 4, 1)),
+    (["--radians", "set", "dh", *_words(DH)], lambda c: c.set_dh_params(DH + [0] * 4, 0)),
+    (["set", "dh", "default", "delete"], lambda c: c.set_dh_params([0.0] * 28, 4)),
+])
+def test_lite6_commands_send_the_sdks_frames(args, sdk_call):
+    assert [hexs(f) for f in _our_frames(*args)] == [hexs(f[4:]) for f in capture(sdk_call)]
+
+
+@pytest.mark.parametrize("args,sdk_call", [
+    (["tool", "modbus", "write-coils", "3", "on", "off", "on", "on", "0", "0", "0", "0", "1", "1"],
+     lambda c: c.write_multiple_coil_bits(3, [1, 0, 1, 1, 0, 0, 0, 0, 1, 1])),
+    (["tool", "modbus", "mask-write", "4", "0x00f2", "0x0025"], lambda c: c.mask_write_holding_register(4, 0xF2, 0x25)),
+    (["tool", "modbus", "read-write", "0", "3", "2", "7", "0xffff"],
+     lambda c: c.write_and_read_holding_registers(0, 3, 2, [7, 0xFFFF])),
+])
+def test_the_new_modbus_functions_carry_the_sdks_pdus(args, sdk_call):
+    """The SDK builds these PDUs for the controller's Modbus-TCP server; on the tool's RS-485 the
+    same PDU goes after the unit, through register 124 as tgpio_set_modbus sends any RTU frame."""
+    pdu = capture(sdk_call)[0][7:]
+    rtu = [1, *pdu]
+    theirs = capture(lambda c: c.tgpio_set_modbus(rtu, len(rtu)))
+    assert [hexs(f) for f in _our_frames(*args)] == [hexs(f[4:]) for f in theirs]
+
+
+def test_sdk_reads_our_common_params_as_we_do():
+    """What the simulator answers for type 26 and 16 reads, through the SDK's own decoding."""
+    from lite6cli.protocol import common
+
+    raw = common.answer(26, bytes([2, 1, 2, 1]))
+    ret = _sdk_reads(lambda c: c.get_common_param(26), 233, {"value": raw})
+    assert ret[0] == 0 and list(ret[1]) == [2, 1, 2, 1]
+    raw = common.answer(16, common.encode_ints([1, 50]))
+    ret = _sdk_reads(lambda c: c.get_common_param(16), 233, {"value": raw})
+    assert ret[0] == 0 and ret[1] == [1, 50]
+    ret = _sdk_reads(lambda c: c.get_traj_speeding(2), 230, {"value1": -1, "value2": 3, "speed": PI})
+    assert ret[:3] == [0, -1, 3] and ret[3] == pytest.approx(180.0)

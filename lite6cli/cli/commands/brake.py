@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-import sys
-
 import click
 
 from ...app.env import Environment
 from ...app.output import emit
-from ...errors import BadInput
-from ..options import json_option
+from ..options import confirm, json_option
 
 ALL = 8  # SET_BRAKE's servo id for every joint (docs/PROTOCOL.md §6.2)
 
@@ -37,17 +34,8 @@ def _named(servo: int) -> str:
 
 def _confirm(env: Environment, servo: int, yes: bool) -> None:
     """Releasing a brake lets the joint fall: ask on a terminal, refuse without one unless --yes."""
-    if yes or env.dry_run:
-        return
-    stdin = sys.stdin
-    if not stdin.isatty():
-        raise BadInput(f"releasing the brake of {_named(servo)} lets it fall under gravity: "
-                       "confirm with --yes (nothing was sent)")
-    env.stderr.write(f"Releasing the brake of {_named(servo)} lets it fall under gravity: support the arm. "
-                     "Release? [y/N] ")
-    env.stderr.flush()
-    if stdin.readline().strip().lower() not in ("y", "yes"):
-        raise BadInput("not confirmed: nothing was sent")
+    confirm(env, yes, f"releasing the brake of {_named(servo)} lets it fall under gravity",
+            "support the arm. Release?")
 
 
 def _set(env: Environment, servo: int, released: bool) -> None:

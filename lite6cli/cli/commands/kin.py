@@ -1,4 +1,4 @@
-"""`lite6 kin fk|ik|check-joints|check-pose`: kinematics answered by the controller."""
+"""`lite6 kin fk|ik|check-joints|check-pose|pose-offset`: kinematics answered by the controller."""
 
 from __future__ import annotations
 
@@ -12,7 +12,8 @@ from ..options import NUMBER, NUMBERS, json_option
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 kin fk 0 10 40 0 30 0\n  lite6 kin ik 250 0 200 180 0 0\n"
-             "  lite6 kin check-pose 250 0 200 180 0 0   # exit 1 when not, naming the limit")
+             "  lite6 kin check-pose 250 0 200 180 0 0   # exit 1 when not, naming the limit\n"
+             "  lite6 kin pose-offset 250 0 200 180 0 0 250 0 100 180 0 90")
 def command() -> None:
     """Forward and inverse kinematics and limit checks, asked of the controller."""
 
@@ -94,3 +95,24 @@ def check_pose(env: Environment, pose) -> int:
     emit(env, data, lambda e, d: e.stdout.write(
         "reachable\n" if d["reachable"] else f"NOT reachable: {d.get('limit', '?')}\n"))
     return 0 if data["reachable"] or arm.dry_run else EXIT_OTHER
+
+
+@command.command("pose-offset", context_settings=NUMBERS,
+                 epilog="\b\nExamples:\n  lite6 kin pose-offset 250 0 200 180 0 0 250 0 100 180 0 90\n"
+                        "  lite6 kin pose-offset 0 0 0 0 0 0 10 20 30 0 0 45 --axis-angle-out")
+@click.argument("pose1", nargs=6, type=NUMBER, metavar="X1 Y1 Z1 ROLL1 PITCH1 YAW1")
+@click.argument("pose2", nargs=6, type=NUMBER, metavar="X2 Y2 Z2 ROLL2 PITCH2 YAW2")
+@click.option("--axis-angle-in", is_flag=True, help="The poses' orientations are axis-angle (rx ry rz), not roll pitch yaw.")
+@click.option("--axis-angle-out", is_flag=True, help="Give the offset's orientation as axis-angle.")
+@json_option
+@click.pass_obj
+def pose_offset(env: Environment, pose1, pose2, axis_angle_in: bool, axis_angle_out: bool) -> None:
+    """The offset of POSE2 from POSE1, computed by the controller (CAL_POSE_OFFSET, 76, as the
+    SDK's get_pose_offset): the position difference and POSE1's orientation turned into POSE2's."""
+    p1, p2 = (A.pose_to_wire(env.units, p, absolute=False) for p in (pose1, pose2))
+    params = {"pose1": tuple(p1), "pose2": tuple(p2), "orient_type_in": int(axis_angle_in),
+              "orient_type_out": int(axis_angle_out)}
+    offset = A.pose_from_wire(env.units, env.arm().call("cal_pose_offset", params)["offset"])
+    emit(env, {"pose1": list(pose1), "pose2": list(pose2), "offset": [round(v, 6) for v in offset],
+               "orientation": "axis-angle" if axis_angle_out else "rpy"},
+         _show("offset", f"mm, {A.angle_unit(env.units)}"))

@@ -12,6 +12,7 @@ from ...app.env import Environment
 from ...app.output import emit
 from ...client import rs485
 from ...errors import BadInput, ControllerError
+from ...protocol import common as C
 from ...protocol import modbus_rtu as M
 from ..options import NUMBERS, json_option
 
@@ -138,6 +139,40 @@ def send(env: Environment, hex_bytes: tuple[str, ...], no_crc: bool) -> None:
     emit(env, data, human)
 
 
+@rs485_group.command("params", epilog="\b\nExamples:\n  lite6 tool rs485 params\n"
+                                      "  lite6 tool rs485 params 1 115200\n"
+                                      "  lite6 tool rs485 params 2 9600 --stop-bits 2 --parity 1")
+@click.argument("slave_id", type=Integer(*C.SLAVE_IDS), required=False)
+@click.argument("baud_rate", type=int, required=False, metavar="BAUD")
+@click.option("--stop-bits", type=click.Choice(["1", "2"]), help="Stop bits (with SLAVE_ID BAUD; default 1).")
+@click.option("--parity", type=click.Choice(["0", "1", "2"]),
+              help="Parity, as the SDK numbers it: 0 none (the default); the SDK does not name 1 and 2.")
+@json_option
+@click.pass_obj
+def params(env: Environment, slave_id: int | None, baud_rate: int | None, stop_bits: str | None,
+           parity: str | None) -> None:
+    """Show the controller's Modbus-RTU parameters, or set them: SLAVE_ID (0-247), BAUD, stop bits
+    and parity (the vendor SDK's get_/set_modbusrtu_params, common parameter 26).
+
+    The tool's own bus rate is `lite6 tool rs485 baud`; which port these four apply to, the SDK
+    does not say (docs/PROTOCOL.md §6.15).
+    """
+    if slave_id is None and (stop_bits or parity):
+        raise BadInput("--stop-bits and --parity go with SLAVE_ID BAUD (nothing was sent)")
+    if slave_id is not None:
+        if baud_rate is None:
+            raise BadInput("give the baud rate after the slave id, e.g. `lite6 tool rs485 params 1 115200`")
+        M.baud_index(baud_rate)  # an unsupported rate is refused before connecting
+        rs485.set_params(env.arm(), slave_id, baud_rate, int(stop_bits or 1), int(parity or 0))
+        data = {"slave_id": slave_id, "baud": baud_rate, "baud_index": M.BAUD_RATES.index(baud_rate),
+                "stop_bits": int(stop_bits or 1), "parity": int(parity or 0), "set": True}
+    else:
+        data = {**rs485.params(env.arm()), "set": False}
+    emit(env, data, lambda e, d: e.stdout.write(
+        f"Modbus-RTU: slave {d['slave_id']}, {d['baud']} bit/s, {d['stop_bits']} stop bit(s), "
+        f"parity {d['parity']}{' (set)' if d['set'] else ''}\n"))
+
+
 # -- lite6 tool modbus ------------------------------------------------------------------------------
 
 @command.group("modbus", epilog="\b\nExamples:\n  lite6 tool modbus read-holding 0 4\n"
@@ -146,11 +181,11 @@ def modbus_group() -> None:
     """Modbus-RTU requests to a device on the tool's RS-485, framed and decoded for you."""
 
 
-def _run(env: Environment, unit: int, transparent: bool, request: bytes, count: int) -> None:
+def _run(env: Environment, unit: int, transparent: bool, request: bytes, count: int, **extra) -> None:
     arm = env.arm()
     function, address = request[1], int.from_bytes(request[2:4], "big")
     sent = M.with_crc(request) if transparent else request
-    data = {"unit": unit, "function": function, "address": address, "count": count,
+    data = {"unit": unit, "function": function, "address": address, "count": count, **extra,
             "channel": "transparent" if transparent else "rtu", "request": M.hexs(sent)}
     reply = rs485.modbus(arm, request, transparent)
     if reply is None:  # a dry run: the frame only
@@ -168,8 +203,15 @@ def _run(env: Environment, unit: int, transparent: bool, request: bytes, count: 
 
 def _human_reply(e: Environment, d: dict) -> None:
     fn, values = d["function"], d["values"]
-    table = TABLES.get(fn) or ("coil" if fn == M.WRITE_COIL else "holding")
-    verb = "" if fn in TABLES else " written"
+    if fn == M.MASK_WRITE:
+        e.stdout.write(f"unit {d['unit']} holding[{d['address']}] masked: AND 0x{values[0]:04x} "
+                       f"OR 0x{values[1]:04x}\n")
+        return
+    if fn == M.READ_WRITE:
+        e.stdout.write(f"unit {d['unit']} holding[{d['write_address']}..] written: "
+                       f"{' '.join(str(v) for v in d['written'])}\n")
+    table = TABLES.get(fn) or ("coil" if fn in (M.WRITE_COIL, M.WRITE_COILS) else "holding")
+    verb = "" if fn in TABLES or fn == M.READ_WRITE else " written"
     for i, v in enumerate(values):
         shown = str(v) if table in ("coil", "discrete") else f"{v} (0x{v:04x})"
         e.stdout.write(f"unit {d['unit']} {table}[{d['address'] + i}]{verb} = {shown}\n")
@@ -230,3 +272,55 @@ def write_single(env: Environment, address: int, value: int, unit: int, transpar
 def write_coil(env: Environment, address: int, level: str, unit: int, transparent: bool) -> None:
     """Switch the coil at ADDRESS on or off (function 5)."""
     _run(env, unit, transparent, M.write_coil_request(unit, address, level in ("on", "1")), 1)
+
+
+@modbus_group.command("write-coils", epilog="\b\nExamples:\n  lite6 tool modbus write-coils 0 on off on\n"
+                                           "  lite6 tool modbus write-coils 4 1 1 --unit 1")
+@click.argument("address", type=ADDRESS)
+@click.argument("levels", type=click.Choice(["on", "off", "1", "0"]), nargs=-1, required=True, metavar="LEVEL...")
+@_unit_option
+@json_option
+@click.pass_obj
+def write_coils(env: Environment, address: int, levels: tuple[str, ...], unit: int, transparent: bool) -> None:
+    """Switch the coils from ADDRESS on, one LEVEL (on/off) each (function 15)."""
+    if len(levels) > M.MAX_WRITE_BITS:
+        raise BadInput(f"at most {M.MAX_WRITE_BITS} coils in one write, not {len(levels)}")
+    bits = [1 if level in ("on", "1") else 0 for level in levels]
+    _run(env, unit, transparent, M.write_coils_request(unit, address, bits), len(bits))
+
+
+@modbus_group.command("mask-write", epilog="\b\nExamples:\n  lite6 tool modbus mask-write 0 0x00f2 0x0025\n"
+                                           "  lite6 tool modbus mask-write 3 0xfffe 0   # clear bit 0")
+@click.argument("address", type=ADDRESS)
+@click.argument("and_mask", type=WORD, metavar="AND_MASK")
+@click.argument("or_mask", type=WORD, metavar="OR_MASK")
+@_unit_option
+@json_option
+@click.pass_obj
+def mask_write(env: Environment, address: int, and_mask: int, or_mask: int, unit: int, transparent: bool) -> None:
+    """Change bits of the holding register at ADDRESS (function 22).
+
+    The register becomes (value AND AND_MASK) OR (OR_MASK AND NOT AND_MASK): AND_MASK keeps bits,
+    OR_MASK sets the others.
+    """
+    _run(env, unit, transparent, M.mask_write_request(unit, address, and_mask, or_mask), 1)
+
+
+@modbus_group.command("read-write", context_settings=NUMBERS,
+                      epilog="\b\nExamples:\n  lite6 tool modbus read-write 0 4 2 7 8\n"
+                             "  lite6 tool modbus read-write 4 2 4 0xffff --unit 1")
+@click.argument("read_address", type=ADDRESS)
+@click.argument("count", type=Integer(1, M.MAX_READ_REGISTERS))
+@click.argument("write_address", type=ADDRESS)
+@click.argument("values", type=WORD, nargs=-1, required=True)
+@_unit_option
+@json_option
+@click.pass_obj
+def read_write(env: Environment, read_address: int, count: int, write_address: int, values: tuple[int, ...],
+               unit: int, transparent: bool) -> None:
+    """Write VALUES to holding registers from WRITE_ADDRESS on, then read COUNT from READ_ADDRESS
+    (function 23: one request; the device writes first)."""
+    if len(values) > M.MAX_READ_WRITE_WRITES:
+        raise BadInput(f"at most {M.MAX_READ_WRITE_WRITES} registers written in one read-write, not {len(values)}")
+    request = M.read_write_request(unit, read_address, count, write_address, list(values))
+    _run(env, unit, transparent, request, count, write_address=write_address, written=list(values))

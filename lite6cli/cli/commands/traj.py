@@ -1,4 +1,4 @@
-"""`lite6 traj record start|stop`, `save NAME`, `load NAME`, `play`, `status`; `list`, `length NAME`
+"""`lite6 traj record start|stop`, `save NAME`, `load NAME`, `play`, `status`, `speeding`; `list`, `length NAME`
 and `delete NAME` through the controller's Studio HTTP service, as the SDK does (docs/PROTOCOL.md §17)."""
 
 from __future__ import annotations
@@ -7,9 +7,11 @@ import time
 
 import click
 
+from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit, print_table
-from ...errors import BadInput, ControllerError
+from ...errors import EXIT_OTHER, BadInput, ControllerError
+from ...protocol.common import TRAJ_SPEEDING_RATES, TRAJ_SPEEDING_RESULTS
 from ..options import json_option
 from ..waiting import wait_for_motion
 from .move import finish, motion_options
@@ -151,3 +153,30 @@ def delete(env: Environment, name: str) -> None:
     env.arm().delete_trajectory(name)
     emit(env, {"deleted": name, **({"dry_run": True} if env.dry_run else {})},
          lambda e, d: e.stdout.write(f"deleted {name}\n" if not env.dry_run else "dry run: nothing was sent\n"))
+
+
+@command.command("speeding", epilog="\b\nExamples:\n  lite6 traj load pick.traj && lite6 traj speeding\n"
+                                    "  lite6 traj speeding --speed 1 --json   # exit 1 when a joint would overspeed")
+@click.option("--speed", "rate", type=click.Choice([str(r) for r in TRAJ_SPEEDING_RATES]), default="1",
+              show_default=True, help="The playback speed factor to check (as `traj play --speed`).")
+@json_option
+@click.pass_obj
+def speeding(env: Environment, rate: str) -> int:
+    """Whether the loaded trajectory, played at --speed times, would overspeed a joint
+    (GET_TRAJ_SPEEDING, 230, as the SDK's get_traj_speeding). Exits 1 when one would."""
+    arm = env.arm()
+    rsp = arm.call("get_traj_speeding", {"rate": int(rate)})
+    result = rsp["value1"]
+    if result > 0:
+        raise ControllerError(f"the controller could not check the trajectory: "
+                              f"{TRAJ_SPEEDING_RESULTS.get(result, f'result {result}')}",
+                              hint="load one first: `lite6 traj load NAME`" if result == 1 else None)
+    data: dict = {"rate": int(rate), "result": result, "overspeeds": result == -1}
+    if result == -1:
+        data["joint"] = rsp["value2"]
+        data["speed"] = round(A.angle_from_wire(env.units, rsp["speed"]), 4)
+    unit = A.angle_unit(env.units)
+    emit(env, {**data, "units": {"speed": f"{unit}/s"}}, lambda e, d: e.stdout.write(
+        f"at {d['rate']}x: J{d['joint']} would reach {d['speed']:g} {unit}/s, over its limit\n" if d["overspeeds"]
+        else f"at {d['rate']}x: no joint overspeeds\n"))
+    return EXIT_OTHER if result == -1 and not arm.dry_run else 0

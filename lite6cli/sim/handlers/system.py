@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ...protocol import errorinfo, modbus_rtu, toolio
+from ...protocol import common, errorinfo, modbus_rtu, toolio
 from ..dispatch import Warn, handles
 from ..store import ARM_SN, BOX_SN, FIRMWARE
 
@@ -119,6 +119,8 @@ def iden_fric(ctl, p, call):
 def get_dh(ctl, p, call):
     from ... import kinematics as kin
 
+    if ctl.s.settings.dh_params:  # what SET_DH gave; the motion keeps the Lite 6's own geometry
+        return {"dh_params": ctl.s.settings.dh_params}
     rows = []
     for alpha, a, d, theta in kin.DH_MODIFIED:
         rows += [theta, d, alpha, a]
@@ -128,7 +130,14 @@ def get_dh(ctl, p, call):
 
 @handles("set_dh")
 def set_dh(ctl, p, call):
-    return {"result": 1}  # the simulated geometry is fixed: refuse (1) to change it
+    # flags 0-2 use the values given, 3-4 the arm's own (docs/PROTOCOL.md §6.6); the simulated
+    # kinematics stay the Lite 6's: `get dh` reads the values back, moves do not follow them
+    flag = p["flag"]
+    if flag not in range(5):
+        raise Warn(12, f"SET_DH flag {flag} is not 0-4")
+    ctl.s.settings.dh_params = tuple(float(v) for v in p["dh_params"]) if flag <= 2 else ()
+    ctl.changed()
+    return {"result": 0}
 
 
 @handles("get_movement")
@@ -183,6 +192,23 @@ def iden_load(ctl, p, call):
 
 @handles("get_traj_speeding")
 def get_traj_speeding(ctl, p, call):
+    """Would the loaded trajectory, played `rate` times faster, overspeed a joint? value1: 0 no,
+    -1 yes (value2 the joint, speed its speed then, rad/s), 1 nothing loaded, 2 a bad rate."""
+    from ... import kinematics as kin
+    from .. import motion
+
+    samples = ctl.loaded_trajectory
+    if not samples:
+        return {"value1": 1, "value2": 0, "speed": 0.0}
+    if p["rate"] not in common.TRAJ_SPEEDING_RATES:
+        return {"value1": 2, "value2": 0, "speed": 0.0}
+    peak = [0.0] * 6
+    for a, b in zip(samples, samples[1:]):
+        for j in range(6):
+            peak[j] = max(peak[j], abs(b[j] - a[j]) / motion.TICK * p["rate"])
+    joint = max(range(6), key=lambda j: peak[j])
+    if peak[joint] > kin.MAX_JOINT_SPEED:
+        return {"value1": -1, "value2": joint + 1, "speed": peak[joint]}
     return {"value1": 0, "value2": 0, "speed": 0.0}
 
 
@@ -200,18 +226,26 @@ def set_common_param(ctl, p, call):
 def get_common_param(ctl, p, call):
     timeouts = {modbus_rtu.TIMEOUT_PARAM["rtu"]: ctl.s.io.tool_rtu_timeout,
                 modbus_rtu.TIMEOUT_PARAM["transparent"]: ctl.s.io.tool_tt_timeout}
-    if p["param_type"] in timeouts:  # the tool's RS-485 timeouts, set by 123 / 240
-        return {"value": timeouts[p["param_type"]].to_bytes(4, "big")}
-    stored = ctl.s.settings.common_params.get(str(p["param_type"]))
-    raw = bytes.fromhex(stored) if stored else bytes(4)
-    if len(raw) == 4:  # integers go in little-endian (232) and come back big-endian (233)
-        raw = raw[::-1]
-    return {"value": raw}
+    kind = p["param_type"]
+    if kind in timeouts:  # the tool's RS-485 timeouts, set by 123 / 240
+        return {"value": timeouts[kind].to_bytes(4, "big")}
+    stored = ctl.s.settings.common_params.get(str(kind))
+    raw = bytes.fromhex(stored) if stored else COMMON_DEFAULTS.get(kind, bytes(4))
+    return {"value": common.answer(kind, raw)}
+
+
+# what an unset common parameter holds: the Modbus-RTU settings the SDK defaults to (slave 1, one
+# stop bit, parity 0) at the rate the simulated bus starts at; the monitors off; zeros otherwise
+COMMON_DEFAULTS = {common.MODBUS_RTU: bytes((1, modbus_rtu.BAUD_RATES.index(2000000), 1, 0)),
+                   common.EXTERNAL_DEVICE_MONITOR: bytes(8), common.TGPIO_MONITOR: bytes(8)}
 
 
 @handles("get_common_info")
 def get_common_info(ctl, p, call):
-    # the current error's details when it has them (docs/PROTOCOL.md §6.12); zeros otherwise
+    # PoE: the simulator has no PoE supply (0); identification finishes at once, so it is never
+    # in progress (0); else the current error's details when it has them (docs/PROTOCOL.md §6.12)
+    if p["info_type"] in (common.POE_STATUS, common.IDEN_STATUS):
+        return {"value": bytes(1)}
     stored = ctl.s.error_info.get(str(p["info_type"]))
     return {"value": bytes.fromhex(stored) if stored else bytes(errorinfo.size(p["info_type"]))}
 
