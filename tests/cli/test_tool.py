@@ -88,6 +88,12 @@ def test_another_baud_rate_gets_no_reply_until_set_back(environ):
     "tool modbus read-holding 0 --unit 0", "tool modbus read-holding 0 -u 248",
     "tool modbus write-single 0 65536", "tool modbus write-holding 0", "tool modbus write-holding 0 1 -2",
     "tool modbus write-holding 0 " + " ".join(["1"] * 124), "tool modbus write-coil 0 maybe",
+    "tool modbus write-coils 0", "tool modbus write-coils 0 on maybe", "tool modbus write-coils 65535 on on",
+    "tool modbus mask-write 0 0x10000 0", "tool modbus mask-write 0 1", "tool modbus mask-write 0 1 -1",
+    "tool modbus read-write 0 126 0 1", "tool modbus read-write 0 1 0", "tool modbus read-write 0 0 0 1",
+    "tool modbus read-write 0 1 0 " + " ".join(["1"] * 122), "tool modbus read-write 0 1 65535 1 2",
+    "tool rs485 params 248 9600", "tool rs485 params 1", "tool rs485 params 1 1234",
+    "tool rs485 params --parity 1", "tool rs485 params 1 9600 --stop-bits 3", "tool rs485 params 1 9600 --parity 3",
 ])
 def test_bad_input_is_exit_2_and_nothing_is_sent(environ, args):
     _, err = run(environ, *args.split(), code=2)
@@ -97,3 +103,37 @@ def test_bad_input_is_exit_2_and_nothing_is_sent(environ, args):
 def test_dry_run_shows_the_frame(environ):
     out, err = run(environ, "--dry-run", "tool", "modbus", "read-holding", "0", "2")
     assert out == "would send 01 03 00 00 00 02\n" and sent_registers(err) == [124]
+
+
+def test_write_coils_mask_write_and_read_write_on_the_device(environ):
+    data, err = as_json(environ, "tool", "modbus", "write-coils", "0", "on", "off", "on")
+    assert data == {"unit": 1, "function": 15, "address": 0, "count": 3, "channel": "rtu",
+                    "request": "01 0f 00 00 00 03 01 05", "values": [1, 0, 1]}
+    assert sent_registers(err) == [1, 124]
+    assert as_json(environ, "tool", "modbus", "read-coils", "0", "4")[0]["values"] == [1, 0, 1, 0]
+    run(environ, "tool", "modbus", "write-single", "2", "0x12")
+    data, _ = as_json(environ, "tool", "modbus", "mask-write", "2", "0x00f2", "0x0025")
+    assert data["function"] == 22 and data["values"] == [0xF2, 0x25]
+    assert data["request"] == "01 16 00 02 00 f2 00 25"
+    data, _ = as_json(environ, "tool", "modbus", "read-write", "1", "3", "3", "7", "8", "--transparent")
+    assert data["values"] == [0, 0x17, 7] and data["write_address"] == 3 and data["written"] == [7, 8]
+    assert data["function"] == 23 and data["channel"] == "transparent"
+    out, _ = run(environ, "tool", "modbus", "mask-write", "2", "0xffff", "0")
+    assert out == "unit 1 holding[2] masked: AND 0xffff OR 0x0000\n"
+    out, _ = run(environ, "tool", "modbus", "read-write", "2", "1", "5", "1")
+    assert out == "unit 1 holding[5..] written: 1\nunit 1 holding[2] = 23 (0x0017)\n"
+    data, _ = as_json(environ, "tool", "modbus", "mask-write", "8", "0", "0", code=4)
+    assert data["error"]["details"][0]["name"] == "illegal-data-address"
+
+
+def test_rs485_params_are_kept_and_read_back(environ):
+    assert as_json(environ, "tool", "rs485", "params")[0] == {
+        "slave_id": 1, "baud": 2000000, "baud_index": 11, "stop_bits": 1, "parity": 0, "set": False}
+    data, err = as_json(environ, "tool", "rs485", "params", "7", "9600", "--stop-bits", "2", "--parity", "2")
+    assert data == {"slave_id": 7, "baud": 9600, "baud_index": 1, "stop_bits": 2, "parity": 2, "set": True}
+    assert sent_registers(err) == [1, 232]
+    out, _ = run(environ, "tool", "rs485", "params")
+    assert out == "Modbus-RTU: slave 7, 9600 bit/s, 2 stop bit(s), parity 2\n"
+    # the tool's own bus is another setting: its rate and the device's answers are unchanged
+    assert as_json(environ, "tool", "rs485", "baud")[0]["baud"] == 2000000
+    assert as_json(environ, "tool", "modbus", "read-input", "0", "1")[0]["values"] == [100]

@@ -36,6 +36,22 @@ def test_reads_and_writes_of_each_table():
     assert w.ctl.s.error_code == 0
 
 
+def test_write_coils_mask_write_and_read_write():
+    w = Wire()
+    req = M.write_coils_request(1, 1, [1, 0, 1, 1])
+    assert rtu(w, req) == req[:6]
+    assert w.ctl.s.io.modbus_coils == (0, 1, 0, 1, 1, 0, 0, 0)
+    rtu(w, M.write_single_request(1, 4, 0x0012))
+    req = M.mask_write_request(1, 4, 0x00F2, 0x0025)  # the Modbus specification's own example
+    assert rtu(w, req) == req
+    assert w.ctl.s.io.modbus_holding[4] == 0x0017
+    req = M.read_write_request(1, 3, 3, 4, [7, 8])  # written first, so the read sees 7 and 8
+    assert rtu(w, req) == M.registers_reply(1, 0x17, [0, 7, 8])
+    req = M.read_write_request(1, 4, 1, 0, [9])
+    assert M.decode_reply(req, rtu(w, req)).values == [7]
+    assert w.ctl.s.io.modbus_holding[:6] == (9, 0, 0, 0, 7, 8)
+
+
 @pytest.mark.parametrize("frame,code", [
     (M.read_request(1, M.READ_HOLDING, 7, 2), M.ILLEGAL_ADDRESS),
     (M.read_request(1, M.READ_COILS, 8, 1), M.ILLEGAL_ADDRESS),
@@ -45,7 +61,14 @@ def test_reads_and_writes_of_each_table():
     (bytes([1, 0x03, 0, 0, 0, 0]), M.ILLEGAL_VALUE),  # count 0
     (bytes([1, 0x10, 0, 0, 0, 2, 3, 0, 0, 0]), M.ILLEGAL_VALUE),  # byte count disagrees
     (bytes([1, 0x2B, 0x0E, 1, 0]), M.ILLEGAL_FUNCTION),
-    (bytes([1, 0x0F, 0, 0, 0, 1, 1, 1]), M.ILLEGAL_FUNCTION),  # write multiple coils: not in this device
+    (bytes([1, 0x11]), M.ILLEGAL_FUNCTION),  # report server id: not in this device
+    (M.write_coils_request(1, 6, [1, 1, 1]), M.ILLEGAL_ADDRESS),
+    (bytes([1, 0x0F, 0, 0, 0, 9, 1, 0xFF]), M.ILLEGAL_VALUE),  # 9 coils need 2 bytes
+    (M.mask_write_request(1, 8, 0, 1), M.ILLEGAL_ADDRESS),
+    (bytes([1, 0x16, 0, 0, 0, 1]), M.ILLEGAL_VALUE),  # no OR mask
+    (M.read_write_request(1, 0, 9, 0, [1]), M.ILLEGAL_ADDRESS),
+    (M.read_write_request(1, 0, 1, 7, [1, 2]), M.ILLEGAL_ADDRESS),  # the write runs past address 7
+    (bytes([1, 0x17, 0, 0, 0, 1, 0, 0, 0, 1, 4, 0, 1]), M.ILLEGAL_VALUE),  # byte count disagrees
 ])
 def test_exception_replies(frame, code):
     w = Wire()
