@@ -33,8 +33,12 @@ def test_a_trailing_cmd_count_the_sdk_ignores_decodes_with_or_without_it():
 
 def test_common_param_integers_go_in_little_endian_and_come_back_big_endian():
     w = Wire()
-    w("set_common_param", param_type=6, value=struct.pack("<i", 1805))
-    assert w("get_common_param", param_type=6)["value"] == struct.pack(">i", 1805)
+    # an integer type (11); type 6 is six floats in the SDK, which come back as they went
+    w("set_common_param", param_type=11, value=struct.pack("<i", 1805))
+    assert w("get_common_param", param_type=11)["value"] == struct.pack(">i", 1805)
+    floats = struct.pack("<6f", 1, 2, 3, 4, 5, 6)
+    w("set_common_param", param_type=6, value=floats)
+    assert w("get_common_param", param_type=6)["value"] == floats
 
 
 def test_the_version_string_keeps_a_nul_inside_its_40_bytes():
