@@ -43,3 +43,21 @@ def runner(environ: dict[str, str]):
         return result.exit_code, env.stdout.getvalue(), env.stderr.getvalue()
 
     return run
+
+
+def traced(environ: dict[str, str], *args: str, code: int = 0) -> tuple[str, str]:
+    """`lite6 --trace ARGS` in this process, expected to exit `code`: (stdout, stderr), the frames
+    sent on stderr (`sent_registers` reads them)."""
+    result, env = invoke(["--trace", *args], environ)
+    out, err = env.stdout.getvalue(), env.stderr.getvalue()
+    assert result.exception is None, result.exception
+    assert result.exit_code == code, (args, out, err)
+    return out, err
+
+
+def traced_json(environ: dict[str, str], *args: str, code: int = 0):
+    """As `traced` with --json: (the document, stderr)."""
+    import json
+
+    out, err = traced(environ, "--json", *args, code=code)
+    return json.loads(out), err

@@ -4,12 +4,12 @@ they send, and bad input refused with exit 2 before anything is sent."""
 
 from __future__ import annotations
 
-import json
-
 import pytest
 
 from ..helpers import private_env
-from ..inprocess import invoke, sent_registers
+from ..inprocess import sent_registers
+from ..inprocess import traced as run
+from ..inprocess import traced_json as as_json
 
 DH = "0 243.3 0 0 -90 0 -90 0 -90 0 180 200 0 227.6 90 87 0 0 90 0 0 70 -90 0"
 
@@ -17,19 +17,6 @@ DH = "0 243.3 0 0 -90 0 -90 0 -90 0 180 200 0 227.6 90 87 0 0 90 0 0 70 -90 0"
 @pytest.fixture
 def environ(tmp_path):
     return private_env(tmp_path)
-
-
-def run(environ, *args: str, code: int = 0):
-    result, env = invoke(["--trace", *args], environ)
-    out, err = env.stdout.getvalue(), env.stderr.getvalue()
-    assert result.exception is None, result.exception
-    assert result.exit_code == code, (args, out, err)
-    return out, err
-
-
-def as_json(environ, *args: str, code: int = 0):
-    out, err = run(environ, "--json", *args, code=code)
-    return json.loads(out), err
 
 
 def test_common_params_are_set_and_read_back(environ):

@@ -2,30 +2,17 @@
 
 from __future__ import annotations
 
-import json
-
 import pytest
 
 from ..helpers import private_env
-from ..inprocess import invoke, sent_registers
+from ..inprocess import sent_registers
+from ..inprocess import traced as run
+from ..inprocess import traced_json as as_json
 
 
 @pytest.fixture
 def environ(tmp_path):
     return private_env(tmp_path)
-
-
-def run(environ, *args: str, code: int = 0):
-    result, env = invoke(["--trace", *args], environ)
-    out, err = env.stdout.getvalue(), env.stderr.getvalue()
-    assert result.exception is None, result.exception
-    assert result.exit_code == code, (args, out, err)
-    return out, err
-
-
-def as_json(environ, *args: str, code: int = 0):
-    out, err = run(environ, "--json", *args, code=code)
-    return json.loads(out), err
 
 
 def test_json_shapes(environ):

@@ -282,10 +282,8 @@ def write_coil(env: Environment, address: int, level: str, unit: int, transparen
 @json_option
 @click.pass_obj
 def write_coils(env: Environment, address: int, levels: tuple[str, ...], unit: int, transparent: bool) -> None:
-    """Switch the coils from ADDRESS on, one LEVEL (on/off) each (function 15)."""
-    if len(levels) > M.MAX_WRITE_BITS:
-        raise BadInput(f"at most {M.MAX_WRITE_BITS} coils in one write, not {len(levels)}")
-    bits = [1 if level in ("on", "1") else 0 for level in levels]
+    """Switch the coils from ADDRESS on, one LEVEL (on/off) each (function 15; 1-1968 coils)."""
+    bits = [int(level in ("on", "1")) for level in levels]  # more than 1968: refused by the request's check
     _run(env, unit, transparent, M.write_coils_request(unit, address, bits), len(bits))
 
 

@@ -54,30 +54,26 @@ def _wait_status(env: Environment, ok: int, failed: int) -> int:
         time.sleep(0.1)
 
 
-@command.command("save")
-@click.argument("name")
-@json_option
-@click.pass_obj
-def save(env: Environment, name: str) -> None:
-    """Save the recording under NAME."""
-    env.arm().call("save_traj", {"filename": _name(name)})
-    status = _wait_status(env, 5, 6)
-    if status == 6:
-        raise ControllerError("saving failed: nothing was recorded", hint="`lite6 traj record start` first")
-    emit(env, {"saved": name, "status": STATUS.get(status)}, lambda e, d: e.stdout.write(f"saved {name}\n"))
+def _file_command(verb: str, register: str, ok: int, failed: int, done: str, doc: str, refusal) -> None:
+    """`traj save NAME` / `traj load NAME`: the request, then its status until `ok` or `failed`."""
+
+    @command.command(verb, help=doc)
+    @click.argument("name")
+    @json_option
+    @click.pass_obj
+    def run(env: Environment, name: str) -> None:
+        env.arm().call(register, {"filename": _name(name)})
+        status = _wait_status(env, ok, failed)
+        if status == failed:
+            raise refusal(name)
+        emit(env, {done: name, "status": STATUS.get(status)}, lambda e, d: e.stdout.write(f"{done} {name}\n"))
 
 
-@command.command("load")
-@click.argument("name")
-@json_option
-@click.pass_obj
-def load(env: Environment, name: str) -> None:
-    """Load the trajectory NAME for playback."""
-    env.arm().call("load_traj", {"filename": _name(name)})
-    status = _wait_status(env, 2, 3)
-    if status == 3:
-        raise ControllerError(f"no trajectory named {name!r} on the controller")
-    emit(env, {"loaded": name, "status": STATUS.get(status)}, lambda e, d: e.stdout.write(f"loaded {name}\n"))
+_file_command("save", "save_traj", 5, 6, "saved", "Save the recording under NAME.",
+              lambda name: ControllerError("saving failed: nothing was recorded",
+                                           hint="`lite6 traj record start` first"))
+_file_command("load", "load_traj", 2, 3, "loaded", "Load the trajectory NAME for playback.",
+              lambda name: ControllerError(f"no trajectory named {name!r} on the controller"))
 
 
 @command.command("play")
