@@ -267,5 +267,5 @@ HANDLERS: dict[str, Handler] = {
     "gpio tool set": _gpio("tool"),
     "gpio controller set": _gpio("controller"),
     "pause-for": Handler(_pause, ("seconds",), QUEUE),
-    "set": Handler(_set, ("what", "values"), ("tilt", "rotation")),
+    "set": Handler(_set, ("what", "values"), ("tilt", "rotation", "yes")),
 }
