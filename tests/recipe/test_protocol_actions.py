@@ -111,11 +111,13 @@ def test_set_takes_every_setting_of_the_table(write):
               "reduced-joint-speed": "50", "tcp-boundary": "[500, -500, 500, -500, 600, -100]",
               "reduced-joint-ranges": "[-360, 360, -150, 150, -3, 300, -360, 360, -124, 124, -360, 360]",
               "gravity": "[0, 0, -1]", "mount": "[0, 0]", "world-offset": "[0, 0, 0, 0, 0, 0]",
-              "tool-model": "[cylinder, 20, 50, 0, 0, 0]"}
-    names = [n for n in SETTINGS if n not in values]  # the rest are on/off
-    body = "\n".join(f"        {n.replace('-', '_')}: {values.get(n, 'off')}" for n in SETTINGS)
+              "tool-model": "[cylinder, 20, 50, 0, 0, 0]", "cmd-mat-history": "5", "fdb-mat-history": "12",
+              "external-device-monitor": "[bio-gripper-g2, 25]", "tgpio-monitor": "[on, 50]"}
+    settable = [n for n in SETTINGS if not SETTINGS[n].confirm]  # one that asks first (dh) is refused
+    names = [n for n in settable if n not in values]  # the rest are on/off
+    body = "\n".join(f"        {n.replace('-', '_')}: {values.get(n, 'off')}" for n in settable)
     plan = validate(write("r.yaml", f"version: 1\nsteps:\n  - set:\n{body}\n"))
-    assert [s[0] for s in plan.steps[0].args["settings"]] == [n.replace("-", "_") for n in SETTINGS]
+    assert [s[0] for s in plan.steps[0].args["settings"]] == [n.replace("-", "_") for n in settable]
     assert names and all(SETTINGS[n].metavar == "on|off" for n in names)
     _, _, sim = run(write, f"version: 1\nsteps:\n  - set:\n{body}\n")
     kept = sim.controller.s.settings
