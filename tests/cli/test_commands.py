@@ -64,9 +64,9 @@ def test_velocity_line_and_stop(sim):
 
 
 def test_traj_record_save_load_play(sim):
-    assert sim("traj", "record", "start")[0] == 0
+    assert sim("traj", "record", "start")[:2] == (0, "recording started\n")
     sim("move", "joint", "20", "0", "10", "0", "10", "0", "--speed", "90")
-    assert sim("traj", "record", "stop")[0] == 0
+    assert sim("traj", "record", "stop")[:2] == (0, "recording stopped\n")
     assert doc(sim, "traj", "save", "demo.traj")["status"] == "save ok"
     sim("move", "home")
     assert doc(sim, "traj", "load", "demo.traj")["status"] == "load ok"

@@ -32,7 +32,7 @@ def command() -> None:
 def record(env: Environment, action: str) -> None:
     """Start or stop recording joint samples."""
     T.record(env.arm(), action == "start")
-    emit(env, {"recording": action == "start"}, lambda e, d: e.stdout.write(f"recording {action}ed\n"))
+    emit(env, {"recording": action == "start"}, lambda e, d: e.stdout.write("recording started\n" if d["recording"] else "recording stopped\n"))
 
 
 @command.command("save")
