@@ -39,3 +39,20 @@ def test_any_valid_request_gets_a_decodable_reply(reg, data):
     assert (rsp.tid, rsp.protocol, rsp.register) == (77, 3, reg.number)
     ctl.clock.advance(0.5)
     ctl.advance()  # whatever was queued runs without raising
+
+
+@pytest.mark.parametrize("tool, relative", [(1, 0), (0, 1)])
+def test_an_infinite_servo_offset_is_no_ik_solution_and_no_numpy_warning(tool, relative):
+    """+inf (on the wire, "keep this axis") in a servo offset is refused like any unreachable target."""
+    import warnings
+
+    ctl = Controller(clock=ManualClock())
+    for frame in (encode_request(11, {"servo_id": 8, "enable": 1}), encode_request(19, {"mode": 1}),
+                  encode_request(12, {"state": 0})):
+        handle_frame(ctl, frame)
+    frame = encode_request(93, {"pose_aa": (float("inf"), 0.0, 0.0, 0.0, 0.0, 0.0), "speed": 0, "acc": 0,
+                                "tool_coord": tool, "relative": relative})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rsp = decode_response(handle_frame(ctl, frame))
+    assert rsp.has_error and ctl.s.error_code == 21

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ... import kinematics as kin
 from .. import motion
 from ..dispatch import Fault, Refused, Warn, handles
@@ -225,7 +227,7 @@ def _servo_target(ctl, joints) -> None:
 
 def _servo_pose(ctl, goal_base) -> None:
     """A Cartesian servo target: the joints that reach it become the target."""
-    q = ctl.ik_base(goal_base)
+    q = ctl.ik_base(goal_base) if all(math.isfinite(v) for v in goal_base) else None
     if q is None:
         raise Fault(21, "servo target has no IK solution")
     _servo_target(ctl, q)
@@ -257,13 +259,14 @@ def move_servo_cart_aa(ctl, p, call):
     if p["relative"] or tool:
         T0 = kin.pose_to_matrix(base)
         dT = kin.pose_to_matrix(pose)
-        if tool:
-            T = T0 @ dT
-        else:
-            T = T0.copy()
-            T[:3, 3] += dT[:3, 3]
-            T[:3, :3] = dT[:3, :3] @ T0[:3, :3]
-        goal = list(kin.matrix_to_pose(T))
+        with np.errstate(all="ignore"):  # +inf ("keep this axis") makes NaN: no IK solution below
+            if tool:
+                T = T0 @ dT
+            else:
+                T = T0.copy()
+                T[:3, 3] += dT[:3, 3]
+                T[:3, :3] = dT[:3, :3] @ T0[:3, :3]
+            goal = list(kin.matrix_to_pose(T))
     else:
         goal = ctl.to_base(pose)
     _servo_pose(ctl, goal)
