@@ -116,6 +116,11 @@ class Arm:
         """Whether the arm was already in error when this command began."""
         return bool(self._start_flags & STATE_ERROR)
 
+    @property
+    def warning_at_start(self) -> bool:
+        """Whether the arm already had a warning when this command began."""
+        return bool(self._start_flags & STATE_WARNING)
+
     def describe_codes(self, err: int, warn: int) -> tuple[str, str]:
         """describe_error, saying so when the code was there before this command began."""
         if err and self._start_flags & STATE_ERROR:

@@ -155,3 +155,14 @@ def test_a_poses_file_with_a_bad_line_names_it(run, tmp_path):
 def test_poses_alike_are_the_controllers_refusal_with_a_hint(run):
     code, _, err = run("calibrate", "tcp", "compute", *["--pose", "250,0,160,180,0,0"] * 4)
     assert code == 4 and "warning 12" in err and "tilted differently" in err
+
+
+def test_a_warning_from_before_is_not_blamed_on_the_poses(run):
+    """A warning an earlier command left standing is called one from before, not poses that do not
+    determine the offset (these poses do)."""
+    assert run("calibrate", "tcp", "compute", *["--pose", "250,0,160,180,0,0"] * 4)[0] == 4
+    code, _, err = run("calibrate", "tcp", "compute", *TCP_POSES.split())
+    assert code == 4 and "since before this command" in err, err
+    assert "do not determine" not in err and "tilted differently" not in err, err
+    assert run("warnings", "clear")[0] == 0
+    assert run("calibrate", "tcp", "compute", *TCP_POSES.split())[0] == 0
