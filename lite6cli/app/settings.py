@@ -192,8 +192,13 @@ def _common(param_type: int, *values: int) -> tuple[str, dict[str, Any]]:
     return "set_common_param", {"param_type": param_type, "value": common.encode_ints(values)}
 
 
+# a count or a frequency typed by hand is at most 1e6, as every number on a command line
+# (docs/DESIGN.md §3), though the wire takes any i32
+CLI_INT_MAX = 1_000_000
+
+
 def history(param_type: int):
-    return lambda units, v: _common(param_type, _int_in(v, "N", 0, common.INT32_MAX))
+    return lambda units, v: _common(param_type, _int_in(v, "N", 0, CLI_INT_MAX))
 
 
 def device_monitor(units, v):
@@ -205,16 +210,16 @@ def device_monitor(units, v):
     if device == 0:
         if len(v) > 2:
             raise BadInput("off takes at most a frequency")
-        return _common(common.EXTERNAL_DEVICE_MONITOR, 0, _int_in(v[1:], "HZ", 0, common.INT32_MAX) if v[1:] else 0)
-    return _common(common.EXTERNAL_DEVICE_MONITOR, device, _int_in(v[1:], "HZ", 1, common.INT32_MAX))
+        return _common(common.EXTERNAL_DEVICE_MONITOR, 0, _int_in(v[1:], "HZ", 0, CLI_INT_MAX) if v[1:] else 0)
+    return _common(common.EXTERNAL_DEVICE_MONITOR, device, _int_in(v[1:], "HZ", 1, CLI_INT_MAX))
 
 
 def tgpio_monitor(units, v):
     """The tool IO monitoring reported through port 30000: on with a frequency (Hz), or off."""
     on = _switch(v[:1])
     if not on:
-        return _common(common.TGPIO_MONITOR, 0, _int_in(v[1:], "HZ", 0, common.INT32_MAX) if v[1:] else 0)
-    return _common(common.TGPIO_MONITOR, 1, _int_in(v[1:], "HZ", 1, common.INT32_MAX))
+        return _common(common.TGPIO_MONITOR, 0, _int_in(v[1:], "HZ", 0, CLI_INT_MAX) if v[1:] else 0)
+    return _common(common.TGPIO_MONITOR, 1, _int_in(v[1:], "HZ", 1, CLI_INT_MAX))
 
 
 DH_FLAGS = {"": 0, "save": 1, "default": 3, "default delete": 4}  # SET_DH's flag (docs/PROTOCOL.md §6.6)

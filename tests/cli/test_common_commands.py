@@ -91,6 +91,8 @@ def test_set_dh_asks_and_is_read_back(environ):
     "set external-device-monitor lite-gripper 10", "set external-device-monitor xarm-gripper",
     "set external-device-monitor xarm-gripper 0", "set external-device-monitor off 1 2",
     "set tgpio-monitor", "set tgpio-monitor on", "set tgpio-monitor maybe 5", "set tgpio-monitor on -5",
+    # at most 1e6 on a command line (docs/DESIGN.md §3 Numbers)
+    "set cmd-mat-history 1000001", "set tgpio-monitor on 99999999", "set external-device-monitor robotiq 2000000",
     "kin pose-offset 1 2 3 4 5 6", "kin pose-offset 1 2 3 4 5 6 7 8 9 10 11 x",
     "traj speeding --speed 3", "set dh 1 2 3 --yes", "set dh default now --yes",
     "set dh " + " ".join(["0"] * 23) + " 2000 --yes", "set dh " + " ".join(["0"] * 22) + " 400 0 --yes",
