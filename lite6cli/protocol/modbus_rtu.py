@@ -111,10 +111,10 @@ def parse_hex(words: list[str] | tuple[str, ...]) -> bytes:
     return bytes.fromhex(text)
 
 
-def baud_index(rate: int) -> int:
-    """The table index of a baud rate (BadInput when the tool board has no such rate)."""
+def baud_index(rate: int, what: str = "the tool's RS-485") -> int:
+    """The table index of a baud rate (BadInput naming `what` when the table has no such rate)."""
     if rate not in BAUD_RATES:
-        raise BadInput(f"the tool's RS-485 does not support {rate} bit/s",
+        raise BadInput(f"{what} does not support {rate} bit/s",
                        hint="one of " + ", ".join(str(r) for r in BAUD_RATES))
     return BAUD_RATES.index(rate)
 

@@ -124,3 +124,17 @@ def test_rs485_params_are_kept_and_read_back(environ):
     # the tool's own bus is another setting: its rate and the device's answers are unchanged
     assert as_json(environ, "tool", "rs485", "baud")[0]["baud"] == 2000000
     assert as_json(environ, "tool", "modbus", "read-input", "0", "1")[0]["values"] == [100]
+
+
+def test_params_usage_and_rate_refusal_name_what_they_are(environ):
+    """BAUD is optional (no arguments reads), and a bad rate for the Modbus-RTU parameters is not
+    blamed on the tool's RS-485, which `params` does not claim to set."""
+    import click
+
+    from lite6cli.cli.commands.tool import params
+
+    assert click.Context(params, info_name="params").get_usage() == "Usage: params [OPTIONS] [SLAVE_ID] [BAUD]"
+    _, err = run(environ, "tool", "rs485", "params", "1", "1234", code=2)
+    assert "tool's RS-485" not in err and "1234 bit/s" in err and sent_registers(err) == [], err
+    _, err = run(environ, "tool", "rs485", "baud", "1234", code=2)
+    assert "the tool's RS-485 does not support 1234 bit/s" in err

@@ -143,7 +143,7 @@ def send(env: Environment, hex_bytes: tuple[str, ...], no_crc: bool) -> None:
                                       "  lite6 tool rs485 params 1 115200\n"
                                       "  lite6 tool rs485 params 2 9600 --stop-bits 2 --parity 1")
 @click.argument("slave_id", type=Integer(*C.SLAVE_IDS), required=False)
-@click.argument("baud_rate", type=int, required=False, metavar="BAUD")
+@click.argument("baud_rate", type=int, required=False, metavar="[BAUD]")
 @click.option("--stop-bits", type=click.Choice(["1", "2"]), help="Stop bits (with SLAVE_ID BAUD; default 1).")
 @click.option("--parity", type=click.Choice(["0", "1", "2"]),
               help="Parity, as the SDK numbers it: 0 none (the default); the SDK does not name 1 and 2.")
@@ -162,7 +162,7 @@ def params(env: Environment, slave_id: int | None, baud_rate: int | None, stop_b
     if slave_id is not None:
         if baud_rate is None:
             raise BadInput("give the baud rate after the slave id, e.g. `lite6 tool rs485 params 1 115200`")
-        M.baud_index(baud_rate)  # an unsupported rate is refused before connecting
+        M.baud_index(baud_rate, "Modbus-RTU")  # an unsupported rate is refused before connecting
         rs485.set_params(env.arm(), slave_id, baud_rate, int(stop_bits or 1), int(parity or 0))
         data = {"slave_id": slave_id, "baud": baud_rate, "baud_index": M.BAUD_RATES.index(baud_rate),
                 "stop_bits": int(stop_bits or 1), "parity": int(parity or 0), "set": True}
