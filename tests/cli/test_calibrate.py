@@ -166,3 +166,13 @@ def test_a_warning_from_before_is_not_blamed_on_the_poses(run):
     assert "do not determine" not in err and "tilted differently" not in err, err
     assert run("warnings", "clear")[0] == 0
     assert run("calibrate", "tcp", "compute", *TCP_POSES.split())[0] == 0
+
+
+def test_every_calibrate_command_shows_an_example():
+    """Each subcommand's own --help has one (tests/cli/test_examples.py runs them)."""
+    from lite6cli.cli.commands.calibrate import command
+
+    from ..helpers import every_command
+
+    for cmd in every_command(command):
+        assert "Example" in (cmd.epilog or ""), cmd.name

@@ -76,7 +76,7 @@ def _group(kind: str, doc: str) -> click.Group:
     def group() -> None:
         pass
 
-    @group.command("capture")
+    @group.command("capture", epilog=f"\b\nExample:\n  lite6 calibrate {kind} capture")
     @json_option
     @click.pass_obj
     def capture(env: Environment) -> None:
@@ -93,7 +93,7 @@ def _group(kind: str, doc: str) -> click.Group:
                    "warnings": warnings},
              lambda e, d: e.stdout.write(f"captured {role} ({d['captured']} of {d['of']}): {format_value(shown)}\n"))
 
-    @group.command("show")
+    @group.command("show", epilog=f"\b\nExample:\n  lite6 calibrate {kind} show")
     @json_option
     @click.pass_obj
     def show(env: Environment) -> None:
@@ -109,7 +109,7 @@ def _group(kind: str, doc: str) -> click.Group:
 
         emit(env, data, human)
 
-    @group.command("clear")
+    @group.command("clear", epilog=f"\b\nExample:\n  lite6 calibrate {kind} clear")
     @json_option
     @click.pass_obj
     def clear(env: Environment) -> None:
