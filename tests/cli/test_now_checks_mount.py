@@ -101,7 +101,7 @@ def test_errors_show_the_details_of_the_error(lite6):
     assert json.loads(lite6("--json", "errors").stdout)["error_details"] is None
     assert lite6("sim", "fault", "collision", "--joint", "4", "--value", "6").returncode == 0
     d = json.loads(lite6("--json", "errors").stdout)["error_details"]
-    assert d["kind"] == "collision" and d["joint"] == 4
+    assert d["kind"] == "collision" and d["joint"] == 4 and d["unit"] == "N*m", d  # torques, not angles
     assert d["actual_torque"] - d["expected_torque"] == pytest.approx(6.0, abs=1e-4)
 
 

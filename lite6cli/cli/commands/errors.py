@@ -34,6 +34,7 @@ def _details(env: Environment, d: dict[str, Any] | None) -> dict[str, Any] | Non
     if d is None:
         return None
     unit, out = A.angle_unit(env.units), dict(d)
+    out["unit"] = unit  # the unit of the values shown, set below where they are not angles
 
     def angle(v: float) -> float:
         return round(A.angle_from_wire(env.units, v), 3)
@@ -45,17 +46,20 @@ def _details(env: Environment, d: dict[str, Any] | None) -> dict[str, Any] | Non
     elif d["kind"] == "collision":
         text = (f"J{d['joint']}: torque {d['actual_torque']:.2f} N*m where {d['expected_torque']:.2f} "
                 "N*m was expected")
+        out["unit"] = "N*m"
     elif d["kind"] == "payload":
         out["angle"] = angle(d["angle"])
         text = f"J{d['joint']} at {out['angle']:g} {unit}"
     elif d["kind"] == "joint-speed":
         out["speed"] = angle(d["speed"])
         text = f"J{d['joint']} at {out['speed']:g} {unit}/s"
+        out["unit"] = f"{unit}/s"
     elif d["kind"] == "tcp-speed":
         text = f"TCP at {d['speed']:.1f} mm/s, the limit {d['max_speed']:.1f} mm/s"
+        out["unit"] = "mm/s"
     else:  # force-torque collision
         text = f"direction {d['direction']}: {d['actual']:.2f} beyond the threshold {d['threshold']:.2f}"
-    out["unit"] = unit
+        out["unit"] = None  # N or N*m by direction; the controller does not say which
     out["text"] = text
     return out
 
