@@ -18,10 +18,17 @@ if TYPE_CHECKING:
     from typing import Any
 
 
+class _NoReport(Exception):
+    """A dry run has no report frame to read a value from."""
+
+
 def _report(env: Environment):
     from ..protocol.reports import decode_report
 
-    return decode_report(env.arm().report_once("rich"))
+    frame = env.arm().report_once("rich")
+    if frame is None:
+        raise _NoReport
+    return decode_report(frame)
 
 
 def _angles(env, values):
@@ -174,7 +181,13 @@ def _reduced(env: Environment) -> dict[str, Any]:
 
 def show_value(env: Environment, what: str) -> None:
     """`lite6 get WHAT`: read the value and print it (a table for a mapping, else one line)."""
-    value = READERS[what][1](env)
+    try:
+        value = READERS[what][1](env)
+    except _NoReport:
+        from ..errors import BadInput
+
+        raise BadInput(f"dry run: `get {what}` reads the report stream, "
+                       "which a dry run does not connect to: nothing was read") from None
     unit = A.angle_unit(env.units)
 
     def human(e: Environment, d: dict[str, Any]) -> None:
