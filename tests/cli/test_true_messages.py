@@ -127,6 +127,20 @@ def test_dry_run_status_and_enable_say_they_are_dry_runs(lite6):
     assert "dry_run" not in doc(lite6, "status") and "dry run" not in lite6("enable")[1]
 
 
+@pytest.mark.parametrize("what", ["tcp-offset", "mount", "reset-on-stop", "self-collision", "limits"])
+def test_a_dry_run_of_a_read_from_the_report_stream_says_it_reads_nothing(lite6, what):
+    """These reads take a report frame, which a dry run has none of: exit 2 saying so, no traceback."""
+    code, out, err = lite6("--dry-run", "get", what)
+    assert code == 2 and out == "" and "Traceback" not in err, err
+    assert err.startswith(f"lite6: error: dry run: `get {what}` reads the report stream"), err
+
+
+def test_a_dry_run_capture_keeps_the_capture_file(lite6):
+    code, out, _ = lite6("--dry-run", "calibrate", "tcp", "capture")
+    assert code == 0 and out == "dry run: the frames above would read the pose; nothing was captured\n"
+    assert doc(lite6, "calibrate", "tcp", "show")["poses"] == []
+
+
 # -- units and columns as labelled ----------------------------------------------------------------
 def test_get_dh_labels_its_angles_truly(lite6):
     d = doc(lite6, "get", "dh")

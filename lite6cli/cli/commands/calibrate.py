@@ -83,6 +83,10 @@ def _group(kind: str, doc: str) -> click.Group:
         """Add the arm's current pose to the capture file."""
         arm = env.arm()
         pose = arm.pose()
+        if arm.dry_run:  # the pose read is a placeholder: keep it out of the capture file
+            emit(env, {"kind": kind, "captured": None, "dry_run": True}, lambda e, d: e.stdout.write(
+                "dry run: the frames above would read the pose; nothing was captured\n"))
+            return
         warnings = cal.frame_warnings(arm)
         for w in warnings:
             env.warn(w)
