@@ -222,3 +222,10 @@ def test_traj_list_says_when_the_studio_service_is_not_there(env, standin):
     # a controller without Studio: nothing on its Studio port
     result, e = invoke(["-r", standin.target, "traj", "list"], env)
     assert result.exit_code == 3 and "Studio service does not answer" in e.stderr.getvalue()
+
+
+def test_a_dry_run_brake_change_says_nothing_was_sent(env):
+    assert ok(env, "--dry-run", "brake", "release", "2", "--yes").endswith(
+        "dry run: the frame above would release the brake of J2; nothing was sent\n")
+    assert js(env, "--dry-run", "brake", "engage", "all") == {"brake": "engage", "joint": "all", "dry_run": True}
+    assert js(env, "brake", "engage", "2") == {"brake": "engaged", "joint": 2}

@@ -40,9 +40,16 @@ def _confirm(env: Environment, servo: int, yes: bool) -> None:
 
 def _set(env: Environment, servo: int, released: bool) -> None:
     """SET_BRAKE: 1 releases, 0 engages (docs/PROTOCOL.md §6.2)."""
-    env.arm().call("set_brake", {"servo_id": servo, "value": 1 if released else 0})
+    arm = env.arm()
+    arm.call("set_brake", {"servo_id": servo, "value": 1 if released else 0})
+    joint = "all" if servo == ALL else servo
+    if arm.dry_run:
+        verb = "release" if released else "engage"
+        emit(env, {"brake": verb, "joint": joint, "dry_run": True}, lambda e, d: e.stdout.write(
+            f"dry run: the frame above would {verb} the brake of {_named(servo)}; nothing was sent\n"))
+        return
     after = "free; `lite6 enable` holds it again" if released else "held; `lite6 enable` to move again"
-    emit(env, {"brake": "released" if released else "engaged", "joint": "all" if servo == ALL else servo},
+    emit(env, {"brake": "released" if released else "engaged", "joint": joint},
          lambda e, d: e.stdout.write(f"brake {d['brake']}: {_named(servo)} {after}\n"))
 
 
