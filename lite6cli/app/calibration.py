@@ -166,7 +166,7 @@ def _ask(arm: Arm, register: str, params: dict[str, Any], what: str) -> dict[str
     try:
         return arm.call(register, params)
     except ControllerError as exc:
-        if exc.code == PARAM_ERROR and not arm.warning_at_start:  # else a warning from before, said so
+        if exc.code == PARAM_ERROR and not arm.at_start("warning"):  # else a warning from before, said so
             raise ControllerError(f"{exc}: the poses do not determine the {what}",
                                   hint=POOR_POSES[what] + "; then `lite6 warnings clear`",
                                   code=exc.code) from None

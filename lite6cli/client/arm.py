@@ -111,15 +111,9 @@ class Arm:
             raise ControllerError(f"{name}: {message}", hint=hint)
         return rsp.params
 
-    @property
-    def error_at_start(self) -> bool:
-        """Whether the arm was already in error when this command began."""
-        return bool(self._start_flags & STATE_ERROR)
-
-    @property
-    def warning_at_start(self) -> bool:
-        """Whether the arm already had a warning when this command began."""
-        return bool(self._start_flags & STATE_WARNING)
+    def at_start(self, what: str = "error") -> bool:
+        """Whether the arm was already in error (or had a warning) when this command began."""
+        return bool(self._start_flags & (STATE_WARNING if what == "warning" else STATE_ERROR))
 
     def describe_codes(self, err: int, warn: int) -> tuple[str, str]:
         """describe_error, saying so when the code was there before this command began."""

@@ -91,7 +91,7 @@ def exchange(arm: Arm, frame: bytes, transparent: bool = False) -> bytes:
             rsp = arm.call("rs485_rtu", {"host_id": host, "rtu_frame": frame})
             reply = rsp.get("rtu_reply", b"")
     except ControllerError as exc:
-        if exc.code in TOOL_COMM_ERRORS and not arm.error_at_start:
+        if exc.code in TOOL_COMM_ERRORS and not arm.at_start("error"):
             raise no_reply(arm, exc) from None
         raise
     if not arm.dry_run and rsp.get("host_id") != host:

@@ -88,20 +88,25 @@ def command(ctx: click.Context) -> None:
         emit(env, _errors_data(env), _render)
 
 
-@command.command("clear")
+def _cleared(env: Environment, register: str):
+    """Send clean_err or clean_war, unchecked (the arm is in error or warning), and read the codes after."""
+    arm = env.arm()
+    arm.request(register)
+    return (arm, *arm.codes())
+
+
+@command.command("clear", epilog="\b\nExample:\n  lite6 errors clear && lite6 enable")
 @json_option
 @click.pass_obj
 def clear(env: Environment) -> None:
     """Clear the error (the arm then needs `lite6 enable`; `lite6 recover` does both)."""
-    arm = env.arm()
-    arm.request("clean_err")
-    err, warn = arm.codes()
+    arm, err, _ = _cleared(env, "clean_err")
     emit(env, {"error_code": err, "state": arm.state()},
          lambda e, d: e.stdout.write(f"error cleared (now {d['error_code']}); state {d['state']}: "
                                      "run `lite6 enable` to move again\n"))
 
 
-@command.command("list")
+@command.command("list", epilog="\b\nExample:\n  lite6 errors list --kind warning")
 @click.option("--kind", type=click.Choice(["error", "warning", "servo", "state", "mode"]), default=None)
 @json_option
 @click.pass_obj
@@ -121,12 +126,10 @@ def warnings() -> None:
     """The controller's warning (warnings do not stop the arm)."""
 
 
-@warnings.command("clear")
+@warnings.command("clear", epilog="\b\nExample:\n  lite6 warnings clear")
 @json_option
 @click.pass_obj
 def clear_warnings(env: Environment) -> None:
     """Clear the warning."""
-    arm = env.arm()
-    arm.request("clean_war")
-    _, warn = arm.codes()
+    _, _, warn = _cleared(env, "clean_war")
     emit(env, {"warn_code": warn}, lambda e, d: e.stdout.write(f"warning cleared (now {d['warn_code']})\n"))
