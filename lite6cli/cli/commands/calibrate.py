@@ -76,13 +76,17 @@ def _group(kind: str, doc: str) -> click.Group:
     def group() -> None:
         pass
 
-    @group.command("capture")
+    @group.command("capture", epilog=f"\b\nExample:\n  lite6 calibrate {kind} capture")
     @json_option
     @click.pass_obj
     def capture(env: Environment) -> None:
         """Add the arm's current pose to the capture file."""
         arm = env.arm()
         pose = arm.pose()
+        if arm.dry_run:  # the pose read is a placeholder: keep it out of the capture file
+            emit(env, {"kind": kind, "captured": None, "dry_run": True}, lambda e, d: e.stdout.write(
+                "dry run: the frames above would read the pose; nothing was captured\n"))
+            return
         warnings = cal.frame_warnings(arm)
         for w in warnings:
             env.warn(w)
@@ -93,7 +97,7 @@ def _group(kind: str, doc: str) -> click.Group:
                    "warnings": warnings},
              lambda e, d: e.stdout.write(f"captured {role} ({d['captured']} of {d['of']}): {format_value(shown)}\n"))
 
-    @group.command("show")
+    @group.command("show", epilog=f"\b\nExample:\n  lite6 calibrate {kind} show")
     @json_option
     @click.pass_obj
     def show(env: Environment) -> None:
@@ -109,7 +113,7 @@ def _group(kind: str, doc: str) -> click.Group:
 
         emit(env, data, human)
 
-    @group.command("clear")
+    @group.command("clear", epilog=f"\b\nExample:\n  lite6 calibrate {kind} clear")
     @json_option
     @click.pass_obj
     def clear(env: Environment) -> None:

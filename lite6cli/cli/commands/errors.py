@@ -34,6 +34,7 @@ def _details(env: Environment, d: dict[str, Any] | None) -> dict[str, Any] | Non
     if d is None:
         return None
     unit, out = A.angle_unit(env.units), dict(d)
+    out["unit"] = unit  # the unit of the values shown, set below where they are not angles
 
     def angle(v: float) -> float:
         return round(A.angle_from_wire(env.units, v), 3)
@@ -45,17 +46,20 @@ def _details(env: Environment, d: dict[str, Any] | None) -> dict[str, Any] | Non
     elif d["kind"] == "collision":
         text = (f"J{d['joint']}: torque {d['actual_torque']:.2f} N*m where {d['expected_torque']:.2f} "
                 "N*m was expected")
+        out["unit"] = "N*m"
     elif d["kind"] == "payload":
         out["angle"] = angle(d["angle"])
         text = f"J{d['joint']} at {out['angle']:g} {unit}"
     elif d["kind"] == "joint-speed":
         out["speed"] = angle(d["speed"])
         text = f"J{d['joint']} at {out['speed']:g} {unit}/s"
+        out["unit"] = f"{unit}/s"
     elif d["kind"] == "tcp-speed":
         text = f"TCP at {d['speed']:.1f} mm/s, the limit {d['max_speed']:.1f} mm/s"
+        out["unit"] = "mm/s"
     else:  # force-torque collision
         text = f"direction {d['direction']}: {d['actual']:.2f} beyond the threshold {d['threshold']:.2f}"
-    out["unit"] = unit
+        out["unit"] = None  # N or N*m by direction; the controller does not say which
     out["text"] = text
     return out
 
@@ -84,20 +88,25 @@ def command(ctx: click.Context) -> None:
         emit(env, _errors_data(env), _render)
 
 
-@command.command("clear")
+def _cleared(env: Environment, register: str):
+    """Send clean_err or clean_war, unchecked (the arm is in error or warning), and read the codes after."""
+    arm = env.arm()
+    arm.request(register)
+    return (arm, *arm.codes())
+
+
+@command.command("clear", epilog="\b\nExample:\n  lite6 errors clear && lite6 enable")
 @json_option
 @click.pass_obj
 def clear(env: Environment) -> None:
     """Clear the error (the arm then needs `lite6 enable`; `lite6 recover` does both)."""
-    arm = env.arm()
-    arm.request("clean_err")
-    err, warn = arm.codes()
+    arm, err, _ = _cleared(env, "clean_err")
     emit(env, {"error_code": err, "state": arm.state()},
          lambda e, d: e.stdout.write(f"error cleared (now {d['error_code']}); state {d['state']}: "
                                      "run `lite6 enable` to move again\n"))
 
 
-@command.command("list")
+@command.command("list", epilog="\b\nExample:\n  lite6 errors list --kind warning")
 @click.option("--kind", type=click.Choice(["error", "warning", "servo", "state", "mode"]), default=None)
 @json_option
 @click.pass_obj
@@ -117,12 +126,10 @@ def warnings() -> None:
     """The controller's warning (warnings do not stop the arm)."""
 
 
-@warnings.command("clear")
+@warnings.command("clear", epilog="\b\nExample:\n  lite6 warnings clear")
 @json_option
 @click.pass_obj
 def clear_warnings(env: Environment) -> None:
     """Clear the warning."""
-    arm = env.arm()
-    arm.request("clean_war")
-    _, warn = arm.codes()
+    _, _, warn = _cleared(env, "clean_war")
     emit(env, {"warn_code": warn}, lambda e, d: e.stdout.write(f"warning cleared (now {d['warn_code']})\n"))
