@@ -58,6 +58,9 @@ def emit(env: Environment, data: Any, human: Callable[[Environment, Any], None])
     """Print one result: exactly one JSON document with --json, else the human rendering."""
     if env.json:
         env.stdout.write(to_json(data) + "\n")
+    elif env.dry_run and not (isinstance(data, dict) and data.get("dry_run")):
+        # the human line would report a result no controller gave (docs/DESIGN.md §3)
+        env.stdout.write("dry run: nothing was sent; the frames above are what the command sends\n")
     else:
         human(env, data)
 

@@ -57,3 +57,18 @@ def test_format_value():
     assert format_value(float("inf")) == "+inf"
     assert format_value(b"\x01\x02") == "01 02"
     assert format_value(None) == "-"
+
+
+def test_a_dry_run_reports_no_result_no_controller_gave():
+    env = make_env(False)
+    env.dry_run = True
+    emit(env, {"fence": "on"}, lambda e, d: e.stdout.write("fence set to on\n"))
+    assert env.stdout.getvalue() == "dry run: nothing was sent; the frames above are what the command sends\n"
+    said = make_env(False)
+    said.dry_run = True  # a command that says its own dry run keeps its words
+    emit(said, {"dry_run": True}, lambda e, d: e.stdout.write("dry run: the frames above would enable\n"))
+    assert said.stdout.getvalue() == "dry run: the frames above would enable\n"
+    as_json = make_env(False, json_mode=True)
+    as_json.dry_run = True
+    emit(as_json, {"fence": "on"}, lambda e, d: e.stdout.write("fence set to on\n"))
+    assert json.loads(as_json.stdout.getvalue()) == {"fence": "on"}
