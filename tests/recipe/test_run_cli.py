@@ -89,6 +89,7 @@ def test_start_at_runs_the_setup_then_from_step_n(write, cli):
     (["--speed-scale", "0"], "0<x<=1"),
     (["--speed-scale", "1.5"], "0<x<=1"),
     (["--resume"], "no checkpoint to resume from"),
+    (["--quiet", "-v"], "--quiet and -v ask for less and for more"),
 ])
 def test_bad_options_exit_2(write, cli, args, needle):
     write("small.yaml", SMALL)

@@ -90,6 +90,8 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
     from ...recipe.runner import Options, Runner
     from ...recipe.validate import display_path, load_plan
 
+    if quiet and env.verbose:
+        raise BadInput("--quiet and -v ask for less and for more: use one")
     plan = load_plan(file)
     total = len(plan.steps)
     if resume and start_at:
