@@ -11,7 +11,7 @@ responses, the simulator does the opposite, over the same functions.
 from __future__ import annotations
 
 import struct
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 from ..records import Record
 from .errors import CodecError, TruncatedFrame, UnknownRegister
@@ -343,8 +343,7 @@ class StreamSplitter:
         """Bytes held back waiting for the rest of a frame."""
         return len(self._buf)
 
-    def frame_size(self, buf: bytearray, pos: int) -> int:
-        raise NotImplementedError
+    frame_size: Callable[[bytearray, int], int]  # each subclass: the size of the frame at pos
 
     def take(self, buf: bytearray, pos: int, total: int) -> bytes:
         return bytes(buf[pos : pos + total])
