@@ -40,10 +40,13 @@ def _said_set(env: Environment, d: dict) -> None:
     env.stdout.write(f"{d['pin']} = {d['value']}{' now' if d['now'] else ''}\n")
 
 
-def _add_triggered_outputs(group: click.Group, pin_type: click.IntRange, pin_name, io: str, what: str) -> None:
+def _add_triggered_outputs(group: click.Group, pin_type: click.IntRange, pin_name, io: str, what: str,
+                           pins: tuple[int, int]) -> None:
     """`delayed` and `at-position` for one IO group: the same commands on their own registers."""
 
-    @group.command("delayed")
+    # each command shows itself typed; `pins` are the two pins its examples use
+    @group.command("delayed", epilog=f"\b\nExample:\n  lite6 gpio {group.name} delayed {pins[0]} 1 0.5"
+                   "   # half a second from now")
     @click.argument("pin", type=pin_type)
     @click.argument("value", type=LEVEL)
     @click.argument("seconds", type=DELAY)
@@ -54,7 +57,8 @@ def _add_triggered_outputs(group: click.Group, pin_type: click.IntRange, pin_nam
         emit(env, {"pin": pin_name(pin), "value": value, "delay": seconds},
              lambda e, d: e.stdout.write(f"{d['pin']} = {value} in {seconds:g} s\n"))
 
-    @group.command("at-position", context_settings=NUMBERS)
+    @group.command("at-position", context_settings=NUMBERS,
+                   epilog=f"\b\nExample:\n  lite6 gpio {group.name} at-position {pins[1]} 1 250 0 200 --radius 5")
     @click.argument("pin", type=pin_type)
     @click.argument("value", type=LEVEL)
     @click.argument("xyz", nargs=3, type=NUMBER, metavar="X Y Z")
@@ -82,7 +86,7 @@ def tool() -> None:
     """Tool (end-effector) IO."""
 
 
-@tool.command("get")
+@tool.command("get", epilog="\b\nExamples:\n  lite6 gpio tool get\n  lite6 --json gpio tool get")
 @json_option
 @click.pass_obj
 def tool_get(env: Environment) -> None:
@@ -105,7 +109,7 @@ def tool_set(env: Environment, pin: int, value: int, now: bool) -> None:
     emit(env, {"pin": _tool_pin_name(pin), "value": value, "now": now}, _said_set)
 
 
-_add_triggered_outputs(tool, TOOL_PIN, _tool_pin_name, "tool", "TO<PIN>")
+_add_triggered_outputs(tool, TOOL_PIN, _tool_pin_name, "tool", "TO<PIN>", (0, 1))
 
 
 @command.group()
@@ -113,7 +117,7 @@ def controller() -> None:
     """Controller GPIO: CI0-7/CO0-7 (pins 0-7) and DI0-7/DO0-7 (pins 8-15)."""
 
 
-@controller.command("get")
+@controller.command("get", epilog="\b\nExample:\n  lite6 gpio controller get")
 @json_option
 @click.pass_obj
 def ctrl_get(env: Environment) -> None:
@@ -125,7 +129,7 @@ def ctrl_get(env: Environment) -> None:
         ("AO0, AO1 (V)", format_value(tuple(x["analog_out_volts"])))]))
 
 
-@controller.command("inputs")
+@controller.command("inputs", epilog="\b\nExample:\n  lite6 gpio controller inputs")
 @json_option
 @click.pass_obj
 def ctrl_inputs(env: Environment) -> None:
@@ -167,7 +171,7 @@ def ctrl_analog(env: Environment, channel: int, volts: float, now: bool) -> None
          lambda e, d: e.stdout.write(f"AO{channel} = {volts:g} V (raw {raw}){' now' if now else ''}\n"))
 
 
-@controller.command("input-function")
+@controller.command("input-function", epilog="\b\nExample:\n  lite6 gpio controller input-function 8 general   # DI0 a plain input")
 @click.argument("pin", type=CTRL_PIN)
 @click.argument("function", type=click.Choice(tuple(IN_FUNCTIONS)))
 @json_option
@@ -178,7 +182,8 @@ def ctrl_in_fun(env: Environment, pin: int, function: str) -> None:
     emit(env, {"pin": pin, "function": function}, lambda e, d: e.stdout.write(f"input {pin}: {function}\n"))
 
 
-@controller.command("output-function")
+@controller.command("output-function",
+                    epilog="\b\nExample:\n  lite6 gpio controller output-function 10 in-motion   # DO2 high while the arm moves")
 @click.argument("pin", type=CTRL_PIN)
 @click.argument("function", type=click.Choice(tuple(OUT_FUNCTIONS)))
 @json_option
@@ -189,10 +194,11 @@ def ctrl_out_fun(env: Environment, pin: int, function: str) -> None:
     emit(env, {"pin": pin, "function": function}, lambda e, d: e.stdout.write(f"output {pin}: {function}\n"))
 
 
-_add_triggered_outputs(controller, CTRL_PIN, _pin_name, "controller", "controller output PIN")
+_add_triggered_outputs(controller, CTRL_PIN, _pin_name, "controller", "controller output PIN", (3, 9))
 
 
-@controller.command("analog-at-position", context_settings=NUMBERS)
+@controller.command("analog-at-position", context_settings=NUMBERS,
+                    epilog="\b\nExample:\n  lite6 gpio controller analog-at-position 0 5 250 0 200 --radius 2")
 @click.argument("channel", type=ANALOG_CHANNEL)
 @click.argument("volts", type=NUMBER)
 @click.argument("xyz", nargs=3, type=NUMBER, metavar="X Y Z")
@@ -208,7 +214,7 @@ def ctrl_analog_at(env: Environment, channel: int, volts: float, xyz, radius: fl
                                      f"(+-{radius:g} mm)\n"))
 
 
-@command.command("reset-on-stop")
+@command.command("reset-on-stop", epilog="\b\nExample:\n  lite6 gpio reset-on-stop tool on")
 @click.argument("which", type=click.Choice(["controller", "tool"]))
 @click.argument("state", type=click.Choice(["on", "off"]))
 @json_option

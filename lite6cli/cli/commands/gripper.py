@@ -20,7 +20,7 @@ def command() -> None:
     """The Lite 6 gripper, driven by the tool outputs TO0/TO1."""
 
 
-@command.command("status")
+@command.command("status", epilog="\b\nExample:\n  lite6 gripper status")
 @json_option
 @click.pass_obj
 def gripper_status(env: Environment) -> None:
@@ -30,7 +30,7 @@ def gripper_status(env: Environment) -> None:
 
 
 def _action(name: str, doc: str):
-    @command.command(name, help=doc)
+    @command.command(name, help=doc, epilog=f"\b\nExample:\n  lite6 gripper {name}")
     @json_option
     @click.pass_obj
     def run(env: Environment) -> None:
@@ -52,7 +52,7 @@ def vacuum() -> None:
     """The Lite 6 vacuum gripper, driven by TO0/TO1; the object sensor is TI0."""
 
 
-@vacuum.command("status")
+@vacuum.command("status", epilog="\b\nExample:\n  lite6 vacuum status")
 @json_option
 @click.pass_obj
 def vacuum_status(env: Environment) -> None:
@@ -63,9 +63,9 @@ def vacuum_status(env: Environment) -> None:
         f"suction {'on' if d['suction'] else 'off'}, object {'held' if d['object_held'] else 'not held'}\n"))
 
 
-def _vacuum(name: str, on: bool):
+def _vacuum(name: str, on: bool, examples: str):
     @vacuum.command(name, help=f"Suction {name}, after the queued motion unless --now or --delay; "
-                    "--wait waits for the object sensor (TI0).")
+                    "--wait waits for the object sensor (TI0).", epilog="\b\nExamples:\n" + examples)
     @click.option("--wait", is_flag=True, help="Wait until TI0 says the object is held (on) or released (off).")
     @click.option("--wait-timeout", type=number(min=0.1), default=3.0, show_default=True,
                   help="Seconds to wait (after the delay).")
@@ -89,5 +89,5 @@ def _vacuum(name: str, on: bool):
     return run
 
 
-_vacuum("on", True)
-_vacuum("off", False)
+_vacuum("on", True, "  lite6 vacuum on --wait   # until TI0 says the object is held\n  lite6 vacuum on --now")
+_vacuum("off", False, "  lite6 vacuum off\n  lite6 vacuum off --delay 0.5   # release half a second from now")

@@ -22,7 +22,7 @@ def _show(key: str, unit_note: str):
     return lambda e, d: e.stdout.write(f"{format_value(tuple(round(v, 4) for v in d[key]))}   ({unit_note})\n")
 
 
-@command.command(context_settings=NUMBERS)
+@command.command(context_settings=NUMBERS, epilog="\b\nExamples:\n  lite6 kin fk 0 10 40 0 30 0\n  lite6 --radians kin fk 0 0.2 0.5 0 0.3 0")
 @click.argument("joints", nargs=6, type=NUMBER, metavar="J1 J2 J3 J4 J5 J6")
 @json_option
 @click.pass_obj
@@ -34,7 +34,7 @@ def fk(env: Environment, joints) -> None:
          _show("pose", f"mm, {A.angle_unit(env.units)}"))
 
 
-@command.command(context_settings=NUMBERS)
+@command.command(context_settings=NUMBERS, epilog="\b\nExamples:\n  lite6 kin ik 250 0 200 180 0 0\n  lite6 kin ik 250 0 200 180 0 0 --seed 0 10 40 0 30 0")
 @click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z ROLL PITCH YAW")
 @click.option("--seed", nargs=6, type=NUMBER, default=None, metavar="J1..J6",
               help="Reference joints: the branch nearest them is chosen (default: the current joints).")
@@ -52,7 +52,8 @@ def ik(env: Environment, pose, seed) -> None:
          _show("joints", A.angle_unit(env.units)))
 
 
-@command.command("check-joints", context_settings=NUMBERS)
+@command.command("check-joints", context_settings=NUMBERS,
+                 epilog="\b\nExample:\n  lite6 kin check-joints 0 10 40 0 30 0")
 @click.argument("joints", nargs=6, type=NUMBER, metavar="J1 J2 J3 J4 J5 J6")
 @json_option
 @click.pass_obj
@@ -77,7 +78,8 @@ def check_joints(env: Environment, joints) -> int:
     return 0 if data["within_limits"] or arm.dry_run else EXIT_OTHER
 
 
-@command.command("check-pose", context_settings=NUMBERS)
+@command.command("check-pose", context_settings=NUMBERS,
+                 epilog="\b\nExample:\n  lite6 kin check-pose 250 0 200 180 0 0   # exit 1 when not, naming the limit")
 @click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z ROLL PITCH YAW")
 @json_option
 @click.pass_obj

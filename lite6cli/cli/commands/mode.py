@@ -21,7 +21,7 @@ def command(env: Environment) -> None:
     emit_code(env, "mode", mode, c.name if c else "?", c.meaning if c else "")
 
 
-@command.command("set")
+@command.command("set", epilog="\b\nExamples:\n  lite6 mode set servo\n  lite6 mode set position")
 @click.argument("name", type=click.Choice(SETTABLE))
 @click.option("--no-ready", is_flag=True, help="Leave the arm in state 5 (do not set state 0).")
 @json_option

@@ -22,7 +22,7 @@ def command() -> None:
     """Servo mode: the arm follows each target at once (set `lite6 mode set servo` first)."""
 
 
-@command.command(context_settings=NUMBERS)
+@command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 servo joint 10 0 20 0 20 0   # after `lite6 mode set servo`")
 @click.argument("joints", nargs=6, type=NUMBER, metavar="J1 J2 J3 J4 J5 J6")
 @json_option
 @click.pass_obj
@@ -33,7 +33,7 @@ def joint(env: Environment, joints) -> None:
     emit(env, {"target": list(joints)}, lambda e, d: e.stdout.write("target sent\n"))
 
 
-@command.command(context_settings=NUMBERS)
+@command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 servo line 0 0 5 0 0 0 --tool   # 5 mm along the tool's Z")
 @click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z ROLL PITCH YAW")
 @click.option("--tool", is_flag=True, help="The target is relative to the tool frame.")
 @json_option
@@ -45,7 +45,8 @@ def line(env: Environment, pose, tool) -> None:
     emit(env, {"target": list(pose)}, lambda e, d: e.stdout.write("target sent\n"))
 
 
-@command.command("line-aa", context_settings=NUMBERS)
+@command.command("line-aa", context_settings=NUMBERS,
+                 epilog="\b\nExample:\n  lite6 servo line-aa 0 0 -5 0 0 0 --relative   # 5 mm down from here")
 @click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z RX RY RZ")
 @click.option("--tool", is_flag=True, help="In the tool frame.")
 @click.option("--relative", is_flag=True, help="Relative to the current pose.")

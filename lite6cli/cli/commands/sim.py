@@ -285,7 +285,7 @@ def _render_status(env: Environment, d: dict[str, Any]) -> None:
         env.stderr.write(f"lite6: warning: {w}\n")
 
 
-@command.command()
+@command.command(epilog="\b\nExamples:\n  lite6 sim fault collision --joint 3   # error 31; `lite6 recover` clears it\n  lite6 sim fault estop --target tcp://127.0.0.1:10502")
 @click.argument("kind", type=click.Choice(FAULT_KINDS))
 @click.option("--value", type=NUMBER, help="delay seconds (delay), servo error code (servo), or the torque "
               "above the expected one, N*m (collision, default 8).")

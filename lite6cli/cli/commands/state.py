@@ -20,7 +20,7 @@ def command(env: Environment) -> None:
     emit_code(env, "state", state, c.name, c.meaning)
 
 
-@command.command("set")
+@command.command("set", epilog="\b\nExamples:\n  lite6 state set pause\n  lite6 state set ready")
 @click.argument("name", type=click.Choice(tuple(SET_NAMES)))
 @json_option
 @click.pass_obj

@@ -20,8 +20,9 @@ def _confirm(yes: bool, what: str) -> None:
         raise BadInput(f"{what} needs --yes (nothing was sent)")
 
 
-def _simple(name: str, register: str, doc: str, dangerous: bool = False, params=None):
-    @command.command(name, help=doc)
+def _simple(name: str, register: str, doc: str, dangerous: bool = False, params=None, example: str = ""):
+    typed = example or f"lite6 system {name}" + (" --yes" if dangerous else "")
+    @command.command(name, help=doc, epilog=f"\b\nExample:\n  {typed}")
     @click.option("--yes", is_flag=True, help="Confirm (required for this command)." if dangerous else "Unused.")
     @json_option
     @click.pass_obj
@@ -35,7 +36,8 @@ def _simple(name: str, register: str, doc: str, dangerous: bool = False, params=
 
 
 _simple("reboot", "system_control", "Reboot the controller system.", True, {"value": 2})
-_simple("shutdown", "system_control", "Shut the controller system down.", True, {"value": 1})
+_simple("shutdown", "system_control", "Shut the controller system down.", True, {"value": 1},
+        example="lite6 system shutdown --yes --dry-run   # shows the frame, sends nothing")
 _simple("save-config", "save_conf", "Save the current configuration persistently.")
 _simple("clear-config", "clean_conf", "Restore the default configuration.", True)
 _simple("reload-dynamics", "reload_dynamics", "Reload the dynamics (friction) parameters.")
@@ -43,7 +45,7 @@ _simple("counter-reset", "cnter_reset", "Reset the counter shown in the rich rep
 _simple("counter-plus", "cnter_plus", "Increment the counter shown in the rich report.")
 
 
-@command.command("identify-load")
+@command.command("identify-load", epilog="\b\nExample:\n  lite6 system identify-load --mass 0.3 --yes")
 @click.option("--mass", type=number(0, 1.0), default=0.5, show_default=True,
               help="Estimated payload mass, kg.")
 @click.option("--yes", is_flag=True, help="Confirm: the arm moves by itself for minutes.")
@@ -57,7 +59,7 @@ def identify_load(env: Environment, mass: float, yes: bool) -> None:
          lambda e, d: e.stdout.write(f"mass {d['mass']:.3f} kg, centre {d['center']}\n"))
 
 
-@command.command("identify-friction")
+@command.command("identify-friction", epilog="\b\nExample:\n  lite6 system identify-friction --yes")
 @click.option("--yes", is_flag=True, help="Confirm: the arm moves by itself.")
 @json_option
 @click.pass_obj
@@ -71,7 +73,7 @@ def identify_friction(env: Environment, yes: bool) -> None:
                                                               else f"failed ({result})\n"))
 
 
-@command.command("feedback-check")
+@command.command("feedback-check", epilog="\b\nExample:\n  lite6 system feedback-check")
 @json_option
 @click.pass_obj
 def feedback_check(env: Environment) -> None:

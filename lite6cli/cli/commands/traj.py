@@ -25,7 +25,7 @@ def command() -> None:
     """Trajectory recording (in teach mode or during motion), saving, loading and playback."""
 
 
-@command.command("record")
+@command.command("record", epilog="\b\nExamples:\n  lite6 traj record start\n  lite6 traj record stop && lite6 traj save pick.traj")
 @click.argument("action", type=click.Choice(["start", "stop"]))
 @json_option
 @click.pass_obj
@@ -35,7 +35,7 @@ def record(env: Environment, action: str) -> None:
     emit(env, {"recording": action == "start"}, lambda e, d: e.stdout.write("recording started\n" if d["recording"] else "recording stopped\n"))
 
 
-@command.command("save")
+@command.command("save", epilog="\b\nExample:\n  lite6 traj save pick.traj")
 @click.argument("name")
 @json_option
 @click.pass_obj
@@ -45,7 +45,7 @@ def save(env: Environment, name: str) -> None:
     emit(env, {"saved": name, "status": T.STATUS.get(status)}, lambda e, d: e.stdout.write(f"saved {name}\n"))
 
 
-@command.command("load")
+@command.command("load", epilog="\b\nExample:\n  lite6 traj load pick.traj && lite6 traj status")
 @click.argument("name")
 @json_option
 @click.pass_obj
@@ -55,7 +55,7 @@ def load(env: Environment, name: str) -> None:
     emit(env, {"loaded": name, "status": T.STATUS.get(status)}, lambda e, d: e.stdout.write(f"loaded {name}\n"))
 
 
-@command.command("play")
+@command.command("play", epilog="\b\nExample:\n  lite6 traj load pick.traj && lite6 traj play --times 2 --speed 2")
 @click.option("--times", type=click.IntRange(1, 1000), default=1, show_default=True)
 @click.option("--speed", type=click.Choice(["1", "2", "4"]), default="1", show_default=True,
               help="Playback speed factor.")
@@ -71,7 +71,7 @@ def play(env: Environment, times: int, speed: str, wait: bool, wait_timeout: flo
     finish(env, "traj play", wait, wait_timeout, extra={"times": times, "speed": int(speed)})
 
 
-@command.command("status")
+@command.command("status", epilog="\b\nExample:\n  lite6 traj status   # load ok, saving, ...")
 @json_option
 @click.pass_obj
 def status(env: Environment) -> None:

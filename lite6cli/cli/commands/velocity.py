@@ -19,7 +19,9 @@ def command() -> None:
     """Velocity control: joint speeds (mode 4) or TCP velocity (mode 5)."""
 
 
-@command.command(context_settings=NUMBERS)
+@command.command(context_settings=NUMBERS,
+                 epilog="\b\nExample:\n"
+                 "  lite6 velocity joint 10 0 0 0 0 0 --duration 2   # after `lite6 mode set joint-velocity`")
 @click.argument("speeds", nargs=6, type=NUMBER, metavar="V1 V2 V3 V4 V5 V6")
 @DURATION
 @json_option
@@ -30,7 +32,9 @@ def joint(env: Environment, speeds, duration) -> None:
     emit(env, {"speeds": list(speeds), "duration": duration}, lambda e, d: e.stdout.write("joint velocity set\n"))
 
 
-@command.command(context_settings=NUMBERS)
+@command.command(context_settings=NUMBERS,
+                 epilog="\b\nExamples:\n  lite6 velocity line 20 0 0 0 0 0 --duration 1\n"
+                 "  lite6 velocity line 0 0 10 0 0 0 --tool --duration 1")
 @click.argument("speeds", nargs=6, type=NUMBER, metavar="VX VY VZ WX WY WZ")
 @click.option("--tool", is_flag=True, help="In the tool frame.")
 @DURATION
@@ -42,7 +46,7 @@ def line(env: Environment, speeds, tool, duration) -> None:
     emit(env, {"speeds": list(speeds), "duration": duration}, lambda e, d: e.stdout.write("TCP velocity set\n"))
 
 
-@command.command()
+@command.command(epilog="\b\nExample:\n  lite6 velocity line 20 0 0 0 0 0 && lite6 velocity stop")
 @json_option
 @click.pass_obj
 def stop(env: Environment) -> None:
