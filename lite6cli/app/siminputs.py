@@ -57,6 +57,21 @@ def guide_pose(units: Units, pose: list[float]) -> dict[str, Any]:
     return {"guide_pose": [float(v) for v in A.pose_to_wire(units, pose)]}
 
 
+def input_levels(given: list[str] | tuple[str, ...]) -> dict[tuple[str, int], int]:
+    """`--input controller.3=1` (repeatable) as {(io, pin): level}: the inputs a rehearsal starts with."""
+    from .pins import pin_range
+
+    out = {}
+    for text in given:
+        where, _, level = text.partition("=")
+        kind, _, pin = where.partition(".")
+        if kind not in DIGITAL_INPUTS or not pin.isdigit() or level not in ("0", "1") \
+                or int(pin) not in pin_range(kind, True):
+            raise BadInput(f"--input {text}: expected controller.N=0|1 or tool.N=0|1 (an input pin)")
+        out[(kind, int(pin))] = int(level)
+    return out
+
+
 def timed(request: dict[str, Any], after: float | None) -> dict[str, Any]:
     if after is None:
         return request

@@ -175,3 +175,25 @@ def test_the_readme_picture_is_of_the_recipe_as_it_is_now():
     svg = (ROOT / "docs" / "pick_and_place.svg").read_text()
     assert DIGEST_PREFIX + digest in svg
     assert "docs/pick_and_place.svg" in (ROOT / "README.md").read_text()
+
+
+def test_plot_rehearses_with_the_inputs_check_takes(tmp_path):
+    """--input sets the rehearsal's inputs for plot as for check: the other branch is drawn."""
+    path = "recipes/control/until_input.yaml"
+    plan = load_plan(str(ROOT / path))
+    digests = {}
+    for given in ((), ("--input", "controller.3=1")):
+        r = _cli(["--json", "recipe", "plot", path, "-o", str(tmp_path / "p.svg"), *given], tmp_path, cwd=ROOT)
+        assert r.returncode == 0, r.stderr
+        digests[given] = json.loads(r.stdout)["digest"]
+    assert digests[()] != digests[("--input", "controller.3=1")]
+    expected = scene(plan, check(plan, inputs={("controller", 3): 1}, trace=True), display=path).digest()
+    assert digests[("--input", "controller.3=1")] == expected
+
+
+def test_plot_refuses_a_bad_input_before_drawing(tmp_path):
+    out = tmp_path / "p.svg"
+    r = _cli(["recipe", "plot", "recipes/control/until_input.yaml", "-o", str(out), "--input", "controller.99=1"],
+             tmp_path, cwd=ROOT)
+    assert r.returncode == 2 and "expected controller.N=0|1" in r.stderr, r.stderr
+    assert not out.exists()

@@ -18,20 +18,35 @@ def command() -> None:
     """Recipe tools: check or plot a recipe without moving the arm."""
 
 
+def _rehearsal_options(fn):
+    """How the throwaway simulator rehearses, the same for `check` and `plot`."""
+    for option in (
+        json_option,
+        click.option("--input-script", "script_file", type=click.Path(dir_okay=False, exists=True),
+                     metavar="SCRIPT", help="Timed inputs for the rehearsal: a schedule as `lite6 sim script` plays."),
+        click.option("--input", "inputs", multiple=True, metavar="IO.N=L",
+                     help="An input level for the rehearsal: controller.3=1, tool.0=1 (repeatable)."),
+        click.option("--speed-scale", type=number(0, 1, min_open=True), default=1.0, show_default=True,
+                     metavar="F", help="Rehearse as `lite6 run --speed-scale F` would move."),
+    ):
+        fn = option(fn)
+    return click.pass_obj(fn)
+
+
+def _rehearsal_inputs(env: Environment, inputs: tuple[str, ...], script_file: str | None):
+    """The --input levels and the --input-script schedule, checked before anything runs."""
+    from ...app.siminputs import input_levels, read_script
+
+    return input_levels(inputs), read_script(script_file, env.units) if script_file else None
+
+
 @command.command("check", epilog="\b\nExamples:\n  lite6 recipe check recipes/draw_square_circle.yaml\n"
                  "  lite6 recipe check recipes/palletize.yaml --speed-scale 0.5\n"
                  "  lite6 recipe check recipes/control/until_input.yaml --input controller.3=1\n"
                  "  lite6 recipe check recipes/rehearsal/wait_for_part.yaml "
                  "--input-script recipes/rehearsal/wait_for_part.inputs.yaml")
 @click.argument("file", type=click.Path(dir_okay=False), metavar="FILE")
-@click.option("--speed-scale", type=number(0, 1, min_open=True), default=1.0, show_default=True,
-              metavar="F", help="Time the run as `lite6 run --speed-scale F` would.")
-@click.option("--input", "inputs", multiple=True, metavar="IO.N=L",
-              help="An input level for the rehearsal: controller.3=1, tool.0=1 (repeatable).")
-@click.option("--input-script", "script_file", type=click.Path(dir_okay=False, exists=True), metavar="SCRIPT",
-              help="Timed inputs for the rehearsal: a schedule as `lite6 sim script` plays.")
-@json_option
-@click.pass_obj
+@_rehearsal_options
 def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ...], script_file: str | None) -> None:
     """Validate FILE (and every file it calls), then run it on a throwaway, fast simulator.
 
@@ -51,13 +66,11 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
     sim script`): wait_for waits for them, and a loop on a condition runs until
     the schedule has nothing more to change.
     """
-    from ...app.siminputs import read_script
     from ...recipe.simcheck import check as simulate
     from ...recipe.startpoint import describe, from_target, say_not_copied
     from ...recipe.validate import display_path, load_plan
 
-    levels = _inputs(inputs)
-    script = read_script(script_file, env.units) if script_file else None
+    levels, script = _rehearsal_inputs(env, inputs, script_file)
     plan = load_plan(file)
     start = from_target(env, plan.robot)
     result = simulate(plan, speed_scale, inputs=levels, start=start, script=script)
@@ -105,26 +118,12 @@ def _start_line(start: dict) -> str:
     return f"{start['target']} as it is now (its joints, {settings})"
 
 
-def _inputs(given: tuple[str, ...]) -> dict[tuple[str, int], int]:
-    from ...app.pins import pin_range
-    from ...errors import BadInput
-
-    out = {}
-    for text in given:
-        where, _, level = text.partition("=")
-        kind, _, pin = where.partition(".")
-        if kind not in ("controller", "tool") or not pin.isdigit() or level not in ("0", "1") \
-                or int(pin) not in pin_range(kind, True):
-            raise BadInput(f"--input {text}: expected controller.N=0|1 or tool.N=0|1 (an input pin)")
-        out[(kind, int(pin))] = int(level)
-    return out
-
-
 @command.command("plot", epilog="\b\nExamples:\n  lite6 recipe plot recipes/pick_and_place.yaml -o path.svg\n"
                  "  lite6 recipe plot recipes/palletize.yaml -o part.png --steps 3-10\n"
                  "  lite6 recipe plot recipes/draw_square_circle.yaml -o joints.pdf --joints\n"
                  "  lite6 recipe plot recipes/pick_and_place.yaml -o both.svg --log arm.csv\n"
-                 "  lite6 recipe plot recipes/pick_and_place.yaml -o now.svg --from-target")
+                 "  lite6 recipe plot recipes/pick_and_place.yaml -o now.svg --from-target\n"
+                 "  lite6 recipe plot recipes/control/until_input.yaml -o cycle.svg --input controller.3=1")
 @click.argument("file", type=click.Path(dir_okay=False), metavar="FILE")
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), metavar="PICTURE",
               help="The picture to write: .svg, .png or .pdf.")
@@ -132,14 +131,11 @@ def _inputs(given: tuple[str, ...]) -> dict[tuple[str, int], int]:
 @click.option("--joints", is_flag=True, help="Joint angles over time against their limits, instead of the path.")
 @click.option("--log", "log_file", type=click.Path(dir_okay=False, exists=True), metavar="LOG",
               help="Draw a `lite6 log` file's TCP path too, over the planned one.")
-@click.option("--speed-scale", type=number(0, 1, min_open=True), default=1.0, show_default=True,
-              metavar="F", help="Rehearse as `lite6 run --speed-scale F` would move.")
 @click.option("--from-target", is_flag=True,
               help="Start from the target's joints and settings, as `recipe check` does (read only).")
-@json_option
-@click.pass_obj
+@_rehearsal_options
 def plot(env: Environment, file: str, output: str, steps_text: str | None, joints: bool, log_file: str | None,
-         speed_scale: float, from_target: bool) -> None:
+         from_target: bool, speed_scale: float, inputs: tuple[str, ...], script_file: str | None) -> None:
     """Draw the TCP path FILE makes, as rehearsed on a throwaway simulator.
 
     The path is the simulated controller's own (blends, arcs and joint moves
@@ -161,6 +157,7 @@ def plot(env: Environment, file: str, output: str, steps_text: str | None, joint
 
     format_of(output)
     load_matplotlib()  # before the rehearsal: a missing extra is said at once
+    levels, script = _rehearsal_inputs(env, inputs, script_file)
     plan = load_plan(file)
     first, last = parse_steps(steps_text, len(plan.steps))
     start = None
@@ -168,7 +165,7 @@ def plot(env: Environment, file: str, output: str, steps_text: str | None, joint
         from ...recipe.startpoint import from_target as read_start
 
         start = read_start(env, plan.robot, "the plot")
-    result = simulate(plan, speed_scale, trace=True, start=start)
+    result = simulate(plan, speed_scale, inputs=levels, trace=True, start=start, script=script)
     if start is not None:
         from ...recipe.startpoint import say_not_copied
 
