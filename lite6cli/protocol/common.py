@@ -19,7 +19,6 @@ EXTERNAL_DEVICE_MONITOR, TGPIO_MONITOR = 15, 16
 INTEGER_TYPES = (2, 3, 4, 5, 11, 13, 15, 16, 24, 25)
 # type 26: four single bytes, the same both ways: slave id, baud-rate index, stop bits, parity
 MODBUS_RTU = 26
-MODBUS_RTU_FIELDS = ("slave_id", "baud_index", "stop_bits", "parity")
 SLAVE_IDS = (0, 247)  # what the SDK's set_modbusrtu_params accepts
 STOP_BITS = (1, 2)
 PARITIES = (0, 1, 2)  # the SDK's numbers; it names none of them

@@ -16,7 +16,6 @@ from ...protocol import common as C
 from ...protocol import modbus_rtu as M
 from ..options import NUMBERS, json_option
 
-CHANNELS = ("rtu", "transparent")
 TABLES = {M.READ_HOLDING: "holding", M.READ_INPUT: "input", M.READ_COILS: "coil", M.READ_DISCRETE: "discrete"}
 
 
@@ -144,8 +143,8 @@ def send(env: Environment, hex_bytes: tuple[str, ...], no_crc: bool) -> None:
                                       "  lite6 tool rs485 params 2 9600 --stop-bits 2 --parity 1")
 @click.argument("slave_id", type=Integer(*C.SLAVE_IDS), required=False)
 @click.argument("baud_rate", type=int, required=False, metavar="[BAUD]")
-@click.option("--stop-bits", type=click.Choice(["1", "2"]), help="Stop bits (with SLAVE_ID BAUD; default 1).")
-@click.option("--parity", type=click.Choice(["0", "1", "2"]),
+@click.option("--stop-bits", type=click.Choice([str(v) for v in C.STOP_BITS]), help="Stop bits (with SLAVE_ID BAUD; default 1).")
+@click.option("--parity", type=click.Choice([str(v) for v in C.PARITIES]),
               help="Parity, as the SDK numbers it: 0 none (the default); the SDK does not name 1 and 2.")
 @json_option
 @click.pass_obj
