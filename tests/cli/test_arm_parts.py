@@ -90,6 +90,13 @@ def test_bad_input_sends_nothing(env, standin, args):
     assert standin.frames == []
 
 
+def test_a_dry_run_ping_times_nothing(env):
+    result, e = invoke(["--dry-run", "ping", "--count", "2"], env)
+    assert result.exit_code == 0, e.stderr.getvalue()
+    assert e.stdout.getvalue() == "dry run: the frames above are what ping sends; nothing was sent or timed\n"
+    assert "get_state" in e.stderr.getvalue()  # the frame it would send
+
+
 def test_ping_without_a_controller_is_exit_3(env):
     s = StandIn()
     target = s.target

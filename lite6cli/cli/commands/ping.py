@@ -31,7 +31,13 @@ def command(env: Environment, count: int) -> None:
             "connect_ms": round(connect_ms, 3), "rtt_ms": rtts,
             "min_ms": min(rtts), "avg_ms": round(sum(rtts) / count, 3), "max_ms": max(rtts),
             **({"dry_run": True} if arm.dry_run else {})}
-    emit(env, data, lambda e, d: e.stdout.write(
-        f"{d['target'] or 'dry run'}: {count} request{'s' if count > 1 else ''}, round trip "
-        f"min {d['min_ms']:.3f} / avg {d['avg_ms']:.3f} / max {d['max_ms']:.3f} ms "
-        f"(connected in {d['connect_ms']:.1f} ms)\n"))
+
+    def human(e: Environment, d: dict) -> None:
+        if d.get("dry_run"):  # no controller answered: there is no round trip to tell
+            e.stdout.write("dry run: the frames above are what ping sends; nothing was sent or timed\n")
+            return
+        e.stdout.write(f"{d['target']}: {count} request{'s' if count > 1 else ''}, round trip "
+                       f"min {d['min_ms']:.3f} / avg {d['avg_ms']:.3f} / max {d['max_ms']:.3f} ms "
+                       f"(connected in {d['connect_ms']:.1f} ms)\n")
+
+    emit(env, data, human)
