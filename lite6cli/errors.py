@@ -34,6 +34,11 @@ class ConnectionFailed(Lite6Error):
     kind = "connection"
 
 
+class ReplyLost(ConnectionFailed):
+    """A request that may have started motion got no readable reply: the arm may be moving
+    (app/stop.py:after_lost_reply stops it over a fresh connection, docs/DESIGN.md §3)."""
+
+
 class ControllerError(Lite6Error):
     exit_code = EXIT_CONTROLLER
     kind = "controller"

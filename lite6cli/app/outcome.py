@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from ..errors import Lite6Error
+from ..errors import ConnectionFailed, Lite6Error, ReplyLost
 from . import signals
 from .env import Environment
 
@@ -33,12 +33,25 @@ def stop_if_moved(env: Environment, exc: KeyboardInterrupt) -> tuple[str, str]:
     return how, hint
 
 
+def stop_after_lost_reply(env: Environment, exc: ReplyLost) -> ConnectionFailed:
+    """A motion request got no readable reply (docs/DESIGN.md §3): the arm may be moving, so it
+    is stopped over a fresh connection, as after a link lost during a wait; the error to end with."""
+    from .stop import after_lost_link
+
+    error, _ = after_lost_link(env.held_arm(), env.reconnect, exc)
+    env.info(f"{exc}: stopping the arm...")
+    return error
+
+
 def guarded(env: Environment, body: Callable[[], int]) -> int:
     """Run `body`; a Lite6Error or Ctrl-C is reported and becomes its exit code; the arm is closed."""
     from .output import print_error
 
     try:
-        code = body()
+        try:
+            code = body()
+        except ReplyLost as lost:  # a path that did not stop the arm itself
+            raise stop_after_lost_reply(env, lost) from lost
     except Lite6Error as exc:
         print_error(env, exc.kind, str(exc), exc.hint, exc.details)
         code = exc.exit_code

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from ..errors import Lite6Error
+from ..errors import ConnectionFailed, Lite6Error
 from . import signals
 
 TYPE_CHECKING = False
@@ -27,3 +27,23 @@ def stop_arm(arm: Arm | None, reconnect: Callable[[], Arm] | None) -> tuple[bool
             return fresh.stop(), fresh
         except Lite6Error:
             return False, arm
+
+
+# The words for a link lost while the arm may be moving, the same for every front end
+# (docs/DESIGN.md §3): after a wait that lost its link and after a motion request that got no
+# readable reply alike.
+STOPPED = "the arm is stopped (state 4)"
+UNREACHED = "the arm could not be reached to stop it and may still be moving: check it now!"
+STOPPED_HINT = "`lite6 enable` makes it ready again"
+
+
+def after_lost_link(arm: Arm | None, reconnect: Callable[[], Arm] | None,
+                    exc: Lite6Error) -> tuple[ConnectionFailed, Arm | None]:
+    """Stop the arm over the old connection if it is still open, else a fresh one; the error to
+    end with (exit 3) and the arm to use from now on."""
+    if arm is not None and arm.conn.closed:
+        arm = None  # a lost reply closed it: its stream cannot be trusted to carry the stop
+    stopped, arm = stop_arm(arm, reconnect)
+    if stopped:
+        return ConnectionFailed(f"{exc}; {STOPPED}", hint=STOPPED_HINT), arm
+    return ConnectionFailed(f"{exc}; {UNREACHED}", hint=exc.hint), arm

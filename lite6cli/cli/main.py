@@ -14,8 +14,8 @@ import click
 
 from .. import __version__
 from ..app.env import Environment
-from ..app.outcome import guarded, stop_if_moved
-from ..errors import EXIT_INTERRUPTED
+from ..app.outcome import guarded, stop_after_lost_reply, stop_if_moved
+from ..errors import EXIT_INTERRUPTED, ReplyLost
 from .options import GLOBALS_KEY, TIMEOUT, _set_json, accept_global_options
 
 # name -> (module under lite6cli.cli.commands, one-line help)
@@ -79,6 +79,10 @@ class LazyGroup(click.Group):
             if isinstance(ctx.obj, Environment):  # now: closing the context closes the arm's connection
                 stop_if_moved(ctx.obj, exc)
             raise _Interruption(exc) from None
+        except ReplyLost as exc:  # a motion request unanswered: stop before the context closes
+            if isinstance(ctx.obj, Environment):
+                raise stop_after_lost_reply(ctx.obj, exc) from exc
+            raise
 
     def list_commands(self, ctx: click.Context) -> list[str]:
         return sorted(set(COMMANDS) | set(self.commands))

@@ -8,9 +8,9 @@ from collections.abc import Callable
 from ..app import signals
 from ..app.env import Environment
 from ..app.progress import ProgressLine, bar
-from ..app.stop import stop_arm
+from ..app.stop import after_lost_link, stop_arm
 from ..client.arm import Arm
-from ..errors import EXIT_CONNECTION, ConnectionFailed, Interrupted, Lite6Error
+from ..errors import EXIT_CONNECTION, Interrupted, Lite6Error
 
 
 def wait_for_motion(env: Environment, arm: Arm, *, target_pose: list[float] | None = None,
@@ -51,13 +51,9 @@ def stop_after_lost_connection(env: Environment, arm: Arm, exc: Lite6Error) -> N
 
     The old connection is tried first, then a new one.
     """
-    stopped, _ = stop_arm(arm, env.reconnect)
+    error, _ = after_lost_link(arm, env.reconnect, exc)
     env.info(f"{exc}: stopping the arm...")
-    if stopped:
-        raise ConnectionFailed(f"{exc}; the arm is stopped (state 4)",
-                               hint="`lite6 enable` makes it ready again") from exc
-    raise ConnectionFailed(f"{exc}; the arm could not be reached to stop it and may still be moving: "
-                           "check it now!") from exc
+    raise error from exc
 
 
 class _Progress(ProgressLine):

@@ -8,7 +8,7 @@ import math
 import time
 from collections.abc import Callable
 
-from ..errors import BadInput, ConnectionFailed, ControllerError
+from ..errors import BadInput, ConnectionFailed, ControllerError, ReplyLost
 from ..protocol import codes, toolio
 from ..protocol.frame import STATE_ERROR, STATE_WARNING, Response
 from ..protocol.registers import Register
@@ -91,7 +91,15 @@ class Arm:
         previous = self._last_flags
         if motion and not self.dry_run:
             self.motion_sent = True  # before the reply: a signal may come while it is on its way
-        rsp = self.request(register, params, timeout=timeout, variant=variant)
+            try:
+                rsp = self.request(register, params, timeout=timeout, variant=variant)
+            except ConnectionFailed as exc:
+                # silence, garbage, another tid, a bad length: the request may have been carried
+                # out, and this stream can no longer be trusted to carry the stop
+                self.conn.close()
+                raise ReplyLost(f"{exc}: the arm may have started moving", hint=exc.hint) from exc
+        else:
+            rsp = self.request(register, params, timeout=timeout, variant=variant)
         if self.dry_run:
             return rsp.params
         spec = rsp.spec

@@ -4,6 +4,8 @@ Requests are JSON objects, one action each; each reply is {"ok": true, ...} or
 {"ok": false, "error": "..."}:
 
 - {"fault": "estop"}, {"fault": "servo", "joint": 2, "value": 23}  (sim/faults.py)
+- {"fault": "lose-reply", "register": "move_line", "how": "silence" | "garbage" | "tid" | "length"}:
+  the next request to that register is carried out and its reply lost
 - {"input": {"io": "controller" | "tool", "pin": 3, "value": 1}}  a digital input level
 - {"analog": {"io": "controller" | "tool", "pin": 0, "volts": 4.5}}  an analog input
 - {"object": 1}  an object under the vacuum cup / between the gripper fingers (or 0: none)
@@ -132,7 +134,8 @@ def action(ctl: Controller, req: dict[str, Any]) -> Callable[[], Any]:
         raise ValueError(f"one action is needed: one of {', '.join(ACTIONS)}")
     kind, arg = kinds[0], req[kinds[0]]
     if kind == "fault":
-        return lambda: {"message": inject(ctl, str(arg), req.get("value"), req.get("joint"))}
+        return lambda: {"message": inject(ctl, str(arg), req.get("value"), req.get("joint"),
+                                          req.get("register"), req.get("how"))}
     if kind == "input":
         io, pin = _io(arg)
         count = _IO[io][0]

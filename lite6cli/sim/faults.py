@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-KINDS = ("estop", "collision", "servo", "drop", "delay", "silence", "clear")
+KINDS = ("estop", "collision", "servo", "drop", "delay", "silence", "lose-reply", "clear")
+# How the reply to one request is lost while the request itself is carried out (a controller
+# that moved but whose answer never reached the client): none at all, bytes that make no frame,
+# a frame with another transaction id, or a length field that promises more than comes.
+LOSSES = ("silence", "garbage", "tid", "length")
 
 
 @dataclass
@@ -14,15 +18,32 @@ class Faults:
     reply_delay: float = 0.0  # real seconds added before every reply
     silent: bool = False  # no replies at all (a hung controller)
     drop_requested: bool = False  # the server closes every client connection once
+    lose: dict[int, str] = field(default_factory=dict)  # register -> how its next reply is lost
 
     def before_reply(self, register: int) -> float | None:
         """Seconds to wait before replying, or None to stay silent."""
         return None if self.silent else self.reply_delay
 
+    def mangle(self, register: int, reply: bytes) -> bytes | None:
+        """The reply as sent: itself, or lost the way a `lose-reply` fault asked (once)."""
+        how = self.lose.pop(register, None) if self.lose else None
+        if how is None:
+            return reply
+        if how == "silence":
+            return None
+        if how == "garbage":
+            return b"\xde\xad" * 8  # a length field of 0xdead: no frame ever completes
+        if how == "tid":
+            tid = ((reply[0] << 8) | reply[1]) ^ 0x8000
+            return bytes((tid >> 8, tid & 0xFF)) + reply[2:]
+        length = ((reply[4] << 8) | reply[5]) + 64  # "length": 64 bytes promised that never come
+        return reply[:4] + bytes((length >> 8, length & 0xFF)) + reply[6:]
+
     def clear(self) -> None:
         self.reply_delay = 0.0
         self.silent = False
         self.drop_requested = False
+        self.lose.clear()
 
 
 def _collision(ctl, joint: int, excess: float | None) -> str:
@@ -39,9 +60,29 @@ def _collision(ctl, joint: int, excess: float | None) -> str:
     return f"collision detected on joint {joint} (error 31)"
 
 
-def inject(ctl, kind: str, value: float | None = None, joint: int | None = None) -> str:
+def _lose_reply(ctl, register: object, how: object) -> str:
+    from ..protocol.registers import lookup
+
+    if how is None:
+        how = "silence"
+    if how not in LOSSES:
+        raise ValueError(f"how must be one of {', '.join(LOSSES)}")
+    if isinstance(register, bool) or not isinstance(register, (int, str)):
+        raise ValueError("lose-reply needs the register (a name or number) whose next reply is lost")
+    try:
+        spec = lookup(register)
+    except (KeyError, ValueError, LookupError):
+        raise ValueError(f"no register {register!r}") from None
+    ctl.faults.lose[spec.number] = str(how)
+    return f"the next reply to {spec.name} ({spec.number}) will be lost ({how}); the request is still carried out"
+
+
+def inject(ctl, kind: str, value: float | None = None, joint: int | None = None,
+           register: object = None, how: object = None) -> str:
     """Apply a fault to a controller; returns a one-line description of what happened."""
     f = ctl.faults
+    if kind == "lose-reply":
+        return _lose_reply(ctl, register, how)
     if kind == "estop":
         ctl.s.estop_pressed = 1  # held until `clear` releases it (docs/PROTOCOL.md §9.1)
         ctl.fault(1)

@@ -115,7 +115,7 @@ def handle_frame(ctl: Controller, frame: bytes, session: Session | None = None) 
     reply = encode_response_payload(req.register, payload, tid=req.tid, protocol=req.protocol,
                                     state=state_byte(ctl) | extra_state)
     ctl.notify()
-    return reply
+    return ctl.faults.mangle(req.register, reply)
 
 
 def response_payload(ctl: Controller, spec: Register | None, params: dict[str, Any] | None) -> bytes:

@@ -14,7 +14,8 @@ from ...app.values import MAX_SIM_SPEED
 from ...errors import BadInput, ConnectionFailed, ControllerError
 from ..options import NUMBER, json_option, number
 
-FAULT_KINDS = ("estop", "collision", "servo", "drop", "delay", "silence", "clear")
+FAULT_KINDS = ("estop", "collision", "servo", "drop", "delay", "silence", "lose-reply", "clear")  # sim/faults.py
+LOSSES = ("silence", "garbage", "tid", "length")  # sim/faults.py LOSSES: how a lost reply is lost
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 sim serve --port 10502 --speed 10\n"
@@ -290,13 +291,23 @@ def _render_status(env: Environment, d: dict[str, Any]) -> None:
 @click.option("--value", type=NUMBER, help="delay seconds (delay), servo error code (servo), or the torque "
               "above the expected one, N*m (collision, default 8).")
 @click.option("--joint", type=click.IntRange(1, 6), help="Joint for a servo error or a collision (default 2).")
+@click.option("--register", "register", help="lose-reply: the register (name or number) whose next reply is lost.")
+@click.option("--how", type=click.Choice(LOSSES), default="silence", show_default=True,
+              help="lose-reply: no reply, garbage, a wrong transaction id or a bad length field.")
 @click.option("--target", default="sim", show_default=True,
               help="sim, sim://NAME, or tcp://HOST:PORT of a running `lite6 sim serve`.")
 @json_option
 @click.pass_obj
-def fault(env: Environment, kind: str, value: float | None, joint: int | None, target: str) -> None:
-    """Inject a fault: estop, collision, servo error, dropped connection, delayed replies, silence."""
-    reply = admin_call(env, target, {"fault": kind, "value": value, "joint": joint}, "sim fault")
+def fault(env: Environment, kind: str, value: float | None, joint: int | None, register: str | None,
+          how: str, target: str) -> None:
+    """Inject a fault: estop, collision, servo error, dropped connection, delayed replies, silence,
+    a lost reply to the next request of one register (carried out all the same)."""
+    if kind == "lose-reply" and not register:
+        raise BadInput("lose-reply needs --register NAME (e.g. --register move_line)")
+    request: dict[str, Any] = {"fault": kind, "value": value, "joint": joint}
+    if kind == "lose-reply":
+        request.update(register=register, how=how)
+    reply = admin_call(env, target, request, "sim fault")
     emit(env, {"fault": kind, "message": reply["message"]}, lambda e, d: e.stdout.write(d["message"] + "\n"))
 
 
