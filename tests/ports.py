@@ -5,7 +5,8 @@ from __future__ import annotations
 import random
 import socket
 
-from lite6cli.protocol.ports import shifted
+from lite6cli.protocol.ports import highest_safe_port, shifted
+from lite6cli.sim.daemon import LOWEST_PORT, ephemeral_start
 
 
 def _free(port: int) -> bool:
@@ -21,7 +22,8 @@ def _free(port: int) -> bool:
 def free_control_port(rng: random.Random | None = None) -> int:
     rng = rng or random.Random()
     for _ in range(200):
-        port = rng.randrange(10000, 30000)
+        # below the ephemeral range, as `lite6 sim serve --port` insists (docs/DESIGN.md §3)
+        port = rng.randrange(LOWEST_PORT, highest_safe_port(ephemeral_start()) + 1)
         wanted = [port, *shifted(port).values()]
         if all(_free(p) for p in wanted):
             return port

@@ -25,3 +25,21 @@ def shifted(control_port: int) -> dict[str, int]:
     ports["studio"] = STUDIO_PORT + shift
     ports["admin"] = ADMIN_PORT + shift
     return ports
+
+
+# how far above the control port its highest shifted port lies (the admin port)
+SPAN = max(ADMIN_PORT, GCODE_PORT, STUDIO_PORT, *REPORT_PORTS.values()) - CONTROL_PORT
+
+
+def port_in_range(control_port: int, low: int, high: int) -> tuple[str, int] | None:
+    """The first of `control_port`'s ports ("control", a report stream, "gcode", "studio",
+    "admin") inside low..high (the kernel's ephemeral range), or None when all are outside."""
+    for what, port in {"control": control_port, **shifted(control_port)}.items():
+        if low <= port <= high:
+            return what, port
+    return None
+
+
+def highest_safe_port(low: int) -> int:
+    """The highest control port whose shifted ports all stay below `low` (the ephemeral range)."""
+    return low - 1 - SPAN

@@ -35,13 +35,39 @@ LOWEST_PORT = 1025
 _SPAN = max(ADMIN_PORT, 30003) - CONTROL_PORT  # the highest shifted port is this far above
 
 
-def ephemeral_start(path: str = "/proc/sys/net/ipv4/ip_local_port_range") -> int:
-    """The first port the kernel may pick for outgoing connections (32768 if unknown)."""
+EPHEMERAL_RANGE = "/proc/sys/net/ipv4/ip_local_port_range"
+
+
+def ephemeral_range(path: str = EPHEMERAL_RANGE) -> tuple[int, int]:
+    """The ports the kernel may pick for outgoing connections (32768-60999 if unknown)."""
     try:
         with open(path) as fh:
-            return int(fh.read().split()[0])
-    except (OSError, ValueError, IndexError):
-        return 32768
+            low, high = fh.read().split()[:2]
+            return int(low), int(high)
+    except (OSError, ValueError):
+        return 32768, 60999
+
+
+def ephemeral_start(path: str = EPHEMERAL_RANGE) -> int:
+    """The first port the kernel may pick for outgoing connections (32768 if unknown)."""
+    return ephemeral_range(path)[0]
+
+
+def unsafe_port_message(port: int, option: str = "--port") -> str | None:
+    """Why control port `port` is unsafe (one of its ports in the ephemeral range, where an
+    outgoing connection or its TIME_WAIT socket can hold it), with the highest safe one; or None."""
+    from ..protocol.ports import highest_safe_port, port_in_range
+
+    low, high = ephemeral_range()
+    hit = port_in_range(port, low, high)
+    if hit is None:
+        return None
+    what, inside = hit
+    safe = highest_safe_port(low)
+    which = "its control port" if what == "control" else f"its {what} port {inside}"
+    best = f"the highest safe {option} is {safe}, or {option} auto" if safe >= LOWEST_PORT else f"{option} auto"
+    return (f"{option} {port} puts {which} in the kernel's ephemeral range {low}-{high} ({EPHEMERAL_RANGE}), "
+            f"where outgoing connections take ports: {best}")
 
 
 def candidate_ports(name: str, ephemeral: int | None = None) -> Iterator[int]:
@@ -57,6 +83,28 @@ def candidate_ports(name: str, ephemeral: int | None = None) -> Iterator[int]:
     # 16 apart: the port sets of two candidates never overlap (they span 10 ports above 29499)
     for k in range(span // 16):
         yield LOWEST_PORT + (first - LOWEST_PORT + 16 * k) % span
+
+
+def free_safe_port(bind: str = "127.0.0.1") -> int:
+    """`sim serve --port auto`: the first control port below the ephemeral range whose whole port
+    set can be bound now (another process may still take one before the server does)."""
+    import socket
+
+    from ..protocol.ports import shifted
+
+    def free(port: int) -> bool:
+        with socket.socket() as s:
+            s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            try:
+                s.bind((bind, port))
+            except OSError:
+                return False
+        return True
+
+    for port in candidate_ports(f"serve-{os.getpid()}"):
+        if all(free(p) for p in (port, *shifted(port).values())):
+            return port
+    raise OSError("no free loopback port set below the ephemeral range")
 
 
 class Keeper:

@@ -135,8 +135,8 @@ class Runner:
     def example(self, line: str) -> subprocess.CompletedProcess:
         """Run one example (rewritten for this machine where it must be) and return its result."""
         line = VARIANTS.get(line, line)
-        if "tcp://192.168.1.50" in line or "tcp://127.0.0.1:10502" in line:
-            line = line.replace("tcp://192.168.1.50", self.serve()).replace("tcp://127.0.0.1:10502",
+        if "tcp://192.168.1.50" in line or "tcp://127.0.0.1:2602" in line:
+            line = line.replace("tcp://192.168.1.50", self.serve()).replace("tcp://127.0.0.1:2602",
                                                                              self.serve())
         if line.startswith("lite6 sim serve"):
             return self._bounded_serve(line)
@@ -169,7 +169,7 @@ class Runner:
     def _bounded_serve(self, line: str) -> subprocess.CompletedProcess:
         """`sim serve` runs until stopped: serve, answer a client, then Ctrl-C."""
         port = free_control_port()
-        proc = self._start(line.replace("10502", str(port)))
+        proc = self._start(line.replace("2602", str(port)))
         try:
             self._wait_for(port)
         finally:

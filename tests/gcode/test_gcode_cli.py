@@ -154,6 +154,6 @@ def test_every_help_example_runs(sim, tmp_path):
     env = {**private_env(tmp_path), "LITE6_ROBOT": sim.target}
     lite6 = f"{shlex.quote(sys.executable)} -m lite6cli"
     for example in examples:
-        example = example.replace("tcp://127.0.0.1:10502", sim.target).replace("lite6 ", lite6 + " ")
+        example = example.replace("tcp://127.0.0.1:2602", sim.target).replace("lite6 ", lite6 + " ")
         out = subprocess.run(example, shell=True, capture_output=True, text=True, env=env, cwd=ROOT, timeout=60)
         assert out.returncode == 0, (example, out.stderr)

@@ -13,7 +13,7 @@ from ..options import json_option, number
                "  lite6 gcode recipes/gcode/square.ngc --check   # validate from the arm's pose, move nothing\n"
                "  lite6 gcode recipes/gcode/square.ngc\n"
                "  printf 'G0 X200 Y0 Z200\\nG91 G1 Z20 F600\\n' | lite6 gcode -\n"
-               "  lite6 -r tcp://127.0.0.1:10502 gcode recipes/gcode/circle.ngc --via-port")
+               "  lite6 -r tcp://127.0.0.1:2602 gcode recipes/gcode/circle.ngc --via-port")
 @click.argument("file", type=click.File("r", encoding="utf-8", errors="replace"), metavar="FILE|-")
 @click.option("--check", is_flag=True, help="Validate from the arm's current pose; send nothing that moves it.")
 @click.option("--via-port", is_flag=True,

@@ -18,17 +18,35 @@ FAULT_KINDS = ("estop", "collision", "servo", "drop", "delay", "silence", "lose-
 LOSSES = ("silence", "garbage", "tid", "length")  # sim/faults.py LOSSES: how a lost reply is lost
 
 
-@click.group(epilog="\b\nExamples:\n  lite6 sim serve --port 10502 --speed 10\n"
-             "  lite6 sim status\n  lite6 sim fault estop --target tcp://127.0.0.1:10502\n"
-             "  lite6 sim fault clear --target tcp://127.0.0.1:10502   # the button stays pressed until then")
+@click.group(epilog="\b\nExamples:\n  lite6 sim serve --port 2602 --speed 10\n"
+             "  lite6 sim status\n  lite6 sim fault estop --target tcp://127.0.0.1:2602\n"
+             "  lite6 sim fault clear --target tcp://127.0.0.1:2602   # the button stays pressed until then")
 def command() -> None:
     """The controller simulator: the default target of every command."""
 
 
-@command.command(epilog="\b\nExample:\n  lite6 sim serve --port 10502   # reports on 40001-40003")
+class _Port(click.ParamType):
+    """A control port, or `auto` (a free one whose shifted ports stay below the ephemeral range)."""
+
+    name = "PORT|auto"
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> int | str:
+        if isinstance(value, int) or value == "auto":
+            return value
+        try:
+            port = int(value)
+        except ValueError:
+            self.fail(f"{value!r} is neither a port number nor 'auto'", param, ctx)
+        if not 1 <= port <= 65535 - 30010 + 502:
+            self.fail(f"{port} is not in the range 1<=x<={65535 - 30010 + 502}", param, ctx)
+        return port
+
+
+@command.command(epilog="\b\nExample:\n  lite6 sim serve --port 2602   # reports on 32101-32103, admin 32110")
 @click.option("--bind", default="127.0.0.1", show_default=True, help="Address to listen on.")
-@click.option("--port", type=click.IntRange(1, 65535 - 30010 + 502), default=502, show_default=True,
-              help="Control port; report ports are 30001-30003 shifted by PORT-502.")
+@click.option("--port", type=_Port(), default=502, show_default=True,
+              help="Control port, or auto; report ports are 30001-30003 shifted by PORT-502, and all "
+              "must stay below the kernel's ephemeral range.")
 @click.option("--speed", type=number(min=0, max=MAX_SIM_SPEED, min_open=True), default=None,
               help="Simulated time factor (default LITE6_SIM_SPEED or 1).")
 @click.option("--state", "state_file", type=click.Path(dir_okay=False, path_type=Path),
@@ -46,8 +64,19 @@ def serve(env: Environment, bind: str, port: int, speed: float | None, state_fil
     import asyncio
     import signal
 
+    from ...sim.daemon import free_safe_port, unsafe_port_message
     from ...sim.server import served_simulator
 
+    if port == "auto":
+        try:
+            port = free_safe_port(bind)
+        except OSError as exc:
+            raise ConnectionFailed(str(exc)) from None
+    else:
+        unsafe = unsafe_port_message(int(port))
+        if unsafe is not None:
+            raise BadInput(unsafe)
+    port = int(port)
     if name is not None:
         from ...sim.daemon import serve_named
 
@@ -286,7 +315,7 @@ def _render_status(env: Environment, d: dict[str, Any]) -> None:
         env.stderr.write(f"lite6: warning: {w}\n")
 
 
-@command.command(epilog="\b\nExamples:\n  lite6 sim fault collision --joint 3   # error 31; `lite6 recover` clears it\n  lite6 sim fault estop --target tcp://127.0.0.1:10502")
+@command.command(epilog="\b\nExamples:\n  lite6 sim fault collision --joint 3   # error 31; `lite6 recover` clears it\n  lite6 sim fault estop --target tcp://127.0.0.1:2602")
 @click.argument("kind", type=click.Choice(FAULT_KINDS))
 @click.option("--value", type=NUMBER, help="delay seconds (delay), servo error code (servo), or the torque "
               "above the expected one, N*m (collision, default 8).")

@@ -46,7 +46,7 @@ def _send(env: Environment, target: str | None, request: dict[str, Any], verb: s
 
 @click.group("input", epilog="\b\nExamples:\n  lite6 sim input controller 2 1\n  lite6 sim input tool 1 0\n"
              "  lite6 sim input analog controller 0 4.5\n"
-             "  lite6 sim input controller 2 1 --after 3 --target tcp://127.0.0.1:10502")
+             "  lite6 sim input controller 2 1 --after 3 --target tcp://127.0.0.1:2602")
 def input_group() -> None:
     """Set a simulated input: a controller or tool digital input, or an analog input in volts."""
 
@@ -92,7 +92,7 @@ def input_analog(env: Environment, io: str, pin: int, volts: float, after: float
 
 
 @click.command("object", epilog="\b\nExamples:\n  lite6 sim object on    # vacuum on: TI0 reads 1\n"
-               "  lite6 sim object off --after 5 --target tcp://127.0.0.1:10502")
+               "  lite6 sim object off --after 5 --target tcp://127.0.0.1:2602")
 @click.argument("state", type=click.Choice(("on", "off")))
 @after_option
 @target_option
@@ -132,7 +132,7 @@ guide_pose = _guide("pose", "X Y Z ROLL PITCH YAW", "250 0 200 180 0 0",
                     S.guide_pose)
 
 
-@click.command("script", epilog="\b\nExample:\n  lite6 sim script recipes/rehearsal/wait_for_part.inputs.yaml --target tcp://127.0.0.1:10502")
+@click.command("script", epilog="\b\nExample:\n  lite6 sim script recipes/rehearsal/wait_for_part.inputs.yaml --target tcp://127.0.0.1:2602")
 @click.argument("file", type=click.Path(dir_okay=False, path_type=Path))
 @target_option
 @json_option
