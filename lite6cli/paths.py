@@ -24,6 +24,44 @@ def config_path(environ: Mapping[str, str]) -> str:
     return os.path.join(base, "lite6", "config.yaml")
 
 
+# Files the tool writes for the user are 0600 and its folders 0700, whatever the umask: the arm's
+# state, logs, locks, trajectories, checkpoints, captures, recordings (docs/DESIGN.md §3).
+FILE_MODE, DIR_MODE = 0o600, 0o700
+
+
+def private_dirs(folder: str | os.PathLike[str]) -> None:
+    """Create `folder` and any missing parents 0700 (os.makedirs leaves parents to the umask)."""
+    folder = os.path.abspath(os.fspath(folder))
+    missing = []
+    while not os.path.isdir(folder):
+        missing.append(folder)
+        parent = os.path.dirname(folder)
+        if parent == folder:
+            break
+        folder = parent
+    for path in reversed(missing):
+        try:
+            os.mkdir(path, DIR_MODE)
+        except FileExistsError:
+            continue  # made meanwhile by another process
+        os.chmod(path, DIR_MODE)  # the umask may have taken bits away (or none: then this is a no-op)
+
+
+def open_private(path: str | os.PathLike[str], mode: str = "w", **kwargs):
+    """open() for a file the tool writes for the user: created 0600 (an existing one made 0600),
+    its folder 0700. `mode` is "w", "a", "wb" or "ab"."""
+    path = os.fspath(path)
+    private_dirs(os.path.dirname(path) or ".")
+    flags = os.O_WRONLY | os.O_CREAT | (os.O_APPEND if "a" in mode else os.O_TRUNC)
+    fd = os.open(path, flags, FILE_MODE)
+    try:
+        os.fchmod(fd, FILE_MODE)
+        return os.fdopen(fd, mode, **kwargs)
+    except BaseException:
+        os.close(fd)
+        raise
+
+
 def write_atomically(path: str | os.PathLike[str], data: str | bytes) -> None:
     """Replace `path` with `data`, never leaving a half-written file.
 
@@ -36,7 +74,7 @@ def write_atomically(path: str | os.PathLike[str], data: str | bytes) -> None:
     path = os.fspath(path)
     folder, name = os.path.split(path)
     folder = folder or "."
-    os.makedirs(folder, exist_ok=True)
+    private_dirs(folder)
     fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=folder)
     try:
         with os.fdopen(fd, "wb") as fh:
@@ -55,7 +93,7 @@ def write_atomically(path: str | os.PathLike[str], data: str | bytes) -> None:
 # -- a running simulator's record: NAME.run beside its state NAME.json (docs/DESIGN.md §3) ---------
 # Plain `key=value` lines, written by the simulator (sim/daemon.py) once it listens and removed
 # when it exits, read by every command on the default target (app/simhost.py): no json import.
-RECORD_FIELDS = {"pid": int, "port": int, "started": float, "speed": float, "idle": float}
+RECORD_FIELDS = {"pid": int, "port": int, "started": float, "speed": float, "idle": float, "token": str}
 
 
 def read_record(path: str) -> dict[str, float] | None:
@@ -93,8 +131,12 @@ def lock_file(path: str, wait: float) -> int | None:
     a descriptor without a lock."""
     import time
 
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    private_dirs(os.path.dirname(path))
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, FILE_MODE)
+    try:
+        os.fchmod(fd, FILE_MODE)
+    except OSError:
+        pass
     try:
         import fcntl
     except ImportError:  # pragma: no cover - POSIX only

@@ -321,7 +321,9 @@ class Recording:
             return stdout
         try:
             # line-buffered: a reader in another terminal (tail -f) sees each row as it is written
-            return open(self.path, "w", buffering=1, newline="")
+            from ..paths import open_private
+
+            return open_private(self.path, "w", buffering=1, newline="")
         except OSError as exc:
             raise BadInput(f"cannot write {self.path}: {exc.strerror or exc}") from None
 

@@ -176,9 +176,8 @@ def _start(name: str, environ: Mapping[str, str], config: Mapping[str, Any],
     child_env["PYTHONPATH"] = os.pathsep.join(p for p in (here, environ.get("PYTHONPATH")) if p)
     child_env.pop(INPROCESS_ENV, None)
     try:
-        os.makedirs(os.path.dirname(log_path), exist_ok=True)
         big = os.path.exists(log_path) and os.path.getsize(log_path) > MAX_LOG
-        log = open(log_path, "wb" if big else "ab")
+        log = paths.open_private(log_path, "wb" if big else "ab")
         try:
             proc = subprocess.Popen(command(name, environ, config, write_end), stdin=subprocess.DEVNULL,
                                     stdout=log, stderr=log, pass_fds=(write_end,), cwd="/",

@@ -16,8 +16,9 @@ class SafeFileHistory(FileHistory):
         self.path, self.warn = path, warn
         self.writable = True
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            with open(path, "ab"):
+            from ..paths import open_private
+
+            with open_private(path, "ab"):  # 0600: what was typed is the user's alone
                 pass
         except OSError as exc:
             self._broken(exc)

@@ -220,6 +220,24 @@ def handle(ctl: Controller, req: dict[str, Any]) -> dict[str, Any]:
     return {"ok": True, **result, "joints": list(ctl.s.joints), "now": ctl.now}
 
 
+def authenticate(line: bytes, token: str | None) -> bytes | None:
+    """None when the request carries the simulator's token (or none is asked: in process);
+    else the refusal to send back (docs/DESIGN.md §3: the channel is its owner's alone)."""
+    import hmac
+
+    if token is None:
+        return None
+    try:
+        req = json.loads(line)
+    except (ValueError, RecursionError):
+        req = None
+    given = req.get("token") if isinstance(req, dict) else None
+    if isinstance(given, str) and hmac.compare_digest(given.encode(), token.encode()):
+        return None
+    return json.dumps({"ok": False, "error": "refused: the admin channel needs this simulator's token, "
+                       "which only its owner can read (sim/admin_token.py)"}).encode()
+
+
 def handle_line(ctl: Controller, line: bytes) -> bytes:
     try:
         req = json.loads(line)

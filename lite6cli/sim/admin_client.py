@@ -13,11 +13,18 @@ from typing import Any
 from ..protocol.ports import shifted
 
 
-def admin_request(host: str, control_port: int, request: dict[str, Any], timeout: float = 3.0) -> dict[str, Any]:
+def admin_request(host: str, control_port: int, request: dict[str, Any], timeout: float = 3.0,
+                  token: str | None = None) -> dict[str, Any]:
     """Send one JSON request to the admin port of the simulator serving `control_port`; its reply.
 
-    Raises OSError when nothing listens there.
+    The request carries the simulator's token (`token`, else the one its owner's runtime folder
+    holds for that port: sim/admin_token.py). Raises OSError when nothing listens there.
     """
+    from . import admin_token
+
+    token = token or admin_token.read(control_port)
+    if token is not None:
+        request = {**request, "token": token}
     with socket.create_connection((host, shifted(control_port)["admin"]), timeout=timeout) as sock:
         sock.sendall(json.dumps(request).encode() + b"\n")
         data = b""

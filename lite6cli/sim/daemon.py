@@ -229,7 +229,8 @@ def serve_named(name: str, environ: Mapping[str, str], *, speed: float | None = 
             loop.add_signal_handler(sig, keeper.stop)
         paths.write_atomically(record, paths.format_record({
             "pid": os.getpid(), "port": server.port, "started": round(server.started, 3),
-            "speed": server.speed, "idle": idle if idle is not None else 0}))
+            "speed": server.speed, "idle": idle if idle is not None else 0,
+            "token": server.admin_token or ""}))
         if lock is not None:
             os.close(lock)
         say(server.describe() + f" as simulator {name!r}")

@@ -41,11 +41,16 @@ class _Admin(asyncio.Protocol):
         self.server.admin_clients.add(self)
 
     def data_received(self, data: bytes) -> None:
-        from .admin import handle_line
+        from .admin import authenticate, handle_line
 
         self.buf += data
         while b"\n" in self.buf:
             line, self.buf = self.buf.split(b"\n", 1)
+            refusal = authenticate(line, self.server.admin_token)
+            if refusal is not None:
+                self.server.refused_admin(self.transport.get_extra_info("peername"))
+                self.transport.write(refusal + b"\n")
+                continue
             reply = self.server.admin_line(line)
             self.transport.write((reply if reply is not None else handle_line(self.server.controller, line)) + b"\n")
         if len(self.buf) > 65536:
@@ -209,7 +214,20 @@ class SimServer:
         self._push_now = False
         self._stopping: asyncio.Event | None = None
         self.loop: asyncio.AbstractEventLoop | None = None
+        self.admin_token: str | None = None  # made at start (sim/admin_token.py)
+        self.token_file: str | None = None
+        self._refusal_logged = False
         controller.listeners.append(self._on_change)
+
+    def refused_admin(self, peer: object) -> None:
+        """A request without the token: said once on stderr (the log), never per request."""
+        if not self._refusal_logged:
+            import sys
+
+            self._refusal_logged = True
+            sys.stderr.write(f"lite6: warning: refused an admin request without this simulator's token "
+                             f"(from {peer}); later refusals are not logged\n")
+            sys.stderr.flush()
 
     def _on_change(self) -> None:
         self._push_now = True
@@ -275,7 +293,8 @@ class SimServer:
         return (f"lite6 simulator listening on {self.host}:{self.port} "
                 f"(reports: normal {p['normal']}, rich {p['rich']}, develop {p['develop']}; "
                 f"G-code {self.gcode_port}; Studio HTTP {self.studio_port}; "
-                f"admin 127.0.0.1:{self.admin_port})")
+                f"admin 127.0.0.1:{self.admin_port}"
+                + (f", its token in {self.token_file}" if self.token_file else "") + ")")
 
     async def start(self) -> None:
         self.loop = asyncio.get_running_loop()
@@ -299,6 +318,9 @@ class SimServer:
                 srv.close()
             self._servers.clear()
             raise
+        from . import admin_token
+
+        self.admin_token, self.token_file = admin_token.publish(self.port)
         self._ticker_task = loop.create_task(self._ticker())
 
     async def _ticker(self) -> None:
@@ -364,6 +386,10 @@ class SimServer:
                 t.close()
         for srv in self._servers:
             await srv.wait_closed()
+        if self.admin_token is not None:
+            from . import admin_token
+
+            admin_token.withdraw(self.port, self.admin_token)
         if self.on_stop is not None:
             self.on_stop(self.controller)
 

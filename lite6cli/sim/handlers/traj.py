@@ -39,8 +39,10 @@ def save_traj(ctl, p, call):
     ctl.s.trajectories[name] = [list(q) for q in samples]
     if ctl.traj_dir is not None:
         path = ctl.traj_dir / name
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps({"period": motion.TICK, "joints": ctl.s.trajectories[name]}))
+        from ...paths import open_private
+
+        with open_private(path) as fh:  # 0600 in a 0700 folder, as every file kept for the user
+            fh.write(json.dumps({"period": motion.TICK, "joints": ctl.s.trajectories[name]}))
     ctl.traj_status = SAVE_OK
 
 
