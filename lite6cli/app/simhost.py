@@ -33,6 +33,8 @@ IDLE_DEFAULT = 300.0  # as sim/daemon.py's
 START_TIMEOUT = 10.0  # seconds for a new simulator to say it listens
 LOCK_WAIT = 15.0  # seconds to wait for another command that is starting one
 MAX_LOG = 1 << 20  # a log past this size starts afresh
+ANSWER_TIMEOUT = 1.0  # s a live simulator has to answer a request (a TCP connect proves nothing)
+TERM_GRACE = 3.0  # s between SIGTERM and SIGKILL for a simulator that does not answer
 
 _started: list[Any] = []  # the simulators this process started (reaped when they exit)
 
@@ -103,12 +105,20 @@ def ensure(name: str, environ: Mapping[str, str], config: Mapping[str, Any],
         record = paths.read_record(record_path)
         if record is not None:
             pid, port = int(record["pid"]), int(record["port"])
-            if paths.process_alive(pid) and _answers(port):
+            if paths.process_alive(pid) and answers(port):
                 return port
-            if paths.process_alive(pid) and _is_simulator(pid):
-                _terminate(pid)  # alive but deaf: it must not write the state beside a new one
-            warn(f"simulator {name!r} (pid {pid}) ended without a clean exit (crashed or killed); "
-                 f"restarting it from its last saved state")
+            if paths.process_alive(pid):
+                # alive but deaf (stopped, stuck, its port taken): it must not write the state
+                # beside a new one
+                log = paths.sim_file(environ, name, ".log")
+                warn(f"simulator {name!r} (pid {pid}, port {port}) does not answer; see {log}; "
+                     f"terminating it and restarting from its last saved state")
+                if _is_simulator(pid) and not terminate(pid):
+                    raise ConnectionFailed(f"simulator {name!r} (pid {pid}) does not answer and could not be "
+                                           f"terminated; see {log}")
+            else:
+                warn(f"simulator {name!r} (pid {pid}) ended without a clean exit (crashed or killed); "
+                     f"restarting it from its last saved state")
             try:
                 os.unlink(record_path)
             except FileNotFoundError:
@@ -118,14 +128,23 @@ def ensure(name: str, environ: Mapping[str, str], config: Mapping[str, Any],
         os.close(lock)
 
 
-def _answers(port: int) -> bool:
-    import socket
+def answers(port: int, timeout: float = ANSWER_TIMEOUT) -> bool:
+    """Does the simulator on `port` answer a request (GET_STATE) within `timeout`? The kernel
+    accepts a connection for a stopped process, so only a reply shows it is alive."""
+    from ..client.connection import Connection
+    from ..client.transport import TcpTransport
 
     try:
-        socket.create_connection(("127.0.0.1", port), timeout=1.0).close()
-        return True
-    except OSError:
+        conn = Connection(TcpTransport("127.0.0.1", port, timeout), timeout)
+    except ConnectionFailed:
         return False
+    try:
+        conn.request("get_state")
+        return True
+    except ConnectionFailed:
+        return False
+    finally:
+        conn.close()
 
 
 def _is_simulator(pid: int) -> bool:
@@ -137,15 +156,18 @@ def _is_simulator(pid: int) -> bool:
     return b"serve" in argv and b"--name" in argv and any(b"lite6" in a for a in argv)
 
 
-def _terminate(pid: int) -> None:
+def terminate(pid: int, grace: float = TERM_GRACE) -> bool:
+    """SIGTERM (and SIGCONT, so that a stopped one can act on it and save), then SIGKILL after
+    `grace` s; whether the process is gone."""
     import signal
     import time
 
-    try:
-        os.kill(pid, signal.SIGTERM)
-    except OSError:
-        return
-    deadline = time.monotonic() + 3.0
+    for sig in (signal.SIGTERM, signal.SIGCONT):
+        try:
+            os.kill(pid, sig)
+        except OSError:
+            return not paths.process_alive(pid)
+    deadline = time.monotonic() + grace
     while paths.process_alive(pid) and time.monotonic() < deadline:
         time.sleep(0.02)
     if paths.process_alive(pid):
@@ -153,6 +175,10 @@ def _terminate(pid: int) -> None:
             os.kill(pid, signal.SIGKILL)
         except OSError:
             pass
+        deadline = time.monotonic() + grace
+        while paths.process_alive(pid) and time.monotonic() < deadline:
+            time.sleep(0.02)
+    return not paths.process_alive(pid)
 
 
 def command(name: str, environ: Mapping[str, str], config: Mapping[str, Any], ready_fd: int) -> list[str]:

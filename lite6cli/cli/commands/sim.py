@@ -11,7 +11,7 @@ import click
 from ...app.env import Environment
 from ...app.output import emit, format_value, print_table
 from ...app.values import MAX_SIM_SPEED
-from ...errors import BadInput, ConnectionFailed, ControllerError
+from ...errors import BadInput, ConnectionFailed, ControllerError, Lite6Error
 from ..options import NUMBER, json_option, number
 
 FAULT_KINDS = ("estop", "collision", "servo", "drop", "delay", "silence", "lose-reply", "clear")  # sim/faults.py
@@ -140,11 +140,11 @@ def _running_port(env: Environment, name: str) -> int | None:
     return int(record["port"])
 
 
-def _admin_port(port: int, request: dict[str, Any]) -> dict[str, Any]:
+def _admin_port(port: int, request: dict[str, Any], timeout: float = 3.0) -> dict[str, Any]:
     from ...sim.admin_client import admin_request
 
     try:
-        return admin_request("127.0.0.1", port, request)
+        return admin_request("127.0.0.1", port, request, timeout=timeout)
     except (OSError, ValueError) as exc:
         raise ConnectionFailed(f"the simulator on port {port} does not answer its admin port: {exc}") from None
 
@@ -201,14 +201,16 @@ def _running_simulators(env: Environment) -> list[dict[str, Any]]:
         record = running(name, env.environ)
         if record is None:
             continue
-        entry: dict[str, Any] = {"name": name, "pid": int(record["pid"]), "port": int(record["port"])}
+        entry: dict[str, Any] = {"name": name, "pid": int(record["pid"]), "port": int(record["port"]),
+                                 "answering": True}
         try:
-            info = _admin_port(entry["port"], {"server": True})
+            info = _admin_port(entry["port"], {"server": True}, timeout=1.0)
             entry.update(uptime=round(info["uptime"], 1), clients=info["clients"], speed=info["speed"],
                          state=info["state"], mode=info["mode"], error_code=info["error_code"])
         except (ConnectionFailed, KeyError):
+            # alive by its pid, deaf to a request (stopped, stuck, or its port taken)
             entry.update(uptime=None, clients=None, speed=record.get("speed"), state=None, mode=None,
-                         error_code=None)
+                         error_code=None, answering=False)
         out.append(entry)
     return out
 
@@ -239,7 +241,8 @@ def status(env: Environment, name: str | None) -> None:
                 return
             print_table(e, ("name", "pid", "port", "uptime", "clients", "state"),
                         [(x["name"], x["pid"], x["port"], _uptime(x["uptime"]), x["clients"],
-                          "?" if x["state"] is None else f"{x['state']} {STATES[x['state']].name if x['state'] in STATES else ''}")
+                          "not answering" if not x["answering"] else "?" if x["state"] is None
+                          else f"{x['state']} {STATES[x['state']].name if x['state'] in STATES else ''}")
                          for x in d["simulators"]])
 
         emit(env, {"simulators": sims}, render)
@@ -271,29 +274,52 @@ def status(env: Environment, name: str | None) -> None:
 @json_option
 @click.pass_obj
 def stop(env: Environment, name: str | None, every: bool) -> None:
-    """Stop a running simulator cleanly (it saves its arm); the next command starts it again."""
+    """Stop a running simulator cleanly (it saves its arm); the next command starts it again.
+    One that does not answer is terminated (SIGTERM, then SIGKILL); exit 1 if one cannot be."""
     import time
 
-    from ...paths import process_alive
+    from ...app.simhost import running, terminate
+    from ...paths import process_alive, sim_file
 
     if every and name:
         raise BadInput("give a NAME or --all, not both")
-    names = [x["name"] for x in _running_simulators(env)] if every else [_checked_name(name or "default")]
-    stopped = []
+    live = _running_simulators(env)
+    names = [x["name"] for x in live] if every else [_checked_name(name or "default")]
+    if not every and name and names[0] not in {x["name"] for x in live}:
+        _not_running(env, names[0], live)
+    stopped, failed = [], []
     for n in names:
-        port = _running_port(env, n)
-        if port is None:
+        record = running(n, env.environ)
+        if record is None:
             continue
-        from ...app.simhost import running
-
-        record = running(n, env.environ) or {}
-        _admin_port(port, {"stop": True})
-        deadline = time.monotonic() + 10
-        while record and process_alive(int(record["pid"])) and time.monotonic() < deadline:
-            time.sleep(0.02)
+        pid = int(record["pid"])
+        try:
+            _admin_port(int(record["port"]), {"stop": True}, timeout=1.0)
+            deadline = time.monotonic() + 10
+            while process_alive(pid) and time.monotonic() < deadline:
+                time.sleep(0.02)
+        except ConnectionFailed:
+            env.warn(f"simulator {n!r} (pid {pid}) does not answer; see {sim_file(env.environ, n, '.log')}; "
+                     "terminating it")
+        if process_alive(pid) and not terminate(pid):
+            failed.append(f"{n} (pid {pid})")
+            continue
         stopped.append(n)
-    emit(env, {"stopped": stopped}, lambda e, d: e.stdout.write(
+    emit(env, {"stopped": stopped, **({"failed": failed} if failed else {})}, lambda e, d: e.stdout.write(
         (f"stopped {', '.join(d['stopped'])}" if d["stopped"] else "no simulator was running") + "\n"))
+    if failed:
+        raise Lite6Error(f"could not stop {', '.join(failed)}", hint="check its process; `kill -9 PID`")
+
+
+def _not_running(env: Environment, name: str, live: list[dict[str, Any]]) -> None:
+    """`sim stop NAME` for a NAME that does not run: say which do (exit 2 for a name no arm has)."""
+    from ...sim.store import state_path
+
+    others = ", ".join(x["name"] for x in live) or "none"
+    if not state_path(name, env.environ).exists():
+        raise BadInput(f"no simulator is named {name!r} (running: {others})",
+                       hint="`lite6 sim status` lists them")
+    env.warn(f"simulator {name!r} is not running (running: {others})")
 
 
 def _render_status(env: Environment, d: dict[str, Any]) -> None:
