@@ -39,6 +39,11 @@ class ReplyLost(ConnectionFailed):
     (app/stop.py:after_lost_reply stops it over a fresh connection, docs/DESIGN.md §3)."""
 
 
+class SimulatorGone(ConnectionFailed):
+    """The default target's simulator stopped while a command used it: a reconnection to stop
+    the arm does not start another (its arm stopped with its process, docs/DESIGN.md §3)."""
+
+
 class ControllerError(Lite6Error):
     exit_code = EXIT_CONTROLLER
     kind = "controller"

@@ -12,7 +12,7 @@ from ..client.arm import Arm
 from ..client.connection import Connection
 from ..client.targets import Target, resolve_target
 from ..client.transport import DryRunTransport, EmbeddedTransport, TcpTransport
-from ..errors import BadInput, ConnectionFailed
+from ..errors import BadInput, ConnectionFailed, SimulatorGone
 from .env import Environment
 
 TYPE_CHECKING = False
@@ -22,10 +22,12 @@ if TYPE_CHECKING:
 
 def open_transport(target: Target, timeout: float, environ: Mapping[str, str] | None = None,
                    warn=None, speed: float | None = None, config: Mapping[str, object] | None = None,
-                   retry: bool = False) -> Transport:
+                   retry: bool = False, start: bool = True) -> Transport:
     """TCP to a controller; for `sim` / `sim://NAME` TCP to NAME's simulator on loopback, started
     if need be (app/simhost.py), or the in-process one when asked for or when none can start.
-    `retry`: the last connection to the recorded simulator failed; look again under the lock."""
+    `retry`: the last connection to the recorded simulator failed; look again under the lock.
+    `start=False` (a reconnection to stop the arm): a simulator that no longer runs is not
+    started again; SimulatorGone says so."""
     if target.kind == "sim":
         from . import simhost
 
@@ -34,6 +36,9 @@ def open_transport(target: Target, timeout: float, environ: Mapping[str, str] | 
         warn = warn or (lambda _m: None)
         if not simhost.in_process(environ, config):
             record = None if retry else simhost.running(target.name, environ)
+            if not start and (retry or record is None):
+                raise SimulatorGone(f"simulator {target.name!r} was stopped meanwhile (e.g. by `lite6 sim stop`), "
+                                    "and its arm with it; not starting another to finish this command")
             if record is not None:
                 try:
                     transport = TcpTransport("127.0.0.1", int(record["port"]), timeout)
@@ -96,7 +101,7 @@ def trace_printer(env: Environment, stamps: bool = False):
     return show
 
 
-def open_arm(env: Environment) -> Arm:
+def open_arm(env: Environment, start: bool = True) -> Arm:
     tracer = trace_printer(env, stamps=True) if env.trace else None
     if env.dry_run:
         show = trace_printer(env)
@@ -106,7 +111,7 @@ def open_arm(env: Environment) -> Arm:
     speed = env.config.get("sim_speed") if "LITE6_SIM_SPEED" not in env.environ else None
     for retry in (False, True):
         transport = open_transport(target, env.timeout, env.environ, env.warn, speed=speed,
-                                   config=env.config, retry=retry)
+                                   config=env.config, retry=retry, start=start)
         arm = Arm(Connection(transport, env.timeout, tracer=tracer))
         try:
             arm.connect()

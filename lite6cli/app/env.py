@@ -160,7 +160,13 @@ class Environment:
         old, self._arm = self._arm, None
         if old is not None:
             old.conn.close()
-        return self.arm()
+        from .connect import open_arm
+
+        # never starts the default target's simulator again: one stopped meanwhile took its
+        # arm's motion with it (SimulatorGone says so), and a new one would not be that arm
+        self._arm = open_arm(self, start=False)
+        self.name_command(self._arm)
+        return self._arm
 
     def close(self) -> None:
         if self._arm is not None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from ..errors import ConnectionFailed, Lite6Error
+from ..errors import ConnectionFailed, Lite6Error, SimulatorGone
 from . import signals
 
 TYPE_CHECKING = False
@@ -43,6 +43,15 @@ def after_lost_link(arm: Arm | None, reconnect: Callable[[], Arm] | None,
     end with (exit 3) and the arm to use from now on."""
     if arm is not None and arm.conn.closed:
         arm = None  # a lost reply closed it: its stream cannot be trusted to carry the stop
+    if arm is None and reconnect is not None:
+        with signals.stopping():
+            try:
+                fresh = reconnect()
+            except SimulatorGone as gone:
+                return ConnectionFailed(f"{exc}; {gone}"), None
+            except Lite6Error:
+                fresh = None
+        arm, reconnect = fresh, None
     stopped, arm = stop_arm(arm, reconnect)
     if stopped:
         return ConnectionFailed(f"{exc}; {STOPPED}", hint=STOPPED_HINT), arm

@@ -42,18 +42,18 @@ def lose(sim, register: str, how: str = "silence") -> None:
     sim.call(lambda ctl: faults.inject(ctl, "lose-reply", register=register, how=how))
 
 
-def moved_then_stopped(sim) -> bool:
+def moved_then_stopped(sim, moved: bool = True) -> bool:
     """The lost request was carried out (the arm left home) and the arm stands stopped."""
     state, joints, moving = sim.call(lambda ctl: (ctl.s.state, list(ctl.s.joints), ctl.current is not None))
-    return state == 4 and not moving and any(abs(q) > 1e-4 for q in joints)
+    return state == 4 and not moving and (not moved or any(abs(q) > 1e-4 for q in joints))
 
 
-def assert_stopped(done: subprocess.CompletedProcess, sim, register: str) -> None:
+def assert_stopped(done: subprocess.CompletedProcess, sim, register: str, moved: bool = True) -> None:
     err = done.stderr
     assert done.returncode == 3, done.stdout + err
     assert f"reply to {register}" in err and "the arm may have started moving" in err, err
     assert "the arm is stopped" in err and "Traceback" not in err, err
-    assert moved_then_stopped(sim)
+    assert moved_then_stopped(sim, moved)
 
 
 @pytest.mark.parametrize("how", faults.LOSSES)
@@ -95,7 +95,8 @@ def test_trajectory_playback_without_a_readable_reply_is_stopped(sim, env):
     ok(sim, env, "move", "joint", "0", "0", "0", "0", "0", "0", "--speed", "30")
     ok(sim, env, "traj", "load", "lost.traj")
     lose(sim, "play_traj")
-    assert_stopped(lite6(sim, env, "traj", "play"), sim, "play_traj")
+    # a recording starts where the arm stood: the playback may not have left it yet
+    assert_stopped(lite6(sim, env, "traj", "play"), sim, "play_traj", moved=False)
 
 
 def test_a_gcode_line_without_a_readable_reply_is_stopped(sim, env, tmp_path):

@@ -69,3 +69,34 @@ def test_sim_stop_of_an_unknown_name_names_those_running(bg):
     assert done.returncode == 2, done.stdout + done.stderr
     assert "no simulator is named 'nosuch' (running: default)" in done.stderr
     assert paths.process_alive(pid_of(bg))  # and the one that runs is left alone
+
+
+def test_a_client_whose_simulator_was_stopped_says_so_and_starts_none(bg, tmp_path):
+    import subprocess
+    import sys
+    import time
+
+    from lite6cli.sim.admin_client import admin_request
+
+    from ..helpers import ROOT
+
+    assert bg("enable").returncode == 0
+    port = int(paths.read_record(str(bg.dir / "default.run"))["port"])
+    env = private_env(tmp_path, background=True, idle=30)
+    mover = subprocess.Popen([sys.executable, "-m", "lite6cli", "move", "joint", "90", "0", "0", "0", "0", "0",
+                              "--speed", "10"], env=env, cwd=ROOT, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 30
+        while admin_request("127.0.0.1", port, {"status": True})["status"]["state"] != 1:
+            assert time.monotonic() < deadline and mover.poll() is None, mover.stderr
+        stopped = bg("sim", "stop")
+        assert stopped.returncode == 0 and "stopped default" in stopped.stdout, stopped.stderr
+        out, err = mover.communicate(timeout=60)
+    finally:
+        if mover.poll() is None:
+            mover.kill()
+            mover.wait()
+    assert mover.returncode == 3, out + err
+    assert "simulator 'default' was stopped meanwhile" in err and "not starting another" in err, err
+    assert not (bg.dir / "default.run").exists()  # nothing was started to finish its work
