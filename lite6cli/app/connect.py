@@ -34,6 +34,8 @@ def open_transport(target: Target, timeout: float, environ: Mapping[str, str] | 
         environ = {} if environ is None else environ
         config = {} if config is None else config
         warn = warn or (lambda _m: None)
+        if start and not retry:
+            simhost.check_new_name(target.name, environ, warn)
         if not simhost.in_process(environ, config):
             record = None if retry else simhost.running(target.name, environ)
             if not start and (retry or record is None):

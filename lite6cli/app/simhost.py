@@ -82,6 +82,36 @@ def running(name: str, environ: Mapping[str, str]) -> dict[str, float] | None:
     return record
 
 
+def existing_names(environ: Mapping[str, str]) -> list[str]:
+    """The arms saved or running under the state folder (NAME.json, NAME.run)."""
+    folder = paths.state_dir(environ, "sim")
+    try:
+        files = os.listdir(folder)
+    except OSError:
+        return []
+    return sorted({f.rpartition(".")[0] for f in files if f.endswith((".json", ".run")) and not f.startswith(".")})
+
+
+def check_new_name(name: str, environ: Mapping[str, str], warn: Callable[[str], None]) -> None:
+    """`sim://NAME` for an arm neither saved nor running is a new, freshly powered-on arm: said
+    on stderr with the names that exist, and refused (exit 2, nothing sent) when it looks like a
+    typo of one of them (docs/DESIGN.md §3). `lite6 sim reset NAME` makes it without a word."""
+    if name == "default" or any(os.path.exists(paths.sim_file(environ, name, ext)) for ext in (".json", ".run")):
+        return
+    import difflib
+
+    from ..errors import BadInput
+
+    names = existing_names(environ)
+    listing = ", ".join(names) or "none yet"
+    close = [n for n in names if n.lower() == name.lower()] or difflib.get_close_matches(name, names, 1, 0.75)
+    if close:
+        raise BadInput(f"sim://{name} would be a new arm, and {close[0]!r} exists: did you mean sim://{close[0]}? "
+                       f"(existing: {listing})", hint=f"`lite6 sim reset {name}` makes a new arm {name!r}")
+    warn(f"sim://{name} is a new arm (freshly powered on); existing: {listing}; "
+         f"`lite6 sim reset {name}` makes one without this note")
+
+
 def check_speed(name: str, record: Mapping[str, float], environ: Mapping[str, str],
                 config: Mapping[str, Any], warn: Callable[[str], None]) -> None:
     """A running simulator keeps its time factor: say so when this command asked for another."""
