@@ -167,3 +167,18 @@ def joints_from_wire(units: Units, joints: Sequence[float]) -> list[float]:
 
 def pose_from_wire(units: Units, pose: Sequence[float]) -> list[float]:
     return list(arm_units.pose_from_wire(pose, radians=units.radians))
+
+
+def blank_non_finite(data: dict) -> list[str]:
+    """Replace every NaN or infinity in `data` (numbers, or lists of them) by None, in place: a
+    report value no arm has is shown as missing, never as a number (docs/DESIGN.md §3). The
+    names of the fields that held one."""
+    bad = []
+    for key, value in data.items():
+        if type(value) is float and value - value != 0.0:
+            data[key] = None
+            bad.append(key)
+        elif type(value) is list and any(type(v) is float and v - v != 0.0 for v in value):
+            data[key] = [None if type(v) is float and v - v != 0.0 else v for v in value]
+            bad.append(key)
+    return bad

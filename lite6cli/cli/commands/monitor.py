@@ -7,7 +7,7 @@ import click
 from ...app.env import Environment
 from ...app.pins import pin_bits
 from ...app.values import angle_unit, joints_from_wire, pose_from_wire
-from ...errors import Lite6Error
+from ...errors import ConnectionFailed, Lite6Error
 from ...protocol import codes
 from ...protocol.reports import decode_report
 from ..options import number
@@ -16,11 +16,25 @@ from ..options import number
 def _tool(env: Environment) -> dict | None:
     try:
         return env.arm().tool_io()
+    except ConnectionFailed:
+        raise  # the control channel stopped answering: said, never taken for a missing end board
     except Lite6Error:  # a controller without an end board: the rest of the dashboard still shows
         return None
 
 
-def _table(env: Environment, rep, tool: dict | None = None):
+def _numbers(values) -> tuple[str, bool]:
+    """Values in columns; one that is not a finite number shows as `-` (True: there was one)."""
+    cells, bad = [], False
+    for v in values:
+        if v - v != 0.0:  # NaN or an infinity: no arm has it
+            cells.append(f"{'-':>8}")
+            bad = True
+        else:
+            cells.append(f"{v:8.2f}")
+    return "  ".join(cells), bad
+
+
+def _table(env: Environment, rep, tool: dict | None = None, lost: str | None = None):
     from rich.table import Table
 
     unit = angle_unit(env.units)
@@ -35,8 +49,13 @@ def _table(env: Environment, rep, tool: dict | None = None):
     t.add_row("error", f"[bold red]{err} {codes.error(err).meaning}[/]" if err else "none")
     warn = rep.warn_code or 0
     t.add_row("warning", f"[yellow]{warn} {codes.warning(warn).meaning}[/]" if warn else "none")
-    t.add_row(f"joints ({unit})", "  ".join(f"{v:8.2f}" for v in joints_from_wire(env.units, rep.joints[:6])))
-    t.add_row(f"pose (mm, {unit})", "  ".join(f"{v:8.2f}" for v in pose_from_wire(env.units, rep.pose)))
+    joints, bad_joints = _numbers(joints_from_wire(env.units, rep.joints[:6]))
+    pose, bad_pose = _numbers(pose_from_wire(env.units, rep.pose))
+    t.add_row(f"joints ({unit})", joints)
+    t.add_row(f"pose (mm, {unit})", pose)
+    if bad_joints or bad_pose:
+        t.add_row("[yellow]warning[/]", "[yellow]the report holds values that are not finite numbers "
+                  "(shown as -)[/]")
     t.add_row("TCP speed", f"{rep.tcp_speed or 0:.1f} mm/s")
     t.add_row("commands queued", str(rep.cmdnum))
     if rep.tcp_offset is not None:
@@ -50,6 +69,8 @@ def _table(env: Environment, rep, tool: dict | None = None):
         state = tool["gripper"]
         t.add_row("gripper / vacuum", f"gripper {state} / suction {'on' if state == 'open' else 'off'}, "
                   f"object {'held' if tool['inputs'][0] else 'not held'}")
+    if lost is not None:
+        t.add_row("[bold red]control channel[/]", f"[bold red]not answering: {lost}[/]")
     if rep.do_configurable is not None:
         t.add_row("controller inputs 0-15", pin_bits(rep.di_configurable))
         t.add_row("controller outputs 0-15", pin_bits(rep.do_configurable))
@@ -68,9 +89,21 @@ def command(env: Environment, rate: float, count: int | None) -> None:
 
     console = Console(file=env.stdout, force_terminal=env.stdout_isatty, no_color="NO_COLOR" in env.environ)
     arm = env.arm()
+    lost: str | None = None
     try:
         with Live(console=console, refresh_per_second=rate, auto_refresh=False) as live:
             for frame in arm.reports("rich", count, interval=1.0 / rate):
-                live.update(_table(env, decode_report(frame), _tool(env)), refresh=True)
+                rep, tool = decode_report(frame), None
+                if lost is None:
+                    try:
+                        tool = _tool(env)
+                    except ConnectionFailed as exc:
+                        # reports may flow on while the control channel is silent: say so on
+                        # screen, and stop asking it (each ask would wait its timeout)
+                        lost = str(exc)
+                live.update(_table(env, rep, tool, lost), refresh=True)
+                if lost is not None and count is not None:
+                    raise ConnectionFailed(f"the control channel stopped answering: {lost}",
+                                           hint="the report stream still flows; check the controller")
     except KeyboardInterrupt:
         pass  # leaving the dashboard moves nothing

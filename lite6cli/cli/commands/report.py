@@ -7,7 +7,7 @@ import click
 from ...app.env import Environment
 from ...app.output import format_value, to_json
 from ...app.reportlog import Stamper, wall_text
-from ...app.values import joints_from_wire, pose_from_wire
+from ...app.values import blank_non_finite, joints_from_wire, pose_from_wire
 from ...protocol.reports import STREAMS, decode_report
 from ..options import json_option
 
@@ -35,6 +35,7 @@ def command(env: Environment, stream: str, count: int, all_fields: bool) -> None
     stamp = Stamper()
     if all_fields and not env.json:
         env.info("every field in wire units (mm, rad, as the controller sends them); t, wall: when it arrived")
+    warned: set[str] = set()
     try:
         for frame in arm.reports(stream, count):
             t, wall = stamp()
@@ -45,11 +46,24 @@ def command(env: Environment, stream: str, count: int, all_fields: bool) -> None
                 "joints": [round(v, 6) for v in joints_from_wire(env.units, rep.joints[:6])],
                 "pose": [round(v, 6) for v in pose_from_wire(env.units, rep.pose)],
                 "error_code": rep.error_code, "warn_code": rep.warn_code})
+            bad = [k for k in blank_non_finite(data) if k not in warned]
+            if bad:  # once per field: a stream of them must not flood stderr
+                warned.update(bad)
+                env.warn(f"the report holds values that are not finite numbers in {', '.join(bad)}: "
+                         "shown as missing (-, null in JSON)")
             if env.json:
                 env.stdout.write(to_json(data) + "\n")  # one document per line for streams
             else:
-                env.stdout.write("  ".join(f"{k}={format_value(tuple(round(x, 3) for x in v)) if isinstance(v, list) else format_value(v)}"
-                                           for k, v in data.items()) + "\n")
+                env.stdout.write("  ".join(f"{k}={_text(v)}" for k, v in data.items()) + "\n")
             env.stdout.flush()
     except KeyboardInterrupt:
         env.info("interrupted")  # reading reports moves nothing: there is no stop to send
+
+
+def _text(value: object) -> str:
+    """A field for people: numbers rounded, a missing value as `-`."""
+    if value is None:
+        return "-"
+    if isinstance(value, list):
+        return ", ".join("-" if x is None else format_value(round(x, 3)) for x in value)
+    return format_value(value)
