@@ -193,6 +193,7 @@ class Writer:
                  stream: str) -> None:
         self.out, self.names, self.fmt = out, names, fmt
         self.rows = 0
+        self.not_finite = 0  # rows that held a value no arm has (NaN, an infinity): left empty
         self.columns = header(names, units)
         self.first_t: float | None = None
         self.last_t: float | None = None
@@ -215,6 +216,10 @@ class Writer:
         self.out.write(text + "\n")
 
     def write(self, row: Row) -> None:
+        if any(type(v) is float and v - v != 0.0 for v in row.values):
+            # shown as missing (an empty cell, null), never written as a number (docs/DESIGN.md §3)
+            row.values = [None if type(v) is float and v - v != 0.0 else v for v in row.values]
+            self.not_finite += 1
         if self.fmt == "csv":
             self._line([f"{row.t:.6f}", wall_text(row.wall), *row.values])
         else:
@@ -233,7 +238,11 @@ class Writer:
     def summary(self, where: str) -> str:
         span = (self.last_t - self.first_t) if self.rows > 1 else 0.0
         rate = (self.rows - 1) / span if span > 0 else 0.0
-        return f"log: {self.rows} row{'s' if self.rows != 1 else ''} in {span:.2f} s ({rate:.1f} rows/s) to {where}"
+        text = f"log: {self.rows} row{'s' if self.rows != 1 else ''} in {span:.2f} s ({rate:.1f} rows/s) to {where}"
+        if self.not_finite:
+            text += (f"\nlite6: warning: {self.not_finite} row{'s' if self.not_finite != 1 else ''} held values "
+                     "that are not finite numbers: left empty (null in JSON lines)")
+        return text
 
 
 def format_of(path: str, fmt: str | None) -> str:

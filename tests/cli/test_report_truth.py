@@ -63,3 +63,14 @@ def test_monitor_shows_a_non_finite_value_as_missing(sim, tmp_path):
     assert done.returncode == 0, done.stderr
     assert "nan" not in done.stdout.lower()
     assert "not finite numbers (shown as -)" in screen(done.stdout)
+
+
+def test_log_leaves_a_non_finite_value_empty_with_a_warning(sim, tmp_path):
+    nan_joint(sim)
+    out = tmp_path / "rows.csv"
+    done = lite6(sim, tmp_path, "log", str(out), "--fields", "joints", "--duration", "0.3")
+    assert done.returncode == 0, done.stderr
+    header, first, *_ = out.read_text().splitlines()
+    assert "nan" not in out.read_text().lower()
+    assert first.split(",")[2:] == ["", "0.0", "0.0", "0.0", "0.0", "0.0"]
+    assert "held values that are not finite numbers: left empty" in done.stderr
