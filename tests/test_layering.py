@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import re
 import subprocess
 import sys
@@ -90,6 +91,8 @@ ALLOWED = {
 # Single modules with one more edge each, by design.
 EXTRA = {
     "app.connect": {"sim.embedded"},  # the composition root: opens the embedded simulator for `sim`
+    # the admin channel's client side (no model, no numpy) and the rule for a simulator's name
+    "app.simadmin": {"sim.admin_client", "sim.store"},
     "cli.commands.sim": {"sim"},  # the `sim` verb serves, resets and inspects the simulator
     "cli.commands.shell": {"repl"},
     "cli.commands.run": {"recipe"},
@@ -99,24 +102,32 @@ EXTRA = {
 }
 
 
-def _module_name(path: Path) -> str:
-    rel = path.relative_to(ROOT / "lite6cli").with_suffix("")
+# Inside a package (docs/ARCHITECTURE.md §1, "Inside the packages"): a verb imports no sibling verb;
+# the one verb in two files is `sim`, whose `input|object|guide|script` subcommands are sim_inputs.py.
+VERB_PARTS = {"cli.commands.sim": {"cli.commands.sim_inputs"}}
+# Commands started as processes, not imported (module -> the `python -m lite6cli` words it runs).
+PROCESS_EDGES = {"app.simhost": "sim serve"}
+SRC = ROOT / "lite6cli"
+
+
+def _module_name(path: Path, src: Path = SRC) -> str:
+    rel = path.relative_to(src).with_suffix("")
     parts = list(rel.parts)
     if parts[-1] == "__init__" and len(parts) > 1:
         parts.pop()
     return ".".join(parts)
 
 
-def _is_module(dotted: str) -> bool:
-    base = ROOT / "lite6cli" / Path(*dotted.split("."))
+def _is_module(dotted: str, src: Path = SRC) -> bool:
+    base = src / Path(*dotted.split("."))
     return base.with_suffix(".py").exists() or (base / "__init__.py").exists()
 
 
-def _imports(path: Path):
+def _imports(path: Path, src: Path = SRC):
     """(line, imported module relative to lite6cli) for every lite6cli import in the file."""
     import ast
 
-    name = _module_name(path)
+    name = _module_name(path, src)
     package = name.split(".") if path.name == "__init__.py" else name.split(".")[:-1]
     for node in ast.walk(ast.parse(path.read_text(), str(path))):
         if isinstance(node, ast.Import):
@@ -133,28 +144,205 @@ def _imports(path: Path):
                 continue
             for alias in node.names:
                 sub = f"{module}.{alias.name}" if module else alias.name
-                yield node.lineno, sub if _is_module(sub) else module
+                yield node.lineno, sub if _is_module(sub, src) else module
 
 
 def _within(target: str, allowed: set[str]) -> bool:
     return any(target == a or target.startswith(a + ".") for a in allowed)
 
 
-def layering_violations() -> list[str]:
+def _sources(src: Path) -> list[Path]:
+    return sorted(src.rglob("*.py"))
+
+
+def _where(path: Path, line: int, src: Path) -> str:
+    return f"lite6cli/{path.relative_to(src)}:{line}"
+
+
+def layering_violations(src: Path = SRC) -> list[str]:
     bad: list[str] = []
-    for path in sorted((ROOT / "lite6cli").rglob("*.py")):
-        name = _module_name(path)
+    for path in _sources(src):
+        name = _module_name(path, src)
         layer = name.split(".")[0]
         allowed = ALLOWED[layer] | {layer} | set().union(*(v for k, v in EXTRA.items() if _within(name, {k})))
-        for line, target in _imports(path):
-            edge = f"lite6cli/{path.relative_to(ROOT / 'lite6cli')}:{line} {name} -> {target}"
+        for line, target in _imports(path, src):
+            edge = f"{_where(path, line, src)} {name} -> {target}"
             if target and not _within(target, allowed) and edge not in bad:
                 bad.append(edge)
     return bad
 
 
+def verb_violations(src: Path = SRC) -> list[str]:
+    """Imports of one cli/commands/ module by another: shared parts belong in cli/options.py or app/."""
+    bad: list[str] = []
+    for path in _sources(src / "cli" / "commands"):
+        name = _module_name(path, src)
+        if name == "cli.commands":
+            continue
+        for line, target in _imports(path, src):
+            sibling = target.startswith("cli.commands.") and not _within(name, {target})
+            if sibling and not _within(target, VERB_PARTS.get(name, set())):
+                bad.append(f"{_where(path, line, src)} {name} -> {target}")
+    return bad
+
+
+def e402_violations(src: Path = SRC) -> list[str]:
+    """`noqa: E402` hides an import below code: the sign of a cycle worked around, not removed."""
+    return [f"{_where(p, n, src)}" for p in _sources(src)
+            for n, text in enumerate(p.read_text().splitlines(), 1) if "noqa: E402" in text]
+
+
+def _sim_classes(src: Path) -> dict[str, ast.ClassDef]:
+    """Every class defined under sim/, by name."""
+    return {node.name: node for path in _sources(src / "sim")
+            for node in ast.walk(ast.parse(path.read_text())) if isinstance(node, ast.ClassDef)}
+
+
+def _names(expr: ast.AST | None) -> set[str]:
+    """The names an expression mentions (a quoted annotation's words too)."""
+    if expr is None:
+        return set()
+    found = set()
+    for n in ast.walk(expr):
+        if isinstance(n, ast.Name):
+            found.add(n.id)
+        elif isinstance(n, ast.Constant) and isinstance(n.value, str):
+            found |= set(re.findall(r"\w+", n.value))
+    return found
+
+
+def _interface(cls: ast.ClassDef, classes: set[str]) -> set[str]:
+    """A sim/ class's interface: the public names its body defines (methods, properties,
+    constants) and the attributes `__init__` sets to plain data. An attribute holding another
+    simulator object (`self.controller = Controller(...)`) is its inside, not its interface."""
+    names: set[str] = set()
+    for item in cls.body:
+        if isinstance(item, (ast.FunctionDef, ast.AsyncFunctionDef)) and not item.name.startswith("_"):
+            names.add(item.name)
+        elif isinstance(item, (ast.Assign, ast.AnnAssign)):
+            targets = item.targets if isinstance(item, ast.Assign) else [item.target]
+            names |= {t.id for t in targets if isinstance(t, ast.Name)}
+        if isinstance(item, ast.FunctionDef) and item.name == "__init__":
+            inner = classes | {a.arg for a in item.args.args + item.args.kwonlyargs if _names(a.annotation) & classes}
+            for node in ast.walk(item):
+                if isinstance(node, (ast.Assign, ast.AnnAssign)):
+                    targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+                    for t in targets:
+                        if (isinstance(t, ast.Attribute) and isinstance(t.value, ast.Name) and t.value.id == "self"
+                                and not t.attr.startswith("_") and not _names(node.value) & inner):
+                            names.add(t.attr)
+    return names
+
+
+def _reaches(path: Path, src: Path, tree: ast.Module, makers: dict[str, str],
+             interfaces: dict[str, set[str]]) -> list[str]:
+    """sim_reach_violations in one module: `makers` are the names that make simulator objects
+    (name -> the sim/ class it makes)."""
+    for node in ast.walk(tree):  # local functions that return a simulator object
+        if isinstance(node, ast.FunctionDef) and _names(node.returns) & set(makers):
+            makers[node.name] = makers[min(_names(node.returns) & set(makers))]
+    held: dict[str, str] = {}  # local names holding one -> its class
+    attrs: dict[str, str] = {}  # self.<attr> holding one -> its class
+
+    def sim_class(expr: ast.AST | None) -> str | None:
+        if isinstance(expr, ast.Name):
+            return held.get(expr.id)
+        if isinstance(expr, ast.Attribute) and isinstance(expr.value, ast.Name) and expr.value.id == "self":
+            return attrs.get(expr.attr)
+        return None
+
+    def made(expr: ast.AST | None) -> str | None:
+        if isinstance(expr, ast.Call):
+            f = expr.func
+            if isinstance(f, ast.Name) and f.id in makers:
+                return makers[f.id]
+            if isinstance(f, ast.Attribute) and isinstance(f.value, ast.Name) and f.value.id in makers:
+                return makers[f.value.id]  # EmbeddedSim.throwaway(...)
+        return sim_class(expr)
+
+    def bind(target: ast.AST | None, cls: str | None) -> None:
+        if cls is None:
+            return
+        if isinstance(target, ast.Name):
+            held[target.id] = cls
+        elif isinstance(target, ast.Attribute) and isinstance(target.value, ast.Name) and target.value.id == "self":
+            attrs[target.attr] = cls
+
+    def annotated(annotation: ast.AST | None) -> str | None:
+        named = _names(annotation) & set(makers)
+        return makers[min(named)] if named else None
+
+    for _ in range(3):  # a few rounds: `self.sim = sim` after `sim: EmbeddedSim`
+        for node in ast.walk(tree):
+            if isinstance(node, ast.arg):
+                bind(ast.Name(node.arg), annotated(node.annotation))
+            elif isinstance(node, ast.AnnAssign):
+                bind(node.target, annotated(node.annotation) or made(node.value))
+            elif isinstance(node, ast.withitem):
+                bind(node.optional_vars, made(node.context_expr))
+            elif isinstance(node, ast.Assign):
+                pairs = [(t, node.value) for t in node.targets]
+                while pairs:
+                    target, value = pairs.pop()
+                    if isinstance(target, ast.Tuple) and isinstance(value, ast.Tuple):
+                        pairs += list(zip(target.elts, value.elts))
+                    else:
+                        bind(target, made(value))
+    bad: list[str] = []
+    for node in ast.walk(tree):
+        cls = sim_class(node.value) if isinstance(node, ast.Attribute) else None
+        if cls is not None and node.attr not in interfaces[cls]:
+            bad.append(f"{_where(path, node.lineno, src)} {ast.unparse(node)}: not {cls}'s interface")
+    return bad
+
+
+def sim_reach_violations(src: Path = SRC) -> list[str]:
+    """Above sim/, a simulator object is used only through its class's interface (_interface):
+    `sim.now`, `sim.run_for(...)`, never `sim.controller...` (docs/ARCHITECTURE.md §1).
+
+    A value counts as a simulator object when it is annotated with, or made by calling, a sim/
+    class imported here (or a sim/ function or local function annotated to return one);
+    `self.x = <such>` too.
+    """
+    classes = _sim_classes(src)
+    interfaces = {name: _interface(c, set(classes)) for name, c in classes.items()}
+    returns = {node.name: min(_names(node.returns) & set(classes))
+               for path in _sources(src / "sim") for node in ast.walk(ast.parse(path.read_text()))
+               if isinstance(node, ast.FunctionDef) and _names(node.returns) & set(classes)}
+    bad: list[str] = []
+    for path in _sources(src):
+        if _module_name(path, src).split(".")[0] == "sim":
+            continue
+        tree = ast.parse(path.read_text())
+        makers: dict[str, str] = {}  # names bound here to a sim/ class, or a sim/ function returning one
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.module and "sim" in node.module.split("."):
+                for a in node.names:
+                    if a.name in classes or a.name in returns:
+                        makers[a.asname or a.name] = a.name if a.name in classes else returns[a.name]
+        if makers:
+            bad += _reaches(path, src, tree, makers, interfaces)
+    return bad
+
+
+def process_edges(src: Path = SRC) -> dict[str, str]:
+    """Modules that start `python -m lite6cli WORDS...`: an edge at run time that no import shows."""
+    import ast
+
+    found: dict[str, str] = {}
+    for path in _sources(src):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.List, ast.Tuple)):
+                words = [e.value if isinstance(e, ast.Constant) else None for e in node.elts]
+                for i in range(len(words) - 1):
+                    if words[i] == "-m" and words[i + 1] == "lite6cli":
+                        verb = [w for w in words[i + 2:i + 4] if isinstance(w, str)]
+                        found[_module_name(path, src)] = " ".join(verb)
+    return found
+
+
 def test_every_layer_exists_in_the_contract():
-    layers = {_module_name(p).split(".")[0] for p in (ROOT / "lite6cli").rglob("*.py")}
+    layers = {_module_name(p).split(".")[0] for p in SRC.rglob("*.py")}
     assert layers <= set(ALLOWED), layers - set(ALLOWED)
 
 
@@ -163,11 +351,125 @@ def test_imports_follow_the_layers():
     assert not bad, "imports against the layers (docs/ARCHITECTURE.md §1):\n" + "\n".join(bad)
 
 
+def test_no_verb_imports_a_sibling_verb():
+    bad = verb_violations()
+    assert not bad, "verbs importing verbs (shared parts go to cli/options.py or app/):\n" + "\n".join(bad)
+
+
+def test_no_import_is_hidden_below_code():
+    bad = e402_violations()
+    assert not bad, "`noqa: E402` in the package (a cycle worked around):\n" + "\n".join(bad)
+
+
+def test_nothing_above_sim_reaches_into_the_simulator():
+    bad = sim_reach_violations()
+    assert not bad, "simulator internals used from above sim/ (docs/ARCHITECTURE.md §1):\n" + "\n".join(bad)
+
+
+def test_process_edges_are_the_listed_ones():
+    assert process_edges() == PROCESS_EDGES
+    text = (ROOT / "docs" / "ARCHITECTURE.md").read_text()
+    for module, words in PROCESS_EDGES.items():
+        assert f"`{module.replace('.', '/')}.py`" in text and f"`-m lite6cli {words}`" in text
+
+
+# -- the checks themselves, on a planted tree (a copy: the source tree is never written) ---------
+
+def _tree(tmp_path: Path, files: dict[str, str]) -> Path:
+    src = tmp_path / "lite6cli"
+    for rel, text in files.items():
+        for parent in Path(rel).parents:
+            if str(parent) != ".":
+                (src / parent / "__init__.py").parent.mkdir(parents=True, exist_ok=True)
+                (src / parent / "__init__.py").touch()
+        (src / rel).write_text(text)
+    return src
+
+
 def test_the_layering_check_sees_lazy_and_relative_imports(tmp_path):
     """The scanner itself: a function-level relative import of a higher layer is found."""
-    probe = ROOT / "lite6cli" / "protocol" / "_layering_probe.py"
-    probe.write_text("def f():\n    from ..cli import main\n")
-    try:
-        assert any("protocol._layering_probe -> cli.main" in b for b in layering_violations())
-    finally:
-        probe.unlink()
+    src = _tree(tmp_path, {"protocol/_probe.py": "def f():\n    from ..cli import main\n", "cli/main.py": ""})
+    assert layering_violations(src) == ["lite6cli/protocol/_probe.py:2 protocol._probe -> cli.main"]
+
+
+def test_the_verb_check_sees_a_verb_importing_a_verb(tmp_path):
+    src = _tree(tmp_path, {"cli/commands/move.py": "X = 1\n",
+                           "cli/commands/traj.py": "def f():\n    from .move import X\n",
+                           "cli/commands/pause.py": "from lite6cli.cli.commands import move\n",
+                           "cli/options.py": "", "cli/commands/ok.py": "from ..options import Y\n"})
+    assert verb_violations(src) == ["lite6cli/cli/commands/pause.py:1 cli.commands.pause -> cli.commands.move",
+                                    "lite6cli/cli/commands/traj.py:2 cli.commands.traj -> cli.commands.move"]
+
+
+def test_the_e402_check_sees_a_hidden_import(tmp_path):
+    src = _tree(tmp_path, {"cli/a.py": "X = 1\nfrom .b import Y  # noqa: E402\n", "cli/b.py": "Y = 2\n"})
+    assert e402_violations(src) == ["lite6cli/cli/a.py:2"]
+
+
+def test_the_reach_check_sees_chains_into_a_simulator(tmp_path):
+    src = _tree(tmp_path, {
+        "sim/model.py": "class Controller:\n    pass\n",
+        "sim/embedded.py": "from .model import Controller\nclass EmbeddedSim:\n    def advance(self): ...\n"
+                           "    @property\n    def now(self): ...\n    def __init__(self):\n"
+                           "        self.controller = Controller()\n        self.name = 'check'\n",
+        "recipe/simcheck.py": (
+            "from ..sim.embedded import EmbeddedSim\n"
+            "def make() -> EmbeddedSim:\n    return EmbeddedSim()\n"
+            "def ok(sim: EmbeddedSim):\n    sim.advance()\n    return sim.now, sim.name\n"
+            "def chain(sim: EmbeddedSim):\n    sim.controller.s.io = 1\n"
+            "def made():\n    s = make()\n    return s.clock\n"
+            "class C:\n    def __init__(self, sim: EmbeddedSim):\n        self.result, self.sim = 0, sim\n"
+            "    def f(self):\n        return self.sim.controller.scheduled, self.result.x.y\n"),
+    })
+    assert sorted(b.split(" ", 1)[1] for b in sim_reach_violations(src)) == [
+        "s.clock: not EmbeddedSim's interface",
+        "self.sim.controller: not EmbeddedSim's interface",
+        "sim.controller: not EmbeddedSim's interface",
+    ]
+
+
+def test_the_process_edge_check_sees_an_argv(tmp_path):
+    src = _tree(tmp_path, {"app/host.py": "import sys\nARGV = [sys.executable, '-m', 'lite6cli', 'sim', 'serve']\n"})
+    assert process_edges(src) == {"app.host": "sim serve"}
+
+
+def architecture_unnamed(src: Path = SRC, doc: Path = ROOT / "docs" / "ARCHITECTURE.md") -> list[str]:
+    """Modules docs/ARCHITECTURE.md §1's module table does not name (in its package's row, as
+    `name`, or a folder given as a pattern such as `vocab/<family>.py`)."""
+    text = doc.read_text()
+    table = text[text.index("| package | modules |"):]
+    rows = {}
+    for line in table.splitlines()[2:]:
+        if not line.startswith("| `"):
+            break
+        package, modules = line.strip("|").split("|", 1)
+        rows[package.strip().strip("`").rstrip("/")] = modules
+    missing = []
+    for path in _sources(src):
+        if path.name == "__init__.py":
+            continue
+        folder = "/".join(("lite6cli", *path.relative_to(src).parent.parts)) if path.parent == src else \
+            "/".join(path.relative_to(src).parent.parts)
+        row, sub = rows.get(folder), ""
+        while row is None and "/" in folder:  # a subfolder written as a pattern in its parent's row
+            folder, _, last = folder.rpartition("/")
+            sub = f"{last}/" + sub
+            row = rows.get(folder)
+        named = row is not None and (f"`{sub}<" in row if sub else (f"`{path.stem}`" in row or "`<" in row))
+        if not named:
+            missing.append(str(path.relative_to(src.parent)))
+    return missing
+
+
+def test_architecture_names_every_module():
+    missing = architecture_unnamed()
+    assert not missing, f"docs/ARCHITECTURE.md §1's module table does not name: {missing}"
+
+
+def test_the_module_table_check_sees_an_unnamed_module(tmp_path):
+    src = _tree(tmp_path, {"app/env.py": "", "app/new.py": "", "recipe/vocab/wait.py": "", "sim/handlers/x.py": "",
+                           "errors.py": ""})
+    doc = tmp_path / "ARCHITECTURE.md"
+    doc.write_text("| package | modules |\n|---|---|\n| `lite6cli/` | `errors` |\n| `app/` | `env` |\n"
+                   "| `recipe/` | `vocab/<family>.py` |\n| `sim/` | `model` |\n\nImports point down.\n")
+    assert architecture_unnamed(src, doc) == ["lite6cli/app/new.py", "lite6cli/sim/handlers/x.py"]

@@ -25,6 +25,15 @@ def json_option(fn: Callable[..., Any]) -> Callable[..., Any]:
     )(fn)
 
 
+def motion_options(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """`--wait/--no-wait`, `--wait-timeout` and `--json`: every command that queues motion."""
+    fn = click.option("--wait-timeout", type=number(min=0.1), default=None, metavar="SECONDS",
+                      help="Give up waiting after this long (exit 3).")(fn)
+    fn = click.option("--wait/--no-wait", default=True, show_default=True,
+                      help="Wait until the motion is done.")(fn)
+    return json_option(fn)
+
+
 def showing_group(examples: str) -> Callable[[Callable[[Any], None]], click.Group]:
     """A group whose bare form shows a value (`lite6 mode`) and whose subcommands change it.
 

@@ -55,13 +55,11 @@ def wait_motion(sim: EmbeddedSim, arm: Arm, on_poll: Callable[[Arm, int], None],
 def sleep(sim: EmbeddedSim, seconds: float, on_tick: Callable[[], None] | None = None) -> None:
     """Run simulated time on by `seconds` (a velocity move, a servo stream, polling an input)."""
     if on_tick is None:
-        sim.clock.advance(seconds)
-        sim.controller.advance()
+        sim.run_for(seconds)
         return
     end = sim.now + seconds
     while sim.now < end - 1e-9:  # tick by tick: the trace samples the path
-        sim.clock.advance(min(TICK, end - sim.now))
-        sim.controller.advance()
+        sim.run_for(min(TICK, end - sim.now))
         on_tick()
 
 
@@ -156,13 +154,8 @@ class _Collect(Events):
 
 def set_inputs(sim: EmbeddedSim, inputs: Mapping[tuple[str, int], int]) -> None:
     """`--input controller.3=1`: the rehearsal's simulator reads these levels."""
-    io = sim.controller.s.io
     for (kind, pin), level in inputs.items():
-        bit = 1 << pin
-        if kind == "controller":
-            io.controller_inputs = (io.controller_inputs & ~bit) | (bit if level else 0)
-        else:
-            io.tool_inputs = (io.tool_inputs & ~bit) | (bit if level else 0)
+        sim.set_input(kind, pin, level)
 
 
 def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
@@ -188,7 +181,7 @@ def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
     runner = Runner(arm, plan, events, Options(scale=scale, simulated=True),
                     wait=lambda on_poll: wait_motion(sim, arm, on_poll, sampled), clock=lambda: sim.now,
                     sleep=lambda seconds: sleep(sim, seconds, sampled.on_tick if sampled else None),
-                    inputs_pending=(lambda: bool(sim.controller.scheduled)) if script else None)
+                    inputs_pending=(lambda: sim.inputs_pending) if script else None)
     try:
         result.total = runner.run()
     except Lite6Error as exc:

@@ -149,7 +149,8 @@ class EmbeddedSim:
         self.controller.advance()
         return encode_report(self.controller, stream)
 
-    # -- what a caller driving simulated time needs to see ---------------------------------
+    # -- the in-process interface (docs/ARCHITECTURE.md §1): what a caller above sim/ driving
+    # simulated time may use; everything else here (controller, clock, session) is the simulator's own
     @property
     def now(self) -> float:
         """Simulated seconds on the simulator's clock."""
@@ -177,6 +178,32 @@ class EmbeddedSim:
     def tcp_pose(self) -> list[float]:
         """The TCP pose as the controller reports it (mm, rad; user frame, TCP offset applied)."""
         return self.controller.tcp_pose()
+
+    def run_for(self, seconds: float) -> None:
+        """Move a manual clock on by `seconds`, then let the controller catch up with it (what is
+        due runs: motion, queued IO, scheduled inputs). The caller picks the step: one control
+        tick (TICK) to sample the path, or a whole wait at once."""
+        clock = self.clock
+        if not isinstance(clock, ManualClock):
+            raise TypeError("run_for moves a ManualClock (EmbeddedSim(clock=ManualClock()))")
+        clock.advance(seconds)
+        self.controller.advance()
+
+    def set_input(self, kind: str, pin: int, level: int) -> None:
+        """Hold input `pin` of the controller's (kind "controller") or the tool's (kind "tool")
+        digital inputs at `level`, as a wired sensor would: the rehearsal's `--input`."""
+        if kind not in ("controller", "tool") or not 0 <= pin < 16:
+            raise ValueError(f"no digital input {kind} {pin}")
+        io, bit = self.controller.s.io, 1 << pin
+        if kind == "controller":
+            io.controller_inputs = (io.controller_inputs & ~bit) | (bit if level else 0)
+        else:
+            io.tool_inputs = (io.tool_inputs & ~bit) | (bit if level else 0)
+
+    @property
+    def inputs_pending(self) -> bool:
+        """Does a scheduled input (an admin `script` or `after`) still wait for its time?"""
+        return bool(self.controller.scheduled)
 
     def run_until_idle(self, on_progress: Callable[[], None] | None = None,
                        limit: float = MAX_RUN_SECONDS, on_tick: Callable[[], None] | None = None,

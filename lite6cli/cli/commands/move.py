@@ -9,19 +9,11 @@ import click
 from ...app import values as A
 from ...app.env import Environment
 from ...app.motion_checks import check_relative, check_relative_joints, circle_end
-from ...app.output import emit, format_value
+from ...app.output import emit
+from ...app.waiting import finish, wait_for_motion
 from ...errors import EXIT_OTHER, BadInput
 from ...protocol import codes
-from ..options import NUMBER, NUMBERS, json_option, number
-from ..waiting import wait_for_motion
-
-
-def motion_options(fn):
-    fn = click.option("--wait-timeout", type=number(min=0.1), default=None, metavar="SECONDS",
-                      help="Give up waiting after this long (exit 3).")(fn)
-    fn = click.option("--wait/--no-wait", default=True, show_default=True,
-                      help="Wait until the motion is done.")(fn)
-    return json_option(fn)
+from ..options import NUMBER, NUMBERS, motion_options, number
 
 
 def check_option(fn):
@@ -51,29 +43,6 @@ def checked(env: Environment, what: str, reply: dict[str, Any]) -> int:
         f"{what}: the controller cannot make this move: error {result} ({d['error']}): {d['meaning']} "
         "(nothing moved)\n"))
     return 0 if result == 0 else EXIT_OTHER
-
-
-def finish(env: Environment, what: str, wait: bool, wait_timeout: float | None, *,
-           target_pose=None, target_joints=None, extra: dict[str, Any] | None = None) -> None:
-    arm = env.arm()
-    if wait:
-        wait_for_motion(env, arm, target_pose=target_pose, target_joints=target_joints,
-                        timeout=wait_timeout)
-    data: dict[str, Any] = {"command": what, "waited": wait, **(extra or {})}
-    if not arm.dry_run:
-        data["joints"] = [round(v, 6) for v in A.joints_from_wire(env.units, arm.joints())]
-        data["pose"] = [round(v, 6) for v in A.pose_from_wire(env.units, arm.pose())]
-    unit = A.angle_unit(env.units)
-
-    def human(e: Environment, d: dict[str, Any]) -> None:
-        if "joints" not in d:
-            e.stdout.write(f"{what}: frames shown above (dry run)\n")
-            return
-        verb = "done" if wait else "queued"
-        e.stdout.write(f"{what} {verb}\n  joints ({unit})   {format_value(tuple(round(v, 3) for v in d['joints']))}\n"
-                       f"  pose (mm, {unit}) {format_value(tuple(round(v, 3) for v in d['pose']))}\n")
-
-    emit(env, data, human)
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 move joint 30 0 60 0 60 0 --speed 30\n"

@@ -5,8 +5,8 @@ from __future__ import annotations
 import click
 
 from ...app.env import Environment
-from ..options import number
-from .move import finish, motion_options
+from ...app.waiting import finish
+from ..options import motion_options, number
 
 
 @click.command(epilog="\b\nExample:\n  lite6 move joint 30 0 60 0 60 0 --no-wait && lite6 pause-for 2 --no-wait")

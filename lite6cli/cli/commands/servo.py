@@ -10,10 +10,10 @@ from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit
 from ...app.servocsv import parse_targets
+from ...app.waiting import stop_after_interrupt
 from ...client.streaming import Pacer, stream_targets
 from ...errors import BadInput
 from ..options import NUMBER, NUMBERS, json_option, number
-from ..waiting import stop_after_interrupt
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 mode set servo\n  lite6 servo joint 10 0 20 0 20 0\n"

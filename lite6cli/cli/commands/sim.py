@@ -10,9 +10,11 @@ import click
 
 from ...app.env import Environment
 from ...app.output import emit, format_value, print_table
+from ...app.simadmin import admin_call, admin_port, checked_name, sim_name
 from ...app.values import MAX_SIM_SPEED
-from ...errors import BadInput, ConnectionFailed, ControllerError
+from ...errors import BadInput, ConnectionFailed
 from ..options import NUMBER, json_option, number
+from .sim_inputs import COMMANDS as INPUT_COMMANDS
 
 FAULT_KINDS = ("estop", "collision", "servo", "drop", "delay", "silence", "clear")
 
@@ -54,7 +56,7 @@ def serve(env: Environment, bind: str, port: int, speed: float | None, state_fil
             raise BadInput("--name and --state cannot go together (NAME's state is its own file)")
         explicit = click.get_current_context().get_parameter_source("port").name == "COMMANDLINE"
         try:
-            serve_named(_target_name(name), env.environ, speed=speed, idle=idle, bind=bind,
+            serve_named(sim_name(name), env.environ, speed=speed, idle=idle, bind=bind,
                         port=port if explicit else None, ready_fd=ready_fd,
                         say=lambda m: (env.stdout.write(m + "\n"), env.stdout.flush()))
         except ValueError as exc:
@@ -88,14 +90,6 @@ def serve(env: Environment, bind: str, port: int, speed: float | None, state_fil
     asyncio.run(main())
 
 
-def _target_name(target: str) -> str:
-    if target == "sim":
-        return "default"
-    if target.startswith("sim://"):
-        return target[len("sim://"):] or "default"
-    return target
-
-
 def _running_port(env: Environment, name: str) -> int | None:
     """The control port of NAME's background simulator if it runs and answers (app/simhost.py)."""
     from ...app.simhost import running
@@ -104,30 +98,10 @@ def _running_port(env: Environment, name: str) -> int | None:
     if record is None:
         return None
     try:
-        _admin_port(int(record["port"]), {"server": True})
+        admin_port(int(record["port"]), {"server": True})
     except ConnectionFailed:
         return None
     return int(record["port"])
-
-
-def _admin_port(port: int, request: dict[str, Any]) -> dict[str, Any]:
-    from ...sim.admin_client import admin_request
-
-    try:
-        return admin_request("127.0.0.1", port, request)
-    except (OSError, ValueError) as exc:
-        raise ConnectionFailed(f"the simulator on port {port} does not answer its admin port: {exc}") from None
-
-
-def _checked_name(name: str) -> str:
-    from ...sim.store import state_path
-
-    name = _target_name(name)
-    try:
-        state_path(name)
-    except ValueError as exc:
-        raise BadInput(str(exc)) from None
-    return name
 
 
 @command.command(epilog="\b\nExample:\n  lite6 sim reset            # the default arm, running or not")
@@ -139,10 +113,10 @@ def reset(env: Environment, name: str) -> None:
     from ...paths import lock_file, sim_file
     from ...sim.embedded import reset as do_reset
 
-    name = _checked_name(name)
+    name = checked_name(name)
     port = _running_port(env, name)
     if port is not None:  # the running simulator resets in place (and saves it)
-        _admin_port(port, {"reset": True})
+        admin_port(port, {"reset": True})
         path = sim_file(env.environ, name, ".json")
     else:
         lock = lock_file(sim_file(env.environ, name, ".lock"), 15)  # no simulator starts meanwhile
@@ -173,7 +147,7 @@ def _running_simulators(env: Environment) -> list[dict[str, Any]]:
             continue
         entry: dict[str, Any] = {"name": name, "pid": int(record["pid"]), "port": int(record["port"])}
         try:
-            info = _admin_port(entry["port"], {"server": True})
+            info = admin_port(entry["port"], {"server": True})
             entry.update(uptime=round(info["uptime"], 1), clients=info["clients"], speed=info["speed"],
                          state=info["state"], mode=info["mode"], error_code=info["error_code"])
         except (ConnectionFailed, KeyError):
@@ -218,13 +192,13 @@ def status(env: Environment, name: str | None) -> None:
     from ...sim.model import Controller
     from ...sim.store import state_path
 
-    name = _checked_name(name)
+    name = checked_name(name)
     path = state_path(name, env.environ)
     port = _running_port(env, name)
     warnings: list[str] = []
     stored = path.exists()
     if port is not None:
-        live = _admin_port(port, {"status": True})["status"]
+        live = admin_port(port, {"status": True})["status"]
         data: dict[str, Any] = {"name": name, "path": str(path), "stored": stored, "running": True,
                                 "port": port, **live, "warnings": warnings}
     else:
@@ -248,7 +222,7 @@ def stop(env: Environment, name: str | None, every: bool) -> None:
 
     if every and name:
         raise BadInput("give a NAME or --all, not both")
-    names = [x["name"] for x in _running_simulators(env)] if every else [_checked_name(name or "default")]
+    names = [x["name"] for x in _running_simulators(env)] if every else [checked_name(name or "default")]
     stopped = []
     for n in names:
         port = _running_port(env, n)
@@ -257,7 +231,7 @@ def stop(env: Environment, name: str | None, every: bool) -> None:
         from ...app.simhost import running
 
         record = running(n, env.environ) or {}
-        _admin_port(port, {"stop": True})
+        admin_port(port, {"stop": True})
         deadline = time.monotonic() + 10
         while record and process_alive(int(record["pid"])) and time.monotonic() < deadline:
             time.sleep(0.02)
@@ -300,97 +274,5 @@ def fault(env: Environment, kind: str, value: float | None, joint: int | None, t
     emit(env, {"fault": kind, "message": reply["message"]}, lambda e, d: e.stdout.write(d["message"] + "\n"))
 
 
-# requests that need the simulator's clock to keep running after the command returns
-TIMED = ("after", "script")
-
-
-def admin_call(env: Environment, target: str | None, request: dict[str, Any], verb: str) -> dict[str, Any]:
-    """One admin request (sim/admin.py) to the simulator behind `target`; its reply.
-
-    The one place that maps a target to a simulator's admin channel: `tcp://HOST:PORT` is a
-    served simulator's admin port (a controller without one is refused: it is no simulator);
-    `sim` / `sim://NAME` is the default target's background simulator (started if need be), or
-    with LITE6_SIM_INPROCESS the in-process one. None is the command's target (-r, LITE6_ROBOT,
-    config).
-    A request the simulator refuses raises ControllerError.
-    """
-    if target is None:
-        from ...client.targets import resolve_target
-
-        target = str(resolve_target(env.robot, env.environ, env.config))
-    target = normal_target(target)
-    if target.startswith("tcp://"):
-        reply = _admin(target, request, verb)
-    else:
-        reply = _sim_admin(env, _checked_name(target), request, verb)
-    if not reply.get("ok"):
-        raise ControllerError(f"the simulator refused: {reply.get('error', 'no reason given')}")
-    return reply
-
-
-def normal_target(target: str) -> str:
-    """`sim`, `sim://NAME`, `tcp://HOST:PORT` or a bare HOST[:PORT], written out in full."""
-    from ...client.targets import parse_target
-
-    return str(parse_target(target))
-
-
-def _sim_admin(env: Environment, name: str, request: dict[str, Any], verb: str) -> dict[str, Any]:
-    """The default target's simulator NAME: over its admin port (started if need be), or, in
-    process, on the arm this command (or the shell) has open."""
-    from ...app import simhost
-    from ...client.targets import Target, resolve_target
-
-    port = None
-    if not simhost.in_process(env.environ, env.config):
-        port = simhost.ensure(name, env.environ, env.config, env.warn)
-    if port is not None:
-        return _admin_port(port, request)
-    own = resolve_target(env.robot, env.environ, env.config)
-    held = own.kind == "sim" and own.name == name and env.arm_outlives_command  # the shell's own arm
-    if request.get("fault") in ("drop", "delay", "silence") or (any(k in request for k in TIMED) and not held):
-        raise BadInput(f"`{verb}` needs a served simulator (a running simulator, whose clock goes on after "
-                       "the command; the in-process one stops with it): unset LITE6_SIM_INPROCESS, or "
-                       "--target tcp://HOST:PORT")
-    try:
-        if own.kind == "sim" and own.name == name:
-            return env.arm().conn.transport.admin(request)
-        from ...app.connect import in_process_transport
-
-        transport = in_process_transport(Target("sim", name=name), env.environ, env.warn, None)
-        try:
-            return transport.admin(request)
-        finally:
-            transport.close()
-    except (ValueError, TypeError) as exc:  # what the admin channel answers with {"ok": false}
-        return {"ok": False, "error": str(exc)}
-
-
-def _admin(target: str, request: dict[str, Any], verb: str = "sim") -> dict[str, Any]:
-    import socket
-
-    from ...protocol.ports import shifted
-    from ...sim.admin_client import admin_request
-
-    host, _, port_text = target[len("tcp://"):].rpartition(":")
-    if not host or not port_text.isdigit():
-        raise BadInput(f"target {target!r} needs tcp://HOST:PORT")
-    port = int(port_text)
-    admin_port = shifted(port)["admin"]
-    try:
-        return admin_request(host, port, request)
-    except (OSError, OverflowError, ValueError) as exc:
-        why = exc
-    try:  # is it a controller without an admin port (a real arm), or is nothing there at all?
-        socket.create_connection((host, port), timeout=1.0).close()
-    except OSError:
-        raise ConnectionFailed(f"nothing answers at {host}:{port}: {why}",
-                               hint="start one with `lite6 sim serve --port PORT`") from None
-    raise BadInput(f"{target} is not a lite6 simulator (no admin port answers at {host}:{admin_port}); "
-                   f"`{verb}` works only on a simulator, never on a real arm") from None
-
-
-from .sim_inputs import COMMANDS as _INPUT_COMMANDS  # noqa: E402  (they use admin_call above)
-
-for _cmd in _INPUT_COMMANDS:
+for _cmd in INPUT_COMMANDS:  # `sim input|object|guide|script`: this verb's second file
     command.add_command(_cmd)

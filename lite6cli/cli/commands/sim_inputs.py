@@ -1,6 +1,6 @@
 """`lite6 sim input|object|guide|script`: a simulator's sensors and hands, for rehearsals.
 
-Each command is one request on the simulator's admin channel (`sim.admin_call`); the
+Each command is one request on the simulator's admin channel (`app/simadmin.py`'s `admin_call`); the
 checks and the schedule file are in app/siminputs.py.
 """
 
@@ -14,6 +14,7 @@ import click
 from ...app import siminputs as S
 from ...app.env import Environment
 from ...app.output import emit
+from ...app.simadmin import admin_call
 from ..options import NUMBER, NUMBERS, json_option, number
 
 LEVEL = click.IntRange(0, 1)
@@ -30,8 +31,6 @@ after_option = click.option(
 
 def _send(env: Environment, target: str | None, request: dict[str, Any], verb: str, what: str,
           after: float | None = None) -> None:
-    from .sim import admin_call
-
     reply = admin_call(env, target, S.timed(request, after), verb)
     data: dict[str, Any] = {"done": what, "after": after, "sim_time": reply.get("now")}
     if "at" in reply:
@@ -140,8 +139,6 @@ guide_pose = _guide("pose", "X Y Z ROLL PITCH YAW", "250 0 200 180 0 0",
 def script(env: Environment, file: Path, target: str | None) -> None:
     """Schedule timed inputs from a YAML file; the simulator plays them on its own clock."""
     items = S.read_script(str(file), env.units)
-    from .sim import admin_call
-
     reply = admin_call(env, target, {"script": items}, "sim script")
     data = {"scheduled": reply["scheduled"], "at": reply["at"], "sim_time": reply["now"]}
     emit(env, data, lambda e, d: e.stdout.write(

@@ -9,11 +9,10 @@ from ...app import trajectory as T
 from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit, print_table
+from ...app.waiting import finish, wait_for_motion
 from ...errors import EXIT_OTHER, ControllerError
 from ...protocol.common import TRAJ_SPEEDING_RATES, TRAJ_SPEEDING_RESULTS
-from ..options import json_option
-from ..waiting import wait_for_motion
-from .move import finish, motion_options
+from ..options import json_option, motion_options
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 traj record start\n  lite6 traj record stop\n"

@@ -1,16 +1,21 @@
-"""Waiting for motion: a progress line on stderr for people, and Ctrl-C that really stops."""
+"""Waiting for motion: a progress line on stderr for people, and Ctrl-C that really stops.
+
+Every front end that waits for queued motion uses these (docs/ARCHITECTURE.md §3): no Click here."""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Any
 
-from ..app import signals
-from ..app.env import Environment
-from ..app.progress import ProgressLine, bar
-from ..app.stop import stop_arm
 from ..client.arm import Arm
 from ..errors import EXIT_CONNECTION, ConnectionFailed, Interrupted, Lite6Error
+from . import signals
+from . import values as A
+from .env import Environment
+from .output import emit, format_value
+from .progress import ProgressLine, bar
+from .stop import stop_arm
 
 
 def wait_for_motion(env: Environment, arm: Arm, *, target_pose: list[float] | None = None,
@@ -90,3 +95,27 @@ def _progress(env: Environment, target_pose, target_joints) -> _Progress | None:
         return (math.degrees(gap), "deg") if not env.radians else (gap, "rad")
 
     return _Progress(env, joints_left)
+
+
+def finish(env: Environment, what: str, wait: bool, wait_timeout: float | None, *,
+           target_pose=None, target_joints=None, extra: dict[str, Any] | None = None) -> None:
+    """How a motion command ends: wait (unless --no-wait), then say where the arm is."""
+    arm = env.arm()
+    if wait:
+        wait_for_motion(env, arm, target_pose=target_pose, target_joints=target_joints,
+                        timeout=wait_timeout)
+    data: dict[str, Any] = {"command": what, "waited": wait, **(extra or {})}
+    if not arm.dry_run:
+        data["joints"] = [round(v, 6) for v in A.joints_from_wire(env.units, arm.joints())]
+        data["pose"] = [round(v, 6) for v in A.pose_from_wire(env.units, arm.pose())]
+    unit = A.angle_unit(env.units)
+
+    def human(e: Environment, d: dict[str, Any]) -> None:
+        if "joints" not in d:
+            e.stdout.write(f"{what}: frames shown above (dry run)\n")
+            return
+        verb = "done" if wait else "queued"
+        e.stdout.write(f"{what} {verb}\n  joints ({unit})   {format_value(tuple(round(v, 3) for v in d['joints']))}\n"
+                       f"  pose (mm, {unit}) {format_value(tuple(round(v, 3) for v in d['pose']))}\n")
+
+    emit(env, data, human)
