@@ -325,6 +325,58 @@ def sim_reach_violations(src: Path = SRC) -> list[str]:
     return bad
 
 
+def _runtime_imports(path: Path, src: Path):
+    """_imports without those under `if TYPE_CHECKING:` (annotations: never run)."""
+    tree = ast.parse(path.read_text())
+    typing_only = {n.lineno for block in ast.walk(tree) if isinstance(block, ast.If)
+                   and "TYPE_CHECKING" in ast.unparse(block.test)
+                   for stmt in block.body for n in ast.walk(stmt) if hasattr(n, "lineno")}
+    return [(line, target) for line, target in _imports(path, src) if line not in typing_only]
+
+
+def import_cycles(src: Path = SRC) -> list[list[str]]:
+    """Modules that import each other at run time, at module level or inside functions alike (a
+    lazy import only hides a cycle): the strongly connected parts of the import graph."""
+    graph: dict[str, set[str]] = {}
+    for path in _sources(src):
+        graph.setdefault(_module_name(path, src), set()).update(t for _, t in _runtime_imports(path, src) if t)
+
+    def module(target: str) -> str:
+        while target and target not in graph:  # `from .x import name`: the module x
+            target = target.rpartition(".")[0]
+        return target
+
+    edges = {m: {module(t) for t in ts} - {"", m} for m, ts in graph.items()}
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    found: list[list[str]] = []
+
+    def visit(v: str) -> None:  # Tarjan's algorithm
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in sorted(edges[v]):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            part = []
+            while True:
+                w = stack.pop()
+                part.append(w)
+                if w == v:
+                    break
+            if len(part) > 1:
+                found.append(sorted(part))
+
+    for v in sorted(edges):
+        if v not in index:
+            visit(v)
+    return sorted(found)
+
+
 def process_edges(src: Path = SRC) -> dict[str, str]:
     """Modules that start `python -m lite6cli WORDS...`: an edge at run time that no import shows."""
     import ast
@@ -366,9 +418,13 @@ def test_nothing_above_sim_reaches_into_the_simulator():
     assert not bad, "simulator internals used from above sim/ (docs/ARCHITECTURE.md §1):\n" + "\n".join(bad)
 
 
+def test_no_import_cycles_even_lazy_ones():
+    assert import_cycles() == []
+
+
 def test_process_edges_are_the_listed_ones():
     assert process_edges() == PROCESS_EDGES
-    text = (ROOT / "docs" / "ARCHITECTURE.md").read_text()
+    text = (ROOT / "docs/ARCHITECTURE.md").read_text()
     for module, words in PROCESS_EDGES.items():
         assert f"`{module.replace('.', '/')}.py`" in text and f"`-m lite6cli {words}`" in text
 
@@ -428,12 +484,20 @@ def test_the_reach_check_sees_chains_into_a_simulator(tmp_path):
     ]
 
 
+def test_the_cycle_check_sees_a_lazy_cycle_and_not_a_typing_one(tmp_path):
+    src = _tree(tmp_path, {"repl/completer.py": "from .meta import META\n",
+                           "repl/meta.py": "META = {}\ndef f():\n    from .completer import x\n",
+                           "repl/session.py": "from .link import Link\n",
+                           "repl/link.py": "TYPE_CHECKING = False\nif TYPE_CHECKING:\n    from .session import S\n"})
+    assert import_cycles(src) == [["repl.completer", "repl.meta"]]
+
+
 def test_the_process_edge_check_sees_an_argv(tmp_path):
     src = _tree(tmp_path, {"app/host.py": "import sys\nARGV = [sys.executable, '-m', 'lite6cli', 'sim', 'serve']\n"})
     assert process_edges(src) == {"app.host": "sim serve"}
 
 
-def architecture_unnamed(src: Path = SRC, doc: Path = ROOT / "docs" / "ARCHITECTURE.md") -> list[str]:
+def architecture_unnamed(src: Path = SRC, doc: Path = ROOT / "docs/ARCHITECTURE.md") -> list[str]:
     """Modules docs/ARCHITECTURE.md §1's module table does not name (in its package's row, as
     `name`, or a folder given as a pattern such as `vocab/<family>.py`)."""
     text = doc.read_text()
@@ -469,7 +533,7 @@ def test_architecture_names_every_module():
 def test_the_module_table_check_sees_an_unnamed_module(tmp_path):
     src = _tree(tmp_path, {"app/env.py": "", "app/new.py": "", "recipe/vocab/wait.py": "", "sim/handlers/x.py": "",
                            "errors.py": ""})
-    doc = tmp_path / "ARCHITECTURE.md"
+    doc = tmp_path / "table.txt"
     doc.write_text("| package | modules |\n|---|---|\n| `lite6cli/` | `errors` |\n| `app/` | `env` |\n"
                    "| `recipe/` | `vocab/<family>.py` |\n| `sim/` | `model` |\n\nImports point down.\n")
     assert architecture_unnamed(src, doc) == ["lite6cli/app/new.py", "lite6cli/sim/handlers/x.py"]

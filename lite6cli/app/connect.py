@@ -13,11 +13,11 @@ from ..client.connection import Connection
 from ..client.targets import Target, resolve_target
 from ..client.transport import DryRunTransport, EmbeddedTransport, TcpTransport
 from ..errors import BadInput, ConnectionFailed
-from .env import Environment
 
 TYPE_CHECKING = False
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # env.py opens the arm through this module: a run-time import back would be a cycle
     from ..client.transport import Transport
+    from .env import Environment
 
 
 def open_transport(target: Target, timeout: float, environ: Mapping[str, str] | None = None,

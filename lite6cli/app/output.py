@@ -10,11 +10,11 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 
-from .env import Environment
-
 TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
 if TYPE_CHECKING:
     from typing import Any
+
+    from .env import Environment  # annotations only: env.py reaches this module through connect.py
 
 
 def format_value(value: Any) -> str:

@@ -39,7 +39,7 @@ def run_script(session: ShellSession, lines: Iterable[str], *, keep_going: bool 
                 return exc.code or first_failure
             except KeyboardInterrupt as exc:
                 if isinstance(exc, Terminated):  # between lines: nothing is waiting to be stopped
-                    session.stop_if_moving()
+                    session.link.stop_if_moving()
                     return 128 + exc.signum
                 session.say("lite6: interrupted")
                 code = EXIT_INTERRUPTED
@@ -70,7 +70,7 @@ def run_interactive(session: ShellSession, *, stop_key: str = "f2", status: bool
     env = session.base
     label = key_label(stop_key)
     session.stop_key_name = label
-    model = sb.StatusModel(target=session.describe_target())
+    model = sb.StatusModel(target=session.link.describe_target())
     arm = session.connect()
     if arm is not None:
         _greet(session, arm, label)
@@ -127,7 +127,7 @@ def run_interactive(session: ShellSession, *, stop_key: str = "f2", status: bool
                 break
             except KeyboardInterrupt as exc:  # only if a binding let one through: never leave for it
                 if isinstance(exc, Terminated):  # SIGTERM, SIGHUP (the terminal closed): leave
-                    session.stop_if_moving()
+                    session.link.stop_if_moving()
                     code = 128 + exc.signum
                     break
                 continue
@@ -142,7 +142,7 @@ def run_interactive(session: ShellSession, *, stop_key: str = "f2", status: bool
                 break
             except KeyboardInterrupt as exc:
                 if isinstance(exc, Terminated):
-                    session.stop_if_moving()
+                    session.link.stop_if_moving()
                     code = 128 + exc.signum
                     break
                 session.say("lite6: interrupted")
@@ -158,7 +158,7 @@ def run_interactive(session: ShellSession, *, stop_key: str = "f2", status: bool
 def _greet(session: ShellSession, arm: Any, label: str) -> None:
     fw = arm.version.get("firmware") if arm.version else None
     about = f" (firmware {'.'.join(map(str, fw))})" if fw else ""
-    session.say(f"lite6 shell on {session.describe_target()}{about}. Tab completes, :help explains, "
+    session.say(f"lite6 shell on {session.link.describe_target()}{about}. Tab completes, :help explains, "
                 f"{label} stops the arm, Ctrl-D leaves.")
 
 
@@ -190,7 +190,7 @@ def _listener(session: ShellSession, stop_key: str, label: str) -> Any:
     except (AttributeError, ValueError, OSError):
         return None
     session.cycle_key_name = key_label(CYCLE_KEY)
-    return StopKeyListener(fd, key_sequences(stop_key), lambda: session.emergency_stop(label),
+    return StopKeyListener(fd, key_sequences(stop_key), lambda: session.link.emergency_stop(label),
                            others=((key_sequences(CYCLE_KEY), lambda: _cycle_end(session)),))
 
 

@@ -67,7 +67,7 @@ def key_bindings(session: ShellSession, model: StatusModel, stop_key: str) -> An
 
     @kb.add(stop_key, eager=True)
     def _stop(event) -> None:
-        threading.Thread(target=session.emergency_stop, args=(label,), name="lite6-stop", daemon=True).start()
+        threading.Thread(target=session.link.emergency_stop, args=(label,), name="lite6-stop", daemon=True).start()
 
     @kb.add("f3")
     def _toggle(event) -> None:

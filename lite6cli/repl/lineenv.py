@@ -41,9 +41,9 @@ class LineEnvironment(Environment):
                       verbose: int = 0) -> None:
         shell = self.shell
         if shell is not None:
-            if _typed("robot") and robot is not None and not shell.is_own_target(robot):
+            if _typed("robot") and robot is not None and not shell.link.is_own_target(robot):
                 raise BadInput(f"-r/--robot cannot change the target inside the shell "
-                               f"(it runs on {shell.describe_target()})",
+                               f"(it runs on {shell.link.describe_target()})",
                                f"leave the shell and start `lite6 -r {robot} shell` for that arm")
             robot = shell.base.robot
         super().apply_options(robot, radians, timeout, trace, dry_run, verbose)
@@ -52,10 +52,10 @@ class LineEnvironment(Environment):
         if self._arm is None:
             self._note_invocation()
             shell = self.shell
-            if shell is None or not shell.can_share(self):
+            if shell is None or not shell.link.can_share(self):
                 self._own = True
                 return super().arm()
-            arm = shell.arm()
+            arm = shell.link.arm()
             self._saved = (arm.conn.tracer, arm.conn.timeout)
             if self.trace and arm.conn.tracer is None:
                 from ..app.connect import trace_printer
@@ -71,7 +71,7 @@ class LineEnvironment(Environment):
         """A new connection: for the shell's shared arm, the shell reconnects (and says so)."""
         if self._own or self.shell is None or self._arm is None:
             return super().reconnect()
-        self.shell.mark_lost("the connection failed during a command")
+        self.shell.link.mark_lost("the connection failed during a command")
         self._arm = None
         return self.arm()
 

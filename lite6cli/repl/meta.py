@@ -164,7 +164,7 @@ def _complete_watch(session: ShellSession, words: list[str], incomplete: str) ->
         words = words[2:]
     if not words:
         return [("-n", "repeat COUNT times, then stop")] if "-n".startswith(incomplete) and incomplete else []
-    from .completer import complete_words
+    from .words import complete_words
 
     return complete_words(session, words[1:], incomplete)
 
@@ -287,7 +287,7 @@ def _record(session: ShellSession, args: list[str]) -> int:
 def _complete_record(session: ShellSession, words: list[str], incomplete: str) -> Items:
     if words:
         return []
-    from .completer import path_items
+    from .words import path_items
 
     items = [("stop", "write the recipe and stop recording")] if "stop".startswith(incomplete) else []
     return items + path_items(incomplete)

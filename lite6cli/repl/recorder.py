@@ -109,7 +109,7 @@ def tool_in_force(session: ShellSession) -> dict[str, Any] | None:
     """The TCP offset (mm, deg) and payload (kg, mm) the arm reports, as `setup:` settings (the same
     reading as a `set` step); None, said, when the arm cannot tell (not connected, a dry run)."""
     try:
-        arm = session.arm()
+        arm = session.link.arm()
         status = None if arm.dry_run else arm.status()
     except Lite6Error as exc:
         session.say(f"the recipe gets no setup: (the TCP offset and payload could not be read: {exc})")

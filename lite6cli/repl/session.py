@@ -1,4 +1,4 @@
-"""The shell session: one connection for the whole session, and every line run through the Click tree.
+"""The shell session: every line run through the Click tree, on one connection (repl/link.py).
 
 A line is the same command as on the command line without `lite6`; it runs
 through `lite6cli.cli.main.run`, so parsing, errors and exit codes are the
@@ -10,20 +10,19 @@ from __future__ import annotations
 
 import contextlib
 import shlex
-import threading
 from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Any
 
 from ..app.env import Environment
 from ..app.output import print_error
-from ..errors import EXIT_CONNECTION, EXIT_INTERRUPTED, EXIT_OTHER, EXIT_USAGE, ConnectionFailed, Lite6Error
+from ..errors import EXIT_CONNECTION, EXIT_INTERRUPTED, EXIT_OTHER, EXIT_USAGE, Lite6Error
 from .lineenv import LineEnvironment
+from .link import Link
 from .paths import poses_path
 from .poses import PoseStore
 
 if TYPE_CHECKING:
     from ..client.arm import Arm
-    from ..client.targets import Target
     from .recorder import Recorder
 
 EXIT_WORDS = ("exit", "quit")
@@ -50,10 +49,7 @@ class ShellSession:
         self.trajectories: set[str] = set()
         self.notify: Callable[[str], None] = self.say  # the app replaces it while a prompt is shown
         self.running: Callable[[], contextlib.AbstractContextManager[Any]] = contextlib.nullcontext
-        self._arm: Arm | None = None
-        self._lost: str | None = None
-        self._connect_lock = threading.RLock()
-        self._target: Target | None = None
+        self.link = Link(env, lambda message: self.notify(message))
         self.stop_key_name = "F2"
         self.cycle_key_name: str | None = None  # a recipe's stop at the end of its cycle (a terminal only)
 
@@ -66,108 +62,14 @@ class ShellSession:
     def error(self, message: str, hint: str | None = None, kind: str = "error") -> None:
         print_error(self.line_env(), kind, message, hint)
 
-    # -- the connection ------------------------------------------------------------------------
-    @property
-    def target(self) -> Target:
-        if self._target is None:
-            from ..client.targets import resolve_target
-
-            self._target = resolve_target(self.base.robot, self.base.environ, self.base.config)
-        return self._target
-
-    def describe_target(self) -> str:
-        try:
-            return str(self.target) if not self.dry_run else "dry run"
-        except Lite6Error:
-            return str(self.base.robot)
-
+    # -- the connection (repl/link.py) ---------------------------------------------------------
     def connect(self) -> Arm | None:
         """Open the session's connection now (at start); a failure is printed, not fatal."""
         try:
-            return self.arm()
+            return self.link.arm()
         except Lite6Error as exc:
             self.error(str(exc), "the shell starts anyway; each command tries to connect again", exc.kind)
             return None
-
-    def arm(self) -> Arm:
-        """The held connection; opened on first use and again (with a message) after it dropped."""
-        with self._connect_lock:
-            if self._arm is not None and self._lost is None:
-                return self._arm
-            reason = self._lost
-            if self._arm is not None:
-                old, self._arm = self._arm, None
-                with contextlib.suppress(Exception):
-                    old.conn.close()
-            if reason is not None:
-                self.notify(f"lite6: connection to {self.describe_target()} lost ({reason}); reconnecting...")
-            from ..app.connect import open_arm
-
-            arm = open_arm(self.base)
-            if not arm.dry_run:
-                arm.conn.start_keepalive()
-            self._arm, self._lost = arm, None
-            if reason is not None:
-                self.notify(f"lite6: reconnected to {self.describe_target()}")
-            return arm
-
-    def current_arm(self) -> Arm | None:
-        """The held arm if it is up; never connects."""
-        return self._arm if self._lost is None else None
-
-    def mark_lost(self, reason: str) -> None:
-        if self._arm is not None and self._lost is None:
-            self._lost = reason
-
-    @property
-    def lost(self) -> str | None:
-        return self._lost
-
-    def check_connection(self) -> None:
-        """After a connection error: is the link gone? Then reconnect now, saying so."""
-        arm = self._arm
-        if arm is None or arm.dry_run:
-            return
-        if self._lost is None:
-            try:
-                arm.conn.request("get_state", timeout=min(1.0, arm.conn.timeout))
-                return
-            except ConnectionFailed as exc:
-                self.mark_lost(str(exc))
-        try:
-            self.arm()
-        except Lite6Error as exc:
-            self.notify(f"lite6: cannot reconnect yet: {exc}; the next command tries again")
-
-    def can_share(self, env: Environment) -> bool:
-        """May this line use the held connection? Not for a dry run of its own (the target is pinned)."""
-        return bool(env.dry_run) == bool(self.dry_run)
-
-    def is_own_target(self, robot: str) -> bool:
-        """Does `robot` (typed as `-r` on a line) name the session's own target?"""
-        if robot == self.base.robot:
-            return True
-        from ..client.targets import resolve_target
-
-        try:
-            return resolve_target(robot, self.base.environ, self.base.config) == self.target
-        except Lite6Error:
-            return False
-
-    def emergency_stop(self, why: str = "stop key") -> bool:
-        """SET_STATE 4 now and confirm it (any thread: requests are serialised by the connection)."""
-        arm = self.current_arm()
-        if arm is None:
-            self.notify(f"lite6: {why}: not connected, nothing to stop")
-            return False
-        try:
-            stopped = arm.stop()
-        except Lite6Error as exc:
-            self.notify(f"lite6: {why}: the stop was not confirmed: {exc}. CHECK THE ARM!")
-            return False
-        self.notify(f"lite6: {why}: the arm is stopped (state 4)" if stopped
-                    else f"lite6: {why}: the arm did not confirm the stop. CHECK THE ARM!")
-        return stopped
 
     def close(self) -> None:
         if self.recorder is not None:
@@ -177,15 +79,7 @@ class ShellSession:
                 finish_recording(self, reason="the shell ended")
             except Lite6Error as exc:
                 self.error(str(exc), "the recording is lost", exc.kind)
-        with self._connect_lock:
-            arm, self._arm = self._arm, None
-        if arm is not None:
-            try:
-                arm.conn.close()
-            except Lite6Error as exc:  # e.g. the simulator's state file could not be written
-                self.error(str(exc), exc.hint, exc.kind)
-            except OSError as exc:
-                self.error(f"closing the connection: {exc}")
+        self.link.close(self.error)
 
     # -- lines -----------------------------------------------------------------------------------
     def line_env(self) -> LineEnvironment:
@@ -231,9 +125,9 @@ class ShellSession:
         from ..cli.main import run
 
         env = self.line_env()
-        if self._lost is not None:
+        if self.link.lost is not None:
             with contextlib.suppress(Lite6Error):
-                self.arm()  # reconnect first, with its message; if that fails the command says why
+                self.link.arm()  # reconnect first, with its message; if that fails the command says why
         with self.running():
             try:
                 code = run(list(args), env)
@@ -250,11 +144,11 @@ class ShellSession:
             elif record and self.recorder is not None:
                 self.recorder.note(self, env)
         elif code == EXIT_CONNECTION:
-            self.check_connection()
+            self.link.check()
         elif code == EXIT_INTERRUPTED:
-            self.stop_if_moving()
+            self.link.stop_if_moving()
         elif code > 128:  # SIGTERM, SIGHUP, a closed stdout: the shell ends as a one-off command would
-            self.stop_if_moving()
+            self.link.stop_if_moving()
             raise ExitShell(code)
         return code
 
@@ -262,24 +156,11 @@ class ShellSession:
         if env.invoked and env.invoked[0] in ("lite6 traj save", "lite6 traj load"):
             self.trajectories.add(str(env.invoked[1].get("name")))
 
-    def stop_if_moving(self) -> None:
-        """Ctrl-C outside a motion wait (which stops by itself): stop anything still moving."""
-        arm = self.current_arm()
-        if arm is None or arm.dry_run:
-            return
-        try:
-            state = arm.state()
-            moving = state == 1 or (state in (0, 2) and arm.request("get_cmdnum").params["cmdnum"] > 0)
-        except Lite6Error:
-            return
-        if moving:
-            self.emergency_stop("interrupted")
-
     def where(self) -> tuple[list[float], list[float]]:
         """Current joints (deg) and pose (mm, deg) of the held arm."""
         import math
 
-        arm = self.arm()
+        arm = self.link.arm()
         joints = [math.degrees(v) for v in arm.joints()]
         p = arm.pose()
         return joints, [*p[:3], *(math.degrees(v) for v in p[3:])]

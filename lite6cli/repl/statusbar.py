@@ -109,16 +109,16 @@ class StatusPoller:
 
     def _poll(self, force_io: bool = False) -> None:
         session, model = self.session, self.model
-        arm = session.current_arm()
-        if arm is None and session.lost and time.monotonic() >= self._next_reconnect:
+        arm = session.link.current_arm()
+        if arm is None and session.link.lost and time.monotonic() >= self._next_reconnect:
             self._next_reconnect = time.monotonic() + RECONNECT_EVERY
             try:  # says "lost ... reconnecting" and "reconnected" above the prompt
-                arm = session.arm()
+                arm = session.link.arm()
             except Lite6Error:
                 arm = None
         if arm is None:
             model.connected = False
-            model.problem = "connection lost: reconnecting" if session.lost else "not connected"
+            model.problem = "connection lost: reconnecting" if session.link.lost else "not connected"
             return
         try:
             self._read_report(arm)
@@ -129,7 +129,7 @@ class StatusPoller:
         except Lite6Error as exc:
             model.connected = False
             model.problem = "connection lost: reconnecting"
-            session.mark_lost(str(exc))
+            session.link.mark_lost(str(exc))
 
     def _read_report(self, arm: Arm) -> None:
         from ..protocol.reports import decode_report

@@ -57,13 +57,13 @@ def test_a_signal_before_any_motion_sends_no_stop(tmp_path):
 
 def test_a_signal_inside_the_click_tree_stops_the_arm_before_the_context_closes(tmp_path, monkeypatch):
     """The tree closes the connection as its context ends; the stop must come before that."""
-    from lite6cli.cli.commands import move
+    from lite6cli.app import waiting
     from lite6cli.cli.main import run
 
     def killed(*args, **kwargs):
         raise Terminated(15)  # as if `kill` came just before the wait began
 
-    monkeypatch.setattr(move, "wait_for_motion", killed)
+    monkeypatch.setattr(waiting, "wait_for_motion", killed)  # where every motion command waits
     env = environment(tmp_path)
     assert run(["enable"], env) == 0
     env = environment(tmp_path)

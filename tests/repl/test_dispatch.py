@@ -17,12 +17,12 @@ from .conftest import Shell
 
 def test_lines_are_tree_commands_on_one_held_connection(shell):
     assert shell("enable") == 0
-    arm = shell.session.current_arm()
+    arm = shell.session.link.current_arm()
     assert arm is not None and arm.conn.keepalive_running  # keep-alive runs for the session
     assert shell("move joint 10 0 20 0 20 0 --speed 90") == 0
     assert shell("get joints") == 0
     assert "10, 0, 20, 0, 20, 0" in shell.out
-    assert shell.session.current_arm() is arm  # the same connection for every line
+    assert shell.session.link.current_arm() is arm  # the same connection for every line
     assert not arm.conn.closed
 
 
@@ -74,14 +74,14 @@ def test_exit_and_quit_end_the_session(shell):
 
 def test_a_line_cannot_change_the_target(shell, environ):
     shell("enable")
-    arm = shell.session.current_arm()
+    arm = shell.session.link.current_arm()
     for line in ("-r sim://other enable", "--robot sim://other move joint 5 0 0 0 0 0 --speed 90",
                  "--robot=tcp://127.0.0.1:24002 info", "-r not//a:target state"):
         shell.take()
         assert shell(line) == 2, line
         assert "-r/--robot cannot change the target inside the shell (it runs on sim://default)" in shell.err
         assert "lite6 -r " in shell.err  # the hint: start a shell on that arm instead
-    assert shell.session.current_arm() is arm and not arm.conn.closed
+    assert shell.session.link.current_arm() is arm and not arm.conn.closed
     assert not (Path(environ["XDG_STATE_HOME"]) / "lite6" / "sim" / "other.json").exists()  # never opened
     shell.take()
     assert shell("-r sim://default --json status") == 0  # naming the shell's own target is fine
@@ -94,7 +94,7 @@ def test_lite6_robot_in_the_process_environment_does_not_redirect_lines(environ,
     monkeypatch.setenv("LITE6_ROBOT", "sim://elsewhere")
     assert s("--json status") == 0
     assert json.loads(s.out)["target"] == "sim://mine"
-    assert s.session.current_arm() is not None  # on the held connection
+    assert s.session.link.current_arm() is not None  # on the held connection
     s.close()
 
 
@@ -164,7 +164,7 @@ def test_the_other_global_options_apply_to_their_line_only(environ):
     line's while it runs, and -v is accepted (it changes nothing yet)."""
     s = Shell(environ, timeout=7.5)
     s("state")
-    conn = s.session.current_arm().conn
+    conn = s.session.link.current_arm().conn
     seen = []
     real = conn.request
 
@@ -182,9 +182,9 @@ def test_the_other_global_options_apply_to_their_line_only(environ):
 def test_the_session_timeout_applies_to_every_line(environ):
     s = Shell(environ, timeout=7.5)
     s("state")
-    assert s.session.current_arm().conn.timeout == 7.5
+    assert s.session.link.current_arm().conn.timeout == 7.5
     s("--timeout 1 state")
-    assert s.session.current_arm().conn.timeout == 7.5  # restored after the line
+    assert s.session.link.current_arm().conn.timeout == 7.5  # restored after the line
     s.close()
 
 

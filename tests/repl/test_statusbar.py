@@ -39,7 +39,7 @@ def test_errors_and_warnings_are_highlighted(shell):
     model = StatusModel(target="sim://default")
     poller = StatusPoller(shell.session, model)
     shell("enable")
-    shell.session.current_arm().conn.transport.simulator.controller.fault(1)  # the emergency stop
+    shell.session.link.current_arm().conn.transport.simulator.controller.fault(1)  # the emergency stop
     poller.refresh_now()
     bar = toolbar(model)
     assert "ERROR 1 estop-button" in styled(bar, "class:toolbar.error")
@@ -95,7 +95,7 @@ def test_a_served_controller_feeds_the_bar_from_its_report_stream(environ, serve
 def test_a_dropped_connection_is_re_established_with_a_message(environ, served):
     s = Shell({**environ}, robot=served.target)
     assert s("enable") == 0
-    first = s.session.current_arm()
+    first = s.session.link.current_arm()
     served.call(lambda ctl: setattr(ctl.faults, "drop_requested", True))
     time.sleep(0.2)  # the server drops its control clients on its next tick
     code = s("state")
@@ -103,14 +103,14 @@ def test_a_dropped_connection_is_re_established_with_a_message(environ, served):
     if code == 3:  # the line met the dropped link: the shell reconnected right after
         assert "lost" in s.err and f"reconnected to {served.target}" in s.err
     assert s("state") == 0
-    assert s.session.current_arm() is not first
+    assert s.session.link.current_arm() is not first
     s.close()
 
 
 def test_the_poller_notices_a_drop_and_reconnects(environ, served):
     s = Shell({**environ}, robot=served.target, interactive=True)
     assert s("enable") == 0
-    first = s.session.current_arm()
+    first = s.session.link.current_arm()
     model = StatusModel(target=served.target)
     poller = StatusPoller(s.session, model, interval=0.05)
     poller.start()
@@ -123,7 +123,7 @@ def test_the_poller_notices_a_drop_and_reconnects(environ, served):
         assert f"connection to {served.target} lost" in s.err and f"reconnected to {served.target}" in s.err
     finally:
         poller.stop()
-    assert s.session.current_arm() is not first and s("state") == 0
+    assert s.session.link.current_arm() is not first and s("state") == 0
     s.close()
 
 
