@@ -145,6 +145,24 @@ def _imports(path: Path, src: Path = SRC):
             for alias in node.names:
                 sub = f"{module}.{alias.name}" if module else alias.name
                 yield node.lineno, sub if _is_module(sub, src) else module
+        elif isinstance(node, ast.Call) and _dynamic_import(node) is not None:
+            yield node.lineno, _dynamic_import(node)
+
+
+def _dynamic_import(call: ast.Call) -> str | None:
+    """`importlib.import_module("lite6cli.x.y")` (or an f-string starting so): the module, as far
+    as the string says it (`f"lite6cli.cli.commands.{verb}"` is `cli.commands`)."""
+    f = call.func
+    if not (isinstance(f, ast.Name) and f.id == "import_module"
+            or isinstance(f, ast.Attribute) and f.attr == "import_module") or not call.args:
+        return None
+    arg = call.args[0]
+    parts = arg.values if isinstance(arg, ast.JoinedStr) else [arg]
+    head = parts[0].value if parts and isinstance(parts[0], ast.Constant) and isinstance(parts[0].value, str) else ""
+    if not head.startswith("lite6cli."):
+        return None  # relative to __name__ (inside the package), or not ours
+    text = head[len("lite6cli."):]
+    return text if len(parts) == 1 else text.rpartition(".")[0]
 
 
 def _within(target: str, allowed: set[str]) -> bool:
@@ -446,6 +464,13 @@ def test_the_layering_check_sees_lazy_and_relative_imports(tmp_path):
     """The scanner itself: a function-level relative import of a higher layer is found."""
     src = _tree(tmp_path, {"protocol/_probe.py": "def f():\n    from ..cli import main\n", "cli/main.py": ""})
     assert layering_violations(src) == ["lite6cli/protocol/_probe.py:2 protocol._probe -> cli.main"]
+
+
+def test_the_layering_check_sees_an_import_by_name(tmp_path):
+    src = _tree(tmp_path, {"protocol/_probe.py": "import importlib\n"
+                                                 "def f(v):\n    return importlib.import_module(f'lite6cli.cli.{v}')\n",
+                           "cli/main.py": ""})
+    assert layering_violations(src) == ["lite6cli/protocol/_probe.py:3 protocol._probe -> cli"]
 
 
 def test_the_verb_check_sees_a_verb_importing_a_verb(tmp_path):
