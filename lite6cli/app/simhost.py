@@ -156,7 +156,8 @@ def _terminate(pid: int) -> None:
 
 
 def command(name: str, environ: Mapping[str, str], config: Mapping[str, Any], ready_fd: int) -> list[str]:
-    """The command line of NAME's background simulator."""
+    """The command line of NAME's background simulator: a process edge to `lite6 sim serve`
+    (cli/commands/sim.py, sim/daemon.py), listed in docs/ARCHITECTURE.md §1."""
     argv = [sys.executable, "-m", "lite6cli", "sim", "serve", "--name", name,
             "--idle", f"{idle_time(environ, config):g}", "--ready-fd", str(ready_fd)]
     if SPEED_ENV not in environ and config.get("sim_speed") is not None:
