@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ast
+import functools
 import re
 import subprocess
 import sys
@@ -118,18 +119,28 @@ def _module_name(path: Path, src: Path = SRC) -> str:
     return ".".join(parts)
 
 
+@functools.cache
+def _parsed(path: Path) -> ast.Module:
+    """A file's syntax tree, parsed once per run (every rule walks every file)."""
+    return ast.parse(path.read_text(), str(path))
+
+
+@functools.cache
 def _is_module(dotted: str, src: Path = SRC) -> bool:
     base = src / Path(*dotted.split("."))
     return base.with_suffix(".py").exists() or (base / "__init__.py").exists()
 
 
-def _imports(path: Path, src: Path = SRC):
+@functools.cache
+def _imports(path: Path, src: Path = SRC) -> tuple[tuple[int, str], ...]:
     """(line, imported module relative to lite6cli) for every lite6cli import in the file."""
-    import ast
+    return tuple(_scan_imports(path, src))
 
+
+def _scan_imports(path: Path, src: Path):
     name = _module_name(path, src)
     package = name.split(".") if path.name == "__init__.py" else name.split(".")[:-1]
-    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+    for node in ast.walk(_parsed(path)):
         if isinstance(node, ast.Import):
             for alias in node.names:
                 if alias.name.startswith("lite6cli."):
@@ -213,7 +224,7 @@ def e402_violations(src: Path = SRC) -> list[str]:
 def _sim_classes(src: Path) -> dict[str, ast.ClassDef]:
     """Every class defined under sim/, by name."""
     return {node.name: node for path in _sources(src / "sim")
-            for node in ast.walk(ast.parse(path.read_text())) if isinstance(node, ast.ClassDef)}
+            for node in ast.walk(_parsed(path)) if isinstance(node, ast.ClassDef)}
 
 
 def _names(expr: ast.AST | None) -> set[str]:
@@ -325,13 +336,13 @@ def sim_reach_violations(src: Path = SRC) -> list[str]:
     classes = _sim_classes(src)
     interfaces = {name: _interface(c, set(classes)) for name, c in classes.items()}
     returns = {node.name: min(_names(node.returns) & set(classes))
-               for path in _sources(src / "sim") for node in ast.walk(ast.parse(path.read_text()))
+               for path in _sources(src / "sim") for node in ast.walk(_parsed(path))
                if isinstance(node, ast.FunctionDef) and _names(node.returns) & set(classes)}
     bad: list[str] = []
     for path in _sources(src):
         if _module_name(path, src).split(".")[0] == "sim":
             continue
-        tree = ast.parse(path.read_text())
+        tree = _parsed(path)
         makers: dict[str, str] = {}  # names bound here to a sim/ class, or a sim/ function returning one
         for node in ast.walk(tree):
             if isinstance(node, ast.ImportFrom) and node.module and "sim" in node.module.split("."):
@@ -345,7 +356,7 @@ def sim_reach_violations(src: Path = SRC) -> list[str]:
 
 def _runtime_imports(path: Path, src: Path):
     """_imports without those under `if TYPE_CHECKING:` (annotations: never run)."""
-    tree = ast.parse(path.read_text())
+    tree = _parsed(path)
     typing_only = {n.lineno for block in ast.walk(tree) if isinstance(block, ast.If)
                    and "TYPE_CHECKING" in ast.unparse(block.test)
                    for stmt in block.body for n in ast.walk(stmt) if hasattr(n, "lineno")}
@@ -397,11 +408,9 @@ def import_cycles(src: Path = SRC) -> list[list[str]]:
 
 def process_edges(src: Path = SRC) -> dict[str, str]:
     """Modules that start `python -m lite6cli WORDS...`: an edge at run time that no import shows."""
-    import ast
-
     found: dict[str, str] = {}
     for path in _sources(src):
-        for node in ast.walk(ast.parse(path.read_text())):
+        for node in ast.walk(_parsed(path)):
             if isinstance(node, (ast.List, ast.Tuple)):
                 words = [e.value if isinstance(e, ast.Constant) else None for e in node.elts]
                 for i in range(len(words) - 1):
