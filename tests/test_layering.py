@@ -76,7 +76,8 @@ ALLOWED = {
     "kinematics": {"protocol.units"},
     "client": {"protocol", "errors", "records", "kinematics.geometry"},
     "sim": {"protocol", "kinematics", "errors", "records", "paths"},
-    "app": {"protocol", "client", "errors", "records", "paths", "kinematics.geometry"},
+    "app": {"protocol", "client", "errors", "records", "paths", "kinematics.geometry",
+            "kinematics.keepout"},  # the keep-out check every front end runs (lazily: numpy)
     "cli": {"app", "client", "protocol", "errors", "records", "paths", "plot"},
     "repl": {"app", "client", "protocol", "errors", "records", "paths", "cli.main",
              "recipe.vocabulary", "recipe.vocab"},  # the tree, by design; :record writes recipe steps

@@ -12,7 +12,7 @@ if TYPE_CHECKING:
     from typing import Any
 
 KEYS = {"robot": str, "timeout": (int, float), "radians": bool, "json": bool, "sim_speed": (int, float),
-        "sim_idle": (int, float), "sim_inprocess": bool}
+        "sim_idle": (int, float), "sim_inprocess": bool, "scene": str}
 
 
 def load_config(environ: Mapping[str, str], warn: Callable[[str], None]) -> dict[str, Any]:

@@ -53,6 +53,8 @@ class Environment:
         self.verbose = verbose
         self._config = _config
         self._arm = _arm
+        self.scene_option: str | None = None  # --scene FILE
+        self._scene: Any = False  # the loaded kinematics.keepout.Scene (None: none); False: not yet read
         self.typed: Callable[[], str | None] | None = None  # the front end's "which command is this?"
 
     @classmethod
@@ -69,7 +71,7 @@ class Environment:
 
     def apply_options(self, robot: str | None = None, radians: bool | None = None,
                       timeout: float | None = None, trace: bool = False, dry_run: bool = False,
-                      verbose: int = 0) -> None:
+                      verbose: int = 0, scene: str | None = None) -> None:
         """The global options, each over its LITE6_* variable and the config file.
 
         (The Click group and the quick path both end here, so they cannot disagree.)
@@ -82,8 +84,20 @@ class Environment:
         self.trace = trace or env_flag(self.environ, "LITE6_TRACE")
         self.dry_run = dry_run
         self.verbose = verbose
+        if scene != self.scene_option:
+            self.scene_option, self._scene = scene, False
         if config.get("json"):
             self.json = True
+
+    def scene(self) -> Any:
+        """The keep-out scene in force (kinematics.keepout.Scene) or None; read once, on first use,
+        so a command that moves nothing never reads it (app/scene.py)."""
+        if self._scene is False:
+            from . import scene as scenes
+
+            path = scenes.scene_file(self.scene_option, self.environ, self.config)
+            self._scene = scenes.load(path) if path else None
+        return self._scene
 
     def _timeout(self, config: Mapping[str, Any]) -> float:
         """LITE6_TIMEOUT, else the config file's timeout, else 3 s: a bad value is exit 2, not ignored."""

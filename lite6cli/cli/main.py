@@ -47,6 +47,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "registers": ("registers", "List the protocol's registers, or show one in detail."),
     "report": ("report", "Read decoded reports from a report stream."),
     "run": ("run", "Run a YAML recipe (a motion sequence) on the arm."),
+    "scene": ("scene", "Keep-out volumes: show them, check the arm against them."),
     "servo": ("servo", "Servo (streaming) mode: joint or line targets, or a CSV stream."),
     "set": ("set", "Change a setting: tcp-offset, tcp-load, sensitivities, limits, frames..."),
     "shell": ("shell", "Interactive shell: the same commands, with completion, history and a live status bar."),
@@ -119,9 +120,11 @@ class LazyGroup(click.Group):
 @click.option("--trace", is_flag=True, help="Show every frame sent and received on stderr.")
 @click.option("--dry-run", is_flag=True, help="Encode and show the frames; connect to nothing.")
 @click.option("-v", "--verbose", count=True, help="More detail on stderr.")
+@click.option("--scene", metavar="FILE", envvar="LITE6_SCENE", default=None,
+              help="Keep-out volumes no move may hit (YAML; see `lite6 scene --help`).")
 @click.pass_context
 def cli(ctx: click.Context, robot: str | None, radians: bool | None, timeout: float | None,
-        trace: bool, dry_run: bool, verbose: int) -> None:
+        trace: bool, dry_run: bool, verbose: int, scene: str | None) -> None:
     """Command line, shell and simulator for the UFACTORY Lite 6 arm.
 
     The default target is the embedded simulator (`sim`), whose state persists
@@ -133,8 +136,8 @@ def cli(ctx: click.Context, robot: str | None, radians: bool | None, timeout: fl
     signals.install()  # SIGTERM and SIGHUP stop the arm as Ctrl-C does (not needed for --help)
     env: Environment = ctx.obj
     ctx.meta[GLOBALS_KEY] = {"robot": robot, "radians": radians, "timeout": timeout, "trace": trace,
-                             "dry_run": dry_run, "verbose": verbose}  # options after the verb add to these
-    env.apply_options(robot, radians, timeout, trace, dry_run, verbose)
+                             "dry_run": dry_run, "verbose": verbose, "scene": scene}  # options after the verb add to these
+    env.apply_options(robot, radians, timeout, trace, dry_run, verbose, scene)
     ctx.call_on_close(env.close)
 
 

@@ -91,6 +91,7 @@ _GLOBAL_OPTIONS = (
     (("--trace",), {"is_flag": True, "default": False}),
     (("--dry-run",), {"is_flag": True, "default": False}),
     (("-v", "--verbose"), {"count": True, "default": 0}),
+    (("--scene",), {"metavar": "FILE", "default": None}),
 )
 
 

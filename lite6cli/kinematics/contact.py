@@ -45,6 +45,19 @@ class Solid:
             return mid, math.hypot(self.radius, 0.5 * self.height)
         return c, self.radius
 
+    def box(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper corners of an axis-aligned box holding the solid."""
+        c = np.asarray(self.center, dtype=float)
+        if self.kind == "box":
+            ca, sa = abs(math.cos(self.yaw)), abs(math.sin(self.yaw))
+            hx, hy, hz = (0.5 * v for v in self.size)
+            half = np.array([ca * hx + sa * hy, sa * hx + ca * hy, hz])
+            return c - half, c + half
+        if self.kind == "cylinder":
+            r = self.radius
+            return c - np.array([r, r, 0.0]), c + np.array([r, r, self.height])
+        return c - self.radius, c + self.radius
+
     def top(self) -> float:
         """The highest z of the solid."""
         if self.kind == "box":
@@ -106,26 +119,54 @@ def segment_distance(solid: Solid, starts: np.ndarray, ends: np.ndarray) -> tupl
     return dist[rows, k], pts[rows, k]
 
 
-def capsule_clearance(solid: Solid, segs: np.ndarray, radii: np.ndarray,
-                      within: float) -> tuple[np.ndarray, np.ndarray]:
+class Capsules:
+    """N samples of L capsules, with what every solid's test of them shares (computed once)."""
+
+    def __init__(self, segs: np.ndarray, radii: np.ndarray) -> None:
+        self.segs = segs  # (N, L, 2, 3)
+        self.radii = radii  # (L,)
+        self.mid = 0.5 * (segs[:, :, 0] + segs[:, :, 1])
+        self.half = 0.5 * np.sqrt(((segs[:, :, 1] - segs[:, :, 0]) ** 2).sum(axis=-1))
+        # per link, the box holding it over all samples, grown by its radius
+        lo = np.minimum(segs[:, :, 0], segs[:, :, 1]).min(axis=0) - radii[:, None]
+        hi = np.maximum(segs[:, :, 0], segs[:, :, 1]).max(axis=0) + radii[:, None]
+        self.lo, self.hi = lo, hi  # (L, 3)
+
+    def links_near(self, solid: Solid, within: float, links: np.ndarray) -> np.ndarray:
+        """Those of `links` whose box over the whole path comes within `within` of the solid's box."""
+        lo, hi = solid.box()
+        apart = (self.lo[links] > hi + within).any(axis=1) | (self.hi[links] < lo - within).any(axis=1)
+        return links[~apart]
+
+
+def capsule_clearance(solid: Solid, segs: np.ndarray | Capsules, radii: np.ndarray | None = None,
+                      within: float = 0.0, links: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Clearance (mm) between capsules and `solid` where it is under `within`, else +inf.
 
-    `segs` (N, L, 2, 3) are N samples of L capsules, `radii` (L,). Returns (N, L) clearances
-    (surface to surface: negative when they overlap) and (N, L, 3) the nearest points on the
-    segments (nan where not searched)."""
-    n, links = segs.shape[:2]
-    clearance = np.full((n, links), np.inf)
-    nearest = np.full((n, links, 3), np.nan)
-    mid = 0.5 * (segs[:, :, 0] + segs[:, :, 1])
-    half = 0.5 * np.linalg.norm(segs[:, :, 1] - segs[:, :, 0], axis=-1)
+    `segs` (N, L, 2, 3) are N samples of L capsules, `radii` (L,) (or both as Capsules); `links`
+    picks some of them. Returns (N, len(links)) clearances (surface to surface: negative when they
+    overlap) and the nearest points on the segments (nan where not searched)."""
+    caps = segs if isinstance(segs, Capsules) else Capsules(segs, np.asarray(radii, dtype=float))
+    every = np.arange(caps.segs.shape[1]) if links is None else np.asarray(links)
+    n = caps.segs.shape[0]
+    clearance = np.full((n, len(every)), np.inf)
+    nearest = np.full((n, len(every), 3), np.nan)
+    near_links = caps.links_near(solid, within, every)
+    if not len(near_links):
+        return clearance, nearest
+    cols = np.searchsorted(every, near_links) if links is not None else near_links
     # a signed distance changes by at most the distance moved: no point of the segment is nearer
     # than the midpoint's distance less half the length
-    gap = solid.distance(mid) - half - radii[None, :]
+    gap = np.full((n, len(every)), np.inf)
+    gap[:, cols] = (solid.distance(caps.mid[:, near_links]) - caps.half[:, near_links]
+                    - caps.radii[near_links][None, :])
     near = gap < within
     if not near.any():
         return clearance, nearest
     idx = np.nonzero(near)
-    dist, pts = segment_distance(solid, segs[idx][:, 0], segs[idx][:, 1])
-    clearance[idx] = dist - radii[idx[1]]
+    link_of = every[idx[1]]
+    chosen = caps.segs[idx[0], link_of]
+    dist, pts = segment_distance(solid, chosen[:, 0], chosen[:, 1])
+    clearance[idx] = dist - caps.radii[link_of]
     nearest[idx] = pts
     return clearance, nearest

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import solids
-from .contact import Solid, capsule_clearance
+from .contact import Capsules, Solid, capsule_clearance
 
 STEP_MM = 2.0  #: at most this far (mm) moves any point of the arm between two samples
 STEP_RAD = math.radians(0.5)  #: and no joint more than this
@@ -70,12 +70,14 @@ class Contact:
     clearance: float  # mm, surface to surface at the sample (negative: inside)
     margin: float = 0.0  # the scene's, plus half the sampling step
 
-    def describe(self) -> str:
+    def describe(self, along: bool = True) -> str:
+        """'the forearm would hit 'post' at ...' (`along`: a move's), or '... touches ...' (a pose's)."""
         x, y, z = self.point
         depth = ("inside it" if self.clearance < 0 else
                  f"{self.clearance:.1f} mm from it, closer than the {self.margin:g} mm kept clear")
-        return (f"the {self.link} would hit '{self.obstacle}' at X, Y, Z = {x:.1f}, {y:.1f}, {z:.1f} mm "
-                f"({depth}; {self.fraction:.0%} along the move)")
+        verb = "would hit" if along else "touches"
+        where = f"; {self.fraction:.0%} along the move" if along else ""
+        return f"the {self.link} {verb} '{self.obstacle}' at X, Y, Z = {x:.1f}, {y:.1f}, {z:.1f} mm ({depth}{where})"
 
 
 # --------------------------------------------------------------------------
@@ -265,17 +267,17 @@ def contacts(scene: Scene, joints: np.ndarray, tcp_offset: Sequence[float] | Non
     q = np.atleast_2d(np.asarray(joints, dtype=float))
     if not scene.objects or len(q) == 0:
         return []
-    segs = solids.segments(q, tcp_offset)
-    radii = solids.radii(scene.tool_radius) + 0.5 * STEP_MM
+    caps = Capsules(solids.segments(q, tcp_offset), solids.radii(scene.tool_radius) + 0.5 * STEP_MM)
     found: list[Contact] = []
     n = len(q)
+    every = np.arange(len(solids.LINKS))
     for ob in scene.objects:
-        links = np.arange(len(solids.LINKS))
+        links = every
         if _under_base(ob):
             links = links[links != solids.BASE]
         if ob.allow_tool:
             links = links[links != solids.TOOL]
-        clearance, nearest = capsule_clearance(ob.solid, segs[:, links], radii[links], within=scene.margin)
+        clearance, nearest = capsule_clearance(ob.solid, caps, within=scene.margin, links=links)
         hit = clearance < scene.margin
         if not hit.any():
             continue

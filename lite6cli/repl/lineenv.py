@@ -38,7 +38,7 @@ class LineEnvironment(Environment):
 
     def apply_options(self, robot: str | None = None, radians: bool | None = None,
                       timeout: float | None = None, trace: bool = False, dry_run: bool = False,
-                      verbose: int = 0) -> None:
+                      verbose: int = 0, scene: str | None = None) -> None:
         shell = self.shell
         if shell is not None:
             if _typed("robot") and robot is not None and not shell.is_own_target(robot):
@@ -46,7 +46,8 @@ class LineEnvironment(Environment):
                                f"(it runs on {shell.describe_target()})",
                                f"leave the shell and start `lite6 -r {robot} shell` for that arm")
             robot = shell.base.robot
-        super().apply_options(robot, radians, timeout, trace, dry_run, verbose)
+            scene = scene or shell.base.scene_option  # `lite6 --scene F shell`: every line's scene
+        super().apply_options(robot, radians, timeout, trace, dry_run, verbose, scene)
 
     def arm(self) -> Arm:
         if self._arm is None:

@@ -12,6 +12,8 @@ Requests are JSON objects, one action each; each reply is {"ok": true, ...} or
 - {"set": {"tool_inputs": 1, ...}}  raw IOState fields (tests)
 - {"modbus": {"unit": 2, "baud": 115200, "input": {"0": 42}, ...}}  the tool's Modbus-RTU device
   (sim/modbus_device.py; {} changes nothing): the reply shows the device
+- {"scene": {"margin": 10, "objects": {...}}}  keep-out volumes (docs/KINEMATICS.md §8): a move that
+  reaches one stops with error 31, as on a collision ({"scene": null} removes them)
 - {"status": true}
 - any action with "after": S runs S simulated seconds later, on the simulator's own clock;
   {"script": [{"after": S, "input": ...}, ...]} schedules several at once, each S from now.
@@ -39,7 +41,7 @@ _IO = {
     "controller": (toolio.CONTROLLER_INPUTS, "controller_inputs", 2, toolio.CONTROLLER_ANALOG_FULL_SCALE, "analog_in"),
     "tool": (toolio.TOOL_INPUTS, "tool_inputs", 2, toolio.TOOL_ANALOG_FULL_SCALE, "tool_analog"),
 }
-ACTIONS = ("fault", "input", "analog", "object", "guide", "guide_pose", "modbus", "set")
+ACTIONS = ("fault", "input", "analog", "object", "guide", "guide_pose", "modbus", "scene", "set")
 MAX_AFTER = 7 * 24 * 3600.0  # s: a week of simulated time is the furthest an input is scheduled
 MAX_SCRIPT = 1000  # actions in one script
 
@@ -84,6 +86,19 @@ def guide_pose(ctl: Controller, pose_user: list[float]) -> None:
     if q is None:
         raise ValueError("the arm cannot reach that pose within its joint limits")
     guide(ctl, [float(v) for v in q])
+
+
+def load_scene(data: Any) -> Any:
+    """A keep-out scene from its parsed document; ValueError (kinematics.keepout.SceneError) names
+    the key that is wrong."""
+    from ..kinematics import keepout
+
+    return keepout.parse(data)
+
+
+def set_scene(ctl: Controller, scene: Any) -> dict[str, Any]:
+    ctl.scene = scene if scene.objects else None
+    return {"scene": scene.names(), "margin": scene.margin}
 
 
 def _integer(value: Any, what: str) -> int:
@@ -166,6 +181,9 @@ def action(ctl: Controller, req: dict[str, Any]) -> Callable[[], Any]:
     if kind == "guide_pose":
         pose = _floats(arg, 6, "guide_pose")
         return lambda: guide_pose(ctl, pose)
+    if kind == "scene":
+        scene = load_scene(arg)
+        return lambda: set_scene(ctl, scene)
     values = dict(arg)
     return lambda: set_inputs(ctl, values)
 

@@ -59,14 +59,16 @@ class Controller:
         self._schedule_seq = 0
         self._changed = False
         self._fk_memo: list[tuple[tuple, tuple[float, ...]]] = []
+        self.scene: Any = None  # keep-out volumes (kinematics.keepout.Scene), given by sim serve --scene
 
     def power_on_reset(self) -> None:
         """A freshly powered-on arm in place (`lite6 sim reset` of a running simulator): state,
         queue and faults as at power-on; the clock and who listens stay."""
-        listeners, clock, traj_dir = self.listeners, self.clock, self.traj_dir
+        listeners, clock, traj_dir, scene = self.listeners, self.clock, self.traj_dir, self.scene
         self.advance()
         self.__init__(SimState(sim_time=self.tick_time), clock, traj_dir=traj_dir)
         self.listeners = listeners
+        self.scene = scene  # the cell around the arm is not reset with it
         self.changed()
 
     # trajectory recording and playback live in the saved state (see store.SimState)
@@ -160,6 +162,7 @@ class Controller:
                 else:
                     self._run_queue()
             motion.check_safety(self)
+            motion.check_scene(self)
         except Fault as f:
             self.fault(f.code, f.info)
         except (ValueError, ArithmeticError):
@@ -197,6 +200,13 @@ class Controller:
             if out.any():
                 k = int(np.argmax(out))
                 times, rows = times[:k], rows[:k]
+        if self.scene is not None and self.scene.objects and len(rows):
+            # up to the tick before the first contact: that one is run by _tick, which faults
+            from ..kinematics import keepout
+
+            hit = keepout.first_contact(self.scene, rows, s.settings.tcp_offset)
+            if hit is not None:
+                times, rows = times[:hit.sample], rows[:hit.sample]
         return (times, rows) if len(rows) else None
 
     def take_ticks(self, times: list[float], rows: np.ndarray) -> None:

@@ -405,6 +405,19 @@ def follow_velocity(ctl: Controller) -> None:
     ctl.set_joints(q)
 
 
+def check_scene(ctl: Controller) -> None:
+    """Keep-out volumes (docs/KINEMATICS.md §8): a simulator given a scene stops a move whose
+    links or tool reach an object, as a real arm stops on the current a collision causes."""
+    scene = ctl.scene
+    if scene is None or not scene.objects or ctl.s.state != 1:
+        return
+    from ..kinematics import keepout
+
+    hit = keepout.first_contact(scene, np.array([ctl.s.joints]), ctl.s.settings.tcp_offset)
+    if hit is not None:
+        raise Fault(31, f"collision: {hit.describe()}")
+
+
 def check_safety(ctl: Controller) -> None:
     """The fence: with the safety boundary on, the TCP must stay inside the reduced box."""
     st = ctl.s.settings

@@ -1,0 +1,146 @@
+"""The keep-out scene in force, read from its YAML file, and the check every front end runs.
+
+Where the scene comes from, first found wins: `--scene FILE` (global), `LITE6_SCENE`, the config
+file's `scene:`; a recipe's own `scene:` adds to it for that run (docs/DESIGN.md §3, keep-out
+volumes). The format and the geometry are kinematics/keepout.py's (docs/KINEMATICS.md §8); this
+module reads the file with every value's line and column, so a mistake is named where it is, and
+turns a contact into the refusal the user sees: exit 2, nothing sent.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+from ..errors import BadInput
+
+if TYPE_CHECKING:
+    from ..kinematics.keepout import Contact, Scene
+
+ENV_VAR = "LITE6_SCENE"
+MAX_BYTES = 1_000_000  # a scene file larger than this is a mistake (a log, a mesh)
+
+
+def _marks(node: Any, path: str, out: dict[str, tuple[int, int]]) -> None:
+    """Every key path of a composed YAML node, with its line and column (1-based)."""
+    import yaml
+
+    out[path] = (node.start_mark.line + 1, node.start_mark.column + 1)
+    if isinstance(node, yaml.MappingNode):
+        for key, value in node.value:
+            name = str(key.value)
+            _marks(value, f"{path}.{name}" if path else name, out)
+    elif isinstance(node, yaml.SequenceNode):
+        for i, item in enumerate(node.value):
+            _marks(item, f"{path}[{i}]", out)
+
+
+def parse_text(text: str, source: str) -> Scene:
+    """A scene from YAML text; BadInput naming `source`:line:column and the key on any mistake."""
+    import yaml
+
+    from ..kinematics import keepout
+
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"{source}:{mark.line + 1}:{mark.column + 1}" if mark else source
+        raise BadInput(f"{where}: not a YAML scene: {getattr(exc, 'problem', exc)}") from None
+    try:
+        return keepout.parse(data, source)
+    except keepout.SceneError as exc:
+        marks: dict[str, tuple[int, int]] = {}
+        if node is not None:
+            _marks(node, "", marks)
+        path = exc.path
+        while path and path not in marks:  # the nearest key that was written
+            path = path.rsplit(".", 1)[0] if "." in path else ""
+        line, column = marks.get(path, (1, 1))
+        raise BadInput(f"{source}:{line}:{column}: {exc}") from None
+
+
+def load(path: str) -> Scene:
+    """The scene in the file at `path`."""
+    try:
+        if os.path.getsize(path) > MAX_BYTES:
+            raise BadInput(f"{path}: over {MAX_BYTES:,} bytes; a scene is a short YAML file")
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise BadInput(f"cannot read the scene {path}: {getattr(exc, 'strerror', None) or exc}") from None
+    return parse_text(text, path)
+
+
+def scene_file(option: str | None, environ: Mapping[str, str], config: Mapping[str, Any]) -> str | None:
+    """Which scene file is in force, if any: the option, the environment, the config."""
+    for value in (option, environ.get(ENV_VAR), config.get("scene")):
+        if value:
+            return str(value)
+    return None
+
+
+def merged(base: Scene | None, extra: Scene | None) -> Scene | None:
+    """`extra`'s objects beside `base`'s (a recipe's own scene in the cell's); the larger margin."""
+    if base is None or extra is None:
+        return base or extra
+    from dataclasses import replace
+
+    names = set(base.names())
+    clash = [o.name for o in extra.objects if o.name in names]
+    if clash:
+        raise BadInput(f"{extra.source or 'the recipe'}: object {clash[0]!r} is in the scene already "
+                       f"({base.source or 'the cell'}); give it another name")
+    tool = extra.tool_radius if extra.tool_radius is not None else base.tool_radius
+    return replace(base, objects=base.objects + extra.objects, margin=max(base.margin, extra.margin),
+                   tool_radius=tool)
+
+
+def refusal(contact: Contact, what: str) -> BadInput:
+    """What the user reads when a move would hit something: nothing was sent."""
+    return BadInput(f"{what}: {contact.describe()}; nothing was sent")
+
+
+def check_joints(scene: Scene | None, start: Sequence[float], end: Sequence[float],
+                 tcp_offset: Sequence[float] | None, what: str = "the move") -> None:
+    """A joint move (rad) from `start` to `end`: BadInput at the first contact."""
+    if scene is None or not scene.objects:
+        return
+    from ..kinematics import keepout
+
+    hit = keepout.first_contact(scene, keepout.joint_path(start, end, tcp_offset), tcp_offset)
+    if hit is not None:
+        raise refusal(hit, what)
+
+
+def check_line(scene: Scene | None, start_joints: Sequence[float], start_pose: Sequence[float],
+               end_pose: Sequence[float], tcp_offset: Sequence[float] | None, what: str = "the move") -> None:
+    """A straight line (poses in mm, rad, base frame) from where the arm is: BadInput at the
+    first contact. A line the IK cannot follow is left to the reach checks, which say so."""
+    if scene is None or not scene.objects:
+        return
+    from ..kinematics import keepout
+
+    path = keepout.line_path(start_joints, start_pose, end_pose, tcp_offset)
+    if path is None:
+        return
+    hit = keepout.first_contact(scene, path, tcp_offset)
+    if hit is not None:
+        raise refusal(hit, what)
+
+
+def check_poses(scene: Scene | None, start_joints: Sequence[float], poses: Sequence[Sequence[float]],
+                tcp_offset: Sequence[float] | None, what: str = "the move") -> None:
+    """A path through Cartesian poses (an arc or circle, sampled): BadInput at the first contact."""
+    if scene is None or not scene.objects:
+        return
+    from ..kinematics import keepout
+
+    path = keepout.points_path(start_joints, poses, tcp_offset)
+    if path is None:
+        return
+    hit = keepout.first_contact(scene, path, tcp_offset)
+    if hit is not None:
+        raise refusal(hit, what)
