@@ -98,6 +98,13 @@ def merged(base: Scene | None, extra: Scene | None) -> Scene | None:
                    tool_radius=tool)
 
 
+def contacts_at(scene: Scene, joints: Sequence[float], tcp_offset: Sequence[float] | None) -> list[Contact]:
+    """Every object the arm touches (closer than the margin) standing at `joints` (rad)."""
+    from ..kinematics import keepout
+
+    return keepout.contacts(scene, [list(joints)], tcp_offset)
+
+
 def refusal(contact: Contact, what: str) -> BadInput:
     """What the user reads when a move would hit something: nothing was sent."""
     return BadInput(f"{what}: {contact.describe()}; nothing was sent")

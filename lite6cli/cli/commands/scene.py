@@ -93,7 +93,6 @@ def check(env: Environment, file: str | None, joints: tuple[float, ...] | None) 
     """Is the arm (as it stands now, or at --joints) clear of every object? Exit 1 if not."""
     from ...app.calibration import current_offsets
     from ...app.values import joints_to_wire
-    from ...kinematics import keepout
 
     scene = _scene(env, file)
     given = joints_to_wire(env.units, joints) if joints is not None else None  # checked before connecting
@@ -102,7 +101,7 @@ def check(env: Environment, file: str | None, joints: tuple[float, ...] | None) 
     arm = env.arm()
     q = given if given is not None else list(arm.joints()[:6])
     tcp, _ = current_offsets(arm)
-    found = keepout.contacts(scene, [q], tcp)
+    found = scenes.contacts_at(scene, q, tcp)
     data = {"source": scene.source, "clear": not found,
             "contacts": [{"link": c.link, "object": c.obstacle, "point": [round(v, 3) for v in c.point],
                           "clearance": round(c.clearance, 3)} for c in found]}
