@@ -41,18 +41,21 @@ def after_lost_link(arm: Arm | None, reconnect: Callable[[], Arm] | None,
                     exc: Lite6Error) -> tuple[ConnectionFailed, Arm | None]:
     """Stop the arm over the old connection if it is still open, else a fresh one; the error to
     end with (exit 3) and the arm to use from now on."""
-    if arm is not None and arm.conn.closed:
-        arm = None  # a lost reply closed it: its stream cannot be trusted to carry the stop
-    if arm is None and reconnect is not None:
-        with signals.stopping():
+    stopped = None
+    with signals.stopping():
+        if arm is not None and not arm.conn.closed:  # a lost reply closed it: not to be trusted
             try:
-                fresh = reconnect()
-            except SimulatorGone as gone:
+                stopped = arm.stop()
+            except Lite6Error:
+                pass
+        if stopped is None and reconnect is not None:
+            try:
+                arm = reconnect()
+                stopped = arm.stop()
+            except SimulatorGone as gone:  # stopped meanwhile: its arm with it, none is started
                 return ConnectionFailed(f"{exc}; {gone}"), None
             except Lite6Error:
-                fresh = None
-        arm, reconnect = fresh, None
-    stopped, arm = stop_arm(arm, reconnect)
+                pass
     if stopped:
         return ConnectionFailed(f"{exc}; {STOPPED}", hint=STOPPED_HINT), arm
     return ConnectionFailed(f"{exc}; {UNREACHED}", hint=exc.hint), arm
