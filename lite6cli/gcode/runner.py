@@ -15,7 +15,7 @@ import time
 from collections.abc import Callable
 
 from ..app import signals
-from ..app.stop import stop_arm
+from ..app.stop import UNREACHED, stop_arm
 from ..client.arm import Arm, describe_error
 from ..client.gcode_port import GcodePort
 from ..errors import ConnectionFailed, ControllerError, Interrupted, Lite6Error
@@ -121,7 +121,7 @@ class Sender:
         where = f"{self.program.name}:{self.line} ({text})" if self.line else self.program.name
         state = "the arm is stopped" if stopped else "the arm did NOT confirm the stop: check it now!"
         if isinstance(exc, ConnectionFailed) and exc.kind == "connection" and not stopped:
-            state = "the connection is lost and the arm could not be stopped: check it now!"
+            state = UNREACHED  # the words every front end uses (app/stop.py)
         kind = Interrupted if interrupted else type(exc) if isinstance(exc, Lite6Error) else Lite6Error
         new = kind(f"{where}: {reason}; {state}", hint=getattr(exc, "hint", None) or "`lite6 enable` makes it ready again",
                    code=getattr(exc, "code", None))

@@ -33,7 +33,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from ..app import signals
-from ..app.stop import stop_arm
+from ..app.stop import UNREACHED, stop_arm
 from ..app.values import DEGREES
 from ..client.arm import Arm, WaitTimeout, describe_error
 from ..errors import ConnectionFailed, ControllerError, Interrupted, Lite6Error
@@ -630,7 +630,7 @@ class Runner:
         state = "the arm is stopped" if arm_stopped else "the arm did NOT confirm the stop: check it now!"
         kind = Interrupted if interrupted else type(exc) if isinstance(exc, Lite6Error) else Lite6Error
         if isinstance(exc, ConnectionFailed) and exc.kind == "connection" and not arm_stopped:  # not a wait
-            state = "the connection is lost and the arm could not be stopped: check it now!"
+            state = UNREACHED  # the words every front end uses (app/stop.py)
         new = kind(f"{where}: {reason}; {state}", hint=hint, code=getattr(exc, "code", None))
         if interrupted:
             new.exit_code = signals.exit_code_of(exc)

@@ -171,7 +171,7 @@ def test_no_reconnection_means_no_confirmed_stop(write):
     _, run = run_on(sim, plan, log, arm=arm, wait=wait)
     with pytest.raises(ConnectionFailed) as info:
         run()
-    assert "could not be stopped: check it now!" in str(info.value)
+    assert "could not be reached to stop it and may still be moving: check it now!" in str(info.value)
 
 
 def test_ctrl_c_is_interrupted_after_the_stop(write):
