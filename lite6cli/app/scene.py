@@ -105,6 +105,25 @@ def contacts_at(scene: Scene, joints: Sequence[float], tcp_offset: Sequence[floa
     return keepout.contacts(scene, [list(joints)], tcp_offset)
 
 
+def contacts_dense(scene: Scene, joints: Sequence[Sequence[float]], tcp_offset: Sequence[float] | None,
+                   groups: Sequence[int]) -> list[tuple[int, Contact]]:
+    """Every object a dense path (a rehearsal's ticks, rad) comes too near, with the group (the
+    recipe step) of the sample: the first contact with each object in each group, in path order,
+    tested on the rows that keep the sampling bound (kinematics.keepout.thin)."""
+    import numpy as np
+
+    from ..kinematics import keepout
+
+    q = np.asarray(joints, dtype=float)
+    labels = np.asarray(groups)
+    keep = keepout.thin(q, tcp_offset)
+    if len(labels):  # a step's first and last rows stay, so every step is tested from its start
+        edges = np.nonzero(labels[1:] != labels[:-1])[0]
+        keep = np.unique(np.concatenate((keep, edges, edges + 1)))
+    found = keepout.contacts(scene, q[keep], tcp_offset, groups=labels[keep])
+    return [(int(labels[keep][c.sample]), c) for c in found]
+
+
 def refusal(contact: Contact, what: str) -> BadInput:
     """What the user reads when a move would hit something: nothing was sent."""
     return BadInput(f"{what}: {contact.describe()}; nothing was sent")

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import solids
-from .contact import Capsules, Solid, capsule_clearance
+from .contact import Solid, capsule_clearance, segment_distance
 
 STEP_MM = 2.0  #: at most this far (mm) moves any point of the arm between two samples
 STEP_RAD = math.radians(0.5)  #: and no joint more than this
@@ -218,6 +218,21 @@ def densify(q: np.ndarray, tcp_offset: Sequence[float] | None = None) -> np.ndar
     return np.concatenate([*pieces, q[-1:]], axis=0)
 
 
+def thin(q: np.ndarray, tcp_offset: Sequence[float] | None = None) -> np.ndarray:
+    """Indices of rows of a dense path (a simulator's ticks) that keep the sampling bound: between
+    two kept rows no point of the arm moves more than STEP_MM (unless two neighbouring rows are
+    already farther apart), always the first and the last."""
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    n = len(q)
+    if n <= 2:
+        return np.arange(n)
+    dq = np.abs(np.diff(q, axis=0))
+    moved = np.maximum(dq @ (_LEVERS + tool_length(tcp_offset)) / STEP_MM, dq.max(axis=1) / STEP_RAD)
+    bucket = np.floor(2.0 * np.concatenate(([0.0], np.cumsum(moved)))).astype(np.int64)
+    last_of_bucket = np.nonzero(bucket[1:] != bucket[:-1])[0]  # the last row of each half-step
+    return np.unique(np.concatenate(([0], last_of_bucket, last_of_bucket + 1, [n - 1])))
+
+
 def joint_path(start: Sequence[float], end: Sequence[float],
                tcp_offset: Sequence[float] | None = None) -> np.ndarray:
     """Samples of a joint move (straight in joint space, as the controller moves the joints)."""
@@ -260,37 +275,104 @@ def points_path(start_joints: Sequence[float], poses: Sequence[Sequence[float]],
 # The check
 
 
+_CHUNK = 64  # samples whose boxes are tested together before any sample is
+
+
+def _hits(scene: Scene, q: np.ndarray, tcp_offset: Sequence[float] | None):
+    """For each object, every (sample, link) closer than the margin: (object index, samples,
+    links, clearances, nearest points), the samples ascending."""
+    segs = solids.segments(q, tcp_offset)
+    radii = solids.radii(scene.tool_radius) + 0.5 * STEP_MM
+    n, n_links = segs.shape[:2]
+    margin = scene.margin
+    ends_lo, ends_hi = np.minimum(segs[:, :, 0], segs[:, :, 1]), np.maximum(segs[:, :, 0], segs[:, :, 1])
+    starts = np.arange(0, n, _CHUNK)
+    chunk_lo = np.minimum.reduceat(ends_lo, starts, axis=0) - radii[None, :, None]  # (C, L, 3)
+    chunk_hi = np.maximum.reduceat(ends_hi, starts, axis=0) + radii[None, :, None]
+    boxes = [ob.solid.box() for ob in scene.objects]
+    obj_lo = np.array([b[0] for b in boxes]) - margin  # (O, 3)
+    obj_hi = np.array([b[1] for b in boxes]) + margin
+    near = ~((chunk_lo[:, None] > obj_hi[None, :, None]).any(-1)
+             | (chunk_hi[:, None] < obj_lo[None, :, None]).any(-1))  # (C, O, L)
+    for o, ob in enumerate(scene.objects):
+        if _under_base(ob):
+            near[:, o, solids.BASE] = False
+        if ob.allow_tool:
+            near[:, o, solids.TOOL] = False
+    if not near.any():
+        return
+    mid = None
+    for o in np.nonzero(near.any(axis=(0, 2)))[0]:
+        solid = scene.objects[o].solid
+        cs, ls = np.nonzero(near[:, o, :])
+        first = starts[cs]
+        count = np.minimum(first + _CHUNK, n) - first
+        samples = np.repeat(first, count) + (np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count))
+        links = np.repeat(ls, count)
+        if mid is None:
+            mid = 0.5 * (segs[:, :, 0] + segs[:, :, 1])
+            half = 0.5 * np.sqrt(((segs[:, :, 1] - segs[:, :, 0]) ** 2).sum(axis=-1))
+        # a signed distance changes no faster than the point moves: none of the segment is nearer
+        # than its midpoint's distance less half its length
+        gap = solid.distance(mid[samples, links]) - half[samples, links] - radii[links]
+        keep = gap < margin
+        if not keep.any():
+            continue
+        samples, links = samples[keep], links[keep]
+        chosen = segs[samples, links]
+        dist, pts = segment_distance(solid, chosen[:, 0], chosen[:, 1])
+        clearance = dist - radii[links]
+        hit = clearance < margin
+        if not hit.any():
+            continue
+        order = np.lexsort((clearance[hit], samples[hit]))
+        yield int(o), samples[hit][order], links[hit][order], clearance[hit][order], pts[hit][order]
+
+
 def contacts(scene: Scene, joints: np.ndarray, tcp_offset: Sequence[float] | None = None,
-             *, first_only: bool = False) -> list[Contact]:
+             *, first_only: bool = False, groups: Sequence[int] | None = None) -> list[Contact]:
     """Where the sampled path `joints` (N, 6) comes within the margin of an object: for each
-    object, the first sample that does and the link nearest it, in path order."""
+    object, the first sample that does and the link nearest it there, in path order. With
+    `groups` (a label per sample: the recipe step moving the arm), the first in each group;
+    Contact.fraction is then the share of its group's samples before it."""
     q = np.atleast_2d(np.asarray(joints, dtype=float))
     if not scene.objects or len(q) == 0:
         return []
-    caps = Capsules(solids.segments(q, tcp_offset), solids.radii(scene.tool_radius) + 0.5 * STEP_MM)
-    found: list[Contact] = []
     n = len(q)
-    every = np.arange(len(solids.LINKS))
-    for ob in scene.objects:
-        links = every
-        if _under_base(ob):
-            links = links[links != solids.BASE]
-        if ob.allow_tool:
-            links = links[links != solids.TOOL]
-        clearance, nearest = capsule_clearance(ob.solid, caps, within=scene.margin, links=links)
-        hit = clearance < scene.margin
-        if not hit.any():
-            continue
-        sample = int(np.argmax(hit.any(axis=1)))
-        k = int(np.argmin(clearance[sample]))
-        found.append(Contact(sample, sample / max(n - 1, 1), solids.NAMES[links[k]], ob.name,
-                             tuple(float(v) for v in nearest[sample, k]),  # type: ignore[arg-type]
-                             float(clearance[sample, k] + 0.5 * STEP_MM), scene.margin + 0.5 * STEP_MM))
-    found.sort(key=lambda c: c.sample)
-    return found[:1] if first_only else found
+    labels = np.zeros(n, dtype=np.int64) if groups is None else np.asarray(groups)
+    found: list[tuple[int, Contact]] = []
+    for o, samples, links, clearance, points in _hits(scene, q, tcp_offset):
+        # the first hit of each group (samples ascending: a group's first is where its label starts)
+        g = labels[samples]
+        firsts = np.nonzero(np.concatenate(([True], g[1:] != g[:-1])))[0]
+        for i in firsts:
+            sample = int(samples[i])
+            members = np.nonzero(labels == labels[sample])[0]
+            lo, hi = int(members[0]), int(members[-1])
+            fraction = (sample - lo) / max(hi - lo, 1)
+            found.append((sample, Contact(sample, fraction, solids.NAMES[int(links[i])], scene.objects[o].name,
+                                          tuple(float(v) for v in points[i]),  # type: ignore[arg-type]
+                                          float(clearance[i] + 0.5 * STEP_MM), scene.margin + 0.5 * STEP_MM)))
+            if groups is None:
+                break
+    found.sort(key=lambda item: item[0])
+    out = [c for _, c in found]
+    return out[:1] if first_only else out
 
 
 def first_contact(scene: Scene, joints: np.ndarray, tcp_offset: Sequence[float] | None = None) -> Contact | None:
     """The first contact along the path, or None when it is clear."""
     found = contacts(scene, joints, tcp_offset, first_only=True)
     return found[0] if found else None
+
+
+def first_contact_dense(scene: Scene, joints: np.ndarray,
+                        tcp_offset: Sequence[float] | None = None) -> tuple[int, Contact] | None:
+    """first_contact of a dense path (a simulator's ticks) tested on the rows `thin` keeps: the
+    index of the last row known clear (-1: none) and the contact, or None when it is clear."""
+    q = np.atleast_2d(np.asarray(joints, dtype=float))
+    keep = thin(q, tcp_offset)
+    hit = first_contact(scene, q[keep], tcp_offset)
+    if hit is None:
+        return None
+    return (int(keep[hit.sample - 1]) if hit.sample > 0 else -1), hit

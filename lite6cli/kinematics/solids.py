@@ -15,8 +15,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .arm import A3, D1, DH_MODIFIED
-from .rotations import pose_to_matrix
+from .arm import A2, A3, D1, D4
 
 #: The links as capsules: name and radius (mm). "base" is fixed to the mounting face.
 LINKS: tuple[tuple[str, float], ...] = (
@@ -32,57 +31,41 @@ BASE, TOOL = 0, len(LINKS) - 1
 TOOL_RADIUS = LINKS[TOOL][1]
 
 
-def _chain(q: np.ndarray) -> np.ndarray:
-    """(N, 6, 4, 4): base-to-frame-i transforms of the DH chain for N joint vectors (rad)."""
-    n = len(q)
-    out = np.empty((n, 6, 4, 4))
-    T = np.broadcast_to(np.eye(4), (n, 4, 4))
-    for i, (alpha, a, d, off) in enumerate(DH_MODIFIED):
-        ca, sa = np.cos(alpha), np.sin(alpha)
-        th = q[:, i] + off
-        ct, st = np.cos(th), np.sin(th)
-        L = np.zeros((n, 4, 4))
-        # Rx(alpha) Tx(a) Rz(theta) Tz(d), as kinematics.arm.link_frames
-        L[:, 0, 0], L[:, 0, 1], L[:, 0, 3] = ct, -st, a
-        L[:, 1, 0], L[:, 1, 1], L[:, 1, 2], L[:, 1, 3] = st * ca, ct * ca, -sa, -sa * d
-        L[:, 2, 0], L[:, 2, 1], L[:, 2, 2], L[:, 2, 3] = st * sa, ct * sa, ca, ca * d
-        L[:, 3, 3] = 1.0
-        T = T @ L
-        out[:, i] = T
-    return out
-
-
 def segments(joints: Sequence[Sequence[float]] | np.ndarray,
              tcp_offset: Sequence[float] | None = None) -> np.ndarray:
     """(N, 6, 2, 3): each link's segment (start, end) in the base frame for N joint vectors (rad).
 
     `tcp_offset` is (x, y, z, roll, pitch, yaw) in mm and rad in the flange frame; without one
-    the tool capsule has no length (a sphere at the flange)."""
+    the tool capsule has no length (a sphere at the flange). The points are the DH frames'
+    origins (docs/KINEMATICS.md §2), worked out in closed form: the upper arm and the forearm
+    move in the vertical plane at azimuth q1, the forearm's offset turned q3 - q2 from the
+    horizontal; the flange and the TCP as batch.fk_many gives them."""
+    from .batch import fk_many
+
     q = np.atleast_2d(np.asarray(joints, dtype=float))
     if q.shape[1] != 6:
         raise ValueError("expected 6 joint angles per row")
-    T = _chain(q)
     n = len(q)
-    elbow = T[:, 2, :3, 3]
-    wrist = T[:, 3, :3, 3]  # frame 4's origin: the wrist centre
-    elbow_tip = elbow + A3 * T[:, 2, :3, 0]  # a3 along x3, before d4 along z4
-    flange = T[:, 5, :3, 3]
-    if tcp_offset is None:
-        tcp = flange
-    else:
-        off = pose_to_matrix(list(tcp_offset))
-        tcp = (T[:, 5] @ np.asarray(off))[:, :3, 3]
-    base_bottom = np.zeros((n, 3))
-    shoulder = np.tile([0.0, 0.0, D1], (n, 1))
-    ends = (
-        (base_bottom, shoulder),
-        (shoulder, elbow),
-        (elbow, elbow_tip),
-        (elbow_tip, wrist),
-        (wrist, flange),
-        (flange, tcp),
-    )
-    return np.stack([np.stack(pair, axis=1) for pair in ends], axis=1)
+    c1, s1 = np.cos(q[:, 0]), np.sin(q[:, 0])
+    s2, c2 = np.sin(q[:, 1]), np.cos(q[:, 1])
+    b = q[:, 2] - q[:, 1]
+    cb, sb = np.cos(b), np.sin(b)
+    out = np.empty((n, 6, 2, 3))
+    out[:, 0, 0] = 0.0
+    out[:, 0, 1] = (0.0, 0.0, D1)  # the mounting face to the shoulder
+    out[:, 1, 0] = (0.0, 0.0, D1)
+    # the elbow: A2 along the upper arm, q2 from the vertical in the arm's plane
+    radial = A2 * s2
+    elbow = np.stack((radial * c1, radial * s1, D1 + A2 * c2), axis=1)
+    out[:, 1, 1] = out[:, 2, 0] = elbow
+    tip = elbow + A3 * np.stack((cb * c1, cb * s1, sb), axis=1)  # the forearm's offset
+    out[:, 2, 1] = out[:, 3, 0] = tip
+    wrist = tip + D4 * np.stack((sb * c1, sb * s1, -cb), axis=1)  # down the forearm
+    out[:, 3, 1] = out[:, 4, 0] = wrist
+    _, flange = fk_many(q)
+    out[:, 4, 1] = out[:, 5, 0] = flange
+    out[:, 5, 1] = flange if tcp_offset is None else fk_many(q, list(tcp_offset))[1]
+    return out
 
 
 def radii(tool_radius: float | None = None) -> np.ndarray:

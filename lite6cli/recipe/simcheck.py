@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 from ..client.arm import Arm, describe_error
 from ..client.connection import Connection
@@ -81,6 +82,7 @@ class Trace:
     step: list[int] = field(default_factory=list)  # the step moving the arm (-1: the start)
     ends: dict[int, tuple[float, list[float]]] = field(default_factory=dict)  # step -> (t, TCP pose) at its end
     fence: tuple[int, ...] | None = None  # the safety boundary (x max/min, y, z; mm) when it is on
+    with_poses: bool = True  # False: joints only (the keep-out check needs no poses: cheaper)
 
 
 @dataclass
@@ -94,6 +96,7 @@ class CheckResult:
     trace: Trace | None = None  # check(..., trace=True)
     end_joints: tuple[float, ...] = ()  # where the rehearsal left the arm (rad)
     end_pose: list[float] = field(default_factory=list)  # its TCP pose then (mm, rad; user frame)
+    contacts: list[tuple[int, Any]] = field(default_factory=list)  # (step, keepout.Contact) in path order
 
 
 class _Collect(Events):
@@ -127,7 +130,8 @@ class _Collect(Events):
         trace = self.result.trace
         trace.t.append(self.sim.now - self.t0)
         trace.joints.append(self.sim.joints)
-        trace.pose.append(self.sim.tcp_pose())
+        if trace.with_poses:
+            trace.pose.append(self.sim.tcp_pose())
         trace.step.append(step)
 
     def on_tick(self) -> None:
@@ -148,8 +152,21 @@ class _Collect(Events):
             times = [t for t, keep in zip(times, moved) if keep]
         trace.t.extend((np.asarray(times) - self.t0).tolist())
         trace.joints.extend(map(tuple, rows.tolist()))
-        trace.pose.extend(self.sim.tcp_poses(rows).tolist())
+        if trace.with_poses:
+            trace.pose.extend(self.sim.tcp_poses(rows).tolist())
         trace.step.extend([step] * len(rows))
+
+
+def contacts_along(scene: Any, trace: Trace, arm: Arm) -> list[tuple[int, Any]]:
+    """Each step's contacts with the scene along the rehearsed path (the trace's joints), the
+    TCP offset the rehearsal ended with (app/scene.py's check, on a dense path)."""
+    from ..app.calibration import current_offsets
+    from ..app.scene import contacts_dense
+
+    if not trace.joints:
+        return []
+    tcp, _ = current_offsets(arm)
+    return contacts_dense(scene, trace.joints, tcp, trace.step)
 
 
 def set_inputs(sim: EmbeddedSim, inputs: Mapping[tuple[str, int], int]) -> None:
@@ -160,14 +177,18 @@ def set_inputs(sim: EmbeddedSim, inputs: Mapping[tuple[str, int], int]) -> None:
 
 def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
           inputs: Mapping[tuple[str, int], int] | None = None, trace: bool = False,
-          start: Start | None = None, script: Sequence[dict] | None = None) -> CheckResult:
+          start: Start | None = None, script: Sequence[dict] | None = None,
+          scene: Any = None) -> CheckResult:
     """Run every step on a throwaway simulator; the durations, and the first failure if any;
     with `trace`, the path the arm took (CheckResult.trace). The throwaway starts as `start`
     (an arm's joints and settings, recipe/startpoint.py), else at `joints`, else freshly
     powered on. A loop that ends on a condition is taken at most runner.REHEARSAL_LOOPS times.
     With an input `script` (timed actions, as app/siminputs.py reads them) the inputs change on
     the simulator's clock: `wait_for` waits for them, and a loop on a condition runs until the
-    script has nothing more to change."""
+    script has nothing more to change. With a keep-out `scene` (kinematics.keepout.Scene) the
+    rehearsed path is checked against it afterwards, step by step: every contact, in
+    CheckResult.contacts (the rehearsal itself does not stop at one, so all are found)."""
+    with_scene = scene is not None and bool(scene.objects)
     sim = throwaway_sim(start.joints if start is not None else joints)
     set_inputs(sim, inputs or {})
     arm = connect(sim)
@@ -175,9 +196,9 @@ def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
         seed(arm, start)
     if script:
         schedule(sim, script)
-    result = CheckResult(trace=Trace() if trace else None)
+    result = CheckResult(trace=Trace() if trace else Trace(with_poses=False) if with_scene else None)
     events = _Collect(result, sim)
-    sampled = events if trace else None
+    sampled = events if result.trace is not None else None
     runner = Runner(arm, plan, events, Options(scale=scale, simulated=True),
                     wait=lambda on_poll: wait_motion(sim, arm, on_poll, sampled), clock=lambda: sim.now,
                     sleep=lambda seconds: sleep(sim, seconds, sampled.on_tick if sampled else None),
@@ -190,6 +211,8 @@ def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
         result.loops[f"{info.mark.where} {info.kind}"] = runner.loop_counts.get(info.key, 0)
     result.notes = list(runner.notes)
     result.end_joints, result.end_pose = sim.joints, sim.tcp_pose()
+    if with_scene:
+        result.contacts = contacts_along(scene, result.trace, arm)
     if trace:
         frame = arm.report_once("rich")
         if frame is not None:  # the boundary as the controller reports it (docs/PROTOCOL.md §7)

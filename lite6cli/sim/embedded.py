@@ -13,6 +13,7 @@ import math
 import os
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -164,6 +165,16 @@ class EmbeddedSim:
     @property
     def error_code(self) -> int:
         return self.controller.s.error_code
+
+    def set_scene(self, scene: Any) -> None:
+        """Keep-out volumes (kinematics.keepout.Scene, or None): a move reaching one stops with
+        error 31, as `sim serve --scene` does (docs/KINEMATICS.md §8)."""
+        self.controller.scene = scene if scene is not None and scene.objects else None
+
+    @property
+    def last_contact(self) -> Any:
+        """Where a move last stopped on the scene (kinematics.keepout.Contact), or None."""
+        return self.controller.last_contact
 
     @property
     def cmdnum(self) -> int:

@@ -60,6 +60,7 @@ class Controller:
         self._changed = False
         self._fk_memo: list[tuple[tuple, tuple[float, ...]]] = []
         self.scene: Any = None  # keep-out volumes (kinematics.keepout.Scene), given by sim serve --scene
+        self.last_contact: Any = None  # where a move last stopped on them (kinematics.keepout.Contact)
 
     def power_on_reset(self) -> None:
         """A freshly powered-on arm in place (`lite6 sim reset` of a running simulator): state,
@@ -204,9 +205,9 @@ class Controller:
             # up to the tick before the first contact: that one is run by _tick, which faults
             from ..kinematics import keepout
 
-            hit = keepout.first_contact(self.scene, rows, s.settings.tcp_offset)
-            if hit is not None:
-                times, rows = times[:hit.sample], rows[:hit.sample]
+            hit = keepout.first_contact_dense(self.scene, rows, s.settings.tcp_offset)
+            if hit is not None:  # the ticks known clear; _tick runs the rest one by one
+                times, rows = times[:hit[0] + 1], rows[:hit[0] + 1]
         return (times, rows) if len(rows) else None
 
     def take_ticks(self, times: list[float], rows: np.ndarray) -> None:

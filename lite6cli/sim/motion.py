@@ -415,6 +415,7 @@ def check_scene(ctl: Controller) -> None:
 
     hit = keepout.first_contact(scene, np.array([ctl.s.joints]), ctl.s.settings.tcp_offset)
     if hit is not None:
+        ctl.last_contact = hit
         raise Fault(31, f"collision: {hit.describe()}")
 
 

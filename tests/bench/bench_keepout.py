@@ -21,6 +21,10 @@ from tests.bench.timing import best  # noqa: E402
 
 
 def scene(n: int) -> keepout.Scene:
+    return keepout.parse(scene_data(n))
+
+
+def scene_data(n: int) -> dict:
     """A table and n-1 small objects around the workspace, clear of the test moves."""
     rng = np.random.default_rng(7)
     objects = {"table": {"box": {"center": [0, 0, -20], "size": [1200, 1200, 40]}}}
@@ -33,7 +37,7 @@ def scene(n: int) -> keepout.Scene:
                 "cylinder": {"center": [c[0], c[1], 0], "radius": 30, "height": 500},
                 "sphere": {"center": c, "radius": 40}}[kind]
         objects[f"o{i}"] = {kind: spec}
-    return keepout.parse({"margin": 10, "objects": objects})
+    return {"margin": 10, "objects": objects}
 
 
 def main() -> None:
@@ -80,5 +84,34 @@ def main() -> None:
           f"the check adds {t_with - t_without:.2f} s (target <= 1 s)")
 
 
+def recipe_check(moves: int = 1000) -> None:
+    """`lite6 recipe check` of a 1,000-move recipe (bench_plot's) with and without the 20 objects."""
+    import json
+    import os
+    import subprocess
+    import tempfile
+    import time
+
+    from tests.bench.bench_plot import recipe
+
+    tmp = Path(tempfile.mkdtemp(prefix="bench_keepout_"))
+    env = {**os.environ, "XDG_STATE_HOME": str(tmp / "state"), "XDG_CONFIG_HOME": str(tmp / "config")}
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    (tmp / "many.yaml").write_text(recipe(moves))
+    (tmp / "scene.yaml").write_text(json.dumps(scene_data(20)))  # JSON is YAML
+    base = [sys.executable, "-m", "lite6cli", "recipe", "check", str(tmp / "many.yaml"), "--dry-run"]
+    times: dict[str, list[float]] = {"without": [], "with": []}
+    for _ in range(3):  # interleaved: the machine is shared
+        for label, extra in (("without", []), ("with", ["--scene", str(tmp / "scene.yaml")])):
+            t0 = time.perf_counter()
+            r = subprocess.run(base[:3] + extra + base[3:], env=env, capture_output=True, text=True)
+            times[label].append(time.perf_counter() - t0)
+            assert r.returncode == 0, r.stderr
+    a, b = min(times["without"]), min(times["with"])
+    print(f"recipe check of {moves} moves: {a:.2f} s without a scene, {b:.2f} s with 20 objects; "
+          f"the check adds {b - a:.2f} s (target <= 1 s)")
+
+
 if __name__ == "__main__":
+    recipe_check()
     main()

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from lite6cli.kinematics import fk, keepout, solids
+from lite6cli.kinematics import contact, fk, keepout, solids
 from lite6cli.kinematics.contact import Solid, capsule_clearance, segment_distance
 
 SCENE = {
@@ -46,7 +46,9 @@ def test_segment_distance_is_never_above_dense_sampling(s, a, b):
     found, nearest = segment_distance(s, a[None, :], b[None, :])
     brute = _brute(s, a, b)
     spacing = np.linalg.norm(b - a) / 4000
-    assert found[0] <= brute + 1e-6
+    # the search's own precision: the bracket left after its rounds (a distance is 1-Lipschitz)
+    precision = np.linalg.norm(b - a) * contact._GOLD ** contact._ITERATIONS
+    assert found[0] <= brute + precision + 1e-9
     assert found[0] >= brute - spacing - 1e-6
     # the point it names is on the segment and that far away
     assert abs(float(s.distance(nearest[0])) - found[0]) < 1e-9
@@ -63,6 +65,22 @@ def test_capsule_clearance_agrees_with_brute_force_where_it_matters(s, a, b, rad
         assert clearance[0, 0] <= brute + 1e-6
     else:
         assert clearance[0, 0] == math.inf or clearance[0, 0] >= 25.0 - 1e-6
+
+
+def test_the_capsules_join_the_dh_frames_origins():
+    """The closed-form segments are the literal DH chain's frame origins (arm.link_frames)."""
+    from lite6cli.kinematics import link_frames
+
+    rng = np.random.default_rng(3)
+    q = rng.uniform(-3, 3, (50, 6))
+    segs = solids.segments(q)
+    for row, joints in zip(segs, q):
+        T = link_frames(joints)
+        o = [f[:3, 3] for f in T]
+        assert np.allclose(row[1, 1], o[2], atol=1e-9)  # the elbow (frame 3)
+        assert np.allclose(row[2, 1], o[2] + 87.0 * T[2][:3, 0], atol=1e-9)  # the forearm's offset
+        assert np.allclose(row[3, 1], o[3], atol=1e-9)  # the wrist centre (frame 4)
+        assert np.allclose(row[4, 1], o[5], atol=1e-9)  # the flange (frame 6)
 
 
 def test_the_tool_capsule_ends_at_the_tcp():

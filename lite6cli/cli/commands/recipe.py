@@ -7,7 +7,7 @@ import click
 from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit, format_value, print_table
-from ...errors import ControllerError
+from ...errors import BadInput, ControllerError
 from ..options import json_option, number
 
 
@@ -73,9 +73,11 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
     levels, script = _rehearsal_inputs(env, inputs, script_file)
     plan = load_plan(file)
     start = from_target(env, plan.robot)
-    result = simulate(plan, speed_scale, inputs=levels, start=start, script=script)
+    result = simulate(plan, speed_scale, inputs=levels, start=start, script=script, scene=env.scene())
     say_not_copied(env, start)
     total = len(plan.steps)
+    if result.contacts:
+        raise contacts_error(plan, result.contacts)
     if result.failure is not None:
         index = result.failed_step if result.failed_step is not None else 0
         op = plan.steps[index] if index < total else None
@@ -108,6 +110,19 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
         e.stdout.write(f"total {d['total']:.2f} s (simulated)\n")
 
     emit(env, data, human)
+
+
+def contacts_error(plan, contacts) -> BadInput:
+    """Every contact the rehearsed path makes with the scene, each with its step: `lite6 run`
+    refuses such a recipe before sending anything (exit 2)."""
+    total = len(plan.steps)
+    lines = []
+    for index, contact in contacts:
+        op = plan.steps[index] if 0 <= index < total else None
+        where = f"step {index + 1} of {total} ({op.where}, {op.label})" if op else "the start"
+        lines.append(f"{where}: {contact.describe()}")
+    return BadInput(f"{len(contacts)} contact{'s' if len(contacts) != 1 else ''} with the scene:\n  "
+                    + "\n  ".join(lines), hint="move the objects in the scene or change the steps")
 
 
 def _start_line(start: dict) -> str:
