@@ -39,7 +39,11 @@ if TYPE_CHECKING:
 
 BARE = ("break", "continue", "stop", "resume", "recover")  # steps that may be written without a value
 SETS = ("set_var", "count", "read")
-HANDLERS = ("on_error", "finally", "on", "stop_when", "unattended")
+HANDLERS = ("on_error", "finally", "on", "stop_when", "unattended", "max_resumes")
+# on_error's `resume` at one step, in a row (until that step finishes): then the error stands
+# (recipes/README.md, handlers). A step that always fails is tried this often, never for ever.
+DEFAULT_MAX_RESUMES = 3
+MOST_RESUMES = 1000  # the most max_resumes: may say (the run's own limit, runner.MAX_RESUMES)
 PIN_READS = {"controller_input": ("controller", True), "tool_input": ("tool", True),
              "controller_output": ("controller", False), "tool_output": ("tool", False)}
 
@@ -650,6 +654,10 @@ def top_level(x: Expander, frame: Frame) -> dict:
             out["stop_input"] = Watch(*got, root.get("stop_when").mark)
     if root.get("unattended") is not None:
         out["unattended"] = bool(F.switch(x.problems, root.get("unattended"), "unattended"))
+    if root.get("max_resumes") is not None:
+        got = F.integer(x.problems, root.get("max_resumes"), {}, "max_resumes", 0, MOST_RESUMES)
+        if got is not None:
+            out["max_resumes"] = got
     return out
 
 

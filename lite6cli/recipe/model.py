@@ -92,6 +92,7 @@ class Plan:
     events: list[Any] = field(default_factory=list)  # program.Event: input events between steps
     stop_input: Any = None  # program.Watch: a controller input that asks for a stop at cycle end
     unattended: bool = False
+    max_resumes: int = 3  # on_error's resumes at one step in a row (control.DEFAULT_MAX_RESUMES)
     units: Any = None  # the recipe's angle unit (app.values.Units): what pose() and joint() read in
     loops: list[Any] = field(default_factory=list)  # program.LoopInfo of every run-time loop
 

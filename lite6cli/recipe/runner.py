@@ -153,6 +153,7 @@ class Runner:
         self.starts: dict[int, dict] = {}  # a relative or tool step -> where it started (as resolved)
         self.stopped_at: tuple[int, dict | None, dict | None] = (-1, None, None)  # (step, target, start)
         self.resume_info: dict | None = None  # on_error's resume: the failed step's word, as a checkpoint's
+        self.resumes_at: dict[int, int] = {}  # pc of a failed step -> on_error's resumes there since it last finished
 
     # -- the run ---------------------------------------------------------------------------
     def prepare(self) -> None:
@@ -195,8 +196,13 @@ class Runner:
             self.first = self._resume_point(pc)
             if plan.events:
                 self.events_last = [self.arm.digital_input(e.io, e.pin) for e in plan.events]
+            again = False
             while True:
                 try:
+                    if again:  # inside the try: an arm still in error is one more failure of the step
+                        self.prepare()
+                        info, self.resume_info = self.resume_info, None
+                        self.first = self._resume_point(pc, info) if info is not None else None
                     self.run_code(plan.code, pc)
                     break
                 except RecipeStopped as stop:
@@ -205,11 +211,11 @@ class Runner:
                 except (Lite6Error, KeyboardInterrupt) as exc:
                     pc = self.fail(self.pc, exc)  # returns only when on_error said resume
                     resumes += 1
-                    if resumes > MAX_RESUMES:
-                        raise Lite6Error(f"on_error resumed the recipe {MAX_RESUMES} times: giving up") from exc
-                    self.prepare()
-                    info, self.resume_info = self.resume_info, None
-                    self.first = self._resume_point(pc, info) if info is not None else None
+                    if resumes > MAX_RESUMES:  # not through fail() again: on_error would resume it
+                        error = Lite6Error(f"on_error resumed the recipe {MAX_RESUMES} times: giving up")
+                        error.__cause__ = exc
+                        raise _Failed(error) from exc
+                    again = True
         except _Failed as failed:
             raise failed.error from failed.error.__cause__
         except ResumeRefused:
@@ -501,6 +507,7 @@ class Runner:
             self.events.handler(self.mode, op, duration)
             return
         self.steps_run += 1
+        self.resumes_at.pop(op.pc, None)
         self.targets.pop(op.index, None)
         self.in_flight.discard(op.index)
         self.next = op.index + 1
@@ -550,9 +557,12 @@ class Runner:
             try:
                 self.run_handler("on_error")
             except _Resumed:
-                self.events.note(f"on_error resumed the recipe at {self.stop_state.get('path')}")
-                self.resume_info = self._partway(resume_pc)
-                return resume_pc
+                tries = self.resumes_at[resume_pc] = self.resumes_at.get(resume_pc, 0) + 1
+                if tries <= self.plan.max_resumes:
+                    self.events.note(f"on_error resumed the recipe at {self.stop_state.get('path')}")
+                    self.resume_info = self._partway(resume_pc)
+                    return resume_pc
+                new = _bounded(new, self.plan.max_resumes)  # the error stands, checkpoint and all
             except _Failed:
                 raise
             except RecipeStopped as stop:
@@ -636,6 +646,15 @@ class Runner:
             new.exit_code = signals.exit_code_of(exc)
         new.__cause__ = None if interrupted else exc
         return new, resume_pc
+
+
+def _bounded(error: Lite6Error, limit: int) -> Lite6Error:
+    """The step's error once on_error has resumed it `limit` times in a row: it stands."""
+    said = f"on_error resumed this step {limit} time{'s' if limit != 1 else ''} in a row (max_resumes: {limit})"
+    new = type(error)(f"{error}; {said}, so the error stands", hint=error.hint, code=error.code,
+                      exit_code=error.exit_code)
+    new.__cause__ = error.__cause__
+    return new
 
 
 class _Failed(Lite6Error):

@@ -13,6 +13,7 @@ and a caret.
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 import stat
 from dataclasses import dataclass, field, replace
@@ -34,7 +35,7 @@ from .targets import Defaults, PoseTable, speed_checks
 from .vocabulary import ACTIONS
 
 TOP_KEYS = ("version", "name", "description", "robot", "units", "defaults", "setup", "poses", "vars",
-            "procedures", "on_error", "finally", "on", "stop_when", "unattended", "steps")
+            "procedures", "on_error", "finally", "on", "stop_when", "unattended", "max_resumes", "steps")
 STRUCTURE = ("repeat", "call", *control.CONSTRUCTS)
 MAX_STEPS = 1_000_000
 MAX_CALL_DEPTH = 16
@@ -198,6 +199,17 @@ class Expander:
             self.too_large = mark
             self.too_large_why = (f"the recipe takes more than {MAX_WORK:,} steps, repeat rounds and calls "
                                   "to expand (empty ones count too)")
+            raise _TooLarge
+
+    def afford(self, mark: Mark, times: int, body: Node | None) -> None:
+        """Refuse a repeat before expanding it when `times` rounds of at least what its body
+        costs (least_work) pass MAX_WORK: `times: 1e15` is refused at once, in no memory."""
+        need = times * (1 + least_work(body))
+        if self.work + need > MAX_WORK:
+            self.too_large = mark
+            self.too_large_why = (f"repeat: {times:,} rounds, each taking at least {need // times:,} steps and "
+                                  "repeat rounds to expand (empty ones count too): more than the "
+                                  f"{MAX_WORK:,} a recipe may take; refused before expanding")
             raise _TooLarge
 
     def _header(self, path: Path, display: str, root: Node) -> RecipeFile | None:
@@ -388,13 +400,15 @@ class Expander:
                 p.add(as_node.mark, f"as: '{var}' is already a var or an outer loop variable")
                 var = None
         body = m.get("steps")
+        if isinstance(body, Seq) and not body.items:
+            times = 0  # nothing to repeat: one pass finds any problem
+        if times:
+            self.afford(key.mark, times, body)
         ctx = control.LoopContext()
         outermost = self.loop_depth == 0 and self.handler is None
         self.loops.append(ctx)
         self.loop_depth += 1
         site = f"{self.trail[-1] if self.trail else '?'}:{key.mark.line}"
-        if isinstance(body, Seq) and not body.items:
-            times = 0  # nothing to repeat: one pass finds any problem
         try:
             if times is None or times == 0:  # still check the body once, keeping nothing
                 kept, self.out = self.out, []
@@ -476,6 +490,33 @@ class Expander:
             p.context = outer
             self.loops = loops
             self.leave(saved)
+
+
+def least_work(node: Node | None, depth: int = 0) -> int:
+    """The least expansion work (Expander.spend) a list of steps takes, read from its text: one per
+    step, a repeat whose `times` is written as a number that many rounds of its body, a call
+    CALL_WORK. A lower bound (what cannot be read counts as nothing), so refusing on it is safe."""
+    if not isinstance(node, Seq) or depth > 64:
+        return 0
+    total = 0
+    for item in node.items:
+        total += 1
+        entries = list(item.entries.values()) if isinstance(item, Map) else []
+        if not entries:
+            continue
+        key, value = entries[0]
+        if key.text == "call":
+            total += CALL_WORK
+        elif key.text == "repeat" and isinstance(value, Map) and "until" not in value.entries:
+            times = value.get("times")
+            n = times.value if isinstance(times, Scalar) else None
+            body = value.get("steps")
+            if (isinstance(n, (int, float)) and not isinstance(n, bool) and math.isfinite(n) and n >= 1
+                    and isinstance(body, Seq) and body.items):  # an empty body is not repeated
+                total += int(n) * (1 + least_work(body, depth + 1))
+        if total > MAX_WORK:
+            return total  # enough to refuse: the rest need not be read
+    return total
 
 
 def validate(path: str | Path) -> Plan:
