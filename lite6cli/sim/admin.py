@@ -218,11 +218,13 @@ def handle(ctl: Controller, req: dict[str, Any]) -> dict[str, Any]:
 
 
 def handle_line(ctl: Controller, line: bytes) -> bytes:
+    from .guard import loads
+
     try:
-        req = json.loads(line)
+        req = loads(line)
         if not isinstance(req, dict):
             raise ValueError("a JSON object is expected")
         reply = handle(ctl, req)
-    except (ValueError, TypeError) as exc:
+    except (ValueError, TypeError, OverflowError) as exc:
         reply = {"ok": False, "error": str(exc)}
     return json.dumps(reply).encode()

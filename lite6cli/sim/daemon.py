@@ -18,6 +18,8 @@ from __future__ import annotations
 import asyncio
 import os
 import signal
+import stat
+import sys
 import time
 import zlib
 from collections.abc import Callable, Iterator, Mapping
@@ -32,6 +34,7 @@ IDLE_DEFAULT = 300.0  # seconds with no client before a background simulator exi
 SAVE_INTERVAL = 0.25  # seconds between checks for a changed state to save
 DEFAULT_PORT = 2502  # the control port `default` tries first: reports on 32001-32003, admin 32010
 LOWEST_PORT = 1025
+MAX_LOG = 1 << 20  # NAME.log past this while it runs moves to NAME.log.1 (one kept): 2 MiB at most
 _SPAN = max(ADMIN_PORT, 30003) - CONTROL_PORT  # the highest shifted port is this far above
 
 
@@ -67,6 +70,7 @@ class Keeper:
         self.server, self.sim, self.name, self.idle = server, sim, name, idle
         self.record = paths.sim_file(environ, name, ".run")
         self.lock_path = paths.sim_file(environ, name, ".lock")
+        self.log_path = paths.sim_file(environ, name, ".log")
         self.lock_fd: int | None = None
         self._saved = self._snapshot()
         self._writing = False
@@ -81,6 +85,7 @@ class Keeper:
         loop = asyncio.get_running_loop()
         while not self._stopping:
             await asyncio.sleep(SAVE_INTERVAL)
+            rotate_log(self.log_path)
             ctl = self.server.controller
             ctl.advance()
             snap = self._snapshot()
@@ -203,6 +208,39 @@ def serve_named(name: str, environ: Mapping[str, str], *, speed: float | None = 
                 os.close(ready_fd)
             except OSError:
                 pass
+
+
+def rotate_log(path: str, limit: int = MAX_LOG) -> bool:
+    """When this process's stderr is the file at `path` (app/simhost.py opens NAME.log so) and it
+    has grown past `limit`: move it to PATH.1 (replacing the one before) and write on in a fresh
+    PATH (0600), stdout too if it went there. True when it rotated."""
+    try:
+        err, disk = os.fstat(2), os.stat(path)
+    except OSError:
+        return False
+    if not stat.S_ISREG(err.st_mode) or (err.st_dev, err.st_ino) != (disk.st_dev, disk.st_ino) \
+            or err.st_size <= limit:
+        return False
+    try:
+        out = os.fstat(1)
+        also_out = (out.st_dev, out.st_ino) == (err.st_dev, err.st_ino)
+    except OSError:
+        also_out = False
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    try:
+        os.replace(path, path + ".1")
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o600)
+    except OSError:
+        return False
+    os.dup2(fd, 2)
+    if also_out:
+        os.dup2(fd, 1)
+    os.close(fd)
+    return True
 
 
 def _tell(fd: int, text: str) -> None:

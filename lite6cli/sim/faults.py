@@ -39,9 +39,29 @@ def _collision(ctl, joint: int, excess: float | None) -> str:
     return f"collision detected on joint {joint} (error 31)"
 
 
+def _number(value, what: str, low: float, high: float) -> float | None:
+    """`value` (None: the fault's default) as a finite number in low..high, else ValueError."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not low <= value <= high:
+        raise ValueError(f"{what} must be a number from {low:g} to {high:g}")
+    return float(value)
+
+
+def _joint(joint) -> int | None:
+    if joint is not None and (isinstance(joint, bool) or not isinstance(joint, int)):
+        raise ValueError("joint must be 1..6")
+    return joint
+
+
 def inject(ctl, kind: str, value: float | None = None, joint: int | None = None) -> str:
-    """Apply a fault to a controller; returns a one-line description of what happened."""
+    """Apply a fault to a controller; returns a one-line description of what happened.
+    Values are checked first (an admin request is any JSON): a bad one is a ValueError."""
     f = ctl.faults
+    joint = _joint(joint)
+    value = _number(value, {"collision": "the torque excess (N*m)", "servo": "the servo code",
+                            "delay": "the delay (s)"}.get(kind, "value"),
+                    *{"collision": (0, 1000), "servo": (0, 255), "delay": (0, 3600)}.get(kind, (-1e9, 1e9)))
     if kind == "estop":
         ctl.s.estop_pressed = 1  # held until `clear` releases it (docs/PROTOCOL.md §9.1)
         ctl.fault(1)

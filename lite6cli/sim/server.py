@@ -18,7 +18,7 @@ from pathlib import Path
 from ..protocol.errors import CodecError
 from ..protocol.frame import FrameSplitter
 from ..protocol.ports import REPORT_PORTS, shifted
-from . import reports
+from . import guard, reports
 from .embedded import EmbeddedSim
 from .model import Controller
 from .wire import Session, handle_frame
@@ -44,10 +44,15 @@ class _Admin(asyncio.Protocol):
         from .admin import handle_line
 
         self.buf += data
-        while b"\n" in self.buf:
+        while b"\n" in self.buf and not self.transport.is_closing():
             line, self.buf = self.buf.split(b"\n", 1)
-            reply = self.server.admin_line(line)
-            self.transport.write((reply if reply is not None else handle_line(self.server.controller, line)) + b"\n")
+            try:
+                reply = self.server.admin_line(line)
+                reply = reply if reply is not None else handle_line(self.server.controller, line)
+            except Exception as exc:  # noqa: BLE001 - no request may end the server's answering
+                guard.request_failed("admin port", exc)
+                reply = b'{"ok": false, "error": "the simulator could not handle this request"}'
+            guard.write(self.transport, reply + b"\n")
         if len(self.buf) > 65536:
             self.transport.close()
 
@@ -79,8 +84,7 @@ class _Control(asyncio.BufferedProtocol):
         self.server.control_clients.add(self)
 
     def _push(self, frame: bytes) -> None:
-        if self.transport is not None and not self.transport.is_closing():
-            self.transport.write(frame)
+        guard.write(self.transport, frame)
 
     def data_received(self, data: bytes) -> None:
         try:
@@ -90,7 +94,14 @@ class _Control(asyncio.BufferedProtocol):
             return
         server = self.server
         for frame in frames:
-            reply = server.handle_frame(frame, self.session)
+            if self.transport is None or self.transport.is_closing():
+                return  # the peer left: the rest would be answered to no one
+            try:
+                reply = server.handle_frame(frame, self.session)
+            except Exception as exc:  # noqa: BLE001 - the protocol has no reply for it: drop the link
+                guard.request_failed("control port", exc)
+                self.close()
+                return
             if reply is None:
                 continue
             delay = server.controller.faults.reply_delay
@@ -124,9 +135,14 @@ class _Gcode(asyncio.Protocol):
     def data_received(self, data: bytes) -> None:
         from .gcode import feed
 
-        self.buf, replies = feed(self.session, self.buf, data)
+        try:
+            self.buf, replies = feed(self.session, self.buf, data)
+        except Exception as exc:  # noqa: BLE001 - no request may end the server's answering
+            guard.request_failed("G-code port", exc)
+            self.transport.close()
+            return
         for reply in replies:
-            self.transport.write(reply)
+            guard.write(self.transport, reply)
 
 
 class _Studio(asyncio.Protocol):
@@ -162,11 +178,15 @@ class _Studio(asyncio.Protocol):
             return
         if len(body) < length:
             return  # the rest of the body is on its way
-        status, reply = answer(self.server.controller, path, body[:length]) if method == "POST" else \
-            (405, b'{"code": 1, "data": "POST only"}')
-        reason = {200: "OK", 400: "Bad Request", 404: "Not Found", 405: "Method Not Allowed"}[status]
-        self.transport.write(f"HTTP/1.1 {status} {reason}\r\nContent-Type: application/json\r\n"
-                             f"Content-Length: {len(reply)}\r\nConnection: close\r\n\r\n".encode() + reply)
+        try:
+            status, reply = answer(self.server.controller, path, body[:length]) if method == "POST" else \
+                (405, b'{"code": 1, "data": "POST only"}')
+        except Exception as exc:  # noqa: BLE001 - no request may end the server's answering
+            guard.request_failed("Studio HTTP port", exc)
+            status, reply = 500, b'{"code": 1, "data": "the simulator could not handle this request"}'
+        reason = {200: "OK", 400: "Bad Request", 404: "Not Found", 405: "Method Not Allowed"}.get(status, "Error")
+        guard.write(self.transport, f"HTTP/1.1 {status} {reason}\r\nContent-Type: application/json\r\n"
+                    f"Content-Length: {len(reply)}\r\nConnection: close\r\n\r\n".encode() + reply)
         self.transport.close()
 
 
@@ -179,7 +199,7 @@ class _Report(asyncio.Protocol):
         self.transport = transport
         self.server.report_clients[self.stream].add(transport)
         # the controller starts pushing right after accept
-        transport.write(reports.encode(self.server.controller, self.stream))
+        guard.write(transport, reports.encode(self.server.controller, self.stream))
 
     def data_received(self, data: bytes) -> None:
         pass  # clients send nothing on report sockets; anything sent is ignored
@@ -232,7 +252,7 @@ class SimServer:
         import json
 
         try:
-            req = json.loads(line)
+            req = guard.loads(line)
         except ValueError:
             return None
         if not isinstance(req, dict):
@@ -281,6 +301,8 @@ class SimServer:
         self.loop = asyncio.get_running_loop()
         self._stopping = asyncio.Event()
         loop = self.loop
+        loop.set_exception_handler(guard.loop_exception)  # one bounded line, never a traceback per request
+        guard.throttle_asyncio_log()
         try:
             self._servers.append(await loop.create_server(lambda: _Control(self), self.host, self.port,
                                                           reuse_address=True))
@@ -335,7 +357,7 @@ class SimServer:
             return
         frame = reports.encode(self.controller, stream)
         for transport in list(clients):
-            if transport.get_write_buffer_size() > MAX_CLIENT_BUFFER:
+            if transport.is_closing() or transport.get_write_buffer_size() > MAX_CLIENT_BUFFER:
                 transport.abort()
                 clients.discard(transport)
             else:

@@ -11,6 +11,7 @@ import json
 
 from ..protocol import studio
 from . import motion
+from .guard import loads
 from .model import Controller
 
 
@@ -48,7 +49,7 @@ def _delete(ctl: Controller, name: str) -> bool:
 def answer(ctl: Controller, path: str, body: bytes) -> tuple[int, bytes]:
     """(HTTP status, JSON reply) for a POST of `body` to `path`."""
     try:
-        req = json.loads(body.decode("utf-8"))
+        req = loads(body)
     except (UnicodeDecodeError, ValueError):
         return 400, b'{"code": 1, "data": "not JSON"}'
     cmd = req.get("cmd") if isinstance(req, dict) else None
