@@ -12,6 +12,7 @@ import time
 
 from ..client.arm import Arm
 from ..errors import BadInput, ControllerError
+from ..protocol.names import name_problem
 
 STATUS = {0: "idle", 1: "loading", 2: "load ok", 3: "load failed", 4: "saving", 5: "save ok", 6: "save failed"}
 LOAD_OK, LOAD_FAILED, SAVE_OK, SAVE_FAILED = 2, 3, 5, 6
@@ -21,7 +22,12 @@ STATUS_TIMEOUT = 10.0  # s a save or a load may take
 
 
 def check_name(name: str) -> str:
-    if not 1 <= len(name) <= 80 or not all(c.isalnum() or c in "._-" for c in name):
+    """A trajectory name the controller stores as a file: one plain file name (protocol/names.py)
+    of letters, digits, '.', '_' or '-'; BadInput (exit 2, nothing sent) otherwise."""
+    problem = name_problem(name)
+    if problem is not None:
+        raise BadInput(f"trajectory name {name!r} {problem}: a trajectory is saved as a file of that name")
+    if not all(c.isalnum() or c in "._-" for c in name):
         raise BadInput(f"trajectory name {name!r}: 1-80 letters, digits, '.', '_' or '-'")
     return name
 

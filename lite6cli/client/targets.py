@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from ..errors import BadInput
+from ..protocol.names import name_problem
 from ..protocol.ports import CONTROL_PORT
 from ..records import Record
 
@@ -32,8 +33,9 @@ def parse_target(text: str) -> Target:
         return Target("sim")
     if text.startswith("sim://"):
         name = text[len("sim://"):] or "default"
-        if "/" in name or name.startswith("."):
-            raise BadInput(f"bad simulator name in target {text!r}")
+        problem = name_problem(name)
+        if problem is not None:
+            raise BadInput(f"bad simulator name in target {text!r}: it {problem}")
         return Target("sim", name=name)
     rest = text[len("tcp://"):] if text.startswith("tcp://") else text
     if "://" in rest:

@@ -29,6 +29,7 @@ from typing import Any
 
 from ..errors import BadInput
 from ..paths import state_dir, write_atomically
+from ..protocol.names import name_problem
 from .model import Plan
 
 FORMAT = 1
@@ -36,7 +37,8 @@ FORMAT = 1
 
 def default_path(recipe: Path, environ: Mapping[str, str]) -> Path:
     tag = hashlib.sha256(str(recipe.resolve()).encode()).hexdigest()[:10]
-    return Path(state_dir(environ, "recipes")) / f"{recipe.stem}-{tag}.json"
+    stem = recipe.stem if name_problem(recipe.stem) is None else "recipe"  # the tag keeps it apart
+    return Path(state_dir(environ, "recipes")) / f"{stem}-{tag}.json"
 
 
 TARGETS = ("joints", "pose", "arc_start")

@@ -25,6 +25,7 @@ import zlib
 from collections.abc import Callable, Iterator, Mapping
 
 from .. import paths
+from ..protocol.names import name_problem
 from ..protocol.ports import ADMIN_PORT, CONTROL_PORT
 from .embedded import EmbeddedSim
 from .server import SimServer
@@ -145,6 +146,9 @@ def serve_named(name: str, environ: Mapping[str, str], *, speed: float | None = 
     """Serve the arm NAME until stopped or idle. `ready_fd`: a pipe from the command that started
     this one, told "warning: ..." lines and then "ready PORT" once the record is written (a
     foreground run checks itself, under the lock, that NAME is not served already)."""
+    problem = name_problem(name)
+    if problem is not None:  # before any file of it (lock, log, record) is made
+        raise ValueError(f"bad simulator name {name!r}: it {problem}")
     warnings: list[str] = []
     record = paths.sim_file(environ, name, ".run")
     lock = None

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from .. import paths
+from ..protocol.names import name_problem
 from ..protocol.units import JOINT_MAX_ACC
 
 ZERO6 = (0.0,) * 6
@@ -136,8 +137,9 @@ def state_dir(environ: dict[str, str] | os._Environ | None = None) -> Path:
 
 
 def state_path(name: str = "default", environ=None) -> Path:
-    if not name or "/" in name or name.startswith("."):
-        raise ValueError(f"bad simulator name {name!r}")
+    problem = name_problem(name)
+    if problem is not None:
+        raise ValueError(f"bad simulator name {name!r}: it {problem}")
     return state_dir(environ) / f"{name}.json"
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 
 from ..protocol import studio
+from ..protocol.names import name_problem
 from . import motion
 from .guard import loads
 from .model import Controller
@@ -20,7 +21,7 @@ def trajectory_names(ctl: Controller) -> list[str]:
     names = set(ctl.s.trajectories)
     if ctl.traj_dir is not None and ctl.traj_dir.is_dir():
         names.update(p.name for p in ctl.traj_dir.iterdir() if p.is_file())
-    return sorted(names)
+    return sorted(n for n in names if name_problem(n) is None)  # one left by an older version: not listed
 
 
 def _seconds(ctl: Controller, name: str) -> float:
@@ -35,8 +36,10 @@ def _seconds(ctl: Controller, name: str) -> float:
 
 
 def _delete(ctl: Controller, name: str) -> bool:
+    if name_problem(name) is not None:
+        return False  # a path sent raw (`..`, `a/b`) names no trajectory: nothing is touched
     found = ctl.s.trajectories.pop(name, None) is not None
-    if ctl.traj_dir is not None and "/" not in name and name not in ("", ".", ".."):
+    if ctl.traj_dir is not None:
         path = ctl.traj_dir / name
         if path.is_file():
             path.unlink()

@@ -160,7 +160,7 @@ BAD = [
     ("velocity: {line: [2000, 0, 0, 0, 0, 0], duration: 1}", "r.yaml:4:24: VX VY VZ = 2000 is outside the allowed range"),
     ("velocity: {joints: [1, 0, 0, 0, 0, 0], duration: 0}", "r.yaml:4:56: duration = 0 must be more than 0 seconds"),
     ("velocity: {joints: [1, 0, 0, 0, 0, 0], tool: true, duration: 1}", "r.yaml:4:46: tool belongs to line:"),
-    ("traj: {play: 'no/slash'}", "r.yaml:4:20: trajectory name 'no/slash': 1-80 letters"),
+    ("traj: {play: 'no/slash'}", "r.yaml:4:20: trajectory name 'no/slash' holds a path separator"),
     ("traj: {play: t, times: 0}", "r.yaml:4:30: times = 0 is outside the allowed range 1 .. 1000"),
     ("traj: {play: t, speed: 3}", "r.yaml:4:30: speed = 3 is not a playback speed factor (1, 2 or 4)"),
     ("traj: {save: t, times: 2}", "r.yaml:4:23: times belongs to play:"),

@@ -41,6 +41,7 @@ def record(env: Environment, action: str) -> None:
 @click.pass_obj
 def save(env: Environment, name: str) -> None:
     """Save the recording under NAME."""
+    T.check_name(name)  # before connecting: a bad name sends nothing
     status = T.save(env.arm(), name)
     emit(env, {"saved": name, "status": T.STATUS.get(status)}, lambda e, d: e.stdout.write(f"saved {name}\n"))
 
@@ -51,6 +52,7 @@ def save(env: Environment, name: str) -> None:
 @click.pass_obj
 def load(env: Environment, name: str) -> None:
     """Load the trajectory NAME for playback."""
+    T.check_name(name)  # before connecting: a bad name sends nothing
     status = T.load(env.arm(), name)
     emit(env, {"loaded": name, "status": T.STATUS.get(status)}, lambda e, d: e.stdout.write(f"loaded {name}\n"))
 

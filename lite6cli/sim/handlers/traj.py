@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import re
 
+from ...protocol.names import name_problem
 from .. import motion
 from ..dispatch import Refused, Warn, handles
 
@@ -14,9 +15,12 @@ _NAME = re.compile(r"^[\w.\-]{1,80}$")
 
 
 def _name(raw: str) -> str:
-    name = raw.replace("\x00", "").strip()
-    if not _NAME.match(name):
-        raise Warn(12, f"bad trajectory name {name!r}")
+    """The file name field, its NUL padding cut; a name that is no plain file name is refused
+    (protocol/names.py: `.`, `..`, separators, control characters, too long)."""
+    name = raw.split("\x00", 1)[0].strip()
+    problem = name_problem(name)
+    if problem is not None or not _NAME.match(name):
+        raise Warn(12, f"bad trajectory name {name!r}" + (f": it {problem}" if problem else ""))
     return name
 
 
@@ -39,8 +43,13 @@ def save_traj(ctl, p, call):
     ctl.s.trajectories[name] = [list(q) for q in samples]
     if ctl.traj_dir is not None:
         path = ctl.traj_dir / name
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps({"period": motion.TICK, "joints": ctl.s.trajectories[name]}))
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(json.dumps({"period": motion.TICK, "joints": ctl.s.trajectories[name]}))
+        except OSError:  # a full disk, a folder of that name: the save failed, as a controller says
+            ctl.s.trajectories.pop(name, None)
+            ctl.traj_status = SAVE_FAILED
+            return
     ctl.traj_status = SAVE_OK
 
 
@@ -48,10 +57,10 @@ def save_traj(ctl, p, call):
 def load_traj(ctl, p, call):
     name = _name(p["filename"])
     samples = ctl.s.trajectories.get(name)
-    if samples is None and ctl.traj_dir is not None and (ctl.traj_dir / name).exists():
+    if samples is None and ctl.traj_dir is not None and (ctl.traj_dir / name).is_file():
         try:
             samples = json.loads((ctl.traj_dir / name).read_text())["joints"]
-        except (ValueError, KeyError):
+        except (OSError, ValueError, KeyError, TypeError):
             samples = None
     if not samples:
         ctl.traj_status = LOAD_FAILED
