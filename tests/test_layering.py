@@ -83,7 +83,8 @@ ALLOWED = {
     "recipe": {"app", "client", "protocol", "kinematics", "errors", "records", "paths", "plot"},
     # pictures below the front ends: `plot` and `recipe plot` draw with it (matplotlib, lazily)
     "plot": {"app", "kinematics", "errors", "records"},
-    "gcode": {"app", "client", "protocol", "kinematics.geometry", "errors", "records"},
+    "gcode": {"app", "client", "protocol", "kinematics.geometry", "errors", "records",
+              "recipe.simcheck", "recipe.startpoint"},
     "__init__": set(),
     "__main__": {"cli"},
 }

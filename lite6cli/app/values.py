@@ -38,7 +38,7 @@ def units_for(radians: bool) -> Units:
 # the sane ranges of the numbers that are not the arm's (docs/DESIGN.md §3, "Numbers")
 MIN_TIMEOUT, MAX_TIMEOUT = 0.05, 3600.0  # --timeout, LITE6_TIMEOUT, the config file's timeout
 MAX_SIM_SPEED = 10000.0  # --speed of `sim serve`, LITE6_SIM_SPEED, the config file's sim_speed
-MAX_PAUSE = 3600.0  # pause-for, a recipe's wait, delayed outputs
+MAX_PAUSE = arm_units.MAX_PAUSE  # pause-for, a recipe's wait, delayed outputs, G-code's G4
 
 
 def setting_number(name: str, raw: object, low: float, high: float, unit: str = "",

@@ -3,6 +3,10 @@
 Validation runs twice: first the language alone, before any connection (a typo
 never reaches the arm), then from the arm's current pose, which fixes every
 target, with the workspace checks. Only reads are sent until both pass.
+`--check` then sends the program, as a run would, to the throwaway simulator
+`recipe check` rehearses on (recipe/simcheck.py), started at the arm's joints and
+settings: what the controller would refuse (a target without IK, a joint limit
+along an arc) fails the check, and the rehearsal gives the duration.
 """
 
 from __future__ import annotations
@@ -12,7 +16,7 @@ from collections.abc import Sequence
 
 from ..app.env import Environment
 from ..app.progress import ProgressLine, bar
-from ..errors import BadInput, ConnectionFailed
+from ..errors import BadInput, ConnectionFailed, ControllerError, Lite6Error
 from .program import Program, compile_program, refuse
 from .runner import Sender
 
@@ -45,6 +49,31 @@ class _Line(ProgressLine):
                       f"{queued:3d} queued {self.elapsed():6.1f} s")
 
 
+def rehearse(env: Environment, name: str, lines: Sequence[str]) -> float:
+    """Run the program on a throwaway simulator started as the target is (nothing is written to
+    the target); the simulated seconds it takes, or ControllerError (exit 4, as `recipe check`)
+    naming the line the simulated controller refused."""
+    from ..recipe.simcheck import Rehearsal
+    from ..recipe.startpoint import from_target, say_not_copied
+
+    start = from_target(env, None, "the G-code check")
+    rehearsal = Rehearsal(start)
+    say_not_copied(env, start)
+    pose = rehearsal.arm.pose()  # the target's, when it was read: the same joints and TCP offset
+    program = validate(name, lines, [*pose[:3], *(math.degrees(v) for v in pose[3:6])])
+    sender = Sender(rehearsal.arm, program, waiter=rehearsal.wait)
+    try:
+        sender.run()
+    except Lite6Error as exc:
+        cause = exc.__cause__ or exc
+        text = program.lines[sender.line - 1].strip() if 0 < sender.line <= len(program.lines) else ""
+        where = f"{name}:{sender.line} ({text})" if sender.line else name
+        raise ControllerError(f"{where} fails on the simulator: {cause}", code=getattr(cause, "code", None),
+                              hint="nothing was sent to the arm; change the line (or what comes before it): "
+                                   "`lite6 gcode` would stop there") from None
+    return rehearsal.elapsed
+
+
 def run(env: Environment, name: str, lines: Sequence[str], *, check: bool = False, via_port: bool = False,
         wait_timeout: float | None = None) -> dict:
     """Validate `lines` and run them; the summary for `--json` and people."""
@@ -61,7 +90,7 @@ def run(env: Environment, name: str, lines: Sequence[str], *, check: bool = Fals
     data = {"file": name, "lines": len(program.lines), "moves": program.moves(), "actions": len(program.actions),
             "ok": True}
     if check:
-        return {**data, "checked": True}
+        return {**data, "checked": True, "simulated": round(rehearse(env, name, lines), 3)}
     arm = env.arm()
     port = None
     if via_port:

@@ -52,12 +52,22 @@ def compile_program(name: str, lines: Iterable[str], start: Sequence[float] | No
             problems.extend(bad)
             continue
         for action in found:
+            problems.extend(_pause(action))
             if start is not None:
                 problems.extend(_workspace(action))
             if action.kind == "end":
                 end_line = number
             actions.append(action)
     return Program(name, actions, problems, text, end_line)
+
+
+def _pause(action: G.Action) -> list[G.Problem]:
+    """A dwell no longer than `pause-for` and a recipe's `wait:` take (units.MAX_PAUSE). The
+    controller's own language has no cap, so the shared interpreter keeps none: this is lite6's."""
+    if action.kind == "dwell" and action.values["seconds"] > units.MAX_PAUSE:
+        return [G.Problem(action.line, action.col, f"G4 P{action.values['seconds']:g}: a dwell is at most "
+                          f"{units.MAX_PAUSE:g} s, as `lite6 pause-for` takes")]
+    return []
 
 
 def _workspace(action: G.Action) -> list[G.Problem]:

@@ -33,8 +33,9 @@ class Sender:
 
     def __init__(self, arm: Arm, program: Program, *, acc: float = DEFAULT_TCP_ACC,
                  progress: Progress | None = None, reconnect: Callable[[], Arm] | None = None,
-                 wait_timeout: float | None = None):
+                 wait_timeout: float | None = None, waiter: Callable[[int], None] | None = None):
         self.arm, self.program, self.acc = arm, program, acc
+        self.waiter = waiter  # a rehearsal's simulated time (recipe/simcheck.Rehearsal.wait), else the arm's
         self.progress = progress or (lambda line, queued: None)
         self.reconnect, self.wait_timeout = reconnect, wait_timeout
         self.line = 0  # the last line sent
@@ -103,8 +104,11 @@ class Sender:
 
     def wait(self, leave: int) -> None:
         """Until at most `leave` commands are queued; then the count is the controller's."""
-        self.arm.wait_motion(timeout=self.wait_timeout, leave=leave,
-                             on_poll=lambda arm, state: self.progress(self.line, self.queued))
+        if self.waiter is not None:
+            self.waiter(leave)
+        else:
+            self.arm.wait_motion(timeout=self.wait_timeout, leave=leave,
+                                 on_poll=lambda arm, state: self.progress(self.line, self.queued))
         self.queued = self.arm.request("get_cmdnum").params["cmdnum"] if leave else 0
 
     # -- stopping safely -----------------------------------------------------------------------

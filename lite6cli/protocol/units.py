@@ -124,6 +124,7 @@ ORIENTATION_DEG = Range(-180.0, 180.0, "deg")
 MOUNT_TILT_DEG = Range(-180.0, 180.0, "deg")  # the base's tilt from the floor (90: on a wall)
 MOUNT_ROTATION_DEG = Range(-360.0, 360.0, "deg")  # and its turn about the vertical
 REACH_MM = 440.0
+MAX_PAUSE = 3600.0  # s: the longest pause lite6 queues (pause-for, a recipe's wait:, G-code's G4)
 
 # other argument ranges (docs/PROTOCOL.md §6)
 COLLISION_SENSITIVITY = Range(0, 5)

@@ -72,6 +72,41 @@ def schedule(sim: EmbeddedSim, script: Sequence[dict]) -> None:
         raise BadInput(f"the input script: {answer.get('error')}")
 
 
+class _Drained(Exception):
+    """Rehearsal.wait: the queue is down to what the caller wanted left."""
+
+
+class Rehearsal:
+    """The throwaway simulator `recipe check` rehearses on, for a front end that sends its own
+    requests (`lite6 gcode --check` runs its Sender here): started as `start` (the target's
+    joints and settings, recipe/startpoint.py) or freshly powered on, with a client on it;
+    `wait` runs simulated time, so a check takes as long as computing the motion."""
+
+    def __init__(self, start: Start | None = None):
+        self.sim = throwaway_sim(start.joints if start is not None else None)
+        self.arm = connect(self.sim)
+        if start is not None:
+            seed(self.arm, start)
+        self.t0 = self.sim.now
+
+    def wait(self, leave: int = 0) -> None:
+        """Until at most `leave` motion commands are queued (0: the queue done); a fault or a
+        refused move raises as Arm.wait_motion does."""
+        def drained(arm: Arm, state: int) -> None:
+            if leave and self.sim.cmdnum <= leave:
+                raise _Drained
+
+        try:
+            wait_motion(self.sim, self.arm, drained)
+        except _Drained:
+            pass
+
+    @property
+    def elapsed(self) -> float:
+        """Simulated seconds since the rehearsal started."""
+        return self.sim.now - self.t0
+
+
 @dataclass
 class Trace:
     """What the rehearsal's arm did, sampled at every control tick in which it moved: the path

@@ -107,8 +107,10 @@ def test_check_validates_from_the_arms_pose_and_moves_nothing(lite6):
     before = pose_of(lite6)
     out = lite6("--json", "gcode", str(ROOT / "recipes" / "gcode" / "square.ngc"), "--check")
     assert out.returncode == 0, out.stderr
-    assert json.loads(out.stdout) == {"file": str(ROOT / "recipes" / "gcode" / "square.ngc"), "lines": 8,
-                                      "moves": 5, "actions": 6, "ok": True, "checked": True}
+    doc = json.loads(out.stdout)
+    assert doc.pop("simulated") > 1  # the rehearsal's duration (tests/gcode/test_gcode_check.py)
+    assert doc == {"file": str(ROOT / "recipes" / "gcode" / "square.ngc"), "lines": 8,
+                   "moves": 5, "actions": 6, "ok": True, "checked": True}
     assert same_pose(pose_of(lite6), before)
 
 

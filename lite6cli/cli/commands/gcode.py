@@ -15,7 +15,9 @@ from ..options import json_option, number
                "  printf 'G0 X200 Y0 Z200\\nG91 G1 Z20 F600\\n' | lite6 gcode -\n"
                "  lite6 -r tcp://127.0.0.1:10502 gcode recipes/gcode/circle.ngc --via-port")
 @click.argument("file", type=click.File("r", encoding="utf-8", errors="replace"), metavar="FILE|-")
-@click.option("--check", is_flag=True, help="Validate from the arm's current pose; send nothing that moves it.")
+@click.option("--check", is_flag=True,
+              help="Validate from the arm's current pose and rehearse the program on a throwaway simulator "
+                   "started as the arm is (as `recipe check`); send nothing that moves it.")
 @click.option("--via-port", is_flag=True,
               help="Send the lines to the controller's G-code port (504, shifted like the report ports) "
                    "instead of translating them here.")
@@ -39,4 +41,5 @@ def command(env: Environment, file, check: bool, via_port: bool, wait_timeout: f
     data = run(env, name, file.read().splitlines(), check=check, via_port=via_port, wait_timeout=wait_timeout)
     emit(env, data, lambda e, d: e.stdout.write(
         f"{d['file']}: {d['lines']} lines, {d['moves']} moves " +
-        ("valid (nothing sent)\n" if d.get("checked") else f"done in {d['elapsed']:.1f} s\n")))
+        (f"valid (nothing sent); {d['simulated']:.1f} s on the simulator\n" if d.get("checked")
+         else f"done in {d['elapsed']:.1f} s\n")))

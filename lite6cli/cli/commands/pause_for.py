@@ -5,12 +5,13 @@ from __future__ import annotations
 import click
 
 from ...app.env import Environment
+from ...app.values import MAX_PAUSE
 from ..options import number
 from .move import finish, motion_options
 
 
 @click.command(epilog="\b\nExample:\n  lite6 move joint 30 0 60 0 60 0 --no-wait && lite6 pause-for 2 --no-wait")
-@click.argument("seconds", type=number(min=0, max=3600))
+@click.argument("seconds", type=number(min=0, max=MAX_PAUSE))
 @motion_options
 @click.pass_obj
 def command(env: Environment, seconds: float, wait: bool, wait_timeout: float | None) -> None:
