@@ -16,7 +16,7 @@ from collections.abc import Sequence
 
 from ..client.arm import BadArc
 from ..errors import BadInput
-from ..kinematics.geometry import arc_points, circle_through, rotate_rpy
+from ..kinematics.geometry import arc_points, circle_through, compose_tool
 from ..protocol import units as arm_units
 
 TWO_PI = 2.0 * math.pi
@@ -47,11 +47,13 @@ def _wrap(angle: float) -> float:
 
 
 def relative_end(start: Sequence[float], delta: Sequence[float], *, tool: bool = False) -> list[float]:
-    """The pose (mm, rad) a relative move from `start` ends at: `delta`'s xyz added in the base
-    frame, or turned into it from the tool frame (`tool`). Angles are added and wrapped (the
-    workspace check needs the position; the controller composes the orientation itself)."""
-    shift = rotate_rpy(start[3:6], delta[:3]) if tool else tuple(delta[:3])
-    pos = [s + d for s, d in zip(start[:3], shift)]
+    """The pose (mm, rad) a relative move from `start` ends at: `delta`'s xyz and angles added in
+    the base frame (angles wrapped), or, in the tool frame (`tool`), `delta` composed onto `start`
+    as a transform, as the controller does. The one computation of an offset move's end: the
+    workspace check, a recipe's record of its queued motion (resume) and the estimate use it."""
+    if tool:
+        return compose_tool(start, delta)
+    pos = [s + d for s, d in zip(start[:3], delta[:3])]
     return [*pos, *(_wrap(s + d) for s, d in zip(start[3:6], delta[3:6]))]
 
 
@@ -65,13 +67,17 @@ def check_relative(start: Sequence[float], delta: Sequence[float], *, tool: bool
 
 def check_relative_joints(current: Sequence[float], delta: Sequence[float]) -> list[float]:
     """Joint angles (rad) after a relative joint move, checked against the joint limits."""
-    end = [c + d for c, d in zip(current[:6], delta[:6])]
+    return check_joints_end([c + d for c, d in zip(current[:6], delta[:6])])
+
+
+def check_joints_end(end: Sequence[float]) -> list[float]:
+    """Joint angles (rad) a move ends at, checked against the joint limits; as a list."""
     try:
         arm_units.check_joints_deg([math.degrees(q) for q in end], [f"J{i + 1}" for i in range(6)])
     except arm_units.OutOfRange as exc:
         raise BadInput(f"the move would end with {exc.name} = {exc.value:.1f} deg, outside the allowed "
                        f"range {exc.range.describe()}; nothing was sent") from None
-    return end
+    return list(end)
 
 
 def circle_end(start: Sequence[float], p1: Sequence[float], p2: Sequence[float],

@@ -94,6 +94,21 @@ def rotate_rpy(rpy: Sequence[float], v: Sequence[float]) -> Vec3:
             -sp * x + cp * sr * y + cp * cr * z)
 
 
+
+def compose_tool(start: Sequence[float], delta: Sequence[float]) -> list[float]:
+    """The pose (mm, rad) a tool-frame displacement `delta` leads to from `start`: the transform
+    T(start) T(delta), as the controller moves in the tool frame (docs/KINEMATICS.md §1). Pure
+    Python, so the checks that need it stay off numpy."""
+    rpy = start[3:6]
+    x, y, z = (s + d for s, d in zip(start[:3], rotate_rpy(rpy, delta[:3])))
+    # the columns of R(start) R(delta): R(start) applied to each column of R(delta)
+    c0, c1, c2 = (rotate_rpy(rpy, rotate_rpy(delta[3:6], e)) for e in ((1, 0, 0), (0, 1, 0), (0, 0, 1)))
+    (r00, r10, r20), (r01, r11, r21), r22 = c0, c1, c2[2]
+    cp = math.hypot(r00, r10)
+    if cp < 1e-12:  # gimbal lock: only yaw -/+ roll is defined
+        return [x, y, z, 0.0, math.copysign(math.pi / 2, -r20), math.atan2(-r01, r11)]
+    return [x, y, z, math.atan2(r21, r22), math.atan2(-r20, cp), math.atan2(r10, r00)]
+
 def arc_points(circle: Circle, sweep: float, step: float = math.radians(2.0)) -> list[Vec3]:
     """Points along `circle` from its first point through `sweep` radians, at most `step` apart
     (and the end): enough to tell whether the whole arc stays inside a box."""

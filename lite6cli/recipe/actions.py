@@ -1,9 +1,16 @@
-"""What every step's executor shares: the run's `Context`, targets as poses or joints.
+"""What every step's executor shares: the run's `Context`, targets as poses or joints, and
+`Planned`, the one record of where a queued motion step ends.
 
 Each action's executor lives with the rest of the action in `recipe/vocab/`
 (see vocabulary.py); `execute` runs a step through it. Targets given as
 joints are turned into poses (and poses into joints) by the controller's own
 FK/IK, so TCP and world offsets are honoured.
+
+A motion step is resolved once, when it is queued (`resolved`): from where the
+motion queued before it ends (`Context.planned`), or from the arm when the
+queue is empty, to the absolute end it leads to in the frames in force. The
+workspace check, the next step's start, the checkpoint (resume) and the
+rehearsal's picture all read that record (docs/DESIGN.md §3).
 """
 
 from __future__ import annotations
@@ -20,6 +27,28 @@ from . import vocabulary
 from .model import Op
 
 POLL = 0.1  # s between input reads while waiting for one
+TARGETS = ("joints", "pose", "arc_start")  # the kinds of target a checkpoint carries
+
+
+@dataclass(frozen=True, slots=True)
+class Planned:
+    """Where one queued motion step ends, resolved when it was queued (wire units: mm, rad).
+
+    `end` is {"pose": [...]} or {"joints": [...]}, as the step names its target; `start` is
+    where a step given from where it starts (an offset, an arc) was resolved from, the same
+    form; `arc` marks an arc, which a resumed run must begin where it began."""
+
+    end: dict[str, list[float]]
+    start: dict[str, list[float]] | None = None
+    arc: bool = False
+
+    @property
+    def target(self) -> dict[str, list[float]]:
+        """What the checkpoint carries: the end, or where an arc is drawn from."""
+        if self.arc and self.start is not None:
+            return {"arc_start": list(self.start["pose"])}
+        return {k: list(v) for k, v in self.end.items()}
+
 
 @dataclass
 class Context:
@@ -28,9 +57,10 @@ class Context:
     simulated: bool = False  # a throwaway simulator: inputs from outside are not waited for
     log: Callable[[Op, str], None] = field(default=lambda op, text: None)
     allow_recover: bool = False  # `recover` steps may clear an error (lite6 run --allow-recover)
-    # where the motion queued so far ends ("pose", mm/rad) or ("joints", rad), when known: a
-    # relative move or an arc queued behind a blended move starts there, not where the arm is now
-    planned: tuple[str, list[float]] | None = None
+    # where the motion queued so far ends, when known (None: the queue is empty, or only the
+    # arm knows): a step queued behind a blended move starts there, not where the arm is now
+    planned: Planned | None = None
+    step: tuple[Op, Planned | None] | None = None  # the step being queued and its record (resolved)
     # time as the run sees it: the arm's (real) or the rehearsal's simulated clock, which only
     # moves when `sleep` runs the simulator on
     clock: Callable[[], float] = time.monotonic
@@ -43,27 +73,35 @@ class Context:
     reads: Any = None  # what an expression that reads the arm calls (reads.ArmReads)
 
 
-def queue_empty(arm: Arm) -> bool:
-    return arm.request("get_cmdnum").params["cmdnum"] == 0
+def resolved(ctx: Context, op: Op) -> Planned | None:
+    """The step's record, resolved once: from `ctx.planned`, or the arm when nothing is queued.
+    None for a step that is not motion, and on a dry run (there is no arm to resolve against)."""
+    if ctx.step is not None and ctx.step[0] is op:
+        return ctx.step[1]
+    action = vocabulary.get(op.action)
+    record = None if action.resolve is None or ctx.arm.dry_run else action.resolve(ctx, op, ctx.planned)
+    ctx.step = (op, record)
+    return record
 
 
-def start_pose(ctx: Context) -> list[float]:
-    """The TCP pose the next queued move starts from (motion_checks resolves offsets against it)."""
-    arm, planned = ctx.arm, ctx.planned
-    if planned is None or queue_empty(arm):
-        return arm.pose()
-    return list(planned[1]) if planned[0] == "pose" else arm.fk(planned[1])
+def start_pose(ctx: Context, start: Planned | None) -> list[float]:
+    """The TCP pose a step starts from: where `start` ends, or the arm's pose."""
+    if start is None:
+        return ctx.arm.pose()
+    end = start.end
+    return list(end["pose"]) if "pose" in end else ctx.arm.fk(list(end["joints"]))
 
 
-def start_joints(ctx: Context) -> list[float]:
-    arm, planned = ctx.arm, ctx.planned
-    if planned is not None and planned[0] == "joints" and not queue_empty(arm):
-        return list(planned[1])
-    if planned is not None and planned[0] == "pose" and not queue_empty(arm):
-        q = arm.ik(planned[1], reference=arm.joints())
-        if q is not None:
-            return q
-    return arm.joints()
+def start_joints(ctx: Context, start: Planned | None) -> list[float]:
+    """The joints a step starts from: where `start` ends (by IK for a pose), or the arm's."""
+    if start is None:
+        return ctx.arm.joints()
+    if "joints" in start.end:
+        return list(start.end["joints"])
+    q = ctx.arm.ik(list(start.end["pose"]), reference=ctx.arm.joints())
+    if q is None:
+        raise ControllerError("the previous target has no IK solution within the joint limits")
+    return q
 
 
 def pose_of(arm: Arm, target: dict[str, Any]) -> list[float]:

@@ -29,6 +29,7 @@ from typing import Any
 
 from ..errors import BadInput
 from ..paths import state_dir, write_atomically
+from .actions import TARGETS  # what a step's record writes (Planned.target)
 from .model import Plan
 
 FORMAT = 1
@@ -37,9 +38,6 @@ FORMAT = 1
 def default_path(recipe: Path, environ: Mapping[str, str]) -> Path:
     tag = hashlib.sha256(str(recipe.resolve()).encode()).hexdigest()[:10]
     return Path(state_dir(environ, "recipes")) / f"{recipe.stem}-{tag}.json"
-
-
-TARGETS = ("joints", "pose", "arc_start")
 
 
 def record(plan: Plan, next_step: int, where: str, reason: str,

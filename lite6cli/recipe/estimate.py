@@ -64,10 +64,6 @@ class Predictor:
         length = percent / 100.0 * 2 * math.pi * radius
         return kin.Trapezoid(length, min(speed, kin.MAX_TCP_SPEED), acc).duration
 
-    def in_tool_frame(self, delta: Sequence[float]) -> list[float]:
-        """The pose `delta` (a displacement in the tool frame) leads to from here."""
-        return list(kin.matrix_to_pose(kin.pose_to_matrix(self.pose()) @ kin.pose_to_matrix(delta)))
-
     def step(self, op: Op, scale: float) -> float:
         """Seconds for one step (each action's own estimate, in recipe/vocab/); the model follows it."""
         return vocabulary.get(op.action).estimate(self, op, scale)

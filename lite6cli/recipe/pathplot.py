@@ -15,11 +15,11 @@ import numpy as np
 
 from ..kinematics.arm import JOINT_LIMITS
 from ..plot.scene import Marker, Scene, Segment, Series, simplify
+from . import vocabulary
 from .model import Plan
 from .simcheck import CheckResult
 
 TOLERANCE = 0.1  # mm: every sample of the rehearsal lies this near the path drawn
-SWITCHES = ("gripper", "vacuum", "gpio")
 _NAME = re.compile(r"[A-Za-z_][\w.-]*")
 
 
@@ -71,7 +71,7 @@ def scene(plan: Plan, result: CheckResult, first: int = 0, last: int | None = No
         end = trace.ends.get(index)
         if end is None:
             continue
-        if op.action in SWITCHES:
+        if vocabulary.get(op.action).switch:
             out.markers.append(Marker("io", _xyz(end[1]), op.label))
         elif op.action.startswith("move_"):
             name = pose_name(op.label, op.action)

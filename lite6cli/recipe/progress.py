@@ -23,6 +23,7 @@ from ..app.env import Environment
 from ..app.output import to_json
 from ..app.progress import REDRAW_EVERY, ProgressLine, bar
 from . import program as P
+from . import vocabulary
 from .model import Op, Plan
 from .runner import Events
 
@@ -281,16 +282,16 @@ class JsonProgress(_Timed):
         event = {"event": "step", "step": index + 1, "of": len(self.plan.steps), **op.describe(),
                  "duration": round(duration, 4), "elapsed": round(self.elapsed(), 4),
                  "remaining": None if left is None else round(left, 3)}
-        if op.action == "log":
-            event["message"] = op.args["message"]
+        if (key := vocabulary.get(op.action).message) is not None:
+            event["message"] = op.args[key]
         self._event(event)
 
     def handler(self, kind: str, op: Op, duration: float) -> None:
         if self.quiet:
             return
         event = {"event": "handler", "handler": kind, **op.describe(), "duration": round(duration, 4)}
-        if op.action == "log":
-            event["message"] = op.args["message"]
+        if (key := vocabulary.get(op.action).message) is not None:
+            event["message"] = op.args[key]
         self._event(event)
 
     def note(self, text: str) -> None:

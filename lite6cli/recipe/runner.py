@@ -16,9 +16,10 @@ a signal: the operator's stop wins) the `on_error:` steps run on the stopped
 arm, then `finally:`; the checkpoint names the instruction and the store,
 so `--resume` continues inside a loop, a branch or a procedure.
 
-Each motion step is resolved when it starts (a relative step to the absolute
-target it leads to, an arc to where it begins); the checkpoint carries that
-target and whether the step may have finished (a lost connection cannot
+Each motion step is resolved once, when it is queued (recipe/actions.py
+`Planned`: a relative step to the absolute target it leads to, an arc to where
+it begins); the workspace check, the next step's start and the checkpoint use
+that one record. The checkpoint carries its target and whether the step may have finished (a lost connection cannot
 tell), and a resumed run decides from the arm's pose: a step already at its
 target is done, a relative step finishes at its target instead of running
 its offset again (inside a loop too: the checkpoint's pc names the step),
@@ -40,7 +41,7 @@ from ..errors import ConnectionFailed, ControllerError, Interrupted, Lite6Error
 from . import fields as F
 from . import program as P
 from . import vocab, vocabulary  # noqa: F401  (importing vocab registers every action)
-from .actions import Context, execute, pose_of
+from .actions import Context, Planned, execute, resolved
 from .expr import ExprError
 from .model import Mark, Op, Plan
 from .reads import ArmReads
@@ -146,11 +147,10 @@ class Runner:
         self.events_last: list[int] = []
         self.halted = False  # a handler runs on an arm in error or stopped
         self.reads = ArmReads(lambda: self.arm, plan.units or DEGREES)
-        self.targets: dict[int, dict] = {}  # step index -> its target, resolved when it was sent (until it finishes)
+        self.targets: dict[int, Planned] = {}  # step index -> its record, made when it was queued (until it finishes)
         self.in_flight: set[int] = set()  # steps whose frames went out and that have not finished
         self.finished = "no"  # whether the step a stop names may have finished: "no" or "unknown"
         self.first: tuple[int, Op | None] | None = None  # --resume: (pc, the step to send there, or None: done)
-        self.starts: dict[int, dict] = {}  # a relative or tool step -> where it started (as resolved)
         self.stopped_at: tuple[int, dict | None, dict | None] = (-1, None, None)  # (step, target, start)
         self.resume_info: dict | None = None  # on_error's resume: the failed step's word, as a checkpoint's
 
@@ -257,13 +257,12 @@ class Runner:
                 if main:
                     self.events.started(op.index, op)
                 self.arm.command = op.action
-                if main:
-                    self._resolve(op)
+                self._resolve(op, main)
                 sent = self.clock()
                 if main:
                     self.in_flight.add(op.index)
                 execute(self.ctx, op)
-                if op.action == "recover":
+                if vocabulary.get(op.action).recovers:
                     self.halted = False
                 if not vocabulary.get(op.action).queued:
                     self._finished(op, self.clock() - sent)
@@ -408,23 +407,18 @@ class Runner:
                     self.mode = saved
 
     # -- resolving and resuming -----------------------------------------------------------
-    def _resolve(self, op: Op) -> None:
-        """Fix the step's absolute target now, from the queued move before it or the arm's pose."""
-        action = vocabulary.get(op.action)
-        if action.resolve is None or self.arm.dry_run:
-            return
-        before = self.targets.get(self.chain[-1][0].index) if self.chain else None
-        if before is None and _offset(op):  # where it starts: what it is resolved against, kept
-            before = {"joints": self.arm.joints()} if op.action == "move_joint" else {"pose": self.arm.pose()}
-        if _offset(op):
-            self.starts[op.index] = before
-        self.targets[op.index] = action.resolve(self.ctx, op, before)
+    def _resolve(self, op: Op, main: bool) -> None:
+        """The step's record, made once now (the check runs here); kept for the checkpoint in the main code."""
+        self.ctx.step = None  # a step run again (a loop) is resolved again
+        record = resolved(self.ctx, op)
+        if main and record is not None:
+            self.targets[op.index] = record
 
     def checkpoint_fields(self, index: int) -> dict:
         """What a checkpoint needs to finish step `index` as the recipe meant it (wire units)."""
         out: dict = {"finished": self.finished}
         if index in self.targets:
-            out["target"] = self.targets[index]
+            out["target"] = self.targets[index].target
         return out
 
     def _partway(self, pc: int) -> dict | None:
@@ -452,7 +446,7 @@ class Runner:
         target, action, n = info.get("target"), vocabulary.get(op.action), op.index + 1
         name = f"step {n} ({op.where}, {op.label})"
         if target is None:
-            if info.get("finished") == "unknown" and (op.args.get("relative") or op.args.get("tool")):
+            if info.get("finished") == "unknown" and _offset(op):
                 raise ResumeRefused(f"{name} may have finished before the connection was lost, and the "
                                     "checkpoint does not say where it was going: resuming could move past it",
                                     hint=f"check the arm's pose, then --start-at {n} or {n + 1}")
@@ -463,7 +457,8 @@ class Runner:
             here = self.arm.pose()
             if _near(here, target["arc_start"]):
                 return None
-            if op.action == "move_arc" and _near(here, pose_of(self.arm, op.args["to"])):
+            arrives = action.arrives(self.ctx, op) if action.arrives is not None else None
+            if arrives is not None and _near(here, arrives):
                 return pc, None
             x, y, z = (round(v, 1) for v in target["arc_start"][:3])
             raise ResumeRefused(f"{name} stopped partway along its arc: resuming from here would draw "
@@ -494,7 +489,8 @@ class Runner:
     @staticmethod
     def _chains(op: Op) -> bool:
         """Can this step be queued behind a blended move? (An arc needs to know where it starts.)"""
-        return vocabulary.get(op.action).motion and op.action != "move_arc"
+        action = vocabulary.get(op.action)
+        return action.motion and action.follows_blend
 
     def _finished(self, op: Op, duration: float) -> None:
         if self.mode != "main" or op.index < 0:
@@ -528,6 +524,13 @@ class Runner:
             return
         self.wait(on_poll)
         complete(sent)
+        self._drained()
+
+    def _drained(self) -> None:
+        """The queue is empty: the next step starts from the arm, not from a queued record."""
+        self.chain = []
+        if hasattr(self, "ctx"):
+            self.ctx.planned = None
 
     # -- stopping safely -----------------------------------------------------------------
     def stop_arm(self) -> bool:
@@ -546,7 +549,7 @@ class Runner:
         with signals.stopping():  # a second signal waits until the checkpoint is written
             new, resume_pc = self._stop_and_report(exc, interrupted)
         if handlers and not interrupted and "on_error" in self.plan.handlers and self.mode == "main":
-            self.chain = []
+            self._drained()
             try:
                 self.run_handler("on_error")
             except _Resumed:
@@ -577,7 +580,7 @@ class Runner:
     def handler_failed(self, kind: str, exc: BaseException) -> None:
         with signals.stopping():
             arm_stopped = self.stop_arm()
-        self.chain = []
+        self._drained()
         state = "the arm is stopped" if arm_stopped else "the arm did NOT confirm the stop: check it now!"
         self.events.problem(f"{kind} failed: "
                             f"{signals.describe(exc) if isinstance(exc, KeyboardInterrupt) else exc}; {state}")
@@ -613,16 +616,17 @@ class Runner:
         else:
             op = at if not self.chain else self.chain[0][0]
             op = steps[op.index] if op.reread is None else op
-        self.chain = []
+        self._drained()
         reason = (signals.describe(exc) + (" (Ctrl-C)" if signals.signum_of(exc) == signals.SIGINT else "")
                   if interrupted else str(exc))
         path = P.describe_path(op.trail, op.mark.line, self.store) if op.trail else op.where
         self.stop_state = {"pc": resume_pc, "store": dict(self.store), "path": path}
         self.events.stopped(pending, op, reason, arm_stopped)
         resume = self.on_stop(pending, op, reason) if self.on_stop is not None else None
-        self.stopped_at = (pending, self.targets.get(pending), self.starts.get(pending))
-        self.targets.clear()  # written: a step run again (on_error's resume) is resolved again ...
-        self.starts.clear()  # ... unless it stopped partway (_partway)
+        record = self.targets.get(pending)
+        self.stopped_at = (pending, record.target if record else None, record.start if record else None)
+        self.targets.clear()  # written: a step run again (on_error's resume) is resolved again,
+        # unless it stopped partway (_partway)
         hint = "; then ".join(h for h in (getattr(exc, "hint", None), resume) if h) or None
         where = f"step {pending + 1} of {len(steps)} ({op.where}, {op.label})"
         if op.trail and len(op.trail) > 1:

@@ -2,8 +2,9 @@
 
 A record names the action's reader (YAML node -> `Op`), its executor (`Op`
 -> frames on an `Arm`), its time estimate, whether it goes through the
-controller's queue, whether it is motion (may blend), and how a recording
-writes it as a step. The actions themselves live in `recipe/vocab/`, one
+controller's queue, whether it is motion (may blend), how a recording
+writes it as a step, and what the runner, the resume and the picture ask of
+it: where it ends (`resolve`), what it switches, whether it clears an error. The actions themselves live in `recipe/vocab/`, one
 module per family, and register here when imported; this module never
 imports them, so the runner, the validator, the estimator and the shell's
 recorder all consult one table without import cycles. `repeat:` and
@@ -21,7 +22,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from .actions import Context
+    from .actions import Context, Planned
     from .estimate import Predictor
     from .loader import Node, Scalar
     from .model import Op
@@ -31,7 +32,8 @@ Reader = Callable[["Expander", "Frame", "Node", "Scalar"], None]  # records prob
 Executor = Callable[["Context", "Op"], None]
 Estimator = Callable[["Predictor", "Op", float], float]  # (the model, the step, --speed-scale) -> seconds
 Writer = Callable[..., Any]  # typed values -> the step's value in the recipe format (plain data)
-Resolver = Callable[["Context", "Op", "dict[str, Any] | None"], "dict[str, Any]"]  # (ctx, step, start) -> target
+Resolver = Callable[["Context", "Op", "Planned | None"], "Planned"]  # (ctx, step, queued before it) -> its end
+Arrival = Callable[["Context", "Op"], "list[float] | None"]  # the pose a step ends at wherever it starts
 Resumer = Callable[["Op", "dict[str, Any]"], "Op"]  # (step, its resolved target) -> the step that finishes it
 NOT_RECORDABLE = None  # `Action.write` of an action the shell has no command for
 
@@ -45,11 +47,17 @@ class Action:
     queued: bool  # goes through the controller's queue: the runner waits for the queue after it
     motion: bool  # puts motion into the queue; only these may blend into the next
     write: Writer | None  # a recording's step value from typed values, or NOT_RECORDABLE
-    # motion: what the step means absolutely, resolved when it starts from `start` (the target of
-    # the move queued before it, or None: the arm's pose), written to a checkpoint ...
+    # motion: where the step ends, resolved once when it is queued behind `start` (the record of
+    # the motion queued before it, or None: the arm's pose), checked, written to a checkpoint ...
     resolve: Resolver | None = None
     # ... and the step a resumed run sends instead, to finish it as the recipe meant
     resume: Resumer | None = None
+    # an arc stopped partway is refused on resume, unless the arm is already where it ends
+    arrives: Arrival | None = None
+    follows_blend: bool = True  # motion that may be queued behind a blended move (not: it needs its start)
+    switch: bool = False  # switches a tool or an output: the picture labels where
+    recovers: bool = False  # may clear the controller's error: handlers after it run on a ready arm
+    message: str | None = None  # the argument a progress event repeats as its "message"
 
     def step_text(self, value: Any) -> str:
         """One line of a recipe's `steps:` list, in YAML flow style."""

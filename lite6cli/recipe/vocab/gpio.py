@@ -132,7 +132,7 @@ def analog(ctx: Context, op: Op) -> None:
 
 
 register(
-    Action("gpio", read_gpio, gpio, instant, queued=True, motion=False, write=write_gpio),
+    Action("gpio", read_gpio, gpio, instant, queued=True, motion=False, write=write_gpio, switch=True),
     # the shell records digital outputs only
     Action("analog", read_analog, analog, instant, queued=False, motion=False, write=NOT_RECORDABLE),
 )

@@ -47,4 +47,5 @@ def log(ctx: Context, op: Op) -> None:
 
 
 # the shell prints its own lines: nothing to record
-register(Action("log", read_log, log, instant, queued=False, motion=False, write=NOT_RECORDABLE))
+register(Action("log", read_log, log, instant, queued=False, motion=False, write=NOT_RECORDABLE,
+                message="message"))

@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING, Any
 
 from ...app import values as A
-from ...app.motion_checks import check_relative, check_relative_joints, circle_end
-from ...errors import ControllerError
+from ...app.motion_checks import check_point, check_relative_joints, circle_end, relative_end
 from ...protocol import units
 from .. import fields as F
-from ..actions import Context, joints_of, pose_of, start_joints, start_pose
+from ..actions import Context, Planned, joints_of, pose_of, resolved, start_joints, start_pose
 from ..loader import Map, Node, Scalar
 from ..model import Op
 from ..steps import flag_option
@@ -119,111 +117,89 @@ def read_arc(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
     x.emit(frame, Op(action, args, key.mark, label))
 
 
-# -- running ---------------------------------------------------------------------------------------
-# Each executor checks where a move given as an offset or through-points goes before sending it
-# (app/motion_checks.py), from where the queued motion ends, and notes where this one ends.
-def _relative(ctx: Context, a: dict[str, Any], joint: bool) -> None:
-    if not ctx.arm.dry_run:
-        if joint:
-            ctx.planned = ("joints", check_relative_joints(start_joints(ctx), a["delta"]))
-        else:
-            ctx.planned = ("pose", check_relative(start_pose(ctx), a["delta"]))
-    ctx.arm.move_relative(list(a["delta"]), a["speed"] * ctx.scale, a["acc"], a["radius"], joint=joint)
+# -- resolving and running -------------------------------------------------------------------------
+# Each step is resolved once, when it is queued (actions.resolved): the absolute end it leads to,
+# from where the motion queued before it ends or from the arm. A step given as an offset or
+# through-points is checked there, before anything is sent (app/motion_checks.py); the executor
+# sends it and leaves the record as the queue's new end. A resumed run finishes the step the
+# recipe meant instead of running its offset again from wherever the arm stopped (docs/DESIGN.md §3).
+def resolve_move(ctx: Context, op: Op, start: Planned | None) -> Planned:
+    """Where move_joint, move_line or move_home ends ({"joints"} or {"pose"}, wire units)."""
+    a = op.args
+    if op.action == "move_home":
+        return Planned({"joints": [0.0] * 6})
+    if a.get("relative") and op.action == "move_joint":
+        here = start_joints(ctx, start)
+        return Planned({"joints": check_relative_joints(here, a["delta"])}, {"joints": here})
+    if a.get("relative") or a.get("tool"):
+        here = start_pose(ctx, start)
+        end = relative_end(here, a["delta"], tool=bool(a.get("tool")))
+        check_point(end, "the move ends")
+        return Planned({"pose": end}, {"pose": here})
+    if "pose" in a or "offset" in a:
+        return Planned({"pose": pose_of(ctx.arm, a)})
+    return Planned({"joints": list(a["joints"])})
+
+
+def _points(ctx: Context, op: Op) -> tuple[list[float], list[float]]:
+    a = op.args
+    first, second = (a["pose1"], a["pose2"]) if op.action == "move_circle" else (a["via"], a["to"])
+    return pose_of(ctx.arm, first), pose_of(ctx.arm, second)
+
+
+def resolve_arc(ctx: Context, op: Op, start: Planned | None) -> Planned:
+    """An arc is drawn from where it starts; every point along it is checked."""
+    here = start_pose(ctx, start)
+    p1, p2 = _points(ctx, op)
+    return Planned({"pose": circle_end(here, p1, p2, op.args.get("percent"))}, {"pose": here}, arc=True)
+
+
+def arc_arrives(ctx: Context, op: Op) -> list[float] | None:
+    """move_arc ends at `to` wherever it began (a circle's end depends on its start)."""
+    return pose_of(ctx.arm, op.args["to"]) if op.action == "move_arc" else None
+
+
+def _queued(ctx: Context, record: Planned | None) -> None:
+    ctx.planned, ctx.step = record, None  # the queue now ends where this step does (None: a dry run)
 
 
 def move_joint(ctx: Context, op: Op) -> None:
-    a = op.args
+    a, record = op.args, resolved(ctx, op)
     if a.get("relative"):
-        _relative(ctx, a, joint=True)
-        return
-    q = joints_of(ctx.arm, a)
-    ctx.arm.move_joint(q, a["speed"] * ctx.scale, a["acc"], a["radius"])
-    ctx.planned = ("joints", list(q))
+        ctx.arm.move_relative(list(a["delta"]), a["speed"] * ctx.scale, a["acc"], a["radius"], joint=True)
+    else:
+        ctx.arm.move_joint(joints_of(ctx.arm, a), a["speed"] * ctx.scale, a["acc"], a["radius"])
+    _queued(ctx, record)
 
 
 def move_line(ctx: Context, op: Op) -> None:
-    a = op.args
+    a, record = op.args, resolved(ctx, op)
+    speed = a["speed"] * ctx.scale
     if a.get("relative"):
-        _relative(ctx, a, joint=False)
-        return
-    tool = bool(a.get("tool"))
-    if tool:
-        pose = list(a["delta"])
-        end = check_relative(start_pose(ctx), pose, tool=True) if not ctx.arm.dry_run else None
+        ctx.arm.move_relative(list(a["delta"]), speed, a["acc"], a["radius"], joint=False)
+    elif a.get("tool"):
+        ctx.arm.move_line(list(a["delta"]), speed, a["acc"], a["radius"], tool=True)
     else:
-        pose = end = pose_of(ctx.arm, a)
-    ctx.arm.move_line(list(pose), a["speed"] * ctx.scale, a["acc"], a["radius"], tool=tool)
-    ctx.planned = ("pose", list(end)) if end is not None else None
+        pose = record.end["pose"] if record is not None and "pose" in record.end else pose_of(ctx.arm, a)
+        ctx.arm.move_line(list(pose), speed, a["acc"], a["radius"], tool=False)
+    _queued(ctx, record)
 
 
 def move_home(ctx: Context, op: Op) -> None:
+    record = resolved(ctx, op)
     ctx.arm.move_home(op.args["speed"] * ctx.scale, op.args["acc"])
-    ctx.planned = ("joints", [0.0] * 6)
+    _queued(ctx, record)
 
 
 def move_circle(ctx: Context, op: Op) -> None:
     """move_circle: through pose1 and pose2, `percent` of the circle; move_arc: from here via `via` to `to`."""
-    a, arm = op.args, ctx.arm
-    first, second = (a["pose1"], a["pose2"]) if op.action == "move_circle" else (a["via"], a["to"])
-    p1, p2 = pose_of(arm, first), pose_of(arm, second)
+    a, arm, record = op.args, ctx.arm, resolved(ctx, op)
+    p1, p2 = _points(ctx, op)
     percent = a.get("percent")
-    end = circle_end(start_pose(ctx), p1, p2, percent) if not arm.dry_run else None
     if percent is None:
         percent = arm.arc_percent(p1, p2)
     arm.move_circle(p1, p2, a["speed"] * ctx.scale, a["acc"], percent)
-    ctx.planned = ("pose", end) if end is not None else None
-
-
-# -- resolving: what a step means in absolute terms, fixed when it starts -------------------------
-# A relative or tool-frame step is resolved against where it starts (the arm's pose, or the target
-# of the blended move queued before it), so that a resumed run finishes the step the recipe meant
-# instead of running the whole offset again from wherever the arm stopped (docs/DESIGN.md §3).
-def _start_joints(ctx: Context, start: dict[str, Any] | None) -> list[float]:
-    if start is None:
-        return ctx.arm.joints()
-    if "joints" in start:
-        return list(start["joints"])
-    q = ctx.arm.ik(list(start["pose"]), reference=ctx.arm.joints())
-    if q is None:
-        raise ControllerError("the previous target has no IK solution within the joint limits")
-    return q
-
-
-def _start_pose(ctx: Context, start: dict[str, Any] | None) -> list[float]:
-    if start is None:
-        return ctx.arm.pose()
-    return list(start["pose"]) if "pose" in start else ctx.arm.fk(list(start["joints"]))
-
-
-def wrap(angle: float) -> float:
-    """An angle in (-pi, pi]."""
-    return math.pi - (math.pi - angle) % (2 * math.pi)
-
-
-def resolve_move(ctx: Context, op: Op, start: dict[str, Any] | None) -> dict[str, Any]:
-    """{"joints": [...]} or {"pose": [...]} (wire units) where the step ends."""
-    a = op.args
-    if op.action == "move_home":
-        return {"joints": [0.0] * 6}
-    if a.get("relative") and op.action == "move_joint":
-        return {"joints": [q + d for q, d in zip(_start_joints(ctx, start), a["delta"])]}
-    if a.get("relative"):
-        here = _start_pose(ctx, start)
-        return {"pose": [p + d for p, d in zip(here[:3], a["delta"][:3])]
-                + [wrap(p + d) for p, d in zip(here[3:6], a["delta"][3:6])]}
-    if a.get("tool"):
-        from ...kinematics import rotations as rot
-
-        T = rot.pose_to_matrix(_start_pose(ctx, start)) @ rot.pose_to_matrix(a["delta"])
-        return {"pose": [float(v) for v in rot.matrix_to_pose(T)]}
-    if "pose" in a or "offset" in a:
-        return {"pose": pose_of(ctx.arm, a)}
-    return {"joints": list(a["joints"])}
-
-
-def resolve_arc(ctx: Context, op: Op, start: dict[str, Any] | None) -> dict[str, Any]:
-    """An arc is drawn from where it starts: {"arc_start": pose}."""
-    return {"arc_start": _start_pose(ctx, start)}
+    _queued(ctx, record)
 
 
 def resume_move(op: Op, target: dict[str, Any]) -> Op:
@@ -253,10 +229,8 @@ def estimate_joint(m: Predictor, op: Op, scale: float) -> float:
 
 def estimate_line(m: Predictor, op: Op, scale: float) -> float:
     a = op.args
-    if a.get("relative"):
-        goal = [p + d for p, d in zip(m.pose(), a["delta"])]
-    elif a.get("tool"):
-        goal = m.in_tool_frame(a["delta"])
+    if a.get("relative") or a.get("tool"):  # the end the check and the record compute
+        goal = relative_end(m.pose(), a["delta"], tool=bool(a.get("tool")))
     else:
         goal = m.target_pose(a)
     return m.line(goal, a["speed"] * scale, a["acc"])
@@ -303,7 +277,7 @@ register(
     Action("move_home", read_home, move_home, estimate_home, queued=True, motion=True, write=write_home,
            resolve=resolve_move, resume=resume_move),
     Action("move_arc", read_arc, move_circle, estimate_arc, queued=True, motion=True, write=write_arc,
-           resolve=resolve_arc),
+           resolve=resolve_arc, arrives=arc_arrives, follows_blend=False),
     Action("move_circle", read_arc, move_circle, estimate_arc, queued=True, motion=True, write=write_circle,
            resolve=resolve_arc),
 )

@@ -36,4 +36,5 @@ def recover(ctx: Context, op: Op) -> None:
 
 
 # the shell's `recover` is the operator's own act, not a step to replay: nothing to record
-register(Action("recover", read_recover, recover, instant, queued=False, motion=False, write=NOT_RECORDABLE))
+register(Action("recover", read_recover, recover, instant, queued=False, motion=False, write=NOT_RECORDABLE,
+                        recovers=True))

@@ -66,6 +66,8 @@ def write_vacuum(on: bool, *, wait: bool = False, timeout: float = VACUUM_TIMEOU
 
 
 register(
-    Action("gripper", read_gripper, gripper, instant, queued=True, motion=False, write=write_gripper),
-    Action("vacuum", read_vacuum, vacuum, instant, queued=True, motion=False, write=write_vacuum),
+    Action("gripper", read_gripper, gripper, instant, queued=True, motion=False, write=write_gripper,
+           switch=True),
+    Action("vacuum", read_vacuum, vacuum, instant, queued=True, motion=False, write=write_vacuum,
+           switch=True),
 )
