@@ -58,6 +58,20 @@ def test_the_resolution_matches_the_controller():
     with pytest.raises(BadInput, match="on one line"):
         circle_end(start, [260, 0, 100], [270, 0, 100], 50)
 
+def test_a_tool_frame_end_is_composed_as_the_controller_composes_it():
+    """The whole pose, not only the position: the next tool step starts from this orientation."""
+    import numpy as np
+
+    from lite6cli.kinematics import rotations as rot
+
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        start = [*rng.uniform(-300, 300, 3), *rng.uniform(-3.1, 3.1, 3)]
+        delta = [*rng.uniform(-50, 50, 3), *rng.uniform(-1.5, 1.5, 3)]
+        want = rot.pose_to_matrix(start) @ rot.pose_to_matrix(delta)
+        got = rot.pose_to_matrix(relative_end(start, delta, tool=True))
+        assert np.allclose(got, want, atol=1e-9)
+
 
 def _check_outside(environ, line: str) -> None:
     result, env = invoke(["--trace", *line.split()], environ)

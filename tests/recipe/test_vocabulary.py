@@ -62,3 +62,11 @@ def test_a_step_is_written_in_flow_style():
     assert vocabulary.get("gpio").step_text(vocabulary.get("gpio").write("tool", 1, 0)) == \
         "  - gpio: {tool: 1, value: 0}"
     assert vocabulary.flow({"name": "two words", "x": -0.0}) == '{name: "two words", x: 0}'
+
+
+@pytest.mark.parametrize("module", ["runner.py", "progress.py", "checkpoint.py", "estimate.py"])
+def test_the_runner_and_its_readers_ask_the_action_not_its_name(module):
+    """What an action switches, where it ends, whether it recovers: attributes of its record."""
+    source = (ROOT / "lite6cli" / "recipe" / module).read_text()
+    named = [name for name in vocabulary.ACTIONS if f'"{name}"' in source or f"'{name}'" in source]
+    assert named == [], f"recipe/{module} names {named}"
