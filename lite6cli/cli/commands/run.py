@@ -1,16 +1,14 @@
-"""`lite6 run FILE`: a YAML recipe, validated completely first, run step by step, stopped safely."""
+"""`lite6 run FILE`: a YAML recipe, validated completely first, run step by step, stopped safely.
+
+The run itself (checkpoint, resume, estimate, progress, log, cycle end, the result) is
+recipe/session.py; this module is the Click command and its --step question."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import click
 
-from ...app import signals
-from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit
-from ...errors import BadInput
 from ..options import json_option, number
 
 ANSWERS = {"": "run", "y": "run", "yes": "run", "n": "skip", "s": "skip", "skip": "skip", "q": "quit",
@@ -83,99 +81,13 @@ def command(env: Environment, file: str, step_mode: bool, start_at: int | None, 
     the estimated remaining time, the cycle and the step (by its path).
     -v adds a line per step; --quiet leaves errors and the result only.
     """
-    from ...app.reportlog import Background, Recording, parse_fields
-    from ...recipe import checkpoint as cp
-    from ...recipe.estimate import estimate
-    from ...recipe.progress import HumanProgress, JsonProgress
-    from ...recipe.runner import Options, Runner
-    from ...recipe.validate import display_path, load_plan
+    from ...recipe.session import RunRequest, RunSession
 
-    if quiet and env.verbose:
-        raise BadInput("--quiet and -v ask for less and for more: use one")
-    plan = load_plan(file)
-    total = len(plan.steps)
-    if resume and start_at:
-        raise BadInput("--resume and --start-at both choose the first step: use one")
-    if start_at and start_at > total:
-        raise BadInput(f"--start-at {start_at}: the recipe has {total} step{'s' if total != 1 else ''}")
-    where = Path(checkpoint_file) if checkpoint_file else cp.default_path(plan.path, env.environ)
-    pc = store = None
-    if resume:
-        start, pc, store = cp.resume_state(where, plan)
-    else:
-        start = (start_at or 1) - 1
-    if env.robot is None and plan.robot:
-        env.robot = plan.robot  # the command line (and LITE6_ROBOT) win over the recipe
-    arm = env.arm()
-    estimates = estimate(plan.steps, [0.0] * 6 if arm.dry_run else arm.joints(), plan.setup, speed_scale)
-    display = display_path(plan.path)
-    if env.json:
-        events = JsonProgress(env, plan, display, quiet=quiet)
-    else:
-        # --step asks its questions on stderr, --trace and --dry-run print every frame there
-        live = env.stderr_isatty and not (step_mode or env.trace or arm.dry_run)
-        events = HumanProgress(env, plan, display, steps=env.verbose > 0, quiet=quiet, live=live,
-                               key=env.cycle_key, store=lambda: runner.store)
-    again = f"lite6 run {file} --resume" + (f" --checkpoint {checkpoint_file}" if checkpoint_file else "")
-
-    def on_stop(index: int, op, reason: str) -> str:
-        fields = runner.checkpoint_fields(index)
-        try:
-            cp.write(where, cp.record(plan, index, op.where, reason, runner.stop_state, **fields))
-        except OSError as exc:  # a full disk, a parent that is a file: the stop's reason still comes first
-            again_at = f"lite6 run {file} --start-at {index + 1}"
-            relative = op.args.get("relative") or op.args.get("tool")
-            moved = " (its whole offset again, from where the arm is)" if relative else ""
-            why = f"{where.parent} is not a directory" if isinstance(exc, (FileExistsError, NotADirectoryError)) \
-                else f"{where}: {exc.strerror or exc}"
-            return (f"the checkpoint could not be written ({why}); "
-                    f"`{again_at}` runs step {index + 1} again{moved}")
-        return f"`{again}` continues from step {index + 1} (checkpoint {where})"
-
-    options = Options(start=start, scale=speed_scale, estimates=estimates, pc=pc, store=store,
-                      confirm=_confirm(env, total) if step_mode else None, allow_recover=allow_recover,
-                      cycle_end=signals.cycle_end_requested, resume=cp.carried(where) if resume else None)
-    runner = Runner(arm, plan, events, options, reconnect=env.reconnect, on_stop=on_stop)
-    recording = Recording(log_file, parse_fields(log_fields), env.units) if log_file else None
-    logger = Background(recording, arm.reports(recording.stream)).start() if recording else None
-    signals.listen_for_cycle_end(ctrl_c=until_cycle_end, on_request=events.cycle_end_asked)
-    try:
-        elapsed = runner.run()
-    finally:
-        events.close()  # the progress line goes before anything else is said
-        signals.listen_for_cycle_end(off=True)
-        if logger is not None:
-            writer = logger.stop()  # after the arm has stopped: the last row is where it ended
-            if logger.error is not None:
-                env.info(f"log: stopped early: {logger.error}")
-            if writer is not None and not quiet:
-                env.info(writer.summary(log_file))
-    if not arm.dry_run:
-        if runner.cycle_stop:
-            state = {**runner.stop_state, "path": runner.stop_state.get("path")}
-            try:
-                cp.write(where, cp.record(plan, runner.next, "the end of a cycle", "stopped at the end of a cycle",
-                                          state))
-            except OSError as exc:  # the run itself ended well: say so, and that --resume cannot continue
-                env.info(f"the checkpoint could not be written ({where}: {exc.strerror or exc}): "
-                         "--resume cannot continue from this cycle")
-        else:
-            cp.clear(where)
-    data = {"event": "end", "recipe": plan.name, "file": display, "steps": total, "start_at": start + 1,
-            "steps_run": runner.steps_run, "elapsed": round(elapsed, 3), "ok": True}
-    if runner.cycle_stop:
-        data["stopped"] = "end of cycle"
-        data["resume"] = again
-    elif runner.ended_by is not None:
-        data["stopped"] = str(runner.ended_by)
-        data["exit"] = runner.ended_by.code
-    if not arm.dry_run:
-        data["joints"] = [round(v, 4) for v in A.joints_from_wire(env.units, runner.arm.joints())]
-        data["pose"] = [round(v, 4) for v in A.pose_from_wire(env.units, runner.arm.pose())]
-    done = (f"{d_run} of {total} steps" if (d_run := runner.steps_run) <= total and not plan.loops
-            else f"{d_run} steps run ({total} in the recipe)")
-    note = (f"; stopped at the end of a cycle: `{again}` continues" if runner.cycle_stop
-            else f"; {runner.ended_by}" if runner.ended_by is not None else "")
-    emit(env, data, lambda e, d: e.stdout.write(f"{plan.name}: {done} done in {elapsed:.1f} s{note}\n"))
-    if runner.ended_by is not None and runner.ended_by.code:
-        raise click.exceptions.Exit(runner.ended_by.code)  # the recipe's `stop: {exit: N}`
+    request = RunRequest(file, start_at=start_at, resume=resume, speed_scale=speed_scale,
+                         checkpoint_file=checkpoint_file, until_cycle_end=until_cycle_end,
+                         allow_recover=allow_recover, quiet=quiet, log_file=log_file, log_fields=log_fields,
+                         step=(lambda plan: _confirm(env, len(plan.steps))) if step_mode else None)
+    outcome = RunSession(env, request).run()
+    emit(env, outcome.document, lambda e, d: e.stdout.write(outcome.summary + "\n"))
+    if outcome.exit_code:
+        raise click.exceptions.Exit(outcome.exit_code)  # the recipe's `stop: {exit: N}`
