@@ -81,8 +81,9 @@ def scene(plan: Plan, result: CheckResult, first: int = 0, last: int | None = No
         op = steps[failed] if failed < len(steps) else None
         where = trace.pose[-1]
         out.markers.append(Marker("fail", _xyz(where), f"{op.where}: {op.label}" if op else "setup"))
-        target = op.args.get("pose") if op is not None else None
-        if target is not None:  # where it was going: the target it could not reach
+        # where it was going: its record's end (a tool or relative step too), else its pose
+        target = (result.failed_target or {}).get("pose") or (op.args.get("pose") if op is not None else None)
+        if target is not None:
             out.markers.append(Marker("fail", _xyz(target), f"target of {op.where}"))
     elif len(picked):
         out.markers.append(Marker("end", _xyz(trace.pose[picked[-1]]), "end"))

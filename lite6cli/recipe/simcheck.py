@@ -96,6 +96,7 @@ class CheckResult:
     trace: Trace | None = None  # check(..., trace=True)
     end_joints: tuple[float, ...] = ()  # where the rehearsal left the arm (rad)
     end_pose: list[float] = field(default_factory=list)  # its TCP pose then (mm, rad; user frame)
+    failed_target: dict[str, list[float]] | None = None  # the failed step's record (actions.Planned.target)
 
 
 class _Collect(Events):
@@ -196,6 +197,9 @@ def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
     for info in plan.loops:
         result.loops[f"{info.mark.where} {info.kind}"] = runner.loop_counts.get(info.key, 0)
     result.notes = list(runner.notes)
+    index, target, _ = runner.stopped_at
+    if result.failure is not None and index == result.failed_step:
+        result.failed_target = target  # where the step was queued to end, in the frames in force
     result.end_joints, result.end_pose = sim.joints, sim.tcp_pose()
     if trace:
         frame = arm.report_once("rich")

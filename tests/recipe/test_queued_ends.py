@@ -128,3 +128,19 @@ def test_check_resume_and_picture_agree_with_the_simulator(tmp_path, monkeypatch
         miss = float(np.min(np.linalg.norm(drawn - np.asarray(sim_ends[n][:3]), axis=1)))
         assert miss <= TOL_MM, f"the picture's path passes {miss:.3f} mm from where step {n + 1} ends"
 
+
+
+def test_the_picture_marks_where_a_failed_tool_step_was_going(tmp_path):
+    """The step's record, not its arguments (a tool step's are an offset): the composed end."""
+    path = tmp_path / "fail.yaml"
+    path.write_text("version: 1\nname: fail\nunits: {angles: deg}\nsteps:\n"
+                    "  - move_line: [250, 0, 200, 180, 0, 0]\n"
+                    "  - move_line: {to: [0, 30, 40, 0, 170, 0], tool: true}\n")
+    plan = validate(path)
+    result = simcheck.check(plan, trace=True)
+    assert result.failed_step == 1 and "error 21" in str(result.failure)
+    start = [250, 0, 200, math.pi, 0, 0]
+    want = motion_checks.relative_end(start, [0, 30, 40, 0, math.radians(170), 0], tool=True)
+    assert math.dist(want[:3], [250, -30, 160]) < 0.01  # the tool's y and z point down -y and -z
+    marks = [m for m in pathplot.scene(plan, result).markers if m.kind == "fail" and m.label.startswith("target")]
+    assert len(marks) == 1 and math.dist(marks[0].at, want[:3]) <= TOL_MM, marks
