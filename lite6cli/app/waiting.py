@@ -9,13 +9,13 @@ from collections.abc import Callable
 from typing import Any
 
 from ..client.arm import Arm
-from ..errors import EXIT_CONNECTION, ConnectionFailed, Interrupted, Lite6Error
+from ..errors import EXIT_CONNECTION, Interrupted, Lite6Error
 from . import signals
 from . import values as A
 from .env import Environment
 from .output import emit, format_value
 from .progress import ProgressLine, bar
-from .stop import stop_arm
+from .stop import after_lost_link, stop_arm
 
 
 def wait_for_motion(env: Environment, arm: Arm, *, target_pose: list[float] | None = None,
@@ -56,13 +56,9 @@ def stop_after_lost_connection(env: Environment, arm: Arm, exc: Lite6Error) -> N
 
     The old connection is tried first, then a new one.
     """
-    stopped, _ = stop_arm(arm, env.reconnect)
+    error, _ = after_lost_link(arm, env.reconnect, exc)
     env.info(f"{exc}: stopping the arm...")
-    if stopped:
-        raise ConnectionFailed(f"{exc}; the arm is stopped (state 4)",
-                               hint="`lite6 enable` makes it ready again") from exc
-    raise ConnectionFailed(f"{exc}; the arm could not be reached to stop it and may still be moving: "
-                           "check it now!") from exc
+    raise error from exc
 
 
 class _Progress(ProgressLine):
