@@ -127,4 +127,21 @@ def open_arm(env: Environment, start: bool = True) -> Arm:
             arm.conn.close()
             raise
     arm.target = target
+    arm.motion_guard = _scene_guard(env)
     return arm
+
+
+def _scene_guard(env: Environment):
+    """The keep-out check of every motion request (app/scene.py), loaded on the first one: a
+    command that moves nothing imports and reads nothing for it."""
+    guard = None
+
+    def check(arm: Arm, register: str, params: dict) -> None:
+        nonlocal guard
+        if guard is None:
+            from .scene import SceneGuard
+
+            guard = SceneGuard(env.scene)
+        guard(arm, register, params)
+
+    return check

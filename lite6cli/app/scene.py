@@ -170,3 +170,82 @@ def check_poses(scene: Scene | None, start_joints: Sequence[float], poses: Seque
     hit = keepout.first_contact(scene, path, tcp_offset)
     if hit is not None:
         raise refusal(hit, what)
+
+
+# --------------------------------------------------------------------------
+# The guard every motion request passes (client/arm.py's Arm.motion_guard)
+
+
+class SceneGuard:
+    """Checks each motion request against the scene before it is sent (docs/DESIGN.md §3, keep-out
+    volumes): the move's whole path from where the arm will be when it starts (where it is now,
+    or where the moves queued before end). Installed on every arm app/connect.py opens, so the
+    CLI, the shell, recipes, G-code and the Python API are checked by this one implementation.
+    The scene is read on the first motion request (a read-only command never reads it)."""
+
+    def __init__(self, load_scene: Any) -> None:
+        self._load = load_scene
+        self._scene: Any = False
+        self._queued_end: list[float] | None = None  # joints (rad) where the queued moves end
+
+    def scene(self) -> Any:
+        if self._scene is False:
+            self._scene = self._load()
+        return self._scene
+
+    def __call__(self, arm: Any, register: str, params: dict[str, Any]) -> None:
+        scene = self.scene()
+        if scene is None or not scene.objects:
+            return
+        from ..kinematics import keepout
+        from .calibration import current_offsets
+
+        tcp, world = current_offsets(arm)
+        start = self._start(arm)
+        path = _path(register, params, start, tcp, world)
+        if path is None:  # a request that moves nothing, or one the reach checks refuse on their own
+            return
+        hit = keepout.first_contact(scene, path, tcp)
+        if hit is not None:
+            raise refusal(hit, register.replace("_", " "))
+        if not _check_only(params):
+            self._queued_end = [float(v) for v in path[-1]]
+
+    def _start(self, arm: Any) -> list[float]:
+        """The joints the move starts from: where the queued moves end while the arm is busy."""
+        if self._queued_end is not None:
+            state = arm.request("get_state").params["state"]
+            if state == 1 or arm.request("get_cmdnum").params.get("cmdnum", 0) > 0:
+                return self._queued_end
+        return [float(v) for v in arm.joints()[:6]]
+
+
+def _check_only(params: dict[str, Any]) -> bool:
+    return bool(params.get("only_check_type"))
+
+
+def _path(register: str, params: dict[str, Any], start: list[float], tcp: Sequence[float],
+          world: Sequence[float]) -> Any:
+    """The sampled joint path (N, 6) a motion request makes from `start`, or None."""
+    from ..kinematics import keepout
+
+    if register in ("move_joint", "move_jointb"):
+        return keepout.joint_path(start, list(params["joints"][:6]), tcp)
+    if register == "move_home":
+        return keepout.joint_path(start, [0.0] * 6, tcp)
+    start_pose = keepout.pose_of(start, tcp)
+    if register == "move_relative":
+        delta = list(params["delta"][:6])
+        if params.get("is_joint_motion"):
+            return keepout.joint_path(start, [s + d for s, d in zip(start, delta)], tcp)
+        from .motion_checks import relative_end
+
+        return keepout.line_path(start, start_pose, relative_end(start_pose, delta), tcp)
+    if register == "move_line":
+        pose = keepout.rpy_pose(params["pose"], bool(params.get("is_axis_angle")))
+        end = keepout.tool_frame_end(start_pose, pose) if params.get("coord") == 1 else keepout.to_base(pose, world)
+        return keepout.line_path(start, start_pose, end, tcp)
+    if register == "move_circle":
+        return keepout.arc_path(start, start_pose, keepout.to_base(list(params["pose1"]), world),
+                                keepout.to_base(list(params["pose2"]), world), float(params["percent"]), tcp)
+    return None

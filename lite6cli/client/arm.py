@@ -63,6 +63,9 @@ class Arm:
         self.version: dict[str, Any] = {}
         self.target: Any = None  # client.targets.Target, once connected
         self.motion_sent = False  # a motion command went out during this command: a signal must stop it
+        # called with (arm, register name, params) before any motion request is sent; raises to
+        # refuse it (app/scene.py's keep-out check, installed by app/connect.py)
+        self.motion_guard: Callable[[Arm, str, dict[str, Any]], None] | None = None
 
     # -- plumbing -------------------------------------------------------------------------
     def reset_flags(self) -> None:
@@ -89,6 +92,8 @@ class Arm:
         """Send and check: a motion command must be accepted; any command must not raise a
         new error or warning. Failures raise ControllerError (exit 4) with the code's meaning."""
         previous = self._last_flags
+        if motion and not self.dry_run and self.motion_guard is not None and isinstance(register, str):
+            self.motion_guard(self, register, params or {})  # keep-out volumes: may refuse, nothing sent
         if motion and not self.dry_run:
             self.motion_sent = True  # before the reply: a signal may come while it is on its way
             try:

@@ -271,6 +271,57 @@ def points_path(start_joints: Sequence[float], poses: Sequence[Sequence[float]],
     return np.concatenate(parts, axis=0)
 
 
+def pose_of(joints: Sequence[float], tcp_offset: Sequence[float] | None = None) -> list[float]:
+    """The TCP pose (mm, rad, base frame) at `joints`."""
+    from .arm import fk
+
+    return [float(v) for v in fk(list(joints), None if tcp_offset is None else list(tcp_offset))]
+
+
+def to_base(pose: Sequence[float], world: Sequence[float]) -> list[float]:
+    """A pose in the user's frame in the base frame (user = W . base, docs/PROTOCOL.md §15.15)."""
+    if not any(world):
+        return list(pose[:6])
+    from .rotations import matrix_to_pose, pose_to_matrix
+
+    return [float(v) for v in matrix_to_pose(np.linalg.inv(pose_to_matrix(list(world))) @ pose_to_matrix(list(pose[:6])))]
+
+
+def rpy_pose(pose: Sequence[float], axis_angle: bool) -> list[float]:
+    """A pose with roll, pitch, yaw, from one with a rotation vector when `axis_angle`."""
+    if not axis_angle:
+        return [float(v) for v in pose[:6]]
+    from .rotations import axis_angle_to_rpy
+
+    return [*(float(v) for v in pose[:3]), *axis_angle_to_rpy(*pose[3:6])]
+
+
+def tool_frame_end(start_pose: Sequence[float], delta: Sequence[float]) -> list[float]:
+    """Where a move of `delta` (mm, rad) in the tool frame from `start_pose` ends (base frame)."""
+    from .rotations import matrix_to_pose, pose_to_matrix
+
+    return [float(v) for v in matrix_to_pose(pose_to_matrix(list(start_pose)) @ pose_to_matrix(list(delta[:6])))]
+
+
+def arc_path(start_joints: Sequence[float], start_pose: Sequence[float], pose1: Sequence[float],
+             pose2: Sequence[float], percent: float, tcp_offset: Sequence[float] | None = None) -> np.ndarray | None:
+    """Samples of `percent` of the circle through the start, pose1 and pose2 (an arc is the share
+    that ends at pose2), the orientation turning from the start's to pose2's: None where no circle
+    passes (three points on a line) or the IK cannot follow it."""
+    from .geometry import arc_points, circle_through
+    from .rotations import matrix_to_quat, matrix_to_rpy, quat_slerp, quat_to_matrix, rpy_to_matrix
+
+    circle = circle_through(start_pose[:3], pose1[:3], pose2[:3])
+    if circle is None:
+        return None
+    sweep = min(percent / 100.0 * 2.0 * math.pi, 2.0 * math.pi)
+    points = arc_points(circle, sweep, step=math.radians(1.0))
+    q0, q2 = matrix_to_quat(rpy_to_matrix(*start_pose[3:6])), matrix_to_quat(rpy_to_matrix(*pose2[3:6]))
+    poses = [[*p, *matrix_to_rpy(quat_to_matrix(quat_slerp(q0, q2, i / max(len(points) - 1, 1))))]
+             for i, p in enumerate(points)]
+    return points_path(start_joints, poses, tcp_offset)
+
+
 # --------------------------------------------------------------------------
 # The check
 
