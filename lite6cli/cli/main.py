@@ -35,6 +35,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "kin": ("kin", "Kinematics on the controller: fk, ik, limit checks."),
     "log": ("log", "Record the report stream to a CSV or JSON-lines file."),
     "mode": ("mode", "Show or set the control mode."),
+    "modbus": ("modbus", "The controller's standard Modbus-TCP server: the PLC's view, by name or address."),
     "monitor": ("monitor", "A live dashboard of state, joints, pose and IO."),
     "move": ("move", "Motion: joint, line, home, circle, arc (waits by default)."),
     "pause-for": ("pause_for", "Queue a pause of SECONDS in the motion buffer."),

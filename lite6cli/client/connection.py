@@ -202,6 +202,49 @@ class Connection:
             frame = encode_request_payload(spec, payload, tid=tid, protocol=self.protocol)
             return self._exchange(spec, tid, frame, timeout)
 
+    def modbus(self, pdu: bytes, timeout: float | None = None) -> bytes:
+        """A standard Modbus-TCP request (protocol id 0) on this control connection, as the SDK
+        sends one (its transaction ids shared with the private protocol): the reply's PDU."""
+        from ..protocol import modbus_tcp as mb
+
+        with self._lock:
+            if self._closed:
+                raise ConnectionFailed("the connection is closed")
+            tid = self.next_tid()
+            frame = mb.frame(tid, pdu)
+            self._frames.clear()
+            if self.tracer:
+                self.tracer("send", frame)
+            self.transport.send(frame)
+            wait = self.timeout if timeout is None else timeout
+            deadline = time.monotonic() + wait
+            while True:
+                while self._frames:
+                    reply = self._frames.pop(0)
+                    if self.tracer:
+                        self.tracer("recv", reply)
+                    if (reply[0] << 8) | reply[1] != tid or (reply[2] << 8) | reply[3] != mb.PROTOCOL_STANDARD:
+                        continue  # feedback, or a late private-protocol answer
+                    try:
+                        return mb.split(reply)[3]
+                    except ValueError as exc:
+                        raise ConnectionFailed(f"malformed Modbus-TCP reply: {exc}") from None
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    raise ConnectionFailed(f"no Modbus-TCP reply from {self.description} within {wait:g} s")
+                try:
+                    data = self.transport.recv(left)
+                except TimeoutError:
+                    continue
+                if not data:
+                    self._closed = True
+                    raise ConnectionFailed(f"{self.description} closed the connection")
+                self._last_traffic = time.monotonic()
+                try:
+                    self._frames.extend(self._splitter.feed(data))
+                except CodecError as exc:
+                    raise ConnectionFailed(f"garbled stream from {self.description}: {exc}") from None
+
     def _exchange(self, spec: Register, tid: int, frame: bytes, timeout: float | None,
                   layout: Layout | None = None) -> Response:
         if self._closed:

@@ -82,6 +82,11 @@ class IOState:
     modbus_coils: tuple[int, ...] = (0,) * 8
     modbus_discrete: tuple[int, ...] = (1, 0, 1, 0, 0, 0, 0, 0)
     object_present: int = 0  # a test sets this: the vacuum gripper then senses a held object
+    # the standard Modbus-TCP server's own registers (sim/modbus_tcp.py, docs/MODBUS_TCP.md)
+    plc_bits: tuple[int, ...] = (0,) * 256  # coils 256-511
+    plc_registers: tuple[int, ...] = (0,) * 256  # holding registers 256-511
+    plc_blockly: tuple[int, ...] = (0,) * 16  # holding 48-63: the Blockly projects last asked for
+    plc_gcode: tuple[int, ...] = (0,) * 16  # holding 64-79: the G-code files last asked for
 
     @property
     def gripper(self) -> str:
@@ -161,6 +166,8 @@ _TUPLES: dict[str, tuple[int | None, float, float, bool]] = {
     "servo_codes": (8, 0, 255, True),
     "modbus_holding": (8, 0, 0xFFFF, True), "modbus_input": (8, 0, 0xFFFF, True),
     "modbus_coils": (8, 0, 1, True), "modbus_discrete": (8, 0, 1, True),
+    "plc_bits": (256, 0, 1, True), "plc_registers": (256, 0, 0xFFFF, True),
+    "plc_blockly": (16, 0, 0xFFFF, True), "plc_gcode": (16, 0, 0xFFFF, True),
 }
 # name -> (low, high) for the int fields; an int field not named here takes 0..2**31-1
 _INTS: dict[str, tuple[int, int]] = {

@@ -16,6 +16,7 @@ from ..protocol.errors import CodecError
 from ..protocol.fields import zero_value
 from ..protocol.frame import (
     PRIVATE_PROTOCOLS,
+    PROTOCOL_MODBUS,
     STATE_ERROR,
     STATE_NOT_READY,
     STATE_WARNING,
@@ -24,6 +25,7 @@ from ..protocol.frame import (
 )
 from ..protocol.registers import BY_NUMBER, Register
 from . import handlers as _handlers  # noqa: F401 (importing it fills dispatch.HANDLERS)
+from . import modbus_tcp
 from .dispatch import HANDLERS, Fault, Refused, Warn
 
 if TYPE_CHECKING:
@@ -77,8 +79,10 @@ def handle_frame(ctl: Controller, frame: bytes, session: Session | None = None) 
     """One request frame in, one response frame out (None: no reply is due)."""
     session = session or Session()
     protocol = (frame[2] << 8) | frame[3] if len(frame) >= 4 else -1
+    if protocol == PROTOCOL_MODBUS:
+        return modbus_tcp.handle(ctl, frame)  # the standard Modbus-TCP server beside it
     if protocol not in PRIVATE_PROTOCOLS:
-        return None  # heartbeat (1) and standard Modbus (0) frames are not answered here
+        return None  # heartbeat (1) frames are not answered
     try:
         req = decode_request(frame, strict=False)
     except CodecError:
