@@ -360,3 +360,19 @@ def set_request(name: str, address: int | None, values: Sequence[float]) -> tupl
     if count == 1 and block.name not in TASK_BLOCKS:
         return block, start, write_register_pdu(start, regs[0])
     return block, start, write_registers_pdu(start, regs)
+
+
+def markdown_map() -> str:
+    """docs/MODBUS_TCP.md's address table, made from MAP (tests/protocol/test_modbus_tcp.py checks
+    the document holds exactly this)."""
+    lines = ["| table | addresses | name | access | scale | unit | meaning |", "|---|---|---|---|---|---|---|"]
+    for b in MAP:
+        span = f"{b.start}-{b.stop - 1}" if b.count > 1 else str(b.start)
+        scale = "/".join(f"{s:g}" for s in b.scale) if isinstance(b.scale, tuple) else f"{b.scale:g}"
+        access = "read/write" if b.writable else "read"
+        lines.append(f"| {b.table} | {span} | `{b.name}` | {access} | ×{scale} | {b.unit} | {b.meaning} |")
+    return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":  # print the table for docs/MODBUS_TCP.md
+    print(markdown_map(), end="")

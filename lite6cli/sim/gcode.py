@@ -3,8 +3,9 @@
 Each line is read by the shared interpreter (protocol/gcode.py) and performed
 as the protocol requests it stands for, through the same handlers as on the
 control port, so the simulator moves, queues and refuses exactly as it does
-for those. The reply: a code (0 done, 1 the arm has an error, 2 a warning,
-9 not ready to move, 10 refused, 12 a line the controller cannot read), then
+for those. The reply: a code (0 carried out, whatever the state; 1 the arm has an error,
+2 a warning, 9 a move refused as the arm is not ready, 10 refused, 12 a line the controller
+cannot read), then
 `mode << 4 | state`, the error code, and the queued command count (u16, big-endian).
 """
 
@@ -69,7 +70,9 @@ class GcodeSession:
             return CODE_ERROR
         if rsp.invalid:
             return CODE_INVALID
-        if rsp.not_ready:
+        if rsp.not_ready and self.session.refused:
+            # only a command the arm refused (a move while not ready): an enable, a mode or a
+            # state change is carried out whatever the state, and the state is in byte 1
             return CODE_NOT_READY
         if rsp.has_warning:
             return CODE_WARNING

@@ -12,8 +12,8 @@ import math
 import struct
 from typing import TYPE_CHECKING
 
-from ..protocol import toolio
 from ..protocol import modbus_tcp as mb
+from ..protocol import toolio
 from . import tool_io
 from .dispatch import Warn
 

@@ -39,6 +39,7 @@ class Session:
         self.send = send
         self.feedback_mask = 0
         self.closed = False
+        self.refused = False  # the last request's handler refused it (not ready, wrong mode)
 
     def push(self, frame: bytes) -> None:
         if self.send is not None and not self.closed:
@@ -91,6 +92,7 @@ def handle_frame(ctl: Controller, frame: bytes, session: Session | None = None) 
     if delay is None:
         return None  # injected silence
     ctl.advance()
+    session.refused = False
     spec = BY_NUMBER.get(req.register)
     handler = HANDLERS.get(req.register)
     params: dict[str, Any] | None = None
@@ -108,6 +110,7 @@ def handle_frame(ctl: Controller, frame: bytes, session: Session | None = None) 
         except Refused as r:
             params = r.response
             extra_state = STATE_NOT_READY
+            session.refused = True
         except Fault as f:
             ctl.fault(f.code, f.info)
         except (ValueError, ArithmeticError):

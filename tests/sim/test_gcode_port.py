@@ -97,3 +97,38 @@ def test_the_served_simulator_listens_on_the_shifted_port_and_the_sdk_client_agr
             assert (code, mode, err) == (0, 0, 0) and count >= 1
         finally:
             client.close()
+
+
+def test_enable_mode_and_state_lines_answer_0_whatever_the_state():
+    w = Wire()  # powered on: disabled, state 4
+    s = GcodeSession(w.ctl)
+    for line in (b"M100P1", b"M103P0", b"M104P0"):
+        code, _mode, _state, err, _count = decode(s.handle_line(line))
+        assert (code, err) == (0, 0), line
+    assert decode(s.handle_line(b"M103P1"))[0] == 0  # a mode change: state 5 afterwards, still 0
+    assert decode(s.handle_line(b"G0X250Y0Z200"))[0] == CODE_NOT_READY  # a move it refuses
+
+
+def test_the_vendor_clients_execute_file_runs_a_program_that_enables_the_arm_first(tmp_path):
+    from xarm.tools.gcode import GcodeClient
+
+    program = tmp_path / "part.nc"
+    program.write_text("M100 P1\nM103 P0\nM104 P0\nG90\nG0 X250 Y0 Z200 A180 B0 C0\n"
+                       "G1 X270 Y20 Z180 F3000\nM30\n")
+    with serving(50.0) as sim:
+        port = int(sim.target.rsplit(":", 1)[1])
+        client = GcodeClient.__new__(GcodeClient)  # its constructor dials port 504 itself
+        client.logger = __import__("logging").getLogger("test")
+        client.sock = socket.create_connection(("127.0.0.1", shifted(port)["gcode"]), timeout=10)
+        client._lock = __import__("threading").Lock()
+        try:
+            assert client.execute_file(str(program)) == 0
+        finally:
+            client.close()
+        import time
+
+        deadline = time.monotonic() + 30
+        while sim.call(lambda c: bool(c.current or c.queue)) and time.monotonic() < deadline:
+            time.sleep(0.02)
+        pose = sim.call(lambda c: c.tcp_pose())
+    assert pose[:3] == pytest.approx([270, 20, 180], abs=0.05)

@@ -69,7 +69,7 @@ def _shown(block: mb.Block, start: int, values: list[float | int]) -> str:
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 modbus get robot-state\n  lite6 modbus get tcp-pose\n"
-                    "  lite6 modbus set user-register 256 7\n  lite6 modbus read-input-registers 32 4\n"
+                    "  lite6 modbus set user-register 256 7\n  lite6 modbus read-input 32 4\n"
                     "  lite6 modbus map")
 def command() -> None:
     """The controller's standard Modbus-TCP server (the PLC's view): by name or by address."""
@@ -173,9 +173,9 @@ def _reader(cmd: str, function: int, what: str, signed_option: bool, sdk: str):
 
 
 _reader("read-coils", mb.READ_COILS, "coil", False, "read_coil_bits")
-_reader("read-discrete-inputs", mb.READ_DISCRETE, "discrete input", False, "read_input_bits")
-_reader("read-holding-registers", mb.READ_HOLDING, "holding register", True, "read_holding_registers")
-_reader("read-input-registers", mb.READ_INPUT, "input register", True, "read_input_registers")
+_reader("read-discrete", mb.READ_DISCRETE, "discrete input", False, "read_input_bits")
+_reader("read-holding", mb.READ_HOLDING, "holding register", True, "read_holding_registers")
+_reader("read-input", mb.READ_INPUT, "input register", True, "read_input_registers")
 
 
 def _written(env: Environment, data: dict) -> None:
@@ -209,8 +209,8 @@ def write_coils(env: Environment, address: str, bits: tuple[str, ...]) -> None:
     _written(env, {"address": a, "values": [int(b) for b in bits]})
 
 
-@command.command("write-register", context_settings=NUMBERS,
-                 epilog="\b\nExamples:\n  lite6 modbus write-register 256 7")
+@command.command("write-single", context_settings=NUMBERS,
+                 epilog="\b\nExamples:\n  lite6 modbus write-single 256 7")
 @click.argument("address")
 @click.argument("value")
 @json_option
@@ -222,8 +222,8 @@ def write_register(env: Environment, address: str, value: str) -> None:
     _written(env, {"address": a, "values": [v]})
 
 
-@command.command("write-registers", context_settings=NUMBERS,
-                 epilog="\b\nExamples:\n  lite6 modbus write-registers 256 1 2 3")
+@command.command("write-holding", context_settings=NUMBERS,
+                 epilog="\b\nExamples:\n  lite6 modbus write-holding 256 1 2 3")
 @click.argument("address")
 @click.argument("values", nargs=-1, required=True)
 @json_option
@@ -252,8 +252,8 @@ def mask_write(env: Environment, address: str, and_mask: str, or_mask: str) -> N
     _written(env, {"address": a, "and_mask": _int(and_mask, "and-mask"), "or_mask": _int(or_mask, "or-mask")})
 
 
-@command.command("write-read", context_settings=NUMBERS,
-                 epilog="\b\nExamples:\n  lite6 modbus write-read 256 2 256 5 6")
+@command.command("read-write", context_settings=NUMBERS,
+                 epilog="\b\nExamples:\n  lite6 modbus read-write 256 2 256 5 6")
 @click.argument("read_address")
 @click.argument("read_count")
 @click.argument("write_address")
