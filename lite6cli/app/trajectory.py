@@ -37,6 +37,14 @@ def record(arm: Arm, on: bool) -> None:
     arm.call("set_traj_record", {"on": 1 if on else 0})
 
 
+def record_seconds(arm: Arm) -> float:
+    """The seconds recorded: during a recording and after it, before saving (fw >= 2.4.0)."""
+    from ..protocol import common
+
+    raw = arm.call("get_common_info", {"info_type": common.RECORD_SECONDS})["value"]
+    return round(common.decode_record_seconds(bytes(raw).ljust(4, b"\0")), 3)
+
+
 def wait_status(arm: Arm, ok: int, failed: int) -> int:
     deadline = time.monotonic() + STATUS_TIMEOUT
     while True:

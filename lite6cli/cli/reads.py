@@ -75,7 +75,7 @@ READERS: dict[str, tuple[str, Callable[[Environment], Any]]] = {
     "voltages": ("joint voltages (V)", lambda e: [v / 100 for v in _report(e).voltages[:6]]),
     "currents": ("joint currents (A)", lambda e: [round(v, 4) for v in _report(e).currents[:6]]),
     "dh": ("DH parameters reported by the controller", lambda e: _dh(e)),
-    "movement": ("movement flag", lambda e: e.arm().call("get_movement")["movement"]),
+    "movement": ("the executing motion command's register (0x17 joint move, 0x15 line; 0: none)", lambda e: e.arm().call("get_movement")["movement"]),
     "power-version": ("power-board version", lambda e: list(e.arm().call("get_pwr_version")["version"])),
     "hardware-types": ("hardware types", lambda e: list(e.arm().call("get_hd_types")["types"])),
     "counter": ("the report counter", lambda e: _report(e).counter),

@@ -28,6 +28,9 @@ MONITOR_DEVICES = {"off": 0, "xarm-gripper": 1, "xarm-gripper-g2": 2, "bio-gripp
 
 # GET_COMMON_INFO types answered with one byte
 POE_STATUS, IDEN_STATUS = 1, 2
+# GET_COMMON_INFO type 50: the seconds recorded so far (fp32 little-endian, fw >= 2.4.0), valid
+# during a recording and after it (the SDK's get_record_seconds)
+RECORD_SECONDS = 50
 INT32_MAX = 0x7FFFFFFF
 
 # GET_TRAJ_SPEEDING (230): the playback speed factors it checks, and its result codes
@@ -45,6 +48,14 @@ def encode_ints(values: list[int] | tuple[int, ...]) -> bytes:
 def decode_ints(raw: bytes) -> list[int]:
     """A GET_COMMON_PARAM integer value: each a u32, big-endian (a short tail is ignored)."""
     return [int.from_bytes(raw[i:i + 4], "big") for i in range(0, len(raw) - len(raw) % 4, 4)]
+
+
+def encode_record_seconds(seconds: float) -> bytes:
+    return struct.pack("<f", seconds)
+
+
+def decode_record_seconds(raw: bytes) -> float:
+    return struct.unpack("<f", raw[:4])[0]
 
 
 def answer(param_type: int, stored: bytes) -> bytes:

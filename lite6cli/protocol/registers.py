@@ -688,7 +688,7 @@ REGISTERS: tuple[Register, ...] = (
       ),
       sdk_only=True,
     ),
-    R(69, 'get_movement', 'settings', 'Movement state (SDK only).',
+    R(69, 'get_movement', 'settings', 'The executing motion command\'s register, 0 when none (SDK only).',
       response=(
           F('movement', 'u8'),
       ),

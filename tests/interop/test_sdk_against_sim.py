@@ -737,3 +737,43 @@ def test_sdk_calibration_from_alike_poses_is_refused(arm: Guarded) -> None:
     code, xyz = arm.calibrate_tcp_coordinate_offset([[250, 0, 160, 180, 0, 0]] * 4)
     assert list(xyz) == [0, 0, 0] and wait_until(lambda: arm.warn_code == 12, 1.0), (code, xyz, arm.warn_code)
     assert arm.clean_warn() == 0
+
+
+# -- what the controller says is executing, and how long a recording is -------------------------
+
+def test_register_69_names_the_executing_motion_command(arm: Guarded, sim: Sim) -> None:
+    """GET_MOVEMENT (69) answers the register of the command being executed (the vendor's
+    register list: 0x17 a joint move, 0x15 a line), 0 when nothing runs (docs/PROTOCOL.md §6.6)."""
+    make_ready(arm)
+    assert arm.set_servo_angle(angle=[0.0] * 6, speed=100, wait=True, timeout=10) == 0
+    assert arm.sdk._arm.get_movement() == (0, 0)
+    sim.set_speed(1.0)
+    try:
+        assert arm.set_servo_angle(angle=[40.0, 0.0, 20.0, 0.0, 0.0, 0.0], speed=20, wait=False) == 0
+        assert wait_until(lambda: arm.sdk._arm.get_movement() == (0, 0x17), 5.0)
+        assert arm.set_state(4) == 0
+        make_ready(arm)
+        pose = arm.get_position()[1]
+        assert arm.set_position(x=pose[0] + 40, y=pose[1], z=pose[2], roll=pose[3], pitch=pose[4], yaw=pose[5],
+                                speed=20, wait=False) == 0
+        assert wait_until(lambda: arm.sdk._arm.get_movement() == (0, 0x15), 5.0)
+    finally:
+        sim.set_speed(SPEED)
+        arm.set_state(4)
+        make_ready(arm)
+    assert wait_until(lambda: arm.sdk._arm.get_movement() == (0, 0), 2.0)
+
+
+def test_record_seconds_count_during_and_after_a_recording(arm: Guarded) -> None:
+    """get_record_seconds (common info 50) is the recorded duration during a recording and after it."""
+    make_ready(arm)
+    assert arm.set_servo_angle(angle=[0.0] * 6, speed=100, wait=True, timeout=10) == 0
+    assert arm.start_record_trajectory() == 0
+    assert arm.set_servo_angle(angle=[30.0, 0.0, 10.0, 0.0, 0.0, 0.0], speed=30, wait=True, timeout=10) == 0
+    code, during = arm.get_record_seconds()
+    assert code == 0 and during >= 0.9  # a 30° joint move at 30°/s lasts at least a second
+    assert arm.stop_record_trajectory() == 0
+    code, after = arm.get_record_seconds()
+    assert code == 0 and after >= during
+    assert arm.set_servo_angle(angle=[0.0] * 6, speed=100, wait=True, timeout=10) == 0
+    assert arm.get_record_seconds() == (0, after)  # stopped: it no longer grows

@@ -1,4 +1,4 @@
-"""`lite6 traj record start|stop`, `save NAME`, `load NAME`, `play`, `status`, `speeding`; `list`, `length NAME`
+"""`lite6 traj record start|stop|seconds`, `save NAME`, `load NAME`, `play`, `status`, `speeding`; `list`, `length NAME`
 and `delete NAME` through the controller's Studio HTTP service, as the SDK does (docs/PROTOCOL.md §17)."""
 
 from __future__ import annotations
@@ -25,12 +25,18 @@ def command() -> None:
     """Trajectory recording (in teach mode or during motion), saving, loading and playback."""
 
 
-@command.command("record", epilog="\b\nExamples:\n  lite6 traj record start\n  lite6 traj record stop && lite6 traj save pick.traj")
-@click.argument("action", type=click.Choice(["start", "stop"]))
+@command.command("record", epilog="\b\nExamples:\n  lite6 traj record start\n  lite6 traj record stop && lite6 traj save pick.traj\n"
+                                 "  lite6 traj record seconds")
+@click.argument("action", type=click.Choice(["start", "stop", "seconds"]))
 @json_option
 @click.pass_obj
 def record(env: Environment, action: str) -> None:
-    """Start or stop recording joint samples."""
+    """Start or stop recording joint samples; `seconds`: how long the recording is, during it and
+    after it (before saving), as the controller counts it (common info 50)."""
+    if action == "seconds":
+        seconds = T.record_seconds(env.arm())
+        emit(env, {"seconds": seconds}, lambda e, d: e.stdout.write(f"{d['seconds']:.2f} s recorded\n"))
+        return
     T.record(env.arm(), action == "start")
     emit(env, {"recording": action == "start"}, lambda e, d: e.stdout.write("recording started\n" if d["recording"] else "recording stopped\n"))
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from ...protocol import common, errorinfo, modbus_rtu, toolio
 from ..dispatch import Warn, handles
+from ..motion import TICK
 from ..store import ARM_SN, BOX_SN, FIRMWARE
 
 
@@ -140,9 +141,16 @@ def set_dh(ctl, p, call):
     return {"result": 0}
 
 
+# the motion registers GET_MOVEMENT names while one executes (docs/PROTOCOL.md §6.6)
+_MOTION_REGISTERS = frozenset({21, 22, 23, 24, 25, 27, 28, 92})
+
+
 @handles("get_movement")
 def get_movement(ctl, p, call):
-    return {"movement": 1 if ctl.s.state == 1 else 0}
+    # the register of the command being executed: 0x17 during a joint move, 0x15 during a line
+    task = ctl.current
+    register = getattr(task, "register", 0) if ctl.s.state == 1 else 0
+    return {"movement": register if register in _MOTION_REGISTERS else 0}
 
 
 @handles("set_timer", "cancel_timer")
@@ -246,6 +254,10 @@ def get_common_info(ctl, p, call):
     # in progress (0); else the current error's details when it has them (docs/PROTOCOL.md §6.12)
     if p["info_type"] in (common.POE_STATUS, common.IDEN_STATUS):
         return {"value": bytes(1)}
+    if p["info_type"] == common.RECORD_SECONDS:
+        # one joint sample per control tick while recording; the last recording's length after it
+        samples = ctl.recording if ctl.recording is not None else ctl.last_recording
+        return {"value": common.encode_record_seconds(len(samples or ()) * TICK)}
     stored = ctl.s.error_info.get(str(p["info_type"]))
     return {"value": bytes.fromhex(stored) if stored else bytes(errorinfo.size(p["info_type"]))}
 
