@@ -238,12 +238,12 @@ class Controller:
                 self.current = self.queue.popleft()
                 self.set_state(1)
                 self.current.begin(self)
-                self.feedback(self.current, 1, 0)
+                self.feedback(self.current, self.current.start_kind, 0)
             done = self.current.step(self)
             if not done:
                 return
             finished, self.current = self.current, None
-            self.feedback(finished, 2, 0)
+            self.feedback(finished, finished.finish_kind, 0)
             if finished.consumes_tick:
                 return
 
@@ -259,7 +259,7 @@ class Controller:
     def clear_motion(self, discarded_code: int = 2) -> None:
         """Drop the queue and the current task (STOP, errors, configuration changes)."""
         for task in ([self.current] if self.current else []) + list(self.queue):
-            self.feedback(task, 2, discarded_code)
+            self.feedback(task, task.finish_kind, discarded_code)
         self.current = None
         self.queue.clear()
         self.servo_target = None

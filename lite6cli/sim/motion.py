@@ -28,8 +28,13 @@ PLAYBACK_MODE = 11
 STEP_SLACK = 1.5  # a tick's joint change may exceed max speed x TICK by this factor before error 24
 
 
+# feedback types (register 254's mask bits, docs/PROTOCOL.md §5.4)
+MOTION_START, MOTION_FINISH, OTHER_START, OTHER_FINISH = 1, 2, 32, 64
+
+
 class Task:
     register = 0
+    start_kind, finish_kind = MOTION_START, MOTION_FINISH  # the feedback types it sends
     consumes_tick = True  # False: instantaneous (IO, settings); the next task starts in the same tick
 
     def __init__(self, origin: Any = None):
@@ -278,6 +283,8 @@ class PlaybackTask(Task):
     """Replays recorded joint samples (one per tick) at an integer speed factor."""
 
     register = 64
+    # a playback is an "other command" to the SDKs: they wait for type 64 at its end
+    start_kind, finish_kind = OTHER_START, OTHER_FINISH
 
     def __init__(self, samples: list[list[float]], times: int, factor: int, origin=None):
         super().__init__(origin)

@@ -777,3 +777,28 @@ def test_record_seconds_count_during_and_after_a_recording(arm: Guarded) -> None
     assert code == 0 and after >= during
     assert arm.set_servo_angle(angle=[0.0] * 6, speed=100, wait=True, timeout=10) == 0
     assert arm.get_record_seconds() == (0, after)  # stopped: it no longer grows
+
+
+def test_save_and_load_without_a_time_limit_end_on_the_feedback(arm: Guarded) -> None:
+    """With feedback the SDK waits for the type-64 frame of SAVE_TRAJ / LOAD_TRAJ, with no time
+    limit when it is given none (the C++ SDK's playback load does so): the simulator sends it."""
+    make_ready(arm)
+    assert arm.start_record_trajectory() == 0
+    assert arm.set_servo_angle(angle=[20.0, 0.0, 10.0, 0.0, 0.0, 0.0], speed=60, wait=True, timeout=10) == 0
+    assert arm.stop_record_trajectory() == 0
+    inner = arm.sdk._arm
+    assert inner._support_feedback
+    waited: list[tuple[int, int]] = []  # (code, feedback code): -1 when the SDK saw no frame
+    original = inner._wait_feedback
+    inner._wait_feedback = lambda *a, **kw: waited.append(original(*a, **kw)) or waited[-1]
+    try:
+        assert arm.save_record_trajectory("sdk_fb", wait=True, timeout=None) == 0
+        assert arm.load_trajectory("sdk_fb", wait=True, timeout=None) == 0
+        assert arm.load_trajectory("sdk_no_such", wait=True, timeout=None) != 0
+        assert arm.playback_trajectory(times=1, filename="sdk_fb", wait=True) == 0
+    finally:
+        inner._wait_feedback = original
+    # the Python SDK gives up after half a second in state 2 (-1); the C++ SDK waits on: the frame
+    assert waited == [(0, 0), (0, 0), (0, 1), (0, 0), (0, 0)]
+    assert joints_error(arm.angles, [20.0, 0.0, 10.0, 0.0, 0.0, 0.0]) <= ANG_TOL
+    make_ready(arm)

@@ -112,3 +112,29 @@ def test_recording_while_hand_guiding_in_teach_mode(tmp_path):
     w("play_traj", times=1, speed_factor=1)
     w.settle()
     assert w.ctl.s.joints[0] == pytest.approx(0.49)
+
+
+def test_save_load_and_play_send_the_other_command_feedback(tmp_path):
+    """The SDKs add type 64 to the feedback mask around SAVE_TRAJ, LOAD_TRAJ and PLAY_TRAJ and wait
+    for a type-64 frame with the command's transaction id (docs/PROTOCOL.md §5.4)."""
+    from lite6cli.protocol import decode_feedback
+
+    w = Wire()
+    w.record_trajectory(tmp_path, "fb.traj")
+    w("set_feedback_type", mask=64)
+    w.pushed.clear()
+    for register, params in (("save_traj", {"filename": "fb2.traj"}), ("load_traj", {"filename": "fb2.traj"}),
+                             ("load_traj", {"filename": "missing.traj"})):
+        rsp = w.raw(register, params)
+        (frame,) = w.pushed
+        fb = decode_feedback(frame)
+        assert (fb.tid, fb.feedback_type, fb.register) == (rsp.tid, 64, rsp.register)
+        assert fb.code == (1 if "missing" in params["filename"] else 0), register
+        w.pushed.clear()
+    w("load_traj", filename="fb2.traj")
+    w.pushed.clear()
+    w("set_feedback_type", mask=96)
+    rsp = w.raw("play_traj", {"times": 1, "speed_factor": 1})
+    w.settle()
+    kinds = [(decode_feedback(f).tid, decode_feedback(f).feedback_type, decode_feedback(f).code) for f in w.pushed]
+    assert kinds == [(rsp.tid, 32, 0), (rsp.tid, 64, 0)]

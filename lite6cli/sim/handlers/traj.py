@@ -20,6 +20,17 @@ def _name(raw: str) -> str:
     return name
 
 
+SUCCESS, FAILURE = 0, 1  # an "other command" feedback's code
+
+
+def _finished(ctl, call, code: int) -> None:
+    """The "other command finished" feedback (type 64) the SDKs wait for after SAVE_TRAJ and
+    LOAD_TRAJ (they ask for it through 254 around the request; docs/PROTOCOL.md §5.4)."""
+    task = motion.Task(call.origin)
+    task.register = call.register
+    ctl.feedback(task, motion.OTHER_FINISH, code)
+
+
 @handles("set_traj_record")
 def set_traj_record(ctl, p, call):
     if p["on"]:
@@ -35,6 +46,7 @@ def save_traj(ctl, p, call):
     samples = ctl.last_recording or ctl.recording
     if not samples:
         ctl.traj_status = SAVE_FAILED
+        _finished(ctl, call, FAILURE)
         return
     ctl.s.trajectories[name] = [list(q) for q in samples]
     if ctl.traj_dir is not None:
@@ -42,6 +54,7 @@ def save_traj(ctl, p, call):
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(json.dumps({"period": motion.TICK, "joints": ctl.s.trajectories[name]}))
     ctl.traj_status = SAVE_OK
+    _finished(ctl, call, SUCCESS)
 
 
 @handles("load_traj")
@@ -55,9 +68,11 @@ def load_traj(ctl, p, call):
             samples = None
     if not samples:
         ctl.traj_status = LOAD_FAILED
+        _finished(ctl, call, FAILURE)
         return
     ctl.loaded_trajectory = samples
     ctl.traj_status = LOAD_OK
+    _finished(ctl, call, SUCCESS)
 
 
 @handles("get_traj_rw_status")
