@@ -29,6 +29,18 @@ DIAGNOSTIC = frozenset({"get_error", "get_state", "servo_dbmsg", "servo_error", 
 CHECK_ONLY = 1  # only_check_type 1: judge the move from where the arm is now, move nothing (§6.3)
 
 
+# motion_type of a Cartesian move (the SDK's kwarg): 0 a straight line; 1 a straight line, or
+# a joint-space move to the pose where no line reaches it; 2 a joint-space move to the pose
+MOTION_TYPES = {"linear": 0, "linear-else-joint": 1, "joint": 2}
+
+
+def _motion_type(motion_type: int, check_only: bool) -> dict[str, int]:
+    """The optional only_check_type / motion_type bytes, sent only when set (as the SDK does)."""
+    if not motion_type:
+        return _check(check_only)
+    return {"only_check_type": CHECK_ONLY if check_only else 0, "motion_type": motion_type}
+
+
 def _check(check_only: bool) -> dict[str, int]:
     """The optional only_check_type byte, sent only when set (as the SDK leaves it out)."""
     return {"only_check_type": CHECK_ONLY} if check_only else {}
@@ -346,19 +358,23 @@ class Arm:
                                         **_check(check_only)})
 
     def move_line(self, pose: list[float], speed: float, acc: float, radius: float = -1.0,
-                  tool: bool = False, axis_angle: bool = False, check_only: bool = False) -> dict:
+                  tool: bool = False, axis_angle: bool = False, check_only: bool = False,
+                  motion_type: int = 0) -> dict:
         """Straight line (21, the SDK's common form): absolute, or in the tool frame."""
         return self.move("move_line", {"pose": tuple(pose), "speed": speed, "acc": acc, "mvtime": 0.0,
                                        "radius": radius, "coord": 1 if tool else 0,
                                        "is_axis_angle": 1 if axis_angle else 0,
-                                       "only_check_type": CHECK_ONLY if check_only else 0})
+                                       "only_check_type": CHECK_ONLY if check_only else 0,
+                                       **({"motion_type": motion_type} if motion_type else {})})
 
     def move_relative(self, delta: list[float], speed: float, acc: float, radius: float = -1.0,
-                      joint: bool = False, axis_angle: bool = False, check_only: bool = False) -> dict:
+                      joint: bool = False, axis_angle: bool = False, check_only: bool = False,
+                      motion_type: int = 0) -> dict:
         """Relative move (83): joint offsets, or a Cartesian offset in the base frame."""
         return self.move("move_relative", {"delta": (*delta[:6], 0.0), "speed": speed, "acc": acc,
                                            "mvtime": 0.0, "radius": radius, "is_joint_motion": int(joint),
-                                           "is_axis_angle": int(axis_angle), **_check(check_only)})
+                                           "is_axis_angle": int(axis_angle),
+                                           **_motion_type(motion_type, check_only)})
 
     def move_home(self, speed: float, acc: float, check_only: bool = False) -> dict:
         return self.move("move_home", {"speed": speed, "acc": acc, "mvtime": 0.0, **_check(check_only)})

@@ -205,7 +205,7 @@ def _cases():
     for line in help_examples():
         cases.append(pytest.param(line, None, id=f"help: {line}"))
         seen.add(line)
-    for doc in ("README.md", "recipes/README.md"):
+    for doc in ("README.md", "recipes/README.md", "docs/MODBUS_TCP.md"):
         for line, error in doc_examples(ROOT / doc):
             if line not in seen:
                 seen.add(line)

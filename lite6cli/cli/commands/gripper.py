@@ -30,12 +30,13 @@ def gripper_status(env: Environment) -> None:
 
 
 def _action(name: str, doc: str):
-    @command.command(name, help=doc, epilog=f"\b\nExample:\n  lite6 gripper {name}")
+    @command.command(name, help=doc, epilog=f"\b\nExamples:\n  lite6 gripper {name}\n  lite6 gripper {name} --now")
+    @click.option("--now", is_flag=True, help="Switch at once, even mid-move (the SDK's sync=False, fw >= 2.4.101).")
     @json_option
     @click.pass_obj
-    def run(env: Environment) -> None:
-        env.arm().gripper(name)
-        emit(env, {"gripper": name, **_state(env)},
+    def run(env: Environment, now: bool) -> None:
+        env.arm().gripper(name, now=now)
+        emit(env, {"gripper": name, "now": now, **_state(env)},
              lambda e, d: e.stdout.write(f"gripper {name}: {d['state']}\n"))
 
     return run

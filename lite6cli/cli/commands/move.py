@@ -10,6 +10,7 @@ from ...app import values as A
 from ...app.env import Environment
 from ...app.motion_checks import check_relative, check_relative_joints, circle_end
 from ...app.output import emit, format_value
+from ...client.arm import MOTION_TYPES
 from ...errors import EXIT_OTHER, BadInput
 from ...protocol import codes
 from ..options import NUMBER, NUMBERS, json_option, number
@@ -116,7 +117,8 @@ def joint(env: Environment, joints, speed, acc, radius, relative, check_only, wa
 @command.command(context_settings=NUMBERS, epilog="\b\nExamples:\n  lite6 move line 250 0 200 180 0 0 --speed 100\n"
                  "  lite6 move line 0 0 -30 0 0 0 --tool      # 30 mm along the tool's z\n"
                  "  lite6 move line 250 0 200 3.1416 0 0 --axis-angle --radians\n"
-                 "  lite6 move line 250 0 150 180 0 0 --check-only   # can it? nothing moves")
+                 "  lite6 move line 250 0 150 180 0 0 --check-only   # can it? nothing moves\n"
+                 "  lite6 move line 250 50 200 180 0 0 --motion-type joint")
 @click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z ROLL PITCH YAW")
 @click.option("--speed", type=NUMBER, help="TCP speed, mm/s (default 100, max 500).")
 @click.option("--acc", type=NUMBER, help="TCP acceleration, mm/s^2 (default 2000, max 50000).")
@@ -124,10 +126,13 @@ def joint(env: Environment, joints, speed, acc, radius, relative, check_only, wa
 @click.option("--relative", is_flag=True, help="Offsets from the current pose (base frame).")
 @click.option("--tool", is_flag=True, help="Offsets in the tool frame.")
 @click.option("--axis-angle", is_flag=True, help="Orientation as an axis-angle vector (rx ry rz).")
+@click.option("--motion-type", type=click.Choice(list(MOTION_TYPES)), default="linear", show_default=True,
+              help="linear: a straight line; linear-else-joint: a joint-space move to the pose where no line "
+                   "reaches it; joint: a joint-space move to the pose (the SDK's motion_type 0, 1, 2).")
 @check_option
 @motion_options
 @click.pass_obj
-def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle, check_only, wait,
+def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle, motion_type, check_only, wait,
          wait_timeout) -> int | None:
     """Straight-line move of the TCP."""
     if relative and tool:
@@ -138,10 +143,11 @@ def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle,
     ask_first(env, check_only, wait, wait_timeout)
     if (relative or tool) and not arm.dry_run:  # where it ends, from where the arm is
         check_relative(arm.pose(), p, tool=tool)
+    mt = MOTION_TYPES[motion_type]
     if relative:
-        reply = arm.move_relative(p, v, a, r, axis_angle=axis_angle, check_only=check_only)
+        reply = arm.move_relative(p, v, a, r, axis_angle=axis_angle, check_only=check_only, motion_type=mt)
     else:
-        reply = arm.move_line(p, v, a, r, tool=tool, axis_angle=axis_angle, check_only=check_only)
+        reply = arm.move_line(p, v, a, r, tool=tool, axis_angle=axis_angle, check_only=check_only, motion_type=mt)
     if check_only:
         return checked(env, "move line", reply)
     target = None if relative or tool or axis_angle else p
