@@ -73,15 +73,24 @@ def trace_printer(env: Environment, stamps: bool = False):
 
     first: list[float] = []
 
+    def private(direction: str, frame: bytes) -> str:
+        d = describe_request(frame) if direction == "send" else describe_response(frame)
+        fields = " ".join(f"{f.name}={format_value(f.value)}" for f in d.fields)
+        flags = ",".join(d.header.get("flags", [])) if direction != "send" else ""
+        text = f"{d.name}{' [' + flags + ']' if flags else ''} {fields}".rstrip()
+        if d.notes:
+            text += "  (" + "; ".join(d.notes) + ")"
+        return text
+
     def show(direction: str, frame: bytes) -> None:
         arrow = "->" if direction == "send" else "<-"
         try:
-            d = describe_request(frame) if direction == "send" else describe_response(frame)
-            fields = " ".join(f"{f.name}={format_value(f.value)}" for f in d.fields)
-            flags = ",".join(d.header.get("flags", [])) if direction != "send" else ""
-            text = f"{d.name}{' [' + flags + ']' if flags else ''} {fields}".rstrip()
-            if d.notes:
-                text += "  (" + "; ".join(d.notes) + ")"
+            if len(frame) > 7 and frame[2] == frame[3] == 0:  # protocol 0: standard Modbus-TCP
+                from ..protocol.modbus_tcp import describe
+
+                text = describe(frame)
+            else:
+                text = private(direction, frame)
         except Exception as exc:  # a trace must never break the command
             text = f"(undecoded: {exc})"
         when = ""

@@ -376,3 +376,16 @@ def markdown_map() -> str:
 
 if __name__ == "__main__":  # print the table for docs/MODBUS_TCP.md
     print(markdown_map(), end="")
+
+
+def describe(frame_bytes: bytes) -> str:
+    """One line for --trace: the function and its addresses (or the exception) of a frame."""
+    _tid, _protocol, unit, pdu = split(frame_bytes)
+    fn = pdu[0] if pdu else 0
+    if fn & 0x80:
+        code = pdu[1] if len(pdu) > 1 else 0
+        return f"Modbus-TCP exception {code} ({EXCEPTIONS.get(code, 'unknown')}) to function {fn & 0x7F}"
+    text = f"Modbus-TCP {FUNCTIONS.get(fn, f'function {fn}')} unit={unit}"
+    if len(pdu) >= 5:
+        text += f" address={struct.unpack_from('>H', pdu, 1)[0]}"
+    return text

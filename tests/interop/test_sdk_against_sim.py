@@ -745,18 +745,18 @@ def test_register_69_names_the_executing_motion_command(arm: Guarded, sim: Sim) 
     """GET_MOVEMENT (69) answers the register of the command being executed (the vendor's
     register list: 0x17 a joint move, 0x15 a line), 0 when nothing runs (docs/PROTOCOL.md §6.6)."""
     make_ready(arm)
-    assert arm.set_servo_angle(angle=[0.0] * 6, speed=100, wait=True, timeout=10) == 0
+    assert arm.set_position(*HOME, speed=200, wait=True, timeout=10) == 0
     assert arm.sdk._arm.get_movement() == (0, 0)
     sim.set_speed(1.0)
     try:
-        assert arm.set_servo_angle(angle=[40.0, 0.0, 20.0, 0.0, 0.0, 0.0], speed=20, wait=False) == 0
-        assert wait_until(lambda: arm.sdk._arm.get_movement() == (0, 0x17), 5.0)
-        assert arm.set_state(4) == 0
-        make_ready(arm)
-        pose = arm.get_position()[1]
-        assert arm.set_position(x=pose[0] + 40, y=pose[1], z=pose[2], roll=pose[3], pitch=pose[4], yaw=pose[5],
+        assert arm.set_position(x=HOME[0] + 40, y=HOME[1], z=HOME[2], roll=HOME[3], pitch=HOME[4], yaw=HOME[5],
                                 speed=20, wait=False) == 0
         assert wait_until(lambda: arm.sdk._arm.get_movement() == (0, 0x15), 5.0)
+        assert arm.set_state(4) == 0
+        make_ready(arm)
+        q = arm.get_servo_angle()[1][:6]
+        assert arm.set_servo_angle(angle=[q[0] + 30, *q[1:6]], speed=10, wait=False) == 0
+        assert wait_until(lambda: arm.sdk._arm.get_movement() == (0, 0x17), 5.0)
     finally:
         sim.set_speed(SPEED)
         arm.set_state(4)
