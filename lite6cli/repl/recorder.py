@@ -208,6 +208,8 @@ def _move_joint(rec: Recorder, session: ShellSession, p: Params, radians: bool) 
 
 
 def _move_line(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
+    if p["motion_type"] != "linear":  # a recipe's line step is straight: replayed, it would take another path
+        raise BadInput(f"a recording cannot hold a --motion-type {p['motion_type']} move (recipe lines are straight)")
     options = _options(p, radians, False)
     if p["axis_angle"]:  # recipes have no axis-angle form: the pose it reached, in roll/pitch/yaw
         pose = _reached(session, p, "move line --axis-angle")
@@ -237,7 +239,8 @@ def _move_circle(rec: Recorder, session: ShellSession, p: Params, radians: bool)
 
 
 def _gripper(action: str) -> Handler:
-    return Handler(lambda rec, session, p, radians: rec.add("gripper", action))
+    # --now only changes when it switches, as the vacuum's: the step is the same
+    return Handler(lambda rec, session, p, radians: rec.add("gripper", action), ignores=("now",))
 
 
 def _vacuum(on: bool) -> Handler:
@@ -280,7 +283,8 @@ QUEUE = ("wait", "wait_timeout")
 MOVE = (*QUEUE, "check_only")
 HANDLERS: dict[str, Handler] = {
     "move joint": Handler(_move_joint, ("joints", "speed", "acc", "radius", "relative"), MOVE),
-    "move line": Handler(_move_line, ("pose", "speed", "acc", "radius", "relative", "tool", "axis_angle", "wait"),
+    "move line": Handler(_move_line, ("pose", "speed", "acc", "radius", "relative", "tool", "axis_angle", "wait",
+                                      "motion_type"),
                          ("wait_timeout", "check_only")),
     "move home": Handler(_move_home, ("speed", "acc"), MOVE),
     "move circle": Handler(_move_circle, ("pose1", "pose2", "percent", "speed", "acc"), MOVE),

@@ -13,7 +13,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_the_documents_table_is_generated_from_the_map():
-    text = (ROOT / "docs" / "MODBUS_TCP.md").read_text(encoding="utf-8")
+    text = (ROOT / "docs/MODBUS_TCP.md").read_text(encoding="utf-8")
     start = text.index("<!-- generated: python -m lite6cli.protocol.modbus_tcp -->\n")
     body = text[text.index("\n", start) + 1:text.index("<!-- end generated -->")]
     assert body == mb.markdown_map()

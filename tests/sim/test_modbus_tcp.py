@@ -6,15 +6,14 @@ from __future__ import annotations
 import json
 import math
 
+import pymodbus.client as pymodbus_client  # a test dependency (pyproject [test]): a client no one here wrote
 import pytest
 
-pymodbus_client = pytest.importorskip("pymodbus.client")  # a test dependency (pyproject [test])
-
-from lite6cli import kinematics as kin  # noqa: E402
-from lite6cli.protocol import modbus_tcp as mb  # noqa: E402
-from lite6cli.sim.embedded import EmbeddedSim  # noqa: E402
-from tests.helpers import serving  # noqa: E402
-from tests.inprocess import runner  # noqa: E402
+from lite6cli import kinematics as kin
+from lite6cli.protocol import modbus_tcp as mb
+from lite6cli.sim.embedded import EmbeddedSim
+from tests.helpers import serving
+from tests.inprocess import runner
 
 
 @pytest.fixture(scope="module")
