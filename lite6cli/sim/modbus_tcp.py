@@ -87,20 +87,20 @@ def _holding(ctl: Controller, a: int) -> int:
     return io.plc_registers[a - 256]
 
 
-def _input_words(ctl: Controller) -> dict[int, int]:
-    """Every input register's word, computed once per request (the pose needs the FK)."""
-    from ..kinematics import rotations
-    from .reports import report_values
-
+def _input_words(ctl: Controller, start: int, stop: int) -> dict[int, int]:
+    """The input registers start..stop-1 as words; the costly groups (the pose needs the FK, the
+    temperatures and speeds the report's values) are computed only when asked for."""
     s, st, io = ctl.s, ctl.s.settings, ctl.s.io
-    rep = report_values(ctl)
     words: dict[int, int] = {}
 
-    def put(start: int, values, scale: float | tuple[float, ...] = 1) -> None:
+    def wanted(lo: int, hi: int) -> bool:
+        return start < hi and lo < stop
+
+    def put(at: int, values, scale: float | tuple[float, ...] = 1) -> None:
         for i, v in enumerate(values):
             k = scale[i] if isinstance(scale, tuple) else scale
             raw = round(v * k) if math.isfinite(v) else 0
-            words[start + i] = max(-0x8000, min(0x7FFF, raw)) & 0xFFFF
+            words[at + i] = max(-0x8000, min(0x7FFF, raw)) & 0xFFFF
 
     deg = 180 / math.pi
     words[0] = io.controller_inputs & 0xFFFF
@@ -115,16 +115,23 @@ def _input_words(ctl: Controller) -> dict[int, int]:
     words[33] = s.warn_code
     counter = st.counter & 0xFFFFFFFF
     words[34], words[35] = counter >> 16, counter & 0xFFFF
-    pose = rep["pose"]
-    put(64, [*pose[:3], *(r * deg for r in pose[3:6])], 10)
-    put(70, [r * deg for r in rotations.rpy_to_axis_angle(*pose[3:6])], 10)
+    if wanted(64, 73):
+        from ..kinematics import rotations
+
+        pose = ctl.tcp_pose()
+        put(64, [*pose[:3], *(r * deg for r in pose[3:6])], 10)
+        put(70, [r * deg for r in rotations.rpy_to_axis_angle(*pose[3:6])], 10)
     put(73, st.tcp_load, (1000, 10, 10, 10))
     put(77, [*st.tcp_offset[:3], *(r * deg for r in st.tcp_offset[3:])], 10)
     put(83, [*st.world_offset[:3], *(r * deg for r in st.world_offset[3:])], 10)
-    put(89, [q * deg for q in rep["joints"][:7]], 10)
-    put(96, rep["temperatures"][:7])
-    put(103, [v * deg for v in rep["joint_speeds"][:7]], 10)
-    put(110, [rep["tcp_speed"]], 10)
+    put(89, [q * deg for q in (*s.joints[:6], 0.0)], 10)
+    if wanted(96, 111):
+        from .reports import report_values  # the report's own temperatures and speeds
+
+        rep = report_values(ctl)
+        put(96, rep["temperatures"][:7])
+        put(103, [v * deg for v in rep["joint_speeds"][:7]], 10)
+        put(110, [rep["tcp_speed"]], 10)
     return words
 
 
@@ -146,7 +153,7 @@ def read(ctl: Controller, table: str, start: int, count: int) -> list[int]:
         return [_discrete(ctl, a) for a in addrs]
     if table == mb.HOLDING:
         return [_holding(ctl, a) for a in addrs]
-    words = _input_words(ctl)
+    words = _input_words(ctl, start, start + count)
     return [words.get(a, 0) for a in addrs]
 
 
