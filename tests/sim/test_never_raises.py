@@ -48,12 +48,25 @@ class Served:
     def text(self) -> str:
         return self.log.read_text(errors="replace")
 
+    def with_token(self, line: bytes) -> bytes:
+        """An admin line as its owner sends it: a JSON object carries the simulator's token, so the
+        request reaches the handlers (anything else is refused at the door, which is tested too)."""
+        from lite6cli.sim import admin_token
+
+        try:
+            req = json.loads(line)
+        except (ValueError, RecursionError):
+            return line
+        if not isinstance(req, dict):
+            return line
+        return json.dumps({**req, "token": admin_token.read(self.port)}).encode()
+
     def admin(self, request: bytes, sock: socket.socket | None = None) -> dict:
         """One admin line and its reply (on `sock`, if given: the connection is kept)."""
         own = sock is None
         sock = sock or socket.create_connection(("127.0.0.1", self.ports["admin"]), timeout=10)
         try:
-            sock.sendall(request.rstrip(b"\n") + b"\n")
+            sock.sendall(self.with_token(request.rstrip(b"\n")) + b"\n")
             reply = b""
             while not reply.endswith(b"\n"):
                 chunk = sock.recv(65536)
@@ -148,6 +161,14 @@ control_frames = st.one_of(
               st.binary(max_size=80), st.one_of(st.none(), st.integers(0, 0xFFFF))),
     st.binary(min_size=1, max_size=200),
 )
+modbus_tcp_frames = st.builds(  # protocol id 0 on the control port: the standard Modbus-TCP server
+    lambda tid, unit, fn, addr, count, extra, length: struct.pack(
+        ">HHHBBHH", tid, 0, (6 + len(extra)) if length is None else length, unit, fn, addr, count) + extra,
+    st.integers(0, 0xFFFF), st.integers(0, 255),
+    st.one_of(st.sampled_from([1, 2, 3, 4, 5, 6, 15, 16, 22, 23]), st.integers(0, 255)),
+    st.one_of(st.integers(0, 300), st.integers(0, 0xFFFF)), st.one_of(st.integers(0, 130), st.integers(0, 0xFFFF)),
+    st.binary(max_size=80), st.one_of(st.none(), st.integers(0, 0xFFFF)),
+)
 json_values = st.recursive(
     st.one_of(st.none(), st.booleans(), st.integers(-(1 << 70), 1 << 70), st.floats(allow_nan=True),
               st.sampled_from([1e308, -1e308, 0.5, 3600, 1e15]), st.text(max_size=12),
@@ -202,6 +223,7 @@ http_requests = st.builds(
 
 SERVERS = {  # port name (as shifted() calls it) -> what to send it
     "control": control_frames,
+    "control (Modbus-TCP)": modbus_tcp_frames,
     "normal": st.binary(max_size=100),
     "rich": st.binary(max_size=100),
     "develop": st.binary(max_size=100),
@@ -229,7 +251,9 @@ def test_fuzz_every_port_leaves_no_traceback(served, name):
               suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
     @given(data=st.lists(SERVERS[name], min_size=1, max_size=4))
     def fuzz(data):
-        _send(served.ports[name], b"".join(data))
+        if name == "admin":
+            data = [served.with_token(line.rstrip(b"\n")) + b"\n" for line in data]
+        _send(served.ports[name.split()[0]], b"".join(data))
 
     fuzz()
     assert served.serving(), served.text()[before:][-2000:]
