@@ -28,6 +28,7 @@ STEP_RAD = math.radians(0.5)  #: and no joint more than this
 # how far the links beyond each joint reach from its axis at most (mm): the sum of the segment
 # lengths after it (docs/KINEMATICS.md §2) and the largest radius; the tool is added per path
 _LEVERS = np.array([576.1, 576.1, 376.1, 61.5, 61.5, 0.0]) + 60.0
+_LEVER_LIST = [float(v) for v in _LEVERS]
 _BASE_CONTACT_TOL = 1e-6  # mm: a solid whose top is this close to z = 0 is what the base stands on
 
 
@@ -216,6 +217,13 @@ def densify(q: np.ndarray, tcp_offset: Sequence[float] | None = None) -> np.ndar
     pieces = [q[i] + np.linspace(0.0, 1.0, k, endpoint=False)[:, None] * (q[i + 1] - q[i])
               for i, k in enumerate(steps)]
     return np.concatenate([*pieces, q[-1:]], axis=0)
+
+
+def moved_at_most(a: Sequence[float], b: Sequence[float], tcp_offset: Sequence[float] | None = None) -> float:
+    """A bound (mm) on how far any point of the arm is between joints `a` and `b` (the bound the
+    sampling keeps, in plain floats: the simulator asks it every tick)."""
+    reach = tool_length(tcp_offset)
+    return sum(abs(y - x) * (lever + reach) for x, y, lever in zip(a, b, _LEVER_LIST))
 
 
 def thin(q: np.ndarray, tcp_offset: Sequence[float] | None = None) -> np.ndarray:

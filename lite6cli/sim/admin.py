@@ -100,6 +100,7 @@ def load_scene(data: Any) -> Any:
 
 def set_scene(ctl: Controller, scene: Any) -> dict[str, Any]:
     ctl.scene = scene if scene.objects else None
+    ctl.scene_checked_at = None  # test the arm against them at the next tick
     return {"scene": scene.names(), "margin": scene.margin}
 
 

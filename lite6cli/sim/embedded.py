@@ -170,6 +170,7 @@ class EmbeddedSim:
         """Keep-out volumes (kinematics.keepout.Scene, or None): a move reaching one stops with
         error 31, as `sim serve --scene` does (docs/KINEMATICS.md §8)."""
         self.controller.scene = scene if scene is not None and scene.objects else None
+        self.controller.scene_checked_at = None
 
     @property
     def last_contact(self) -> Any:

@@ -61,6 +61,7 @@ class Controller:
         self._fk_memo: list[tuple[tuple, tuple[float, ...]]] = []
         self.scene: Any = None  # keep-out volumes (kinematics.keepout.Scene), given by sim serve --scene
         self.last_contact: Any = None  # where a move last stopped on them (kinematics.keepout.Contact)
+        self.scene_checked_at: tuple[float, ...] | None = None  # the joints last tested against them
 
     def power_on_reset(self) -> None:
         """A freshly powered-on arm in place (`lite6 sim reset` of a running simulator): state,

@@ -414,13 +414,21 @@ def follow_velocity(ctl: Controller) -> None:
 
 def check_scene(ctl: Controller) -> None:
     """Keep-out volumes (docs/KINEMATICS.md §8): a simulator given a scene stops a move whose
-    links or tool reach an object, as a real arm stops on the current a collision causes."""
+    links or tool reach an object, as a real arm stops on the current a collision causes. The
+    arm is tested again once it may have moved the sampling step since the last test (a tick is
+    usually far less), so a fast simulator is not slowed by a test every tick."""
     scene = ctl.scene
     if scene is None or not scene.objects or ctl.s.state != 1:
         return
     from ..kinematics import keepout
 
-    hit = keepout.first_contact(scene, np.array([ctl.s.joints]), ctl.s.settings.tcp_offset)
+    joints = ctl.s.joints
+    tcp = ctl.s.settings.tcp_offset
+    last = ctl.scene_checked_at
+    if last is not None and keepout.moved_at_most(last, joints, tcp) < keepout.STEP_MM:
+        return
+    ctl.scene_checked_at = tuple(joints)
+    hit = keepout.first_contact(scene, np.array([joints]), tcp)
     if hit is not None:
         ctl.last_contact = hit
         raise Fault(31, f"collision: {hit.describe()}")

@@ -308,6 +308,12 @@ class SimServer:
         """One request from a control connection, answered by the model (sim/wire.py)."""
         return handle_frame(self.controller, frame, session)
 
+    def set_scene(self, scene: object) -> None:
+        """Keep-out volumes (kinematics.keepout.Scene): a move reaching one stops with error 31
+        (docs/KINEMATICS.md §8); `sim serve --scene` gives them before serving."""
+        self.controller.scene = scene if scene is not None and getattr(scene, "objects", ()) else None
+        self.controller.scene_checked_at = None
+
     def describe(self) -> str:
         p = self.ports
         return (f"lite6 simulator listening on {self.host}:{self.port} "

@@ -69,3 +69,36 @@ def test_out_of_range_joints_are_refused_before_connecting(tmp_path):
     run = runner(private_env(tmp_path))
     code, _, err = run("--trace", "scene", "check", CELL, "--joints", "0", "0", "0", "0", "0", "999")
     assert code == 2 and "->" not in err
+
+
+def test_a_simulator_given_the_scene_stops_a_move_through_the_post(tmp_path):
+    from tests.helpers import run_lite6, serving
+
+    env = private_env(tmp_path)
+    with serving(50) as sim:
+        def lite6(*args: str):
+            return run_lite6(["-r", sim.target, *args], env)
+
+        assert lite6("recover").returncode == 0
+        assert lite6("move", "joint", "-30", "20", "60", "0", "40", "0").returncode == 0
+        out = lite6("sim", "scene", "load", CELL, "--target", sim.target)
+        assert out.returncode == 0, out.stderr
+        assert "keeps clear of 4 object(s) (table, post, lamp, fixture) by 10 mm" in out.stdout
+        # no scene on the client's side: the simulator itself stops the move at the post
+        out = lite6("move", "joint", "90", "20", "60", "0", "40", "0")
+        assert out.returncode == 4 and "31" in out.stderr + out.stdout, (out.stdout, out.stderr)
+        j1 = json.loads(lite6("--json", "get", "joints").stdout)["joints"][0]
+        assert -30 < j1 < 85
+        assert lite6("sim", "scene", "clear", "--target", sim.target).returncode == 0
+        assert lite6("recover").returncode == 0
+        assert lite6("move", "joint", "90", "20", "60", "0", "40", "0").returncode == 0
+
+
+def test_sim_serve_checks_its_scene_before_it_listens(tmp_path):
+    from tests.helpers import run_lite6
+    from tests.ports import free_control_port
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("objects:\n  a: {box: {center: [0, 0, 500]}}\n")
+    out = run_lite6(["sim", "serve", "--port", str(free_control_port()), "--scene", str(bad)], private_env(tmp_path))
+    assert out.returncode == 2 and f"{bad}:2:" in out.stderr and "a box needs size" in out.stderr

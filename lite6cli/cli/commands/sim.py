@@ -57,11 +57,13 @@ class _Port(click.ParamType):
               "where every command finds it.")
 @click.option("--idle", type=number(0, 30 * 86400), default=None,
               help="With --name: exit after this many seconds with no client.")
+@click.option("--scene", "scene_file", type=click.Path(dir_okay=False), metavar="FILE",
+              help="Keep-out volumes: a move reaching one stops with error 31 (see `lite6 scene --help`).")
 @click.option("--ready-fd", type=int, hidden=True)  # the command that started it waits on this pipe
 @json_option
 @click.pass_obj
 def serve(env: Environment, bind: str, port: int, speed: float | None, state_file: Path | None,
-          name: str | None, idle: float | None, ready_fd: int | None) -> None:
+          name: str | None, idle: float | None, scene_file: str | None, ready_fd: int | None) -> None:
     """Serve the simulator on TCP until interrupted (Ctrl-C)."""
     import asyncio
     import signal
@@ -79,6 +81,14 @@ def serve(env: Environment, bind: str, port: int, speed: float | None, state_fil
         if unsafe is not None:
             raise BadInput(unsafe)
     port = int(port)
+    scene = None
+    if scene_file is not None:
+        from ...app.scene import load as load_scene
+
+        scene = load_scene(scene_file)  # checked before anything listens
+        if name is not None:
+            raise BadInput("--scene goes with an explicit --port; give a named simulator its scene with "
+                           f"`lite6 sim scene load FILE --target sim://{name}`")
     if name is not None:
         from ...sim.daemon import serve_named
 
@@ -100,6 +110,7 @@ def serve(env: Environment, bind: str, port: int, speed: float | None, state_fil
                                   warn=lambda m: env.stderr.write(f"lite6: warning: {m}\n"))
     except ValueError as exc:
         raise BadInput(str(exc)) from None
+    server.set_scene(scene)
 
     async def main() -> None:
         try:
@@ -338,6 +349,46 @@ def fault(env: Environment, kind: str, value: float | None, joint: int | None, r
         request.update(register=register, how=how)
     reply = admin_call(env, target, request, "sim fault")
     emit(env, {"fault": kind, "message": reply["message"]}, lambda e, d: e.stdout.write(d["message"] + "\n"))
+
+
+@command.group("scene", epilog="\b\nExamples:\n  lite6 sim scene load recipes/data/cell_scene.yaml\n"
+               "  lite6 sim scene clear")
+def sim_scene() -> None:
+    """Give a running simulator keep-out volumes (or take them away): it then stops a move that
+    reaches one with error 31, whoever sent it (the vendor SDK, a PLC over Modbus-TCP). They stay
+    while it runs; they are not saved with the arm."""
+
+
+@sim_scene.command("load", epilog="\b\nExample:\n  lite6 sim scene load recipes/data/cell_scene.yaml")
+@click.argument("file", type=click.Path(dir_okay=False))
+@click.option("--target", default="sim", show_default=True,
+              help="sim, sim://NAME, or tcp://HOST:PORT of a running `lite6 sim serve`.")
+@json_option
+@click.pass_obj
+def scene_load(env: Environment, file: str, target: str) -> None:
+    """Load FILE's objects into the simulator (checked here first, with line and column)."""
+    import yaml
+
+    from ...app.scene import load as load_scene
+
+    scene = load_scene(file)
+    with open(file, encoding="utf-8") as f:
+        data = yaml.safe_load(f)
+    reply = admin_call(env, target, {"scene": data}, "sim scene load")
+    emit(env, {"scene": reply.get("scene", []), "margin": reply.get("margin")},
+         lambda e, d: e.stdout.write(f"the simulator keeps clear of {len(scene.objects)} object(s) "
+                                     f"({', '.join(d['scene'])}) by {d['margin']:g} mm\n"))
+
+
+@sim_scene.command("clear", epilog="\b\nExample:\n  lite6 sim scene clear")
+@click.option("--target", default="sim", show_default=True,
+              help="sim, sim://NAME, or tcp://HOST:PORT of a running `lite6 sim serve`.")
+@json_option
+@click.pass_obj
+def scene_clear(env: Environment, target: str) -> None:
+    """Take the simulator's keep-out volumes away."""
+    admin_call(env, target, {"scene": None}, "sim scene clear")
+    emit(env, {"scene": []}, lambda e, d: e.stdout.write("the simulator has no keep-out volumes\n"))
 
 
 for _cmd in INPUT_COMMANDS:  # `sim input|object|guide|script`: this verb's second file
