@@ -1,15 +1,17 @@
-"""docs/registers.yaml and lite6cli/protocol/registers.py describe the same registers.
+"""docs/registers.yaml is the one source of the register table; the Python table is generated.
 
-registers.py is the YAML converted to Python (the code reads it; importing YAML at
-start-up would cost too much). This test keeps them in step both ways: the same
-numbers, and for each register its name, group, modes, "SDK only" and every field of
-every layout and variant (name, type, count, unit, byte order, optional, when). Prose
-(notes, manual examples, disagreements) is the YAML's alone. The mapping of YAML keys
-to table fields is the one the YAML's header describes.
+tools/gen_registers.py writes lite6cli/protocol/register_table.py from the YAML (importing YAML
+at start-up would cost too much, and docs/ is not in the wheel). These tests fail when the
+module on disk is not what the generator writes from the YAML on disk (someone edited one
+without the other), and check the loaded table against the YAML independently of the
+generator: the same numbers, and for each register its name, group, description, modes,
+"SDK only" and every field of every layout and variant (name, type, count, unit, byte order,
+optional, when). Prose (notes, manual examples, disagreements) is the YAML's alone.
 """
 
 from __future__ import annotations
 
+import importlib.util
 from pathlib import Path
 
 import pytest
@@ -18,7 +20,8 @@ import yaml
 from lite6cli.protocol.fields import Field
 from lite6cli.protocol.registers import REGISTERS, Register
 
-YAML_PATH = Path(__file__).resolve().parents[2] / "docs/registers.yaml"
+ROOT = Path(__file__).resolve().parents[2]
+YAML_PATH = ROOT / "docs/registers.yaml"
 # the byte order a type has when no endian is given (docs/PROTOCOL.md §3); registers.py omits it
 NATURAL = {"u16": "be", "i16": "be", "u32": "be", "i32": "be", "u64": "be", "fp32": "le"}
 
@@ -64,6 +67,27 @@ def table_layouts(reg: Register, direction: str) -> list[tuple[str | None, list[
     return [(layout.when, [table_field(f) for f in layout.fields]) for layout in reg.layouts(direction)]
 
 
+def _generator():
+    spec = importlib.util.spec_from_file_location("gen_registers", ROOT / "tools/gen_registers.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_generated_table_is_up_to_date():
+    gen = _generator()
+    expected = gen.generate(YAML_PATH.read_text(encoding="utf-8"))
+    on_disk = (ROOT / "lite6cli/protocol/register_table.py").read_text(encoding="utf-8")
+    assert on_disk == expected, "register_table.py is out of date: run python tools/gen_registers.py"
+
+
+def test_the_generator_refuses_a_name_yaml_reads_as_a_boolean():
+    gen = _generator()
+    text = YAML_PATH.read_text(encoding="utf-8").replace('{name: "on",', "{name: on,", 1)
+    with pytest.raises(SystemExit, match="not text"):
+        gen.generate(text)
+
+
 def test_the_same_registers_both_ways():
     assert len(YAML) == 140
     assert sorted(YAML) == sorted(TABLE), (
@@ -84,7 +108,7 @@ def test_every_field_name_is_text():
 @pytest.mark.parametrize("number", sorted(YAML))
 def test_register_agrees(number):
     entry, reg = YAML[number], TABLE[number]
-    assert (reg.name, reg.group) == (entry["name"], entry["group"])
+    assert (reg.name, reg.group, reg.description) == (entry["name"], entry["group"], entry["description"])
     assert entry["hex"] == number  # YAML reads `hex: 0x15` as the integer 21
     modes = entry.get("modes")
     assert reg.modes == (tuple(modes) if modes is not None else None)
