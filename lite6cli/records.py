@@ -13,7 +13,7 @@ from __future__ import annotations
 
 
 class Record:
-    __slots__ = ()
+    __slots__: tuple[str, ...] = ()
 
     def _record_values(self) -> tuple:
         return tuple(getattr(self, name) for name in self.__slots__)

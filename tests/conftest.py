@@ -1,6 +1,9 @@
-"""Suite-wide: no test leaves a background simulator running (docs/DESIGN.md §3)."""
+"""Suite-wide: no test leaves a background simulator running (docs/DESIGN.md §3), and every test
+starts its children with default signal dispositions however the suite was launched."""
 
 from __future__ import annotations
+
+import signal
 
 import pytest
 
@@ -33,3 +36,30 @@ def this_test_leaves_no_simulator(request):
         return
     left = stop_simulators(home)
     assert not left, f"{request.node.nodeid} left simulators running: {', '.join(left)}"
+
+
+# Signals a launcher may leave ignored: `nohup` ignores SIGHUP, a shell's `&` ignores SIGINT and
+# SIGQUIT. An ignored disposition survives exec, and lite6 rightly keeps an inherited "ignore"
+# (docs/DESIGN.md §3), so without this every child a test starts would be deaf to the signal the
+# test sends it.
+_LAUNCH_SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGHUP", "SIGTERM", "SIGQUIT",
+                                                          "SIGUSR1", "SIGUSR2") if hasattr(signal, name))
+
+
+def _still_ignored(signum: int, frame: object) -> None:
+    """Stands in for an inherited SIG_IGN in the test process: the signal is still ignored here,
+    but a caught signal (unlike an ignored one) is reset to the default in an exec'd child."""
+
+
+@pytest.fixture(autouse=True)
+def children_start_with_default_signals():
+    """Before each test: no signal of _LAUNCH_SIGNALS is SIG_IGN in this process (so none is in
+    the test's children; SIGINT raises KeyboardInterrupt as in a plain launch). After it: the dispositions it found, whatever the test changed."""
+    found = {signum: signal.getsignal(signum) for signum in _LAUNCH_SIGNALS}
+    for signum, handler in found.items():
+        if handler == signal.SIG_IGN:  # SIGINT: what Python installs when it starts with the default
+            signal.signal(signum, signal.default_int_handler if signum == signal.SIGINT else _still_ignored)
+    yield
+    for signum, handler in found.items():
+        if signal.getsignal(signum) is not handler and handler is not None:
+            signal.signal(signum, handler)

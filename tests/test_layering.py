@@ -58,7 +58,7 @@ def _readme_commands() -> list[str]:
 def test_readme_quick_start_is_two_commands_and_ci_runs_the_second():
     cmds = _readme_commands()
     assert len(cmds) == 2
-    assert "pytest" in cmds[1]
+    assert "pytest" in cmds[1] and "-n auto" in cmds[1]  # in parallel, locally and in CI alike
     ci = [ln.strip() for ln in (ROOT / ".ci" / "run").read_text().splitlines()
           if ln.strip() and not ln.lstrip().startswith("#")]
     assert cmds[1] in ci

@@ -100,7 +100,7 @@ def open_arm(env: Environment) -> Arm:
     tracer = trace_printer(env, stamps=True) if env.trace else None
     if env.dry_run:
         show = trace_printer(env)
-        transport = DryRunTransport(lambda frame: show("send", frame))
+        transport: Transport = DryRunTransport(lambda frame: show("send", frame))
         return Arm(Connection(transport, env.timeout), dry_run=True).connect()
     target = resolve_target(env.robot, env.environ, env.config)
     speed = env.config.get("sim_speed") if "LITE6_SIM_SPEED" not in env.environ else None

@@ -54,7 +54,7 @@ def jsonable(v: Any) -> Any:
     return v
 
 
-def emit(env: Environment, data: Any, human: Callable[[Environment, Any], None]) -> None:
+def emit(env: Environment, data: Any, human: Callable[[Environment, Any], object]) -> None:
     """Print one result: exactly one JSON document with --json, else the human rendering."""
     if env.json:
         env.stdout.write(to_json(data) + "\n")

@@ -22,7 +22,11 @@ import sys
 
 SIGINT = 2  # POSIX numbers; the names come from `signal` when it is loaded
 NAMES = {1: "SIGHUP", 2: "SIGINT", 13: "SIGPIPE", 15: "SIGTERM"}
-_state = {"stopping": 0, "pending": [], "ending": False, "cycle_end": False, "listening": False,
+TYPE_CHECKING = False  # annotations only: importing typing costs a one-off command ~3 ms
+if TYPE_CHECKING:
+    from typing import Any
+
+_state: dict[str, Any] = {"stopping": 0, "pending": [], "ending": False, "cycle_end": False, "listening": False,
           "ctrl_c": False, "on_request": None, "recipe": False}
 
 

@@ -166,10 +166,10 @@ class Connection:
         if isinstance(register, Register):
             spec = register
         else:
-            spec = _SPECS.get(register)
-            if spec is None:
-                spec = lookup(register)
-                _SPECS[register] = spec
+            found = _SPECS.get(register)
+            if found is None:
+                found = _SPECS[register] = lookup(register)
+            spec = found
         with self._lock:
             tid = self.next_tid()
             if params is None and variant is None:

@@ -57,10 +57,11 @@ if TYPE_CHECKING:
         def close(self) -> None: ...
 
 
-def _address(host: str, port: int) -> tuple[bytes | str, int]:
+def _address(host: str, port: int) -> tuple[str, int]:
     # an ASCII host goes to getaddrinfo as bytes: as str it is IDNA-encoded, and
     # importing that codec (with stringprep and re) costs a one-off command ~4 ms
-    return (host.encode("ascii") if host.isascii() else host, port)
+    # (getaddrinfo takes bytes; the stubs say str only)
+    return (host.encode("ascii") if host.isascii() else host, port)  # type: ignore[return-value]
 
 
 # Poll for the reply this long before sleeping in recv: a simulator on this machine answers in

@@ -190,9 +190,9 @@ def describe_bytes(data: bytes, as_: str | None = None) -> list[DecodedFrame]:
         if splitter.pending or not frames:
             raise TruncatedFrame(_truncation(data, frames, report=True))
         return [describe_report(f) for f in frames]
-    splitter = FrameSplitter(minimum_length=1)
-    frames = splitter.feed(data)
-    if splitter.pending or not frames:
+    control = FrameSplitter(minimum_length=1)
+    frames = control.feed(data)
+    if control.pending or not frames:
         raise TruncatedFrame(_truncation(data, frames, report=False))
     return [_describe_control(f, as_) for f in frames]
 

@@ -262,14 +262,14 @@ class Layout:
         if len(var) > 1:
             raise ValueError("a layout holds at most one variable-length field")
         self._variable = var[0] if var else None
-        self._plans = {}
+        self._plans: dict[tuple, _Plan] = {}
         self._vectors = tuple((f.name, f.count) for f in self.fields
                               if not f.variable and not f.is_text and f.count != 1)
         # memos of the hot paths: payload size -> plan, value names (in order) -> plan
-        self._size_plans = {}
-        self._key_plans = {}
+        self._size_plans: dict[int, _Plan | None] = {}
+        self._key_plans: dict[tuple, _Plan] = {}
         # payload size -> included fields, for every subset of optional fields
-        self._by_size = {}
+        self._by_size: dict[int, tuple] = {}
         optional = [f for f in self.fields if f.optional]
         for k in range(len(optional) + 1):
             for chosen in combinations(optional, k):

@@ -391,7 +391,7 @@ class Interpreter:
         target = list(self.position)
         for a in axes:
             i = AXES.index(a)
-            value = b.take(a)
+            value: float = b.params.pop(a)  # given on this line (axes come from b.params)
             if i < 3:
                 value *= self.scale
             target[i] = value if self.absolute else target[i] + value
@@ -560,6 +560,7 @@ def requests(action: Action, acc: float, sync_field: bool = True) -> list[tuple[
         register = "cgpio_set_analog1" if v["io"] == 0 else "cgpio_set_analog2"
         return [(register, {"raw": toolio.analog_to_raw(v["volts"]), **sync(v["sync"])})]
     if kind in ("tool", "effector"):
+        pins: tuple[tuple[int, int], ...]
         if kind == "tool":
             pins = ((v["pin"], v["level"]),)
         else:

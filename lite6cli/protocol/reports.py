@@ -193,7 +193,13 @@ REPORT_FIELDS = tuple(_Schema.__annotations__)
 _REQUIRED = REPORT_FIELDS[:REPORT_FIELDS.index("torques") + 1]
 
 
-class Report(Record):
+if TYPE_CHECKING:
+    _Fields = _Schema  # for the type checker: a Report has the schema's fields, typed
+else:
+    _Fields = object
+
+
+class Report(Record, _Fields):
     """One decoded report; fields a shorter frame does not carry are None.
 
     A Record, not a dataclass: `lite6 status` reads a report, and dataclasses (with inspect)

@@ -181,11 +181,20 @@ class Runner:
     def _interrupted_run(self, recipe: str) -> None:
         """`--resume` continues a stopped run: stop one first (Ctrl-C halfway)."""
         env = {**self.env, "LITE6_SIM_SPEED": "1"}
-        proc = subprocess.Popen([sys.executable, "-m", "lite6cli", "run", recipe], cwd=self.dir, env=env,
-                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        time.sleep(3)
-        proc.send_signal(signal.SIGINT)
-        proc.communicate(timeout=60)
+        # -v: a line per step on stderr; Ctrl-C once a few steps are done (a condition, not a
+        # sleep: under load the run may not have started after any fixed time)
+        proc = subprocess.Popen([sys.executable, "-m", "lite6cli", "run", recipe, "-v"], cwd=self.dir,
+                                env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            for line in proc.stderr:
+                if line.startswith("step 5 of "):
+                    break
+            else:
+                raise AssertionError(f"{recipe} ended before its fifth step: {proc.wait()}")
+        finally:
+            proc.send_signal(signal.SIGINT)
+            out, err = proc.communicate(timeout=60)
+        assert proc.returncode == 130, (proc.returncode, err)
 
     def close(self) -> None:
         if self.served is not None:

@@ -363,8 +363,8 @@ def test_report_shows_the_end_of_a_motion_at_once(arm: Guarded) -> None:
     late = []
     for dy in (50.0, -50.0, 50.0, -50.0, 50.0):
         target = [HOME[0], arm.position[1] + dy, *HOME[2:]]
+        sent = time.monotonic()  # before the request: its round trip must not count as early
         assert arm.set_position(*target, speed=100, mvacc=5000, wait=False) == 0
-        sent = time.monotonic()
         # moving, or (after a scheduling stall longer than the move) already there
         assert wait_until(lambda t=target: arm.state == 1 or at_pose(arm.position, t), 0.5)
         assert wait_until(lambda t=target: arm.state == 2 and at_pose(arm.position, t), duration + 1.0)
@@ -372,7 +372,9 @@ def test_report_shows_the_end_of_a_motion_at_once(arm: Guarded) -> None:
         assert at_pose(arm.position, target), (arm.position, target)
     # ~10 ms (one develop period) typically; pushed only at 5 Hz it would be 0-200 ms. The median
     # of five keeps a scheduling stall of this machine (tens of ms, now and then) from failing it.
-    assert all(-0.005 <= x <= 0.5 for x in late) and statistics.median(late) <= 0.05, late
+    # Timed from before the request, a move can only seem early by the report's own resolution
+    # (one develop period, 10 ms), never by this machine's load, which only makes it later.
+    assert all(-0.01 <= x <= 0.5 for x in late) and statistics.median(late) <= 0.05, late
 
 
 # -- kinematics ----------------------------------------------------------------------------------

@@ -96,13 +96,15 @@ def test_multi_frame_call_and_feedback_type():
 def test_capture_is_fast_and_skips_sdk_sleeps():
     t0 = time.perf_counter()
     res = capture_full(lambda c: c.save_traj("test.traj"))      # SDK sleeps 2 s here
-    assert time.perf_counter() - t0 < 0.2
+    assert time.perf_counter() - t0 < 1.5  # the SDK's 2 s sleep was skipped (a bound on it, not on this machine)
     assert res.sleeps == [2]
     assert len(res.frames[0]) == 7 + 81
     t0 = time.perf_counter()
     for _ in range(200):
         capture(lambda c: c.move_line_common([200, 50, 200, math.pi, 0, 0], 100, 2000, 0, -1))
-    assert (time.perf_counter() - t0) / 200 < 0.005
+    # ~1 ms each on an idle machine; the bound is ten times that, so a loaded machine passes and
+    # a capture that waits on a socket or an SDK sleep (tens of ms at least) does not
+    assert (time.perf_counter() - t0) / 200 < 0.05
 
 
 def test_no_reply_pending_fails_fast():

@@ -42,9 +42,10 @@ class Shell:
     def __call__(self, line: str) -> int:
         return self.session.execute(line)
 
-    def interact(self, keys: str, *, later: list[tuple[float, str]] = (), status: bool = True,
-                 during: Callable[[], None] | None = None) -> int:
-        """Type `keys` at the prompt (then each `later` chunk after its delay); the shell's exit code."""
+    def interact(self, keys: str, *, later: list[tuple[float | Callable[[], bool], str]] = (),
+                 status: bool = True, during: Callable[[], None] | None = None) -> int:
+        """Type `keys` at the prompt, then each `later` chunk after its delay or once its condition
+        holds (polled; a condition not met in 30 s fails the test); the shell's exit code."""
         from prompt_toolkit.input import create_pipe_input
         from prompt_toolkit.output import DummyOutput
 
@@ -54,15 +55,26 @@ class Shell:
         with create_pipe_input() as pipe:
             pipe.send_text(keys)
 
+            unmet: list[str] = []
+
             def feed() -> None:
-                for delay, text in later:
-                    time.sleep(delay)
+                for when, text in later:
+                    if callable(when):
+                        deadline = time.monotonic() + 30
+                        while not when():
+                            if time.monotonic() > deadline:
+                                unmet.append(text)
+                                break
+                            time.sleep(0.005)
+                    else:
+                        time.sleep(when)
                     pipe.send_text(text)
 
             feeder = threading.Thread(target=feed, daemon=True)
             feeder.start()
             code = run_interactive(self.session, pt_input=pipe, pt_output=DummyOutput(), status=status)
             feeder.join(5)
+        assert not unmet, f"the condition before {unmet[0]!r} never held"
         return code
 
     def close(self) -> None:

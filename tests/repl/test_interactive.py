@@ -4,9 +4,13 @@ from __future__ import annotations
 
 import _thread
 import json
+import math
 import threading
 
 import pytest
+
+from ..helpers import serving
+from .conftest import Shell
 
 F2 = "\x1bOQ"
 F12 = "\x1b[24~"
@@ -32,13 +36,27 @@ def test_ctrl_c_ends_a_history_search_and_clears(shell):
     assert shell.out.count("4 stopped") == 1
 
 
-def test_the_stop_key_stops_the_arm_at_the_prompt(shell):
-    code = shell.interact("enable\rmove joint 90 0 0 0 0 0 --speed 1 --no-wait\r" + F2,
-                          later=[(0.5, "--json status\r\x04")])
+@pytest.fixture
+def slow_served():
+    with serving(5) as thread:  # the move below then takes about 3.6 s: plenty of time to stop it
+        yield thread
+
+
+def test_the_stop_key_stops_the_arm_at_the_prompt(environ, slow_served):
+    # F2 once the arm has moved (typed straight after the line, it could beat the move's start)
+    sim = slow_served
+    shell = Shell({**environ}, robot=sim.target)
+    try:
+        moving = lambda: sim.call(lambda ctl: ctl.s.joints[0] > math.radians(1))  # noqa: E731
+        stopped = lambda: sim.call(lambda ctl: ctl.s.state == 4)  # noqa: E731
+        code = shell.interact("enable\rmove joint 90 0 0 0 0 0 --speed 5 --no-wait\r",
+                              later=[(moving, F2), (stopped, "--json status\r\x04")])
+    finally:
+        shell.close()
     assert code == 0
     assert "F2: the arm is stopped (state 4)" in shell.err
     status = last_json(shell.out)
-    assert status["state"] == 4 and 0 < status["joints"][0] < 45  # stopped on its way
+    assert status["state"] == 4 and 1 < status["joints"][0] < 85  # stopped on its way
 
 
 def test_the_stop_key_is_configurable(shell):

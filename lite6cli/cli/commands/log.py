@@ -12,7 +12,7 @@ from ..options import number
 FIELD_LIST = ", ".join(FIELDS)
 
 
-@click.command(epilog="\b\nExamples:\n  lite6 log arm.csv --duration 10\n"
+@click.command(epilog="\b\nExamples:\n  lite6 log arm.csv --duration 1\n"
                "  lite6 log arm.csv --fields joints,pose,tcp_speed,io --rate 5 --duration 2\n"
                "  lite6 log - --format jsonl --duration 0.1 | head -3\n"
                "  lite6 plot arm.csv -o arm.png")

@@ -9,7 +9,7 @@ from ...app.output import emit
 from ..options import json_option
 
 
-@click.command(epilog="\b\nExamples:\n  lite6 log arm.csv --duration 10 && lite6 plot arm.csv -o arm.png\n"
+@click.command(epilog="\b\nExamples:\n  lite6 log arm.csv --duration 1 && lite6 plot arm.csv -o arm.png\n"
                "  lite6 recipe plot recipes/pick_and_place.yaml --log arm.csv -o both.svg")
 @click.argument("log_file", type=click.Path(dir_okay=False, exists=True), metavar="LOG")
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), metavar="PICTURE",
