@@ -6,8 +6,14 @@ from __future__ import annotations
 import signal
 
 import pytest
+from hypothesis import settings
 
 from .helpers import stop_simulators
+
+# no example database in the checkout (.hypothesis/): the suite writes nothing into the source tree;
+# no per-example deadline: it measures the machine (a loaded one fails it), not the code
+settings.register_profile("lite6", database=None, deadline=None)
+settings.load_profile("lite6")
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -119,3 +119,16 @@ def when_sim(sim, condition, action, timeout: float = 20.0):
     thread = threading.Thread(target=watch, daemon=True)
     thread.start()
     return thread
+
+
+def eventually(condition, timeout: float = 30.0, every: float = 0.05) -> bool:
+    """Poll `condition()` until it holds (True) or `timeout` seconds pass (False): a wait on a
+    condition, where a fixed sleep would be too short on a loaded machine and too long elsewhere."""
+    import time
+
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(every)
+    return True

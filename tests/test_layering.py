@@ -163,11 +163,12 @@ def test_imports_follow_the_layers():
     assert not bad, "imports against the layers (docs/ARCHITECTURE.md §1):\n" + "\n".join(bad)
 
 
-def test_the_layering_check_sees_lazy_and_relative_imports(tmp_path):
-    """The scanner itself: a function-level relative import of a higher layer is found."""
-    probe = ROOT / "lite6cli" / "protocol" / "_layering_probe.py"
-    probe.write_text("def f():\n    from ..cli import main\n")
-    try:
-        assert any("protocol._layering_probe -> cli.main" in b for b in layering_violations())
-    finally:
-        probe.unlink()
+def test_the_layering_check_sees_lazy_and_relative_imports(tmp_path, monkeypatch):
+    """The scanner itself: a function-level relative import of a higher layer is found (in a copy
+    of the package: a probe in the checkout would be seen by tests running beside this one)."""
+    import shutil
+
+    shutil.copytree(ROOT / "lite6cli", tmp_path / "lite6cli", ignore=shutil.ignore_patterns("__pycache__"))
+    (tmp_path / "lite6cli" / "protocol" / "_layering_probe.py").write_text("def f():\n    from ..cli import main\n")
+    monkeypatch.setitem(globals(), "ROOT", tmp_path)
+    assert any("protocol._layering_probe -> cli.main" in b for b in layering_violations())

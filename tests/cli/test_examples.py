@@ -142,6 +142,10 @@ class Runner:
             return self._bounded_serve(line)
         if line.startswith("lite6 run") and "--resume" in line:
             self._interrupted_run(line.split()[2])
+        if "arm.csv" in line and not line.startswith("lite6 log arm.csv") and not (self.dir / "arm.csv").exists():
+            # the log the example reads, as `lite6 log`'s example writes it: under -n the two
+            # examples may run on different workers, each with its own folder
+            assert self.run("lite6 log arm.csv --duration 1").returncode == 0
         verb = line.split()[1]
         mode = {"velocity": "joint-velocity" if " joint " in line else "cartesian-velocity",
                 "servo": "servo"}.get(verb, "position")

@@ -89,7 +89,7 @@ def test_splitter_gives_the_same_frames_for_any_split(frames, data):
     assert splitter.pending == 0
 
 
-@settings(max_examples=300, deadline=200)
+@settings(max_examples=300, deadline=None)  # a deadline measures the machine
 @given(st.binary(max_size=700))
 def test_random_bytes_raise_only_codec_errors(data):
     for decode in (decode_request, decode_response, decode_report, describe_bytes):
@@ -108,7 +108,7 @@ def test_random_bytes_raise_only_codec_errors(data):
         pass
 
 
-@settings(max_examples=200, deadline=200)
+@settings(max_examples=200, deadline=None)  # a deadline measures the machine
 @given(frames=_request_frames(), data=st.data())
 def test_truncated_frames_raise_truncated(frames, data):
     frame = frames[0]

@@ -6,6 +6,7 @@ import time
 
 from lite6cli.repl.statusbar import StatusModel, StatusPoller, prompt, toolbar
 
+from ..helpers import eventually
 from .conftest import Shell
 
 
@@ -65,8 +66,7 @@ def test_the_poller_runs_only_while_resumed(shell):
     poller.start()
     try:
         poller.resume()
-        time.sleep(0.2)
-        assert model.state == 2
+        assert eventually(lambda: model.state == 2, 10)
         poller.pause()
         seen = model.updated
         time.sleep(0.15)
@@ -97,7 +97,8 @@ def test_a_dropped_connection_is_re_established_with_a_message(environ, served):
     assert s("enable") == 0
     first = s.session.current_arm()
     served.call(lambda ctl: setattr(ctl.faults, "drop_requested", True))
-    time.sleep(0.2)  # the server drops its control clients on its next tick
+    # the server drops its control clients on its next tick, and clears the request then
+    assert eventually(lambda: not served.call(lambda ctl: ctl.faults.drop_requested), 10, every=0.01)
     code = s("state")
     assert code in (0, 3)
     if code == 3:  # the line met the dropped link: the shell reconnected right after

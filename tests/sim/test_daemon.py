@@ -19,7 +19,7 @@ from lite6cli.repl.session import ShellSession
 from lite6cli.sim.daemon import candidate_ports, ephemeral_start
 from lite6cli.sim.store import SimState, load_state, save_state
 
-from ..helpers import ROOT, private_env, run_lite6, stop_simulators
+from ..helpers import ROOT, eventually, private_env, run_lite6, stop_simulators
 
 
 @pytest.fixture
@@ -68,7 +68,7 @@ def test_concurrent_commands_both_land(bg):
     bg("enable")
     move = subprocess.Popen([sys.executable, "-m", "lite6cli", "move", "joint", "20", "0", "0", "0", "0", "0",
                              "--speed", "20"], env=bg.env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    time.sleep(0.3)
+    assert eventually(lambda: jdoc(bg("--json", "status"))["state"] == 1 or move.poll() is not None)
     assert bg("gpio", "controller", "set", "5", "1").returncode == 0
     assert move.wait(30) == 0
     move.stdout.close()
@@ -80,11 +80,11 @@ def test_concurrent_commands_both_land(bg):
 def test_a_move_runs_on_between_commands_and_stops_short(bg):
     bg("enable")
     assert bg("move", "joint", "90", "0", "0", "0", "0", "0", "--speed", "20", "--no-wait").returncode == 0
-    time.sleep(0.5)
-    status = jdoc(bg("--json", "status"))
-    assert status["state"] == 1  # seen moving by another process
+    # seen moving by another process
+    assert eventually(lambda: jdoc(bg("--json", "get", "joints"))["joints"][0] > 1)
+    assert jdoc(bg("--json", "status"))["state"] == 1
     assert bg("state", "set", "stop").returncode == 0
-    time.sleep(0.3)
+    assert eventually(lambda: jdoc(bg("--json", "status"))["state"] == 4)
     j1 = jdoc(bg("--json", "get", "joints"))["joints"][0]
     assert 1 < j1 < 45  # stopped short of 90
     time.sleep(0.3)
@@ -100,8 +100,7 @@ def test_an_at_position_trigger_fires_between_commands(bg):
     assert pose["position"] != [float(v) for v in xyz]
     assert bg("gpio", "controller", "at-position", "2", "1", *xyz, "--radius", "5").returncode == 0
     assert co(bg, 2) == 0  # not yet there (3 s of motion)
-    time.sleep(4)
-    assert co(bg, 2) == 1  # fired in the simulator while no command ran
+    assert eventually(lambda: co(bg, 2) == 1, every=0.5)  # fired in the simulator between commands
 
 
 def test_the_shell_sees_a_move_made_by_a_one_off_command(bg):
