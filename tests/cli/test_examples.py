@@ -27,6 +27,10 @@ from ..helpers import ROOT, every_command, private_env
 from ..inprocess import invoke
 from ..ports import free_control_port
 
+# one worker runs them all, in order (under -n; pyproject's --dist loadgroup): an example starts
+# from where the one before left the arm (a trajectory recorded, then saved, then played)
+pytestmark = pytest.mark.xdist_group("examples")
+
 # the examples that are not run, with the reason
 EXCLUDED = {
     "lite6 system reboot --yes": "a reboot drops the connection by design (tested in tests/sim)",

@@ -79,14 +79,15 @@ def test_concurrent_commands_both_land(bg):
 
 def test_a_move_runs_on_between_commands_and_stops_short(bg):
     bg("enable")
-    assert bg("move", "joint", "90", "0", "0", "0", "0", "0", "--speed", "20", "--no-wait").returncode == 0
+    # slow (18 s to the goal): each command below is a process, seconds apart on a loaded machine
+    assert bg("move", "joint", "90", "0", "0", "0", "0", "0", "--speed", "5", "--no-wait").returncode == 0
     # seen moving by another process
     assert eventually(lambda: jdoc(bg("--json", "get", "joints"))["joints"][0] > 1)
     assert jdoc(bg("--json", "status"))["state"] == 1
     assert bg("state", "set", "stop").returncode == 0
     assert eventually(lambda: jdoc(bg("--json", "status"))["state"] == 4)
     j1 = jdoc(bg("--json", "get", "joints"))["joints"][0]
-    assert 1 < j1 < 45  # stopped short of 90
+    assert 1 < j1 < 85  # stopped short of 90
     time.sleep(0.3)
     assert jdoc(bg("--json", "get", "joints"))["joints"][0] == pytest.approx(j1, abs=1e-6)
 
@@ -94,13 +95,14 @@ def test_a_move_runs_on_between_commands_and_stops_short(bg):
 def test_an_at_position_trigger_fires_between_commands(bg):
     bg("enable")
     pose = jdoc(bg("--json", "get", "position"))
-    assert bg("move", "joint", "30", "0", "0", "0", "0", "0", "--speed", "10", "--no-wait").returncode == 0
+    # slow (10 s of motion): the trigger must be armed before the TCP passes the pose
+    assert bg("move", "joint", "30", "0", "0", "0", "0", "0", "--speed", "3", "--no-wait").returncode == 0
     # CO2 goes high when the TCP passes the pose of the 30° target: armed after the move started
     xyz = [str(v) for v in jdoc(bg("--json", "kin", "fk", "30", "0", "0", "0", "0", "0"))["pose"][:3]]
     assert pose["position"] != [float(v) for v in xyz]
     assert bg("gpio", "controller", "at-position", "2", "1", *xyz, "--radius", "5").returncode == 0
-    assert co(bg, 2) == 0  # not yet there (3 s of motion)
-    assert eventually(lambda: co(bg, 2) == 1, every=0.5)  # fired in the simulator between commands
+    assert co(bg, 2) == 0  # not yet there
+    assert eventually(lambda: co(bg, 2) == 1, 60, every=0.5)  # fired in the simulator between commands
 
 
 def test_the_shell_sees_a_move_made_by_a_one_off_command(bg):
