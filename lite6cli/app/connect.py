@@ -12,7 +12,7 @@ from ..client.arm import Arm
 from ..client.connection import Connection
 from ..client.targets import Target, resolve_target
 from ..client.transport import DryRunTransport, EmbeddedTransport, TcpTransport
-from ..errors import BadInput, ConnectionFailed
+from ..errors import BadInput, ConnectionFailed, SimulatorGone
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:  # env.py opens the arm through this module: a run-time import back would be a cycle
@@ -22,18 +22,25 @@ if TYPE_CHECKING:  # env.py opens the arm through this module: a run-time import
 
 def open_transport(target: Target, timeout: float, environ: Mapping[str, str] | None = None,
                    warn=None, speed: float | None = None, config: Mapping[str, object] | None = None,
-                   retry: bool = False) -> Transport:
+                   retry: bool = False, start: bool = True) -> Transport:
     """TCP to a controller; for `sim` / `sim://NAME` TCP to NAME's simulator on loopback, started
     if need be (app/simhost.py), or the in-process one when asked for or when none can start.
-    `retry`: the last connection to the recorded simulator failed; look again under the lock."""
+    `retry`: the last connection to the recorded simulator failed; look again under the lock.
+    `start=False` (a reconnection to stop the arm): a simulator that no longer runs is not
+    started again; SimulatorGone says so."""
     if target.kind == "sim":
         from . import simhost
 
         environ = {} if environ is None else environ
         config = {} if config is None else config
         warn = warn or (lambda _m: None)
+        if start and not retry:
+            simhost.check_new_name(target.name, environ, warn)
         if not simhost.in_process(environ, config):
             record = None if retry else simhost.running(target.name, environ)
+            if not start and (retry or record is None):
+                raise SimulatorGone(f"simulator {target.name!r} was stopped meanwhile (e.g. by `lite6 sim stop`), "
+                                    "and its arm with it; not starting another to finish this command")
             if record is not None:
                 try:
                     transport = TcpTransport("127.0.0.1", int(record["port"]), timeout)
@@ -73,15 +80,24 @@ def trace_printer(env: Environment, stamps: bool = False):
 
     first: list[float] = []
 
+    def private(direction: str, frame: bytes) -> str:
+        d = describe_request(frame) if direction == "send" else describe_response(frame)
+        fields = " ".join(f"{f.name}={format_value(f.value)}" for f in d.fields)
+        flags = ",".join(d.header.get("flags", [])) if direction != "send" else ""
+        text = f"{d.name}{' [' + flags + ']' if flags else ''} {fields}".rstrip()
+        if d.notes:
+            text += "  (" + "; ".join(d.notes) + ")"
+        return text
+
     def show(direction: str, frame: bytes) -> None:
         arrow = "->" if direction == "send" else "<-"
         try:
-            d = describe_request(frame) if direction == "send" else describe_response(frame)
-            fields = " ".join(f"{f.name}={format_value(f.value)}" for f in d.fields)
-            flags = ",".join(d.header.get("flags", [])) if direction != "send" else ""
-            text = f"{d.name}{' [' + flags + ']' if flags else ''} {fields}".rstrip()
-            if d.notes:
-                text += "  (" + "; ".join(d.notes) + ")"
+            if len(frame) > 7 and frame[2] == frame[3] == 0:  # protocol 0: standard Modbus-TCP
+                from ..protocol.modbus_tcp import describe
+
+                text = describe(frame)
+            else:
+                text = private(direction, frame)
         except Exception as exc:  # a trace must never break the command
             text = f"(undecoded: {exc})"
         when = ""
@@ -96,7 +112,7 @@ def trace_printer(env: Environment, stamps: bool = False):
     return show
 
 
-def open_arm(env: Environment) -> Arm:
+def open_arm(env: Environment, start: bool = True) -> Arm:
     tracer = trace_printer(env, stamps=True) if env.trace else None
     if env.dry_run:
         show = trace_printer(env)
@@ -106,7 +122,7 @@ def open_arm(env: Environment) -> Arm:
     speed = env.config.get("sim_speed") if "LITE6_SIM_SPEED" not in env.environ else None
     for retry in (False, True):
         transport = open_transport(target, env.timeout, env.environ, env.warn, speed=speed,
-                                   config=env.config, retry=retry)
+                                   config=env.config, retry=retry, start=start)
         arm = Arm(Connection(transport, env.timeout, tracer=tracer))
         try:
             arm.connect()
@@ -120,4 +136,21 @@ def open_arm(env: Environment) -> Arm:
             arm.conn.close()
             raise
     arm.target = target
+    arm.motion_guard = _scene_guard(env)
     return arm
+
+
+def _scene_guard(env: Environment):
+    """The keep-out check of every motion request (app/scene.py), loaded on the first one: a
+    command that moves nothing imports and reads nothing for it."""
+    guard = None
+
+    def check(arm: Arm, register: str, params: dict) -> None:
+        nonlocal guard
+        if guard is None:
+            from .scene import SceneGuard
+
+            guard = SceneGuard(env.scene)
+        guard(arm, register, params)
+
+    return check

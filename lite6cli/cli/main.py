@@ -14,8 +14,8 @@ import click
 
 from .. import __version__
 from ..app.env import Environment
-from ..app.outcome import guarded, stop_if_moved
-from ..errors import EXIT_INTERRUPTED
+from ..app.outcome import guarded, stop_after_lost_reply, stop_if_moved
+from ..errors import EXIT_INTERRUPTED, ReplyLost
 from .options import GLOBALS_KEY, TIMEOUT, _set_json, accept_global_options
 
 # name -> (module under lite6cli.cli.commands, one-line help)
@@ -35,6 +35,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "kin": ("kin", "Kinematics on the controller: fk, ik, limit checks."),
     "log": ("log", "Record the report stream to a CSV or JSON-lines file."),
     "mode": ("mode", "Show or set the control mode."),
+    "modbus": ("modbus", "The controller's standard Modbus-TCP server: the PLC's view, by name or address."),
     "monitor": ("monitor", "A live dashboard of state, joints, pose and IO."),
     "move": ("move", "Motion: joint, line, home, circle, arc (waits by default)."),
     "pause-for": ("pause_for", "Queue a pause of SECONDS in the motion buffer."),
@@ -80,6 +81,10 @@ class LazyGroup(click.Group):
             if isinstance(ctx.obj, Environment):  # now: closing the context closes the arm's connection
                 stop_if_moved(ctx.obj, exc)
             raise _Interruption(exc) from None
+        except ReplyLost as exc:  # a motion request unanswered: stop before the context closes
+            if isinstance(ctx.obj, Environment):
+                raise stop_after_lost_reply(ctx.obj, exc) from exc
+            raise
 
     def list_commands(self, ctx: click.Context) -> list[str]:
         return sorted(set(COMMANDS) | set(self.commands))

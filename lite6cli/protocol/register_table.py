@@ -730,7 +730,7 @@ ROWS = (
      (),
      None, True),
     (69, 'get_movement', 'settings',
-     'Movement state (SDK only).',
+     "The executing motion command's register, 0 when none (SDK only).",
      (),
      (
          F('movement', 'u8'),

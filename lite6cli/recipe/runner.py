@@ -16,9 +16,10 @@ a signal: the operator's stop wins) the `on_error:` steps run on the stopped
 arm, then `finally:`; the checkpoint names the instruction and the store,
 so `--resume` continues inside a loop, a branch or a procedure.
 
-Each motion step is resolved when it starts (a relative step to the absolute
-target it leads to, an arc to where it begins); the checkpoint carries that
-target and whether the step may have finished (a lost connection cannot
+Each motion step is resolved once, when it is queued (recipe/actions.py
+`Planned`: a relative step to the absolute target it leads to, an arc to where
+it begins); the workspace check, the next step's start and the checkpoint use
+that one record. The checkpoint carries its target and whether the step may have finished (a lost connection cannot
 tell), and a resumed run decides from the arm's pose: a step already at its
 target is done, a relative step finishes at its target instead of running
 its offset again (inside a loop too: the checkpoint's pc names the step),
@@ -33,14 +34,14 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from ..app import signals
-from ..app.stop import stop_arm
+from ..app.stop import UNREACHED, stop_arm
 from ..app.values import DEGREES
 from ..client.arm import Arm, WaitTimeout, describe_error
 from ..errors import ConnectionFailed, ControllerError, Interrupted, Lite6Error
 from . import fields as F
 from . import program as P
 from . import vocab, vocabulary  # noqa: F401  (importing vocab registers every action)
-from .actions import Context, execute, pose_of
+from .actions import Context, Planned, execute, resolved
 from .expr import ExprError
 from .model import Mark, Op, Plan
 from .reads import ArmReads
@@ -146,13 +147,13 @@ class Runner:
         self.events_last: list[int] = []
         self.halted = False  # a handler runs on an arm in error or stopped
         self.reads = ArmReads(lambda: self.arm, plan.units or DEGREES)
-        self.targets: dict[int, dict] = {}  # step index -> its target, resolved when it was sent (until it finishes)
+        self.targets: dict[int, Planned] = {}  # step index -> its record, made when it was queued (until it finishes)
         self.in_flight: set[int] = set()  # steps whose frames went out and that have not finished
         self.finished = "no"  # whether the step a stop names may have finished: "no" or "unknown"
         self.first: tuple[int, Op | None] | None = None  # --resume: (pc, the step to send there, or None: done)
-        self.starts: dict[int, dict] = {}  # a relative or tool step -> where it started (as resolved)
         self.stopped_at: tuple[int, dict | None, dict | None] = (-1, None, None)  # (step, target, start)
         self.resume_info: dict | None = None  # on_error's resume: the failed step's word, as a checkpoint's
+        self.resumes_at: dict[int, int] = {}  # pc of a failed step -> on_error's resumes there since it last finished
 
     # -- the run ---------------------------------------------------------------------------
     def prepare(self) -> None:
@@ -195,8 +196,13 @@ class Runner:
             self.first = self._resume_point(pc)
             if plan.events:
                 self.events_last = [self.arm.digital_input(e.io, e.pin) for e in plan.events]
+            again = False
             while True:
                 try:
+                    if again:  # inside the try: an arm still in error is one more failure of the step
+                        self.prepare()
+                        info, self.resume_info = self.resume_info, None
+                        self.first = self._resume_point(pc, info) if info is not None else None
                     self.run_code(plan.code, pc)
                     break
                 except RecipeStopped as stop:
@@ -205,11 +211,11 @@ class Runner:
                 except (Lite6Error, KeyboardInterrupt) as exc:
                     pc = self.fail(self.pc, exc)  # returns only when on_error said resume
                     resumes += 1
-                    if resumes > MAX_RESUMES:
-                        raise Lite6Error(f"on_error resumed the recipe {MAX_RESUMES} times: giving up") from exc
-                    self.prepare()
-                    info, self.resume_info = self.resume_info, None
-                    self.first = self._resume_point(pc, info) if info is not None else None
+                    if resumes > MAX_RESUMES:  # not through fail() again: on_error would resume it
+                        error = Lite6Error(f"on_error resumed the recipe {MAX_RESUMES} times: giving up")
+                        error.__cause__ = exc
+                        raise _Failed(error) from exc
+                    again = True
         except _Failed as failed:
             raise failed.error from failed.error.__cause__
         except ResumeRefused:
@@ -257,13 +263,12 @@ class Runner:
                 if main:
                     self.events.started(op.index, op)
                 self.arm.command = op.action
-                if main:
-                    self._resolve(op)
+                self._resolve(op, main)
                 sent = self.clock()
                 if main:
                     self.in_flight.add(op.index)
                 execute(self.ctx, op)
-                if op.action == "recover":
+                if vocabulary.get(op.action).recovers:
                     self.halted = False
                 if not vocabulary.get(op.action).queued:
                     self._finished(op, self.clock() - sent)
@@ -408,23 +413,18 @@ class Runner:
                     self.mode = saved
 
     # -- resolving and resuming -----------------------------------------------------------
-    def _resolve(self, op: Op) -> None:
-        """Fix the step's absolute target now, from the queued move before it or the arm's pose."""
-        action = vocabulary.get(op.action)
-        if action.resolve is None or self.arm.dry_run:
-            return
-        before = self.targets.get(self.chain[-1][0].index) if self.chain else None
-        if before is None and _offset(op):  # where it starts: what it is resolved against, kept
-            before = {"joints": self.arm.joints()} if op.action == "move_joint" else {"pose": self.arm.pose()}
-        if _offset(op):
-            self.starts[op.index] = before
-        self.targets[op.index] = action.resolve(self.ctx, op, before)
+    def _resolve(self, op: Op, main: bool) -> None:
+        """The step's record, made once now (the check runs here); kept for the checkpoint in the main code."""
+        self.ctx.step = None  # a step run again (a loop) is resolved again
+        record = resolved(self.ctx, op)
+        if main and record is not None:
+            self.targets[op.index] = record
 
     def checkpoint_fields(self, index: int) -> dict:
         """What a checkpoint needs to finish step `index` as the recipe meant it (wire units)."""
         out: dict = {"finished": self.finished}
         if index in self.targets:
-            out["target"] = self.targets[index]
+            out["target"] = self.targets[index].target
         return out
 
     def _partway(self, pc: int) -> dict | None:
@@ -452,7 +452,7 @@ class Runner:
         target, action, n = info.get("target"), vocabulary.get(op.action), op.index + 1
         name = f"step {n} ({op.where}, {op.label})"
         if target is None:
-            if info.get("finished") == "unknown" and (op.args.get("relative") or op.args.get("tool")):
+            if info.get("finished") == "unknown" and _offset(op):
                 raise ResumeRefused(f"{name} may have finished before the connection was lost, and the "
                                     "checkpoint does not say where it was going: resuming could move past it",
                                     hint=f"check the arm's pose, then --start-at {n} or {n + 1}")
@@ -463,7 +463,8 @@ class Runner:
             here = self.arm.pose()
             if _near(here, target["arc_start"]):
                 return None
-            if op.action == "move_arc" and _near(here, pose_of(self.arm, op.args["to"])):
+            arrives = action.arrives(self.ctx, op) if action.arrives is not None else None
+            if arrives is not None and _near(here, arrives):
                 return pc, None
             x, y, z = (round(v, 1) for v in target["arc_start"][:3])
             raise ResumeRefused(f"{name} stopped partway along its arc: resuming from here would draw "
@@ -494,13 +495,15 @@ class Runner:
     @staticmethod
     def _chains(op: Op) -> bool:
         """Can this step be queued behind a blended move? (An arc needs to know where it starts.)"""
-        return vocabulary.get(op.action).motion and op.action != "move_arc"
+        action = vocabulary.get(op.action)
+        return action.motion and action.follows_blend
 
     def _finished(self, op: Op, duration: float) -> None:
         if self.mode != "main" or op.index < 0:
             self.events.handler(self.mode, op, duration)
             return
         self.steps_run += 1
+        self.resumes_at.pop(op.pc, None)
         self.targets.pop(op.index, None)
         self.in_flight.discard(op.index)
         self.next = op.index + 1
@@ -528,6 +531,13 @@ class Runner:
             return
         self.wait(on_poll)
         complete(sent)
+        self._drained()
+
+    def _drained(self) -> None:
+        """The queue is empty: the next step starts from the arm, not from a queued record."""
+        self.chain = []
+        if hasattr(self, "ctx"):
+            self.ctx.planned = None
 
     # -- stopping safely -----------------------------------------------------------------
     def stop_arm(self) -> bool:
@@ -546,13 +556,16 @@ class Runner:
         with signals.stopping():  # a second signal waits until the checkpoint is written
             new, resume_pc = self._stop_and_report(exc, interrupted)
         if handlers and not interrupted and "on_error" in self.plan.handlers and self.mode == "main":
-            self.chain = []
+            self._drained()
             try:
                 self.run_handler("on_error")
             except _Resumed:
-                self.events.note(f"on_error resumed the recipe at {self.stop_state.get('path')}")
-                self.resume_info = self._partway(resume_pc)
-                return resume_pc
+                tries = self.resumes_at[resume_pc] = self.resumes_at.get(resume_pc, 0) + 1
+                if tries <= self.plan.max_resumes:
+                    self.events.note(f"on_error resumed the recipe at {self.stop_state.get('path')}")
+                    self.resume_info = self._partway(resume_pc)
+                    return resume_pc
+                new = _bounded(new, self.plan.max_resumes)  # the error stands, checkpoint and all
             except _Failed:
                 raise
             except RecipeStopped as stop:
@@ -577,7 +590,7 @@ class Runner:
     def handler_failed(self, kind: str, exc: BaseException) -> None:
         with signals.stopping():
             arm_stopped = self.stop_arm()
-        self.chain = []
+        self._drained()
         state = "the arm is stopped" if arm_stopped else "the arm did NOT confirm the stop: check it now!"
         self.events.problem(f"{kind} failed: "
                             f"{signals.describe(exc) if isinstance(exc, KeyboardInterrupt) else exc}; {state}")
@@ -613,16 +626,17 @@ class Runner:
         else:
             op = at if not self.chain else self.chain[0][0]
             op = steps[op.index] if op.reread is None else op
-        self.chain = []
+        self._drained()
         reason = (signals.describe(exc) + (" (Ctrl-C)" if signals.signum_of(exc) == signals.SIGINT else "")
                   if interrupted else str(exc))
         path = P.describe_path(op.trail, op.mark.line, self.store) if op.trail else op.where
         self.stop_state = {"pc": resume_pc, "store": dict(self.store), "path": path}
         self.events.stopped(pending, op, reason, arm_stopped)
         resume = self.on_stop(pending, op, reason) if self.on_stop is not None else None
-        self.stopped_at = (pending, self.targets.get(pending), self.starts.get(pending))
-        self.targets.clear()  # written: a step run again (on_error's resume) is resolved again ...
-        self.starts.clear()  # ... unless it stopped partway (_partway)
+        record = self.targets.get(pending)
+        self.stopped_at = (pending, record.target if record else None, record.start if record else None)
+        self.targets.clear()  # written: a step run again (on_error's resume) is resolved again,
+        # unless it stopped partway (_partway)
         hint = "; then ".join(h for h in (getattr(exc, "hint", None), resume) if h) or None
         where = f"step {pending + 1} of {len(steps)} ({op.where}, {op.label})"
         if op.trail and len(op.trail) > 1:
@@ -630,12 +644,21 @@ class Runner:
         state = "the arm is stopped" if arm_stopped else "the arm did NOT confirm the stop: check it now!"
         kind = Interrupted if interrupted else type(exc) if isinstance(exc, Lite6Error) else Lite6Error
         if isinstance(exc, ConnectionFailed) and exc.kind == "connection" and not arm_stopped:  # not a wait
-            state = "the connection is lost and the arm could not be stopped: check it now!"
+            state = UNREACHED  # the words every front end uses (app/stop.py)
         new = kind(f"{where}: {reason}; {state}", hint=hint, code=getattr(exc, "code", None))
         if interrupted:
             new.exit_code = signals.exit_code_of(exc)
         new.__cause__ = None if interrupted else exc
         return new, resume_pc
+
+
+def _bounded(error: Lite6Error, limit: int) -> Lite6Error:
+    """The step's error once on_error has resumed it `limit` times in a row: it stands."""
+    said = f"on_error resumed this step {limit} time{'s' if limit != 1 else ''} in a row (max_resumes: {limit})"
+    new = type(error)(f"{error}; {said}, so the error stands", hint=error.hint, code=error.code,
+                      exit_code=error.exit_code)
+    new.__cause__ = error.__cause__
+    return new
 
 
 class _Failed(Lite6Error):

@@ -18,7 +18,7 @@ from pathlib import Path
 from ..protocol.errors import CodecError
 from ..protocol.frame import FrameSplitter
 from ..protocol.ports import REPORT_PORTS, shifted
-from . import reports
+from . import guard, reports
 from .embedded import EmbeddedSim
 from .model import Controller
 from .wire import Session, handle_frame
@@ -41,13 +41,23 @@ class _Admin(asyncio.Protocol):
         self.server.admin_clients.add(self)
 
     def data_received(self, data: bytes) -> None:
-        from .admin import handle_line
+        from .admin import authenticate, handle_line
 
         self.buf += data
-        while b"\n" in self.buf:
+        while b"\n" in self.buf and not self.transport.is_closing():
             line, self.buf = self.buf.split(b"\n", 1)
-            reply = self.server.admin_line(line)
-            self.transport.write((reply if reply is not None else handle_line(self.server.controller, line)) + b"\n")
+            try:
+                refusal = authenticate(line, self.server.admin_token)
+                if refusal is not None:
+                    self.server.refused_admin(self.transport.get_extra_info("peername"))
+                    guard.write(self.transport, refusal + b"\n")
+                    continue
+                reply = self.server.admin_line(line)
+                reply = reply if reply is not None else handle_line(self.server.controller, line)
+            except Exception as exc:  # noqa: BLE001 - no request may end the server's answering
+                guard.request_failed("admin port", exc)
+                reply = b'{"ok": false, "error": "the simulator could not handle this request"}'
+            guard.write(self.transport, reply + b"\n")
         if len(self.buf) > 65536:
             self.transport.close()
 
@@ -79,8 +89,7 @@ class _Control(asyncio.BufferedProtocol):
         self.server.control_clients.add(self)
 
     def _push(self, frame: bytes) -> None:
-        if self.transport is not None and not self.transport.is_closing():
-            self.transport.write(frame)
+        guard.write(self.transport, frame)
 
     def data_received(self, data: bytes) -> None:
         try:
@@ -90,7 +99,14 @@ class _Control(asyncio.BufferedProtocol):
             return
         server = self.server
         for frame in frames:
-            reply = server.handle_frame(frame, self.session)
+            if self.transport is None or self.transport.is_closing():
+                return  # the peer left: the rest would be answered to no one
+            try:
+                reply = server.handle_frame(frame, self.session)
+            except Exception as exc:  # noqa: BLE001 - the protocol has no reply for it: drop the link
+                guard.request_failed("control port", exc)
+                self.close()
+                return
             if reply is None:
                 continue
             delay = server.controller.faults.reply_delay
@@ -124,9 +140,14 @@ class _Gcode(asyncio.Protocol):
     def data_received(self, data: bytes) -> None:
         from .gcode import feed
 
-        self.buf, replies = feed(self.session, self.buf, data)
+        try:
+            self.buf, replies = feed(self.session, self.buf, data)
+        except Exception as exc:  # noqa: BLE001 - no request may end the server's answering
+            guard.request_failed("G-code port", exc)
+            self.transport.close()
+            return
         for reply in replies:
-            self.transport.write(reply)
+            guard.write(self.transport, reply)
 
 
 class _Studio(asyncio.Protocol):
@@ -162,11 +183,15 @@ class _Studio(asyncio.Protocol):
             return
         if len(body) < length:
             return  # the rest of the body is on its way
-        status, reply = answer(self.server.controller, path, body[:length]) if method == "POST" else \
-            (405, b'{"code": 1, "data": "POST only"}')
-        reason = {200: "OK", 400: "Bad Request", 404: "Not Found", 405: "Method Not Allowed"}[status]
-        self.transport.write(f"HTTP/1.1 {status} {reason}\r\nContent-Type: application/json\r\n"
-                             f"Content-Length: {len(reply)}\r\nConnection: close\r\n\r\n".encode() + reply)
+        try:
+            status, reply = answer(self.server.controller, path, body[:length]) if method == "POST" else \
+                (405, b'{"code": 1, "data": "POST only"}')
+        except Exception as exc:  # noqa: BLE001 - no request may end the server's answering
+            guard.request_failed("Studio HTTP port", exc)
+            status, reply = 500, b'{"code": 1, "data": "the simulator could not handle this request"}'
+        reason = {200: "OK", 400: "Bad Request", 404: "Not Found", 405: "Method Not Allowed"}.get(status, "Error")
+        guard.write(self.transport, f"HTTP/1.1 {status} {reason}\r\nContent-Type: application/json\r\n"
+                    f"Content-Length: {len(reply)}\r\nConnection: close\r\n\r\n".encode() + reply)
         self.transport.close()
 
 
@@ -179,7 +204,7 @@ class _Report(asyncio.Protocol):
         self.transport = transport
         self.server.report_clients[self.stream].add(transport)
         # the controller starts pushing right after accept
-        transport.write(reports.encode(self.server.controller, self.stream))
+        guard.write(transport, reports.encode(self.server.controller, self.stream))
 
     def data_received(self, data: bytes) -> None:
         pass  # clients send nothing on report sockets; anything sent is ignored
@@ -209,7 +234,20 @@ class SimServer:
         self._push_now = False
         self._stopping: asyncio.Event | None = None
         self.loop: asyncio.AbstractEventLoop | None = None
+        self.admin_token: str | None = None  # made at start (sim/admin_token.py)
+        self.token_file: str | None = None
+        self._refusal_logged = False
         controller.listeners.append(self._on_change)
+
+    def refused_admin(self, peer: object) -> None:
+        """A request without the token: said once on stderr (the log), never per request."""
+        if not self._refusal_logged:
+            import sys
+
+            self._refusal_logged = True
+            sys.stderr.write(f"lite6: warning: refused an admin request without this simulator's token "
+                             f"(from {peer}); later refusals are not logged\n")
+            sys.stderr.flush()
 
     def _on_change(self) -> None:
         self._push_now = True
@@ -232,7 +270,7 @@ class SimServer:
         import json
 
         try:
-            req = json.loads(line)
+            req = guard.loads(line)
         except ValueError:
             return None
         if not isinstance(req, dict):
@@ -275,12 +313,15 @@ class SimServer:
         return (f"lite6 simulator listening on {self.host}:{self.port} "
                 f"(reports: normal {p['normal']}, rich {p['rich']}, develop {p['develop']}; "
                 f"G-code {self.gcode_port}; Studio HTTP {self.studio_port}; "
-                f"admin 127.0.0.1:{self.admin_port})")
+                f"admin 127.0.0.1:{self.admin_port}"
+                + (f", its token in {self.token_file}" if self.token_file else "") + ")")
 
     async def start(self) -> None:
         self.loop = asyncio.get_running_loop()
         self._stopping = asyncio.Event()
         loop = self.loop
+        loop.set_exception_handler(guard.loop_exception)  # one bounded line, never a traceback per request
+        guard.throttle_asyncio_log()
         try:
             self._servers.append(await loop.create_server(lambda: _Control(self), self.host, self.port,
                                                           reuse_address=True))
@@ -299,6 +340,9 @@ class SimServer:
                 srv.close()
             self._servers.clear()
             raise
+        from . import admin_token
+
+        self.admin_token, self.token_file = admin_token.publish(self.port)
         self._ticker_task = loop.create_task(self._ticker())
 
     async def _ticker(self) -> None:
@@ -335,7 +379,7 @@ class SimServer:
             return
         frame = reports.encode(self.controller, stream)
         for transport in list(clients):
-            if transport.get_write_buffer_size() > MAX_CLIENT_BUFFER:
+            if transport.is_closing() or transport.get_write_buffer_size() > MAX_CLIENT_BUFFER:
                 transport.abort()
                 clients.discard(transport)
             else:
@@ -364,6 +408,10 @@ class SimServer:
                 t.close()
         for srv in self._servers:
             await srv.wait_closed()
+        if self.admin_token is not None:
+            from . import admin_token
+
+            admin_token.withdraw(self.port, self.admin_token)
         if self.on_stop is not None:
             self.on_stop(self.controller)
 

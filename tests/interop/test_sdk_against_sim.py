@@ -739,3 +739,68 @@ def test_sdk_calibration_from_alike_poses_is_refused(arm: Guarded) -> None:
     code, xyz = arm.calibrate_tcp_coordinate_offset([[250, 0, 160, 180, 0, 0]] * 4)
     assert list(xyz) == [0, 0, 0] and wait_until(lambda: arm.warn_code == 12, 1.0), (code, xyz, arm.warn_code)
     assert arm.clean_warn() == 0
+
+
+# -- what the controller says is executing, and how long a recording is -------------------------
+
+def test_register_69_names_the_executing_motion_command(arm: Guarded, sim: Sim) -> None:
+    """GET_MOVEMENT (69) answers the register of the command being executed (the vendor's
+    register list: 0x17 a joint move, 0x15 a line), 0 when nothing runs (docs/PROTOCOL.md §6.6)."""
+    make_ready(arm)
+    assert arm.set_position(*HOME, speed=200, wait=True, timeout=10) == 0
+    assert arm.sdk._arm.get_movement() == (0, 0)
+    sim.set_speed(1.0)
+    try:
+        assert arm.set_position(x=HOME[0] + 40, y=HOME[1], z=HOME[2], roll=HOME[3], pitch=HOME[4], yaw=HOME[5],
+                                speed=20, wait=False) == 0
+        assert wait_until(lambda: arm.sdk._arm.get_movement() == (0, 0x15), 5.0)
+        assert arm.set_state(4) == 0
+        make_ready(arm)
+        q = arm.get_servo_angle()[1][:6]
+        assert arm.set_servo_angle(angle=[q[0] + 30, *q[1:6]], speed=10, wait=False) == 0
+        assert wait_until(lambda: arm.sdk._arm.get_movement() == (0, 0x17), 5.0)
+    finally:
+        sim.set_speed(SPEED)
+        arm.set_state(4)
+        make_ready(arm)
+    assert wait_until(lambda: arm.sdk._arm.get_movement() == (0, 0), 2.0)
+
+
+def test_record_seconds_count_during_and_after_a_recording(arm: Guarded) -> None:
+    """get_record_seconds (common info 50) is the recorded duration during a recording and after it."""
+    make_ready(arm)
+    assert arm.set_servo_angle(angle=[0.0] * 6, speed=100, wait=True, timeout=10) == 0
+    assert arm.start_record_trajectory() == 0
+    assert arm.set_servo_angle(angle=[30.0, 0.0, 10.0, 0.0, 0.0, 0.0], speed=30, wait=True, timeout=10) == 0
+    code, during = arm.get_record_seconds()
+    assert code == 0 and during >= 0.9  # a 30° joint move at 30°/s lasts at least a second
+    assert arm.stop_record_trajectory() == 0
+    code, after = arm.get_record_seconds()
+    assert code == 0 and after >= during
+    assert arm.set_servo_angle(angle=[0.0] * 6, speed=100, wait=True, timeout=10) == 0
+    assert arm.get_record_seconds() == (0, after)  # stopped: it no longer grows
+
+
+def test_save_and_load_without_a_time_limit_end_on_the_feedback(arm: Guarded) -> None:
+    """With feedback the SDK waits for the type-64 frame of SAVE_TRAJ / LOAD_TRAJ, with no time
+    limit when it is given none (the C++ SDK's playback load does so): the simulator sends it."""
+    make_ready(arm)
+    assert arm.start_record_trajectory() == 0
+    assert arm.set_servo_angle(angle=[20.0, 0.0, 10.0, 0.0, 0.0, 0.0], speed=60, wait=True, timeout=10) == 0
+    assert arm.stop_record_trajectory() == 0
+    inner = arm.sdk._arm
+    assert inner._support_feedback
+    waited: list[tuple[int, int]] = []  # (code, feedback code): -1 when the SDK saw no frame
+    original = inner._wait_feedback
+    inner._wait_feedback = lambda *a, **kw: waited.append(original(*a, **kw)) or waited[-1]
+    try:
+        assert arm.save_record_trajectory("sdk_fb", wait=True, timeout=None) == 0
+        assert arm.load_trajectory("sdk_fb", wait=True, timeout=None) == 0
+        assert arm.load_trajectory("sdk_no_such", wait=True, timeout=None) != 0
+        assert arm.playback_trajectory(times=1, filename="sdk_fb", wait=True) == 0
+    finally:
+        inner._wait_feedback = original
+    # the Python SDK gives up after half a second in state 2 (-1); the C++ SDK waits on: the frame
+    assert waited == [(0, 0), (0, 0), (0, 1), (0, 0), (0, 0)]
+    assert joints_error(arm.angles, [20.0, 0.0, 10.0, 0.0, 0.0, 0.0]) <= ANG_TOL
+    make_ready(arm)

@@ -12,24 +12,43 @@ from ...app.env import Environment
 from ...app.output import emit, format_value, print_table
 from ...app.simadmin import admin_call, admin_port, checked_name, sim_name
 from ...app.values import MAX_SIM_SPEED
-from ...errors import BadInput, ConnectionFailed
+from ...errors import BadInput, ConnectionFailed, Lite6Error
 from ..options import NUMBER, json_option, number
 from .sim_inputs import COMMANDS as INPUT_COMMANDS
 
-FAULT_KINDS = ("estop", "collision", "servo", "drop", "delay", "silence", "clear")
+FAULT_KINDS = ("estop", "collision", "servo", "drop", "delay", "silence", "lose-reply", "clear")  # sim/faults.py
+LOSSES = ("silence", "garbage", "tid", "length")  # sim/faults.py LOSSES: how a lost reply is lost
 
 
-@click.group(epilog="\b\nExamples:\n  lite6 sim serve --port 10502 --speed 10\n"
-             "  lite6 sim status\n  lite6 sim fault estop --target tcp://127.0.0.1:10502\n"
-             "  lite6 sim fault clear --target tcp://127.0.0.1:10502   # the button stays pressed until then")
+@click.group(epilog="\b\nExamples:\n  lite6 sim serve --port 2602 --speed 10\n"
+             "  lite6 sim status\n  lite6 sim fault estop --target tcp://127.0.0.1:2602\n"
+             "  lite6 sim fault clear --target tcp://127.0.0.1:2602   # the button stays pressed until then")
 def command() -> None:
     """The controller simulator: the default target of every command."""
 
 
-@command.command(epilog="\b\nExample:\n  lite6 sim serve --port 10502   # reports on 40001-40003")
+class _Port(click.ParamType):
+    """A control port, or `auto` (a free one whose shifted ports stay below the ephemeral range)."""
+
+    name = "PORT|auto"
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> int | str:
+        if isinstance(value, int) or value == "auto":
+            return value
+        try:
+            port = int(value)
+        except ValueError:
+            self.fail(f"{value!r} is neither a port number nor 'auto'", param, ctx)
+        if not 1 <= port <= 65535 - 30010 + 502:
+            self.fail(f"{port} is not in the range 1<=x<={65535 - 30010 + 502}", param, ctx)
+        return port
+
+
+@command.command(epilog="\b\nExample:\n  lite6 sim serve --port 2602   # reports on 32101-32103, admin 32110")
 @click.option("--bind", default="127.0.0.1", show_default=True, help="Address to listen on.")
-@click.option("--port", type=click.IntRange(1, 65535 - 30010 + 502), default=502, show_default=True,
-              help="Control port; report ports are 30001-30003 shifted by PORT-502.")
+@click.option("--port", type=_Port(), default=502, show_default=True,
+              help="Control port, or auto; report ports are 30001-30003 shifted by PORT-502, and all "
+              "must stay below the kernel's ephemeral range.")
 @click.option("--speed", type=number(min=0, max=MAX_SIM_SPEED, min_open=True), default=None,
               help="Simulated time factor (default LITE6_SIM_SPEED or 1).")
 @click.option("--state", "state_file", type=click.Path(dir_okay=False, path_type=Path),
@@ -47,8 +66,19 @@ def serve(env: Environment, bind: str, port: int, speed: float | None, state_fil
     import asyncio
     import signal
 
+    from ...sim.daemon import free_safe_port, unsafe_port_message
     from ...sim.server import served_simulator
 
+    if port == "auto":
+        try:
+            port = free_safe_port(bind)
+        except OSError as exc:
+            raise ConnectionFailed(str(exc)) from None
+    else:
+        unsafe = unsafe_port_message(int(port))
+        if unsafe is not None:
+            raise BadInput(unsafe)
+    port = int(port)
     if name is not None:
         from ...sim.daemon import serve_named
 
@@ -145,14 +175,16 @@ def _running_simulators(env: Environment) -> list[dict[str, Any]]:
         record = running(name, env.environ)
         if record is None:
             continue
-        entry: dict[str, Any] = {"name": name, "pid": int(record["pid"]), "port": int(record["port"])}
+        entry: dict[str, Any] = {"name": name, "pid": int(record["pid"]), "port": int(record["port"]),
+                                 "answering": True}
         try:
-            info = admin_port(entry["port"], {"server": True})
+            info = admin_port(entry["port"], {"server": True}, timeout=1.0)
             entry.update(uptime=round(info["uptime"], 1), clients=info["clients"], speed=info["speed"],
                          state=info["state"], mode=info["mode"], error_code=info["error_code"])
         except (ConnectionFailed, KeyError):
+            # alive by its pid, deaf to a request (stopped, stuck, or its port taken)
             entry.update(uptime=None, clients=None, speed=record.get("speed"), state=None, mode=None,
-                         error_code=None)
+                         error_code=None, answering=False)
         out.append(entry)
     return out
 
@@ -183,7 +215,8 @@ def status(env: Environment, name: str | None) -> None:
                 return
             print_table(e, ("name", "pid", "port", "uptime", "clients", "state"),
                         [(x["name"], x["pid"], x["port"], _uptime(x["uptime"]), x["clients"],
-                          "?" if x["state"] is None else f"{x['state']} {STATES[x['state']].name if x['state'] in STATES else ''}")
+                          "not answering" if not x["answering"] else "?" if x["state"] is None
+                          else f"{x['state']} {STATES[x['state']].name if x['state'] in STATES else ''}")
                          for x in d["simulators"]])
 
         emit(env, {"simulators": sims}, render)
@@ -215,29 +248,52 @@ def status(env: Environment, name: str | None) -> None:
 @json_option
 @click.pass_obj
 def stop(env: Environment, name: str | None, every: bool) -> None:
-    """Stop a running simulator cleanly (it saves its arm); the next command starts it again."""
+    """Stop a running simulator cleanly (it saves its arm); the next command starts it again.
+    One that does not answer is terminated (SIGTERM, then SIGKILL); exit 1 if one cannot be."""
     import time
 
-    from ...paths import process_alive
+    from ...app.simhost import running, terminate
+    from ...paths import process_alive, sim_file
 
     if every and name:
         raise BadInput("give a NAME or --all, not both")
-    names = [x["name"] for x in _running_simulators(env)] if every else [checked_name(name or "default")]
-    stopped = []
+    live = _running_simulators(env)
+    names = [x["name"] for x in live] if every else [checked_name(name or "default")]
+    if not every and name and names[0] not in {x["name"] for x in live}:
+        _not_running(env, names[0], live)
+    stopped, failed = [], []
     for n in names:
-        port = _running_port(env, n)
-        if port is None:
+        record = running(n, env.environ)
+        if record is None:
             continue
-        from ...app.simhost import running
-
-        record = running(n, env.environ) or {}
-        admin_port(port, {"stop": True})
-        deadline = time.monotonic() + 10
-        while record and process_alive(int(record["pid"])) and time.monotonic() < deadline:
-            time.sleep(0.02)
+        pid = int(record["pid"])
+        try:
+            admin_port(int(record["port"]), {"stop": True}, timeout=1.0)
+            deadline = time.monotonic() + 10
+            while process_alive(pid) and time.monotonic() < deadline:
+                time.sleep(0.02)
+        except ConnectionFailed:
+            env.warn(f"simulator {n!r} (pid {pid}) does not answer; see {sim_file(env.environ, n, '.log')}; "
+                     "terminating it")
+        if process_alive(pid) and not terminate(pid):
+            failed.append(f"{n} (pid {pid})")
+            continue
         stopped.append(n)
-    emit(env, {"stopped": stopped}, lambda e, d: e.stdout.write(
+    emit(env, {"stopped": stopped, **({"failed": failed} if failed else {})}, lambda e, d: e.stdout.write(
         (f"stopped {', '.join(d['stopped'])}" if d["stopped"] else "no simulator was running") + "\n"))
+    if failed:
+        raise Lite6Error(f"could not stop {', '.join(failed)}", hint="check its process; `kill -9 PID`")
+
+
+def _not_running(env: Environment, name: str, live: list[dict[str, Any]]) -> None:
+    """`sim stop NAME` for a NAME that does not run: say which do (exit 2 for a name no arm has)."""
+    from ...sim.store import state_path
+
+    others = ", ".join(x["name"] for x in live) or "none"
+    if not state_path(name, env.environ).exists():
+        raise BadInput(f"no simulator is named {name!r} (running: {others})",
+                       hint="`lite6 sim status` lists them")
+    env.warn(f"simulator {name!r} is not running (running: {others})")
 
 
 def _render_status(env: Environment, d: dict[str, Any]) -> None:
@@ -259,18 +315,28 @@ def _render_status(env: Environment, d: dict[str, Any]) -> None:
         env.stderr.write(f"lite6: warning: {w}\n")
 
 
-@command.command(epilog="\b\nExamples:\n  lite6 sim fault collision --joint 3   # error 31; `lite6 recover` clears it\n  lite6 sim fault estop --target tcp://127.0.0.1:10502")
+@command.command(epilog="\b\nExamples:\n  lite6 sim fault collision --joint 3   # error 31; `lite6 recover` clears it\n  lite6 sim fault estop --target tcp://127.0.0.1:2602")
 @click.argument("kind", type=click.Choice(FAULT_KINDS))
 @click.option("--value", type=NUMBER, help="delay seconds (delay), servo error code (servo), or the torque "
               "above the expected one, N*m (collision, default 8).")
 @click.option("--joint", type=click.IntRange(1, 6), help="Joint for a servo error or a collision (default 2).")
+@click.option("--register", "register", help="lose-reply: the register (name or number) whose next reply is lost.")
+@click.option("--how", type=click.Choice(LOSSES), default="silence", show_default=True,
+              help="lose-reply: no reply, garbage, a wrong transaction id or a bad length field.")
 @click.option("--target", default="sim", show_default=True,
               help="sim, sim://NAME, or tcp://HOST:PORT of a running `lite6 sim serve`.")
 @json_option
 @click.pass_obj
-def fault(env: Environment, kind: str, value: float | None, joint: int | None, target: str) -> None:
-    """Inject a fault: estop, collision, servo error, dropped connection, delayed replies, silence."""
-    reply = admin_call(env, target, {"fault": kind, "value": value, "joint": joint}, "sim fault")
+def fault(env: Environment, kind: str, value: float | None, joint: int | None, register: str | None,
+          how: str, target: str) -> None:
+    """Inject a fault: estop, collision, servo error, dropped connection, delayed replies, silence,
+    a lost reply to the next request of one register (carried out all the same)."""
+    if kind == "lose-reply" and not register:
+        raise BadInput("lose-reply needs --register NAME (e.g. --register move_line)")
+    request: dict[str, Any] = {"fault": kind, "value": value, "joint": joint}
+    if kind == "lose-reply":
+        request.update(register=register, how=how)
+    reply = admin_call(env, target, request, "sim fault")
     emit(env, {"fault": kind, "message": reply["message"]}, lambda e, d: e.stdout.write(d["message"] + "\n"))
 
 
