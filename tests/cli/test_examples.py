@@ -27,6 +27,10 @@ from ..helpers import ROOT, every_command, private_env
 from ..inprocess import invoke
 from ..ports import free_control_port
 
+# one worker runs them all, in order (under -n; pyproject's --dist loadgroup): an example starts
+# from where the one before left the arm (a trajectory recorded, then saved, then played)
+pytestmark = pytest.mark.xdist_group("examples")
+
 # the examples that are not run, with the reason
 EXCLUDED = {
     "lite6 system reboot --yes": "a reboot drops the connection by design (tested in tests/sim)",
@@ -142,6 +146,10 @@ class Runner:
             return self._bounded_serve(line)
         if line.startswith("lite6 run") and "--resume" in line:
             self._interrupted_run(line.split()[2])
+        if "arm.csv" in line and not line.startswith("lite6 log arm.csv") and not (self.dir / "arm.csv").exists():
+            # the log the example reads, as `lite6 log`'s example writes it: under -n the two
+            # examples may run on different workers, each with its own folder
+            assert self.run("lite6 log arm.csv --duration 1").returncode == 0
         verb = line.split()[1]
         mode = {"velocity": "joint-velocity" if " joint " in line else "cartesian-velocity",
                 "servo": "servo"}.get(verb, "position")
@@ -181,11 +189,20 @@ class Runner:
     def _interrupted_run(self, recipe: str) -> None:
         """`--resume` continues a stopped run: stop one first (Ctrl-C halfway)."""
         env = {**self.env, "LITE6_SIM_SPEED": "1"}
-        proc = subprocess.Popen([sys.executable, "-m", "lite6cli", "run", recipe], cwd=self.dir, env=env,
-                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        time.sleep(3)
-        proc.send_signal(signal.SIGINT)
-        proc.communicate(timeout=60)
+        # -v: a line per step on stderr; Ctrl-C once a few steps are done (a condition, not a
+        # sleep: under load the run may not have started after any fixed time)
+        proc = subprocess.Popen([sys.executable, "-m", "lite6cli", "run", recipe, "-v"], cwd=self.dir,
+                                env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            for line in proc.stderr:
+                if line.startswith("step 5 of "):
+                    break
+            else:
+                raise AssertionError(f"{recipe} ended before its fifth step: {proc.wait()}")
+        finally:
+            proc.send_signal(signal.SIGINT)
+            out, err = proc.communicate(timeout=60)
+        assert proc.returncode == 130, (proc.returncode, err)
 
     def close(self) -> None:
         if self.served is not None:
