@@ -84,7 +84,9 @@ ALLOWED = {
     # pictures below the front ends: `plot` and `recipe plot` draw with it (matplotlib, lazily)
     "plot": {"app", "kinematics", "errors", "records"},
     "gcode": {"app", "client", "protocol", "kinematics.geometry", "errors", "records"},
-    "__init__": set(),
+    # the Python API: a front end for scripts (docs/API.md); it runs recipes through the runner
+    "api": {"app", "client", "protocol", "kinematics", "recipe", "errors", "records", "paths"},
+    "__init__": {"api"},  # PEP 562: the API's names, loaded on first use
     "__main__": {"cli"},
 }
 # Single modules with one more edge each, by design.

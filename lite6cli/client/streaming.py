@@ -56,10 +56,15 @@ def stream_targets(arm, kind: str, targets: Sequence[Sequence[float]], rate: flo
     pacer = pacer or Pacer(1.0 / rate)
     for i, target in enumerate(targets):
         pacer.wait()
-        if kind == "joints":
-            arm.move("move_servoj", {"joints": (*target[:6], 0.0), "speed": 0.0, "acc": 0.0, "mvtime": 0.0})
-        else:
-            arm.move("move_servo_cart", {"pose": tuple(target), "speed": 0.0, "acc": 0.0, "coord": 0.0})
+        send_servo(arm, kind, target)
         if progress is not None:
             progress(i, pacer)
     return pacer
+
+
+def send_servo(arm, kind: str, target: Sequence[float]) -> None:
+    """One servo-mode target: joints (rad) or a pose (mm, rad); the CLI's stream and the API's share it."""
+    if kind == "joints":
+        arm.move("move_servoj", {"joints": (*target[:6], 0.0), "speed": 0.0, "acc": 0.0, "mvtime": 0.0})
+    else:
+        arm.move("move_servo_cart", {"pose": tuple(target), "speed": 0.0, "acc": 0.0, "coord": 0.0})

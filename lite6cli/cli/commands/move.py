@@ -6,11 +6,12 @@ from typing import Any
 
 import click
 
+from ...app import moves as M
 from ...app import values as A
 from ...app.env import Environment
-from ...app.motion_checks import check_relative, check_relative_joints, circle_end
+from ...app.motion_checks import circle_end
 from ...app.output import emit, format_value
-from ...errors import EXIT_OTHER, BadInput
+from ...errors import EXIT_OTHER
 from ...protocol import codes
 from ..options import NUMBER, NUMBERS, json_option, number
 from ..waiting import wait_for_motion
@@ -96,19 +97,14 @@ def command() -> None:
 @click.pass_obj
 def joint(env: Environment, joints, speed, acc, radius, relative, check_only, wait, wait_timeout) -> int | None:
     """Joint-space move: every joint starts and arrives together."""
-    q = A.joints_to_wire(env.units, joints, relative=relative)
-    v, a, r = A.joint_speed(env.units, speed), A.joint_acc(env.units, acc), A.radius(radius)
+    move = M.joint_move(env.units, joints, speed, acc, radius, relative=relative)
     arm = env.arm()
     ask_first(env, check_only, wait, wait_timeout)
-    if relative:
-        if not arm.dry_run:
-            check_relative_joints(arm.joints(), q)
-        reply = arm.move_relative(q, v, a, r, joint=True, check_only=check_only)
-    else:
-        reply = arm.move_joint(q, v, a, r, check_only=check_only)
+    M.resolve(arm, move)
+    reply = M.send(arm, move, check_only=check_only)
     if check_only:
         return checked(env, "move joint", reply)
-    target = None if relative else q
+    target = None if relative else move.target
     finish(env, "move joint", wait, wait_timeout, target_joints=target)
     return None
 
@@ -130,21 +126,14 @@ def joint(env: Environment, joints, speed, acc, radius, relative, check_only, wa
 def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle, check_only, wait,
          wait_timeout) -> int | None:
     """Straight-line move of the TCP."""
-    if relative and tool:
-        raise BadInput("--relative and --tool are two different frames: choose one")
-    p = A.pose_to_wire(env.units, pose, absolute=not (relative or tool), axis_angle=axis_angle)
-    v, a, r = A.tcp_speed(speed), A.tcp_acc(acc), A.radius(radius)
+    move = M.line_move(env.units, pose, speed, acc, radius, relative=relative, tool=tool, axis_angle=axis_angle)
     arm = env.arm()
     ask_first(env, check_only, wait, wait_timeout)
-    if (relative or tool) and not arm.dry_run:  # where it ends, from where the arm is
-        check_relative(arm.pose(), p, tool=tool)
-    if relative:
-        reply = arm.move_relative(p, v, a, r, axis_angle=axis_angle, check_only=check_only)
-    else:
-        reply = arm.move_line(p, v, a, r, tool=tool, axis_angle=axis_angle, check_only=check_only)
+    M.resolve(arm, move)  # where it ends, from where the arm is
+    reply = M.send(arm, move, check_only=check_only)
     if check_only:
         return checked(env, "move line", reply)
-    target = None if relative or tool or axis_angle else p
+    target = None if relative or tool or axis_angle else move.target
     finish(env, "move line", wait, wait_timeout, target_pose=target)
     return None
 

@@ -1,0 +1,99 @@
+"""`lite6.run_recipe(path, arm=arm)`: the recipe runner behind `lite6 run`, from a script.
+
+The recipe is validated completely before the first frame is sent (a bad one raises UsageError
+with every problem); each step's start and end, messages and notes come to `on_event` as
+`RecipeEvent`s. On an error or Ctrl-C the runner stops the arm first, as `lite6 run` does.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from .errors import translated
+
+if TYPE_CHECKING:
+    from .arm import Arm
+
+
+class RecipeEvent:
+    """What happened: kind is "begin", "started", "finished", "message", "note", "stopped" or "end";
+    `step` the 1-based step number (0 where none), `action` its action, `text` a message."""
+
+    __slots__ = ("kind", "step", "action", "text", "duration")
+
+    def __init__(self, kind: str, step: int = 0, action: str = "", text: str = "", duration: float = 0.0) -> None:
+        self.kind, self.step, self.action, self.text, self.duration = kind, step, action, text, duration
+
+    def __repr__(self) -> str:
+        parts = [self.kind] + ([f"step {self.step}"] if self.step else []) + ([self.action] if self.action else [])
+        return "RecipeEvent(" + ", ".join(parts) + (f", {self.text!r}" if self.text else "") + ")"
+
+
+class RecipeResult:
+    """How the run went: steps run, seconds, and every event in order."""
+
+    def __init__(self, steps_run: int, elapsed: float, events: list[RecipeEvent]) -> None:
+        self.steps_run, self.elapsed, self.events = steps_run, elapsed, events
+
+
+def _collector(sink: Callable[[RecipeEvent], None]) -> Any:
+    from ..recipe.runner import Events
+
+    class Collect(Events):
+        def begin(self, plan: Any, start: int, estimates: list[float]) -> None:
+            sink(RecipeEvent("begin", text=str(plan.name)))
+
+        def started(self, index: int, op: Any) -> None:
+            sink(RecipeEvent("started", index + 1, op.action))
+
+        def finished(self, index: int, op: Any, duration: float) -> None:
+            sink(RecipeEvent("finished", index + 1, op.action, duration=duration))
+
+        def message(self, op: Any, text: str) -> None:
+            sink(RecipeEvent("message", 0, op.action, text))
+
+        def stopped(self, index: int, op: Any, reason: str, arm_stopped: bool) -> None:
+            sink(RecipeEvent("stopped", index + 1, op.action, reason))
+
+        def end(self, elapsed: float, steps_run: int) -> None:
+            sink(RecipeEvent("end", duration=elapsed))
+
+        def note(self, text: str) -> None:
+            sink(RecipeEvent("note", text=text))
+
+    return Collect()
+
+
+def run_recipe(path: str | Path, arm: Arm | None = None, *, on_event: Callable[[RecipeEvent], None] | None = None,
+               speed_scale: float = 1.0) -> RecipeResult:
+    """Run the recipe at `path` on `arm` (None: connect to the default target for the run)."""
+    from ..recipe.estimate import estimate
+    from ..recipe.runner import Options, Runner
+    from ..recipe.validate import load_plan
+
+    events: list[RecipeEvent] = []
+
+    def sink(event: RecipeEvent) -> None:
+        events.append(event)
+        if on_event is not None:
+            on_event(event)
+
+    own = arm is None
+    if arm is None:
+        from .arm import connect
+
+        arm = connect()
+    try:
+        with translated():
+            plan = load_plan(str(path))
+            client = arm._client
+            estimates = estimate(plan.steps, client.joints(), plan.setup, speed_scale)
+            runner = Runner(client, plan, _collector(sink), Options(scale=speed_scale, estimates=estimates),
+                            reconnect=arm._env.reconnect)
+            elapsed = runner.run()
+            return RecipeResult(runner.steps_run, elapsed, events)
+    finally:
+        if own:
+            arm.close()
