@@ -8,16 +8,31 @@ __version__ = "0.1.0"
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
-    from .api import (EXIT_CODES, Arm, ConnectionLost, ControllerError, Interrupted, Joints, Motion,
-                      MotionTimeout, Pose, RecipeEvent, RecipeResult, State, UsageError, connect, run_recipe)
+    from .api import (
+        EXIT_CODES,
+        Arm,
+        ConnectionLost,
+        ControllerError,
+        Interrupted,
+        Joints,
+        Motion,
+        MotionTimeout,
+        Pose,
+        RecipeEvent,
+        RecipeResult,
+        State,
+        UsageError,
+        connect,
+        run_recipe,
+    )
 
-_API = ("Arm", "Motion", "State", "connect", "EXIT_CODES", "ConnectionLost", "ControllerError", "Interrupted",
-        "MotionTimeout", "UsageError", "Joints", "Pose", "RecipeEvent", "RecipeResult", "run_recipe")
-__all__ = ["__version__", *_API]
+__all__ = ["__version__", "Arm", "Motion", "State", "connect", "EXIT_CODES", "ConnectionLost", "ControllerError",
+           "Interrupted", "MotionTimeout", "UsageError", "Joints", "Pose", "RecipeEvent", "RecipeResult",
+           "run_recipe"]
 
 
 def __getattr__(name: str) -> object:
-    if name in _API:
+    if name in __all__:
         from . import api
 
         value = getattr(api, name)
@@ -27,4 +42,4 @@ def __getattr__(name: str) -> object:
 
 
 def __dir__() -> list[str]:
-    return sorted([*globals(), *_API])
+    return sorted({*globals(), *__all__})

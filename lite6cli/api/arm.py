@@ -22,7 +22,7 @@ from .. import errors as _e
 from ..app import moves as M
 from ..app import values as A
 from ..app.env import Environment
-from .errors import ConnectionLost, MotionTimeout, UsageError, translated
+from .errors import ConnectionLost, ControllerError, MotionTimeout, UsageError, translated
 from .pose import Joints, Pose
 
 if TYPE_CHECKING:
@@ -268,6 +268,14 @@ class Arm:
         """Motors off (the brakes hold the arm)."""
         with translated():
             self._client.enable(False)
+
+    def recover(self) -> None:
+        """Clear an error and a warning, motors on, ready (`lite6 recover`'s sequence)."""
+        with translated():
+            self._client.recover()
+            err, _ = self._client.codes()
+            if err:
+                raise ControllerError(f"the error {err} did not clear", code=err)
 
     def stop(self) -> None:
         """Stop the arm now and confirm it (state 4); arm.enable() makes it ready again."""

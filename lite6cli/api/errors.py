@@ -49,7 +49,7 @@ class ControllerError(_e.ControllerError):
             return ""
         from ..protocol import codes
 
-        return (codes.warning(self.code) if self.warning else codes.error(self.code)).name
+        return str((codes.warning(self.code) if self.warning else codes.error(self.code)).name)
 
 
 class Interrupted(_e.Interrupted):

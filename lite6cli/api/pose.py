@@ -75,7 +75,7 @@ class Joints(NamedTuple):
     @classmethod
     def from_radians(cls, *values: float) -> Joints:
         if len(values) == 1 and not isinstance(values[0], (int, float)):
-            values = tuple(values[0])  # type: ignore[arg-type]
+            values = tuple(values[0])
         return cls(*(math.degrees(v) for v in values))
 
     def radians(self) -> tuple[float, ...]:

@@ -12,12 +12,12 @@ from types import TracebackType
 from typing import TYPE_CHECKING, Any
 
 from ..app import values as A
+from ..protocol.units import Range
 from .errors import UsageError, translated
 from .pose import Joints, Pose
 
 if TYPE_CHECKING:
     from ..client.streaming import Pacer
-    from ..protocol.reports import Report as WireReport
     from .arm import Arm
 
 STREAMS = ("develop", "normal", "rich")
@@ -28,7 +28,7 @@ class Report:
 
     __slots__ = ("stream", "state", "mode", "cmdnum", "joints", "pose", "error_code", "warn_code", "raw")
 
-    def __init__(self, raw: WireReport) -> None:
+    def __init__(self, raw: Any) -> None:  # a protocol.reports.Report (a Record: its fields are untyped)
         self.raw = raw
         self.stream: str = raw.stream
         self.state: int = raw.state
@@ -88,7 +88,7 @@ class ServoStream:
         with translated():
             if kind not in ("joints", "pose"):
                 raise UsageError(f"kind = {kind!r}: servo targets are 'joints' or 'pose'")
-            self.rate = A.check(A.Range(1.0, 1000.0, "Hz"), "rate", float(rate))
+            self.rate = A.check(Range(1.0, 1000.0, "Hz"), "rate", float(rate))
         self._arm, self.kind = arm, kind
         self._pacer: Pacer | None = None
         self.sent = 0
