@@ -23,12 +23,13 @@ if TYPE_CHECKING:
         State,
         UsageError,
         connect,
+        iter_recipe,
         run_recipe,
     )
 
 __all__ = ["__version__", "Arm", "Motion", "State", "connect", "EXIT_CODES", "ConnectionLost", "ControllerError",
            "Interrupted", "MotionTimeout", "UsageError", "Joints", "Pose", "RecipeEvent", "RecipeResult",
-           "run_recipe"]
+           "run_recipe", "iter_recipe"]
 
 
 def __getattr__(name: str) -> object:

@@ -3,8 +3,8 @@
 from .arm import Arm, Motion, State, connect
 from .errors import EXIT_CODES, ConnectionLost, ControllerError, Interrupted, MotionTimeout, UsageError
 from .pose import Joints, Pose
-from .recipes import RecipeEvent, RecipeResult, run_recipe
+from .recipes import RecipeEvent, RecipeResult, iter_recipe, run_recipe
 
 __all__ = ["Arm", "Motion", "State", "connect", "EXIT_CODES", "ConnectionLost", "ControllerError",
            "Interrupted", "MotionTimeout", "UsageError", "Joints", "Pose", "RecipeEvent", "RecipeResult",
-           "run_recipe"]
+           "run_recipe", "iter_recipe"]

@@ -180,8 +180,11 @@ class Arm:
         self._finalizer = weakref.finalize(self, _release, self._shared)
         from .io import IO, Gripper
 
+        from .trajectory import Trajectory
+
         self.io = IO(self)
         self.gripper = Gripper(self)
+        self.trajectory = Trajectory(self)
 
     # -- plumbing ---------------------------------------------------------------------------
     @property

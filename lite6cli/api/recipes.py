@@ -7,7 +7,10 @@ with every problem); each step's start and end, messages and notes come to `on_e
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import ctypes
+import queue
+import threading
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -97,3 +100,37 @@ def run_recipe(path: str | Path, arm: Arm | None = None, *, on_event: Callable[[
     finally:
         if own:
             arm.close()
+
+
+def iter_recipe(path: str | Path, arm: Arm | None = None, *, speed_scale: float = 1.0,
+                join_timeout: float = 30.0) -> Iterator[RecipeEvent]:
+    """run_recipe's events as an iterator, while the recipe runs (in a thread of its own).
+    Leaving the loop early (break, an exception, Ctrl-C) ends the run as Ctrl-C ends `lite6 run`:
+    the runner stops the arm before the iterator closes. Errors of the run are raised by the loop."""
+    events: queue.Queue[RecipeEvent | None] = queue.Queue()
+    outcome: dict[str, BaseException] = {}
+
+    def work() -> None:
+        try:
+            run_recipe(path, arm, on_event=events.put, speed_scale=speed_scale)
+        except BaseException as exc:  # raised in the consumer's thread, below
+            outcome["error"] = exc
+        finally:
+            events.put(None)
+
+    worker = threading.Thread(target=work, name="lite6-recipe", daemon=True)
+    worker.start()
+    finished = False
+    try:
+        while (event := events.get()) is not None:
+            yield event
+        finished = True
+    finally:
+        if not finished and worker.is_alive() and worker.ident is not None:
+            # the consumer left: interrupt the run where it is, as Ctrl-C would; it stops the arm
+            ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(worker.ident),
+                                                       ctypes.py_object(KeyboardInterrupt))
+        worker.join(join_timeout)
+    error = outcome.get("error")
+    if error is not None:
+        raise error

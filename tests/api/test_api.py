@@ -367,3 +367,32 @@ def test_public_api_is_clean_under_mypy_strict():
                           "--no-incremental", "lite6cli/api", "lite6cli/__init__.py"],
                          capture_output=True, text=True, cwd=ROOT, timeout=600)
     assert out.returncode == 0, out.stdout + out.stderr
+
+
+def test_iter_recipe_yields_events_as_the_run_goes(arm):
+    kinds = [e.kind for e in lite6.iter_recipe(ROOT / "recipes" / "pick_and_place.yaml", arm=arm)]
+    assert kinds[0] == "begin" and "finished" in kinds and kinds[-1] == "end"
+
+
+def test_leaving_the_recipe_iterator_early_stops_the_arm(served):
+    with lite6.connect(served.target) as arm:
+        for event in lite6.iter_recipe(ROOT / "recipes" / "pick_and_place.yaml", arm=arm, speed_scale=0.05):
+            if event.kind == "started" and event.action.startswith("move"):
+                break
+        assert served.call(lambda ctl: ctl.s.state) == 4 and still(served)
+
+
+def test_trajectory_record_save_load_play(arm):
+    arm.move_joint([0, 10, 40, 0, 30, 0], speed=90)
+    arm.trajectory.start_recording()
+    arm.move_joint([20, 10, 40, 0, 30, 0], speed=90)
+    arm.trajectory.stop_recording()
+    arm.trajectory.save("t1.traj")
+    arm.move_joint([0, 10, 40, 0, 30, 0], speed=90)
+    arm.trajectory.load("t1.traj")
+    arm.trajectory.play()
+    assert abs(arm.joints.j1 - 20) < 0.5
+    with pytest.raises(lite6.UsageError):
+        arm.trajectory.play(speed=3)
+    with pytest.raises(lite6.ControllerError):
+        arm.trajectory.load("no-such.traj")
