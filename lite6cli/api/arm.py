@@ -4,7 +4,7 @@ Everything here goes through the layers the command line uses (docs/API.md): the
 resolved and opened by app/connect.py, each move is checked and sent by app/moves.py (the code
 behind `lite6 move`), stops go through app/stop.py, settings through app/settings.py. What this
 module adds is the shape a script wants: exceptions, handles for motion, user units, and a stop on
-every way a script ends (docs/API.md, "Stopping").
+every way a script ends (docs/API.md §7).
 """
 
 from __future__ import annotations
@@ -170,7 +170,7 @@ def _number(name: str, value: Any) -> float | None:
 class Arm:
     """A connection to one arm. Use it in a `with` block (or call close()): leaving it, an
     exception, Ctrl-C, SIGTERM or the connection being garbage-collected stops any motion this
-    connection started that is still going (docs/API.md, "Stopping")."""
+    connection started that is still going (docs/API.md §7)."""
 
     def __init__(self, env: Environment) -> None:
         self._env = env
@@ -179,7 +179,6 @@ class Arm:
         self._expected_end = 0.0
         self._finalizer = weakref.finalize(self, _release, self._shared)
         from .io import IO, Gripper
-
         from .trajectory import Trajectory
 
         self.io = IO(self)

@@ -2,7 +2,7 @@
 Python API (docs/API.md). The values are checked before anything is sent (app/values.py), a
 relative or tool-frame target is resolved against the arm's pose now and checked against the
 workspace (app/motion_checks.py), and how long the move should take is estimated, so that a
-wait has a finite default (docs/API.md, "Timeouts").
+wait has a finite default (docs/API.md §8).
 """
 
 from __future__ import annotations
@@ -105,5 +105,5 @@ def expected_seconds(move: Move, start: Sequence[float] | None, end: Sequence[fl
 
 def default_timeout(seconds: float) -> float:
     """The finite wait a move gets unless told otherwise: three times its expected length and
-    10 s more (the controller's own planning, a loaded machine); docs/API.md, "Timeouts"."""
+    10 s more (the controller's own planning, a loaded machine); docs/API.md §8."""
     return 3.0 * seconds + 10.0

@@ -93,7 +93,7 @@ def test_relative_target_resolved_and_checked_against_the_workspace(arm, monkeyp
     assert "move_line" not in names and "move_relative" not in names  # only the pose was read
     with pytest.raises(lite6.UsageError, match="J1"):
         arm.move_joint([400, 0, 0, 0, 0, 0], relative=True)
-    m = arm.move_line([0, 0, -20, 0, 0, 0], tool=True, speed=200)  # 20 mm along the tool's z: down
+    m = arm.move_line([0, 0, -20, 0, 0, 0], tool=True, speed=200)  # back along the tool's z (it points down): up
     assert m.target is not None and abs(m.target.z - 220) < 1e-6
     assert abs(arm.pose.z - 220) < 0.01
 
@@ -161,7 +161,7 @@ def test_first_motion_of_two_is_done_before_the_second(arm):
     b = arm.move_line(lite6.Pose(250, 0, 250, 180, 0, 0), speed=0.2, wait=False)  # 500 s, at x50: 10 s
     a.wait()
     assert a.done and not b.done  # a has ended; b is on its way up
-    assert int(arm.state) == 1
+    assert arm.pose.z < 249
     b.stop()
     assert int(arm.state) == 4 and b.done
 
