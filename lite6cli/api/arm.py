@@ -243,17 +243,27 @@ class Arm:
         c = self._client
         end = M.resolve(c, move)  # a relative or tool target: resolved from here and checked
         start = (c.joints() if move.kind == "joint" else c.pose()) if end is not None else None
-        M.send(c, move)
         self._sent += 1
+        index = self._sent
+        self._shared.live.add(index)  # before the reply: a signal may come while it is on its way
+        try:
+            M.send(c, move)
+        except KeyboardInterrupt:  # sent, perhaps started: stop it before the interruption goes on
+            self._stop_now()
+            raise
+        except BaseException:  # refused or never sent: not a motion
+            self._shared.live.discard(index)
+            self._sent -= 1
+            raise
+        if detach:
+            self._shared.live.discard(index)
         now = time.monotonic()
         self._expected_end = max(now, self._expected_end) + M.expected_seconds(move, start, end)
-        if not detach:
-            self._shared.live.add(self._sent)
         target: Pose | Joints | None = None
         if end is not None:
             target = (Joints.of(math.degrees(v) for v in end) if kind is Joints
                       else Pose.of(A.pose_from_wire(A.DEGREES, end)))
-        motion = Motion(self, self._sent, target, self._expected_end, detach)
+        motion = Motion(self, index, target, self._expected_end, detach)
         if wait:
             motion.wait(timeout)
         return motion

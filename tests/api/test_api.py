@@ -15,6 +15,7 @@ import pytest
 
 import lite6cli as lite6
 from lite6cli.client.connection import Connection
+from lite6cli.sim import faults
 
 from ..helpers import ROOT, private_env, serving
 
@@ -35,7 +36,9 @@ def arm(env):
 
 @pytest.fixture
 def served():
-    with serving(speed=SPEED) as sim:
+    """A simulator served on a loopback port, slow enough (x5) that a 170 deg move at 1 deg/s
+    is still going half a minute later, whatever the machine's load."""
+    with serving(speed=5) as sim:
         yield sim
 
 
@@ -231,15 +234,32 @@ def test_sigterm_of_a_script_stops_the_arm(served, tmp_path):
 
 
 # -- a lost link ---------------------------------------------------------------------------------------
-def test_lost_link_during_a_wait_stops_the_arm_over_a_new_connection(served):
-    with lite6.connect(served.target) as arm:
-        arm.enable()
-        m = arm.move_joint([170, 0, 0, 0, 0, 0], speed=1, wait=False)
-        arm._client.conn.transport.sock.shutdown(socket.SHUT_RDWR)  # the link goes
-        with pytest.raises(lite6.ConnectionLost) as info:
-            m.wait(timeout=30)
-        assert info.value.may_be_moving is False and "the arm is stopped" in str(info.value)
-        assert served.call(lambda ctl: ctl.s.state) == 4 and still(served)
+def test_lost_link_during_a_wait_stops_the_arm_over_a_new_connection(served, tmp_path):
+    script = tmp_path / "script.py"
+    script.write_text(textwrap.dedent(f"""
+        import lite6cli as lite6
+        with lite6.connect({served.target!r}) as arm:
+            arm.enable()
+            m = arm.move_joint([170, 0, 0, 0, 0, 0], speed=1, wait=False)
+            print("moving", flush=True)
+            try:
+                m.wait(timeout=60)
+            except lite6.ConnectionLost as exc:
+                print("lost", exc.may_be_moving, exc, flush=True)
+    """))
+    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, env=private_env(tmp_path), cwd=ROOT)
+    try:
+        assert proc.stdout.readline().strip() == "moving"
+        served.call(lambda ctl: faults.inject(ctl, "drop"))  # the controller drops the link
+        out, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 0, err
+    assert out.startswith("lost False ") and "the arm is stopped (state 4)" in out, out
+    assert served.call(lambda ctl: ctl.s.state) == 4 and still(served)
 
 
 def test_lost_link_with_no_way_back_says_the_arm_may_be_moving(tmp_path):
@@ -396,3 +416,35 @@ def test_trajectory_record_save_load_play(arm):
         arm.trajectory.play(speed=3)
     with pytest.raises(lite6.ControllerError):
         arm.trajectory.load("no-such.traj")
+
+
+def test_ctrl_c_during_a_blocking_move_stops_the_arm(served, tmp_path):
+    script = tmp_path / "script.py"
+    script.write_text(textwrap.dedent(f"""
+        import lite6cli as lite6
+        with lite6.connect({served.target!r}) as arm:
+            arm.enable()
+            print("moving", flush=True)
+            arm.move_joint([170, 0, 0, 0, 0, 0], speed=1)   # blocks for minutes
+    """))
+    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, env=private_env(tmp_path), cwd=ROOT)
+    try:
+        assert proc.stdout.readline().strip() == "moving"
+        deadline = time.monotonic() + 20
+        while not moving(served) and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.02)
+        assert moving(served), proc.poll()
+        proc.send_signal(2)
+        out, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode != 0 and "KeyboardInterrupt" in err
+    assert served.call(lambda ctl: ctl.s.state) == 4 and still(served)
+
+
+def test_the_package_ships_py_typed():
+    assert (ROOT / "lite6cli" / "py.typed").is_file()
+    assert 'lite6cli = ["py.typed"]' in (ROOT / "pyproject.toml").read_text()
