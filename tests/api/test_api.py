@@ -448,3 +448,18 @@ def test_ctrl_c_during_a_blocking_move_stops_the_arm(served, tmp_path):
 def test_the_package_ships_py_typed():
     assert (ROOT / "lite6cli" / "py.typed").is_file()
     assert 'lite6cli = ["py.typed"]' in (ROOT / "pyproject.toml").read_text()
+
+
+def test_a_script_that_ends_without_closing_stops_the_arm(served, tmp_path):
+    script = tmp_path / "script.py"
+    script.write_text(textwrap.dedent(f"""
+        import lite6cli as lite6
+        arm = lite6.connect({served.target!r})   # no with-block, no close()
+        arm.enable()
+        arm.move_joint([170, 0, 0, 0, 0, 0], speed=1, wait=False)
+        print("moving", flush=True)
+    """))
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, env=private_env(tmp_path),
+                         cwd=ROOT, timeout=60)
+    assert out.returncode == 0 and out.stdout == "moving\n", out.stderr
+    assert served.call(lambda ctl: ctl.s.state) == 4 and still(served)
