@@ -74,8 +74,7 @@ def public(exc: _e.Lite6Error) -> _e.Lite6Error:
     if isinstance(exc, _e.BadInput):
         return UsageError(message, hint=exc.hint)
     if isinstance(exc, _e.ControllerError):
-        return ControllerError(message, hint=exc.hint, code=exc.code,
-                               warning="controller warning" in message or "had warning" in message)
+        return ControllerError(message, hint=exc.hint, code=exc.code, warning=bool(getattr(exc, "warning", False)))
     if isinstance(exc, _e.ConnectionFailed):
         if exc.kind == "timeout":
             return MotionTimeout(message, hint=exc.hint)

@@ -105,7 +105,9 @@ class Arm:
         if new_error or new_warning:
             err, warn = self.codes()
             message, hint = self.describe_codes(err if new_error else 0, warn)
-            raise ControllerError(f"{name}: {message}", hint=hint, code=err if new_error else warn)
+            exc = ControllerError(f"{name}: {message}", hint=hint, code=err if new_error else warn)
+            exc.warning = not new_error  # type: ignore[attr-defined]  # .code is a warning's (the API's .name)
+            raise exc
         if motion and rsp.not_ready:
             message, hint = self.not_ready_reason(spec)
             raise ControllerError(f"{name}: {message}", hint=hint)
