@@ -1,7 +1,8 @@
 """The public Python API (docs/API.md); `import lite6cli as lite6` reaches it lazily."""
 
-from .arm import Arm, Motion, State, connect
+from .arm import Arm, State, connect
 from .errors import EXIT_CODES, ConnectionLost, ControllerError, Interrupted, MotionTimeout, UsageError
+from .motion import Motion
 from .pose import Joints, Pose
 from .recipes import RecipeEvent, RecipeResult, iter_recipe, run_recipe
 

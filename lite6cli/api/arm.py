@@ -22,7 +22,10 @@ from .. import errors as _e
 from ..app import moves as M
 from ..app import values as A
 from ..app.env import Environment
-from .errors import ConnectionLost, ControllerError, MotionTimeout, UsageError, translated
+from ..app.waiting import wait_for_motion
+from .checks import _number, _numbers
+from .errors import ConnectionLost, ControllerError, Interrupted, UsageError, translated
+from .motion import Motion
 from .pose import Joints, Pose
 
 if TYPE_CHECKING:
@@ -98,75 +101,6 @@ def _release(shared: _Shared) -> None:
         shared.env.close()
 
 
-class Motion:
-    """A move that was sent. `wait()` blocks until it is done (finite default timeout);
-    `stop()` stops the arm. `detach=True` motions are not stopped when the connection ends."""
-
-    def __init__(self, arm: Arm, index: int, target: Pose | Joints | None, expected_end: float,
-                 detach: bool) -> None:
-        self._arm = arm
-        self.index = index
-        self.target = target  # where it ends (mm/deg), None when it is not known (a dry run)
-        self.expected_end = expected_end  # time.monotonic() by which it should be done
-        self.detach = detach
-
-    @property
-    def done(self) -> bool:
-        """Whether it has finished (asked now: the count of queued commands)."""
-        if self.index not in self._arm._shared.live and not self.detach:
-            return True
-        with translated():
-            later = self._arm._sent - self.index
-            c = self._arm._client
-            left = c.request("get_cmdnum").params["cmdnum"]
-            finished = bool(left <= later and (later or c.state() != 1))
-        if finished:
-            self._arm._finished(self.index)
-        return finished
-
-    def default_timeout(self) -> float:
-        """The wait a move gets unless told: from its own length (app/moves.py default_timeout)."""
-        return M.default_timeout(max(0.0, self.expected_end - time.monotonic()))
-
-    def wait(self, timeout: float | None = None) -> None:
-        """Block until it is done. Past `timeout` seconds (default: from the move's length) the arm
-        is stopped and MotionTimeout raised; Ctrl-C or SIGTERM stops the arm and goes on being
-        raised; a lost link stops the arm over a new connection, or says it may still be moving."""
-        if timeout is not None:
-            with translated():
-                timeout = A.setting_number("timeout", timeout, 0.0, A.MAX_TIMEOUT, "s", low_open=True)
-        self._arm._wait(self.index, self.default_timeout() if timeout is None else timeout)
-
-    def stop(self) -> None:
-        """Stop the arm (every queued motion: the controller has one queue)."""
-        self._arm.stop()
-
-    def __repr__(self) -> str:
-        return f"Motion(#{self.index}, target={self.target!r})"
-
-
-def _numbers(name: str, values: Iterable[Any], count: int) -> list[float]:
-    """Real numbers (not bools, not text), `count` of them, or UsageError: nothing is sent."""
-    try:
-        items = list(values)
-    except TypeError:
-        raise UsageError(f"{name} must be {count} numbers, got {values!r}") from None
-    if len(items) != count:
-        raise UsageError(f"{name} must be {count} numbers, got {len(items)}")
-    out = []
-    for v in items:
-        if isinstance(v, bool) or not isinstance(v, (int, float)) and not hasattr(v, "__float__"):
-            raise UsageError(f"{name}: {v!r} is not a number")
-        out.append(float(v))
-    return out
-
-
-def _number(name: str, value: Any) -> float | None:
-    if value is None:
-        return None
-    return _numbers(name, [value], 1)[0]
-
-
 class Arm:
     """A connection to one arm. Use it in a `with` block (or call close()): leaving it, an
     exception, Ctrl-C, SIGTERM or the connection being garbage-collected stops any motion this
@@ -210,25 +144,15 @@ class Arm:
         return stopped
 
     def _wait(self, index: int, timeout: float) -> None:
-        later = self._sent - index
+        """The CLI's wait (app/waiting.py): past the timeout, on Ctrl-C or a signal and on a lost
+        link it stops the arm (over a new connection if need be) and says whether it may still move."""
         try:
             with translated():
-                self._client.wait_motion(timeout=timeout, leave=later)
-        except KeyboardInterrupt:
-            self._stop_now()
+                wait_for_motion(self._env, self._client, timeout=timeout, leave=self._sent - index)
+        except (ConnectionLost, Interrupted) as exc:
+            if not exc.may_be_moving:
+                self._shared.live.clear()  # stopped and confirmed
             raise
-        except MotionTimeout as exc:
-            stopped = self._stop_now()
-            raise MotionTimeout(f"{exc}; " + ("the arm is stopped (state 4)" if stopped else
-                                "the arm did not confirm the stop and may still be moving: check it now!"),
-                                hint="pass a longer timeout; arm.enable() makes it ready again",
-                                may_be_moving=not stopped) from exc
-        except ConnectionLost as exc:
-            stopped = self._stop_now()
-            raise ConnectionLost(f"{exc}; " + ("the arm is stopped (state 4)" if stopped else
-                                 "the arm could not be reached to stop it and may still be moving: check it now!"),
-                                 hint="arm.enable() makes it ready again" if stopped else exc.hint,
-                                 may_be_moving=not stopped) from exc
         except _e.ControllerError:
             self._shared.live.clear()  # the controller stopped on its own error
             raise
@@ -411,6 +335,8 @@ class Arm:
 
         if isinstance(exc, signals.Terminated):  # SIGTERM/SIGHUP: end as the signal would have
             raise SystemExit(128 + exc.signum) from None
+        if isinstance(exc, Interrupted) and exc.exit_code != 130:  # ... also when it came during a wait
+            raise SystemExit(exc.exit_code) from None
 
     def __repr__(self) -> str:
         return f"<lite6 Arm {self._client.target if not self._shared.closed else 'closed'}>"

@@ -53,7 +53,10 @@ class ControllerError(_e.ControllerError):
 
 
 class Interrupted(_e.Interrupted):
-    """Ctrl-C or a signal ended a wait; the arm was stopped first."""
+    """Ctrl-C or a signal (exit_code 128+N) ended a wait or a recipe run; the arm was stopped
+    first (unless `may_be_moving`)."""
+
+    may_be_moving = False
 
 
 # The one table: the class a script catches -> the exit code `lite6` gives for the same outcome.
@@ -75,12 +78,15 @@ def public(exc: _e.Lite6Error) -> _e.Lite6Error:
         return UsageError(message, hint=exc.hint)
     if isinstance(exc, _e.ControllerError):
         return ControllerError(message, hint=exc.hint, code=exc.code, warning=bool(getattr(exc, "warning", False)))
+    moving = bool(getattr(exc, "may_be_moving", False))  # app/waiting.py says, after its stop
     if isinstance(exc, _e.ConnectionFailed):
-        if exc.kind == "timeout":
-            return MotionTimeout(message, hint=exc.hint)
-        return ConnectionLost(message, hint=exc.hint)
+        if exc.kind == "timeout" or getattr(exc, "timed_out", False):
+            return MotionTimeout(message, hint=exc.hint, may_be_moving=moving)
+        return ConnectionLost(message, hint=exc.hint, may_be_moving=moving)
     if isinstance(exc, _e.Interrupted):
-        return Interrupted(message, hint=exc.hint, exit_code=exc.exit_code)
+        new = Interrupted(message, hint=exc.hint, exit_code=exc.exit_code)
+        new.may_be_moving = moving
+        return new
     return exc
 
 

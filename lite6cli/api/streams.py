@@ -104,7 +104,7 @@ class ServoStream:
     def send(self, target: Iterable[float]) -> None:
         """The next target: six joint angles (degrees) or a pose (mm, degrees)."""
         from ..client.streaming import send_servo
-        from .arm import _numbers
+        from .checks import _numbers
 
         if self._pacer is None:
             raise UsageError("send() inside `with arm.servo_stream(...) as s:` only")

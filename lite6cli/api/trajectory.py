@@ -9,7 +9,8 @@ from typing import TYPE_CHECKING
 from .errors import translated
 
 if TYPE_CHECKING:
-    from .arm import Arm, Motion
+    from .arm import Arm
+    from .motion import Motion
 
 UNKNOWN_LENGTH = 300.0  # s per play assumed for the default timeout when the controller lists no length
 
@@ -61,7 +62,7 @@ class Trajectory:
         """Play the loaded trajectory `times` times at speed factor 1, 2 or 4. The arm is in mode
         11 meanwhile; a waited play sets position mode (0) again after it."""
         from ..app import trajectory as T
-        from .arm import Motion
+        from .motion import Motion
 
         arm = self._arm
         with translated():

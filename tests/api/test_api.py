@@ -158,15 +158,17 @@ def test_motion_wait_until_done(arm):
     assert m.done and arm.pose.distance(m.target) < 0.01
 
 
-def test_first_motion_of_two_is_done_before_the_second(arm):
-    arm.move_line(lite6.Pose(250, 0, 200, 180, 0, 0), speed=200)
-    a = arm.move_line(lite6.Pose(250, 0, 150, 180, 0, 0), speed=100, wait=False)
-    b = arm.move_line(lite6.Pose(250, 0, 250, 180, 0, 0), speed=0.2, wait=False)  # 500 s, at x50: 10 s
-    a.wait()
-    assert a.done and not b.done  # a has ended; b is on its way up
-    assert arm.pose.z < 249
-    b.stop()
-    assert int(arm.state) == 4 and b.done
+def test_first_motion_of_two_is_done_before_the_second(served):
+    with lite6.connect(served.target) as arm:
+        arm.enable()
+        arm.move_line(lite6.Pose(250, 0, 200, 180, 0, 0), speed=300)
+        a = arm.move_line(lite6.Pose(250, 0, 150, 180, 0, 0), speed=300, wait=False)
+        b = arm.move_line(lite6.Pose(250, 0, 250, 180, 0, 0), speed=0.2, wait=False)  # 500 s, at x5: 100 s
+        a.wait()
+        assert a.done and not b.done  # a has ended; b is on its way up
+        assert arm.pose.z < 249
+        b.stop()
+        assert int(arm.state) == 4 and b.done
 
 
 # -- stopping on every way out ----------------------------------------------------------------------
@@ -441,7 +443,10 @@ def test_ctrl_c_during_a_blocking_move_stops_the_arm(served, tmp_path):
         if proc.poll() is None:
             proc.kill()
             proc.wait()
-    assert proc.returncode != 0 and "KeyboardInterrupt" in err
+    # during the wait: lite6.Interrupted after the stop; in the instant before it: KeyboardInterrupt,
+    # and leaving the with-block stops the arm
+    assert (proc.returncode == 1 and "Interrupted: interrupted; the arm is stopped (state 4)" in err
+            or proc.returncode == -2), err
     assert served.call(lambda ctl: ctl.s.state) == 4 and still(served)
 
 

@@ -1,28 +1,36 @@
-"""Waiting for motion: a progress line on stderr for people, and Ctrl-C that really stops."""
+"""Waiting for motion: a progress line on stderr for people, and Ctrl-C that really stops.
+
+Every front end that waits for queued motion uses these (docs/ARCHITECTURE.md §3): no Click here."""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Any
 
-from ..app import signals
-from ..app.env import Environment
-from ..app.progress import ProgressLine, bar
-from ..app.stop import stop_arm
 from ..client.arm import Arm
 from ..errors import EXIT_CONNECTION, ConnectionFailed, Interrupted, Lite6Error
+from . import signals
+from . import values as A
+from .env import Environment
+from .output import emit, format_value
+from .progress import ProgressLine, bar
+from .stop import stop_arm
 
 
 def wait_for_motion(env: Environment, arm: Arm, *, target_pose: list[float] | None = None,
-                    target_joints: list[float] | None = None, timeout: float | None = None) -> None:
-    """Block until the queued motion is done.
+                    target_joints: list[float] | None = None, timeout: float | None = None,
+                    leave: int = 0) -> None:
+    """Block until the queued motion is done (or holds at most `leave` commands: the Python API
+    waiting for one motion of several).
 
     Ctrl-C or a signal sends a stop, confirms it and exits 128+N; a lost connection reconnects
-    and stops the arm, or says plainly that it may still be moving.
+    and stops the arm, or says plainly that it may still be moving. The error raised says which
+    (`may_be_moving`) and whether the wait ran out of time (`timed_out`), for the Python API.
     """
     show = _progress(env, target_pose, target_joints)
     try:
-        arm.wait_motion(timeout=timeout, on_poll=show)
+        arm.wait_motion(timeout=timeout, on_poll=show, leave=leave)
     except KeyboardInterrupt as exc:
         stop_after_interrupt(env, arm, exc)
     except Lite6Error as exc:
@@ -41,9 +49,12 @@ def stop_after_interrupt(env: Environment, arm: Arm, exc: BaseException | None =
     stopped, _ = stop_arm(arm, env.reconnect)  # before saying anything: the terminal may be gone
     env.info(f"{how}: stopping the arm...")
     if stopped:
-        raise Interrupted(f"{how}; the arm is stopped (state 4)",
+        err = Interrupted(f"{how}; the arm is stopped (state 4)",
                           hint="`lite6 enable` makes it ready again", exit_code=code)
-    raise Interrupted(f"{how}, but the arm did not confirm the stop: check it now!", exit_code=code)
+    else:
+        err = Interrupted(f"{how}, but the arm did not confirm the stop: check it now!", exit_code=code)
+    err.may_be_moving = not stopped  # type: ignore[attr-defined]
+    raise err
 
 
 def stop_after_lost_connection(env: Environment, arm: Arm, exc: Lite6Error) -> None:
@@ -54,10 +65,13 @@ def stop_after_lost_connection(env: Environment, arm: Arm, exc: Lite6Error) -> N
     stopped, _ = stop_arm(arm, env.reconnect)
     env.info(f"{exc}: stopping the arm...")
     if stopped:
-        raise ConnectionFailed(f"{exc}; the arm is stopped (state 4)",
-                               hint="`lite6 enable` makes it ready again") from exc
-    raise ConnectionFailed(f"{exc}; the arm could not be reached to stop it and may still be moving: "
-                           "check it now!") from exc
+        err = ConnectionFailed(f"{exc}; the arm is stopped (state 4)", hint="`lite6 enable` makes it ready again")
+    else:
+        err = ConnectionFailed(f"{exc}; the arm could not be reached to stop it and may still be moving: "
+                               "check it now!")
+    err.may_be_moving = not stopped  # type: ignore[attr-defined]
+    err.timed_out = exc.kind == "timeout"  # type: ignore[attr-defined]
+    raise err from exc
 
 
 class _Progress(ProgressLine):
@@ -90,3 +104,27 @@ def _progress(env: Environment, target_pose, target_joints) -> _Progress | None:
         return (math.degrees(gap), "deg") if not env.radians else (gap, "rad")
 
     return _Progress(env, joints_left)
+
+
+def finish(env: Environment, what: str, wait: bool, wait_timeout: float | None, *,
+           target_pose=None, target_joints=None, extra: dict[str, Any] | None = None) -> None:
+    """How a motion command ends: wait (unless --no-wait), then say where the arm is."""
+    arm = env.arm()
+    if wait:
+        wait_for_motion(env, arm, target_pose=target_pose, target_joints=target_joints,
+                        timeout=wait_timeout)
+    data: dict[str, Any] = {"command": what, "waited": wait, **(extra or {})}
+    if not arm.dry_run:
+        data["joints"] = [round(v, 6) for v in A.joints_from_wire(env.units, arm.joints())]
+        data["pose"] = [round(v, 6) for v in A.pose_from_wire(env.units, arm.pose())]
+    unit = A.angle_unit(env.units)
+
+    def human(e: Environment, d: dict[str, Any]) -> None:
+        if "joints" not in d:
+            e.stdout.write(f"{what}: frames shown above (dry run)\n")
+            return
+        verb = "done" if wait else "queued"
+        e.stdout.write(f"{what} {verb}\n  joints ({unit})   {format_value(tuple(round(v, 3) for v in d['joints']))}\n"
+                       f"  pose (mm, {unit}) {format_value(tuple(round(v, 3) for v in d['pose']))}\n")
+
+    emit(env, data, human)
