@@ -175,9 +175,10 @@ class Arm:
         except KeyboardInterrupt:  # sent, perhaps started: stop it before the interruption goes on
             self._stop_now()
             raise
-        except BaseException:  # refused or never sent: not a motion
-            self._shared.live.discard(index)
-            self._sent -= 1
+        except BaseException as exc:  # refused, never sent, or stopped after a lost reply: not going on
+            if not getattr(exc, "may_be_moving", False):
+                self._shared.live.discard(index)
+                self._sent -= 1
             raise
         if detach:
             self._shared.live.discard(index)

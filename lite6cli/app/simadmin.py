@@ -22,12 +22,12 @@ def sim_name(target: str) -> str:
     return target
 
 
-def admin_port(port: int, request: dict[str, Any]) -> dict[str, Any]:
+def admin_port(port: int, request: dict[str, Any], timeout: float = 3.0) -> dict[str, Any]:
     """One request to the admin port of the loopback simulator serving control `port`."""
     from ..sim.admin_client import admin_request
 
     try:
-        return admin_request("127.0.0.1", port, request)
+        return admin_request("127.0.0.1", port, request, timeout=timeout)
     except (OSError, ValueError) as exc:
         raise ConnectionFailed(f"the simulator on port {port} does not answer its admin port: {exc}") from None
 

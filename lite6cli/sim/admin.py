@@ -4,6 +4,8 @@ Requests are JSON objects, one action each; each reply is {"ok": true, ...} or
 {"ok": false, "error": "..."}:
 
 - {"fault": "estop"}, {"fault": "servo", "joint": 2, "value": 23}  (sim/faults.py)
+- {"fault": "lose-reply", "register": "move_line", "how": "silence" | "garbage" | "tid" | "length"}:
+  the next request to that register is carried out and its reply lost
 - {"input": {"io": "controller" | "tool", "pin": 3, "value": 1}}  a digital input level
 - {"analog": {"io": "controller" | "tool", "pin": 0, "volts": 4.5}}  an analog input
 - {"object": 1}  an object under the vacuum cup / between the gripper fingers (or 0: none)
@@ -147,7 +149,8 @@ def action(ctl: Controller, req: dict[str, Any]) -> Callable[[], Any]:
         raise ValueError(f"one action is needed: one of {', '.join(ACTIONS)}")
     kind, arg = kinds[0], req[kinds[0]]
     if kind == "fault":
-        return lambda: {"message": inject(ctl, str(arg), req.get("value"), req.get("joint"))}
+        return lambda: {"message": inject(ctl, str(arg), req.get("value"), req.get("joint"),
+                                          req.get("register"), req.get("how"))}
     if kind == "input":
         io, pin = _io(arg)
         count = _IO[io][0]
@@ -233,6 +236,24 @@ def handle(ctl: Controller, req: dict[str, Any]) -> dict[str, Any]:
         return {"ok": True, "scheduled": 1, "at": [ctl.now + after], "now": ctl.now}
     result = act() or {}
     return {"ok": True, **result, "joints": list(ctl.s.joints), "now": ctl.now}
+
+
+def authenticate(line: bytes, token: str | None) -> bytes | None:
+    """None when the request carries the simulator's token (or none is asked: in process);
+    else the refusal to send back (docs/DESIGN.md §3: the channel is its owner's alone)."""
+    import hmac
+
+    if token is None:
+        return None
+    try:
+        req = json.loads(line)
+    except (ValueError, RecursionError):
+        req = None
+    given = req.get("token") if isinstance(req, dict) else None
+    if isinstance(given, str) and hmac.compare_digest(given.encode(), token.encode()):
+        return None
+    return json.dumps({"ok": False, "error": "refused: the admin channel needs this simulator's token, "
+                       "which only its owner can read (sim/admin_token.py)"}).encode()
 
 
 def handle_line(ctl: Controller, line: bytes) -> bytes:

@@ -159,7 +159,7 @@ def test_motion_wait_until_done(arm):
 
 
 def test_first_motion_of_two_is_done_before_the_second(served):
-    with lite6.connect(served.target) as arm:
+    with lite6.connect(served.target, timeout=10) as arm:
         arm.enable()
         arm.move_line(lite6.Pose(250, 0, 200, 180, 0, 0), speed=300)
         a = arm.move_line(lite6.Pose(250, 0, 150, 180, 0, 0), speed=300, wait=False)
@@ -177,7 +177,7 @@ def moving(sim) -> bool:
 
 
 def test_leaving_the_block_stops_motion_it_started(served):
-    with lite6.connect(served.target) as arm:
+    with lite6.connect(served.target, timeout=10) as arm:
         arm.enable()
         arm.move_joint([170, 0, 0, 0, 0, 0], speed=1, wait=False)
         assert moving(served)
@@ -186,7 +186,7 @@ def test_leaving_the_block_stops_motion_it_started(served):
 
 def test_an_exception_in_the_block_stops_the_arm(served):
     with pytest.raises(ZeroDivisionError):
-        with lite6.connect(served.target) as arm:
+        with lite6.connect(served.target, timeout=10) as arm:
             arm.enable()
             arm.move_joint([170, 0, 0, 0, 0, 0], speed=1, wait=False)
             raise ZeroDivisionError("in the block")
@@ -194,14 +194,14 @@ def test_an_exception_in_the_block_stops_the_arm(served):
 
 
 def test_detached_motion_goes_on(served):
-    with lite6.connect(served.target) as arm:
+    with lite6.connect(served.target, timeout=10) as arm:
         arm.enable()
         arm.move_joint([170, 0, 0, 0, 0, 0], speed=1, wait=False, detach=True)
     assert moving(served) and served.call(lambda ctl: ctl.s.state) != 4
 
 
 def test_a_garbage_collected_connection_stops_the_arm(served):
-    arm = lite6.connect(served.target)
+    arm = lite6.connect(served.target, timeout=10)
     arm.enable()
     arm.move_joint([170, 0, 0, 0, 0, 0], speed=1, wait=False)
     del arm
@@ -397,7 +397,7 @@ def test_iter_recipe_yields_events_as_the_run_goes(arm):
 
 
 def test_leaving_the_recipe_iterator_early_stops_the_arm(served):
-    with lite6.connect(served.target) as arm:
+    with lite6.connect(served.target, timeout=10) as arm:
         for event in lite6.iter_recipe(ROOT / "recipes" / "pick_and_place.yaml", arm=arm, speed_scale=0.05):
             if event.kind == "started" and event.action.startswith("move"):
                 break
