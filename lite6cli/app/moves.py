@@ -26,10 +26,10 @@ if TYPE_CHECKING:
 class Move(Record):
     """A move whose values passed the checks, in wire units (rad, mm); nothing sent yet."""
 
-    __slots__ = ("kind", "target", "speed", "acc", "radius", "relative", "tool", "axis_angle")
+    __slots__ = ("kind", "target", "speed", "acc", "radius", "relative", "tool", "axis_angle", "motion_type")
 
     def __init__(self, kind: str, target: list[float], speed: float, acc: float, radius: float,
-                 relative: bool = False, tool: bool = False, axis_angle: bool = False):
+                 relative: bool = False, tool: bool = False, axis_angle: bool = False, motion_type: int = 0):
         self.kind = kind  # "joint" or "line"
         self.target = target
         self.speed = speed
@@ -38,6 +38,7 @@ class Move(Record):
         self.relative = relative
         self.tool = tool
         self.axis_angle = axis_angle
+        self.motion_type = motion_type  # a line: 0 linear, 1 linear else joint, 2 joint (client/arm.py)
 
 
 def joint_move(units: Units, joints: Sequence[float], speed: float | None = None, acc: float | None = None,
@@ -50,14 +51,14 @@ def joint_move(units: Units, joints: Sequence[float], speed: float | None = None
 
 def line_move(units: Units, pose: Sequence[float], speed: float | None = None, acc: float | None = None,
               radius: float | None = None, *, relative: bool = False, tool: bool = False,
-              axis_angle: bool = False) -> Move:
+              axis_angle: bool = False, motion_type: int = 0) -> Move:
     """A TCP pose (mm and angles as typed), or an offset (`relative`: base frame, `tool`: tool
     frame), checked; nothing sent."""
     if relative and tool:
         raise BadInput("--relative and --tool are two different frames: choose one")
     p = A.pose_to_wire(units, pose, absolute=not (relative or tool), axis_angle=axis_angle)
     return Move("line", p, A.tcp_speed(speed), A.tcp_acc(acc), A.radius(radius), relative=relative,
-                tool=tool, axis_angle=axis_angle)
+                tool=tool, axis_angle=axis_angle, motion_type=motion_type)
 
 
 def resolve(arm: Arm, move: Move) -> list[float] | None:
@@ -82,9 +83,9 @@ def send(arm: Arm, move: Move, check_only: bool = False) -> dict[str, Any]:
         return arm.move_joint(move.target, move.speed, move.acc, move.radius, check_only=check_only)
     if move.relative:
         return arm.move_relative(move.target, move.speed, move.acc, move.radius, axis_angle=move.axis_angle,
-                                 check_only=check_only)
+                                 check_only=check_only, motion_type=move.motion_type)
     return arm.move_line(move.target, move.speed, move.acc, move.radius, tool=move.tool,
-                         axis_angle=move.axis_angle, check_only=check_only)
+                         axis_angle=move.axis_angle, check_only=check_only, motion_type=move.motion_type)
 
 
 def expected_seconds(move: Move, start: Sequence[float] | None, end: Sequence[float] | None) -> float:

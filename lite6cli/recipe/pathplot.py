@@ -15,11 +15,11 @@ import numpy as np
 
 from ..kinematics.arm import JOINT_LIMITS
 from ..plot.scene import Marker, Scene, Segment, Series, simplify
+from . import vocabulary
 from .model import Plan
 from .simcheck import CheckResult
 
 TOLERANCE = 0.1  # mm: every sample of the rehearsal lies this near the path drawn
-SWITCHES = ("gripper", "vacuum", "gpio")
 _NAME = re.compile(r"[A-Za-z_][\w.-]*")
 
 
@@ -71,7 +71,7 @@ def scene(plan: Plan, result: CheckResult, first: int = 0, last: int | None = No
         end = trace.ends.get(index)
         if end is None:
             continue
-        if op.action in SWITCHES:
+        if vocabulary.get(op.action).switch:
             out.markers.append(Marker("io", _xyz(end[1]), op.label))
         elif op.action.startswith("move_"):
             name = pose_name(op.label, op.action)
@@ -81,8 +81,9 @@ def scene(plan: Plan, result: CheckResult, first: int = 0, last: int | None = No
         op = steps[failed] if failed < len(steps) else None
         where = trace.pose[-1]
         out.markers.append(Marker("fail", _xyz(where), f"{op.where}: {op.label}" if op else "setup"))
-        target = op.args.get("pose") if op is not None else None
-        if target is not None:  # where it was going: the target it could not reach
+        # where it was going: its record's end (a tool or relative step too), else its pose
+        target = (result.failed_target or {}).get("pose") or (op.args.get("pose") if op is not None else None)
+        if target is not None:
             out.markers.append(Marker("fail", _xyz(target), f"target of {op.where}"))
     elif len(picked):
         out.markers.append(Marker("end", _xyz(trace.pose[picked[-1]]), "end"))

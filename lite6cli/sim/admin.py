@@ -243,11 +243,13 @@ def authenticate(line: bytes, token: str | None) -> bytes | None:
     else the refusal to send back (docs/DESIGN.md §3: the channel is its owner's alone)."""
     import hmac
 
+    from .guard import loads
+
     if token is None:
         return None
     try:
-        req = json.loads(line)
-    except (ValueError, RecursionError):
+        req = loads(line)
+    except ValueError:
         req = None
     given = req.get("token") if isinstance(req, dict) else None
     if isinstance(given, str) and hmac.compare_digest(given.encode(), token.encode()):
@@ -257,11 +259,13 @@ def authenticate(line: bytes, token: str | None) -> bytes | None:
 
 
 def handle_line(ctl: Controller, line: bytes) -> bytes:
+    from .guard import loads
+
     try:
-        req = json.loads(line)
+        req = loads(line)
         if not isinstance(req, dict):
             raise ValueError("a JSON object is expected")
         reply = handle(ctl, req)
-    except (ValueError, TypeError) as exc:
+    except (ValueError, TypeError, OverflowError) as exc:
         reply = {"ok": False, "error": str(exc)}
     return json.dumps(reply).encode()
