@@ -88,7 +88,9 @@ ALLOWED = {
     "plot": {"app", "kinematics", "errors", "records"},
     "gcode": {"app", "client", "protocol", "kinematics.geometry", "errors", "records",
               "recipe.simcheck", "recipe.startpoint"},
-    "__init__": set(),
+    # the Python API: a front end for scripts (docs/API.md); it runs recipes through the runner
+    "api": {"app", "client", "protocol", "kinematics", "recipe", "errors", "records", "paths"},
+    "__init__": {"api"},  # PEP 562: the API's names, loaded on first use
     "__main__": {"cli"},
 }
 # Single modules with one more edge each, by design.
