@@ -100,9 +100,11 @@ def merged(base: Scene | None, extra: Scene | None) -> Scene | None:
 
 def contacts_at(scene: Scene, joints: Sequence[float], tcp_offset: Sequence[float] | None) -> list[Contact]:
     """Every object the arm touches (closer than the margin) standing at `joints` (rad)."""
+    import numpy as np
+
     from ..kinematics import keepout
 
-    return keepout.contacts(scene, [list(joints)], tcp_offset)
+    return keepout.contacts(scene, np.asarray([list(joints)], dtype=float), tcp_offset)
 
 
 def contacts_dense(scene: Scene, joints: Sequence[Sequence[float]], tcp_offset: Sequence[float] | None,

@@ -130,9 +130,9 @@ class Arm:
         if new_error or new_warning:
             err, warn = self.codes()
             message, hint = self.describe_codes(err if new_error else 0, warn)
-            exc = ControllerError(f"{name}: {message}", hint=hint, code=err if new_error else warn)
-            exc.warning = not new_error  # type: ignore[attr-defined]  # .code is a warning's (the API's .name)
-            raise exc
+            error = ControllerError(f"{name}: {message}", hint=hint, code=err if new_error else warn)
+            error.warning = not new_error  # type: ignore[attr-defined]  # .code is a warning's (the API's .name)
+            raise error
         if motion and rsp.not_ready:
             message, hint = self.not_ready_reason(spec)
             raise ControllerError(f"{name}: {message}", hint=hint)

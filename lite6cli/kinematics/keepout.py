@@ -361,9 +361,9 @@ def _hits(scene: Scene, q: np.ndarray, tcp_offset: Sequence[float] | None):
     if not near.any():
         return
     mid = None
-    for o in np.nonzero(near.any(axis=(0, 2)))[0]:
-        solid = scene.objects[o].solid
-        cs, ls = np.nonzero(near[:, o, :])
+    for k in np.nonzero(near.any(axis=(0, 2)))[0]:
+        solid = scene.objects[k].solid
+        cs, ls = np.nonzero(near[:, k, :])
         first = starts[cs]
         count = np.minimum(first + _CHUNK, n) - first
         samples = np.repeat(first, count) + (np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count))
@@ -385,7 +385,7 @@ def _hits(scene: Scene, q: np.ndarray, tcp_offset: Sequence[float] | None):
         if not hit.any():
             continue
         order = np.lexsort((clearance[hit], samples[hit]))
-        yield int(o), samples[hit][order], links[hit][order], clearance[hit][order], pts[hit][order]
+        yield int(k), samples[hit][order], links[hit][order], clearance[hit][order], pts[hit][order]
 
 
 def contacts(scene: Scene, joints: np.ndarray, tcp_offset: Sequence[float] | None = None,

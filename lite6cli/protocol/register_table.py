@@ -1,6 +1,6 @@
-"""The register table as data: GENERATED from docs/registers.yaml by tools/gen_registers.py.
+"""The register table as data: GENERATED from docs/registers.yaml by docs/gen_registers.py.
 
-Do not edit: change docs/registers.yaml and run `python tools/gen_registers.py`
+Do not edit: change docs/registers.yaml and run `python docs/gen_registers.py`
 (tests/protocol/test_registers_yaml.py fails while this file is out of date).
 registers.py turns each row into a Register; docs/PROTOCOL.md explains the fields.
 """

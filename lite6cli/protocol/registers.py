@@ -1,7 +1,7 @@
 """THE register table of the controller's private protocol.
 
 Every register of docs/registers.yaml (140, grouped as there). The YAML is the one source:
-tools/gen_registers.py writes it out as register_table.py (plain data, cheap to import: no YAML
+docs/gen_registers.py writes it out as register_table.py (plain data, cheap to import: no YAML
 parser on the start-up path, docs/ARCHITECTURE.md §2) and this module makes a `Register` of
 each row. Each entry gives the number, snake_case name, group, a one-line description, the
 request parameters (after the register byte) and response parameters (after the state byte),
@@ -184,7 +184,7 @@ def R(
     )
 
 
-# generated from docs/registers.yaml (tools/gen_registers.py): edit the YAML, not register_table.py
+# generated from docs/registers.yaml (docs/gen_registers.py): edit the YAML, not register_table.py
 REGISTERS: tuple[Register, ...] = tuple(R(*row) for row in ROWS)
 
 GROUPS: tuple[str, ...] = tuple(dict.fromkeys(r.group for r in REGISTERS))

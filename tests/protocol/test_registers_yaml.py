@@ -1,6 +1,6 @@
 """docs/registers.yaml is the one source of the register table; the Python table is generated.
 
-tools/gen_registers.py writes lite6cli/protocol/register_table.py from the YAML (importing YAML
+docs/gen_registers.py writes lite6cli/protocol/register_table.py from the YAML (importing YAML
 at start-up would cost too much, and docs/ is not in the wheel). These tests fail when the
 module on disk is not what the generator writes from the YAML on disk (someone edited one
 without the other), and check the loaded table against the YAML independently of the
@@ -68,7 +68,7 @@ def table_layouts(reg: Register, direction: str) -> list[tuple[str | None, list[
 
 
 def _generator():
-    spec = importlib.util.spec_from_file_location("gen_registers", ROOT / "tools/gen_registers.py")
+    spec = importlib.util.spec_from_file_location("gen_registers", ROOT / "docs/gen_registers.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -78,7 +78,7 @@ def test_the_generated_table_is_up_to_date():
     gen = _generator()
     expected = gen.generate(YAML_PATH.read_text(encoding="utf-8"))
     on_disk = (ROOT / "lite6cli/protocol/register_table.py").read_text(encoding="utf-8")
-    assert on_disk == expected, "register_table.py is out of date: run python tools/gen_registers.py"
+    assert on_disk == expected, "register_table.py is out of date: run python docs/gen_registers.py"
 
 
 def test_the_generator_refuses_a_name_yaml_reads_as_a_boolean():

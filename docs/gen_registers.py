@@ -7,7 +7,7 @@ carried over: number, name, group, description, modes, "SDK only" (notes that st
 every field of every layout and variant. tests/protocol/test_registers_yaml.py fails when the
 module on disk is not what this script writes from the YAML on disk.
 
-Run from the repository root:  python tools/gen_registers.py   (--check: exit 1 if out of date)
+Run from the repository root:  python docs/gen_registers.py   (--check: exit 1 if out of date)
 """
 
 from __future__ import annotations
@@ -28,9 +28,9 @@ OUT_PATH = ROOT / "lite6cli" / "protocol" / "register_table.py"
 NATURAL = {"u16": "be", "i16": "be", "u32": "be", "u64": "be", "fp32": "le"}
 
 HEADER = '''\
-"""The register table as data: GENERATED from docs/registers.yaml by tools/gen_registers.py.
+"""The register table as data: GENERATED from docs/registers.yaml by docs/gen_registers.py.
 
-Do not edit: change docs/registers.yaml and run `python tools/gen_registers.py`
+Do not edit: change docs/registers.yaml and run `python docs/gen_registers.py`
 (tests/protocol/test_registers_yaml.py fails while this file is out of date).
 registers.py turns each row into a Register; docs/PROTOCOL.md explains the fields.
 """
@@ -123,7 +123,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.check:
         current = OUT_PATH.read_text(encoding="utf-8") if OUT_PATH.exists() else ""
         if current != text:
-            print(f"{OUT_PATH.relative_to(ROOT)} is out of date: run python tools/gen_registers.py")
+            print(f"{OUT_PATH.relative_to(ROOT)} is out of date: run python docs/gen_registers.py")
             return 1
         return 0
     OUT_PATH.write_text(text, encoding="utf-8")
