@@ -89,6 +89,10 @@ class Environment:
         if config.get("json"):
             self.json = True
 
+    def use_scene(self, scene: Any) -> None:
+        """The scene for the rest of this command (a recipe's own objects added to the cell's)."""
+        self._scene = scene
+
     def scene(self) -> Any:
         """The keep-out scene in force (kinematics.keepout.Scene) or None; read once, on first use,
         so a command that moves nothing never reads it (app/scene.py)."""

@@ -95,6 +95,7 @@ class Plan:
     max_resumes: int = 3  # on_error's resumes at one step in a row (control.DEFAULT_MAX_RESUMES)
     units: Any = None  # the recipe's angle unit (app.values.Units): what pose() and joint() read in
     loops: list[Any] = field(default_factory=list)  # program.LoopInfo of every run-time loop
+    scene: Any = None  # the recipe's own keep-out volumes (kinematics.keepout.Scene), recipe/scene.py
 
     def __post_init__(self) -> None:
         if not self.code:

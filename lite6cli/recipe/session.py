@@ -133,6 +133,7 @@ class RunSession:
         env, req, plan = self.env, self.request, self.plan
         if env.robot is None and plan.robot:
             env.robot = plan.robot  # the command line (and LITE6_ROBOT) win over the recipe
+        self._check_scene()
         arm = env.arm()
         estimates = estimate(plan.steps, [0.0] * 6 if arm.dry_run else arm.joints(), plan.setup, req.speed_scale)
         events = self._events(arm)
@@ -158,6 +159,25 @@ class RunSession:
         if not arm.dry_run:
             self._end_checkpoint()
         return self._outcome(elapsed, arm.dry_run)
+
+    def _check_scene(self) -> None:
+        """With keep-out volumes in force (the cell's and the recipe's own), the whole recipe is
+        rehearsed from where the arm is and refused, nothing sent, at any contact: the verdict
+        `recipe check` gives (docs/KINEMATICS.md §8). The guard on every motion request
+        (app/scene.py) then checks each step again as it is sent, with the same scene."""
+        from ..app.scene import merged
+
+        env, plan = self.env, self.plan
+        scene = merged(env.scene(), plan.scene)
+        env.use_scene(scene)
+        if scene is None or not scene.objects or env.dry_run:
+            return
+        from .simcheck import check, contacts_error
+        from .startpoint import from_target
+
+        result = check(plan, self.request.speed_scale, start=from_target(env, plan.robot), scene=scene)
+        if result.contacts:
+            raise contacts_error(plan, result.contacts)
 
     def _outcome(self, elapsed: float, dry_run: bool) -> RunOutcome:
         env, plan, runner = self.env, self.plan, self.runner

@@ -205,6 +205,19 @@ def contacts_along(scene: Any, trace: Trace, arm: Arm) -> list[tuple[int, Any]]:
     return contacts_dense(scene, trace.joints, tcp, trace.step)
 
 
+def contacts_error(plan: Plan, contacts: Sequence[tuple[int, Any]]) -> BadInput:
+    """Every contact the rehearsed path makes with the scene, each with its step: `lite6 run`
+    refuses such a recipe before sending anything, `recipe check` reports it (exit 2)."""
+    total = len(plan.steps)
+    lines = []
+    for index, contact in contacts:
+        op = plan.steps[index] if 0 <= index < total else None
+        where = f"step {index + 1} of {total} ({op.where}, {op.label})" if op else "the start"
+        lines.append(f"{where}: {contact.describe()}")
+    return BadInput(f"{len(contacts)} contact{'s' if len(contacts) != 1 else ''} with the scene:\n  "
+                    + "\n  ".join(lines), hint="move the objects in the scene or change the steps")
+
+
 def set_inputs(sim: EmbeddedSim, inputs: Mapping[tuple[str, int], int]) -> None:
     """`--input controller.3=1`: the rehearsal's simulator reads these levels."""
     for (kind, pin), level in inputs.items():

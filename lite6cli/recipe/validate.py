@@ -18,6 +18,7 @@ import os
 import stat
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 from ..app.values import DEGREES, RADIANS, Units
 from ..errors import BadInput
@@ -35,7 +36,7 @@ from .targets import Defaults, PoseTable, speed_checks
 from .vocabulary import ACTIONS
 
 TOP_KEYS = ("version", "name", "description", "robot", "units", "defaults", "setup", "poses", "vars",
-            "procedures", "on_error", "finally", "on", "stop_when", "unattended", "max_resumes", "steps")
+            "procedures", "on_error", "finally", "on", "stop_when", "unattended", "max_resumes", "scene", "steps")
 STRUCTURE = ("repeat", "call", *control.CONSTRUCTS)
 MAX_STEPS = 1_000_000
 MAX_CALL_DEPTH = 16
@@ -85,6 +86,7 @@ class RecipeFile:
     var_names: dict[str, Scalar] = field(default_factory=dict)
     procedures: dict[str, tuple[Scalar, Node]] = field(default_factory=dict)
     assigned: dict[str, Scalar] = field(default_factory=dict)  # names some step sets: run-time variables
+    scene: Any = None  # its own keep-out volumes (recipe/scene.py), the top file's only
 
 
 @dataclass
@@ -227,6 +229,10 @@ class Expander:
             F.text(p, m.get("description"), "description")
         units = self._units(m.get("units"))
         rf = RecipeFile(path, display, m, name or path.stem, robot, units, self._defaults(m.get("defaults"), units))
+        if self.top is None:  # the recipe run, not a file it calls
+            from . import scene
+
+            rf.scene = scene.read(p, m.get("scene"), path)
         rf.procedures = control.procedures(self, m.get("procedures"))
         rf.assigned = control.assigned_names(m)
         vars_node = m.get("vars")
@@ -546,7 +552,7 @@ def validate(path: str | Path) -> Plan:
     code = x.out
     steps = [op for op in code if type(op) is Op]
     return Plan(top, rf.name, rf.robot, setup, steps, x.digest.hexdigest(), list(x.sources), code=code,
-                initial=x.initial, loops=x.runtime_loops, **extra)
+                initial=x.initial, loops=x.runtime_loops, scene=rf.scene, **extra)
 
 
 def format_problems(exc: RecipeInvalid) -> str:

@@ -115,3 +115,36 @@ def test_a_read_never_reads_the_scene(lite6, tmp_path):
 def test_the_scene_of_the_cell_example_is_valid():
     out = run_lite6(["scene", "show", str(ROOT / "recipes" / "data" / "cell_scene.yaml")], private_env())
     assert out.returncode == 0, out.stderr
+
+
+def test_a_recipe_brings_its_own_scene_inline_or_as_a_file(lite6, tmp_path):
+    inline = tmp_path / "inline.yaml"
+    inline.write_text("version: 1\nname: own scene\nunits: {angles: deg}\n"
+                      "scene:\n  margin: 5\n  objects:\n    box: {box: {center: [300, 0, 100], size: [60, 60, 60]}}\n"
+                      "steps:\n  - move_line: {to: {pose: [300, 0, 200, 180, 0, 0]}}\n"
+                      "  - move_line: {to: {pose: [300, 0, 120, 180, 0, 0]}}\n")
+    before = pose(lite6)
+    out = lite6("run", str(inline), scene_file=None)  # no scene in force: the recipe's own
+    refused(out, "box")
+    assert "step 2 of 2" in out.stderr
+    assert pose(lite6) == before  # refused before the first step moved the arm
+    as_file = tmp_path / "as_file.yaml"
+    as_file.write_text(inline.read_text().replace(
+        "scene:\n  margin: 5\n  objects:\n    box: {box: {center: [300, 0, 100], size: [60, 60, 60]}}\n",
+        "scene: own.scene.yaml\n"))
+    (tmp_path / "own.scene.yaml").write_text("objects:\n  box: {box: {center: [300, 0, 100], size: [60, 60, 60]}}\n")
+    refused(lite6("recipe", "check", str(as_file), scene_file=None), "box")
+    # and beside the cell's: both scenes count
+    check = lite6("recipe", "check", str(as_file))
+    refused(check, "box")
+
+
+def test_a_mistake_in_a_recipes_scene_is_named_with_line_and_column(lite6, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("version: 1\nname: bad scene\n"
+                   "scene:\n  objects:\n    box: {box: {center: [300, 0], size: [60, 60, 60]}}\n"
+                   "steps:\n  - move_line: {to: {pose: [300, 0, 200, 180, 0, 0]}}\n")
+    out = lite6("--trace", "run", str(bad), scene_file=None)
+    assert out.returncode == 2
+    assert "bad.yaml:5:25: scene: objects.box.box.center: expected three numbers" in out.stderr, out.stderr
+    assert "->" not in out.stderr

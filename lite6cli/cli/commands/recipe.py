@@ -7,7 +7,7 @@ import click
 from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit, format_value, print_table
-from ...errors import BadInput, ControllerError
+from ...errors import ControllerError
 from ..options import json_option, number
 
 
@@ -66,14 +66,17 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
     sim script`): wait_for waits for them, and a loop on a condition runs until
     the schedule has nothing more to change.
     """
+    from ...app.scene import merged
     from ...recipe.simcheck import check as simulate
+    from ...recipe.simcheck import contacts_error
     from ...recipe.startpoint import describe, from_target, say_not_copied
     from ...recipe.validate import display_path, load_plan
 
     levels, script = _rehearsal_inputs(env, inputs, script_file)
     plan = load_plan(file)
     start = from_target(env, plan.robot)
-    result = simulate(plan, speed_scale, inputs=levels, start=start, script=script, scene=env.scene())
+    result = simulate(plan, speed_scale, inputs=levels, start=start, script=script,
+                      scene=merged(env.scene(), plan.scene))
     say_not_copied(env, start)
     total = len(plan.steps)
     if result.contacts:
@@ -110,19 +113,6 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
         e.stdout.write(f"total {d['total']:.2f} s (simulated)\n")
 
     emit(env, data, human)
-
-
-def contacts_error(plan, contacts) -> BadInput:
-    """Every contact the rehearsed path makes with the scene, each with its step: `lite6 run`
-    refuses such a recipe before sending anything (exit 2)."""
-    total = len(plan.steps)
-    lines = []
-    for index, contact in contacts:
-        op = plan.steps[index] if 0 <= index < total else None
-        where = f"step {index + 1} of {total} ({op.where}, {op.label})" if op else "the start"
-        lines.append(f"{where}: {contact.describe()}")
-    return BadInput(f"{len(contacts)} contact{'s' if len(contacts) != 1 else ''} with the scene:\n  "
-                    + "\n  ".join(lines), hint="move the objects in the scene or change the steps")
 
 
 def _start_line(start: dict) -> str:
