@@ -11,7 +11,7 @@ from ...app import scene as scenes
 from ...app.env import Environment
 from ...app.output import emit
 from ...errors import BadInput
-from ..options import json_option
+from ..options import NUMBER, json_option
 
 FORMAT = """\b
 A scene is a YAML file of named solids in the base frame, mm and degrees:
@@ -25,7 +25,12 @@ A scene is a YAML file of named solids in the base frame, mm and degrees:
 A box is centred, turned `yaw` degrees about z; a cylinder stands on its base centre; `allow:
 tool` lets the tool (not the links) in. What the base stands on is not a contact.
 Give it with --scene FILE, LITE6_SCENE, or `scene: FILE` in the config file; every move is
-then checked along its whole path before anything is sent."""
+then checked along its whole path before anything is sent.
+
+\b
+Examples:
+  lite6 scene show recipes/data/cell_scene.yaml
+  lite6 --scene recipes/data/cell_scene.yaml move joint 0 10 40 0 30 0"""
 
 
 @click.group(epilog=FORMAT)
@@ -85,7 +90,7 @@ def show(env: Environment, file: str | None) -> None:
 @command.command(epilog="\b\nExamples:\n  lite6 scene check recipes/data/cell_scene.yaml\n"
                  "  lite6 scene check recipes/data/cell_scene.yaml --joints 0 10 40 0 30 0")
 @click.argument("file", required=False, type=click.Path(dir_okay=False))
-@click.option("--joints", nargs=6, type=float, default=None, metavar="J1..J6",
+@click.option("--joints", nargs=6, type=NUMBER, default=None, metavar="J1..J6",
               help="Check these joint angles instead of where the arm is now.")
 @json_option
 @click.pass_obj
