@@ -57,7 +57,7 @@ def rehearse(env: Environment, name: str, lines: Sequence[str]) -> float:
     from ..recipe.startpoint import from_target, say_not_copied
 
     start = from_target(env, None, "the G-code check")
-    rehearsal = Rehearsal(start)
+    rehearsal = Rehearsal(start, env.scene())
     say_not_copied(env, start)
     pose = rehearsal.arm.pose()  # the target's, when it was read: the same joints and TCP offset
     program = validate(name, lines, [*pose[:3], *(math.degrees(v) for v in pose[3:6])])
@@ -68,6 +68,8 @@ def rehearse(env: Environment, name: str, lines: Sequence[str]) -> float:
         cause = exc.__cause__ or exc
         text = program.lines[sender.line - 1].strip() if 0 < sender.line <= len(program.lines) else ""
         where = f"{name}:{sender.line} ({text})" if sender.line else name
+        if isinstance(exc, BadInput):  # refused before it was sent (a keep-out contact): as on the arm
+            raise BadInput(f"{where}: {exc}", hint=exc.hint) from None
         raise ControllerError(f"{where} fails on the simulator: {cause}", code=getattr(cause, "code", None),
                               hint="nothing was sent to the arm; change the line (or what comes before it): "
                                    "`lite6 gcode` would stop there") from None

@@ -81,11 +81,15 @@ class Rehearsal:
     joints and settings, recipe/startpoint.py) or freshly powered on, with a client on it;
     `wait` runs simulated time, so a check takes as long as computing the motion."""
 
-    def __init__(self, start: Start | None = None):
+    def __init__(self, start: Start | None = None, scene: Any = None):
         self.sim = throwaway_sim(start.joints if start is not None else None)
         self.arm = connect(self.sim)
         if start is not None:
             seed(self.arm, start)
+        if scene is not None and scene.objects:  # each request checked as on the target (app/scene.py)
+            from ..app.scene import SceneGuard
+
+            self.arm.motion_guard = SceneGuard(lambda: scene)
         self.t0 = self.sim.now
 
     def wait(self, leave: int = 0) -> None:

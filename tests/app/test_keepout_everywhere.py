@@ -148,3 +148,18 @@ def test_a_mistake_in_a_recipes_scene_is_named_with_line_and_column(lite6, tmp_p
     assert out.returncode == 2
     assert "bad.yaml:5:25: scene: objects.box.box.center: expected three numbers" in out.stderr, out.stderr
     assert "->" not in out.stderr
+
+
+def test_gcode_check_and_the_python_api_give_the_verdict_too(lite6, sim, tmp_path, monkeypatch):
+    check = lite6("gcode", "--check", "-", input="G90\nG1 X300 Y0 Z45 F6000\n")
+    refused(check, "table")
+    assert "<stdin>:2" in check.stderr
+    import lite6cli as lite6api
+
+    scene = tmp_path / "cell.yaml"
+    monkeypatch.setenv("LITE6_SCENE", str(scene))
+    with lite6api.connect(sim.target) as arm:
+        before = arm.pose
+        with pytest.raises(lite6api.UsageError, match="would hit 'table'"):
+            arm.move_line(lite6api.Pose(300, 0, 45, 180, 0, 0), speed=100)
+        assert arm.pose.distance(before) < 0.01
