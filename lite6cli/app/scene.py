@@ -121,7 +121,11 @@ def contacts_dense(scene: Scene, joints: Sequence[Sequence[float]], tcp_offset: 
     keep = keepout.thin(q, tcp_offset)
     if len(labels):  # a step's first and last rows stay, so every step is tested from its start
         edges = np.nonzero(labels[1:] != labels[:-1])[0]
-        keep = np.unique(np.concatenate((keep, edges, edges + 1)))
+        mask = np.zeros(len(q), dtype=bool)
+        mask[keep] = True
+        mask[edges] = True
+        mask[edges + 1] = True
+        keep = np.nonzero(mask)[0]
     found = keepout.contacts(scene, q[keep], tcp_offset, groups=labels[keep])
     return [(int(labels[keep][c.sample]), c) for c in found]
 

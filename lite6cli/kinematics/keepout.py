@@ -238,7 +238,11 @@ def thin(q: np.ndarray, tcp_offset: Sequence[float] | None = None) -> np.ndarray
     moved = np.maximum(dq @ (_LEVERS + tool_length(tcp_offset)) / STEP_MM, dq.max(axis=1) / STEP_RAD)
     bucket = np.floor(2.0 * np.concatenate(([0.0], np.cumsum(moved)))).astype(np.int64)
     last_of_bucket = np.nonzero(bucket[1:] != bucket[:-1])[0]  # the last row of each half-step
-    return np.unique(np.concatenate(([0], last_of_bucket, last_of_bucket + 1, [n - 1])))
+    keep = np.zeros(n, dtype=bool)  # a mask, not np.unique: this runs over every tick of a rehearsal
+    keep[[0, n - 1]] = True
+    keep[last_of_bucket] = True
+    keep[last_of_bucket + 1] = True
+    return np.nonzero(keep)[0]
 
 
 def joint_path(start: Sequence[float], end: Sequence[float],
