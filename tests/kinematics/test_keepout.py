@@ -60,11 +60,15 @@ def test_capsule_clearance_agrees_with_brute_force_where_it_matters(s, a, b, rad
     """What the pruned check calls clear (within 25 mm) is clear by dense sampling too."""
     segs = np.array([[[a, b]]], dtype=float)
     clearance, _ = capsule_clearance(s, segs, np.array([radius]), within=25.0)
-    brute = _brute(s, np.array(a, dtype=float), np.array(b, dtype=float)) - radius
+    a, b = np.array(a, dtype=float), np.array(b, dtype=float)
+    brute = _brute(s, a, b) - radius
+    length = float(np.linalg.norm(b - a))
+    precision = length * contact._GOLD ** contact._ITERATIONS + 1e-9  # the search's own bracket
+    spacing = length / 4000 + 1e-9  # the brute force's sampling
     if brute < 25.0:
-        assert clearance[0, 0] <= brute + 1e-6
+        assert clearance[0, 0] <= brute + precision
     else:
-        assert clearance[0, 0] == math.inf or clearance[0, 0] >= 25.0 - 1e-6
+        assert clearance[0, 0] == math.inf or clearance[0, 0] >= 25.0 - spacing
 
 
 def test_the_capsules_join_the_dh_frames_origins():
