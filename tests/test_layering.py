@@ -99,6 +99,7 @@ EXTRA = {
     "cli.commands.shell": {"repl"},
     "cli.commands.run": {"recipe"},
     "cli.commands.recipe": {"recipe"},
+    "cli.commands.view": {"recipe"},  # `lite6 view RECIPE` draws the rehearsal
     "cli.commands.gcode": {"gcode"},  # the verb that starts the G-code front end
     "recipe.simcheck": {"sim.embedded"},  # the throwaway rehearsal of `recipe check`
 }

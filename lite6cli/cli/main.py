@@ -59,6 +59,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "tool": ("tool", "The tool's RS-485: baud rate, timeout, raw frames and Modbus-RTU requests."),
     "vacuum": ("gripper", "The Lite 6 vacuum gripper: on, off, status."),
     "velocity": ("velocity", "Joint or Cartesian velocity control."),
+    "view": ("view", "The arm live in 3D in a browser (read-only), with a recipe's rehearsed path."),
     "warnings": ("errors", "Clear the controller's warning."),
 }
 
