@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import math
 import threading
 from collections.abc import Sequence
 from typing import Any
@@ -20,6 +21,9 @@ from ..errors import Lite6Error
 from . import viewscene as vs
 
 EXTRA = "pip install 'lite6cli[view]'"
+# where every browser's camera starts (m, base frame; the vertical field of view): tests
+# project the path with these to find it in a screenshot
+CAMERA, LOOK_AT, FOV = (1.05, -1.05, 0.8), (0.1, 0.05, 0.18), math.radians(50.0)
 READ_ONLY = "**Read-only view**: this page never moves the arm."
 
 
@@ -69,7 +73,7 @@ class View:
                                         show_share_button=False)  # sharing would open a tunnel off the machine
         self.server.gui.add_markdown(f"### lite6 view: {title}\n\n{READ_ONLY}")
         self.status = self.server.gui.add_markdown("waiting for the first report ...")
-        self.server.on_client_connect(self._aim)
+        self._aim()
         self.slider: Any = None
         self._path: vs.PathView | None = None
 
@@ -77,11 +81,10 @@ class View:
     def url(self) -> str:
         return f"http://{self.server.get_host()}:{self.port}/"
 
-    def _aim(self, client: Any) -> None:
-        """Each new browser looks at the arm from the front left, a little above."""
-        client.camera.position = (0.75, -0.75, 0.6)
-        client.camera.look_at = (0.15, 0.0, 0.2)
-        client.camera.up_direction = (0.0, 0.0, 1.0)
+    def _aim(self) -> None:
+        """Every browser starts looking at the arm from the front right, a little above."""
+        camera = self.server.initial_camera
+        camera.position, camera.look_at, camera.fov = CAMERA, LOOK_AT, FOV
 
     def _place(self, handles: list[Any], lengths: list[float], prefix: str, rods: list[vs.Rod],
                color: tuple[int, int, int], opacity: float | None) -> None:
@@ -136,15 +139,18 @@ class View:
         for i, p in enumerate(path.points):
             scene.add_icosphere(f"/steps/{i}", radius=0.008, color=vs.FAILED if p.failed else vs.STEP,
                                 position=p.position)
-            scene.add_label(f"/steps/{i}/label", p.label, position=(0.0, 0.0, 0.02))
+            scene.add_label(f"/step_labels/{i}", p.label,
+                            position=(p.position[0], p.position[1], p.position[2] + 0.02))
         if path.notes:
             self.server.gui.add_markdown("\n\n".join(f"**{n}**" for n in path.notes))
         if len(path.joints):
-            self.slider = self.server.gui.add_slider("rehearsal", min=0, max=max(len(path.joints) - 1, 1),
-                                                     step=1, initial_value=0)
+            # the ghost starts where the rehearsal ends (or stops, at a failing step)
+            last = len(path.joints) - 1
+            self.slider = self.server.gui.add_slider("rehearsal", min=0, max=max(last, 1), step=1,
+                                                     initial_value=last)
             self.step_text = self.server.gui.add_markdown("")
             self.slider.on_update(lambda _event: self._ghost_at(int(self.slider.value)))
-            self._ghost_at(0)
+            self._ghost_at(last)
 
     def _ghost_at(self, k: int) -> None:
         path = self._path

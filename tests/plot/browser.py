@@ -36,11 +36,12 @@ def find() -> str | None:
 
 
 def wait_for(condition: Callable[[], Any], timeout: float, what: str, poll: float = 0.1) -> Any:
-    """`condition()` once it is true (its value), polling; AssertionError naming `what` after `timeout`."""
+    """`condition()` once it is neither None nor False (its value), polling; AssertionError naming
+    `what` after `timeout`."""
     deadline = time.monotonic() + timeout
     while True:
         value = condition()
-        if value:
+        if value is not None and value is not False:
             return value
         if time.monotonic() > deadline:
             raise AssertionError(f"timed out after {timeout:g} s waiting for {what}")
@@ -63,9 +64,15 @@ class Page:
             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         try:
             port_file = os.path.join(self.profile, "DevToolsActivePort")
-            wait_for(lambda: os.path.exists(port_file) and open(port_file).read().strip(), timeout,
-                     "Chromium's DevTools port")
-            port = int(open(port_file).read().split()[0])
+
+            def devtools_port() -> int | None:  # the file's two lines, once Chromium has written both
+                try:
+                    lines = open(port_file).read().split("\n")
+                except FileNotFoundError:
+                    return None
+                return int(lines[0]) if len(lines) >= 2 and lines[0].isdigit() and lines[1] else None
+
+            port = wait_for(devtools_port, timeout, "Chromium's DevTools port")
 
             def page_target():
                 with urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=5) as r:

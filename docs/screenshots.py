@@ -1,0 +1,79 @@
+"""Regenerate the screenshots of `lite6 view` in docs/ (linked from README.md).
+
+A simulator on free loopback ports, the arm moved to a pose, `lite6 view` served with the example
+cell's scene (and then with a recipe), photographed in headless Chromium (tests/plot/browser.py).
+Needs the view extra and Chromium (apt-get install -y chromium).
+
+Run: python docs/screenshots.py
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from tests.helpers import private_env, run_lite6, serving  # noqa: E402  (after the path is set)
+from tests.plot.browser import Page, wait_for  # noqa: E402
+from tests.ports import free_control_port  # noqa: E402
+
+SCENE = ROOT / "recipes" / "data" / "cell_scene.yaml"
+POSE = ("20", "35", "75", "0", "40", "20")  # deg: the arm reaching forward over the table
+# the notification a software-rendered page shows: not part of the view
+DISMISS = """(() => { for (const el of document.querySelectorAll('div')) {
+  if (el.childElementCount === 0 && el.textContent.startsWith('Software WebGL')) {
+    let n = el; while (n && !n.querySelector('button')) n = n.parentElement;
+    if (n) n.querySelector('button').click(); return true; } } return false; })()"""
+
+
+def shoot(args: list[str], env: dict[str, str], out: Path, *wait_text: str) -> None:
+    port = free_control_port()
+    proc = subprocess.Popen([sys.executable, "-m", "lite6cli", *args, "--port", str(port)], env=env,
+                            stdout=subprocess.PIPE, text=True, cwd=ROOT)
+    try:
+        url = proc.stdout.readline().split()[2]
+        page = Page(url, width=1200, height=720)
+        try:
+            for text in wait_text:
+                wait_for(lambda t=text: t in page.text() or None, 120, repr(text))
+            wait_for(lambda: page.evaluate(DISMISS) or None, 60, "the notification")
+            wait_for(lambda: "Software WebGL" not in page.text() or None, 60, "the notification to go")
+            last: list = [None]
+
+            def settled():  # two screenshots in a row the same: everything is drawn
+                shot = page.screenshot()
+                same = last[0] is not None and shot.tobytes() == last[0].tobytes()
+                last[0] = shot
+                return shot if same else None
+
+            wait_for(settled, 120, "the page to settle", poll=1.0)
+            last[0].save(out)
+        finally:
+            page.close()
+    finally:
+        proc.terminate()
+        proc.wait(30)
+    print(f"wrote {out.relative_to(ROOT)}")
+
+
+def main() -> None:
+    with tempfile.TemporaryDirectory() as tmp:
+        env = private_env(Path(tmp))
+        with serving(4.0) as sim:
+            for step in (["enable"], ["move", "joint", *POSE]):
+                r = run_lite6(["-r", sim.target, *step], env)
+                if r.returncode:
+                    raise SystemExit(r.stderr)
+            shown = " ".join(f"{float(v):.2f}" for v in POSE)
+            scene = ["--scene", str(SCENE), "-r", sim.target]
+            shoot([*scene, "view"], env, ROOT / "docs" / "view.png", shown)
+            shoot([*scene, "view", "recipes/pick_and_place.yaml"], env, ROOT / "docs" / "view_recipe.png",
+                  "rehearsal")
+
+
+if __name__ == "__main__":
+    main()
