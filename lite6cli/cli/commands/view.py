@@ -47,7 +47,7 @@ def _address(bind: str) -> str:
 @click.option("--bind", default="127.0.0.1", show_default=True, metavar="ADDRESS",
               help="The address to serve on; anything but loopback shows the arm to the network.")
 @click.option("--open", "open_browser", is_flag=True, help="Open the page in the default browser.")
-@click.option("--fps", type=number(1, 100), default=40.0, show_default=True,
+@click.option("--fps", type=number(1, 100), default=50.0, show_default=True,
               help="At most this many arm poses sent to the page per second.")
 @click.option("--seconds", type=number(0, min_open=True), default=None, metavar="S",
               help="Stop after S seconds (default: until Ctrl-C).")
@@ -127,7 +127,7 @@ def _follow(env: Environment, view, fps: float, seconds: float | None) -> None:
     thread = threading.Thread(target=rich, name="lite6-view-status", daemon=True)
     thread.start()
     period = 1.0 / fps
-    last_sent, last_joints = 0.0, None
+    due, last_joints = 0.0, None  # the time the next pose may go: `fps` on average, 100 Hz frames in
     try:
         for frame in arm.reports("develop"):
             if failure:
@@ -135,14 +135,14 @@ def _follow(env: Environment, view, fps: float, seconds: float | None) -> None:
             now = time.monotonic()
             if deadline is not None and now >= deadline:
                 return
-            if now - last_sent < period:
+            if now < due:
                 continue
             rep = decode_report(frame)
             tcp = latest["rich"].tcp_offset if "rich" in latest else None
             if rep.joints != last_joints or (tcp is not None and tcp != view.tcp_offset):
                 view.show_arm(rep.joints[:6], rep.pose, tcp)
                 last_joints = rep.joints
-                last_sent = now
+                due = max(due + period, now - period)
     finally:
         stop.set()
 
