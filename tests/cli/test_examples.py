@@ -34,6 +34,9 @@ EXCLUDED = {
 # an example that waits until stopped -> the command that is run instead, bounded
 VARIANTS = {
     "lite6 monitor --rate 5": "lite6 monitor --rate 5 --count 2",
+    # the page serves until Ctrl-C (a browser looks at it in tests/plot/test_view_browser.py)
+    "lite6 view --port 8080": "lite6 view --port 8080 --seconds 1",
+    "lite6 view recipes/pick_and_place.yaml --port 8081": "lite6 view recipes/pick_and_place.yaml --port 8081 --seconds 1",
     # a cell that runs until its stop input: SIGUSR1 asks for the end of the cycle, exit 0
     "lite6 run recipes/control/guarded_cell.yaml --allow-recover":
         "timeout --preserve-status -s USR1 15 lite6 run recipes/control/guarded_cell.yaml --allow-recover",
