@@ -60,7 +60,7 @@ def _readme_commands() -> list[str]:
 def test_readme_quick_start_is_two_commands_and_ci_runs_the_second():
     cmds = _readme_commands()
     assert len(cmds) == 2
-    assert "pytest" in cmds[1]
+    assert "pytest" in cmds[1] and "-n auto" in cmds[1]  # in parallel, locally and in CI alike
     ci = [ln.strip() for ln in (ROOT / ".ci" / "run").read_text().splitlines()
           if ln.strip() and not ln.lstrip().startswith("#")]
     assert cmds[1] in ci
@@ -86,8 +86,11 @@ ALLOWED = {
     "recipe": {"app", "client", "protocol", "kinematics", "errors", "records", "paths", "plot"},
     # pictures below the front ends: `plot` and `recipe plot` draw with it (matplotlib, lazily)
     "plot": {"app", "kinematics", "errors", "records"},
-    "gcode": {"app", "client", "protocol", "kinematics.geometry", "errors", "records"},
-    "__init__": set(),
+    "gcode": {"app", "client", "protocol", "kinematics.geometry", "errors", "records",
+              "recipe.simcheck", "recipe.startpoint"},
+    # the Python API: a front end for scripts (docs/API.md); it runs recipes through the runner
+    "api": {"app", "client", "protocol", "kinematics", "recipe", "errors", "records", "paths"},
+    "__init__": {"api"},  # PEP 562: the API's names, loaded on first use
     "__main__": {"cli"},
 }
 # Single modules with one more edge each, by design.

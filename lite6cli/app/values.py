@@ -38,7 +38,7 @@ def units_for(radians: bool) -> Units:
 # the sane ranges of the numbers that are not the arm's (docs/DESIGN.md §3, "Numbers")
 MIN_TIMEOUT, MAX_TIMEOUT = 0.05, 3600.0  # --timeout, LITE6_TIMEOUT, the config file's timeout
 MAX_SIM_SPEED = 10000.0  # --speed of `sim serve`, LITE6_SIM_SPEED, the config file's sim_speed
-MAX_PAUSE = 3600.0  # pause-for, a recipe's wait, delayed outputs
+MAX_PAUSE = arm_units.MAX_PAUSE  # pause-for, a recipe's wait, delayed outputs, G-code's G4
 
 
 def setting_number(name: str, raw: object, low: float, high: float, unit: str = "",
@@ -167,3 +167,18 @@ def joints_from_wire(units: Units, joints: Sequence[float]) -> list[float]:
 
 def pose_from_wire(units: Units, pose: Sequence[float]) -> list[float]:
     return list(arm_units.pose_from_wire(pose, radians=units.radians))
+
+
+def blank_non_finite(data: dict) -> list[str]:
+    """Replace every NaN or infinity in `data` (numbers, or lists of them) by None, in place: a
+    report value no arm has is shown as missing, never as a number (docs/DESIGN.md §3). The
+    names of the fields that held one."""
+    bad = []
+    for key, value in data.items():
+        if type(value) is float and value - value != 0.0:
+            data[key] = None
+            bad.append(key)
+        elif type(value) is list and any(type(v) is float and v - v != 0.0 for v in value):
+            data[key] = [None if type(v) is float and v - v != 0.0 else v for v in value]
+            bad.append(key)
+    return bad

@@ -8,7 +8,7 @@ import math
 import time
 from collections.abc import Callable
 
-from ..errors import BadInput, ConnectionFailed, ControllerError
+from ..errors import BadInput, ConnectionFailed, ControllerError, ReplyLost
 from ..protocol import codes, toolio
 from ..protocol.frame import STATE_ERROR, STATE_WARNING, Response
 from ..protocol.registers import Register
@@ -27,6 +27,18 @@ AT_LIMIT = 0.01  # rad (0.6 deg): a joint this close to the end of its range sta
 DIAGNOSTIC = frozenset({"get_error", "get_state", "servo_dbmsg", "servo_error", "servo_r16b", "servo_r32b",
                         "get_common_info"})
 CHECK_ONLY = 1  # only_check_type 1: judge the move from where the arm is now, move nothing (§6.3)
+
+
+# motion_type of a Cartesian move (the SDK's kwarg): 0 a straight line; 1 a straight line, or
+# a joint-space move to the pose where no line reaches it; 2 a joint-space move to the pose
+MOTION_TYPES = {"linear": 0, "linear-else-joint": 1, "joint": 2}
+
+
+def _motion_type(motion_type: int, check_only: bool) -> dict[str, int]:
+    """The optional only_check_type / motion_type bytes, sent only when set (as the SDK does)."""
+    if not motion_type:
+        return _check(check_only)
+    return {"only_check_type": CHECK_ONLY if check_only else 0, "motion_type": motion_type}
 
 
 def _check(check_only: bool) -> dict[str, int]:
@@ -63,6 +75,9 @@ class Arm:
         self.version: dict[str, Any] = {}
         self.target: Any = None  # client.targets.Target, once connected
         self.motion_sent = False  # a motion command went out during this command: a signal must stop it
+        # called with (arm, register name, params) before any motion request is sent; raises to
+        # refuse it (app/scene.py's keep-out check, installed by app/connect.py)
+        self.motion_guard: Callable[[Arm, str, dict[str, Any]], None] | None = None
 
     # -- plumbing -------------------------------------------------------------------------
     def reset_flags(self) -> None:
@@ -89,9 +104,19 @@ class Arm:
         """Send and check: a motion command must be accepted; any command must not raise a
         new error or warning. Failures raise ControllerError (exit 4) with the code's meaning."""
         previous = self._last_flags
+        if motion and not self.dry_run and self.motion_guard is not None and isinstance(register, str):
+            self.motion_guard(self, register, params or {})  # keep-out volumes: may refuse, nothing sent
         if motion and not self.dry_run:
             self.motion_sent = True  # before the reply: a signal may come while it is on its way
-        rsp = self.request(register, params, timeout=timeout, variant=variant)
+            try:
+                rsp = self.request(register, params, timeout=timeout, variant=variant)
+            except ConnectionFailed as exc:
+                # silence, garbage, another tid, a bad length: the request may have been carried
+                # out, and this stream can no longer be trusted to carry the stop
+                self.conn.close()
+                raise ReplyLost(f"{exc}: the arm may have started moving", hint=exc.hint) from exc
+        else:
+            rsp = self.request(register, params, timeout=timeout, variant=variant)
         if self.dry_run:
             return rsp.params
         spec = rsp.spec
@@ -105,7 +130,9 @@ class Arm:
         if new_error or new_warning:
             err, warn = self.codes()
             message, hint = self.describe_codes(err if new_error else 0, warn)
-            raise ControllerError(f"{name}: {message}", hint=hint, code=err if new_error else warn)
+            error = ControllerError(f"{name}: {message}", hint=hint, code=err if new_error else warn)
+            error.warning = not new_error  # type: ignore[attr-defined]  # .code is a warning's (the API's .name)
+            raise error
         if motion and rsp.not_ready:
             message, hint = self.not_ready_reason(spec)
             raise ControllerError(f"{name}: {message}", hint=hint)
@@ -346,19 +373,23 @@ class Arm:
                                         **_check(check_only)})
 
     def move_line(self, pose: list[float], speed: float, acc: float, radius: float = -1.0,
-                  tool: bool = False, axis_angle: bool = False, check_only: bool = False) -> dict:
+                  tool: bool = False, axis_angle: bool = False, check_only: bool = False,
+                  motion_type: int = 0) -> dict:
         """Straight line (21, the SDK's common form): absolute, or in the tool frame."""
         return self.move("move_line", {"pose": tuple(pose), "speed": speed, "acc": acc, "mvtime": 0.0,
                                        "radius": radius, "coord": 1 if tool else 0,
                                        "is_axis_angle": 1 if axis_angle else 0,
-                                       "only_check_type": CHECK_ONLY if check_only else 0})
+                                       "only_check_type": CHECK_ONLY if check_only else 0,
+                                       **({"motion_type": motion_type} if motion_type else {})})
 
     def move_relative(self, delta: list[float], speed: float, acc: float, radius: float = -1.0,
-                      joint: bool = False, axis_angle: bool = False, check_only: bool = False) -> dict:
+                      joint: bool = False, axis_angle: bool = False, check_only: bool = False,
+                      motion_type: int = 0) -> dict:
         """Relative move (83): joint offsets, or a Cartesian offset in the base frame."""
         return self.move("move_relative", {"delta": (*delta[:6], 0.0), "speed": speed, "acc": acc,
                                            "mvtime": 0.0, "radius": radius, "is_joint_motion": int(joint),
-                                           "is_axis_angle": int(axis_angle), **_check(check_only)})
+                                           "is_axis_angle": int(axis_angle),
+                                           **_motion_type(motion_type, check_only)})
 
     def move_home(self, speed: float, acc: float, check_only: bool = False) -> dict:
         return self.move("move_home", {"speed": speed, "acc": acc, "mvtime": 0.0, **_check(check_only)})

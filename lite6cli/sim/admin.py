@@ -4,6 +4,8 @@ Requests are JSON objects, one action each; each reply is {"ok": true, ...} or
 {"ok": false, "error": "..."}:
 
 - {"fault": "estop"}, {"fault": "servo", "joint": 2, "value": 23}  (sim/faults.py)
+- {"fault": "lose-reply", "register": "move_line", "how": "silence" | "garbage" | "tid" | "length"}:
+  the next request to that register is carried out and its reply lost
 - {"input": {"io": "controller" | "tool", "pin": 3, "value": 1}}  a digital input level
 - {"analog": {"io": "controller" | "tool", "pin": 0, "volts": 4.5}}  an analog input
 - {"object": 1}  an object under the vacuum cup / between the gripper fingers (or 0: none)
@@ -98,6 +100,7 @@ def load_scene(data: Any) -> Any:
 
 def set_scene(ctl: Controller, scene: Any) -> dict[str, Any]:
     ctl.scene = scene if scene.objects else None
+    ctl.scene_checked_at = None  # test the arm against them at the next tick
     return {"scene": scene.names(), "margin": scene.margin}
 
 
@@ -147,7 +150,8 @@ def action(ctl: Controller, req: dict[str, Any]) -> Callable[[], Any]:
         raise ValueError(f"one action is needed: one of {', '.join(ACTIONS)}")
     kind, arg = kinds[0], req[kinds[0]]
     if kind == "fault":
-        return lambda: {"message": inject(ctl, str(arg), req.get("value"), req.get("joint"))}
+        return lambda: {"message": inject(ctl, str(arg), req.get("value"), req.get("joint"),
+                                          req.get("register"), req.get("how"))}
     if kind == "input":
         io, pin = _io(arg)
         count = _IO[io][0]
@@ -235,12 +239,34 @@ def handle(ctl: Controller, req: dict[str, Any]) -> dict[str, Any]:
     return {"ok": True, **result, "joints": list(ctl.s.joints), "now": ctl.now}
 
 
-def handle_line(ctl: Controller, line: bytes) -> bytes:
+def authenticate(line: bytes, token: str | None) -> bytes | None:
+    """None when the request carries the simulator's token (or none is asked: in process);
+    else the refusal to send back (docs/DESIGN.md §3: the channel is its owner's alone)."""
+    import hmac
+
+    from .guard import loads
+
+    if token is None:
+        return None
     try:
-        req = json.loads(line)
+        req = loads(line)
+    except ValueError:
+        req = None
+    given = req.get("token") if isinstance(req, dict) else None
+    if isinstance(given, str) and hmac.compare_digest(given.encode(), token.encode()):
+        return None
+    return json.dumps({"ok": False, "error": "refused: the admin channel needs this simulator's token, "
+                       "which only its owner can read (sim/admin_token.py)"}).encode()
+
+
+def handle_line(ctl: Controller, line: bytes) -> bytes:
+    from .guard import loads
+
+    try:
+        req = loads(line)
         if not isinstance(req, dict):
             raise ValueError("a JSON object is expected")
         reply = handle(ctl, req)
-    except (ValueError, TypeError) as exc:
+    except (ValueError, TypeError, OverflowError) as exc:
         reply = {"ok": False, "error": str(exc)}
     return json.dumps(reply).encode()

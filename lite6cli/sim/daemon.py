@@ -18,11 +18,14 @@ from __future__ import annotations
 import asyncio
 import os
 import signal
+import stat
+import sys
 import time
 import zlib
 from collections.abc import Callable, Iterator, Mapping
 
 from .. import paths
+from ..protocol.names import name_problem
 from ..protocol.ports import ADMIN_PORT, CONTROL_PORT
 from .embedded import EmbeddedSim
 from .server import SimServer
@@ -32,16 +35,43 @@ IDLE_DEFAULT = 300.0  # seconds with no client before a background simulator exi
 SAVE_INTERVAL = 0.25  # seconds between checks for a changed state to save
 DEFAULT_PORT = 2502  # the control port `default` tries first: reports on 32001-32003, admin 32010
 LOWEST_PORT = 1025
+MAX_LOG = 1 << 20  # NAME.log past this while it runs moves to NAME.log.1 (one kept): 2 MiB at most
 _SPAN = max(ADMIN_PORT, 30003) - CONTROL_PORT  # the highest shifted port is this far above
 
 
-def ephemeral_start(path: str = "/proc/sys/net/ipv4/ip_local_port_range") -> int:
-    """The first port the kernel may pick for outgoing connections (32768 if unknown)."""
+EPHEMERAL_RANGE = "/proc/sys/net/ipv4/ip_local_port_range"
+
+
+def ephemeral_range(path: str = EPHEMERAL_RANGE) -> tuple[int, int]:
+    """The ports the kernel may pick for outgoing connections (32768-60999 if unknown)."""
     try:
         with open(path) as fh:
-            return int(fh.read().split()[0])
-    except (OSError, ValueError, IndexError):
-        return 32768
+            low, high = fh.read().split()[:2]
+            return int(low), int(high)
+    except (OSError, ValueError):
+        return 32768, 60999
+
+
+def ephemeral_start(path: str = EPHEMERAL_RANGE) -> int:
+    """The first port the kernel may pick for outgoing connections (32768 if unknown)."""
+    return ephemeral_range(path)[0]
+
+
+def unsafe_port_message(port: int, option: str = "--port") -> str | None:
+    """Why control port `port` is unsafe (one of its ports in the ephemeral range, where an
+    outgoing connection or its TIME_WAIT socket can hold it), with the highest safe one; or None."""
+    from ..protocol.ports import highest_safe_port, port_in_range
+
+    low, high = ephemeral_range()
+    hit = port_in_range(port, low, high)
+    if hit is None:
+        return None
+    what, inside = hit
+    safe = highest_safe_port(low)
+    which = "its control port" if what == "control" else f"its {what} port {inside}"
+    best = f"the highest safe {option} is {safe}, or {option} auto" if safe >= LOWEST_PORT else f"{option} auto"
+    return (f"{option} {port} puts {which} in the kernel's ephemeral range {low}-{high} ({EPHEMERAL_RANGE}), "
+            f"where outgoing connections take ports: {best}")
 
 
 def candidate_ports(name: str, ephemeral: int | None = None) -> Iterator[int]:
@@ -59,6 +89,28 @@ def candidate_ports(name: str, ephemeral: int | None = None) -> Iterator[int]:
         yield LOWEST_PORT + (first - LOWEST_PORT + 16 * k) % span
 
 
+def free_safe_port(bind: str = "127.0.0.1") -> int:
+    """`sim serve --port auto`: the first control port below the ephemeral range whose whole port
+    set can be bound now (another process may still take one before the server does)."""
+    import socket
+
+    from ..protocol.ports import shifted
+
+    def free(port: int) -> bool:
+        with socket.socket() as s:
+            s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            try:
+                s.bind((bind, port))
+            except OSError:
+                return False
+        return True
+
+    for port in candidate_ports(f"serve-{os.getpid()}"):
+        if all(free(p) for p in (port, *shifted(port).values())):
+            return port
+    raise OSError("no free loopback port set below the ephemeral range")
+
+
 class Keeper:
     """Saves the state while it changes, and stops the server when idle or asked to."""
 
@@ -67,6 +119,7 @@ class Keeper:
         self.server, self.sim, self.name, self.idle = server, sim, name, idle
         self.record = paths.sim_file(environ, name, ".run")
         self.lock_path = paths.sim_file(environ, name, ".lock")
+        self.log_path = paths.sim_file(environ, name, ".log")
         self.lock_fd: int | None = None
         self._saved = self._snapshot()
         self._writing = False
@@ -81,6 +134,7 @@ class Keeper:
         loop = asyncio.get_running_loop()
         while not self._stopping:
             await asyncio.sleep(SAVE_INTERVAL)
+            rotate_log(self.log_path)
             ctl = self.server.controller
             ctl.advance()
             snap = self._snapshot()
@@ -140,6 +194,9 @@ def serve_named(name: str, environ: Mapping[str, str], *, speed: float | None = 
     """Serve the arm NAME until stopped or idle. `ready_fd`: a pipe from the command that started
     this one, told "warning: ..." lines and then "ready PORT" once the record is written (a
     foreground run checks itself, under the lock, that NAME is not served already)."""
+    problem = name_problem(name)
+    if problem is not None:  # before any file of it (lock, log, record) is made
+        raise ValueError(f"bad simulator name {name!r}: it {problem}")
     warnings: list[str] = []
     record = paths.sim_file(environ, name, ".run")
     lock = None
@@ -181,7 +238,8 @@ def serve_named(name: str, environ: Mapping[str, str], *, speed: float | None = 
             loop.add_signal_handler(sig, keeper.stop)
         paths.write_atomically(record, paths.format_record({
             "pid": os.getpid(), "port": server.port, "started": round(server.started, 3),
-            "speed": server.speed, "idle": idle if idle is not None else 0}))
+            "speed": server.speed, "idle": idle if idle is not None else 0,
+            "token": server.admin_token or ""}))
         if lock is not None:
             os.close(lock)
         say(server.describe() + f" as simulator {name!r}")
@@ -203,6 +261,39 @@ def serve_named(name: str, environ: Mapping[str, str], *, speed: float | None = 
                 os.close(ready_fd)
             except OSError:
                 pass
+
+
+def rotate_log(path: str, limit: int = MAX_LOG) -> bool:
+    """When this process's stderr is the file at `path` (app/simhost.py opens NAME.log so) and it
+    has grown past `limit`: move it to PATH.1 (replacing the one before) and write on in a fresh
+    PATH (0600), stdout too if it went there. True when it rotated."""
+    try:
+        err, disk = os.fstat(2), os.stat(path)
+    except OSError:
+        return False
+    if not stat.S_ISREG(err.st_mode) or (err.st_dev, err.st_ino) != (disk.st_dev, disk.st_ino) \
+            or err.st_size <= limit:
+        return False
+    try:
+        out = os.fstat(1)
+        also_out = (out.st_dev, out.st_ino) == (err.st_dev, err.st_ino)
+    except OSError:
+        also_out = False
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    try:
+        os.replace(path, path + ".1")
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o600)
+    except OSError:
+        return False
+    os.dup2(fd, 2)
+    if also_out:
+        os.dup2(fd, 1)
+    os.close(fd)
+    return True
 
 
 def _tell(fd: int, text: str) -> None:

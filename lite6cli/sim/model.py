@@ -60,6 +60,8 @@ class Controller:
         self._changed = False
         self._fk_memo: list[tuple[tuple, tuple[float, ...]]] = []
         self.scene: Any = None  # keep-out volumes (kinematics.keepout.Scene), given by sim serve --scene
+        self.last_contact: Any = None  # where a move last stopped on them (kinematics.keepout.Contact)
+        self.scene_checked_at: tuple[float, ...] | None = None  # the joints last tested against them
 
     def power_on_reset(self) -> None:
         """A freshly powered-on arm in place (`lite6 sim reset` of a running simulator): state,
@@ -204,9 +206,9 @@ class Controller:
             # up to the tick before the first contact: that one is run by _tick, which faults
             from ..kinematics import keepout
 
-            hit = keepout.first_contact(self.scene, rows, s.settings.tcp_offset)
-            if hit is not None:
-                times, rows = times[:hit.sample], rows[:hit.sample]
+            hit = keepout.first_contact_dense(self.scene, rows, s.settings.tcp_offset)
+            if hit is not None:  # the ticks known clear; _tick runs the rest one by one
+                times, rows = times[:hit[0] + 1], rows[:hit[0] + 1]
         return (times, rows) if len(rows) else None
 
     def take_ticks(self, times: list[float], rows: np.ndarray) -> None:
@@ -248,12 +250,12 @@ class Controller:
                 self.current = self.queue.popleft()
                 self.set_state(1)
                 self.current.begin(self)
-                self.feedback(self.current, 1, 0)
+                self.feedback(self.current, self.current.start_kind, 0)
             done = self.current.step(self)
             if not done:
                 return
             finished, self.current = self.current, None
-            self.feedback(finished, 2, 0)
+            self.feedback(finished, finished.finish_kind, 0)
             if finished.consumes_tick:
                 return
 
@@ -269,7 +271,7 @@ class Controller:
     def clear_motion(self, discarded_code: int = 2) -> None:
         """Drop the queue and the current task (STOP, errors, configuration changes)."""
         for task in ([self.current] if self.current else []) + list(self.queue):
-            self.feedback(task, 2, discarded_code)
+            self.feedback(task, task.finish_kind, discarded_code)
         self.current = None
         self.queue.clear()
         self.servo_target = None
