@@ -75,7 +75,8 @@ def tcp_frame(pose: Sequence[float]) -> tuple[tuple[float, float, float], tuple[
     """The TCP's frame from a pose (mm, rad): position (m) and orientation (w, x, y, z)."""
     T = pose_to_matrix(list(pose))
     p = T[:3, 3] * MM
-    return (float(p[0]), float(p[1]), float(p[2])), tuple(float(v) for v in matrix_to_quat(T[:3, :3]))
+    w, x, y, z = matrix_to_quat(T[:3, :3])
+    return (float(p[0]), float(p[1]), float(p[2])), (float(w), float(x), float(y), float(z))
 
 
 # -- meshes: (vertices (V, 3) float32 metres, faces (F, 3) uint32), outward winding -------------
@@ -136,9 +137,9 @@ def solid_mesh(solid, n: int = 32) -> tuple[np.ndarray, np.ndarray]:
         R = np.array([[cy, -sn, 0.0], [sn, cy, 0.0], [0.0, 0.0, 1.0]])
         verts = corners @ R.T + c
         # corner k = x + 2y + 4z (bit set: the + side)
-        faces = [(0, 2, 3), (0, 3, 1), (4, 5, 7), (4, 7, 6), (0, 1, 5), (0, 5, 4),
-                 (2, 6, 7), (2, 7, 3), (0, 4, 6), (0, 6, 2), (1, 3, 7), (1, 7, 5)]
-        return (verts * MM).astype(np.float32), np.asarray(faces, dtype=np.uint32)
+        box_faces = [(0, 2, 3), (0, 3, 1), (4, 5, 7), (4, 7, 6), (0, 1, 5), (0, 5, 4),
+                     (2, 6, 7), (2, 7, 3), (0, 4, 6), (0, 6, 2), (1, 3, 7), (1, 7, 5)]
+        return (verts * MM).astype(np.float32), np.asarray(box_faces, dtype=np.uint32)
     if solid.kind == "cylinder":
         verts, faces = _lathe([(0.0, 0.0), (solid.radius, 0.0), (solid.radius, solid.height),
                                (0.0, solid.height)], n)
@@ -194,6 +195,10 @@ class PathView:
         return np.concatenate(parts) if parts else np.zeros((0, 2, 3))
 
 
+def _metres(xyz: Sequence[float]) -> tuple[float, float, float]:
+    return (float(xyz[0]) * MM, float(xyz[1]) * MM, float(xyz[2]) * MM)
+
+
 def path_view(title: str, segments: Sequence, markers: Sequence, joints: Sequence[Sequence[float]],
               steps: Sequence[int], step_ends: Sequence[tuple[str, Sequence[float], bool]],
               notes: Sequence[str] = ()) -> PathView:
@@ -204,9 +209,9 @@ def path_view(title: str, segments: Sequence, markers: Sequence, joints: Sequenc
         out.lines.append((np.asarray(seg.points, dtype=float)[:, :3] * MM, bool(seg.failed)))
     for m in markers:
         if m.kind == "fail":
-            out.points.append(StepPoint(m.label, tuple(float(v) * MM for v in m.at[:3]), True))
+            out.points.append(StepPoint(m.label, _metres(m.at), True))
     for label, pose, failed in step_ends:
-        out.points.append(StepPoint(label, tuple(float(v) * MM for v in pose[:3]), failed))
+        out.points.append(StepPoint(label, _metres(pose), failed))
     out.joints = np.asarray(joints, dtype=float).reshape(-1, 6)
     out.step_of_sample = [int(s) for s in steps]
     return out
