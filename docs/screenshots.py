@@ -42,16 +42,14 @@ def shoot(args: list[str], env: dict[str, str], out: Path, *wait_text: str) -> N
                 wait_for(lambda t=text: t in page.text() or None, 120, repr(text))
             wait_for(lambda: page.evaluate(DISMISS) or None, 60, "the notification")
             wait_for(lambda: "Software WebGL" not in page.text() or None, 60, "the notification to go")
-            last: list = [None]
+            shots: list = []
 
-            def settled():  # two screenshots in a row the same: everything is drawn
-                shot = page.screenshot()
-                same = last[0] is not None and shot.tobytes() == last[0].tobytes()
-                last[0] = shot
-                return shot if same else None
+            def settled():  # the same picture for 10 s: the labels' text is drawn late, in software
+                shots.append(page.screenshot().tobytes())
+                return True if len(shots) >= 6 and len(set(shots[-6:])) == 1 else None
 
-            wait_for(settled, 120, "the page to settle", poll=1.0)
-            last[0].save(out)
+            wait_for(settled, 240, "the page to settle", poll=2.0)
+            page.screenshot().save(out)
         finally:
             page.close()
     finally:

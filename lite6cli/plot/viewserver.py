@@ -3,7 +3,7 @@
 viser runs its own web server and websocket in a thread and ships its 3D client inside the
 wheel, so the page needs no network. Everything it draws comes from plot/viewscene.py; this
 module only places handles and moves them. The page has no control that moves the arm: the
-view is read-only (docs/DESIGN.md, `lite6 view`).
+view is read-only (README.md, "The arm live in 3D").
 """
 
 from __future__ import annotations

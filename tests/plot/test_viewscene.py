@@ -93,11 +93,15 @@ def test_a_rehearsed_path_with_a_failing_step():
     assert len(path.joints) == len(result.trace.joints) and len(path.step_of_sample) == len(path.joints)
     assert path.lines and not any(bad for _, bad in path.lines)
     assert len(path.segments(False)) and not len(path.segments(True))
-    # the points are the move steps' ends, labelled with their number and label
+    # the points are the move steps' ends, labelled with their number (and named pose)
     moves = [i for i, op in enumerate(plan.steps) if op.action.startswith("move_")]
-    assert [p.label.split()[0] for p in path.points] == [str(i + 1) for i in moves]
-    end = result.trace.ends[moves[-1]][1]
-    assert path.points[-1].position == pytest.approx(np.asarray(end[:3]) / 1000)
+    numbers = [int(n) for p in path.points for n in p.label.replace(",", " ").split() if n.isdigit()]
+    assert sorted(numbers) == [i + 1 for i in moves if i in result.trace.ends]  # each move once
+    for p in path.points:  # at the end of every step it names
+        for n in (int(n) for n in p.label.replace(",", " ").split() if n.isdigit()):
+            end = result.trace.ends[n - 1][1]
+            assert p.position == pytest.approx(np.asarray(end[:3]) / 1000, abs=1e-3)
+    assert any(p.label.endswith(" pick") for p in path.points)
 
 
 def test_a_failing_step_is_red(tmp_path):
