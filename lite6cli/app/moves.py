@@ -74,7 +74,7 @@ def resolve(arm: Arm, move: Move) -> list[float] | None:
     return check_relative(arm.pose(), move.target, tool=move.tool)
 
 
-def send(arm: Arm, move: Move, check_only: bool = False) -> dict[str, Any]:
+def send(arm: Arm, move: Move, check_only: bool | int = False) -> dict[str, Any]:
     """Send a checked move (resolve() it first); the controller's reply."""
     if move.kind == "joint":
         if move.relative:

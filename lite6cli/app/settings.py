@@ -201,6 +201,19 @@ def history(param_type: int):
     return lambda units, v: _common(param_type, _int_in(v, "N", 0, CLI_INT_MAX))
 
 
+# lite6's own bound on the factor (the SDK documents only the default, 1.2): a positive number
+# no larger than 10 (docs/DESIGN.md §3)
+LINEAR_FACTOR_MAX = 10.0
+
+
+def linear_speed_limit_factor(units, v):
+    """SET_COMMON_PARAM type 1: the servo-mode linear speed limit factor, one fp32 (§6.12)."""
+    x = _floats(v, 1, ["F"])[0]
+    if not 0 < x <= LINEAR_FACTOR_MAX:
+        raise BadInput(f"F = {v[0]} is outside the allowed range (0, {LINEAR_FACTOR_MAX:g}]")
+    return "set_common_param", {"param_type": common.LINEAR_SPD_LIMIT_FACTOR, "value": common.encode_fp32(x)}
+
+
 def device_monitor(units, v):
     """The external device the controller reports through port 30000, and how often (Hz)."""
     names = ", ".join(common.MONITOR_DEVICES)
@@ -289,6 +302,8 @@ SETTINGS: dict[str, Setting] = {
                      mount, True),
     "world-offset": Setting("X Y Z ROLL PITCH YAW", "world (user) frame offset", world_offset, True),
     "tool-model": Setting("MODEL [PARAMS]", "end-effector model for self-collision", tool_model),
+    "linear-speed-limit-factor": Setting("F", "servo mode's linear speed limit factor (common parameter 1; "
+                                         "default 1.2)", linear_speed_limit_factor),
     "cmd-mat-history": Setting("N", "command matrices kept in the history (common parameter 2)",
                                history(common.CMD_MAT_HISTORY)),
     "fdb-mat-history": Setting("N", "feedback matrices kept in the history (common parameter 3)",

@@ -17,12 +17,14 @@ JOINT_MODE, CARTESIAN_MODE = 4, 5
 MAX_DURATION = 3600.0  # s, as `lite6 velocity --duration` takes
 
 
-def joint(units: Units, speeds: Sequence[float], duration: float | None) -> tuple[str, dict[str, Any]]:
-    """All six joints in sync, each within the joint speed limit."""
+def joint(units: Units, speeds: Sequence[float], duration: float | None,
+          sync: bool = True) -> tuple[str, dict[str, Any]]:
+    """Six joint speeds, each within the joint speed limit: in sync (every joint accelerates and
+    decelerates together), or each on its own (the SDK's is_sync=False)."""
     for i, v in enumerate(speeds):
         A.joint_speed(units, abs(v) or 1e-6, f"V{i + 1}")
     w = [A.angle_to_wire(units, v) for v in speeds]
-    return "vc_set_jointv", {"joint_speeds": (*w, 0.0), "sync": 1, "duration": duration}
+    return "vc_set_jointv", {"joint_speeds": (*w, 0.0), "sync": int(sync), "duration": duration}
 
 
 def cartesian(units: Units, speeds: Sequence[float], tool: bool, duration: float | None) -> tuple[str, dict[str, Any]]:

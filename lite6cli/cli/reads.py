@@ -77,6 +77,8 @@ READERS: dict[str, tuple[str, Callable[[Environment], Any]]] = {
     "dh": ("DH parameters reported by the controller", lambda e: _dh(e)),
     "movement": ("the executing motion command's register (0x17 joint move, 0x15 line; 0: none)", lambda e: e.arm().call("get_movement")["movement"]),
     "power-version": ("power-board version", lambda e: list(e.arm().call("get_pwr_version")["version"])),
+    "harmonic-types": ("each joint's harmonic (reducer) type, servo register 0x081F",
+                       lambda e: _harmonic_types(e)),
     "hardware-types": ("hardware types", lambda e: list(e.arm().call("get_hd_types")["types"])),
     "counter": ("the report counter", lambda e: _report(e).counter),
     "joint-states": ("positions, speeds and torques of the joints in one read", lambda e: _joint_states(e)),
@@ -86,6 +88,9 @@ READERS: dict[str, tuple[str, Callable[[Environment], Any]]] = {
     "cart-continuous": ("Cartesian velocity commands continuous (1) or not (0)",
                         lambda e: (_report(e).config_bits or 0) >> 4 & 1),
     "master-slave-ids": ("the arm's master and slave bus ids", lambda e: _ids(e)),
+    "linear-speed-limit-factor": ("servo mode's linear speed limit factor (common parameter 1)",
+                                  lambda e: round(common.decode_fp32(bytes(e.arm().call(
+                                      "get_common_param", {"param_type": common.LINEAR_SPD_LIMIT_FACTOR})["value"])), 4)),
     "cmd-mat-history": ("command matrices kept in the history", lambda e: _ints(e, common.CMD_MAT_HISTORY, 1)[0]),
     "fdb-mat-history": ("feedback matrices kept in the history", lambda e: _ints(e, common.FDB_MAT_HISTORY, 1)[0]),
     "external-device-monitor": ("the gripper reported on port 30000, and how often", lambda e: _device_monitor(e)),
@@ -102,6 +107,14 @@ def _ints(env: Environment, param_type: int, n: int) -> list[int]:
     """GET_COMMON_PARAM's integers, u32 big-endian (docs/PROTOCOL.md §6.12); zeros past a short answer."""
     raw = bytes(env.arm().call("get_common_param", {"param_type": param_type})["value"])
     return (common.decode_ints(raw) + [0] * n)[:n]
+
+
+def _harmonic_types(env: Environment) -> dict[str, int]:
+    """SERVO_R16B of register 0x081F joint by joint, as the SDK's get_harmonic_type reads them all."""
+    from ..protocol.toolio import HARMONIC_TYPE_ADDR
+
+    arm = env.arm()
+    return {f"J{n}": arm.call("servo_r16b", {"axis": n, "addr": HARMONIC_TYPE_ADDR})["value"] for n in range(1, 7)}
 
 
 def _device_monitor(env: Environment) -> dict[str, Any]:

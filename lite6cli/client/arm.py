@@ -26,7 +26,9 @@ AT_LIMIT = 0.01  # rad (0.6 deg): a joint this close to the end of its range sta
 # reads that diagnose an error: an error the arm is already in is what they are asked about
 DIAGNOSTIC = frozenset({"get_error", "get_state", "servo_dbmsg", "servo_error", "servo_r16b", "servo_r32b",
                         "get_common_info"})
-CHECK_ONLY = 1  # only_check_type 1: judge the move from where the arm is now, move nothing (§6.3)
+# only_check_type 1: judge the move from where the arm is now, move nothing; 2 and 3 from the
+# controller's planned state (§6.3). A check_only argument is that number (True: 1)
+CHECK_ONLY = 1
 
 
 # motion_type of a Cartesian move (the SDK's kwarg): 0 a straight line; 1 a straight line, or
@@ -34,16 +36,16 @@ CHECK_ONLY = 1  # only_check_type 1: judge the move from where the arm is now, m
 MOTION_TYPES = {"linear": 0, "linear-else-joint": 1, "joint": 2}
 
 
-def _motion_type(motion_type: int, check_only: bool) -> dict[str, int]:
+def _motion_type(motion_type: int, check_only: bool | int) -> dict[str, int]:
     """The optional only_check_type / motion_type bytes, sent only when set (as the SDK does)."""
     if not motion_type:
         return _check(check_only)
-    return {"only_check_type": CHECK_ONLY if check_only else 0, "motion_type": motion_type}
+    return {"only_check_type": int(check_only), "motion_type": motion_type}
 
 
-def _check(check_only: bool) -> dict[str, int]:
+def _check(check_only: bool | int) -> dict[str, int]:
     """The optional only_check_type byte, sent only when set (as the SDK leaves it out)."""
-    return {"only_check_type": CHECK_ONLY} if check_only else {}
+    return {"only_check_type": int(check_only)} if check_only else {}
 
 
 class BadArc(BadInput):
@@ -324,8 +326,9 @@ class Arm:
     def set_state(self, state: int) -> None:
         self.call("set_state", {"state": state})
 
-    def set_mode(self, mode: int, ready: bool = True) -> None:
-        self.call("set_mode", {"mode": mode, "detection": 0})
+    def set_mode(self, mode: int, ready: bool = True, detection: int = 0) -> None:
+        """SET_MODE with the SDK's detection_param (teach mode: 0 motion detection on, 1 off)."""
+        self.call("set_mode", {"mode": mode, "detection": detection})
         if ready:
             self.call("set_state", {"state": 0})
 
@@ -363,7 +366,7 @@ class Arm:
 
     # The motion registers, with the layouts the vendor SDK sends on current firmware.
     def move_joint(self, joints: list[float], speed: float, acc: float, radius: float = -1.0,
-                   check_only: bool = False) -> dict:
+                   check_only: bool | int = False) -> dict:
         """Joint move (23), or with blending (24) when radius >= 0; rad, rad/s, rad/s^2."""
         q = (*joints[:6], 0.0)
         if radius >= 0:
@@ -373,17 +376,17 @@ class Arm:
                                         **_check(check_only)})
 
     def move_line(self, pose: list[float], speed: float, acc: float, radius: float = -1.0,
-                  tool: bool = False, axis_angle: bool = False, check_only: bool = False,
+                  tool: bool = False, axis_angle: bool = False, check_only: bool | int = False,
                   motion_type: int = 0) -> dict:
         """Straight line (21, the SDK's common form): absolute, or in the tool frame."""
         return self.move("move_line", {"pose": tuple(pose), "speed": speed, "acc": acc, "mvtime": 0.0,
                                        "radius": radius, "coord": 1 if tool else 0,
                                        "is_axis_angle": 1 if axis_angle else 0,
-                                       "only_check_type": CHECK_ONLY if check_only else 0,
+                                       "only_check_type": int(check_only),
                                        **({"motion_type": motion_type} if motion_type else {})})
 
     def move_relative(self, delta: list[float], speed: float, acc: float, radius: float = -1.0,
-                      joint: bool = False, axis_angle: bool = False, check_only: bool = False,
+                      joint: bool = False, axis_angle: bool = False, check_only: bool | int = False,
                       motion_type: int = 0) -> dict:
         """Relative move (83): joint offsets, or a Cartesian offset in the base frame."""
         return self.move("move_relative", {"delta": (*delta[:6], 0.0), "speed": speed, "acc": acc,
@@ -391,15 +394,17 @@ class Arm:
                                            "is_axis_angle": int(axis_angle),
                                            **_motion_type(motion_type, check_only)})
 
-    def move_home(self, speed: float, acc: float, check_only: bool = False) -> dict:
+    def move_home(self, speed: float, acc: float, check_only: bool | int = False) -> dict:
         return self.move("move_home", {"speed": speed, "acc": acc, "mvtime": 0.0, **_check(check_only)})
 
     def move_circle(self, pose1: list[float], pose2: list[float], speed: float, acc: float,
-                    percent: float, check_only: bool = False) -> dict:
-        """Circle (27, common form) through the current position, pose1 and pose2."""
+                    percent: float, check_only: bool | int = False, tool: bool = False,
+                    axis_angle: bool = False) -> dict:
+        """Circle (27, common form) through the current position, pose1 and pose2: in the base
+        frame or the tool frame (the SDK's is_tool_coord), orientations as RPY or axis-angle."""
         return self.move("move_circle", {"pose1": tuple(pose1), "pose2": tuple(pose2), "speed": speed,
-                                         "acc": acc, "mvtime": 0.0, "percent": percent, "coord": 0,
-                                         "is_axis_angle": 0, "only_check_type": CHECK_ONLY if check_only else 0})
+                                         "acc": acc, "mvtime": 0.0, "percent": percent, "coord": int(tool),
+                                         "is_axis_angle": int(axis_angle), "only_check_type": int(check_only)})
 
     def arc_percent(self, via: list[float], end: list[float]) -> float:
         """How much of the circle an arc from here through `via` to `end` is (move arc)."""

@@ -15,6 +15,10 @@ import struct
 # SET/GET_COMMON_PARAM types whose value is one or more integers: written i32 little-endian,
 # read back u32 big-endian (the SDK's asymmetry, docs/PROTOCOL.md §6.12)
 CMD_MAT_HISTORY, FDB_MAT_HISTORY = 2, 3
+# type 1: the linear speed limit factor of servo mode (mode 1), one fp32 little-endian both ways
+# (the SDK's set/get_linear_spd_limit_factor; the controller's default is 1.2)
+LINEAR_SPD_LIMIT_FACTOR = 1
+LINEAR_SPD_LIMIT_FACTOR_DEFAULT = 1.2
 EXTERNAL_DEVICE_MONITOR, TGPIO_MONITOR = 15, 16
 INTEGER_TYPES = (2, 3, 4, 5, 11, 13, 15, 16, 24, 25)
 # type 26: four single bytes, the same both ways: slave id, baud-rate index, stop bits, parity
@@ -48,6 +52,14 @@ def encode_ints(values: list[int] | tuple[int, ...]) -> bytes:
 def decode_ints(raw: bytes) -> list[int]:
     """A GET_COMMON_PARAM integer value: each a u32, big-endian (a short tail is ignored)."""
     return [int.from_bytes(raw[i:i + 4], "big") for i in range(0, len(raw) - len(raw) % 4, 4)]
+
+
+def encode_fp32(value: float) -> bytes:
+    return struct.pack("<f", value)
+
+
+def decode_fp32(raw: bytes) -> float:
+    return struct.unpack("<f", raw[:4])[0] if len(raw) >= 4 else 0.0
 
 
 def encode_record_seconds(seconds: float) -> bytes:

@@ -20,6 +20,8 @@ TOOL_REBOOT_ADDR = 0x0607  # write 1: the end board's soft reboot, after a new b
 # firmware version words (major, minor, patch) of a board: the tool board on host 9, the base board
 # on host 10 (both via 128), each joint's servo by its id (via 102); a word of 1000 or more is no number
 VERSION_ADDRS = (0x0801, 0x0802, 0x0803)
+# a joint servo's 16-bit register holding its harmonic (reducer) type: the SDK's get_harmonic_type
+HARMONIC_TYPE_ADDR = 0x081F
 BASE_BOARD_HOST = 10
 VERSION_WORD_MAX = 1000
 # bit of each tool output TO0..TO4 in the 0x0A15 and 0x0A18 words

@@ -34,6 +34,37 @@ CASES = [
     # set_position(relative=True, motion_type=N)
     (("move", "line", "0", "0", "10", "0", "0", "0", "--relative", "--motion-type", "joint"),
      lambda c: c.move_relative([0, 0, 10, 0, 0, 0, 0], 100, 2000, 0, -1, motion_type=2)),
+    # set/get_linear_spd_limit_factor: common parameter 1, one fp32
+    (("set", "linear-speed-limit-factor", "1.5"), lambda c: c.set_common_param(1, 1.5)),
+    (("get", "linear-speed-limit-factor"), lambda c: c.get_common_param(1)),
+    # vc_set_joint_velocity(speeds, is_sync=False, duration=D): the sync byte 0
+    (("velocity", "joint", "10", "-5", "0", "0", "0", "0", "--unsync", "--duration", "1"),
+     lambda c: c.vc_set_jointv([math.radians(10), math.radians(-5), 0, 0, 0, 0, 0], 0, 1)),
+    (("velocity", "joint", "10", "0", "0", "0", "0", "0"),
+     lambda c: c.vc_set_jointv([math.radians(10), 0, 0, 0, 0, 0, 0], 1)),
+    # set_only_check_type(2 | 3) then the move: the only_check_type byte
+    (("move", "line", "250", "50", "200", "180", "0", "0", "--check-from", "plan"),
+     lambda c: c.move_line_common(POSE, 100, 2000, 0, -1, only_check_type=2)),
+    (("move", "line", "250", "50", "200", "180", "0", "0", "--check-from", "plan-keep"),
+     lambda c: c.move_line_common(POSE, 100, 2000, 0, -1, only_check_type=3)),
+    (("move", "joint", "20", "0", "30", "0", "30", "0", "--check-from", "plan"),
+     lambda c: c.move_joint([math.radians(20), 0, math.radians(30), 0, math.radians(30), 0, 0],
+                            math.radians(20), math.radians(500), 0, only_check_type=2)),
+    (("move", "home", "--check-from", "plan-keep"),
+     lambda c: c.move_gohome(math.radians(20), math.radians(500), 0, only_check_type=3)),
+    # get_harmonic_type(servo_id > axis): servo register 0x081F of each joint
+    (("get", "harmonic-types"), lambda c: [c.servo_addr_r16(n, 0x081F) for n in range(1, 7)]),
+    # move_circle(..., is_tool_coord=True / is_axis_angle=True): the coord and is_axis_angle bytes
+    (("move", "circle", "0", "20", "20", "0", "0", "0", "0", "40", "0", "0", "0", "0", "--tool", "--percent", "50"),
+     lambda c: c.move_circle_common([0, 20, 20, 0, 0, 0], [0, 40, 0, 0, 0, 0], 100, 2000, 0, 50, coord=1)),
+    (("move", "circle", "250", "50", "200", "3.1416", "0", "0", "250", "0", "250", "3.1416", "0", "0",
+      "--axis-angle", "--radians"),
+     lambda c: c.move_circle_common([250, 50, 200, 3.1416, 0, 0], [250, 0, 250, 3.1416, 0, 0], 100, 2000, 0, 100,
+                                    is_axis_angle=True)),
+    (("move", "circle", "0", "20", "20", "0", "0", "0", "0", "40", "0", "0", "0", "0", "--tool", "--axis-angle",
+      "--check-from", "plan"),
+     lambda c: c.move_circle_common([0, 20, 20, 0, 0, 0], [0, 40, 0, 0, 0, 0], 100, 2000, 0, 100, coord=1,
+                                    is_axis_angle=True, only_check_type=2)),
 ]
 
 
@@ -69,3 +100,12 @@ def test_the_lite6_gripper_rows_send_the_sdks_writes(tmp_path, action, entry, no
 def test_set_servo_attach_is_enable_joint(tmp_path):
     # the SDK's set_servo_attach(servo_id): motion_enable(servo_id, True), then set_state(0)
     same(ours(tmp_path, "enable", "--joint", "3"), capture(lambda c: (c.motion_en(3, 1), c.set_state(0))))
+
+
+@pytest.mark.parametrize("detection,param", [("off", 1), ("on", 0)])
+def test_mode_set_detection_param_is_set_modes_second_byte(tmp_path, detection, param):
+    # set_mode(2, detection_param=N) on fw >= 1.10.0: SET_MODE with both bytes; then lite6's own
+    # SET_STATE 0 (ready) and the state read it reports
+    mine = ours(tmp_path, "mode", "set", "teach", "--detection-param", detection)
+    same(mine[:1], capture(lambda c: c.set_mode(2, param)))
+    same(mine[1:], capture(lambda c: (c.set_state(0), c.get_state())))

@@ -21,14 +21,25 @@ def command(env: Environment) -> None:
     emit_code(env, "mode", mode, c.name if c else "?", c.meaning if c else "")
 
 
-@command.command("set", epilog="\b\nExamples:\n  lite6 mode set servo\n  lite6 mode set position")
+# SET_MODE's second byte, the SDK's detection_param: in teach mode, whether the controller keeps
+# detecting motion (0, the default) or not (1); the SDK documents it for mode 2 only
+DETECTION = {"on": 0, "off": 1}
+
+
+@command.command("set", epilog="\b\nExamples:\n  lite6 mode set servo\n  lite6 mode set position\n"
+                 "  lite6 mode set teach --detection-param off")
 @click.argument("name", type=click.Choice(SETTABLE))
 @click.option("--no-ready", is_flag=True, help="Leave the arm in state 5 (do not set state 0).")
+@click.option("--detection-param", type=click.Choice(list(DETECTION)), default=None,
+              help="Teach mode only: motion detection on (the default, the SDK's detection_param 0) or off (1).")
 @json_option
 @click.pass_obj
-def set_mode(env: Environment, name: str, no_ready: bool) -> None:
+def set_mode(env: Environment, name: str, no_ready: bool, detection_param: str | None) -> None:
     """Change the control mode. It stops motion and clears the queue, like the controller does."""
+    if detection_param is not None and name != "teach":
+        raise click.UsageError("--detection-param applies to teach mode only (the SDK's set_mode(2, ...))")
+    detection = DETECTION[detection_param or "on"]
     arm = env.arm()
-    arm.set_mode(codes.MODE_BY_NAME[name], ready=not no_ready)
-    emit(env, {"mode": codes.MODE_BY_NAME[name], "name": name, "state": arm.state()},
+    arm.set_mode(codes.MODE_BY_NAME[name], ready=not no_ready, detection=detection)
+    emit(env, {"mode": codes.MODE_BY_NAME[name], "name": name, "detection_param": detection, "state": arm.state()},
          lambda e, d: e.stdout.write(f"mode {d['mode']} {d['name']}; state {d['state']}\n"))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import click
@@ -9,7 +10,7 @@ import click
 from ...app import moves as M
 from ...app import values as A
 from ...app.env import Environment
-from ...app.motion_checks import circle_end
+from ...app.motion_checks import circle_end, relative_end
 from ...app.output import emit
 from ...app.waiting import finish, wait_for_motion
 from ...client.arm import MOTION_TYPES
@@ -17,11 +18,26 @@ from ...errors import EXIT_OTHER
 from ...protocol import codes
 from ..options import NUMBER, NUMBERS, motion_options, number
 
+# only_check_type (the SDK's set_only_check_type, docs/PROTOCOL.md §6.3): 1 judges the move from
+# where the arm stands; 2 and 3 from the controller's planned (intermediate) state, which the check
+# then moves on, 2 restoring it to the arm's actual state afterwards and 3 keeping it
+CHECK_TYPES = {"arm": 1, "plan": 2, "plan-keep": 3}
+
 
 def check_option(fn):
+    @functools.wraps(fn)
+    def with_check(*args, check_only: bool, check_from: str | None, **kwargs):
+        # the move functions take check_only as 0 (move), 1, 2 or 3: True is 1
+        return fn(*args, check_only=CHECK_TYPES[check_from] if check_from else check_only, **kwargs)
+
+    with_check = click.option(
+        "--check-from", type=click.Choice(list(CHECK_TYPES)), default=None,
+        help="A check-only move judged from: arm (where the arm is, as --check-only), plan (the "
+             "controller's planned state, then restored: check type 2), plan-keep (the planned state, "
+             "kept for the next check: type 3).")(with_check)
     return click.option("--check-only", is_flag=True,
                         help="Ask the controller whether it can make this move from where the arm is; "
-                             "move nothing (exit 1 when it cannot).")(fn)
+                             "move nothing (exit 1 when it cannot).")(with_check)
 
 
 def ask_first(env: Environment, check_only: bool, wait: bool, wait_timeout: float | None) -> None:
@@ -130,36 +146,54 @@ def home(env: Environment, speed, acc, check_only, wait, wait_timeout) -> int | 
     return None
 
 
-def _circle(env, pose1, pose2, speed, acc, percent, check_only, wait, wait_timeout, what) -> int | None:
-    p1 = A.pose_to_wire(env.units, pose1)
-    p2 = A.pose_to_wire(env.units, pose2)
+def _circle(env, pose1, pose2, speed, acc, percent, check_only, wait, wait_timeout, what,
+            tool: bool = False, axis_angle: bool = False) -> int | None:
+    p1 = A.pose_to_wire(env.units, pose1, absolute=not tool, axis_angle=axis_angle)
+    p2 = A.pose_to_wire(env.units, pose2, absolute=not tool, axis_angle=axis_angle)
     v, a = A.tcp_speed(speed), A.tcp_acc(acc)
     arm = env.arm()
     ask_first(env, check_only, wait, wait_timeout)
-    if not arm.dry_run:  # the whole path, from where the arm is
-        circle_end(arm.pose(), p1, p2, percent)
+    if not arm.dry_run:  # the whole path, from where the arm is, in the base frame
+        start = arm.pose()
+        circle_end(start, *(circle_point(start, p, tool, axis_angle) for p in (p1, p2)), percent)
     if percent is None:  # an arc: from here through POSE1, ending at POSE2
         percent = arm.arc_percent(p1, p2)
-    reply = arm.move_circle(p1, p2, v, a, percent, check_only=check_only)
+    reply = arm.move_circle(p1, p2, v, a, percent, check_only=check_only, tool=tool, axis_angle=axis_angle)
     if check_only:
         return checked(env, what, reply)
     finish(env, what, wait, wait_timeout, extra={"percent": percent})
     return None
 
 
-@command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 move circle 250 50 200 180 0 0  250 0 250 180 0 0 --percent 100")
+def circle_point(start: list[float], p: list[float], tool: bool, axis_angle: bool) -> list[float]:
+    """A circle's point in the base frame with RPY (wire units), as the controller resolves it
+    from where the arm is: a tool-frame point is a displacement of the tool frame."""
+    if axis_angle:
+        from ...kinematics.rotations import axis_angle_to_rpy
+
+        p = [*p[:3], *axis_angle_to_rpy(*p[3:6])]
+    return relative_end(start, p, tool=True) if tool else list(p)
+
+
+@command.command(context_settings=NUMBERS, epilog="\b\nExamples:\n  lite6 move circle 250 50 200 180 0 0  250 0 250 180 0 0 --percent 100\n"
+                 "  lite6 move circle 0 20 20 0 0 0  0 40 0 0 0 0 --tool --percent 50\n"
+                 "  lite6 move circle 250 50 200 3.1416 0 0  250 0 250 3.1416 0 0 --axis-angle --radians")
 @click.argument("pose1", nargs=6, type=NUMBER, metavar="X1 Y1 Z1 R1 P1 W1")
 @click.argument("pose2", nargs=6, type=NUMBER, metavar="X2 Y2 Z2 R2 P2 W2")
 @click.option("--percent", type=number(min=0.1, max=1000), default=100.0, show_default=True,
               help="How much of the full circle to travel.")
 @click.option("--speed", type=NUMBER, help="TCP speed, mm/s (default 100).")
 @click.option("--acc", type=NUMBER, help="TCP acceleration, mm/s^2 (default 2000).")
+@click.option("--tool", is_flag=True, help="POSE1 and POSE2 in the tool frame, from where the arm is "
+                                           "(the SDK's is_tool_coord).")
+@click.option("--axis-angle", is_flag=True, help="Orientations as axis-angle vectors (rx ry rz).")
 @check_option
 @motion_options
 @click.pass_obj
-def circle(env, pose1, pose2, percent, speed, acc, check_only, wait, wait_timeout) -> int | None:
+def circle(env, pose1, pose2, percent, speed, acc, tool, axis_angle, check_only, wait, wait_timeout) -> int | None:
     """Circle through the current position, POSE1 and POSE2 (a percentage of the full circle)."""
-    return _circle(env, pose1, pose2, speed, acc, percent, check_only, wait, wait_timeout, "move circle")
+    return _circle(env, pose1, pose2, speed, acc, percent, check_only, wait, wait_timeout, "move circle",
+                   tool=tool, axis_angle=axis_angle)
 
 
 @command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 move arc 250 50 200 180 0 0  250 100 150 180 0 0")

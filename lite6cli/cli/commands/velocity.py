@@ -21,15 +21,20 @@ def command() -> None:
 
 @command.command(context_settings=NUMBERS,
                  epilog="\b\nExample:\n"
-                 "  lite6 velocity joint 10 0 0 0 0 0 --duration 2   # after `lite6 mode set joint-velocity`")
+                 "  lite6 velocity joint 10 0 0 0 0 0 --duration 2   # after `lite6 mode set joint-velocity`\n"
+                 "  lite6 velocity joint 10 -5 0 0 0 0 --unsync --duration 1")
 @click.argument("speeds", nargs=6, type=NUMBER, metavar="V1 V2 V3 V4 V5 V6")
+@click.option("--unsync", is_flag=True,
+              help="Each joint accelerates and decelerates on its own (the SDK's is_sync=False).")
 @DURATION
 @json_option
 @click.pass_obj
-def joint(env: Environment, speeds, duration) -> None:
-    """Joint speeds in deg/s (rad/s with --radians), all joints in sync."""
-    env.arm().move(*V.joint(env.units, speeds, duration))
-    emit(env, {"speeds": list(speeds), "duration": duration}, lambda e, d: e.stdout.write("joint velocity set\n"))
+def joint(env: Environment, speeds, unsync, duration) -> None:
+    """Joint speeds in deg/s (rad/s with --radians), all joints in sync unless --unsync."""
+    register, params = V.joint(env.units, speeds, duration, sync=not unsync)  # checked before connecting
+    env.arm().move(register, params)
+    emit(env, {"speeds": list(speeds), "sync": not unsync, "duration": duration},
+         lambda e, d: e.stdout.write("joint velocity set" + ("" if d["sync"] else " (joints unsynchronised)") + "\n"))
 
 
 @command.command(context_settings=NUMBERS,
@@ -42,7 +47,8 @@ def joint(env: Environment, speeds, duration) -> None:
 @click.pass_obj
 def line(env: Environment, speeds, tool, duration) -> None:
     """TCP velocity: mm/s and deg/s (rad/s with --radians)."""
-    env.arm().move(*V.cartesian(env.units, speeds, tool, duration))
+    register, params = V.cartesian(env.units, speeds, tool, duration)  # checked before connecting
+    env.arm().move(register, params)
     emit(env, {"speeds": list(speeds), "duration": duration}, lambda e, d: e.stdout.write("TCP velocity set\n"))
 
 

@@ -169,9 +169,13 @@ def sleep_instt(ctl, p, call):
 def move_circle(ctl, p, call):
     _accept(ctl, POSITION_MODES)
     axis_angle = bool(p.get("is_axis_angle", 0))
-    start_user = ctl.tcp_pose()
-    pose1 = ctl.to_base(_orientation_rpy(_keep(p["pose1"], start_user), axis_angle))
-    pose2 = ctl.to_base(_orientation_rpy(_keep(p["pose2"], start_user), axis_angle))
+    coord = p.get("coord", 0)
+    if coord not in (0, 1):
+        raise Warn(12, "coord is 0 (base) or 1 (tool)")
+    # both points from where the arm is: in the base (user) frame, or displacements of the tool frame
+    start = ctl.tcp_pose_base()
+    pose1 = _line_resolver(ctl, p["pose1"], coord, axis_angle)(start)
+    pose2 = _line_resolver(ctl, p["pose2"], coord, axis_angle)(start)
     for pose in (pose1, pose2):
         if ctl.ik_base(pose) is None:
             if p.get("only_check_type", 0):
@@ -281,6 +285,8 @@ def _duration_end(ctl, duration) -> float:
 @handles("vc_set_jointv")
 def vc_set_jointv(ctl, p, call):
     _accept(ctl, (4,))
+    if p.get("sync", 1) not in (0, 1):  # is_sync: 1 joints together, 0 each on its own
+        raise Warn(12, "sync is 1 (joints together) or 0 (each on its own)")
     v = [float(x) for x in p["joint_speeds"][:6]]
     if any(abs(x) > ctl.max_joint_speed() * 1.0001 for x in v):
         raise motion.speed_fault("joint velocity above the limit", v)

@@ -63,6 +63,8 @@ def servo_write(ctl, p, call):
 
 
 SERVO_VERSION = dict(zip(toolio.VERSION_ADDRS, (2, 3, 0)))  # every simulated joint's servo: 2.3.0
+# the harmonic type the simulated joints answer (0x081F): a stand-in, not a value read on a Lite 6
+SERVO_WORDS = {**SERVO_VERSION, toolio.HARMONIC_TYPE_ADDR: 1}
 
 
 @handles("servo_r16b", "servo_r32b", "servo_error")
@@ -70,7 +72,7 @@ def servo_read(ctl, p, call):
     axis = p["axis"]
     code = ctl.s.servo_codes[axis - 1] if 1 <= axis <= len(ctl.s.servo_codes) else 0
     if call.register == 102 and 1 <= axis <= 6:
-        return {"value": SERVO_VERSION.get(p["addr"], 0)}
+        return {"value": SERVO_WORDS.get(p["addr"], 0)}
     return {"value": code if call.register == 107 else 0}
 
 
@@ -243,8 +245,10 @@ def get_common_param(ctl, p, call):
 
 
 # what an unset common parameter holds: the Modbus-RTU settings the SDK defaults to (slave 1, one
-# stop bit, parity 0) at the rate the simulated bus starts at; the monitors off; zeros otherwise
-COMMON_DEFAULTS = {common.MODBUS_RTU: bytes((1, modbus_rtu.BAUD_RATES.index(2000000), 1, 0)),
+# stop bit, parity 0) at the rate the simulated bus starts at; the monitors off; the linear speed
+# limit factor at the controller's default, 1.2; zeros otherwise
+COMMON_DEFAULTS = {common.LINEAR_SPD_LIMIT_FACTOR: common.encode_fp32(common.LINEAR_SPD_LIMIT_FACTOR_DEFAULT),
+                   common.MODBUS_RTU: bytes((1, modbus_rtu.BAUD_RATES.index(2000000), 1, 0)),
                    common.EXTERNAL_DEVICE_MONITOR: bytes(8), common.TGPIO_MONITOR: bytes(8)}
 
 
