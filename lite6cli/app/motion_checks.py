@@ -95,3 +95,13 @@ def circle_end(start: Sequence[float], p1: Sequence[float], p2: Sequence[float],
     for point in arc_points(circle, min(sweep, TWO_PI)):
         check_point(point, f"{what} (radius {circle.radius:.1f} mm) passes")
     return [*circle.point(sweep), *p2[3:6]]
+
+
+def circle_point(start: Sequence[float], p: Sequence[float], tool: bool) -> list[float]:
+    """Where a circle's point is in the base frame (mm), as the controller resolves it from where
+    the arm is: a tool-frame point is a displacement of the tool frame. Only the position: the
+    workspace check of a circle looks at positions, so the orientation (RPY or axis-angle) stays
+    as typed."""
+    if not tool:
+        return list(p)
+    return [*compose_tool(start, [*p[:3], 0.0, 0.0, 0.0])[:3], *p[3:6]]

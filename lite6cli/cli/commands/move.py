@@ -10,7 +10,7 @@ import click
 from ...app import moves as M
 from ...app import values as A
 from ...app.env import Environment
-from ...app.motion_checks import circle_end, relative_end
+from ...app.motion_checks import circle_end, circle_point
 from ...app.output import emit
 from ...app.waiting import finish, wait_for_motion
 from ...client.arm import MOTION_TYPES
@@ -155,7 +155,7 @@ def _circle(env, pose1, pose2, speed, acc, percent, check_only, wait, wait_timeo
     ask_first(env, check_only, wait, wait_timeout)
     if not arm.dry_run:  # the whole path, from where the arm is, in the base frame
         start = arm.pose()
-        circle_end(start, *(circle_point(start, p, tool, axis_angle) for p in (p1, p2)), percent)
+        circle_end(start, *(circle_point(start, p, tool) for p in (p1, p2)), percent)
     if percent is None:  # an arc: from here through POSE1, ending at POSE2
         percent = arm.arc_percent(p1, p2)
     reply = arm.move_circle(p1, p2, v, a, percent, check_only=check_only, tool=tool, axis_angle=axis_angle)
@@ -163,16 +163,6 @@ def _circle(env, pose1, pose2, speed, acc, percent, check_only, wait, wait_timeo
         return checked(env, what, reply)
     finish(env, what, wait, wait_timeout, extra={"percent": percent})
     return None
-
-
-def circle_point(start: list[float], p: list[float], tool: bool, axis_angle: bool) -> list[float]:
-    """A circle's point in the base frame with RPY (wire units), as the controller resolves it
-    from where the arm is: a tool-frame point is a displacement of the tool frame."""
-    if axis_angle:
-        from ...kinematics.rotations import axis_angle_to_rpy
-
-        p = [*p[:3], *axis_angle_to_rpy(*p[3:6])]
-    return relative_end(start, p, tool=True) if tool else list(p)
 
 
 @command.command(context_settings=NUMBERS, epilog="\b\nExamples:\n  lite6 move circle 250 50 200 180 0 0  250 0 250 180 0 0 --percent 100\n"
