@@ -8,6 +8,7 @@ import inspect
 import re
 
 import click
+import pytest
 
 from lite6cli.cli.main import cli
 
@@ -119,3 +120,32 @@ def test_every_command_named_exists():
     lines = {span for row in APPLY for cell in row[2:] for span in SPAN.findall(cell)}
     problems = sorted(f"{line}: {why}" for line in lines if (why := resolve(line)) is not None)
     assert problems == [], "\n".join(problems)
+
+
+def _strict_cases():
+    from ..interop.test_strict_rows import CASES
+
+    return CASES
+
+
+@pytest.mark.parametrize("entry,args,sdk_call", _strict_cases(),
+                         ids=[f"{e}: {' '.join(a)}" for e, a, _ in _strict_cases()])
+def test_a_frames_tested_row_sends_the_sdk_entrys_frames(tmp_path, entry, args, sdk_call):
+    # the row names the command the case runs, and the command sends the SDK entry's frames for
+    # the same arguments, byte for byte (transaction ids aside)
+    from ..interop.sdk_frames import capture
+    from ..interop.test_sdk_commands import ours, same
+
+    row = {_name(r[0]): r for r in APPLY}[entry]
+    named = [[w for w in span.split()[1:] if not w.startswith("-")] for span in SPAN.findall(row[2])]
+    words = [w for w in args if not w.startswith("-")]
+    assert any(words[:len(n)] == n for n in named), (entry, row[2], args)
+    same(ours(tmp_path, *args), capture(sdk_call))
+
+
+def test_every_row_marked_frames_tested_has_its_comparison():
+    from ..interop.test_strict_rows import TESTED_HERE
+
+    marked = {_name(r[0]) for r in APPLY if "frames tested (tests/interop/test_strict_rows.py)" in r[3]}
+    compared = {e for e, _, _ in _strict_cases()} | TESTED_HERE
+    assert marked == compared, (sorted(marked - compared), sorted(compared - marked))

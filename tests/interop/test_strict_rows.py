@@ -14,63 +14,64 @@ from .test_sdk_commands import ours, same
 PI = math.pi
 POSE = [250.0, 50.0, 200.0, PI, 0.0, 0.0]
 
+# (SDK entry, lite6 arguments, the SDK call): tests/cli/test_coverage_table.py compares the frames
+# of each, and checks that every row docs/COVERAGE.md marks "frames tested" is here or below
 CASES = [
     # get_record_seconds: common info 50
-    (("traj", "record", "seconds"), lambda c: c.get_common_info(50)),
+    ("get_record_seconds", ("traj", "record", "seconds"), lambda c: c.get_common_info(50)),
     # get_is_moving: the SDK's get_state, moving is state 1
-    (("state",), lambda c: c.get_state()),
+    ("get_is_moving", ("state",), lambda c: c.get_state()),
     # set_position(..., motion_type=N): the common line form with the motion-type byte
-    (("move", "line", "250", "50", "200", "180", "0", "0", "--motion-type", "joint"),
+    ("set_position", ("move", "line", "250", "50", "200", "180", "0", "0", "--motion-type", "joint"),
      lambda c: c.move_line_common(POSE, 100, 2000, 0, -1, motion_type=2)),
-    (("move", "line", "250", "50", "200", "180", "0", "0", "--motion-type", "linear-else-joint", "--radius", "5"),
+    ("set_position", ("move", "line", "250", "50", "200", "180", "0", "0", "--motion-type", "linear-else-joint", "--radius", "5"),
      lambda c: c.move_line_common(POSE, 100, 2000, 0, 5, motion_type=1)),
     # set_tool_position(..., motion_type=N)
-    (("move", "line", "0", "0", "10", "0", "0", "0", "--tool", "--motion-type", "joint"),
+    ("set_tool_position", ("move", "line", "0", "0", "10", "0", "0", "0", "--tool", "--motion-type", "joint"),
      lambda c: c.move_line_common([0, 0, 10, 0, 0, 0], 100, 2000, 0, -1, coord=1, motion_type=2)),
     # set_position_aa(..., motion_type=N)
-    (("move", "line", "250", "50", "200", "3.1416", "0", "0", "--axis-angle", "--radians", "--motion-type", "joint"),
+    ("set_position_aa", ("move", "line", "250", "50", "200", "3.1416", "0", "0", "--axis-angle", "--radians", "--motion-type", "joint"),
      lambda c: c.move_line_common([250, 50, 200, 3.1416, 0, 0], 100, 2000, 0, -1, is_axis_angle=True,
                                   motion_type=2)),
     # set_position(relative=True, motion_type=N)
-    (("move", "line", "0", "0", "10", "0", "0", "0", "--relative", "--motion-type", "joint"),
+    ("set_position", ("move", "line", "0", "0", "10", "0", "0", "0", "--relative", "--motion-type", "joint"),
      lambda c: c.move_relative([0, 0, 10, 0, 0, 0, 0], 100, 2000, 0, -1, motion_type=2)),
     # set/get_linear_spd_limit_factor: common parameter 1, one fp32
-    (("set", "linear-speed-limit-factor", "1.5"), lambda c: c.set_common_param(1, 1.5)),
-    (("get", "linear-speed-limit-factor"), lambda c: c.get_common_param(1)),
+    ("set_linear_spd_limit_factor", ("set", "linear-speed-limit-factor", "1.5"), lambda c: c.set_common_param(1, 1.5)),
+    ("get_linear_spd_limit_factor", ("get", "linear-speed-limit-factor"), lambda c: c.get_common_param(1)),
     # vc_set_joint_velocity(speeds, is_sync=False, duration=D): the sync byte 0
-    (("velocity", "joint", "10", "-5", "0", "0", "0", "0", "--unsync", "--duration", "1"),
+    ("vc_set_joint_velocity", ("velocity", "joint", "10", "-5", "0", "0", "0", "0", "--unsync", "--duration", "1"),
      lambda c: c.vc_set_jointv([math.radians(10), math.radians(-5), 0, 0, 0, 0, 0], 0, 1)),
-    (("velocity", "joint", "10", "0", "0", "0", "0", "0"),
+    ("vc_set_joint_velocity", ("velocity", "joint", "10", "0", "0", "0", "0", "0"),
      lambda c: c.vc_set_jointv([math.radians(10), 0, 0, 0, 0, 0, 0], 1)),
     # set_only_check_type(2 | 3) then the move: the only_check_type byte
-    (("move", "line", "250", "50", "200", "180", "0", "0", "--check-from", "plan"),
+    ("set_only_check_type", ("move", "line", "250", "50", "200", "180", "0", "0", "--check-from", "plan"),
      lambda c: c.move_line_common(POSE, 100, 2000, 0, -1, only_check_type=2)),
-    (("move", "line", "250", "50", "200", "180", "0", "0", "--check-from", "plan-keep"),
+    ("set_only_check_type", ("move", "line", "250", "50", "200", "180", "0", "0", "--check-from", "plan-keep"),
      lambda c: c.move_line_common(POSE, 100, 2000, 0, -1, only_check_type=3)),
-    (("move", "joint", "20", "0", "30", "0", "30", "0", "--check-from", "plan"),
+    ("set_only_check_type", ("move", "joint", "20", "0", "30", "0", "30", "0", "--check-from", "plan"),
      lambda c: c.move_joint([math.radians(20), 0, math.radians(30), 0, math.radians(30), 0, 0],
                             math.radians(20), math.radians(500), 0, only_check_type=2)),
-    (("move", "home", "--check-from", "plan-keep"),
+    ("set_only_check_type", ("move", "home", "--check-from", "plan-keep"),
      lambda c: c.move_gohome(math.radians(20), math.radians(500), 0, only_check_type=3)),
     # get_harmonic_type(servo_id > axis): servo register 0x081F of each joint
-    (("get", "harmonic-types"), lambda c: [c.servo_addr_r16(n, 0x081F) for n in range(1, 7)]),
+    ("get_harmonic_type", ("get", "harmonic-types"), lambda c: [c.servo_addr_r16(n, 0x081F) for n in range(1, 7)]),
     # move_circle(..., is_tool_coord=True / is_axis_angle=True): the coord and is_axis_angle bytes
-    (("move", "circle", "0", "20", "20", "0", "0", "0", "0", "40", "0", "0", "0", "0", "--tool", "--percent", "50"),
+    ("move_circle", ("move", "circle", "0", "20", "20", "0", "0", "0", "0", "40", "0", "0", "0", "0", "--tool", "--percent", "50"),
      lambda c: c.move_circle_common([0, 20, 20, 0, 0, 0], [0, 40, 0, 0, 0, 0], 100, 2000, 0, 50, coord=1)),
-    (("move", "circle", "250", "50", "200", "3.1416", "0", "0", "250", "0", "250", "3.1416", "0", "0",
+    ("move_circle", ("move", "circle", "250", "50", "200", "3.1416", "0", "0", "250", "0", "250", "3.1416", "0", "0",
       "--axis-angle", "--radians"),
      lambda c: c.move_circle_common([250, 50, 200, 3.1416, 0, 0], [250, 0, 250, 3.1416, 0, 0], 100, 2000, 0, 100,
                                     is_axis_angle=True)),
-    (("move", "circle", "0", "20", "20", "0", "0", "0", "0", "40", "0", "0", "0", "0", "--tool", "--axis-angle",
+    ("move_circle", ("move", "circle", "0", "20", "20", "0", "0", "0", "0", "40", "0", "0", "0", "0", "--tool", "--axis-angle",
       "--check-from", "plan"),
      lambda c: c.move_circle_common([0, 20, 20, 0, 0, 0], [0, 40, 0, 0, 0, 0], 100, 2000, 0, 100, coord=1,
                                     is_axis_angle=True, only_check_type=2)),
 ]
 
 
-@pytest.mark.parametrize("args,sdk_call", CASES, ids=[" ".join(a) for a, _ in CASES])
-def test_the_row_sends_the_sdk_entrys_frames(tmp_path, args, sdk_call):
-    same(ours(tmp_path, *args), capture(sdk_call))
+# rows whose frames are compared by a test of their own in this file
+TESTED_HERE = {"open_lite6_gripper", "close_lite6_gripper", "stop_lite6_gripper", "set_servo_attach", "set_mode"}
 
 
 def _lite6_gripper(cmd, entry: str, sync: bool) -> None:
