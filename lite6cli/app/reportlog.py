@@ -68,6 +68,10 @@ FIELDS: dict[str, LogField] = {f.name: f for f in (
              lambda r, u: [round(v, 4) for v in r.torques[:6]], "joint torques"),
     LogField("errors", ("error_code", "warn_code"), _same("", 2), "normal",
              lambda r, u: [r.error_code, r.warn_code], "error and warning codes"),
+    # the enable and brake bits (bit n-1 = joint n) and the report counter: the SDK's
+    # mtable/mtbrake and count callbacks fire when these change (docs/COVERAGE.md)
+    LogField("motors", ("enabled", "brakes"), _same("bits", 2), "normal",
+             lambda r, u: [r.enable_bits, r.brake_bits], "motors enabled and brake bits (bit n-1: joint n)"),
     LogField("tcp_offset", ("tcp_x", "tcp_y", "tcp_z", "tcp_roll", "tcp_pitch", "tcp_yaw"), _pose_units,
              "normal", lambda r, u: _pose(u, r.tcp_offset), "TCP offset"),
     LogField("payload", ("mass", "cx", "cy", "cz"), lambda u: ("kg", "mm", "mm", "mm"), "normal",
@@ -80,6 +84,7 @@ FIELDS: dict[str, LogField] = {f.name: f for f in (
              lambda r, u: [r.di_configurable, r.do_configurable,
                            *(round(v * 10 / 4095, 3) for v in (*r.analog_in[:2], *r.analog_out[:2]))],
              "controller digital inputs/outputs (bit n = CI/CO n) and analog in/out"),
+    LogField("counter", ("counter",), _same("", 1), "rich", lambda r, u: [r.counter], "the report counter"),
     LogField("temperatures", tuple(f"temp{i}" for i in range(1, 7)), _same("degC", 6), "rich",
              lambda r, u: list(r.temperatures[:6]), "joint temperatures"),
 )}

@@ -131,3 +131,24 @@ def test_plot_draws_a_log(server, tmp_path):
     r = run_lite6(["--json", "recipe", "plot", RECIPE, "--log", str(out), "-o", str(both)], private_env(tmp_path))
     assert r.returncode == 0, r.stderr
     assert "logged" in both.read_text()  # the legend names the logged path beside the planned one
+
+
+def _motor_rows(server, environ, out):
+    r = run_lite6(["-r", server.target, "log", str(out), "--fields", "motors,counter", "--duration", "0.5"], environ)
+    assert r.returncode == 0, r.stderr
+    lines = [json.loads(x) for x in out.read_text().splitlines()]
+    assert lines[0]["stream"] == "rich" and lines[0]["units"]["motors"] == ["bits", "bits"]
+    assert lines[1:] and all(isinstance(row["counter"], int) for row in lines[1:])
+    return lines[1:]
+
+
+def test_the_motors_and_counter_fields_follow_the_enable_bits(server, tmp_path):
+    # what the SDK's register_mtable_mtbrake_changed_callback and register_count_changed_callback report
+    environ = private_env(tmp_path)
+    try:
+        assert run_lite6(["-r", server.target, "disable"], environ).returncode == 0
+        assert all(row["motors"][0] & 0x3F == 0 for row in _motor_rows(server, environ, tmp_path / "off.jsonl"))
+        assert run_lite6(["-r", server.target, "enable"], environ).returncode == 0
+        assert all(row["motors"][0] & 0x3F == 0x3F for row in _motor_rows(server, environ, tmp_path / "on.jsonl"))
+    finally:
+        run_lite6(["-r", server.target, "enable"], environ)
