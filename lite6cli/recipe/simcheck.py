@@ -81,11 +81,15 @@ class Rehearsal:
     joints and settings, recipe/startpoint.py) or freshly powered on, with a client on it;
     `wait` runs simulated time, so a check takes as long as computing the motion."""
 
-    def __init__(self, start: Start | None = None):
+    def __init__(self, start: Start | None = None, scene: Any = None):
         self.sim = throwaway_sim(start.joints if start is not None else None)
         self.arm = connect(self.sim)
         if start is not None:
             seed(self.arm, start)
+        if scene is not None and scene.objects:  # each request checked as on the target (app/scene.py)
+            from ..app.scene import SceneGuard
+
+            self.arm.motion_guard = SceneGuard(lambda: scene)
         self.t0 = self.sim.now
 
     def wait(self, leave: int = 0) -> None:
@@ -203,6 +207,19 @@ def contacts_along(scene: Any, trace: Trace, arm: Arm) -> list[tuple[int, Any]]:
         return []
     tcp, _ = current_offsets(arm)
     return contacts_dense(scene, trace.joints, tcp, trace.step)
+
+
+def contacts_error(plan: Plan, contacts: Sequence[tuple[int, Any]]) -> BadInput:
+    """Every contact the rehearsed path makes with the scene, each with its step: `lite6 run`
+    refuses such a recipe before sending anything, `recipe check` reports it (exit 2)."""
+    total = len(plan.steps)
+    lines = []
+    for index, contact in contacts:
+        op = plan.steps[index] if 0 <= index < total else None
+        where = f"step {index + 1} of {total} ({op.where}, {op.label})" if op else "the start"
+        lines.append(f"{where}: {contact.describe()}")
+    return BadInput(f"{len(contacts)} contact{'s' if len(contacts) != 1 else ''} with the scene:\n  "
+                    + "\n  ".join(lines), hint="move the objects in the scene or change the steps")
 
 
 def set_inputs(sim: EmbeddedSim, inputs: Mapping[tuple[str, int], int]) -> None:
