@@ -161,7 +161,10 @@ class Runner:
             self._object_under_the_cup()
         if verb == "move" and line.split()[2] in STARTS:
             self.quick(*STARTS[line.split()[2]])
-        return self.run(line, stdin="\n" * 200 if "--step" in line else "")  # Enter at every step
+        result = self.run(line, stdin="\n" * 200 if "--step" in line else "")  # Enter at every step
+        if verb == "mode":  # `mode set ...` changed it: the next example sets its own again
+            self.mode = ""
+        return result
 
     def _object_under_the_cup(self) -> None:
         path = Path(self.env["XDG_STATE_HOME"]) / "lite6" / "sim" / "default.json"

@@ -26,8 +26,8 @@ def command(env: Environment) -> None:
 DETECTION = {"on": 0, "off": 1}
 
 
-@command.command("set", epilog="\b\nExamples:\n  lite6 mode set servo\n  lite6 mode set position\n"
-                 "  lite6 mode set teach --detection-param off")
+@command.command("set", epilog="\b\nExamples:\n  lite6 mode set servo\n  lite6 mode set teach --detection-param off\n"
+                 "  lite6 mode set position")
 @click.argument("name", type=click.Choice(SETTABLE))
 @click.option("--no-ready", is_flag=True, help="Leave the arm in state 5 (do not set state 0).")
 @click.option("--detection-param", type=click.Choice(list(DETECTION)), default=None,
