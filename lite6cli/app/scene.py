@@ -252,6 +252,11 @@ def _path(register: str, params: dict[str, Any], start: list[float], tcp: Sequen
         end = keepout.tool_frame_end(start_pose, pose) if params.get("coord") == 1 else keepout.to_base(pose, world)
         return keepout.line_path(start, start_pose, end, tcp)
     if register == "move_circle":
-        return keepout.arc_path(start, start_pose, keepout.to_base(list(params["pose1"]), world),
-                                keepout.to_base(list(params["pose2"]), world), float(params["percent"]), tcp)
+        axis_angle = bool(params.get("is_axis_angle"))
+        p1, p2 = (keepout.rpy_pose(params[k], axis_angle) for k in ("pose1", "pose2"))
+        if params.get("coord") == 1:  # points in the tool frame of where the circle starts
+            p1, p2 = keepout.tool_frame_end(start_pose, p1), keepout.tool_frame_end(start_pose, p2)
+        else:
+            p1, p2 = keepout.to_base(p1, world), keepout.to_base(p2, world)
+        return keepout.arc_path(start, start_pose, p1, p2, float(params["percent"]), tcp)
     return None
