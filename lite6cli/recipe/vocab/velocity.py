@@ -44,14 +44,16 @@ def read_velocity(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
         return
     tool = flag_option(x, m, "tool")
     duration = seconds(x, frame, m.get("duration"), "duration", None, positive=True, high=V.MAX_DURATION)
-    got = F.numbers(p, m.get(kind), frame.scope, f"velocity {kind}", (6,))
+    node = m.get(kind)
+    assert node is not None  # `kinds` holds only keys the mapping has
+    got = F.numbers(p, node, frame.scope, f"velocity {kind}", (6,))
     if got is None or duration is None:
         return
     speeds = got[0]
     if kind == "joints":
-        built = F.checked(p, m.get(kind).mark, V.joint, frame.units, speeds, duration)
+        built = F.checked(p, node.mark, V.joint, frame.units, speeds, duration)
     else:
-        built = F.checked(p, m.get(kind).mark, V.cartesian, frame.units, speeds, tool, duration)
+        built = F.checked(p, node.mark, V.cartesian, frame.units, speeds, tool, duration)
     if built is None:
         return
     register_name, params = built
