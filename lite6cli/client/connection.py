@@ -161,6 +161,23 @@ class Connection:
             self.protocol = PROTOCOL_KEEPALIVE
         return self.version
 
+    def _receive(self, deadline: float, too_late: Callable[[], str]) -> bytes | None:
+        """The next bytes before `deadline` (monotonic), or None when a read timed out (look
+        again); ConnectionFailed with `too_late()` once the deadline passed, or when the peer
+        closed. Both request kinds wait for their reply with this."""
+        left = deadline - time.monotonic()
+        if left <= 0:
+            raise ConnectionFailed(too_late())
+        try:
+            data = self.transport.recv(left)
+        except TimeoutError:
+            return None
+        if not data:
+            self._closed = True
+            raise ConnectionFailed(f"{self.description} closed the connection")
+        self._last_traffic = time.monotonic()
+        return data
+
     def request(self, register: int | str | Register, params: dict[str, Any] | None = None,
                 timeout: float | None = None, variant: int | None = None) -> Response:
         if isinstance(register, Register):
@@ -229,17 +246,9 @@ class Connection:
                         return mb.split(reply)[3]
                     except ValueError as exc:
                         raise ConnectionFailed(f"malformed Modbus-TCP reply: {exc}") from None
-                left = deadline - time.monotonic()
-                if left <= 0:
-                    raise ConnectionFailed(f"no Modbus-TCP reply from {self.description} within {wait:g} s")
-                try:
-                    data = self.transport.recv(left)
-                except TimeoutError:
+                data = self._receive(deadline, lambda: f"no Modbus-TCP reply from {self.description} within {wait:g} s")
+                if data is None:
                     continue
-                if not data:
-                    self._closed = True
-                    raise ConnectionFailed(f"{self.description} closed the connection")
-                self._last_traffic = time.monotonic()
                 try:
                     self._frames.extend(self._splitter.feed(data))
                 except CodecError as exc:
@@ -288,19 +297,11 @@ class Connection:
                 if rsp.register != spec.number:
                     raise ConnectionFailed(f"reply names register {rsp.register}, expected {spec.number}")
                 return rsp
-            left = deadline - time.monotonic()
-            if left <= 0:
-                raise ConnectionFailed(
-                    f"no reply to {spec.name} from {self.description} within {wait:g} s"
-                    + _instead(received, stray, feedback, self._splitter.pending))
-            try:
-                data = self.transport.recv(left)
-            except TimeoutError:
+            data = self._receive(deadline, lambda got=received, odd=stray, fb=feedback: (
+                f"no reply to {spec.name} from {self.description} within {wait:g} s"
+                + _instead(got, odd, fb, self._splitter.pending)))
+            if data is None:
                 continue
-            if not data:
-                self._closed = True
-                raise ConnectionFailed(f"{self.description} closed the connection")
-            self._last_traffic = time.monotonic()
             received += len(data)
             try:
                 frames.extend(self._splitter.feed(data))

@@ -12,6 +12,10 @@ from __future__ import annotations
 from ..errors import BadInput, ControllerError
 from ..records import Record
 
+TYPE_CHECKING = False  # annotations only (docs/ARCHITECTURE.md §2)
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
 # the tool board's rate table: registers 127/128 write and read the index into it (§6.8)
 BAUD_RATES = (4800, 9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600,
               1000000, 1500000, 2000000, 2500000)
@@ -175,7 +179,7 @@ def write_coils_request(unit: int, address: int, bits: list[int]) -> bytes:
     """Function 15: the coils packed eight a byte, the first in bit 0 (as the SDK packs them)."""
     _check("unit", unit, *UNITS)
     _check_span(address, len(bits), MAX_WRITE_BITS)
-    data = _pack_bits(bits)
+    data = pack_bits(bits)
     return bytes((unit, WRITE_COILS)) + _u16(address) + _u16(len(bits)) + bytes((len(data),)) + data
 
 
@@ -205,7 +209,9 @@ def masked(value: int, and_mask: int, or_mask: int) -> int:
     return (value & and_mask) | (or_mask & ~and_mask & 0xFFFF)
 
 
-def _pack_bits(bits: list[int]) -> bytes:
+def pack_bits(bits: Sequence[int]) -> bytes:
+    """Coils or inputs, eight to a byte, the first in the lowest bit (the Modbus application
+    protocol's rule, over RTU and TCP alike: protocol/modbus_tcp.py uses these too)."""
     data = bytearray((len(bits) + 7) // 8)
     for i, b in enumerate(bits):
         if b:
@@ -285,5 +291,5 @@ def registers_reply(unit: int, function: int, values: list[int]) -> bytes:
 
 
 def bits_reply(unit: int, function: int, bits: list[int]) -> bytes:
-    data = _pack_bits(bits)
+    data = pack_bits(bits)
     return bytes((unit, function, len(data))) + data

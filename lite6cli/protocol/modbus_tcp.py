@@ -15,6 +15,7 @@ from __future__ import annotations
 import struct
 
 from ..records import Record
+from .modbus_rtu import pack_bits, unpack_bits  # the Modbus bit packing, one rule for RTU and TCP
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
@@ -201,17 +202,6 @@ def split(frame_bytes: bytes) -> tuple[int, int, int, bytes]:
         raise ValueError(f"length field {length} does not match the frame's {len(frame_bytes) - 6} bytes")
     return tid, protocol, unit, bytes(frame_bytes[_HEAD.size:])
 
-
-def pack_bits(bits: Sequence[int]) -> bytes:
-    out = bytearray((len(bits) + 7) // 8)
-    for i, b in enumerate(bits):
-        if b:
-            out[i // 8] |= 1 << (i % 8)
-    return bytes(out)
-
-
-def unpack_bits(data: bytes, count: int) -> list[int]:
-    return [(data[i // 8] >> (i % 8)) & 1 for i in range(count)]
 
 
 def _words(regs: Sequence[int]) -> bytes:
