@@ -27,7 +27,7 @@ _HOMES: dict[str, tuple[str, ...]] = {
             "MAX_JOINT_SPEED", "MAX_TCP_ACC", "MAX_TCP_SPEED", "PHI", "fk", "fk_matrix", "ik", "ik_all",
             "ik_matrix", "joint_step_ok", "link_frames", "within_limits", "wrap_to_limits"),
     "profiles": ("CartesianLine", "JointMove", "LineMove", "Trapezoid", "trapezoid_duration"),
-    "geometry": ("Circle", "arc_percent", "arc_points", "circle_through", "rotate_rpy"),
+    "geometry": ("Circle", "arc_percent", "arc_points", "circle_through", "compose_tool", "rotate_rpy"),
 }
 _HOME_OF = {name: module for module, names in _HOMES.items() for name in names}
 

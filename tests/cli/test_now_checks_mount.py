@@ -34,7 +34,7 @@ def slow_sim():
 def test_now_writes_land_mid_move_and_queued_ones_after_it(lite6, slow_sim):
     t = slow_sim.target
     assert lite6("-r", t, "recover").returncode == 0
-    r = lite6("-r", t, "move", "joint", "60", "0", "0", "0", "0", "0", "--speed", "10", "--no-wait")
+    r = lite6("-r", t, "move", "joint", "60", "0", "0", "0", "0", "0", "--speed", "4", "--no-wait")  # 15 s: the writes below land well within it
     assert r.returncode == 0, r.stderr
     for args in (("gpio", "controller", "set", "3", "1", "--now"), ("gpio", "tool", "set", "0", "1", "--now"),
                  ("gpio", "controller", "analog-out", "0", "5", "--now"), ("gpio", "controller", "set", "4", "1")):

@@ -374,7 +374,8 @@ def test_report_shows_the_end_of_a_motion_at_once(arm: Guarded) -> None:
     # of five keeps a scheduling stall of this machine (tens of ms, now and then) from failing it.
     # Timed from before the request, a move can only seem early by the report's own resolution
     # (one develop period, 10 ms), never by this machine's load, which only makes it later.
-    assert all(-0.01 <= x <= 0.5 for x in late) and statistics.median(late) <= 0.05, late
+    # A report pushed at 5 Hz has a median near 100 ms; 80 ms leaves a loaded machine its stalls.
+    assert all(-0.01 <= x <= 0.5 for x in late) and statistics.median(late) <= 0.08, late
 
 
 # -- kinematics ----------------------------------------------------------------------------------

@@ -31,8 +31,8 @@ def test_the_sdk_move_through_the_post_stops_with_a_collision_error(arm: Guarded
     assert _go(arm, START) == 0
     _go(arm, SWEEP)
     assert wait_until(lambda: arm.error_code == 31, 5.0), arm.error_code
-    j1 = arm.angles[0]
-    assert -30.0 < j1 < 90.0 - 5.0, j1  # stopped on the way, before the end
+    code, angles = arm.get_servo_angle()  # asked now: the SDK's cached angles trail the reports
+    assert code in (0, 31) and -30.0 + 1.0 < angles[0] < 90.0 - 5.0, angles  # stopped on the way
     assert arm.state == 4
     # without the post the same move is made
     sim.admin({"scene": {**SCENE, "objects": {"table": SCENE["objects"]["table"]}}})
