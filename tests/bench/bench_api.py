@@ -2,8 +2,8 @@
 
 1. 1,000 `arm.pose` reads vs the SDK's `get_position()` (both ask the controller each time).
 2. 200 short moves (2 mm lines, waited) vs the SDK's `set_position(..., wait=True)`.
-3. `python -c "import lite6cli"` vs `python -c pass` (farm-bench, paired runs, when it is installed;
-   otherwise interleaved runs timed here). Goal: at most 2x.
+3. `python -c "import lite6cli"` vs `python -c pass`, interleaved runs timed here (medians).
+   Goal: at most 2x.
 
 The simulator is `lite6 sim serve` in a process of its own on a free loopback port, fast motion.
 Run: python tests/bench/bench_api.py [--rounds N]
@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import shutil
 import statistics
 import subprocess
 import sys
@@ -39,10 +38,6 @@ def rate(fn, n: int) -> float:
 
 def import_cost(runs: int) -> str:
     py = sys.executable
-    if shutil.which("farm-bench"):
-        out = subprocess.run(["farm-bench", "-n", str(runs), "--vs", f"{py} -c pass", "--", py, "-c",
-                              "import lite6cli"], capture_output=True, text=True, timeout=300, cwd=ROOT)
-        return out.stdout.strip() or out.stderr.strip()
     ours, base = [], []
     for _ in range(runs):
         for cmd, into in (([py, "-c", "import lite6cli"], ours), ([py, "-c", "pass"], base)):
