@@ -10,7 +10,7 @@ from collections.abc import Mapping
 
 from ..client.arm import Arm
 from ..client.connection import Connection
-from ..client.targets import Target, resolve_target
+from ..client.targets import Target, parse_target, resolve_target
 from ..client.transport import DryRunTransport, EmbeddedTransport, TcpTransport
 from ..errors import BadInput, ConnectionFailed, SimulatorGone
 
@@ -109,7 +109,10 @@ def open_arm(env: Environment, start: bool = True) -> Arm:
         show = trace_printer(env)
         transport = DryRunTransport(lambda frame: show("send", frame))
         return Arm(Connection(transport, env.timeout), dry_run=True).connect()
-    target = resolve_target(env.robot, env.environ, env.config)
+    from .inventory import lookup
+
+    host = lookup(env.robot, env.inventory_option, env.environ, env.config)  # -r NAME: docs/AUTOMATION.md §1
+    target = parse_target(host.target) if host is not None else resolve_target(env.robot, env.environ, env.config)
     speed = env.config.get("sim_speed") if "LITE6_SIM_SPEED" not in env.environ else None
     for retry in (False, True):
         transport = open_transport(target, env.timeout, env.environ, env.warn, speed=speed,
@@ -127,4 +130,20 @@ def open_arm(env: Environment, start: bool = True) -> Arm:
             arm.conn.close()
             raise
     arm.target = target
+    if host is not None and host.serial is not None:
+        check_serial(arm, host.name, host.serial)
+    from .lease import guard_motion
+
+    guard_motion(env, arm, host.serial if host is not None else None)
     return arm
+
+
+def check_serial(arm: Arm, name: str, expected: str) -> None:
+    """The inventory's `lite6_serial`: another arm at that address is refused (exit 3) before any
+    request but the handshake and this read has gone to it."""
+    found = arm.call("get_robot_sn")["sn"].split("\x00")[0].strip()
+    if found != expected:
+        arm.conn.close()
+        raise ConnectionFailed(f"{name}: the arm at {arm.target or 'its target'} has serial {found}, "
+                               f"the inventory expects {expected}: refused, nothing was sent",
+                               hint="is the inventory's address or lite6_serial out of date?")

@@ -28,7 +28,9 @@ def main(argv: list[str] | None = None) -> None:
     env = Environment.from_os(argv)
     if not args and env.stdout_isatty and sys.stdin is not None and sys.stdin.isatty():
         args = argv = ["shell"]
-    code = run_quick(args, env)  # one-off reads, without Click
+    code = _fan_out(args, env)  # -r @GROUP or several -r: every arm at once (app/fanout.py)
+    if code is None:
+        code = run_quick(args, env)  # one-off reads, without Click
     if code is None:
         from .main import run
 
@@ -38,3 +40,35 @@ def main(argv: list[str] | None = None) -> None:
 
         ignore_during_exit(code)
     sys.exit(code)
+
+
+def _run_line(args: list[str], env) -> int:
+    """One arm's command line in the fan-out: the quick path, else the Click tree, as above."""
+    from .quick import run as run_quick
+
+    code = run_quick(args, env)
+    if code is None:
+        from .main import run
+
+        code = run(args, env)
+    return code
+
+
+def _fan_out(args: list[str], env) -> int | None:
+    """The fan-out's exit code, or None when the line names one arm. A cheap look first: a
+    one-off read must not load the fan-out's modules."""
+    robots = sum(a in ("-r", "--robot") or a.startswith("--robot=") for a in args)
+    if robots < 2 and not any(a.startswith("@") or a.startswith("--robot=@") for a in args):
+        return None
+    from ..app import fanout
+    from ..app.outcome import guarded
+
+    plan: list = []
+
+    def attempt() -> int:
+        found = fanout.plan(args)
+        plan.append(found)
+        return 0 if found is None else fanout.run(found, env, _run_line)
+
+    code = guarded(env, attempt)
+    return None if plan and plan[0] is None else code

@@ -126,9 +126,19 @@ class LazyGroup(click.Group):
 @click.option("-v", "--verbose", count=True, help="More detail on stderr.")
 @click.option("--scene", metavar="FILE", envvar="LITE6_SCENE", default=None,
               help="Keep-out volumes no move may hit (YAML; see `lite6 scene --help`).")
+@click.option("-i", "--inventory", metavar="FILE", envvar="LITE6_INVENTORY", default=None,
+              help="Ansible-format inventory of arms for -r NAME / -r @GROUP (also LITE6_INVENTORY).")
+@click.option("--forks", type=click.IntRange(1, 1000), default=10, show_default=True, metavar="N",
+              help="With -r @GROUP or several -r: at most N arms at a time.")
+@click.option("--serial", "serial_batch", type=click.IntRange(1, 1000), default=None, metavar="N",
+              help="With -r @GROUP: in batches of N arms, one batch after another.")
+@click.option("--stop-on-fault", is_flag=True, help="With -r @GROUP: the first arm that fails stops all.")
+@click.option("--wait-lease", type=TIMEOUT, default=None, metavar="SECONDS",
+              help="Wait this long for another lite6 moving the same arm (default: refuse at once).")
 @click.pass_context
 def cli(ctx: click.Context, robot: str | None, radians: bool | None, timeout: float | None,
-        trace: bool, dry_run: bool, verbose: int, scene: str | None) -> None:
+        trace: bool, dry_run: bool, verbose: int, scene: str | None, inventory: str | None,
+        forks: int, serial_batch: int | None, stop_on_fault: bool, wait_lease: float | None) -> None:
     """Command line, shell and simulator for the UFACTORY Lite 6 arm.
 
     The default target is the embedded simulator (`sim`), whose state persists
@@ -142,6 +152,8 @@ def cli(ctx: click.Context, robot: str | None, radians: bool | None, timeout: fl
     ctx.meta[GLOBALS_KEY] = {"robot": robot, "radians": radians, "timeout": timeout, "trace": trace,
                              "dry_run": dry_run, "verbose": verbose, "scene": scene}  # options after the verb add to these
     env.apply_options(robot, radians, timeout, trace, dry_run, verbose, scene)
+    env.inventory_option = inventory
+    env.wait_lease = wait_lease or 0.0
     ctx.call_on_close(env.close)
 
 

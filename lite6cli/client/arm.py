@@ -63,6 +63,7 @@ class Arm:
         self.version: dict[str, Any] = {}
         self.target: Any = None  # client.targets.Target, once connected
         self.motion_sent = False  # a motion command went out during this command: a signal must stop it
+        self.before_motion: Any = None  # called before each motion request (app/lease.py takes the lease)
 
     # -- plumbing -------------------------------------------------------------------------
     def reset_flags(self) -> None:
@@ -90,6 +91,8 @@ class Arm:
         new error or warning. Failures raise ControllerError (exit 4) with the code's meaning."""
         previous = self._last_flags
         if motion and not self.dry_run:
+            if self.before_motion is not None:
+                self.before_motion()  # may refuse: nothing has been sent for this motion
             self.motion_sent = True  # before the reply: a signal may come while it is on its way
             try:
                 rsp = self.request(register, params, timeout=timeout, variant=variant)

@@ -27,6 +27,7 @@ from .store import (
     load_state,
     remove_stale_temporaries,
     save_state,
+    serials_for,
     set_aside,
     state_path,
 )
@@ -112,6 +113,7 @@ class EmbeddedSim:
             state = open_state(self.path, warn or self.warnings.append) if self.path else SimState()
         self.clock = clock if clock is not None else SimClock(speed, start=state.sim_time)
         self.controller = Controller(state, self.clock, traj_dir=traj_dir_for(self.path) if self.path else None)
+        self.controller.serials = serials_for(name)
         self.session = Session(send=self._unsolicited)
         self.pushed: list[bytes] = []  # feedback frames waiting for the client to read them
         self.closed = False

@@ -24,7 +24,7 @@ from . import motion, tool_io
 from .clock import ManualClock, SimClock
 from .dispatch import ALL_JOINTS, Fault, Warn
 from .faults import Faults
-from .store import SimState
+from .store import ARM_SN, BOX_SN, SimState
 
 TICK = motion.TICK
 # the SDK queues up to its max_cmdnum (at most 1024) without waiting (docs/PROTOCOL.md §15.14)
@@ -50,6 +50,7 @@ class Controller:
         self.velocity = [0.0] * 6  # actual joint speeds, for reports
         self.tcp_speed = 0.0
         self.servo_target: list[float] | None = None
+        self.serials = (ARM_SN, BOX_SN)  # GET_ROBOT_SN: set per arm by whoever names it (store.serials_for)
         self.velocity_command: tuple[str, list[float], float, int] | None = None  # kind, v, until, coord
         self.pending_io: list[Any] = []  # delayed / position-triggered IO (sim/tool_io.py)
         self.iden_progress = 0

@@ -21,6 +21,7 @@ from ..protocol.ports import REPORT_PORTS, shifted
 from . import reports
 from .embedded import EmbeddedSim
 from .model import Controller
+from .store import serials_for
 from .wire import Session, handle_frame
 
 DEVELOP_PERIOD = 0.010
@@ -408,6 +409,7 @@ def served_simulator(host: str = "127.0.0.1", port: int = 502, *, name: str | No
         sim = EmbeddedSim(name, speed=speed, environ=environ, warn=warn)
     else:
         sim = EmbeddedSim(speed=speed, environ=environ, persist=False)
+        sim.controller.serials = serials_for(f":{port}")  # an unnamed arm is told apart by its port
     return SimServer(sim.controller, host, port, on_stop=lambda _ctl: sim.save())
 
 

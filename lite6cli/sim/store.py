@@ -22,6 +22,19 @@ ARM_SN = "LI1006SIM00001"
 BOX_SN = "DL1000SIM00001"
 
 
+def serials_for(key: str) -> tuple[str, str]:
+    """The arm's and control box's serial numbers of the simulated arm `key` (its name, or
+    ":PORT" for an unnamed served one): the default arm keeps the long-standing pair; every
+    other arm gets a pair of its own, stable across restarts, so serial checks and leases tell
+    simulators apart as they tell arms apart (docs/DESIGN.md §3, Inventory)."""
+    if key in ("default", ":502"):
+        return ARM_SN, BOX_SN
+    import hashlib
+
+    digits = int(hashlib.sha256(key.encode()).hexdigest(), 16) % 10**7
+    return f"{ARM_SN[:7]}{digits:07d}", f"{BOX_SN[:7]}{digits:07d}"
+
+
 @dataclass
 class Settings:
     """Everything settable on the controller that persists."""

@@ -17,7 +17,8 @@ def get_version(ctl, p, call):
 
 @handles("get_robot_sn")
 def get_robot_sn(ctl, p, call):
-    return {"sn": f"{ARM_SN}\x00{BOX_SN}"}
+    arm_sn, box_sn = ctl.serials
+    return {"sn": f"{arm_sn}\x00{box_sn}"}
 
 
 @handles("check_verify")
