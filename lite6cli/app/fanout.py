@@ -168,6 +168,8 @@ class Result:
         self.code: int | None = None  # None: not run (stopped before its turn)
         self.document: Any = None
         self.thread: threading.Thread | None = None
+        self.finished = threading.Event()  # never Thread.join from the main thread: a Ctrl-C there
+        # can leave a live thread looking finished (is_alive() False), and its arm never told
 
     @property
     def status(self) -> str:
@@ -176,6 +178,8 @@ class Result:
         if self.code == 0:
             changed = isinstance(self.document, dict) and self.document.get("changed") is True
             return "changed" if changed else "ok"
+        if self.code > 128:
+            return "interrupted"  # Ctrl-C, a signal, or --stop-on-fault: stopped like a single command
         return "unreachable" if self.code == EXIT_CONNECTION else "failed"
 
 
@@ -188,6 +192,7 @@ def run(p: Plan, env: Environment, run_line: Callable[[list[str], Environment], 
     lock = threading.Lock()
     results = [Result(name, robot) for name, robot in p.arms]
     fault = threading.Event()
+    changed = threading.Event()  # an arm finished
     batch = p.serial or len(results)
     interruption: BaseException | None = None
 
@@ -200,10 +205,14 @@ def run(p: Plan, env: Environment, run_line: Callable[[list[str], Environment], 
         except BaseException:
             result.code = 1
         finally:
-            out.finish()
-            err.finish()
-        if result.code not in (0, None) and p.stop_on_fault:
-            fault.set()
+            try:
+                out.finish()
+                err.finish()
+            finally:
+                if result.code not in (0, None) and p.stop_on_fault:
+                    fault.set()
+                result.finished.set()
+                changed.set()
 
     signals.install()
     try:
@@ -224,19 +233,21 @@ def run(p: Plan, env: Environment, run_line: Callable[[list[str], Environment], 
                     r.out = out  # type: ignore[attr-defined]
                     running.append(r)
                 try:
-                    running[0].thread.join(0.05)  # type: ignore[union-attr]
+                    changed.wait(0.05)
+                    changed.clear()
                 except KeyboardInterrupt as exc:
                     interruption = exc
                     continue
-                running = [r for r in running if r.thread.is_alive()]  # type: ignore[union-attr]
+                running = [r for r in running if not r.finished.is_set()]
             if fault.is_set() or interruption is not None:
                 break
     finally:
         if interruption is not None:  # every arm's thread is stopping its arm: wait for all
             with signals.stopping():
+                _interrupt([r for r in results if r.thread is not None and not r.finished.is_set()])
                 for r in results:
                     if r.thread is not None:
-                        r.thread.join()
+                        r.finished.wait()
     for r in results:
         if env.json and r.code is not None:
             text = r.out.kept.getvalue().strip()  # type: ignore[attr-defined]
@@ -258,13 +269,13 @@ def _interrupt(running: list[Result]) -> None:
 
     for r in running:
         thread = r.thread
-        if thread is not None and thread.is_alive() and thread.ident is not None and not getattr(r, "told", False):
+        if thread is not None and not r.finished.is_set() and thread.ident is not None and not getattr(r, "told", False):
             ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(thread.ident), ctypes.py_object(KeyboardInterrupt))
             r.told = True  # type: ignore[attr-defined]
 
 
 def _recap(env: Environment, results: list[Result], code: int) -> None:
-    counts = {k: sum(r.status == k for r in results) for k in ("ok", "changed", "failed", "unreachable", "skipped")}
+    counts = {k: sum(r.status == k for r in results) for k in ("ok", "changed", "failed", "unreachable", "interrupted", "skipped")}
     if env.json:
         doc = {"arms": [{"name": r.name, "robot": r.robot, "status": r.status, "exit": r.code,
                          "result": r.document} for r in results],
@@ -274,7 +285,7 @@ def _recap(env: Environment, results: list[Result], code: int) -> None:
     width = max(len(r.name) for r in results)
     lines = ["", "RECAP"]
     for r in results:
-        tally = " ".join(f"{k}={int(r.status == k)}" for k in ("ok", "changed", "unreachable", "failed"))
+        tally = " ".join(f"{k}={int(r.status == k)}" for k in ("ok", "changed", "unreachable", "failed", "interrupted"))
         lines.append(f"{r.name:<{width}} : {tally}" + (f"  (exit {r.code})" if r.code else
                                                          "  (not run)" if r.code is None else ""))
     lines.append(f"{len(results)} arms: " + ", ".join(f"{n} {k}" for k, n in counts.items() if n))
