@@ -1,0 +1,56 @@
+"""docs/AUTOMATION.md: its inventory is one lite6 reads, and every example in it runs (each arm
+an in-process simulator, sim://NAME, with private state and fast motion)."""
+
+from __future__ import annotations
+
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+
+from lite6cli.app.inventory import load
+from lite6cli.sim.store import serials_for
+
+from ..helpers import ROOT, private_env, run_lite6
+
+DOC = ROOT / "docs/AUTOMATION.md"
+
+
+def inventory_block() -> str:
+    return re.search(r"```yaml\n(.*?)```", DOC.read_text(), re.DOTALL).group(1)
+
+
+def examples() -> list[str]:
+    out, block = [], False
+    for line in DOC.read_text().splitlines():
+        if line.startswith("```"):
+            block = not block
+        elif block and line.strip().startswith("lite6 "):
+            out.append(line.strip())
+    return out
+
+
+@pytest.fixture(scope="module")
+def cell(tmp_path_factory) -> tuple[Path, dict[str, str]]:
+    where = tmp_path_factory.mktemp("automation")
+    (where / "lab.yaml").write_text(inventory_block())
+    return where, private_env(where, sim_speed=50)
+
+
+def test_the_inventory_is_read_and_its_serial_is_the_simulators(cell) -> None:
+    where, _env = cell
+    inv = load(str(where / "lab.yaml"))
+    assert [h.name for h in inv.select("@cell")] == ["left", "right"]
+    assert inv.hosts["left"].serial == serials_for("left")[0]
+    assert inv.hosts["right"].vars["lite6_payload"] == 0.5
+    assert len(examples()) >= 8
+
+
+@pytest.mark.parametrize("line", examples())
+def test_example_runs(cell, line: str) -> None:
+    where, env = cell
+    r = run_lite6(shlex.split(line)[1:], env, cwd=where)
+    assert r.returncode == 0, (line, r.stdout[-2000:], r.stderr[-2000:])
+    if "-r @cell" in line and "--json" not in line:
+        assert "RECAP" in r.stdout and "left " in r.stdout and "right " in r.stdout
