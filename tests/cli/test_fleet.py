@@ -15,10 +15,11 @@ from pathlib import Path
 
 import pytest
 
+from lite6cli.protocol.ports import shifted
 from lite6cli.sim.store import serials_for
 
 from ..helpers import private_env, run_lite6, serve
-from ..ports import free_control_port
+from ..ports import _free, free_control_port
 
 
 @pytest.fixture
@@ -156,3 +157,25 @@ def test_the_lease_refuses_a_second_mover_not_a_reader(cell) -> None:
     assert run_lite6(["-r", "a", "--wait-lease", "5", "enable"], env).returncode == 0
     assert run_lite6(["-r", "a", "--wait-lease", "5", "move", "joint", "1", "0", "0", "0", "0", "0"],
                      env).returncode == 0
+
+
+def test_one_sim_serve_process_serves_many_arms_each_its_own(tmp_path: Path) -> None:
+    env = private_env(tmp_path)
+    for _ in range(50):  # three arms 10 ports apart, every shifted port free
+        base = free_control_port()
+        if all(_free(p) for k in (1, 2)
+               for p in (base + 10 * k, *shifted(base + 10 * k).values())):
+            break
+    server = subprocess.Popen([sys.executable, "-m", "lite6cli", "--json", "sim", "serve", "--port", str(base),
+                               "--arms", "3"], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        ports = [json.loads(server.stdout.readline())["listening"]["port"] for _ in range(3)]
+        assert ports == [base, base + 10, base + 20]
+        args = [a for p in ports for a in ("-r", f"tcp://127.0.0.1:{p}")]
+        doc = lite6_json(env, *args, "info")
+        serials = [a["result"]["arm_sn"] for a in doc["arms"]]
+        assert serials == [serials_for(f":{p}")[0] for p in ports] and len(set(serials)) == 3
+    finally:
+        server.send_signal(signal.SIGINT)
+        server.communicate(timeout=30)
+    assert server.returncode == 0

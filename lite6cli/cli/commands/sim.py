@@ -44,6 +44,10 @@ class _Port(click.ParamType):
         return port
 
 
+# --arms: control ports 10 apart never meet another arm's shifted ports (docs/PROTOCOL.md §1)
+ARM_STEP = 10
+
+
 @command.command(epilog="\b\nExample:\n  lite6 sim serve --port 2602   # reports on 32101-32103, admin 32110")
 @click.option("--bind", default="127.0.0.1", show_default=True, help="Address to listen on.")
 @click.option("--port", type=_Port(), default=502, show_default=True,
@@ -57,11 +61,14 @@ class _Port(click.ParamType):
               "where every command finds it.")
 @click.option("--idle", type=number(0, 30 * 86400), default=None,
               help="With --name: exit after this many seconds with no client.")
+@click.option("--arms", type=click.IntRange(1, 500), default=1, show_default=True, metavar="N",
+              help="Serve N unnamed arms in this one process, on control ports PORT, PORT+10, ... "
+              "(each with its own shifted ports and serial number).")
 @click.option("--ready-fd", type=int, hidden=True)  # the command that started it waits on this pipe
 @json_option
 @click.pass_obj
 def serve(env: Environment, bind: str, port: int, speed: float | None, state_file: Path | None,
-          name: str | None, idle: float | None, ready_fd: int | None) -> None:
+          name: str | None, idle: float | None, arms: int, ready_fd: int | None) -> None:
     """Serve the simulator on TCP until interrupted (Ctrl-C)."""
     import asyncio
     import signal
@@ -75,10 +82,12 @@ def serve(env: Environment, bind: str, port: int, speed: float | None, state_fil
         except OSError as exc:
             raise ConnectionFailed(str(exc)) from None
     else:
-        unsafe = unsafe_port_message(int(port))
+        unsafe = unsafe_port_message(int(port) + ARM_STEP * (arms - 1))
         if unsafe is not None:
-            raise BadInput(unsafe)
+            raise BadInput(unsafe if arms == 1 else f"--arms {arms} from port {port}: {unsafe}")
     port = int(port)
+    if arms > 1 and (name is not None or state_file is not None):
+        raise BadInput("--arms serves unnamed arms: not with --name or --state")
     if name is not None:
         from ...sim.daemon import serve_named
 
@@ -96,26 +105,32 @@ def serve(env: Environment, bind: str, port: int, speed: float | None, state_fil
         return
 
     try:
-        server = served_simulator(bind, port, state_file=state_file, speed=speed, environ=env.environ,
-                                  warn=lambda m: env.stderr.write(f"lite6: warning: {m}\n"))
+        servers = [served_simulator(bind, port + ARM_STEP * k, state_file=state_file, speed=speed,
+                                    environ=env.environ,
+                                    warn=lambda m: env.stderr.write(f"lite6: warning: {m}\n"))
+                   for k in range(arms)]
     except ValueError as exc:
         raise BadInput(str(exc)) from None
 
     async def main() -> None:
-        try:
-            await server.start()
-        except OSError as exc:
-            raise ConnectionFailed(f"cannot listen on {bind}:{port}: {exc.strerror or exc}") from None
+        for server in servers:
+            try:
+                await server.start()
+            except OSError as exc:
+                for started in servers[:servers.index(server)]:
+                    await started.close()
+                raise ConnectionFailed(f"cannot listen on {bind}:{server.port}: {exc.strerror or exc}") from None
         loop = asyncio.get_running_loop()
         for sig in (signal.SIGINT, signal.SIGTERM):
-            loop.add_signal_handler(sig, server.request_stop)
-        if env.json:
-            env.stdout.write(json.dumps({"listening": {"host": bind, "port": port, **server.ports,
-                                                       "speed": server.speed}}) + "\n")
-        else:
-            env.stdout.write(server.describe() + "\n")
+            loop.add_signal_handler(sig, lambda: [s.request_stop() for s in servers])
+        for server in servers:
+            if env.json:
+                env.stdout.write(json.dumps({"listening": {"host": bind, "port": server.port, **server.ports,
+                                                           "speed": server.speed}}) + "\n")
+            else:
+                env.stdout.write(server.describe() + "\n")
         env.stdout.flush()
-        await server.serve_until_stopped()
+        await asyncio.gather(*(server.serve_until_stopped() for server in servers))
 
     asyncio.run(main())
 
