@@ -80,15 +80,24 @@ def trace_printer(env: Environment, stamps: bool = False):
 
     first: list[float] = []
 
+    def private(direction: str, frame: bytes) -> str:
+        d = describe_request(frame) if direction == "send" else describe_response(frame)
+        fields = " ".join(f"{f.name}={format_value(f.value)}" for f in d.fields)
+        flags = ",".join(d.header.get("flags", [])) if direction != "send" else ""
+        text = f"{d.name}{' [' + flags + ']' if flags else ''} {fields}".rstrip()
+        if d.notes:
+            text += "  (" + "; ".join(d.notes) + ")"
+        return text
+
     def show(direction: str, frame: bytes) -> None:
         arrow = "->" if direction == "send" else "<-"
         try:
-            d = describe_request(frame) if direction == "send" else describe_response(frame)
-            fields = " ".join(f"{f.name}={format_value(f.value)}" for f in d.fields)
-            flags = ",".join(d.header.get("flags", [])) if direction != "send" else ""
-            text = f"{d.name}{' [' + flags + ']' if flags else ''} {fields}".rstrip()
-            if d.notes:
-                text += "  (" + "; ".join(d.notes) + ")"
+            if len(frame) > 7 and frame[2] == frame[3] == 0:  # protocol 0: standard Modbus-TCP
+                from ..protocol.modbus_tcp import describe
+
+                text = describe(frame)
+            else:
+                text = private(direction, frame)
         except Exception as exc:  # a trace must never break the command
             text = f"(undecoded: {exc})"
         when = ""
@@ -107,7 +116,7 @@ def open_arm(env: Environment, start: bool = True) -> Arm:
     tracer = trace_printer(env, stamps=True) if env.trace else None
     if env.dry_run:
         show = trace_printer(env)
-        transport = DryRunTransport(lambda frame: show("send", frame))
+        transport: Transport = DryRunTransport(lambda frame: show("send", frame))
         return Arm(Connection(transport, env.timeout), dry_run=True).connect()
     from .inventory import lookup
 
@@ -132,9 +141,7 @@ def open_arm(env: Environment, start: bool = True) -> Arm:
     arm.target = target
     if host is not None and host.serial is not None:
         check_serial(arm, host.name, host.serial)
-    from .lease import guard_motion
-
-    guard_motion(env, arm, host.serial if host is not None else None)
+    arm.motion_guard = _motion_guard(env, arm, host.serial if host is not None else None)
     return arm
 
 
@@ -147,3 +154,34 @@ def check_serial(arm: Arm, name: str, expected: str) -> None:
         raise ConnectionFailed(f"{name}: the arm at {arm.target or 'its target'} has serial {found}, "
                                f"the inventory expects {expected}: refused, nothing was sent",
                                hint="is the inventory's address or lite6_serial out of date?")
+
+
+def _motion_guard(env: Environment, arm: Arm, serial: str | None):
+    """What every motion request passes before it is sent: the keep-out check (app/scene.py), then
+    the arm's lease on this host (app/lease.py); either may refuse it, nothing sent."""
+    from .lease import lease_guard
+
+    scene = _scene_guard(env)
+    lease = lease_guard(env, arm, serial)
+
+    def check(arm: Arm, register: str, params: dict) -> None:
+        scene(arm, register, params)
+        lease()
+
+    return check
+
+
+def _scene_guard(env: Environment):
+    """The keep-out check of every motion request (app/scene.py), loaded on the first one: a
+    command that moves nothing imports and reads nothing for it."""
+    guard = None
+
+    def check(arm: Arm, register: str, params: dict) -> None:
+        nonlocal guard
+        if guard is None:
+            from .scene import SceneGuard
+
+            guard = SceneGuard(env.scene)
+        guard(arm, register, params)
+
+    return check

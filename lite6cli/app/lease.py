@@ -15,6 +15,8 @@ from ..errors import Lite6Error
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
     from ..client.arm import Arm
     from .env import Environment
 
@@ -57,8 +59,9 @@ def take(environ, key: str, wait: float, command: str) -> int:
     return fd
 
 
-def guard_motion(env: Environment, arm: Arm, serial: str | None) -> None:
-    """Take the arm's lease before its first motion request; release it when the connection closes."""
+def lease_guard(env: Environment, arm: Arm, serial: str | None) -> Callable[[], None]:
+    """Called before each motion request: takes the arm's lease on the first, and releases it
+    when the connection closes."""
     key = serial or str(arm.target)
     held: list[int] = []
 
@@ -77,4 +80,4 @@ def guard_motion(env: Environment, arm: Arm, serial: str | None) -> None:
 
         arm.conn.close = close_and_release  # type: ignore[method-assign]
 
-    arm.before_motion = before_motion
+    return before_motion

@@ -53,9 +53,15 @@ def after_lost_link(arm: Arm | None, reconnect: Callable[[], Arm] | None,
                 arm = reconnect()
                 stopped = arm.stop()
             except SimulatorGone as gone:  # stopped meanwhile: its arm with it, none is started
-                return ConnectionFailed(f"{exc}; {gone}"), None
+                return _moving(ConnectionFailed(f"{exc}; {gone}"), False), None
             except Lite6Error:
                 pass
     if stopped:
-        return ConnectionFailed(f"{exc}; {STOPPED}", hint=STOPPED_HINT), arm
-    return ConnectionFailed(f"{exc}; {UNREACHED}", hint=exc.hint), arm
+        return _moving(ConnectionFailed(f"{exc}; {STOPPED}", hint=STOPPED_HINT), False), arm
+    return _moving(ConnectionFailed(f"{exc}; {UNREACHED}", hint=exc.hint), True), arm
+
+
+def _moving(error: ConnectionFailed, may_be: bool) -> ConnectionFailed:
+    """The error, saying whether the arm may still be moving (the Python API's ConnectionLost)."""
+    error.may_be_moving = may_be  # type: ignore[attr-defined]
+    return error

@@ -19,15 +19,18 @@ from .stop import after_lost_link, stop_arm
 
 
 def wait_for_motion(env: Environment, arm: Arm, *, target_pose: list[float] | None = None,
-                    target_joints: list[float] | None = None, timeout: float | None = None) -> None:
-    """Block until the queued motion is done.
+                    target_joints: list[float] | None = None, timeout: float | None = None,
+                    leave: int = 0) -> None:
+    """Block until the queued motion is done (or holds at most `leave` commands: the Python API
+    waiting for one motion of several).
 
     Ctrl-C or a signal sends a stop, confirms it and exits 128+N; a lost connection reconnects
-    and stops the arm, or says plainly that it may still be moving.
+    and stops the arm, or says plainly that it may still be moving. The error raised says which
+    (`may_be_moving`) and whether the wait ran out of time (`timed_out`), for the Python API.
     """
     show = _progress(env, target_pose, target_joints)
     try:
-        arm.wait_motion(timeout=timeout, on_poll=show)
+        arm.wait_motion(timeout=timeout, on_poll=show, leave=leave)
     except KeyboardInterrupt as exc:
         stop_after_interrupt(env, arm, exc)
     except Lite6Error as exc:
@@ -46,9 +49,12 @@ def stop_after_interrupt(env: Environment, arm: Arm, exc: BaseException | None =
     stopped, _ = stop_arm(arm, env.reconnect)  # before saying anything: the terminal may be gone
     env.info(f"{how}: stopping the arm...")
     if stopped:
-        raise Interrupted(f"{how}; the arm is stopped (state 4)",
+        err = Interrupted(f"{how}; the arm is stopped (state 4)",
                           hint="`lite6 enable` makes it ready again", exit_code=code)
-    raise Interrupted(f"{how}, but the arm did not confirm the stop: check it now!", exit_code=code)
+    else:
+        err = Interrupted(f"{how}, but the arm did not confirm the stop: check it now!", exit_code=code)
+    err.may_be_moving = not stopped  # type: ignore[attr-defined]
+    raise err
 
 
 def stop_after_lost_connection(env: Environment, arm: Arm, exc: Lite6Error) -> None:
@@ -58,6 +64,7 @@ def stop_after_lost_connection(env: Environment, arm: Arm, exc: Lite6Error) -> N
     """
     error, _ = after_lost_link(arm, env.reconnect, exc)
     env.info(f"{exc}: stopping the arm...")
+    error.timed_out = exc.kind == "timeout"  # type: ignore[attr-defined]  # the Python API: MotionTimeout
     raise error from exc
 
 

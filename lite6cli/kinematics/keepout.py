@@ -28,6 +28,7 @@ STEP_RAD = math.radians(0.5)  #: and no joint more than this
 # how far the links beyond each joint reach from its axis at most (mm): the sum of the segment
 # lengths after it (docs/KINEMATICS.md §2) and the largest radius; the tool is added per path
 _LEVERS = np.array([576.1, 576.1, 376.1, 61.5, 61.5, 0.0]) + 60.0
+_LEVER_LIST = [float(v) for v in _LEVERS]
 _BASE_CONTACT_TOL = 1e-6  # mm: a solid whose top is this close to z = 0 is what the base stands on
 
 
@@ -218,6 +219,13 @@ def densify(q: np.ndarray, tcp_offset: Sequence[float] | None = None) -> np.ndar
     return np.concatenate([*pieces, q[-1:]], axis=0)
 
 
+def moved_at_most(a: Sequence[float], b: Sequence[float], tcp_offset: Sequence[float] | None = None) -> float:
+    """A bound (mm) on how far any point of the arm is between joints `a` and `b` (the bound the
+    sampling keeps, in plain floats: the simulator asks it every tick)."""
+    reach = tool_length(tcp_offset)
+    return sum(abs(y - x) * (lever + reach) for x, y, lever in zip(a, b, _LEVER_LIST))
+
+
 def thin(q: np.ndarray, tcp_offset: Sequence[float] | None = None) -> np.ndarray:
     """Indices of rows of a dense path (a simulator's ticks) that keep the sampling bound: between
     two kept rows no point of the arm moves more than STEP_MM (unless two neighbouring rows are
@@ -269,6 +277,57 @@ def points_path(start_joints: Sequence[float], poses: Sequence[Sequence[float]],
             return None
         parts.append(part[1:])
     return np.concatenate(parts, axis=0)
+
+
+def pose_of(joints: Sequence[float], tcp_offset: Sequence[float] | None = None) -> list[float]:
+    """The TCP pose (mm, rad, base frame) at `joints`."""
+    from .arm import fk
+
+    return [float(v) for v in fk(list(joints), None if tcp_offset is None else list(tcp_offset))]
+
+
+def to_base(pose: Sequence[float], world: Sequence[float]) -> list[float]:
+    """A pose in the user's frame in the base frame (user = W . base, docs/PROTOCOL.md §15.15)."""
+    if not any(world):
+        return list(pose[:6])
+    from .rotations import matrix_to_pose, pose_to_matrix
+
+    return [float(v) for v in matrix_to_pose(np.linalg.inv(pose_to_matrix(list(world))) @ pose_to_matrix(list(pose[:6])))]
+
+
+def rpy_pose(pose: Sequence[float], axis_angle: bool) -> list[float]:
+    """A pose with roll, pitch, yaw, from one with a rotation vector when `axis_angle`."""
+    if not axis_angle:
+        return [float(v) for v in pose[:6]]
+    from .rotations import axis_angle_to_rpy
+
+    return [*(float(v) for v in pose[:3]), *axis_angle_to_rpy(*pose[3:6])]
+
+
+def tool_frame_end(start_pose: Sequence[float], delta: Sequence[float]) -> list[float]:
+    """Where a move of `delta` (mm, rad) in the tool frame from `start_pose` ends (base frame)."""
+    from .rotations import matrix_to_pose, pose_to_matrix
+
+    return [float(v) for v in matrix_to_pose(pose_to_matrix(list(start_pose)) @ pose_to_matrix(list(delta[:6])))]
+
+
+def arc_path(start_joints: Sequence[float], start_pose: Sequence[float], pose1: Sequence[float],
+             pose2: Sequence[float], percent: float, tcp_offset: Sequence[float] | None = None) -> np.ndarray | None:
+    """Samples of `percent` of the circle through the start, pose1 and pose2 (an arc is the share
+    that ends at pose2), the orientation turning from the start's to pose2's: None where no circle
+    passes (three points on a line) or the IK cannot follow it."""
+    from .geometry import arc_points, circle_through
+    from .rotations import matrix_to_quat, matrix_to_rpy, quat_slerp, quat_to_matrix, rpy_to_matrix
+
+    circle = circle_through(start_pose[:3], pose1[:3], pose2[:3])
+    if circle is None:
+        return None
+    sweep = min(percent / 100.0 * 2.0 * math.pi, 2.0 * math.pi)
+    points = arc_points(circle, sweep, step=math.radians(1.0))
+    q0, q2 = matrix_to_quat(rpy_to_matrix(*start_pose[3:6])), matrix_to_quat(rpy_to_matrix(*pose2[3:6]))
+    poses = [[*p, *matrix_to_rpy(quat_to_matrix(quat_slerp(q0, q2, i / max(len(points) - 1, 1))))]
+             for i, p in enumerate(points)]
+    return points_path(start_joints, poses, tcp_offset)
 
 
 # --------------------------------------------------------------------------

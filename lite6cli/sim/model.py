@@ -62,6 +62,7 @@ class Controller:
         self._fk_memo: list[tuple[tuple, tuple[float, ...]]] = []
         self.scene: Any = None  # keep-out volumes (kinematics.keepout.Scene), given by sim serve --scene
         self.last_contact: Any = None  # where a move last stopped on them (kinematics.keepout.Contact)
+        self.scene_checked_at: tuple[float, ...] | None = None  # the joints last tested against them
 
     def power_on_reset(self) -> None:
         """A freshly powered-on arm in place (`lite6 sim reset` of a running simulator): state,
@@ -250,12 +251,12 @@ class Controller:
                 self.current = self.queue.popleft()
                 self.set_state(1)
                 self.current.begin(self)
-                self.feedback(self.current, 1, 0)
+                self.feedback(self.current, self.current.start_kind, 0)
             done = self.current.step(self)
             if not done:
                 return
             finished, self.current = self.current, None
-            self.feedback(finished, 2, 0)
+            self.feedback(finished, finished.finish_kind, 0)
             if finished.consumes_tick:
                 return
 
@@ -271,7 +272,7 @@ class Controller:
     def clear_motion(self, discarded_code: int = 2) -> None:
         """Drop the queue and the current task (STOP, errors, configuration changes)."""
         for task in ([self.current] if self.current else []) + list(self.queue):
-            self.feedback(task, 2, discarded_code)
+            self.feedback(task, task.finish_kind, discarded_code)
         self.current = None
         self.queue.clear()
         self.servo_target = None

@@ -28,8 +28,13 @@ PLAYBACK_MODE = 11
 STEP_SLACK = 1.5  # a tick's joint change may exceed max speed x TICK by this factor before error 24
 
 
+# feedback types (register 254's mask bits, docs/PROTOCOL.md §5.4)
+MOTION_START, MOTION_FINISH, OTHER_START, OTHER_FINISH = 1, 2, 32, 64
+
+
 class Task:
     register = 0
+    start_kind, finish_kind = MOTION_START, MOTION_FINISH  # the feedback types it sends
     consumes_tick = True  # False: instantaneous (IO, settings); the next task starts in the same tick
 
     def __init__(self, origin: Any = None):
@@ -278,6 +283,8 @@ class PlaybackTask(Task):
     """Replays recorded joint samples (one per tick) at an integer speed factor."""
 
     register = 64
+    # a playback is an "other command" to the SDKs: they wait for type 64 at its end
+    start_kind, finish_kind = OTHER_START, OTHER_FINISH
 
     def __init__(self, samples: list[list[float]], times: int, factor: int, origin=None):
         super().__init__(origin)
@@ -407,13 +414,21 @@ def follow_velocity(ctl: Controller) -> None:
 
 def check_scene(ctl: Controller) -> None:
     """Keep-out volumes (docs/KINEMATICS.md §8): a simulator given a scene stops a move whose
-    links or tool reach an object, as a real arm stops on the current a collision causes."""
+    links or tool reach an object, as a real arm stops on the current a collision causes. The
+    arm is tested again once it may have moved the sampling step since the last test (a tick is
+    usually far less), so a fast simulator is not slowed by a test every tick."""
     scene = ctl.scene
     if scene is None or not scene.objects or ctl.s.state != 1:
         return
     from ..kinematics import keepout
 
-    hit = keepout.first_contact(scene, np.array([ctl.s.joints]), ctl.s.settings.tcp_offset)
+    joints = ctl.s.joints
+    tcp = ctl.s.settings.tcp_offset
+    last = ctl.scene_checked_at
+    if last is not None and keepout.moved_at_most(last, joints, tcp) < keepout.STEP_MM:
+        return
+    ctl.scene_checked_at = tuple(joints)
+    hit = keepout.first_contact(scene, np.array([joints]), tcp)
     if hit is not None:
         ctl.last_contact = hit
         raise Fault(31, f"collision: {hit.describe()}")

@@ -64,11 +64,14 @@ ARM_STEP = 10
 @click.option("--arms", type=click.IntRange(1, 500), default=1, show_default=True, metavar="N",
               help="Serve N unnamed arms in this one process, on control ports PORT, PORT+10, ... "
               "(each with its own shifted ports and serial number).")
+@click.option("--scene", "scene_file", type=click.Path(dir_okay=False), metavar="FILE",
+              help="Keep-out volumes: a move reaching one stops with error 31 (see `lite6 scene --help`).")
 @click.option("--ready-fd", type=int, hidden=True)  # the command that started it waits on this pipe
 @json_option
 @click.pass_obj
 def serve(env: Environment, bind: str, port: int, speed: float | None, state_file: Path | None,
-          name: str | None, idle: float | None, arms: int, ready_fd: int | None) -> None:
+          name: str | None, idle: float | None, arms: int, scene_file: str | None,
+          ready_fd: int | None) -> None:
     """Serve the simulator on TCP until interrupted (Ctrl-C)."""
     import asyncio
     import signal
@@ -88,6 +91,14 @@ def serve(env: Environment, bind: str, port: int, speed: float | None, state_fil
     port = int(port)
     if arms > 1 and (name is not None or state_file is not None):
         raise BadInput("--arms serves unnamed arms: not with --name or --state")
+    scene = None
+    if scene_file is not None:
+        from ...app.scene import load as load_scene
+
+        scene = load_scene(scene_file)  # checked before anything listens
+        if name is not None:
+            raise BadInput("--scene goes with an explicit --port; give a named simulator its scene with "
+                           f"`lite6 sim scene load FILE --target sim://{name}`")
     if name is not None:
         from ...sim.daemon import serve_named
 
@@ -111,6 +122,8 @@ def serve(env: Environment, bind: str, port: int, speed: float | None, state_fil
                    for k in range(arms)]
     except ValueError as exc:
         raise BadInput(str(exc)) from None
+    for server in servers:
+        server.set_scene(scene)
 
     async def main() -> None:
         for server in servers:
@@ -353,6 +366,46 @@ def fault(env: Environment, kind: str, value: float | None, joint: int | None, r
         request.update(register=register, how=how)
     reply = admin_call(env, target, request, "sim fault")
     emit(env, {"fault": kind, "message": reply["message"]}, lambda e, d: e.stdout.write(d["message"] + "\n"))
+
+
+@command.group("scene", epilog="\b\nExamples:\n  lite6 sim scene load recipes/data/cell_scene.yaml\n"
+               "  lite6 sim scene clear")
+def sim_scene() -> None:
+    """Give a running simulator keep-out volumes (or take them away): it then stops a move that
+    reaches one with error 31, whoever sent it (the vendor SDK, a PLC over Modbus-TCP). They stay
+    while it runs; they are not saved with the arm."""
+
+
+@sim_scene.command("load", epilog="\b\nExample:\n  lite6 sim scene load recipes/data/cell_scene.yaml")
+@click.argument("file", type=click.Path(dir_okay=False))
+@click.option("--target", default="sim", show_default=True,
+              help="sim, sim://NAME, or tcp://HOST:PORT of a running `lite6 sim serve`.")
+@json_option
+@click.pass_obj
+def scene_load(env: Environment, file: str, target: str) -> None:
+    """Load FILE's objects into the simulator (checked here first, with line and column)."""
+    import yaml
+
+    from ...app.scene import load as load_scene
+
+    scene = load_scene(file)
+    with open(file, encoding="utf-8") as f:
+        data = yaml.safe_load(f)
+    reply = admin_call(env, target, {"scene": data}, "sim scene load")
+    emit(env, {"scene": reply.get("scene", []), "margin": reply.get("margin")},
+         lambda e, d: e.stdout.write(f"the simulator keeps clear of {len(scene.objects)} object(s) "
+                                     f"({', '.join(d['scene'])}) by {d['margin']:g} mm\n"))
+
+
+@sim_scene.command("clear", epilog="\b\nExample:\n  lite6 sim scene clear")
+@click.option("--target", default="sim", show_default=True,
+              help="sim, sim://NAME, or tcp://HOST:PORT of a running `lite6 sim serve`.")
+@json_option
+@click.pass_obj
+def scene_clear(env: Environment, target: str) -> None:
+    """Take the simulator's keep-out volumes away."""
+    admin_call(env, target, {"scene": None}, "sim scene clear")
+    emit(env, {"scene": []}, lambda e, d: e.stdout.write("the simulator has no keep-out volumes\n"))
 
 
 for _cmd in INPUT_COMMANDS:  # `sim input|object|guide|script`: this verb's second file
