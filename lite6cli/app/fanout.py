@@ -19,13 +19,11 @@ import io
 import json
 import threading
 from collections.abc import Callable, Sequence
+from typing import Any, TextIO, cast
 
 from ..errors import EXIT_CONNECTION, EXIT_USAGE, BadInput
 from .env import Environment
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any
 
 VALUED = ("-r", "--robot", "-i", "--inventory", "--forks", "--serial", "--timeout", "--scene", "--wait-lease")
 FLAGS = ("--json", "--radians", "--trace", "--dry-run", "-v", "--verbose", "--stop-on-fault")
@@ -197,7 +195,8 @@ def run(p: Plan, env: Environment, run_line: Callable[[list[str], Environment], 
     interruption: BaseException | None = None
 
     def one(result: Result, out: _Prefixed, err: _Prefixed) -> None:
-        arm_env = Environment(stdout=out, stderr=err, environ=env.environ, json=env.json)
+        arm_env = Environment(stdout=cast("TextIO", out), stderr=cast("TextIO", err), environ=env.environ,
+                              json=env.json)
         try:
             result.code = run_line(["-r", result.robot, *p.rest], arm_env)
         except KeyboardInterrupt as exc:  # raised between the guard and here: still an interruption

@@ -133,9 +133,13 @@ def serve(env: Environment, bind: str, port: int, speed: float | None, state_fil
                 for started in servers[:servers.index(server)]:
                     await started.close()
                 raise ConnectionFailed(f"cannot listen on {bind}:{server.port}: {exc.strerror or exc}") from None
+        def stop_all() -> None:
+            for server in servers:
+                server.request_stop()
+
         loop = asyncio.get_running_loop()
         for sig in (signal.SIGINT, signal.SIGTERM):
-            loop.add_signal_handler(sig, lambda: [s.request_stop() for s in servers])
+            loop.add_signal_handler(sig, stop_all)
         for server in servers:
             if env.json:
                 env.stdout.write(json.dumps({"listening": {"host": bind, "port": server.port, **server.ports,
