@@ -289,3 +289,46 @@ def _recap(env: Environment, results: list[Result], code: int) -> None:
     lines.append(f"{len(results)} arms: " + ", ".join(f"{n} {k}" for k, n in counts.items() if n))
     env.stdout.write("\n".join(lines) + "\n")
     env.stdout.flush()
+
+
+def survey(env: Environment, patterns: Sequence[str]) -> list[dict[str, Any]]:
+    """`lite6 arms`: each inventory host (of `patterns`, default @all) with what it answers, all
+    asked at once: reachable, serial (and whether it is the inventory's), state, mode, error."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from .inventory import inventory_path, load
+
+    path = inventory_path(env.inventory_option, env.environ)
+    if path is None:
+        raise BadInput("no inventory: give -i FILE, set LITE6_INVENTORY, or write "
+                       "$XDG_CONFIG_HOME/lite6/inventory.yaml (docs/AUTOMATION.md §1)")
+    inv = load(path)
+    hosts = []
+    for pattern in patterns or ["@all"]:
+        hosts += [h for h in inv.select(pattern) if h not in hosts]
+
+    def ask(host) -> dict[str, Any]:
+        row: dict[str, Any] = {"name": host.name, "target": host.target, "groups": host.groups,
+                               "expected_serial": host.serial, "reachable": False, "serial": None,
+                               "state": None, "mode": None, "error": None, "warning": None, "problem": None}
+        one = Environment(stdout=io.StringIO(), stderr=io.StringIO(), environ=env.environ)
+        one.inventory_option = path
+        try:
+            one.apply_options(robot=host.target, timeout=env.timeout)  # the serial is checked below, to show it
+            arm = one.arm()
+            row["reachable"] = True
+            row["serial"] = arm.call("get_robot_sn")["sn"].split("\x00")[0].strip()
+            row["state"], row["mode"] = arm.state(), arm.mode()
+            row["error"], row["warning"] = arm.codes()
+            if host.serial is not None and row["serial"] != host.serial:
+                row["problem"] = f"serial {row['serial']}, the inventory expects {host.serial}"
+        except Exception as exc:  # one arm's trouble is its row, never the survey's end
+            row["problem"] = str(exc)
+        finally:
+            one.close()
+        return row
+
+    if not hosts:
+        return []
+    with ThreadPoolExecutor(max_workers=min(DEFAULT_FORKS * 3, len(hosts))) as pool:
+        return list(pool.map(ask, hosts))

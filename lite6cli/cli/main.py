@@ -22,6 +22,7 @@ from .options import GLOBALS_KEY, TIMEOUT, _set_json, accept_global_options
 COMMANDS: dict[str, tuple[str, str]] = {
     "calibrate": ("calibrate", "TCP and user-frame calibration: capture poses, compute on the controller, apply."),
     "completion": ("completion", "Print the shell completion script (bash, zsh or fish)."),
+    "arms": ("arms", "The inventory's arms (-i FILE): what each answers, asked in parallel."),
     "brake": ("brake", "Release or engage a joint's brake (release asks first: the joint falls)."),
     "decode": ("decode", "Decode captured frames: requests, responses or reports."),
     "disable": ("enable", "Disable the motors (all joints, or one)."),

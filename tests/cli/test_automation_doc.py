@@ -50,6 +50,8 @@ def test_the_inventory_is_read_and_its_serial_is_the_simulators(cell) -> None:
 @pytest.mark.parametrize("line", examples())
 def test_example_runs(cell, line: str) -> None:
     where, env = cell
+    # every example from enabled arms, whichever ran before it (under -n, on another worker)
+    assert run_lite6(["-i", "lab.yaml", "-r", "@cell", "enable"], env, cwd=where).returncode == 0
     r = run_lite6(shlex.split(line)[1:], env, cwd=where)
     assert r.returncode == 0, (line, r.stdout[-2000:], r.stderr[-2000:])
     if "-r @cell" in line and "--json" not in line:

@@ -104,6 +104,11 @@ class Runner:
         (self.dir / "wave.csv").write_text("0,0,10,0,10,0\n0,0,12,0,12,0\n")
         (self.dir / "job.txt").write_text("enable\nmove joint 10 0 20 0 20 0\nstatus\n")
         (self.dir / "capture.hex").write_text("00 01 00 02 00 03 0B 08 01\n00 01 00 02 00 02 0B 00\n")
+        # an inventory of two simulated arms, as -i FILE and as the config folder's default
+        cell = "cell:\n  hosts:\n    left: {lite6_target: 'sim://left'}\n    right: {lite6_target: 'sim://right'}\n"
+        (self.dir / "lab.yaml").write_text(cell)
+        (tmp / "config" / "lite6").mkdir(parents=True, exist_ok=True)
+        (tmp / "config" / "lite6" / "inventory.yaml").write_text(cell)
         self.served: subprocess.Popen | None = None
         self.mode = ""
         self.port = 0

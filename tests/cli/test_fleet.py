@@ -179,3 +179,18 @@ def test_one_sim_serve_process_serves_many_arms_each_its_own(tmp_path: Path) -> 
         server.send_signal(signal.SIGINT)
         server.communicate(timeout=30)
     assert server.returncode == 0
+
+
+def test_arms_lists_what_each_arm_answers(cell, tmp_path: Path) -> None:
+    sims, env = cell
+    doc = lite6_json(env, "arms", code=3)  # `gone` answers nothing: exit 3
+    rows = {r["name"]: r for r in doc["arms"]}
+    assert list(rows) == ["a", "b", "c", "gone"]
+    for name, sim in zip("abc", sims):
+        assert rows[name]["reachable"] and rows[name]["problem"] is None
+        assert rows[name]["serial"] == rows[name]["expected_serial"] == serials_for(":" + sim.target.rsplit(":", 1)[1])[0]
+        assert rows[name]["state"] in (2, 4) and rows[name]["error"] == 0
+    assert not rows["gone"]["reachable"] and "cannot connect" in rows["gone"]["problem"]
+    assert lite6_json(env, "arms", "@cell")["arms"][0]["name"] == "a"  # all three answer: exit 0
+    out = run_lite6(["arms", "@cell"], env)
+    assert out.returncode == 0 and out.stdout.splitlines()[0].split()[:3] == ["name", "target", "reachable"]
