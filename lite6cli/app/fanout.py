@@ -165,6 +165,7 @@ class Result:
         self.code: int | None = None  # None: not run (stopped before its turn)
         self.document: Any = None
         self.thread: threading.Thread | None = None
+        self.stopped_for_fault = False
         self.finished = threading.Event()  # never Thread.join from the main thread: a Ctrl-C there
         # can leave a live thread looking finished (is_alive() False), and its arm never told
 
@@ -175,6 +176,8 @@ class Result:
         if self.code == 0:
             changed = isinstance(self.document, dict) and self.document.get("changed") is True
             return "changed" if changed else "ok"
+        if self.stopped_for_fault:
+            return "stopped"  # --stop-on-fault: another arm failed, this one was stopped for it
         if self.code > 128:
             return "interrupted"  # Ctrl-C, a signal, or --stop-on-fault: stopped like a single command
         return "unreachable" if self.code == EXIT_CONNECTION else "failed"
@@ -220,6 +223,9 @@ def run(p: Plan, env: Environment, run_line: Callable[[list[str], Environment], 
             while pending or running:
                 if fault.is_set() or interruption is not None:
                     pending = []
+                    if interruption is None:
+                        for r in running:
+                            r.stopped_for_fault = r.stopped_for_fault or not r.finished.is_set()
                     _interrupt(running)
                 while pending and len(running) < p.forks:
                     r = pending.pop(0)
@@ -253,7 +259,7 @@ def run(p: Plan, env: Environment, run_line: Callable[[list[str], Environment], 
                 r.document = json.loads(text) if text else None
             except ValueError:
                 r.document = text
-    codes = [r.code for r in results if r.code is not None]
+    codes = [r.code for r in results if r.code is not None and not r.stopped_for_fault]
     code = max(codes) if codes else EXIT_USAGE
     if interruption is not None:
         code = signals.exit_code_of(interruption)
@@ -273,7 +279,7 @@ def _interrupt(running: list[Result]) -> None:
 
 
 def _recap(env: Environment, results: list[Result], code: int) -> None:
-    counts = {k: sum(r.status == k for r in results) for k in ("ok", "changed", "failed", "unreachable", "interrupted", "skipped")}
+    counts = {k: sum(r.status == k for r in results) for k in ("ok", "changed", "failed", "unreachable", "interrupted", "stopped", "skipped")}
     if env.json:
         doc = {"arms": [{"name": r.name, "robot": r.robot, "status": r.status, "exit": r.code,
                          "result": r.document} for r in results],
@@ -283,7 +289,7 @@ def _recap(env: Environment, results: list[Result], code: int) -> None:
     width = max(len(r.name) for r in results)
     lines = ["", "RECAP"]
     for r in results:
-        tally = " ".join(f"{k}={int(r.status == k)}" for k in ("ok", "changed", "unreachable", "failed", "interrupted"))
+        tally = " ".join(f"{k}={int(r.status == k)}" for k in ("ok", "changed", "unreachable", "failed", "interrupted", "stopped"))
         lines.append(f"{r.name:<{width}} : {tally}" + (f"  (exit {r.code})" if r.code else
                                                          "  (not run)" if r.code is None else ""))
     lines.append(f"{len(results)} arms: " + ", ".join(f"{n} {k}" for k, n in counts.items() if n))

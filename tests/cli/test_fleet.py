@@ -80,7 +80,8 @@ def test_fan_out_status_recap_and_exit_code(cell) -> None:
     doc = lite6_json(env, "-r", "@with_gone", "status", code=3)
     status = {a["name"]: a["status"] for a in doc["arms"]}
     assert status == {"a": "ok", "b": "ok", "c": "ok", "gone": "unreachable"}
-    assert doc["recap"] == {"ok": 3, "changed": 0, "failed": 0, "unreachable": 1, "interrupted": 0, "skipped": 0}
+    assert doc["recap"] == {"ok": 3, "changed": 0, "failed": 0, "unreachable": 1, "interrupted": 0, "stopped": 0,
+                           "skipped": 0}
     # without --json: one prefixed line per arm line, then the recap
     out = run_lite6(["-r", "@cell", "-r", "gone", "get", "joints"], env)
     assert out.returncode == 3
@@ -194,3 +195,36 @@ def test_arms_lists_what_each_arm_answers(cell, tmp_path: Path) -> None:
     assert lite6_json(env, "arms", "@cell")["arms"][0]["name"] == "a"  # all three answer: exit 0
     out = run_lite6(["arms", "@cell"], env)
     assert out.returncode == 0 and out.stdout.splitlines()[0].split()[:3] == ["name", "target", "reachable"]
+
+
+RECIPE = """version: 1
+name: Two moves
+units: {angles: deg}
+steps:
+  - move_joint: {to: [0, 10, 30, 0, 20, 0], speed: 60}
+  - move_line: {to: [200, 0, 200, 180, 0, 0], speed: 150}
+"""
+
+
+def test_run_a_recipe_on_a_group_and_one_unreachable(cell, tmp_path: Path) -> None:
+    sims, env = cell
+    recipe = tmp_path / "two.yaml"
+    recipe.write_text(RECIPE)
+    assert lite6_json(env, "-r", "@cell", "enable")["exit"] == 0
+    doc = lite6_json(env, "-r", "@with_gone", "run", str(recipe), code=3)
+    assert {a["name"]: a["status"] for a in doc["arms"]} == {"a": "ok", "b": "ok", "c": "ok", "gone": "unreachable"}
+    for sim in sims:  # every arm at the recipe's end pose
+        pose = lite6_json(env, "-r", sim.target, "get", "position")["position"]
+        assert pose[:3] == pytest.approx([200, 0, 200], abs=0.1)
+
+
+@pytest.mark.parametrize("cell", [1], indirect=True)
+def test_stop_on_fault_stops_the_others(cell) -> None:
+    sims, env = cell
+    assert lite6_json(env, "-r", "a", "-r", "b", "enable")["exit"] == 0  # c is not: its move fails (exit 4)
+    doc = lite6_json(env, "-r", "a", "-r", "b", "-r", "c", "--stop-on-fault", "move", "joint", "90", "0", "0",
+                     "0", "0", "0", "--speed", "5", code=4)
+    status = {a["name"]: a["status"] for a in doc["arms"]}
+    assert status == {"a": "stopped", "b": "stopped", "c": "failed"}, doc  # exit: c's fault, 4
+    for sim in sims:
+        assert sim.call(lambda c: c.s.state) != 1  # nothing left moving
