@@ -228,3 +228,22 @@ def test_stop_on_fault_stops_the_others(cell) -> None:
     assert status == {"a": "stopped", "b": "stopped", "c": "failed"}, doc  # exit: c's fault, 4
     for sim in sims:
         assert sim.call(lambda c: c.s.state) != 1  # nothing left moving
+
+
+def test_set_reads_first_changed_and_check_writes_nothing(cell) -> None:
+    sims, env = cell
+    first = lite6_json(env, "-r", "@cell", "set", "tcp-load", "0.3", "0", "0", "30")
+    assert first["recap"]["changed"] == 3 and {a["status"] for a in first["arms"]} == {"changed"}
+    again = lite6_json(env, "-r", "@cell", "set", "tcp-load", "0.3", "0", "0", "30")
+    assert again["recap"]["ok"] == 3 and [a["result"]["changed"] for a in again["arms"]] == [False] * 3
+    out = run_lite6(["-r", "a", "--trace", "set", "tcp-load", "0.3", "0", "0", "30"], env)
+    assert out.returncode == 0 and "set_load_param" not in out.stderr and "nothing sent" in out.stdout
+    # --check: reads the arm, says it would change, sends no write
+    out = run_lite6(["-r", "a", "--trace", "--json", "set", "tcp-load", "0.5", "0", "0", "30", "--check"], env)
+    assert out.returncode == 0, out.stderr
+    doc = json.loads(out.stdout)
+    assert doc["changed"] is True and doc["check"] is True and doc["before"] == pytest.approx([0.3, 0, 0, 30], abs=1e-3)
+    assert "set_load_param" not in out.stderr
+    assert lite6_json(env, "-r", "a", "get", "tcp-load")["tcp_load"]["mass"] == pytest.approx(0.3, abs=1e-3)
+    # a setting lite6 cannot read back: --check refuses rather than guess
+    assert run_lite6(["-r", "a", "set", "fence", "on", "--check"], env).returncode == 2

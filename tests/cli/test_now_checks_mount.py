@@ -108,7 +108,8 @@ def test_errors_show_the_details_of_the_error(lite6):
 def test_set_mount_is_the_sdks_gravity_and_get_mount_gives_the_angles_back(lite6):
     r = lite6("--json", "set", "mount", "--tilt", "90", "--rotation", "30")
     assert r.returncode == 0, r.stderr
-    assert json.loads(r.stdout) == {"set": "mount", "values": ["90.0", "30.0"], "register": "set_gravity_dir"}
+    assert json.loads(r.stdout) == {"set": "mount", "values": ["90.0", "30.0"], "register": "set_gravity_dir",
+                                    "changed": True}
     assert json.loads(lite6("--json", "get", "gravity").stdout)["gravity"] == pytest.approx(
         [math.cos(math.radians(30)), -0.5, 0.0], abs=1e-6)
     assert json.loads(lite6("--json", "get", "mount").stdout)["mount"] == {
