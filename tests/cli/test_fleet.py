@@ -247,3 +247,14 @@ def test_set_reads_first_changed_and_check_writes_nothing(cell) -> None:
     assert lite6_json(env, "-r", "a", "get", "tcp-load")["tcp_load"]["mass"] == pytest.approx(0.3, abs=1e-3)
     # a setting lite6 cannot read back: --check refuses rather than guess
     assert run_lite6(["-r", "a", "set", "fence", "on", "--check"], env).returncode == 2
+
+
+def test_the_python_api_connects_by_inventory_name(cell) -> None:
+    import lite6cli as lite6
+
+    sims, env = cell
+    with lite6.connect("c", environ=env) as arm:  # the inventory in env's config folder
+        assert arm.target == sims[2].target
+        arm.enable()
+        arm.move_joint([5, 0, 10, 0, 5, 0], speed=60)
+    assert lite6_json(env, "-r", "c", "get", "joints")["joints"] == pytest.approx([5, 0, 10, 0, 5, 0], abs=0.01)
