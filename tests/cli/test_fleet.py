@@ -102,7 +102,7 @@ def test_fan_out_moves_every_arm_and_sets_each(cell) -> None:
         joints = lite6_json(env, "-r", sim.target, "get", "joints")["joints"]
         assert joints == pytest.approx([10, 5, 20, 0, 15, -5], abs=0.01)
     assert lite6_json(env, "-r", "@cell", "--serial", "1", "set", "tcp-offset", "0", "0", "40", "0", "0", "0",
-                      )["recap"]["ok"] == 3
+                      )["recap"]["changed"] == 3
     for sim in sims:
         assert lite6_json(env, "-r", sim.target, "get", "tcp-offset")["tcp_offset"][2] == pytest.approx(40)
 
