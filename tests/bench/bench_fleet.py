@@ -59,12 +59,18 @@ def main() -> None:
     tmp = Path(tempfile.mkdtemp(prefix="bench-fleet-"))
     env = {k: v for k, v in os.environ.items() if not k.startswith("LITE6_")}
     env.update(XDG_STATE_HOME=str(tmp / "state"), XDG_CONFIG_HOME=str(tmp / "config"))
-    base = base_port(args.arms)
-    server = subprocess.Popen([sys.executable, "-m", "lite6cli", "--json", "sim", "serve", "--port", str(base),
-                               "--arms", str(args.arms)], env=env, stdout=subprocess.PIPE, text=True)
+    for _attempt in range(3):  # a port taken between the look and the bind: another run of ports
+        base = base_port(args.arms)
+        server = subprocess.Popen([sys.executable, "-m", "lite6cli", "--json", "sim", "serve", "--port", str(base),
+                                   "--arms", str(args.arms)], env=env, stdout=subprocess.PIPE,
+                                  stderr=subprocess.DEVNULL, text=True)
+        lines = [server.stdout.readline() for _ in range(args.arms)]  # one "listening" line per arm
+        if all(lines):
+            break
+        server.wait(10)
+    else:
+        raise RuntimeError("sim serve --arms did not start")
     try:
-        for _ in range(args.arms):
-            json.loads(server.stdout.readline())  # one "listening" line per arm
         targets = [f"tcp://127.0.0.1:{base + STEP * k}" for k in range(args.arms)]
         inv = tmp / "inventory.yaml"
         inv.write_text("lab:\n  hosts:\n" + "".join(f"    arm{k:02d}:\n      lite6_target: {t}\n"
