@@ -258,3 +258,27 @@ def test_the_python_api_connects_by_inventory_name(cell) -> None:
         arm.enable()
         arm.move_joint([5, 0, 10, 0, 5, 0], speed=60)
     assert lite6_json(env, "-r", "c", "get", "joints")["joints"] == pytest.approx([5, 0, 10, 0, 5, 0], abs=0.01)
+
+
+@pytest.mark.parametrize("cell", [4], indirect=True)
+def test_wait_lease_waits_for_the_first_mover(cell) -> None:
+    sims, env = cell
+    lite6_json(env, "-r", "a", "enable")
+    first = subprocess.Popen([sys.executable, "-m", "lite6cli", "-r", "a", "move", "joint", "40", "0", "0",
+                              "0", "0", "0", "--speed", "10"], env=env, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 30
+        while sims[0].call(lambda c: c.s.state) != 1:
+            assert time.monotonic() < deadline and first.poll() is None
+            time.sleep(0.02)
+        # queued behind the first: it waits for the lease, then moves from where the first ended
+        second = run_lite6(["-r", "a", "--wait-lease", "120", "--json", "move", "joint", "0", "0", "0", "0", "0",
+                            "0", "--speed", "60"], env)
+        assert first.wait(60) == 0, first.stderr.read() if first.stderr else ""
+        assert second.returncode == 0, second.stderr
+    finally:
+        if first.poll() is None:
+            first.kill()
+        first.communicate()
+    assert lite6_json(env, "-r", "a", "get", "joints")["joints"] == pytest.approx([0] * 6, abs=0.01)
