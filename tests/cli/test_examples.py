@@ -38,6 +38,9 @@ EXCLUDED = {
 # an example that waits until stopped -> the command that is run instead, bounded
 VARIANTS = {
     "lite6 monitor --rate 5": "lite6 monitor --rate 5 --count 2",
+    # the page serves until Ctrl-C (a browser looks at it in tests/plot/test_view_browser.py)
+    "lite6 view --port 8080": "lite6 view --port 8080 --seconds 1",
+    "lite6 view recipes/pick_and_place.yaml --port 8081": "lite6 view recipes/pick_and_place.yaml --port 8081 --seconds 1",
     # a cell that runs until its stop input: SIGUSR1 asks for the end of the cycle, exit 0
     "lite6 run recipes/control/guarded_cell.yaml --allow-recover":
         "timeout --preserve-status -s USR1 15 lite6 run recipes/control/guarded_cell.yaml --allow-recover",
@@ -166,7 +169,10 @@ class Runner:
             self._object_under_the_cup()
         if verb == "move" and line.split()[2] in STARTS:
             self.quick(*STARTS[line.split()[2]])
-        return self.run(line, stdin="\n" * 200 if "--step" in line else "")  # Enter at every step
+        result = self.run(line, stdin="\n" * 200 if "--step" in line else "")  # Enter at every step
+        if verb == "mode":  # `mode set ...` changed it: the next example sets its own again
+            self.mode = ""
+        return result
 
     def _object_under_the_cup(self) -> None:
         path = Path(self.env["XDG_STATE_HOME"]) / "lite6" / "sim" / "default.json"
