@@ -161,13 +161,13 @@ class Connection:
             self.protocol = PROTOCOL_KEEPALIVE
         return self.version
 
-    def _receive(self, deadline: float, too_late: Callable[[], str]) -> bytes | None:
+    def _receive(self, deadline: float, too_late: str) -> bytes | None:
         """The next bytes before `deadline` (monotonic), or None when a read timed out (look
-        again); ConnectionFailed with `too_late()` once the deadline passed, or when the peer
+        again); ConnectionFailed saying `too_late` once the deadline passed, or when the peer
         closed. Both request kinds wait for their reply with this."""
         left = deadline - time.monotonic()
         if left <= 0:
-            raise ConnectionFailed(too_late())
+            raise ConnectionFailed(too_late)
         try:
             data = self.transport.recv(left)
         except TimeoutError:
@@ -246,7 +246,7 @@ class Connection:
                         return mb.split(reply)[3]
                     except ValueError as exc:
                         raise ConnectionFailed(f"malformed Modbus-TCP reply: {exc}") from None
-                data = self._receive(deadline, lambda: f"no Modbus-TCP reply from {self.description} within {wait:g} s")
+                data = self._receive(deadline, f"no Modbus-TCP reply from {self.description} within {wait:g} s")
                 if data is None:
                     continue
                 try:
@@ -297,9 +297,8 @@ class Connection:
                 if rsp.register != spec.number:
                     raise ConnectionFailed(f"reply names register {rsp.register}, expected {spec.number}")
                 return rsp
-            data = self._receive(deadline, lambda got=received, odd=stray, fb=feedback: (
-                f"no reply to {spec.name} from {self.description} within {wait:g} s"
-                + _instead(got, odd, fb, self._splitter.pending)))
+            data = self._receive(deadline, f"no reply to {spec.name} from {self.description} within {wait:g} s"
+                                 + _instead(received, stray, feedback, self._splitter.pending))
             if data is None:
                 continue
             received += len(data)
