@@ -33,6 +33,8 @@ TOOL_OUTPUTS = 2  # TO0, TO1
 CONTROLLER_INPUTS = 16  # 0-7 CI0-CI7, 8-15 DI0-DI7 (§6.9)
 CONTROLLER_OUTPUTS = 16  # 0-7 CO0-CO7, 8-15 DO0-DO7
 CONTROLLER_ANALOG_OUTPUTS = 2  # AO0, AO1
+CONTROLLER_ANALOG_INPUTS = 2  # AI0, AI1 (cgpio_get_analog1/2)
+TOOL_ANALOG_INPUTS = 2  # AI0, AI1 on the end effector (§6.8)
 
 # -- the Lite 6 gripper and vacuum gripper: (TO0, TO1) levels for each action (§11) ---------------
 GRIPPER_OUTPUTS = {"open": (1, 0), "close": (0, 1), "stop": (0, 0), "on": (1, 0), "off": (0, 1)}

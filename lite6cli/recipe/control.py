@@ -13,7 +13,6 @@ import os
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
-from ..app.pins import pin_range
 from . import fields as F
 from .expr import READS, Expr, ExprError, compile_cond, compile_expr
 from .loader import Map, Node, Scalar, Seq, flag, kind_of
@@ -32,6 +31,7 @@ from .program import (
     Stop,
     Watch,
 )
+from .reads import arg_range
 from .steps import level, pin
 
 if TYPE_CHECKING:
@@ -173,30 +173,48 @@ def expression(x: Expander, frame: Frame, node: Node | None, what: str, boolean:
                                                             pos))
             ok = False
     if expr.calls:
-        ok = _check_reads(x, node, offset, expr.tree) and ok
+        ok = _check_reads(x, node, offset, expr.tree, frame.scope) and ok
     if ok and boolean and expr.kind == "number":
         p.add(node.mark, f"{what}: '{text.strip()}' is a number, not a condition (compare it: {text.strip()} > 0)")
         return None
     return expr if ok else None
 
 
-def _check_reads(x: Expander, node: Scalar, offset: int, tree: tuple) -> bool:
-    """Pin numbers written as numbers are range-checked before the run."""
+def _check_reads(x: Expander, node: Scalar, offset: int, tree: tuple, scope: dict) -> bool:
+    """Every read's argument known before the run (a number, or names the run does not change) is
+    range-checked here, against the table the run uses (reads.arg_range): nothing moves first."""
     ok = True
     stack = [tree]
     while stack:
         t = stack.pop()
         if not isinstance(t, tuple) or not t:
             continue
-        if t[0] == "call" and t[1] in PIN_READS and t[2][0][0] == "num":
-            io, inputs = PIN_READS[t[1]]
-            pins, n = pin_range(io, inputs), t[2][0][1]
-            if n not in pins:
+        allowed = arg_range(t[1]) if t[0] == "call" else None
+        if allowed is not None and t[2] and _static(t[2][0], scope):
+            try:
+                n = Expr("", t[2][0], ()).evaluate(scope)
+            except ExprError:
+                n = None
+            if n is not None and (isinstance(n, bool) or n != int(n) or int(n) not in allowed):
+                what = "the pins are" if t[1] in PIN_READS else "expected"
                 F.expression_problem(x.problems, node, offset, ExprError(
-                    f"{t[1]}({n}): the pins are {pins[0]} .. {pins[-1]}", t[3]))
+                    f"{t[1]}({F.show(n)}): {what} {allowed[0]} .. {allowed[-1]}", t[3]))
                 ok = False
         stack.extend(c for c in t[1:] if isinstance(c, tuple))
     return ok
+
+
+def _static(tree: tuple, scope: dict) -> bool:
+    """No read and no run-time variable in this part of an expression: its value is known now."""
+    stack = [tree]
+    while stack:
+        t = stack.pop()
+        if not isinstance(t, tuple) or not t:
+            continue
+        if t[0] == "call" or (t[0] == "name" and (t[1] not in scope or type(dict.get(scope, t[1])) is Dyn)):
+            return False
+        stack.extend(c for c in t[1:] if isinstance(c, tuple))
+    return True
 
 
 # -- if --------------------------------------------------------------------------------------------
@@ -299,6 +317,16 @@ def _loop(x: Expander, frame: Frame, key: Scalar, kind: str, body: Node | None, 
         jump.target = end
 
 
+def _body_anyway(x: Expander, frame: Frame, body: Node | None) -> None:
+    """A loop refused for its header: its body is still checked, as a loop's body (one error per
+    fault: its `break` is not also "outside a loop")."""
+    x.loops.append(LoopContext())
+    try:
+        x.steps(frame, body)
+    finally:
+        x.loops.pop()
+
+
 def read_while(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
     """while: {cond:, max:, steps: [...]} (tested before each iteration); until: the same, until true."""
     kind = key.text
@@ -308,7 +336,7 @@ def read_while(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
     cond = expression(x, frame, m.get("cond"), "cond", boolean=True)
     maximum, ok = _max(x, frame, m, kind, key)
     if cond is None or not ok:
-        x.steps(frame, m.get("steps"))  # still checked
+        _body_anyway(x, frame, m.get("steps"))
         return
     _loop(x, frame, key, kind, m.get("steps"), cond=cond, cond_mark=m.get("cond").mark, maximum=maximum,
           jump_if=(kind == "until"))
@@ -324,7 +352,7 @@ def read_forever(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
             return
     maximum, ok = _max(x, frame, m, "forever", key)
     if not ok:
-        x.steps(frame, m.get("steps"))
+        _body_anyway(x, frame, m.get("steps"))
         return
     _loop(x, frame, key, "forever", m.get("steps"), maximum=maximum)
 
@@ -357,7 +385,7 @@ def repeat_at_run_time(x: Expander, frame: Frame, node: Map, key: Scalar) -> Non
         cond = expression(x, frame, m.get("until"), "until", boolean=True)
         maximum, ok = _max(x, frame, m, "repeat", key)
     if (times is None and cond is None) or not ok:
-        x.steps(frame, m.get("steps"))
+        _body_anyway(x, frame, m.get("steps"))
         return
     _loop(x, frame, key, "repeat", m.get("steps"), cond=cond, cond_mark=m.get("until").mark if cond else None,
           before=False, jump_if=False, maximum=maximum, var=var, times=times)
@@ -379,7 +407,7 @@ def read_break(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
 def read_stop(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
     """stop, stop: "message", or stop: {message:, exit: N}: end the recipe here, cleanly."""
     p = x.problems
-    message, code = "stopped by the recipe", 0
+    message, code, text = "stopped by the recipe", 0, None
     if isinstance(node, Map):
         m = F.mapping(p, node, "stop", (), ("message", "exit"))
         if m is None:
@@ -387,13 +415,15 @@ def read_stop(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
         if m.get("message") is not None:
             message = F.interpolate(p, m.get("message"), frame.scope) if isinstance(m.get("message"), Scalar) \
                 else F.text(p, m.get("message"), "message")
+            text = m.get("message") if isinstance(m.get("message"), Scalar) else None
         if m.get("exit") is not None:
             code = F.integer(p, m.get("exit"), frame.scope, "exit", 0, 125)
     elif isinstance(node, Scalar) and node.value is not None:
-        message = F.interpolate(p, node, frame.scope)
+        message, text = F.interpolate(p, node, frame.scope), node
     if message is None or code is None:
         return
-    x.control(Stop(message, code, key.mark))
+    dynamic = text is not None and frame.scope.dynamic and uses_dyn(text, frame.scope)
+    x.control(Stop(message, code, key.mark, text if dynamic else None, frame.scope if dynamic else None))
 
 
 def read_resume(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:

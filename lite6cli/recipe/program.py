@@ -115,6 +115,8 @@ class Stop:
     message: str
     code: int
     mark: Mark
+    text: Any = None  # the message's node when it names a run-time variable: read again when it runs
+    scope: dict | None = None
 
 
 @dataclass(slots=True)

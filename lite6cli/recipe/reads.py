@@ -14,7 +14,25 @@ from ..app import values as A
 from ..app.pins import pin_range
 from ..client.arm import Arm
 from ..protocol import toolio
+from ..protocol.units import JOINT_LIMITS_DEG
 from .expr import ExprError, Number
+
+JOINTS = len(JOINT_LIMITS_DEG)  # pose() has as many values: x y z roll pitch yaw
+
+
+def arg_range(name: str) -> range | None:
+    """The numbers a read takes as its argument, or None for a read without one. The one table
+    validation (recipe/control.py) and the run share, from the protocol's pin and joint counts."""
+    if name in ("controller_input", "tool_input", "controller_output", "tool_output"):
+        io, what = name.split("_")
+        return pin_range(io, what == "input")
+    if name == "analog_input":
+        return range(toolio.CONTROLLER_ANALOG_INPUTS)
+    if name == "tool_analog":
+        return range(toolio.TOOL_ANALOG_INPUTS)
+    if name in ("pose", "joint"):
+        return range(1, JOINTS + 1)
+    return None
 
 
 class ArmReads:
@@ -25,20 +43,20 @@ class ArmReads:
         arm = self.arm()
         if name in ("controller_input", "tool_input", "controller_output", "tool_output"):
             io, what = name.split("_")
-            n = self._index(args[0], pin_range(io, what == "input"), name, offset)
+            n = self._index(args[0], arg_range(name), name, offset)
             if what == "input":
                 return arm.digital_input(io, n)
             return (arm.controller_io() if io == "controller" else arm.tool_io())["outputs"][n]
         if name == "object_detected":
             return arm.digital_input("tool", 0)
         if name == "analog_input":
-            n = self._index(args[0], range(2), name, offset)
+            n = self._index(args[0], arg_range(name), name, offset)
             return round(toolio.raw_to_analog(arm.call(f"cgpio_get_analog{n + 1}")["raw"]), 4)
         if name == "tool_analog":
-            n = self._index(args[0], range(2), name, offset)
+            n = self._index(args[0], arg_range(name), name, offset)
             return arm.tool_io()["analog_volts"][n]
         if name in ("pose", "joint"):
-            n = self._index(args[0], range(1, 7), name, offset)
+            n = self._index(args[0], arg_range(name), name, offset)
             if name == "joint":
                 return A.joints_from_wire(self.units, arm.joints())[n - 1]
             return A.pose_from_wire(self.units, arm.pose())[n - 1]

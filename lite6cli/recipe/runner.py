@@ -301,7 +301,7 @@ class Runner:
             elif kind is P.LoopNext:
                 pc = self.loop_next(ins, pc)
             elif kind is P.Stop:
-                raise RecipeStopped(ins.message, ins.code)
+                raise RecipeStopped(self.stop_message(ins), ins.code)
             elif kind is P.Resume:
                 raise _Resumed()
             else:  # pragma: no cover - validation emits nothing else
@@ -344,6 +344,14 @@ class Runner:
         new.index, new.pc, new.trail, new.calls = op.index, op.pc, op.trail, op.calls
         return new
 
+    def stop_message(self, ins: P.Stop) -> str:
+        """A stop's message with its {expressions} read now: a run-time variable has the value the
+        run reached (recipes/README.md, run-time variables)."""
+        if ins.text is None:
+            return ins.message
+        text = F.interpolate(F.Problems(), ins.text, P.Bound(ins.scope, self.store))
+        return ins.message if text is None else text
+
     def evaluate(self, expr, scope: dict, mark: Mark):
         try:
             return expr.evaluate(P.Bound(scope, self.store), self.reads)
@@ -353,13 +361,16 @@ class Runner:
     def loop_next(self, ins: P.LoopNext, pc: int) -> int:
         info = ins.info
         n = self.store[info.key] = self.store.get(info.key, 0) + 1
-        self.loop_counts[info.key] = max(self.loop_counts.get(info.key, 0), n)
+        # an iteration counts once it begins: the rehearsal's cap and max: end the loop before the nth
+        taken = n - 1 if (info.max is not None and n > info.max) else n
         if ins.index_key is not None:
             self.store[ins.index_key] = n - 1
         if self.options.simulated and not info.counted and self._rehearsed_enough(info.key, n):
-            self.notes.append(f"{info.mark.where}: the {info.kind} loop was taken {REHEARSAL_LOOPS} times in "
+            self.loop_counts[info.key] = max(self.loop_counts.get(info.key, 0), n - 1)
+            self.notes.append(f"{info.mark.where}: the {info.kind} loop was taken {n - 1} times in "
                               "the rehearsal, then left (its condition did not end it)")
             return ins.end
+        self.loop_counts[info.key] = max(self.loop_counts.get(info.key, 0), taken)
         if info.max is not None and n > info.max:
             raise LoopLimit(f"the {info.kind} loop at {info.mark.where} reached its max: {info.max} iterations",
                             hint="raise max:, or check why its condition never ended it")
@@ -612,7 +623,10 @@ class Runner:
             op = self.current or Op("none", {}, Mark(str(self.plan.path), 1, 1), "before the first step")
         else:
             op = at if not self.chain else self.chain[0][0]
-            op = steps[op.index] if op.reread is None else op
+            if steps[op.index].reread is not None and self.current is not None and self.current.index == op.index:
+                op = self.current  # named with the values it ran with, not those it was validated with
+            elif op.reread is None:
+                op = steps[op.index]
         self.chain = []
         reason = (signals.describe(exc) + (" (Ctrl-C)" if signals.signum_of(exc) == signals.SIGINT else "")
                   if interrupted else str(exc))

@@ -87,7 +87,8 @@ class Trace:
 
 @dataclass
 class CheckResult:
-    durations: dict[int, float] = field(default_factory=dict)  # step index -> simulated seconds
+    durations: dict[int, float] = field(default_factory=dict)  # step index -> simulated seconds, every run summed
+    runs: dict[int, int] = field(default_factory=dict)  # step index -> how often it ran (absent: never)
     failure: Lite6Error | None = None
     failed_step: int | None = None
     total: float = 0.0
@@ -115,6 +116,7 @@ class _Collect(Events):
 
     def finished(self, index: int, op: Op, duration: float) -> None:
         self.result.durations[index] = self.result.durations.get(index, 0.0) + duration
+        self.result.runs[index] = self.result.runs.get(index, 0) + 1
         if index in self.running:
             self.running.remove(index)
         self.last = index

@@ -104,7 +104,7 @@ def test_forever_break_continue_and_stop_with_exit_code(write):
           - log: never
         """)
     assert log.messages == ["n1", "n3", "n4", "i0", "i2"]
-    assert (str(runner.ended_by), runner.ended_by.code) == ("stopped at 0", 7)  # the message reads vars: as given
+    assert (str(runner.ended_by), runner.ended_by.code) == ("stopped at 5", 7)  # read when it runs, like log
 
 
 def test_a_loop_past_its_max_fails_after_stopping(write):

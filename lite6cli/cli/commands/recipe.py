@@ -83,8 +83,9 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
         cause = result.failure.__cause__ or result.failure
         raise ControllerError(f"{where} fails on the simulator: {cause}",
                               hint="change the step (or what comes before it); `lite6 run` would stop there")
-    steps = [{"step": i + 1, **op.describe(), "duration": round(result.durations.get(i, 0.0), 3)}
-             for i, op in enumerate(plan.steps)]
+    # a step's duration sums every time it ran; "runs" says how often (0: a branch not taken)
+    steps = [{"step": i + 1, **op.describe(), "duration": round(result.durations.get(i, 0.0), 3),
+              "runs": result.runs.get(i, 0)} for i, op in enumerate(plan.steps)]
     data = {"recipe": plan.name, "file": display_path(plan.path), "valid": True, "simulated": True,
             "start": describe(env, start), "steps": steps, "total": round(result.total, 3),
             "end": {"joints": [round(v, 6) for v in A.joints_from_wire(env.units, result.end_joints)],
@@ -96,9 +97,11 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
     def human(e: Environment, d: dict) -> None:
         e.stdout.write(f"{d['file']}: valid; {total} steps, every one runs on the simulator\n")
         e.stdout.write(f"start: {_start_line(d['start'])}\n")
-        print_table(e, ("step", "action", "where", "duration", "what"),
-                    [(s["step"], s["action"], f"{s['file']}:{s['line']}", f"{s['duration']:.2f} s", s["label"])
-                     for s in d["steps"]])
+        print_table(e, ("step", "action", "where", "runs", "duration", "what"),
+                    [(s["step"], s["action"], f"{s['file']}:{s['line']}", s["runs"] or "-", _duration(s),
+                      s["label"]) for s in d["steps"]])
+        if any(s["runs"] > 1 for s in d["steps"]):
+            e.stdout.write("duration: the step's simulated time summed over all its runs\n")
         for where, n in d.get("loops", {}).items():
             e.stdout.write(f"loop {where}: taken {n} time{'s' if n != 1 else ''} in the rehearsal\n")
         for note in d.get("notes", ()):
@@ -108,6 +111,14 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
         e.stdout.write(f"total {d['total']:.2f} s (simulated)\n")
 
     emit(env, data, human)
+
+
+def _duration(step: dict) -> str:
+    if not step["runs"]:
+        return "not taken"  # a branch the rehearsal did not enter (or after a stop)
+    if step["runs"] == 1:
+        return f"{step['duration']:.2f} s"
+    return f"{step['duration']:.2f} s ({step['duration'] / step['runs']:.2f} s each)"
 
 
 def _start_line(start: dict) -> str:
