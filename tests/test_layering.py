@@ -90,6 +90,7 @@ ALLOWED = {
 # Single modules with one more edge each, by design.
 EXTRA = {
     "app.connect": {"sim.embedded"},  # the composition root: opens the embedded simulator for `sim`
+    "app.rehearse": {"sim.embedded"},  # a check-only move's path, rehearsed on a throwaway simulator
     "cli.commands.sim": {"sim"},  # the `sim` verb serves, resets and inspects the simulator
     "cli.commands.shell": {"repl"},
     "cli.commands.run": {"recipe"},

@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
+from ..app.startpoint import Start, seed
 from ..client.arm import Arm, describe_error
 from ..client.connection import Connection
 from ..client.transport import EmbeddedTransport
@@ -21,7 +22,6 @@ from ..protocol.reports import decode_report
 from ..sim.embedded import TICK, EmbeddedSim
 from .model import Op, Plan
 from .runner import Events, Options, Runner
-from .startpoint import Start, seed
 
 MAX_SIM_SECONDS = 24 * 3600.0  # a step that has not finished after a simulated day never will
 
@@ -172,7 +172,7 @@ def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
           start: Start | None = None, script: Sequence[dict] | None = None) -> CheckResult:
     """Run every step on a throwaway simulator; the durations, and the first failure if any;
     with `trace`, the path the arm took (CheckResult.trace). The throwaway starts as `start`
-    (an arm's joints and settings, recipe/startpoint.py), else at `joints`, else freshly
+    (an arm's joints and settings, app/startpoint.py), else at `joints`, else freshly
     powered on. A loop that ends on a condition is taken at most runner.REHEARSAL_LOOPS times.
     With an input `script` (timed actions, as app/siminputs.py reads them) the inputs change on
     the simulator's clock: `wait_for` waits for them, and a loop on a condition runs until the

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import click
@@ -10,6 +11,7 @@ from ...app import values as A
 from ...app.env import Environment
 from ...app.motion_checks import check_relative, check_relative_joints, circle_end
 from ...app.output import emit, format_value
+from ...client.arm import Arm
 from ...errors import EXIT_OTHER, BadInput
 from ...protocol import codes
 from ..options import NUMBER, NUMBERS, json_option, number
@@ -26,8 +28,9 @@ def motion_options(fn):
 
 def check_option(fn):
     return click.option("--check-only", is_flag=True,
-                        help="Ask the controller whether it can make this move from where the arm is; "
-                             "move nothing (exit 1 when it cannot).")(fn)
+                        help="Ask the controller whether it can make this move from where the arm is, and "
+                             "rehearse its whole path on a throwaway simulator; move nothing (exit 1 "
+                             "when either says no, naming where the path stops).")(fn)
 
 
 def ask_first(env: Environment, check_only: bool, wait: bool, wait_timeout: float | None) -> None:
@@ -37,8 +40,10 @@ def ask_first(env: Environment, check_only: bool, wait: bool, wait_timeout: floa
         wait_for_motion(env, env.arm(), timeout=wait_timeout)
 
 
-def checked(env: Environment, what: str, reply: dict[str, Any]) -> int:
-    """A check-only move's answer: 0 it can, 1 it cannot (the error it would raise named)."""
+def checked(env: Environment, what: str, reply: dict[str, Any], send: Callable[[Arm], Any]) -> int:
+    """A check-only move's answer: 0 it can, 1 it cannot. Both the controller's answer (where the
+    move ends) and a rehearsal of the whole path (app/rehearse.py: `send` is the same request,
+    made on a throwaway simulated arm) must say yes; the first that says no is named."""
     arm = env.arm()
     result = reply.get("check_result", 0) if not arm.dry_run else 0
     data: dict[str, Any] = {"command": what, "check_only": True, "can_move": result == 0,
@@ -46,11 +51,31 @@ def checked(env: Environment, what: str, reply: dict[str, Any]) -> int:
     if result:
         c = codes.error(result)
         data.update(error=c.name, meaning=c.meaning)
-    emit(env, data, lambda e, d: e.stdout.write(
-        f"{what}: the controller can make this move (nothing moved)\n" if d["can_move"] else
-        f"{what}: the controller cannot make this move: error {result} ({d['error']}): {d['meaning']} "
-        "(nothing moved)\n"))
-    return 0 if result == 0 else EXIT_OTHER
+    elif not arm.dry_run:
+        from ...app.rehearse import path_fails
+
+        failed = path_fails(arm, send)
+        data["path_rehearsed"] = True
+        if failed is not None:
+            at = [round(v, 3) for v in A.pose_from_wire(env.units, failed["pose"])]
+            data.update(can_move=False, error=failed["name"], path_error=failed["error"], meaning=failed["message"],
+                        stops_at=at, travelled_mm=round(failed["travelled"], 1))
+
+    def human(e: Environment, d: dict[str, Any]) -> None:
+        if d["can_move"]:
+            path = ", and its whole path runs on a rehearsal" if d.get("path_rehearsed") else ""
+            e.stdout.write(f"{what}: the controller can make this move{path} (nothing moved)\n")
+        elif d["check_result"]:
+            e.stdout.write(f"{what}: the controller cannot make this move: error {d['check_result']} "
+                           f"({d['error']}): {d['meaning']} (nothing moved)\n")
+        else:
+            xyz = format_value(tuple(d["stops_at"][:3]))
+            e.stdout.write(f"{what}: the controller accepts where it ends, but the path stops on the way: "
+                           f"at X, Y, Z = {xyz} mm ({d['travelled_mm']:g} mm from the start): "
+                           f"{d['meaning']} (rehearsed; nothing moved)\n")
+
+    emit(env, data, human)
+    return 0 if data["can_move"] else EXIT_OTHER
 
 
 def finish(env: Environment, what: str, wait: bool, wait_timeout: float | None, *,
@@ -103,11 +128,15 @@ def joint(env: Environment, joints, speed, acc, radius, relative, check_only, wa
     if relative:
         if not arm.dry_run:
             check_relative_joints(arm.joints(), q)
-        reply = arm.move_relative(q, v, a, r, joint=True, check_only=check_only)
+
+        def send(on: Arm, check: bool = False):
+            return on.move_relative(q, v, a, r, joint=True, check_only=check)
     else:
-        reply = arm.move_joint(q, v, a, r, check_only=check_only)
+        def send(on: Arm, check: bool = False):
+            return on.move_joint(q, v, a, r, check_only=check)
+    reply = send(arm, check_only)
     if check_only:
-        return checked(env, "move joint", reply)
+        return checked(env, "move joint", reply, send)
     target = None if relative else q
     finish(env, "move joint", wait, wait_timeout, target_joints=target)
     return None
@@ -139,11 +168,14 @@ def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle,
     if (relative or tool) and not arm.dry_run:  # where it ends, from where the arm is
         check_relative(arm.pose(), p, tool=tool)
     if relative:
-        reply = arm.move_relative(p, v, a, r, axis_angle=axis_angle, check_only=check_only)
+        def send(on: Arm, check: bool = False):
+            return on.move_relative(p, v, a, r, axis_angle=axis_angle, check_only=check)
     else:
-        reply = arm.move_line(p, v, a, r, tool=tool, axis_angle=axis_angle, check_only=check_only)
+        def send(on: Arm, check: bool = False):
+            return on.move_line(p, v, a, r, tool=tool, axis_angle=axis_angle, check_only=check)
+    reply = send(arm, check_only)
     if check_only:
-        return checked(env, "move line", reply)
+        return checked(env, "move line", reply, send)
     target = None if relative or tool or axis_angle else p
     finish(env, "move line", wait, wait_timeout, target_pose=target)
     return None
@@ -159,9 +191,12 @@ def home(env: Environment, speed, acc, check_only, wait, wait_timeout) -> int | 
     """Move every joint to zero."""
     v, a = A.joint_speed(env.units, speed), A.joint_acc(env.units, acc)
     ask_first(env, check_only, wait, wait_timeout)
-    reply = env.arm().move_home(v, a, check_only=check_only)
+    def send(on: Arm, check: bool = False):
+        return on.move_home(v, a, check_only=check)
+
+    reply = send(env.arm(), check_only)
     if check_only:
-        return checked(env, "move home", reply)
+        return checked(env, "move home", reply, send)
     finish(env, "move home", wait, wait_timeout, target_joints=[0.0] * 6)
     return None
 
@@ -176,9 +211,12 @@ def _circle(env, pose1, pose2, speed, acc, percent, check_only, wait, wait_timeo
         circle_end(arm.pose(), p1, p2, percent)
     if percent is None:  # an arc: from here through POSE1, ending at POSE2
         percent = arm.arc_percent(p1, p2)
-    reply = arm.move_circle(p1, p2, v, a, percent, check_only=check_only)
+    def send(on: Arm, check: bool = False):
+        return on.move_circle(p1, p2, v, a, percent, check_only=check)
+
+    reply = send(arm, check_only)
     if check_only:
-        return checked(env, what, reply)
+        return checked(env, what, reply, send)
     finish(env, what, wait, wait_timeout, extra={"percent": percent})
     return None
 

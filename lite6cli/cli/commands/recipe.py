@@ -66,8 +66,8 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
     sim script`): wait_for waits for them, and a loop on a condition runs until
     the schedule has nothing more to change.
     """
+    from ...app.startpoint import describe, from_target, say_not_copied
     from ...recipe.simcheck import check as simulate
-    from ...recipe.startpoint import describe, from_target, say_not_copied
     from ...recipe.validate import display_path, load_plan
 
     levels, script = _rehearsal_inputs(env, inputs, script_file)
@@ -173,12 +173,12 @@ def plot(env: Environment, file: str, output: str, steps_text: str | None, joint
     first, last = parse_steps(steps_text, len(plan.steps))
     start = None
     if from_target:
-        from ...recipe.startpoint import from_target as read_start
+        from ...app.startpoint import from_target as read_start
 
         start = read_start(env, plan.robot, "the plot")
     result = simulate(plan, speed_scale, inputs=levels, trace=True, start=start, script=script)
     if start is not None:
-        from ...recipe.startpoint import say_not_copied
+        from ...app.startpoint import say_not_copied
 
         say_not_copied(env, start)
     picture = plan_scene(plan, result, first, last, display_path(plan.path), joints=joints)

@@ -15,12 +15,12 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..app import values as A
-from ..app.env import Environment
 from ..client.arm import Arm
 from ..errors import ConnectionFailed, ControllerError
 from ..protocol import codes
 from ..protocol.reports import decode_report
+from . import values as A
+from .env import Environment
 
 Request = tuple[str, dict[str, Any]]  # (register name, wire parameters)
 
