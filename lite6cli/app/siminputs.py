@@ -93,13 +93,23 @@ def script_requests(text: str, source: str, units: Units) -> list[dict[str, Any]
     if not isinstance(items, list) or not items:
         raise BadInput(f"{source}: a script is a list of timed actions, e.g. "
                        "- {after: 2, input: {controller: 2, value: 1}}")
+    nodes = yaml.compose(text, Loader=yaml.SafeLoader).value  # the same list, with where each item is
     out = []
-    for i, item in enumerate(items, 1):
+    for i, (item, node) in enumerate(zip(items, nodes), 1):
         try:
             out.append(_item(item, units))
         except BadInput as exc:
-            raise BadInput(f"{source}: item {i}: {exc}") from None
+            mark = _key_mark(node, getattr(exc, "key", None)) or node.start_mark
+            raise BadInput(f"{source}:{mark.line + 1}:{mark.column + 1}: item {i}: {exc}") from None
     return out
+
+
+def _key_mark(node: Any, key: str | None) -> Any:
+    """Where `key` is written in a mapping node (an unknown key's own place), or None."""
+    for k, _v in getattr(node, "value", ()) if key is not None and node.id == "mapping" else ():
+        if k.value == key:
+            return k.start_mark
+    return None
 
 
 def read_script(path: str, units: Units) -> list[dict[str, Any]]:
@@ -134,7 +144,14 @@ def _item(item: Any, units: Units) -> dict[str, Any]:
         raise BadInput("each item is a mapping like {after: 2, input: {controller: 2, value: 1}}")
     unknown = set(item) - {"after", *ACTIONS}
     if unknown:
-        raise BadInput(f"unknown key {sorted(map(str, unknown))[0]!r} (after, {', '.join(ACTIONS)})")
+        import difflib
+
+        key = sorted(map(str, unknown))[0]
+        close = difflib.get_close_matches(key, ("after", *ACTIONS), n=1, cutoff=0.6)
+        error = BadInput(f"unknown key {key!r}" + (f" (did you mean {close[0]!r}?)" if close else
+                                                    f" (after, {', '.join(ACTIONS)})"))
+        error.key = key  # type: ignore[attr-defined]  # script_requests points at it
+        raise error
     kinds = [k for k in ACTIONS if k in item]
     if len(kinds) != 1:
         raise BadInput(f"one action per item: {', '.join(ACTIONS)}")

@@ -111,6 +111,25 @@ def pose_to_wire(units: Units, values: Sequence[float], *, absolute: bool = True
     return list(arm_units.pose_to_wire(values, radians=units.radians))
 
 
+TINY_MM = 1.0  # a target this close to the base's origin on every axis was most likely typed in metres
+
+
+class TooSmall(BadInput):
+    """A target whose X, Y and Z are all within TINY_MM of the origin: a front end with a person
+    at a terminal may ask and go on; anything else refuses it."""
+
+
+def check_not_metres(values: Sequence[float], what: str = "the target") -> None:
+    """Refuse (TooSmall) an absolute position (mm) that looks typed in metres: `move line 0.25 0 0.2`
+    would put the tool a fraction of a millimetre from the centre of the base. The one check
+    every front end makes on an absolute target (the CLI and shell ask; a recipe refuses)."""
+    if all(abs(v) < TINY_MM for v in values[:3]):
+        xyz = ", ".join(f"{v:g}" for v in values[:3])
+        raise TooSmall(f"{what} X, Y, Z = {xyz} mm is within {TINY_MM:g} mm of the base's origin on every "
+                       "axis: lengths are millimetres (250, not 0.25)",
+                       hint="write the position in mm; add --yes if you do mean this point")
+
+
 def positive(rng: Range, name: str, value: float) -> float:
     """Within `rng` and above zero (a zero speed would never arrive)."""
     check(rng, name, _finite(name, value))

@@ -16,7 +16,7 @@ from .. import __version__
 from ..app.env import Environment
 from ..app.outcome import guarded, stop_if_moved
 from ..errors import EXIT_INTERRUPTED
-from .options import GLOBALS_KEY, TIMEOUT, _set_json, accept_global_options
+from .options import GLOBALS_KEY, TIMEOUT, SuggestingGroup, _set_json, accept_global_options
 
 # name -> (module under lite6cli.cli.commands, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -71,7 +71,7 @@ class _Interruption(BaseException):
         self.interruption = interruption
 
 
-class LazyGroup(click.Group):
+class LazyGroup(SuggestingGroup):
     def invoke(self, ctx: click.Context):
         try:
             return super().invoke(ctx)

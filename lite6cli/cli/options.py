@@ -41,6 +41,18 @@ def showing_group(examples: str) -> Callable[[Callable[[Any], None]], click.Grou
     return make
 
 
+class SuggestingGroup(click.Group):
+    """A group whose subcommands load when used: "did you mean" looks at every name it lists,
+    not only those already loaded (Click's own suggestion sees only `self.commands`)."""
+
+    def resolve_command(self, ctx: click.Context, args: list[str]):
+        try:
+            return super().resolve_command(ctx, args)
+        except click.exceptions.NoSuchCommand:
+            raise click.exceptions.NoSuchCommand(str(args[0]), possibilities=self.list_commands(ctx),
+                                                 ctx=ctx) from None
+
+
 # commands whose positional arguments are numbers: "-30" is a value, not an option
 NUMBERS = {"ignore_unknown_options": True}
 # no number typed on a command line is larger than this (the arm's own ranges are checked in app/)
@@ -54,6 +66,23 @@ class Finite(click.FloatRange):
 
     name = "number"
 
+    def __init__(self, *args: Any, shown: str | None = None, **kw: Any):
+        super().__init__(*args, **kw)
+        self.shown = shown
+
+    def _describe_range(self) -> str:
+        """What --help shows: the real range where it is known (`shown`, the arm's ranges that
+        app/values checks); never the ±SANE guard, which is no limit of the command's."""
+        if self.shown is not None:
+            return self.shown
+        low = None if self.min is None or self.min <= -SANE else self.min
+        high = None if self.max is None or self.max >= SANE else self.max
+        if low is None and high is None:
+            return ""
+        if low is None:
+            return f"at most {high:g}"
+        return f"at least {low:g}" if high is None else f"{low:g} .. {high:g}"
+
     def convert(self, value, param, ctx):
         number = click.FLOAT.convert(value, param, ctx)
         if not math.isfinite(number):
@@ -64,6 +93,45 @@ class Finite(click.FloatRange):
 def number(min: float | None = -SANE, max: float | None = SANE, **kw: Any) -> Finite:
     """A finite number within [min, max] (each bound at most SANE away: None means SANE)."""
     return Finite(-SANE if min is None else min, SANE if max is None else max, **kw)
+
+
+def within(rng: Any) -> Finite:
+    """A number whose real range is the arm's `rng` (protocol/units.py): --help shows it; the one
+    check that refuses a value outside it stays app/values' (every front end shares it)."""
+    return Finite(-SANE, SANE, shown=rng.describe())
+
+
+def refuse_unknown_options(command: click.Command) -> None:
+    """A command that takes negative numbers (NUMBERS: Click passes unknown options on as values)
+    still refuses an option it does not have, by name and with "did you mean", instead of
+    "unexpected extra arguments" or a miscount of its values."""
+    if not command.context_settings.get("ignore_unknown_options") or getattr(command, "_lite6_strict", False):
+        return
+    command._lite6_strict = True  # type: ignore[attr-defined]
+    parse = command.parse_args
+
+    def parse_args(ctx: click.Context, args: list[str]) -> list[str]:
+        known = {o for p in command.get_params(ctx) for o in (*getattr(p, "opts", ()), *getattr(p, "secondary_opts", ()))}
+        for arg in args:
+            if arg == "--":
+                break
+            name = arg.split("=", 1)[0]
+            if not name.startswith("-") or len(name) < 2 or name in known or _is_number(name):
+                continue
+            if not name.startswith("--") and all(f"-{c}" in known for c in name[1:]):
+                continue  # short flags together (-vv)
+            raise click.NoSuchOption(name, possibilities=sorted(o for o in known if o.startswith("--")), ctx=ctx)
+        return parse(ctx, args)
+
+    command.parse_args = parse_args  # type: ignore[method-assign]
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 # a positional number of sane size
@@ -103,6 +171,7 @@ def accept_global_options(command: click.Command) -> click.Command:
     if getattr(command, "_lite6_globals", False):
         return command
     command._lite6_globals = True  # type: ignore[attr-defined]
+    refuse_unknown_options(command)
     taken = {opt for p in command.params for opt in getattr(p, "opts", ())}
     for opts, kw in _GLOBAL_OPTIONS:
         if not taken.intersection(opts):

@@ -36,6 +36,9 @@ def parse_target(text: str) -> Target:
             raise BadInput(f"bad simulator name in target {text!r}")
         return Target("sim", name=name)
     rest = text[len("tcp://"):] if text.startswith("tcp://") else text
+    guess = _mistyped_scheme(text)
+    if guess is not None:
+        raise BadInput(f"target {text!r}: did you mean {guess!r}? (use sim, sim://NAME or tcp://HOST[:PORT])")
     if "://" in rest:
         raise BadInput(f"unknown target scheme in {text!r} (use sim, sim://NAME or tcp://HOST[:PORT])")
     host, sep, port_text = rest.rpartition(":")
@@ -50,6 +53,31 @@ def parse_target(text: str) -> Target:
     if not 1 <= port <= 65535:
         raise BadInput(f"target {text!r}: port out of range")
     return Target("tcp", host=host, port=port)
+
+
+def _mistyped_scheme(text: str) -> str | None:
+    """`sim:/default`, `sim:left`, `smi://left`, `tcp:/host`: the target meant, or None. A host
+    and its port (`arm:502`, `localhost:1502`) is not a scheme."""
+    head, sep, tail = text.partition(":")
+    if not sep or text.startswith(("sim://", "tcp://")):
+        return None
+    body = tail.lstrip("/")
+    if not head.isalpha() or not body or (body.isdigit() and "/" not in tail):
+        return None
+    word = head.lower()
+    for scheme in ("sim", "tcp"):  # one letter wrong, missing, extra, or two swapped (not ftp)
+        if sorted(word) == sorted(scheme) or _one_edit(word, scheme):
+            return f"{scheme}://{body}"
+    return None
+
+
+def _one_edit(a: str, b: str) -> bool:
+    if abs(len(a) - len(b)) > 1:
+        return False
+    if len(a) == len(b):
+        return sum(x != y for x, y in zip(a, b)) == 1
+    short, long_ = sorted((a, b), key=len)
+    return any(long_[:i] + long_[i + 1:] == short for i in range(len(long_)))
 
 
 def resolve_target(option: str | None, environ: Mapping[str, str], config: Mapping[str, object]) -> Target:

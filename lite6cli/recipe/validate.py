@@ -444,6 +444,12 @@ class Expander:
             return
         self.spend(file_node.mark, CALL_WORK)
         path = (frame.file.path.parent / name).resolve()
+        if file_node is node and frame.file.procedures and not path.exists():
+            hint = F.suggest(name, frame.file.procedures)  # `call: pik` meant the procedure pick
+            if hint:
+                p.add(file_node.mark, f"call: no procedure '{name}' in {frame.file.display} and no file of "
+                      f"that name{hint}")
+                return
         if path in frame.stack:
             chain = " -> ".join(display_path(s) for s in (*frame.stack, path))
             p.add(file_node.mark, f"include cycle: {chain}")

@@ -281,10 +281,10 @@ MOVE = (*QUEUE, "check_only")
 HANDLERS: dict[str, Handler] = {
     "move joint": Handler(_move_joint, ("joints", "speed", "acc", "radius", "relative"), MOVE),
     "move line": Handler(_move_line, ("pose", "speed", "acc", "radius", "relative", "tool", "axis_angle", "wait"),
-                         ("wait_timeout", "check_only")),
+                         ("wait_timeout", "check_only", "yes")),
     "move home": Handler(_move_home, ("speed", "acc"), MOVE),
-    "move circle": Handler(_move_circle, ("pose1", "pose2", "percent", "speed", "acc"), MOVE),
-    "move arc": Handler(_move_arc, ("via", "end", "speed", "acc"), MOVE),
+    "move circle": Handler(_move_circle, ("pose1", "pose2", "percent", "speed", "acc"), (*MOVE, "yes")),
+    "move arc": Handler(_move_arc, ("via", "end", "speed", "acc"), (*MOVE, "yes")),
     "gripper open": _gripper("open"),
     "gripper close": _gripper("close"),
     "gripper stop": _gripper("stop"),

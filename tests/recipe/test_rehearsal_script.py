@@ -66,7 +66,7 @@ def test_a_bad_script_is_refused_before_the_rehearsal(write, cli):
     write("r.yaml", RECIPE)
     write("bad.yaml", "- {after: 1, input: {controller: 99, value: 1}}\n")
     code, out, err = cli("recipe", "check", "r.yaml", "--input-script", "bad.yaml")
-    assert code == 2 and "bad.yaml: item 1: controller input pin 99 does not exist" in err
+    assert code == 2 and "bad.yaml:1:3: item 1: controller input pin 99 does not exist" in err, err
 
 
 def test_a_loop_that_only_polls_lets_simulated_time_pass(write):

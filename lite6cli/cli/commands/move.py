@@ -13,8 +13,8 @@ from ...app.motion_checks import check_relative, check_relative_joints, circle_e
 from ...app.output import emit, format_value
 from ...client.arm import Arm
 from ...errors import EXIT_OTHER, BadInput
-from ...protocol import codes
-from ..options import NUMBER, NUMBERS, json_option, number
+from ...protocol import codes, units
+from ..options import NUMBER, NUMBERS, confirm, json_option, number, within
 from ..waiting import wait_for_motion
 
 
@@ -31,6 +31,19 @@ def check_option(fn):
                         help="Ask the controller whether it can make this move from where the arm is, and "
                              "rehearse its whole path on a throwaway simulator; move nothing (exit 1 "
                              "when either says no, naming where the path stops).")(fn)
+
+
+def yes_option(fn):
+    return click.option("-y", "--yes", is_flag=True,
+                        help="Do not ask about a target within 1 mm of the base's origin (typed in metres?).")(fn)
+
+
+def not_metres(env: Environment, yes: bool, values) -> None:
+    """The shared check that a target was not typed in metres (app/values); on a terminal, ask."""
+    try:
+        A.check_not_metres(values)
+    except A.TooSmall as exc:
+        confirm(env, yes, str(exc), "move there anyway?")
 
 
 def ask_first(env: Environment, check_only: bool, wait: bool, wait_timeout: float | None) -> None:
@@ -112,8 +125,8 @@ def command() -> None:
                  "  lite6 move joint 10 0 0 0 0 0 --relative --speed 20\n"
                  "  lite6 --radians move joint 0.5 0 1 0 1 0")
 @click.argument("joints", nargs=6, type=NUMBER, metavar="J1 J2 J3 J4 J5 J6")
-@click.option("--speed", type=NUMBER, help="Joint speed, deg/s (default 20, max 180).")
-@click.option("--acc", type=NUMBER, help="Joint acceleration, deg/s^2 (default 500, max 1145).")
+@click.option("--speed", type=within(units.JOINT_SPEED_DEG), help="Joint speed, deg/s (default 20).")
+@click.option("--acc", type=within(units.JOINT_ACC_DEG), help="Joint acceleration, deg/s^2 (default 500).")
 @click.option("--radius", type=NUMBER, help="Blend radius in mm (queued moves flow into the next).")
 @click.option("--relative", is_flag=True, help="Angles are offsets from the current joints.")
 @check_option
@@ -147,20 +160,23 @@ def joint(env: Environment, joints, speed, acc, radius, relative, check_only, wa
                  "  lite6 move line 250 0 200 3.1416 0 0 --axis-angle --radians\n"
                  "  lite6 move line 250 0 150 180 0 0 --check-only   # can it? nothing moves")
 @click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z ROLL PITCH YAW")
-@click.option("--speed", type=NUMBER, help="TCP speed, mm/s (default 100, max 500).")
-@click.option("--acc", type=NUMBER, help="TCP acceleration, mm/s^2 (default 2000, max 50000).")
+@click.option("--speed", type=within(units.TCP_SPEED), help="TCP speed, mm/s (default 100).")
+@click.option("--acc", type=within(units.TCP_ACC), help="TCP acceleration, mm/s^2 (default 2000).")
 @click.option("--radius", type=NUMBER, help="Blend radius in mm.")
 @click.option("--relative", is_flag=True, help="Offsets from the current pose (base frame).")
 @click.option("--tool", is_flag=True, help="Offsets in the tool frame.")
 @click.option("--axis-angle", is_flag=True, help="Orientation as an axis-angle vector (rx ry rz).")
 @check_option
+@yes_option
 @motion_options
 @click.pass_obj
-def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle, check_only, wait,
+def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle, check_only, yes, wait,
          wait_timeout) -> int | None:
     """Straight-line move of the TCP."""
     if relative and tool:
         raise BadInput("--relative and --tool are two different frames: choose one")
+    if not (relative or tool):
+        not_metres(env, yes, pose)
     p = A.pose_to_wire(env.units, pose, absolute=not (relative or tool), axis_angle=axis_angle)
     v, a, r = A.tcp_speed(speed), A.tcp_acc(acc), A.radius(radius)
     arm = env.arm()
@@ -182,8 +198,8 @@ def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle,
 
 
 @command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 move home --speed 30")
-@click.option("--speed", type=NUMBER, help="Joint speed, deg/s (default 20).")
-@click.option("--acc", type=NUMBER, help="Joint acceleration, deg/s^2 (default 500).")
+@click.option("--speed", type=within(units.JOINT_SPEED_DEG), help="Joint speed, deg/s (default 20).")
+@click.option("--acc", type=within(units.JOINT_ACC_DEG), help="Joint acceleration, deg/s^2 (default 500).")
 @check_option
 @motion_options
 @click.pass_obj
@@ -201,7 +217,9 @@ def home(env: Environment, speed, acc, check_only, wait, wait_timeout) -> int | 
     return None
 
 
-def _circle(env, pose1, pose2, speed, acc, percent, check_only, wait, wait_timeout, what) -> int | None:
+def _circle(env, pose1, pose2, speed, acc, percent, check_only, yes, wait, wait_timeout, what) -> int | None:
+    not_metres(env, yes, pose1)
+    not_metres(env, yes, pose2)
     p1 = A.pose_to_wire(env.units, pose1)
     p2 = A.pose_to_wire(env.units, pose2)
     v, a = A.tcp_speed(speed), A.tcp_acc(acc)
@@ -226,26 +244,28 @@ def _circle(env, pose1, pose2, speed, acc, percent, check_only, wait, wait_timeo
 @click.argument("pose2", nargs=6, type=NUMBER, metavar="X2 Y2 Z2 R2 P2 W2")
 @click.option("--percent", type=number(min=0.1, max=1000), default=100.0, show_default=True,
               help="How much of the full circle to travel.")
-@click.option("--speed", type=NUMBER, help="TCP speed, mm/s (default 100).")
-@click.option("--acc", type=NUMBER, help="TCP acceleration, mm/s^2 (default 2000).")
+@click.option("--speed", type=within(units.TCP_SPEED), help="TCP speed, mm/s (default 100).")
+@click.option("--acc", type=within(units.TCP_ACC), help="TCP acceleration, mm/s^2 (default 2000).")
 @check_option
+@yes_option
 @motion_options
 @click.pass_obj
-def circle(env, pose1, pose2, percent, speed, acc, check_only, wait, wait_timeout) -> int | None:
+def circle(env, pose1, pose2, percent, speed, acc, check_only, yes, wait, wait_timeout) -> int | None:
     """Circle through the current position, POSE1 and POSE2 (a percentage of the full circle)."""
-    return _circle(env, pose1, pose2, speed, acc, percent, check_only, wait, wait_timeout, "move circle")
+    return _circle(env, pose1, pose2, speed, acc, percent, check_only, yes, wait, wait_timeout, "move circle")
 
 
 @command.command(context_settings=NUMBERS, epilog="\b\nExample:\n  lite6 move arc 250 50 200 180 0 0  250 100 150 180 0 0")
 @click.argument("via", nargs=6, type=NUMBER, metavar="X1 Y1 Z1 R1 P1 W1")
 @click.argument("end", nargs=6, type=NUMBER, metavar="X2 Y2 Z2 R2 P2 W2")
-@click.option("--speed", type=NUMBER, help="TCP speed, mm/s (default 100).")
-@click.option("--acc", type=NUMBER, help="TCP acceleration, mm/s^2 (default 2000).")
+@click.option("--speed", type=within(units.TCP_SPEED), help="TCP speed, mm/s (default 100).")
+@click.option("--acc", type=within(units.TCP_ACC), help="TCP acceleration, mm/s^2 (default 2000).")
 @check_option
+@yes_option
 @motion_options
 @click.pass_obj
-def arc(env, via, end, speed, acc, check_only, wait, wait_timeout) -> int | None:
+def arc(env, via, end, speed, acc, check_only, yes, wait, wait_timeout) -> int | None:
     """Arc from the current position through VIA, ending at END."""
-    return _circle(env, via, end, speed, acc, None, check_only, wait, wait_timeout, "move arc")
+    return _circle(env, via, end, speed, acc, None, check_only, yes, wait, wait_timeout, "move arc")
 
 

@@ -18,7 +18,7 @@ from ...errors import BadInput
 from ...protocol import units
 from ...protocol.fields import Field
 from ...protocol.registers import BY_NAME, REGISTERS, Register
-from ..options import NUMBER, accept_global_options
+from ..options import NUMBER, SuggestingGroup, accept_global_options
 
 _UNIT_RANGES = {
     "mm/s": units.TCP_SPEED, "mm/s^2": units.TCP_ACC, "mm/s^3": units.TCP_JERK,
@@ -103,7 +103,7 @@ def _make(spec: Register) -> click.Command:
                          context_settings={"ignore_unknown_options": True})
 
 
-class ProtoGroup(click.Group):
+class ProtoGroup(SuggestingGroup):
     def list_commands(self, ctx):
         return [r.name for r in REGISTERS]
 
