@@ -20,6 +20,7 @@ KIND_COLOURS = {"move_line": "tab:blue", "move_joint": "tab:green", "move_arc": 
 MARKERS = {"start": ("o", "tab:green", "start"), "end": ("s", "black", "end"),
            "pose": ("^", "tab:blue", "named pose"), "io": ("D", "tab:orange", "gripper / vacuum / IO switch"),
            "fail": ("X", "red", "fails here")}
+NEAR_LIMIT = {"deg": 15.0, "rad": 0.26}  # a joint limit this close to the data is drawn
 VIEWS = (("top (x-y)", 0, 1), ("front (x-z)", 0, 2), ("side (y-z)", 1, 2))
 DIGEST_PREFIX = "lite6 path sha256:"
 
@@ -101,6 +102,54 @@ def _unique_markers(scene: Scene):
             yield m
 
 
+def _merged_labels(markers: list, i: int, j: int) -> dict:
+    """Labels of the markers at one point of a view (within 1 mm) as one text: "gripper open,
+    gripper stop" once, not two texts drawn over each other. (u, v) -> (text, failing)."""
+    out: dict = {}
+    for m in markers:
+        if not m.label or m.kind not in ("pose", "fail", "io"):
+            continue
+        key = (round(m.at[i]), round(m.at[j]))
+        texts, failing = out.get(key, ([], False))
+        if m.label not in texts:
+            texts.append(m.label)
+        out[key] = (texts, failing or m.kind == "fail")
+    return {k: (", ".join(texts), failing) for k, (texts, failing) in out.items()}
+
+
+def _circle_in_view(ax, centre, radius: float) -> bool:
+    import numpy as np
+
+    a = np.linspace(0, 2 * np.pi, 360)
+    x, y = centre[0] + radius * np.cos(a), centre[1] + radius * np.sin(a)
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    return bool(((x >= x0) & (x <= x1) & (y >= y0) & (y <= y1)).any())
+
+
+def _place_labels(fig) -> None:
+    """Move each marker label until its box overlaps no other text drawn before it (the
+    renderer gives the boxes): up or down in steps of a line, right or left of its point."""
+    renderer = fig.canvas.get_renderer()
+    labels = [t for ax in fig.axes for t in ax.texts if t.get_gid() == "lite6-label"]
+    placed = []
+    for ann in labels:
+        for dx, dy, ha in _offsets():
+            ann.xyann = (dx, dy)
+            ann.set_horizontalalignment(ha)
+            box = ann.get_window_extent(renderer)
+            if not any(box.overlaps(other) for other in placed):
+                break
+        placed.append(ann.get_window_extent(renderer))
+
+
+def _offsets():
+    yield 5, 4, "left"
+    for k in range(1, 30):
+        for dx, ha in ((5, "left"), (-5, "right")):
+            yield dx, 4 + 10 * k, ha
+            yield dx, 4 - 10 * k, ha
+
+
 def _fence_edges(f: tuple[float, ...]):
     xmax, xmin, ymax, ymin, zmax, zmin = f
     corners = [(x, y, z) for x in (xmin, xmax) for y in (ymin, ymax) for z in (zmin, zmax)]
@@ -114,6 +163,7 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
     from matplotlib.patches import Circle, Rectangle
 
     radius, shoulder = _reach()
+    reach_seen = False  # the legend names the reach only where a view shows it
     markers = list(_unique_markers(scene))
     lines = _lines(scene)
     extent = _extent(lines, markers)
@@ -135,9 +185,10 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
         for m in markers:
             shape, colour, _ = MARKERS[m.kind]
             ax.plot([m.at[i]], [m.at[j]], marker=shape, color=colour, ms=7 if m.kind != "fail" else 11, ls="")
-            if m.label and m.kind in ("pose", "fail", "io"):
-                ax.annotate(m.label, (m.at[i], m.at[j]), textcoords="offset points", xytext=(5, 4), fontsize=7,
-                            color="red" if m.kind == "fail" else "black")
+        for (u, v), (text, failing) in _merged_labels(markers, i, j).items():
+            ax.annotate(text, (u, v), textcoords="offset points", xytext=(5, 4), fontsize=7,
+                        color="red" if failing else "black", gid="lite6-label",
+                        arrowprops={"arrowstyle": "-", "color": "gray", "lw": 0.4, "shrinkA": 0, "shrinkB": 2})
         if extent is not None:  # the path fills the view; the reach and the boundary show where they are near
             (lo_i, lo_j), (hi_i, hi_j) = extent[0][[i, j]], extent[1][[i, j]]
             half = max(hi_i - lo_i, hi_j - lo_j) / 2 + max(60.0, 0.25 * max(hi_i - lo_i, hi_j - lo_j))
@@ -145,6 +196,7 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
             ax.set_ylim((lo_j + hi_j) / 2 - half, (lo_j + hi_j) / 2 + half)
         ax.set_aspect("equal", adjustable="box")
         ax.grid(True, lw=0.3)
+        reach_seen = reach_seen or _circle_in_view(ax, centre, radius)
     ax3d.set_title("3D")
     for (xs, ys, zs), style, colour, _label in lines:
         ax3d.plot(xs, ys, zs, ls=style, color=colour, lw=1.0)
@@ -169,7 +221,8 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
     handles = [Line2D([], [], ls=style, color=colour, label=label) for _, style, colour, label in lines]
     handles += [Line2D([], [], marker=MARKERS[k][0], color=MARKERS[k][1], ls="", label=MARKERS[k][2])
                 for k in dict.fromkeys(m.kind for m in markers)]
-    handles.append(Line2D([], [], ls=":", color="gray", label="reach (wrist centre)"))
+    if reach_seen:
+        handles.append(Line2D([], [], ls=":", color="gray", label="reach (wrist centre)"))
     if scene.fence:
         handles.append(Line2D([], [], ls="--", color="tab:red", label="safety boundary"))
     fig.legend(handles=handles, loc="upper right", fontsize=8)
@@ -177,25 +230,46 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
 
 def _draw_series(axes, scene: Scene) -> None:
     for ax, s in zip(axes, scene.series):
-        for n, (name, values) in enumerate(s.lines.items()):
+        if s.stacked:
+            _draw_pins(ax, s)
+            continue
+        values = [float(v) for vs in s.lines.values() for v in vs if isinstance(v, (int, float))]
+        lo, hi = (min(values), max(values)) if values else (0.0, 1.0)
+        near = max(0.2 * (hi - lo), NEAR_LIMIT.get(s.unit, 0.0))  # a limit this close is shown
+        for n, (name, vs) in enumerate(s.lines.items()):
             colour = f"C{n % 10}"
             if s.steps:
-                ax.step(s.t, values, where="post", color=colour, lw=1.0, label=name)
+                ax.step(s.t, vs, where="post", color=colour, lw=1.0, label=name)
             else:
-                ax.plot(s.t, values, color=colour, lw=1.0, label=name)
-            if name in s.limits:
-                for v in s.limits[name]:
-                    ax.axhline(v, color=colour, ls="--", lw=0.6)
+                ax.plot(s.t, vs, color=colour, lw=1.0, label=name)
+        top, bottom = hi, lo
+        for n, name in enumerate(s.lines):
+            for v in s.limits.get(name, ()):
+                if lo - near <= v <= hi + near:
+                    ax.axhline(v, color=f"C{n % 10}", ls="--", lw=0.8, label=f"{name} limit")
+                    top, bottom = max(top, v), min(bottom, v)
+        pad = 0.08 * (top - bottom) or 1.0  # scaled to the data (and the limits near it)
+        ax.set_ylim(bottom - pad, top + pad)
         ax.set_ylabel(f"{s.title} ({s.unit})" if s.unit else s.title)
         ax.grid(True, lw=0.3)
-        ax.legend(loc="upper right", fontsize=7, ncol=min(6, len(s.lines)))
+        ax.legend(loc="upper right", fontsize=7, ncol=min(6, len(ax.get_legend_handles_labels()[0])))
     if axes:
         axes[-1].set_xlabel("time (s)")
 
 
-def draw(scene: Scene, path: str, views: bool = True) -> str:
-    """Write the picture to `path` (format from its extension); the digest kept in its metadata."""
-    fmt = format_of(path)
+def _draw_pins(ax, s) -> None:
+    """One 0/1 step trace per pin, one above the other, each named on the axis (CI0, CO3)."""
+    names = list(s.lines)
+    for n, name in enumerate(names):
+        ax.step(s.t, [n + 0.7 * float(v) for v in s.lines[name]], where="post", color=f"C{n % 10}", lw=1.2)
+    ax.set_yticks([n + 0.35 for n in range(len(names))], names)
+    ax.set_ylim(-0.3, len(names))
+    ax.set_ylabel(f"{s.title} (high / low)")
+    ax.grid(True, axis="x", lw=0.3)
+
+
+def figure(scene: Scene, views: bool = True):
+    """The picture as a matplotlib Figure (labels placed so that none overlaps another), and pyplot."""
     plt = load_matplotlib()
     n = len(scene.series)
     rows = (2 if views else 0) + n
@@ -211,6 +285,14 @@ def draw(scene: Scene, path: str, views: bool = True) -> str:
     fig.suptitle("\n".join([scene.title, *scene.notes]), fontsize=11, x=0.02, ha="left",
                  color="red" if any(m.kind == "fail" for m in scene.markers) else "black")
     fig.tight_layout(rect=(0, 0, 0.86 if views else 1, 0.95 - 0.02 * len(scene.notes)))
+    _place_labels(fig)
+    return fig, plt
+
+
+def draw(scene: Scene, path: str, views: bool = True) -> str:
+    """Write the picture to `path` (format from its extension); the digest kept in its metadata."""
+    fmt = format_of(path)
+    fig, plt = figure(scene, views)
     description = DIGEST_PREFIX + scene.digest()
     metadata = {"svg": {"Title": scene.title, "Description": description, "Creator": "lite6", "Date": None},
                 "png": {"Title": scene.title, "Description": description, "Software": "lite6"},

@@ -47,6 +47,7 @@ class Series:
     lines: dict[str, list[float]]
     limits: dict[str, tuple[float, float]] = field(default_factory=dict)
     steps: bool = False  # drawn as a step plot (IO bits)
+    stacked: bool = False  # 0/1 traces one above the other, each labelled (one per IO pin)
 
 
 @dataclass

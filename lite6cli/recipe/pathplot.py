@@ -9,6 +9,7 @@ where they switch, and the step that fails is drawn red with its file:line.
 from __future__ import annotations
 
 import math
+import os
 import re
 
 import numpy as np
@@ -41,7 +42,8 @@ def scene(plan: Plan, result: CheckResult, first: int = 0, last: int | None = No
     steps = plan.steps
     last = len(steps) - 1 if last is None else last
     shown = f" (steps {first + 1}-{last + 1} of {len(steps)})" if (first, last) != (0, len(steps) - 1) else ""
-    out = Scene(title=f"{plan.name}: {display or plan.path}{shown}, as rehearsed on the simulator")
+    name = display if display and not os.path.isabs(display) else os.path.basename(str(plan.path))
+    out = Scene(title=f"{plan.name}: {name}{shown}, as rehearsed on the simulator")  # no absolute path
     failed = result.failed_step
     if result.failure is not None and failed is not None and first <= failed <= last:
         op = steps[failed] if failed < len(steps) else None

@@ -20,6 +20,11 @@ def _tool(env: Environment) -> dict | None:
         return None
 
 
+def _six(values) -> str:
+    """Six numbers in 47 characters: with the field names the table fits 80 columns."""
+    return " ".join(f"{v:7.2f}" for v in values)
+
+
 def _table(env: Environment, rep, tool: dict | None = None):
     from rich.table import Table
 
@@ -35,12 +40,12 @@ def _table(env: Environment, rep, tool: dict | None = None):
     t.add_row("error", f"[bold red]{err} {codes.error(err).meaning}[/]" if err else "none")
     warn = rep.warn_code or 0
     t.add_row("warning", f"[yellow]{warn} {codes.warning(warn).meaning}[/]" if warn else "none")
-    t.add_row(f"joints ({unit})", "  ".join(f"{v:8.2f}" for v in joints_from_wire(env.units, rep.joints[:6])))
-    t.add_row(f"pose (mm, {unit})", "  ".join(f"{v:8.2f}" for v in pose_from_wire(env.units, rep.pose)))
+    t.add_row(f"joints ({unit})", _six(joints_from_wire(env.units, rep.joints[:6])))
+    t.add_row(f"pose (mm, {unit})", _six(pose_from_wire(env.units, rep.pose)))
     t.add_row("TCP speed", f"{rep.tcp_speed or 0:.1f} mm/s")
     t.add_row("commands queued", str(rep.cmdnum))
     if rep.tcp_offset is not None:
-        t.add_row(f"TCP offset (mm, {unit})", "  ".join(f"{v:8.2f}" for v in pose_from_wire(env.units, rep.tcp_offset)))
+        t.add_row(f"TCP offset (mm, {unit})", _six(pose_from_wire(env.units, rep.tcp_offset)))
     if rep.tcp_load is not None:
         m, cx, cy, cz = rep.tcp_load[:4]
         t.add_row("payload", f"{m:.3f} kg at {cx:.1f}, {cy:.1f}, {cz:.1f} mm")
