@@ -80,8 +80,10 @@ class Finite(click.FloatRange):
         if low is None and high is None:
             return ""
         if low is None:
-            return f"at most {high:g}"
-        return f"at least {low:g}" if high is None else f"{low:g} .. {high:g}"
+            return f"x{'<' if self.max_open else '<='}{high:g}"
+        if high is None:
+            return f"x{'>' if self.min_open else '>='}{low:g}"
+        return super()._describe_range()  # Click's own, both bounds real
 
     def convert(self, value, param, ctx):
         number = click.FLOAT.convert(value, param, ctx)

@@ -112,8 +112,12 @@ class HumanProgress(_Timed):
             return
         first = f", from step {start + 1}" if start else ""
         about = f", about {seconds(sum(estimates[start:]))}" if estimates else ""
+        if estimates and any(not info.counted for info in plan.loops):
+            # each step is estimated once: a loop on a condition repeats it as often as the run decides
+            about += " for one pass through each loop on a condition"
         key = f"; {self.key} stops it at the end of a cycle" if self.key else ""
-        self.say(f"running {plan.name} ({self.display}): {len(plan.steps)} steps{first}{about}{key}")
+        n = len(plan.steps)
+        self.say(f"running {plan.name} ({self.display}): {n} step{'s' if n != 1 else ''}{first}{about}{key}")
         if self.line is not None:
             self.line.go()
 

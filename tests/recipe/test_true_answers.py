@@ -150,3 +150,18 @@ def test_check_marks_a_branch_not_taken(write, cli):
     assert "not taken" in line and "0.00 s" not in line, out
     code, out, err = cli("--json", "recipe", "check", str(path))
     assert [s["runs"] for s in json.loads(out)["steps"]] == [0, 1]
+
+
+def test_run_says_its_estimate_counts_a_condition_loop_once(write, cli):
+    path = write("f.yaml", """
+        version: 1
+        vars: {n: 0}
+        steps:
+          - forever:
+              - count: n
+              - wait: 0.1
+              - if: {cond: "n >= 3", then: [break]}
+        """)
+    code, out, err = cli("run", str(path))
+    assert code == 0, err
+    assert "running f (f.yaml): 1 step, about 0.1 s for one pass through each loop on a condition" in err, err
