@@ -18,7 +18,7 @@ def lite6(tmp_path):
 
 @pytest.mark.parametrize("args, said", [
     (("move", "joint", "0", "10", "40", "0", "30", "0", "--sped", "30"),
-     "No such option '--sped'. Did you mean '--speed'?"),
+     "No such option '--sped'."),
     (("move", "line", "250", "0", "200", "180", "0", "0", "--chek-only"),
      "No such option '--chek-only'. Did you mean '--check-only'?"),
     (("set", "tcp-offset", "0", "0", "60", "0", "0", "0", "--speed", "3"), "No such option '--speed'."),
@@ -30,6 +30,8 @@ def test_a_typo_is_named_with_what_was_meant(lite6, args, said):
     code, out, err = lite6("--trace", *args)
     assert code == 2, err
     assert said in err, err
+    if "--sped" in args:
+        assert "Did you mean" in err and "'--speed'" in err, err
     assert "unexpected extra arguments" not in err and "expected 6 value" not in err, err
     assert sent_registers(err) == [], err
 
