@@ -173,14 +173,14 @@ def expression(x: Expander, frame: Frame, node: Node | None, what: str, boolean:
                                                             pos))
             ok = False
     if expr.calls:
-        ok = _check_reads(x, node, offset, expr.tree, frame.scope) and ok
+        ok = check_reads(x, node, offset, expr.tree, frame.scope) and ok
     if ok and boolean and expr.kind == "number":
         p.add(node.mark, f"{what}: '{text.strip()}' is a number, not a condition (compare it: {text.strip()} > 0)")
         return None
     return expr if ok else None
 
 
-def _check_reads(x: Expander, node: Scalar, offset: int, tree: tuple, scope: dict) -> bool:
+def check_reads(x: Expander, node: Scalar, offset: int, tree: tuple, scope: dict) -> bool:
     """Every read's argument known before the run (a number, or names the run does not change) is
     range-checked here, against the table the run uses (reads.arg_range): nothing moves first."""
     ok = True

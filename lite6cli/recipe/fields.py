@@ -12,7 +12,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any, TypeVar
 
 from ..errors import BadInput
-from .expr import MAX_MAGNITUDE, ExprError, Number, compile_cond, compile_expr
+from .expr import MAX_MAGNITUDE, Expr, ExprError, Number, compile_cond, compile_expr
 from .loader import Map, Node, Scalar, Seq, flag, kind_of
 from .model import Mark, Problem
 
@@ -196,7 +196,7 @@ def _no_reads(name: str, args: list, offset: int) -> Number:
 
 
 def template(problems: Problems, node: Scalar, scope: Mapping[str, Number],
-             reads: bool = False) -> list | None:
+             reads: bool = False, check: Callable[[Expr, int], bool] | None = None) -> list | None:
     """Text with {expression} parts ({{ and }} for braces): a list of text and, with `reads`, of
     (Expr, scope) for parts that read the arm (`{pose(3)}`), evaluated when the step runs."""
     raw = node.text
@@ -219,6 +219,8 @@ def template(problems: Problems, node: Scalar, scope: Mapping[str, Number],
         try:
             expr = compile_cond(raw[i + 1:end]) if reads else compile_expr(raw[i + 1:end])
             if reads and expr.calls:
+                if check is not None and not check(expr, base + i + 1):  # its reads' arguments
+                    return None
                 expr.evaluate(scope, _no_reads)  # every name known, the arithmetic sound
                 out.append((expr, scope))
             else:

@@ -165,3 +165,13 @@ def test_run_says_its_estimate_counts_a_condition_loop_once(write, cli):
     code, out, err = cli("run", str(path))
     assert code == 0, err
     assert "running f (f.yaml): 1 step, about 0.1 s for one pass through each loop on a condition" in err, err
+
+
+def test_a_read_in_log_text_is_checked_at_validation(write, cli):
+    path = write("lg.yaml", """
+        version: 1
+        steps:
+          - log: "j = {joint(7)}"
+        """)
+    code, out, err = cli("run", str(path))
+    assert code == 2 and "lg.yaml:3:16: bad expression: joint(7): expected 1 .. 6" in err, err

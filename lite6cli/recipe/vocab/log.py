@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 from ...errors import Lite6Error
 from .. import fields as F
 from ..actions import Context
+from ..control import check_reads
 from ..expr import ExprError
 from ..loader import Node, Scalar, kind_of
 from ..model import Op
@@ -21,7 +22,8 @@ def read_log(x: Expander, frame: Frame, node: Node, key: Scalar) -> None:
     if not isinstance(node, Scalar) or node.value is None:
         x.problems.add(node.mark, f"log: expected text, got {kind_of(node)}")
         return
-    parts = F.template(x.problems, node, frame.scope, reads=True)
+    parts = F.template(x.problems, node, frame.scope, reads=True,
+                       check=lambda expr, offset: check_reads(x, node, offset, expr.tree, frame.scope))
     if parts is None:
         return
     if all(isinstance(part, str) for part in parts):
