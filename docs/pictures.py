@@ -2,7 +2,7 @@
 
     .venv/bin/python docs/pictures.py
 
-docs/pick_and_place.svg: `lite6 recipe plot recipes/pick_and_place.yaml`. docs/log_plot.svg:
+docs/pick_and_place.svg: `lite6 recipe plot recipes/pick_and_place.yaml`. docs/log_plot.png:
 `lite6 plot` of a log that `lite6 run --log` wrote of a square at 120 mm/s which switches two
 controller outputs, on a private in-process simulator in real time (about 5 s). Nothing here
 touches your own simulators: the state and config folders are temporary.
@@ -48,7 +48,7 @@ def main() -> None:
         lite6(env, "enable")
         lite6(env, "run", "square.yaml", "--log", "square.csv", "--log-fields", "joints,pose,tcp_speed,io",
               cwd=work)
-        lite6(env, "plot", str(work / "square.csv"), "-o", str(ROOT / "docs" / "log_plot.svg"))
+        lite6(env, "plot", str(work / "square.csv"), "-o", str(ROOT / "docs" / "log_plot.png"))
 
 
 if __name__ == "__main__":

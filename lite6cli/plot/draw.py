@@ -21,6 +21,7 @@ MARKERS = {"start": ("o", "tab:green", "start"), "end": ("s", "black", "end"),
            "pose": ("^", "tab:blue", "named pose"), "io": ("D", "tab:orange", "gripper / vacuum / IO switch"),
            "fail": ("X", "red", "fails here")}
 NEAR_LIMIT = {"deg": 15.0, "rad": 0.26}  # a joint limit this close to the data is drawn
+MIN_SPAN = {"deg": 5.0, "rad": 0.09}  # the least range of angles a joints panel shows
 VIEWS = (("top (x-y)", 0, 1), ("front (x-z)", 0, 2), ("side (y-z)", 1, 2))
 DIGEST_PREFIX = "lite6 path sha256:"
 
@@ -248,11 +249,16 @@ def _draw_series(axes, scene: Scene) -> None:
                 if lo - near <= v <= hi + near:
                     ax.axhline(v, color=f"C{n % 10}", ls="--", lw=0.8, label=f"{name} limit")
                     top, bottom = max(top, v), min(bottom, v)
+        least = MIN_SPAN.get(s.unit, 0.0)  # a joint standing still is a flat line, not its noise magnified
+        if top - bottom < least:
+            mid = (top + bottom) / 2
+            bottom, top = mid - least / 2, mid + least / 2
         pad = 0.08 * (top - bottom) or 1.0  # scaled to the data (and the limits near it)
         ax.set_ylim(bottom - pad, top + pad)
         ax.set_ylabel(f"{s.title} ({s.unit})" if s.unit else s.title)
         ax.grid(True, lw=0.3)
-        ax.legend(loc="upper right", fontsize=7, ncol=min(6, len(ax.get_legend_handles_labels()[0])))
+        ax.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), borderaxespad=0.0, fontsize=7,
+                  ncol=1 + len(ax.get_legend_handles_labels()[0]) // 5)  # beside the data, never over it
     if axes:
         axes[-1].set_xlabel("time (s)")
 
@@ -284,7 +290,7 @@ def figure(scene: Scene, views: bool = True):
     _draw_series(series_axes, scene)
     fig.suptitle("\n".join([scene.title, *scene.notes]), fontsize=11, x=0.02, ha="left",
                  color="red" if any(m.kind == "fail" for m in scene.markers) else "black")
-    fig.tight_layout(rect=(0, 0, 0.86 if views else 1, 0.95 - 0.02 * len(scene.notes)))
+    fig.tight_layout(rect=(0, 0, 0.86 if views or n else 1, 0.95 - 0.02 * len(scene.notes)))
     _place_labels(fig)
     return fig, plt
 
