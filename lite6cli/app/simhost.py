@@ -80,6 +80,15 @@ def running(name: str, environ: Mapping[str, str]) -> dict[str, float] | None:
     return record
 
 
+def speed_of(name: str, environ: Mapping[str, str], config: Mapping[str, Any]) -> float:
+    """The time factor simulator NAME moves at: a running one's own (its record), else the one a
+    command would start it with (LITE6_SIM_SPEED, `sim_speed`, else real time)."""
+    record = None if in_process(environ, config) else running(name, environ)
+    if record is not None and record.get("speed"):
+        return float(record["speed"])
+    return requested_speed(environ, config) or 1.0
+
+
 def check_speed(name: str, record: Mapping[str, float], environ: Mapping[str, str],
                 config: Mapping[str, Any], warn: Callable[[str], None]) -> None:
     """A running simulator keeps its time factor: say so when this command asked for another."""

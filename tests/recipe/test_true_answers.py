@@ -175,3 +175,17 @@ def test_a_read_in_log_text_is_checked_at_validation(write, cli):
         """)
     code, out, err = cli("run", str(path))
     assert code == 2 and "lg.yaml:3:16: bad expression: joint(7): expected 1 .. 6" in err, err
+
+
+def test_check_says_how_long_at_the_simulator_speed_in_force(write, cli):
+    path = write("m.yaml", """
+        version: 1
+        steps:
+          - move_joint: [0, 10, 40, 0, 30, 0]
+        """)
+    code, out, err = cli("--json", "recipe", "check", str(path))
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["target_speed"] == 200 and d["target_seconds"] == pytest.approx(d["total"] / 200, abs=1e-3), d
+    code, out, err = cli("recipe", "check", str(path))
+    assert "at the simulator's speed (200x, LITE6_SIM_SPEED)" in out, out

@@ -93,6 +93,10 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
     if result.loops:
         data["loops"] = result.loops
         data["notes"] = result.notes
+    factor = _sim_speed(env, start)
+    if factor is not None and factor != 1.0:  # the simulator in force moves this much faster
+        data["target_speed"] = factor
+        data["target_seconds"] = round(result.total / factor, 3)
 
     def human(e: Environment, d: dict) -> None:
         e.stdout.write(f"{d['file']}: valid; {total} steps, every one runs on the simulator\n")
@@ -109,8 +113,21 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
         unit = A.angle_unit(e.units)
         e.stdout.write(f"end: pose (mm, {unit}) {format_value(tuple(round(v, 3) for v in d['end']['pose']))}\n")
         e.stdout.write(f"total {d['total']:.2f} s (simulated)\n")
+        if "target_speed" in d:
+            e.stdout.write(f"at the simulator's speed ({d['target_speed']:g}x, LITE6_SIM_SPEED) that is about "
+                           f"{d['target_seconds']:.2f} s of wall time\n")
 
     emit(env, data, human)
+
+
+def _sim_speed(env: Environment, start) -> float | None:
+    """The time factor of the simulator the check read its start from (None: an arm, or none)."""
+    from ...app.simhost import speed_of
+    from ...client.targets import parse_target
+
+    if start is None or not start.target.startswith("sim"):
+        return None
+    return speed_of(parse_target(start.target).name, env.environ, env.config)
 
 
 def _duration(step: dict) -> str:
