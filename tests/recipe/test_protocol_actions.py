@@ -9,6 +9,7 @@ rehearsal alike.
 from __future__ import annotations
 
 import math
+import re
 
 import pytest
 
@@ -191,6 +192,8 @@ def test_a_bad_step_exits_2_before_anything_is_sent(write, cli):
     assert code == 2 and "r.yaml:4:26:" in err
 
 
-def test_a_read_out_of_range_in_a_log_stops_the_run_at_its_step(write):
-    with pytest.raises(Exception, match=r"r.yaml:4:\d+: .*pose\(9\)"):
-        run(write, steps("log: 'z = {pose(9)}'"))
+def test_a_read_out_of_range_in_a_log_is_refused_at_validation(write):
+    with pytest.raises(RecipeInvalid) as info:  # before anything is sent, as a condition's read is
+        validate(write("r.yaml", steps("log: 'z = {pose(9)}'")))
+    found = [f"{p.mark}: {p.message}" for p in info.value.problems]
+    assert len(found) == 1 and re.match(r"r.yaml:4:\d+: bad expression: pose\(9\): expected 1 .. 6", found[0]), found
