@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import pytest
 
+from lite6cli.protocol.registers import BY_NUMBER
+
 from ..helpers import private_env, run_lite6
 from ..inprocess import invoke, runner, sent_registers
 
@@ -72,8 +74,8 @@ def test_an_input_script_error_has_line_and_column(tmp_path, lite6):
 def test_a_target_in_metres_is_refused_without_a_terminal(lite6):
     code, out, err = lite6("--trace", "move", "line", "0.25", "0", "0.2", "180", "0", "0")
     assert code == 2, err
-    assert "lengths are millimetres" in err and "--yes" in err, err
-    assert sent_registers(err) == [], err
+    assert "lengths are millimetres" in err and "--yes" in err and "nothing moved" in err, err
+    assert all(BY_NUMBER[r].name.startswith("get_") for r in sent_registers(err)), err  # read, never moved
     code, out, err = lite6("move", "line", "0.25", "0", "0.2", "180", "0", "0", "--yes")
     assert code == 0, err
     assert lite6("get", "position")[1].startswith("0.25, 0, 0.2"), "the confirmed move went there"

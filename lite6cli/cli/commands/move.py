@@ -35,7 +35,22 @@ def not_metres(env: Environment, yes: bool, values) -> None:
     try:
         A.check_not_metres(values)
     except A.TooSmall as exc:
-        confirm(env, yes, str(exc), "move there anyway?")
+        read = not (yes or env.dry_run)
+        if read and _user_frame_set(env):
+            return  # near the origin of a user frame (calibrate user-frame) is a real place
+        try:
+            confirm(env, yes, str(exc), "move there anyway?")
+        except BadInput as refused:  # true to what happened: the arm was read, nothing moved
+            raise BadInput(str(refused).replace("(nothing was sent)", "(nothing moved; the arm was only read)")
+                           if read else str(refused)) from None
+
+
+def _user_frame_set(env: Environment) -> bool:
+    from ...protocol.reports import decode_report
+
+    frame = env.arm().report_once("rich")  # the report port: no request is sent
+    offset = decode_report(frame).world_offset if frame else None
+    return bool(offset) and any(abs(v) > 1e-9 for v in offset[:6])
 
 
 def ask_first(env: Environment, check_only: bool, wait: bool, wait_timeout: float | None) -> None:
