@@ -66,14 +66,15 @@ def test_check_only_moves_answer_and_move_nothing(lite6):
     before = lite6("--json", "status").stdout
     r = lite6("--json", "move", "line", "250", "0", "150", "180", "0", "0", "--check-only")
     assert r.returncode == 0, r.stderr
-    assert json.loads(r.stdout) == {"command": "move line", "check_only": True, "can_move": True, "check_result": 0}
+    assert json.loads(r.stdout) == {"command": "move line", "check_only": True, "can_move": True, "check_result": 0,
+                                    "path_rehearsed": True}
     r = lite6("--json", "move", "line", "430", "0", "300", "180", "0", "0", "--check-only")
     assert r.returncode == 1, r.stderr
     assert json.loads(r.stdout) == {"command": "move line", "check_only": True, "can_move": False, "check_result": 21,
                                     "error": "kinematics",
                                     "meaning": "kinematics error (target unreachable or no IK solution)"}
     r = lite6("move", "arc", "250", "50", "150", "180", "0", "0", "250", "100", "140", "180", "0", "0", "--check-only")
-    assert r.returncode == 0 and "can make this move (nothing moved)" in r.stdout, r.stderr
+    assert r.returncode == 0 and "can make this move, and its whole path runs on a rehearsal (nothing moved)" in r.stdout, r.stderr
     assert lite6("--json", "status").stdout == before  # not a joint, not a command count moved
     # the joint limit it would hit is named (reduced mode narrows J3 to 90 deg)
     for args in (("set", "reduced-joint-ranges", "-90", "90", "-90", "90", "-3", "90", "-90", "90", "-90", "90",
