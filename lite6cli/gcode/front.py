@@ -53,8 +53,8 @@ def rehearse(env: Environment, name: str, lines: Sequence[str]) -> float:
     """Run the program on a throwaway simulator started as the target is (nothing is written to
     the target); the simulated seconds it takes, or ControllerError (exit 4, as `recipe check`)
     naming the line the simulated controller refused."""
+    from ..app.startpoint import from_target, say_not_copied
     from ..recipe.simcheck import Rehearsal
-    from ..recipe.startpoint import from_target, say_not_copied
 
     start = from_target(env, None, "the G-code check")
     rehearsal = Rehearsal(start)

@@ -172,8 +172,8 @@ class RunSession:
         env.use_scene(scene)
         if scene is None or not scene.objects or env.dry_run:
             return
+        from ..app.startpoint import from_target
         from .simcheck import check, contacts_error
-        from .startpoint import from_target
 
         result = check(plan, self.request.speed_scale, start=from_target(env, plan.robot), scene=scene)
         if result.contacts:

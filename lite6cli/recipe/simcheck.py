@@ -13,6 +13,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..app.startpoint import Start, seed
 from ..client.arm import Arm, describe_error
 from ..client.connection import Connection
 from ..client.transport import EmbeddedTransport
@@ -22,7 +23,6 @@ from ..protocol.reports import decode_report
 from ..sim.embedded import TICK, EmbeddedSim
 from .model import Op, Plan
 from .runner import Events, Options, Runner
-from .startpoint import Start, seed
 
 MAX_SIM_SECONDS = 24 * 3600.0  # a step that has not finished after a simulated day never will
 
@@ -78,7 +78,7 @@ class _Drained(Exception):
 class Rehearsal:
     """The throwaway simulator `recipe check` rehearses on, for a front end that sends its own
     requests (`lite6 gcode --check` runs its Sender here): started as `start` (the target's
-    joints and settings, recipe/startpoint.py) or freshly powered on, with a client on it;
+    joints and settings, app/startpoint.py) or freshly powered on, with a client on it;
     `wait` runs simulated time, so a check takes as long as computing the motion."""
 
     def __init__(self, start: Start | None = None):
@@ -122,7 +122,8 @@ class Trace:
 
 @dataclass
 class CheckResult:
-    durations: dict[int, float] = field(default_factory=dict)  # step index -> simulated seconds
+    durations: dict[int, float] = field(default_factory=dict)  # step index -> simulated seconds, every run summed
+    runs: dict[int, int] = field(default_factory=dict)  # step index -> how often it ran (absent: never)
     failure: Lite6Error | None = None
     failed_step: int | None = None
     total: float = 0.0
@@ -152,6 +153,7 @@ class _Collect(Events):
 
     def finished(self, index: int, op: Op, duration: float) -> None:
         self.result.durations[index] = self.result.durations.get(index, 0.0) + duration
+        self.result.runs[index] = self.result.runs.get(index, 0) + 1
         if index in self.running:
             self.running.remove(index)
         self.last = index
@@ -230,7 +232,7 @@ def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
           scene: Any = None) -> CheckResult:
     """Run every step on a throwaway simulator; the durations, and the first failure if any;
     with `trace`, the path the arm took (CheckResult.trace). The throwaway starts as `start`
-    (an arm's joints and settings, recipe/startpoint.py), else at `joints`, else freshly
+    (an arm's joints and settings, app/startpoint.py), else at `joints`, else freshly
     powered on. A loop that ends on a condition is taken at most runner.REHEARSAL_LOOPS times.
     With an input `script` (timed actions, as app/siminputs.py reads them) the inputs change on
     the simulator's clock: `wait_for` waits for them, and a loop on a condition runs until the

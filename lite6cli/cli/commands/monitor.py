@@ -23,15 +23,16 @@ def _tool(env: Environment) -> dict | None:
 
 
 def _numbers(values) -> tuple[str, bool]:
-    """Values in columns; one that is not a finite number shows as `-` (True: there was one)."""
+    """Values in columns, seven characters each so six of them with the field names fit 80
+    columns; one that is not a finite number shows as `-` (True: there was one)."""
     cells, bad = [], False
     for v in values:
         if v - v != 0.0:  # NaN or an infinity: no arm has it
-            cells.append(f"{'-':>8}")
+            cells.append(f"{'-':>7}")
             bad = True
         else:
-            cells.append(f"{v:8.2f}")
-    return "  ".join(cells), bad
+            cells.append(f"{v:7.2f}")
+    return " ".join(cells), bad
 
 
 def _table(env: Environment, rep, tool: dict | None = None, lost: str | None = None):
@@ -59,7 +60,7 @@ def _table(env: Environment, rep, tool: dict | None = None, lost: str | None = N
     t.add_row("TCP speed", f"{rep.tcp_speed or 0:.1f} mm/s")
     t.add_row("commands queued", str(rep.cmdnum))
     if rep.tcp_offset is not None:
-        t.add_row(f"TCP offset (mm, {unit})", "  ".join(f"{v:8.2f}" for v in pose_from_wire(env.units, rep.tcp_offset)))
+        t.add_row(f"TCP offset (mm, {unit})", _numbers(pose_from_wire(env.units, rep.tcp_offset))[0])
     if rep.tcp_load is not None:
         m, cx, cy, cz = rep.tcp_load[:4]
         t.add_row("payload", f"{m:.3f} kg at {cx:.1f}, {cy:.1f}, {cz:.1f} mm")

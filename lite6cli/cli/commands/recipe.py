@@ -67,9 +67,9 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
     the schedule has nothing more to change.
     """
     from ...app.scene import merged
+    from ...app.startpoint import describe, from_target, say_not_copied
     from ...recipe.simcheck import check as simulate
     from ...recipe.simcheck import contacts_error
-    from ...recipe.startpoint import describe, from_target, say_not_copied
     from ...recipe.validate import display_path, load_plan
 
     levels, script = _rehearsal_inputs(env, inputs, script_file)
@@ -88,8 +88,9 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
         cause = result.failure.__cause__ or result.failure
         raise ControllerError(f"{where} fails on the simulator: {cause}",
                               hint="change the step (or what comes before it); `lite6 run` would stop there")
-    steps = [{"step": i + 1, **op.describe(), "duration": round(result.durations.get(i, 0.0), 3)}
-             for i, op in enumerate(plan.steps)]
+    # a step's duration sums every time it ran; "runs" says how often (0: a branch not taken)
+    steps = [{"step": i + 1, **op.describe(), "duration": round(result.durations.get(i, 0.0), 3),
+              "runs": result.runs.get(i, 0)} for i, op in enumerate(plan.steps)]
     data = {"recipe": plan.name, "file": display_path(plan.path), "valid": True, "simulated": True,
             "start": describe(env, start), "steps": steps, "total": round(result.total, 3),
             "end": {"joints": [round(v, 6) for v in A.joints_from_wire(env.units, result.end_joints)],
@@ -97,13 +98,19 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
     if result.loops:
         data["loops"] = result.loops
         data["notes"] = result.notes
+    factor = _sim_speed(env, start)
+    if factor is not None and factor != 1.0:  # the simulator in force moves this much faster
+        data["target_speed"] = factor
+        data["target_seconds"] = round(result.total / factor, 3)
 
     def human(e: Environment, d: dict) -> None:
         e.stdout.write(f"{d['file']}: valid; {total} steps, every one runs on the simulator\n")
         e.stdout.write(f"start: {_start_line(d['start'])}\n")
-        print_table(e, ("step", "action", "where", "duration", "what"),
-                    [(s["step"], s["action"], f"{s['file']}:{s['line']}", f"{s['duration']:.2f} s", s["label"])
-                     for s in d["steps"]])
+        print_table(e, ("step", "action", "where", "runs", "duration", "what"),
+                    [(s["step"], s["action"], f"{s['file']}:{s['line']}", s["runs"] or "-", _duration(s),
+                      s["label"]) for s in d["steps"]])
+        if any(s["runs"] > 1 for s in d["steps"]):
+            e.stdout.write("duration: the step's simulated time summed over all its runs\n")
         for where, n in d.get("loops", {}).items():
             e.stdout.write(f"loop {where}: taken {n} time{'s' if n != 1 else ''} in the rehearsal\n")
         for note in d.get("notes", ()):
@@ -111,8 +118,29 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
         unit = A.angle_unit(e.units)
         e.stdout.write(f"end: pose (mm, {unit}) {format_value(tuple(round(v, 3) for v in d['end']['pose']))}\n")
         e.stdout.write(f"total {d['total']:.2f} s (simulated)\n")
+        if "target_speed" in d:
+            e.stdout.write(f"at the simulator's speed ({d['target_speed']:g}x, LITE6_SIM_SPEED) that is about "
+                           f"{d['target_seconds']:.2f} s of wall time\n")
 
     emit(env, data, human)
+
+
+def _sim_speed(env: Environment, start) -> float | None:
+    """The time factor of the simulator the check read its start from (None: an arm, or none)."""
+    from ...app.simhost import speed_of
+    from ...client.targets import parse_target
+
+    if start is None or not start.target.startswith("sim"):
+        return None
+    return speed_of(parse_target(start.target).name, env.environ, env.config)
+
+
+def _duration(step: dict) -> str:
+    if not step["runs"]:
+        return "not taken"  # a branch the rehearsal did not enter (or after a stop)
+    if step["runs"] == 1:
+        return f"{step['duration']:.2f} s"
+    return f"{step['duration']:.2f} s ({step['duration'] / step['runs']:.2f} s each)"
 
 
 def _start_line(start: dict) -> str:
@@ -167,12 +195,12 @@ def plot(env: Environment, file: str, output: str, steps_text: str | None, joint
     first, last = parse_steps(steps_text, len(plan.steps))
     start = None
     if from_target:
-        from ...recipe.startpoint import from_target as read_start
+        from ...app.startpoint import from_target as read_start
 
         start = read_start(env, plan.robot, "the plot")
     result = simulate(plan, speed_scale, inputs=levels, trace=True, start=start, script=script)
     if start is not None:
-        from ...recipe.startpoint import say_not_copied
+        from ...app.startpoint import say_not_copied
 
         say_not_copied(env, start)
     picture = plan_scene(plan, result, first, last, display_path(plan.path), joints=joints)
