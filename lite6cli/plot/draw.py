@@ -9,6 +9,8 @@ is drawn: `lite6 --help` and every other command never load it.
 
 from __future__ import annotations
 
+from typing import Any
+
 from ..errors import BadInput, Lite6Error
 from .scene import KIND_NAMES, LINE_STYLES, Scene
 
@@ -132,7 +134,7 @@ def _place_labels(fig) -> None:
     renderer gives the boxes): up or down in steps of a line, right or left of its point."""
     renderer = fig.canvas.get_renderer()
     labels = [t for ax in fig.axes for t in ax.texts if t.get_gid() == "lite6-label"]
-    placed = []
+    placed: list[Any] = []
     for ann in labels:
         for dx, dy, ha in _offsets():
             ann.xyann = (dx, dy)

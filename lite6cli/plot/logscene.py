@@ -61,13 +61,13 @@ def speed_from_pose(t: list[float], c: dict[str, list]) -> list[float]:
     return out
 
 
-def pins(name: str, words: list, count: int = 8) -> dict[str, list[int]]:
+def pins(name: str, words: list, count: int = 8) -> dict[str, list[float]]:
     """An IO word per row as one 0/1 trace per pin that changed (`CI0`, `CO3`): which input was on
     is read off the picture, not decoded from a number."""
     bits = [int(w) for w in words]
-    out = {}
+    out: dict[str, list[float]] = {}
     for pin in range(count):
-        trace = [(w >> pin) & 1 for w in bits]
+        trace: list[float] = [(w >> pin) & 1 for w in bits]
         if len(set(trace)) > 1:
             out[f"{name}{pin}"] = trace
     return out

@@ -76,9 +76,9 @@ def scene(plan: Plan, result: CheckResult, first: int = 0, last: int | None = No
         if vocabulary.get(op.action).switch:
             out.markers.append(Marker("io", _xyz(end[1]), op.label))
         elif op.action.startswith("move_"):
-            name = pose_name(op.label, op.action)
-            if name:
-                out.markers.append(Marker("pose", _xyz(end[1]), name))
+            pose = pose_name(op.label, op.action)
+            if pose:
+                out.markers.append(Marker("pose", _xyz(end[1]), pose))
     if result.failure is not None and failed is not None and first <= failed <= last and trace.pose:
         op = steps[failed] if failed < len(steps) else None
         where = trace.pose[-1]

@@ -354,7 +354,7 @@ class Runner:
         run reached (recipes/README.md, run-time variables)."""
         if ins.text is None:
             return ins.message
-        text = F.interpolate(F.Problems(), ins.text, P.Bound(ins.scope, self.store))
+        text = F.interpolate(F.Problems(), ins.text, P.Bound(ins.scope or {}, self.store))
         return ins.message if text is None else text
 
     def evaluate(self, expr, scope: dict, mark: Mark):

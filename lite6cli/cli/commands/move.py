@@ -51,7 +51,7 @@ def _user_frame_set(env: Environment) -> bool:
 
     frame = env.arm().report_once("rich")  # the report port: no request is sent
     offset = decode_report(frame).world_offset if frame else None
-    return bool(offset) and any(abs(v) > 1e-9 for v in offset[:6])
+    return offset is not None and any(abs(v) > 1e-9 for v in offset[:6])
 
 
 def ask_first(env: Environment, check_only: bool, wait: bool, wait_timeout: float | None) -> None:
