@@ -22,7 +22,7 @@ def lite6(tmp_path):
     (("move", "joint", "0", "10", "40", "0", "30", "0", "--sped", "30"),
      "No such option '--sped'."),
     (("move", "line", "250", "0", "200", "180", "0", "0", "--chek-only"),
-     "No such option '--chek-only'. Did you mean '--check-only'?"),
+     "No such option '--chek-only'. (Did you mean one of: '--check-from', '--check-only'?)"),
     (("set", "tcp-offset", "0", "0", "60", "0", "0", "0", "--speed", "3"), "No such option '--speed'."),
     (("moev", "home"), "No such command 'moev'. (Did you mean one of: 'mode', 'move'?)"),
     (("move", "hoem"), "No such command 'hoem'. Did you mean 'home'?"),

@@ -69,9 +69,9 @@ def command(env: Environment, recipe: str | None, port: int, bind: str, open_bro
     load_viser()  # before anything else: a missing extra is said at once, nothing opened
     path = None
     if recipe is not None:
+        from ...app.startpoint import from_target, say_not_copied
         from ...recipe.pathview import view as path_of
         from ...recipe.simcheck import check as simulate
-        from ...recipe.startpoint import from_target, say_not_copied
         from ...recipe.validate import display_path, load_plan
 
         plan = load_plan(recipe)
