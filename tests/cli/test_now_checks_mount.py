@@ -34,7 +34,7 @@ def slow_sim():
 def test_now_writes_land_mid_move_and_queued_ones_after_it(lite6, slow_sim):
     t = slow_sim.target
     assert lite6("-r", t, "recover").returncode == 0
-    r = lite6("-r", t, "move", "joint", "60", "0", "0", "0", "0", "0", "--speed", "10", "--no-wait")
+    r = lite6("-r", t, "move", "joint", "60", "0", "0", "0", "0", "0", "--speed", "4", "--no-wait")  # 15 s: the writes below land well within it
     assert r.returncode == 0, r.stderr
     for args in (("gpio", "controller", "set", "3", "1", "--now"), ("gpio", "tool", "set", "0", "1", "--now"),
                  ("gpio", "controller", "analog-out", "0", "5", "--now"), ("gpio", "controller", "set", "4", "1")):
@@ -109,7 +109,8 @@ def test_errors_show_the_details_of_the_error(lite6):
 def test_set_mount_is_the_sdks_gravity_and_get_mount_gives_the_angles_back(lite6):
     r = lite6("--json", "set", "mount", "--tilt", "90", "--rotation", "30")
     assert r.returncode == 0, r.stderr
-    assert json.loads(r.stdout) == {"set": "mount", "values": ["90.0", "30.0"], "register": "set_gravity_dir"}
+    assert json.loads(r.stdout) == {"set": "mount", "values": ["90.0", "30.0"], "register": "set_gravity_dir",
+                                    "changed": True}
     assert json.loads(lite6("--json", "get", "gravity").stdout)["gravity"] == pytest.approx(
         [math.cos(math.radians(30)), -0.5, 0.0], abs=1e-6)
     assert json.loads(lite6("--json", "get", "mount").stdout)["mount"] == {
