@@ -87,7 +87,7 @@ ALLOWED = {
     # pictures below the front ends: `plot` and `recipe plot` draw with it (matplotlib, lazily)
     "plot": {"app", "kinematics", "errors", "records"},
     "gcode": {"app", "client", "protocol", "kinematics.geometry", "errors", "records",
-              "recipe.simcheck", "recipe.startpoint"},
+              "recipe.simcheck"},
     # the Python API: a front end for scripts (docs/API.md); it runs recipes through the runner
     "api": {"app", "client", "protocol", "kinematics", "recipe", "errors", "records", "paths"},
     "__init__": {"api"},  # PEP 562: the API's names, loaded on first use
@@ -96,6 +96,7 @@ ALLOWED = {
 # Single modules with one more edge each, by design.
 EXTRA = {
     "app.connect": {"sim.embedded"},  # the composition root: opens the embedded simulator for `sim`
+    "app.rehearse": {"sim.embedded"},  # a check-only move's path, rehearsed on a throwaway simulator
     # the admin channel's client side (no model, no numpy) and the rule for a simulator's name
     "app.simadmin": {"sim.admin_client", "sim.store"},
     "cli.commands.sim": {"sim"},  # the `sim` verb serves, resets and inspects the simulator
