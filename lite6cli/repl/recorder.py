@@ -70,8 +70,8 @@ class Recorder:
         if env.invoked is None:
             return
         path, params = env.invoked
-        if params.get("check_only"):  # the controller was asked; nothing moved
-            return
+        if params.get("check_only") or params.get("check_from") or params.get("check"):
+            return  # the controller (or the arm's settings) was asked; nothing moved or changed
         handler = HANDLERS.get(path.removeprefix("lite6 "))
         if handler is not None:
             handler.write(self, session, Params(params, handler.reads), env.radians)
@@ -234,6 +234,8 @@ def _move_arc(rec: Recorder, session: ShellSession, p: Params, radians: bool) ->
 
 
 def _move_circle(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
+    if p["tool"] or p["axis_angle"]:  # a recipe's circle has base-frame points in roll/pitch/yaw
+        raise BadInput("a recording cannot hold a circle given in the tool frame or with axis-angle points")
     names = [rec.pose_name("pose", _pose_deg(p[k], radians), reserved=_saved(session)) for k in ("pose1", "pose2")]
     rec.add("move_circle", *names, p["percent"], **_options(p, radians, False))
 
@@ -280,14 +282,15 @@ def _set(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None
 # a recipe always waits for each step: --no-wait does not change it; a check-only move is not
 # recorded at all (Recorder.note)
 QUEUE = ("wait", "wait_timeout")
-MOVE = (*QUEUE, "check_only")
+MOVE = (*QUEUE, "check_only", "check_from")
 HANDLERS: dict[str, Handler] = {
     "move joint": Handler(_move_joint, ("joints", "speed", "acc", "radius", "relative"), MOVE),
     "move line": Handler(_move_line, ("pose", "speed", "acc", "radius", "relative", "tool", "axis_angle", "wait",
                                       "motion_type"),
-                         ("wait_timeout", "check_only", "yes")),
+                         ("wait_timeout", "check_only", "check_from", "yes")),
     "move home": Handler(_move_home, ("speed", "acc"), MOVE),
-    "move circle": Handler(_move_circle, ("pose1", "pose2", "percent", "speed", "acc"), (*MOVE, "yes")),
+    "move circle": Handler(_move_circle, ("pose1", "pose2", "percent", "speed", "acc", "tool", "axis_angle"),
+                           (*MOVE, "yes")),
     "move arc": Handler(_move_arc, ("via", "end", "speed", "acc"), (*MOVE, "yes")),
     "gripper open": _gripper("open"),
     "gripper close": _gripper("close"),
@@ -297,5 +300,5 @@ HANDLERS: dict[str, Handler] = {
     "gpio tool set": _gpio("tool"),
     "gpio controller set": _gpio("controller"),
     "pause-for": Handler(_pause, ("seconds",), QUEUE),
-    "set": Handler(_set, ("what", "values"), ("tilt", "rotation", "yes")),
+    "set": Handler(_set, ("what", "values"), ("tilt", "rotation", "yes", "check", "diff")),
 }

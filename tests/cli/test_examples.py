@@ -161,6 +161,8 @@ class Runner:
         verb = line.split()[1]
         mode = {"velocity": "joint-velocity" if " joint " in line else "cartesian-velocity",
                 "servo": "servo"}.get(verb, "position")
+        if line.startswith("lite6 sim guide"):  # hand-guiding: in teach mode only, as on the arm
+            mode = "teach"
         self.quick("recover")  # every example from a ready arm, whatever the last one did
         if mode != self.mode:
             self.quick("mode", "set", mode)
