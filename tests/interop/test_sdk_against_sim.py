@@ -748,6 +748,9 @@ def test_register_69_names_the_executing_motion_command(arm: Guarded, sim: Sim) 
     """GET_MOVEMENT (69) answers the register of the command being executed (the vendor's
     register list: 0x17 a joint move, 0x15 a line), 0 when nothing runs (docs/PROTOCOL.md §6.6)."""
     make_ready(arm)
+    # from known joints: a line home from wherever the tests before left the arm may cross a
+    # singularity (error 24), and which tests ran before depends on how the suite was split
+    assert arm.set_servo_angle(angle=JOINTS_A, speed=60, wait=True, timeout=10) == 0
     assert arm.set_position(*HOME, speed=200, wait=True, timeout=10) == 0
     assert arm.sdk._arm.get_movement() == (0, 0)
     sim.set_speed(1.0)
