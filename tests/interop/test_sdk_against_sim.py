@@ -550,7 +550,8 @@ READ_ONE = [0x01, 0x03, 0x00, 0x00, 0x00, 0x01]  # holding register 0 of unit 1
 def _no_reply_then_recover(arm: Guarded, undo: Callable[[], int]) -> None:
     """No reply: the controller's error 19 as the SDK sees it; clear it, undo the cause, read again."""
     assert arm.getset_tgpio_modbus_data(READ_ONE) == (1, [])
-    assert arm.error_code == 19
+    # the SDK learns the error from the report stream, which may arrive after the reply
+    assert wait_until(lambda: arm.error_code == 19, 5.0), arm.error_code
     assert arm.clean_error() == 0
     assert undo() == 0
     make_ready(arm)
