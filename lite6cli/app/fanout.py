@@ -164,6 +164,7 @@ class Result:
         self.name, self.robot = name, robot
         self.code: int | None = None  # None: not run (stopped before its turn)
         self.document: Any = None
+        self.events: list[Any] = []  # --json: the documents it printed before its last (run's steps)
         self.thread: threading.Thread | None = None
         self.stopped_for_fault = False
         self.finished = threading.Event()  # never Thread.join from the main thread: a Ctrl-C there
@@ -255,16 +256,29 @@ def run(p: Plan, env: Environment, run_line: Callable[[list[str], Environment], 
     for r in results:
         if env.json and r.code is not None:
             text = r.out.kept.getvalue().strip()  # type: ignore[attr-defined]
-            try:
-                r.document = json.loads(text) if text else None
-            except ValueError:
-                r.document = text
+            r.document, r.events = _documents(text)
     codes = [r.code for r in results if r.code is not None and not r.stopped_for_fault]
     code = max(codes) if codes else EXIT_USAGE
     if interruption is not None:
         code = signals.exit_code_of(interruption)
     _recap(env, results, code)
     return code
+
+
+def _documents(text: str) -> tuple[Any, list[Any]]:
+    """An arm's --json output: its document, and the events before it when it printed one JSON
+    document per line (`run`'s step events, then its end); text that is not JSON stays text."""
+    if not text:
+        return None, []
+    try:
+        return json.loads(text), []
+    except ValueError:
+        pass
+    try:
+        lines = [json.loads(line) for line in text.splitlines() if line.strip()]
+    except ValueError:
+        return text, []
+    return lines[-1], lines[:-1]
 
 
 def _interrupt(running: list[Result]) -> None:
@@ -282,7 +296,8 @@ def _recap(env: Environment, results: list[Result], code: int) -> None:
     counts = {k: sum(r.status == k for r in results) for k in ("ok", "changed", "failed", "unreachable", "interrupted", "stopped", "skipped")}
     if env.json:
         doc = {"arms": [{"name": r.name, "robot": r.robot, "status": r.status, "exit": r.code,
-                         "result": r.document} for r in results],
+                         "result": r.document, **({"events": r.events} if r.events else {})}
+                        for r in results],
                "recap": counts, "exit": code}
         env.stdout.write(json.dumps(doc) + "\n")
         return

@@ -184,3 +184,18 @@ def lookup(robot: str | None, inventory: str | None, environ: Mapping[str, str],
             return hosts[0]
         raise BadInput(f"-r {text}: a group of {len(hosts)} arms needs the fan-out (lite6 -r {text} COMMAND)")
     return None  # a host name or address of its own (tcp): not an inventory name
+
+
+def arm_key(robot: str | None, inventory: str | None, environ: Mapping[str, str],
+            config: Mapping[str, Any]) -> str | None:
+    """What tells this arm apart in the files lite6 keeps per arm (a recipe's checkpoint): the
+    inventory's `lite6_serial`, else the host's name, else the target (`tcp://HOST:PORT`,
+    `sim://NAME`); None for the default simulator, whose files keep their plain names. Read
+    without connecting (docs/AUTOMATION.md §2)."""
+    from ..client.targets import resolve_target
+
+    host = lookup(robot, inventory, environ, config)
+    if host is not None:
+        return host.serial or host.name
+    target = str(resolve_target(robot, environ, config))
+    return None if target == "sim://default" else target

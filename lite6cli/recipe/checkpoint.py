@@ -1,7 +1,7 @@
 """Where a stopped run can continue: the next step to run and the recipe's digest.
 
-By default one file per recipe under $XDG_STATE_HOME/lite6/recipes/; a
-completed run removes it. `--resume` refuses a checkpoint written for a
+By default one file per recipe and arm under $XDG_STATE_HOME/lite6/recipes/
+(the arm by its inventory serial or name, else its target); a completed run removes it. `--resume` refuses a checkpoint written for a
 different recipe or for a version of this one with different contents.
 
 Inside loops, branches and procedures the step number alone does not say
@@ -36,8 +36,11 @@ from .model import Plan
 FORMAT = 1
 
 
-def default_path(recipe: Path, environ: Mapping[str, str]) -> Path:
-    tag = hashlib.sha256(str(recipe.resolve()).encode()).hexdigest()[:10]
+def default_path(recipe: Path, environ: Mapping[str, str], arm: str | None = None) -> Path:
+    """The recipe's checkpoint on `arm` (app/inventory.py arm_key; None: the default simulator):
+    one per recipe and arm, so a group's arms each resume from their own step."""
+    key = str(recipe.resolve()) + ("" if arm is None else "\0" + arm)
+    tag = hashlib.sha256(key.encode()).hexdigest()[:10]
     stem = recipe.stem if name_problem(recipe.stem) is None else "recipe"  # the tag keeps it apart
     return Path(state_dir(environ, "recipes")) / f"{stem}-{tag}.json"
 

@@ -68,15 +68,19 @@ class RunSession:
             raise BadInput("--resume and --start-at both choose the first step: use one")
         if request.start_at and request.start_at > total:
             raise BadInput(f"--start-at {request.start_at}: the recipe has {total} step{'s' if total != 1 else ''}")
-        self.checkpoint = (Path(request.checkpoint_file) if request.checkpoint_file
-                           else cp.default_path(plan.path, env.environ))
+        from ..app.inventory import arm_key
+
+        robot = env.robot or plan.robot  # as run() chooses: the command line wins over the recipe
+        self.checkpoint = (Path(request.checkpoint_file) if request.checkpoint_file else
+                           cp.default_path(plan.path, env.environ,
+                                           arm_key(robot, env.inventory_option, env.environ, env.config)))
         self.pc: int | None = None
         self.store: dict | None = None
         if request.resume:
             self.start, self.pc, self.store = cp.resume_state(self.checkpoint, plan)
         else:
             self.start = (request.start_at or 1) - 1
-        self.again = f"lite6 run {request.file} --resume" + (
+        self.again = f"lite6 {f'-r {env.robot} ' if env.robot else ''}run {request.file} --resume" + (
             f" --checkpoint {request.checkpoint_file}" if request.checkpoint_file else "")
 
     # -- the checkpoint ------------------------------------------------------------------------

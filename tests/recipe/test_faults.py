@@ -68,10 +68,11 @@ def resume_fast(sim, cli) -> list[dict]:
     return [e["step"] for e in events(out) if e.get("event") == "step"]
 
 
-def checkpoint_step(recipe_env, path) -> int:
+def checkpoint_step(recipe_env, path, sim=None) -> int:
+    """The next step of the recipe's checkpoint on `sim` (None: the default simulator)."""
     from lite6cli.recipe.checkpoint import default_path
 
-    return json.loads(default_path(path, recipe_env).read_text())["next_step"]
+    return json.loads(default_path(path, recipe_env, sim and sim.target).read_text())["next_step"]
 
 
 def test_controller_error_mid_recipe(write, cli, slow_sim, recipe_env):
@@ -85,7 +86,7 @@ def test_controller_error_mid_recipe(write, cli, slow_sim, recipe_env):
     assert "`lite6 recover`" in evs[-1]["error"]["hint"] and "--resume" in evs[-1]["error"]["hint"]
     assert slow_sim.call(lambda ctl: ctl.s.error_code) == 31
     assert_stopped_mid_move(slow_sim)
-    assert checkpoint_step(recipe_env, path) == 2
+    assert checkpoint_step(recipe_env, path, slow_sim) == 2
     # the run refuses an arm in error; after the documented recovery it resumes
     code, _, err = cli("-r", slow_sim.target, "run", "faulty.yaml", "--resume")
     assert code == 4 and "the arm is not ready: controller error 31" in err
@@ -100,7 +101,7 @@ def test_dropped_connection_mid_recipe(write, cli, slow_sim, recipe_env):
     assert (stopped["step"], stopped["arm_stopped"]) == (2, True)  # stopped over a new connection
     assert "closed the connection" in stopped["reason"]
     assert_stopped_mid_move(slow_sim)
-    assert checkpoint_step(recipe_env, path) == 2
+    assert checkpoint_step(recipe_env, path, slow_sim) == 2
     assert resume_fast(slow_sim, cli) == [2, 3, 4]
 
 
@@ -160,7 +161,7 @@ def test_a_signal_mid_recipe_stops_checkpoints_and_resumes(write, cli, slow_sim,
     assert (stopped["step"], stopped["reason"], stopped["arm_stopped"]) == (2, reason, True)
     assert events(out)[-1]["error"]["kind"] == "interrupted"
     assert_stopped_mid_move(slow_sim)
-    assert checkpoint_step(recipe_env, path) == 2
+    assert checkpoint_step(recipe_env, path, slow_sim) == 2
     assert resume_fast(slow_sim, cli) == [2, 3, 4]
 
 
@@ -178,7 +179,7 @@ def test_a_closed_stdout_mid_recipe_stops_the_arm(write, cli, slow_sim, recipe_e
     assert "stdout closed (SIGPIPE); the arm is stopped" in err
     state, j1 = slow_sim.call(lambda ctl: (ctl.s.state, ctl.s.joints[0]))
     assert state == 4 and j1 == pytest.approx(B_J1, abs=1e-6)  # step 2 ended, step 3 never started
-    assert checkpoint_step(recipe_env, path) == 3
+    assert checkpoint_step(recipe_env, path, slow_sim) == 3
     assert resume_fast(slow_sim, cli) == [3, 4]
 
 
@@ -230,7 +231,7 @@ def test_an_error_in_a_procedure_in_a_loop_runs_on_error_and_resumes_exactly(wri
     kinds = [e.get("event") for e in evs]
     assert kinds.index("stopped") < kinds.index("handler")
     assert next(e for e in evs if e.get("event") == "handler")["label"] == "gpio controller 0 = 1"
-    data = json.loads(default_path(path, recipe_env).read_text())
+    data = json.loads(default_path(path, recipe_env, slow_sim.target).read_text())
     assert data["path"] == "faulty:15 > repeat 2 > faulty:20 > pick:9"
     assert data["vars"]["faulty.yaml:parts"] == 1 and data["next_step"] == 1
     done_before = [e["step"] for e in evs if e.get("event") == "step"]
@@ -243,4 +244,4 @@ def test_an_error_in_a_procedure_in_a_loop_runs_on_error_and_resumes_exactly(wri
     assert [e["step"] for e in evs if e.get("event") == "step"] == [1, 2, 1, 2, 3]  # picks 2 and 3, the log
     assert evs[-2]["message"] == "parts 3"
     assert slow_sim.call(lambda ctl: ctl.s.joints[0]) == pytest.approx(0.0, abs=1e-6)
-    assert not default_path(path, recipe_env).exists()
+    assert not default_path(path, recipe_env, slow_sim.target).exists()

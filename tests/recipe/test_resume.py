@@ -51,8 +51,9 @@ def tcp(sim) -> list[float]:
     return sim.call(lambda ctl: list(ctl.tcp_pose()))
 
 
-def checkpoint(env, path) -> dict:
-    return json.loads(default_path(path, env).read_text())
+def checkpoint(env, path, sim) -> dict:
+    """The recipe's checkpoint on `sim` (checkpoints are kept per arm)."""
+    return json.loads(default_path(path, env, sim.target).read_text())
 
 
 def stopped_short(sim) -> None:
@@ -97,7 +98,7 @@ def test_a_fault_halfway_then_resume_ends_at_the_recipes_end(write, cli, slow_si
     watcher.join(5)
     assert got == code, out + err
     stopped_short(slow_sim)
-    saved = checkpoint(recipe_env, path)
+    saved = checkpoint(recipe_env, path, slow_sim)
     assert saved["next_step"] == 2
     assert saved["target"]["pose"][:3] == pytest.approx(GOAL, abs=1e-3)  # resolved when step 2 started
     assert saved["finished"] == ("unknown" if fault == "drop" else "no")
@@ -118,7 +119,7 @@ def test_silence_halfway_the_step_finished_meanwhile_and_resume_does_not_repeat_
     watcher.join(5)
     assert got == 3, out + err
     assert next(e for e in events(out) if e.get("event") == "stopped")["arm_stopped"] is False
-    saved = checkpoint(recipe_env, path)
+    saved = checkpoint(recipe_env, path, slow_sim)
     assert (saved["next_step"], saved["finished"]) == (2, "unknown")
     slow_sim.call(lambda ctl: faults.inject(ctl, "clear"))
     steps, err = resume_and_check(slow_sim, cli)
@@ -135,7 +136,7 @@ def test_a_stall_halfway_then_resume_ends_at_the_recipes_end(write, cli, slow_si
     got, out, err = cli("--json", "-r", slow_sim.target, "run", "r.yaml", env=FAST)
     watcher.join(5)
     assert got == 3, out + err
-    saved = checkpoint(recipe_env, path)
+    saved = checkpoint(recipe_env, path, slow_sim)
     assert (saved["next_step"], saved["finished"]) == (2, "unknown")
     assert saved["target"]["pose"][:3] == pytest.approx(GOAL, abs=1e-3)
     slow_sim.call(lambda ctl: faults.inject(ctl, "clear"))
@@ -158,7 +159,7 @@ def test_a_signal_halfway_then_resume_ends_at_the_recipes_end(write, cli, slow_s
     watcher.join(5)
     assert proc.returncode == 128 + signum, out + err
     stopped_short(slow_sim)
-    saved = checkpoint(recipe_env, path)
+    saved = checkpoint(recipe_env, path, slow_sim)
     assert (saved["next_step"], saved["finished"]) == (2, "no")
     steps, _ = resume_and_check(slow_sim, cli)
     assert steps == [2, 3]
@@ -208,7 +209,7 @@ def test_an_arc_stopped_partway_is_refused_with_the_way_on(write, cli, slow_sim,
     watcher = when_halfway(slow_sim, 27, lambda: slow_sim.call(lambda ctl: faults.inject(ctl, "collision")))
     assert cli("-r", slow_sim.target, "run", "r.yaml")[0] == 4
     watcher.join(5)
-    assert checkpoint(recipe_env, path)["target"]["arc_start"][:3] == pytest.approx([250, 0, 200], abs=1e-3)
+    assert checkpoint(recipe_env, path, slow_sim)["target"]["arc_start"][:3] == pytest.approx([250, 0, 200], abs=1e-3)
     recover(slow_sim, cli)
     before = tcp(slow_sim)
     code, _, err = cli("-r", slow_sim.target, "run", "r.yaml", "--resume")
@@ -216,7 +217,7 @@ def test_an_arc_stopped_partway_is_refused_with_the_way_on(write, cli, slow_sim,
     assert "step 2 (r.yaml:4, move_arc via" in err and "stopped partway along its arc" in err
     assert "(250.0, 0.0, 200.0 mm)" in err and "--start-at 3" in err
     assert tcp(slow_sim) == pytest.approx(before, abs=1e-6)  # nothing moved
-    assert default_path(path, recipe_env).exists()  # the checkpoint stays
+    assert default_path(path, recipe_env, slow_sim.target).exists()  # the checkpoint stays
 
 
 def test_a_checkpoint_that_cannot_be_written_is_reported_with_the_stops_reason(write, cli, slow_sim, tmp_path):
@@ -275,7 +276,7 @@ def test_a_relative_step_in_a_loop_resumes_at_the_target_it_had(write, cli, slow
     assert got == 4, out + err
     y = tcp(slow_sim)[1]
     assert 28 < y < 39, y
-    saved = checkpoint(recipe_env, path)
+    saved = checkpoint(recipe_env, path, slow_sim)
     assert saved["next_step"] == 2 and saved["finished"] == "no"
     assert saved["target"]["pose"][:3] == pytest.approx(GOAL, abs=1e-3)  # where round 2 was going
     assert isinstance(saved["pc"], int) and saved["vars"]["r.yaml:rounds"] == 1

@@ -149,8 +149,8 @@ def test_stop_checkpoint_and_resume(write, cli, served, recipe_env):
                         "reason": "the input did not read 1 within 0.2 s", "arm_stopped": True}]
     error = evs[-1]["error"]
     assert error["kind"] == "timeout" and error["message"].startswith("step 2 of 3 (waits.yaml:7, wait for ")
-    assert "`lite6 run waits.yaml --resume` continues from step 2" in error["hint"]
-    checkpoint = default_path(path, recipe_env)
+    assert f"`lite6 -r {served.target} run waits.yaml --resume` continues from step 2" in error["hint"]
+    checkpoint = default_path(path, recipe_env, served.target)  # one per recipe and arm
     saved = json.loads(checkpoint.read_text())
     assert saved["next_step"] == 2 and saved["stopped_at"] == "waits.yaml:7" and saved["steps"] == 3
     assert served.call(lambda ctl: ctl.s.state) == 4
