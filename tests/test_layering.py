@@ -113,7 +113,7 @@ EXTRA = {
 # the one verb in two files is `sim`, whose `input|object|guide|script` subcommands are sim_inputs.py.
 VERB_PARTS = {"cli.commands.sim": {"cli.commands.sim_inputs"}}
 # Commands started as processes, not imported (module -> the `python -m lite6cli` words it runs).
-PROCESS_EDGES = {"app.simhost": "sim serve"}
+PROCESS_EDGES = {"app.simhost": "sim serve", "app.jobs": "job exec"}  # the background simulator; a detached run
 SRC = ROOT / "lite6cli"
 
 

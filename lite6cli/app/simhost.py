@@ -4,8 +4,8 @@
 record NAME.run beside the state says its pid and port; a command reads it and connects (the
 quick path: one file read). When there is none, or it names a process that is gone or does
 not answer, the command takes NAME.lock (so that two first commands start one simulator),
-looks again, and starts one detached: its own session, stdin from /dev/null, stdout and
-stderr to NAME.log, waiting on a pipe for its "ready PORT". A record left by a simulator
+looks again, and starts one detached (app/detach.py): its own session, stdin from /dev/null,
+stdout and stderr to NAME.log, waiting on a pipe for its "ready PORT". A record left by a simulator
 that did not exit cleanly means it crashed or was killed: the new one carries on from the
 last saved state, with a warning.
 
@@ -232,22 +232,16 @@ def command(name: str, environ: Mapping[str, str], config: Mapping[str, Any], re
 
 def _start(name: str, environ: Mapping[str, str], config: Mapping[str, Any],
            warn: Callable[[str], None]) -> int | None:
-    import subprocess
+    from .detach import spawn
 
     log_path = paths.sim_file(environ, name, ".log")
     read_end, write_end = os.pipe()
-    child_env = dict(environ)
-    # the package as this process imported it, wherever the child starts (cwd is /)
-    here = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    child_env["PYTHONPATH"] = os.pathsep.join(p for p in (here, environ.get("PYTHONPATH")) if p)
-    child_env.pop(INPROCESS_ENV, None)
     try:
         big = os.path.exists(log_path) and os.path.getsize(log_path) > MAX_LOG
         log = paths.open_private(log_path, "wb" if big else "ab")
         try:
-            proc = subprocess.Popen(command(name, environ, config, write_end), stdin=subprocess.DEVNULL,
-                                    stdout=log, stderr=log, pass_fds=(write_end,), cwd="/",
-                                    env=child_env, start_new_session=True)
+            proc = spawn(command(name, environ, config, write_end), log, log, environ,
+                         pass_fds=(write_end,), drop=(INPROCESS_ENV,))
         finally:
             log.close()
             os.close(write_end)

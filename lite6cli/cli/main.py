@@ -33,6 +33,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "gpio": ("gpio", "Tool and controller IO: digital, analog, functions, delayed and positional."),
     "gripper": ("gripper", "The Lite 6 gripper: open, close, stop, status."),
     "info": ("info", "Controller version, serial numbers and arm type."),
+    "job": ("job", "Detached recipe runs (`run --detach`): list, status, wait, stop."),
     "kin": ("kin", "Kinematics on the controller: fk, ik, limit checks."),
     "log": ("log", "Record the report stream to a CSV or JSON-lines file."),
     "mode": ("mode", "Show or set the control mode."),

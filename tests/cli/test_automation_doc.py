@@ -35,6 +35,7 @@ def examples() -> list[str]:
 def cell(tmp_path_factory) -> tuple[Path, dict[str, str]]:
     where = tmp_path_factory.mktemp("automation")
     (where / "lab.yaml").write_text(inventory_block())
+    (where / "recipes").symlink_to(ROOT / "recipes")
     return where, private_env(where, sim_speed=50)
 
 
@@ -52,7 +53,15 @@ def test_example_runs(cell, line: str) -> None:
     where, env = cell
     # every example from enabled arms, whichever ran before it (under -n, on another worker)
     assert run_lite6(["-i", "lab.yaml", "-r", "@cell", "enable"], env, cwd=where).returncode == 0
+    if re.match(r"lite6 job (wait|status|stop) ", line):  # §5: a job to look at, on this worker too
+        started = run_lite6(["-i", "lab.yaml", "-r", "left", "run", "recipes/pick_and_place.yaml", "--detach"],
+                            env, cwd=where)
+        assert started.returncode == 0, started.stderr
     r = run_lite6(shlex.split(line)[1:], env, cwd=where)
     assert r.returncode == 0, (line, r.stdout[-2000:], r.stderr[-2000:])
+    if "--detach" in line or line.startswith("lite6 job"):  # no job outlives the test
+        running = run_lite6(["job", "list", "--running", "--ids"], env, cwd=where).stdout.split()
+        assert not running or run_lite6(["job", "wait", *running, "--timeout", "120"], env, cwd=where).returncode == 0
     if "-r @cell" in line and "--json" not in line:
         assert "RECAP" in r.stdout and "left " in r.stdout and "right " in r.stdout
+
