@@ -100,8 +100,11 @@ class Environment:
         so a command that moves nothing never reads it (app/scene.py)."""
         if self._scene is False:
             from . import scene as scenes
+            from .inventory import lookup
 
-            path = scenes.scene_file(self.scene_option, self.environ, self.config)
+            host = lookup(self.robot, self.inventory_option, self.environ, self.config)
+            own = host.vars.get("lite6_scene") if host is not None else None
+            path = scenes.scene_file(self.scene_option, self.environ, self.config, own)
             self._scene = scenes.load(path) if path else None
         return self._scene
 

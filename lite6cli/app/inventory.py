@@ -133,6 +133,11 @@ def load(path: str) -> Inventory:
         for _depth, group in groups:
             merged.update(group_vars.get(group, {}))
         merged.update(own)
+        if isinstance(merged.get("lite6_scene"), str):  # a file beside the inventory, as Ansible's are
+            merged["lite6_scene"] = os.path.join(os.path.dirname(os.path.abspath(path)),
+                                                 os.path.expanduser(merged["lite6_scene"]))
+        elif merged.get("lite6_scene") is not None:
+            raise BadInput(f"inventory {path}: host {name!r}: lite6_scene must be a scene file's path")
         out[name] = Host(name, _target_of(path, name, merged), _serial_of(path, name, merged), merged,
                          [g for _d, g in groups])
     return Inventory(path, out, members)

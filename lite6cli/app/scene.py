@@ -74,9 +74,11 @@ def load(path: str) -> Scene:
     return parse_text(text, path)
 
 
-def scene_file(option: str | None, environ: Mapping[str, str], config: Mapping[str, Any]) -> str | None:
-    """Which scene file is in force, if any: the option, the environment, the config."""
-    for value in (option, environ.get(ENV_VAR), config.get("scene")):
+def scene_file(option: str | None, environ: Mapping[str, str], config: Mapping[str, Any],
+               host_scene: str | None = None) -> str | None:
+    """Which scene file is in force, if any: the option, the environment, the inventory's
+    `lite6_scene` for the arm named (its own cell), the config (docs/AUTOMATION.md §1)."""
+    for value in (option, environ.get(ENV_VAR), host_scene, config.get("scene")):
         if value:
             return str(value)
     return None

@@ -24,8 +24,9 @@ A scene is a YAML file of named solids in the base frame, mm and degrees:
     fixture: {box: {center: [300, -150, 50], size: [80, 80, 100], yaw: 30}, allow: tool}
 A box is centred, turned `yaw` degrees about z; a cylinder stands on its base centre; `allow:
 tool` lets the tool (not the links) in. What the base stands on is not a contact.
-Give it with --scene FILE, LITE6_SCENE, or `scene: FILE` in the config file; every move is
-then checked along its whole path before anything is sent.
+Give it with --scene FILE, LITE6_SCENE, the inventory's `lite6_scene: FILE` for an arm named
+with -r NAME, or `scene: FILE` in the config file (the first of these that is given); every
+move is then checked along its whole path before anything is sent.
 
 \b
 Examples:

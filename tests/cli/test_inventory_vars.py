@@ -1,0 +1,44 @@
+"""Inventory vars made true for an arm named by the inventory (docs/AUTOMATION.md §1):
+`lite6_scene`, the arm's own keep-out scene (after --scene and LITE6_SCENE, before the config's)."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+from tests.helpers import ROOT, private_env
+from tests.inprocess import runner
+
+CELL = ROOT / "recipes" / "data" / "cell_scene.yaml"
+INTO_THE_POST = ("move", "joint", "45", "60", "120", "0", "0", "0", "--speed", "60")  # the forearm meets 'post'
+FAR = "margin: 5\nobjects:\n  far: {sphere: {center: [-2000, -2000, 0], radius: 10}}\n"
+
+
+def test_the_inventory_scene_is_the_named_arms_own(tmp_path: Path) -> None:
+    env = private_env(tmp_path)
+    folder = tmp_path / "config" / "lite6"
+    folder.mkdir(parents=True)
+    shutil.copy(CELL, folder / "cell.yaml")
+    (folder / "inventory.yaml").write_text("cell:\n  hosts:\n    a: {lite6_target: 'sim://a', lite6_scene: cell.yaml}\n"
+                                           "    b: {lite6_target: 'sim://b'}\n")
+    (tmp_path / "far.yaml").write_text(FAR)
+    run = runner(env)
+    assert run("sim", "reset", "a")[0] == 0 and run("sim", "reset", "b")[0] == 0
+    code, out, _ = run("-r", "a", "scene", "show")  # relative to the inventory's folder
+    assert code == 0 and str(folder / "cell.yaml") in out
+    assert run("-r", "a", "enable")[0] == 0
+    code, _, err = run("-r", "a", *INTO_THE_POST)
+    assert code == 2 and "'post'" in err and "nothing" in err
+    assert run("-r", "a", "--json", "get", "joints")[1].count("0.0") == 6  # it did not move
+    # another arm of the inventory has no scene of its own; --scene (and LITE6_SCENE) come first
+    code, _, err = run("-r", "b", "scene", "show")
+    assert code == 2 and "no scene is in force" in err
+    assert run("-r", "a", "--scene", str(tmp_path / "far.yaml"), *INTO_THE_POST)[0] == 0
+    assert runner({**env, "LITE6_SCENE": str(tmp_path / "far.yaml")})("-r", "a", "move", "joint", "0", "0", "0", "0",
+                                                                      "0", "0", "--speed", "60")[0] == 0
+    # before the config's scene: the config names the far one, the arm's own is in force
+    (folder / "config.yaml").write_text(f"scene: {tmp_path / 'far.yaml'}\n")
+    code, out, _ = run("-r", "a", "scene", "show")
+    assert code == 0 and "cell.yaml" in out
+    code, out, _ = run("-r", "b", "scene", "show")
+    assert code == 0 and "far.yaml" in out
