@@ -76,12 +76,32 @@ def spelled_target(text: str) -> bool:
     return text in ("", "sim") or "://" in text or ":" in text
 
 
+_loaded: dict[str, tuple[tuple[int, int], Inventory]] = {}  # path -> (mtime, size), its inventory
+
+
 def load(path: str) -> Inventory:
+    """The inventory at `path`, read once per process while the file is unchanged: a fan-out's
+    every arm looks its name up in it, and parsing YAML is most of what one arm's read costs."""
+    try:
+        st = os.stat(path)
+        stamp = (st.st_mtime_ns, st.st_size)
+    except OSError:
+        return _load(path)  # says why
+    kept = _loaded.get(path)
+    if kept is not None and kept[0] == stamp:
+        return kept[1]
+    inventory = _load(path)
+    _loaded[path] = (stamp, inventory)
+    return inventory
+
+
+def _load(path: str) -> Inventory:
     import yaml
 
     try:
         with open(path, encoding="utf-8") as f:
-            data = yaml.safe_load(f.read())
+            # libyaml's loader where it is built (10x faster); the inventory needs no line marks
+            data = yaml.load(f.read(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     except FileNotFoundError:
         raise BadInput(f"inventory {path}: no such file") from None
     except (OSError, yaml.YAMLError) as exc:

@@ -23,14 +23,14 @@ if TYPE_CHECKING:
     from collections.abc import Sequence
 
 FLAGS = {"--json": "json", "--radians": "radians", "--trace": "trace", "--dry-run": "dry_run"}
-VALUED = {"-r": "robot", "--robot": "robot", "--timeout": "timeout"}
+VALUED = {"-r": "robot", "--robot": "robot", "--timeout": "timeout", "-i": "inventory", "--inventory": "inventory"}
 MIN_TIMEOUT, MAX_TIMEOUT = 0.05, 3600.0  # as the group's --timeout
 
 
 class QuickLine:
     """A parsed quick line: the global options and the verb to run."""
 
-    __slots__ = ("options", "json", "verb", "what")
+    __slots__ = ("options", "json", "verb", "what", "inventory")
 
     def __init__(self) -> None:
         self.options: dict[str, object] = {"robot": None, "radians": None, "timeout": None,
@@ -38,6 +38,7 @@ class QuickLine:
         self.json = False
         self.verb = ""
         self.what = ""
+        self.inventory: str | None = None  # -i FILE (a fan-out's every arm's line has it)
 
 
 def parse(args: Sequence[str]) -> QuickLine | None:
@@ -79,10 +80,13 @@ def parse(args: Sequence[str]) -> QuickLine | None:
 
 
 def _accept(line: QuickLine, option: str, value: str) -> bool:
-    if option == "robot":
+    if option in ("robot", "inventory"):
         if value.startswith("-"):  # Click would take it as the value; leave such lines to Click
             return False
-        line.options["robot"] = value
+        if option == "robot":
+            line.options["robot"] = value
+        else:
+            line.inventory = value
         return True
     try:
         seconds = float(value)
@@ -108,6 +112,7 @@ def _execute(line: QuickLine, env: Environment) -> int:
     if line.json:
         env.json = True
     env.apply_options(**line.options)  # type: ignore[arg-type]
+    env.inventory_option = line.inventory or env.environ.get("LITE6_INVENTORY")  # as the group's -i
     if line.verb == "get":
         reads.show_value(env, line.what)
     else:
