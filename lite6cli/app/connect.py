@@ -122,6 +122,11 @@ def open_arm(env: Environment, start: bool = True) -> Arm:
 
     host = lookup(env.robot, env.inventory_option, env.environ, env.config)  # -r NAME: docs/AUTOMATION.md §1
     target = parse_target(host.target) if host is not None else resolve_target(env.robot, env.environ, env.config)
+    settings = []
+    if host is not None and start:
+        from .hostvars import wanted
+
+        settings = wanted(host)  # checked before connecting: a bad one is exit 2, nothing sent
     speed = env.config.get("sim_speed") if "LITE6_SIM_SPEED" not in env.environ else None
     for retry in (False, True):
         transport = open_transport(target, env.timeout, env.environ, env.warn, speed=speed,
@@ -142,6 +147,10 @@ def open_arm(env: Environment, start: bool = True) -> Arm:
     if host is not None and host.serial is not None:
         check_serial(arm, host.name, host.serial)
     arm.motion_guard = _motion_guard(env, arm, host.serial if host is not None else None)
+    if settings:  # the inventory's TCP offset and payload (not on a reconnection to stop)
+        from .hostvars import apply
+
+        apply(env, arm, host, settings)
     return arm
 
 

@@ -20,6 +20,8 @@ from . import values as A
 from .values import Units
 
 Value = Any  # a word typed on the command line, or a number, bool or string from YAML
+# the wire carries float32: a value read back within this of the one asked for is the same
+ABS_TOLERANCE, REL_TOLERANCE = 5e-4, 1e-6
 ON_OFF = {"on": 1, "off": 0, "1": 1, "0": 0, "true": 1, "false": 0}
 TOOL_MODELS = {"none": 0, "xarm-gripper": 1, "xarm-vacuum": 2, "bio": 3, "robotiq-2f-85": 4,
                "robotiq-2f-140": 5, "lite-gripper": 7, "lite-vacuum": 8, "gripper-g2": 9}
@@ -315,3 +317,10 @@ SETTINGS: dict[str, Setting] = {
                   "the DH parameters (get dh's order): changes the kinematics", dh,
                   confirm="new DH parameters change how the controller computes every pose and move"),
 }
+
+
+def same_values(before: Sequence[float], typed: Sequence[float]) -> bool:
+    """Whether values read back from the arm are the ones asked for (within float32's reach): the
+    comparison of every read-compare-write (`lite6 set`, the inventory's vars)."""
+    return len(typed) == len(before) and all(abs(a - b) <= ABS_TOLERANCE + REL_TOLERANCE * abs(b)
+                                             for a, b in zip(typed, before))

@@ -168,7 +168,14 @@ def main(argv: list[str] | None = None) -> None:
 def run(argv: list[str] | None, env: Environment) -> int:
     """Run one command line; every outcome becomes its documented exit code."""
     env.typed = _typed_command
+    env.checking = _checking
     return guarded(env, lambda: _run_click(argv, env))
+
+
+def _checking() -> bool:
+    """Does the command being run only check (`--check`): write nothing, the inventory's vars too."""
+    ctx = click.get_current_context(silent=True)
+    return bool(ctx is not None and ctx.params.get("check"))
 
 
 def _typed_command() -> str | None:

@@ -42,3 +42,46 @@ def test_the_inventory_scene_is_the_named_arms_own(tmp_path: Path) -> None:
     assert code == 0 and "cell.yaml" in out
     code, out, _ = run("-r", "b", "scene", "show")
     assert code == 0 and "far.yaml" in out
+
+
+def sent(err: str) -> list[str]:
+    """The registers a --trace run sent."""
+    return [line.split("  ")[1].split()[0] for line in err.splitlines() if line.startswith("-> ")]
+
+
+def test_tcp_offset_and_payload_are_made_true_once_by_name_only(tmp_path: Path) -> None:
+    from tests.helpers import run_lite6, serving
+
+    with serving(speed=50) as sim:
+        env = private_env(tmp_path)
+        folder = tmp_path / "config" / "lite6"
+        folder.mkdir(parents=True)
+        (folder / "inventory.yaml").write_text(
+            "cell:\n  vars:\n    lite6_payload: [0.4, 0, 0, 20]\n  hosts:\n"
+            f"    a:\n      lite6_target: {sim.target}\n      lite6_tcp_offset: [0, 0, 50, 0, 0, 0]\n")
+        # by target: the inventory's vars are not this name's, nothing is written
+        out = run_lite6(["-r", sim.target, "--trace", "status"], env)
+        assert out.returncode == 0 and not [r for r in sent(out.stderr) if r.startswith("set_")]
+        # by name: read, compared, written (and said), once
+        out = run_lite6(["-r", "a", "--trace", "--json", "status"], env)
+        assert out.returncode == 0, out.stderr
+        assert [r for r in sent(out.stderr) if r.startswith("set_")] == ["set_tcp_offset", "set_state",
+                                                                         "set_load_param"]
+        assert "a: lite6_tcp_offset made true: 0 0 50 0 0 0 (was 0 0 0 0 0 0)" in out.stderr
+        assert run_lite6(["-r", sim.target, "--json", "get", "tcp-offset"], env).stdout.count("50.0") == 1
+        load = run_lite6(["-r", sim.target, "--json", "get", "tcp-load"], env).stdout
+        assert '"mass": 0.4' in load and "20.0" in load
+        again = run_lite6(["-r", "a", "--trace", "status"], env)  # a repeat changes nothing
+        assert again.returncode == 0 and not [r for r in sent(again.stderr) if r.startswith("set_")]
+        assert "made true" not in again.stderr
+        # --check writes nothing, the inventory's vars included
+        assert run_lite6(["-r", sim.target, "set", "tcp-load", "1", "0", "0", "0"], env).returncode == 0
+        out = run_lite6(["-r", "a", "--trace", "set", "tcp-offset", "0", "0", "50", "0", "0", "0", "--check"], env)
+        assert out.returncode == 0 and not [r for r in sent(out.stderr) if r.startswith("set_")]
+        assert "lite6_payload differ from the arm's; not applied: --check writes nothing" in out.stderr
+        # a bad value: exit 2, named, nothing sent
+        (folder / "inventory.yaml").write_text(f"cell:\n  hosts:\n    a:\n      lite6_target: {sim.target}\n"
+                                               "      lite6_tcp_offset: [0, 0, 50]\n")
+        out = run_lite6(["-r", "a", "--trace", "status"], env)
+        assert out.returncode == 2 and "lite6_tcp_offset must be a list of 6 numbers" in out.stderr
+        assert sent(out.stderr) == []  # refused before connecting

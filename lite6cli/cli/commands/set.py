@@ -90,10 +90,10 @@ def _current(env: Environment, what: str) -> list[float] | None:
 
 def _same(before: list[float], values: tuple[str, ...]) -> bool:
     """Whether the typed values are what the arm has (float32 on the wire: a small tolerance)."""
-    from ...app.settings import ON_OFF
+    from ...app.settings import ON_OFF, same_values
 
     try:
         typed = [float(ON_OFF[v.lower()]) if v.lower() in ON_OFF else float(v) for v in values]
     except ValueError:
         return False
-    return len(typed) == len(before) and all(abs(a - b) <= 5e-4 + 1e-6 * abs(b) for a, b in zip(typed, before))
+    return same_values(before, typed)

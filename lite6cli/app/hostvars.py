@@ -1,0 +1,95 @@
+"""An inventory host's settings made true when a command connects to it by name (docs/AUTOMATION.md §1).
+
+`lite6_tcp_offset: [X, Y, Z, ROLL, PITCH, YAW]` (mm, degrees) and `lite6_payload: [MASS, CX,
+CY, CZ]` (kg, mm; a number alone is the mass, its centre at the flange) are read from the arm first and written only where they differ, as `lite6 set
+tcp-offset` / `set tcp-load` would be (the same table, app/settings.py, and the same comparison),
+so a repeat sends nothing. A change is made only by the holder of the arm's lease (app/lease.py,
+taken for the write and released) and never while the arm moves or while the command only checks
+(`--check`): then it is said on stderr and left. A command that connects by target (`-r
+tcp://...`) applies nothing: the vars belong to the inventory's name.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+
+from ..errors import BadInput
+from .settings import SETTINGS, same_values
+from .values import pose_from_wire, units_for
+
+TYPE_CHECKING = False
+if TYPE_CHECKING:
+    from ..client.arm import Arm
+    from .env import Environment
+    from .inventory import Host
+
+VARS = {"lite6_tcp_offset": ("tcp-offset", 6), "lite6_payload": ("tcp-load", 4)}  # var -> (setting, count)
+UNITS = units_for(False)  # an inventory is written in mm and degrees, whatever --radians says
+
+
+def wanted(host: Host) -> list[tuple[str, str, list[float]]]:
+    """(var, setting, values) for each var the host sets, checked: BadInput (exit 2) names a bad one."""
+    out = []
+    for var, (what, count) in VARS.items():
+        raw = host.vars.get(var)
+        if raw is None:
+            continue
+        if var == "lite6_payload" and isinstance(raw, (int, float)) and not isinstance(raw, bool):
+            raw = [raw, 0, 0, 0]  # a mass alone: its centre at the flange
+        if not (isinstance(raw, list) and len(raw) == count
+                and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in raw)):
+            raise BadInput(f"inventory host {host.name!r}: {var} must be a list of {count} numbers "
+                           f"({SETTINGS[what].metavar}), not {raw!r}")
+        values = [float(v) for v in raw]
+        SETTINGS[what].build(UNITS, values)  # the ranges `set` checks (BadInput, nothing sent)
+        out.append((var, what, values))
+    return out
+
+
+def _readback(arm: Arm) -> dict[str, list[float]]:
+    """The TCP offset (mm, degrees) and payload (kg, mm) the arm has, from one rich report."""
+    from ..protocol.reports import decode_report
+
+    frame = arm.report_once("rich")
+    if frame is None:
+        return {}
+    report = decode_report(frame)
+    return {"tcp-offset": pose_from_wire(UNITS, report.tcp_offset), "tcp-load": list(report.tcp_load[:4])}
+
+
+def apply(env: Environment, arm: Arm, host: Host, vars_: list[tuple[str, str, list[float]]]) -> list[str]:
+    """Make the host's vars (`wanted(host)`) true on `arm`, just connected; the settings written."""
+    now = _readback(arm)
+    changes = [(var, what, values) for var, what, values in vars_
+               if what not in now or not same_values(now[what], values)]
+    if not changes:
+        return []
+    names = ", ".join(var for var, _, _ in changes)
+    checking = env.checking is not None and env.checking()
+    if checking or arm.state() == 1:
+        why = "--check writes nothing" if checking else "the arm is moving"
+        env.warn(f"{host.name}: the inventory's {names} differ from the arm's; not applied: {why}")
+        return []
+    from .lease import LeaseHeld, take
+
+    try:
+        fd = take(env.environ, host.serial or str(arm.target), 0.0, f"lite6 (the inventory's {names})")
+    except LeaseHeld as exc:
+        env.warn(f"{host.name}: the inventory's {names} not applied: {exc}")
+        return []
+    try:
+        for var, what, values in changes:
+            register, params = SETTINGS[what].build(UNITS, values)
+            arm.call(register, params)
+            if SETTINGS[what].resets:
+                arm.call("set_state", {"state": 0})
+            env.info(f"lite6: {host.name}: {var} made true: {_shown(values)} (was {_shown(now.get(what))})")
+    finally:
+        os.close(fd)
+    return [what for _, what, _ in changes]
+
+
+def _shown(values: Sequence[float] | None) -> str:
+    return "unknown" if values is None else " ".join(f"{v:g}" for v in (round(x, 4) for x in values))
+
