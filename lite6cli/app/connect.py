@@ -147,7 +147,7 @@ def open_arm(env: Environment, start: bool = True) -> Arm:
     if host is not None and host.serial is not None:
         check_serial(arm, host.name, host.serial)
     arm.motion_guard = _motion_guard(env, arm, host.serial if host is not None else None)
-    if settings:  # the inventory's TCP offset and payload (not on a reconnection to stop)
+    if settings and host is not None:  # the inventory's TCP offset and payload (not on a reconnection to stop)
         from .hostvars import apply
 
         apply(env, arm, host, settings)

@@ -55,7 +55,12 @@ def _readback(arm: Arm) -> dict[str, list[float]]:
     if frame is None:
         return {}
     report = decode_report(frame)
-    return {"tcp-offset": pose_from_wire(UNITS, report.tcp_offset), "tcp-load": list(report.tcp_load[:4])}
+    found: dict[str, list[float]] = {}
+    if report.tcp_offset is not None:
+        found["tcp-offset"] = pose_from_wire(UNITS, report.tcp_offset)
+    if report.tcp_load is not None:
+        found["tcp-load"] = list(report.tcp_load[:4])
+    return found  # a setting not in it is written (it cannot be compared)
 
 
 def apply(env: Environment, arm: Arm, host: Host, vars_: list[tuple[str, str, list[float]]]) -> list[str]:

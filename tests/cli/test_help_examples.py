@@ -2,7 +2,8 @@
 asks `lite6 gpio tool delayed --help` sees how it is typed. tests/cli/test_examples.py runs them.
 
 Exempt: the generated `lite6 proto NAME` commands (one per register of docs/PROTOCOL.md); their
-group's help shows how they are typed.
+group's help shows how they are typed. And hidden commands (`job exec`: what `run --detach`
+starts; no one types it, and no help lists it).
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ def test_every_leaf_command_shows_an_example_in_its_own_help():
     generated = [path for path, _ in leaves if path[0] == "proto" and len(path) == 2]
     assert generated  # the exemption below is for commands that exist
     missing = [" ".join(path) for path, command in leaves
-               if path not in generated and not _has_example(command)]
+               if path not in generated and not command.hidden and not _has_example(command)]
     assert not missing, "no `lite6 ...` example in the command's own --help epilog:\n  " + "\n  ".join(missing)
 
 
