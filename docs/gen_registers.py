@@ -5,7 +5,9 @@ this script's output and is never edited: importing YAML at start-up would cost 
 (docs/ARCHITECTURE.md §2), and the docs folder is not in the wheel. Only what the code reads is
 carried over: number, name, group, description, modes, "SDK only" (notes that start so), and
 every field of every layout and variant. tests/protocol/test_registers_yaml.py fails when the
-module on disk is not what this script writes from the YAML on disk.
+module on disk is not what this script writes from the YAML on disk. Each register is one line
+of the module (a table read down its rows), so the module does not repeat a row's shape line by
+line.
 
 Run from the repository root:  python docs/gen_registers.py   (--check: exit 1 if out of date)
 """
@@ -40,7 +42,7 @@ from __future__ import annotations
 from .fields import Field as F
 from .fields import Layout as L
 
-# (number, name, group, description, request fields, response fields,
+# one register a line: (number, name, group, description, request fields, response fields,
 #  request variants, response variants, modes or None, sdk_only)
 ROWS = (
 '''
@@ -67,33 +69,31 @@ def field_code(f: dict[str, Any]) -> str:
     return f"F({', '.join(args)})"
 
 
-def fields_code(fields: list[dict[str, Any]] | None, indent: str) -> str:
+def fields_code(fields: list[dict[str, Any]] | None) -> str:
     if not fields:
         return "()"
-    inner = "".join(f"{indent}    {field_code(f)},\n" for f in fields)
-    return f"(\n{inner}{indent})"
+    return f"({', '.join(field_code(f) for f in fields)},)"
 
 
-def variants_code(variants: list[dict[str, Any]] | None, indent: str) -> str:
+def variants_code(variants: list[dict[str, Any]] | None) -> str:
     if not variants:
         return "()"
-    parts = [f"{indent}    L({fields_code(v['fields'], indent + '    ')}, {v['when']!r}),\n" for v in variants]
-    return f"(\n{''.join(parts)}{indent})"
+    layouts = (f"L({fields_code(v['fields'])}, {v['when']!r})" for v in variants)
+    return f"({', '.join(layouts)},)"
 
 
 def row_code(e: dict[str, Any]) -> str:
-    ind = "    "
+    """One register, one line: a table reads down its rows, and a row spread over lines repeats
+    the same few shapes hundreds of times (what `duplicates` counts)."""
     modes = e.get("modes")
     sdk_only = str(e.get("notes") or "").startswith("SDK only")
-    return (
-        f"{ind}({e['number']}, {e['name']!r}, {e['group']!r},\n"
-        f"{ind} {e['description']!r},\n"
-        f"{ind} {fields_code(e.get('request'), ind + ' ')},\n"
-        f"{ind} {fields_code(e.get('response'), ind + ' ')},\n"
-        f"{ind} {variants_code(e.get('request_variants'), ind + ' ')},\n"
-        f"{ind} {variants_code(e.get('response_variants'), ind + ' ')},\n"
-        f"{ind} {tuple(modes) if modes is not None else None!r}, {sdk_only!r}),\n"
+    cells = (
+        str(e["number"]), repr(e["name"]), repr(e["group"]), repr(e["description"]),
+        fields_code(e.get("request")), fields_code(e.get("response")),
+        variants_code(e.get("request_variants")), variants_code(e.get("response_variants")),
+        repr(tuple(modes) if modes is not None else None), repr(sdk_only),
     )
+    return f"    ({', '.join(cells)}),\n"
 
 
 def generate(yaml_text: str) -> str:

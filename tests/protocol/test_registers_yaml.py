@@ -81,6 +81,15 @@ def test_the_generated_table_is_up_to_date():
     assert on_disk == expected, "register_table.py is out of date: run python docs/gen_registers.py"
 
 
+def test_each_register_is_one_line_of_the_generated_table():
+    # a table read down its rows: a row spread over lines repeats the same shapes ~140 times
+    text = (ROOT / "lite6cli/protocol/register_table.py").read_text(encoding="utf-8")
+    body = text[text.index("ROWS = (\n") + len("ROWS = (\n"):text.rindex(")\n")]
+    rows = [line for line in body.splitlines() if not line.lstrip().startswith("#")]
+    assert len(rows) == len(YAML)
+    assert [int(line.split(",", 1)[0].strip(" (")) for line in rows] == list(YAML)
+
+
 def test_the_generator_refuses_a_name_yaml_reads_as_a_boolean():
     gen = _generator()
     text = YAML_PATH.read_text(encoding="utf-8").replace('{name: "on",', "{name: on,", 1)
