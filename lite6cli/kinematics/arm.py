@@ -193,6 +193,10 @@ def within_limits(joints: Sequence[float] | np.ndarray,
     return all(lo - tol <= v <= hi + tol for v, (lo, hi) in zip(q, limits, strict=False))
 
 
+# no limits: _fit then only wraps to the value nearest ref (the clamps and bounds never bite)
+_UNBOUNDED = (-math.inf, math.inf)
+
+
 def _fit(q: float, ref: float, lo: float, hi: float) -> float | None:
     """The value q + 2*pi*k inside [lo, hi] nearest to ref, or None."""
     if ref < lo:
@@ -220,10 +224,7 @@ def wrap_to_limits(joints: Sequence[float] | np.ndarray,
     ref = [0.0] * len(q) if reference is None else _floats(reference)
     out = []
     for i, v in enumerate(q):
-        if limits is None:
-            out.append(v + _TWO_PI * round((ref[i] - v) / _TWO_PI))
-            continue
-        lo, hi = limits[i]
+        lo, hi = _UNBOUNDED if limits is None else limits[i]
         c = _fit(v, ref[i], lo, hi)
         if c is None:
             return None
@@ -280,11 +281,8 @@ def _ik_solutions(px: float, py: float, pz: float, R: Sequence[float],
     elbows = (PHI + asn, PHI + _PI - asn)
 
     ref1, ref2, ref3, ref4, ref5, ref6 = ref
-    if limits is None:
-        lim = None
-    else:
-        (lo1, hi1), (lo2, hi2), (lo3, hi3), (lo4, hi4), (lo5, hi5), (lo6, hi6) = limits
-        lim = True
+    (lo1, hi1), (lo2, hi2), (lo3, hi3), (lo4, hi4), (lo5, hi5), (lo6, hi6) = (
+        (_UNBOUNDED,) * 6 if limits is None else limits)
     fit = _fit
     best = None
     best_d = math.inf
@@ -295,12 +293,9 @@ def _ik_solutions(px: float, py: float, pz: float, R: Sequence[float],
             q1, r, c1, s1 = q1a + _PI, -rproj, -c1a, -s1a
         else:
             q1, r, c1, s1 = q1a, rproj, c1a, s1a
-        if lim is None:
-            q1 = q1 + _TWO_PI * round((ref1 - q1) / _TWO_PI)
-        else:
-            q1 = fit(q1, ref1, lo1, hi1)
-            if q1 is None:
-                continue
+        q1 = fit(q1, ref1, lo1, hi1)
+        if q1 is None:
+            continue
         d1 = (q1 - ref1) ** 2
         # M = Rz(-q1) R, columns 0 and 2
         m00 = c1 * r00 + s1 * r10
@@ -310,22 +305,16 @@ def _ik_solutions(px: float, py: float, pz: float, R: Sequence[float],
         m12 = -s1 * r02 + c1 * r12
         m22 = r22
         for q3 in elbows:
-            if lim is None:
-                q3 = q3 + _TWO_PI * round((ref3 - q3) / _TWO_PI)
-            else:
-                q3 = fit(q3, ref3, lo3, hi3)
-                if q3 is None:
-                    continue
+            q3 = fit(q3, ref3, lo3, hi3)
+            if q3 is None:
+                continue
             delta = q3 + _GAMMA
             A = L2 - L3 * _cos(delta)
             B = L3 * _sin(delta)
             q2 = _atan2(A * r - B * h, B * r + A * h)
-            if lim is None:
-                q2 = q2 + _TWO_PI * round((ref2 - q2) / _TWO_PI)
-            else:
-                q2 = fit(q2, ref2, lo2, hi2)
-                if q2 is None:
-                    continue
+            q2 = fit(q2, ref2, lo2, hi2)
+            if q2 is None:
+                continue
             d123 = d1 + (q2 - ref2) ** 2 + (q3 - ref3) ** 2
             if best_only and d123 >= best_d:
                 continue
@@ -341,26 +330,19 @@ def _ik_solutions(px: float, py: float, pz: float, R: Sequence[float],
                 wrists = ((a4, beta), (a4 + _PI, -beta))
             for q4, beta in wrists:
                 q5 = -beta
-                if lim is None:
-                    q5 = q5 + _TWO_PI * round((ref5 - q5) / _TWO_PI)
-                else:
-                    q5 = fit(q5, ref5, lo5, hi5)
-                    if q5 is None:
-                        continue
+                q5 = fit(q5, ref5, lo5, hi5)
+                if q5 is None:
+                    continue
                 c4, s4 = _cos(q4), _sin(q4)
                 cb, sb = _cos(beta), _sin(beta)
                 # Rz(q6) = Ry(-beta) Rz(-q4) N, first column
                 q6 = _atan2(-s4 * n00 + c4 * n10, cb * (c4 * n00 + s4 * n10) - sb * n20)
-                if lim is None:
-                    q4 = q4 + _TWO_PI * round((ref4 - q4) / _TWO_PI)
-                    q6 = q6 + _TWO_PI * round((ref6 - q6) / _TWO_PI)
-                else:
-                    q4 = fit(q4, ref4, lo4, hi4)
-                    if q4 is None:
-                        continue
-                    q6 = fit(q6, ref6, lo6, hi6)
-                    if q6 is None:
-                        continue
+                q4 = fit(q4, ref4, lo4, hi4)
+                if q4 is None:
+                    continue
+                q6 = fit(q6, ref6, lo6, hi6)
+                if q6 is None:
+                    continue
                 dist = d123 + (q4 - ref4) ** 2 + (q5 - ref5) ** 2 + (q6 - ref6) ** 2
                 if best_only:
                     if dist < best_d:
