@@ -3,6 +3,8 @@ and `delete NAME` through the controller's Studio HTTP service, as the SDK does 
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import click
 
 from ...app import trajectory as T
@@ -10,6 +12,7 @@ from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit, print_table
 from ...app.waiting import finish, wait_for_motion
+from ...client.arm import Arm
 from ...errors import EXIT_OTHER, ControllerError
 from ...protocol.common import TRAJ_SPEEDING_RATES, TRAJ_SPEEDING_RESULTS
 from ..options import json_option, motion_options
@@ -40,26 +43,22 @@ def record(env: Environment, action: str) -> None:
     emit(env, {"recording": action == "start"}, lambda e, d: e.stdout.write("recording started\n" if d["recording"] else "recording stopped\n"))
 
 
-@command.command("save", epilog="\b\nExample:\n  lite6 traj save pick.traj")
-@click.argument("name")
-@json_option
-@click.pass_obj
-def save(env: Environment, name: str) -> None:
-    """Save the recording under NAME."""
-    T.check_name(name)  # before connecting: a bad name sends nothing
-    status = T.save(env.arm(), name)
-    emit(env, {"saved": name, "status": T.STATUS.get(status)}, lambda e, d: e.stdout.write(f"saved {name}\n"))
+def _by_name(verb: str, done: str, op: Callable[[Arm, str], int], doc: str, example: str) -> None:
+    """`traj save NAME` and `traj load NAME`: one name checked, one request, its status said."""
+
+    @command.command(verb, help=doc, epilog=f"\b\nExample:\n  {example}")
+    @click.argument("name")
+    @json_option
+    @click.pass_obj
+    def run(env: Environment, name: str) -> None:
+        T.check_name(name)  # before connecting: a bad name sends nothing
+        status = op(env.arm(), name)
+        emit(env, {done: name, "status": T.STATUS.get(status)}, lambda e, d: e.stdout.write(f"{done} {name}\n"))
 
 
-@command.command("load", epilog="\b\nExample:\n  lite6 traj load pick.traj && lite6 traj status")
-@click.argument("name")
-@json_option
-@click.pass_obj
-def load(env: Environment, name: str) -> None:
-    """Load the trajectory NAME for playback."""
-    T.check_name(name)  # before connecting: a bad name sends nothing
-    status = T.load(env.arm(), name)
-    emit(env, {"loaded": name, "status": T.STATUS.get(status)}, lambda e, d: e.stdout.write(f"loaded {name}\n"))
+_by_name("save", "saved", T.save, "Save the recording under NAME.", "lite6 traj save pick.traj")
+_by_name("load", "loaded", T.load, "Load the trajectory NAME for playback.",
+         "lite6 traj load pick.traj && lite6 traj status")
 
 
 @command.command("play", epilog="\b\nExample:\n  lite6 traj load pick.traj && lite6 traj play --times 2 --speed 2")
