@@ -275,23 +275,11 @@ def _start(name: str, environ: Mapping[str, str], config: Mapping[str, Any],
 
 
 def _read_ready(fd: int, timeout: float) -> list[str]:
-    """What the new simulator says on its pipe, until it closes it or `timeout` passes."""
-    import select
-    import time
+    """What the new simulator says on its pipe, up to its "ready PORT" line, its end or `timeout`."""
+    from .fdread import read_until  # only when starting one: a quick read never gets here
 
-    data = b""
-    deadline = time.monotonic() + timeout
     try:
-        while True:
-            left = deadline - time.monotonic()
-            if left <= 0 or not select.select([fd], [], [], left)[0]:
-                break
-            chunk = os.read(fd, 4096)
-            if not chunk:
-                break
-            data += chunk
-            if b"ready " in data and data.endswith(b"\n"):
-                break
+        data = read_until(fd, lambda d: b"ready " in d and d.endswith(b"\n"), timeout)
     finally:
         os.close(fd)
     return data.decode(errors="replace").splitlines()

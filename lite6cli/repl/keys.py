@@ -10,6 +10,7 @@ import threading
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
+from ..app.fdread import read_until
 from ..errors import BadInput
 
 if TYPE_CHECKING:
@@ -174,7 +175,6 @@ def probe_cpr(fd_in: int, fd_out: int, wait: float = CPR_WAIT) -> tuple[bool, by
     """
     import re
     import termios
-    import time
     import tty
 
     try:
@@ -182,19 +182,10 @@ def probe_cpr(fd_in: int, fd_out: int, wait: float = CPR_WAIT) -> tuple[bool, by
     except termios.error:
         return False, b""
     answer = re.compile(rb"\x1b\[\d+;\d+R")
-    data = b""
     try:
         tty.setcbreak(fd_in, termios.TCSANOW)  # no echo of the answer, no waiting for Enter
         os.write(fd_out, CPR_REQUEST)
-        deadline = time.monotonic() + wait
-        while not answer.search(data):
-            left = deadline - time.monotonic()
-            if left <= 0 or not select.select([fd_in], [], [], left)[0]:
-                break
-            chunk = os.read(fd_in, 1024)
-            if not chunk:
-                break
-            data += chunk
+        data = read_until(fd_in, lambda d: answer.search(d) is not None, wait, 1024)
     finally:
         termios.tcsetattr(fd_in, termios.TCSANOW, saved)
     found = answer.search(data)
