@@ -255,6 +255,14 @@ def _ik_solutions(px: float, py: float, pz: float, R: Sequence[float],
     Returns the best (distance², joints) if best_only, else the list of all
     (distance², joints) that fit the limits (wrapped nearest ``ref``).
     """
+    # each joint is None once _fit finds no value inside its limits (that branch is skipped)
+    q1: float | None
+    q2: float | None
+    q3: float | None
+    q4: float | None
+    q5: float | None
+    q6: float | None
+    wrists: tuple[tuple[float, float], ...]
     r00, _, r02, r10, _, r12, r20, _, r22 = R
     # wrist centre
     wx = px - D6 * r02
