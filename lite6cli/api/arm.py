@@ -232,13 +232,21 @@ class Arm:
 
     def move_line(self, pose: Iterable[float], *, speed: float | None = None, acc: float | None = None,
                   radius: float | None = None, relative: bool = False, tool: bool = False,
-                  wait: bool = True, timeout: float | None = None, detach: bool = False) -> Motion:
+                  near_origin_ok: bool = False, wait: bool = True, timeout: float | None = None,
+                  detach: bool = False) -> Motion:
         """Straight line to a pose (mm, degrees); `relative`: an offset in the base frame, `tool`:
         in the tool frame (both resolved from where the arm is and checked against the
-        workspace). speed mm/s (default 100), acc mm/s^2. Blocks until done unless wait=False."""
+        workspace). speed mm/s (default 100), acc mm/s^2. Blocks until done unless wait=False.
+        A pose within 1 mm of the base's origin on X, Y and Z looks typed in metres and raises
+        UsageError unless `near_origin_ok=True` (the CLI's --yes)."""
         with translated():
-            move = M.line_move(A.DEGREES, _numbers("pose", pose, 6), _number("speed", speed),
-                               _number("acc", acc), _number("radius", radius), relative=relative, tool=tool)
+            try:
+                move = M.line_move(A.DEGREES, _numbers("pose", pose, 6), _number("speed", speed),
+                                   _number("acc", acc), _number("radius", radius), relative=relative, tool=tool,
+                                   near_origin_ok=near_origin_ok)
+            except A.TooSmall as exc:  # the API's word for the CLI's --yes
+                raise A.TooSmall(str(exc), hint="write the pose in mm; pass near_origin_ok=True if you "
+                                 "do mean this point") from None
             return self._move(move, wait, timeout, detach, Pose)
 
     def move_home(self, *, speed: float | None = None, wait: bool = True, timeout: float | None = None,

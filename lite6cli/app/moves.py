@@ -51,12 +51,14 @@ def joint_move(units: Units, joints: Sequence[float], speed: float | None = None
 
 def line_move(units: Units, pose: Sequence[float], speed: float | None = None, acc: float | None = None,
               radius: float | None = None, *, relative: bool = False, tool: bool = False,
-              axis_angle: bool = False, motion_type: int = 0) -> Move:
+              axis_angle: bool = False, motion_type: int = 0, near_origin_ok: bool = False) -> Move:
     """A TCP pose (mm and angles as typed), or an offset (`relative`: base frame, `tool`: tool
-    frame), checked; nothing sent."""
+    frame), checked; nothing sent. An absolute pose within a millimetre of the base's origin looks
+    typed in metres and is refused (values.TooSmall) unless `near_origin_ok`."""
     if relative and tool:
         raise BadInput("--relative and --tool are two different frames: choose one")
-    p = A.pose_to_wire(units, pose, absolute=not (relative or tool), axis_angle=axis_angle)
+    p = A.pose_to_wire(units, pose, absolute=not (relative or tool), axis_angle=axis_angle,
+                       near_origin_ok=near_origin_ok)
     return Move("line", p, A.tcp_speed(speed), A.tcp_acc(acc), A.radius(radius), relative=relative,
                 tool=tool, axis_angle=axis_angle, motion_type=motion_type)
 

@@ -90,8 +90,10 @@ def joints_to_wire(units: Units, values: Sequence[float], relative: bool = False
 
 
 def pose_to_wire(units: Units, values: Sequence[float], *, absolute: bool = True,
-                 axis_angle: bool = False) -> list[float]:
-    """x, y, z (mm) and three angles as typed -> wire pose; absolute poses checked against the workspace."""
+                 axis_angle: bool = False, near_origin_ok: bool = False) -> list[float]:
+    """x, y, z (mm) and three angles as typed -> wire pose; absolute poses checked against the
+    workspace and, unless `near_origin_ok` (the user said so), refused (TooSmall) when they look
+    typed in metres (check_not_metres): one check for every front end."""
     if len(values) != 6:
         raise BadInput(f"a pose is six numbers (X Y Z ROLL PITCH YAW), got {len(values)}")
     for n, v in zip(POSE_NAMES, values):
@@ -104,6 +106,8 @@ def pose_to_wire(units: Units, values: Sequence[float], *, absolute: bool = True
         if reach > arm_units.REACH_MM:
             raise BadInput(f"X, Y = {values[0]:g}, {values[1]:g} is {reach:.1f} mm from the base axis; "
                            f"the Lite 6 reaches {arm_units.REACH_MM:g} mm")
+        if not near_origin_ok:
+            check_not_metres(values)
         if not axis_angle:
             rng = arm_units.ORIENTATION_DEG if not units.radians else arm_units.ORIENTATION_DEG.scaled(arm_units.DEG, "rad")
             for n, v in zip(POSE_NAMES[3:], values[3:]):

@@ -90,7 +90,8 @@ def _inside(p: Sequence[float]) -> bool:
     """The quick form of values.pose_to_wire's checks (10,000 lines validate in well under a
     second); a pose it doubts gets the full check, which words the problem."""
     xy, z, rot = units.WORKSPACE_XY, units.WORKSPACE_Z, units.ORIENTATION_DEG
-    return (xy.low <= p[0] <= xy.high and xy.low <= p[1] <= xy.high and z.low <= p[2] <= z.high
+    tiny = values.TINY_MM  # a target typed in metres: the full check refuses it
+    return (not (abs(p[0]) < tiny and abs(p[1]) < tiny and abs(p[2]) < tiny) and xy.low <= p[0] <= xy.high and xy.low <= p[1] <= xy.high and z.low <= p[2] <= z.high
             and p[0] * p[0] + p[1] * p[1] <= units.REACH_MM * units.REACH_MM
             and rot.low <= p[3] <= rot.high and rot.low <= p[4] <= rot.high and rot.low <= p[5] <= rot.high)
 
@@ -105,7 +106,8 @@ def _check(action: G.Action, pose: Sequence[float], what: str) -> list[G.Problem
         on_path = what == "the arc"  # a point of the path, not a word of the line: the motion code's column
         col = action.values["axes"].get(letter, action.col) if letter and not on_path else action.col
         where = ", ".join(f"{v:.3f}".rstrip("0").rstrip(".") for v in pose[:3])
-        return [G.Problem(action.line, col, f"{what} ({where}) is outside the workspace: {message}")]
+        why = "" if isinstance(exc, values.TooSmall) else " is outside the workspace"
+        return [G.Problem(action.line, col, f"{what} ({where}){why}: {message}")]
     return []
 
 

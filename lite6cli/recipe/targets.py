@@ -114,8 +114,7 @@ def to_wire(problems: Problems, target: Target, offset: list[float] | None, offs
     try:
         if target.form == "pose":
             values = target.values if offset is None else [a + b for a, b in zip(target.values, offset)]
-            A.check_not_metres(values)
-            return {"pose": A.pose_to_wire(units, values)}
+            return {"pose": A.pose_to_wire(units, values)}  # refuses a pose typed in metres
         out: dict[str, Any] = {"joints": A.joints_to_wire(units, target.values)}
         if offset is not None:
             out["offset"] = A.pose_to_wire(units, offset, absolute=False)

@@ -67,6 +67,7 @@ def still(sim) -> bool:
 @pytest.mark.parametrize("call", [
     lambda a: a.move_line(lite6.Pose(float("nan"), 0, 200, 180, 0, 0)),
     lambda a: a.move_line(lite6.Pose(250, 0, 900, 180, 0, 0)),  # above the workspace
+    lambda a: a.move_line(lite6.Pose(0.25, 0, 0.2, 180, 0, 0)),  # typed in metres
     lambda a: a.move_line(lite6.Pose(250, 0, 200, 180, 0, 0), speed=0),
     lambda a: a.move_line(lite6.Pose(250, 0, 200, 180, 0, 0), speed=1e9),
     lambda a: a.move_joint([0, 0, 0, 0, 0]),  # five angles
@@ -86,6 +87,15 @@ def test_bad_argument_is_usage_error_and_nothing_is_sent(arm, monkeypatch, call)
         call(arm)
     assert names == [], names
     assert info.value.exit_code == 2
+
+
+def test_a_pose_typed_in_metres_is_refused_unless_the_caller_means_it(arm, monkeypatch):
+    names = sent(arm, monkeypatch)
+    with pytest.raises(lite6.UsageError, match="lengths are millimetres") as info:
+        arm.move_line([0.25, 0, 0.2, 180, 0, 0])
+    assert "near_origin_ok=True" in (info.value.hint or "") and names == []
+    arm.move_line([0.25, 0, 0.2, 180, 0, 0], near_origin_ok=True, speed=200)  # the CLI's --yes
+    assert "move_line" in names and abs(arm.pose.x - 0.25) < 0.01
 
 
 def test_relative_target_resolved_and_checked_against_the_workspace(arm, monkeypatch):

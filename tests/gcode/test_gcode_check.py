@@ -68,3 +68,11 @@ def test_a_dwell_at_the_limit_is_rehearsed_without_waiting_for_it(environ):
     code, out, err = gcode(environ, "G4 P3600\n", "--check", json_out=True)
     assert code == 0, err
     assert json.loads(out)["simulated"] == pytest.approx(3600, abs=1)
+
+
+@pytest.mark.parametrize("check", [True, False])
+def test_a_target_typed_in_metres_is_refused_before_sending(environ, check):
+    code, out, err = gcode(environ, "G0 X200 Y0 Z200\nG1 X0.25 Y0 Z0.2 F3000\n", *(["--check"] if check else []))
+    assert code == 2, (out, err)
+    assert "<stdin>:2:" in err and "lengths are millimetres" in err and "outside the workspace" not in err, err
+    assert only_reads(err)

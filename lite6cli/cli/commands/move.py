@@ -47,19 +47,22 @@ def yes_option(fn):
                         help="Do not ask about a target within 1 mm of the base's origin (typed in metres?).")(fn)
 
 
-def not_metres(env: Environment, yes: bool, values) -> None:
-    """The shared check that a target was not typed in metres (app/values); on a terminal, ask."""
+def not_metres(env: Environment, yes: bool, values) -> bool:
+    """Whether the user means a target the shared check (app/values) takes for one typed in
+    metres: on a terminal, ask; True lets the move's own check pass it (near_origin_ok)."""
     try:
         A.check_not_metres(values)
+        return False
     except A.TooSmall as exc:
         read = not (yes or env.dry_run)
         if read and _user_frame_set(env):
-            return  # near the origin of a user frame (calibrate user-frame) is a real place
+            return True  # near the origin of a user frame (calibrate user-frame) is a real place
         try:
             confirm(env, yes, str(exc), "move there anyway?")
         except BadInput as refused:  # true to what happened: the arm was read, nothing moved
             raise BadInput(str(refused).replace("(nothing was sent)", "(nothing moved; the arm was only read)")
                            if read else str(refused)) from None
+        return True
 
 
 def _user_frame_set(env: Environment) -> bool:
@@ -173,10 +176,9 @@ def joint(env: Environment, joints, speed, acc, radius, relative, check_only, wa
 def line(env: Environment, pose, speed, acc, radius, relative, tool, axis_angle, motion_type, check_only, yes,
          wait, wait_timeout) -> int | None:
     """Straight-line move of the TCP."""
-    if not (relative or tool):
-        not_metres(env, yes, pose)
+    near_origin_ok = not (relative or tool) and not_metres(env, yes, pose)
     move = M.line_move(env.units, pose, speed, acc, radius, relative=relative, tool=tool, axis_angle=axis_angle,
-                       motion_type=MOTION_TYPES[motion_type])
+                       motion_type=MOTION_TYPES[motion_type], near_origin_ok=near_origin_ok)
     arm = env.arm()
     ask_first(env, check_only, wait, wait_timeout)
     M.resolve(arm, move)  # where it ends, from where the arm is
@@ -214,11 +216,10 @@ def home(env: Environment, speed, acc, check_only, wait, wait_timeout) -> int | 
 
 def _circle(env, pose1, pose2, speed, acc, percent, check_only, yes, wait, wait_timeout, what,
             tool: bool = False, axis_angle: bool = False) -> int | None:
-    if not tool:
-        not_metres(env, yes, pose1)
-        not_metres(env, yes, pose2)
-    p1 = A.pose_to_wire(env.units, pose1, absolute=not tool, axis_angle=axis_angle)
-    p2 = A.pose_to_wire(env.units, pose2, absolute=not tool, axis_angle=axis_angle)
+    ok1 = not tool and not_metres(env, yes, pose1)
+    ok2 = not tool and not_metres(env, yes, pose2)
+    p1 = A.pose_to_wire(env.units, pose1, absolute=not tool, axis_angle=axis_angle, near_origin_ok=ok1)
+    p2 = A.pose_to_wire(env.units, pose2, absolute=not tool, axis_angle=axis_angle, near_origin_ok=ok2)
     v, a = A.tcp_speed(speed), A.tcp_acc(acc)
     arm = env.arm()
     ask_first(env, check_only, wait, wait_timeout)
