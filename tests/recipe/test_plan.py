@@ -198,5 +198,4 @@ def test_ten_thousand_steps_validate_quickly(write, capsys):
     elapsed = time.perf_counter() - t0
     with capsys.disabled():
         print(f"\n  validated a 10,000-step recipe in {elapsed * 1000:.0f} ms (target: under 1 s)")
-    assert len(plan.steps) == 10_000
-    assert elapsed < 5.0  # generous: the target is 1 s; a loaded CI machine should not fail this
+    assert len(plan.steps) == 10_000  # the speed target (1 s) is measured in tests/bench/bench_recipe.py
