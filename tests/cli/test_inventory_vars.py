@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import os
 import shutil
 from pathlib import Path
 
@@ -79,6 +80,17 @@ def test_tcp_offset_and_payload_are_made_true_once_by_name_only(tmp_path: Path) 
         out = run_lite6(["-r", "a", "--trace", "set", "tcp-offset", "0", "0", "50", "0", "0", "0", "--check"], env)
         assert out.returncode == 0 and not [r for r in sent(out.stderr) if r.startswith("set_")]
         assert "lite6_payload differ from the arm's; not applied: --check writes nothing" in out.stderr
+        # another lite6 process moving the arm holds its lease: not applied meanwhile, and said
+        from lite6cli.app.lease import take
+
+        held = take(env, sim.target, 0.0, "lite6 move joint (another process)")
+        try:
+            out = run_lite6(["-r", "a", "--trace", "status"], env)
+        finally:
+            os.close(held)
+        assert out.returncode == 0 and not [r for r in sent(out.stderr) if r.startswith("set_")]
+        assert "lite6_payload not applied" in out.stderr and "another lite6 process" in out.stderr
+        assert '"mass": 1.0' in run_lite6(["-r", sim.target, "--json", "get", "tcp-load"], env).stdout
         # a bad value: exit 2, named, nothing sent
         (folder / "inventory.yaml").write_text(f"cell:\n  hosts:\n    a:\n      lite6_target: {sim.target}\n"
                                                "      lite6_tcp_offset: [0, 0, 50]\n")
