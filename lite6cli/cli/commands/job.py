@@ -32,7 +32,7 @@ def _line(doc: dict[str, Any]) -> str:
     """One job in a line: id, status, step, recipe, arm."""
     step = f"step {doc['step']} of {doc['of']}" if doc.get("step") and doc.get("of") else "-"
     code = f" (exit {doc['exit']})" if doc.get("exit") not in (None, 0) else ""
-    return f"{doc['job']}  {doc['status']}{code}  {step}  {doc.get('recipe')}  on {doc.get('robot') or 'the default'}"
+    return f"{doc['job']}  {doc['status']}{code}  {step}  {doc.get('recipe')}  on {doc.get('robot') or 'the default arm'}"
 
 
 def _details(env: Environment, doc: dict[str, Any]) -> None:
