@@ -21,7 +21,11 @@ KIND_COLOURS = {"move_line": "tab:blue", "move_joint": "tab:green", "move_arc": 
                 "move_circle": "tab:purple", "move_home": "tab:olive", "logged": "tab:orange"}
 MARKERS = {"start": ("o", "tab:green", "start"), "end": ("s", "black", "end"),
            "pose": ("^", "tab:blue", "named pose"), "io": ("D", "tab:orange", "gripper / vacuum / IO switch"),
-           "fail": ("X", "red", "fails here")}
+           "fail": ("X", "red", "fails here"), "contact": ("o", "red", "contact with the scene")}
+SOLID_COLOURS = {False: "0.55", True: "tab:green"}  # a keep-out object; one the tool may enter
+ARM_COLOUR = "tab:orange"
+NEAR_PATH = 150.0  # mm: a solid this near the path (and no larger than SMALL_SOLID) widens the views
+SMALL_SOLID = 700.0  # mm: a larger one (the table) is drawn where the views already reach
 NEAR_LIMIT = {"deg": 15.0, "rad": 0.26}  # a joint limit this close to the data is drawn
 MIN_SPAN = {"deg": 5.0, "rad": 0.09}  # the least range of angles a joints panel shows
 VIEWS = (("top (x-y)", 0, 1), ("front (x-z)", 0, 2), ("side (y-z)", 1, 2))
@@ -96,6 +100,135 @@ def _extent(lines: list, markers: list):
     return (allc.min(axis=1), allc.max(axis=1)) if allc.size else None
 
 
+def _hull(points):
+    """The convex hull (counter-clockwise, (K, 2)) of 2-D points: a convex solid's outline in a view."""
+    import numpy as np
+
+    pts = sorted(set(map(tuple, np.round(np.asarray(points, dtype=float), 6).tolist())))
+    if len(pts) < 3:
+        return np.asarray(pts, dtype=float).reshape(-1, 2)
+
+    def cross(o, a, b) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower: list = []
+    upper: list = []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return np.asarray(lower[:-1] + upper[:-1], dtype=float)
+
+
+def _clipped(poly, xlim, ylim):
+    """A convex polygon cut to the view's rectangle (Sutherland-Hodgman): where its label goes."""
+    out = [tuple(p) for p in poly]
+    for axis, bound, keep_above in ((0, xlim[0], True), (0, xlim[1], False), (1, ylim[0], True), (1, ylim[1], False)):
+        if not out:
+            break
+        src, out = out, []
+        for k, cur in enumerate(src):
+            prev = src[k - 1]
+            inside_cur = (cur[axis] >= bound) if keep_above else (cur[axis] <= bound)
+            inside_prev = (prev[axis] >= bound) if keep_above else (prev[axis] <= bound)
+            if inside_cur != inside_prev:
+                t = (bound - prev[axis]) / (cur[axis] - prev[axis])
+                out.append((prev[0] + t * (cur[0] - prev[0]), prev[1] + t * (cur[1] - prev[1])))
+            if inside_cur:
+                out.append(cur)
+    return out
+
+
+def _stadium(a, b, radius: float):
+    """A capsule's outline in a view: the hull of the discs about its two projected ends."""
+    import numpy as np
+
+    t = np.linspace(0.0, 2.0 * np.pi, 24, endpoint=False)
+    ring = radius * np.stack([np.cos(t), np.sin(t)], axis=1)
+    return _hull(np.concatenate([ring + np.asarray(a, dtype=float), ring + np.asarray(b, dtype=float)]))
+
+
+def _solid_box(solid):
+    import numpy as np
+
+    v = np.asarray(solid.vertices, dtype=float).reshape(-1, 3)
+    return v.min(axis=0), v.max(axis=0)
+
+
+def _fitted(scene: Scene, extent):
+    """The extent of the path and markers, widened to the arm and to the solids the views take in
+    (every one with fit_solids; else the small ones near the path: a table is drawn where the
+    views reach, it does not shrink the path to a dot)."""
+    import numpy as np
+
+    boxes = []
+    for r in scene.arm:
+        ends = np.array([r.a, r.b], dtype=float)
+        boxes.append((ends.min(axis=0) - r.radius, ends.max(axis=0) + r.radius))
+    base = extent
+    for lo, hi in boxes:
+        base = (lo, hi) if base is None else (np.minimum(base[0], lo), np.maximum(base[1], hi))
+    for solid in scene.solids:
+        lo, hi = _solid_box(solid)
+        if not scene.fit_solids:
+            if base is None or (hi - lo).max() > SMALL_SOLID:
+                continue
+            if ((lo > base[1] + NEAR_PATH) | (hi < base[0] - NEAR_PATH)).any():
+                continue
+        base = (lo, hi) if base is None else (np.minimum(base[0], lo), np.maximum(base[1], hi))
+    return base
+
+
+def _draw_solids(ax, scene: Scene, i: int, j: int) -> None:
+    """The solids as translucent outlines (named where they show), then the arm's capsules."""
+    import numpy as np
+    from matplotlib.patches import Polygon
+
+    xlim, ylim = ax.get_xlim(), ax.get_ylim()
+    for solid in scene.solids:
+        v = np.asarray(solid.vertices, dtype=float).reshape(-1, 3)
+        outline = _hull(v[:, [i, j]])
+        colour = SOLID_COLOURS[solid.allowed]
+        ax.add_patch(Polygon(outline, closed=True, facecolor=colour, alpha=0.25, edgecolor=colour, lw=1.0,
+                             zorder=0.5, gid=f"lite6-solid:{solid.name}"))
+        ax.add_patch(Polygon(outline, closed=True, fill=False, edgecolor="red" if solid.touched else colour,
+                             lw=1.4 if solid.touched else 0.8, zorder=0.6))
+        seen = _clipped(outline, xlim, ylim)
+        if len(seen) >= 3:
+            u = sum(p[0] for p in seen) / len(seen)
+            w = sum(p[1] for p in seen) / len(seen)
+            ax.text(u, w, solid.name, fontsize=7, color="0.25", style="italic", ha="center", va="center",
+                    zorder=0.7, gid=f"lite6-solid-name:{solid.name}")
+    for rod in scene.arm:
+        outline = _stadium((rod.a[i], rod.a[j]), (rod.b[i], rod.b[j]), rod.radius)
+        ax.add_patch(Polygon(outline, closed=True, facecolor=ARM_COLOUR, alpha=0.45,
+                             edgecolor="red" if rod.touching else ARM_COLOUR, lw=1.2 if rod.touching else 0.6,
+                             zorder=1.5, gid=f"lite6-arm:{rod.name}"))
+    ax.set_xlim(xlim)
+    ax.set_ylim(ylim)
+
+
+def _draw_solids_3d(ax3d, scene: Scene) -> None:
+    import numpy as np
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    # a 3D view clips nothing: each corner is held inside the view's box (exact for a box along
+    # the axes, as a table is; near enough for a picture otherwise)
+    lo = np.array([ax3d.get_xlim3d()[0], ax3d.get_ylim3d()[0], ax3d.get_zlim3d()[0]])
+    hi = np.array([ax3d.get_xlim3d()[1], ax3d.get_ylim3d()[1], ax3d.get_zlim3d()[1]])
+    for solid in scene.solids:
+        v = np.clip(np.asarray(solid.vertices, dtype=float).reshape(-1, 3), lo, hi)
+        colour = SOLID_COLOURS[solid.allowed]
+        ax3d.add_collection3d(Poly3DCollection(v[np.asarray(solid.faces, dtype=int)], facecolor=colour,
+                                               alpha=0.18, edgecolor="none", gid=f"lite6-solid:{solid.name}"))
+    for rod in scene.arm:
+        ax3d.plot(*zip(rod.a, rod.b), color="red" if rod.touching else ARM_COLOUR, lw=5, solid_capstyle="round")
+
+
 def _unique_markers(scene: Scene):
     seen = set()
     for m in scene.markers:
@@ -110,13 +243,13 @@ def _merged_labels(markers: list, i: int, j: int) -> dict:
     gripper stop" once, not two texts drawn over each other. (u, v) -> (text, failing)."""
     out: dict = {}
     for m in markers:
-        if not m.label or m.kind not in ("pose", "fail", "io"):
+        if not m.label or m.kind not in ("pose", "fail", "io", "contact"):
             continue
         key = (round(m.at[i]), round(m.at[j]))
         texts, failing = out.get(key, ([], False))
         if m.label not in texts:
             texts.append(m.label)
-        out[key] = (texts, failing or m.kind == "fail")
+        out[key] = (texts, failing or m.kind in ("fail", "contact"))
     return {k: (", ".join(texts), failing) for k, (texts, failing) in out.items()}
 
 
@@ -169,7 +302,7 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
     reach_seen = False  # the legend names the reach only where a view shows it
     markers = list(_unique_markers(scene))
     lines = _lines(scene)
-    extent = _extent(lines, markers)
+    extent = _fitted(scene, _extent(lines, markers) if lines or markers else None)
     for ax, (title, i, j) in zip(axes2d, VIEWS):
         ax.set_title(title)
         ax.set_xlabel("xyz"[i] + " (mm)")
@@ -187,7 +320,8 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
             ax.plot(cols[i], cols[j], ls=style, color=colour, lw=1.2, label=label)
         for m in markers:
             shape, colour, _ = MARKERS[m.kind]
-            ax.plot([m.at[i]], [m.at[j]], marker=shape, color=colour, ms=7 if m.kind != "fail" else 11, ls="")
+            ax.plot([m.at[i]], [m.at[j]], marker=shape, color=colour, ms=7 if m.kind != "fail" else 11, ls="",
+                    zorder=3, gid=f"lite6-{m.kind}" if m.kind == "contact" else None)
         for (u, v), (text, failing) in _merged_labels(markers, i, j).items():
             ax.annotate(text, (u, v), textcoords="offset points", xytext=(5, 4), fontsize=7,
                         color="red" if failing else "black", gid="lite6-label",
@@ -200,6 +334,8 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
         ax.set_aspect("equal", adjustable="box")
         ax.grid(True, lw=0.3)
         reach_seen = reach_seen or _circle_in_view(ax, centre, radius)
+        if scene.solids or scene.arm:
+            _draw_solids(ax, scene, i, j)
     ax3d.set_title("3D")
     for (xs, ys, zs), style, colour, _label in lines:
         ax3d.plot(xs, ys, zs, ls=style, color=colour, lw=1.0)
@@ -212,12 +348,13 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
     ax3d.set_xlabel("x (mm)")
     ax3d.set_ylabel("y (mm)")
     ax3d.set_zlabel("z (mm)")
-    path = _extent(lines, [])
+    path = _fitted(scene, _extent(lines, []) if lines else None)
     lo, hi = path if path is not None else ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
     span = max(float(hi[k] - lo[k]) for k in range(3)) / 2 or 50.0
     for k, setter in enumerate((ax3d.set_xlim, ax3d.set_ylim, ax3d.set_zlim)):
         mid = float(hi[k] + lo[k]) / 2
         setter(mid - span * 1.1, mid + span * 1.1)
+    _draw_solids_3d(ax3d, scene)
     # one legend for the figure: line styles and marker kinds
     from matplotlib.lines import Line2D
 
@@ -228,6 +365,13 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
         handles.append(Line2D([], [], ls=":", color="gray", label="reach (wrist centre)"))
     if scene.fence:
         handles.append(Line2D([], [], ls="--", color="tab:red", label="safety boundary"))
+    from matplotlib.patches import Patch
+
+    for allowed, label in ((False, "keep-out object"), (True, "keep-out object the tool may enter")):
+        if any(o.allowed == allowed for o in scene.solids):
+            handles.append(Patch(facecolor=SOLID_COLOURS[allowed], alpha=0.4, label=label))
+    if scene.arm:
+        handles.append(Patch(facecolor=ARM_COLOUR, alpha=0.45, label="the arm (the check's capsules)"))
     fig.legend(handles=handles, loc="upper right", fontsize=8)
 
 
@@ -291,7 +435,7 @@ def figure(scene: Scene, views: bool = True):
     series_axes = [fig.add_subplot(grid[first + k, :]) for k in range(n)]
     _draw_series(series_axes, scene)
     fig.suptitle("\n".join([scene.title, *scene.notes]), fontsize=11, x=0.02, ha="left",
-                 color="red" if any(m.kind == "fail" for m in scene.markers) else "black")
+                 color="red" if any(m.kind in ("fail", "contact") for m in scene.markers) else "black")
     fig.tight_layout(rect=(0, 0, 0.86 if views or n else 1, 0.95 - 0.02 * len(scene.notes)))
     _place_labels(fig)
     return fig, plt

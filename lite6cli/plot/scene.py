@@ -51,13 +51,40 @@ class Series:
 
 
 @dataclass
+class Solid:
+    """A keep-out object (docs/KINEMATICS.md §8) as the picture draws it: the corners of a mesh
+    of it in the picture's frame (mm). The solids are convex, so in any view its outline is the
+    hull of its corners there."""
+
+    name: str
+    vertices: list[Point]
+    faces: list[tuple[int, int, int]]
+    allowed: bool = False  # `allow: tool`: the tool may enter it
+    touched: bool = False  # a contact names it
+
+
+@dataclass
+class Rod:
+    """One link of the arm as the keep-out check sees it: a capsule from `a` to `b` (mm)."""
+
+    name: str
+    a: Point
+    b: Point
+    radius: float
+    touching: bool = False
+
+
+@dataclass
 class Scene:
     title: str
     segments: list[Segment] = field(default_factory=list)
-    markers: list[Marker] = field(default_factory=list)
+    markers: list[Marker] = field(default_factory=list)  # kind "contact": where the arm meets a solid
     fence: tuple[float, ...] | None = None  # x max, x min, y max, y min, z max, z min (mm)
     series: list[Series] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)  # lines under the title (e.g. the failure)
+    solids: list[Solid] = field(default_factory=list)  # the keep-out scene in force
+    arm: list[Rod] = field(default_factory=list)  # the arm standing still (`lite6 scene plot`)
+    fit_solids: bool = False  # the views take in every solid (else only the small ones near the path)
 
     def digest(self) -> str:
         """sha256 of the drawn data, rounded to 0.01 mm: the same recipe draws the same digest."""
@@ -69,6 +96,13 @@ class Scene:
         for m in self.markers:
             h.update(f"M{m.kind}:{m.label}:{m.at[0]:.2f},{m.at[1]:.2f},{m.at[2]:.2f}\n".encode())
         h.update(f"F{self.fence}\n".encode())
+        for o in self.solids:
+            h.update(f"O{o.name}:{int(o.allowed)}:{int(o.touched)}\n".encode())
+            for p in o.vertices:
+                h.update(f"{p[0]:.2f},{p[1]:.2f},{p[2]:.2f}\n".encode())
+        for r in self.arm:
+            ends = ",".join(f"{v:.2f}" for v in (*r.a, *r.b))
+            h.update(f"A{r.name}:{r.radius:.2f}:{int(r.touching)}:{ends}\n".encode())
         return h.hexdigest()
 
     def points(self) -> list[Point]:

@@ -36,8 +36,9 @@ def pose_name(label: str, action: str) -> str | None:
 
 
 def scene(plan: Plan, result: CheckResult, first: int = 0, last: int | None = None,
-          display: str | None = None, joints: bool = False) -> Scene:
-    """Steps first..last (0-based, inclusive) of the rehearsal as a Scene."""
+          display: str | None = None, joints: bool = False, keepout: object = None) -> Scene:
+    """Steps first..last (0-based, inclusive) of the rehearsal as a Scene; with a `keepout` scene
+    (kinematics.keepout.Scene) its solids too, and the contacts of the steps shown in red."""
     trace = result.trace
     steps = plan.steps
     last = len(steps) - 1 if last is None else last
@@ -90,6 +91,8 @@ def scene(plan: Plan, result: CheckResult, first: int = 0, last: int | None = No
     elif len(picked):
         out.markers.append(Marker("end", _xyz(trace.pose[picked[-1]]), "end"))
     out.fence = tuple(float(v) for v in trace.fence) if trace.fence else None
+    if keepout is not None:
+        _add_keepout(out, plan, result, keepout, first, last)
     if joints:
         ks = np.concatenate(([start_k], picked)).astype(int)
         t = np.asarray(trace.t)[ks].tolist()
@@ -99,3 +102,20 @@ def scene(plan: Plan, result: CheckResult, first: int = 0, last: int | None = No
         out.series = [Series(f"J{j + 1}", "deg", t, {f"j{j + 1}": lines[f"j{j + 1}"]},
                              {f"j{j + 1}": limits[f"j{j + 1}"]}) for j in range(6)]
     return out
+
+
+def _add_keepout(out: Scene, plan: Plan, result: CheckResult, keepout: object, first: int, last: int) -> None:
+    """The scene's solids, and each contact of steps first..last as a red point labelled with the
+    link, the object and the step (file:line), in the picture's frame."""
+    from ..plot.keepout import contact_marker, solids
+
+    total = len(plan.steps)
+    shown = [(i, c) for i, c in result.contacts if first <= i <= last or i < 0]
+    out.solids = solids(keepout, result.world_offset, touched=[c.obstacle for _, c in shown])
+    for index, contact in shown:
+        op = plan.steps[index] if 0 <= index < total else None
+        where = f"step {index + 1} ({op.where})" if op else "the start"
+        out.markers.append(contact_marker(contact, result.world_offset, where))
+    if shown:
+        out.notes.append(f"{len(shown)} contact{'s' if len(shown) != 1 else ''} with the scene, in red "
+                         "(`recipe check` lists them)")

@@ -138,6 +138,7 @@ class CheckResult:
     end_pose: list[float] = field(default_factory=list)  # its TCP pose then (mm, rad; user frame)
     failed_target: dict[str, list[float]] | None = None  # the failed step's record (actions.Planned.target)
     contacts: list[tuple[int, Any]] = field(default_factory=list)  # (step, keepout.Contact) in path order
+    world_offset: list[float] = field(default_factory=lambda: [0.0] * 6)  # the frames the scene is drawn in
 
 
 class _Collect(Events):
@@ -271,6 +272,10 @@ def check(plan: Plan, scale: float = 1.0, joints: Sequence[float] | None = None,
     result.end_joints, result.end_pose = sim.joints, sim.tcp_pose()
     if with_scene:
         result.contacts = contacts_along(scene, result.trace, arm)
+        if trace:  # recipe plot draws the scene (base frame) beside the path (user frame)
+            from ..app.calibration import current_offsets
+
+            result.world_offset = current_offsets(arm)[1]
     if trace:
         frame = arm.report_once("rich")
         if frame is not None:  # the boundary as the controller reports it (docs/PROTOCOL.md §7)

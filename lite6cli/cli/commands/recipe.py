@@ -7,7 +7,7 @@ import click
 from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit, format_value, print_table
-from ...errors import ControllerError
+from ...errors import BadInput, ControllerError
 from ..options import json_option, number
 
 
@@ -198,12 +198,16 @@ def plot(env: Environment, file: str, output: str, steps_text: str | None, joint
         from ...app.startpoint import from_target as read_start
 
         start = read_start(env, plan.robot, "the plot")
-    result = simulate(plan, speed_scale, inputs=levels, trace=True, start=start, script=script)
+    from ...app.scene import merged
+
+    keepout = merged(env.scene(), plan.scene)
+    result = simulate(plan, speed_scale, inputs=levels, trace=True, start=start, script=script, scene=keepout)
     if start is not None:
         from ...app.startpoint import say_not_copied
 
         say_not_copied(env, start)
-    picture = plan_scene(plan, result, first, last, display_path(plan.path), joints=joints)
+    picture = plan_scene(plan, result, first, last, display_path(plan.path), joints=joints,
+                         keepout=keepout if keepout is not None and keepout.objects else None)
     if log_file:
         from ...app.reportlog import read_log
         from ...plot.logscene import path_segment
@@ -217,7 +221,15 @@ def plot(env: Environment, file: str, output: str, steps_text: str | None, joint
             "ok": result.failure is None}
     if result.failure is not None:
         data["failure"] = picture.notes[0] if picture.notes else str(result.failure)
+    if result.contacts:
+        data["contacts"] = [{"step": i + 1, "link": c.link, "object": c.obstacle,
+                             "point": [round(v, 3) for v in c.point]} for i, c in result.contacts]
     emit(env, data, lambda e, d: e.stdout.write(f"{d['file']}: drew {d['points']} points to {output}\n"))
+    if result.contacts:
+        from ...recipe.simcheck import contacts_error
+
+        error = contacts_error(plan, result.contacts)
+        raise BadInput(f"{error} (drawn in red in {output})", hint=error.hint)
     if result.failure is not None:
         raise ControllerError(data["failure"] + f" (drawn in red in {output})",
                               hint="change the step (or what comes before it); `lite6 run` would stop there")
