@@ -85,7 +85,7 @@ ALLOWED = {
              "recipe.vocabulary", "recipe.vocab"},  # the tree, by design; :record writes recipe steps
     "recipe": {"app", "client", "protocol", "kinematics", "errors", "records", "paths", "plot"},
     # pictures below the front ends: `plot` and `recipe plot` draw with it (matplotlib, lazily)
-    "plot": {"app", "kinematics", "errors", "records"},
+    "plot": {"app", "kinematics", "errors", "records", "paths"},  # paths: a picture is written 0600
     "gcode": {"app", "client", "protocol", "kinematics.geometry", "errors", "records",
               "recipe.simcheck"},
     # the Python API: a front end for scripts (docs/API.md); it runs recipes through the runner

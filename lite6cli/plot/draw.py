@@ -160,9 +160,9 @@ def _solid_box(solid):
 
 
 def _fitted(scene: Scene, extent):
-    """The extent of the path and markers, widened to the arm and to the solids the views take in
-    (every one with fit_solids; else the small ones near the path: a table is drawn where the
-    views reach, it does not shrink the path to a dot)."""
+    """The extent of the path and markers, widened to the arm and to the solids the views take in:
+    the small ones (near the path, or anywhere with fit_solids); a table is drawn where the views
+    reach, it does not shrink the path or the arm to a dot."""
     import numpy as np
 
     boxes = []
@@ -174,11 +174,10 @@ def _fitted(scene: Scene, extent):
         base = (lo, hi) if base is None else (np.minimum(base[0], lo), np.maximum(base[1], hi))
     for solid in scene.solids:
         lo, hi = _solid_box(solid)
-        if not scene.fit_solids:
-            if base is None or (hi - lo).max() > SMALL_SOLID:
-                continue
-            if ((lo > base[1] + NEAR_PATH) | (hi < base[0] - NEAR_PATH)).any():
-                continue
+        if base is not None and (hi - lo).max() > SMALL_SOLID:
+            continue
+        if not scene.fit_solids and (base is None or ((lo > base[1] + NEAR_PATH) | (hi < base[0] - NEAR_PATH)).any()):
+            continue
         base = (lo, hi) if base is None else (np.minimum(base[0], lo), np.maximum(base[1], hi))
     return base
 
@@ -450,8 +449,11 @@ def draw(scene: Scene, path: str, views: bool = True) -> str:
                 "png": {"Title": scene.title, "Description": description, "Software": "lite6"},
                 "pdf": {"Title": scene.title, "Subject": description, "Creator": "lite6",
                         "CreationDate": None}}[fmt]
+    from ..paths import open_private
+
     try:
-        fig.savefig(path, format=fmt, metadata=metadata)
+        with open_private(path, "wb") as fh:  # 0600, as every file written for the user
+            fig.savefig(fh, format=fmt, metadata=metadata)
     except OSError as exc:
         raise BadInput(f"cannot write {path}: {exc.strerror or exc}") from None
     finally:

@@ -84,7 +84,7 @@ class Scene:
     notes: list[str] = field(default_factory=list)  # lines under the title (e.g. the failure)
     solids: list[Solid] = field(default_factory=list)  # the keep-out scene in force
     arm: list[Rod] = field(default_factory=list)  # the arm standing still (`lite6 scene plot`)
-    fit_solids: bool = False  # the views take in every solid (else only the small ones near the path)
+    fit_solids: bool = False  # the views take in every small solid (else only those near the path)
 
     def digest(self) -> str:
         """sha256 of the drawn data, rounded to 0.01 mm: the same recipe draws the same digest."""

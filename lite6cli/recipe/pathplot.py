@@ -114,7 +114,7 @@ def _add_keepout(out: Scene, plan: Plan, result: CheckResult, keepout: object, f
     out.solids = solids(keepout, result.world_offset, touched=[c.obstacle for _, c in shown])
     for index, contact in shown:
         op = plan.steps[index] if 0 <= index < total else None
-        where = f"step {index + 1} ({op.where})" if op else "the start"
+        where = f"step {index + 1} ({os.path.basename(op.where)})" if op else "the start"  # short: a label
         out.markers.append(contact_marker(contact, result.world_offset, where))
     if shown:
         out.notes.append(f"{len(shown)} contact{'s' if len(shown) != 1 else ''} with the scene, in red "

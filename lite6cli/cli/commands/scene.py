@@ -30,6 +30,7 @@ then checked along its whole path before anything is sent.
 \b
 Examples:
   lite6 scene show recipes/data/cell_scene.yaml
+  lite6 scene plot recipes/data/cell_scene.yaml --joints 45 60 120 0 0 0 -o cell.png
   lite6 --scene recipes/data/cell_scene.yaml move joint 0 10 40 0 30 0"""
 
 
@@ -87,25 +88,35 @@ def show(env: Environment, file: str | None) -> None:
     emit(env, data, human)
 
 
-@command.command(epilog="\b\nExamples:\n  lite6 scene check recipes/data/cell_scene.yaml\n"
-                 "  lite6 scene check recipes/data/cell_scene.yaml --joints 0 10 40 0 30 0")
-@click.argument("file", required=False, type=click.Path(dir_okay=False))
-@click.option("--joints", nargs=6, type=NUMBER, default=None, metavar="J1..J6",
-              help="Check these joint angles instead of where the arm is now.")
-@json_option
-@click.pass_obj
-def check(env: Environment, file: str | None, joints: tuple[float, ...] | None) -> int | None:
-    """Is the arm (as it stands now, or at --joints) clear of every object? Exit 1 if not."""
+def _standing(env: Environment, scene: Any, joints: tuple[float, ...] | None) -> tuple[list[float], list[float], list[float]]:
+    """The joints to check (rad): --joints, checked before connecting, else where the arm is; and
+    the TCP and world offsets in force on it."""
     from ...app.calibration import current_offsets
     from ...app.values import joints_to_wire
 
-    scene = _scene(env, file)
     given = joints_to_wire(env.units, joints) if joints is not None else None  # checked before connecting
     if env.dry_run:
         raise BadInput("a dry run reads nothing: there is no arm to check; nothing was sent")
     arm = env.arm()
     q = given if given is not None else list(arm.joints()[:6])
-    tcp, _ = current_offsets(arm)
+    tcp, world = current_offsets(arm)
+    return q, tcp, world
+
+
+JOINTS = click.option("--joints", nargs=6, type=NUMBER, default=None, metavar="J1..J6",
+                      help="Check these joint angles instead of where the arm is now.")
+
+
+@command.command(epilog="\b\nExamples:\n  lite6 scene check recipes/data/cell_scene.yaml\n"
+                 "  lite6 scene check recipes/data/cell_scene.yaml --joints 0 10 40 0 30 0")
+@click.argument("file", required=False, type=click.Path(dir_okay=False))
+@JOINTS
+@json_option
+@click.pass_obj
+def check(env: Environment, file: str | None, joints: tuple[float, ...] | None) -> int | None:
+    """Is the arm (as it stands now, or at --joints) clear of every object? Exit 1 if not."""
+    scene = _scene(env, file)
+    q, tcp, _ = _standing(env, scene, joints)
     found = scenes.contacts_at(scene, q, tcp)
     data = {"source": scene.source, "clear": not found,
             "contacts": [{"link": c.link, "object": c.obstacle, "point": [round(v, 3) for v in c.point],
@@ -119,4 +130,40 @@ def check(env: Environment, file: str | None, joints: tuple[float, ...] | None) 
             e.stdout.write(f"{c.describe(along=False)}\n")
 
     emit(env, data, human)
+    return 1 if found else None
+
+
+@command.command(epilog="\b\nExamples:\n  lite6 scene plot recipes/data/cell_scene.yaml -o cell.svg\n"
+                 "  lite6 scene plot recipes/data/cell_scene.yaml --joints 45 60 120 0 0 0 -o cell.png")
+@click.argument("file", required=False, type=click.Path(dir_okay=False))
+@JOINTS
+@click.option("-o", "--out", "output", default="scene.svg", show_default=True, type=click.Path(dir_okay=False),
+              metavar="PICTURE", help="The picture to write: .svg, .png or .pdf.")
+@json_option
+@click.pass_obj
+def plot(env: Environment, file: str | None, joints: tuple[float, ...] | None, output: str) -> int | None:
+    """Draw the scene of FILE (or the one in force) with the arm as it stands now (or at --joints):
+    top, front and side views and 3D, the objects translucent (green: the tool may enter), the
+    arm as the check's capsules, each contact a red point named by link and object. Exit 1 when
+    the arm touches an object (as `scene check`). Needs matplotlib: pip install 'lite6cli[plot]'."""
+    from ...plot.draw import draw, format_of, load_matplotlib
+    from ...plot.keepout import standing
+
+    format_of(output)
+    load_matplotlib()  # before connecting: a missing extra is said at once
+    scene = _scene(env, file)
+    q, tcp, world = _standing(env, scene, joints)
+    found = scenes.contacts_at(scene, q, tcp)
+    from ...app.values import joints_from_wire
+
+    shown = ", ".join(f"{v:g}" for v in (round(a, 2) for a in joints_from_wire(env.units, q)))
+    picture = standing(scene, q, tcp, found, f"{scene.source}: the arm at joints {shown}", world)
+    draw(picture, output)
+    data = {"source": scene.source, "picture": output, "clear": not found, "digest": picture.digest(),
+            "objects": len(scene.objects),
+            "contacts": [{"link": c.link, "object": c.obstacle, "point": [round(v, 3) for v in c.point]}
+                         for c in found]}
+    emit(env, data, lambda e, d: e.stdout.write(
+        f"drew {d['objects']} object(s) and the arm to {output}"
+        + (f"; {len(found)} contact(s), in red\n" if found else "; the arm is clear\n")))
     return 1 if found else None
