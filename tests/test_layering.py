@@ -79,7 +79,8 @@ ALLOWED = {
     "client": {"protocol", "errors", "records", "kinematics.geometry"},
     "sim": {"protocol", "kinematics", "errors", "records", "paths"},
     "app": {"protocol", "client", "errors", "records", "paths", "kinematics.geometry",
-            "kinematics.keepout"},  # the keep-out check every front end runs (lazily: numpy)
+            "kinematics.keepout",  # the keep-out check every front end runs (lazily: numpy)
+            "kinematics.sweeps"},  # and the paths of streams, velocities and playbacks it checks
     "cli": {"app", "client", "protocol", "errors", "records", "paths", "plot"},
     "repl": {"app", "client", "protocol", "errors", "records", "paths", "cli.main",
              "recipe.vocabulary", "recipe.vocab"},  # the tree, by design; :record writes recipe steps
@@ -99,6 +100,8 @@ EXTRA = {
     "app.rehearse": {"sim.embedded"},  # a check-only move's path, rehearsed on a throwaway simulator
     # the admin channel's client side (no model, no numpy) and the rule for a simulator's name
     "app.simadmin": {"sim.admin_client", "sim.store"},
+    # a playback's samples from a simulator's admin port, for the keep-out check (no model, no numpy)
+    "app.trajectory": {"sim.admin_client"},
     "cli.commands.sim": {"sim"},  # the `sim` verb serves, resets and inspects the simulator
     "cli.commands.shell": {"repl"},
     "cli.commands.run": {"recipe"},

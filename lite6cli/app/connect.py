@@ -180,8 +180,9 @@ def _scene_guard(env: Environment):
         nonlocal guard
         if guard is None:
             from .scene import SceneGuard
+            from .trajectory import loaded_samples
 
-            guard = SceneGuard(env.scene)
+            guard = SceneGuard(env.scene, trajectory=loaded_samples)
         guard(arm, register, params)
 
     return check

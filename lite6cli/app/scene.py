@@ -10,6 +10,7 @@ turns a contact into the refusal the user sees: exit 2, nothing sent.
 from __future__ import annotations
 
 import os
+from collections import deque
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -189,10 +190,14 @@ class SceneGuard:
     CLI, the shell, recipes, G-code and the Python API are checked by this one implementation.
     The scene is read on the first motion request (a read-only command never reads it)."""
 
-    def __init__(self, load_scene: Any) -> None:
+    def __init__(self, load_scene: Any, trajectory: Any = None) -> None:
         self._load = load_scene
         self._scene: Any = False
         self._queued_end: list[float] | None = None  # joints (rad) where the queued moves end
+        # the samples (rad) of the trajectory loaded on the target, or None where it cannot say
+        # (app/trajectory.py loaded_samples): called with the arm, on a playback only
+        self._trajectory = trajectory
+        self._stream: _Stream | None = None  # a servo stream under way
 
     def scene(self) -> Any:
         if self._scene is False:
@@ -206,7 +211,15 @@ class SceneGuard:
         from ..kinematics import keepout
         from .calibration import current_offsets
 
+        if register in _SERVO or register == "servo_stream":
+            self._servo(arm, scene, register, params)
+            return
+        self._stream = None  # any other motion request ends a stream
         tcp, world = current_offsets(arm)
+        if register in _UNQUEUED:
+            self._queued_end = None  # these do not queue: the arm is where it is
+            self._unqueued(arm, scene, register, params, tcp)
+            return
         start = self._start(arm)
         path = _path(register, params, start, tcp, world)
         if path is None:  # a request that moves nothing, or one the reach checks refuse on their own
@@ -217,6 +230,84 @@ class SceneGuard:
         if not _check_only(params):
             self._queued_end = [float(v) for v in path[-1]]
 
+    def _unqueued(self, arm: Any, scene: Any, register: str, params: dict[str, Any], tcp: Sequence[float]) -> None:
+        """A velocity or a playback: the path it sweeps from where the arm is (docs/KINEMATICS.md §8)."""
+        from ..kinematics import keepout, sweeps
+
+        start = [float(v) for v in arm.joints()[:6]]
+        what = register.replace("_", " ")
+        duration = params.get("duration")
+        if register == "vc_set_jointv":
+            speeds = [float(v) for v in params["joint_speeds"][:6]]
+            if not any(speeds):
+                return  # a stop is never refused
+            path = sweeps.joint_velocity(start, speeds, duration, tcp_offset=tcp)
+            what = f"the joint velocity ({_for(duration, 'until a joint reaches its limit')})"
+        elif register == "vc_set_cartv":
+            speeds = [float(v) for v in params["speeds"][:6]]
+            if not any(speeds):
+                return
+            path = sweeps.tcp_velocity(start, speeds, bool(params.get("coord")), duration, tcp_offset=tcp)
+            what = f"the TCP velocity ({_for(duration, 'until it leaves the reach')})"
+        else:  # play_traj
+            samples = self._trajectory(arm) if self._trajectory is not None else None
+            if samples is None:
+                raise BadInput("traj play: the trajectory's samples are on the controller, which does not give "
+                               "them out, so lite6 cannot check the playback against the scene; nothing was sent",
+                               hint="play it with no scene in force, or on a simulator (`lite6 sim serve "
+                               "--scene FILE` stops it at a contact)")
+            if not samples:
+                return  # nothing loaded: the controller refuses the playback itself
+            rows = [*samples, samples[0]] if int(params.get("times", 1)) > 1 else list(samples)
+            path = sweeps.playback(start, rows, tcp)
+            what = f"the trajectory playback ({len(samples)} samples)"
+        found = keepout.first_contact_dense(scene, path, tcp)
+        if found is not None:
+            raise refusal(found[1], what)
+
+    def _servo(self, arm: Any, scene: Any, register: str, params: dict[str, Any]) -> None:
+        """A servo target, checked on the way from the last one (from where the arm is, for the
+        first); or a whole stream before its first target is sent ("servo_stream")."""
+        from ..kinematics import keepout, sweeps
+
+        if register == "servo_stream" or self._stream is None:
+            from .calibration import current_offsets
+
+            tcp, world = current_offsets(arm)
+            self._stream = _Stream(tcp, world, [float(v) for v in arm.joints()[:6]])
+            self._queued_end = None
+        stream = self._stream
+        if register == "servo_stream":
+            targets = [list(t) for t in params["targets"]]
+            rows = _servo_rows(stream, params["kind"], targets)
+            if rows is None:
+                return  # a pose the IK cannot reach: the controller refuses it (its own check)
+            path = keepout.densify(rows, stream.tcp)
+            found = keepout.first_contact_dense(scene, path, stream.tcp)
+            if found is not None:
+                index = _target_of(rows, found[0] + 2, stream.tcp)
+                raise refusal(found[1], f"the servo stream (target {index} of {len(targets)})")
+            register = "move_servoj" if params["kind"] == "joints" else "move_servo_cart"
+            stream.checked = deque(((register, [float(v) for v in t[:6]]), [float(v) for v in q])
+                                   for t, q in zip(targets, rows[1:]))
+            return
+        sent = _sent(register, params)
+        if stream.checked and sent is not None and stream.checked[0][0][0] == register \
+                and _same(stream.checked[0][0][1], sent):
+            stream.joints = stream.checked.popleft()[1]  # checked with the whole stream
+            return
+        stream.checked.clear()
+        target = _servo_target(stream, register, params)
+        if target is None:
+            self._stream = None  # no IK answer: the controller refuses it; start afresh after
+            return
+        path = sweeps.servo_joints(stream.joints, [target], stream.tcp)
+        hit = keepout.first_contact(scene, path, stream.tcp)
+        if hit is not None:
+            raise BadInput(f"the servo target ({register.replace('_', ' ')}): {hit.describe()}; this target "
+                           "was not sent (the arm stays at the one before)")
+        stream.joints = target
+
     def _start(self, arm: Any) -> list[float]:
         """The joints the move starts from: where the queued moves end while the arm is busy."""
         if self._queued_end is not None:
@@ -224,6 +315,92 @@ class SceneGuard:
             if state == 1 or arm.request("get_cmdnum").params.get("cmdnum", 0) > 0:
                 return self._queued_end
         return [float(v) for v in arm.joints()[:6]]
+
+
+_SERVO = ("move_servoj", "move_servo_cart", "move_servo_cart_aa")
+_UNQUEUED = ("vc_set_jointv", "vc_set_cartv", "play_traj")
+
+
+class _Stream:
+    """A servo stream under way: the offsets read at its first target, the joints (rad) its last
+    target asked for, and the targets (as joints) already checked with the whole stream."""
+
+    def __init__(self, tcp: list[float], world: list[float], joints: list[float]) -> None:
+        self.tcp, self.world, self.joints = tcp, world, joints
+        # ((register, the six numbers it sends), the joints they reach), in the order they will come
+        self.checked: deque[tuple[tuple[str, list[float]], list[float]]] = deque()
+
+
+def _sent(register: str, params: dict[str, Any]) -> list[float] | None:
+    """The six numbers a servo request sends, as a checked stream holds them (a pose in the base
+    or user frame only: a tool-frame or relative one depends on where the arm is)."""
+    if register == "move_servoj":
+        return [float(v) for v in params["joints"][:6]]
+    if register == "move_servo_cart" and not params.get("coord"):
+        return [float(v) for v in params["pose"][:6]]
+    return None
+
+
+def _for(duration: Any, otherwise: str) -> str:
+    return f"for {float(duration):g} s" if duration is not None and duration > 0 else otherwise
+
+
+def _same(a: Sequence[float], b: Sequence[float]) -> bool:
+    return all(abs(x - y) < 1e-9 for x, y in zip(a, b))
+
+
+def _servo_goal(stream: _Stream, register: str, params: dict[str, Any]) -> list[float]:
+    """A Cartesian servo target in the base frame (mm, rad), as the controller reads it: the user
+    frame, the tool frame of the last target, or relative to it (docs/PROTOCOL.md §15)."""
+    from ..kinematics import keepout
+
+    here = keepout.pose_of(stream.joints, stream.tcp)
+    if register == "move_servo_cart":
+        pose = [float(v) for v in params["pose"][:6]]
+        return keepout.tool_frame_end(here, pose) if params.get("coord") else keepout.to_base(pose, stream.world)
+    pose = keepout.rpy_pose(params["pose_aa"][:6], True)
+    if params.get("tool_coord"):
+        return keepout.tool_frame_end(here, pose)
+    if params.get("relative"):  # moved by the offset in the base frame, turned by its rotation
+        turned = keepout.tool_frame_end([0, 0, 0, *pose[3:]], [0, 0, 0, *here[3:]])
+        return [here[0] + pose[0], here[1] + pose[1], here[2] + pose[2], *turned[3:]]
+    return keepout.to_base(pose, stream.world)
+
+
+def _servo_target(stream: _Stream, register: str, params: dict[str, Any]) -> list[float] | None:
+    """The joints (rad) a servo request asks for, or None where the IK has no answer."""
+    if register == "move_servoj":
+        return [float(v) for v in params["joints"][:6]]
+    from ..kinematics import sweeps
+
+    rows = sweeps.servo_ik(stream.joints, [_servo_goal(stream, register, params)], stream.tcp)
+    return None if rows is None else [float(v) for v in rows[-1]]
+
+
+def _servo_rows(stream: _Stream, kind: str, targets: list[list[float]]) -> Any:
+    """[where the arm is, each target as joints]: a pose stream through the IK, each seeded with
+    the one before (the controller follows a pose target as the joints that reach it)."""
+    import numpy as np
+
+    from ..kinematics import keepout, sweeps
+
+    if kind == "joints":
+        return np.asarray([stream.joints, *[t[:6] for t in targets]], dtype=float)
+    return sweeps.servo_ik(stream.joints, [keepout.to_base(t, stream.world) for t in targets], stream.tcp)
+
+
+def _target_of(rows: Any, dense_rows: int, tcp: Sequence[float]) -> int:
+    """Which target (1-based) of a stream the densified path's first `dense_rows` rows reach into."""
+    from ..kinematics import keepout
+
+    lo, hi = 1, len(rows) - 1
+    while lo < hi:  # the fewest targets whose densified path is at least that long
+        mid = (lo + hi) // 2
+        if len(keepout.densify(rows[:mid + 1], tcp)) >= dense_rows:
+            hi = mid
+        else:
+            lo = mid + 1
+    return lo
 
 
 def _check_only(params: dict[str, Any]) -> bool:

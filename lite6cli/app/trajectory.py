@@ -82,3 +82,26 @@ def play(arm: Arm, times: int, speed: int) -> None:
     """Queue the loaded trajectory's playback (the arm goes to mode 11)."""
     check_play(times, speed)
     arm.move("play_traj", {"times": times, "speed_factor": speed})
+
+
+def loaded_samples(arm: Arm) -> list[list[float]] | None:
+    """The joint samples (rad) of the trajectory loaded on `arm`'s target, for the keep-out check
+    of a playback (app/scene.py): a lite6 simulator gives them over its admin channel (in process,
+    or its admin port on loopback; [] when none is loaded). A controller keeps them to itself:
+    neither its protocol nor its Studio service hands a trajectory's samples out (None)."""
+    request = {"loaded_trajectory": True}
+    transport = arm.conn.transport
+    try:
+        if hasattr(transport, "admin"):  # the in-process simulator
+            reply = transport.admin(request)
+        elif getattr(transport, "host", None) in ("127.0.0.1", "localhost", "::1"):
+            from ..sim.admin_client import admin_request
+
+            reply = admin_request("127.0.0.1", int(transport.port), request, timeout=2.0)
+        else:
+            return None
+    except (OSError, ValueError):  # no admin port: a controller, or another program
+        return None
+    if not isinstance(reply, dict) or not reply.get("ok") or "samples" not in reply:
+        return None
+    return [[float(v) for v in row[:6]] for row in reply["samples"] or []]

@@ -101,13 +101,19 @@ class Arm:
         self._last_flags = rsp.state
         return rsp
 
+    def check_motion(self, register: str, params: dict[str, Any]) -> None:
+        """The motion guard's verdict on a request (or on a whole stream about to be sent, register
+        "servo_stream"): raises to refuse it, nothing sent (app/scene.py's keep-out check)."""
+        if not self.dry_run and self.motion_guard is not None:
+            self.motion_guard(self, register, params)
+
     def call(self, register: int | str | Register, params: dict[str, Any] | None = None, *,
              motion: bool = False, timeout: float | None = None, variant: int | None = None) -> dict:
         """Send and check: a motion command must be accepted; any command must not raise a
         new error or warning. Failures raise ControllerError (exit 4) with the code's meaning."""
         previous = self._last_flags
-        if motion and not self.dry_run and self.motion_guard is not None and isinstance(register, str):
-            self.motion_guard(self, register, params or {})  # keep-out volumes: may refuse, nothing sent
+        if motion and isinstance(register, str):
+            self.check_motion(register, params or {})
         if motion and not self.dry_run:
             self.motion_sent = True  # before the reply: a signal may come while it is on its way
             try:

@@ -53,6 +53,9 @@ def stream_targets(arm, kind: str, targets: Sequence[Sequence[float]], rate: flo
                    progress: Callable[[int, Pacer], None] | None = None, pacer: Pacer | None = None) -> Pacer:
     """Send joint (rad) or pose (mm, rad) targets in servo mode at `rate` per second (on `pacer`'s
     clock: a rehearsal passes one that runs a simulator on instead of sleeping)."""
+    # every target known before the first is sent: the whole stream is checked first (a refusal
+    # sends nothing); each target is then checked again only if it is not the one checked
+    arm.check_motion("servo_stream", {"kind": kind, "targets": targets})
     pacer = pacer or Pacer(1.0 / rate)
     for i, target in enumerate(targets):
         pacer.wait()

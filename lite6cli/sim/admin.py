@@ -227,6 +227,8 @@ def handle(ctl: Controller, req: dict[str, Any]) -> dict[str, Any]:
                                        "schedule_errors": list(ctl.schedule_errors),
                                        "object_present": ctl.s.io.object_present,
                                        "estop_pressed": ctl.s.estop_pressed}}
+    if "loaded_trajectory" in req:  # the samples a playback would follow (lite6's keep-out check reads them)
+        return {"ok": True, "samples": ctl.loaded_trajectory}
     if "script" in req:
         times = schedule(ctl, req["script"])
         return {"ok": True, "scheduled": len(times), "at": times, "now": ctl.now}
