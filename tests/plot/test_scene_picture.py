@@ -172,3 +172,24 @@ def test_scene_plot_refuses_bad_joints_before_connecting(tmp_path):
                                                  "0", "0", "999", "-o", str(tmp_path / "x.svg"))
     assert code == 2 and "->" not in err
     assert not (tmp_path / "x.svg").exists()
+
+
+def test_the_readme_keepout_picture_is_of_the_sweep_and_the_cell_as_they_are_now(tmp_path):
+    """docs/keepout_plot.png keeps the digest of what it drew (the path, the solids, the contact):
+    `python docs/pictures.py` redraws it when the recipe, the cell or the drawing changes."""
+    import importlib.util
+
+    from lite6cli.app.scene import load
+    from lite6cli.plot.draw import DIGEST_PREFIX
+
+    spec = importlib.util.spec_from_file_location("pictures", ROOT / "docs" / "pictures.py")
+    pictures = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(pictures)
+    (tmp_path / "sweep.yaml").write_text(pictures.SWEEP)
+    plan = load_plan(str(tmp_path / "sweep.yaml"))
+    cell = load(CELL)
+    result = check(plan, trace=True, scene=cell)
+    assert [(c.link, c.obstacle) for _, c in result.contacts] == [("forearm", "post")]
+    digest = plan_scene(plan, result, keepout=cell).digest()
+    assert (DIGEST_PREFIX + digest).encode() in (ROOT / "docs" / "keepout_plot.png").read_bytes()
+    assert "docs/keepout_plot.png" in (ROOT / "README.md").read_text()

@@ -30,7 +30,7 @@ then checked along its whole path before anything is sent.
 \b
 Examples:
   lite6 scene show recipes/data/cell_scene.yaml
-  lite6 scene plot recipes/data/cell_scene.yaml --joints 45 60 120 0 0 0 -o cell.png
+  lite6 scene plot recipes/data/cell_scene.yaml --joints 0 10 40 0 30 0 -o cell.png
   lite6 --scene recipes/data/cell_scene.yaml move joint 0 10 40 0 30 0"""
 
 
@@ -134,7 +134,7 @@ def check(env: Environment, file: str | None, joints: tuple[float, ...] | None) 
 
 
 @command.command(epilog="\b\nExamples:\n  lite6 scene plot recipes/data/cell_scene.yaml -o cell.svg\n"
-                 "  lite6 scene plot recipes/data/cell_scene.yaml --joints 45 60 120 0 0 0 -o cell.png")
+                 "  lite6 scene plot recipes/data/cell_scene.yaml --joints 0 10 40 0 30 0 -o cell.png")
 @click.argument("file", required=False, type=click.Path(dir_okay=False))
 @JOINTS
 @click.option("-o", "--out", "output", default="scene.svg", show_default=True, type=click.Path(dir_okay=False),
