@@ -97,7 +97,7 @@ def loaded_samples(arm: Arm) -> list[list[float]] | None:
         elif getattr(transport, "host", None) in ("127.0.0.1", "localhost", "::1"):
             from ..sim.admin_client import admin_request
 
-            reply = admin_request("127.0.0.1", int(transport.port), request, timeout=2.0)
+            reply = admin_request("127.0.0.1", int(getattr(transport, "port", 0)), request, timeout=2.0)
         else:
             return None
     except (OSError, ValueError):  # no admin port: a controller, or another program

@@ -76,7 +76,7 @@ def joint_velocity(start: Sequence[float], speeds: Sequence[float], duration: fl
         t = min(t, float(duration))
     if not math.isfinite(t):  # no joint moves
         t = 0.0
-    return keepout.joint_path(q0, q0 + v * t, tcp_offset)
+    return keepout.joint_path(q0.tolist(), (q0 + v * t).tolist(), tcp_offset)
 
 
 def _rotations(w: np.ndarray, t: np.ndarray) -> np.ndarray:

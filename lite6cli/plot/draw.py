@@ -213,7 +213,7 @@ def _draw_solids(ax, scene: Scene, i: int, j: int) -> None:
 
 def _draw_solids_3d(ax3d, scene: Scene) -> None:
     import numpy as np
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # type: ignore[import-untyped]
 
     # a 3D view clips nothing: each corner is held inside the view's box (exact for a box along
     # the axes, as a table is; near enough for a picture otherwise)
@@ -357,7 +357,7 @@ def _draw_views(plt, fig, axes2d, ax3d, scene: Scene) -> None:
     # one legend for the figure: line styles and marker kinds
     from matplotlib.lines import Line2D
 
-    handles = [Line2D([], [], ls=style, color=colour, label=label) for _, style, colour, label in lines]
+    handles: list[Any] = [Line2D([], [], ls=style, color=colour, label=label) for _, style, colour, label in lines]
     handles += [Line2D([], [], marker=MARKERS[k][0], color=MARKERS[k][1], ls="", label=MARKERS[k][2])
                 for k in dict.fromkeys(m.kind for m in markers)]
     if reach_seen:
