@@ -215,3 +215,18 @@ def test_the_shell_gives_the_same_verdicts(cell):
     assert out.returncode != 0 and "the joint velocity (for 4 s): the forearm would hit 'post'" in out.stderr, \
         out.stderr
     assert joints(cell)[0] == pytest.approx(-30, abs=1e-3)
+
+
+def test_a_playback_is_refused_from_a_recipe_and_the_python_api_too(cell, tmp_path):
+    import lite6cli as lite6
+
+    _record_sweep(cell)
+    recipe = tmp_path / "play.yaml"
+    recipe.write_text("version: 1\nname: play\nsteps:\n  - traj: {play: sweep.traj}\n")
+    err = refused(cell("run", str(recipe)), "post", PLAY)
+    assert "the trajectory playback" in err
+    with lite6.connect(environ=cell.env) as arm:
+        arm.trajectory.load("sweep.traj")
+        with pytest.raises(lite6.UsageError, match="the trajectory playback .* would hit 'post'"):
+            arm.trajectory.play()
+        assert arm.joints[0] == pytest.approx(-30, abs=1e-3)

@@ -193,3 +193,15 @@ def test_the_readme_keepout_picture_is_of_the_sweep_and_the_cell_as_they_are_now
     digest = plan_scene(plan, result, keepout=cell).digest()
     assert (DIGEST_PREFIX + digest).encode() in (ROOT / "docs" / "keepout_plot.png").read_bytes()
     assert "docs/keepout_plot.png" in (ROOT / "README.md").read_text()
+
+
+def test_json_prints_one_document_the_error_with_the_pictures_data(tmp_path):
+    recipe = sweep(tmp_path)
+    code, stdout, err = runner(private_env(tmp_path))("--json", "recipe", "plot", str(recipe), "-o",
+                                                      str(tmp_path / "s.svg"))
+    assert code == 2
+    (line,) = stdout.splitlines()
+    error = json.loads(line)["error"]
+    assert error["kind"] == "bad-input" and "would hit 'post'" in error["message"]
+    (data,) = error["details"]
+    assert data["contacts"] == [{"step": 3, "link": "forearm", "object": "post", "point": data["contacts"][0]["point"]}]

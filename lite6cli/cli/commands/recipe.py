@@ -224,12 +224,14 @@ def plot(env: Environment, file: str, output: str, steps_text: str | None, joint
     if result.contacts:
         data["contacts"] = [{"step": i + 1, "link": c.link, "object": c.obstacle,
                              "point": [round(v, 3) for v in c.point]} for i, c in result.contacts]
-    emit(env, data, lambda e, d: e.stdout.write(f"{d['file']}: drew {d['points']} points to {output}\n"))
+    failing = bool(result.contacts) or result.failure is not None
+    if not (failing and env.json):  # --json: one document, the error's, which carries the picture's data
+        emit(env, data, lambda e, d: e.stdout.write(f"{d['file']}: drew {d['points']} points to {output}\n"))
     if result.contacts:
         from ...recipe.simcheck import contacts_error
 
         error = contacts_error(plan, result.contacts)
-        raise BadInput(f"{error} (drawn in red in {output})", hint=error.hint)
+        raise BadInput(f"{error} (drawn in red in {output})", hint=error.hint, details=[data])
     if result.failure is not None:
-        raise ControllerError(data["failure"] + f" (drawn in red in {output})",
+        raise ControllerError(str(data["failure"]) + f" (drawn in red in {output})", details=[data],
                               hint="change the step (or what comes before it); `lite6 run` would stop there")
