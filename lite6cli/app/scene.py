@@ -10,6 +10,7 @@ turns a contact into the refusal the user sees: exit 2, nothing sent.
 from __future__ import annotations
 
 import os
+import time
 from collections import deque
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
@@ -270,13 +271,15 @@ class SceneGuard:
         first); or a whole stream before its first target is sent ("servo_stream")."""
         from ..kinematics import keepout, sweeps
 
-        if register == "servo_stream" or self._stream is None:
+        now = time.monotonic()
+        if register == "servo_stream" or self._stream is None or now - self._stream.at > STREAM_GAP:
             from .calibration import current_offsets
 
             tcp, world = current_offsets(arm)
             self._stream = _Stream(tcp, world, [float(v) for v in arm.joints()[:6]])
             self._queued_end = None
         stream = self._stream
+        stream.at = now
         if register == "servo_stream":
             targets = [list(t) for t in params["targets"]]
             rows = _servo_rows(stream, params["kind"], targets)
@@ -318,6 +321,9 @@ class SceneGuard:
 
 
 _SERVO = ("move_servoj", "move_servo_cart", "move_servo_cart_aa")
+# a servo target this long after the last one starts a stream afresh, from where the arm is (the
+# shell keeps one guard across lines; the arm may have been moved by hand in between)
+STREAM_GAP = 0.5  # s
 _UNQUEUED = ("vc_set_jointv", "vc_set_cartv", "play_traj")
 
 
@@ -327,6 +333,7 @@ class _Stream:
 
     def __init__(self, tcp: list[float], world: list[float], joints: list[float]) -> None:
         self.tcp, self.world, self.joints = tcp, world, joints
+        self.at = time.monotonic()  # when its last target came
         # ((register, the six numbers it sends), the joints they reach), in the order they will come
         self.checked: deque[tuple[tuple[str, list[float]], list[float]]] = deque()
 
