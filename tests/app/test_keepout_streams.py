@@ -230,3 +230,34 @@ def test_a_playback_is_refused_from_a_recipe_and_the_python_api_too(cell, tmp_pa
         with pytest.raises(lite6.UsageError, match="the trajectory playback .* would hit 'post'"):
             arm.trajectory.play()
         assert arm.joints[0] == pytest.approx(-30, abs=1e-3)
+
+
+def test_a_servo_target_after_a_pause_is_checked_from_where_the_arm_is(monkeypatch):
+    """The shell keeps one guard across lines: a target that comes long after the last is checked
+    from where the arm stands (it may have been moved meanwhile), not from the last target."""
+    from lite6cli.app import scene as scenes
+    from lite6cli.recipe.simcheck import connect, throwaway_sim
+
+    post = keepout.parse({"objects": {"post": {"cylinder": {"center": [250, 250, 0], "radius": 40,
+                                                              "height": 600}}}})
+    west, east = np.radians([-30, 20, 60, 0, 40, 0]), np.radians([90, 20, 60, 0, 40, 0])
+    sim = throwaway_sim(west.tolist())
+    arm = connect(sim)
+    arm.recover()
+    arm.set_mode(1)
+    guard = scenes.SceneGuard(lambda: post)
+    target = {"joints": (*west, 0.0), "speed": 0.0, "acc": 0.0, "mvtime": 0.0}
+    guard(arm, "move_servoj", target)  # the stream starts west of the post
+    # the arm is taken east of the post by another client (no guard on it)
+    arm.move("move_servoj", {**target, "joints": (*east, 0.0)})
+    sim.run_for(3.0)
+    assert np.allclose(sim.joints, east, atol=1e-6)
+    clock = [1000.0]
+    monkeypatch.setattr(scenes.time, "monotonic", lambda: clock[0])
+    guard._stream.at = clock[0]
+    clock[0] += 1.0  # a second later (the gap is half of that)
+    guard(arm, "move_servoj", {**target, "joints": (*(east + np.radians([1, 0, 0, 0, 0, 0])), 0.0)})
+    # at once after the last target, the same target is checked from the one before: through the post
+    with pytest.raises(BadInput, match="would hit 'post'"):
+        guard._stream.joints = west.tolist()
+        guard(arm, "move_servoj", {**target, "joints": (*(east + np.radians([2, 0, 0, 0, 0, 0])), 0.0)})
