@@ -261,3 +261,23 @@ def test_a_servo_target_after_a_pause_is_checked_from_where_the_arm_is(monkeypat
     with pytest.raises(BadInput, match="would hit 'post'"):
         guard._stream.joints = west.tolist()
         guard(arm, "move_servoj", {**target, "joints": (*(east + np.radians([2, 0, 0, 0, 0, 0])), 0.0)})
+
+
+def test_a_served_simulator_gives_its_samples_over_the_admin_port(tmp_path):
+    """On loopback the samples come from the simulator's admin port (as `lite6 sim serve` runs it)."""
+    from tests.helpers import serving
+
+    scene = tmp_path / "cell.yaml"
+    scene.write_text(SCENE)
+    env = private_env(tmp_path)
+    with serving(50) as sim:
+        free = runner(env)
+        checked = runner({**env, "LITE6_SCENE": str(scene)})
+        for line in (("recover",), START, ("traj", "record", "start"),
+                     ("move", "joint", "90", "20", "60", "0", "40", "0", "--speed", "90"),
+                     ("traj", "record", "stop"), ("traj", "save", "sweep.traj"), START,
+                     ("traj", "load", "sweep.traj")):
+            code, _, err = free("-r", sim.target, *line)
+            assert code == 0, (line, err)
+        code, _, err = checked("-r", sim.target, "traj", "play")
+        assert code == 2 and "the trajectory playback" in err and "would hit 'post'" in err, err
