@@ -236,6 +236,7 @@ def test_a_servo_target_after_a_pause_is_checked_from_where_the_arm_is(monkeypat
     """The shell keeps one guard across lines: a target that comes long after the last is checked
     from where the arm stands (it may have been moved meanwhile), not from the last target."""
     from lite6cli.app import scene as scenes
+    from lite6cli.app import servocheck
     from lite6cli.recipe.simcheck import connect, throwaway_sim
 
     post = keepout.parse({"objects": {"post": {"cylinder": {"center": [250, 250, 0], "radius": 40,
@@ -253,13 +254,13 @@ def test_a_servo_target_after_a_pause_is_checked_from_where_the_arm_is(monkeypat
     sim.run_for(3.0)
     assert np.allclose(sim.joints, east, atol=1e-6)
     clock = [1000.0]
-    monkeypatch.setattr(scenes.time, "monotonic", lambda: clock[0])
-    guard._stream.at = clock[0]
+    monkeypatch.setattr(servocheck.time, "monotonic", lambda: clock[0])
+    guard._servo._stream.at = clock[0]
     clock[0] += 1.0  # a second later (the gap is half of that)
     guard(arm, "move_servoj", {**target, "joints": (*(east + np.radians([1, 0, 0, 0, 0, 0])), 0.0)})
     # at once after the last target, the same target is checked from the one before: through the post
     with pytest.raises(BadInput, match="would hit 'post'"):
-        guard._stream.joints = west.tolist()
+        guard._servo._stream.joints = west.tolist()
         guard(arm, "move_servoj", {**target, "joints": (*(east + np.radians([2, 0, 0, 0, 0, 0])), 0.0)})
 
 
