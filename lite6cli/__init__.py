@@ -22,6 +22,7 @@ if TYPE_CHECKING:
         RecipeResult,
         State,
         UsageError,
+        check_recipe,
         connect,
         iter_recipe,
         run_recipe,
@@ -29,7 +30,7 @@ if TYPE_CHECKING:
 
 __all__ = ["__version__", "Arm", "Motion", "State", "connect", "EXIT_CODES", "ConnectionLost", "ControllerError",
            "Interrupted", "MotionTimeout", "UsageError", "Joints", "Pose", "RecipeEvent", "RecipeResult",
-           "run_recipe", "iter_recipe"]
+           "run_recipe", "iter_recipe", "check_recipe"]
 
 
 def __getattr__(name: str) -> object:

@@ -36,18 +36,23 @@ DEFAULT_CONNECT_TIMEOUT = 3.0
 
 
 def connect(target: str | None = None, *, timeout: float = DEFAULT_CONNECT_TIMEOUT,
-            environ: Mapping[str, str] | None = None) -> Arm:
+            environ: Mapping[str, str] | None = None, serial: str | None = None) -> Arm:
     """Open the arm at `target`: "sim" / "sim://NAME" (the simulator, started if need be),
     "tcp://HOST[:PORT]" or a bare HOST; None: LITE6_ROBOT, else the config file's robot, else
     "sim" (as `lite6 -r`). `timeout` bounds connecting and every request (0.05-3600 s): a silent
-    host fails within it (ConnectionLost)."""
+    host fails within it (ConnectionLost). `serial`: the arm's serial number, checked as the
+    inventory's `lite6_serial` is; another arm there is refused (ConnectionLost), nothing sent."""
     with translated():
         timeout = A.setting_number("timeout", timeout, A.MIN_TIMEOUT, A.MAX_TIMEOUT, "s")
         env = Environment(stdout=sys.stdout, stderr=sys.stderr,
                           environ=os.environ if environ is None else environ)
         env.apply_options(robot=target, timeout=timeout)
         env.timeout = timeout  # the argument wins over LITE6_TIMEOUT and the config file
-        env.arm()
+        client = env.arm()
+        if serial is not None:
+            from ..app.connect import check_serial
+
+            check_serial(client, target or str(client.target), str(serial).strip(), by="serial=")
         _install_signals()
         return Arm(env)
 
@@ -287,19 +292,40 @@ class Arm:
         """As `lite6 set tcp-offset`: the same checks; the arm is made ready again after it."""
         self.set("tcp-offset", *_numbers("tcp_offset", offset, 6))
 
-    def set(self, setting: str, *values: Any) -> None:
-        """Any `lite6 set WHAT VALUES` setting, with the same checks (app/settings.py)."""
-        from ..app.settings import SETTINGS
+    def set(self, setting: str, *values: Any) -> bool:
+        """Any `lite6 set WHAT VALUES` setting, with the same checks (app/settings.py), read first
+        and written only when it differs, as `lite6 set` (app/converge.py): True when it changed."""
+        from ..app import converge
 
         with translated():
-            if setting not in SETTINGS:
-                raise UsageError(f"no setting {setting!r}; there are: {', '.join(SETTINGS)}")
-            spec = SETTINGS[setting]
-            register, params = spec.build(A.DEGREES, [v if isinstance(v, str) else float(v) for v in values])
-            c = self._client
-            c.call(register, params)
-            if spec.resets:
-                c.call("set_state", {"state": 0})
+            typed = [v if isinstance(v, (str, bool)) else float(v) for v in values]
+            change = converge.compare(converge.Reading(lambda: self._client, A.DEGREES), A.DEGREES,
+                                      setting, typed, check=False)
+            converge.write(self._client, change)
+            return bool(change.changed)
+
+    def apply(self, config: Mapping[str, Any] | str, *, check: bool = False) -> dict[str, Any]:
+        """`lite6 apply`: a configuration (a mapping of `set` settings to values, or the path of
+        such a YAML file) checked whole, then made true, writing only what differs; check=True
+        reads and writes nothing. Returns `lite6 apply --json`'s document ("changed", "settings")."""
+        from ..app import armconfig, converge
+
+        with translated():
+            if isinstance(config, str):
+                entries, source = armconfig.load(config, A.DEGREES), config
+            else:
+                entries, source = armconfig.from_mapping(config, "configuration", A.DEGREES), "configuration"
+            reading = converge.Reading(lambda: self._client, A.DEGREES)
+            changes = armconfig.apply(reading, A.DEGREES, entries, check, lambda: self._client)
+            return armconfig.document(source, changes, check, diff=True)
+
+    def facts(self) -> dict[str, Any]:
+        """`lite6 facts`: versions, serial, state, mode, errors, settings, limits, reduced mode,
+        IO in one mapping (mm and degrees); reads only."""
+        from ..app.facts import gather
+
+        with translated():
+            return gather(self._client, A.DEGREES)
 
     # -- streams --------------------------------------------------------------------------------
     def reports(self, stream: str = "rich", count: int | None = None) -> Reports:

@@ -134,3 +134,40 @@ def iter_recipe(path: str | Path, arm: Arm | None = None, *, speed_scale: float 
     error = outcome.get("error")
     if error is not None:
         raise error
+
+
+def check_recipe(path: str | Path, arm: Arm | None = None) -> dict[str, Any]:
+    """`lite6 recipe check`'s rehearsal: validate the recipe, then run it on a throwaway simulator
+    that starts as `arm` is (its joints and settings, read only: nothing is sent to move it).
+    Returns {"valid", "steps", "total" (simulated s), "end": {"joints", "pose"}} in degrees and mm;
+    raises UsageError (invalid, or a contact with the scene) or ControllerError (a step fails)."""
+    from ..app import values as A
+    from ..app.scene import merged
+    from ..app.startpoint import from_target
+    from ..recipe.simcheck import check, contacts_error
+    from ..recipe.validate import load_plan
+
+    own = arm is None
+    if arm is None:
+        from .arm import connect
+
+        arm = connect()
+    try:
+        with translated():
+            plan = load_plan(str(path))
+            env = arm._env
+            result = check(plan, start=from_target(env, plan.robot),
+                           scene=merged(env.scene(), plan.scene))
+            if result.contacts:
+                raise contacts_error(plan, result.contacts)
+            if result.failure is not None:
+                from ..errors import ControllerError as _Failed
+
+                raise _Failed(f"step {(result.failed_step or 0) + 1} fails on the simulator: "
+                              f"{result.failure.__cause__ or result.failure}")
+            return {"valid": True, "steps": len(plan.steps), "total": round(result.total, 3),
+                    "end": {"joints": [round(float(v), 6) for v in A.joints_from_wire(A.DEGREES, result.end_joints)],
+                            "pose": [round(float(v), 6) for v in A.pose_from_wire(A.DEGREES, result.end_pose)]}}
+    finally:
+        if own:
+            arm.close()

@@ -145,14 +145,14 @@ def open_arm(env: Environment, start: bool = True) -> Arm:
     return arm
 
 
-def check_serial(arm: Arm, name: str, expected: str) -> None:
+def check_serial(arm: Arm, name: str, expected: str, by: str = "the inventory") -> None:
     """The inventory's `lite6_serial`: another arm at that address is refused (exit 3) before any
     request but the handshake and this read has gone to it."""
     found = arm.call("get_robot_sn")["sn"].split("\x00")[0].strip()
     if found != expected:
         arm.conn.close()
         raise ConnectionFailed(f"{name}: the arm at {arm.target or 'its target'} has serial {found}, "
-                               f"the inventory expects {expected}: refused, nothing was sent",
+                               f"{by} expects {expected}: refused, nothing was sent",
                                hint="is the inventory's address or lite6_serial out of date?")
 
 

@@ -20,6 +20,7 @@ from .options import GLOBALS_KEY, TIMEOUT, SuggestingGroup, _set_json, accept_gl
 
 # name -> (module under lite6cli.cli.commands, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
+    "apply": ("apply", "Make an arm configuration file true: read first, write only what differs (--check)."),
     "calibrate": ("calibrate", "TCP and user-frame calibration: capture poses, compute on the controller, apply."),
     "completion": ("completion", "Print the shell completion script (bash, zsh or fish)."),
     "arms": ("arms", "The inventory's arms (-i FILE): what each answers, asked in parallel."),
@@ -28,6 +29,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "disable": ("enable", "Disable the motors (all joints, or one)."),
     "enable": ("enable", "Enable the motors and make the arm ready to move."),
     "errors": ("errors", "Show (or clear) the controller's error and warning with their meaning."),
+    "facts": ("facts", "Everything a playbook branches on, in one document: versions, state, settings, IO."),
     "gcode": ("gcode", "Run a UFACTORY G-code program, validated completely first."),
     "get": ("get", "Read a value: position, joints, tcp-offset, tcp-load, reduced-state..."),
     "gpio": ("gpio", "Tool and controller IO: digital, analog, functions, delayed and positional."),

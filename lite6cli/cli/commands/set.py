@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Any
-
 import click
 
 from ...app.env import Environment
@@ -39,21 +36,18 @@ def command(env: Environment, what: str, values: tuple[str, ...], tilt: float | 
         if what != "mount" or values:
             raise BadInput("--tilt and --rotation are `set mount`'s, instead of its two values")
         values = (repr(float(tilt or 0.0)), repr(float(rotation or 0.0)))
+    from ...app import converge
+
     setting = SETTINGS[what]
-    register, params = setting.build(env.units, values)
-    before = None if env.dry_run else _current(env, what)  # read first: write only what differs
-    changed = before is None or not _same(before, values)
-    if check and before is None and not env.dry_run:
-        raise BadInput(f"set {what} --check: lite6 cannot read {what} back to compare (nothing was sent)")
+    # read first, write only what differs (app/converge.py, shared with `apply` and the API)
+    reading = None if env.dry_run else converge.Reading(env.arm, env.units)
+    change = converge.compare(reading, env.units, what, values, check)
+    changed, before = change.changed, change.before
     if setting.confirm and changed and not check:
         confirm(env, yes, setting.confirm, "Send them?")
-    arm = env.arm()
-    if changed and not check:
-        arm.call(register, params)
-        if setting.resets:
-            arm.call("set_state", {"state": 0})
-    data = {"set": what, "values": list(values), "register": register, "changed": changed,
-            **({"check": True} if check else {}), **({"before": before} if diff or check else {})}
+    if not check:
+        converge.write(env.arm(), change)
+    data = change.document(check, diff)
 
     def human(e: Environment, d: dict) -> None:
         verb = ("would change" if changed else "already") if check else ("set to" if changed else "already")
@@ -63,37 +57,3 @@ def command(env: Environment, what: str, values: tuple[str, ...], tilt: float | 
 
     emit(env, data, human)
 
-
-# the settings `lite6 get` reads back, as numbers in the order `set` takes them (docs/AUTOMATION.md §4)
-READBACK: dict[str, Callable[[Any], list]] = {
-    "tcp-offset": list, "world-offset": list, "gravity": list,
-    "tcp-load": lambda v: [v["mass"], *v["center"]],
-    "mount": lambda v: [v["tilt"], v["rotation"]],
-    "self-collision": lambda v: [v["on"]],
-    **{k: lambda v: [v] for k in ("collision-sensitivity", "teach-sensitivity", "cmd-mat-history",
-                                  "fdb-mat-history", "approx-motion", "reduced-mode", "simulation")},
-}
-
-
-def _current(env: Environment, what: str) -> list[float] | None:
-    """The setting's value on the arm now, or None when lite6 cannot read it back."""
-    if what not in READBACK:
-        return None
-    from ...errors import Lite6Error
-    from ..reads import READERS
-
-    try:
-        return [float(x) for x in READBACK[what](READERS[what][1](env))]
-    except Lite6Error:  # e.g. a controller without the report stream it is read from: write it
-        return None
-
-
-def _same(before: list[float], values: tuple[str, ...]) -> bool:
-    """Whether the typed values are what the arm has (float32 on the wire: a small tolerance)."""
-    from ...app.settings import ON_OFF
-
-    try:
-        typed = [float(ON_OFF[v.lower()]) if v.lower() in ON_OFF else float(v) for v in values]
-    except ValueError:
-        return False
-    return len(typed) == len(before) and all(abs(a - b) <= 5e-4 + 1e-6 * abs(b) for a, b in zip(typed, before))
