@@ -90,6 +90,7 @@ ALLOWED = {
               "recipe.simcheck"},
     # the Python API: a front end for scripts (docs/API.md); it runs recipes through the runner
     "api": {"app", "client", "protocol", "kinematics", "recipe", "errors", "records", "paths"},
+    "ansible": {"api"},  # the Ansible collection's modules: thin over the Python API (`import lite6cli`)
     "__init__": {"api"},  # PEP 562: the API's names, loaded on first use
     "__main__": {"cli"},
 }
