@@ -19,6 +19,7 @@ from .values import Units
 
 if TYPE_CHECKING:
     from ..client.arm import Arm
+    from .env import Environment
 
 # the wire carries float32: a value read back within this of the one asked for is the same
 ABS_TOLERANCE = 5e-4
@@ -202,3 +203,23 @@ def write(arm: Arm, change: Change) -> None:
     arm.call(change.register, change.params)
     if SETTINGS[change.what].resets:
         arm.call("set_state", {"state": 0})
+
+
+def emit_check(env: Environment, what: str, before: Any, after: Any) -> None:
+    """`--check` of a command that changes one thing (a mode, a state, an output): say whether it
+    would change it, from what was read; nothing is written (docs/AUTOMATION.md §4)."""
+    from .output import emit
+
+    if env.dry_run:
+        raise BadInput("--check reads the arm, which a dry run does not connect to (nothing was sent)",
+                       hint="--dry-run shows the frames; --check says what would change")
+    changed = before != after
+
+    def shown(v: Any) -> str:
+        return ", ".join(f"{k} {'yes' if x is True else 'no' if x is False else x}" for k, x in v.items()) \
+            if isinstance(v, dict) else str(v)
+
+    data = {"check": True, "what": what, "changed": changed, "before": before, "after": after}
+    emit(env, data, lambda e, d: e.stdout.write(
+        f"{what}: would change from {shown(before)} to {shown(after)}\n" if changed
+        else f"{what}: already {shown(after)} (nothing would be sent)\n"))

@@ -25,6 +25,13 @@ def json_option(fn: Callable[..., Any]) -> Callable[..., Any]:
     )(fn)
 
 
+def check_option(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """`--check`: read the arm, say whether the command would change it, write nothing; distinct
+    from --dry-run, which connects to nothing (docs/AUTOMATION.md §4)."""
+    return click.option("--check", is_flag=True,
+                        help="Read the arm and say whether this would change it; write nothing.")(fn)
+
+
 def motion_options(fn: Callable[..., Any]) -> Callable[..., Any]:
     """`--wait/--no-wait`, `--wait-timeout` and `--json`: every command that queues motion."""
     fn = click.option("--wait-timeout", type=number(min=0.1), default=None, metavar="SECONDS",

@@ -9,7 +9,7 @@ from ...app.env import Environment
 from ...app.output import emit, format_value, print_table
 from ...app.pins import CONTROLLER_PINS, TOOL_PINS
 from ...protocol import toolio, units
-from ..options import NUMBER, NUMBERS, json_option, number
+from ..options import NUMBER, NUMBERS, check_option, json_option, number
 
 LEVEL = click.IntRange(0, 1)
 # pin numbers, for inputs and outputs alike (they are numbered the same way)
@@ -34,6 +34,17 @@ def _pin_name(pin: int) -> str:
 
 def _tool_pin_name(pin: int) -> str:
     return f"TO{pin}"
+
+
+def _check(env: Environment, what: str, read, after) -> None:
+    """--check: what `read()` finds against what the command would set; nothing written."""
+    from ...app.converge import emit_check
+
+    emit_check(env, what, None if env.dry_run else read(), after)
+
+
+def _named(table: dict[str, int], code: int) -> str:
+    return next((k for k, v in table.items() if v == code), f"function {code}")
 
 
 def _said_set(env: Environment, d: dict) -> None:
@@ -101,10 +112,13 @@ def tool_get(env: Environment) -> None:
 @click.argument("pin", type=TOOL_PIN)
 @click.argument("value", type=LEVEL)
 @NOW
+@check_option
 @json_option
 @click.pass_obj
-def tool_set(env: Environment, pin: int, value: int, now: bool) -> None:
+def tool_set(env: Environment, pin: int, value: int, now: bool, check: bool) -> None:
     """Set tool output TO<PIN> to VALUE (0 or 1), after the queued motion unless --now."""
+    if check:
+        return _check(env, _tool_pin_name(pin), lambda: env.arm().tool_io()["outputs"][pin], value)
     env.arm().set_tool_output(pin, value, now)
     emit(env, {"pin": _tool_pin_name(pin), "value": value, "now": now}, _said_set)
 
@@ -148,10 +162,13 @@ def ctrl_inputs(env: Environment) -> None:
 @click.argument("pin", type=CTRL_PIN)
 @click.argument("value", type=LEVEL)
 @NOW
+@check_option
 @json_option
 @click.pass_obj
-def ctrl_set(env: Environment, pin: int, value: int, now: bool) -> None:
+def ctrl_set(env: Environment, pin: int, value: int, now: bool, check: bool) -> None:
     """Set controller output PIN (0-15) to VALUE, after the queued motion unless --now."""
+    if check:
+        return _check(env, _pin_name(pin), lambda: env.arm().controller_io()["outputs"][pin], value)
     env.arm().set_controller_output(pin, value, now)
     emit(env, {"pin": _pin_name(pin), "value": value, "now": now}, _said_set)
 
@@ -174,10 +191,14 @@ def ctrl_analog(env: Environment, channel: int, volts: float, now: bool) -> None
 @controller.command("input-function", epilog="\b\nExample:\n  lite6 gpio controller input-function 8 general   # DI0 a plain input")
 @click.argument("pin", type=CTRL_PIN)
 @click.argument("function", type=click.Choice(tuple(IN_FUNCTIONS)))
+@check_option
 @json_option
 @click.pass_obj
-def ctrl_in_fun(env: Environment, pin: int, function: str) -> None:
+def ctrl_in_fun(env: Environment, pin: int, function: str, check: bool) -> None:
     """Configure what controller input PIN does."""
+    if check:
+        return _check(env, f"input {pin} function", lambda: _named(
+            IN_FUNCTIONS, env.arm().controller_io()["input_functions"][pin]), function)
     env.arm().call("cgpio_set_in_fun", {"io": pin, "function": IN_FUNCTIONS[function]})
     emit(env, {"pin": pin, "function": function}, lambda e, d: e.stdout.write(f"input {pin}: {function}\n"))
 
@@ -186,10 +207,14 @@ def ctrl_in_fun(env: Environment, pin: int, function: str) -> None:
                     epilog="\b\nExample:\n  lite6 gpio controller output-function 10 in-motion   # DO2 high while the arm moves")
 @click.argument("pin", type=CTRL_PIN)
 @click.argument("function", type=click.Choice(tuple(OUT_FUNCTIONS)))
+@check_option
 @json_option
 @click.pass_obj
-def ctrl_out_fun(env: Environment, pin: int, function: str) -> None:
+def ctrl_out_fun(env: Environment, pin: int, function: str, check: bool) -> None:
     """Configure what controller output PIN signals."""
+    if check:
+        return _check(env, f"output {pin} function", lambda: _named(
+            OUT_FUNCTIONS, env.arm().controller_io()["output_functions"][pin]), function)
     env.arm().call("cgpio_set_out_fun", {"io": pin, "function": OUT_FUNCTIONS[function]})
     emit(env, {"pin": pin, "function": function}, lambda e, d: e.stdout.write(f"output {pin}: {function}\n"))
 

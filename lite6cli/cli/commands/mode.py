@@ -7,7 +7,7 @@ import click
 from ...app.env import Environment
 from ...app.output import emit, emit_code
 from ...protocol import codes
-from ..options import json_option, showing_group
+from ..options import check_option, json_option, showing_group
 
 SETTABLE = ("position", "servo", "teach", "joint-velocity", "cartesian-velocity", "joint-online",
             "cartesian-online")
@@ -32,13 +32,19 @@ DETECTION = {"on": 0, "off": 1}
 @click.option("--no-ready", is_flag=True, help="Leave the arm in state 5 (do not set state 0).")
 @click.option("--detection-param", type=click.Choice(list(DETECTION)), default=None,
               help="Teach mode only: motion detection on (the default, the SDK's detection_param 0) or off (1).")
+@check_option
 @json_option
 @click.pass_obj
-def set_mode(env: Environment, name: str, no_ready: bool, detection_param: str | None) -> None:
+def set_mode(env: Environment, name: str, no_ready: bool, detection_param: str | None, check: bool) -> None:
     """Change the control mode. It stops motion and clears the queue, like the controller does."""
     if detection_param is not None and name != "teach":
         raise click.UsageError("--detection-param applies to teach mode only (the SDK's set_mode(2, ...))")
     detection = DETECTION[detection_param or "on"]
+    if check:
+        from ...app.converge import emit_check
+
+        now = codes.MODES.get(env.arm().mode()) if not env.dry_run else None
+        return emit_check(env, "mode", now.name if now else "?", codes.MODES[codes.MODE_BY_NAME[name]].name)
     arm = env.arm()
     arm.set_mode(codes.MODE_BY_NAME[name], ready=not no_ready, detection=detection)
     emit(env, {"mode": codes.MODE_BY_NAME[name], "name": name, "detection_param": detection, "state": arm.state()},
