@@ -45,7 +45,6 @@ ansible_facts:
 """
 
 from ansible.module_utils.basic import AnsibleModule
-
 from ansible_collections.lite6.arm.plugins.module_utils.arm import argument_spec, connect, fail
 
 

@@ -68,7 +68,6 @@ rehearsal:
 """
 
 from ansible.module_utils.basic import AnsibleModule
-
 from ansible_collections.lite6.arm.plugins.module_utils.arm import argument_spec, connect, fail, lite6_api
 
 
