@@ -190,10 +190,18 @@ def build(units: Units, what: str, values: Sequence[Value]) -> tuple[str, dict[s
 def compare(reading: Reading | None, units: Units, what: str, values: Sequence[Value], check: bool) -> Change:
     """Build and check the frame, then read the arm (None: a dry run, nothing read) and compare."""
     register, params = build(units, what, values)
+    if check and reading is None:
+        raise dry_check()
     before = current(reading, what) if reading is not None else None
     if check and before is None and reading is not None:
         raise BadInput(f"set {what} --check: lite6 cannot read {what} back to compare (nothing was sent)")
     return Change(what, list(values), register, params, before, before is None or not same(before, values))
+
+
+def dry_check() -> BadInput:
+    """--check with --dry-run: one reads the arm, the other connects to nothing."""
+    return BadInput("--check reads the arm, which a dry run does not connect to (nothing was sent)",
+                    hint="--dry-run shows the frames; --check says what would change")
 
 
 def write(arm: Arm, change: Change) -> None:
@@ -211,8 +219,7 @@ def emit_check(env: Environment, what: str, before: Any, after: Any) -> None:
     from .output import emit
 
     if env.dry_run:
-        raise BadInput("--check reads the arm, which a dry run does not connect to (nothing was sent)",
-                       hint="--dry-run shows the frames; --check says what would change")
+        raise dry_check()
     changed = before != after
 
     def shown(v: Any) -> str:

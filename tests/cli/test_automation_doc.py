@@ -21,6 +21,11 @@ def inventory_block() -> str:
     return re.search(r"```yaml\n(.*?)```", DOC.read_text(), re.DOTALL).group(1)
 
 
+def named_block(name: str) -> str:
+    """The YAML block whose first line is `# NAME: ...` (the arm configuration, the Ansible files)."""
+    return re.search(rf"```yaml\n(# {re.escape(name)}:.*?)```", DOC.read_text(), re.DOTALL).group(1)
+
+
 def examples() -> list[str]:
     out, block = [], False
     for line in DOC.read_text().splitlines():
@@ -35,6 +40,7 @@ def examples() -> list[str]:
 def cell(tmp_path_factory) -> tuple[Path, dict[str, str]]:
     where = tmp_path_factory.mktemp("automation")
     (where / "lab.yaml").write_text(inventory_block())
+    (where / "arm.yaml").write_text(named_block("arm.yaml"))
     return where, private_env(where, sim_speed=50)
 
 
