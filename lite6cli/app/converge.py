@@ -128,7 +128,9 @@ def current(reading: Reading, what: str) -> list[float] | None:
     if what not in _READERS:
         return None
     try:
-        return [round(float(x), 6) + 0.0 for x in _READERS[what](reading)]
+        # 4 places: what float32 means at these sizes (2 pi rad on the wire reads -360.00001 deg,
+        # which `set` would refuse as outside -360 .. 360), well inside the tolerance below
+        return [round(float(x), 4) + 0.0 for x in _READERS[what](reading)]
     except (Lite6Error, KeyError, TypeError):  # an older controller: no such field, register or report
         return None
 

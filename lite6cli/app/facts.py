@@ -29,11 +29,13 @@ def gather(arm: Arm, units: Units) -> dict[str, Any]:
     st = arm.status()
     reading = converge.Reading(lambda: arm, units)
     rep = reading.report()
-    settings = {}
+    from .settings import SETTINGS
+
+    settings: dict[str, list[Any]] = {}
     for what in converge.READABLE:
         value = converge.current(reading, what)
-        if value is not None:
-            settings[what] = value
+        if value is not None:  # a switch as true/false, which `set` and `apply` take as on/off
+            settings[what] = [bool(v) for v in value] if SETTINGS[what].metavar == "on|off" else value
     reduced = reading.reduced()
     limits = {"tcp": dict(zip(LIMIT_FIELDS, [round(v, 4) for v in rep.tcp_limits])),
               "joint": dict(zip(LIMIT_FIELDS, [round(A.angle_from_wire(units, v), 4) for v in rep.joint_limits]))}

@@ -246,7 +246,7 @@ def test_set_reads_first_changed_and_check_writes_nothing(cell) -> None:
     assert "set_load_param" not in out.stderr
     assert lite6_json(env, "-r", "a", "get", "tcp-load")["tcp_load"]["mass"] == pytest.approx(0.3, abs=1e-3)
     # a setting lite6 cannot read back: --check refuses rather than guess
-    assert run_lite6(["-r", "a", "set", "fence", "on", "--check"], env).returncode == 2
+    assert run_lite6(["-r", "a", "set", "tcp-jerk", "1000", "--check"], env).returncode == 2
 
 
 def test_the_python_api_connects_by_inventory_name(cell) -> None:
