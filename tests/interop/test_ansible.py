@@ -1,0 +1,103 @@
+"""ansible-playbook runs docs/AUTOMATION.md §5's playbook (verbatim) with its inventory against
+three simulators served by one `lite6 sim serve --arms 3` and a fourth host whose lite6_serial is
+wrong: --check changes nothing, the first run changes every arm, the second none, the wrong arm
+is failed in the recap every time. Ansible's own state stays in the test's folder."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import yaml
+
+from lite6cli.ansible import COLLECTIONS_PATH
+from lite6cli.protocol.ports import shifted
+
+from ..cli.test_automation_doc import named_block
+from ..helpers import ROOT, private_env, run_lite6
+from ..ports import _free, free_control_port
+
+PLAYBOOK = shutil.which("ansible-playbook", path=os.path.dirname(sys.executable)) or shutil.which("ansible-playbook")
+RECAP = re.compile(r"^(\w+)\s+: ok=(\d+)\s+changed=(\d+)\s+unreachable=(\d+)\s+failed=(\d+)", re.MULTILINE)
+
+
+def _three_ports() -> int:
+    """A control port P with P+10 and P+20 free too, every shifted port of each as well."""
+    for _ in range(50):
+        base = free_control_port()
+        if all(_free(p) for k in (1, 2) for p in (base + 10 * k, *shifted(base + 10 * k).values())):
+            return base
+    raise AssertionError("no three free port sets")
+
+
+def _ansible_env(env: dict[str, str], where: Path) -> dict[str, str]:
+    home = where / "ansible"
+    return {**env, "ANSIBLE_COLLECTIONS_PATH": COLLECTIONS_PATH, "ANSIBLE_HOME": str(home),
+            "ANSIBLE_LOCAL_TEMP": str(home / "tmp"), "ANSIBLE_REMOTE_TEMP": str(home / "remote"),
+            "ANSIBLE_NOCOLOR": "1", "ANSIBLE_FORCE_COLOR": "0", "ANSIBLE_RETRY_FILES_ENABLED": "0",
+            "ANSIBLE_CONFIG": str(where / "none.cfg"), "ANSIBLE_PYTHON_INTERPRETER": sys.executable,
+            "ANSIBLE_DEPRECATION_WARNINGS": "0", "PYTHONWARNINGS": "ignore"}
+
+
+def _recap(out: str) -> dict[str, tuple[int, int, int, int]]:
+    return {h: (int(ok), int(ch), int(un), int(fa)) for h, ok, ch, un, fa in RECAP.findall(out.split("PLAY RECAP")[-1])}
+
+
+def test_the_documented_playbook_against_three_simulators(tmp_path: Path) -> None:
+    assert PLAYBOOK is not None, "ansible-core is a test dependency: pip install -e '.[test]'"
+    env = private_env(tmp_path, sim_speed=50)
+    base = _three_ports()
+    # the inventory as documented, its three arms on this test's ports, and a fourth arm: the
+    # first simulator again under a serial number it does not have (another arm at that address)
+    inventory = yaml.safe_load(named_block("cell.yaml"))
+    hosts = inventory["all"]["children"]["cell"]["hosts"]
+    for i, name in enumerate(hosts):
+        hosts[name]["lite6_target"] = f"tcp://127.0.0.1:{base + 10 * i}"
+    hosts["wrong"] = {"lite6_target": f"tcp://127.0.0.1:{base}", "lite6_serial": "LI1006XXXXXXXX"}
+    (tmp_path / "cell.yaml").write_text(yaml.safe_dump(inventory, sort_keys=False))
+    (tmp_path / "cell-playbook.yaml").write_text(named_block("cell-playbook.yaml"))
+    (tmp_path / "recipes").symlink_to(ROOT / "recipes")
+    (tmp_path / "none.cfg").write_text("[defaults]\n")
+    served = subprocess.Popen([sys.executable, "-m", "lite6cli", "--json", "sim", "serve", "--port", str(base),
+                               "--arms", "3"], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        for _ in range(3):
+            assert "listening" in json.loads(served.stdout.readline())
+
+        def play(*extra: str) -> dict[str, tuple[int, int, int, int]]:
+            out = subprocess.run([PLAYBOOK, "-i", "cell.yaml", "cell-playbook.yaml", *extra], cwd=tmp_path,
+                                 env=_ansible_env(env, tmp_path), capture_output=True, text=True, timeout=300)
+            assert out.returncode == 2, out.stdout[-3000:] + out.stderr[-3000:]  # 2: a host failed
+            recap = _recap(out.stdout)
+            assert set(recap) == {"arm1", "arm2", "arm3", "wrong"}, out.stdout[-3000:]
+            assert recap["wrong"][3] == 1 and "expects LI1006XXXXXXXX: refused, nothing was sent" in out.stdout
+            play.last = out.stdout  # type: ignore[attr-defined]
+            return recap
+
+        def offsets() -> list[list[float]]:
+            doc = json.loads(run_lite6(["-i", "cell.yaml", "-r", "@cell", "--json", "get", "tcp-offset"], env,
+                                       cwd=tmp_path).stdout)
+            return [a["result"]["tcp_offset"] for a in doc["arms"] if a["name"] != "wrong"]
+
+        checked = play("--check", "--diff")
+        assert all(checked[h][1] == 1 and checked[h][3] == 0 for h in ("arm1", "arm2", "arm3")), checked
+        assert "+tcp-offset: 0 0 60 0 0 0" in play.last  # type: ignore[attr-defined]
+        assert offsets() == [[0] * 6] * 3  # check mode wrote nothing
+
+        first = play()
+        assert all(first[h][1] == 1 and first[h][3] == 0 for h in ("arm1", "arm2", "arm3")), first
+        assert offsets() == [[0, 0, 60, 0, 0, 0]] * 3
+
+        second = play()
+        assert all(second[h][1] == 0 and second[h][3] == 0 for h in ("arm1", "arm2", "arm3")), second
+        # every task ran on each arm: facts, settings and the rehearsal ok, the error check skipped
+        assert [second[h][0] for h in ("arm1", "arm2", "arm3")] == [3, 3, 3]
+    finally:
+        served.send_signal(signal.SIGINT)
+        served.communicate(timeout=30)
