@@ -166,3 +166,17 @@ def process_alive(pid: int) -> bool:
             return fh.read().rpartition(")")[2].split()[0] != "Z"
     except (OSError, IndexError):
         return True
+
+
+def read_short_text(path: str, limit: int, kind: str, the: str = "") -> str:
+    """A short text file (a scene, an arm configuration): BadInput when it is over `limit` bytes
+    (`kind`: "a scene") or cannot be read (`the`: how the message names it, "the scene ")."""
+    from .errors import BadInput
+
+    try:
+        if os.path.getsize(path) > limit:
+            raise BadInput(f"{path}: over {limit:,} bytes; {kind} is a short YAML file")
+        with open(path, encoding="utf-8") as f:
+            return f.read()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise BadInput(f"cannot read {the}{path}: {getattr(exc, 'strerror', None) or exc}") from None

@@ -11,6 +11,7 @@ import ctypes
 import queue
 import threading
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -69,6 +70,21 @@ def _collector(sink: Callable[[RecipeEvent], None]) -> Any:
     return Collect()
 
 
+@contextmanager
+def _arm_or_default(arm: Arm | None) -> Iterator[Arm]:
+    """`arm`, or a connection to the default target for the call, closed after it."""
+    if arm is not None:
+        yield arm
+        return
+    from .arm import connect
+
+    own = connect()
+    try:
+        yield own
+    finally:
+        own.close()
+
+
 def run_recipe(path: str | Path, arm: Arm | None = None, *, on_event: Callable[[RecipeEvent], None] | None = None,
                speed_scale: float = 1.0) -> RecipeResult:
     """Run the recipe at `path` on `arm` (None: connect to the default target for the run)."""
@@ -83,23 +99,14 @@ def run_recipe(path: str | Path, arm: Arm | None = None, *, on_event: Callable[[
         if on_event is not None:
             on_event(event)
 
-    own = arm is None
-    if arm is None:
-        from .arm import connect
-
-        arm = connect()
-    try:
-        with translated():
-            plan = load_plan(str(path))
-            client = arm._client
-            estimates = estimate(plan.steps, client.joints(), plan.setup, speed_scale)
-            runner = Runner(client, plan, _collector(sink), Options(scale=speed_scale, estimates=estimates),
-                            reconnect=arm._env.reconnect)
-            elapsed = runner.run()
-            return RecipeResult(runner.steps_run, elapsed, events)
-    finally:
-        if own:
-            arm.close()
+    with _arm_or_default(arm) as arm, translated():
+        plan = load_plan(str(path))
+        client = arm._client
+        estimates = estimate(plan.steps, client.joints(), plan.setup, speed_scale)
+        runner = Runner(client, plan, _collector(sink), Options(scale=speed_scale, estimates=estimates),
+                        reconnect=arm._env.reconnect)
+        elapsed = runner.run()
+        return RecipeResult(runner.steps_run, elapsed, events)
 
 
 def iter_recipe(path: str | Path, arm: Arm | None = None, *, speed_scale: float = 1.0,
@@ -147,27 +154,18 @@ def check_recipe(path: str | Path, arm: Arm | None = None) -> dict[str, Any]:
     from ..recipe.simcheck import check, contacts_error
     from ..recipe.validate import load_plan
 
-    own = arm is None
-    if arm is None:
-        from .arm import connect
+    with _arm_or_default(arm) as arm, translated():
+        plan = load_plan(str(path))
+        env = arm._env
+        result = check(plan, start=from_target(env, plan.robot),
+                       scene=merged(env.scene(), plan.scene))
+        if result.contacts:
+            raise contacts_error(plan, result.contacts)
+        if result.failure is not None:
+            from ..errors import ControllerError as _Failed
 
-        arm = connect()
-    try:
-        with translated():
-            plan = load_plan(str(path))
-            env = arm._env
-            result = check(plan, start=from_target(env, plan.robot),
-                           scene=merged(env.scene(), plan.scene))
-            if result.contacts:
-                raise contacts_error(plan, result.contacts)
-            if result.failure is not None:
-                from ..errors import ControllerError as _Failed
-
-                raise _Failed(f"step {(result.failed_step or 0) + 1} fails on the simulator: "
-                              f"{result.failure.__cause__ or result.failure}")
-            return {"valid": True, "steps": len(plan.steps), "total": round(result.total, 3),
-                    "end": {"joints": [round(float(v), 6) for v in A.joints_from_wire(A.DEGREES, result.end_joints)],
-                            "pose": [round(float(v), 6) for v in A.pose_from_wire(A.DEGREES, result.end_pose)]}}
-    finally:
-        if own:
-            arm.close()
+            raise _Failed(f"step {(result.failed_step or 0) + 1} fails on the simulator: "
+                          f"{result.failure.__cause__ or result.failure}")
+        return {"valid": True, "steps": len(plan.steps), "total": round(result.total, 3),
+                "end": {"joints": [round(float(v), 6) for v in A.joints_from_wire(A.DEGREES, result.end_joints)],
+                        "pose": [round(float(v), 6) for v in A.pose_from_wire(A.DEGREES, result.end_pose)]}}

@@ -118,16 +118,9 @@ def parse_text(text: str, source: str, units: Units) -> list[Entry]:
 
 def load(path: str, units: Units) -> list[Entry]:
     """The entries of the file at `path`, checked (BadInput naming file:line:column)."""
-    import os
+    from ..paths import read_short_text
 
-    try:
-        if os.path.getsize(path) > MAX_BYTES:
-            raise BadInput(f"{path}: over {MAX_BYTES:,} bytes; an arm configuration is a short YAML file")
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise BadInput(f"cannot read {path}: {getattr(exc, 'strerror', None) or exc}") from None
-    return parse_text(text, path, units)
+    return parse_text(read_short_text(path, MAX_BYTES, "an arm configuration"), path, units)
 
 
 def from_mapping(config: Mapping[str, Any], source: str, units: Units) -> list[Entry]:

@@ -9,7 +9,6 @@ turns a contact into the refusal the user sees: exit 2, nothing sent.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -64,14 +63,9 @@ def parse_text(text: str, source: str) -> Scene:
 
 def load(path: str) -> Scene:
     """The scene in the file at `path`."""
-    try:
-        if os.path.getsize(path) > MAX_BYTES:
-            raise BadInput(f"{path}: over {MAX_BYTES:,} bytes; a scene is a short YAML file")
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise BadInput(f"cannot read the scene {path}: {getattr(exc, 'strerror', None) or exc}") from None
-    return parse_text(text, path)
+    from ..paths import read_short_text
+
+    return parse_text(read_short_text(path, MAX_BYTES, "a scene", "the scene "), path)
 
 
 def scene_file(option: str | None, environ: Mapping[str, str], config: Mapping[str, Any]) -> str | None:

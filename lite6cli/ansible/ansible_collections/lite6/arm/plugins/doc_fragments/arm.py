@@ -22,6 +22,10 @@ options:
       - Seconds for connecting and for every request (0.05 to 3600).
     type: float
     default: 3.0
+attributes:
+  check_mode:
+    description: With --check the module reads the arm and says what it would change; it writes nothing.
+    support: full
 requirements:
   - lite6cli (the Python that runs the module must have it; see C(ansible_python_interpreter))
 """

@@ -13,9 +13,6 @@ description:
 version_added: "0.1.0"
 extends_documentation_fragment:
   - lite6.arm.arm
-attributes:
-  check_mode:
-    support: full
 author:
   - lite6 developers
 """

@@ -32,9 +32,6 @@ options:
       - Scale every speed of the recipe by this factor (as C(lite6 run --speed-scale)).
     type: float
     default: 1.0
-attributes:
-  check_mode:
-    support: full
 author:
   - lite6 developers
 """

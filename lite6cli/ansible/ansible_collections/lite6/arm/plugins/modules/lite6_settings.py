@@ -25,9 +25,8 @@ options:
     type: dict
     required: true
 attributes:
-  check_mode:
-    support: full
   diff_mode:
+    description: With --diff each setting written (or that would be) is shown before and after.
     support: full
 author:
   - lite6 developers
