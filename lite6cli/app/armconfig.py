@@ -1,7 +1,7 @@
 """`lite6 apply FILE.yaml`: a declarative arm configuration, checked whole, then made true.
 
 The file is a mapping of `lite6 set` settings to their values (docs/AUTOMATION.md §4): a list for
-several values, a scalar for one. It is checked completely first, every mistake named at its
+several values, a scalar for one, a list of [PIN, VALUE] pairs for a setting of one pin. It is checked completely first, every mistake named at its
 file:line:column (an unknown setting with a did-you-mean), and nothing is sent while one remains;
 then each setting goes through app/converge.py, the read-compare-write `lite6 set` uses: read
 first, written only where it differs, in the file's order.
@@ -71,16 +71,21 @@ def parse(data: Any, source: str, marks: Mapping[str, tuple[int, int]], units: U
             problems.append(f"{source}:{key_line}:{key_column}: {what} is not applied from a file "
                             f"({SETTINGS[what].confirm}): use `lite6 set {what} ... --yes`")
             continue
-        values = _values(raw)
-        if values is None:
-            problems.append(f"{source}:{line}:{column}: {what}: expected a value or a list of values")
-            continue
-        try:
-            converge.build(units, what, values)
-        except BadInput as exc:
-            problems.append(f"{source}:{line}:{column}: {what}: {exc}")
-            continue
-        entries.append(Entry(what, values, line, column))
+        per_pin = SETTINGS[what].metavar.startswith("PIN ")
+        # a setting of one pin among many takes a list of [PIN, VALUE] pairs: one entry each
+        group = raw if per_pin and isinstance(raw, list) and raw and all(isinstance(x, list) for x in raw) else [raw]
+        for i, item in enumerate(group):
+            line, column = marks.get(f"{what}[{i}]", (line, column)) if group is raw else (line, column)
+            values = _values(item)
+            if values is None:
+                problems.append(f"{source}:{line}:{column}: {what}: expected a value or a list of values")
+                continue
+            try:
+                converge.build(units, what, values)
+            except BadInput as exc:
+                problems.append(f"{source}:{line}:{column}: {what}: {exc}")
+                continue
+            entries.append(Entry(what, values, line, column))
     if problems:
         raise BadInput("\n".join(problems) + "\nnothing was sent")
     return entries
@@ -100,6 +105,8 @@ def _marks(text: str) -> dict[str, tuple[int, int]]:
             name = str(key.value)
             out[name] = (value.start_mark.line + 1, value.start_mark.column + 1)
             out[f"{name}:key"] = (key.start_mark.line + 1, key.start_mark.column + 1)
+            for i, item in enumerate(value.value if isinstance(value, yaml.SequenceNode) else ()):
+                out[f"{name}[{i}]"] = (item.start_mark.line + 1, item.start_mark.column + 1)
     return out
 
 

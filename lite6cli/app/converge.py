@@ -112,6 +112,21 @@ def _readers() -> dict[str, Callable[[Reading], list[float]]]:
     }
 
 
+def _io_function(inputs: bool) -> Callable[[Reading, Sequence[Value]], list[Any]]:
+    """A controller pin's function now, as `set` takes it: [PIN, NAME] for the pin asked about."""
+    def read(r: Reading, values: Sequence[Value]) -> list[Any]:
+        from .pins import IN_FUNCTIONS, OUT_FUNCTIONS, function_name
+
+        pin = int(float(values[0]))
+        codes = r.arm.controller_io()["input_functions" if inputs else "output_functions"]
+        return [pin, function_name(IN_FUNCTIONS if inputs else OUT_FUNCTIONS, codes[pin])]
+
+    return read
+
+
+# settings of one pin among many: read for the pin the values name
+PIN_READERS = {"controller-input-function": _io_function(True), "controller-output-function": _io_function(False)}
+
 READABLE = ("tcp-offset", "world-offset", "tcp-load", "gravity", "mount", "collision-sensitivity",
             "teach-sensitivity", "self-collision", "simulation", "reduced-mode", "tcp-boundary",
             "reduced-tcp-speed", "reduced-joint-speed", "reduced-joint-ranges", "fence",
@@ -120,11 +135,16 @@ READABLE = ("tcp-offset", "world-offset", "tcp-load", "gravity", "mount", "colli
 _READERS: dict[str, Callable[[Reading], list[float]]] = {}
 
 
-def current(reading: Reading, what: str) -> list[float] | None:
+def current(reading: Reading, what: str, values: Sequence[Value] = ()) -> list[Any] | None:
     """The setting's value on the arm now, in `set`'s order and units; None when lite6 cannot read
     it back (not readable, or the controller does not answer that read: it is written then)."""
     if not _READERS:
         _READERS.update(_readers())
+    if what in PIN_READERS:
+        try:
+            return PIN_READERS[what](reading, values)
+        except (Lite6Error, KeyError, IndexError, ValueError):
+            return None
     if what not in _READERS:
         return None
     try:
@@ -135,27 +155,28 @@ def current(reading: Reading, what: str) -> list[float] | None:
         return None
 
 
-def typed_numbers(values: Sequence[Value]) -> list[float] | None:
-    """Typed values (words, numbers, on/off, YAML booleans) as numbers to compare, or None."""
-    out = []
-    for v in values:
-        if isinstance(v, bool):
-            out.append(float(v))
-        elif isinstance(v, str) and v.lower() in ON_OFF:
-            out.append(float(ON_OFF[v.lower()]))
-        else:
-            try:
-                out.append(float(v))
-            except (TypeError, ValueError):
-                return None
-    return out
+def _number(v: Any) -> float | None:
+    """A typed value (a word, a number, on/off, a YAML boolean) as a number to compare, or None."""
+    if isinstance(v, bool):
+        return float(v)
+    if isinstance(v, str) and v.lower() in ON_OFF:
+        return float(ON_OFF[v.lower()])
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return None
 
 
-def same(before: Sequence[float], values: Sequence[Value]) -> bool:
-    """Whether the typed values are what the arm has (float32 on the wire: a small tolerance)."""
-    typed = typed_numbers(values)
-    return typed is not None and len(typed) == len(before) and all(
-        abs(a - b) <= ABS_TOLERANCE + REL_TOLERANCE * abs(b) for a, b in zip(typed, before))
+def _equal(typed: Any, found: Any) -> bool:
+    a, b = _number(typed), _number(found)
+    if a is not None and b is not None:  # float32 on the wire: a small tolerance
+        return abs(a - b) <= ABS_TOLERANCE + REL_TOLERANCE * abs(b)
+    return str(typed).lower() == str(found).lower()  # a name (an IO function)
+
+
+def same(before: Sequence[Any], values: Sequence[Value]) -> bool:
+    """Whether the typed values are what the arm has."""
+    return len(values) == len(before) and all(_equal(a, b) for a, b in zip(values, before))
 
 
 class Change(Record):
@@ -164,7 +185,7 @@ class Change(Record):
     __slots__ = ("what", "values", "register", "params", "before", "changed")
 
     def __init__(self, what: str, values: list[Value], register: str, params: dict[str, Any],
-                 before: list[float] | None, changed: bool) -> None:
+                 before: list[Any] | None, changed: bool) -> None:
         self.what = what
         self.values = values
         self.register = register
@@ -194,10 +215,16 @@ def compare(reading: Reading | None, units: Units, what: str, values: Sequence[V
     register, params = build(units, what, values)
     if check and reading is None:
         raise dry_check()
-    before = current(reading, what) if reading is not None else None
+    before = current(reading, what, values) if reading is not None else None
     if check and before is None and reading is not None:
         raise BadInput(f"set {what} --check: lite6 cannot read {what} back to compare (nothing was sent)")
     return Change(what, list(values), register, params, before, before is None or not same(before, values))
+
+
+def words(values: Sequence[Any]) -> str:
+    """Values as `set` takes them, for a person: `0 0 60 0 0 0`, `on`, `8 teach`."""
+    return " ".join(("on" if v else "off") if isinstance(v, bool) else f"{v:g}" if isinstance(v, float)
+                    else str(v) for v in values)
 
 
 def dry_check() -> BadInput:

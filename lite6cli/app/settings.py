@@ -262,6 +262,28 @@ def dh(units, v):
     return "set_dh", {"dh_params": tuple(wire) + (0.0,) * (28 - DH_VALUES), "flag": flag}
 
 
+def io_function(inputs: bool):
+    """A controller pin's function: PIN (0-15) and a name of pins.IN_FUNCTIONS / OUT_FUNCTIONS."""
+    from .pins import CONTROLLER_INPUT_PINS, CONTROLLER_PINS, IN_FUNCTIONS, OUT_FUNCTIONS
+
+    table, pins = (IN_FUNCTIONS, CONTROLLER_INPUT_PINS) if inputs else (OUT_FUNCTIONS, CONTROLLER_PINS)
+
+    def build(units, v):
+        if len(v) != 2:
+            raise BadInput(f"expected PIN FUNCTION; functions: {', '.join(table)}")
+        pin = _int_in(v[:1], "PIN", pins[0], pins[-1])
+        name = str(v[1]).lower()
+        if name not in table:
+            import difflib
+
+            close = difflib.get_close_matches(name, list(table), 1, 0.6)
+            raise BadInput(f"unknown function {v[1]!r}" + (f" (did you mean {close[0]!r}?)" if close else "")
+                           + f"; functions: {', '.join(table)}")
+        return ("cgpio_set_in_fun" if inputs else "cgpio_set_out_fun"), {"io": pin, "function": table[name]}
+
+    return build
+
+
 def _flag(register: str, key: str = "on"):
     return lambda units, v: (register, {key: _switch(v)})
 
@@ -311,6 +333,10 @@ SETTINGS: dict[str, Setting] = {
     "external-device-monitor": Setting("DEVICE HZ", "report a gripper's state on port 30000: "
                                        + "|".join(common.MONITOR_DEVICES), device_monitor),
     "tgpio-monitor": Setting("on|off [HZ]", "report the tool IO on port 30000, HZ times a second", tgpio_monitor),
+    "controller-input-function": Setting("PIN FUNCTION", "what controller input PIN (0-15) does: "
+                                         "general, estop, teach, reduced, ...", io_function(True)),
+    "controller-output-function": Setting("PIN FUNCTION", "what controller output PIN (0-15) signals: "
+                                          "general, in-motion, has-error, ...", io_function(False)),
     "dh": Setting("J1_THETA J1_D J1_ALPHA J1_A ... J6_A [save] | default [delete]",
                   "the DH parameters (get dh's order): changes the kinematics", dh,
                   confirm="new DH parameters change how the controller computes every pose and move"),

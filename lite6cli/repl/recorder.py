@@ -261,7 +261,7 @@ def _gpio(io: str) -> Handler:
     def write(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
         rec.add("gpio", io, p["pin"], p["value"])
 
-    return Handler(write, reads=("pin", "value"), ignores=("now",))
+    return Handler(write, reads=("pin", "value"), ignores=("now", "check"))  # --check changes nothing: not recorded
 
 
 def _pause(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:

@@ -74,6 +74,23 @@ def test_apply_changes_first_then_nothing_and_check_writes_nothing(arm) -> None:
     assert facts["settings"]["reduced-joint-speed"] == pytest.approx([60])
 
 
+def test_apply_sets_io_functions_pin_by_pin(arm) -> None:
+    (arm[2] / "io.yaml").write_text("controller-output-function: [[10, in-motion], [11, has-error]]\n"
+                                    "controller-input-function: [8, teach]\n")
+    first = lite6(arm, "--json", "apply", "io.yaml", trace=True)
+    assert [s["changed"] for s in json.loads(first.stdout)["settings"]] == [True, True, True]
+    assert writes(first) == ["cgpio_set_out_fun", "cgpio_set_out_fun", "cgpio_set_in_fun"]
+    io = json.loads(lite6(arm, "--json", "facts").stdout)["io"]["controller"]
+    assert io["output_functions"][10:12] == [2, 11] and io["input_functions"][8] == 12
+    again = lite6(arm, "--json", "apply", "io.yaml", trace=True)
+    assert json.loads(again.stdout)["changed"] is False and writes(again) == []
+    assert "controller-output-function already 10 in-motion" in lite6(arm, "apply", "io.yaml").stdout
+    (arm[2] / "typo.yaml").write_text("controller-output-function: [[10, in-motion], [11, has-eror]]\n")
+    out = lite6(arm, "apply", "typo.yaml", code=2)
+    assert "typo.yaml:1:47: controller-output-function: unknown function 'has-eror' (did you mean 'has-error'?)" \
+        in out.stderr
+
+
 def test_apply_diff_shows_before_and_after(arm) -> None:
     (arm[2] / "one.yaml").write_text("collision-sensitivity: 1\n")
     out = lite6(arm, "apply", "one.yaml", "--check", "--diff").stdout
@@ -147,3 +164,24 @@ def test_no_prompt_without_a_terminal_exit_2_naming_yes(arm, words: list[str]) -
     # stdin a pipe (not a terminal), even one that says yes: refused, nothing sent
     out = lite6(arm, *words, code=2, trace=True, input="y\n")
     assert "--yes" in out.stderr and writes(out) == []
+
+
+def test_apply_and_facts_fan_out_with_a_recap(tmp_path: Path) -> None:
+    with serving(speed=50) as left, serving(speed=50) as right:
+        env = private_env(tmp_path)
+        (tmp_path / "lab.yaml").write_text(f"cell:\n  hosts:\n    left:\n      lite6_target: {left.target}\n"
+                                           f"    right:\n      lite6_target: {right.target}\n")
+        (tmp_path / "cell.yaml").write_text(CONFIG)
+
+        def fan(*args: str) -> dict:
+            out = run_lite6(["-i", "lab.yaml", "-r", "@cell", "--json", *args], env, cwd=tmp_path)
+            assert out.returncode == 0, out.stdout + out.stderr
+            return json.loads(out.stdout)
+
+        checked = fan("apply", "cell.yaml", "--check")
+        assert checked["recap"]["changed"] == 2  # would change: counted, nothing written
+        assert fan("apply", "cell.yaml")["recap"]["changed"] == 2
+        assert fan("apply", "cell.yaml")["recap"]["ok"] == 2
+        facts = fan("facts")
+        assert [a["result"]["tcp_offset"] for a in facts["arms"]] == [[0, 0, 60, 0, 0, 0]] * 2
+        assert len({a["result"]["serial"] for a in facts["arms"]}) == 2

@@ -114,7 +114,8 @@ def test_set_takes_every_setting_of_the_table(write):
               "gravity": "[0, 0, -1]", "mount": "[0, 0]", "world-offset": "[0, 0, 0, 0, 0, 0]",
               "tool-model": "[cylinder, 20, 50, 0, 0, 0]", "cmd-mat-history": "5", "fdb-mat-history": "12",
               "external-device-monitor": "[bio-gripper-g2, 25]", "tgpio-monitor": "[on, 50]",
-              "linear-speed-limit-factor": "1.2"}
+              "linear-speed-limit-factor": "1.2", "controller-input-function": "[8, teach]",
+              "controller-output-function": "[10, in-motion]"}
     settable = [n for n in SETTINGS if not SETTINGS[n].confirm]  # one that asks first (dh) is refused
     names = [n for n in settable if n not in values]  # the rest are on/off
     body = "\n".join(f"        {n.replace('-', '_')}: {values.get(n, 'off')}" for n in settable)

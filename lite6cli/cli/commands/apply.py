@@ -30,11 +30,11 @@ def command(env: Environment, file: str, check: bool, diff: bool) -> None:
 
     def human(e: Environment, d: dict) -> None:
         for c in changes:
-            shown = " ".join(("on" if v else "off") if isinstance(v, bool) else str(v) for v in c.values)
+            shown = converge.words(c.values)
             verb = ("would change to" if check else "set to") if c.changed else "already"
             e.stdout.write(f"{c.what} {verb} {shown}\n")
             if diff and c.changed and c.before is not None:
-                e.stdout.write(f"- {' '.join(f'{v:g}' for v in c.before)}\n+ {shown}\n")
+                e.stdout.write(f"- {converge.words(c.before)}\n+ {shown}\n")
         count = sum(c.changed for c in changes)
         e.stdout.write(f"{count} of {len(changes)} setting(s) {'would change' if check else 'changed'}\n")
 

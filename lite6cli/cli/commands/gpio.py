@@ -7,7 +7,7 @@ import click
 from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit, format_value, print_table
-from ...app.pins import CONTROLLER_PINS, TOOL_PINS
+from ...app.pins import CONTROLLER_PINS, IN_FUNCTIONS, OUT_FUNCTIONS, TOOL_PINS, function_name
 from ...protocol import toolio, units
 from ..options import NUMBER, NUMBERS, check_option, json_option, number
 
@@ -16,11 +16,6 @@ LEVEL = click.IntRange(0, 1)
 TOOL_PIN = click.IntRange(TOOL_PINS[0], TOOL_PINS[-1])
 CTRL_PIN = click.IntRange(CONTROLLER_PINS[0], CONTROLLER_PINS[-1])
 ANALOG_CHANNEL = click.IntRange(0, toolio.CONTROLLER_ANALOG_OUTPUTS - 1)
-IN_FUNCTIONS = {"general": 0, "estop": 1, "protection-reset": 2, "offline-task": 11, "teach": 12,
-                "reduced": 13, "enable": 14}
-OUT_FUNCTIONS = {"general": 0, "estop": 1, "in-motion": 2, "has-error": 11, "has-warning": 12,
-                 "in-collision": 13, "in-teach": 14, "offline-task": 15, "in-reduced": 16, "enabled": 17,
-                 "estop-pressed": 18}
 DELAY = number(min=0, max=3600)
 # the SDK's sync=False: the write does not wait for the queued motion (docs/PROTOCOL.md §6.9)
 NOW = click.option("--now", is_flag=True, help="Switch at once, even mid-move (default: after the queued motion).")
@@ -41,10 +36,6 @@ def _check(env: Environment, what: str, read, after) -> None:
     from ...app.converge import emit_check
 
     emit_check(env, what, None if env.dry_run else read(), after)
-
-
-def _named(table: dict[str, int], code: int) -> str:
-    return next((k for k, v in table.items() if v == code), f"function {code}")
 
 
 def _said_set(env: Environment, d: dict) -> None:
@@ -197,7 +188,7 @@ def ctrl_analog(env: Environment, channel: int, volts: float, now: bool) -> None
 def ctrl_in_fun(env: Environment, pin: int, function: str, check: bool) -> None:
     """Configure what controller input PIN does."""
     if check:
-        return _check(env, f"input {pin} function", lambda: _named(
+        return _check(env, f"input {pin} function", lambda: function_name(
             IN_FUNCTIONS, env.arm().controller_io()["input_functions"][pin]), function)
     env.arm().call("cgpio_set_in_fun", {"io": pin, "function": IN_FUNCTIONS[function]})
     emit(env, {"pin": pin, "function": function}, lambda e, d: e.stdout.write(f"input {pin}: {function}\n"))
@@ -213,7 +204,7 @@ def ctrl_in_fun(env: Environment, pin: int, function: str, check: bool) -> None:
 def ctrl_out_fun(env: Environment, pin: int, function: str, check: bool) -> None:
     """Configure what controller output PIN signals."""
     if check:
-        return _check(env, f"output {pin} function", lambda: _named(
+        return _check(env, f"output {pin} function", lambda: function_name(
             OUT_FUNCTIONS, env.arm().controller_io()["output_functions"][pin]), function)
     env.arm().call("cgpio_set_out_fun", {"io": pin, "function": OUT_FUNCTIONS[function]})
     emit(env, {"pin": pin, "function": function}, lambda e, d: e.stdout.write(f"output {pin}: {function}\n"))

@@ -53,7 +53,7 @@ def command(env: Environment, what: str, values: tuple[str, ...], tilt: float | 
         verb = ("would change" if changed else "already") if check else ("set to" if changed else "already")
         e.stdout.write(f"{what} {verb} {' '.join(values)}" + ("" if changed or check else " (nothing sent)") + "\n")
         if diff and before is not None:
-            e.stdout.write(f"- {before}\n+ {' '.join(values)}\n")
+            e.stdout.write(f"- {converge.words(before)}\n+ {' '.join(values)}\n")
 
     emit(env, data, human)
 
