@@ -101,3 +101,17 @@ def test_the_documented_playbook_against_three_simulators(tmp_path: Path) -> Non
     finally:
         served.send_signal(signal.SIGINT)
         served.communicate(timeout=30)
+
+
+def test_the_wheel_carries_every_file_of_the_collection() -> None:
+    """pyproject's package-data globs match each file under lite6cli/ansible/ansible_collections/
+    (setuptools installs only what they match; a wheel built from it was listed by hand once)."""
+    import fnmatch
+    import tomllib
+
+    globs = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["lite6cli"]
+    base = ROOT / "lite6cli"
+    files = [p.relative_to(base).as_posix() for p in (base / "ansible" / "ansible_collections").rglob("*")
+             if p.is_file() and "__pycache__" not in p.parts]
+    assert len(files) >= 8
+    assert [f for f in files if not any(fnmatch.fnmatch(f, g) and f.count("/") == g.count("/") for g in globs)] == []
