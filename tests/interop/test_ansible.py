@@ -107,6 +107,7 @@ def test_the_wheel_carries_every_file_of_the_collection() -> None:
     """pyproject's package-data globs match each file under lite6cli/ansible/ansible_collections/
     (setuptools installs only what they match; a wheel built from it was listed by hand once)."""
     import fnmatch
+
     import tomllib
 
     globs = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["lite6cli"]
