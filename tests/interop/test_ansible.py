@@ -14,6 +14,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 import yaml
 
 from lite6cli.ansible import COLLECTIONS_PATH
@@ -116,3 +117,34 @@ def test_the_wheel_carries_every_file_of_the_collection() -> None:
              if p.is_file() and "__pycache__" not in p.parts]
     assert len(files) >= 8
     assert [f for f in files if not any(fnmatch.fnmatch(f, g) and f.count("/") == g.count("/") for g in globs)] == []
+
+
+def _module(name: str, args: dict, env: dict[str, str], cwd: Path) -> dict:
+    """One lite6.arm module run as Ansible runs it: its arguments in a file, its result on stdout."""
+    (cwd / "args.json").write_text(json.dumps({"ANSIBLE_MODULE_ARGS": args}))
+    out = subprocess.run([sys.executable, "-m", f"ansible_collections.lite6.arm.plugins.modules.{name}", "args.json"],
+                         cwd=cwd, env={**env, "PYTHONPATH": COLLECTIONS_PATH}, capture_output=True, text=True,
+                         timeout=300)
+    return json.loads(out.stdout)
+
+
+def test_the_modules_run_a_recipe_and_fail_with_lite6s_message(tmp_path: Path) -> None:
+    from ..helpers import serving
+
+    env = private_env(tmp_path)
+    with serving(speed=50) as sim:
+        run_lite6(["-r", sim.target, "enable"], env)
+        recipe = str(ROOT / "recipes/pick_and_place.yaml")
+        rehearsed = _module("lite6_recipe", {"target": sim.target, "path": recipe, "state": "checked"}, env, tmp_path)
+        assert rehearsed["changed"] is False and rehearsed["rehearsal"]["steps"] > 0
+        ran = _module("lite6_recipe", {"target": sim.target, "path": recipe}, env, tmp_path)
+        assert ran["changed"] is True and ran["steps_run"] == rehearsed["rehearsal"]["steps"], ran
+        pose = json.loads(run_lite6(["-r", sim.target, "--json", "get", "position"], env).stdout)["position"]
+        assert pose == pytest.approx(rehearsed["rehearsal"]["end"]["pose"], abs=0.01)  # where the rehearsal ended
+        bad = _module("lite6_settings", {"target": sim.target, "settings": {"tcp-ofset": [0, 0, 1, 0, 0, 0]}},
+                      env, tmp_path)
+        assert bad["failed"] is True and bad["exit_code"] == 2 and "did you mean 'tcp-offset'" in bad["msg"]
+        wrong = _module("lite6_facts", {"target": sim.target, "serial": "LI1006XXXXXXXX"}, env, tmp_path)
+        assert wrong["failed"] is True and wrong["exit_code"] == 3 and "refused, nothing was sent" in wrong["msg"]
+        facts = _module("lite6_facts", {"target": sim.target}, env, tmp_path)
+        assert facts["changed"] is False and facts["ansible_facts"]["lite6"]["state"] in (0, 1, 2)
