@@ -16,6 +16,7 @@ from ..helpers import private_env, run_lite6, serving
 SENT = re.compile(r"^-> [0-9a-f ]+?  (\w+)", re.MULTILINE)
 # registers that change an arm; a read-only call sends none of them
 WRITES = re.compile(r"^(set_|cgpio_set|tgpio_set|motion_en|move_|system_|clean_|save_conf|reload)")
+assert WRITES.match("set_io_stop_reset") and WRITES.match("clean_err")
 
 CONFIG = """\
 # the cell's tool
@@ -139,6 +140,8 @@ def test_facts_is_one_document_and_its_settings_apply_unchanged(arm) -> None:
     (["gpio", "controller", "input-function", "8", "teach"], True),
     (["gpio", "controller", "output-function", "10", "general"], False),
     (["set", "fence", "on"], True),
+    (["gpio", "controller", "analog-out", "1", "2.5"], True), (["gpio", "reset-on-stop", "tool", "on"], True),
+    (["errors", "clear"], False), (["warnings", "clear"], False), (["recover"], True),
 ])
 def test_check_says_what_would_change_and_writes_nothing(arm, words: list[str], would: bool) -> None:
     out = lite6(arm, "--json", *words, "--check", trace=True)

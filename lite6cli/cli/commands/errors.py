@@ -10,7 +10,7 @@ from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit, print_table
 from ...protocol import codes
-from ..options import json_option
+from ..options import check_option, json_option
 
 
 def _errors_data(env: Environment) -> dict[str, Any]:
@@ -95,11 +95,21 @@ def _cleared(env: Environment, register: str):
     return (arm, *arm.codes())
 
 
+def _check(env: Environment, what: str, index: int) -> None:
+    """--check: the code now (error: index 0, warning: 1) against none; nothing is cleared."""
+    from ...app.converge import emit_check
+
+    emit_check(env, what, None if env.dry_run else env.arm().codes()[index], 0)
+
+
 @command.command("clear", epilog="\b\nExample:\n  lite6 errors clear && lite6 enable")
+@check_option
 @json_option
 @click.pass_obj
-def clear(env: Environment) -> None:
+def clear(env: Environment, check: bool) -> None:
     """Clear the error (the arm then needs `lite6 enable`; `lite6 recover` does both)."""
+    if check:
+        return _check(env, "error code", 0)
     arm, err, _ = _cleared(env, "clean_err")
     emit(env, {"error_code": err, "state": arm.state()},
          lambda e, d: e.stdout.write(f"error cleared (now {d['error_code']}); state {d['state']}: "
@@ -127,9 +137,12 @@ def warnings() -> None:
 
 
 @warnings.command("clear", epilog="\b\nExample:\n  lite6 warnings clear")
+@check_option
 @json_option
 @click.pass_obj
-def clear_warnings(env: Environment) -> None:
+def clear_warnings(env: Environment, check: bool) -> None:
     """Clear the warning."""
+    if check:
+        return _check(env, "warning code", 1)
     _, _, warn = _cleared(env, "clean_war")
     emit(env, {"warn_code": warn}, lambda e, d: e.stdout.write(f"warning cleared (now {d['warn_code']})\n"))

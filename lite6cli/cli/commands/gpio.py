@@ -169,11 +169,18 @@ def ctrl_set(env: Environment, pin: int, value: int, now: bool, check: bool) -> 
 @click.argument("channel", type=ANALOG_CHANNEL)
 @click.argument("volts", type=NUMBER)
 @NOW
+@check_option
 @json_option
 @click.pass_obj
-def ctrl_analog(env: Environment, channel: int, volts: float, now: bool) -> None:
+def ctrl_analog(env: Environment, channel: int, volts: float, now: bool, check: bool) -> None:
     """Set analog output AO<CHANNEL> to VOLTS (0-10 V), after the queued motion unless --now."""
     A.check(units.ANALOG_OUT_V, "VOLTS", volts)
+    if check:  # compared as the 12-bit words the controller keeps, shown in volts
+        def volts_of(raw: int) -> float:
+            return round(toolio.raw_to_analog(raw), 3)
+
+        return _check(env, f"AO{channel} (V)", lambda: volts_of(env.arm().controller_io()["analog_out_raw"][channel]),
+                      volts_of(toolio.analog_to_raw(volts)))
     raw = env.arm().set_analog_output(channel, volts, now)
     emit(env, {"channel": f"AO{channel}", "volts": volts, "raw": raw, "now": now},
          lambda e, d: e.stdout.write(f"AO{channel} = {volts:g} V (raw {raw}){' now' if now else ''}\n"))
@@ -233,10 +240,21 @@ def ctrl_analog_at(env: Environment, channel: int, volts: float, xyz, radius: fl
 @command.command("reset-on-stop", epilog="\b\nExample:\n  lite6 gpio reset-on-stop tool on")
 @click.argument("which", type=click.Choice(["controller", "tool"]))
 @click.argument("state", type=click.Choice(["on", "off"]))
+@check_option
 @json_option
 @click.pass_obj
-def reset_on_stop(env: Environment, which: str, state: str) -> None:
+def reset_on_stop(env: Environment, which: str, state: str, check: bool) -> None:
     """Reset the controller's or the tool's outputs whenever the arm stops."""
+    if check:
+        def now() -> str:
+            from ...protocol.reports import decode_report
+
+            frame = env.arm().report_once("rich")
+            rep = decode_report(frame) if frame else None
+            on = getattr(rep, "cgpio_reset_on_stop" if which == "controller" else "tgpio_reset_on_stop", None)
+            return "?" if on is None else "on" if on else "off"
+
+        return _check(env, f"{which} outputs reset on stop", now, state)
     env.arm().call("set_io_stop_reset", {"io_type": 0 if which == "controller" else 1, "on": int(state == "on")})
     emit(env, {"io": which, "reset_on_stop": state == "on"},
          lambda e, d: e.stdout.write(f"{which} outputs reset on stop: {state}\n"))

@@ -8,14 +8,23 @@ from ...app.env import Environment
 from ...app.output import emit
 from ...errors import ControllerError
 from ...protocol import codes
-from ..options import json_option
+from ..options import check_option, json_option
 
 
 @click.command(epilog="\b\nExample:\n  lite6 recover   # after an error: clean, enable, ready")
+@check_option
 @json_option
 @click.pass_obj
-def command(env: Environment) -> None:
+def command(env: Environment, check: bool) -> None:
     """Clear the error and warning, enable the motors, set state ready; then check the result."""
+    if check:  # what the sequence would change: the codes, the state (motors: `enable --check`)
+        from ...app.converge import emit_check
+
+        if env.dry_run:
+            return emit_check(env, "arm", None, None)
+        st = env.arm().status()
+        before = {"error_code": st["error_code"], "warn_code": st["warn_code"], "ready": st["state"] in (0, 1, 2)}
+        return emit_check(env, "arm", before, {"error_code": 0, "warn_code": 0, "ready": True})
     arm = env.arm()
     before_err, before_warn = arm.codes()
     steps = arm.recover()
