@@ -43,7 +43,8 @@ def _ansible_env(env: dict[str, str], where: Path) -> dict[str, str]:
             "ANSIBLE_LOCAL_TEMP": str(home / "tmp"), "ANSIBLE_REMOTE_TEMP": str(home / "remote"),
             "ANSIBLE_NOCOLOR": "1", "ANSIBLE_FORCE_COLOR": "0", "ANSIBLE_RETRY_FILES_ENABLED": "0",
             "ANSIBLE_CONFIG": str(where / "none.cfg"), "ANSIBLE_PYTHON_INTERPRETER": sys.executable,
-            "ANSIBLE_DEPRECATION_WARNINGS": "0", "PYTHONWARNINGS": "ignore"}
+            "ANSIBLE_DEPRECATION_WARNINGS": "0", "PYTHONWARNINGS": "ignore",
+            "LC_ALL": "C.UTF-8"}  # ansible-core refuses a locale that is not UTF-8
 
 
 def _recap(out: str) -> dict[str, tuple[int, int, int, int]]:
