@@ -462,10 +462,9 @@ def test_ctrl_c_during_a_blocking_move_stops_the_arm(served, tmp_path):
 
 def test_the_package_ships_py_typed():
     assert (ROOT / "lite6cli" / "py.typed").is_file()
-    import tomllib
+    import re
 
-    data = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]
-    assert "py.typed" in data["lite6cli"]
+    assert re.search(r'^lite6cli = \["py.typed"', (ROOT / "pyproject.toml").read_text(), re.MULTILINE)
 
 
 def test_a_script_that_ends_without_closing_stops_the_arm(served, tmp_path):
