@@ -79,17 +79,19 @@ ALLOWED = {
     "client": {"protocol", "errors", "records", "kinematics.geometry"},
     "sim": {"protocol", "kinematics", "errors", "records", "paths"},
     "app": {"protocol", "client", "errors", "records", "paths", "kinematics.geometry",
-            "kinematics.keepout"},  # the keep-out check every front end runs (lazily: numpy)
+            "kinematics.keepout",  # the keep-out check every front end runs (lazily: numpy)
+            "kinematics.sweeps"},  # and the paths of streams, velocities and playbacks it checks
     "cli": {"app", "client", "protocol", "errors", "records", "paths", "plot"},
     "repl": {"app", "client", "protocol", "errors", "records", "paths", "cli.main",
              "recipe.vocabulary", "recipe.vocab"},  # the tree, by design; :record writes recipe steps
     "recipe": {"app", "client", "protocol", "kinematics", "errors", "records", "paths", "plot"},
     # pictures below the front ends: `plot` and `recipe plot` draw with it (matplotlib, lazily)
-    "plot": {"app", "kinematics", "errors", "records"},
+    "plot": {"app", "kinematics", "errors", "records", "paths"},  # paths: a picture is written 0600
     "gcode": {"app", "client", "protocol", "kinematics.geometry", "errors", "records",
               "recipe.simcheck"},
     # the Python API: a front end for scripts (docs/API.md); it runs recipes through the runner
     "api": {"app", "client", "protocol", "kinematics", "recipe", "errors", "records", "paths"},
+    "ansible": {"api"},  # the Ansible collection's modules: thin over the Python API (`import lite6cli`)
     "__init__": {"api"},  # PEP 562: the API's names, loaded on first use
     "__main__": {"cli"},
 }
@@ -99,6 +101,8 @@ EXTRA = {
     "app.rehearse": {"sim.embedded"},  # a check-only move's path, rehearsed on a throwaway simulator
     # the admin channel's client side (no model, no numpy) and the rule for a simulator's name
     "app.simadmin": {"sim.admin_client", "sim.store"},
+    # a playback's samples from a simulator's admin port, for the keep-out check (no model, no numpy)
+    "app.trajectory": {"sim.admin_client"},
     "cli.commands.sim": {"sim"},  # the `sim` verb serves, resets and inspects the simulator
     "cli.commands.shell": {"repl"},
     "cli.commands.run": {"recipe"},

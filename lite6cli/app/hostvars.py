@@ -1,9 +1,9 @@
 """An inventory host's settings made true when a command connects to it by name (docs/AUTOMATION.md §1).
 
 `lite6_tcp_offset: [X, Y, Z, ROLL, PITCH, YAW]` (mm, degrees) and `lite6_payload: [MASS, CX,
-CY, CZ]` (kg, mm; a number alone is the mass, its centre at the flange) are read from the arm first and written only where they differ, as `lite6 set
-tcp-offset` / `set tcp-load` would be (the same table, app/settings.py, and the same comparison),
-so a repeat sends nothing. A change is made only by the holder of the arm's lease (app/lease.py,
+CY, CZ]` (kg, mm; a number alone is the mass, its centre at the flange) are read from the arm
+first and written only where they differ, as `lite6 set tcp-offset` / `set tcp-load` are
+(app/converge.py, the one read-compare-write), so a repeat sends nothing. A change is made only by the holder of the arm's lease (app/lease.py,
 taken for the write and released) and never while the arm moves or while the command only checks
 (`--check`): then it is said on stderr and left. A command that connects by target (`-r
 tcp://...`) applies nothing: the vars belong to the inventory's name.
@@ -13,10 +13,11 @@ from __future__ import annotations
 
 import os
 from collections.abc import Sequence
+from typing import Any
 
 from ..errors import BadInput
-from .settings import SETTINGS, same_values
-from .values import pose_from_wire, units_for
+from .settings import SETTINGS
+from .values import units_for
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
@@ -47,30 +48,17 @@ def wanted(host: Host) -> list[tuple[str, str, list[float]]]:
     return out
 
 
-def _readback(arm: Arm) -> dict[str, list[float]]:
-    """The TCP offset (mm, degrees) and payload (kg, mm) the arm has, from one rich report."""
-    from ..protocol.reports import decode_report
-
-    frame = arm.report_once("rich")
-    if frame is None:
-        return {}
-    report = decode_report(frame)
-    found: dict[str, list[float]] = {}
-    if report.tcp_offset is not None:
-        found["tcp-offset"] = pose_from_wire(UNITS, report.tcp_offset)
-    if report.tcp_load is not None:
-        found["tcp-load"] = list(report.tcp_load[:4])
-    return found  # a setting not in it is written (it cannot be compared)
-
-
 def apply(env: Environment, arm: Arm, host: Host, vars_: list[tuple[str, str, list[float]]]) -> list[str]:
-    """Make the host's vars (`wanted(host)`) true on `arm`, just connected; the settings written."""
-    now = _readback(arm)
-    changes = [(var, what, values) for var, what, values in vars_
-               if what not in now or not same_values(now[what], values)]
+    """Make the host's vars (`wanted(host)`) true on `arm`, just connected, through the one
+    read-compare-write (app/converge.py); the settings written."""
+    from .converge import Reading, compare, write
+
+    reading = Reading(lambda: arm, UNITS)  # one report read for both
+    changes = [(var, change) for var, what, values in vars_
+               if (change := compare(reading, UNITS, what, values, check=False)).changed]
     if not changes:
         return []
-    names = ", ".join(var for var, _, _ in changes)
+    names = ", ".join(var for var, _ in changes)
     checking = env.checking is not None and env.checking()
     if checking or arm.state() == 1:
         why = "--check writes nothing" if checking else "the arm is moving"
@@ -84,17 +72,14 @@ def apply(env: Environment, arm: Arm, host: Host, vars_: list[tuple[str, str, li
         env.warn(f"{host.name}: the inventory's {names} not applied: {exc}")
         return []
     try:
-        for var, what, values in changes:
-            register, params = SETTINGS[what].build(UNITS, values)
-            arm.call(register, params)
-            if SETTINGS[what].resets:
-                arm.call("set_state", {"state": 0})
-            env.info(f"lite6: {host.name}: {var} made true: {_shown(values)} (was {_shown(now.get(what))})")
+        for var, change in changes:
+            write(arm, change)
+            env.info(f"lite6: {host.name}: {var} made true: {_shown(change.values)} (was {_shown(change.before)})")
     finally:
         os.close(fd)
-    return [what for _, what, _ in changes]
+    return [change.what for _, change in changes]
 
 
-def _shown(values: Sequence[float] | None) -> str:
+def _shown(values: Sequence[Any] | None) -> str:
     return "unknown" if values is None else " ".join(f"{v:g}" for v in (round(x, 4) for x in values))
 

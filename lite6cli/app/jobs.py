@@ -1,4 +1,4 @@
-"""Detached recipe runs: `lite6 run RECIPE --detach` and `lite6 job ...` (docs/AUTOMATION.md §5).
+"""Detached recipe runs: `lite6 run RECIPE --detach` and `lite6 job ...` (docs/AUTOMATION.md §6).
 
 A job is one `lite6 --json run ...` line run by a process of its own, started detached
 (app/detach.py) so that it outlives the command that started it, in a folder of its own under

@@ -141,7 +141,7 @@ def _detach(env: Environment, session, request) -> None:
 
 
 def _say_if_in_process(env: Environment, recipe_robot: str | None) -> None:
-    """A job on an in-process simulator moves an arm of its own: say so (docs/AUTOMATION.md §5)."""
+    """A job on an in-process simulator moves an arm of its own: say so (docs/AUTOMATION.md §6)."""
     from ...app.inventory import lookup
     from ...app.simhost import in_process
     from ...client.targets import parse_target, resolve_target
