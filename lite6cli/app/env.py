@@ -56,7 +56,9 @@ class Environment:
         self.scene_option: str | None = None  # --scene FILE
         self._scene: Any = False  # the loaded kinematics.keepout.Scene (None: none); False: not yet read
         self.typed: Callable[[], str | None] | None = None  # the front end's "which command is this?"
-        self.checking: Callable[[], bool] | None = None  # the front end's "does it only --check?"
+        # the command line's "does it only --check?"; None: no command line (the Python API), whose
+        # connections leave the inventory's vars to the script (app/hostvars.py)
+        self.checking: Callable[[], bool] | None = None
         self.inventory_option: str | None = None  # -i FILE (app/inventory.py)
         self.wait_lease = 0.0  # --wait-lease SECONDS: wait this long for another mover's lease (app/lease.py)
 

@@ -1,12 +1,14 @@
 """An inventory host's settings made true when a command connects to it by name (docs/AUTOMATION.md §1).
 
 `lite6_tcp_offset: [X, Y, Z, ROLL, PITCH, YAW]` (mm, degrees) and `lite6_payload: [MASS, CX,
-CY, CZ]` (kg, mm; a number alone is the mass, its centre at the flange) are read from the arm
+CY, CZ]` (kg, mm; a number alone is the mass, at the centre of mass the arm has) are read from the arm
 first and written only where they differ, as `lite6 set tcp-offset` / `set tcp-load` are
 (app/converge.py, the one read-compare-write), so a repeat sends nothing. A change is made only by the holder of the arm's lease (app/lease.py,
 taken for the write and released) and never while the arm moves or while the command only checks
 (`--check`): then it is said on stderr and left. A command that connects by target (`-r
-tcp://...`) applies nothing: the vars belong to the inventory's name.
+tcp://...`) applies nothing: the vars belong to the inventory's name. The command line's front
+ends (the CLI, the shell, a job) apply them; the Python API, and the Ansible modules over it,
+do not: a script or a playbook says what it wants itself (`Arm.apply`, `lite6_settings`).
 """
 
 from __future__ import annotations
@@ -36,26 +38,34 @@ def wanted(host: Host) -> list[tuple[str, str, list[float]]]:
         raw = host.vars.get(var)
         if raw is None:
             continue
-        if var == "lite6_payload" and isinstance(raw, (int, float)) and not isinstance(raw, bool):
-            raw = [raw, 0, 0, 0]  # a mass alone: its centre at the flange
+        mass_only = var == "lite6_payload" and isinstance(raw, (int, float)) and not isinstance(raw, bool)
+        if mass_only:
+            raw = [raw, 0, 0, 0]  # the mass alone: the centre is left as the arm has it (apply)
         if not (isinstance(raw, list) and len(raw) == count
                 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in raw)):
             raise BadInput(f"inventory host {host.name!r}: {var} must be a list of {count} numbers "
                            f"({SETTINGS[what].metavar}), not {raw!r}")
         values = [float(v) for v in raw]
         SETTINGS[what].build(UNITS, values)  # the ranges `set` checks (BadInput, nothing sent)
-        out.append((var, what, values))
+        out.append((var, what, values[:1] if mass_only else values))
     return out
 
 
 def apply(env: Environment, arm: Arm, host: Host, vars_: list[tuple[str, str, list[float]]]) -> list[str]:
     """Make the host's vars (`wanted(host)`) true on `arm`, just connected, through the one
     read-compare-write (app/converge.py); the settings written."""
-    from .converge import Reading, compare, write
+    if env.checking is None:  # not a command line: the Python API (and Ansible's modules) say their own
+        return []
+    from .converge import Reading, compare, current, write
 
     reading = Reading(lambda: arm, UNITS)  # one report read for both
-    changes = [(var, change) for var, what, values in vars_
-               if (change := compare(reading, UNITS, what, values, check=False)).changed]
+    changes = []
+    for var, what, values in vars_:
+        if len(values) == 1:  # lite6_payload: MASS, at the centre of mass the arm has
+            values = values + (current(reading, what) or [0.0] * 4)[1:4]
+        change = compare(reading, UNITS, what, values, check=False)
+        if change.changed:
+            changes.append((var, change))
     if not changes:
         return []
     names = ", ".join(var for var, _ in changes)

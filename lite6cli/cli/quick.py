@@ -106,6 +106,10 @@ def run(args: Sequence[str], env: Environment) -> int | None:
     return guarded(env, lambda: _execute(line, env))
 
 
+def _never() -> bool:
+    return False
+
+
 def _execute(line: QuickLine, env: Environment) -> int:
     from . import reads
 
@@ -113,6 +117,7 @@ def _execute(line: QuickLine, env: Environment) -> int:
         env.json = True
     env.apply_options(**line.options)  # type: ignore[arg-type]
     env.inventory_option = line.inventory or env.environ.get("LITE6_INVENTORY")  # as the group's -i
+    env.checking = _never  # a command line (app/hostvars.py), and a read never only checks
     if line.verb == "get":
         reads.show_value(env, line.what)
     else:

@@ -75,6 +75,19 @@ def test_tcp_offset_and_payload_are_made_true_once_by_name_only(tmp_path: Path) 
         again = run_lite6(["-r", "a", "--trace", "status"], env)  # a repeat changes nothing
         assert again.returncode == 0 and not [r for r in sent(again.stderr) if r.startswith("set_")]
         assert "made true" not in again.stderr
+        # the mass alone: compared and written with the centre the arm has
+        assert run_lite6(["-r", sim.target, "set", "tcp-load", "0.4", "0", "0", "30"], env).returncode == 0
+        (folder / "inventory.yaml").write_text((folder / "inventory.yaml").read_text().replace(
+            "lite6_payload: [0.4, 0, 0, 20]", "lite6_payload: 0.4"))
+        out = run_lite6(["-r", "a", "--trace", "status"], env)
+        assert out.returncode == 0 and not [r for r in sent(out.stderr) if r.startswith("set_")]
+        # the Python API leaves them to the script
+        import lite6cli as lite6
+
+        assert run_lite6(["-r", sim.target, "set", "tcp-offset", "0", "0", "0", "0", "0", "0"], env).returncode == 0
+        with lite6.connect("a", environ=env) as arm:
+            assert arm.target == sim.target
+        assert run_lite6(["-r", sim.target, "--json", "get", "tcp-offset"], env).stdout.count("50.0") == 0
         # --check writes nothing, the inventory's vars included
         assert run_lite6(["-r", sim.target, "set", "tcp-load", "1", "0", "0", "0"], env).returncode == 0
         out = run_lite6(["-r", "a", "--trace", "set", "tcp-offset", "0", "0", "50", "0", "0", "0", "--check"], env)
