@@ -8,7 +8,7 @@ wait has a finite default (docs/API.md §8).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from ..errors import BadInput
 from ..records import Record
@@ -108,3 +108,113 @@ def default_timeout(seconds: float) -> float:
     """The finite wait a move gets unless told otherwise: three times its expected length and
     10 s more (the controller's own planning, a loaded machine); docs/API.md §8."""
     return 3.0 * seconds + 10.0
+
+
+# -- a list of poses, the SDK's move_arc_lines ---------------------------------------------------
+# The SDK's order (docs/COVERAGE.md, move_arc_lines): with its automatic calibration the first pose
+# is reached by a line (its radius, or none) and waited for, and the joints there read; a first
+# pause is queued; each round then returns to those joints by a joint move at 50 deg/s and the
+# default joint acceleration, and runs a line to every pose, blended with the pose's radius (0
+# where none is given); a repeat pause follows each round. `times` 0 repeats until stopped.
+
+RETURN_SPEED_DEG = 50.0  # the SDK's joint speed back to the first pose's joints
+PAUSE = A.arm_units.Range(0.0, 3600.0, "s")
+
+
+class Lines(Record):
+    """A list of poses whose values passed the checks, in wire units (rad, mm); nothing sent yet."""
+
+    __slots__ = ("poses", "radii", "first_radius", "speed", "acc", "times", "first_pause", "repeat_pause",
+                 "calibrate")
+
+    def __init__(self, poses: list[list[float]], radii: list[float], first_radius: float, speed: float,
+                 acc: float, times: int, first_pause: float, repeat_pause: float, calibrate: bool):
+        self.poses = poses
+        self.radii = radii  # each pose's blend radius in the rounds (0: none given)
+        self.first_radius = first_radius  # the calibration line's (-1: none given)
+        self.speed = speed
+        self.acc = acc
+        self.times = times  # rounds; 0: until stopped
+        self.first_pause = first_pause
+        self.repeat_pause = repeat_pause
+        self.calibrate = calibrate
+
+
+def lines_move(units: Units, poses: Sequence[Sequence[float]], radii: Sequence[float] = (),
+               speed: float | None = None, acc: float | None = None, *, times: int = 1,
+               first_pause: float = 0.1, repeat_pause: float = 0.0, calibrate: bool = True) -> Lines:
+    """Absolute TCP poses (mm and angles as typed), one blend radius for all or one per pose, and
+    the SDK's repeats and pauses, every value checked; nothing sent."""
+    if not poses:
+        raise BadInput("move lines needs at least one pose (X Y Z ROLL PITCH YAW)")
+    wire = []
+    for n, pose in enumerate(poses, 1):
+        try:
+            wire.append(A.pose_to_wire(units, pose))
+        except BadInput as exc:
+            raise BadInput(f"pose {n} of {len(poses)}: {exc} (nothing was sent)") from None
+    if len(radii) not in (0, 1, len(poses)):
+        raise BadInput(f"--radius given {len(radii)} times for {len(poses)} poses: give it once (every "
+                       "pose) or once per pose")
+    checked = [A.radius(r) for r in radii]
+    each = checked * len(poses) if len(checked) == 1 else checked
+    if isinstance(times, bool) or not isinstance(times, int) or times < 0:
+        raise BadInput(f"--times = {times!r} must be a whole number, 0 (until stopped) or more")
+    return Lines(wire, each or [0.0] * len(poses), each[0] if each else -1.0, A.tcp_speed(speed),
+                 A.tcp_acc(acc), times, A.check(PAUSE, "--first-pause", A._finite("--first-pause", first_pause)),
+                 A.check(PAUSE, "--repeat-pause", A._finite("--repeat-pause", repeat_pause)), bool(calibrate))
+
+
+def _lines_requests(lines: Lines) -> list[tuple[str, dict[str, Any]]]:
+    """The motion a Lines makes, as (register, parameters) in the keep-out check's terms: the
+    calibration line, then two rounds (every later round starts where the second does). A joint
+    move without joints returns to where the calibration line ends."""
+    line = [("move_line", {"pose": tuple(p)}) for p in lines.poses]
+    back = [("move_joint", {"joints": None})] if lines.calibrate else []
+    rounds = 1 if lines.times == 1 else 2
+    return (line[:1] if lines.calibrate else []) + (back + line) * rounds
+
+
+def check_lines(arm: Arm, lines: Lines, scene: Any) -> None:
+    """Every segment of every round against the keep-out scene, from where the arm is, before
+    anything is sent (BadInput naming the contact; app/scene.py)."""
+    if arm.dry_run or scene is None or not scene.objects:
+        return
+    from .scene import check_requests
+
+    check_requests(scene, arm, _lines_requests(lines), "move lines")
+
+
+def send_lines(arm: Arm, lines: Lines, wait: Callable[[int], None]) -> int:
+    """Send a checked Lines the SDK's way (check_lines first); `wait(n)` waits until at most n
+    commands are queued: the calibration line's end, and room for the next round. The rounds
+    sent. A refusal once motion is queued stops the arm before it is raised."""
+    from ..errors import Lite6Error
+
+    joint_acc = math.radians(A.arm_units.DEFAULT_JOINT_ACC_DEG)
+    rounds = 0
+    try:
+        angles = None
+        if lines.calibrate:
+            arm.move_line(lines.poses[0], lines.speed, lines.acc, lines.first_radius)
+            wait(0)
+            angles = arm.joints()
+        if lines.first_pause > 0:
+            arm.move("sleep_instt", {"seconds": lines.first_pause})
+        while lines.times == 0 or rounds < lines.times:
+            if rounds:  # at most about one round queued ahead: the queue is finite
+                wait(len(lines.poses) + 2)
+            if angles is not None:
+                arm.move_joint(angles, math.radians(RETURN_SPEED_DEG), joint_acc)
+            for pose, radius in zip(lines.poses, lines.radii):
+                arm.move_line(pose, lines.speed, lines.acc, radius)
+            rounds += 1
+            if lines.repeat_pause > 0:
+                arm.move("sleep_instt", {"seconds": lines.repeat_pause})
+    except Lite6Error:
+        if arm.motion_sent:  # docs/DESIGN.md §3: a command that ends while the arm moves stops it
+            from .stop import stop_arm
+
+            stop_arm(arm, None)
+        raise
+    return rounds

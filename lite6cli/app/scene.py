@@ -226,6 +226,32 @@ class SceneGuard:
         return [float(v) for v in arm.joints()[:6]]
 
 
+def check_requests(scene: Scene | None, arm: Any, requests: Sequence[tuple[str, dict[str, Any]]],
+                   what: str) -> None:
+    """A sequence of motion requests, each from where the one before ends, checked before the
+    first is sent (BadInput at the first contact). A joint move whose joints are None returns
+    to where the first request ends (move lines' calibration, app/moves.py)."""
+    if scene is None or not scene.objects:
+        return
+    from ..kinematics import keepout
+    from .calibration import current_offsets
+
+    tcp, world = current_offsets(arm)
+    start = [float(v) for v in arm.joints()[:6]]
+    first: list[float] | None = None
+    for register, params in requests:
+        if register == "move_joint" and params.get("joints") is None:
+            params = {**params, "joints": first if first is not None else start}
+        path = _path(register, params, start, tcp, world)
+        if path is None:  # one the reach checks refuse on their own: the later ones cannot be known
+            return
+        hit = keepout.first_contact(scene, path, tcp)
+        if hit is not None:
+            raise refusal(hit, what)
+        start = [float(v) for v in path[-1]]
+        first = start if first is None else first
+
+
 def _check_only(params: dict[str, Any]) -> bool:
     return bool(params.get("only_check_type"))
 

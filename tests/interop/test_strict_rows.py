@@ -5,10 +5,15 @@ Modbus-TCP entries are compared in tests/interop/test_modbus_tcp_sdk.py."""
 from __future__ import annotations
 
 import math
+import struct
 
 import pytest
 
+from tests.helpers import private_env
+from tests.inprocess import invoke
+
 from .sdk_frames import capture
+from .test_sdk_against_sim import Guarded, Sim, arm, make_ready, sim  # noqa: F401 (the SDK on a simulator, as fixtures)
 from .test_sdk_commands import ours, same
 
 PI = math.pi
@@ -71,7 +76,7 @@ CASES = [
 
 
 # rows whose frames are compared by a test of their own in this file
-TESTED_HERE = {"open_lite6_gripper", "close_lite6_gripper", "stop_lite6_gripper", "set_servo_attach", "set_mode"}
+TESTED_HERE = {"move_arc_lines", "open_lite6_gripper", "close_lite6_gripper", "stop_lite6_gripper", "set_servo_attach", "set_mode"}
 
 
 def _lite6_gripper(cmd, entry: str, sync: bool) -> None:
@@ -84,9 +89,9 @@ def _lite6_gripper(cmd, entry: str, sync: bool) -> None:
 
     body = inspect.unwrap(getattr(Gripper, entry))
     set_tgpio = inspect.unwrap(GPIO.set_tgpio_digital)
-    arm = SimpleNamespace(arm_cmd=cmd, log_api_info=lambda *a, **k: None, version_is_ge=lambda *v: True)
-    arm.set_tgpio_digital = lambda ionum, value, delay_sec=0, sync=True: set_tgpio(arm, ionum, value, delay_sec, sync)
-    body(arm, sync=sync)
+    fake = SimpleNamespace(arm_cmd=cmd, log_api_info=lambda *a, **k: None, version_is_ge=lambda *v: True)
+    fake.set_tgpio_digital = lambda ionum, value, delay_sec=0, sync=True: set_tgpio(fake, ionum, value, delay_sec, sync)
+    body(fake, sync=sync)
 
 
 @pytest.mark.parametrize("action,entry", [("open", "open_lite6_gripper"), ("close", "close_lite6_gripper"),
@@ -110,3 +115,65 @@ def test_mode_set_detection_param_is_set_modes_second_byte(tmp_path, detection, 
     mine = ours(tmp_path, "mode", "set", "teach", "--detection-param", detection)
     same(mine[:1], capture(lambda c: c.set_mode(2, param)))
     same(mine[1:], capture(lambda c: (c.set_state(0), c.get_state())))
+
+
+# move_arc_lines: the SDK's real XArmAPI body (the calibration line and its wait, the joints read
+# there, the first pause, each round's joint move back and its blended lines, the repeat pauses)
+# and `lite6 move lines` each start from the same joints on one simulator; the motion requests
+# reaching it (registers 21-24, 26 with their parameters) must be equal. The joint move back
+# carries the joints each side read after the calibration line: equal only if both got there.
+MOTION = {21, 22, 23, 24, 26}
+START = [0.0, 10.0, 40.0, 0.0, 30.0, 0.0]  # deg
+P1, P2, P3 = [250.0, 0.0, 200.0, 180.0, 0.0, 0.0], [250.0, 80.0, 200.0, 180.0, 0.0, 0.0], \
+    [200.0, 80.0, 250.0, 180.0, 0.0, 0.0]
+
+
+def _from_start(sdk: Guarded) -> None:
+    make_ready(sdk)
+    assert sdk.set_servo_angle(angle=START, speed=60, mvacc=500, wait=True, timeout=10) == 0
+
+
+def _floats(data: bytes) -> tuple[float, ...]:
+    return struct.unpack(f"<{len(data) // 4}f", data)
+
+
+def _motion(server: Sim, mark) -> list[tuple[int, bytes]]:
+    requests, _ = server.trace.since(mark)
+    return [(r[0], r[3]) for r in requests if r[0] in MOTION]
+
+
+@pytest.mark.parametrize("sdk_kwargs,cli", [
+    # three poses, radius 10 on each (the first one's too: the calibration line gets it), two rounds
+    ({"paths": [P1 + [10], P2 + [10], P3 + [10]], "times": 2, "repeat_pause_time": 0.5},
+     ["--radius", "10", "--times", "2", "--repeat-pause", "0.5"]),
+    # no radius: the calibration line unblended (-1), the rounds' lines radius 0; no first pause
+    ({"paths": [P1, P2], "first_pause_time": 0}, ["--first-pause", "0"]),
+    # one radius per pose, no calibration: lines from where the arm is, no joint move back
+    ({"paths": [P1 + [0], P2 + [5]], "automatic_calibration": False, "speed": 150, "mvacc": 1500},
+     ["--radius", "0", "--radius", "5", "--no-calibrate", "--speed", "150", "--acc", "1500"]),
+])
+def test_move_lines_sends_the_sdks_move_arc_lines(arm: Guarded, sim: Sim, tmp_path, sdk_kwargs, cli):  # noqa: F811
+    _from_start(arm)
+    mark = sim.trace.mark()
+    arm.move_arc_lines(**sdk_kwargs, wait=True)
+    assert arm.error_code == 0
+    theirs = _motion(sim, mark)
+
+    _from_start(arm)
+    mark = sim.trace.mark()
+    poses = [str(v) for p in sdk_kwargs["paths"] for v in p[:6]]
+    result, env = invoke(["-r", f"tcp://127.0.0.1:{sim.port}", "move", "lines", *poses, *cli],
+                         private_env(tmp_path))
+    assert result.exception is None and result.exit_code == 0, env.stderr.getvalue()
+    ours = _motion(sim, mark)
+    assert [r for r, _ in ours] == [r for r, _ in theirs]
+    for (register, mine), (_, sdk) in zip(ours, theirs):
+        if register == 23:  # the joints each side read at pose 1: equal to the simulator's float noise
+            assert mine[28:] == sdk[28:]  # speed, acc, mvtime
+            assert max(abs(a - b) for a, b in zip(_floats(mine[:28]), _floats(sdk[:28]))) < 1e-6
+        else:
+            assert mine == sdk, register
+    if sdk_kwargs.get("automatic_calibration", True):  # the joint move back: where pose 1 was reached
+        assert any(r == 23 for r, _ in ours)
+    code, pose = arm.get_position()
+    assert code == 0 and math.dist(pose[:3], sdk_kwargs["paths"][-1][:3]) < 0.1, pose

@@ -274,3 +274,48 @@ def arc(env, via, end, speed, acc, check_only, yes, wait, wait_timeout) -> int |
     return _circle(env, via, end, speed, acc, None, check_only, yes, wait, wait_timeout, "move arc")
 
 
+
+
+@command.command(context_settings=NUMBERS, epilog="\b\nExamples:\n"
+                 "  lite6 move lines 250 0 200 180 0 0  250 80 200 180 0 0  200 80 250 180 0 0 --radius 10\n"
+                 "  lite6 move lines 250 0 200 180 0 0  250 80 200 180 0 0 --times 3 --repeat-pause 0.5\n"
+                 "  lite6 move lines 250 0 200 180 0 0  250 80 200 180 0 0 --radius 0 --radius 5 --no-calibrate")
+@click.argument("poses", nargs=-1, type=NUMBER, metavar="X Y Z ROLL PITCH YAW [X Y Z ROLL PITCH YAW ...]")
+@click.option("--radius", type=NUMBER, multiple=True,
+              help="Blend radius in mm: once for every pose, or once per pose in order (default 0: the "
+                   "lines meet without blending; the first line of the calibration has none).")
+@click.option("--times", type=click.IntRange(min=0), default=1, show_default=True,
+              help="Rounds through the poses; 0 repeats until stopped (Ctrl-C stops the arm).")
+@click.option("--first-pause", type=number(min=0, max=3600), default=0.1, show_default=True, metavar="SECONDS",
+              help="A queued pause before the first round.")
+@click.option("--repeat-pause", type=number(min=0, max=3600), default=0.0, show_default=True, metavar="SECONDS",
+              help="A queued pause after each round.")
+@click.option("--calibrate/--no-calibrate", default=True, show_default=True,
+              help="First reach pose 1 by a line and wait, then start each round from the joints read there "
+                   "(a joint move at 50 deg/s).")
+@click.option("--speed", type=within(units.TCP_SPEED), help="TCP speed, mm/s (default 100).")
+@click.option("--acc", type=within(units.TCP_ACC), help="TCP acceleration, mm/s^2 (default 2000).")
+@yes_option
+@motion_options
+@click.pass_obj
+def lines(env: Environment, poses, radius, times, first_pause, repeat_pause, calibrate, speed, acc, yes,
+          wait, wait_timeout) -> None:
+    """Lines through a list of poses, blended, in rounds (the SDK's move_arc_lines).
+
+    Every pose is checked (workspace, keep-out scene) before anything is sent."""
+    if len(poses) % 6:
+        raise BadInput(f"poses are six numbers each (X Y Z ROLL PITCH YAW): got {len(poses)} numbers")
+    typed = [poses[i:i + 6] for i in range(0, len(poses), 6)]
+    for pose in typed:
+        not_metres(env, yes, pose)
+    plan = M.lines_move(env.units, typed, radius, speed, acc, times=times, first_pause=first_pause,
+                        repeat_pause=repeat_pause, calibrate=calibrate)
+    arm = env.arm()
+    M.check_lines(arm, plan, env.scene())
+
+    def wait_for(leave: int) -> None:
+        wait_for_motion(env, arm, timeout=wait_timeout, leave=leave)
+
+    rounds = M.send_lines(arm, plan, wait_for)
+    finish(env, "move lines", wait, wait_timeout, target_pose=plan.poses[-1],
+           extra={"poses": len(plan.poses), "rounds": rounds})
