@@ -117,7 +117,7 @@ def open_arm(env: Environment, start: bool = True) -> Arm:
     if env.dry_run:
         show = trace_printer(env)
         transport: Transport = DryRunTransport(lambda frame: show("send", frame))
-        return Arm(Connection(transport, env.timeout), dry_run=True).connect()
+        return _with_feedback(env, Arm(Connection(transport, env.timeout), dry_run=True).connect())
     from .inventory import lookup
 
     host = lookup(env.robot, env.inventory_option, env.environ, env.config)  # -r NAME: docs/AUTOMATION.md §1
@@ -142,6 +142,17 @@ def open_arm(env: Environment, start: bool = True) -> Arm:
     if host is not None and host.serial is not None:
         check_serial(arm, host.name, host.serial)
     arm.motion_guard = _motion_guard(env, arm, host.serial if host is not None else None)
+    return _with_feedback(env, arm)
+
+
+def _with_feedback(env: Environment, arm: Arm) -> Arm:
+    """`--feedback TYPES`: the mask set on this connection, first of all, and each frame shown
+    on stderr as it is read (app/feedback.py)."""
+    if env.feedback_mask:
+        from .feedback import line
+
+        arm.call("set_feedback_type", {"mask": env.feedback_mask})
+        arm.conn.on_feedback = lambda fb: env.stderr.write(line(fb, env.json))
     return arm
 
 

@@ -57,6 +57,7 @@ class Environment:
         self._scene: Any = False  # the loaded kinematics.keepout.Scene (None: none); False: not yet read
         self.typed: Callable[[], str | None] | None = None  # the front end's "which command is this?"
         self.inventory_option: str | None = None  # -i FILE (app/inventory.py)
+        self.feedback_mask = 0  # --feedback TYPES: register 254's mask for this command's connection (app/feedback.py)
         self.wait_lease = 0.0  # --wait-lease SECONDS: wait this long for another mover's lease (app/lease.py)
 
     @classmethod

@@ -24,7 +24,8 @@ from typing import Any, TextIO, cast
 from ..errors import EXIT_CONNECTION, EXIT_USAGE, BadInput
 from .env import Environment
 
-VALUED = ("-r", "--robot", "-i", "--inventory", "--forks", "--serial", "--timeout", "--scene", "--wait-lease")
+VALUED = ("-r", "--robot", "-i", "--inventory", "--forks", "--serial", "--timeout", "--scene", "--wait-lease",
+          "--feedback")
 FLAGS = ("--json", "--radians", "--trace", "--dry-run", "-v", "--verbose", "--stop-on-fault")
 DEFAULT_FORKS = 10
 

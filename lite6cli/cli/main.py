@@ -138,10 +138,14 @@ class LazyGroup(SuggestingGroup):
 @click.option("--stop-on-fault", is_flag=True, help="With -r @GROUP: the first arm that fails stops all.")
 @click.option("--wait-lease", type=TIMEOUT, default=None, metavar="SECONDS",
               help="Wait this long for another lite6 moving the same arm (default: refuse at once).")
+@click.option("--feedback", metavar="TYPES", default=None,
+              help="Ask the controller for feedback frames on this command's own tasks and show each on "
+                   "stderr as it comes: start, finish, trigger (comma-separated; the SDK's set_feedback_type).")
 @click.pass_context
 def cli(ctx: click.Context, robot: str | None, radians: bool | None, timeout: float | None,
         trace: bool, dry_run: bool, verbose: int, scene: str | None, inventory: str | None,
-        forks: int, serial_batch: int | None, stop_on_fault: bool, wait_lease: float | None) -> None:
+        forks: int, serial_batch: int | None, stop_on_fault: bool, wait_lease: float | None,
+        feedback: str | None) -> None:
     """Command line, shell and simulator for the UFACTORY Lite 6 arm.
 
     The default target is the embedded simulator (`sim`), whose state persists
@@ -157,6 +161,10 @@ def cli(ctx: click.Context, robot: str | None, radians: bool | None, timeout: fl
     env.apply_options(robot, radians, timeout, trace, dry_run, verbose, scene)
     env.inventory_option = inventory
     env.wait_lease = wait_lease or 0.0
+    if feedback is not None:
+        from ..app.feedback import parse_types
+
+        env.feedback_mask = parse_types(feedback)
     ctx.call_on_close(env.close)
 
 

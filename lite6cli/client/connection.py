@@ -122,6 +122,7 @@ class Connection:
         self.protocol = PROTOCOL_PRIVATE
         self.version: dict[str, Any] | None = None
         self.feedback: deque[Feedback] = deque(maxlen=MAX_FEEDBACK)
+        self.on_feedback: Callable[[Feedback], None] | None = None  # each feedback frame as it is read (--feedback)
         self._tid = 0
         self._splitter = FrameSplitter(minimum_length=2)
         self._frames: list[bytes] = []
@@ -254,6 +255,15 @@ class Connection:
                 except CodecError as exc:
                     raise ConnectionFailed(f"garbled stream from {self.description}: {exc}") from None
 
+    def _got_feedback(self, frame: bytes) -> None:
+        try:
+            fb = decode_feedback(frame)
+        except CodecError:
+            return
+        self.feedback.append(fb)
+        if self.on_feedback is not None:
+            self.on_feedback(fb)
+
     def _exchange(self, spec: Register, tid: int, frame: bytes, timeout: float | None,
                   layout: Layout | None = None) -> Response:
         if self._closed:
@@ -262,10 +272,7 @@ class Connection:
         if frames:
             for stale in frames:  # like the SDK: nothing stale answers this request
                 if is_feedback(stale):
-                    try:
-                        self.feedback.append(decode_feedback(stale))
-                    except CodecError:
-                        pass
+                    self._got_feedback(stale)
             frames.clear()
         tracer = self.tracer
         if tracer:
@@ -282,10 +289,7 @@ class Connection:
                     tracer("recv", reply)
                 if len(reply) > 6 and reply[6] == FEEDBACK_MARKER:  # is_feedback, inlined
                     feedback += 1
-                    try:
-                        self.feedback.append(decode_feedback(reply))
-                    except CodecError:
-                        pass
+                    self._got_feedback(reply)
                     continue
                 if (reply[0] << 8) | reply[1] != tid:
                     stray += 1

@@ -13,7 +13,7 @@ from tests.helpers import private_env
 from tests.inprocess import invoke
 
 from .sdk_frames import capture
-from .test_sdk_against_sim import Guarded, Sim, arm, make_ready, sim  # noqa: F401 (the SDK on a simulator, as fixtures)
+from .test_sdk_against_sim import Guarded, Sim, arm, make_ready, sim, wait_until  # noqa: F401 (the SDK on a simulator, as fixtures)
 from .test_sdk_commands import ours, same
 
 PI = math.pi
@@ -59,6 +59,10 @@ CASES = [
                             math.radians(20), math.radians(500), 0, only_check_type=2)),
     ("set_only_check_type", ("move", "home", "--check-from", "plan-keep"),
      lambda c: c.move_gohome(math.radians(20), math.radians(500), 0, only_check_type=3)),
+    # set_feedback_type(mask): register 254 first on the command's connection, then the command
+    ("set_feedback_type", ("--feedback", "start,finish", "move", "line", "250", "50", "200", "180", "0", "0"),
+     lambda c: (c.set_feedback_type(3), c.move_line_common(POSE, 100, 2000, 0, -1))),
+    ("set_feedback_type", ("--feedback", "trigger", "state"), lambda c: (c.set_feedback_type(4), c.get_state())),
     # get_harmonic_type(servo_id > axis): servo register 0x081F of each joint
     ("get_harmonic_type", ("get", "harmonic-types"), lambda c: [c.servo_addr_r16(n, 0x081F) for n in range(1, 7)]),
     # move_circle(..., is_tool_coord=True / is_axis_angle=True): the coord and is_axis_angle bytes
@@ -76,7 +80,7 @@ CASES = [
 
 
 # rows whose frames are compared by a test of their own in this file
-TESTED_HERE = {"move_arc_lines", "open_lite6_gripper", "close_lite6_gripper", "stop_lite6_gripper", "set_servo_attach", "set_mode"}
+TESTED_HERE = {"move_arc_lines", "register_feedback_callback", "open_lite6_gripper", "close_lite6_gripper", "stop_lite6_gripper", "set_servo_attach", "set_mode"}
 
 
 def _lite6_gripper(cmd, entry: str, sync: bool) -> None:
@@ -177,3 +181,34 @@ def test_move_lines_sends_the_sdks_move_arc_lines(arm: Guarded, sim: Sim, tmp_pa
         assert any(r == 23 for r, _ in ours)
     code, pose = arm.get_position()
     assert code == 0 and math.dist(pose[:3], sdk_kwargs["paths"][-1][:3]) < 0.1, pose
+
+
+def test_the_feedback_stream_shows_the_frames_the_sdks_feedback_callback_gets(arm: Guarded, sim: Sim,  # noqa: F811
+                                                                              tmp_path):
+    # the SDK: set_feedback_type(3), register_feedback_callback, a line (no wait: the SDK's own wait
+    # sets the mask itself); lite6: --feedback start,finish on the same line, each frame a JSON line
+    import json
+
+    target = [250.0, 40.0, 210.0, 180.0, 0.0, 0.0]
+    _from_start(arm)
+    got: list[bytes] = []
+    assert arm.set_feedback_type(3) == 0
+    assert arm.register_feedback_callback(lambda data: got.append(bytes(data)))
+    try:
+        assert arm.set_position(*target, speed=100, wait=False) == 0
+        assert wait_until(lambda: len(got) >= 2, 10.0), got
+    finally:
+        arm.release_feedback_callback()
+        arm.set_feedback_type(0)
+    # the SDK's documented layout: data[8] type, data[9] funcode, data[12] code
+    theirs = [(d[8], d[9], d[12]) for d in got]
+
+    _from_start(arm)
+    result, env = invoke(["-r", f"tcp://127.0.0.1:{sim.port}", "--json", "--feedback", "start,finish",
+                          "move", "line", *map(str, target)], private_env(tmp_path))
+    assert result.exception is None and result.exit_code == 0, env.stderr.getvalue()
+    lines = [json.loads(x) for x in env.stderr.getvalue().splitlines() if x.startswith('{"feedback"')]
+    types = {"start": 1, "finish": 2}
+    ours = [(types[d["feedback"]], d["register"], d["code"]) for d in lines]
+    assert theirs == [(1, 21, 0), (2, 21, 0)]
+    assert ours == theirs
