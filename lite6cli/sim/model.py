@@ -272,7 +272,9 @@ class Controller:
     def clear_motion(self, discarded_code: int = 2) -> None:
         """Drop the queue and the current task (STOP, errors, configuration changes)."""
         for task in ([self.current] if self.current else []) + list(self.queue):
-            self.feedback(task, task.finish_kind, discarded_code)
+            kind = task.finish_kind if task.discard_kind is None else task.discard_kind
+            if kind:
+                self.feedback(task, kind, discarded_code)
         self.current = None
         self.queue.clear()
         self.servo_target = None

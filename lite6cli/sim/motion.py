@@ -29,12 +29,13 @@ STEP_SLACK = 1.5  # a tick's joint change may exceed max speed x TICK by this fa
 
 
 # feedback types (register 254's mask bits, docs/PROTOCOL.md §5.4)
-MOTION_START, MOTION_FINISH, OTHER_START, OTHER_FINISH = 1, 2, 32, 64
+MOTION_START, MOTION_FINISH, NON_MOTION_TRIGGERED, OTHER_START, OTHER_FINISH = 1, 2, 4, 32, 64
 
 
 class Task:
     register = 0
     start_kind, finish_kind = MOTION_START, MOTION_FINISH  # the feedback types it sends
+    discard_kind: int | None = None  # the type of its "discarded" feedback (None: finish_kind's)
     consumes_tick = True  # False: instantaneous (IO, settings); the next task starts in the same tick
 
     def __init__(self, origin: Any = None):
@@ -258,7 +259,7 @@ class SleepTask(Task):
 
 
 class CallTask(Task):
-    """Something queued with the motion that takes no time (synced IO, payload, counters)."""
+    """Something queued with the motion that takes no time (FEEDBACK_CHECK: a motion finish)."""
 
     consumes_tick = False
 
@@ -271,12 +272,29 @@ class CallTask(Task):
         return True
 
 
-def after_queued_motion(ctl: Controller, call, fn: Callable[[Controller], None], queued: bool = True) -> None:
-    """Run `fn` behind the motion already queued (at once when nothing is queued, or not `queued`)."""
+class NonMotionTask(CallTask):
+    """A non-motion command queued with the motion (synced IO, payload, counters, a position
+    trigger's arming): the SDKs document one feedback for it, type 4 when it is triggered, and
+    no start or finish (set_feedback_type; docs/PROTOCOL.md §5.4)."""
+
+    start_kind, finish_kind = 0, NON_MOTION_TRIGGERED
+    discard_kind = 0  # dropped before it ran: never triggered, so no feedback
+
+
+def after_queued_motion(ctl: Controller, call, fn: Callable[[Controller], None], queued: bool = True,
+                        triggered: bool = True) -> None:
+    """Run `fn` behind the motion already queued (at once when nothing is queued, or not `queued`);
+    not `triggered`: running it sends no feedback (a position trigger's arming: it answers when it fires)."""
     if queued and (ctl.current is not None or ctl.queue):
-        ctl.enqueue(CallTask(fn, call.register, call.origin))
+        task = NonMotionTask(fn, call.register, call.origin)
+        if not triggered:
+            task.finish_kind = 0
+        ctl.enqueue(task)
     else:
         fn(ctl)
+        if queued and triggered:  # a queued command with nothing before it: triggered at once
+            task = NonMotionTask(fn, call.register, call.origin)
+            ctl.feedback(task, task.finish_kind, 0)
 
 
 class PlaybackTask(Task):

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from ..protocol import toolio
 from .dispatch import Fault
@@ -32,6 +32,8 @@ class PendingIO:
     fire_at: float = -1.0  # simulated time, for delayed IO
     xyz: tuple[float, float, float] | None = None  # for position-triggered IO
     radius: float = 0.0
+    origin: Any = None  # who sent it (a position trigger answers with a type-4 feedback when it fires)
+    register: int = 0
 
 
 def add_pending(ctl: Controller, item: PendingIO) -> None:
@@ -110,6 +112,16 @@ def on_motion(ctl: Controller) -> None:
         if math.dist((x, y, z), item.xyz) <= item.radius:
             ctl.pending_io.remove(item)
             _fire(ctl, item)
+            _triggered(ctl, item)
+
+
+def _triggered(ctl: Controller, item: PendingIO) -> None:
+    """The "non-motion task triggered" feedback (type 4) to the trigger's sender."""
+    from . import motion
+
+    task = motion.Task(item.origin)
+    task.register = item.register
+    ctl.feedback(task, motion.NON_MOTION_TRIGGERED, 0)
 
 
 def on_stop(ctl: Controller) -> None:

@@ -809,3 +809,39 @@ def test_save_and_load_without_a_time_limit_end_on_the_feedback(arm: Guarded) ->
     assert waited == [(0, 0), (0, 0), (0, 1), (0, 0), (0, 0)]
     assert joints_error(arm.angles, [20.0, 0.0, 10.0, 0.0, 0.0, 0.0]) <= ANG_TOL
     make_ready(arm)
+
+
+def test_the_cpp_sdks_task_feedback_sequence(arm: Guarded, sim: Sim) -> None:
+    # the C++ SDK's task-feedback example, through this SDK: each cycle queues a synced output, a
+    # line, a position-triggered analog output on the way to the next pose, five more lines, and
+    # none waits, so far more than 36 (C36's limit) triggers are sent before the first is reached.
+    # A trigger is armed when the queue reaches it (both SDKs hold it back like motion while the
+    # buffer is full); feedback (mask 2 | 4 | 8): type 2 as each line ends, type 4 as each queued
+    # output is triggered and as each trigger fires, nothing discarded.
+    make_ready(arm)
+    sim.set_speed(50)
+    got: list[tuple[int, int, int]] = []
+    base = [250.0, 0.0, 200.0, 180.0, 0.0, 0.0]
+    poses = [[250, 0, 200], [250, 60, 200], [300, 60, 200], [300, -60, 200], [250, -60, 200], [250, 0, 200]]
+    cycles = 40
+    try:
+        assert arm.set_position(*base, speed=200, wait=True) == 0
+        assert arm.set_feedback_type(14) == 0
+        assert arm.register_feedback_callback(lambda d: got.append((d[8], d[9], d[12])))
+        for _ in range(cycles):
+            assert arm.set_cgpio_digital(0, 0) == 0
+            assert arm.set_position(*poses[0], *base[3:], radius=0, speed=1000, mvacc=20000) == 0
+            assert arm.set_cgpio_analog_with_xyz(0, 1, [295, 60, 200], 5) == 0
+            for p in poses[1:]:
+                assert arm.set_position(*p, *base[3:], radius=0, speed=1000, mvacc=20000) == 0
+        lines = 6 * cycles
+        assert wait_until(lambda: sum(1 for t, r, _ in got if (t, r) == (2, 21)) >= lines, 30.0), len(got)
+        assert wait_until(lambda: len(got) >= lines + 2 * cycles, REPORT_LAG + 1), len(got)
+        assert wait_until(lambda: arm.state == 2, REPORT_LAG + 1) and arm.error_code == 0, (arm.error_code, arm.state)
+    finally:
+        arm.release_feedback_callback()
+        arm.set_feedback_type(0)
+        sim.set_speed(SPEED)
+    kinds = {k: sum(1 for x in got if x == k) for k in set(got)}
+    # the first cycle's output ran at once (nothing was queued before it): triggered all the same
+    assert kinds == {(2, 21, 0): lines, (4, 134, 0): cycles, (4, 147, 0): cycles}, kinds

@@ -133,6 +133,23 @@ def test_position_triggered_output_fires_when_passing():
     assert not w.ctl.s.io.tool_outputs & 1
 
 
+def test_position_triggers_queued_behind_motion_are_armed_in_turn():
+    # a program queueing one trigger per cycle sends more than C36's 36 before the arm gets to
+    # the first: they are armed as the queue reaches them, so no error, and each fires
+    w = Wire.at_work_pose()
+    x, y, z, *rpy = w.pose()
+    deg = [math.degrees(v) for v in rpy]
+    for _ in range(40):
+        w.move_line((x + 40, y, z, *deg))
+        w("position_cgpio_set", io=1, level=1, xyz=(x + 20, y, z), tolerance_radius=3.0)
+        w("cgpio_set_digit", word_0_7=0x0100 << 1)  # CO1 low again
+        w.move_line((x, y, z, *deg))
+    assert w("get_error")["error_code"] == 0
+    assert len(w.ctl.pending_io) <= 1  # armed one at a time
+    w.settle()
+    assert w("get_error")["error_code"] == 0 and not w.ctl.pending_io
+
+
 def test_too_many_pending_io_is_error_36():
     w = Wire()
     for _ in range(36):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ...protocol import toolio
 from .. import modbus_device, motion, tool_io
-from ..dispatch import Warn, handles
+from ..dispatch import Fault, Warn, handles
 
 END_BOARD_VERSION = dict(zip(toolio.VERSION_ADDRS, (1, 0, 0)))  # the simulated tool board: 1.0.0
 BASE_BOARD_VERSION = dict(zip(toolio.VERSION_ADDRS, (1, 1, 0)))  # and base board (host 10): 1.1.0
@@ -154,19 +154,38 @@ def delayed_set(ctl, p, call):
                                              fire_at=ctl.now + p["delay"]))
 
 
+def _arm_in_turn(ctl, call, item: tool_io.PendingIO) -> None:
+    """A position trigger is a queued command (both SDKs hold it back while the command buffer
+    is full, as they do motion): it is armed when the queue reaches it, so a program queueing
+    one per cycle has one armed at a time; C36 counts the armed ones (docs/PROTOCOL.md §6.10).
+    It answers its sender with a "non-motion task triggered" feedback (type 4) when it fires."""
+    item.origin, item.register = call.origin, call.register
+    if ctl.current is None and not ctl.queue:
+        tool_io.add_pending(ctl, item)  # at once: C36 is this request's own error
+        return
+
+    def arm(c) -> None:
+        try:
+            tool_io.add_pending(c, item)
+        except Fault as exc:  # reached in the queue: the controller's error, as any fault there
+            c.fault(exc.code)
+
+    motion.after_queued_motion(ctl, call, arm, triggered=False)
+
+
 @handles("position_cgpio_set", "position_tgpio_set")
 def position_set(ctl, p, call):
     tool = call.register == 145
     _check_io(p, len(toolio.TIMED_TOOL_BITS) - 1 if tool else toolio.CONTROLLER_OUTPUTS - 1)
-    tool_io.add_pending(ctl, tool_io.PendingIO("tgpio" if tool else "cgpio", p["io"], 1 if p["level"] else 0,
-                                             xyz=tuple(p["xyz"]), radius=p["tolerance_radius"]))
+    _arm_in_turn(ctl, call, tool_io.PendingIO("tgpio" if tool else "cgpio", p["io"], 1 if p["level"] else 0,
+                                              xyz=tuple(p["xyz"]), radius=p["tolerance_radius"]))
 
 
 @handles("position_cgpio_set_analog")
 def position_set_analog(ctl, p, call):
     _check_io(p, toolio.CONTROLLER_ANALOG_OUTPUTS - 1)
-    tool_io.add_pending(ctl, tool_io.PendingIO("analog", p["io"], p["raw"], xyz=tuple(p["xyz"]),
-                                             radius=p["tolerance_radius"]))
+    _arm_in_turn(ctl, call, tool_io.PendingIO("analog", p["io"], p["raw"], xyz=tuple(p["xyz"]),
+                                              radius=p["tolerance_radius"]))
 
 
 @handles("set_io_stop_reset")
