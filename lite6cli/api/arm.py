@@ -241,6 +241,36 @@ class Arm:
                                _number("acc", acc), _number("radius", radius), relative=relative, tool=tool)
             return self._move(move, wait, timeout, detach, Pose)
 
+    def move_lines(self, poses: Iterable[Iterable[float]], *, radius: float | Iterable[float] | None = None,
+                   times: int = 1, first_pause: float = 0.1, repeat_pause: float = 0.0, calibrate: bool = True,
+                   speed: float | None = None, acc: float | None = None, timeout: float | None = None) -> Motion:
+        """Lines through a list of poses (mm, degrees), blended with `radius` (mm: one for all or one
+        per pose), in `times` rounds (0: until stopped) with the SDK's pauses and calibration (the
+        SDK's move_arc_lines, as `lite6 move lines`); every pose is checked before anything is
+        sent. Blocks until the last round is done; `timeout` bounds each wait."""
+        with translated():
+            if timeout is not None:
+                timeout = A.setting_number("timeout", timeout, 0.0, A.MAX_TIMEOUT, "s", low_open=True)
+            radii = [] if radius is None else [radius] if isinstance(radius, (int, float)) else list(radius)
+            plan = M.lines_move(A.DEGREES, [_numbers("pose", p, 6) for p in poses],
+                                [_number("radius", r) for r in radii], _number("speed", speed), _number("acc", acc),
+                                times=times, first_pause=_number("first_pause", first_pause) or 0.0,
+                                repeat_pause=_number("repeat_pause", repeat_pause) or 0.0, calibrate=calibrate)
+            c = self._client
+            M.check_lines(c, plan, self._env.scene())
+            self._sent += 1
+            index = self._sent
+            self._shared.live.add(index)  # stopped however the script ends, until it is done
+            try:
+                M.send_lines(c, plan, lambda leave: wait_for_motion(self._env, c, timeout=timeout, leave=leave))
+            except KeyboardInterrupt:
+                self._stop_now()
+                raise
+            motion = Motion(self, index, Pose.of(A.pose_from_wire(A.DEGREES, plan.poses[-1])), time.monotonic(),
+                            False)
+            motion.wait(timeout)
+            return motion
+
     def move_home(self, *, speed: float | None = None, wait: bool = True, timeout: float | None = None,
                   detach: bool = False) -> Motion:
         """Every joint to zero (a joint move)."""

@@ -825,15 +825,17 @@ def test_the_cpp_sdks_task_feedback_sequence(arm: Guarded, sim: Sim) -> None:
     poses = [[250, 0, 200], [250, 60, 200], [300, 60, 200], [300, -60, 200], [250, -60, 200], [250, 0, 200]]
     cycles = 40
     try:
+        # from known joints: a line from wherever an earlier test left the arm may meet error 24
+        assert arm.set_servo_angle(angle=[0, 10, 40, 0, 30, 0], speed=60, mvacc=500, wait=True) == 0
         assert arm.set_position(*base, speed=200, wait=True) == 0
         assert arm.set_feedback_type(14) == 0
         assert arm.register_feedback_callback(lambda d: got.append((d[8], d[9], d[12])))
         for _ in range(cycles):
             assert arm.set_cgpio_digital(0, 0) == 0
-            assert arm.set_position(*poses[0], *base[3:], radius=0, speed=1000, mvacc=20000) == 0
+            assert arm.set_position(*poses[0], *base[3:], radius=0, speed=400, mvacc=10000) == 0
             assert arm.set_cgpio_analog_with_xyz(0, 1, [295, 60, 200], 5) == 0
             for p in poses[1:]:
-                assert arm.set_position(*p, *base[3:], radius=0, speed=1000, mvacc=20000) == 0
+                assert arm.set_position(*p, *base[3:], radius=0, speed=400, mvacc=10000) == 0
         lines = 6 * cycles
         assert wait_until(lambda: sum(1 for t, r, _ in got if (t, r) == (2, 21)) >= lines, 30.0), len(got)
         assert wait_until(lambda: len(got) >= lines + 2 * cycles, REPORT_LAG + 1), len(got)

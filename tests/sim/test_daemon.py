@@ -95,12 +95,13 @@ def test_a_move_runs_on_between_commands_and_stops_short(bg):
 def test_an_at_position_trigger_fires_between_commands(bg):
     bg("enable")
     pose = jdoc(bg("--json", "get", "position"))
-    # slow (10 s of motion): the trigger must be armed before the TCP passes the pose
-    assert bg("move", "joint", "30", "0", "0", "0", "0", "0", "--speed", "3", "--no-wait").returncode == 0
-    # CO2 goes high when the TCP passes the pose of the 30° target: armed after the move started
+    # CO2 goes high when the TCP passes the pose of the 30° target: armed before the move is sent
+    # (a trigger sent behind queued motion is armed when the queue reaches it, docs/PROTOCOL.md §6.10)
     xyz = [str(v) for v in jdoc(bg("--json", "kin", "fk", "30", "0", "0", "0", "0", "0"))["pose"][:3]]
     assert pose["position"] != [float(v) for v in xyz]
     assert bg("gpio", "controller", "at-position", "2", "1", *xyz, "--radius", "5").returncode == 0
+    # slow (10 s of motion): the output must still be low after the commands in between
+    assert bg("move", "joint", "30", "0", "0", "0", "0", "0", "--speed", "3", "--no-wait").returncode == 0
     assert co(bg, 2) == 0  # not yet there
     assert eventually(lambda: co(bg, 2) == 1, 60, every=0.5)  # fired in the simulator between commands
 

@@ -72,7 +72,8 @@ def _add_triggered_outputs(group: click.Group, pin_type: click.IntRange, pin_nam
                                          f"(+-{radius:g} mm)\n"))
 
     delayed.help = f"Set {what} to VALUE after SECONDS."
-    at_position.help = f"Set {what} to VALUE when the TCP passes within RADIUS mm of X Y Z."
+    at_position.help = (f"Set {what} to VALUE when the TCP passes within RADIUS mm of X Y Z (armed in turn: "
+                        "after the moves queued before it).")
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 gpio tool set 0 1\n  lite6 gpio tool get\n"
@@ -206,7 +207,8 @@ _add_triggered_outputs(controller, CTRL_PIN, _pin_name, "controller", "controlle
 @json_option
 @click.pass_obj
 def ctrl_analog_at(env: Environment, channel: int, volts: float, xyz, radius: float) -> None:
-    """Set AO<CHANNEL> to VOLTS when the TCP passes within RADIUS mm of X Y Z."""
+    """Set AO<CHANNEL> to VOLTS when the TCP passes within RADIUS mm of X Y Z (armed in turn: after the
+    moves queued before it)."""
     A.check(units.ANALOG_OUT_V, "VOLTS", volts)
     env.arm().set_analog_output_at(channel, volts, tuple(xyz), radius)
     emit(env, {"channel": f"AO{channel}", "volts": volts, "xyz": list(xyz), "radius": radius},
