@@ -266,7 +266,7 @@ class Arm:
                 timeout = A.setting_number("timeout", timeout, 0.0, A.MAX_TIMEOUT, "s", low_open=True)
             radii = [] if radius is None else [radius] if isinstance(radius, (int, float)) else list(radius)
             plan = M.lines_move(A.DEGREES, [_numbers("pose", p, 6) for p in poses],
-                                [_number("radius", r) for r in radii], _number("speed", speed), _number("acc", acc),
+                                _numbers("radius", radii, len(radii)), _number("speed", speed), _number("acc", acc),
                                 times=times, first_pause=_number("first_pause", first_pause) or 0.0,
                                 repeat_pause=_number("repeat_pause", repeat_pause) or 0.0, calibrate=calibrate)
             c = self._client
