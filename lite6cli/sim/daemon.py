@@ -29,7 +29,7 @@ from ..protocol.names import name_problem
 from ..protocol.ports import ADMIN_PORT, CONTROL_PORT
 from .embedded import EmbeddedSim
 from .server import SimServer
-from .store import state_text
+from .store import StateWriter
 
 IDLE_DEFAULT = 300.0  # seconds with no client before a background simulator exits
 SAVE_INTERVAL = 0.25  # seconds between checks for a changed state to save
@@ -121,12 +121,13 @@ class Keeper:
         self.lock_path = paths.sim_file(environ, name, ".lock")
         self.log_path = paths.sim_file(environ, name, ".log")
         self.lock_fd: int | None = None
+        self._writer = StateWriter()  # the sample lists compared and written once per change
         self._saved = self._snapshot()
         self._writing = False
         self._stopping = False
 
     def _snapshot(self) -> dict:
-        d = self.sim.controller.s.to_json()
+        d = self._writer.signature(self.sim.controller.s)
         d.pop("sim_time")  # it moves on even when nothing else does
         return d
 
@@ -140,7 +141,7 @@ class Keeper:
             snap = self._snapshot()
             if snap != self._saved and not self._writing:
                 self._saved, self._writing = snap, True
-                text = state_text(ctl.s)
+                text = self._writer.text(ctl.s)
                 try:  # written off the loop: an fsync must not hold up the report streams
                     await loop.run_in_executor(None, paths.write_atomically, self.sim.path, text)
                 except OSError as exc:

@@ -338,3 +338,56 @@ def save_state(state: SimState, path: Path) -> None:
 
 def state_text(state: SimState) -> str:
     return json.dumps(state.to_json(), indent=1)
+
+
+def _samples_json(value: Any) -> str:
+    return json.dumps(value, separators=(",", ":"))
+
+
+class StateWriter:
+    """The state as text for the background simulator's frequent saves (sim/daemon.py). The
+    sample lists (trajectories, recordings, the loaded one: thousands of rows each) are compared
+    by identity and length and serialised once per change, not at every save check: copying,
+    comparing and writing them every quarter second held the simulator's loop for most of each
+    interval during a recording or a playback, and requests went unanswered for seconds."""
+
+    _TOKEN = "@@lite6-samples:{}@@"
+
+    def __init__(self) -> None:
+        self._cache: dict[str, tuple[Any, str]] = {}
+
+    @staticmethod
+    def _key(value: Any) -> Any:
+        if isinstance(value, dict):
+            return tuple((k, id(v), len(v)) for k, v in value.items())
+        return None if value is None else (id(value), len(value))
+
+    def signature(self, state: SimState) -> dict[str, Any]:
+        """A cheap value that changes whenever the saved text would: the small fields as data,
+        each sample list as its identity and length (they are replaced or appended to)."""
+        from dataclasses import replace
+
+        small = asdict(replace(state, trajectories={}, recording=None, last_recording=None, loaded_trajectory=None))
+        for name in _SAMPLE_LISTS:
+            small[name] = ("samples", self._key(getattr(state, name)))
+        return small
+
+    def text(self, state: SimState) -> str:
+        """What state_text() writes (the same JSON data), the sample lists from the cache."""
+        from dataclasses import replace
+
+        small = asdict(replace(state, trajectories={}, recording=None, last_recording=None, loaded_trajectory=None))
+        parts = {}
+        for name in _SAMPLE_LISTS:
+            value = getattr(state, name)
+            key = self._key(value)
+            cached = self._cache.get(name)
+            if cached is None or cached[0] != key:
+                cached = (key, _samples_json(value))
+                self._cache[name] = cached
+            small[name] = self._TOKEN.format(name)
+            parts[json.dumps(self._TOKEN.format(name))] = cached[1]
+        text = json.dumps(small, indent=1)
+        for token, samples in parts.items():
+            text = text.replace(token, samples, 1)
+        return text

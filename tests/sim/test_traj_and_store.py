@@ -138,3 +138,33 @@ def test_save_load_and_play_send_the_other_command_feedback(tmp_path):
     w.settle()
     kinds = [(decode_feedback(f).tid, decode_feedback(f).feedback_type, decode_feedback(f).code) for f in w.pushed]
     assert kinds == [(rsp.tid, 32, 0), (rsp.tid, 64, 0)]
+
+
+def test_the_background_saver_writes_the_same_state_and_serialises_samples_once_per_change(monkeypatch):
+    # sim/daemon.py checks for a changed state every quarter second: the sample lists (thousands
+    # of rows) are compared by identity and length and serialised only when they change
+    from lite6cli.sim import store
+
+    calls: list[int] = []
+    real = store._samples_json
+    monkeypatch.setattr(store, "_samples_json", lambda v: calls.append(1) or real(v))
+    rows = [[0.001 * i, 0.2, 0.3, 0.0, 0.1, 0.0] for i in range(2000)]
+    state = SimState(joints=(0.1, 0.2, 0.3, 0.0, 0.4, 0.5), state=2)
+    state.trajectories = {"a.traj": [list(r) for r in rows]}
+    state.loaded_trajectory = [list(r) for r in rows]
+    state.recording = [list(r) for r in rows[:10]]
+    writer = store.StateWriter()
+    text = writer.text(state)
+    assert json.loads(text) == json.loads(store.state_text(state))  # the same data as a full save
+    assert store.state_from_json(json.loads(text)) == state
+    first = len(calls)
+    sig = writer.signature(state)
+    state.joints = (0.2, 0.2, 0.3, 0.0, 0.4, 0.5)  # the arm moves: the small fields change
+    assert writer.signature(state) != sig
+    writer.text(state)
+    assert len(calls) == first  # the sample lists were not serialised again
+    sig = writer.signature(state)
+    state.recording.append([0.0] * 6)  # a recording grows in place
+    assert writer.signature(state) != sig
+    assert json.loads(writer.text(state))["recording"] == state.recording and len(calls) == first + 1
+    assert writer.signature(state) == writer.signature(state)
