@@ -13,6 +13,7 @@ little-endian, u8/i8/str/bytes have no byte order.
 from __future__ import annotations
 
 import struct
+import threading
 from collections.abc import Iterable, Mapping
 from itertools import combinations
 
@@ -230,6 +231,9 @@ def _explain_pack_error(segments, values, exc) -> str:
     return f"cannot encode {', '.join(f.name for f, _ in members)}: {exc}"
 
 
+_PREPARING = threading.Lock()  # a layout's derived tables are built once, by one thread
+
+
 class Layout:
     """An ordered field list with optional trailing fields and at most one variable field.
 
@@ -252,30 +256,38 @@ class Layout:
     def __getattr__(self, name: str) -> Any:
         if name not in Layout._DERIVED:
             raise AttributeError(name)
-        self._prepare()
+        # fan-out threads decode with the same layouts at once (app/fanout.py): one derives,
+        # the others wait, and none sees a table half filled
+        with _PREPARING:
+            try:
+                return object.__getattribute__(self, name)  # derived meanwhile by another thread
+            except AttributeError:
+                self._prepare()
         return object.__getattribute__(self, name)
 
     def _prepare(self) -> None:
-        self._names = frozenset(f.name for f in self.fields)
-        self._required = frozenset(f.name for f in self.fields if not f.optional)
         var = [f for f in self.fields if f.variable]
         if len(var) > 1:
             raise ValueError("a layout holds at most one variable-length field")
-        self._variable = var[0] if var else None
-        self._plans: dict[tuple, _Plan] = {}
-        self._vectors = tuple((f.name, f.count) for f in self.fields
-                              if not f.variable and not f.is_text and f.count != 1)
-        # memos of the hot paths: payload size -> plan, value names (in order) -> plan
-        self._size_plans: dict[int, _Plan | None] = {}
-        self._key_plans: dict[tuple, _Plan] = {}
         # payload size -> included fields, for every subset of optional fields
-        self._by_size: dict[int, tuple] = {}
+        by_size: dict[int, tuple] = {}
         optional = [f for f in self.fields if f.optional]
         for k in range(len(optional) + 1):
             for chosen in combinations(optional, k):
                 keep = tuple(f for f in self.fields if not f.optional or f in chosen)
-                size = sum(f.size for f in keep)
-                self._by_size.setdefault(size, keep)
+                by_size.setdefault(sum(f.size for f in keep), keep)
+        # each attribute set whole, the memos last: a reader without the lock that finds one
+        # set finds what it needs complete, and one not yet set sends it to wait above
+        self._names = frozenset(f.name for f in self.fields)
+        self._required = frozenset(f.name for f in self.fields if not f.optional)
+        self._variable = var[0] if var else None
+        self._vectors = tuple((f.name, f.count) for f in self.fields
+                              if not f.variable and not f.is_text and f.count != 1)
+        self._by_size = by_size
+        self._plans: dict[tuple, _Plan] = {}
+        # memos of the hot paths: payload size -> plan, value names (in order) -> plan
+        self._key_plans: dict[tuple, _Plan] = {}
+        self._size_plans: dict[int, _Plan | None] = {}
 
     # -- introspection ---------------------------------------------------
     @property
