@@ -60,6 +60,7 @@ class Environment:
         # connections leave the inventory's vars to the script (app/hostvars.py)
         self.checking: Callable[[], bool] | None = None
         self.inventory_option: str | None = None  # -i FILE (app/inventory.py)
+        self.feedback_mask = 0  # --feedback TYPES: register 254's mask for this command's connection (app/feedback.py)
         self.wait_lease = 0.0  # --wait-lease SECONDS: wait this long for another mover's lease (app/lease.py)
 
     @classmethod
