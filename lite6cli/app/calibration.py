@@ -18,7 +18,6 @@ from ..kinematics.geometry import rotate_rpy
 from ..paths import state_dir, write_atomically
 from ..protocol import units as arm_units
 from . import values as A
-from .settings import SETTINGS
 from .values import Units
 
 TYPE_CHECKING = False
@@ -223,6 +222,8 @@ def current_offsets(arm: Arm) -> tuple[list[float], list[float]]:
 def apply(arm: Arm, what: str, offset: Sequence[float]) -> list[float]:
     """Set the TCP offset or the world offset (wire units), checked as `lite6 set` checks it, then
     ready again (the controller stops the arm on these settings)."""
+    from .settings import SETTINGS  # here: the keep-out check reads current_offsets on every move
+
     setting = SETTINGS["tcp-offset" if what == "tcp" else "world-offset"]
     register, params = setting.build(A.RADIANS, list(offset))
     arm.call(register, params)

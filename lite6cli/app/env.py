@@ -99,10 +99,11 @@ class Environment:
         """The keep-out scene in force (kinematics.keepout.Scene) or None; read once, on first use,
         so a command that moves nothing never reads it (app/scene.py)."""
         if self._scene is False:
+            from ..paths import state_dir
             from . import scene as scenes
 
             path = scenes.scene_file(self.scene_option, self.environ, self.config)
-            self._scene = scenes.load(path) if path else None
+            self._scene = scenes.load(path, cache=state_dir(self.environ, "cache")) if path else None
         return self._scene
 
     def _timeout(self, config: Mapping[str, Any]) -> float:

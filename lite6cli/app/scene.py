@@ -38,20 +38,36 @@ def _marks(node: Any, path: str, out: dict[str, tuple[int, int]]) -> None:
 
 def parse_text(text: str, source: str) -> Scene:
     """A scene from YAML text; BadInput naming `source`:line:column and the key on any mistake."""
+    return _parse(_yaml_data(text, source), text, source)
+
+
+def _yaml_data(text: str, source: str) -> Any:
+    """The YAML document, read by libyaml when it is there (several times faster); a mistake is
+    read again by the Python loader, whose message names it."""
     import yaml
 
-    from ..kinematics import keepout
-
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
+        return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+    except yaml.YAMLError:
+        pass
+    try:
+        return yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"{source}:{mark.line + 1}:{mark.column + 1}" if mark else source
         raise BadInput(f"{where}: not a YAML scene: {getattr(exc, 'problem', exc)}") from None
+
+
+def _parse(data: Any, text: str, source: str) -> Scene:
+    """keepout.parse, its mistake named at the line and column of the key in `text`."""
+    from ..kinematics import keepout
+
     try:
         return keepout.parse(data, source)
     except keepout.SceneError as exc:
+        import yaml
+
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
         marks: dict[str, tuple[int, int]] = {}
         if node is not None:
             _marks(node, "", marks)
@@ -62,8 +78,11 @@ def parse_text(text: str, source: str) -> Scene:
         raise BadInput(f"{source}:{line}:{column}: {exc}") from None
 
 
-def load(path: str) -> Scene:
-    """The scene in the file at `path`."""
+def load(path: str, cache: str | None = None) -> Scene:
+    """The scene in the file at `path`. With `cache` (a folder), the YAML document is kept there
+    beside the exact text it was read from, so the next command with the same file reads no
+    YAML (importing and running a YAML reader costs a one-off move more than its whole keep-out
+    check, docs/KINEMATICS.md §8); the scene is checked again from it every time."""
     try:
         if os.path.getsize(path) > MAX_BYTES:
             raise BadInput(f"{path}: over {MAX_BYTES:,} bytes; a scene is a short YAML file")
@@ -71,7 +90,17 @@ def load(path: str) -> Scene:
             text = f.read()
     except (OSError, UnicodeDecodeError) as exc:
         raise BadInput(f"cannot read the scene {path}: {getattr(exc, 'strerror', None) or exc}") from None
-    return parse_text(text, path)
+    if cache is None:
+        return parse_text(text, path)
+    from . import scenecache
+
+    found = scenecache.lookup(cache, path, text)
+    if found is not scenecache.MISSING:
+        return _parse(found, text, path)
+    data = _yaml_data(text, path)
+    scene = _parse(data, text, path)
+    scenecache.store(cache, path, text, data)
+    return scene
 
 
 def scene_file(option: str | None, environ: Mapping[str, str], config: Mapping[str, Any]) -> str | None:

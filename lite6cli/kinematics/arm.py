@@ -11,8 +11,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING as _TYPE_CHECKING
 
-import numpy as np
+if _TYPE_CHECKING:  # numpy is imported where an array is made: plain floats need none
+    import numpy as np
 
 from ..protocol import units as _units
 from .rotations import Rot9, Vec3, _floats, _mat4, _mul9, _mul9t, _rotv, _rpy9, _rpy_of9, _split4
@@ -141,6 +143,8 @@ def fk(joints6: Sequence[float] | np.ndarray,
     ``tcp_offset`` is (x, y, z, roll, pitch, yaw) of the tool in the flange frame:
     ``T_tcp = T_flange @ T(offset)``.
     """
+    import numpy as np
+
     R, p = _fk_tcp(joints6, tcp_offset)
     return np.array((*p, *_rpy_of9(R)))
 
@@ -157,6 +161,8 @@ def link_frames(joints6: Sequence[float] | np.ndarray) -> list[np.ndarray]:
 
     Slower than :func:`fk_matrix`; meant for visualisation and checks.
     """
+    import numpy as np
+
     q = _floats(joints6)
     if len(q) != 6:
         raise ValueError("expected 6 joint angles")
@@ -216,6 +222,8 @@ def wrap_to_limits(joints: Sequence[float] | np.ndarray,
                    limits: Sequence[Sequence[float]] | None = JOINT_LIMITS) -> np.ndarray | None:
     """Move each joint by multiples of 2*pi to the value nearest the reference
     inside its limits; None if some joint has no such value."""
+    import numpy as np
+
     q = _floats(joints)
     ref = [0.0] * len(q) if reference is None else _floats(reference)
     out = []
@@ -416,6 +424,8 @@ def ik(pose6: Sequence[float] | np.ndarray,
     fits the limits.  ``reference`` defaults to all zeros; it also fixes the
     free joint at singularities (q1 on the J1 axis, q4 when q5 = 0).
     """
+    import numpy as np
+
     x, y, z, r, p, w = _floats(pose6)
     res = _ik_core(_rpy9(r, p, w), (x, y, z), reference, tcp_offset, limits, True)
     return None if res is None else np.array(res[1])
@@ -426,6 +436,8 @@ def ik_matrix(T: Sequence[Sequence[float]] | np.ndarray,
               tcp_offset: Sequence[float] | np.ndarray | None = None,
               limits: Sequence[Sequence[float]] | None = JOINT_LIMITS) -> np.ndarray | None:
     """Like :func:`ik` for a 4x4 TCP target transform."""
+    import numpy as np
+
     R, p = _split4(T)
     res = _ik_core(R, p, reference, tcp_offset, limits, True)
     return None if res is None else np.array(res[1])
@@ -437,6 +449,8 @@ def ik_all(pose6: Sequence[float] | np.ndarray,
            limits: Sequence[Sequence[float]] | None = JOINT_LIMITS) -> list[np.ndarray]:
     """Every closed-form solution (up to 8) that fits the limits, each wrapped
     nearest ``reference``, sorted by distance to it (nearest first)."""
+    import numpy as np
+
     x, y, z, r, p, w = _floats(pose6)
     found = _ik_core(_rpy9(r, p, w), (x, y, z), reference, tcp_offset, limits, False)
     found.sort(key=lambda item: item[0])

@@ -8,18 +8,42 @@ length (docs/KINEMATICS.md §8 gives the bound). A pair whose segment midpoint i
 solid than half the segment, its radius and the margin is never searched: most of a scene is far
 from most of the arm.
 
-Lengths mm, angles rad, numpy arrays; no I/O.
+The formulas are written once, on coordinates, for any number kind `m` offers the functions of:
+numpy (arrays: many points at once) or :data:`FLOATS` (plain floats: one point, no numpy import,
+which costs a one-off command more than its whole check, docs/KINEMATICS.md §8).
+
+Lengths mm, angles rad; no I/O.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
+if TYPE_CHECKING:
+    import numpy as np
 
 _GOLD = (math.sqrt(5.0) - 1.0) / 2.0
 _ITERATIONS = 30  # the bracket shrinks to 0.618**30 ~ 5e-7 of the segment: under 0.001 mm
+
+
+class _Floats:
+    """numpy's names for what the formulas call, on plain floats."""
+
+    sqrt = staticmethod(math.sqrt)
+    hypot = staticmethod(math.hypot)
+    abs = staticmethod(abs)
+    maximum = staticmethod(max)
+    minimum = staticmethod(min)
+
+    @staticmethod
+    def where(cond: bool, a: float, b: float) -> float:
+        return a if cond else b
+
+
+#: The number kind of one point at a time (numpy itself is the other).
+FLOATS: Any = _Floats()
 
 
 @dataclass(frozen=True)
@@ -37,6 +61,8 @@ class Solid:
 
     def bounding(self) -> tuple[np.ndarray, float]:
         """Centre and radius of a sphere holding the solid."""
+        import numpy as np
+
         c = np.asarray(self.center, dtype=float)
         if self.kind == "box":
             return c, 0.5 * math.sqrt(sum(s * s for s in self.size))
@@ -47,16 +73,24 @@ class Solid:
 
     def box(self) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper corners of an axis-aligned box holding the solid."""
-        c = np.asarray(self.center, dtype=float)
+        import numpy as np
+
+        lo, hi = self.extent()
+        return np.array(lo), np.array(hi)
+
+    def extent(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+        """box() as plain floats: (lower corner, upper corner)."""
+        cx, cy, cz = self.center
         if self.kind == "box":
             ca, sa = abs(math.cos(self.yaw)), abs(math.sin(self.yaw))
             hx, hy, hz = (0.5 * v for v in self.size)
-            half = np.array([ca * hx + sa * hy, sa * hx + ca * hy, hz])
-            return c - half, c + half
-        if self.kind == "cylinder":
+            half = (ca * hx + sa * hy, sa * hx + ca * hy, hz)
+        elif self.kind == "cylinder":
             r = self.radius
-            return c - np.array([r, r, 0.0]), c + np.array([r, r, self.height])
-        return c - self.radius, c + self.radius
+            return (cx - r, cy - r, cz), (cx + r, cy + r, cz + self.height)
+        else:
+            half = (self.radius,) * 3
+        return (cx - half[0], cy - half[1], cz - half[2]), (cx + half[0], cy + half[1], cz + half[2])
 
     def top(self) -> float:
         """The highest z of the solid."""
@@ -69,60 +103,82 @@ class Solid:
 
     def distance(self, points: np.ndarray) -> np.ndarray:
         """Signed distance (mm, negative inside) from each point of `points` (..., 3)."""
-        p = points - np.asarray(self.center, dtype=float)
+        import numpy as np
+
+        p = np.asarray(points, dtype=float)
+        return self.sdf(p[..., 0], p[..., 1], p[..., 2], np)
+
+    def sdf(self, x: Any, y: Any, z: Any, m: Any = FLOATS) -> Any:
+        """Signed distance (mm, negative inside) from the point (x, y, z): floats, or arrays of
+        one shape with `m` numpy."""
+        cx, cy, cz = self.center
+        px, py, pz = x - cx, y - cy, z - cz
         if self.kind == "sphere":
-            return np.linalg.norm(p, axis=-1) - self.radius
+            return m.sqrt(px * px + py * py + pz * pz) - self.radius
         if self.kind == "cylinder":
-            radial = np.hypot(p[..., 0], p[..., 1]) - self.radius
-            axial = np.abs(p[..., 2] - 0.5 * self.height) - 0.5 * self.height
-            return _box2(radial, axial)
+            radial = m.hypot(px, py) - self.radius
+            axial = m.abs(pz - 0.5 * self.height) - 0.5 * self.height
+            return m.hypot(m.maximum(radial, 0.0), m.maximum(axial, 0.0)) + m.minimum(m.maximum(radial, axial), 0.0)
         c, s = math.cos(self.yaw), math.sin(self.yaw)
-        # into the box's own frame: turn by -yaw about z
-        local = np.stack((c * p[..., 0] + s * p[..., 1], -s * p[..., 0] + c * p[..., 1], p[..., 2]), axis=-1)
-        q = np.abs(local) - 0.5 * np.asarray(self.size, dtype=float)
-        outside = np.linalg.norm(np.maximum(q, 0.0), axis=-1)
-        inside = np.minimum(q.max(axis=-1), 0.0)
-        return outside + inside
+        # into the box's own frame: turn by -yaw about z; then each axis's excess over the half size
+        qx = m.abs(c * px + s * py) - 0.5 * self.size[0]
+        qy = m.abs(-s * px + c * py) - 0.5 * self.size[1]
+        qz = m.abs(pz) - 0.5 * self.size[2]
+        ox, oy, oz = m.maximum(qx, 0.0), m.maximum(qy, 0.0), m.maximum(qz, 0.0)
+        return m.sqrt(ox * ox + oy * oy + oz * oz) + m.minimum(m.maximum(m.maximum(qx, qy), qz), 0.0)
 
 
-def _box2(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Signed distance in a plane from per-axis excesses `a`, `b` (an axis-aligned rectangle)."""
-    return np.hypot(np.maximum(a, 0.0), np.maximum(b, 0.0)) + np.minimum(np.maximum(a, b), 0.0)
+def nearest_on_segment(solid: Solid, a: tuple[Any, Any, Any], d: tuple[Any, Any, Any],
+                       m: Any = FLOATS) -> tuple[Any, Any]:
+    """The smallest signed distance from the segment a + t d (t in 0..1) to `solid`, and that t:
+    golden-section search over t. The components are floats, or arrays with `m` numpy."""
+    ax, ay, az = a
+    dx, dy, dz = d
+
+    def f(t: Any) -> Any:
+        return solid.sdf(ax + t * dx, ay + t * dy, az + t * dz, m)
+
+    lo = ax * 0.0
+    hi = lo + 1.0
+    x1 = hi - _GOLD * (hi - lo)
+    x2 = lo + _GOLD * (hi - lo)
+    f1, f2 = f(x1), f(x2)
+    for _ in range(_ITERATIONS):
+        left = f1 < f2  # the minimum lies in [lo, x2]; else in [x1, hi]
+        hi = m.where(left, x2, hi)
+        lo = m.where(left, lo, x1)
+        x_new = m.where(left, hi - _GOLD * (hi - lo), lo + _GOLD * (hi - lo))
+        f_new = f(x_new)
+        x1, x2 = m.where(left, x_new, x2), m.where(left, x1, x_new)
+        f1, f2 = m.where(left, f_new, f2), m.where(left, f1, f_new)
+    t = 0.5 * (lo + hi)
+    best = f(t)
+    # the ends themselves: the minimum of a convex function on [0, 1] may sit there
+    for end in (0.0, 1.0):
+        at = lo * 0.0 + end
+        there = f(at)
+        closer = there < best
+        best, t = m.where(closer, there, best), m.where(closer, at, t)
+    return best, t
 
 
 def segment_distance(solid: Solid, starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Smallest signed distance from each segment (starts[i], ends[i]) to `solid`, and the
-    nearest point of each segment: golden-section search over the segment parameter."""
+    nearest point of each segment (numpy arrays, N at once)."""
+    import numpy as np
+
     a = np.asarray(starts, dtype=float)
     d = np.asarray(ends, dtype=float) - a
-    lo = np.zeros(len(a))
-    hi = np.ones(len(a))
-    x1 = hi - _GOLD * (hi - lo)
-    x2 = lo + _GOLD * (hi - lo)
-    f1 = solid.distance(a + x1[:, None] * d)
-    f2 = solid.distance(a + x2[:, None] * d)
-    for _ in range(_ITERATIONS):
-        left = f1 < f2  # the minimum lies in [lo, x2]; else in [x1, hi]
-        hi = np.where(left, x2, hi)
-        lo = np.where(left, lo, x1)
-        x_new = np.where(left, hi - _GOLD * (hi - lo), lo + _GOLD * (hi - lo))
-        f_new = solid.distance(a + x_new[:, None] * d)
-        x1, x2 = np.where(left, x_new, x2), np.where(left, x1, x_new)
-        f1, f2 = np.where(left, f_new, f2), np.where(left, f1, f_new)
-    t = 0.5 * (lo + hi)
-    # the ends themselves: the minimum of a convex function on [0, 1] may sit there
-    candidates = np.stack((t, np.zeros_like(t), np.ones_like(t)), axis=1)
-    pts = a[:, None, :] + candidates[..., None] * d[:, None, :]
-    dist = solid.distance(pts)
-    k = np.argmin(dist, axis=1)
-    rows = np.arange(len(a))
-    return dist[rows, k], pts[rows, k]
+    dist, t = nearest_on_segment(solid, (a[:, 0], a[:, 1], a[:, 2]), (d[:, 0], d[:, 1], d[:, 2]), np)
+    return dist, a + t[:, None] * d
 
 
 class Capsules:
     """N samples of L capsules, with what every solid's test of them shares (computed once)."""
 
     def __init__(self, segs: np.ndarray, radii: np.ndarray) -> None:
+        import numpy as np
+
         self.segs = segs  # (N, L, 2, 3)
         self.radii = radii  # (L,)
         self.mid = 0.5 * (segs[:, :, 0] + segs[:, :, 1])
@@ -146,6 +202,8 @@ def capsule_clearance(solid: Solid, segs: np.ndarray | Capsules, radii: np.ndarr
     `segs` (N, L, 2, 3) are N samples of L capsules, `radii` (L,) (or both as Capsules); `links`
     picks some of them. Returns (N, len(links)) clearances (surface to surface: negative when they
     overlap) and the nearest points on the segments (nan where not searched)."""
+    import numpy as np
+
     caps = segs if isinstance(segs, Capsules) else Capsules(segs, np.asarray(radii, dtype=float))
     every = np.arange(caps.segs.shape[1]) if links is None else np.asarray(links)
     n = caps.segs.shape[0]

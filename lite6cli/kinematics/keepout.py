@@ -9,6 +9,11 @@ with the scene's margin. The fixed base is not tested against what it stands on 
 top is at or below the mounting face); an object marked `allow: tool` may be entered by the
 tool capsule, never by the links.
 
+Paths are plain lists of joint rows (one implementation, on floats: a one-off command samples
+its move without importing numpy); the check runs vectorised (numpy) on a long path and point by
+point on a short one, on the same geometry (:mod:`.contact`, :mod:`.solids`), with the same
+verdict (tests/kinematics/test_keepout.py).
+
 Lengths mm, angles rad; no I/O (the scene's YAML is read in app/scene.py and sim/).
 """
 
@@ -17,18 +22,23 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
-import numpy as np
+if TYPE_CHECKING:  # numpy is imported where an array is made: plain floats need none
+    import numpy as np
 
 from . import solids
-from .contact import Solid, capsule_clearance, segment_distance
+from .contact import FLOATS, Solid, nearest_on_segment, segment_distance
 
 STEP_MM = 2.0  #: at most this far (mm) moves any point of the arm between two samples
 STEP_RAD = math.radians(0.5)  #: and no joint more than this
 # how far the links beyond each joint reach from its axis at most (mm): the sum of the segment
 # lengths after it (docs/KINEMATICS.md §2) and the largest radius; the tool is added per path
-_LEVERS = np.array([576.1, 576.1, 376.1, 61.5, 61.5, 0.0]) + 60.0
-_LEVER_LIST = [float(v) for v in _LEVERS]
+_LEVER_LIST = [v + 60.0 for v in (576.1, 576.1, 376.1, 61.5, 61.5, 0.0)]
+# the check runs point by point (plain floats) on a path of at most this many samples when numpy
+# is loaded already, on any path when it is not: importing numpy costs a one-off command ~100 ms,
+# more than the check of a path of thousands of samples (tests/bench/bench_keepout.py)
+POINTWISE_SAMPLES = 64
 _BASE_CONTACT_TOL = 1e-6  # mm: a solid whose top is this close to z = 0 is what the base stands on
 
 
@@ -172,15 +182,15 @@ def parse(data: object, source: str = "") -> Scene:
 
 def _check_base(scene: Scene) -> None:
     """The base cannot move out of the way: an object in it is a mistake in the scene."""
-    segs = solids.segments(np.zeros((1, 6)))[:, solids.BASE:solids.BASE + 1]
-    radius = solids.radii()[solids.BASE:solids.BASE + 1]
+    (a, b), = solids.segments_at([0.0] * 6)[solids.BASE:solids.BASE + 1]
+    radius = solids.LINKS[solids.BASE][1]
+    d = (b[0] - a[0], b[1] - a[1], b[2] - a[2])
     for ob in scene.objects:
         if _under_base(ob):
             continue
-        clearance, _ = capsule_clearance(ob.solid, segs, radius, within=scene.margin)
-        if clearance[0, 0] < scene.margin:
+        if nearest_on_segment(ob.solid, a, d)[0] - radius < scene.margin:
             raise SceneError(f"objects.{ob.name}", "overlaps the arm's base (it stands at the origin, "
-                             f"{radius[0]:g} mm around the J1 axis, up to the shoulder)")
+                             f"{radius:g} mm around the J1 axis, up to the shoulder)")
 
 
 def _under_base(ob: Obstacle) -> bool:
@@ -191,32 +201,35 @@ def _under_base(ob: Obstacle) -> bool:
 # Paths
 
 
-def _steps(q: np.ndarray, tool_length: float) -> np.ndarray:
-    """How many pieces each consecutive pair of joint rows needs (>= 1): no point of the arm
-    moves more than STEP_MM (a point moves at most the sum over joints of the joint's turn times
-    its distance from that joint's axis) and no joint more than STEP_RAD."""
-    dq = np.abs(np.diff(q, axis=0))
-    need = np.maximum(dq @ (_LEVERS + tool_length) / STEP_MM, dq.max(axis=1) / STEP_RAD)
-    return np.maximum(np.ceil(need), 1).astype(int)
-
-
 def tool_length(tcp_offset: Sequence[float] | None) -> float:
     """How far the TCP is from the flange (mm)."""
     return 0.0 if tcp_offset is None else math.sqrt(sum(float(v) ** 2 for v in tcp_offset[:3]))
 
 
-def densify(q: np.ndarray, tcp_offset: Sequence[float] | None = None) -> np.ndarray:
-    """Joint rows with rows put in between (linearly in joint space) wherever two neighbours are
-    farther apart than the sampling bound."""
-    q = np.atleast_2d(np.asarray(q, dtype=float))
-    if len(q) < 2:
-        return q
-    steps = _steps(q, tool_length(tcp_offset))
-    if (steps == 1).all():
-        return q
-    pieces = [q[i] + np.linspace(0.0, 1.0, k, endpoint=False)[:, None] * (q[i + 1] - q[i])
-              for i, k in enumerate(steps)]
-    return np.concatenate([*pieces, q[-1:]], axis=0)
+Row = list[float]
+
+
+def _between(a: Sequence[float], b: Sequence[float], reach: float) -> list[Row]:
+    """Rows from `a` (included) towards `b` (not), linearly in joint space, so that between two
+    of them (and the last and `b`) no point of the arm moves more than STEP_MM (a point moves at
+    most the sum over joints of the joint's turn times its distance from that joint's axis) and
+    no joint more than STEP_RAD."""
+    delta = [float(y) - float(x) for x, y in zip(a, b)]
+    moved = sum(abs(d) * (lever + reach) for d, lever in zip(delta, _LEVER_LIST))
+    k = max(math.ceil(max(moved / STEP_MM, max(abs(d) for d in delta) / STEP_RAD)), 1)
+    start = [float(x) for x in a]
+    return [start] + [[x + d * (j / k) for x, d in zip(start, delta)] for j in range(1, k)]
+
+
+def _through(rows: Sequence[Sequence[float]], tcp_offset: Sequence[float] | None) -> list[Row]:
+    """Joint rows with rows put in between wherever two neighbours are farther apart than the
+    sampling bound."""
+    reach = tool_length(tcp_offset)
+    out: list[Row] = []
+    for a, b in zip(rows[:-1], rows[1:]):
+        out.extend(_between(a, b, reach))
+    out.append([float(v) for v in rows[-1]])
+    return out
 
 
 def moved_at_most(a: Sequence[float], b: Sequence[float], tcp_offset: Sequence[float] | None = None) -> float:
@@ -230,12 +243,14 @@ def thin(q: np.ndarray, tcp_offset: Sequence[float] | None = None) -> np.ndarray
     """Indices of rows of a dense path (a simulator's ticks) that keep the sampling bound: between
     two kept rows no point of the arm moves more than STEP_MM (unless two neighbouring rows are
     already farther apart), always the first and the last."""
+    import numpy as np
+
     q = np.atleast_2d(np.asarray(q, dtype=float))
     n = len(q)
     if n <= 2:
         return np.arange(n)
     dq = np.abs(np.diff(q, axis=0))
-    moved = np.maximum(dq @ (_LEVERS + tool_length(tcp_offset)) / STEP_MM, dq.max(axis=1) / STEP_RAD)
+    moved = np.maximum(dq @ (np.array(_LEVER_LIST) + tool_length(tcp_offset)) / STEP_MM, dq.max(axis=1) / STEP_RAD)
     bucket = np.floor(2.0 * np.concatenate(([0.0], np.cumsum(moved)))).astype(np.int64)
     last_of_bucket = np.nonzero(bucket[1:] != bucket[:-1])[0]  # the last row of each half-step
     keep = np.zeros(n, dtype=bool)  # a mask, not np.unique: this runs over every tick of a rehearsal
@@ -246,57 +261,64 @@ def thin(q: np.ndarray, tcp_offset: Sequence[float] | None = None) -> np.ndarray
 
 
 def joint_path(start: Sequence[float], end: Sequence[float],
-               tcp_offset: Sequence[float] | None = None) -> np.ndarray:
+               tcp_offset: Sequence[float] | None = None) -> list[Row]:
     """Samples of a joint move (straight in joint space, as the controller moves the joints)."""
-    return densify(np.array([start, end], dtype=float), tcp_offset)
+    return _through([start, end], tcp_offset)
 
 
 def line_path(start_joints: Sequence[float], start_pose: Sequence[float], end_pose: Sequence[float],
-              tcp_offset: Sequence[float] | None = None) -> np.ndarray | None:
+              tcp_offset: Sequence[float] | None = None) -> list[Row] | None:
     """Samples of a straight-line move from `start_joints` (at `start_pose`) to `end_pose`: IK
-    of points along the line, each seeded with the one before (as the controller steps it).
-    None where the line leaves the arm's reach (the motion checks say so on their own)."""
+    of points along the line, each seeded with the one before (as the controller steps it,
+    profiles.CartesianLine.ik_at). None where the line leaves the arm's reach (the motion checks
+    say so on their own)."""
     from .arm import JOINT_LIMITS
-    from .batch import ik_path, line_frames
     from .profiles import CartesianLine
 
     line = CartesianLine(start_pose, end_pose)
     n = max(2, math.ceil(max(line.length / STEP_MM, line.angle / STEP_RAD)) + 1)
-    R, p = line_frames(line, np.linspace(0.0, 1.0, n))
-    q = ik_path(R, p, list(start_joints), tcp_offset, JOINT_LIMITS)
-    if len(q) < n:
-        return None
-    return densify(np.concatenate([np.asarray(start_joints, dtype=float)[None, :], q], axis=0), tcp_offset)
+    rows = [[float(v) for v in start_joints]]
+    for i in range(n):
+        q = line.joints_at(i / (n - 1), rows[-1], tcp_offset, JOINT_LIMITS)
+        if q is None:
+            return None
+        rows.append(q)
+    return _through(rows, tcp_offset)
 
 
 def points_path(start_joints: Sequence[float], poses: Sequence[Sequence[float]],
-                tcp_offset: Sequence[float] | None = None) -> np.ndarray | None:
+                tcp_offset: Sequence[float] | None = None) -> list[Row] | None:
     """Samples through Cartesian poses one after another (an arc or circle, already sampled):
     each consecutive pair a straight line."""
-    q = np.asarray(start_joints, dtype=float)
-    parts = [q[None, :]]
+    rows = [[float(v) for v in start_joints]]
     for a, b in zip(poses[:-1], poses[1:]):
-        part = line_path(parts[-1][-1], a, b, tcp_offset)
+        part = line_path(rows[-1], a, b, tcp_offset)
         if part is None:
             return None
-        parts.append(part[1:])
-    return np.concatenate(parts, axis=0)
+        rows.extend(part[1:])
+    return rows
 
 
 def pose_of(joints: Sequence[float], tcp_offset: Sequence[float] | None = None) -> list[float]:
     """The TCP pose (mm, rad, base frame) at `joints`."""
-    from .arm import fk
+    from .arm import _fk_tcp
+    from .rotations import _rpy_of9
 
-    return [float(v) for v in fk(list(joints), None if tcp_offset is None else list(tcp_offset))]
+    R, p = _fk_tcp(list(joints), None if tcp_offset is None else list(tcp_offset))
+    return [*p, *_rpy_of9(R)]
 
 
 def to_base(pose: Sequence[float], world: Sequence[float]) -> list[float]:
-    """A pose in the user's frame in the base frame (user = W . base, docs/PROTOCOL.md §15.15)."""
+    """A pose in the user's frame in the base frame (user = W . base, docs/PROTOCOL.md §15.15):
+    W^-1 . P, whose rotation is Rw^T Rp and position Rw^T (p - pw)."""
     if not any(world):
         return list(pose[:6])
-    from .rotations import matrix_to_pose, pose_to_matrix
+    from .rotations import _mul9, _rotv, _rpy9, _rpy_of9
 
-    return [float(v) for v in matrix_to_pose(np.linalg.inv(pose_to_matrix(list(world))) @ pose_to_matrix(list(pose[:6])))]
+    w0, w1, w2, w3, w4, w5, w6, w7, w8 = _rpy9(*(float(v) for v in world[3:6]))
+    back = (w0, w3, w6, w1, w4, w7, w2, w5, w8)  # Rw^T
+    p = _rotv(back, [float(pose[i]) - float(world[i]) for i in range(3)])
+    return [*p, *_rpy_of9(_mul9(back, _rpy9(*(float(v) for v in pose[3:6]))))]
 
 
 def rpy_pose(pose: Sequence[float], axis_angle: bool) -> list[float]:
@@ -310,26 +332,26 @@ def rpy_pose(pose: Sequence[float], axis_angle: bool) -> list[float]:
 
 def tool_frame_end(start_pose: Sequence[float], delta: Sequence[float]) -> list[float]:
     """Where a move of `delta` (mm, rad) in the tool frame from `start_pose` ends (base frame)."""
-    from .rotations import matrix_to_pose, pose_to_matrix
+    from .geometry import compose_tool
 
-    return [float(v) for v in matrix_to_pose(pose_to_matrix(list(start_pose)) @ pose_to_matrix(list(delta[:6])))]
+    return compose_tool([float(v) for v in start_pose[:6]], [float(v) for v in delta[:6]])
 
 
 def arc_path(start_joints: Sequence[float], start_pose: Sequence[float], pose1: Sequence[float],
-             pose2: Sequence[float], percent: float, tcp_offset: Sequence[float] | None = None) -> np.ndarray | None:
+             pose2: Sequence[float], percent: float, tcp_offset: Sequence[float] | None = None) -> list[Row] | None:
     """Samples of `percent` of the circle through the start, pose1 and pose2 (an arc is the share
     that ends at pose2), the orientation turning from the start's to pose2's: None where no circle
     passes (three points on a line) or the IK cannot follow it."""
     from .geometry import arc_points, circle_through
-    from .rotations import matrix_to_quat, matrix_to_rpy, quat_slerp, quat_to_matrix, rpy_to_matrix
+    from .rotations import _quat_of9, _rot9_of_quat, _rpy9, _rpy_of9, quat_slerp
 
     circle = circle_through(start_pose[:3], pose1[:3], pose2[:3])
     if circle is None:
         return None
     sweep = min(percent / 100.0 * 2.0 * math.pi, 2.0 * math.pi)
     points = arc_points(circle, sweep, step=math.radians(1.0))
-    q0, q2 = matrix_to_quat(rpy_to_matrix(*start_pose[3:6])), matrix_to_quat(rpy_to_matrix(*pose2[3:6]))
-    poses = [[*p, *matrix_to_rpy(quat_to_matrix(quat_slerp(q0, q2, i / max(len(points) - 1, 1))))]
+    q0, q2 = _quat_of9(_rpy9(*start_pose[3:6])), _quat_of9(_rpy9(*pose2[3:6]))
+    poses = [[*p, *_rpy_of9(_rot9_of_quat(quat_slerp(q0, q2, i / max(len(points) - 1, 1))))]
              for i, p in enumerate(points)]
     return points_path(start_joints, poses, tcp_offset)
 
@@ -344,6 +366,8 @@ _CHUNK = 64  # samples whose boxes are tested together before any sample is
 def _hits(scene: Scene, q: np.ndarray, tcp_offset: Sequence[float] | None):
     """For each object, every (sample, link) closer than the margin: (object index, samples,
     links, clearances, nearest points), the samples ascending."""
+    import numpy as np
+
     segs = solids.segments(q, tcp_offset)
     radii = solids.radii(scene.tool_radius) + 0.5 * STEP_MM
     n, n_links = segs.shape[:2]
@@ -398,6 +422,8 @@ def contacts(scene: Scene, joints: np.ndarray, tcp_offset: Sequence[float] | Non
     object, the first sample that does and the link nearest it there, in path order. With
     `groups` (a label per sample: the recipe step moving the arm), the first in each group;
     Contact.fraction is then the share of its group's samples before it."""
+    import numpy as np
+
     q = np.atleast_2d(np.asarray(joints, dtype=float))
     if not scene.objects or len(q) == 0:
         return []
@@ -423,16 +449,86 @@ def contacts(scene: Scene, joints: np.ndarray, tcp_offset: Sequence[float] | Non
     return out[:1] if first_only else out
 
 
-def first_contact(scene: Scene, joints: np.ndarray, tcp_offset: Sequence[float] | None = None) -> Contact | None:
-    """The first contact along the path, or None when it is clear."""
-    found = contacts(scene, joints, tcp_offset, first_only=True)
+def first_contact(scene: Scene, joints: Sequence[Sequence[float]] | np.ndarray,
+                  tcp_offset: Sequence[float] | None = None) -> Contact | None:
+    """The first contact along the path, or None when it is clear: point by point when that is
+    cheaper (POINTWISE_SAMPLES), else vectorised; the same verdict either way."""
+    import sys
+
+    if "numpy" not in sys.modules or len(joints) <= POINTWISE_SAMPLES:
+        return first_contact_pointwise(scene, joints, tcp_offset)
+    found = contacts(scene, joints, tcp_offset, first_only=True)  # type: ignore[arg-type]
     return found[0] if found else None
+
+
+def first_contact_pointwise(scene: Scene, joints: Sequence[Sequence[float]] | np.ndarray,
+                            tcp_offset: Sequence[float] | None = None) -> Contact | None:
+    """contacts(..., first_only=True)[0] worked out one sample at a time in plain floats (no
+    numpy): the first sample closer than the margin to an object, the first such object in the
+    scene's order, the link nearest it there. The same pruning, all conservative: a pair whose
+    boxes over the whole path are apart, a sample whose link box is apart, a segment whose
+    midpoint is farther than half its length (docs/KINEMATICS.md §8)."""
+    rows = joints.tolist() if hasattr(joints, "tolist") else joints
+    if not scene.objects or not len(rows):
+        return None
+    margin = scene.margin
+    radii = [r + 0.5 * STEP_MM for _, r in solids.LINKS]
+    if scene.tool_radius is not None:
+        radii[solids.TOOL] = scene.tool_radius + 0.5 * STEP_MM
+    segs = [solids.segments_at(q, tcp_offset) for q in rows]
+    # each link's box over the whole path, grown by its radius
+    reach = [_box_of([p for sample in segs for p in sample[link]], radii[link]) for link in range(len(radii))]
+    pairs: list[list[tuple[int, Solid, tuple[float, ...]]]] = []  # per object: (link, solid, its box)
+    for ob in scene.objects:
+        lo, hi = ob.solid.extent()
+        box = (*(v - margin for v in lo), *(v + margin for v in hi))
+        links = [link for link in range(len(radii))
+                 if not (link == solids.BASE and _under_base(ob)) and not (link == solids.TOOL and ob.allow_tool)
+                 and _overlap(reach[link], box)]
+        pairs.append([(link, ob.solid, box) for link in links])
+    if not any(pairs):
+        return None
+    n = len(rows)
+    for i, sample in enumerate(segs):
+        for o, near in enumerate(pairs):
+            best: tuple[float, int, tuple[float, float, float]] | None = None
+            for link, solid, box in near:
+                a, b = sample[link]
+                r = radii[link]
+                if not _overlap(_box_of((a, b), r), box):
+                    continue
+                d = (b[0] - a[0], b[1] - a[1], b[2] - a[2])
+                half = 0.5 * math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+                mid = solid.sdf(a[0] + 0.5 * d[0], a[1] + 0.5 * d[1], a[2] + 0.5 * d[2])
+                if mid - half - r >= margin:
+                    continue
+                dist, t = nearest_on_segment(solid, a, d, FLOATS)
+                clearance = dist - r
+                if clearance < margin and (best is None or clearance < best[0]):
+                    best = (clearance, link, (a[0] + t * d[0], a[1] + t * d[1], a[2] + t * d[2]))
+            if best is not None:
+                clearance, link, point = best
+                return Contact(i, i / max(n - 1, 1), solids.NAMES[link], scene.objects[o].name, point,
+                               clearance + 0.5 * STEP_MM, margin + 0.5 * STEP_MM)
+    return None
+
+
+def _box_of(points: Sequence[Sequence[float]], grow: float) -> tuple[float, ...]:
+    """(x lo, y lo, z lo, x hi, y hi, z hi) of the points, grown by `grow`."""
+    xs, ys, zs = zip(*points)
+    return (min(xs) - grow, min(ys) - grow, min(zs) - grow, max(xs) + grow, max(ys) + grow, max(zs) + grow)
+
+
+def _overlap(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
+    return a[0] <= b[3] and a[1] <= b[4] and a[2] <= b[5] and b[0] <= a[3] and b[1] <= a[4] and b[2] <= a[5]
 
 
 def first_contact_dense(scene: Scene, joints: np.ndarray,
                         tcp_offset: Sequence[float] | None = None) -> tuple[int, Contact] | None:
     """first_contact of a dense path (a simulator's ticks) tested on the rows `thin` keeps: the
     index of the last row known clear (-1: none) and the contact, or None when it is clear."""
+    import numpy as np
+
     q = np.atleast_2d(np.asarray(joints, dtype=float))
     keep = thin(q, tcp_offset)
     hit = first_contact(scene, q[keep], tcp_offset)

@@ -9,8 +9,10 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING as _TYPE_CHECKING
 
-import numpy as np
+if _TYPE_CHECKING:  # numpy is imported where an array is made: plain floats need none
+    import numpy as np
 
 from .arm import JOINT_LIMITS, MAX_JOINT_ACC, MAX_JOINT_SPEED, MAX_TCP_SPEED, _ik_core
 from .rotations import (
@@ -118,6 +120,8 @@ class Trapezoid:
 
 
 def _per_joint(v: float | Sequence[float], n: int) -> list[float]:
+    import numpy as np
+
     if np.ndim(v) == 0:
         return [float(v)] * n  # type: ignore[arg-type]
     out = _floats(v)  # type: ignore[arg-type]
@@ -161,6 +165,8 @@ class JointMove(_PathMove):
     def __init__(self, start: Sequence[float] | np.ndarray, goal: Sequence[float] | np.ndarray,
                  vmax: float | Sequence[float], amax: float | Sequence[float],
                  speed_cap: float = MAX_JOINT_SPEED) -> None:
+        import numpy as np
+
         self.start = np.array(_floats(start))
         self.goal = np.array(_floats(goal))
         if self.start.shape != self.goal.shape:
@@ -218,6 +224,8 @@ class CartesianLine:
 
     def pose_at(self, s: float) -> np.ndarray:
         """Pose at path fraction s in [0, 1] (clamped)."""
+        import numpy as np
+
         R, p = self._at(s)
         return np.array((*p, *_rpy_of9(R)))
 
@@ -231,9 +239,18 @@ class CartesianLine:
               limits: Sequence[Sequence[float]] | None = JOINT_LIMITS) -> np.ndarray | None:
         """IK of the pose at fraction s seeded with ``reference`` (the previous
         tick's joints), or None when there is no solution."""
+        import numpy as np
+
+        q = self.joints_at(s, reference, tcp_offset, limits)
+        return None if q is None else np.array(q)
+
+    def joints_at(self, s: float, reference: Sequence[float] | np.ndarray,
+                  tcp_offset: Sequence[float] | np.ndarray | None = None,
+                  limits: Sequence[Sequence[float]] | None = JOINT_LIMITS) -> list[float] | None:
+        """ik_at as plain floats (no numpy import)."""
         R, p = self._at(s)
         res = _ik_core(R, p, reference, tcp_offset, limits, True)
-        return None if res is None else np.array(res[1])
+        return None if res is None else list(res[1])
 
 
 class LineMove(_PathMove):

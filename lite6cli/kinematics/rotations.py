@@ -11,8 +11,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING as _TYPE_CHECKING
 
-import numpy as np
+if _TYPE_CHECKING:  # numpy is imported where an array is made: plain floats need none
+    import numpy as np
 
 _HALF_PI = 0.5 * math.pi
 _GIMBAL_EPS = 1e-12  # cos(pitch) below this -> gimbal lock rule
@@ -30,8 +32,9 @@ _sqrt = math.sqrt
 
 
 def _floats(v: Sequence[float] | np.ndarray) -> list[float]:
-    if isinstance(v, np.ndarray):
-        return v.tolist()
+    tolist = getattr(v, "tolist", None)  # an ndarray, without importing numpy to ask
+    if tolist is not None:
+        return tolist()
     return [float(x) for x in v]
 
 
@@ -124,6 +127,8 @@ def _rot9_of_quat(q: Sequence[float]) -> Rot9:
 
 
 def _as9(R: Sequence[Sequence[float]] | np.ndarray) -> Rot9:
+    import numpy as np
+
     a = np.asarray(R, dtype=float)
     if a.shape != (3, 3):
         raise ValueError(f"expected a 3x3 rotation matrix, got shape {a.shape}")
@@ -131,10 +136,14 @@ def _as9(R: Sequence[Sequence[float]] | np.ndarray) -> Rot9:
 
 
 def _mat3(R: Sequence[float]) -> np.ndarray:
+    import numpy as np
+
     return np.array(R, dtype=float).reshape(3, 3)
 
 
 def _mat4(R: Sequence[float], p: Sequence[float]) -> np.ndarray:
+    import numpy as np
+
     T = np.eye(4)
     T[:3, :3] = np.array(R, dtype=float).reshape(3, 3)
     T[:3, 3] = p
@@ -142,6 +151,8 @@ def _mat4(R: Sequence[float], p: Sequence[float]) -> np.ndarray:
 
 
 def _split4(T: Sequence[Sequence[float]] | np.ndarray) -> tuple[Rot9, Vec3]:
+    import numpy as np
+
     a = np.asarray(T, dtype=float)
     if a.shape != (4, 4):
         raise ValueError(f"expected a 4x4 homogeneous matrix, got shape {a.shape}")
@@ -170,6 +181,8 @@ def matrix_to_rpy(R: Sequence[Sequence[float]] | np.ndarray) -> tuple[float, flo
 
 def axis_angle_to_matrix(rx: float, ry: float, rz: float) -> np.ndarray:
     """Rotation matrix of a rotation vector (unit axis × angle, rad)."""
+    import numpy as np
+
     rx, ry, rz = float(rx), float(ry), float(rz)
     angle = math.sqrt(rx * rx + ry * ry + rz * rz)
     if angle == 0.0:
@@ -263,6 +276,8 @@ def pose_to_matrix(pose6: Sequence[float] | np.ndarray) -> np.ndarray:
 
 def matrix_to_pose(T: Sequence[Sequence[float]] | np.ndarray) -> np.ndarray:
     """Pose (x, y, z, roll, pitch, yaw) of a 4x4 homogeneous transform."""
+    import numpy as np
+
     R, p = _split4(T)
     return np.array((*p, *_rpy_of9(R)))
 

@@ -6,16 +6,23 @@ drawing (docs/KINEMATICS.md §8), each a little larger than the housing it stand
 capsule contains its link. The tool is one more capsule from the flange to the TCP (the TCP
 offset), with a radius the user sets (a gripper is wider than a pen).
 
-Lengths mm, angles rad, numpy arrays; no I/O.
+Lengths mm, angles rad; numpy arrays for many joint vectors, plain floats for one
+(:func:`segments_at`: the same formulas, no numpy import). No I/O.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
+from .arm import A2, A3, D1, D4, _fk_tcp, _offset_parts
+from .rotations import _rotv
 
-from .arm import A2, A3, D1, D4
+if TYPE_CHECKING:
+    import numpy as np
+
+Point = tuple[float, float, float]
 
 #: The links as capsules: name and radius (mm). "base" is fixed to the mounting face.
 LINKS: tuple[tuple[str, float], ...] = (
@@ -40,36 +47,59 @@ def segments(joints: Sequence[Sequence[float]] | np.ndarray,
     origins (docs/KINEMATICS.md §2), worked out in closed form: the upper arm and the forearm
     move in the vertical plane at azimuth q1, the forearm's offset turned q3 - q2 from the
     horizontal; the flange and the TCP as batch.fk_many gives them."""
+    import numpy as np
+
     from .batch import fk_many
 
     q = np.atleast_2d(np.asarray(joints, dtype=float))
     if q.shape[1] != 6:
         raise ValueError("expected 6 joint angles per row")
     n = len(q)
-    c1, s1 = np.cos(q[:, 0]), np.sin(q[:, 0])
-    s2, c2 = np.sin(q[:, 1]), np.cos(q[:, 1])
     b = q[:, 2] - q[:, 1]
-    cb, sb = np.cos(b), np.sin(b)
+    elbow, tip, wrist = _chain(np.cos(q[:, 0]), np.sin(q[:, 0]), np.cos(q[:, 1]), np.sin(q[:, 1]),
+                               np.cos(b), np.sin(b))
     out = np.empty((n, 6, 2, 3))
     out[:, 0, 0] = 0.0
     out[:, 0, 1] = (0.0, 0.0, D1)  # the mounting face to the shoulder
     out[:, 1, 0] = (0.0, 0.0, D1)
-    # the elbow: A2 along the upper arm, q2 from the vertical in the arm's plane
-    radial = A2 * s2
-    elbow = np.stack((radial * c1, radial * s1, D1 + A2 * c2), axis=1)
-    out[:, 1, 1] = out[:, 2, 0] = elbow
-    tip = elbow + A3 * np.stack((cb * c1, cb * s1, sb), axis=1)  # the forearm's offset
-    out[:, 2, 1] = out[:, 3, 0] = tip
-    wrist = tip + D4 * np.stack((sb * c1, sb * s1, -cb), axis=1)  # down the forearm
-    out[:, 3, 1] = out[:, 4, 0] = wrist
+    out[:, 1, 1] = out[:, 2, 0] = np.stack(elbow, axis=1)
+    out[:, 2, 1] = out[:, 3, 0] = np.stack(tip, axis=1)
+    out[:, 3, 1] = out[:, 4, 0] = np.stack(wrist, axis=1)
     _, flange = fk_many(q)
     out[:, 4, 1] = out[:, 5, 0] = flange
     out[:, 5, 1] = flange if tcp_offset is None else fk_many(q, list(tcp_offset))[1]
     return out
 
 
+def segments_at(joints: Sequence[float], tcp_offset: Sequence[float] | None = None) -> list[tuple[Point, Point]]:
+    """segments() of one joint vector (rad) in plain floats: each link's (start, end)."""
+    q1, q2, q3 = float(joints[0]), float(joints[1]), float(joints[2])
+    elbow, tip, wrist = _chain(math.cos(q1), math.sin(q1), math.cos(q2), math.sin(q2),
+                               math.cos(q3 - q2), math.sin(q3 - q2))
+    R, flange = _fk_tcp(joints, None)
+    off = _offset_parts(tcp_offset)
+    tcp = flange if off is None else tuple(f + d for f, d in zip(flange, _rotv(R, off[1])))
+    shoulder = (0.0, 0.0, D1)
+    return [((0.0, 0.0, 0.0), shoulder), (shoulder, elbow), (elbow, tip), (tip, wrist), (wrist, flange),
+            (flange, tcp)]
+
+
+def _chain(c1: Any, s1: Any, c2: Any, s2: Any, cb: Any, sb: Any) -> tuple[Any, Any, Any]:
+    """The elbow, the end of the forearm's offset and the wrist centre (each (x, y, z)) from the
+    cosines and sines of q1, q2 and b = q3 - q2: plain arithmetic, for floats or numpy arrays.
+    The upper arm and the forearm move in the vertical plane at azimuth q1, the forearm's offset
+    turned b from the horizontal (docs/KINEMATICS.md §2)."""
+    radial = A2 * s2  # the elbow: A2 along the upper arm, q2 from the vertical in the arm's plane
+    ex, ey, ez = radial * c1, radial * s1, D1 + A2 * c2
+    tx, ty, tz = ex + A3 * (cb * c1), ey + A3 * (cb * s1), ez + A3 * sb  # the forearm's offset
+    wx, wy, wz = tx + D4 * (sb * c1), ty + D4 * (sb * s1), tz + D4 * -cb  # down the forearm
+    return (ex, ey, ez), (tx, ty, tz), (wx, wy, wz)
+
+
 def radii(tool_radius: float | None = None) -> np.ndarray:
     """(6,): each capsule's radius (mm), the tool's as given."""
+    import numpy as np
+
     r = np.array([radius for _, radius in LINKS])
     if tool_radius is not None:
         r[TOOL] = tool_radius
