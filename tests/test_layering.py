@@ -75,7 +75,7 @@ ALLOWED = {
     "records": set(),
     "paths": {"errors"},
     "protocol": {"errors", "records"},
-    "kinematics": {"protocol.units"},
+    "kinematics": {"protocol.units", "records"},  # records: the scene's values without dataclasses
     "client": {"protocol", "errors", "records", "kinematics.geometry"},
     "sim": {"protocol", "kinematics", "errors", "records", "paths"},
     "app": {"protocol", "client", "errors", "records", "paths", "kinematics.geometry",

@@ -115,7 +115,7 @@ def merged(base: Scene | None, extra: Scene | None) -> Scene | None:
     """`extra`'s objects beside `base`'s (a recipe's own scene in the cell's); the larger margin."""
     if base is None or extra is None:
         return base or extra
-    from dataclasses import replace
+    from ..kinematics.keepout import Scene
 
     names = set(base.names())
     clash = [o.name for o in extra.objects if o.name in names]
@@ -123,8 +123,7 @@ def merged(base: Scene | None, extra: Scene | None) -> Scene | None:
         raise BadInput(f"{extra.source or 'the recipe'}: object {clash[0]!r} is in the scene already "
                        f"({base.source or 'the cell'}); give it another name")
     tool = extra.tool_radius if extra.tool_radius is not None else base.tool_radius
-    return replace(base, objects=base.objects + extra.objects, margin=max(base.margin, extra.margin),
-                   tool_radius=tool)
+    return Scene(base.objects + extra.objects, max(base.margin, extra.margin), tool, base.source)
 
 
 def contacts_at(scene: Scene, joints: Sequence[float], tcp_offset: Sequence[float] | None) -> list[Contact]:

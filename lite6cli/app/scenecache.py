@@ -4,8 +4,9 @@ Why: a one-off move with a scene would otherwise import and run a YAML reader on
 which costs more than the keep-out check itself (docs/KINEMATICS.md §8). The entry is used only
 when the file's text is exactly the text it was read from, and the scene is checked again from
 the document every time (kinematics.keepout.parse), so the cache never decides what a scene is.
-One small JSON file per scene path, 0600 in a 0700 folder (paths.write_atomically); a cache
-that cannot be read or written is only slower.
+One small file per scene path holding a Python literal (read by ast.literal_eval, which runs
+nothing; `ast` is loaded already where json would cost an import), 0600 in a 0700 folder
+(paths.write_atomically); a cache that cannot be read or written is only slower.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ def _file(folder: str, path: str) -> tuple[str, str]:
     import zlib  # a C module: cheaper than hashlib for naming a file
 
     key = os.path.abspath(path)
-    return os.path.join(folder, f"scene-{zlib.crc32(key.encode()):08x}.json"), key
+    return os.path.join(folder, f"scene-{zlib.crc32(key.encode()):08x}.txt"), key
 
 
 def lookup(folder: str, path: str, text: str) -> Any:
@@ -34,11 +35,11 @@ def lookup(folder: str, path: str, text: str) -> Any:
             raw = f.read()
     except (OSError, UnicodeDecodeError):
         return MISSING
-    import json
+    import ast
 
     try:
-        entry = json.loads(raw)
-    except ValueError:
+        entry = ast.literal_eval(raw)
+    except (ValueError, TypeError, SyntaxError, MemoryError, RecursionError):
         return MISSING
     if not isinstance(entry, dict) or entry.get("path") != key or entry.get("text") != text or "data" not in entry:
         return MISSING
@@ -46,18 +47,18 @@ def lookup(folder: str, path: str, text: str) -> Any:
 
 
 def store(folder: str, path: str, text: str, data: Any) -> None:
-    """Keep `data`, the document read from `text` at `path`, when JSON holds it exactly."""
+    """Keep `data`, the document read from `text` at `path`, when a literal holds it exactly."""
     if len(text) > MAX_TEXT:
         return
-    import json
+    import ast
 
     try:
-        if json.loads(json.dumps(data)) != data:  # YAML has more kinds of value than JSON
+        if ast.literal_eval(repr(data)) != data:  # YAML has more kinds of value (dates, ...)
             return
-    except (TypeError, ValueError):
+    except (ValueError, TypeError, SyntaxError, MemoryError, RecursionError):
         return
     name, key = _file(folder, path)
     try:
-        write_atomically(name, json.dumps({"path": key, "text": text, "data": data}))
+        write_atomically(name, repr({"path": key, "text": text, "data": data}))
     except OSError:
         pass

@@ -18,8 +18,9 @@ Lengths mm, angles rad; no I/O.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
+
+from ..records import Record
 
 if TYPE_CHECKING:
     import numpy as np
@@ -46,18 +47,18 @@ class _Floats:
 FLOATS: Any = _Floats()
 
 
-@dataclass(frozen=True)
-class Solid:
+class Solid(Record):
     """One solid of a scene. kind 'box': `size` (x, y, z) about `center`, turned `yaw` about z;
     'cylinder': `center` the centre of its base, along +z for `height`; 'sphere': `radius` about
-    `center`."""
+    `center`. A value (records.Record: a dataclass would cost a one-off move its import)."""
 
-    kind: str
-    center: tuple[float, float, float]
-    size: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    radius: float = 0.0
-    height: float = 0.0
-    yaw: float = 0.0
+    __slots__ = ("kind", "center", "size", "radius", "height", "yaw")
+
+    def __init__(self, kind: str, center: tuple[float, float, float],
+                 size: tuple[float, float, float] = (0.0, 0.0, 0.0), radius: float = 0.0, height: float = 0.0,
+                 yaw: float = 0.0) -> None:
+        self.kind, self.center, self.size = kind, center, size
+        self.radius, self.height, self.yaw = radius, height, yaw
 
     def bounding(self) -> tuple[np.ndarray, float]:
         """Centre and radius of a sphere holding the solid."""

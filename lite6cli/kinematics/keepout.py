@@ -21,12 +21,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # numpy is imported where an array is made: plain floats need none
     import numpy as np
 
+from ..records import Record
 from . import solids
 from .contact import FLOATS, Solid, nearest_on_segment, segment_distance
 
@@ -51,35 +51,43 @@ class SceneError(ValueError):
         self.message = message
 
 
-@dataclass(frozen=True)
-class Obstacle:
-    name: str
-    solid: Solid
-    allow_tool: bool = False
+class Obstacle(Record):
+    __slots__ = ("name", "solid", "allow_tool")
+
+    def __init__(self, name: str, solid: Solid, allow_tool: bool = False) -> None:
+        self.name, self.solid, self.allow_tool = name, solid, allow_tool
 
 
-@dataclass(frozen=True)
-class Scene:
-    objects: tuple[Obstacle, ...] = ()
-    margin: float = 0.0
-    tool_radius: float | None = None
-    source: str = field(default="", compare=False)
+class Scene(Record):
+    """The named solids, the margin (mm) kept clear of each, the tool capsule's radius (None: the
+    default) and where it was read from (not part of its value). Records, not dataclasses: a
+    one-off move would pay for the dataclasses import (records.py)."""
+
+    __slots__ = ("objects", "margin", "tool_radius", "source")
+
+    def __init__(self, objects: tuple[Obstacle, ...] = (), margin: float = 0.0, tool_radius: float | None = None,
+                 source: str = "") -> None:
+        self.objects, self.margin, self.tool_radius, self.source = objects, margin, tool_radius, source
+
+    def _record_values(self) -> tuple:
+        return self.objects, self.margin, self.tool_radius
 
     def names(self) -> list[str]:
         return [o.name for o in self.objects]
 
 
-@dataclass(frozen=True)
-class Contact:
-    """Where a path first comes closer to an object than the margin allows."""
+class Contact(Record):
+    """Where a path first comes closer to an object than the margin allows: the sample (index
+    into the path's samples), fraction (0 at the start of the path, 1 at its end), link, obstacle,
+    point (on the link's axis, nearest the object; mm, base frame), clearance (mm, surface to
+    surface at the sample; negative: inside) and margin (the scene's, plus half the sampling step)."""
 
-    sample: int  # index into the path's samples
-    fraction: float  # 0 at the start of the path, 1 at its end
-    link: str
-    obstacle: str
-    point: tuple[float, float, float]  # on the link's axis, nearest the object (mm, base frame)
-    clearance: float  # mm, surface to surface at the sample (negative: inside)
-    margin: float = 0.0  # the scene's, plus half the sampling step
+    __slots__ = ("sample", "fraction", "link", "obstacle", "point", "clearance", "margin")
+
+    def __init__(self, sample: int, fraction: float, link: str, obstacle: str, point: tuple[float, float, float],
+                 clearance: float, margin: float = 0.0) -> None:
+        self.sample, self.fraction, self.link, self.obstacle = sample, fraction, link, obstacle
+        self.point, self.clearance, self.margin = point, clearance, margin
 
     def describe(self, along: bool = True) -> str:
         """'the forearm would hit 'post' at ...' (`along`: a move's), or '... touches ...' (a pose's)."""

@@ -94,17 +94,19 @@ def test_a_damaged_or_foreign_entry_is_not_used(tmp_path):
     scenes.load(str(path), cache=cache)
     (entry,) = os.listdir(cache)
     with open(os.path.join(cache, entry), "w") as f:
-        f.write("{not json")
+        f.write("{not a literal")
     assert scenecache.lookup(cache, str(path), SCENE) is scenecache.MISSING
     assert scenes.load(str(path), cache=cache).names() == ["table", "post"]
     # an entry for another file of the same text is not this file's
     assert scenecache.lookup(cache, str(tmp_path / "other.yaml"), SCENE) is scenecache.MISSING
 
 
-def test_a_document_json_cannot_hold_is_not_kept(tmp_path):
+def test_a_document_a_literal_cannot_hold_is_not_kept(tmp_path):
     from lite6cli.app import scenecache
 
     cache = str(tmp_path / "cache")
-    scenecache.store(cache, str(tmp_path / "s.yaml"), "margin: 1", {"margin": {1, 2}})
-    scenecache.store(cache, str(tmp_path / "t.yaml"), "x", {1: "an int key"})
+    import datetime
+
+    scenecache.store(cache, str(tmp_path / "s.yaml"), "when: 2026-12-22", {"when": datetime.date(2026, 12, 22)})
+    scenecache.store(cache, str(tmp_path / "t.yaml"), "x: .nan", {"x": float("nan")})
     assert not os.path.exists(cache) or os.listdir(cache) == []

@@ -1,9 +1,13 @@
 """Keep-out check cost: one move's path checked against a 20-object scene, and 1,000 moves.
 
 Targets (docs/KINEMATICS.md §8): the check adds at most 10 ms to a one-off `move line`, and at
-most 1 s to a 1,000-move recipe's check. Baselines measured in the same run: the same moves'
-path sampling alone (IK along the line; what the reach checks need anyway) and an empty scene.
-Run: python tests/bench/bench_keepout.py
+most 1 s to a 1,000-move recipe's check. Baselines measured in the same run:
+- one_off: whole processes, `lite6 -r tcp://... move line` (and `--check-only`) on a served
+  simulator with and without `--scene` (20 objects), interleaved pairs, median CPU and wall;
+- recipe_check: `lite6 recipe check` of 1,000 moves with and without the scene, interleaved;
+- main: in process, the path sampling alone, the pointwise and the vectorised check of one path,
+  and 1,000 paths checked against an empty scene.
+Run: python tests/bench/bench_keepout.py [--runs N] [--only one_off|recipe_check|main]
 """
 
 from __future__ import annotations
@@ -40,6 +44,70 @@ def scene_data(n: int) -> dict:
     return {"margin": 10, "objects": objects}
 
 
+def _timed(cmd: list[str], env: dict[str, str]) -> tuple[float, float]:
+    """(CPU, wall) seconds of one process; it must succeed."""
+    import resource
+    import subprocess
+    import time
+
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    r = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    assert r.returncode == 0, (cmd, r.stdout, r.stderr)
+    return r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime, wall
+
+
+def one_off(runs: int = 15) -> None:
+    """A one-off `move line` (and `--check-only`) as a whole process, with and without the
+    20-object scene, on a served simulator (a real arm's client: no simulator in the process)."""
+    import json
+    import os
+    import statistics
+    import subprocess
+    import tempfile
+
+    from tests.ports import free_control_port
+
+    tmp = Path(tempfile.mkdtemp(prefix="bench_keepout_"))
+    env = {**os.environ, "XDG_STATE_HOME": str(tmp / "state"), "XDG_CONFIG_HOME": str(tmp / "config")}
+    for name in ("PYTHONDONTWRITEBYTECODE", "LITE6_SIM_INPROCESS", "LITE6_SCENE", "LITE6_ROBOT"):
+        env.pop(name, None)
+    (tmp / "scene.yaml").write_text(json.dumps(scene_data(20)))  # JSON is YAML
+    port = free_control_port()
+    lite6 = [sys.executable, "-m", "lite6cli"]
+    server = subprocess.Popen(lite6 + ["sim", "serve", "--port", str(port), "--speed", "1000"], env=env,
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        assert server.stdout is not None and "listening" in server.stdout.readline()
+        base = lite6 + ["-r", f"tcp://127.0.0.1:{port}"]
+        _timed(base + ["enable"], env)
+        _timed(base + ["move", "joint", "0", "20", "60", "0", "40", "0"], env)
+        # back and forth along a 128 mm line clear of every object
+        there, back = ["250", "120", "220", "180", "0", "0"], ["281.348", "0", "251.309", "180", "0", "0"]
+        for label, extra in (("move line", []), ("move line --check-only", ["--check-only"])):
+            times: dict[str, list[tuple[float, float]]] = {"without": [], "with": []}
+            for i in range(runs + 1):
+                for name, scene_args in (("without", []), ("with", ["--scene", str(tmp / "scene.yaml")])):
+                    # each timed command makes the same move from the same place (the line there;
+                    # untimed, the arm goes back)
+                    t = _timed(base + scene_args + ["move", "line", *there] + extra, env)
+                    if not extra:
+                        _timed(base + ["move", "line", *back], env)
+                    if i:  # the first pair fills the file cache and the scene's kept document
+                        times[name].append(t)
+            cpu = {k: statistics.median(c for c, _ in v) for k, v in times.items()}
+            wall = {k: statistics.median(w for _, w in v) for k, v in times.items()}
+            print(f"one-off {label} (median of {runs} interleaved pairs): CPU {cpu['with'] * 1e3:.0f} ms with the "
+                  f"20-object scene vs {cpu['without'] * 1e3:.0f} ms without, adds {(cpu['with'] - cpu['without']) * 1e3:.0f} ms; "
+                  f"wall {wall['with'] * 1e3:.0f} vs {wall['without'] * 1e3:.0f} ms, adds "
+                  f"{(wall['with'] - wall['without']) * 1e3:.0f} ms (target <= 10 ms)")
+    finally:
+        server.terminate()
+        server.wait(10)
+
+
 def main() -> None:
     s20, empty = scene(20), keepout.Scene()
     q0 = np.radians([0, 20, 60, 0, 40, 0])
@@ -57,9 +125,13 @@ def main() -> None:
     t_line = best(lambda: keepout.first_contact(s20, sample_line()), 7)
     t_joint = best(lambda: keepout.first_contact(s20, keepout.joint_path(q0, joint_end)), 7)
     t_empty = best(lambda: keepout.first_contact(empty, sample_line()), 7)
+    t_point = best(lambda: keepout.first_contact_pointwise(s20, path_line), 7)
+    t_vector = best(lambda: keepout.contacts(s20, np.asarray(path_line), first_only=True), 7)
     print(f"move line ({len(path_line)} samples): path sampling {t_sample * 1e3:.2f} ms; "
           f"with the check against 20 objects {t_line * 1e3:.2f} ms (empty scene {t_empty * 1e3:.2f} ms); "
           f"the check adds {(t_line - t_sample) * 1e3:.2f} ms (target <= 10 ms)")
+    print(f"  its check alone: point by point {t_point * 1e3:.2f} ms, vectorised {t_vector * 1e3:.2f} ms "
+          f"(numpy loaded; POINTWISE_SAMPLES = {keepout.POINTWISE_SAMPLES})")
     print(f"move joint ({len(path_joint)} samples): sampled and checked against 20 objects in {t_joint * 1e3:.2f} ms")
 
     # 1,000 moves: alternating joint and line moves between four poses (a pick-and-place cycle)
@@ -88,9 +160,7 @@ def recipe_check(moves: int = 1000) -> None:
     """`lite6 recipe check` of a 1,000-move recipe (bench_plot's) with and without the 20 objects."""
     import json
     import os
-    import subprocess
     import tempfile
-    import time
 
     from tests.bench.bench_plot import recipe
 
@@ -100,18 +170,26 @@ def recipe_check(moves: int = 1000) -> None:
     (tmp / "many.yaml").write_text(recipe(moves))
     (tmp / "scene.yaml").write_text(json.dumps(scene_data(20)))  # JSON is YAML
     base = [sys.executable, "-m", "lite6cli", "recipe", "check", str(tmp / "many.yaml"), "--dry-run"]
-    times: dict[str, list[float]] = {"without": [], "with": []}
+    times: dict[str, list[tuple[float, float]]] = {"without": [], "with": []}
     for _ in range(3):  # interleaved: the machine is shared
         for label, extra in (("without", []), ("with", ["--scene", str(tmp / "scene.yaml")])):
-            t0 = time.perf_counter()
-            r = subprocess.run(base[:3] + extra + base[3:], env=env, capture_output=True, text=True)
-            times[label].append(time.perf_counter() - t0)
-            assert r.returncode == 0, r.stderr
-    a, b = min(times["without"]), min(times["with"])
-    print(f"recipe check of {moves} moves: {a:.2f} s without a scene, {b:.2f} s with 20 objects; "
-          f"the check adds {b - a:.2f} s (target <= 1 s)")
+            times[label].append(_timed(base[:3] + extra + base[3:], env))
+    (ca, a), (cb, b) = (min(times[k], key=lambda t: t[1]) for k in ("without", "with"))
+    print(f"recipe check of {moves} moves (the fastest of 3 interleaved): {a:.2f} s without a scene, {b:.2f} s "
+          f"with 20 objects, the check adds {b - a:.2f} s (target <= 1 s); CPU {ca:.2f} s and {cb:.2f} s, "
+          f"adds {cb - ca:.2f} s")
 
 
 if __name__ == "__main__":
-    recipe_check()
-    main()
+    import argparse
+
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--runs", type=int, default=15, help="interleaved pairs of the one-off commands")
+    ap.add_argument("--only", choices=("one_off", "recipe_check", "main"))
+    args = ap.parse_args()
+    if args.only in (None, "one_off"):
+        one_off(args.runs)
+    if args.only in (None, "recipe_check"):
+        recipe_check()
+    if args.only in (None, "main"):
+        main()
