@@ -193,8 +193,9 @@ def _check_base(scene: Scene) -> None:
     (a, b), = solids.segments_at([0.0] * 6)[solids.BASE:solids.BASE + 1]
     radius = solids.LINKS[solids.BASE][1]
     d = (b[0] - a[0], b[1] - a[1], b[2] - a[2])
+    reach = _box_of((a, b), radius + scene.margin)
     for ob in scene.objects:
-        if _under_base(ob):
+        if _under_base(ob) or not _overlap(reach, _flat(ob.solid.extent())):  # boxes apart: clear
             continue
         if nearest_on_segment(ob.solid, a, d)[0] - radius < scene.margin:
             raise SceneError(f"objects.{ob.name}", "overlaps the arm's base (it stands at the origin, "
@@ -483,7 +484,10 @@ def first_contact_pointwise(scene: Scene, joints: Sequence[Sequence[float]] | np
     radii = [r + 0.5 * STEP_MM for _, r in solids.LINKS]
     if scene.tool_radius is not None:
         radii[solids.TOOL] = scene.tool_radius + 0.5 * STEP_MM
-    segs = [solids.segments_at(q, tcp_offset) for q in rows]
+    from .arm import _offset_parts
+
+    offset = _offset_parts(tcp_offset)
+    segs = [solids.segments_with(q, offset) for q in rows]
     # each link's box over the whole path, grown by its radius
     reach = [_box_of([p for sample in segs for p in sample[link]], radii[link]) for link in range(len(radii))]
     pairs: list[list[tuple[int, Solid, tuple[float, ...]]]] = []  # per object: (link, solid, its box)
@@ -525,6 +529,10 @@ def _box_of(points: Sequence[Sequence[float]], grow: float) -> tuple[float, ...]
     """(x lo, y lo, z lo, x hi, y hi, z hi) of the points, grown by `grow`."""
     xs, ys, zs = zip(*points)
     return (min(xs) - grow, min(ys) - grow, min(zs) - grow, max(xs) + grow, max(ys) + grow, max(zs) + grow)
+
+
+def _flat(extent: tuple[tuple[float, float, float], tuple[float, float, float]]) -> tuple[float, ...]:
+    return (*extent[0], *extent[1])
 
 
 def _overlap(a: tuple[float, ...], b: tuple[float, ...]) -> bool:

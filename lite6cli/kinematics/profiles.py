@@ -8,12 +8,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 from typing import TYPE_CHECKING as _TYPE_CHECKING
 
 if _TYPE_CHECKING:  # numpy is imported where an array is made: plain floats need none
     import numpy as np
 
+from ..records import Record
 from .arm import JOINT_LIMITS, MAX_JOINT_ACC, MAX_JOINT_SPEED, MAX_TCP_SPEED, _ik_core
 from .rotations import (
     Rot9,
@@ -41,25 +41,25 @@ def trapezoid_duration(distance: float, vmax: float, amax: float) -> float:
     return Trapezoid(distance, vmax, amax).duration
 
 
-@dataclass(frozen=True)
-class Trapezoid:
+class Trapezoid(Record):
     """Rest-to-rest trapezoidal profile from 0 to ``distance`` (may be negative).
 
     ``t_acc`` is the acceleration (and deceleration) time, ``t_cruise`` the
-    constant-speed time, ``v_peak`` the highest speed reached (≤ vmax).
+    constant-speed time, ``v_peak`` the highest speed reached (≤ vmax). A value
+    (records.Record: the keep-out check of a one-off move loads this module, and a
+    dataclass would cost it the dataclasses import).
     """
 
-    distance: float
-    vmax: float
-    amax: float
+    __slots__ = ("distance", "vmax", "amax", "v_peak", "t_acc", "t_cruise")
 
-    def __post_init__(self) -> None:
-        if not (self.vmax > 0.0 and self.amax > 0.0):
+    def __init__(self, distance: float, vmax: float, amax: float) -> None:
+        if not (vmax > 0.0 and amax > 0.0):
             raise ValueError("vmax and amax must be positive")
-        if math.isinf(self.vmax) and math.isinf(self.amax):
+        if math.isinf(vmax) and math.isinf(amax):
             raise ValueError("vmax and amax cannot both be infinite")
-        d = abs(float(self.distance))
-        v, a = float(self.vmax), float(self.amax)
+        self.distance, self.vmax, self.amax = distance, vmax, amax
+        d = abs(float(distance))
+        v, a = float(vmax), float(amax)
         if d == 0.0:
             vp, ta, tc = 0.0, 0.0, 0.0
         elif d >= v * v / a:
@@ -67,13 +67,7 @@ class Trapezoid:
         else:
             vp = _sqrt(a * d)
             ta, tc = vp / a, 0.0
-        object.__setattr__(self, "v_peak", vp)
-        object.__setattr__(self, "t_acc", ta)
-        object.__setattr__(self, "t_cruise", tc)
-
-    v_peak: float = field(init=False, default=0.0)
-    t_acc: float = field(init=False, default=0.0)
-    t_cruise: float = field(init=False, default=0.0)
+        self.v_peak, self.t_acc, self.t_cruise = vp, ta, tc
 
     @property
     def duration(self) -> float:

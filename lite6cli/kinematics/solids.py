@@ -16,7 +16,7 @@ import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
-from .arm import A2, A3, D1, D4, _fk_tcp, _offset_parts
+from .arm import A2, A3, D1, D4, _flange_of, _offset_parts
 from .rotations import _rotv
 
 if TYPE_CHECKING:
@@ -73,12 +73,22 @@ def segments(joints: Sequence[Sequence[float]] | np.ndarray,
 
 def segments_at(joints: Sequence[float], tcp_offset: Sequence[float] | None = None) -> list[tuple[Point, Point]]:
     """segments() of one joint vector (rad) in plain floats: each link's (start, end)."""
-    q1, q2, q3 = float(joints[0]), float(joints[1]), float(joints[2])
-    elbow, tip, wrist = _chain(math.cos(q1), math.sin(q1), math.cos(q2), math.sin(q2),
-                               math.cos(q3 - q2), math.sin(q3 - q2))
-    R, flange = _fk_tcp(joints, None)
-    off = _offset_parts(tcp_offset)
-    tcp = flange if off is None else tuple(f + d for f, d in zip(flange, _rotv(R, off[1])))
+    return segments_with(joints, _offset_parts(tcp_offset))
+
+
+def segments_with(joints: Sequence[float], offset: Any) -> list[tuple[Point, Point]]:
+    """segments_at with the TCP offset already split (arm._offset_parts: once for a whole path)."""
+    q1, q2, q3, q4, q5, q6 = joints
+    b = q3 - q2
+    c1, s1, c2, s2, cb, sb = math.cos(q1), math.sin(q1), math.cos(q2), math.sin(q2), math.cos(b), math.sin(b)
+    elbow, tip, wrist = _chain(c1, s1, c2, s2, cb, sb)
+    R, flange = _flange_of(c1, s1, cb, sb, c2, s2, math.cos(q4), math.sin(q4), math.cos(q5), math.sin(q5),
+                           math.cos(q6), math.sin(q6))
+    if offset is None:
+        tcp = flange
+    else:
+        d = _rotv(R, offset[1])
+        tcp = (flange[0] + d[0], flange[1] + d[1], flange[2] + d[2])
     shoulder = (0.0, 0.0, D1)
     return [((0.0, 0.0, 0.0), shoulder), (shoulder, elbow), (elbow, tip), (tip, wrist), (wrist, flange),
             (flange, tcp)]

@@ -93,15 +93,15 @@ def test_a_damaged_or_foreign_entry_is_not_used(tmp_path):
     path.write_text(SCENE)
     scenes.load(str(path), cache=cache)
     (entry,) = os.listdir(cache)
-    with open(os.path.join(cache, entry), "w") as f:
-        f.write("{not a literal")
+    with open(os.path.join(cache, entry), "wb") as f:
+        f.write(b"{not marshal")
     assert scenecache.lookup(cache, str(path), SCENE) is scenecache.MISSING
     assert scenes.load(str(path), cache=cache).names() == ["table", "post"]
     # an entry for another file of the same text is not this file's
     assert scenecache.lookup(cache, str(tmp_path / "other.yaml"), SCENE) is scenecache.MISSING
 
 
-def test_a_document_a_literal_cannot_hold_is_not_kept(tmp_path):
+def test_a_document_marshal_cannot_hold_is_not_kept(tmp_path):
     from lite6cli.app import scenecache
 
     cache = str(tmp_path / "cache")
