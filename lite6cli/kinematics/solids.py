@@ -65,9 +65,10 @@ def segments(joints: Sequence[Sequence[float]] | np.ndarray,
     out[:, 1, 1] = out[:, 2, 0] = np.stack(elbow, axis=1)
     out[:, 2, 1] = out[:, 3, 0] = np.stack(tip, axis=1)
     out[:, 3, 1] = out[:, 4, 0] = np.stack(wrist, axis=1)
-    _, flange = fk_many(q)
+    R, flange = fk_many(q)
     out[:, 4, 1] = out[:, 5, 0] = flange
-    out[:, 5, 1] = flange if tcp_offset is None else fk_many(q, list(tcp_offset))[1]
+    off = _offset_parts(tcp_offset)  # the TCP: the offset turned by the flange's rotation
+    out[:, 5, 1] = flange if off is None else flange + np.stack(_rotv(R.T, off[1]), axis=1)
     return out
 
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -21,7 +22,17 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from lite6cli.kinematics import fk, keepout  # noqa: E402
-from tests.bench.timing import best  # noqa: E402
+
+
+def best(fn, rounds: int = 3) -> float:
+    """The least CPU time (s) of `rounds` calls: this process's own, so a busy shared machine
+    (preemption) does not count (tests/bench/timing.best is wall time)."""
+    times = []
+    for _ in range(rounds):
+        t0 = time.process_time()
+        fn()
+        times.append(time.process_time() - t0)
+    return min(times)
 
 
 def scene(n: int) -> keepout.Scene:
@@ -45,14 +56,16 @@ def scene_data(n: int) -> dict:
 
 
 def _timed(cmd: list[str], env: dict[str, str]) -> tuple[float, float]:
-    """(CPU, wall) seconds of one process; it must succeed."""
+    """(CPU, wall) seconds of one process, run beside the state folder (so `-m lite6cli` is the
+    package on sys.path, not a checkout in the current folder); it must succeed."""
+    import os
     import resource
     import subprocess
-    import time
 
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    r = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    r = subprocess.run(cmd, env=env, capture_output=True, text=True,
+                       cwd=os.path.dirname(env["XDG_STATE_HOME"]))
     wall = time.perf_counter() - t0
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     assert r.returncode == 0, (cmd, r.stdout, r.stderr)
@@ -77,7 +90,7 @@ def one_off(runs: int = 15) -> None:
     (tmp / "scene.yaml").write_text(json.dumps(scene_data(20)))  # JSON is YAML
     port = free_control_port()
     lite6 = [sys.executable, "-m", "lite6cli"]
-    server = subprocess.Popen(lite6 + ["sim", "serve", "--port", str(port), "--speed", "1000"], env=env,
+    server = subprocess.Popen(lite6 + ["sim", "serve", "--port", str(port), "--speed", "1000"], env=env, cwd=tmp,
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         assert server.stdout is not None and "listening" in server.stdout.readline()
@@ -125,13 +138,14 @@ def main() -> None:
     t_line = best(lambda: keepout.first_contact(s20, sample_line()), 7)
     t_joint = best(lambda: keepout.first_contact(s20, keepout.joint_path(q0, joint_end)), 7)
     t_empty = best(lambda: keepout.first_contact(empty, sample_line()), 7)
-    t_point = best(lambda: keepout.first_contact_pointwise(s20, path_line), 7)
+    pointwise = getattr(keepout, "first_contact_pointwise", None)  # absent before it was written
+    t_point = best(lambda: pointwise(s20, path_line), 7) if pointwise else math.nan
     t_vector = best(lambda: keepout.contacts(s20, np.asarray(path_line), first_only=True), 7)
-    print(f"move line ({len(path_line)} samples): path sampling {t_sample * 1e3:.2f} ms; "
+    print(f"CPU, in process: move line ({len(path_line)} samples): path sampling {t_sample * 1e3:.2f} ms; "
           f"with the check against 20 objects {t_line * 1e3:.2f} ms (empty scene {t_empty * 1e3:.2f} ms); "
           f"the check adds {(t_line - t_sample) * 1e3:.2f} ms (target <= 10 ms)")
     print(f"  its check alone: point by point {t_point * 1e3:.2f} ms, vectorised {t_vector * 1e3:.2f} ms "
-          f"(numpy loaded; POINTWISE_SAMPLES = {keepout.POINTWISE_SAMPLES})")
+          f"(numpy loaded; POINTWISE_SAMPLES = {getattr(keepout, 'POINTWISE_SAMPLES', None)})")
     print(f"move joint ({len(path_joint)} samples): sampled and checked against 20 objects in {t_joint * 1e3:.2f} ms")
 
     # 1,000 moves: alternating joint and line moves between four poses (a pick-and-place cycle)
