@@ -12,7 +12,7 @@ tool capsule, never by the links.
 Paths are plain lists of joint rows (one implementation, on floats: a one-off command samples
 its move without importing numpy); the check runs vectorised (numpy) on a long path and point by
 point on a short one, on the same geometry (:mod:`.contact`, :mod:`.solids`), with the same
-verdict (tests/kinematics/test_keepout.py).
+verdict (tests/kinematics/test_keepout_pointwise.py).
 
 Lengths mm, angles rad; no I/O (the scene's YAML is read in app/scene.py and sim/).
 """
