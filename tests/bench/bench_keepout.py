@@ -22,18 +22,12 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from lite6cli.kinematics import fk, keepout  # noqa: E402
+from tests.bench.timing import best as wall_best  # noqa: E402
 
 
 def best(fn, rounds: int = 3) -> float:
-    """The least CPU time (s) of `rounds` calls: this process's own, so a busy shared machine
-    (preemption) does not count (tests/bench/timing.best is wall time)."""
-    times = []
-    for _ in range(rounds):
-        t0 = time.process_time()
-        fn()
-        times.append(time.process_time() - t0)
-    return min(times)
-
+    """The least CPU time (s) of `rounds` calls: a busy shared machine's preemption does not count."""
+    return wall_best(fn, rounds, clock=time.process_time)
 
 def scene(n: int) -> keepout.Scene:
     return keepout.parse(scene_data(n))

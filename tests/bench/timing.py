@@ -6,11 +6,12 @@ import time
 from collections.abc import Callable
 
 
-def best(fn: Callable[[], object], rounds: int = 3) -> float:
-    """The fastest of `rounds` calls, in seconds: the figure least disturbed by a busy machine."""
+def best(fn: Callable[[], object], rounds: int = 3, clock: Callable[[], float] = time.perf_counter) -> float:
+    """The fastest of `rounds` calls, in seconds: the figure least disturbed by a busy machine.
+    `clock=time.process_time` counts this process's CPU only (preemption on a shared machine not)."""
     times = []
     for _ in range(rounds):
-        t0 = time.perf_counter()
+        t0 = clock()
         fn()
-        times.append(time.perf_counter() - t0)
+        times.append(clock() - t0)
     return min(times)
