@@ -9,11 +9,11 @@ turns a contact into the refusal the user sees: exit 2, nothing sent.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 from ..errors import BadInput
+from .servocheck import SERVO, ServoCheck
 
 if TYPE_CHECKING:
     from ..kinematics.keepout import Contact, Scene
@@ -83,13 +83,9 @@ def load(path: str, cache: str | None = None) -> Scene:
     beside the exact text it was read from, so the next command with the same file reads no
     YAML (importing and running a YAML reader costs a one-off move more than its whole keep-out
     check, docs/KINEMATICS.md §8); the scene is checked again from it every time."""
-    try:
-        if os.path.getsize(path) > MAX_BYTES:
-            raise BadInput(f"{path}: over {MAX_BYTES:,} bytes; a scene is a short YAML file")
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise BadInput(f"cannot read the scene {path}: {getattr(exc, 'strerror', None) or exc}") from None
+    from ..paths import read_short_text
+
+    text = read_short_text(path, MAX_BYTES, "a scene", "the scene ")
     if cache is None:
         return parse_text(text, path)
     from . import scenecache
@@ -217,10 +213,14 @@ class SceneGuard:
     CLI, the shell, recipes, G-code and the Python API are checked by this one implementation.
     The scene is read on the first motion request (a read-only command never reads it)."""
 
-    def __init__(self, load_scene: Any) -> None:
+    def __init__(self, load_scene: Any, trajectory: Any = None) -> None:
         self._load = load_scene
         self._scene: Any = False
         self._queued_end: list[float] | None = None  # joints (rad) where the queued moves end
+        # the samples (rad) of the trajectory loaded on the target, or None where it cannot say
+        # (app/trajectory.py loaded_samples): called with the arm, on a playback only
+        self._trajectory = trajectory
+        self._servo = ServoCheck()  # a servo stream under way (app/servocheck.py)
 
     def scene(self) -> Any:
         if self._scene is False:
@@ -234,7 +234,16 @@ class SceneGuard:
         from ..kinematics import keepout
         from .calibration import current_offsets
 
+        if register in SERVO or register == "servo_stream":
+            self._queued_end = None  # a servo target does not queue: the arm is where it is
+            self._servo(arm, scene, register, params)
+            return
+        self._servo.reset()  # any other motion request ends a stream
         tcp, world = current_offsets(arm)
+        if register in _UNQUEUED:
+            self._queued_end = None  # these do not queue: the arm is where it is
+            self._unqueued(arm, scene, register, params, tcp)
+            return
         start = self._start(arm)
         path = _path(register, params, start, tcp, world)
         if path is None:  # a request that moves nothing, or one the reach checks refuse on their own
@@ -245,6 +254,41 @@ class SceneGuard:
         if not _check_only(params):
             self._queued_end = [float(v) for v in path[-1]]
 
+    def _unqueued(self, arm: Any, scene: Any, register: str, params: dict[str, Any], tcp: Sequence[float]) -> None:
+        """A velocity or a playback: the path it sweeps from where the arm is (docs/KINEMATICS.md §8)."""
+        from ..kinematics import keepout, sweeps
+
+        start = [float(v) for v in arm.joints()[:6]]
+        what = register.replace("_", " ")
+        duration = params.get("duration")
+        if register == "vc_set_jointv":
+            speeds = [float(v) for v in params["joint_speeds"][:6]]
+            if not any(speeds):
+                return  # a stop is never refused
+            path = sweeps.joint_velocity(start, speeds, duration, tcp_offset=tcp)
+            what = f"the joint velocity ({_for(duration, 'until a joint reaches its limit')})"
+        elif register == "vc_set_cartv":
+            speeds = [float(v) for v in params["speeds"][:6]]
+            if not any(speeds):
+                return
+            path = sweeps.tcp_velocity(start, speeds, bool(params.get("coord")), duration, tcp_offset=tcp)
+            what = f"the TCP velocity ({_for(duration, 'until it leaves the reach')})"
+        else:  # play_traj
+            samples = self._trajectory(arm) if self._trajectory is not None else None
+            if samples is None:
+                raise BadInput("traj play: the trajectory's samples are on the controller, which does not give "
+                               "them out, so lite6 cannot check the playback against the scene; nothing was sent",
+                               hint="play it with no scene in force, or on a simulator (`lite6 sim serve "
+                               "--scene FILE` stops it at a contact)")
+            if not samples:
+                return  # nothing loaded: the controller refuses the playback itself
+            rows = [*samples, samples[0]] if int(params.get("times", 1)) > 1 else list(samples)
+            path = sweeps.playback(start, rows, tcp)
+            what = f"the trajectory playback ({len(samples)} samples)"
+        found = keepout.first_contact_dense(scene, path, tcp)
+        if found is not None:
+            raise refusal(found[1], what)
+
     def _start(self, arm: Any) -> list[float]:
         """The joints the move starts from: where the queued moves end while the arm is busy."""
         if self._queued_end is not None:
@@ -252,6 +296,13 @@ class SceneGuard:
             if state == 1 or arm.request("get_cmdnum").params.get("cmdnum", 0) > 0:
                 return self._queued_end
         return [float(v) for v in arm.joints()[:6]]
+
+
+_UNQUEUED = ("vc_set_jointv", "vc_set_cartv", "play_traj")
+
+
+def _for(duration: Any, otherwise: str) -> str:
+    return f"for {float(duration):g} s" if duration is not None and duration > 0 else otherwise
 
 
 def _check_only(params: dict[str, Any]) -> bool:

@@ -230,6 +230,23 @@ def _between(a: Sequence[float], b: Sequence[float], reach: float) -> list[Row]:
     return [start] + [[x + d * (j / k) for x, d in zip(start, delta)] for j in range(1, k)]
 
 
+def densify(q: np.ndarray, tcp_offset: Sequence[float] | None = None) -> np.ndarray:
+    """_through for a numpy array of joint rows (a stream's targets, many at once): the same
+    rule, vectorised (tests/kinematics/test_keepout_pointwise.py holds the two to one answer)."""
+    import numpy as np
+
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    if len(q) < 2:
+        return q
+    dq = np.abs(np.diff(q, axis=0))
+    need = np.maximum(dq @ (np.array(_LEVER_LIST) + tool_length(tcp_offset)) / STEP_MM, dq.max(axis=1) / STEP_RAD)
+    steps = np.maximum(np.ceil(need), 1).astype(int)
+    if (steps == 1).all():
+        return q
+    pieces = [q[i] + (np.arange(k) / k)[:, None] * (q[i + 1] - q[i]) for i, k in enumerate(steps)]
+    return np.concatenate([*pieces, q[-1:]], axis=0)
+
+
 def _through(rows: Sequence[Sequence[float]], tcp_offset: Sequence[float] | None) -> list[Row]:
     """Joint rows with rows put in between wherever two neighbours are farther apart than the
     sampling bound."""

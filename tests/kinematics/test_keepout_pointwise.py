@@ -112,3 +112,14 @@ def test_sampling_and_the_short_check_import_no_numpy():
     r = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     assert r.stdout.split() == ["table", "None", "post", "False"]
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(joints, min_size=1, max_size=8), tcp)
+def test_densify_on_arrays_is_the_sampling_on_floats(rows, offset):
+    """keepout.densify (numpy rows: a stream's targets) puts in the rows joint_path's sampling
+    (plain floats) puts in: one rule, two number kinds."""
+    floats = keepout._through([list(r) for r in rows], offset)
+    arrays = keepout.densify(np.array(rows, dtype=float), offset)
+    assert arrays.shape == (len(floats), 6)
+    assert np.array_equal(arrays, np.array(floats))

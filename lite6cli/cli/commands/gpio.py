@@ -7,20 +7,15 @@ import click
 from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit, format_value, print_table
-from ...app.pins import CONTROLLER_PINS, TOOL_PINS
+from ...app.pins import CONTROLLER_PINS, IN_FUNCTIONS, OUT_FUNCTIONS, TOOL_PINS, function_name
 from ...protocol import toolio, units
-from ..options import NUMBER, NUMBERS, json_option, number
+from ..options import NUMBER, NUMBERS, check_option, json_option, number
 
 LEVEL = click.IntRange(0, 1)
 # pin numbers, for inputs and outputs alike (they are numbered the same way)
 TOOL_PIN = click.IntRange(TOOL_PINS[0], TOOL_PINS[-1])
 CTRL_PIN = click.IntRange(CONTROLLER_PINS[0], CONTROLLER_PINS[-1])
 ANALOG_CHANNEL = click.IntRange(0, toolio.CONTROLLER_ANALOG_OUTPUTS - 1)
-IN_FUNCTIONS = {"general": 0, "estop": 1, "protection-reset": 2, "offline-task": 11, "teach": 12,
-                "reduced": 13, "enable": 14}
-OUT_FUNCTIONS = {"general": 0, "estop": 1, "in-motion": 2, "has-error": 11, "has-warning": 12,
-                 "in-collision": 13, "in-teach": 14, "offline-task": 15, "in-reduced": 16, "enabled": 17,
-                 "estop-pressed": 18}
 DELAY = number(min=0, max=3600)
 # the SDK's sync=False: the write does not wait for the queued motion (docs/PROTOCOL.md §6.9)
 NOW = click.option("--now", is_flag=True, help="Switch at once, even mid-move (default: after the queued motion).")
@@ -34,6 +29,13 @@ def _pin_name(pin: int) -> str:
 
 def _tool_pin_name(pin: int) -> str:
     return f"TO{pin}"
+
+
+def _check(env: Environment, what: str, read, after) -> None:
+    """--check: what `read()` finds against what the command would set; nothing written."""
+    from ...app.converge import emit_check
+
+    emit_check(env, what, None if env.dry_run else read(), after)
 
 
 def _said_set(env: Environment, d: dict) -> None:
@@ -101,10 +103,13 @@ def tool_get(env: Environment) -> None:
 @click.argument("pin", type=TOOL_PIN)
 @click.argument("value", type=LEVEL)
 @NOW
+@check_option
 @json_option
 @click.pass_obj
-def tool_set(env: Environment, pin: int, value: int, now: bool) -> None:
+def tool_set(env: Environment, pin: int, value: int, now: bool, check: bool) -> None:
     """Set tool output TO<PIN> to VALUE (0 or 1), after the queued motion unless --now."""
+    if check:
+        return _check(env, _tool_pin_name(pin), lambda: env.arm().tool_io()["outputs"][pin], value)
     env.arm().set_tool_output(pin, value, now)
     emit(env, {"pin": _tool_pin_name(pin), "value": value, "now": now}, _said_set)
 
@@ -148,10 +153,13 @@ def ctrl_inputs(env: Environment) -> None:
 @click.argument("pin", type=CTRL_PIN)
 @click.argument("value", type=LEVEL)
 @NOW
+@check_option
 @json_option
 @click.pass_obj
-def ctrl_set(env: Environment, pin: int, value: int, now: bool) -> None:
+def ctrl_set(env: Environment, pin: int, value: int, now: bool, check: bool) -> None:
     """Set controller output PIN (0-15) to VALUE, after the queued motion unless --now."""
+    if check:
+        return _check(env, _pin_name(pin), lambda: env.arm().controller_io()["outputs"][pin], value)
     env.arm().set_controller_output(pin, value, now)
     emit(env, {"pin": _pin_name(pin), "value": value, "now": now}, _said_set)
 
@@ -161,11 +169,18 @@ def ctrl_set(env: Environment, pin: int, value: int, now: bool) -> None:
 @click.argument("channel", type=ANALOG_CHANNEL)
 @click.argument("volts", type=NUMBER)
 @NOW
+@check_option
 @json_option
 @click.pass_obj
-def ctrl_analog(env: Environment, channel: int, volts: float, now: bool) -> None:
+def ctrl_analog(env: Environment, channel: int, volts: float, now: bool, check: bool) -> None:
     """Set analog output AO<CHANNEL> to VOLTS (0-10 V), after the queued motion unless --now."""
     A.check(units.ANALOG_OUT_V, "VOLTS", volts)
+    if check:  # compared as the 12-bit words the controller keeps, shown in volts
+        def volts_of(raw: int) -> float:
+            return round(toolio.raw_to_analog(raw), 3)
+
+        return _check(env, f"AO{channel} (V)", lambda: volts_of(env.arm().controller_io()["analog_out_raw"][channel]),
+                      volts_of(toolio.analog_to_raw(volts)))
     raw = env.arm().set_analog_output(channel, volts, now)
     emit(env, {"channel": f"AO{channel}", "volts": volts, "raw": raw, "now": now},
          lambda e, d: e.stdout.write(f"AO{channel} = {volts:g} V (raw {raw}){' now' if now else ''}\n"))
@@ -174,10 +189,14 @@ def ctrl_analog(env: Environment, channel: int, volts: float, now: bool) -> None
 @controller.command("input-function", epilog="\b\nExample:\n  lite6 gpio controller input-function 8 general   # DI0 a plain input")
 @click.argument("pin", type=CTRL_PIN)
 @click.argument("function", type=click.Choice(tuple(IN_FUNCTIONS)))
+@check_option
 @json_option
 @click.pass_obj
-def ctrl_in_fun(env: Environment, pin: int, function: str) -> None:
+def ctrl_in_fun(env: Environment, pin: int, function: str, check: bool) -> None:
     """Configure what controller input PIN does."""
+    if check:
+        return _check(env, f"input {pin} function", lambda: function_name(
+            IN_FUNCTIONS, env.arm().controller_io()["input_functions"][pin]), function)
     env.arm().call("cgpio_set_in_fun", {"io": pin, "function": IN_FUNCTIONS[function]})
     emit(env, {"pin": pin, "function": function}, lambda e, d: e.stdout.write(f"input {pin}: {function}\n"))
 
@@ -186,10 +205,14 @@ def ctrl_in_fun(env: Environment, pin: int, function: str) -> None:
                     epilog="\b\nExample:\n  lite6 gpio controller output-function 10 in-motion   # DO2 high while the arm moves")
 @click.argument("pin", type=CTRL_PIN)
 @click.argument("function", type=click.Choice(tuple(OUT_FUNCTIONS)))
+@check_option
 @json_option
 @click.pass_obj
-def ctrl_out_fun(env: Environment, pin: int, function: str) -> None:
+def ctrl_out_fun(env: Environment, pin: int, function: str, check: bool) -> None:
     """Configure what controller output PIN signals."""
+    if check:
+        return _check(env, f"output {pin} function", lambda: function_name(
+            OUT_FUNCTIONS, env.arm().controller_io()["output_functions"][pin]), function)
     env.arm().call("cgpio_set_out_fun", {"io": pin, "function": OUT_FUNCTIONS[function]})
     emit(env, {"pin": pin, "function": function}, lambda e, d: e.stdout.write(f"output {pin}: {function}\n"))
 
@@ -217,10 +240,21 @@ def ctrl_analog_at(env: Environment, channel: int, volts: float, xyz, radius: fl
 @command.command("reset-on-stop", epilog="\b\nExample:\n  lite6 gpio reset-on-stop tool on")
 @click.argument("which", type=click.Choice(["controller", "tool"]))
 @click.argument("state", type=click.Choice(["on", "off"]))
+@check_option
 @json_option
 @click.pass_obj
-def reset_on_stop(env: Environment, which: str, state: str) -> None:
+def reset_on_stop(env: Environment, which: str, state: str, check: bool) -> None:
     """Reset the controller's or the tool's outputs whenever the arm stops."""
+    if check:
+        def now() -> str:
+            from ...protocol.reports import decode_report
+
+            frame = env.arm().report_once("rich")
+            rep = decode_report(frame) if frame else None
+            on = getattr(rep, "cgpio_reset_on_stop" if which == "controller" else "tgpio_reset_on_stop", None)
+            return "?" if on is None else "on" if on else "off"
+
+        return _check(env, f"{which} outputs reset on stop", now, state)
     env.arm().call("set_io_stop_reset", {"io_type": 0 if which == "controller" else 1, "on": int(state == "on")})
     emit(env, {"io": which, "reset_on_stop": state == "on"},
          lambda e, d: e.stdout.write(f"{which} outputs reset on stop: {state}\n"))
