@@ -210,13 +210,11 @@ def user_frame(arm: Arm, poses: Sequence[Sequence[float]], trust_y: bool = False
 
 def current_offsets(arm: Arm) -> tuple[list[float], list[float]]:
     """(TCP offset, world offset) now set, wire units; zeros where there is no report (dry run)."""
-    from ..protocol.reports import decode_report
+    from ..protocol.reports import report_field
 
     frame = arm.report_once("rich")
-    rep = decode_report(frame) if frame is not None else None
-    tcp = list(rep.tcp_offset) if rep is not None and rep.tcp_offset else [0.0] * 6
-    world = list(rep.world_offset) if rep is not None and rep.world_offset else [0.0] * 6
-    return tcp, world
+    tcp, world = ((report_field(frame, name) if frame is not None else None) for name in ("tcp_offset", "world_offset"))
+    return list(tcp or [0.0] * 6), list(world or [0.0] * 6)
 
 
 def apply(arm: Arm, what: str, offset: Sequence[float]) -> list[float]:

@@ -259,6 +259,19 @@ def decode_report(frame: bytes | memoryview, stream: str | None = None) -> Repor
     return Report(stream=stream, size=size, state=sm & 0x0F, mode=sm >> 4, **values)
 
 
+def report_field(frame: bytes | memoryview, name: str) -> tuple[Any, ...] | None:
+    """One fixed-size field of a normal or rich report frame, read where RICH places it without
+    decoding the rest (the keep-out check reads the TCP and world offsets on every move, and a
+    process's first decode_report builds its decoder, ~2 ms); None when the frame is too short."""
+    for f in RICH.fields:
+        if f.name == name:
+            offset = RICH.offset_of(name)
+            if len(frame) < offset + f.size:
+                return None
+            return struct.unpack_from((f.order or "<") + f.code(int(f.count)), frame, offset)
+    raise KeyError(name)
+
+
 def encode_report(report: Report | dict[str, Any], stream: str = "rich", size: int | None = None) -> bytes:
     """Encode a report in the layout of `stream` (default sizes 87, 145, 587)."""
     values = report.as_dict(present_only=False) if isinstance(report, Report) else dict(report)
