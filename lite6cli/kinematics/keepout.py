@@ -39,6 +39,7 @@ _LEVER_LIST = [v + 60.0 for v in (576.1, 576.1, 376.1, 61.5, 61.5, 0.0)]
 # is loaded already, on any path when it is not: importing numpy costs a one-off command ~100 ms,
 # more than the check of a path of thousands of samples (tests/bench/bench_keepout.py)
 POINTWISE_SAMPLES = 64
+_COARSE = 8  # rows between two the pointwise check looks at first
 _BASE_CONTACT_TOL = 1e-6  # mm: a solid whose top is this close to z = 0 is what the base stands on
 
 
@@ -504,20 +505,21 @@ def first_contact_pointwise(scene: Scene, joints: Sequence[Sequence[float]] | np
     from .arm import _offset_parts
 
     offset = _offset_parts(tcp_offset)
+    n = len(rows)
+    if n > 2 * _COARSE:
+        # a coarse look first: the capsules at every _COARSE-th row, grown by half the most any
+        # point of the arm travels between two of them (at every row in between, each point is
+        # within that of where it is at the nearer of the two); no object near them: clear
+        picks = [*range(0, n - 1, _COARSE), n - 1]
+        steps = [moved_at_most(a, b, tcp_offset) for a, b in zip(rows[:-1], rows[1:])]
+        grow = 0.5 * max(sum(steps[a:b]) for a, b in zip(picks[:-1], picks[1:]))
+        coarse = [solids.segments_with(rows[i], offset) for i in picks]
+        if not any(_near_pairs(scene, coarse, [r + grow for r in radii])):
+            return None
     segs = [solids.segments_with(q, offset) for q in rows]
-    # each link's box over the whole path, grown by its radius
-    reach = [_box_of([p for sample in segs for p in sample[link]], radii[link]) for link in range(len(radii))]
-    pairs: list[list[tuple[int, Solid, tuple[float, ...]]]] = []  # per object: (link, solid, its box)
-    for ob in scene.objects:
-        lo, hi = ob.solid.extent()
-        box = (*(v - margin for v in lo), *(v + margin for v in hi))
-        links = [link for link in range(len(radii))
-                 if not (link == solids.BASE and _under_base(ob)) and not (link == solids.TOOL and ob.allow_tool)
-                 and _overlap(reach[link], box)]
-        pairs.append([(link, ob.solid, box) for link in links])
+    pairs = _near_pairs(scene, segs, radii)
     if not any(pairs):
         return None
-    n = len(rows)
     for i, sample in enumerate(segs):
         for o, near in enumerate(pairs):
             best: tuple[float, int, tuple[float, float, float]] | None = None
@@ -540,6 +542,21 @@ def first_contact_pointwise(scene: Scene, joints: Sequence[Sequence[float]] | np
                 return Contact(i, i / max(n - 1, 1), solids.NAMES[link], scene.objects[o].name, point,
                                clearance + 0.5 * STEP_MM, margin + 0.5 * STEP_MM)
     return None
+
+
+def _near_pairs(scene: Scene, segs: list, radii: Sequence[float]) -> list[list[tuple[int, Solid, tuple[float, ...]]]]:
+    """Per object, the (link, solid, the object's box grown by the margin) whose link's box over
+    all of `segs` (each grown by its radius) meets that box; the links never tested left out."""
+    reach = [_box_of([p for sample in segs for p in sample[link]], radii[link]) for link in range(len(radii))]
+    pairs = []
+    for ob in scene.objects:
+        lo, hi = ob.solid.extent()
+        box = (*(v - scene.margin for v in lo), *(v + scene.margin for v in hi))
+        links = [link for link in range(len(radii))
+                 if not (link == solids.BASE and _under_base(ob)) and not (link == solids.TOOL and ob.allow_tool)
+                 and _overlap(reach[link], box)]
+        pairs.append([(link, ob.solid, box) for link in links])
+    return pairs
 
 
 def _box_of(points: Sequence[Sequence[float]], grow: float) -> tuple[float, ...]:
