@@ -18,7 +18,6 @@ from ..kinematics.geometry import rotate_rpy
 from ..paths import state_dir, write_atomically
 from ..protocol import units as arm_units
 from . import values as A
-from .settings import SETTINGS
 from .values import Units
 
 TYPE_CHECKING = False
@@ -211,18 +210,18 @@ def user_frame(arm: Arm, poses: Sequence[Sequence[float]], trust_y: bool = False
 
 def current_offsets(arm: Arm) -> tuple[list[float], list[float]]:
     """(TCP offset, world offset) now set, wire units; zeros where there is no report (dry run)."""
-    from ..protocol.reports import decode_report
+    from ..protocol.reports import report_field
 
     frame = arm.report_once("rich")
-    rep = decode_report(frame) if frame is not None else None
-    tcp = list(rep.tcp_offset) if rep is not None and rep.tcp_offset else [0.0] * 6
-    world = list(rep.world_offset) if rep is not None and rep.world_offset else [0.0] * 6
-    return tcp, world
+    tcp, world = ((report_field(frame, name) if frame is not None else None) for name in ("tcp_offset", "world_offset"))
+    return list(tcp or [0.0] * 6), list(world or [0.0] * 6)
 
 
 def apply(arm: Arm, what: str, offset: Sequence[float]) -> list[float]:
     """Set the TCP offset or the world offset (wire units), checked as `lite6 set` checks it, then
     ready again (the controller stops the arm on these settings)."""
+    from .settings import SETTINGS  # here: the keep-out check reads current_offsets on every move
+
     setting = SETTINGS["tcp-offset" if what == "tcp" else "world-offset"]
     register, params = setting.build(A.RADIANS, list(offset))
     arm.call(register, params)

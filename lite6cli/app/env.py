@@ -103,13 +103,14 @@ class Environment:
         """The keep-out scene in force (kinematics.keepout.Scene) or None; read once, on first use,
         so a command that moves nothing never reads it (app/scene.py)."""
         if self._scene is False:
+            from ..paths import state_dir
             from . import scene as scenes
             from .inventory import lookup
 
             host = lookup(self.robot, self.inventory_option, self.environ, self.config)
             own = host.vars.get("lite6_scene") if host is not None else None
             path = scenes.scene_file(self.scene_option, self.environ, self.config, own)
-            self._scene = scenes.load(path) if path else None
+            self._scene = scenes.load(path, cache=state_dir(self.environ, "cache")) if path else None
         return self._scene
 
     def _timeout(self, config: Mapping[str, Any]) -> float:

@@ -38,20 +38,36 @@ def _marks(node: Any, path: str, out: dict[str, tuple[int, int]]) -> None:
 
 def parse_text(text: str, source: str) -> Scene:
     """A scene from YAML text; BadInput naming `source`:line:column and the key on any mistake."""
+    return _parse(_yaml_data(text, source), text, source)
+
+
+def _yaml_data(text: str, source: str) -> Any:
+    """The YAML document, read by libyaml when it is there (several times faster); a mistake is
+    read again by the Python loader, whose message names it."""
     import yaml
 
-    from ..kinematics import keepout
-
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
+        return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+    except yaml.YAMLError:
+        pass
+    try:
+        return yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"{source}:{mark.line + 1}:{mark.column + 1}" if mark else source
         raise BadInput(f"{where}: not a YAML scene: {getattr(exc, 'problem', exc)}") from None
+
+
+def _parse(data: Any, text: str, source: str) -> Scene:
+    """keepout.parse, its mistake named at the line and column of the key in `text`."""
+    from ..kinematics import keepout
+
     try:
         return keepout.parse(data, source)
     except keepout.SceneError as exc:
+        import yaml
+
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
         marks: dict[str, tuple[int, int]] = {}
         if node is not None:
             _marks(node, "", marks)
@@ -62,11 +78,25 @@ def parse_text(text: str, source: str) -> Scene:
         raise BadInput(f"{source}:{line}:{column}: {exc}") from None
 
 
-def load(path: str) -> Scene:
-    """The scene in the file at `path`."""
+def load(path: str, cache: str | None = None) -> Scene:
+    """The scene in the file at `path`. With `cache` (a folder), the YAML document is kept there
+    beside the exact text it was read from, so the next command with the same file reads no
+    YAML (importing and running a YAML reader costs a one-off move more than its whole keep-out
+    check, docs/KINEMATICS.md §8); the scene is checked again from it every time."""
     from ..paths import read_short_text
 
-    return parse_text(read_short_text(path, MAX_BYTES, "a scene", "the scene "), path)
+    text = read_short_text(path, MAX_BYTES, "a scene", "the scene ")
+    if cache is None:
+        return parse_text(text, path)
+    from . import scenecache
+
+    found = scenecache.lookup(cache, path, text)
+    if found is not scenecache.MISSING:
+        return _parse(found, text, path)
+    data = _yaml_data(text, path)
+    scene = _parse(data, text, path)
+    scenecache.store(cache, path, text, data)
+    return scene
 
 
 def scene_file(option: str | None, environ: Mapping[str, str], config: Mapping[str, Any],
@@ -83,7 +113,7 @@ def merged(base: Scene | None, extra: Scene | None) -> Scene | None:
     """`extra`'s objects beside `base`'s (a recipe's own scene in the cell's); the larger margin."""
     if base is None or extra is None:
         return base or extra
-    from dataclasses import replace
+    from ..kinematics.keepout import Scene
 
     names = set(base.names())
     clash = [o.name for o in extra.objects if o.name in names]
@@ -91,8 +121,7 @@ def merged(base: Scene | None, extra: Scene | None) -> Scene | None:
         raise BadInput(f"{extra.source or 'the recipe'}: object {clash[0]!r} is in the scene already "
                        f"({base.source or 'the cell'}); give it another name")
     tool = extra.tool_radius if extra.tool_radius is not None else base.tool_radius
-    return replace(base, objects=base.objects + extra.objects, margin=max(base.margin, extra.margin),
-                   tool_radius=tool)
+    return Scene(base.objects + extra.objects, max(base.margin, extra.margin), tool, base.source)
 
 
 def contacts_at(scene: Scene, joints: Sequence[float], tcp_offset: Sequence[float] | None) -> list[Contact]:
