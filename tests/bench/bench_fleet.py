@@ -153,16 +153,23 @@ def plain_reader(ports: list[int], seconds: float) -> tuple[list[int], list[int]
 
 def lite6_log(args: list[str], env: dict[str, str], seconds: float) -> subprocess.Popen:
     """`lite6 ARGS log - --stream develop --duration SECONDS`, started (a fan-out prefixes each
-    row with its arm's name)."""
-    return subprocess.Popen([sys.executable, "-m", "lite6cli", *args, "log", "-", "--stream", "develop", "--fields",
+    row with its arm's name). Its stdout goes to a file: a pipe this process does not read
+    meanwhile would fill and hold the log back, which is the pipe's rate, not lite6's."""
+    out = tempfile.TemporaryFile("w+")
+    proc = subprocess.Popen([sys.executable, "-m", "lite6cli", *args, "log", "-", "--stream", "develop", "--fields",
                              "state", "--duration", f"{seconds:g}", "--format", "jsonl"], env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=out, stderr=subprocess.PIPE, text=True)
+    proc.out = out  # type: ignore[attr-defined]
+    return proc
 
 
 def rows_of(proc: subprocess.Popen, seconds: float) -> tuple[dict[str, int], str]:
     """Rows per arm the log printed, and its stderr."""
-    out, err = proc.communicate(timeout=seconds + 120)
+    _, err = proc.communicate(timeout=seconds + 120)
     assert proc.returncode == 0, err[-2000:]
+    proc.out.seek(0)  # type: ignore[attr-defined]
+    out = proc.out.read()  # type: ignore[attr-defined]
+    proc.out.close()  # type: ignore[attr-defined]
     rows: dict[str, int] = {}
     for line in out.splitlines():
         name, sep, body = line.partition(" | ")
