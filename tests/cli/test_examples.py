@@ -106,6 +106,9 @@ class Runner:
         (self.dir / "path.csv").write_text("j1,j2,j3,j4,j5,j6\n0,0,10,0,10,0\n0,0,11,0,11,0\n")
         (self.dir / "wave.csv").write_text("0,0,10,0,10,0\n0,0,12,0,12,0\n")
         (self.dir / "job.txt").write_text("enable\nmove joint 10 0 20 0 20 0\nstatus\n")
+        # the arm configuration `apply --help` shows
+        (self.dir / "arm.yaml").write_text("tcp-offset: [0, 0, 60, 0, 0, 0]\ntcp-load: [0.5, 0, 0, 30]\n"
+                                           "collision-sensitivity: 3\nfence: off\n")
         (self.dir / "capture.hex").write_text("00 01 00 02 00 03 0B 08 01\n00 01 00 02 00 02 0B 00\n")
         # an inventory of two simulated arms, as -i FILE and as the config folder's default
         cell = "cell:\n  hosts:\n    left: {lite6_target: 'sim://left'}\n    right: {lite6_target: 'sim://right'}\n"

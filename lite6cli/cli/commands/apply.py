@@ -12,8 +12,8 @@ from ..options import json_option
 @click.command(epilog="\b\nA FILE maps `lite6 set` settings to their values, for example:\n\n"
                "\b\n  tcp-offset: [0, 0, 60, 0, 0, 0]\n  tcp-load: [0.5, 0, 0, 30]\n"
                "  collision-sensitivity: 3\n  fence: off\n\n"
-               "\b\nExamples:\n  lite6 apply cell.yaml\n  lite6 apply cell.yaml --check --diff\n"
-               "  lite6 -i lab.yaml -r @cell --json apply cell.yaml")
+               "\b\nExamples:\n  lite6 apply arm.yaml\n  lite6 apply arm.yaml --check --diff\n"
+               "  lite6 -i lab.yaml -r @cell --json apply arm.yaml")
 @click.argument("file", type=click.Path(dir_okay=False))
 @click.option("--check", is_flag=True, help="Read the arm and say what would change; write nothing.")
 @click.option("--diff", is_flag=True, help="Show each changed setting before and after.")
