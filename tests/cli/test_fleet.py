@@ -218,6 +218,31 @@ def test_run_a_recipe_on_a_group_and_one_unreachable(cell, tmp_path: Path) -> No
         assert pose[:3] == pytest.approx([200, 0, 200], abs=0.1)
 
 
+def test_run_on_a_group_of_five_and_one_unreachable(tmp_path: Path) -> None:
+    recipe = tmp_path / "two.yaml"
+    recipe.write_text(RECIPE)
+    with ExitStack() as stack:
+        sims = []
+        for _ in range(5):
+            sim = serve(speed=50)
+            stack.callback(sim.stop)
+            sims.append(sim)
+        lines = ["all:", "  children:", "    five:", "      hosts:"]
+        lines += [f"        arm{i}: {{lite6_target: '{sim.target}'}}" for i, sim in enumerate(sims)]
+        lines += [f"        gone: {{lite6_target: 'tcp://127.0.0.1:{free_control_port()}'}}"]
+        inv = tmp_path / "five.yaml"
+        inv.write_text("\n".join(lines) + "\n")
+        env = private_env(tmp_path)
+        doc = lite6_json(env, "-i", str(inv), "-r", "@five", "enable", code=3)
+        doc = lite6_json(env, "-i", str(inv), "-r", "@five", "run", str(recipe), code=3)
+        assert {a["name"]: a["status"] for a in doc["arms"]} == \
+            {**{f"arm{i}": "ok" for i in range(5)}, "gone": "unreachable"}
+        assert doc["exit"] == 3  # the worst arm's: unreachable
+        for sim in sims:  # every arm at the recipe's end pose
+            pose = lite6_json(env, "-r", sim.target, "get", "position")["position"]
+            assert pose[:3] == pytest.approx([200, 0, 200], abs=0.1)
+
+
 @pytest.mark.parametrize("cell", [1], indirect=True)
 def test_stop_on_fault_stops_the_others(cell) -> None:
     sims, env = cell
