@@ -62,12 +62,13 @@ def open_private(path: str | os.PathLike[str], mode: str = "w", **kwargs):
         raise
 
 
-def write_atomically(path: str | os.PathLike[str], data: str | bytes) -> None:
+def write_atomically(path: str | os.PathLike[str], data: str | bytes, durable: bool = True) -> None:
     """Replace `path` with `data`, never leaving a half-written file.
 
     The data goes to a temporary file in the same directory (created if need be), is flushed
-    to disk, then renamed over `path`; if anything fails the temporary file is removed and
-    the old file is left as it was.
+    to disk (unless not `durable`: a record rewritten many times a second that nothing needs
+    after a power cut), then renamed over `path`; if anything fails the temporary file is
+    removed and the old file is left as it was.
     """
     import tempfile  # only when writing: it imports random, shutil and more
 
@@ -80,7 +81,8 @@ def write_atomically(path: str | os.PathLike[str], data: str | bytes) -> None:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data.encode() if isinstance(data, str) else data)
             fh.flush()
-            os.fsync(fh.fileno())
+            if durable:
+                os.fsync(fh.fileno())
         os.replace(tmp, path)
     except BaseException:
         try:

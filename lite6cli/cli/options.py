@@ -34,6 +34,26 @@ def motion_options(fn: Callable[..., Any]) -> Callable[..., Any]:
     return json_option(fn)
 
 
+VIEW_OPTIONS = ("port", "bind", "open_browser", "fps", "seconds")
+
+
+def view_options(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """The page's options: `lite6 view` and `recipe check --view` serve the same page."""
+    for option in (
+        click.option("--seconds", type=number(0, min_open=True), default=None, metavar="S",
+                     help="Stop serving the page after S seconds (default: until Ctrl-C)."),
+        click.option("--fps", type=number(1, 100), default=50.0, show_default=True,
+                     help="At most this many arm poses sent to the page per second."),
+        click.option("--open", "open_browser", is_flag=True, help="Open the page in the default browser."),
+        click.option("--bind", default="127.0.0.1", show_default=True, metavar="ADDRESS",
+                     help="The address to serve the page on; anything but loopback shows the arm to the network."),
+        click.option("--port", type=click.IntRange(1, 65535), default=8080, show_default=True,
+                     help="The page's port (the next free one if taken; the URL printed says which)."),
+    ):
+        fn = option(fn)
+    return fn
+
+
 def showing_group(examples: str) -> Callable[[Callable[[Any], None]], click.Group]:
     """A group whose bare form shows a value (`lite6 mode`) and whose subcommands change it.
 

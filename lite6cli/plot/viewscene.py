@@ -30,6 +30,7 @@ ALLOWED = (120, 200, 120)  # what the tool may enter (`allow: tool`)
 PATH = (40, 110, 220)
 FAILED = (220, 30, 30)
 STEP = (20, 20, 20)
+CURRENT = (230, 30, 210)  # the step a running `lite6 run` is on: a hue nothing else has
 
 
 @dataclass(frozen=True)
@@ -174,6 +175,7 @@ class StepPoint:
     label: str
     position: tuple[float, float, float]  # m
     failed: bool = False
+    steps: tuple[int, ...] = ()  # the steps (0-based) that end here
 
 
 @dataclass
@@ -183,6 +185,7 @@ class PathView:
 
     title: str = ""
     lines: list[tuple[np.ndarray, bool]] = field(default_factory=list)
+    line_steps: list[int | None] = field(default_factory=list)  # the step each line is moved by
     points: list[StepPoint] = field(default_factory=list)
     joints: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))  # rad, one row per sample
     step_of_sample: list[int] = field(default_factory=list)  # the step each sample belongs to
@@ -191,8 +194,20 @@ class PathView:
     def segments(self, failed: bool) -> np.ndarray:
         """(K, 2, 3): the polylines of failing (or of passing) steps as line segments, for a
         client that draws segments."""
-        parts = [np.stack([pts[:-1], pts[1:]], axis=1) for pts, bad in self.lines if bad == failed and len(pts) > 1]
-        return np.concatenate(parts) if parts else np.zeros((0, 2, 3))
+        return _segments([pts for pts, bad in self.lines if bad == failed])
+
+    def step_segments(self, step: int) -> np.ndarray:
+        """(K, 2, 3): the path step `step` (0-based) moves along, as line segments."""
+        return _segments([pts for (pts, _), s in zip(self.lines, self.line_steps) if s == step])
+
+    def point_of(self, step: int) -> int | None:
+        """The index of the point where step `step` (0-based) ends, if it has one."""
+        return next((i for i, p in enumerate(self.points) if step in p.steps), None)
+
+
+def _segments(lines: Sequence[np.ndarray]) -> np.ndarray:
+    parts = [np.stack([pts[:-1], pts[1:]], axis=1) for pts in lines if len(pts) > 1]
+    return np.concatenate(parts) if parts else np.zeros((0, 2, 3))
 
 
 def _metres(xyz: Sequence[float]) -> tuple[float, float, float]:
@@ -200,18 +215,25 @@ def _metres(xyz: Sequence[float]) -> tuple[float, float, float]:
 
 
 def path_view(title: str, segments: Sequence, markers: Sequence, joints: Sequence[Sequence[float]],
-              steps: Sequence[int], step_ends: Sequence[tuple[str, Sequence[float], bool]],
-              notes: Sequence[str] = ()) -> PathView:
-    """From a plot Scene's segments (points mm, `.failed`) and markers, the trace's joints and
-    the step of each sample, and (label, TCP pose mm, failed) of each step's end."""
+              steps: Sequence[int], step_ends: Sequence[tuple[str, Sequence[float], bool, Sequence[int]]],
+              notes: Sequence[str] = (), red_steps: Sequence[int] = (),
+              contacts: Sequence[tuple[str, Sequence[float]]] = ()) -> PathView:
+    """From a plot Scene's segments (points mm, `.failed`, `.step`) and markers, the trace's
+    joints and the step of each sample, (label, TCP pose mm, failed, steps) of each point where
+    steps end, the steps whose path is red besides a failing one (a contact), and (label, point
+    mm) of each contact with the scene."""
     out = PathView(title=title, notes=list(notes))
+    red = set(red_steps)
     for seg in segments:
-        out.lines.append((np.asarray(seg.points, dtype=float)[:, :3] * MM, bool(seg.failed)))
+        out.lines.append((np.asarray(seg.points, dtype=float)[:, :3] * MM, bool(seg.failed) or seg.step in red))
+        out.line_steps.append(seg.step)
     for m in markers:
         if m.kind == "fail":
             out.points.append(StepPoint(m.label, _metres(m.at), True))
-    for label, pose, failed in step_ends:
-        out.points.append(StepPoint(label, _metres(pose), failed))
+    for label, at in contacts:
+        out.points.append(StepPoint(label, _metres(at), True))
+    for label, pose, failed, ends in step_ends:
+        out.points.append(StepPoint(label, _metres(pose), failed, tuple(ends)))
     out.joints = np.asarray(joints, dtype=float).reshape(-1, 6)
     out.step_of_sample = [int(s) for s in steps]
     return out

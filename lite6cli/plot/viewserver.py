@@ -76,6 +76,11 @@ class View:
         self._aim()
         self.slider: Any = None
         self._path: vs.PathView | None = None
+        self._dots: list[Any] = []  # the steps' points and their labels, as show_path placed them
+        self._labels: list[Any] = []
+        self._lit: tuple[int | None, int | None] = (None, None)  # (point, step) shown as the run's
+        self._lit_line: Any = None
+        self.run_text: Any = None
 
     @property
     def url(self) -> str:
@@ -137,12 +142,13 @@ class View:
             if len(segs):
                 scene.add_line_segments(name, segs.astype(np.float32), colors=color, line_width=3.0)
         for i, p in enumerate(path.points):
-            scene.add_icosphere(f"/steps/{i}", radius=0.008, color=vs.FAILED if p.failed else vs.STEP,
-                                position=p.position)
-            scene.add_label(f"/step_labels/{i}", p.label,
-                            position=(p.position[0], p.position[1], p.position[2] + 0.02))
+            self._dots.append(scene.add_icosphere(f"/steps/{i}", radius=0.008,
+                                                  color=vs.FAILED if p.failed else vs.STEP, position=p.position))
+            self._labels.append(scene.add_label(f"/step_labels/{i}", p.label,
+                                                position=(p.position[0], p.position[1], p.position[2] + 0.02)))
         if path.notes:
             self.server.gui.add_markdown("\n\n".join(f"**{n}**" for n in path.notes))
+        self.run_text = self.server.gui.add_markdown("")
         if len(path.joints):
             # the ghost starts where the rehearsal ends (or stops, at a failing step)
             last = len(path.joints) - 1
@@ -163,6 +169,39 @@ class View:
         step = path.step_of_sample[k] if k < len(path.step_of_sample) else -1
         self.step_text.content = f"sample {k + 1} of {len(path.joints)}: " + \
             (f"step {step + 1}" if step >= 0 else "the start")
+
+    def show_run(self, markdown: str, step: int | None) -> None:
+        """The run the page follows (`lite6 run` of the recipe drawn): `markdown` beside the arm,
+        and step `step` (0-based; None: no run) highlighted: its point larger, in its own colour,
+        its label marked, the path it moves along drawn over in that colour."""
+        path = self._path
+        if path is None or self.run_text is None:
+            return
+        with self._lock:
+            if markdown != self.run_text.content:
+                self.run_text.content = markdown
+            point = path.point_of(step) if step is not None else None
+            if (point, step) == self._lit:
+                return
+            old, _ = self._lit
+            with self.server.atomic():
+                if old is not None:
+                    p = path.points[old]
+                    self._dots[old].color = vs.FAILED if p.failed else vs.STEP
+                    self._dots[old].scale = 1.0
+                    self._labels[old].text = p.label
+                if point is not None:
+                    self._dots[point].color = vs.CURRENT
+                    self._dots[point].scale = 2.0
+                    self._labels[point].text = f"> {path.points[point].label}"
+                if self._lit_line is not None:
+                    self._lit_line.remove()
+                    self._lit_line = None
+                segs = path.step_segments(step) if step is not None else np.zeros((0, 2, 3))
+                if len(segs):
+                    self._lit_line = self.server.scene.add_line_segments(
+                        "/path/current", segs.astype(np.float32), colors=vs.CURRENT, line_width=6.0)
+            self._lit = (point, step)
 
     def clients(self) -> int:
         return len(self.server.get_clients())

@@ -2,7 +2,9 @@
 
 The same rehearsal and the same path as `recipe plot` (recipe/pathplot.py), so the page and
 the picture agree: each step's end a labelled point, the step that fails and its target in red,
-and the joints of every sample, for the ghost arm the page scrubs along.
+each contact with the keep-out scene a red point and its step's path red, and the joints of
+every sample, for the ghost arm the page scrubs along. `lite6 view RECIPE` and `recipe check
+--view` both draw what this gives.
 """
 
 from __future__ import annotations
@@ -27,9 +29,11 @@ def view(plan: Plan, result: CheckResult, display: str | None = None) -> PathVie
             key = (round(pose[0]), round(pose[1]), round(pose[2]))
             at.setdefault(key, []).append(i)
             where.setdefault(key, pose)
-    ends = [(_label(plan, steps), where[key], False) for key, steps in at.items()]
+    ends = [(_label(plan, steps), where[key], False, steps) for key, steps in at.items()]
+    contacts = [(f"{_step(plan, i)}: {c.link} / {c.obstacle}", c.point) for i, c in result.contacts]
+    notes = [*picture.notes, *(f"{_step(plan, i)}: {c.describe()}" for i, c in result.contacts)]
     return path_view(picture.title, picture.segments, picture.markers, trace.joints, trace.step, ends,
-                     picture.notes)
+                     notes, red_steps=[i for i, _ in result.contacts], contacts=contacts)
 
 
 def _label(plan: Plan, indexes: list[int]) -> str:
@@ -39,3 +43,8 @@ def _label(plan: Plan, indexes: list[int]) -> str:
     name = pose_name(op.label, op.action)
     numbers = ", ".join(str(i + 1) for i in indexes)
     return f"{numbers} {name}" if name else numbers
+
+
+def _step(plan: Plan, index: int) -> str:
+    """`step 4 (file:line)`, or `the start` for a contact before the first step moves."""
+    return f"step {index + 1} ({plan.steps[index].where})" if 0 <= index < len(plan.steps) else "the start"

@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..app import signals
 from ..app import values as A
@@ -23,6 +23,10 @@ from ..app.env import Environment
 from ..errors import BadInput
 from . import checkpoint as cp
 from .model import Op, Plan
+
+if TYPE_CHECKING:
+    from .liverun import Recorded
+    from .runner import Events
 
 Confirm = Callable[[int, Op], str]  # --step: "run", "skip" or "quit" for step index, op
 
@@ -137,11 +141,13 @@ class RunSession:
         arm = env.arm()
         estimates = estimate(plan.steps, [0.0] * 6 if arm.dry_run else arm.joints(), plan.setup, req.speed_scale)
         events = self._events(arm)
+        record = None if arm.dry_run else self._recorded(events, str(arm.target))
         options = Options(start=self.start, scale=req.speed_scale, estimates=estimates, pc=self.pc,
                           store=self.store, confirm=req.step(plan) if req.step is not None else None,
                           allow_recover=req.allow_recover, cycle_end=signals.cycle_end_requested,
                           resume=cp.carried(self.checkpoint) if req.resume else None)
-        self.runner = runner = Runner(arm, plan, events, options, reconnect=env.reconnect, on_stop=self.on_stop)
+        self.runner = runner = Runner(arm, plan, record or events, options, reconnect=env.reconnect,
+                                      on_stop=self.on_stop)
         recording = Recording(req.log_file, parse_fields(req.log_fields), env.units) if req.log_file else None
         logger = Background(recording, arm.reports(recording.stream)).start() if recording else None
         signals.listen_for_cycle_end(ctrl_c=req.until_cycle_end, on_request=events.cycle_end_asked)
@@ -149,6 +155,9 @@ class RunSession:
             elapsed = runner.run()
         finally:
             events.close()  # the progress line goes before anything else is said
+            if record is not None:
+                record.close("stopped at the end of a cycle" if runner.cycle_stop
+                             else str(runner.ended_by) if runner.ended_by is not None else None)
             signals.listen_for_cycle_end(off=True)
             if logger is not None:
                 writer = logger.stop()  # after the arm has stopped: the last row is where it ended
@@ -159,6 +168,15 @@ class RunSession:
         if not arm.dry_run:
             self._end_checkpoint()
         return self._outcome(elapsed, arm.dry_run)
+
+    def _recorded(self, events: Events, target: str) -> Recorded:
+        """The progress display, and the step the arm is on in the record `lite6 view RECIPE`
+        follows (app/runrecord.py)."""
+        from ..app.runrecord import record_path
+        from .liverun import Recorded
+
+        path = record_path(self.env.environ, str(self.plan.path), target)
+        return Recorded(events, path, self.plan, target, store=lambda: self.runner.store)
 
     def _check_scene(self) -> None:
         """With keep-out volumes in force (the cell's and the recipe's own), the whole recipe is

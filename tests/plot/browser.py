@@ -12,6 +12,7 @@ import io
 import json
 import os
 import shutil
+import signal
 import subprocess
 import tempfile
 import time
@@ -49,9 +50,10 @@ def wait_for(condition: Callable[[], Any], timeout: float, what: str, poll: floa
 
 
 class Page:
-    """One tab of its own browser process, at `url`; close() ends the process."""
+    """One tab of its own browser process, at `url`; close() ends the process and every process it
+    started (the renderer, the GPU process: its own process group), on every path."""
 
-    def __init__(self, url: str, width: int = 1100, height: int = 700, timeout: float = 60) -> None:
+    def __init__(self, url: str, width: int = 1100, height: int = 700, timeout: float = 120) -> None:
         from websockets.sync.client import connect
 
         exe = find()
@@ -61,7 +63,9 @@ class Page:
         self.proc = subprocess.Popen(
             [exe, *FLAGS, f"--user-data-dir={self.profile}", "--remote-debugging-port=0",
              "--remote-debugging-address=127.0.0.1", f"--window-size={width},{height}", "about:blank"],
-            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            start_new_session=True)  # a group of its own: close() ends its children too
+        self.timeout = timeout
         try:
             port_file = os.path.join(self.profile, "DevToolsActivePort")
 
@@ -89,7 +93,10 @@ class Page:
         self.call("Page.enable")
         self.call("Page.navigate", url=url)  # after Network.enable: every request the page makes is seen
 
-    def call(self, method: str, timeout: float = 60, **params: Any) -> dict:
+    def call(self, method: str, timeout: float | None = None, **params: Any) -> dict:
+        """A DevTools call's result; a software-rendered page on a loaded machine may take its
+        time to answer (a screenshot waits for a frame), so the deadline is the page's."""
+        timeout = self.timeout if timeout is None else timeout
         self._id += 1
         ident = self._id
         self.ws.send(json.dumps({"id": ident, "method": method, "params": params}))
@@ -124,11 +131,43 @@ class Page:
                 ws.close()
             except Exception:
                 pass
-        if self.proc.poll() is None:
-            self.proc.terminate()
-            try:
-                self.proc.wait(10)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
+        end_group(self.proc)
         shutil.rmtree(self.profile, ignore_errors=True)
+
+
+def end_group(proc: subprocess.Popen, grace: float = 10) -> None:
+    """End `proc` (started with start_new_session=True) and every process of its group: SIGTERM,
+    then SIGKILL to whatever is left after `grace` seconds; reaped."""
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            break
+        deadline = time.monotonic() + grace
+        while time.monotonic() < deadline:
+            proc.poll()  # the leader, once it exits, is a zombie until reaped here
+            if not _group_alive(proc.pid):
+                break
+            time.sleep(0.05)
+        else:
+            continue
+        break
+    try:
+        proc.wait(grace)
+    except subprocess.TimeoutExpired:
+        pass
+
+
+def _group_alive(pgid: int) -> bool:
+    """Does any process of group `pgid` live (a zombie does not count)?"""
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat") as fh:
+                fields = fh.read().rpartition(")")[2].split()
+        except OSError:
+            continue
+        if len(fields) > 2 and fields[0] != "Z" and int(fields[2]) == pgid:
+            return True
+    return False

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import click
 
 from ...app import values as A
 from ...app.env import Environment
 from ...app.output import emit, format_value, print_table
-from ...errors import ControllerError
-from ..options import json_option, number
+from ...errors import BadInput, ControllerError
+from ..options import VIEW_OPTIONS, json_option, number, view_options
 
 
 @click.group(epilog="\b\nExamples:\n  lite6 recipe check recipes/palletize.yaml\n"
@@ -44,10 +46,16 @@ def _rehearsal_inputs(env: Environment, inputs: tuple[str, ...], script_file: st
                  "  lite6 recipe check recipes/palletize.yaml --speed-scale 0.5\n"
                  "  lite6 recipe check recipes/control/until_input.yaml --input controller.3=1\n"
                  "  lite6 recipe check recipes/rehearsal/wait_for_part.yaml "
-                 "--input-script recipes/rehearsal/wait_for_part.inputs.yaml")
+                 "--input-script recipes/rehearsal/wait_for_part.inputs.yaml\n"
+                 "  lite6 recipe check recipes/pick_and_place.yaml --view --port 8082 --seconds 1")
 @click.argument("file", type=click.Path(dir_okay=False), metavar="FILE")
+@click.option("--view", "view", is_flag=True,
+              help="Then serve the rehearsal as `lite6 view FILE` does (contacts and a failing step in red) "
+                   "until Ctrl-C; the exit code is still the check's.")
+@view_options
 @_rehearsal_options
-def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ...], script_file: str | None) -> None:
+def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ...], script_file: str | None,
+          view: bool, **page: Any) -> None:
     """Validate FILE (and every file it calls), then run it on a throwaway, fast simulator.
 
     Every target must be reachable and no joint limit, speed limit or safety
@@ -65,6 +73,11 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
     says (`{after: 2, input: {controller: 3, value: 1}}`, the format of `lite6
     sim script`): wait_for waits for them, and a loop on a condition runs until
     the schedule has nothing more to change.
+
+    With --view the rehearsal is then served as a page, the one `lite6 view
+    FILE` serves (--port, --bind, --open, --fps, --seconds as there): the path,
+    the steps, contacts with the scene and a failing step in red, a ghost arm
+    to scrub along it, and the live arm. Needs viser: pip install 'lite6cli[view]'.
     """
     from ...app.scene import merged
     from ...app.startpoint import describe, from_target, say_not_copied
@@ -72,22 +85,29 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
     from ...recipe.simcheck import contacts_error
     from ...recipe.validate import display_path, load_plan
 
+    _page_options(view)
     levels, script = _rehearsal_inputs(env, inputs, script_file)
     plan = load_plan(file)
     start = from_target(env, plan.robot)
     result = simulate(plan, speed_scale, inputs=levels, start=start, script=script,
-                      scene=merged(env.scene(), plan.scene))
+                      scene=merged(env.scene(), plan.scene), trace=view)
     say_not_copied(env, start)
     total = len(plan.steps)
+    problem: Exception | None = None
     if result.contacts:
-        raise contacts_error(plan, result.contacts)
-    if result.failure is not None:
+        problem = contacts_error(plan, result.contacts)
+    elif result.failure is not None:
         index = result.failed_step if result.failed_step is not None else 0
         op = plan.steps[index] if index < total else None
         where = f"step {index + 1} of {total} ({op.where}, {op.label})" if op else "the setup"
         cause = result.failure.__cause__ or result.failure
-        raise ControllerError(f"{where} fails on the simulator: {cause}",
-                              hint="change the step (or what comes before it); `lite6 run` would stop there")
+        problem = ControllerError(f"{where} fails on the simulator: {cause}",
+                                  hint="change the step (or what comes before it); `lite6 run` would stop there")
+    if problem is not None:
+        if view:  # the verdict first, the page to look at it, and the verdict's exit code at the end
+            env.stderr.write(f"lite6: {problem} (drawn in red on the page)\n")
+            _serve(env, plan, result, page)
+        raise problem
     # a step's duration sums every time it ran; "runs" says how often (0: a branch not taken)
     steps = [{"step": i + 1, **op.describe(), "duration": round(result.durations.get(i, 0.0), 3),
               "runs": result.runs.get(i, 0)} for i, op in enumerate(plan.steps)]
@@ -123,6 +143,36 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
                            f"{d['target_seconds']:.2f} s of wall time\n")
 
     emit(env, data, human)
+    if view:
+        _serve(env, plan, result, page)
+
+
+def _page_options(view: bool) -> None:
+    """The page's options need --view (they would be ignored without it)."""
+    ctx = click.get_current_context()
+    given = [name for name in VIEW_OPTIONS
+             if ctx.get_parameter_source(name) not in (click.core.ParameterSource.DEFAULT, None)]
+    if given and not view:
+        flag = "--open" if given[0] == "open_browser" else f"--{given[0]}"
+        raise BadInput(f"{flag} is an option of the page: add --view")
+    if view:
+        from ...plot.viewserver import load_viser
+        from ..liveview import address
+
+        address(ctx.params["bind"])
+        load_viser()  # before the rehearsal: a missing extra is said at once
+
+
+def _serve(env: Environment, plan, result, page: dict[str, Any]) -> None:
+    """The page of this rehearsal, as `lite6 view FILE` serves it; the URL on stderr under --json
+    (stdout holds the one document)."""
+    from ...recipe.pathview import view as path_of
+    from ...recipe.validate import display_path
+    from ..liveview import serve
+
+    path = path_of(plan, result, display_path(plan.path))
+    serve(env, **page, path=path, recipe=str(plan.path), digest=plan.digest,
+          out=env.stderr if env.json else None)
 
 
 def _sim_speed(env: Environment, start) -> float | None:
