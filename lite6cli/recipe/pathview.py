@@ -9,6 +9,8 @@ every sample, for the ghost arm the page scrubs along. `lite6 view RECIPE` and `
 
 from __future__ import annotations
 
+import os
+
 from ..plot.viewscene import PathView, path_view
 from .model import Plan
 from .pathplot import pose_name, scene
@@ -46,5 +48,9 @@ def _label(plan: Plan, indexes: list[int]) -> str:
 
 
 def _step(plan: Plan, index: int) -> str:
-    """`step 4 (file:line)`, or `the start` for a contact before the first step moves."""
-    return f"step {index + 1} ({plan.steps[index].where})" if 0 <= index < len(plan.steps) else "the start"
+    """`step 4 (name.yaml:12)` (the page is narrow: no folders), or `the start` for a contact
+    before the first step moves."""
+    if not 0 <= index < len(plan.steps):
+        return "the start"
+    mark = plan.steps[index].mark
+    return f"step {index + 1} ({os.path.basename(mark.file)}:{mark.line})"

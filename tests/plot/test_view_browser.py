@@ -7,8 +7,11 @@ Skipped only where no Chromium is installed (CI installs Debian's: .ci/run).
 
 from __future__ import annotations
 
+import os
+import select
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -18,44 +21,83 @@ from ..ports import free_control_port
 from . import browser
 
 pytest.importorskip("viser", reason="the view extra (viser) is not installed")
-pytestmark = pytest.mark.skipif(browser.find() is None,
-                                reason="no Chromium found: apt-get install -y chromium (CI does)")
+pytestmark = [pytest.mark.skipif(browser.find() is None,
+                                 reason="no Chromium found: apt-get install -y chromium (CI does)"),
+              # one worker, one browser at a time (pyproject's --dist loadgroup): two software-rendered
+              # pages beside the rest of the suite on two cores starve each other
+              pytest.mark.xdist_group("browser")]
 
-TIMEOUT = 120  # s: a software-rendered page on a loaded machine takes its time
+# s: every wait's deadline. A software-rendered page on a loaded machine takes its time; every
+# wait is on a condition, so a generous deadline costs nothing when things go well
+TIMEOUT = float(os.environ.get("LITE6_BROWSER_TIMEOUT", "300"))
+SHOT_POLL = 0.5  # s between screenshots while waiting on pixels: each one costs the renderer
+
+
+def _url_line(proc: subprocess.Popen, timeout: float) -> str:
+    """The `lite6 view: URL` line the command prints (after a check's report, if any)."""
+    deadline = time.monotonic() + timeout
+    seen = []
+    while time.monotonic() < deadline:
+        ready, _, _ = select.select([proc.stdout], [], [], max(0.0, min(1.0, deadline - time.monotonic())))
+        if not ready:
+            if proc.poll() is not None:
+                break
+            continue
+        line = proc.stdout.readline()
+        if not line:
+            break
+        if line.startswith("lite6 view: "):
+            return line
+        seen.append(line)
+    raise AssertionError(f"no URL printed within {timeout:g} s: {''.join(seen)!r}")
 
 
 class Viewer:
-    """`lite6 view ...` as a process on a free port, and the page it serves in a browser."""
+    """`lite6 ...` serving the page (`view`, `recipe check --view`) as a process on a free port, and
+    the page in a browser. Whatever fails, close() ends both (each its whole process group)."""
 
-    def __init__(self, args: list[str], env: dict[str, str]) -> None:
+    def __init__(self, args: list[str], env: dict[str, str], log) -> None:
         port = free_control_port()
+        self.page: browser.Page | None = None
+        self.log = log
         self.proc = subprocess.Popen([sys.executable, "-m", "lite6cli", *args, "--port", str(port)],
-                                     env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                     cwd=ROOT)
-        line = self.proc.stdout.readline()
-        if not line.startswith("lite6 view: http://127.0.0.1:"):
-            self.proc.kill()
-            raise AssertionError(f"no URL printed: {line!r} {self.proc.communicate()[1]}")
-        self.url = line.split()[2]
-        self.page = browser.Page(self.url)
+                                     env=env, stdout=subprocess.PIPE, stderr=log, text=True, cwd=ROOT,
+                                     start_new_session=True)
+        try:
+            line = _url_line(self.proc, TIMEOUT)
+            assert line.startswith("lite6 view: http://127.0.0.1:"), line
+            self.url = line.split()[2]
+            self.page = browser.Page(self.url, timeout=TIMEOUT)
+        except BaseException:
+            self.close()
+            raise
+
+    def stderr(self) -> str:
+        self.log.flush()
+        return open(self.log.name).read()
 
     def close(self) -> None:
-        self.page.close()
-        self.proc.terminate()
-        self.proc.wait(30)
+        if self.page is not None:
+            self.page.close()
+            self.page = None
+        browser.end_group(self.proc)
 
 
 @pytest.fixture
 def viewer(tmp_path):
     made: list[Viewer] = []
+    logs = []
 
     def make(args: list[str], env: dict[str, str]) -> Viewer:
-        made.append(Viewer(args, env))
+        logs.append(open(tmp_path / f"view-{len(logs)}.log", "w"))
+        made.append(Viewer(args, env, logs[-1]))
         return made[-1]
 
     yield make
     for v in made:
         v.close()
+    for log in logs:
+        log.close()
 
 
 def _loaded(page: browser.Page, text: str = "joints") -> None:
@@ -80,6 +122,11 @@ def _mask(image, color: tuple[int, int, int], box: tuple[int, int, int, int]) ->
     ok = (peak[..., 0] > 60) & (np.abs(a / np.maximum(peak, 1) - ref).max(axis=2) < 0.12)
     ok[:170, :330] = False  # the "software WebGL" notification, top left
     return ok
+
+
+def _shots(condition, what: str):
+    """wait_for a condition on screenshots, polled at SHOT_POLL."""
+    return browser.wait_for(condition, TIMEOUT, what, poll=SHOT_POLL)
 
 
 def _drawn(page: browser.Page, color: tuple[int, int, int], box, least: int) -> np.ndarray | None:
@@ -111,9 +158,9 @@ def test_the_arm_moves_in_the_browser(tmp_path, viewer):
         _loaded(page)
         assert "Read-only view" in page.text()
         box = _canvas_box(page)
-        before = browser.wait_for(lambda: _drawn(page, vs.ARM, box, 500), TIMEOUT, "the arm drawn")
-        assert run_lite6(["-r", sim.target, "enable"], env).returncode == 0
-        r = run_lite6(["-r", sim.target, "move", "joint", *map(str, TARGET)], env)
+        before = _shots(lambda: _drawn(page, vs.ARM, box, 500), "the arm drawn")
+        assert run_lite6(["-r", sim.target, "enable"], env, timeout=TIMEOUT).returncode == 0
+        r = run_lite6(["-r", sim.target, "move", "joint", *map(str, TARGET)], env, timeout=TIMEOUT)
         assert r.returncode == 0, r.stderr
         shown = [f"{v:.2f}" for v in TARGET]
         browser.wait_for(lambda: _joints_line(page).split()[-6:] == shown or None, TIMEOUT,
@@ -124,7 +171,7 @@ def test_the_arm_moves_in_the_browser(tmp_path, viewer):
             changed = (after ^ before).sum()
             return after if after.sum() > 500 and changed > 0.3 * before.sum() else None
 
-        after = browser.wait_for(moved, TIMEOUT, "the arm's pixels to move")
+        after = _shots(moved, "the arm's pixels to move")
         # the arm's end is drawn where the new TCP projects, and was not before
         tcp = _project(np.asarray(fk(np.radians(TARGET)))[None, :3] / 1000, box)[0]
         assert _gap(after, tcp) < 12
@@ -164,7 +211,7 @@ def test_a_recipes_path_is_drawn_where_it_projects(tmp_path, viewer):
         page = v.page
         _loaded(page, "rehearsal")
         box = _canvas_box(page)
-        drawn = browser.wait_for(lambda: _drawn(page, vs.PATH, box, 300), TIMEOUT, "the path drawn")
+        drawn = _shots(lambda: _drawn(page, vs.PATH, box, 300), "the path drawn")
     plan = load_plan(str(recipe))
     path = path_of(plan, check(plan, trace=True))
     pts = np.concatenate([p for p, _ in path.lines])
@@ -178,6 +225,142 @@ def test_a_recipes_path_is_drawn_where_it_projects(tmp_path, viewer):
     near = [drawn[max(0, int(r) - 6):int(r) + 7, max(0, int(c) - 6):int(c) + 7].any() for r, c in where
             if 0 <= r < box[3] and 0 <= c < box[2]]
     assert np.mean(near) > 0.8
+
+
+def _near(mask: np.ndarray, where: np.ndarray, reach: int = 5) -> np.ndarray:
+    """For each projected point (row, column), is a pixel of `mask` within `reach` pixels?"""
+    h, w = mask.shape
+    return np.array([mask[max(0, int(r) - reach):int(r) + reach + 1, max(0, int(c) - reach):int(c) + reach + 1].any()
+                     for r, c in where if 0 <= r < h and 0 <= c < w], dtype=bool)
+
+
+def _along(seg: np.ndarray, n: int = 40) -> np.ndarray:
+    """`n` points evenly along each line segment of (K, 2, 3) (m)."""
+    t = np.linspace(0.0, 1.0, n)[:, None]
+    return np.concatenate([a + t * (b - a) for a, b in seg])
+
+
+def _lit(page: browser.Page, box, this: np.ndarray, other: np.ndarray) -> np.ndarray | None:
+    """The highlight's mask once it lies along `this` step's path (most of its projected points
+    have a highlighted pixel near) and not along `other`'s (away from where the two meet)."""
+    from lite6cli.plot import viewscene as vs
+
+    mask = _mask(page.screenshot(), vs.CURRENT, box)
+    here, there = _project(this, box), _project(other, box)
+    apart = np.array([np.hypot(*(here - p).T).min() > 25 for p in there])  # the junction is both's
+    on, off = _near(mask, here), _near(mask, there[apart])
+    return mask if len(on) and on.mean() > 0.5 and (not len(off) or off.mean() < 0.15) else None
+
+
+STOPS = """version: 1
+name: three stops
+units: {angles: deg}
+poses:
+  a: {pose: [300, -200, 100, 180, 0, 0]}
+  b: {pose: [300, 0, 100, 180, 0, 0]}
+  c: {pose: [300, 200, 100, 180, 0, 0]}
+steps:
+  - move_joint: a
+  - move_line: b
+  - wait_for: {input: {controller: 2}, value: 1, timeout: 900}
+  - move_line: c
+  - wait_for: {input: {controller: 3}, value: 1, timeout: 900}
+"""
+
+
+def _run_line(page: browser.Page) -> str:
+    return next((ln for ln in page.text().splitlines() if ln.startswith(("running", "run:"))), "")
+
+
+def test_the_step_a_run_is_on_is_highlighted(tmp_path, viewer):
+    """`lite6 run` of the recipe drawn, from another process: the page names the step the run is
+    on, and the path of the motion step the arm is at turns the highlight's colour; the run's
+    progress (two inputs it waits for) is the test's to give, so nothing depends on timing."""
+    from lite6cli.plot import viewscene as vs
+    from lite6cli.recipe.pathview import view as path_of
+    from lite6cli.recipe.simcheck import check
+    from lite6cli.recipe.validate import load_plan
+
+    recipe = tmp_path / "stops.yaml"
+    recipe.write_text(STOPS)
+    plan = load_plan(str(recipe))
+    path = path_of(plan, check(plan, trace=True))
+    a_to_b, b_to_c = _along(path.step_segments(1)), _along(path.step_segments(3))
+    env = private_env(tmp_path)
+    with serving(5.0) as sim:
+        assert run_lite6(["-r", sim.target, "enable"], env, timeout=TIMEOUT).returncode == 0
+        v = viewer(["-r", sim.target, "view", str(recipe)], env)
+        page = v.page
+        _loaded(page, "none of this recipe")
+        box = _canvas_box(page)
+        _shots(lambda: _drawn(page, vs.PATH, box, 300), "the path drawn")
+        assert _mask(page.screenshot(), vs.CURRENT, box).sum() < 20  # no run: nothing highlighted
+        run = subprocess.Popen([sys.executable, "-m", "lite6cli", "-r", sim.target, "run", str(recipe)], env=env,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT,
+                               start_new_session=True)
+        try:
+            head = f"running (pid {run.pid}): "
+            browser.wait_for(lambda: _run_line(page).startswith(head + "step 3 of 5: wait for controller input 2"),
+                             TIMEOUT, "the run waiting at step 3")
+            first = _shots(lambda: _lit(page, box, a_to_b, b_to_c), "step 2's path highlighted")
+            r = run_lite6(["sim", "input", "controller", "2", "1", "--target", sim.target], env, timeout=TIMEOUT)
+            assert r.returncode == 0, r.stderr
+            browser.wait_for(lambda: _run_line(page).startswith(head + "step 5 of 5: wait for controller input 3"),
+                             TIMEOUT, "the run waiting at step 5")
+            second = _shots(lambda: _lit(page, box, b_to_c, a_to_b), "step 4's path highlighted")
+            assert (first ^ second).sum() > 0.5 * first.sum()  # the highlight moved
+            r = run_lite6(["sim", "input", "controller", "3", "1", "--target", sim.target], env, timeout=TIMEOUT)
+            assert r.returncode == 0, r.stderr
+            assert run.wait(TIMEOUT) == 0
+            browser.wait_for(lambda: "the last run completed (5 steps run)" in _run_line(page), TIMEOUT,
+                             "the run's end on the page")
+            _shots(lambda: _mask(page.screenshot(), vs.CURRENT, box).sum() < 20 or None, "the highlight gone")
+        finally:
+            browser.end_group(run)
+
+
+WALL = "margin: 5\nobjects:\n  wall: {box: {center: [300, 0, 40], size: [40, 40, 80]}}\n"
+THROUGH = """version: 1
+name: through the wall
+units: {angles: deg}
+poses:
+  a: {pose: [300, -200, 100, 180, 0, 0]}
+  c: {pose: [300, 200, 100, 180, 0, 0]}
+steps:
+  - move_joint: a
+  - move_line: c
+"""
+
+
+def test_recipe_check_view_draws_the_contacts_red(tmp_path, viewer):
+    """`recipe check --view` serves the page `lite6 view` serves, the step that meets the scene's
+    wall drawn red where it projects; the command's exit code is still the check's (2)."""
+    from lite6cli.app.scene import load
+    from lite6cli.plot import viewscene as vs
+    from lite6cli.recipe.pathview import view as path_of
+    from lite6cli.recipe.simcheck import check
+    from lite6cli.recipe.validate import load_plan
+
+    scene, recipe = tmp_path / "wall.yaml", tmp_path / "through.yaml"
+    scene.write_text(WALL)
+    recipe.write_text(THROUGH)
+    env = private_env(tmp_path)
+    with serving(5.0) as sim:
+        v = viewer(["-r", sim.target, "--scene", str(scene), "recipe", "check", str(recipe), "--view"], env)
+        page = v.page
+        _loaded(page, "rehearsal")
+        assert "would hit 'wall'" in page.text()  # the contact, in words beside the arm
+        box = _canvas_box(page)
+        red = _shots(lambda: _drawn(page, vs.FAILED, box, 150), "the contacts drawn red")
+        v.close()  # SIGTERM, as Ctrl-C: the page ends, and then the command, with the check's verdict
+    assert v.proc.returncode == 2, v.stderr()
+    assert "drawn in red on the page" in v.stderr()
+    plan = load_plan(str(recipe))
+    result = check(plan, trace=True, scene=load(str(scene)))
+    assert {i for i, _ in result.contacts} >= {1}  # the line through the wall meets it
+    path = path_of(plan, result)
+    red_line = _along(np.concatenate([path.step_segments(i) for i in {i for i, _ in result.contacts}]))
+    assert _near(red, _project(red_line, box), reach=6).mean() > 0.5  # red where the contact steps project
 
 
 def test_without_the_extra_it_says_how_to_install(tmp_path):

@@ -119,6 +119,49 @@ def test_a_failing_step_is_red(tmp_path):
     assert path.notes and "fails" in path.notes[0]
 
 
+THROUGH = """version: 1
+name: through the wall
+units: {angles: deg}
+poses:
+  a: {pose: [300, -200, 100, 180, 0, 0]}
+  c: {pose: [300, 200, 100, 180, 0, 0]}
+steps:
+  - move_joint: a
+  - move_line: c
+"""
+
+
+def test_contacts_with_the_scene_are_red_points_and_their_step_red(tmp_path):
+    from lite6cli.app.scene import parse_text
+
+    recipe = tmp_path / "through.yaml"
+    recipe.write_text(THROUGH)
+    scene = parse_text("objects:\n  wall: {box: {center: [300, 0, 40], size: [40, 40, 80]}}\n", "wall.yaml")
+    plan = load_plan(str(recipe))
+    result = check(plan, trace=True, scene=scene)
+    assert [i for i, _ in result.contacts] == [1]
+    path = path_of(plan, result)
+    contact = result.contacts[0][1]
+    red = [p for p in path.points if p.failed]
+    assert [p.label for p in red] == [f"step 2 (through.yaml:9): {contact.link} / wall"]
+    assert red[0].position == pytest.approx(np.asarray(contact.point) / 1000)
+    # the contact step's path is red, the step before it is not
+    assert [bad for (_, bad), s in zip(path.lines, path.line_steps) if s is not None] == [False, True]
+    assert any("would hit 'wall'" in n for n in path.notes)
+
+
+def test_each_step_has_its_point_and_its_stretch_of_path():
+    plan = load_plan(str(ROOT / "recipes" / "pick_and_place.yaml"))
+    path = path_of(plan, check(plan, trace=True))
+    moves = [i for i, op in enumerate(plan.steps) if op.action.startswith("move_")]
+    for i in moves:
+        k = path.point_of(i)
+        assert k is not None and str(i + 1) in path.points[k].label.replace(",", " ").split()
+        assert len(path.step_segments(i))  # every move moves the arm here
+    gripper = next(i for i, op in enumerate(plan.steps) if op.action == "gripper")
+    assert path.point_of(gripper) is None and not len(path.step_segments(gripper))
+
+
 def test_status_markdown_lists_every_field():
     text = vs.status_markdown([("state", "2 sleeping"), ("joints (deg)", "1.00  2.00")])
     assert "| state | 2 sleeping |" in text and "| joints (deg) | 1.00  2.00 |" in text

@@ -105,7 +105,7 @@ def check(env: Environment, file: str, speed_scale: float, inputs: tuple[str, ..
                                   hint="change the step (or what comes before it); `lite6 run` would stop there")
     if problem is not None:
         if view:  # the verdict first, the page to look at it, and the verdict's exit code at the end
-            env.stderr.write(f"lite6: {problem} (drawn in red on the page)\n")
+            env.stderr.write(f"lite6: warning: {problem} (drawn in red on the page)\n")
             _serve(env, plan, result, page)
         raise problem
     # a step's duration sums every time it ran; "runs" says how often (0: a branch not taken)
