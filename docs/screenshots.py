@@ -1,7 +1,8 @@
 """Regenerate the screenshots of `lite6 view` in docs/ (linked from README.md).
 
 A simulator on free loopback ports, the arm moved to a pose, `lite6 view` served with the example
-cell's scene (and then with a recipe), photographed in headless Chromium (tests/plot/browser.py).
+cell's scene (and then with a recipe, and with a recipe that `lite6 run` is running, waiting
+for an input at its third step), photographed in headless Chromium (tests/plot/browser.py).
 Needs the view extra and Chromium (apt-get install -y chromium).
 
 Run: python docs/screenshots.py
@@ -18,7 +19,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from tests.helpers import private_env, run_lite6, serving  # noqa: E402  (after the path is set)
-from tests.plot.browser import Page, wait_for  # noqa: E402
+from tests.plot.browser import Page, end_group, wait_for  # noqa: E402
 from tests.ports import free_control_port  # noqa: E402
 
 SCENE = ROOT / "recipes" / "data" / "cell_scene.yaml"
@@ -30,14 +31,22 @@ DISMISS = """(() => { for (const el of document.querySelectorAll('div')) {
     if (n) n.querySelector('button').click(); return true; } } return false; })()"""
 
 
-def shoot(args: list[str], env: dict[str, str], out: Path, *wait_text: str) -> None:
+def shoot(args: list[str], env: dict[str, str], out: Path, *wait_text: str,
+          meanwhile: list[str] | None = None) -> None:
+    """`lite6 ARGS` photographed once `wait_text` is on the page; `meanwhile`: a lite6 command
+    line run from when the page is up until the picture is taken (then stopped)."""
     port = free_control_port()
     proc = subprocess.Popen([sys.executable, "-m", "lite6cli", *args, "--port", str(port)], env=env,
-                            stdout=subprocess.PIPE, text=True, cwd=ROOT)
+                            stdout=subprocess.PIPE, text=True, cwd=ROOT, start_new_session=True)
+    other = None
     try:
         url = proc.stdout.readline().split()[2]
         page = Page(url, width=1200, height=720)
         try:
+            if meanwhile is not None:
+                other = subprocess.Popen([sys.executable, "-m", "lite6cli", *meanwhile], env=env, cwd=ROOT,
+                                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                         start_new_session=True)
             for text in wait_text:
                 wait_for(lambda t=text: t in page.text() or None, 120, repr(text))
             wait_for(lambda: page.evaluate(DISMISS) or None, 60, "the notification")
@@ -53,8 +62,9 @@ def shoot(args: list[str], env: dict[str, str], out: Path, *wait_text: str) -> N
         finally:
             page.close()
     finally:
-        proc.terminate()
-        proc.wait(30)
+        if other is not None:
+            end_group(other)  # SIGTERM: the run stops the arm, as on Ctrl-C
+        end_group(proc)
     print(f"wrote {out.relative_to(ROOT)}")
 
 
@@ -71,6 +81,9 @@ def main() -> None:
             shoot([*scene, "view"], env, ROOT / "docs" / "view.png", shown)
             shoot([*scene, "view", "recipes/pick_and_place.yaml"], env, ROOT / "docs" / "view_recipe.png",
                   "rehearsal")
+            waits = "recipes/rehearsal/wait_for_part.yaml"  # its step 3 waits for controller input 2
+            shoot(["-r", sim.target, "view", waits], env, ROOT / "docs" / "view_run.png",
+                  "step 3 of 7: wait for controller input 2", meanwhile=["-r", sim.target, "run", waits])
 
 
 if __name__ == "__main__":

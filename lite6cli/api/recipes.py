@@ -73,6 +73,7 @@ def run_recipe(path: str | Path, arm: Arm | None = None, *, on_event: Callable[[
                speed_scale: float = 1.0) -> RecipeResult:
     """Run the recipe at `path` on `arm` (None: connect to the default target for the run)."""
     from ..recipe.estimate import estimate
+    from ..recipe.liverun import recorded
     from ..recipe.runner import Options, Runner
     from ..recipe.validate import load_plan
 
@@ -93,9 +94,14 @@ def run_recipe(path: str | Path, arm: Arm | None = None, *, on_event: Callable[[
             plan = load_plan(str(path))
             client = arm._client
             estimates = estimate(plan.steps, client.joints(), plan.setup, speed_scale)
-            runner = Runner(client, plan, _collector(sink), Options(scale=speed_scale, estimates=estimates),
+            # the record `lite6 view RECIPE` follows, as for `lite6 run`
+            record = recorded(_collector(sink), arm._env.environ, plan, str(client.target))
+            runner = Runner(client, plan, record, Options(scale=speed_scale, estimates=estimates),
                             reconnect=arm._env.reconnect)
-            elapsed = runner.run()
+            try:
+                elapsed = runner.run()
+            finally:
+                record.close(runner)
             return RecipeResult(runner.steps_run, elapsed, events)
     finally:
         if own:

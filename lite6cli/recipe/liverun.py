@@ -17,7 +17,7 @@ from ..app import runrecord
 from . import program as P
 from . import vocabulary
 from .model import Op, Plan
-from .runner import Events
+from .runner import Events, Runner
 
 
 class Recorded(Events):
@@ -97,13 +97,23 @@ class Recorded(Events):
     def problem(self, text: str) -> None:
         self.inner.problem(text)
 
-    def close(self, stopped: str | None = None) -> None:
-        """The run is over however it ended (the inner display is closed by its owner); `stopped`:
-        why a run that went to its end stopped early (a cycle's end, a `stop` step). A record
-        still saying "running" would be untrue."""
+    def close(self, runner: Runner | None = None) -> None:
+        """The run is over however it ended (the inner display is closed by its owner); `runner`
+        says whether a run that went to its end stopped early (a cycle's end, a `stop` step). A
+        record still saying "running" would be untrue."""
+        stopped = None
+        if runner is not None:
+            stopped = ("stopped at the end of a cycle" if runner.cycle_stop
+                       else str(runner.ended_by) if runner.ended_by is not None else None)
         if stopped is not None and self.state == "completed":
             self.state = "stopped"
             self._write(reason=stopped)
         elif self.state in ("starting", "running"):
             self.state = "ended"
             self._write()
+
+def recorded(inner: Events, environ: Mapping[str, str], plan: Plan, target: str,
+             store: Callable[[], Mapping[str, Any]] = dict) -> Recorded:
+    """`inner`'s events, and the record of this run of `plan` on `target` kept where `lite6 view
+    RECIPE` looks for it (every way to run a recipe: `lite6 run`, the shell, the Python API)."""
+    return Recorded(inner, runrecord.record_path(environ, str(plan.path), target), plan, target, store)

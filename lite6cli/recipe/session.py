@@ -156,8 +156,7 @@ class RunSession:
         finally:
             events.close()  # the progress line goes before anything else is said
             if record is not None:
-                record.close("stopped at the end of a cycle" if runner.cycle_stop
-                             else str(runner.ended_by) if runner.ended_by is not None else None)
+                record.close(runner)
             signals.listen_for_cycle_end(off=True)
             if logger is not None:
                 writer = logger.stop()  # after the arm has stopped: the last row is where it ended
@@ -172,11 +171,9 @@ class RunSession:
     def _recorded(self, events: Events, target: str) -> Recorded:
         """The progress display, and the step the arm is on in the record `lite6 view RECIPE`
         follows (app/runrecord.py)."""
-        from ..app.runrecord import record_path
-        from .liverun import Recorded
+        from .liverun import recorded
 
-        path = record_path(self.env.environ, str(self.plan.path), target)
-        return Recorded(events, path, self.plan, target, store=lambda: self.runner.store)
+        return recorded(events, self.env.environ, self.plan, target, store=lambda: self.runner.store)
 
     def _check_scene(self) -> None:
         """With keep-out volumes in force (the cell's and the recipe's own), the whole recipe is

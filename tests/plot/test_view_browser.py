@@ -19,6 +19,7 @@ import pytest
 from ..helpers import ROOT, private_env, run_lite6, serving
 from ..ports import free_control_port
 from . import browser
+from .recipes import WALL, recipe
 
 pytest.importorskip("viser", reason="the view extra (viser) is not installed")
 pytestmark = [pytest.mark.skipif(browser.find() is None,
@@ -252,20 +253,9 @@ def _lit(page: browser.Page, box, this: np.ndarray, other: np.ndarray) -> np.nda
     return mask if len(on) and on.mean() > 0.5 and (not len(off) or off.mean() < 0.15) else None
 
 
-STOPS = """version: 1
-name: three stops
-units: {angles: deg}
-poses:
-  a: {pose: [300, -200, 100, 180, 0, 0]}
-  b: {pose: [300, 0, 100, 180, 0, 0]}
-  c: {pose: [300, 200, 100, 180, 0, 0]}
-steps:
-  - move_joint: a
-  - move_line: b
-  - wait_for: {input: {controller: 2}, value: 1, timeout: 900}
-  - move_line: c
-  - wait_for: {input: {controller: 3}, value: 1, timeout: 900}
-"""
+STOPS = recipe("three stops", "move_joint: a", "move_line: b",
+               "wait_for: {input: {controller: 2}, value: 1, timeout: 900}", "move_line: c",
+               "wait_for: {input: {controller: 3}, value: 1, timeout: 900}")
 
 
 def _run_line(page: browser.Page) -> str:
@@ -319,17 +309,7 @@ def test_the_step_a_run_is_on_is_highlighted(tmp_path, viewer):
             browser.end_group(run)
 
 
-WALL = "margin: 5\nobjects:\n  wall: {box: {center: [300, 0, 40], size: [40, 40, 80]}}\n"
-THROUGH = """version: 1
-name: through the wall
-units: {angles: deg}
-poses:
-  a: {pose: [300, -200, 100, 180, 0, 0]}
-  c: {pose: [300, 200, 100, 180, 0, 0]}
-steps:
-  - move_joint: a
-  - move_line: c
-"""
+THROUGH = recipe("through the wall", "move_joint: a", "move_line: c")
 
 
 def test_recipe_check_view_draws_the_contacts_red(tmp_path, viewer):

@@ -17,6 +17,7 @@ from lite6cli.recipe.simcheck import check
 from lite6cli.recipe.validate import load_plan
 
 from ..helpers import ROOT
+from .recipes import WALL, recipe
 
 
 def _rod_end(rod: vs.Rod) -> np.ndarray:
@@ -119,16 +120,7 @@ def test_a_failing_step_is_red(tmp_path):
     assert path.notes and "fails" in path.notes[0]
 
 
-THROUGH = """version: 1
-name: through the wall
-units: {angles: deg}
-poses:
-  a: {pose: [300, -200, 100, 180, 0, 0]}
-  c: {pose: [300, 200, 100, 180, 0, 0]}
-steps:
-  - move_joint: a
-  - move_line: c
-"""
+THROUGH = recipe("through the wall", "move_joint: a", "move_line: c")
 
 
 def test_contacts_with_the_scene_are_red_points_and_their_step_red(tmp_path):
@@ -136,14 +128,14 @@ def test_contacts_with_the_scene_are_red_points_and_their_step_red(tmp_path):
 
     recipe = tmp_path / "through.yaml"
     recipe.write_text(THROUGH)
-    scene = parse_text("objects:\n  wall: {box: {center: [300, 0, 40], size: [40, 40, 80]}}\n", "wall.yaml")
+    scene = parse_text(WALL, "wall.yaml")
     plan = load_plan(str(recipe))
     result = check(plan, trace=True, scene=scene)
     assert [i for i, _ in result.contacts] == [1]
     path = path_of(plan, result)
     contact = result.contacts[0][1]
     red = [p for p in path.points if p.failed]
-    assert [p.label for p in red] == [f"step 2 (through.yaml:9): {contact.link} / wall"]
+    assert [p.label for p in red] == [f"step 2 (through.yaml:{plan.steps[1].mark.line}): {contact.link} / wall"]
     assert red[0].position == pytest.approx(np.asarray(contact.point) / 1000)
     # the contact step's path is red, the step before it is not
     assert [bad for (_, bad), s in zip(path.lines, path.line_steps) if s is not None] == [False, True]

@@ -14,19 +14,9 @@ from lite6cli.cli.liveview import run_markdown
 
 from ..helpers import ROOT, private_env
 from ..inprocess import runner
+from ..plot.recipes import recipe
 
-TWO_MOVES = """version: 1
-name: two moves
-units: {angles: deg}
-poses:
-  a: {pose: [250, -100, 200, 180, 0, 0]}
-  b: {pose: [250, 100, 200, 180, 0, 0]}
-steps:
-  - move_line: a
-  - wait: 0.05
-  - move_line: {to: b, radius: 5}
-  - move_line: a
-"""
+TWO_MOVES = recipe("two moves", "move_line: a", "wait: 0.05", "move_line: {to: c, radius: 5}", "move_line: a")
 
 
 def _recorded(monkeypatch) -> list[dict]:
@@ -55,7 +45,7 @@ def test_a_run_records_each_step_the_arm_is_on(tmp_path, monkeypatch):
     assert [d["step"] for d in running] == [1, 2, 3, 4]
     # `at`: the motion step whose end the arm goes to, or (during the wait) last reached
     assert [d["at"] for d in running] == [1, 1, 3, 4]
-    assert running[1]["action"] == "wait" and running[2]["label"] == "move_line b"
+    assert running[1]["action"] == "wait" and running[2]["label"] == "move_line c"
     assert all(d["pid"] == os.getpid() and d["steps"] == 4 and d["target"] == "sim://default" for d in seen)
     path = runrecord.record_path(env, str(recipe), "sim://default")
     final = runrecord.read(path)
@@ -136,3 +126,17 @@ def test_the_record_is_per_recipe_and_target(tmp_path):
     assert a != runrecord.record_path(env, str(ROOT / "recipes" / "pick_and_place.yaml"), "tcp://127.0.0.1:2602")
     assert a != runrecord.record_path(env, str(ROOT / "recipes" / "palletize.yaml"), "sim://default")
     assert os.path.basename(a).startswith("pick_and_place-")
+
+
+def test_the_python_api_writes_the_same_record(tmp_path):
+    import lite6cli as lite6
+
+    recipe_file = tmp_path / "two.yaml"
+    recipe_file.write_text(TWO_MOVES)
+    env = private_env(tmp_path, sim_speed=50)
+    with lite6.connect(environ=env) as arm:
+        arm.enable()
+        result = lite6.run_recipe(recipe_file, arm)
+    assert result.steps_run == 4
+    data = runrecord.read(runrecord.record_path(env, str(recipe_file), "sim://default"))
+    assert data["state"] == "completed" and data["steps_run"] == 4 and data["pid"] == os.getpid()
