@@ -5,7 +5,7 @@ cell's scene (and then with a recipe, and with a recipe that `lite6 run` is runn
 for an input at its third step), photographed in headless Chromium (tests/plot/browser.py).
 Needs the view extra and Chromium (apt-get install -y chromium).
 
-Run: python docs/screenshots.py
+Run: python docs/screenshots.py [NAME ...]   (only those, e.g. view_run; default: all)
 """
 
 from __future__ import annotations
@@ -24,6 +24,7 @@ from tests.ports import free_control_port  # noqa: E402
 
 SCENE = ROOT / "recipes" / "data" / "cell_scene.yaml"
 POSE = ("20", "35", "75", "0", "40", "20")  # deg: the arm reaching forward over the table
+SWING = ("-70", "30", "60", "0", "30", "0")  # deg: where the run's picture starts, swung to one side
 # the notification a software-rendered page shows: not part of the view
 DISMISS = """(() => { for (const el of document.querySelectorAll('div')) {
   if (el.childElementCount === 0 && el.textContent.startsWith('Software WebGL')) {
@@ -32,9 +33,12 @@ DISMISS = """(() => { for (const el of document.querySelectorAll('div')) {
 
 
 def shoot(args: list[str], env: dict[str, str], out: Path, *wait_text: str,
-          meanwhile: list[str] | None = None) -> None:
+          meanwhile: list[str] | None = None, still: str | None = None) -> None:
+    if sys.argv[1:] and out.stem not in sys.argv[1:]:
+        return
     """`lite6 ARGS` photographed once `wait_text` is on the page; `meanwhile`: a lite6 command
-    line run from when the page is up until the picture is taken (then stopped)."""
+    line run from when the page is up until the picture is taken (then stopped); `still`: text
+    the page must still show when the picture is taken."""
     port = free_control_port()
     proc = subprocess.Popen([sys.executable, "-m", "lite6cli", *args, "--port", str(port)], env=env,
                             stdout=subprocess.PIPE, text=True, cwd=ROOT, start_new_session=True)
@@ -59,6 +63,8 @@ def shoot(args: list[str], env: dict[str, str], out: Path, *wait_text: str,
 
             wait_for(settled, 240, "the page to settle", poll=2.0)
             page.screenshot().save(out)
+            if still is not None and still not in page.text():
+                raise SystemExit(f"{out.name}: {still!r} was no longer on the page")
         finally:
             page.close()
     finally:
@@ -81,10 +87,16 @@ def main() -> None:
             shoot([*scene, "view"], env, ROOT / "docs" / "view.png", shown)
             shoot([*scene, "view", "recipes/pick_and_place.yaml"], env, ROOT / "docs" / "view_recipe.png",
                   "rehearsal")
-            waits = "recipes/rehearsal/wait_for_part.yaml"  # its step 3 waits for controller input 2
-            shoot(["-r", sim.target, "view", waits], env, ROOT / "docs" / "view_run.png",
-                  "step 3 of 7: wait for controller input 2", meanwhile=["-r", sim.target, "run", waits])
-
+            # a run waiting at its third step, as long as the picture takes (its own 60 s would end it)
+            waits = Path(tmp) / "wait_for_part.yaml"
+            waits.write_text((ROOT / "recipes" / "rehearsal" / "wait_for_part.yaml").read_text()
+                             .replace("timeout: 60", "timeout: 3600"))
+            r = run_lite6(["-r", sim.target, "move", "joint", *SWING], env)  # its first move swings into view
+            if r.returncode:
+                raise SystemExit(r.stderr)
+            shoot(["-r", sim.target, "view", str(waits)], env, ROOT / "docs" / "view_run.png",
+                  "running (pid", "step 3 of 7: wait for controller input 2", meanwhile=["-r", sim.target, "run", str(waits)],
+                  still="running (pid")
 
 if __name__ == "__main__":
     main()
