@@ -55,7 +55,7 @@ def run_markdown(data: Mapping[str, Any] | None, digest: str, target: str) -> tu
     """What the page says of the run of its recipe on its target, and the step (0-based) to
     highlight: the one whose end the arm is going to, or last reached (None: no run going)."""
     if data is None:
-        return f"**run**: none of this recipe on {target} since the page started", None
+        return f"**run**: none of this recipe on {target} yet (`lite6 run` it there: this page follows it)", None
     if data.get("digest") != digest:
         return ("**run**: a run of another version of this recipe (its text changed since this page "
                 "rehearsed it): its steps are not highlighted"), None
