@@ -131,13 +131,13 @@ class Page:
                 ws.close()
             except Exception:
                 pass
-        end_group(self.proc)
+        self.ended = end_group(self.proc)
         shutil.rmtree(self.profile, ignore_errors=True)
 
 
-def end_group(proc: subprocess.Popen, grace: float = 10) -> None:
+def end_group(proc: subprocess.Popen, grace: float = 10) -> bool:
     """End `proc` (started with start_new_session=True) and every process of its group: SIGTERM,
-    then SIGKILL to whatever is left after `grace` seconds; reaped."""
+    then SIGKILL to whatever is left after `grace` seconds; reaped. True once none is left."""
     for sig in (signal.SIGTERM, signal.SIGKILL):
         try:
             os.killpg(proc.pid, sig)
@@ -156,6 +156,7 @@ def end_group(proc: subprocess.Popen, grace: float = 10) -> None:
         proc.wait(grace)
     except subprocess.TimeoutExpired:
         pass
+    return not _group_alive(proc.pid)
 
 
 def _group_alive(pgid: int) -> bool:

@@ -77,11 +77,14 @@ class Viewer:
         self.log.flush()
         return open(self.log.name).read()
 
-    def close(self) -> None:
+    def close(self) -> bool:
+        """End the browser and the command; True once no process of either is left."""
+        ended = True
         if self.page is not None:
             self.page.close()
+            ended = self.page.ended
             self.page = None
-        browser.end_group(self.proc)
+        return browser.end_group(self.proc) and ended
 
 
 @pytest.fixture
@@ -95,10 +98,10 @@ def viewer(tmp_path):
         return made[-1]
 
     yield make
-    for v in made:
-        v.close()
+    left = [v.url for v in made if not v.close()]
     for log in logs:
         log.close()
+    assert not left, f"processes of the page or its browser still running: {left}"
 
 
 def _loaded(page: browser.Page, text: str = "joints") -> None:
