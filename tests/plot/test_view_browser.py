@@ -12,6 +12,7 @@ import select
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -110,9 +111,19 @@ def _loaded(page: browser.Page, text: str = "joints") -> None:
 
 
 def _canvas_box(page: browser.Page) -> tuple[int, int, int, int]:
-    r = page.evaluate("(() => { const r = document.querySelector('canvas').getBoundingClientRect();"
-                      " return [r.left, r.top, r.width, r.height]; })()")
-    return tuple(int(round(v)) for v in r)
+    """The canvas's box once the layout has settled: the control panel takes its width from the
+    canvas a frame or more after its text is there, so the same box twice, half a second apart."""
+    seen: list[tuple[int, ...]] = []
+
+    def settled() -> tuple[int, ...] | None:
+        r = page.evaluate("(() => { const r = document.querySelector('canvas').getBoundingClientRect();"
+                          " return [r.left, r.top, r.width, r.height, window.innerWidth]; })()")
+        seen.append(tuple(int(round(v)) for v in r))
+        # the panel is beside the canvas: narrower than the window
+        return seen[-1] if len(seen) > 1 and seen[-1] == seen[-2] and seen[-1][2] < seen[-1][4] else None
+
+    left, top, width, height, _ = browser.wait_for(settled, TIMEOUT, "the canvas's layout", poll=0.5)
+    return left, top, width, height
 
 
 def _mask(image, color: tuple[int, int, int], box: tuple[int, int, int, int]) -> np.ndarray:
@@ -244,16 +255,32 @@ def _along(seg: np.ndarray, n: int = 40) -> np.ndarray:
     return np.concatenate([a + t * (b - a) for a, b in seg])
 
 
-def _lit(page: browser.Page, box, this: np.ndarray, other: np.ndarray) -> np.ndarray | None:
-    """The highlight's mask once it lies along `this` step's path (most of its projected points
-    have a highlighted pixel near) and not along `other`'s (away from where the two meet)."""
+def _lit(page: browser.Page, box, this: np.ndarray, other: np.ndarray, what: str, keep: Path) -> np.ndarray:
+    """The highlight's mask once it lies along `this` step's path and not along `other`'s. Only
+    the first 60 % of `this` counts: the arm stands at its end and hides it. Fails with what it
+    saw last (its screenshot kept in `keep`)."""
     from lite6cli.plot import viewscene as vs
 
-    mask = _mask(page.screenshot(), vs.CURRENT, box)
-    here, there = _project(this, box), _project(other, box)
-    apart = np.array([np.hypot(*(here - p).T).min() > 25 for p in there])  # the junction is both's
-    on, off = _near(mask, here), _near(mask, there[apart])
-    return mask if len(on) and on.mean() > 0.5 and (not len(off) or off.mean() < 0.15) else None
+    here = _project(this[: int(0.6 * len(this))], box)
+    there = _project(other, box)
+    apart = np.array([np.hypot(*(_project(this, box) - p).T).min() > 25 for p in there])  # not the junction
+    last: dict = {}
+
+    def lit() -> np.ndarray | None:
+        image = page.screenshot()
+        mask = _mask(image, vs.CURRENT, box)
+        on, off = _near(mask, here), _near(mask, there[apart])
+        last.update(image=image, on=on.mean() if len(on) else 0.0, off=off.mean() if len(off) else 0.0,
+                    pixels=int(mask.sum()))
+        return mask if last["on"] > 0.5 and last["off"] < 0.15 else None
+
+    try:
+        return _shots(lit, what)
+    except AssertionError as exc:
+        shot = keep / f"{what.replace(' ', '_')}.png"
+        last["image"].save(shot)
+        raise AssertionError(f"{exc}: last seen {last['pixels']} highlighted pixels, {last['on']:.0%} of the "
+                             f"step's path near them, {last['off']:.0%} of the other's; box {box}; {shot}") from None
 
 
 STOPS = recipe("three stops", "move_joint: a", "move_line: b",
@@ -295,12 +322,12 @@ def test_the_step_a_run_is_on_is_highlighted(tmp_path, viewer):
             head = f"running (pid {run.pid}): "
             browser.wait_for(lambda: _run_line(page).startswith(head + "step 3 of 5: wait for controller input 2"),
                              TIMEOUT, "the run waiting at step 3")
-            first = _shots(lambda: _lit(page, box, a_to_b, b_to_c), "step 2's path highlighted")
+            first = _lit(page, box, a_to_b, b_to_c, "step 2's path highlighted", tmp_path)
             r = run_lite6(["sim", "input", "controller", "2", "1", "--target", sim.target], env, timeout=TIMEOUT)
             assert r.returncode == 0, r.stderr
             browser.wait_for(lambda: _run_line(page).startswith(head + "step 5 of 5: wait for controller input 3"),
                              TIMEOUT, "the run waiting at step 5")
-            second = _shots(lambda: _lit(page, box, b_to_c, a_to_b), "step 4's path highlighted")
+            second = _lit(page, box, b_to_c, a_to_b, "step 4's path highlighted", tmp_path)
             assert (first ^ second).sum() > 0.5 * first.sum()  # the highlight moved
             r = run_lite6(["sim", "input", "controller", "3", "1", "--target", sim.target], env, timeout=TIMEOUT)
             assert r.returncode == 0, r.stderr
