@@ -11,6 +11,7 @@ import os
 import select
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -139,15 +140,27 @@ def _mask(image, color: tuple[int, int, int], box: tuple[int, int, int, int]) ->
     return ok
 
 
-def _shots(condition, what: str):
-    """wait_for a condition on screenshots, polled at SHOT_POLL."""
-    return browser.wait_for(condition, TIMEOUT, what, poll=SHOT_POLL)
+def _shots(condition, what: str, page: browser.Page | None = None):
+    """wait_for a condition on screenshots, polled at SHOT_POLL; on a timeout, with `page`, the
+    page as it was then is saved (a folder of its own in the temporary directory) and named in
+    the failure."""
+    try:
+        return browser.wait_for(condition, TIMEOUT, what, poll=SHOT_POLL)
+    except AssertionError as exc:
+        if page is None:
+            raise
+        shot = Path(tempfile.mkdtemp(prefix="lite6-view-shot-")) / "last.png"  # kept: a failure's evidence
+        page.screenshot().save(shot)
+        raise AssertionError(f"{exc} (the page then: {shot}; {page.text()[-300:]!r})") from None
 
 
-def _drawn(page: browser.Page, color: tuple[int, int, int], box, least: int) -> np.ndarray | None:
-    """The mask of `color` in a screenshot once at least `least` pixels have it, else None."""
-    m = _mask(page.screenshot(), color, box)
-    return m if m.sum() >= least else None
+def _drawn(page: browser.Page, color: tuple[int, int, int], box, least: int, what: str) -> np.ndarray:
+    """The mask of `color` in a screenshot once at least `least` pixels have it."""
+    def drawn() -> np.ndarray | None:
+        m = _mask(page.screenshot(), color, box)
+        return m if m.sum() >= least else None
+
+    return _shots(drawn, what, page)
 
 
 def _gap(mask: np.ndarray, pixel: np.ndarray) -> float:
@@ -173,7 +186,7 @@ def test_the_arm_moves_in_the_browser(tmp_path, viewer):
         _loaded(page)
         assert "Read-only view" in page.text()
         box = _canvas_box(page)
-        before = _shots(lambda: _drawn(page, vs.ARM, box, 500), "the arm drawn")
+        before = _drawn(page, vs.ARM, box, 500, "the arm drawn")
         assert run_lite6(["-r", sim.target, "enable"], env, timeout=TIMEOUT).returncode == 0
         r = run_lite6(["-r", sim.target, "move", "joint", *map(str, TARGET)], env, timeout=TIMEOUT)
         assert r.returncode == 0, r.stderr
@@ -186,7 +199,7 @@ def test_the_arm_moves_in_the_browser(tmp_path, viewer):
             changed = (after ^ before).sum()
             return after if after.sum() > 500 and changed > 0.3 * before.sum() else None
 
-        after = _shots(moved, "the arm's pixels to move")
+        after = _shots(moved, "the arm's pixels to move", page)
         # the arm's end is drawn where the new TCP projects, and was not before
         tcp = _project(np.asarray(fk(np.radians(TARGET)))[None, :3] / 1000, box)[0]
         assert _gap(after, tcp) < 12
@@ -220,26 +233,38 @@ def test_a_recipes_path_is_drawn_where_it_projects(tmp_path, viewer):
     from lite6cli.recipe.validate import load_plan
 
     recipe = ROOT / "recipes" / "pick_and_place.yaml"
+    plan = load_plan(str(recipe))
+    pts = np.concatenate([p for p, _ in path_of(plan, check(plan, trace=True)).lines])
     env = private_env(tmp_path)
     with serving(5.0) as sim:
         v = viewer(["-r", sim.target, "view", str(recipe)], env)
         page = v.page
         _loaded(page, "rehearsal")
         box = _canvas_box(page)
-        drawn = _shots(lambda: _drawn(page, vs.PATH, box, 300), "the path drawn")
-    plan = load_plan(str(recipe))
-    path = path_of(plan, check(plan, trace=True))
-    pts = np.concatenate([p for p, _ in path.lines])
-    where = _project(pts, box)
-    rows, cols = np.nonzero(drawn)
-    # coarse: the drawn path's extent is the projection's, within 8 % of the canvas
-    tol = 0.08 * np.array([box[3], box[2]])
-    assert np.abs([rows.min(), cols.min()] - where.min(axis=0)).max() < tol.max()
-    assert np.abs([rows.max(), cols.max()] - where.max(axis=0)).max() < tol.max()
-    # and most of the projected points have a path pixel near them
-    near = [drawn[max(0, int(r) - 6):int(r) + 7, max(0, int(c) - 6):int(c) + 7].any() for r, c in where
-            if 0 <= r < box[3] and 0 <= c < box[2]]
-    assert np.mean(near) > 0.8
+        where = _project(pts, box)
+        tol = 0.08 * max(box[2], box[3])
+        seen: dict = {}
+
+        def matches() -> bool:
+            """The path's pixels where its projection says (coarse): the drawn extent is the
+            projection's within 8 % of the canvas, and most projected points have a path pixel
+            near them. (A count of pixels alone is no test: the live arm at its zero pose hides
+            part of this small path, so how many show varies.)"""
+            drawn = _mask(page.screenshot(), vs.PATH, box)
+            if drawn.sum() < 50:
+                seen.update(pixels=int(drawn.sum()))
+                return False
+            rows, cols = np.nonzero(drawn)
+            ends = max(np.abs([rows.min(), cols.min()] - where.min(axis=0)).max(),
+                       np.abs([rows.max(), cols.max()] - where.max(axis=0)).max())
+            near = _near(drawn, where, reach=6).mean()
+            seen.update(pixels=int(drawn.sum()), ends=float(ends), near=float(near))
+            return ends < tol and near > 0.8
+
+        try:
+            _shots(matches, "the path drawn where it projects", page)
+        except AssertionError as exc:
+            raise AssertionError(f"{exc}; last seen: {seen} (extent within {tol:.0f} px, near > 0.8)") from None
 
 
 def _near(mask: np.ndarray, where: np.ndarray, reach: int = 5) -> np.ndarray:
@@ -313,7 +338,7 @@ def test_the_step_a_run_is_on_is_highlighted(tmp_path, viewer):
         page = v.page
         _loaded(page, "none of this recipe")
         box = _canvas_box(page)
-        _shots(lambda: _drawn(page, vs.PATH, box, 300), "the path drawn")
+        _drawn(page, vs.PATH, box, 150, "the path drawn")
         assert _mask(page.screenshot(), vs.CURRENT, box).sum() < 20  # no run: nothing highlighted
         run = subprocess.Popen([sys.executable, "-m", "lite6cli", "-r", sim.target, "run", str(recipe)], env=env,
                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=ROOT,
@@ -334,7 +359,7 @@ def test_the_step_a_run_is_on_is_highlighted(tmp_path, viewer):
             assert run.wait(TIMEOUT) == 0
             browser.wait_for(lambda: "the last run completed (5 steps run)" in _run_line(page), TIMEOUT,
                              "the run's end on the page")
-            _shots(lambda: _mask(page.screenshot(), vs.CURRENT, box).sum() < 20 or None, "the highlight gone")
+            _shots(lambda: _mask(page.screenshot(), vs.CURRENT, box).sum() < 20 or None, "the highlight gone", page)
         finally:
             browser.end_group(run)
 
@@ -361,7 +386,7 @@ def test_recipe_check_view_draws_the_contacts_red(tmp_path, viewer):
         _loaded(page, "rehearsal")
         assert "would hit 'wall'" in page.text()  # the contact, in words beside the arm
         box = _canvas_box(page)
-        red = _shots(lambda: _drawn(page, vs.FAILED, box, 150), "the contacts drawn red")
+        red = _drawn(page, vs.FAILED, box, 150, "the contacts drawn red")
         v.close()  # SIGTERM, as Ctrl-C: the page ends, and then the command, with the check's verdict
     assert v.proc.returncode == 2, v.stderr()
     assert "drawn in red on the page" in v.stderr()
