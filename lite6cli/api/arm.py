@@ -36,18 +36,23 @@ DEFAULT_CONNECT_TIMEOUT = 3.0
 
 
 def connect(target: str | None = None, *, timeout: float = DEFAULT_CONNECT_TIMEOUT,
-            environ: Mapping[str, str] | None = None) -> Arm:
+            environ: Mapping[str, str] | None = None, serial: str | None = None) -> Arm:
     """Open the arm at `target`: "sim" / "sim://NAME" (the simulator, started if need be),
     "tcp://HOST[:PORT]" or a bare HOST; None: LITE6_ROBOT, else the config file's robot, else
     "sim" (as `lite6 -r`). `timeout` bounds connecting and every request (0.05-3600 s): a silent
-    host fails within it (ConnectionLost)."""
+    host fails within it (ConnectionLost). `serial`: the arm's serial number, checked as the
+    inventory's `lite6_serial` is; another arm there is refused (ConnectionLost), nothing sent."""
     with translated():
         timeout = A.setting_number("timeout", timeout, A.MIN_TIMEOUT, A.MAX_TIMEOUT, "s")
         env = Environment(stdout=sys.stdout, stderr=sys.stderr,
                           environ=os.environ if environ is None else environ)
         env.apply_options(robot=target, timeout=timeout)
         env.timeout = timeout  # the argument wins over LITE6_TIMEOUT and the config file
-        env.arm()
+        client = env.arm()
+        if serial is not None:
+            from ..app.connect import check_serial
+
+            check_serial(client, target or str(client.target), str(serial).strip(), by="serial=")
         _install_signals()
         return Arm(env)
 
@@ -249,6 +254,36 @@ class Arm:
                                  "do mean this point") from None
             return self._move(move, wait, timeout, detach, Pose)
 
+    def move_lines(self, poses: Iterable[Iterable[float]], *, radius: float | Iterable[float] | None = None,
+                   times: int = 1, first_pause: float = 0.1, repeat_pause: float = 0.0, calibrate: bool = True,
+                   speed: float | None = None, acc: float | None = None, timeout: float | None = None) -> Motion:
+        """Lines through a list of poses (mm, degrees), blended with `radius` (mm: one for all or one
+        per pose), in `times` rounds (0: until stopped) with the SDK's pauses and calibration (the
+        SDK's move_arc_lines, as `lite6 move lines`); every pose is checked before anything is
+        sent. Blocks until the last round is done; `timeout` bounds each wait."""
+        with translated():
+            if timeout is not None:
+                timeout = A.setting_number("timeout", timeout, 0.0, A.MAX_TIMEOUT, "s", low_open=True)
+            radii = [] if radius is None else [radius] if isinstance(radius, (int, float)) else list(radius)
+            plan = M.lines_move(A.DEGREES, [_numbers("pose", p, 6) for p in poses],
+                                _numbers("radius", radii, len(radii)), _number("speed", speed), _number("acc", acc),
+                                times=times, first_pause=_number("first_pause", first_pause) or 0.0,
+                                repeat_pause=_number("repeat_pause", repeat_pause) or 0.0, calibrate=calibrate)
+            c = self._client
+            M.check_lines(c, plan, self._env.scene())
+            self._sent += 1
+            index = self._sent
+            self._shared.live.add(index)  # stopped however the script ends, until it is done
+            try:
+                M.send_lines(c, plan, lambda leave: wait_for_motion(self._env, c, timeout=timeout, leave=leave))
+            except KeyboardInterrupt:
+                self._stop_now()
+                raise
+            motion = Motion(self, index, Pose.of(A.pose_from_wire(A.DEGREES, plan.poses[-1])), time.monotonic(),
+                            False)
+            motion.wait(timeout)
+            return motion
+
     def move_home(self, *, speed: float | None = None, wait: bool = True, timeout: float | None = None,
                   detach: bool = False) -> Motion:
         """Every joint to zero (a joint move)."""
@@ -295,19 +330,40 @@ class Arm:
         """As `lite6 set tcp-offset`: the same checks; the arm is made ready again after it."""
         self.set("tcp-offset", *_numbers("tcp_offset", offset, 6))
 
-    def set(self, setting: str, *values: Any) -> None:
-        """Any `lite6 set WHAT VALUES` setting, with the same checks (app/settings.py)."""
-        from ..app.settings import SETTINGS
+    def set(self, setting: str, *values: Any) -> bool:
+        """Any `lite6 set WHAT VALUES` setting, with the same checks (app/settings.py), read first
+        and written only when it differs, as `lite6 set` (app/converge.py): True when it changed."""
+        from ..app import converge
 
         with translated():
-            if setting not in SETTINGS:
-                raise UsageError(f"no setting {setting!r}; there are: {', '.join(SETTINGS)}")
-            spec = SETTINGS[setting]
-            register, params = spec.build(A.DEGREES, [v if isinstance(v, str) else float(v) for v in values])
-            c = self._client
-            c.call(register, params)
-            if spec.resets:
-                c.call("set_state", {"state": 0})
+            typed = [v if isinstance(v, (str, bool)) else float(v) for v in values]
+            change = converge.compare(converge.Reading(lambda: self._client, A.DEGREES), A.DEGREES,
+                                      setting, typed, check=False)
+            converge.write(self._client, change)
+            return bool(change.changed)
+
+    def apply(self, config: Mapping[str, Any] | str, *, check: bool = False) -> dict[str, Any]:
+        """`lite6 apply`: a configuration (a mapping of `set` settings to values, or the path of
+        such a YAML file) checked whole, then made true, writing only what differs; check=True
+        reads and writes nothing. Returns `lite6 apply --json`'s document ("changed", "settings")."""
+        from ..app import armconfig, converge
+
+        with translated():
+            if isinstance(config, str):
+                entries, source = armconfig.load(config, A.DEGREES), config
+            else:
+                entries, source = armconfig.from_mapping(config, "configuration", A.DEGREES), "configuration"
+            reading = converge.Reading(lambda: self._client, A.DEGREES)
+            changes = armconfig.apply(reading, A.DEGREES, entries, check, lambda: self._client)
+            return armconfig.document(source, changes, check, diff=True)
+
+    def facts(self) -> dict[str, Any]:
+        """`lite6 facts`: versions, serial, state, mode, errors, settings, limits, reduced mode,
+        IO in one mapping (mm and degrees); reads only."""
+        from ..app.facts import gather
+
+        with translated():
+            return gather(self._client, A.DEGREES)
 
     # -- streams --------------------------------------------------------------------------------
     def reports(self, stream: str = "rich", count: int | None = None) -> Reports:

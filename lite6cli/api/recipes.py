@@ -11,6 +11,7 @@ import ctypes
 import queue
 import threading
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -69,6 +70,21 @@ def _collector(sink: Callable[[RecipeEvent], None]) -> Any:
     return Collect()
 
 
+@contextmanager
+def _arm_or_default(arm: Arm | None) -> Iterator[Arm]:
+    """`arm`, or a connection to the default target for the call, closed after it."""
+    if arm is not None:
+        yield arm
+        return
+    from .arm import connect
+
+    own = connect()
+    try:
+        yield own
+    finally:
+        own.close()
+
+
 def run_recipe(path: str | Path, arm: Arm | None = None, *, on_event: Callable[[RecipeEvent], None] | None = None,
                speed_scale: float = 1.0) -> RecipeResult:
     """Run the recipe at `path` on `arm` (None: connect to the default target for the run)."""
@@ -84,28 +100,19 @@ def run_recipe(path: str | Path, arm: Arm | None = None, *, on_event: Callable[[
         if on_event is not None:
             on_event(event)
 
-    own = arm is None
-    if arm is None:
-        from .arm import connect
-
-        arm = connect()
-    try:
-        with translated():
-            plan = load_plan(str(path))
-            client = arm._client
-            estimates = estimate(plan.steps, client.joints(), plan.setup, speed_scale)
-            # the record `lite6 view RECIPE` follows, as for `lite6 run`
-            record = recorded(_collector(sink), arm._env.environ, plan, str(client.target))
-            runner = Runner(client, plan, record, Options(scale=speed_scale, estimates=estimates),
-                            reconnect=arm._env.reconnect)
-            try:
-                elapsed = runner.run()
-            finally:
-                record.close(runner)
-            return RecipeResult(runner.steps_run, elapsed, events)
-    finally:
-        if own:
-            arm.close()
+    with _arm_or_default(arm) as arm, translated():
+        plan = load_plan(str(path))
+        client = arm._client
+        estimates = estimate(plan.steps, client.joints(), plan.setup, speed_scale)
+        # the record `lite6 view RECIPE` follows, as for `lite6 run`
+        record = recorded(_collector(sink), arm._env.environ, plan, str(client.target))
+        runner = Runner(client, plan, record, Options(scale=speed_scale, estimates=estimates),
+                        reconnect=arm._env.reconnect)
+        try:
+            elapsed = runner.run()
+        finally:
+            record.close(runner)
+        return RecipeResult(runner.steps_run, elapsed, events)
 
 
 def iter_recipe(path: str | Path, arm: Arm | None = None, *, speed_scale: float = 1.0,
@@ -140,3 +147,31 @@ def iter_recipe(path: str | Path, arm: Arm | None = None, *, speed_scale: float 
     error = outcome.get("error")
     if error is not None:
         raise error
+
+
+def check_recipe(path: str | Path, arm: Arm | None = None) -> dict[str, Any]:
+    """`lite6 recipe check`'s rehearsal: validate the recipe, then run it on a throwaway simulator
+    that starts as `arm` is (its joints and settings, read only: nothing is sent to move it).
+    Returns {"valid", "steps", "total" (simulated s), "end": {"joints", "pose"}} in degrees and mm;
+    raises UsageError (invalid, or a contact with the scene) or ControllerError (a step fails)."""
+    from ..app import values as A
+    from ..app.scene import merged
+    from ..app.startpoint import from_target
+    from ..recipe.simcheck import check, contacts_error
+    from ..recipe.validate import load_plan
+
+    with _arm_or_default(arm) as arm, translated():
+        plan = load_plan(str(path))
+        env = arm._env
+        result = check(plan, start=from_target(env, plan.robot),
+                       scene=merged(env.scene(), plan.scene))
+        if result.contacts:
+            raise contacts_error(plan, result.contacts)
+        if result.failure is not None:
+            from ..errors import ControllerError as _Failed
+
+            raise _Failed(f"step {(result.failed_step or 0) + 1} fails on the simulator: "
+                          f"{result.failure.__cause__ or result.failure}")
+        return {"valid": True, "steps": len(plan.steps), "total": round(result.total, 3),
+                "end": {"joints": [round(float(v), 6) for v in A.joints_from_wire(A.DEGREES, result.end_joints)],
+                        "pose": [round(float(v), 6) for v in A.pose_from_wire(A.DEGREES, result.end_pose)]}}

@@ -117,11 +117,16 @@ def open_arm(env: Environment, start: bool = True) -> Arm:
     if env.dry_run:
         show = trace_printer(env)
         transport: Transport = DryRunTransport(lambda frame: show("send", frame))
-        return Arm(Connection(transport, env.timeout), dry_run=True).connect()
+        return _with_feedback(env, Arm(Connection(transport, env.timeout), dry_run=True).connect())
     from .inventory import lookup
 
     host = lookup(env.robot, env.inventory_option, env.environ, env.config)  # -r NAME: docs/AUTOMATION.md §1
     target = parse_target(host.target) if host is not None else resolve_target(env.robot, env.environ, env.config)
+    settings = []
+    if host is not None and start:
+        from .hostvars import wanted
+
+        settings = wanted(host)  # checked before connecting: a bad one is exit 2, nothing sent
     speed = env.config.get("sim_speed") if "LITE6_SIM_SPEED" not in env.environ else None
     for retry in (False, True):
         transport = open_transport(target, env.timeout, env.environ, env.warn, speed=speed,
@@ -142,17 +147,33 @@ def open_arm(env: Environment, start: bool = True) -> Arm:
     if host is not None and host.serial is not None:
         check_serial(arm, host.name, host.serial)
     arm.motion_guard = _motion_guard(env, arm, host.serial if host is not None else None)
+    _with_feedback(env, arm)
+    if settings and host is not None:  # the inventory's TCP offset and payload (not on a reconnection to stop)
+        from .hostvars import apply
+
+        apply(env, arm, host, settings)
     return arm
 
 
-def check_serial(arm: Arm, name: str, expected: str) -> None:
+def _with_feedback(env: Environment, arm: Arm) -> Arm:
+    """`--feedback TYPES`: the mask set on this connection, first of all, and each frame shown
+    on stderr as it is read (app/feedback.py)."""
+    if env.feedback_mask:
+        from .feedback import line
+
+        arm.call("set_feedback_type", {"mask": env.feedback_mask})
+        arm.conn.on_feedback = lambda fb: env.stderr.write(line(fb, env.json))
+    return arm
+
+
+def check_serial(arm: Arm, name: str, expected: str, by: str = "the inventory") -> None:
     """The inventory's `lite6_serial`: another arm at that address is refused (exit 3) before any
     request but the handshake and this read has gone to it."""
     found = arm.call("get_robot_sn")["sn"].split("\x00")[0].strip()
     if found != expected:
         arm.conn.close()
         raise ConnectionFailed(f"{name}: the arm at {arm.target or 'its target'} has serial {found}, "
-                               f"the inventory expects {expected}: refused, nothing was sent",
+                               f"{by} expects {expected}: refused, nothing was sent",
                                hint="is the inventory's address or lite6_serial out of date?")
 
 
@@ -180,8 +201,9 @@ def _scene_guard(env: Environment):
         nonlocal guard
         if guard is None:
             from .scene import SceneGuard
+            from .trajectory import loaded_samples
 
-            guard = SceneGuard(env.scene)
+            guard = SceneGuard(env.scene, trajectory=loaded_samples)
         guard(arm, register, params)
 
     return check

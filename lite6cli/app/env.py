@@ -56,7 +56,11 @@ class Environment:
         self.scene_option: str | None = None  # --scene FILE
         self._scene: Any = False  # the loaded kinematics.keepout.Scene (None: none); False: not yet read
         self.typed: Callable[[], str | None] | None = None  # the front end's "which command is this?"
+        # the command line's "does it only --check?"; None: no command line (the Python API), whose
+        # connections leave the inventory's vars to the script (app/hostvars.py)
+        self.checking: Callable[[], bool] | None = None
         self.inventory_option: str | None = None  # -i FILE (app/inventory.py)
+        self.feedback_mask = 0  # --feedback TYPES: register 254's mask for this command's connection (app/feedback.py)
         self.wait_lease = 0.0  # --wait-lease SECONDS: wait this long for another mover's lease (app/lease.py)
 
     @classmethod
@@ -99,10 +103,14 @@ class Environment:
         """The keep-out scene in force (kinematics.keepout.Scene) or None; read once, on first use,
         so a command that moves nothing never reads it (app/scene.py)."""
         if self._scene is False:
+            from ..paths import state_dir
             from . import scene as scenes
+            from .inventory import lookup
 
-            path = scenes.scene_file(self.scene_option, self.environ, self.config)
-            self._scene = scenes.load(path) if path else None
+            host = lookup(self.robot, self.inventory_option, self.environ, self.config)
+            own = host.vars.get("lite6_scene") if host is not None else None
+            path = scenes.scene_file(self.scene_option, self.environ, self.config, own)
+            self._scene = scenes.load(path, cache=state_dir(self.environ, "cache")) if path else None
         return self._scene
 
     def _timeout(self, config: Mapping[str, Any]) -> float:

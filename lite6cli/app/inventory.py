@@ -76,12 +76,32 @@ def spelled_target(text: str) -> bool:
     return text in ("", "sim") or "://" in text or ":" in text
 
 
+_loaded: dict[str, tuple[tuple[int, int], Inventory]] = {}  # path -> (mtime, size), its inventory
+
+
 def load(path: str) -> Inventory:
+    """The inventory at `path`, read once per process while the file is unchanged: a fan-out's
+    every arm looks its name up in it, and parsing YAML is most of what one arm's read costs."""
+    try:
+        st = os.stat(path)
+        stamp = (st.st_mtime_ns, st.st_size)
+    except OSError:
+        return _load(path)  # says why
+    kept = _loaded.get(path)
+    if kept is not None and kept[0] == stamp:
+        return kept[1]
+    inventory = _load(path)
+    _loaded[path] = (stamp, inventory)
+    return inventory
+
+
+def _load(path: str) -> Inventory:
     import yaml
 
     try:
         with open(path, encoding="utf-8") as f:
-            data = yaml.safe_load(f.read())
+            # libyaml's loader where it is built (10x faster); the inventory needs no line marks
+            data = yaml.load(f.read(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     except FileNotFoundError:
         raise BadInput(f"inventory {path}: no such file") from None
     except (OSError, yaml.YAMLError) as exc:
@@ -133,6 +153,11 @@ def load(path: str) -> Inventory:
         for _depth, group in groups:
             merged.update(group_vars.get(group, {}))
         merged.update(own)
+        if isinstance(merged.get("lite6_scene"), str):  # a file beside the inventory, as Ansible's are
+            merged["lite6_scene"] = os.path.join(os.path.dirname(os.path.abspath(path)),
+                                                 os.path.expanduser(merged["lite6_scene"]))
+        elif merged.get("lite6_scene") is not None:
+            raise BadInput(f"inventory {path}: host {name!r}: lite6_scene must be a scene file's path")
         out[name] = Host(name, _target_of(path, name, merged), _serial_of(path, name, merged), merged,
                          [g for _d, g in groups])
     return Inventory(path, out, members)
@@ -184,3 +209,18 @@ def lookup(robot: str | None, inventory: str | None, environ: Mapping[str, str],
             return hosts[0]
         raise BadInput(f"-r {text}: a group of {len(hosts)} arms needs the fan-out (lite6 -r {text} COMMAND)")
     return None  # a host name or address of its own (tcp): not an inventory name
+
+
+def arm_key(robot: str | None, inventory: str | None, environ: Mapping[str, str],
+            config: Mapping[str, Any]) -> str | None:
+    """What tells this arm apart in the files lite6 keeps per arm (a recipe's checkpoint): the
+    inventory's `lite6_serial`, else the host's name, else the target (`tcp://HOST:PORT`,
+    `sim://NAME`); None for the default simulator, whose files keep their plain names. Read
+    without connecting (docs/AUTOMATION.md §2)."""
+    from ..client.targets import resolve_target
+
+    host = lookup(robot, inventory, environ, config)
+    if host is not None:
+        return host.serial or host.name
+    target = str(resolve_target(robot, environ, config))
+    return None if target == "sim://default" else target

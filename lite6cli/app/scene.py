@@ -9,11 +9,11 @@ turns a contact into the refusal the user sees: exit 2, nothing sent.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 from ..errors import BadInput
+from .servocheck import SERVO, ServoCheck
 
 if TYPE_CHECKING:
     from ..kinematics.keepout import Contact, Scene
@@ -38,20 +38,36 @@ def _marks(node: Any, path: str, out: dict[str, tuple[int, int]]) -> None:
 
 def parse_text(text: str, source: str) -> Scene:
     """A scene from YAML text; BadInput naming `source`:line:column and the key on any mistake."""
+    return _parse(_yaml_data(text, source), text, source)
+
+
+def _yaml_data(text: str, source: str) -> Any:
+    """The YAML document, read by libyaml when it is there (several times faster); a mistake is
+    read again by the Python loader, whose message names it."""
     import yaml
 
-    from ..kinematics import keepout
-
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
+        return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+    except yaml.YAMLError:
+        pass
+    try:
+        return yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"{source}:{mark.line + 1}:{mark.column + 1}" if mark else source
         raise BadInput(f"{where}: not a YAML scene: {getattr(exc, 'problem', exc)}") from None
+
+
+def _parse(data: Any, text: str, source: str) -> Scene:
+    """keepout.parse, its mistake named at the line and column of the key in `text`."""
+    from ..kinematics import keepout
+
     try:
         return keepout.parse(data, source)
     except keepout.SceneError as exc:
+        import yaml
+
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
         marks: dict[str, tuple[int, int]] = {}
         if node is not None:
             _marks(node, "", marks)
@@ -62,21 +78,32 @@ def parse_text(text: str, source: str) -> Scene:
         raise BadInput(f"{source}:{line}:{column}: {exc}") from None
 
 
-def load(path: str) -> Scene:
-    """The scene in the file at `path`."""
-    try:
-        if os.path.getsize(path) > MAX_BYTES:
-            raise BadInput(f"{path}: over {MAX_BYTES:,} bytes; a scene is a short YAML file")
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise BadInput(f"cannot read the scene {path}: {getattr(exc, 'strerror', None) or exc}") from None
-    return parse_text(text, path)
+def load(path: str, cache: str | None = None) -> Scene:
+    """The scene in the file at `path`. With `cache` (a folder), the YAML document is kept there
+    beside the exact text it was read from, so the next command with the same file reads no
+    YAML (importing and running a YAML reader costs a one-off move more than its whole keep-out
+    check, docs/KINEMATICS.md §8); the scene is checked again from it every time."""
+    from ..paths import read_short_text
+
+    text = read_short_text(path, MAX_BYTES, "a scene", "the scene ")
+    if cache is None:
+        return parse_text(text, path)
+    from . import scenecache
+
+    found = scenecache.lookup(cache, path, text)
+    if found is not scenecache.MISSING:
+        return _parse(found, text, path)
+    data = _yaml_data(text, path)
+    scene = _parse(data, text, path)
+    scenecache.store(cache, path, text, data)
+    return scene
 
 
-def scene_file(option: str | None, environ: Mapping[str, str], config: Mapping[str, Any]) -> str | None:
-    """Which scene file is in force, if any: the option, the environment, the config."""
-    for value in (option, environ.get(ENV_VAR), config.get("scene")):
+def scene_file(option: str | None, environ: Mapping[str, str], config: Mapping[str, Any],
+               host_scene: str | None = None) -> str | None:
+    """Which scene file is in force, if any: the option, the environment, the inventory's
+    `lite6_scene` for the arm named (its own cell), the config (docs/AUTOMATION.md §1)."""
+    for value in (option, environ.get(ENV_VAR), host_scene, config.get("scene")):
         if value:
             return str(value)
     return None
@@ -86,7 +113,7 @@ def merged(base: Scene | None, extra: Scene | None) -> Scene | None:
     """`extra`'s objects beside `base`'s (a recipe's own scene in the cell's); the larger margin."""
     if base is None or extra is None:
         return base or extra
-    from dataclasses import replace
+    from ..kinematics.keepout import Scene
 
     names = set(base.names())
     clash = [o.name for o in extra.objects if o.name in names]
@@ -94,8 +121,7 @@ def merged(base: Scene | None, extra: Scene | None) -> Scene | None:
         raise BadInput(f"{extra.source or 'the recipe'}: object {clash[0]!r} is in the scene already "
                        f"({base.source or 'the cell'}); give it another name")
     tool = extra.tool_radius if extra.tool_radius is not None else base.tool_radius
-    return replace(base, objects=base.objects + extra.objects, margin=max(base.margin, extra.margin),
-                   tool_radius=tool)
+    return Scene(base.objects + extra.objects, max(base.margin, extra.margin), tool, base.source)
 
 
 def contacts_at(scene: Scene, joints: Sequence[float], tcp_offset: Sequence[float] | None) -> list[Contact]:
@@ -189,10 +215,14 @@ class SceneGuard:
     CLI, the shell, recipes, G-code and the Python API are checked by this one implementation.
     The scene is read on the first motion request (a read-only command never reads it)."""
 
-    def __init__(self, load_scene: Any) -> None:
+    def __init__(self, load_scene: Any, trajectory: Any = None) -> None:
         self._load = load_scene
         self._scene: Any = False
         self._queued_end: list[float] | None = None  # joints (rad) where the queued moves end
+        # the samples (rad) of the trajectory loaded on the target, or None where it cannot say
+        # (app/trajectory.py loaded_samples): called with the arm, on a playback only
+        self._trajectory = trajectory
+        self._servo = ServoCheck()  # a servo stream under way (app/servocheck.py)
 
     def scene(self) -> Any:
         if self._scene is False:
@@ -206,7 +236,16 @@ class SceneGuard:
         from ..kinematics import keepout
         from .calibration import current_offsets
 
+        if register in SERVO or register == "servo_stream":
+            self._queued_end = None  # a servo target does not queue: the arm is where it is
+            self._servo(arm, scene, register, params)
+            return
+        self._servo.reset()  # any other motion request ends a stream
         tcp, world = current_offsets(arm)
+        if register in _UNQUEUED:
+            self._queued_end = None  # these do not queue: the arm is where it is
+            self._unqueued(arm, scene, register, params, tcp)
+            return
         start = self._start(arm)
         path = _path(register, params, start, tcp, world)
         if path is None:  # a request that moves nothing, or one the reach checks refuse on their own
@@ -217,6 +256,41 @@ class SceneGuard:
         if not _check_only(params):
             self._queued_end = [float(v) for v in path[-1]]
 
+    def _unqueued(self, arm: Any, scene: Any, register: str, params: dict[str, Any], tcp: Sequence[float]) -> None:
+        """A velocity or a playback: the path it sweeps from where the arm is (docs/KINEMATICS.md §8)."""
+        from ..kinematics import keepout, sweeps
+
+        start = [float(v) for v in arm.joints()[:6]]
+        what = register.replace("_", " ")
+        duration = params.get("duration")
+        if register == "vc_set_jointv":
+            speeds = [float(v) for v in params["joint_speeds"][:6]]
+            if not any(speeds):
+                return  # a stop is never refused
+            path = sweeps.joint_velocity(start, speeds, duration, tcp_offset=tcp)
+            what = f"the joint velocity ({_for(duration, 'until a joint reaches its limit')})"
+        elif register == "vc_set_cartv":
+            speeds = [float(v) for v in params["speeds"][:6]]
+            if not any(speeds):
+                return
+            path = sweeps.tcp_velocity(start, speeds, bool(params.get("coord")), duration, tcp_offset=tcp)
+            what = f"the TCP velocity ({_for(duration, 'until it leaves the reach')})"
+        else:  # play_traj
+            samples = self._trajectory(arm) if self._trajectory is not None else None
+            if samples is None:
+                raise BadInput("traj play: the trajectory's samples are on the controller, which does not give "
+                               "them out, so lite6 cannot check the playback against the scene; nothing was sent",
+                               hint="play it with no scene in force, or on a simulator (`lite6 sim serve "
+                               "--scene FILE` stops it at a contact)")
+            if not samples:
+                return  # nothing loaded: the controller refuses the playback itself
+            rows = [*samples, samples[0]] if int(params.get("times", 1)) > 1 else list(samples)
+            path = sweeps.playback(start, rows, tcp)
+            what = f"the trajectory playback ({len(samples)} samples)"
+        found = keepout.first_contact_dense(scene, path, tcp)
+        if found is not None:
+            raise refusal(found[1], what)
+
     def _start(self, arm: Any) -> list[float]:
         """The joints the move starts from: where the queued moves end while the arm is busy."""
         if self._queued_end is not None:
@@ -224,6 +298,39 @@ class SceneGuard:
             if state == 1 or arm.request("get_cmdnum").params.get("cmdnum", 0) > 0:
                 return self._queued_end
         return [float(v) for v in arm.joints()[:6]]
+
+
+_UNQUEUED = ("vc_set_jointv", "vc_set_cartv", "play_traj")
+
+
+def _for(duration: Any, otherwise: str) -> str:
+    return f"for {float(duration):g} s" if duration is not None and duration > 0 else otherwise
+
+
+def check_requests(scene: Scene | None, arm: Any, requests: Sequence[tuple[str, dict[str, Any]]],
+                   what: str) -> None:
+    """A sequence of motion requests, each from where the one before ends, checked before the
+    first is sent (BadInput at the first contact). A joint move whose joints are None returns
+    to where the first request ends (move lines' calibration, app/moves.py)."""
+    if scene is None or not scene.objects:
+        return
+    from ..kinematics import keepout
+    from .calibration import current_offsets
+
+    tcp, world = current_offsets(arm)
+    start = [float(v) for v in arm.joints()[:6]]
+    first: list[float] | None = None
+    for register, params in requests:
+        if register == "move_joint" and params.get("joints") is None:
+            params = {**params, "joints": first if first is not None else start}
+        path = _path(register, params, start, tcp, world)
+        if path is None:  # one the reach checks refuse on their own: the later ones cannot be known
+            return
+        hit = keepout.first_contact(scene, path, tcp)
+        if hit is not None:
+            raise refusal(hit, what)
+        start = [float(v) for v in path[-1]]
+        first = start if first is None else first
 
 
 def _check_only(params: dict[str, Any]) -> bool:

@@ -20,6 +20,7 @@ from .options import GLOBALS_KEY, TIMEOUT, SuggestingGroup, _set_json, accept_gl
 
 # name -> (module under lite6cli.cli.commands, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
+    "apply": ("apply", "Make an arm configuration file true: read first, write only what differs (--check)."),
     "calibrate": ("calibrate", "TCP and user-frame calibration: capture poses, compute on the controller, apply."),
     "completion": ("completion", "Print the shell completion script (bash, zsh or fish)."),
     "arms": ("arms", "The inventory's arms (-i FILE): what each answers, asked in parallel."),
@@ -28,11 +29,13 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "disable": ("enable", "Disable the motors (all joints, or one)."),
     "enable": ("enable", "Enable the motors and make the arm ready to move."),
     "errors": ("errors", "Show (or clear) the controller's error and warning with their meaning."),
+    "facts": ("facts", "Everything a playbook branches on, in one document: versions, state, settings, IO."),
     "gcode": ("gcode", "Run a UFACTORY G-code program, validated completely first."),
     "get": ("get", "Read a value: position, joints, tcp-offset, tcp-load, reduced-state..."),
     "gpio": ("gpio", "Tool and controller IO: digital, analog, functions, delayed and positional."),
     "gripper": ("gripper", "The Lite 6 gripper: open, close, stop, status."),
     "info": ("info", "Controller version, serial numbers and arm type."),
+    "job": ("job", "Detached recipe runs (`run --detach`): list, status, wait, stop."),
     "kin": ("kin", "Kinematics on the controller: fk, ik, limit checks."),
     "log": ("log", "Record the report stream to a CSV or JSON-lines file."),
     "mode": ("mode", "Show or set the control mode."),
@@ -138,10 +141,14 @@ class LazyGroup(SuggestingGroup):
 @click.option("--stop-on-fault", is_flag=True, help="With -r @GROUP: the first arm that fails stops all.")
 @click.option("--wait-lease", type=TIMEOUT, default=None, metavar="SECONDS",
               help="Wait this long for another lite6 moving the same arm (default: refuse at once).")
+@click.option("--feedback", metavar="TYPES", default=None,
+              help="Ask the controller for feedback frames on this command's own tasks and show each on "
+                   "stderr as it comes: start, finish, trigger (comma-separated; the SDK's set_feedback_type).")
 @click.pass_context
 def cli(ctx: click.Context, robot: str | None, radians: bool | None, timeout: float | None,
         trace: bool, dry_run: bool, verbose: int, scene: str | None, inventory: str | None,
-        forks: int, serial_batch: int | None, stop_on_fault: bool, wait_lease: float | None) -> None:
+        forks: int, serial_batch: int | None, stop_on_fault: bool, wait_lease: float | None,
+        feedback: str | None) -> None:
     """Command line, shell and simulator for the UFACTORY Lite 6 arm.
 
     The default target is the embedded simulator (`sim`), whose state persists
@@ -157,6 +164,10 @@ def cli(ctx: click.Context, robot: str | None, radians: bool | None, timeout: fl
     env.apply_options(robot, radians, timeout, trace, dry_run, verbose, scene)
     env.inventory_option = inventory
     env.wait_lease = wait_lease or 0.0
+    if feedback is not None:
+        from ..app.feedback import parse_types
+
+        env.feedback_mask = parse_types(feedback)
     ctx.call_on_close(env.close)
 
 
@@ -167,7 +178,14 @@ def main(argv: list[str] | None = None) -> None:
 def run(argv: list[str] | None, env: Environment) -> int:
     """Run one command line; every outcome becomes its documented exit code."""
     env.typed = _typed_command
+    env.checking = _checking
     return guarded(env, lambda: _run_click(argv, env))
+
+
+def _checking() -> bool:
+    """Does the command being run only check (`--check`): write nothing, the inventory's vars too."""
+    ctx = click.get_current_context(silent=True)
+    return bool(ctx is not None and ctx.params.get("check"))
 
 
 def _typed_command() -> str | None:
