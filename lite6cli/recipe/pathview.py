@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 
+from ..plot.keepout import contact_label
 from ..plot.viewscene import PathView, path_view
 from .model import Plan
 from .pathplot import pose_name, scene
@@ -32,7 +33,7 @@ def view(plan: Plan, result: CheckResult, display: str | None = None) -> PathVie
             at.setdefault(key, []).append(i)
             where.setdefault(key, pose)
     ends = [(_label(plan, steps), where[key], False, steps) for key, steps in at.items()]
-    contacts = [(f"{_step(plan, i)}: {c.link} / {c.obstacle}", c.point) for i, c in result.contacts]
+    contacts = [(contact_label(c, _step(plan, i)), c.point) for i, c in result.contacts]
     notes = [*picture.notes, *(f"{_step(plan, i)}: {c.describe()}" for i, c in result.contacts)]
     return path_view(picture.title, picture.segments, picture.markers, trace.joints, trace.step, ends,
                      notes, red_steps=[i for i, _ in result.contacts], contacts=contacts)

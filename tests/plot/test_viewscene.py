@@ -135,7 +135,7 @@ def test_contacts_with_the_scene_are_red_points_and_their_step_red(tmp_path):
     path = path_of(plan, result)
     contact = result.contacts[0][1]
     red = [p for p in path.points if p.failed]
-    assert [p.label for p in red] == [f"step 2 (through.yaml:{plan.steps[1].mark.line}): {contact.link} / wall"]
+    assert [p.label for p in red] == [f"{contact.link} / wall, step 2 (through.yaml:{plan.steps[1].mark.line})"]
     assert red[0].position == pytest.approx(np.asarray(contact.point) / 1000)
     # the contact step's path is red, the step before it is not
     assert [bad for (_, bad), s in zip(path.lines, path.line_steps) if s is not None] == [False, True]
