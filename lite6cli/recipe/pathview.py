@@ -2,11 +2,16 @@
 
 The same rehearsal and the same path as `recipe plot` (recipe/pathplot.py), so the page and
 the picture agree: each step's end a labelled point, the step that fails and its target in red,
-and the joints of every sample, for the ghost arm the page scrubs along.
+each contact with the keep-out scene a red point and its step's path red, and the joints of
+every sample, for the ghost arm the page scrubs along. `lite6 view RECIPE` and `recipe check
+--view` both draw what this gives.
 """
 
 from __future__ import annotations
 
+import os
+
+from ..plot.keepout import contact_label
 from ..plot.viewscene import PathView, path_view
 from .model import Plan
 from .pathplot import pose_name, scene
@@ -27,9 +32,11 @@ def view(plan: Plan, result: CheckResult, display: str | None = None) -> PathVie
             key = (round(pose[0]), round(pose[1]), round(pose[2]))
             at.setdefault(key, []).append(i)
             where.setdefault(key, pose)
-    ends = [(_label(plan, steps), where[key], False) for key, steps in at.items()]
+    ends = [(_label(plan, steps), where[key], False, steps) for key, steps in at.items()]
+    contacts = [(contact_label(c, _step(plan, i)), c.point) for i, c in result.contacts]
+    notes = [*picture.notes, *(f"{_step(plan, i)}: {c.describe()}" for i, c in result.contacts)]
     return path_view(picture.title, picture.segments, picture.markers, trace.joints, trace.step, ends,
-                     picture.notes)
+                     notes, red_steps=[i for i, _ in result.contacts], contacts=contacts)
 
 
 def _label(plan: Plan, indexes: list[int]) -> str:
@@ -39,3 +46,12 @@ def _label(plan: Plan, indexes: list[int]) -> str:
     name = pose_name(op.label, op.action)
     numbers = ", ".join(str(i + 1) for i in indexes)
     return f"{numbers} {name}" if name else numbers
+
+
+def _step(plan: Plan, index: int) -> str:
+    """`step 4 (name.yaml:12)` (the page is narrow: no folders), or `the start` for a contact
+    before the first step moves."""
+    if not 0 <= index < len(plan.steps):
+        return "the start"
+    mark = plan.steps[index].mark
+    return f"step {index + 1} ({os.path.basename(mark.file)}:{mark.line})"
