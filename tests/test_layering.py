@@ -117,7 +117,9 @@ EXTRA = {
 # the one verb in two files is `sim`, whose `input|object|guide|script` subcommands are sim_inputs.py.
 VERB_PARTS = {"cli.commands.sim": {"cli.commands.sim_inputs"}}
 # Commands started as processes, not imported (module -> the `python -m lite6cli` words it runs).
-PROCESS_EDGES = {"app.simhost": "sim serve", "app.jobs": "job exec"}  # the background simulator; a detached run
+PROCESS_EDGES = {"app.simhost": "sim serve", "app.jobs": "job exec",  # the background simulator; a detached run
+                 # the Ansible module's job: `run --detach`, `job status|stop` (a job outlives the task)
+                 "ansible.ansible_collections.lite6.arm.plugins.modules.lite6_recipe": "--json"}
 SRC = ROOT / "lite6cli"
 
 

@@ -149,3 +149,71 @@ def test_the_modules_run_a_recipe_and_fail_with_lite6s_message(tmp_path: Path) -
         assert wrong["failed"] is True and wrong["exit_code"] == 3 and "refused, nothing was sent" in wrong["msg"]
         facts = _module("lite6_facts", {"target": sim.target}, env, tmp_path)
         assert facts["changed"] is False and facts["ansible_facts"]["lite6"]["state"] in (0, 1, 2)
+
+
+# five turns of joint 1 at 5 deg/s in real time: about 10 s, still running when it is polled and stopped
+SLOW = "version: 1\nunits: {angles: deg}\nsteps:\n" + "".join(
+    f"  - move_joint: {{to: [{10 * k}, 0, 0, 0, 0, 0], speed: 5}}\n" for k in range(1, 6))
+SHORT = "version: 1\nunits: {angles: deg}\nsteps:\n  - move_joint: {to: [2, 0, 0, 0, 0, 0], speed: 20}\n"
+
+
+def test_the_recipe_module_detaches_a_job_polls_it_and_stops_it(tmp_path: Path) -> None:
+    from ..helpers import eventually, serving
+
+    env = private_env(tmp_path)
+    (tmp_path / "slow.yaml").write_text(SLOW)
+    (tmp_path / "short.yaml").write_text(SHORT)
+    with serving(speed=1) as sim:
+        assert run_lite6(["-r", sim.target, "enable"], env).returncode == 0
+        args = {"target": sim.target, "path": str(tmp_path / "slow.yaml")}
+        checked = _module("lite6_recipe", {**args, "state": "detached", "_ansible_check_mode": True}, env, tmp_path)
+        assert checked["changed"] is False and "job" not in checked and checked["rehearsal"]["steps"] == 5, checked
+        started = _module("lite6_recipe", {**args, "state": "detached"}, env, tmp_path)
+        assert started["changed"] is True and started["job"], started
+        job = started["job"]
+        polled = _module("lite6_recipe", {**args, "state": "polled", "job": job}, env, tmp_path)
+        assert polled["finished"] is False and polled["status"]["status"] == "running", polled
+        stopped = _module("lite6_recipe", {**args, "state": "stopped", "job": job}, env, tmp_path)
+        assert stopped["changed"] is True and stopped["status"]["status"] == "stopped", stopped
+        assert sim.call(lambda ctl: ctl.current is None or ctl.s.state == 4)  # the arm stopped with the job
+        after = _module("lite6_recipe", {**args, "state": "polled", "job": job}, env, tmp_path)
+        assert after["failed"] is True and "stopped" in after["msg"] and after["finished"] is True, after
+        again = _module("lite6_recipe", {**args, "state": "stopped", "job": job}, env, tmp_path)
+        assert again["changed"] is False, again  # nothing left to stop
+        short = _module("lite6_recipe", {**args, "path": str(tmp_path / "short.yaml"), "state": "detached"},
+                        env, tmp_path)["job"]
+
+        def done() -> bool:
+            result = _module("lite6_recipe", {**args, "state": "polled", "job": short}, env, tmp_path)
+            assert not result.get("failed"), result
+            return bool(result["finished"])
+
+        assert eventually(done, 120, every=0.5)
+        missing = _module("lite6_recipe", {**args, "state": "polled"}, env, tmp_path)
+        assert missing["failed"] is True and missing["exit_code"] == 2 and "job" in missing["msg"]
+
+
+def test_the_documented_job_tasks_start_a_job_and_poll_it_to_its_end(tmp_path: Path) -> None:
+    from ..helpers import serving
+
+    assert PLAYBOOK is not None, "ansible-core is a test dependency: pip install -e '.[test]'"
+    env = private_env(tmp_path)
+    tasks = yaml.safe_load(named_block("job-tasks.yaml"))
+    for task in tasks:  # poll every half second here (the document's 5 s suits a real pallet)
+        if "until" in task:
+            task["delay"] = 0.5
+    (tmp_path / "recipes").symlink_to(ROOT / "recipes")
+    (tmp_path / "none.cfg").write_text("[defaults]\n")
+    with serving(speed=50) as sim:
+        assert run_lite6(["-r", sim.target, "enable"], env).returncode == 0
+        play = [{"hosts": "localhost", "connection": "local", "gather_facts": False,
+                 "vars": {"lite6_target": sim.target}, "tasks": tasks}]
+        (tmp_path / "jobs.yaml").write_text(yaml.safe_dump(play, sort_keys=False))
+        out = subprocess.run([PLAYBOOK, "-i", "localhost,", "jobs.yaml"], cwd=tmp_path,
+                             env=_ansible_env(env, tmp_path), capture_output=True, text=True, timeout=300)
+        assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
+        assert _recap(out.stdout)["localhost"][3] == 0  # nothing failed
+        ids = run_lite6(["job", "list", "--ids"], env).stdout.split()
+        assert len(ids) == 1
+        status = json.loads(run_lite6(["--json", "job", "status", ids[0]], env).stdout)
+        assert status["status"] == "finished" and status["exit"] == 0, status
