@@ -142,6 +142,9 @@ def test_facts_is_one_document_and_its_settings_apply_unchanged(arm) -> None:
     (["set", "fence", "on"], True),
     (["gpio", "controller", "analog-out", "1", "2.5"], True), (["gpio", "reset-on-stop", "tool", "on"], True),
     (["errors", "clear"], False), (["warnings", "clear"], False), (["recover"], True),
+    (["gripper", "open"], True), (["gripper", "stop"], False), (["vacuum", "off", "--delay", "1"], True),
+    (["brake", "release", "2"], True), (["brake", "engage", "all"], False),  # a fresh arm's brakes hold
+    (["modbus", "set", "user-register", "256", "7"], True), (["modbus", "set", "user-register", "256", "0"], False),
 ])
 def test_check_says_what_would_change_and_writes_nothing(arm, words: list[str], would: bool) -> None:
     out = lite6(arm, "--json", *words, "--check", trace=True)
@@ -150,6 +153,21 @@ def test_check_says_what_would_change_and_writes_nothing(arm, words: list[str], 
     assert writes(out) == []
     # --check is not --dry-run: together they are refused
     assert "dry run does not connect" in lite6(arm, "--dry-run", *words, "--check", code=2).stderr
+
+
+def test_check_of_a_modbus_write_reads_the_address_and_writes_nothing(arm) -> None:
+    doc = json.loads(lite6(arm, "--json", "modbus", "set", "user-register", "256", "7", "--check").stdout)
+    assert doc["before"] == [0] and doc["after"] == [7] and doc["changed"] is True
+    assert json.loads(lite6(arm, "--json", "modbus", "get", "user-register", "256").stdout)["values"] == [0]
+    lite6(arm, "modbus", "set", "user-register", "256", "7")
+    assert json.loads(lite6(arm, "--json", "modbus", "set", "user-register", "256", "7", "--check").stdout)[
+        "changed"] is False
+
+
+def test_check_of_a_brake_release_names_each_joint_and_asks_nothing(arm) -> None:
+    doc = json.loads(lite6(arm, "--json", "brake", "release", "all", "--check", input="").stdout)
+    assert doc["before"] == {f"J{j}": "engaged" for j in range(1, 7)}
+    assert doc["after"] == {f"J{j}": "released" for j in range(1, 7)} and doc["changed"] is True
 
 
 def test_a_setting_that_cannot_be_read_back_is_refused_with_check(arm) -> None:

@@ -7,7 +7,7 @@ import click
 from ...app.env import Environment
 from ...app.output import emit
 from ...errors import BadInput, ControllerError
-from ..options import json_option, number
+from ..options import check_option, json_option, number
 
 
 def _state(env: Environment) -> dict:
@@ -29,12 +29,28 @@ def gripper_status(env: Environment) -> None:
                                                        f"TO1={d['outputs'][1]})\n"))
 
 
+def _check(env: Environment, what: str, action: str) -> None:
+    """--check: the tool outputs now against the ones this would set (TO0/TO1); nothing written."""
+    from ...app.converge import emit_check
+    from ...protocol.toolio import GRIPPER_OUTPUTS
+
+    def levels(pair) -> dict:
+        return {"TO0": pair[0], "TO1": pair[1]}
+
+    emit_check(env, what, None if env.dry_run else levels(env.arm().tool_io()["outputs"][:2]),
+               levels(GRIPPER_OUTPUTS[action]))
+
+
 def _action(name: str, doc: str):
-    @command.command(name, help=doc, epilog=f"\b\nExamples:\n  lite6 gripper {name}\n  lite6 gripper {name} --now")
+    @command.command(name, help=doc, epilog=f"\b\nExamples:\n  lite6 gripper {name}\n  lite6 gripper {name} --now\n"
+                     f"  lite6 gripper {name} --check   # would it change? nothing sent")
     @click.option("--now", is_flag=True, help="Switch at once, even mid-move (the SDK's sync=False, fw >= 2.4.101).")
+    @check_option
     @json_option
     @click.pass_obj
-    def run(env: Environment, now: bool) -> None:
+    def run(env: Environment, now: bool, check: bool) -> None:
+        if check:
+            return _check(env, f"gripper {name}", name)
         env.arm().gripper(name, now=now)
         emit(env, {"gripper": name, "now": now, **_state(env)},
              lambda e, d: e.stdout.write(f"gripper {name}: {d['state']}\n"))
@@ -73,11 +89,14 @@ def _vacuum(name: str, on: bool, examples: str):
     @click.option("--now", is_flag=True, help="Switch at once, even mid-move.")
     @click.option("--delay", type=number(min=0, max=3600), default=0.0, metavar="SECONDS",
                   help="Switch SECONDS from now, whatever the motion does (the delayed-IO register).")
+    @check_option
     @json_option
     @click.pass_obj
-    def run(env: Environment, wait: bool, wait_timeout: float, now: bool, delay: float) -> None:
+    def run(env: Environment, wait: bool, wait_timeout: float, now: bool, delay: float, check: bool) -> None:
         if now and delay:
             raise BadInput("--now and --delay contradict each other: choose one")
+        if check:
+            return _check(env, f"vacuum {name}", name)
         arm = env.arm()
         arm.gripper("on" if on else "off", now=now, delay=delay)
         # as the SDK: a delayed switch gets its delay on top of the wait
@@ -91,4 +110,5 @@ def _vacuum(name: str, on: bool, examples: str):
 
 
 _vacuum("on", True, "  lite6 vacuum on --wait   # until TI0 says the object is held\n  lite6 vacuum on --now")
-_vacuum("off", False, "  lite6 vacuum off\n  lite6 vacuum off --delay 0.5   # release half a second from now")
+_vacuum("off", False, "  lite6 vacuum off\n  lite6 vacuum off --delay 0.5   # release half a second from now\n"
+        "  lite6 vacuum off --check   # would it change? nothing sent")

@@ -16,7 +16,7 @@ from ...app.output import emit, print_table
 from ...errors import BadInput, ControllerError
 from ...protocol import codes
 from ...protocol import modbus_tcp as mb
-from ..options import NUMBERS, json_option
+from ..options import NUMBERS, check_option, json_option
 
 
 def _int(text: str, what: str, low: int = 0, high: int = 0xFFFF) -> int:
@@ -118,12 +118,14 @@ def get(env: Environment, name: str, address: str | None) -> None:
 @command.command("set", context_settings=NUMBERS,
                  epilog="\b\nExamples:\n  lite6 modbus set user-register 256 7\n"
                         "  lite6 modbus set controller-output 2 1\n  lite6 modbus set analog-output 3 2.5\n"
-                        "  lite6 modbus set robot-state 0")
+                        "  lite6 modbus set robot-state 0\n"
+                        "  lite6 modbus set user-register 256 7 --check   # would it change? nothing written")
 @click.argument("name", shell_complete=_complete_names)
 @click.argument("args", nargs=-1, required=True, metavar="[ADDRESS] VALUE...")
+@check_option
 @json_option
 @click.pass_obj
-def set_(env: Environment, name: str, args: tuple[str, ...]) -> None:
+def set_(env: Environment, name: str, args: tuple[str, ...], check: bool) -> None:
     """Write VALUE(s), in the block's units, to block NAME from ADDRESS (a one-address block takes
     no ADDRESS). Coils take 0 or 1; robot-mode and robot-state take effect as `mode set` / `state set`."""
     try:
@@ -137,10 +139,26 @@ def set_(env: Environment, name: str, args: tuple[str, ...]) -> None:
         block, start, pdu = mb.set_request(name, address, values)
     except ValueError as exc:
         raise BadInput(str(exc)) from None
+    if check:
+        return _check_set(env, block, start, values)
     _exchange(env, pdu)
     emit(env, {"name": block.name, "table": block.table, "address": start, "values": values,
                "function": pdu[0], "dry_run": env.dry_run or None},
          lambda e, d: e.stdout.write(f"{block.name} {start}: {' '.join(f'{v:g}' for v in values)} written\n"))
+
+
+def _check_set(env: Environment, block: mb.Block, start: int, values: list[float]) -> None:
+    """--check: the addresses read now (a read request of the same table) against the values
+    the write would put there; nothing written."""
+    from ...app.converge import emit_check
+
+    before = None
+    if not env.dry_run:
+        whole = block.words > 1  # one number in several registers: read it whole, as `get` does
+        first, count = (block.start, block.count) if whole else (start, len(values))
+        raw = _exchange(env, mb.read_pdu(mb.READ_FUNCTION[block.table], first, count))
+        before = mb.values_of(block, raw or [], first - block.start)
+    emit_check(env, f"{block.name} {start}", before, [int(v) if float(v).is_integer() else v for v in values])
 
 
 # -- the ten requests by address, as the vendor SDK's entries send them ------------------------------
