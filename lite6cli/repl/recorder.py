@@ -242,7 +242,8 @@ def _move_circle(rec: Recorder, session: ShellSession, p: Params, radians: bool)
 
 def _gripper(action: str) -> Handler:
     # --now only changes when it switches, as the vacuum's: the step is the same
-    return Handler(lambda rec, session, p, radians: rec.add("gripper", action), ignores=("now",))
+    # --check changes nothing: such a line is not recorded
+    return Handler(lambda rec, session, p, radians: rec.add("gripper", action), ignores=("now", "check"))
 
 
 def _vacuum(on: bool) -> Handler:
@@ -254,7 +255,7 @@ def _vacuum(on: bool) -> Handler:
         rec.add("vacuum", on, wait=p["wait"], timeout=p["wait_timeout"])
 
     # --now: a recipe waits for each step, so its outputs switch when the step runs anyway
-    return Handler(write, reads=("wait", "wait_timeout", "delay"), ignores=("now",))
+    return Handler(write, reads=("wait", "wait_timeout", "delay"), ignores=("now", "check"))
 
 
 def _gpio(io: str) -> Handler:
