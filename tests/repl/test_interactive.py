@@ -99,7 +99,10 @@ def test_up_arrow_and_history_suggestions(shell, environ, tmp_path):
     hist = tmp_path / "hist"
     hist.write_text("\n# earlier\n+gripper status\n")
     environ["LITE6_HISTFILE"] = str(hist)
-    assert shell.interact("grip", later=[(0.4, "\x1b[C\r"), (0.1, "\x1b[A\r\x04")]) == 0
+    # prompt-toolkit loads the history in the background: the suggestion can show only after that,
+    # so Right arrow comes late enough; Up + Enter once the first line has run
+    assert shell.interact("grip", later=[(1.5, "\x1b[C\r"), (lambda: "gripper stopped" in shell.out,
+                                                               "\x1b[A\r\x04")]) == 0
     assert shell.out.count("gripper stopped") == 2  # the suggestion (Right arrow), then Up + Enter
 
 
