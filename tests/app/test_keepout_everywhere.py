@@ -87,6 +87,18 @@ def test_an_arc_is_checked_along_its_extent(lite6):
     refused(out, "post")
 
 
+def test_a_circle_is_checked_along_its_extent_past_its_points(lite6):
+    # the circle through the start (250, 50), (350, 150) and (336.6, 200), centre (250, 150), radius
+    # 100: its points and the part up to 30 % are clear of the post at (250, 250); the full circle
+    # passes through it (at 90 degrees, beyond both given points)
+    assert lite6("move", "line", "250", "50", "300", "180", "0", "0", scene_file=None).returncode == 0
+    circle = ["move", "circle", "350", "150", "300", "180", "0", "0", "336.603", "200", "300", "180", "0", "0"]
+    refused(lite6(*circle, "--percent", "100"), "post")
+    assert abs(pose(lite6)[1] - 50) < 0.01  # nothing was sent
+    out = lite6(*circle, "--percent", "30")
+    assert out.returncode == 0, out.stderr
+
+
 def test_every_front_end_gives_the_same_verdict(lite6, tmp_path):
     line = "move line 300 0 45 180 0 0"
     refused(lite6(*line.split()), "table")
