@@ -41,6 +41,8 @@ def test_a_group_stopped_part_way_resumes_each_arm_from_its_own_step(cell, tmp_p
         out, err = proc.communicate(timeout=60)
     assert reached and "RECAP" in out, out + err
     assert proc.returncode == 130, out + err
+    for sim in sims:  # every arm stopped (state 4), none still turning
+        assert sim.call(lambda c: c.s.state) == 4
     steps = {name: json.loads(default_path(recipe, env, serial(sim)).read_text())["next_step"]
              for name, sim in zip("abc", sims)}
     assert steps["b"] >= 3 and steps["a"] < steps["b"] and steps["c"] < steps["b"], steps
