@@ -15,7 +15,7 @@ from lite6cli.recipe.pathplot import scene as plan_scene
 from lite6cli.recipe.simcheck import check
 from lite6cli.recipe.validate import load_plan
 
-from ..helpers import ROOT
+from ..helpers import ROOT, private_env, run_lite6
 
 pytest.importorskip("matplotlib")
 
@@ -56,6 +56,25 @@ def test_log_speed_is_on_the_controllers_clock_never_above_the_commanded_speed(t
         plotted = [v for line in ax.get_lines() for v in line.get_ydata()]
         assert plotted and max(plotted) <= 1.2 * COMMANDED, max(plotted)
         assert max(plotted) >= 0.9 * COMMANDED  # and it does show the move
+    finally:
+        plt.close(fig)
+
+
+def test_the_plot_of_a_logged_recipe_run_never_shows_more_than_the_commanded_speed(tmp_path):
+    # a real run, logged by `run --log` from the simulator's report stream, then drawn as `lite6 plot`
+    recipe = tmp_path / "lines.yaml"
+    recipe.write_text("version: 1\nname: lines at 120\nunits: {angles: deg}\nsteps:\n"
+                      "  - move_line: {to: {pose: [200, 0, 200, 180, 0, 0]}, speed: 120}\n"
+                      "  - move_line: {to: {pose: [300, 0, 200, 180, 0, 0]}, speed: 120}\n"
+                      "  - move_line: {to: {pose: [300, 100, 250, 180, 0, 0]}, speed: 120}\n")
+    log = tmp_path / "run.csv"
+    out = run_lite6(["run", str(recipe), "--log", str(log)], private_env(tmp_path))
+    assert out.returncode == 0, out.stderr
+    fig, plt = figure(logscene.scene(read_log(str(log)), "run.csv"))
+    try:
+        plotted = [v for line in axes_named(fig, "TCP speed").get_lines() for v in line.get_ydata()]
+        assert plotted and max(plotted) <= 1.2 * COMMANDED, max(plotted)
+        assert max(plotted) >= 0.9 * COMMANDED  # and it shows the moves at their speed
     finally:
         plt.close(fig)
 
