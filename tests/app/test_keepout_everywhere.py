@@ -99,6 +99,16 @@ def test_a_circle_is_checked_along_its_extent_past_its_points(lite6):
     assert out.returncode == 0, out.stderr
 
 
+@pytest.mark.parametrize("move", [
+    ["move", "line", "0", "0", "-155", "0", "0", "0", "--relative"],  # 155 mm down from (250, 0, 200)
+    ["move", "line", "0", "0", "155", "0", "0", "0", "--tool"],  # the tool's z points down (roll 180)
+    ["move", "line", "250", "0", "45", "3.1416", "0", "0", "--axis-angle", "--radians"],
+])
+def test_relative_tool_frame_and_axis_angle_targets_are_checked_where_they_go(lite6, move):
+    refused(lite6(*move), "table")
+    assert abs(pose(lite6)[2] - 200) < 0.01  # nothing was sent
+
+
 def test_every_front_end_gives_the_same_verdict(lite6, tmp_path):
     line = "move line 300 0 45 180 0 0"
     refused(lite6(*line.split()), "table")
