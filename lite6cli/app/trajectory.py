@@ -19,6 +19,13 @@ LOAD_OK, LOAD_FAILED, SAVE_OK, SAVE_FAILED = 2, 3, 5, 6
 SPEEDS = (1, 2, 4)  # the playback speed factors the controller takes
 MAX_TIMES = 1000
 STATUS_TIMEOUT = 10.0  # s a save or a load may take
+SUFFIX = ".traj"
+
+
+def file_name(name: str) -> str:
+    """The file a save or a load of `name` names: `name` with `.traj` added unless it ends so, as
+    the SDK's save_record_trajectory and load_trajectory add it (`pick` and `pick.traj` are one)."""
+    return check_name(check_name(name) if name.endswith(SUFFIX) else check_name(name) + SUFFIX)
 
 
 def check_name(name: str) -> str:
@@ -61,8 +68,9 @@ def wait_status(arm: Arm, ok: int, failed: int) -> int:
 
 
 def save(arm: Arm, name: str) -> int:
-    """Save the last recording as `name`; the final status. ControllerError when nothing was recorded."""
-    arm.call("save_traj", {"filename": check_name(name)})
+    """Save the last recording as `name` (file_name: `.traj` added); the final status. ControllerError
+    when nothing was recorded."""
+    arm.call("save_traj", {"filename": file_name(name)})
     status = wait_status(arm, SAVE_OK, SAVE_FAILED)
     if status == SAVE_FAILED:
         raise ControllerError("saving failed: nothing was recorded", hint="`lite6 traj record start` first")
@@ -70,8 +78,9 @@ def save(arm: Arm, name: str) -> int:
 
 
 def load(arm: Arm, name: str) -> int:
-    """Load `name` for playback; the final status. ControllerError when the controller has no such one."""
-    arm.call("load_traj", {"filename": check_name(name)})
+    """Load `name` (file_name: `.traj` added) for playback; the final status. ControllerError when the
+    controller has no such one."""
+    arm.call("load_traj", {"filename": file_name(name)})
     status = wait_status(arm, LOAD_OK, LOAD_FAILED)
     if status == LOAD_FAILED:
         raise ControllerError(f"no trajectory named {name!r} on the controller")

@@ -51,13 +51,13 @@ def _by_name(verb: str, done: str, op: Callable[[Arm, str], int], doc: str, exam
     @json_option
     @click.pass_obj
     def run(env: Environment, name: str) -> None:
-        T.check_name(name)  # before connecting: a bad name sends nothing
+        name = T.file_name(name)  # before connecting: a bad name sends nothing; `.traj` added as the SDK adds it
         status = op(env.arm(), name)
         emit(env, {done: name, "status": T.STATUS.get(status)}, lambda e, d: e.stdout.write(f"{done} {name}\n"))
 
 
-_by_name("save", "saved", T.save, "Save the recording under NAME.", "lite6 traj save pick.traj")
-_by_name("load", "loaded", T.load, "Load the trajectory NAME for playback.",
+_by_name("save", "saved", T.save, "Save the recording under NAME (`.traj` added unless it ends so, as the SDK).", "lite6 traj save pick.traj")
+_by_name("load", "loaded", T.load, "Load the trajectory NAME (`.traj` added unless it ends so) for playback.",
          "lite6 traj load pick.traj && lite6 traj status")
 
 

@@ -1,0 +1,166 @@
+"""docs/COVERAGE.md's motion, IO, state and trajectory rows against the SDK entries they claim.
+
+Why: the table says `lite6 servo line` is set_servo_cartesian, `lite6 traj save` is
+save_record_trajectory, and so on. A row is only true if the command sends what the entry sends,
+with the same arguments. So each row here is a `Frames` case (row_cases.py): `lite6 --dry-run
+--trace ARGS` against the frames the SDK's own command object writes for the same call, with
+non-default values where the entry takes arguments, so a dropped or misencoded argument shows.
+
+Where the SDK entry does arithmetic before it calls its command object (degrees to radians, pin
+numbering), the lambda does the same conversion on the values the lite6 arguments carry. Rows that
+send nothing on either side (connect, disconnect, set_timeout), live sequences (reset) and the
+Studio HTTP service (delete_trajectory) have tests of their own below, listed in OWN_TESTS.
+
+Two ways the SDK's bytes and ours differ on purpose, where the rows count all the same:
+- the servo entries (set_servo_angle_j, set_servo_cartesian, set_servo_cartesian_aa) fill the
+  speed/acc fields, which the SDK documents as "reserved", with its last-used speed and acc; lite6
+  sends 0 there, as the manual says (docs/PROTOCOL.md §6.3). The cases give the SDK's command
+  object 0 in those fields and compare every other byte;
+- motion_enable, set_state and emergency_stop read GET_STATE after their write to refresh the
+  SDK's own cached state (the entry returns only the code). `state set` reads it too; `enable` and
+  `disable` do not, so those cases compare the write.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from .row_cases import Frames, Shown, check_frames
+from .test_sdk_against_sim import Guarded, Sim, arm, make_ready, sdk_ports_shifted, sim, wait_until  # noqa: F401
+
+R = math.radians
+PI = math.pi
+
+
+def _deg(*joints: float) -> list[float]:
+    """Joint angles given in degrees, as the SDK's seven radian values (J7 0 on a six-axis arm)."""
+    return [R(j) for j in joints] + [0.0]
+
+
+CASES = [
+    # motion_enable(enable, servo_id): MOTION_EN (11) with the joint and the flag; all joints are 8
+    Frames("motion_enable", ("disable", "--joint", "3"), lambda c: c.motion_en(3, 0)),
+    Frames("motion_enable", ("enable",), lambda c: c.motion_en(8, 1), match="contains"),  # then SET_STATE 0
+    # set_state(state): SET_STATE (12), then the SDK reads GET_STATE, as `state set` reports it
+    Frames("set_state", ("state", "set", "pause"), lambda c: (c.set_state(3), c.get_state())),
+    Frames("set_state", ("state", "set", "decelerate"), lambda c: (c.set_state(6), c.get_state())),
+    # emergency_stop(): set_state(4) (repeated until the report shows state 4, which one does)
+    Frames("emergency_stop", ("state", "set", "stop"), lambda c: (c.set_state(4), c.get_state())),
+    # move_gohome(speed, mvacc, wait=False): MOVE_HOME (25) with rad/s, rad/s^2, mvtime 0
+    Frames("move_gohome", ("move", "home", "--speed", "30", "--acc", "600", "--no-wait"),
+           lambda c: c.move_gohome(R(30), R(600), 0)),
+    # reset(...): its last step is move_gohome with the same speed and acc (the rest: test below)
+    Frames("reset", ("move", "home", "--speed", "25", "--acc", "400", "--no-wait"),
+           lambda c: c.move_gohome(R(25), R(400), 0)),
+    # set_servo_angle(angle=..., speed, mvacc): MOVE_JOINT (23); with radius: MOVE_JOINTB (24);
+    # relative=True: MOVE_RELATIVE (83) with is_joint_motion 1 and the SDK's radius -1
+    Frames("set_servo_angle", ("move", "joint", "20", "10", "30", "0", "40", "5", "--speed", "30", "--acc", "600",
+                               "--no-wait"),
+           lambda c: c.move_joint(_deg(20, 10, 30, 0, 40, 5), R(30), R(600), 0)),
+    Frames("set_servo_angle", ("move", "joint", "20", "10", "30", "0", "40", "5", "--radius", "5", "--no-wait"),
+           lambda c: c.move_jointb(_deg(20, 10, 30, 0, 40, 5), R(20), R(500), 5)),
+    Frames("set_servo_angle", ("move", "joint", "5", "0", "-5", "0", "0", "0", "--relative", "--no-wait"),
+           lambda c: c.move_relative(_deg(5, 0, -5, 0, 0, 0), R(20), R(500), 0, -1, True, False)),
+    # set_servo_angle_j(angles): MOVE_SERVOJ (29), seven joints; speed, acc, mvtime reserved (0)
+    Frames("set_servo_angle_j", ("servo", "joint", "10", "-5", "20", "0", "25", "3"),
+           lambda c: c.move_servoj(_deg(10, -5, 20, 0, 25, 3), 0, 0, 0)),
+    # set_servo_cartesian(mvpose, is_tool_coord): MOVE_SERVO_CART (30), the tool flag as the 9th fp32
+    Frames("set_servo_cartesian", ("servo", "line", "250", "10", "200", "180", "0", "15"),
+           lambda c: c.move_servo_cartesian([250, 10, 200, PI, 0, R(15)], 0, 0, 0)),
+    Frames("set_servo_cartesian", ("servo", "line", "0", "0", "5", "0", "0", "0", "--tool"),
+           lambda c: c.move_servo_cartesian([0, 0, 5, 0, 0, 0], 0, 0, 1)),
+    # set_servo_cartesian_aa(pose, is_tool_coord, relative): MOVE_SERVO_CART_AA (93), s32 tool, u8 relative
+    Frames("set_servo_cartesian_aa", ("servo", "line-aa", "250", "0", "200", "170", "0", "10"),
+           lambda c: c.move_servo_cart_aa([250, 0, 200, R(170), 0, R(10)], 0, 0, 0, 0)),
+    Frames("set_servo_cartesian_aa", ("servo", "line-aa", "0", "0", "-5", "0", "0", "2", "--tool", "--relative"),
+           lambda c: c.move_servo_cart_aa([0, 0, -5, 0, 0, R(2)], 0, 0, 1, 1)),
+    # vc_set_cartesian_velocity(speeds, is_tool_coord, duration): VC_SET_CARTV (82); no duration
+    # bytes at the SDK's default -1
+    Frames("vc_set_cartesian_velocity", ("velocity", "line", "20", "0", "10", "0", "0", "5", "--tool", "--duration", "1.5"),
+           lambda c: c.vc_set_linev([20, 0, 10, 0, 0, R(5)], 1, 1.5)),
+    Frames("vc_set_cartesian_velocity", ("velocity", "line", "0", "-15", "0", "3", "0", "0"),
+           lambda c: c.vc_set_linev([0, -15, 0, R(3), 0, 0], 0, -1)),
+    # set_pause_time(sltime): SLEEP_INSTT (26)
+    Frames("set_pause_time", ("pause-for", "1.5", "--no-wait"), lambda c: c.sleep_instruction(1.5)),
+    # set_servo_detach(servo_id): SET_BRAKE (18) with value 1
+    Frames("set_servo_detach", ("brake", "release", "6", "--yes"), lambda c: c.set_brake(6, 1)),
+    # system_control(value): SYSTEM_CONTROL (10), 1 shutdown, 2 reboot
+    Frames("system_control", ("system", "reboot", "--yes"), lambda c: c.system_control(2)),
+    Frames("system_control", ("system", "shutdown", "--yes"), lambda c: c.system_control(1)),
+    # send_hex_cmd(datas): the whole frame as given (tid aside)
+    Frames("send_hex_cmd", ("raw", "motion_en", "08", "01"),
+           lambda c: c.send_hex_cmd(["00", "01", "00", "02", "00", "03", "0B", "08", "01"])),
+    Frames("send_hex_cmd", ("raw", "sleep_instt", "00", "00", "c0", "3f"),
+           lambda c: c.send_hex_cmd(["00", "07", "00", "02", "00", "05", "1A", "00", "00", "C0", "3F"])),
+    # trajectories: SET_TRAJ_RECORD (61), SAVE_TRAJ (62), LOAD_TRAJ (63), PLAY_TRAJ (64)
+    Frames("start_record_trajectory", ("traj", "record", "start"), lambda c: c.set_record_traj(1)),
+    Frames("stop_record_trajectory", ("traj", "record", "stop"), lambda c: c.set_record_traj(0)),
+    # save_record_trajectory / load_trajectory(name): the SDK adds `.traj` and reads the rw status
+    # before and after; the name's 81 bytes are what must agree
+    Frames("save_record_trajectory", ("traj", "save", "pick"), lambda c: c.save_traj("pick.traj", wait_time=0),
+           match="contains"),
+    Frames("save_record_trajectory", ("traj", "save", "place.traj"), lambda c: c.save_traj("place.traj", wait_time=0),
+           match="contains"),
+    Frames("load_trajectory", ("traj", "load", "pick"), lambda c: c.load_traj("pick.traj", wait_time=0),
+           match="contains"),
+    # playback_trajectory(times, wait=False, double_speed): PLAY_TRAJ with times and the speed factor
+    Frames("playback_trajectory", ("traj", "play", "--times", "3", "--speed", "4", "--no-wait"),
+           lambda c: c.playback_traj(3, 4)),
+    # controller IO: set_cgpio_digital(ionum, value, delay_sec, sync)
+    Frames("set_cgpio_digital", ("gpio", "controller", "set", "5", "1", "--now"),
+           lambda c: c.cgpio_set_auxdigit(5, 1, sync=False)),
+    Frames("set_cgpio_digital", ("gpio", "controller", "set", "12", "1"), lambda c: c.cgpio_set_auxdigit(12, 1, sync=True)),
+    Frames("set_cgpio_digital", ("gpio", "controller", "delayed", "5", "1", "0.5"),
+           lambda c: c.cgpio_delay_set_digital(5, 1, 0.5)),
+    # set_cgpio_analog(ionum, value, sync)
+    Frames("set_cgpio_analog", ("gpio", "controller", "analog-out", "1", "7.5", "--now"),
+           lambda c: c.cgpio_set_analog2(7.5, sync=False)),
+    Frames("set_cgpio_analog", ("gpio", "controller", "analog-out", "0", "3.3"), lambda c: c.cgpio_set_analog1(3.3, sync=True)),
+    # set_cgpio_digital_input_function / output_function(ionum, fun): the function numbers
+    Frames("set_cgpio_digital_input_function", ("gpio", "controller", "input-function", "8", "estop"),
+           lambda c: c.cgpio_set_infun(8, 1)),
+    Frames("set_cgpio_digital_input_function", ("gpio", "controller", "input-function", "3", "reduced"),
+           lambda c: c.cgpio_set_infun(3, 13)),
+    Frames("set_cgpio_digital_output_function", ("gpio", "controller", "output-function", "10", "in-motion"),
+           lambda c: c.cgpio_set_outfun(10, 2)),
+    Frames("set_cgpio_digital_output_function", ("gpio", "controller", "output-function", "4", "enabled"),
+           lambda c: c.cgpio_set_outfun(4, 17)),
+    # positional IO: *_with_xyz(ionum, value, xyz, fault_tolerance_radius)
+    Frames("set_cgpio_digital_with_xyz", ("gpio", "controller", "at-position", "9", "1", "250", "20", "200", "--radius", "5"),
+           lambda c: c.cgpio_position_set_digital(9, 1, [250, 20, 200], 5)),
+    Frames("set_cgpio_analog_with_xyz",
+           ("gpio", "controller", "analog-at-position", "1", "7.5", "250", "20", "200", "--radius", "2"),
+           lambda c: c.cgpio_position_set_analog(1, 7.5, [250, 20, 200], 2)),
+    Frames("set_tgpio_digital_with_xyz", ("gpio", "tool", "at-position", "1", "1", "260", "-10", "180", "--radius", "3"),
+           lambda c: c.tgpio_position_set_digital(1, 1, [260, -10, 180], 3)),
+    # tool IO: set_tgpio_digital(ionum, value, delay_sec, sync); the SDK's pin N is the arm's N + 1
+    Frames("set_tgpio_digital", ("gpio", "tool", "set", "1", "1", "--now"), lambda c: c.tgpio_set_digital(2, 1, sync=False)),
+    Frames("set_tgpio_digital", ("gpio", "tool", "set", "0", "1"), lambda c: c.tgpio_set_digital(1, 1, sync=True)),
+    Frames("set_tgpio_digital", ("gpio", "tool", "delayed", "1", "1", "0.5"),
+           lambda c: c.tgpio_delay_set_digital(1, 1, 0.5)),
+    # set_vacuum_gripper(on, delay_sec, sync): TO0 and TO1 set opposite
+    Frames("set_vacuum_gripper", ("vacuum", "on", "--delay", "1.5"),
+           lambda c: (c.tgpio_delay_set_digital(0, 1, 1.5), c.tgpio_delay_set_digital(1, 0, 1.5))),
+    Frames("set_vacuum_gripper", ("vacuum", "off"),
+           lambda c: (c.tgpio_set_digital(1, 0, sync=True), c.tgpio_set_digital(2, 1, sync=True))),
+    Frames("set_vacuum_gripper", ("vacuum", "off", "--now"),
+           lambda c: (c.tgpio_set_digital(1, 0, sync=False), c.tgpio_set_digital(2, 1, sync=False))),
+]
+
+SHOWN: list[Shown] = []  # none of these entries is answered from the SDK's report or memory
+
+OWN_TESTS = {
+    "connect": "test_connect_is_pings_connection_as_the_sdks",
+    "disconnect": "test_disconnect_closes_the_connection_as_the_sdks",
+    "set_timeout": "test_timeout_is_the_sdks_reply_timeout",
+    "reset": "test_reset_is_recover_then_move_home",
+    "delete_trajectory": "test_traj_delete_posts_the_sdks_studio_request",
+}
+
+
+@pytest.mark.parametrize("case", CASES, ids=[f"{c.entry}: {' '.join(c.args)}" for c in CASES])
+def test_frames(tmp_path, case):
+    check_frames(tmp_path, case)
+
