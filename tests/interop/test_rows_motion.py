@@ -23,9 +23,16 @@ Two ways the SDK's bytes and ours differ on purpose, where the rows count all th
 
 from __future__ import annotations
 
+import json
 import math
+import socket
+import threading
+import time
 
 import pytest
+
+from tests.helpers import private_env
+from tests.inprocess import invoke
 
 from .row_cases import Frames, Shown, check_frames
 from .test_sdk_against_sim import Guarded, Sim, arm, make_ready, sdk_ports_shifted, sim, wait_until  # noqa: F401
@@ -164,3 +171,270 @@ OWN_TESTS = {
 def test_frames(tmp_path, case):
     check_frames(tmp_path, case)
 
+
+
+# -- connect (`lite6 ping`) and disconnect (every command, `lite6 shell`) ----------------------------
+
+def _lite6(port: int, tmp_path, *args: str, stdin: str | None = None):
+    """`lite6 -r tcp://127.0.0.1:PORT ARGS` in this process: (exit code, stdout, stderr)."""
+    environ = private_env(tmp_path)
+    if stdin is not None:  # the shell reads its script from stdin
+        import io
+        import sys
+
+        saved, sys.stdin = sys.stdin, io.StringIO(stdin)
+        try:
+            result, env = invoke(["-r", f"tcp://127.0.0.1:{port}", *args], environ)
+        finally:
+            sys.stdin = saved
+    else:
+        result, env = invoke(["-r", f"tcp://127.0.0.1:{port}", *args], environ)
+    assert result.exception is None, result.exception
+    return result.exit_code, env.stdout.getvalue(), env.stderr.getvalue()
+
+
+class _Sessions:
+    """Which control connection each request reaching the simulator came on (wraps its handler)."""
+
+    def __init__(self, server: Sim):
+        self.server = server.thread.server
+        self.seen: list[int] = []
+
+    def __enter__(self) -> _Sessions:
+        self.inner = self.server.handle_frame
+
+        def handle(frame: bytes, session=None):
+            self.seen.append(id(session))
+            return self.inner(frame, session)
+
+        self.server.handle_frame = handle
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.server.handle_frame = self.inner
+
+    def control_clients(self) -> int:
+        return len(self.server.control_clients)
+
+
+def test_connect_is_pings_connection_as_the_sdks(arm: Guarded, sim: Sim, tmp_path) -> None:  # noqa: F811
+    # the SDK's connect(port) opens the control socket on 502 of the host and asks GET_VERSION there
+    # with protocol 2, then speaks protocol 3; `lite6 -r tcp://HOST` takes the same port, and ping
+    # opens its connection the same way before its GET_STATEs
+    import inspect
+    import re
+
+    from xarm.core.config.x_config import XCONF
+
+    from lite6cli.client.targets import parse_target
+
+    # the SDK's control port as its source sets it (the fixture has moved it to the simulator's)
+    sdk_port = int(re.search(r"TCP_CONTROL_PORT = (\d+)", inspect.getsource(XCONF.SocketConf)).group(1))
+    target = parse_target("tcp://192.0.2.7")
+    assert (target.host, target.port) == ("192.0.2.7", sdk_port) == ("192.0.2.7", 502)
+    assert XCONF.SocketConf.TCP_CONTROL_PORT == sim.port  # where the SDK connected, and ping does below
+    sdk_first = sim.trace.requests[0]  # the SDK's first request on connecting (GET_VERSION)
+    mark = sim.trace.mark()
+    code, out, err = _lite6(sim.port, tmp_path, "--json", "ping", "--count", "3")
+    assert code == 0, err
+    ours, _ = sim.trace.since(mark)
+    # as the SDK: GET_VERSION first with protocol 2 (tid 1), then protocol 3; ping's three GET_STATEs
+    assert (sdk_first[0], sdk_first[1], sdk_first[2]) == (1, 1, 2)
+    assert [(r[0], r[1], r[2]) for r in ours[:1]] == [(sdk_first[0], sdk_first[1], sdk_first[2])]
+    assert [(r[0], r[2]) for r in ours[1:]] == [(13, 3)] * 3
+    assert arm.connected
+    # nothing answers on the port: the SDK's connect fails (an exception) and ping exits 3
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        closed = s.getsockname()[1]  # bound, never listening: connections are refused
+        code, _, err = _lite6(closed, tmp_path, "ping", "--count", "1")
+        assert code == 3, err
+        from xarm.wrapper import XArmAPI
+
+        # (the SDK's ports are moved to the simulator's for this module: move them on to `closed`)
+        with sdk_ports_shifted(closed - sim.port), pytest.raises(Exception, match="connect"):
+            XArmAPI("127.0.0.1", forbid_uds=True)
+
+
+def test_disconnect_closes_the_connection_as_the_sdks(arm: Guarded, sim: Sim, tmp_path) -> None:  # noqa: F811
+    # the SDK's disconnect() closes its control socket; a lite6 command closes its one connection
+    # when it ends, and `lite6 shell` holds one connection for all its lines until it exits
+    from xarm.wrapper import XArmAPI
+
+    with _Sessions(sim) as sessions:
+        base = sessions.control_clients()  # the module's SDK connection
+        other = Guarded(XArmAPI("127.0.0.1", forbid_uds=True))  # the module's fixture has moved its ports
+        assert wait_until(lambda: sessions.control_clients() == base + 1, 2.0)
+        other.disconnect()
+        assert wait_until(lambda: sessions.control_clients() == base, 2.0), sessions.control_clients()
+
+        code, _, err = _lite6(sim.port, tmp_path, "state")
+        assert code == 0, err
+        assert wait_until(lambda: sessions.control_clients() == base, 2.0), sessions.control_clients()
+
+        del sessions.seen[:]
+        code, out, err = _lite6(sim.port, tmp_path, "shell", "--no-status", stdin="state\nping --count 2\nstate\n")
+        assert code == 0, err
+        assert len(sessions.seen) >= 4 and len(set(sessions.seen)) == 1, sessions.seen  # one connection
+        assert wait_until(lambda: sessions.control_clients() == base, 2.0), sessions.control_clients()
+
+
+# -- set_timeout (`lite6 --timeout`) ---------------------------------------------------------------
+
+class _NoReply:
+    """The SDK's command-object port for a controller that never answers: reads find nothing."""
+
+    connected = True
+    port_type = "main-socket"
+
+    def flush(self, *a) -> int:
+        return 0
+
+    def write(self, data: bytes) -> int:
+        return 0
+
+    def read(self, timeout=None):
+        time.sleep(min(timeout or 0.01, 0.01))  # as a socket read that times out, briefly
+        return -1
+
+
+def _silent_controller():
+    """A loopback server that accepts connections and never answers: (port, stop)."""
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(8)
+    srv.settimeout(0.05)
+    conns: list[socket.socket] = []
+    stop = threading.Event()
+
+    def serve() -> None:
+        while not stop.is_set():
+            try:
+                conns.append(srv.accept()[0])
+            except OSError:
+                continue
+
+    t = threading.Thread(target=serve, daemon=True)
+    t.start()
+
+    def close() -> None:
+        stop.set()
+        t.join(1.0)
+        for c in conns:
+            c.close()
+        srv.close()
+
+    return srv.getsockname()[1], close
+
+
+@pytest.mark.parametrize("seconds", [0.4, 1.2])
+def test_timeout_is_the_sdks_reply_timeout(tmp_path, seconds) -> None:
+    # set_timeout(t) sets how long the SDK's command object waits for a reply (both its set and its
+    # get timeout); `lite6 --timeout t` is how long a command waits for one: each gives up after t.
+    # On a controller that never answers, a reading and a writing command both give up after t
+    # (waiting for the first reply of the connection, GET_VERSION, as the SDK's connect does)
+    from xarm.core.wrapper.uxbus_cmd_tcp import UxbusCmdTcp
+
+    cmd = UxbusCmdTcp(_NoReply())
+    assert cmd.set_timeout(seconds) == seconds
+    timings = {}
+    for what, call in (("get", cmd.get_state), ("set", lambda: cmd.set_state(3))):
+        t0 = time.monotonic()
+        ret = call()
+        timings[what] = time.monotonic() - t0
+        assert ret[0] != 0  # no reply: a time-out code
+    port, close = _silent_controller()
+    try:
+        for what, args in (("get", ("state",)), ("set", ("state", "set", "pause"))):
+            t0 = time.monotonic()
+            code, _, err = _lite6(port, tmp_path, "--timeout", str(seconds), *args)
+            ours = time.monotonic() - t0
+            assert code == 3, err  # no reply
+            assert seconds <= timings[what] < seconds + 0.3, timings
+            assert seconds <= ours < seconds + 0.8, (what, ours, err)
+    finally:
+        close()
+
+
+# -- reset (`lite6 recover`, then `lite6 move home`) -----------------------------------------------
+
+WRITES = {11, 12, 16, 17, 25}  # MOTION_EN, SET_STATE, CLEAN_ERR, CLEAN_WAR, MOVE_HOME
+
+
+def _in_error(sdk: Guarded, server: Sim) -> None:
+    """The arm away from home with an error and a warning, as reset() starts from after a fault."""
+    make_ready(sdk)
+    assert sdk.set_servo_angle(angle=[20.0, 10.0, 30.0, 0.0, 20.0, 0.0], speed=90, wait=True, timeout=10) == 0
+    server.call(lambda c: (c.fault(22), c.warn(11)))
+    assert wait_until(lambda: sdk.error_code == 22 and sdk.warn_code == 11, 2.0), (sdk.error_code, sdk.warn_code)
+
+
+def _writes(server: Sim, mark) -> list[tuple[int, bytes]]:
+    requests, _ = server.trace.since(mark)
+    return sorted((r[0], r[3]) for r in requests if r[0] in WRITES)
+
+
+def test_reset_is_recover_then_move_home(arm: Guarded, sim: Sim, tmp_path) -> None:  # noqa: F811
+    # reset(speed, mvacc, wait=True) from an error: clean the warning and the error, enable, state
+    # ready, then move_gohome; `lite6 recover` and `lite6 move home` with the same speed and acc
+    # send the same writes (each of lite6's once) and leave the arm as the SDK does
+    _in_error(arm, sim)
+    mark = sim.trace.mark()
+    arm.reset(speed=40, mvacc=800, wait=True, timeout=20)
+    theirs = _writes(sim, mark)
+    assert wait_until(lambda: arm.error_code == 0 and arm.warn_code == 0 and arm.state in (0, 2), 2.0)
+    assert max(map(abs, arm.angles[:6])) < 0.01, arm.angles
+
+    _in_error(arm, sim)
+    mark = sim.trace.mark()
+    for args in (("recover",), ("move", "home", "--speed", "40", "--acc", "800")):
+        code, _, err = _lite6(sim.port, tmp_path, *args)
+        assert code == 0, err
+    ours = _writes(sim, mark)
+    assert wait_until(lambda: arm.error_code == 0 and arm.warn_code == 0 and arm.state in (0, 2), 2.0)
+    assert max(map(abs, arm.angles[:6])) < 0.01, arm.angles
+    assert theirs == ours  # the same writes with the same parameters (the order of the two cleans aside)
+    assert [r for r, _ in ours] == [11, 12, 16, 17, 25]
+
+
+# -- delete_trajectory (`lite6 traj delete`, the Studio HTTP service) --------------------------------
+
+def test_traj_delete_posts_the_sdks_studio_request(arm: Guarded, sim: Sim, tmp_path, monkeypatch) -> None:  # noqa: F811
+    # delete_trajectory(name) is a POST to Studio's HTTP service on the controller (port 18333),
+    # not the arm's protocol: the SDK's request is sent on to the simulator's Studio port, and the
+    # request `lite6 traj delete` makes must be the same; each deletes its trajectory
+    import urllib.request
+
+    from lite6cli.protocol.ports import shifted
+    from lite6cli.sim import studio
+
+    studio_port = shifted(sim.port)["studio"]
+    got: list[tuple[str, bytes]] = []
+    answer = studio.answer
+    monkeypatch.setattr(studio, "answer", lambda ctl, path, body: got.append((path, body)) or answer(ctl, path, body))
+
+    class Forward:
+        """The SDK's HTTP session, its POSTs sent to the simulator's shifted Studio port."""
+
+        def post(self, url: str, data: str, timeout=None):
+            assert url == "http://127.0.0.1:18333/v2/api", url
+            req = urllib.request.Request(f"http://127.0.0.1:{studio_port}/v2/api", data=data.encode())
+            with urllib.request.urlopen(req, timeout=5) as rsp:
+                status, body = rsp.status, rsp.read()
+            return type("Reply", (), {"status_code": status, "json": staticmethod(lambda: json.loads(body))})()
+
+        def close(self) -> None:
+            pass
+
+    sim.call(lambda c: c.s.trajectories.update({"sdk_gone.traj": [[0.0] * 6] * 10,
+                                                "ours_gone.traj": [[0.0] * 6] * 10}))
+    monkeypatch.setattr(arm.sdk._studio, "_Studio__session", Forward())
+    assert arm.delete_trajectory("sdk_gone.traj") == 0
+    code, _, err = _lite6(sim.port, tmp_path, "traj", "delete", "ours_gone.traj")
+    assert code == 0, err
+    assert [p for p, _ in got] == ["/v2/api", "/v2/api"]
+    sdk_body, our_body = (json.loads(b) for _, b in got)
+    assert our_body == {**sdk_body, "args": [{"filename": "ours_gone.traj"}]}
+    assert sdk_body["args"] == [{"filename": "sdk_gone.traj"}]
+    names = sim.call(lambda c: set(c.s.trajectories))
+    assert not names & {"sdk_gone.traj", "ours_gone.traj"}, names
