@@ -234,10 +234,14 @@ def test_connect_is_pings_connection_as_the_sdks(arm: Guarded, sim: Sim, tmp_pat
     assert (target.host, target.port) == ("192.0.2.7", sdk_port) == ("192.0.2.7", 502)
     assert XCONF.SocketConf.TCP_CONTROL_PORT == sim.port  # where the SDK connected, and ping does below
     sdk_first = sim.trace.requests[0]  # the SDK's first request on connecting (GET_VERSION)
-    mark = sim.trace.mark()
-    code, out, err = _lite6(sim.port, tmp_path, "--json", "ping", "--count", "3")
-    assert code == 0, err
-    ours, _ = sim.trace.since(mark)
+    with _Sessions(sim) as sessions:
+        assert arm.get_state()[0] == 0
+        sdk_session = sessions.seen[-1]  # the SDK's connection: its timed requests are not ping's
+        mark = sim.trace.mark()
+        code, out, err = _lite6(sim.port, tmp_path, "--json", "ping", "--count", "3")
+        assert code == 0, err
+        requests, _ = sim.trace.since(mark)
+        ours = [r for r, s in zip(requests, sessions.seen[-len(requests):]) if s != sdk_session]
     # as the SDK: GET_VERSION first with protocol 2 (tid 1), then protocol 3; ping's three GET_STATEs
     assert (sdk_first[0], sdk_first[1], sdk_first[2]) == (1, 1, 2)
     assert [(r[0], r[1], r[2]) for r in ours[:1]] == [(sdk_first[0], sdk_first[1], sdk_first[2])]
@@ -272,10 +276,13 @@ def test_disconnect_closes_the_connection_as_the_sdks(arm: Guarded, sim: Sim, tm
         assert code == 0, err
         assert wait_until(lambda: sessions.control_clients() == base, 2.0), sessions.control_clients()
 
+        assert arm.get_state()[0] == 0
+        sdk_session = sessions.seen[-1]  # the module's SDK connection (its timed requests are not ours)
         del sessions.seen[:]
         code, out, err = _lite6(sim.port, tmp_path, "shell", "--no-status", stdin="state\nping --count 2\nstate\n")
         assert code == 0, err
-        assert len(sessions.seen) >= 4 and len(set(sessions.seen)) == 1, sessions.seen  # one connection
+        shell = [s for s in sessions.seen if s != sdk_session]
+        assert len(shell) >= 4 and len(set(shell)) == 1, shell  # all its lines on one connection
         assert wait_until(lambda: sessions.control_clients() == base, 2.0), sessions.control_clients()
 
 
@@ -438,3 +445,25 @@ def test_traj_delete_posts_the_sdks_studio_request(arm: Guarded, sim: Sim, tmp_p
     assert sdk_body["args"] == [{"filename": "sdk_gone.traj"}]
     names = sim.call(lambda c: set(c.s.trajectories))
     assert not names & {"sdk_gone.traj", "ours_gone.traj"}, names
+
+
+# -- the trajectory names of save_record_trajectory and load_trajectory ------------------------------
+
+@pytest.mark.parametrize("verb,sdk", [("save", "save_traj"), ("load", "load_traj")])
+def test_traj_names_are_the_sdks_files(tmp_path, verb, sdk) -> None:
+    # the SDK adds `.traj` to a name without it and refuses a file name over 80 characters, sending
+    # nothing; lite6 names the same file and refuses the same names (exit 2, nothing sent)
+    import contextlib
+    import io
+
+    from .sdk_frames import capture
+    from .test_sdk_commands import ours
+
+    at_limit, over = "x" * 75, "x" * 76  # 80 and 81 characters with `.traj`
+    assert [f[7:].rstrip(b"\0") for f in ours(tmp_path, "traj", verb, at_limit)[:1]] == [at_limit.encode() + b".traj"]
+    result, env = invoke(["--dry-run", "--trace", "traj", verb, over], private_env(tmp_path))
+    assert result.exit_code == 2 and "longer than 80" in env.stderr.getvalue(), env.stderr.getvalue()
+    assert "->" not in env.stderr.getvalue()
+    with contextlib.redirect_stdout(io.StringIO()):  # the SDK prints its refusal
+        assert capture(lambda c: getattr(c, sdk)(over + ".traj", wait_time=0)) == []
+    assert capture(lambda c: getattr(c, sdk)(at_limit + ".traj", wait_time=0))
