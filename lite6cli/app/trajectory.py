@@ -25,7 +25,8 @@ SUFFIX = ".traj"
 def file_name(name: str) -> str:
     """The file a save or a load of `name` names: `name` with `.traj` added unless it ends so, as
     the SDK's save_record_trajectory and load_trajectory add it (`pick` and `pick.traj` are one)."""
-    return check_name(check_name(name) if name.endswith(SUFFIX) else check_name(name) + SUFFIX)
+    check_name(name)
+    return check_name(name if name.endswith(SUFFIX) else name + SUFFIX)  # the whole name: 80 at most
 
 
 def check_name(name: str) -> str:
