@@ -21,8 +21,10 @@ from .values import Units
 
 Value = Any  # a word typed on the command line, or a number, bool or string from YAML
 ON_OFF = {"on": 1, "off": 0, "1": 1, "0": 0, "true": 1, "false": 0}
+# the SDK's set_collision_tool_model types 0-13 (6 is not one); 21 cylinder and 22 box take sizes
 TOOL_MODELS = {"none": 0, "xarm-gripper": 1, "xarm-vacuum": 2, "bio": 3, "robotiq-2f-85": 4,
-               "robotiq-2f-140": 5, "lite-gripper": 7, "lite-vacuum": 8, "gripper-g2": 9}
+               "robotiq-2f-140": 5, "lite-gripper": 7, "lite-vacuum": 8, "gripper-g2": 9,
+               "pgc-140-50": 10, "rh56dfx-2l": 11, "rh56dfx-2r": 12, "bio-g2": 13}
 
 
 @dataclass(frozen=True)
@@ -235,7 +237,7 @@ def tgpio_monitor(units, v):
     return _common(common.TGPIO_MONITOR, 1, _int_in(v[1:], "HZ", 1, CLI_INT_MAX))
 
 
-DH_FLAGS = {"": 0, "save": 1, "default": 3, "default delete": 4}  # SET_DH's flag (docs/PROTOCOL.md §6.6)
+DH_FLAGS = {"": 0, "save": 1, "delete": 2, "default": 3, "default delete": 4}  # SET_DH's flag (docs/PROTOCOL.md §6.6)
 DH_VALUES = 24  # theta offset, d, alpha, a for each of the six joints (the SDK pads to 28)
 
 
@@ -248,8 +250,8 @@ def dh(units, v):
             raise BadInput("expected `default` or `default delete`")
         return "set_dh", {"dh_params": (0.0,) * 28, "flag": flag}
     flag = 0
-    if words[-1:] == ["save"]:
-        v, flag = v[:-1], DH_FLAGS["save"]
+    if words[-1:] in (["save"], ["delete"]):
+        v, flag = v[:-1], DH_FLAGS[words[-1]]
     names = [f"J{j}_{n}" for j in range(1, 7) for n in ("THETA", "D", "ALPHA", "A")]
     vals = _floats(v, DH_VALUES, names)
     rng = arm_units.ORIENTATION_DEG if not units.radians else arm_units.ORIENTATION_DEG.scaled(arm_units.DEG, "rad")
@@ -337,7 +339,7 @@ SETTINGS: dict[str, Setting] = {
                                          "general, estop, teach, reduced, ...", io_function(True)),
     "controller-output-function": Setting("PIN FUNCTION", "what controller output PIN (0-15) signals: "
                                           "general, in-motion, has-error, ...", io_function(False)),
-    "dh": Setting("J1_THETA J1_D J1_ALPHA J1_A ... J6_A [save] | default [delete]",
+    "dh": Setting("J1_THETA J1_D J1_ALPHA J1_A ... J6_A [save|delete] | default [delete]",
                   "the DH parameters (get dh's order): changes the kinematics", dh,
                   confirm="new DH parameters change how the controller computes every pose and move"),
 }

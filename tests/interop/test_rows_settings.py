@@ -121,7 +121,9 @@ CASES = [
            lambda c: (c.set_collis_sens(4), c.set_state(0))),
     Frames("set_teach_sensitivity", ("set", "teach-sensitivity", "2"), lambda c: c.set_teach_sens(2), match="contains"),
     # the end effector's collision model: a named one, a cylinder (21), a box (22), with offsets
-    Frames("set_collision_tool_model", ("set", "tool-model", "lite-gripper"), lambda c: c.set_collision_tool_model(7, [])),
+    *[Frames("set_collision_tool_model", ("set", "tool-model", name), lambda c, t=t: c.set_collision_tool_model(t, []))
+      for name, t in (("lite-gripper", 7), ("lite-vacuum", 8), ("pgc-140-50", 10), ("rh56dfx-2l", 11),
+                      ("rh56dfx-2r", 12), ("bio-g2", 13))],
     Frames("set_collision_tool_model", ("set", "tool-model", "cylinder", "45", "137", "1", "-2", "3"),
            lambda c: c.set_collision_tool_model(21, [45, 137, 1, -2, 3])),
     Frames("set_collision_tool_model", ("set", "tool-model", "box", "10", "20", "30", "-4", "5", "6"),
@@ -133,6 +135,8 @@ CASES = [
     Frames("set_dh_params", ("set", "dh", "--yes", *[f"{v:g}" for v in DH]), lambda c: c.set_dh_params(list(DH_WIRE), 0)),
     Frames("set_dh_params", ("set", "dh", "--yes", *[f"{v:g}" for v in DH], "save"),
            lambda c: c.set_dh_params(list(DH_WIRE), 1)),
+    Frames("set_dh_params", ("set", "dh", "--yes", *[f"{v:g}" for v in DH], "delete"),
+           lambda c: c.set_dh_params(list(DH_WIRE), 2)),
     Frames("set_dh_params", ("set", "dh", "--yes", "default"), lambda c: c.set_dh_params([0.0] * 28, 3)),
     Frames("set_dh_params", ("set", "dh", "--yes", "default", "delete"), lambda c: c.set_dh_params([0.0] * 28, 4)),
     # gravity: a unit vector (lite6 normalises what it is given, the SDK sends it as given)
