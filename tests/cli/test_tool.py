@@ -37,6 +37,10 @@ def test_json_shapes(environ):
     data, err = as_json(environ, "tool", "rs485", "send", "01", "04", "00", "00", "00", "01")
     assert data == {"sent": "01 04 00 00 00 01 31 ca", "reply": "01 04 02 00 64 b8 db", "crc_ok": True}
     assert sent_registers(err) == [1, 241]
+    # --rtu: through 124 without a CRC; the controller adds it and checks the reply's
+    data, err = as_json(environ, "tool", "rs485", "send", "--rtu", "01", "04", "00", "00", "00", "01")
+    assert data == {"sent": "01 04 00 00 00 01", "reply": "01 04 02 00 64", "crc_ok": None}
+    assert sent_registers(err) == [1, 124]
 
 
 def test_human_output(environ):
@@ -69,7 +73,7 @@ def test_another_baud_rate_gets_no_reply_until_set_back(environ):
 
 @pytest.mark.parametrize("args", [
     "tool rs485 baud 1234", "tool rs485 baud fast", "tool rs485 timeout 0", "tool rs485 timeout 70000",
-    "tool rs485 send zz", "tool rs485 send 123", "tool rs485 send",
+    "tool rs485 send zz", "tool rs485 send 123", "tool rs485 send", "tool rs485 send --rtu --no-crc 01 03",
     "tool modbus read-holding 0 126", "tool modbus read-coils 0 2001", "tool modbus read-holding 0 0",
     "tool modbus read-holding 65535 2", "tool modbus read-holding -1", "tool modbus read-input 0x1g",
     "tool modbus read-holding 0 --unit 0", "tool modbus read-holding 0 -u 248",

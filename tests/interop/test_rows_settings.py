@@ -63,6 +63,19 @@ def _reduced_joint_range(cmd, ranges: list[float]) -> None:
                          log_api_info=lambda *a, **k: None), ranges)
 
 
+def _set_rs485_data(cmd, data: list[int], **kwargs) -> None:
+    """The SDK's set_rs485_data (its own choice of register, host and CRC) on a bare command object."""
+    from xarm.x3.base import Base
+
+    body = inspect.unwrap(Base.set_rs485_data)
+    fake = SimpleNamespace(arm_cmd=cmd, _check_modbus_code=lambda ret, length, host_id: ret[0],
+                           log_api_info=lambda *a, **k: None)
+    try:
+        body(fake, list(data), **kwargs)
+    except NameError:  # 1.18.4's body ends on an undefined name (`raw`), after the request is written
+        pass
+
+
 def _user_frame(cmd, trust: int, origin: list[float] | None) -> None:
     """What the two user-frame entries send for `calibrate user-frame compute`: the orientation from
     the three poses, then the position with that orientation and the origin (the first pose's
@@ -170,6 +183,9 @@ CASES = [
     # the tool's RS-485 timeouts: Modbus-RTU 123, transparent transmission 240
     Frames("set_rs485_timeout", ("tool", "rs485", "timeout", "100"), lambda c: c.set_modbus_timeout(100)),
     Frames("set_rs485_timeout", ("tool", "rs485", "timeout", "50", "--transparent"), lambda c: c.set_modbus_timeout(50, True)),
+    # set_rs485_data(datas)'s default, protocol='modbus_rtu': 124, host 9, no CRC (the controller's)
+    Frames("set_rs485_data", ("tool", "rs485", "send", "--rtu", "01", "06", "00", "10", "12", "34"),
+           lambda c: _set_rs485_data(c, [0x01, 0x06, 0x00, 0x10, 0x12, 0x34])),
     Frames("set_tgpio_modbus_timeout", ("tool", "rs485", "timeout", "250"), lambda c: c.set_modbus_timeout(250)),
     Frames("set_tgpio_modbus_timeout", ("tool", "rs485", "timeout", "70", "--transparent"),
            lambda c: c.set_modbus_timeout(70, True)),
@@ -201,9 +217,9 @@ SHOWN = [
 
 OWN_TESTS = {
     "iden_joint_friction": "test_identify_friction_sends_the_sdks_request_with_the_arms_serial",
-    "set_rs485_baudrate": "test_rs485_baud_writes_what_the_sdk_writes",
+    "set_rs485_baudrate": "test_rs485_baud_reads_then_writes_as_the_sdk_does",
     "set_tgpio_modbus_baudrate": "test_rs485_baud_writes_what_the_sdk_writes",
-    "set_rs485_data": "test_rs485_send_is_set_rs485_data_transparent_with_crc",
+    "set_rs485_data": "test_rs485_send_is_set_rs485_data_transparent_with_crc",  # and CASES: --rtu
 }
 
 
@@ -257,17 +273,25 @@ def test_identify_friction_sends_the_sdks_request_with_the_arms_serial(arm: Guar
 TGPIO_W16B = 0x7F
 
 
+TGPIO_R16B = 0x80
+
+
 @pytest.mark.parametrize("rate,index", [(2000000, 11), (9600, 1)])
 def test_rs485_baud_writes_what_the_sdk_writes(tmp_path, monkeypatch, rate, index):
     # set_rs485_baudrate(baud) / set_tgpio_modbus_baudrate(baud): the SDK reads the tool's current
     # rate index (TGPIO_R16B 0x0A0B) and, when it differs, writes the new index to 0x1A0B and
-    # soft-reboots the end board (0x0607 = 1). lite6 writes without reading first; the writes
-    # must be the SDK's (its read answered with another index, so that it writes)
+    # soft-reboots the end board (0x0607 = 1). A dry run has no rate to read, so lite6 writes at
+    # once: the writes must be the SDK's (its read answered with another index, so that it writes);
+    # the read first is compared on the simulator below
+    import struct
+
     import xarm.x3.base as sdk_base
     from xarm.x3.base import Base
 
-    # the body waits 0.3 s after the write and 1 s after the reboot on the module's `time`
-    monkeypatch.setattr(sdk_base, "time", SimpleNamespace(sleep=lambda s: None))
+    from .sdk_frames import _SleeplessTime
+
+    # the body waits 0.3 s after the write and 1 s after the reboot on its module's `time`
+    monkeypatch.setattr(sdk_base, "time", _SleeplessTime([]))
     other = 5 if index != 5 else 6
 
     def sdk(cmd):
@@ -278,36 +302,56 @@ def test_rs485_baud_writes_what_the_sdk_writes(tmp_path, monkeypatch, rate, inde
         fake._get_modbus_baudrate_inx = lambda host_id: inspect.unwrap(Base._get_modbus_baudrate_inx)(fake, host_id)
         body(fake, rate, check=False)
 
-    import struct
-
-    theirs = capture(sdk, replies={0x80: struct.pack(">i", other)})
-    assert theirs[0][6] == 0x80  # the SDK read first ...
+    theirs = capture(sdk, replies={TGPIO_R16B: struct.pack(">i", other)})
+    assert theirs[0][6] == TGPIO_R16B  # the SDK read first ...
     writes = [f for f in theirs if f[6] == TGPIO_W16B]
     assert len(writes) == 2  # ... then wrote the index and the reboot
     same(ours(tmp_path, "tool", "rs485", "baud", str(rate)), writes)
 
 
+def test_rs485_baud_reads_then_writes_as_the_sdk_does(arm: Guarded, sim: Sim, tmp_path):  # noqa: F811
+    # on one simulator, from the same rate (115200) to the same rate (2000000): the SDK reads the
+    # index, writes the new one and the reboot, reads the index again; lite6 the same, reading again
+    # until the end board has the new rate (once, on the simulator). Already at it, neither writes.
+    def tool_regs(mark):
+        requests, _ = sim.trace.since(mark)
+        return [(r[0], r[3]) for r in requests if r[0] in (TGPIO_R16B, TGPIO_W16B)]
+
+    def lite6(*args):
+        result, env = invoke(["-r", f"tcp://127.0.0.1:{sim.port}", "tool", "rs485", "baud", *args],
+                             private_env(tmp_path))
+        assert result.exit_code == 0, env.stderr.getvalue()
+
+    make_ready(arm)
+    assert arm.set_rs485_baudrate(115200) == 0
+    mark = sim.trace.mark()
+    assert arm.set_rs485_baudrate(2000000) == 0
+    theirs = tool_regs(mark)
+    assert [r for r, _ in theirs] == [TGPIO_R16B, TGPIO_W16B, TGPIO_W16B, TGPIO_R16B], theirs
+
+    assert arm.set_rs485_baudrate(115200) == 0
+    mark = sim.trace.mark()
+    lite6("2000000")
+    mine = tool_regs(mark)
+    assert mine[:4] == theirs and all(r == TGPIO_R16B for r, _ in mine[4:]), mine
+    assert arm.get_rs485_baudrate() == (0, 2000000)
+
+    mark = sim.trace.mark()  # unchanged: one read each, no write
+    assert arm.set_rs485_baudrate(2000000) == 0
+    theirs = tool_regs(mark)
+    mark = sim.trace.mark()
+    lite6("2000000")
+    assert tool_regs(mark) == theirs == theirs[:1] and theirs[0][0] == TGPIO_R16B
+
+
 def test_rs485_send_is_set_rs485_data_transparent_with_crc(tmp_path):
     # `tool rs485 send` sends the bytes by transparent transmission (241) with the Modbus CRC
     # appended: the SDK's set_rs485_data(datas, protocol='transparent', auto_crc=True)
-    from xarm.x3.base import Base
-
     data = [0x01, 0x03, 0x00, 0x10, 0x00, 0x02]
-
-    def sdk(cmd):
-        body = inspect.unwrap(Base.set_rs485_data)
-        fake = SimpleNamespace(arm_cmd=cmd, _check_modbus_code=lambda ret, length, host_id: ret[0],
-                               log_api_info=lambda *a, **k: None)
-        try:
-            body(fake, list(data), protocol="transparent", auto_crc=True)
-        except NameError:  # 1.18.4's body ends on an undefined name (`raw`), after the request is written
-            pass
-
-    theirs = capture(sdk)
+    theirs = capture(lambda c: _set_rs485_data(c, data, protocol="transparent", auto_crc=True))
     assert theirs[0][6] == 241 and len(theirs[0]) == 7 + 1 + len(data) + 2
     same(ours(tmp_path, "tool", "rs485", "send", *[f"{b:02x}" for b in data]), theirs)
-    # --no-crc: the bytes as typed, their own CRC
-    crc = theirs[0][-2:].hex()
-    same(ours(tmp_path, "tool", "rs485", "send", "--no-crc", *[f"{b:02x}" for b in data], crc[:2], crc[2:]),
-         capture(lambda c: c.tgpio_set_modbus(list(theirs[0][8:]), len(data) + 2, host_id=9,
-                                              is_transparent_transmission=True)))
+    # --no-crc: the bytes as typed, their own CRC; the SDK's protocol='transparent' without auto_crc
+    typed = list(theirs[0][8:])
+    same(ours(tmp_path, "tool", "rs485", "send", "--no-crc", *[f"{b:02x}" for b in typed]),
+         capture(lambda c: _set_rs485_data(c, typed, protocol="transparent")))
