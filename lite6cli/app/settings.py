@@ -105,7 +105,8 @@ def boundary(units, v):
             raise BadInput(f"{names[i]} = {vals[i]:g} is below {names[i + 1]} = {vals[i + 1]:g}")
     for n, val in zip(names, vals):
         _in(arm_units.Range(-1000, 1000, "mm"), n, val)
-    return "set_limit_xyz", {"limits": tuple(int(round(x)) for x in vals)}
+    # whole mm on the wire (i32), cut toward zero as the SDK's set_reduced_tcp_boundary does
+    return "set_limit_xyz", {"limits": tuple(int(x) for x in vals)}
 
 
 def joint_ranges(units, v):

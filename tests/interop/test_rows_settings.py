@@ -168,6 +168,9 @@ CASES = [
     Frames("set_reduced_max_joint_speed", ("set", "reduced-joint-speed", "45"), lambda c: c.set_reduced_jointspeed(R(45))),
     Frames("set_reduced_tcp_boundary", ("set", "tcp-boundary", "500", "-400", "300", "-200", "600", "50"),
            lambda c: c.set_xyz_limits([500, -400, 300, -200, 600, 50])),
+    # fractions of a mm: the SDK cuts them toward zero (int()), so must lite6
+    Frames("set_reduced_tcp_boundary", ("set", "tcp-boundary", "500.7", "-400.7", "300.5", "-200.5", "600.9", "-50.9"),
+           lambda c: c.set_xyz_limits([500, -400, 300, -200, 600, -50])),
     Frames("set_reduced_joint_range", ("set", "reduced-joint-ranges", *map(str, RANGES)),
            lambda c: _reduced_joint_range(c, RANGES)),
     # payload, TCP and world offsets (the offsets' angles in radians; lite6 sets state 0 after them)
