@@ -76,6 +76,15 @@ def _set_rs485_data(cmd, data: list[int], **kwargs) -> None:
         pass
 
 
+def _iden_tcp_load(cmd, estimated_mass: float) -> None:
+    """The SDK's iden_tcp_load (its own default for the mass) on a bare command object, fw 2.5.5."""
+    from xarm.x3.xarm import XArm
+
+    body = inspect.unwrap(XArm.iden_tcp_load)
+    body(SimpleNamespace(arm_cmd=cmd, version_is_ge=lambda *v: (2, 5, 5) >= v, log_api_info=lambda *a, **k: None,
+                         _check_code=lambda code: code), estimated_mass)
+
+
 def _user_frame(cmd, trust: int, origin: list[float] | None) -> None:
     """What the two user-frame entries send for `calibrate user-frame compute`: the orientation from
     the three poses, then the position with that orientation and the origin (the first pose's
@@ -111,7 +120,9 @@ CASES = [
     Frames("config_tgpio_reset_when_stop", ("gpio", "reset-on-stop", "tool", "on"), lambda c: c.config_io_stop_reset(1, 1)),
     Frames("config_tgpio_reset_when_stop", ("gpio", "reset-on-stop", "tool", "off"), lambda c: c.config_io_stop_reset(1, 0)),
     # iden_tcp_load(estimated_mass): type 1, the mass as fp32
-    Frames("iden_tcp_load", ("system", "identify-load", "--mass", "0.3", "--yes"), lambda c: c.iden_tcp_load(0.3)),
+    Frames("iden_tcp_load", ("system", "identify-load", "--mass", "0.3", "--yes"), lambda c: _iden_tcp_load(c, 0.3)),
+    # estimated_mass=0 (the SDK's default): the SDK sends 0.5 on fw >= 1.9.100 (a Lite 6's), so must lite6
+    Frames("iden_tcp_load", ("system", "identify-load", "--mass", "0", "--yes"), lambda c: _iden_tcp_load(c, 0)),
     # on/off settings: one byte each
     Frames("set_allow_approx_motion", ("set", "approx-motion", "on"), lambda c: c.set_allow_approx_motion(1)),
     Frames("set_allow_approx_motion", ("set", "approx-motion", "off"), lambda c: c.set_allow_approx_motion(0)),

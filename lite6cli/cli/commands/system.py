@@ -45,15 +45,19 @@ _simple("counter-reset", "cnter_reset", "Reset the counter shown in the rich rep
 _simple("counter-plus", "cnter_plus", "Increment the counter shown in the rich report.")
 
 
+IDEN_DEFAULT_MASS = 0.5  # kg: what the SDK's iden_tcp_load sends for an estimate of 0 (fw >= 1.9.100)
+
+
 @command.command("identify-load", epilog="\b\nExample:\n  lite6 system identify-load --mass 0.3 --yes")
 @click.option("--mass", type=number(0, 1.0), default=0.5, show_default=True,
-              help="Estimated payload mass, kg.")
+              help="Estimated payload mass, kg (0: 0.5, as the SDK sends it).")
 @click.option("--yes", is_flag=True, help="Confirm: the arm moves by itself for minutes.")
 @json_option
 @click.pass_obj
 def identify_load(env: Environment, mass: float, yes: bool) -> None:
     """Payload identification (the arm moves; takes minutes on a real controller)."""
     _confirm(yes, "identify-load")
+    mass = mass if mass > 0 else IDEN_DEFAULT_MASS
     r = env.arm().call("iden_load", {"type": 1, "estimated_mass": mass}, timeout=500)["result"]
     emit(env, {"mass": r[0], "center": list(r[1:4])},
          lambda e, d: e.stdout.write(f"mass {d['mass']:.3f} kg, centre {d['center']}\n"))
