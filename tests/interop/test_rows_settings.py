@@ -184,6 +184,18 @@ CASES = [
            lambda c: c.set_xyz_limits([500, -400, 300, -200, 600, -50])),
     Frames("set_reduced_joint_range", ("set", "reduced-joint-ranges", *map(str, RANGES)),
            lambda c: _reduced_joint_range(c, RANGES)),
+    # with --radians (the SDK's is_radian=True): the angles as typed
+    Frames("set_joint_jerk", ("--radians", "set", "joint-jerk", "15"), lambda c: c.set_joint_jerk(15)),
+    Frames("set_joint_maxacc", ("--radians", "set", "joint-max-acc", "12"), lambda c: c.set_joint_maxacc(12)),
+    Frames("set_reduced_max_joint_speed", ("--radians", "set", "reduced-joint-speed", "0.7"),
+           lambda c: c.set_reduced_jointspeed(0.7)),
+    Frames("set_tcp_offset", ("--radians", "set", "tcp-offset", "1", "2", "3", "0.1", "0.2", "0.3"),
+           lambda c: c.set_tcp_offset([1, 2, 3, 0.1, 0.2, 0.3]), match="contains"),
+    Frames("set_world_offset", ("--radians", "set", "world-offset", "1", "2", "3", "-0.1", "0.2", "-0.3"),
+           lambda c: c.set_world_offset([1, 2, 3, -0.1, 0.2, -0.3]), match="contains"),
+    Frames("calibrate_tcp_orientation_offset", ("--radians", "calibrate", "tcp", "orientation", "3", "0.1", "1.5",
+                                                "--flange", "3.1,0.05,0.7"),
+           lambda c: c.cali_tcp_orient([3.1, 0.05, 0.7], [3, 0.1, 1.5])),
     # payload, TCP and world offsets (the offsets' angles in radians; lite6 sets state 0 after them)
     Frames("set_tcp_load", ("set", "tcp-load", "0.3", "10", "-20", "30"), lambda c: c.set_tcp_load(0.3, [10, -20, 30])),
     Frames("set_tcp_offset", ("set", "tcp-offset", "1", "2", "60", "10", "20", "30"),
