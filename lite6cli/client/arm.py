@@ -586,8 +586,13 @@ class Arm:
                     return f"{axis} = {v:g} mm is outside the TCP boundary {lo:g} .. {hi:g} mm"
         return None
 
-    def ik(self, pose: list[float], reference: list[float] | None = None) -> list[float] | None:
-        params: dict[str, Any] = {"pose": tuple(pose), "limited": 1}
+    def ik(self, pose: list[float], reference: list[float] | None = None,
+           limited: bool = True) -> list[float] | None:
+        # the pose alone means "within the limits"; the limited byte is sent when it is 0 or a
+        # reference follows it, as the SDK sends it (docs/PROTOCOL.md: 43 GET_IK)
+        params: dict[str, Any] = {"pose": tuple(pose)}
+        if not limited or reference is not None:
+            params["limited"] = int(limited)
         if reference is not None:
             params["ref_joints"] = (*reference[:6], 0.0)
         rsp = self.request("get_ik", params)

@@ -38,15 +38,19 @@ def fk(env: Environment, joints) -> None:
 @click.argument("pose", nargs=6, type=NUMBER, metavar="X Y Z ROLL PITCH YAW")
 @click.option("--seed", nargs=6, type=NUMBER, default=None, metavar="J1..J6",
               help="Reference joints: the branch nearest them is chosen (default: the current joints).")
+@click.option("--no-limits", is_flag=True,
+              help="Solve without the joint limits (the SDK's limited=False).")
 @json_option
 @click.pass_obj
-def ik(env: Environment, pose, seed) -> None:
-    """Joint angles for a TCP pose (the solution nearest the current joints, within limits)."""
+def ik(env: Environment, pose, seed, no_limits) -> None:
+    """Joint angles for a TCP pose (the solution nearest the current joints, within limits unless
+    --no-limits)."""
     p = A.pose_to_wire(env.units, pose, absolute=False)
     ref = A.joints_to_wire(env.units, seed, relative=True) if seed else None
-    q = env.arm().ik(p, ref)
+    q = env.arm().ik(p, ref, limited=not no_limits)
     if q is None:
-        raise ControllerError("no IK solution within the joint limits for that pose (warning 14)",
+        within = "" if no_limits else " within the joint limits"
+        raise ControllerError(f"no IK solution{within} for that pose (warning 14)",
                               hint="choose a reachable pose; `lite6 kin check-pose` tells")
     emit(env, {"pose": list(pose), "joints": [round(v, 6) for v in A.joints_from_wire(env.units, q)]},
          _show("joints", A.angle_unit(env.units)))

@@ -1,0 +1,197 @@
+"""docs/COVERAGE.md's getter rows against the SDK entries they claim.
+
+A getter row holds only if the command asks the controller what the SDK entry asks: the same
+register with the same arguments (a rate, a parameter or info type, joints or poses converted
+the SDK's way), byte for byte. Most are compared as dry-run frames (`Frames`, tests/interop/
+row_cases.py). A few need a simulator: the error details `lite6 errors` reads only when the
+controller is in the error that has them, the Studio trajectory list (HTTP, no frame), and the
+servo versions, where the SDK reads the servo's debug message between the registers to choose
+its reads. Those are tests of their own (`OWN_TESTS`), each comparing the requests and the
+values shown.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from lite6cli.protocol import errorinfo
+from tests.helpers import private_env
+from tests.inprocess import invoke
+
+from .row_cases import Frames, Shown, check_frames, check_shown, close
+from .sdk_frames import capture
+from .test_sdk_against_sim import Guarded, Sim, arm, make_ready, sim, wait_until  # noqa: F401 (the SDK on a simulator, as fixtures)
+
+PI = math.pi
+J = [10.0, 20.0, 30.0, 0.0, 10.0, 0.0]  # deg
+J_RAD = [math.radians(v) for v in J] + [0.0]
+POSE = [250.0, 50.0, 200.0, PI, 0.0, 0.0]  # mm, rad
+POSE2 = [200.0, 0.0, 250.0, PI, 0.0, math.radians(10)]
+NUM = tuple(str(v) for v in J)
+
+
+def _tgpio(addr: int, bid: int = 9):
+    return lambda c: c.tgpio_addr_r16(addr, bid=bid)
+
+
+CASES = [
+    Frames("check_verification", ("get", "verification"), lambda c: c.check_verification()),
+    Frames("get_allow_approx_motion", ("get", "approx-motion"), lambda c: c.get_allow_approx_motion()),
+    # the base board (board_id 10): its three version registers, among the other boards' in `info --versions`
+    Frames("get_base_board_version", ("info", "--versions"),
+           lambda c: [c.tgpio_addr_r16(a, bid=10) for a in (0x0801, 0x0802, 0x0803)], "contains"),
+    Frames("get_tgpio_version", ("info", "--versions"),
+           lambda c: [c.tgpio_addr_r16(a) for a in (0x0801, 0x0802, 0x0803)], "contains"),
+    Frames("get_cgpio_state", ("gpio", "controller", "get"), lambda c: c.cgpio_get_state()),
+    Frames("get_cgpio_digital", ("gpio", "controller", "inputs"), lambda c: c.cgpio_get_auxdigit(), "contains"),
+    Frames("get_cmd_mat_history_num", ("get", "cmd-mat-history"), lambda c: c.get_common_param(2)),
+    Frames("get_fdb_mat_history_num", ("get", "fdb-mat-history"), lambda c: c.get_common_param(3)),
+    Frames("get_cmdnum", ("get", "cmdnum"), lambda c: c.get_cmdnum()),
+    Frames("get_dh_params", ("get", "dh"), lambda c: c.get_dh_params()),
+    Frames("get_err_warn_code", ("errors",), lambda c: c.get_err_code(), "contains"),
+    Frames("get_servo_debug_msg", ("errors",), lambda c: c.servo_get_dbmsg(), "contains"),
+    # degrees in, the SDK's radians on the wire (seven joints, the seventh 0)
+    Frames("get_forward_kinematics", ("kin", "fk", *NUM), lambda c: c.get_fk(J_RAD)),
+    Frames("get_hd_types", ("get", "hardware-types"), lambda c: c.get_hd_types()),
+    Frames("get_iden_status", ("get", "iden-status"), lambda c: c.get_common_info(2)),
+    Frames("get_poe_status", ("get", "poe-status"), lambda c: c.get_common_info(1)),
+    # limited=True and no reference: the pose alone; a reference: the limited byte and seven joints
+    Frames("get_inverse_kinematics", ("kin", "ik", "250", "50", "200", "180", "0", "0"), lambda c: c.get_ik(POSE)),
+    Frames("get_inverse_kinematics", ("kin", "ik", "250", "50", "200", "180", "0", "0", "--seed", *NUM),
+           lambda c: c.get_ik(POSE, limited=True, ref_angles=J_RAD)),
+    Frames("get_joint_states", ("get", "joint-states"), lambda c: c.get_joint_states(num=3)),
+    Frames("get_joints_torque", ("get", "joint-torques"), lambda c: c.get_joint_tau()),
+    Frames("get_modbusrtu_params", ("tool", "rs485", "params"), lambda c: c.get_common_param(26)),
+    Frames("get_pose_offset", ("kin", "pose-offset", "250", "50", "200", "180", "0", "0", "200", "0", "250", "180", "0", "10"),
+           lambda c: c.get_pose_offset(POSE, POSE2, 0, 0)),
+    # axis-angle in and out: orient types 1, 1 (the SDK still takes the rotation in degrees)
+    Frames("get_pose_offset", ("kin", "pose-offset", "250", "50", "200", "3", "0.1", "0", "200", "0", "250", "3", "0", "0.2",
+                               "--axis-angle-in", "--axis-angle-out"),
+           lambda c: c.get_pose_offset([250, 50, 200, math.radians(3), math.radians(0.1), 0],
+                                       [200, 0, 250, math.radians(3), 0, math.radians(0.2)], 1, 1)),
+    Frames("get_position", ("get", "position"), lambda c: c.get_tcp_pose()),
+    Frames("get_position_aa", ("get", "position-aa"), lambda c: c.get_position_aa()),
+    Frames("get_reduced_mode", ("get", "reduced-mode"), lambda c: c.get_reduced_mode()),
+    # fw >= 1.2.11: the 79-byte answer (the request is the register alone either way)
+    Frames("get_reduced_states", ("get", "reduced-state"), lambda c: c.get_reduced_states(79)),
+    Frames("get_report_tau_or_i", ("get", "report-content"), lambda c: c.get_report_tau_or_i()),
+    Frames("get_robot_sn", ("info",), lambda c: c.get_robot_sn(), "contains"),
+    Frames("get_version", ("info",), lambda c: c.get_version(), "contains"),
+    # the tool's RS-485 (host id 9): its baud-rate register 0x0A0B
+    Frames("get_rs485_baudrate", ("tool", "rs485", "baud"), _tgpio(0x0A0B)),
+    Frames("get_tgpio_modbus_baudrate", ("tool", "rs485", "baud"), _tgpio(0x0A0B)),
+    # Modbus-RTU timeout: common parameter 4; transparent transmission: 5
+    Frames("get_rs485_timeout", ("tool", "rs485", "timeout"), lambda c: c.get_common_param(4)),
+    Frames("get_rs485_timeout", ("tool", "rs485", "timeout", "--transparent"), lambda c: c.get_common_param(5)),
+    Frames("get_tgpio_modbus_timeout", ("tool", "rs485", "timeout"), lambda c: c.get_common_param(4)),
+    Frames("get_tgpio_modbus_timeout", ("tool", "rs485", "timeout", "--transparent"), lambda c: c.get_common_param(5)),
+    Frames("get_servo_angle", ("get", "joints"), lambda c: c.get_joint_pos()),
+    Frames("get_state", ("state",), lambda c: c.get_state()),
+    # the tool's pins: digital inputs 0x0A14, outputs 0x0A18, the Lite 6's third input 0x0A12, analog 0x0A16/7
+    Frames("get_tgpio_digital", ("gpio", "tool", "get"), lambda c: c.tgpio_get_digital(), "contains"),
+    Frames("get_tgpio_analog", ("gpio", "tool", "get"), lambda c: (c.tgpio_get_analog1(), c.tgpio_get_analog2()),
+           "contains"),
+    Frames("get_tgpio_output_digital", ("gpio", "tool", "get"), _tgpio(0x0A18), "contains"),
+    Frames("get_tool_digital_input", ("gpio", "tool", "get"), lambda c: (c.tgpio_get_digital(), c.tgpio_addr_r16(0x0A12)),
+           "contains"),
+    Frames("get_tgpio_monitor_params", ("get", "tgpio-monitor"), lambda c: c.get_common_param(16)),
+    Frames("get_traj_speeding", ("traj", "speeding", "--speed", "2"), lambda c: c.get_traj_speeding(2)),
+    Frames("get_traj_speeding", ("traj", "speeding", "--speed", "4"), lambda c: c.get_traj_speeding(4)),
+    Frames("get_trajectory_rw_status", ("traj", "status"), lambda c: c.get_traj_rw_status()),
+    # the vacuum gripper's state is the tool's digital input (hardware version 1: input 0)
+    Frames("get_vacuum_gripper", ("vacuum", "status"), lambda c: c.tgpio_get_digital(), "contains"),
+    Frames("is_joint_limit", ("kin", "check-joints", *NUM), lambda c: c.is_joint_limit(J_RAD)),
+    Frames("is_tcp_limit", ("kin", "check-pose", "250", "50", "200", "180", "0", "0"), lambda c: c.is_tcp_limit(POSE)),
+]
+
+SHOWN: list[Shown] = []
+
+OWN_TESTS = {
+    **{entry: "test_errors_reads_and_shows_the_sdks_error_details" for entry in (
+        "get_c23_error_info", "get_c24_error_info", "get_c31_error_info", "get_c37_error_info",
+        "get_c38_error_info", "get_c60_error_info")},
+    "get_servo_version": "test_info_versions_reads_and_shows_the_sdks_servo_versions",
+    "get_trajectories": "test_traj_list_shows_the_sdks_get_trajectories",
+}
+
+
+@pytest.mark.parametrize("case", CASES, ids=[f"{c.entry}: {' '.join(c.args)}" for c in CASES])
+def test_frames(tmp_path, case):
+    check_frames(tmp_path, case)
+
+
+@pytest.mark.parametrize("case", SHOWN, ids=[f"{c.entry}: {' '.join(c.args)}" for c in SHOWN])
+def test_shown(arm: Guarded, sim: Sim, tmp_path, case):  # noqa: F811
+    check_shown(arm, sim.port, tmp_path, case)
+
+
+def _lite6_json(sim: Sim, tmp_path, *args: str):  # noqa: F811
+    result, env = invoke(["-r", f"tcp://127.0.0.1:{sim.port}", "--json", *args], private_env(tmp_path))
+    assert result.exception is None or result.exit_code != 0, result.exception
+    return result.exit_code, json.loads(env.stdout.getvalue()), env
+
+
+def _requests(sim: Sim, mark) -> list[tuple[int, bytes]]:  # noqa: F811
+    requests, _ = sim.trace.since(mark)
+    return [(r[0], r[3]) for r in requests]
+
+
+def _sdk_requests(call) -> list[tuple[int, bytes]]:
+    return [(f[6], bytes(f[7:])) for f in capture(call)]
+
+
+def _in_order(theirs: list, mine: list) -> bool:
+    it = iter(mine)
+    return all(any(t == m for m in it) for t in theirs)
+
+
+# -- the error details: `lite6 errors` reads the info type of the error the controller is in -------
+
+DEG = math.degrees
+ERRORS = [
+    # entry, error, info type, the simulator's details (wire units), the SDK's value for them
+    ("get_c23_error_info", 23, 103, errorinfo.joint_angles({2: 2.5, 5: -2.2}), [(2, DEG(2.5)), (5, DEG(-2.2))]),
+    ("get_c38_error_info", 38, 106, errorinfo.joint_angles({3: 2.8}), [(3, DEG(2.8))]),
+    ("get_c24_error_info", 24, 104, (4, 3.5), [4, DEG(3.5)]),
+    ("get_c31_error_info", 31, 101, (6, 1.25, 9.75), [6, 1.25, 9.75]),
+    ("get_c37_error_info", 37, 102, (2, 0.75), [2, DEG(0.75)]),
+    ("get_c60_error_info", 60, 105, (250.0, 312.5), [250.0, 312.5]),
+]
+
+
+def _shown_details(doc) -> list:
+    """lite6's details of the error, in the SDK's shape (degrees, as the SDK's default)."""
+    d = doc["error_details"]
+    kind = d["kind"]
+    if kind in ("joint-limit", "joint-hard-limit"):
+        return [(j["joint"], j["angle"]) for j in d["joints"]]
+    return {"collision": lambda: [d["joint"], d["expected_torque"], d["actual_torque"]],
+            "payload": lambda: [d["joint"], d["angle"]],
+            "joint-speed": lambda: [d["joint"], d["speed"]],
+            "tcp-speed": lambda: [d["max_speed"], d["speed"]]}[kind]()
+
+
+@pytest.mark.parametrize("entry,code,info_type,values,expected", ERRORS, ids=[e[0] for e in ERRORS])
+def test_errors_reads_and_shows_the_sdks_error_details(arm: Guarded, sim: Sim, tmp_path,  # noqa: F811
+                                                       entry, code, info_type, values, expected):
+    make_ready(arm)
+    sim.call(lambda c: c.fault(code, (info_type, errorinfo.encode(info_type, *values))))
+    try:
+        mark = sim.trace.mark()
+        _, doc, _ = _lite6_json(sim, tmp_path, "errors")
+        mine = _requests(sim, mark)
+        mark = sim.trace.mark()
+        ret, theirs = getattr(arm, entry)()
+        assert ret == 0
+        # the SDK's request for the details (GET_COMMON_INFO with the info type) is among lite6's
+        sdk = _requests(sim, mark)
+        assert sdk == _sdk_requests(lambda c: c.get_common_info(info_type)) == [(234, bytes([info_type]))]
+        assert _in_order(sdk, mine), mine
+        assert close(_shown_details(doc), theirs, 1e-3), (_shown_details(doc), theirs)
+        assert close(theirs, expected, 1e-3), theirs  # and both are the simulator's details
+    finally:
+        assert arm.clean_error() == 0  # at once: the SDK's report may not show the error yet
+        make_ready(arm)
