@@ -62,6 +62,10 @@ CASES = [
     Frames("get_inverse_kinematics", ("kin", "ik", "250", "50", "200", "180", "0", "0"), lambda c: c.get_ik(POSE)),
     Frames("get_inverse_kinematics", ("kin", "ik", "250", "50", "200", "180", "0", "0", "--seed", *NUM),
            lambda c: c.get_ik(POSE, limited=True, ref_angles=J_RAD)),
+    Frames("get_inverse_kinematics", ("kin", "ik", "250", "50", "200", "180", "0", "0", "--no-limits"),
+           lambda c: c.get_ik(POSE, limited=False)),
+    Frames("get_inverse_kinematics", ("kin", "ik", "250", "50", "200", "180", "0", "0", "--seed", *NUM, "--no-limits"),
+           lambda c: c.get_ik(POSE, limited=False, ref_angles=J_RAD)),
     Frames("get_joint_states", ("get", "joint-states"), lambda c: c.get_joint_states(num=3)),
     Frames("get_joints_torque", ("get", "joint-torques"), lambda c: c.get_joint_tau()),
     Frames("get_modbusrtu_params", ("tool", "rs485", "params"), lambda c: c.get_common_param(26)),
@@ -107,7 +111,17 @@ CASES = [
     Frames("is_tcp_limit", ("kin", "check-pose", "250", "50", "200", "180", "0", "0"), lambda c: c.is_tcp_limit(POSE)),
 ]
 
-SHOWN: list[Shown] = []
+# the joints the controller solves for (the SDK's XArmAPI on one simulator, degrees): from the
+# arm's current joints, from a seed, without the limits
+IK_POSE = ["250", "50", "200", "180", "0", "0"]
+SHOWN = [
+    Shown("get_inverse_kinematics", ("kin", "ik", *IK_POSE), lambda d: d["joints"],
+          lambda a: a.get_inverse_kinematics([float(v) for v in IK_POSE])[1][:6]),
+    Shown("get_inverse_kinematics", ("kin", "ik", *IK_POSE, "--seed", *NUM), lambda d: d["joints"],
+          lambda a: a.get_inverse_kinematics([float(v) for v in IK_POSE], ref_angles=J)[1][:6]),
+    Shown("get_inverse_kinematics", ("kin", "ik", *IK_POSE, "--no-limits"), lambda d: d["joints"],
+          lambda a: a.get_inverse_kinematics([float(v) for v in IK_POSE], limited=False)[1][:6]),
+]
 
 OWN_TESTS = {
     **{entry: "test_errors_reads_and_shows_the_sdks_error_details" for entry in (
@@ -195,3 +209,47 @@ def test_errors_reads_and_shows_the_sdks_error_details(arm: Guarded, sim: Sim, t
     finally:
         assert arm.clean_error() == 0  # at once: the SDK's report may not show the error yet
         make_ready(arm)
+
+
+# -- the servo versions: the SDK reads each joint's 0x0801, its debug message, 0x0802, 0x0803 ------
+
+def test_info_versions_reads_and_shows_the_sdks_servo_versions(arm: Guarded, sim: Sim, tmp_path):  # noqa: F811
+    # the debug message tells the SDK whether the servo answers its normal registers (it does
+    # unless in error); lite6 reads them directly: the SDK's other requests are lite6's, in order
+    make_ready(arm)
+    mark = sim.trace.mark()
+    _, doc, _ = _lite6_json(sim, tmp_path, "info", "--versions")
+    mine = _requests(sim, mark)
+    mark = sim.trace.mark()
+    ret, theirs = arm.get_servo_version(servo_id=8)  # above the axis count: every joint's
+    assert ret == 0
+    sdk = _requests(sim, mark)
+    dbmsg = 106
+    assert [r for r, _ in sdk].count(dbmsg) == 6
+    assert _in_order([r for r in sdk if r[0] != dbmsg], mine), (sdk, mine)
+    shown = doc["versions"]
+    assert [shown[f"J{n}"] for n in range(1, 7)] == theirs and len(theirs) == 6
+    # and the boards' versions, whose frames test_frames compares
+    assert shown["tool_board"] == arm.get_tgpio_version()[1]
+    assert shown["base_board"] == arm.get_base_board_version()[1]
+
+
+# -- the trajectory list: Studio's HTTP service (18333, shifted for the simulator), no frame -------
+
+def test_traj_list_shows_the_sdks_get_trajectories(arm: Guarded, sim: Sim, tmp_path):  # noqa: F811
+    from lite6cli.protocol.ports import shifted
+    from lite6cli.sim.motion import TICK
+
+    names = {"pick": 250, "place-2": 40}  # samples
+    sim.call(lambda c: c.s.trajectories.update({n: [[0.1 * i] * 6 for i in range(k)] for n, k in names.items()}))
+    try:
+        _, doc, _ = _lite6_json(sim, tmp_path, "traj", "list")
+        # the XArmAPI entry's own body (XArm.get_trajectories) with the `ip` it takes: the SDK
+        # asks http://IP:18333/cmd; the simulator's port with the rest as a fragment is that URL
+        ip = f"127.0.0.1:{shifted(sim.port)['studio']}/cmd#"
+        ret, theirs = arm.sdk._arm.get_trajectories(ip=ip)
+        assert ret == 0
+        assert close(theirs, [{"name": n, "duration": k * TICK} for n, k in sorted(names.items())], 1e-6)
+        assert close([{"name": t["name"], "duration": t["seconds"]} for t in doc["trajectories"]], theirs, 1e-6)
+    finally:
+        sim.call(lambda c: [c.s.trajectories.pop(n, None) for n in names])
