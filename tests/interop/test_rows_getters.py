@@ -37,7 +37,42 @@ def _tgpio(addr: int, bid: int = 9):
     return lambda c: c.tgpio_addr_r16(addr, bid=bid)
 
 
+def _getset_tgpio_modbus_data(cmd, datas: list[int], **kwargs) -> None:
+    """The SDK's XArmAPI.getset_tgpio_modbus_data (its own bodies, through set_rs485_data, which
+    picks the register and adds the CRC) on a bare command object."""
+    import inspect
+    from types import SimpleNamespace
+
+    from xarm.wrapper.xarm_api import XArmAPI
+    from xarm.x3.xarm import XArm
+
+    body = SimpleNamespace(arm_cmd=cmd, connected_503=False, log_api_info=lambda *a, **k: None,
+                           _check_modbus_code=lambda ret, *a, **k: ret[0])
+    body.set_rs485_data = lambda *a, **k: inspect.unwrap(XArm.set_rs485_data)(body, *a, **k)
+    api = SimpleNamespace(_arm=body)
+    api.set_rs485_data = lambda *a, **k: inspect.unwrap(XArmAPI.set_rs485_data)(api, *a, **k)
+    inspect.unwrap(XArmAPI.getset_tgpio_modbus_data)(api, datas, **kwargs)
+
+
+def _some(ret):
+    """The SDK's value of a (code, value) answer, which must be a success with something in it."""
+    code, value = ret
+    assert code == 0 and value, ret
+    return value
+
+
+READ_INPUTS = [0x01, 0x04, 0x00, 0x00, 0x00, 0x02]  # unit 1, input registers 0-1
+RTU = tuple(f"{b:02x}" for b in READ_INPUTS)
+
 CASES = [
+    # the SDK's default: Modbus-RTU (124), the bytes as given, the controller frames them
+    Frames("getset_tgpio_modbus_data", ("tool", "rs485", "send", "--rtu", *RTU),
+           lambda c: _getset_tgpio_modbus_data(c, READ_INPUTS)),
+    # transparent transmission (241): the CRC the SDK adds (auto_crc), or the one typed
+    Frames("getset_tgpio_modbus_data", ("tool", "rs485", "send", *RTU),
+           lambda c: _getset_tgpio_modbus_data(c, READ_INPUTS, is_transparent_transmission=True, auto_crc=True)),
+    Frames("getset_tgpio_modbus_data", ("tool", "rs485", "send", "--no-crc", *RTU, "71", "cb"),
+           lambda c: _getset_tgpio_modbus_data(c, READ_INPUTS + [0x71, 0xCB], is_transparent_transmission=True)),
     Frames("check_verification", ("get", "verification"), lambda c: c.check_verification()),
     Frames("get_allow_approx_motion", ("get", "approx-motion"), lambda c: c.get_allow_approx_motion()),
     # the base board (board_id 10): its three version registers, among the other boards' in `info --versions`
@@ -115,6 +150,11 @@ CASES = [
 # arm's current joints, from a seed, without the limits
 IK_POSE = ["250", "50", "200", "180", "0", "0"]
 SHOWN = [
+    # the device's reply on the simulated tool bus (its input registers hold 100, 200)
+    Shown("getset_tgpio_modbus_data", ("tool", "rs485", "send", "--rtu", *RTU), lambda d: list(bytes.fromhex(d["reply"])),
+          lambda a: _some(a.getset_tgpio_modbus_data(READ_INPUTS))),
+    Shown("getset_tgpio_modbus_data", ("tool", "rs485", "send", *RTU), lambda d: list(bytes.fromhex(d["reply"])),
+          lambda a: _some(a.getset_tgpio_modbus_data(READ_INPUTS, is_transparent_transmission=True, auto_crc=True))),
     Shown("get_inverse_kinematics", ("kin", "ik", *IK_POSE), lambda d: d["joints"],
           lambda a: a.get_inverse_kinematics([float(v) for v in IK_POSE])[1][:6]),
     Shown("get_inverse_kinematics", ("kin", "ik", *IK_POSE, "--seed", *NUM), lambda d: d["joints"],

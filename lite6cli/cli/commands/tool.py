@@ -111,23 +111,30 @@ def timeout(env: Environment, ms: int | None, transparent: bool) -> None:
 
 @rs485_group.command("send", context_settings=NUMBERS,
                      epilog="\b\nExamples:\n  lite6 tool rs485 send 01 03 00 00 00 02\n"
-                            "  lite6 tool rs485 send --no-crc 01 03 00 00 00 02 c4 0b")
+                            "  lite6 tool rs485 send --no-crc 01 03 00 00 00 02 c4 0b\n"
+                            "  lite6 tool rs485 send --rtu 01 03 00 00 00 02")
 @click.argument("hex_bytes", nargs=-1, required=True, metavar="HEX...")
 @click.option("--no-crc", is_flag=True, help="Send the bytes as typed (they carry their own CRC).")
+@click.option("--rtu", is_flag=True,
+              help="Through the controller's Modbus-RTU register (124) instead: the bytes as typed, "
+                   "the controller adds the CRC and checks the reply's (the SDK's default).")
 @json_option
 @click.pass_obj
-def send(env: Environment, hex_bytes: tuple[str, ...], no_crc: bool) -> None:
+def send(env: Environment, hex_bytes: tuple[str, ...], no_crc: bool, rtu: bool) -> None:
     """Send raw bytes on the tool's RS-485 (transparent transmission) and show the reply.
 
-    The Modbus CRC is appended unless --no-crc; the reply's CRC is checked.
+    The Modbus CRC is appended unless --no-crc; the reply's CRC is checked. With --rtu the
+    controller frames them (register 124, no CRC either way).
     """
+    if rtu and no_crc:
+        raise click.UsageError("--rtu sends no CRC (the controller adds it): drop --no-crc")
     frame = M.parse_hex(hex_bytes)
-    if not no_crc:
+    if not no_crc and not rtu:
         frame = M.with_crc(frame)
     arm = env.arm()
-    reply = rs485.exchange(arm, frame, transparent=True)
+    reply = rs485.exchange(arm, frame, transparent=not rtu)
     data = {"sent": M.hexs(frame), "reply": None if arm.dry_run else M.hexs(reply),
-            "crc_ok": None if arm.dry_run or not reply else M.crc_ok(reply)}
+            "crc_ok": None if arm.dry_run or not reply or rtu else M.crc_ok(reply)}
 
     def human(e: Environment, d: dict) -> None:
         e.stdout.write(f"sent  {d['sent']}\n")
