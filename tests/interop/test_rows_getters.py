@@ -149,7 +149,101 @@ CASES = [
 # the joints the controller solves for (the SDK's XArmAPI on one simulator, degrees): from the
 # arm's current joints, from a seed, without the limits
 IK_POSE = ["250", "50", "200", "180", "0", "0"]
+# what the arm and its IO show while the SHOWN cases run (the `posed` fixture): nothing at a default
+J_AT = [12.0, 25.0, 40.0, 5.0, 20.0, -15.0]  # deg
+IO = {"tool_inputs": 0b101, "tool_outputs": 0b01, "tool_analog": (1000, 3000), "controller_inputs": 0b10100101,
+      "controller_outputs": 0b01000010,
+      "analog_in": (1234, 3000), "analog_out": (500, 4000), "input_functions": (3, 0, 5, 0, 0, 0, 0, 0) + (0,) * 8,
+      "output_functions": (0, 2, 0, 0, 0, 0, 0, 1) + (0,) * 8, "tool_rtu_timeout": 37, "tool_tt_timeout": 41}
+
+
+def _tool_inputs(d):
+    return d["inputs"]
+
+
+def _cgpio_state(a):
+    """The SDK's get_cgpio_state in lite6's terms: input and output levels of the functional
+    registers, analog volts, each pin's function (an 8-pin box: the first eight)."""
+    code, st = a.get_cgpio_state()
+    assert code == 0
+    return {"inputs": [st[2] >> i & 1 for i in range(8)], "outputs": [st[4] >> i & 1 for i in range(8)],
+            "analog_in_volts": st[6:8], "analog_out_volts": st[8:10],
+            "input_functions": list(st[10]), "output_functions": list(st[11])}
+
+
+def _first8(d):
+    return {k: (v[:8] if k.endswith(("inputs", "outputs", "functions")) else v) for k, v in d.items()
+            if k in ("inputs", "outputs", "analog_in_volts", "analog_out_volts", "input_functions", "output_functions")}
+
+
+def _reduced(a):
+    code, r = a.get_reduced_states()
+    assert code == 0
+    return [r[0], list(r[1]), r[2], r[3], list(r[4])[:12], r[5], r[6]]
+
+
+def _ours_reduced(d):
+    r = d["reduced_state"]
+    return [r["reduced_mode"], r["tcp_boundary"], r["max_tcp_speed"], r["max_joint_speed"], r["joint_ranges"],
+            r["fence"], r["collision_rebound"]]
+
+
+def _v(entry: str, *args, **kwargs):
+    """The SDK entry's value (code 0 asserted)."""
+    def call(a):
+        code, value = getattr(a, entry)(*args, **kwargs)
+        assert code == 0, (entry, code)
+        return value
+    return call
+
+
+POSE_OUT = [250.0, 50.0, 200.0, 180.0, 0.0, 0.0]  # deg, as lite6's arguments
+POSE_OUT2 = [200.0, 0.0, 250.0, 180.0, 0.0, 10.0]
+
 SHOWN = [
+    Shown("get_servo_angle", ("get", "joints"), lambda d: d["joints"], lambda a: _v("get_servo_angle")(a)[:6]),
+    Shown("get_joint_states", ("get", "joint-states"),
+          lambda d: [d["joint_states"][k] for k in ("positions", "speeds", "torques")],
+          lambda a: [v[:6] for v in _v("get_joint_states")(a)]),
+    Shown("get_position", ("get", "position"), lambda d: d["position"], _v("get_position")),
+    Shown("get_position_aa", ("get", "position-aa"), lambda d: d["position_aa"], _v("get_position_aa")),
+    Shown("get_joints_torque", ("get", "joint-torques"), lambda d: d["joint_torques"],
+          lambda a: _v("get_joints_torque")(a)[:6]),
+    # the SDK rounds the joint speed to 0.1 deg/s and the ranges to 0.01 deg; seven joints' ranges
+    Shown("get_reduced_states", ("get", "reduced-state"), _ours_reduced, _reduced, tol=0.01),
+    Shown("get_reduced_mode", ("get", "reduced-mode"), lambda d: d["reduced_mode"], _v("get_reduced_mode")),
+    Shown("get_report_tau_or_i", ("get", "report-content"), lambda d: d["report_content"], _v("get_report_tau_or_i")),
+    Shown("get_hd_types", ("get", "hardware-types"), lambda d: d["hardware_types"], _v("get_hd_types")),
+    Shown("get_state", ("state",), lambda d: d["state"], _v("get_state")),
+    Shown("get_version", ("info",), lambda d: d["version"], _v("get_version")),
+    Shown("get_robot_sn", ("info",), lambda d: d["arm_sn"], _v("get_robot_sn")),
+    Shown("get_rs485_baudrate", ("tool", "rs485", "baud"), lambda d: d["baud"], _v("get_rs485_baudrate")),
+    Shown("get_tgpio_modbus_baudrate", ("tool", "rs485", "baud"), lambda d: d["baud"], _v("get_tgpio_modbus_baudrate")),
+    Shown("get_rs485_timeout", ("tool", "rs485", "timeout"), lambda d: d["timeout_ms"], _v("get_rs485_timeout")),
+    Shown("get_rs485_timeout", ("tool", "rs485", "timeout", "--transparent"), lambda d: d["timeout_ms"],
+          _v("get_rs485_timeout", protocol="transparent")),
+    Shown("get_tgpio_modbus_timeout", ("tool", "rs485", "timeout", "--transparent"), lambda d: d["timeout_ms"],
+          _v("get_tgpio_modbus_timeout", is_transparent_transmission=True)),
+    Shown("get_modbusrtu_params", ("tool", "rs485", "params"),
+          lambda d: [d["slave_id"], d["baud"], d["stop_bits"], d["parity"]], _v("get_modbusrtu_params")),
+    # the tool's pins: TI0, TI1 and the Lite 6's TI2 (0x0A12); TO0, TO1; the analog inputs in volts
+    Shown("get_tgpio_digital", ("gpio", "tool", "get"), lambda d: d["inputs"][:2], lambda a: _v("get_tgpio_digital")(a)[:2]),
+    Shown("get_tool_digital_input", ("gpio", "tool", "get"), _tool_inputs, _v("get_tool_digital_input")),
+    Shown("get_tgpio_output_digital", ("gpio", "tool", "get"), lambda d: d["outputs"],
+          lambda a: _v("get_tgpio_output_digital")(a)[:2]),
+    Shown("get_tgpio_analog", ("gpio", "tool", "get"), lambda d: d["analog_volts"], _v("get_tgpio_analog"), tol=0.01),
+    Shown("get_vacuum_gripper", ("vacuum", "status"), lambda d: int(d["object_held"]), _v("get_vacuum_gripper")),
+    Shown("get_cgpio_digital", ("gpio", "controller", "inputs"), lambda d: d["inputs"][:8], _v("get_cgpio_digital")),
+    Shown("get_cgpio_state", ("gpio", "controller", "get"), _first8, _cgpio_state, tol=0.01),
+    Shown("get_forward_kinematics", ("kin", "fk", *(str(v) for v in J_AT)), lambda d: d["pose"],
+          _v("get_forward_kinematics", J_AT)),
+    Shown("is_joint_limit", ("kin", "check-joints", *(str(v) for v in J_AT)), lambda d: not d["within_limits"],
+          _v("is_joint_limit", J_AT)),
+    Shown("is_tcp_limit", ("kin", "check-pose", *(str(v) for v in POSE_OUT)), lambda d: not d["reachable"],
+          _v("is_tcp_limit", POSE_OUT)),
+    Shown("get_pose_offset", ("kin", "pose-offset", *(str(v) for v in POSE_OUT + POSE_OUT2)), lambda d: d["offset"],
+          _v("get_pose_offset", POSE_OUT, POSE_OUT2)),
+    Shown("get_trajectory_rw_status", ("traj", "status"), lambda d: d["status"], _v("get_trajectory_rw_status")),
     # the device's reply on the simulated tool bus (its input registers hold 100, 200)
     Shown("getset_tgpio_modbus_data", ("tool", "rs485", "send", "--rtu", *RTU), lambda d: list(bytes.fromhex(d["reply"])),
           lambda a: _some(a.getset_tgpio_modbus_data(READ_INPUTS))),
@@ -178,8 +272,23 @@ def test_frames(tmp_path, case):
 
 
 @pytest.mark.parametrize("case", SHOWN, ids=[f"{c.entry}: {' '.join(c.args)}" for c in SHOWN])
-def test_shown(arm: Guarded, sim: Sim, tmp_path, case):  # noqa: F811
+def test_shown(arm: Guarded, sim: Sim, tmp_path, case, posed):  # noqa: F811
     check_shown(arm, sim.port, tmp_path, case)
+
+
+@pytest.fixture
+def posed(arm: Guarded, sim: Sim):  # noqa: F811
+    """The arm at J_AT, its IO and RS-485 timeouts at IO's values, reduced mode on, the report
+    carrying currents (1); all but the joints put back afterwards."""
+    if max(abs(a - b) for a, b in zip(arm.get_servo_angle()[1], J_AT)) > 0.01:
+        make_ready(arm)
+        assert arm.set_servo_angle(angle=J_AT, speed=60, mvacc=500, wait=True, timeout=10) == 0
+    saved = sim.call(lambda c: {k: getattr(c.s.io, k) for k in IO})
+    sim.call(lambda c: [setattr(c.s.io, k, v) for k, v in IO.items()])
+    assert arm.set_reduced_mode(True) == 0 and arm.set_report_tau_or_i(1) == 0
+    yield
+    assert arm.set_reduced_mode(False) == 0 and arm.set_report_tau_or_i(0) == 0
+    sim.call(lambda c: [setattr(c.s.io, k, v) for k, v in saved.items()])
 
 
 def _lite6_json(sim: Sim, tmp_path, *args: str):  # noqa: F811
