@@ -244,6 +244,20 @@ SHOWN = [
     Shown("get_pose_offset", ("kin", "pose-offset", *(str(v) for v in POSE_OUT + POSE_OUT2)), lambda d: d["offset"],
           _v("get_pose_offset", POSE_OUT, POSE_OUT2)),
     Shown("get_trajectory_rw_status", ("traj", "status"), lambda d: d["status"], _v("get_trajectory_rw_status")),
+    # DH: per joint theta offset, d, alpha, a (the SDK's radians), the seventh joint's left out
+    Shown("get_dh_params", ("get", "dh"),
+          lambda d: [v for j in range(1, 7) for v in (lambda p: [math.radians(p["theta_offset"]), p["d"],
+                                                                 math.radians(p["alpha"]), p["a"]])(d["dh"][f"J{j}"])],
+          lambda a: _v("get_dh_params")(a)[:24]),
+    Shown("get_cmdnum", ("get", "cmdnum"), lambda d: d["cmdnum"], _v("get_cmdnum")),
+    Shown("get_iden_status", ("get", "iden-status"), lambda d: d["iden_status"], _v("get_iden_status")),
+    Shown("get_poe_status", ("get", "poe-status"), lambda d: d["poe_status"], _v("get_poe_status")),
+    Shown("get_allow_approx_motion", ("get", "approx-motion"), lambda d: d["approx_motion"], _v("get_allow_approx_motion")),
+    Shown("check_verification", ("get", "verification"), lambda d: d["verification"], _v("check_verification")),
+    Shown("get_cmd_mat_history_num", ("get", "cmd-mat-history"), lambda d: d["cmd_mat_history"], _v("get_cmd_mat_history_num")),
+    Shown("get_fdb_mat_history_num", ("get", "fdb-mat-history"), lambda d: d["fdb_mat_history"], _v("get_fdb_mat_history_num")),
+    Shown("get_tgpio_monitor_params", ("get", "tgpio-monitor"), lambda d: [d["tgpio_monitor"]["on"], d["tgpio_monitor"]["frequency"]],
+          _v("get_tgpio_monitor_params")),
     # the device's reply on the simulated tool bus (its input registers hold 100, 200)
     Shown("getset_tgpio_modbus_data", ("tool", "rs485", "send", "--rtu", *RTU), lambda d: list(bytes.fromhex(d["reply"])),
           lambda a: _some(a.getset_tgpio_modbus_data(READ_INPUTS))),
@@ -279,15 +293,17 @@ def test_shown(arm: Guarded, sim: Sim, tmp_path, case, posed):  # noqa: F811
 @pytest.fixture
 def posed(arm: Guarded, sim: Sim):  # noqa: F811
     """The arm at J_AT, its IO and RS-485 timeouts at IO's values, reduced mode on, the report
-    carrying currents (1); all but the joints put back afterwards."""
+    carrying currents (1), the tool IO monitor on at 50; all but the joints put back afterwards."""
     if max(abs(a - b) for a, b in zip(arm.get_servo_angle()[1], J_AT)) > 0.01:
         make_ready(arm)
         assert arm.set_servo_angle(angle=J_AT, speed=60, mvacc=500, wait=True, timeout=10) == 0
     saved = sim.call(lambda c: {k: getattr(c.s.io, k) for k in IO})
     sim.call(lambda c: [setattr(c.s.io, k, v) for k, v in IO.items()])
     assert arm.set_reduced_mode(True) == 0 and arm.set_report_tau_or_i(1) == 0
+    assert arm.set_tgpio_monitor_params(1, 50) == 0
     yield
     assert arm.set_reduced_mode(False) == 0 and arm.set_report_tau_or_i(0) == 0
+    assert arm.set_tgpio_monitor_params(0, 0) == 0
     sim.call(lambda c: [setattr(c.s.io, k, v) for k, v in saved.items()])
 
 
@@ -355,6 +371,7 @@ def test_errors_reads_and_shows_the_sdks_error_details(arm: Guarded, sim: Sim, t
         assert _in_order(sdk, mine), mine
         assert close(_shown_details(doc), theirs, 1e-3), (_shown_details(doc), theirs)
         assert close(theirs, expected, 1e-3), theirs  # and both are the simulator's details
+        assert [doc["error_code"], doc["warn_code"]] == arm.get_err_warn_code()[1] == [code, 0]
     finally:
         assert arm.clean_error() == 0  # at once: the SDK's report may not show the error yet
         make_ready(arm)
