@@ -155,6 +155,7 @@ IO = {"tool_inputs": 0b101, "tool_outputs": 0b01, "tool_analog": (1000, 3000), "
       "controller_outputs": 0b01000010,
       "analog_in": (1234, 3000), "analog_out": (500, 4000), "input_functions": (3, 0, 5, 0, 0, 0, 0, 0) + (0,) * 8,
       "output_functions": (0, 2, 0, 0, 0, 0, 0, 1) + (0,) * 8, "tool_rtu_timeout": 37, "tool_tt_timeout": 41}
+SERVO_CODES = {3: 22, 5: 11}  # joint -> the code its servo's debug message reports
 
 
 def _tool_inputs(d):
@@ -249,6 +250,10 @@ SHOWN = [
           lambda d: [v for j in range(1, 7) for v in (lambda p: [math.radians(p["theta_offset"]), p["d"],
                                                                  math.radians(p["alpha"]), p["a"]])(d["dh"][f"J{j}"])],
           lambda a: _v("get_dh_params")(a)[:24]),
+    # the joints whose servo reports a code (lite6 lists those; the SDK all eight, the gripper's too)
+    Shown("get_servo_debug_msg", ("errors",), lambda d: [(s["joint"], s["status"], s["code"]) for s in d["servo"]],
+          lambda a: [(m["servo_id"], m["status"], m["code"]) for m in _v("get_servo_debug_msg")(a)
+                     if m["servo_id"] <= 7 and (m["code"] or m["status"] not in (0, 1))]),
     Shown("get_cmdnum", ("get", "cmdnum"), lambda d: d["cmdnum"], _v("get_cmdnum")),
     Shown("get_iden_status", ("get", "iden-status"), lambda d: d["iden_status"], _v("get_iden_status")),
     Shown("get_poe_status", ("get", "poe-status"), lambda d: d["poe_status"], _v("get_poe_status")),
@@ -293,18 +298,22 @@ def test_shown(arm: Guarded, sim: Sim, tmp_path, case, posed):  # noqa: F811
 @pytest.fixture
 def posed(arm: Guarded, sim: Sim):  # noqa: F811
     """The arm at J_AT, its IO and RS-485 timeouts at IO's values, reduced mode on, the report
-    carrying currents (1), the tool IO monitor on at 50; all but the joints put back afterwards."""
+    carrying currents (1), the tool IO monitor on at 50, two servos reporting codes; all but the
+    joints put back afterwards."""
     if max(abs(a - b) for a, b in zip(arm.get_servo_angle()[1], J_AT)) > 0.01:
         make_ready(arm)
         assert arm.set_servo_angle(angle=J_AT, speed=60, mvacc=500, wait=True, timeout=10) == 0
     saved = sim.call(lambda c: {k: getattr(c.s.io, k) for k in IO})
+    servo_codes = sim.call(lambda c: c.s.servo_codes)
     sim.call(lambda c: [setattr(c.s.io, k, v) for k, v in IO.items()])
+    sim.call(lambda c: setattr(c.s, "servo_codes", tuple(SERVO_CODES.get(j + 1, 0) for j in range(len(servo_codes)))))
     assert arm.set_reduced_mode(True) == 0 and arm.set_report_tau_or_i(1) == 0
     assert arm.set_tgpio_monitor_params(1, 50) == 0
     yield
     assert arm.set_reduced_mode(False) == 0 and arm.set_report_tau_or_i(0) == 0
     assert arm.set_tgpio_monitor_params(0, 0) == 0
     sim.call(lambda c: [setattr(c.s.io, k, v) for k, v in saved.items()])
+    sim.call(lambda c: setattr(c.s, "servo_codes", servo_codes))
 
 
 def _lite6_json(sim: Sim, tmp_path, *args: str):  # noqa: F811
