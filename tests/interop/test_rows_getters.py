@@ -31,6 +31,8 @@ J_RAD = [math.radians(v) for v in J] + [0.0]
 POSE = [250.0, 50.0, 200.0, PI, 0.0, 0.0]  # mm, rad
 POSE2 = [200.0, 0.0, 250.0, PI, 0.0, math.radians(10)]
 NUM = tuple(str(v) for v in J)
+POSE_OUT = [250.0, 50.0, 200.0, 180.0, 0.0, 0.0]  # deg, as lite6's arguments: POSE and POSE2
+POSE_OUT2 = [200.0, 0.0, 250.0, 180.0, 0.0, 10.0]
 
 
 def _tgpio(addr: int, bid: int = 9):
@@ -111,6 +113,12 @@ CASES = [
                                "--axis-angle-in", "--axis-angle-out"),
            lambda c: c.get_pose_offset([250, 50, 200, math.radians(3), math.radians(0.1), 0],
                                        [200, 0, 250, math.radians(3), 0, math.radians(0.2)], 1, 1)),
+    Frames("get_pose_offset", ("kin", "pose-offset", "250", "50", "200", "3", "0.1", "0", "200", "0", "250", "3", "0", "0.2",
+                               "--axis-angle-in"),
+           lambda c: c.get_pose_offset([250, 50, 200, math.radians(3), math.radians(0.1), 0],
+                                       [200, 0, 250, math.radians(3), 0, math.radians(0.2)], 1, 0)),
+    Frames("get_pose_offset", ("kin", "pose-offset", *(str(v) for v in POSE_OUT + POSE_OUT2), "--axis-angle-out"),
+           lambda c: c.get_pose_offset(POSE, POSE2, 0, 1)),
     Frames("get_position", ("get", "position"), lambda c: c.get_tcp_pose()),
     Frames("get_position_aa", ("get", "position-aa"), lambda c: c.get_position_aa()),
     Frames("get_reduced_mode", ("get", "reduced-mode"), lambda c: c.get_reduced_mode()),
@@ -197,9 +205,6 @@ def _v(entry: str, *args, **kwargs):
         return value
     return call
 
-
-POSE_OUT = [250.0, 50.0, 200.0, 180.0, 0.0, 0.0]  # deg, as lite6's arguments
-POSE_OUT2 = [200.0, 0.0, 250.0, 180.0, 0.0, 10.0]
 
 SHOWN = [
     Shown("get_servo_angle", ("get", "joints"), lambda d: d["joints"], lambda a: _v("get_servo_angle")(a)[:6]),
