@@ -2,12 +2,15 @@
 
 A getter row holds only if the command asks the controller what the SDK entry asks: the same
 register with the same arguments (a rate, a parameter or info type, joints or poses converted
-the SDK's way), byte for byte. Most are compared as dry-run frames (`Frames`, tests/interop/
-row_cases.py). A few need a simulator: the error details `lite6 errors` reads only when the
-controller is in the error that has them, the Studio trajectory list (HTTP, no frame), and the
-servo versions, where the SDK reads the servo's debug message between the registers to choose
-its reads. Those are tests of their own (`OWN_TESTS`), each comparing the requests and the
-values shown.
+the SDK's way), byte for byte; and shows what the entry returns. The requests are compared as
+dry-run frames (`Frames`, tests/interop/row_cases.py); the values on one simulator (`Shown`),
+with the arm posed and its IO, timeouts and settings away from their defaults (`posed`), so
+that a value shown from the wrong bit, pin or unit cannot pass as a default on both sides.
+
+Three kinds are tests of their own (`OWN_TESTS`): the error details, which `lite6 errors` reads
+only while the controller is in the error that has them; the servo versions, where the SDK
+reads each servo's debug message between the version registers to choose its reads; and the
+Studio trajectory list, asked over HTTP (no frame).
 """
 
 from __future__ import annotations
