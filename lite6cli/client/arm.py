@@ -544,8 +544,12 @@ class Arm:
     def controller_io(self) -> dict[str, Any]:
         st = self.call("cgpio_get_state")
         return {
+            "module_state": st["module_state"], "module_error": st["module_error"],
             "inputs": [(st["di_config_state"] >> i) & 1 for i in range(toolio.CONTROLLER_INPUTS)],
             "outputs": [(st["do_config_state"] >> i) & 1 for i in range(toolio.CONTROLLER_OUTPUTS)],
+            # the functional IO words (docs/PROTOCOL.md, register 139), bit by bit as the levels
+            "functional_inputs": [(st["di_func_state"] >> i) & 1 for i in range(toolio.CONTROLLER_INPUTS)],
+            "functional_outputs": [(st["do_func_state"] >> i) & 1 for i in range(toolio.CONTROLLER_OUTPUTS)],
             "analog_in_raw": list(st["analog_in"]), "analog_out_raw": list(st["analog_out"]),
             "analog_in_volts": [round(toolio.raw_to_analog(v), 3) for v in st["analog_in"]],
             "analog_out_volts": [round(toolio.raw_to_analog(v), 3) for v in st["analog_out"]],

@@ -96,7 +96,7 @@ def _stage(a: Guarded, s: Sim) -> None:
         "counter": lambda: a.count == 3,
         "limits": lambda: close(a.tcp_jerk, 2500, 1e-2) and close(a.tcp_acc_limit[1], 30000, 1e-1),
         "joints": lambda: close(a.angles[:6], JOINTS, 1e-2),
-        "inputs": lambda: a.cgpio_states[3] == 0b1001_0110_0000_0101,
+        "inputs": lambda: a.cgpio_states[3] == 0b1001_0110_0000_0101 and a.cgpio_states[2] != 256,
     }
     for what, done in settled.items():
         assert wait_until(done, SETTLE), what
@@ -237,16 +237,18 @@ def _bits(word: int, n: int) -> list[int]:
 
 
 def _cgpio_ours(d: dict[str, Any]) -> list[Any]:
-    # the SDK's cgpio_states: [module state, module error, DI functional bits, DI configurable
-    # bits (CI/DI levels), DO functional bits, DO configurable bits, AI1, AI2, AO1, AO2 (V),
-    # CI0-7 functions, CO0-7 functions]; lite6 shows the levels, volts and functions
-    return [d["inputs"], d["outputs"], d["analog_in_volts"], d["analog_out_volts"],
-            d["input_functions"][:8], d["output_functions"][:8]]
+    return [d["module_state"], d["module_error"], d["functional_inputs"], d["inputs"], d["functional_outputs"],
+            d["outputs"], d["analog_in_volts"], d["analog_out_volts"], d["input_functions"][:8],
+            d["output_functions"][:8]]
 
 
 def _cgpio_theirs(a: Guarded) -> list[Any]:
+    # the SDK's cgpio_states: [module state, module error, DI functional word, DI configurable
+    # word (the CI/DI levels), DO functional word, DO configurable word, AI1, AI2, AO1, AO2 (V),
+    # CI0-7 functions, CO0-7 functions] (DI/DO0-7 functions only from a 1300-series box)
     s = a.cgpio_states
-    return [_bits(s[3], 16), _bits(s[5], 16), s[6:8], s[8:10], s[10][:8], s[11][:8]]
+    return [s[0], s[1], _bits(s[2], 16), _bits(s[3], 16), _bits(s[4], 16), _bits(s[5], 16), s[6:8], s[8:10],
+            s[10][:8], s[11][:8]]
 
 
 def _servo_ours(d: dict[str, Any]) -> list[list[int]]:

@@ -127,12 +127,14 @@ def controller() -> None:
 @json_option
 @click.pass_obj
 def ctrl_get(env: Environment) -> None:
-    """Every controller input and output, analog values and function configuration."""
+    """Every controller input and output, analog values, function configuration and the GPIO
+    module's state and error code."""
     d = env.arm().controller_io()
     emit(env, d, lambda e, x: print_table(e, ("io", "value"), [
         ("inputs 0-15", "".join(map(str, x["inputs"]))), ("outputs 0-15", "".join(map(str, x["outputs"]))),
         ("AI0, AI1 (V)", format_value(tuple(x["analog_in_volts"]))),
-        ("AO0, AO1 (V)", format_value(tuple(x["analog_out_volts"])))]))
+        ("AO0, AO1 (V)", format_value(tuple(x["analog_out_volts"]))),
+        ("GPIO module state, error", format_value((x["module_state"], x["module_error"])))]))
 
 
 @controller.command("inputs", epilog="\b\nExample:\n  lite6 gpio controller inputs")
