@@ -266,26 +266,83 @@ def _rs(key: str, conv: Callable[[Any], Any] = lambda v: v) -> Callable[[dict[st
     return lambda d: conv(d["reduced_state"][key])
 
 
+def _deg(v: list[float]) -> list[float]:
+    return [math.degrees(x) for x in v]
+
+
+def _pose_deg(v: list[float]) -> list[float]:
+    return list(v[:3]) + _deg(v[3:6])
+
+
+def _pairs(v: list[Any]) -> list[list[Any]]:
+    return [list(v[i:i + 2]) for i in range(0, len(v), 2)]
+
+
+# the SDK's report_data (its last rich report, angles in degrees as default_is_radian is False):
+# field -> the same field of `lite6 report --all-fields` (wire units: rad) in the SDK's units
+REPORT_FIELDS: dict[str, Callable[[dict[str, Any]], Any]] = {
+    "data_size": lambda d: d["size"], "state": lambda d: d["state"], "mode": lambda d: d["mode"],
+    "cmd_num": lambda d: d["cmdnum"], "actual_joint_angle": lambda d: _deg(d["joints"]),
+    "actual_tcp_pose": lambda d: _pose_deg(d["pose"]), "estimated_joint_torque": lambda d: d["torques"],
+    "motor_brake_status": lambda d: d["brake_bits"], "motor_enable_status": lambda d: d["enable_bits"],
+    "error_code": lambda d: d["error_code"], "warn_code": lambda d: d["warn_code"],
+    "tcp_offset": lambda d: _pose_deg(d["tcp_offset"]), "tcp_payload": lambda d: d["tcp_load"],
+    "collision_sens": lambda d: d["collision_sensitivity"], "teaching_sens": lambda d: d["teach_sensitivity"],
+    "gravity_direction": lambda d: d["gravity_direction"], "robot_type": lambda d: d["arm_type"],
+    "robot_axis": lambda d: d["axis"], "master_id": lambda d: d["master_id"], "slave_id": lambda d: d["slave_id"],
+    "motor_tid": lambda d: d["motor_tid"], "motor_fid": lambda d: d["motor_fid"], "version": lambda d: d["version"],
+    "tcp_jerk": lambda d: d["tcp_limits"][0], "tcp_min_acc": lambda d: d["tcp_limits"][1],
+    "tcp_max_acc": lambda d: d["tcp_limits"][2], "tcp_min_speed": lambda d: d["tcp_limits"][3],
+    "tcp_max_speed": lambda d: d["tcp_limits"][4],
+    "joint_jerk": lambda d: math.degrees(d["joint_limits"][0]),
+    "joint_min_acc": lambda d: math.degrees(d["joint_limits"][1]),
+    "joint_max_acc": lambda d: math.degrees(d["joint_limits"][2]),
+    "joint_min_speed": lambda d: math.degrees(d["joint_limits"][3]),
+    "joint_max_speed": lambda d: math.degrees(d["joint_limits"][4]),
+    "rot_jerk": lambda d: math.degrees(d["rotation_limits"][0]),
+    "rot_max_acc": lambda d: math.degrees(d["rotation_limits"][1]),
+    "servo_status_codes": lambda d: _pairs(d["servo_codes"]), "tgpio_status_codes": lambda d: d["tool_codes"],
+    "temperatures": lambda d: d["temperatures"], "target_tcp_speed": lambda d: d["tcp_speed"],
+    "target_joint_speed": lambda d: _deg(d["joint_speeds"]), "counter": lambda d: d["counter"],
+    "world_offset": lambda d: _pose_deg(d["world_offset"]),
+    "cgpio_reset_enable": lambda d: d["cgpio_reset_on_stop"], "tgpio_reset_enable": lambda d: d["tgpio_reset_on_stop"],
+    "is_simulation_robot": lambda d: bool(d["simulation"]), "is_collision_detection": lambda d: bool(d["self_collision"]),
+    "collision_tool_type": lambda d: d["collision_tool_type"],
+    "collision_tool_params": lambda d: d["collision_tool_params"], "joint_voltages": lambda d: d["voltages"],
+    "joint_currents": lambda d: d["currents"], "cgpio_module_status": lambda d: d["cgpio_state"],
+    "cgpio_module_error_code": lambda d: d["cgpio_error"],
+    "cgpio_digital_input_function_io_status": lambda d: d["di_functional"],
+    "cgpio_digital_input_configuration_io_status": lambda d: d["di_configurable"],
+    "cgpio_digital_output_function_io_status": lambda d: d["do_functional"],
+    "cgpio_digital_output_configuration_io_status": lambda d: d["do_configurable"],
+    "cgpio_analog_input_1": lambda d: d["analog_in"][0], "cgpio_analog_input_2": lambda d: d["analog_in"][1],
+    "cgpio_analog_output_1": lambda d: d["analog_out"][0], "cgpio_analog_output_2": lambda d: d["analog_out"][1],
+    "cgpio_digital_input_io_config_1": lambda d: d["input_functions"],
+    "cgpio_digital_output_io_config_1": lambda d: d["output_functions"],
+    "cgpio_digital_input_io_config_2": lambda d: d["input_config"],
+    "cgpio_digital_output_io_config_2": lambda d: d["output_config"],
+    "ft_ext_force": lambda d: d["ft_ext_force"], "ft_raw_force": lambda d: d["ft_raw"],
+    "iden_progress": lambda d: d["iden_progress"], "axis_angle": lambda d: _deg(d["orientation_aa"]),
+    "config_status": lambda d: d["config_bits"], "is_reduced_mode": lambda d: bool(d["reduced_mode"]),
+    "reduced_tcp_boundary": lambda d: [[lo, hi] for hi, lo in _pairs(d["reduced_boundary"])],
+    "reduced_tcp_max_speed": lambda d: d["reduced_tcp_speed"],
+    "reduced_joint_max_speed": lambda d: math.degrees(d["reduced_joint_speed"]),
+    "reduced_joint_limits": lambda d: _pairs(_deg(d["reduced_joint_ranges"])),
+    "is_fence_mode": lambda d: bool(d["fence_on"]), "is_collision_rebound": lambda d: bool(d["collision_rebound"]),
+    "cgpio_alarm_code": lambda d: d["cgpio_alarm"], "switch_status": lambda d: d["switch_bits"],
+    "monitor_device_type": lambda d: d["monitor_type"], "monitor_device_state": lambda d: d["monitor_state"],
+    "monitor_device_pos": lambda d: d["monitor_values"][0], "monitor_device_speed": lambda d: d["monitor_values"][1],
+    "monitor_device_current": lambda d: d["monitor_values"][2],
+}
+
+
 def _report_ours(d: dict[str, Any]) -> dict[str, Any]:
-    """`report --all-fields` (wire units: rad) in the SDK's report_data units (degrees)."""
-    deg, b = [math.degrees(v) for v in d["joints"][:6]], d["reduced_boundary"]  # b: x max, x min, ...
-    pose = d["pose"][:3] + [math.degrees(v) for v in d["pose"][3:6]]
-    return {"state": d["state"], "mode": d["mode"], "cmd_num": d["cmdnum"], "joints": deg, "pose": pose,
-            "error_code": d["error_code"], "warn_code": d["warn_code"], "enable": d["enable_bits"],
-            "brake": d["brake_bits"], "tcp_offset": d["tcp_offset"][:3], "tcp_payload": d["tcp_load"],
-            "gravity": d["gravity_direction"], "counter": d["counter"], "temperatures": d["temperatures"][:6],
-            "collision_tool_type": d["collision_tool_type"],
-            "reduced_tcp_boundary": [[lo, hi] for hi, lo in zip(b[::2], b[1::2])]}
+    return {name: ours(d) for name, ours in REPORT_FIELDS.items()}
 
 
 def _report_theirs(a: Guarded) -> dict[str, Any]:
     r = a.report_data
-    return {"state": r.state, "mode": r.mode, "cmd_num": r.cmd_num, "joints": r.actual_joint_angle[:6],
-            "pose": r.actual_tcp_pose[:6], "error_code": r.error_code, "warn_code": r.warn_code,
-            "enable": r.motor_enable_status, "brake": r.motor_brake_status, "tcp_offset": r.tcp_offset[:3],
-            "tcp_payload": r.tcp_payload, "gravity": r.gravity_direction, "counter": r.counter,
-            "temperatures": r.temperatures[:6], "collision_tool_type": r.collision_tool_type,
-            "reduced_tcp_boundary": r.reduced_tcp_boundary}
+    return {name: getattr(r, name) for name in REPORT_FIELDS}
 
 
 def _after_sn_read(a: Guarded) -> Guarded:
