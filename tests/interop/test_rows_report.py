@@ -351,9 +351,10 @@ def _after_sn_read(a: Guarded) -> Guarded:
     return a
 
 
-# `lite6 info` reads what the SDK reads at connect (and for its serial numbers), among more
+# `lite6 info` reads what the SDK reads at connect: the version string (axis, device type and the
+# version numbers are parsed from it) and the serial numbers, among more
 CASES = [Frames(entry, ("info",), lambda c: (c.get_version(), c.get_robot_sn()), match="contains")
-         for entry in ("version", "sn", "control_box_sn")]
+         for entry in ("version", "version_number", "axis", "device_type", "sn", "control_box_sn")]
 
 SHOWN = [
     Shown("angles", ("get", "joints"), lambda d: d["joints"], lambda a: a.angles[:6]),
