@@ -6,6 +6,7 @@ path (quick.py) calls them directly, so a one-off read does not import Click.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 from ..app import values as A
@@ -129,15 +130,26 @@ def _info(env: Environment, info_type: int) -> int:
 
 
 def _mount(env: Environment) -> dict[str, Any]:
-    """The controller keeps only the gravity vector (the SDK reads the angles from Studio's HTTP
-    service, docs/PROTOCOL.md §6.6): the angles that give it, the rotation 0 when untilted."""
+    """The mounting angles Studio keeps, asked over its HTTP service as the SDK's
+    get_mount_direction does (docs/PROTOCOL.md §6.6, §17); the controller itself keeps only the
+    gravity vector, shown beside them. Without a Studio service: the angles that give that
+    vector (the rotation 0 when untilted), said so."""
+    from ..errors import ConnectionFailed
     from ..protocol.units import gravity_mount
 
     g = _report(env).gravity_direction
-    tilt, rotation = gravity_mount(g)
-    return {"tilt": round(A.angle_from_wire(env.units, tilt), 4),
-            "rotation": round(A.angle_from_wire(env.units, rotation), 4),
-            "gravity": [round(v, 6) + 0.0 for v in g], "from": "gravity direction"}
+    try:
+        asked = env.arm().mount_degrees()
+    except ConnectionFailed:
+        asked = None
+    if asked is not None:
+        tilt, rotation = (A.angle_from_wire(env.units, math.radians(v)) for v in asked)
+        source = "Studio"
+    else:
+        tilt, rotation = (A.angle_from_wire(env.units, v) for v in gravity_mount(g))
+        source = "gravity direction"
+    return {"tilt": round(tilt, 4), "rotation": round(rotation, 4),
+            "gravity": [round(v, 6) + 0.0 for v in g], "from": source}
 
 
 def _joint_states(env: Environment) -> dict[str, Any]:

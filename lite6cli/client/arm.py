@@ -323,6 +323,19 @@ class Arm:
             raise ControllerError(f"could not delete trajectory {name!r}: {data or f'code {code}'}",
                                   hint="`lite6 traj list` shows the saved names")
 
+    def mount_degrees(self) -> tuple[float, float] | None:
+        """(tilt, rotation) in degrees as Studio keeps them (the SDK's get_mount_direction); None
+        where the connection has no Studio service to ask (a dry run)."""
+        from ..protocol import studio
+
+        reply = self._studio(studio.API_PATH, studio.mount_body())
+        if reply is None:
+            return None
+        code, angles = studio.parse_mount(reply[1])
+        if code != 0:
+            raise ControllerError(f"the Studio service could not give the mounting angles (code {code})")
+        return angles
+
     # -- enable, state, mode --------------------------------------------------------------------
     def enable(self, on: bool = True, servo: int = 8) -> None:
         self.call("motion_en", {"servo_id": servo, "enable": 1 if on else 0})

@@ -3,7 +3,9 @@
 Not the private protocol: UFACTORY Studio on the controller answers JSON over HTTP on port
 18333 (protocol/ports.py shifts it like the others for a simulator). The SDK lists with
 POST /cmd {"cmd": "xarm_list_trajs"} and deletes with POST /v2/api {"cmd":
-"Core.command.xarm_delete_traj", "args": [{"filename": NAME}], "kwargs": {}}. Pure: bodies and
+"Core.command.xarm_delete_traj", "args": [{"filename": NAME}], "kwargs": {}}; it reads the mounting
+angles Studio keeps with POST /v2/api {"cmd": "XArm.xarm_mount_degrees", "args": [], "kwargs": {}}
+(data: [tilt, rotation] in degrees). Pure: bodies and
 replies as bytes, no sockets (client/studio.py sends them, sim/studio.py answers them).
 """
 
@@ -17,6 +19,7 @@ if TYPE_CHECKING:
 
 LIST_PATH, LIST_CMD = "/cmd", "xarm_list_trajs"
 API_PATH, DELETE_CMD = "/v2/api", "Core.command.xarm_delete_traj"
+MOUNT_CMD = "XArm.xarm_mount_degrees"
 SAMPLES_PER_SECOND = 100  # a listed trajectory's "count" is of 100 Hz samples (the SDK divides by 100)
 
 
@@ -31,6 +34,28 @@ def delete_body(name: str) -> bytes:
     import json
 
     return json.dumps({"cmd": DELETE_CMD, "args": [{"filename": name}], "kwargs": {}}).encode()
+
+
+def mount_body() -> bytes:
+    import json
+
+    return json.dumps({"cmd": MOUNT_CMD, "args": [], "kwargs": {}}).encode()
+
+
+def parse_mount(raw: bytes) -> tuple[int, tuple[float, float]]:
+    """(code, (tilt, rotation) in degrees) from the mount reply {"code": N, "data": [tilt, rotation]}."""
+    import math
+
+    code, data = parse_api(raw)
+    if code != 0:
+        return code, (0.0, 0.0)
+    try:
+        tilt, rotation = (float(v) for v in data)
+    except (TypeError, ValueError):
+        raise ConnectionFailed("the Studio service's mounting angles are not two numbers") from None
+    if not (math.isfinite(tilt) and math.isfinite(rotation)):
+        raise ConnectionFailed("the Studio service's mounting angles are not finite")
+    return code, (tilt, rotation)
 
 
 def _json(raw: bytes) -> Any:

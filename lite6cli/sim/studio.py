@@ -1,5 +1,7 @@
 """The simulator's Studio HTTP API: the trajectory list and delete the SDK asks a controller's
-Studio service for (docs/PROTOCOL.md §17), over the trajectories SAVE_TRAJ stored.
+Studio service for (docs/PROTOCOL.md §17), over the trajectories SAVE_TRAJ stored, and the
+mounting angles (Studio keeps the angles it was given; the simulator works them out from the
+gravity direction it holds, the rotation 0 when untilted).
 
 `answer` is the whole API, bytes in and out; server.py serves it on the shifted Studio port,
 sim/embedded.py answers it in place for the in-process simulator.
@@ -8,9 +10,11 @@ sim/embedded.py answers it in place for the in-process simulator.
 from __future__ import annotations
 
 import json
+import math
 
 from ..protocol import studio
 from ..protocol.names import name_problem
+from ..protocol.units import gravity_mount
 from . import motion
 from .guard import loads
 from .model import Controller
@@ -67,4 +71,8 @@ def answer(ctl: Controller, path: str, body: bytes) -> tuple[int, bytes]:
         if not isinstance(name, str) or not _delete(ctl, name):
             return 200, json.dumps({"code": 1, "data": f"no trajectory named {name!r}"}).encode()
         return 200, json.dumps({"code": 0, "data": name}).encode()
+    if path == studio.API_PATH and cmd == studio.MOUNT_CMD:
+        tilt, rotation = gravity_mount(ctl.s.settings.gravity_direction)
+        return 200, json.dumps({"code": 0, "data": [round(math.degrees(tilt), 4),
+                                                    round(math.degrees(rotation), 4)]}).encode()
     return 404, json.dumps({"code": 1, "data": f"unknown command {cmd!r} at {path}"}).encode()

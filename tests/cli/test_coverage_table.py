@@ -8,7 +8,6 @@ import inspect
 import re
 
 import click
-import pytest
 
 from lite6cli.cli.main import cli
 
@@ -122,30 +121,36 @@ def test_every_command_named_exists():
     assert problems == [], "\n".join(problems)
 
 
-def _strict_cases():
-    from ..interop.test_strict_rows import CASES
+def _row_modules() -> list:
+    """The modules comparing rows with the SDK (tests/interop/row_cases.py's shapes)."""
+    import importlib
 
-    return CASES
-
-
-@pytest.mark.parametrize("entry,args,sdk_call", _strict_cases(),
-                         ids=[f"{e}: {' '.join(a)}" for e, a, _ in _strict_cases()])
-def test_a_frames_tested_row_sends_the_sdk_entrys_frames(tmp_path, entry, args, sdk_call):
-    # the row names the command the case runs, and the command sends the SDK entry's frames for
-    # the same arguments, byte for byte (transaction ids aside)
-    from ..interop.sdk_frames import capture
-    from ..interop.test_sdk_commands import ours, same
-
-    row = {_name(r[0]): r for r in APPLY}[entry]
-    named = [[w for w in span.split()[1:] if not w.startswith("-")] for span in SPAN.findall(row[2])]
-    words = [w for w in args if not w.startswith("-")]
-    assert any(words[:len(n)] == n for n in named), (entry, row[2], args)
-    same(ours(tmp_path, *args), capture(sdk_call))
+    names = ["test_strict_rows", "test_modbus_tcp_sdk"] + sorted(
+        p.stem for p in (ROOT / "tests/interop").glob("test_rows_*.py"))
+    return [importlib.import_module(f"tests.interop.{n}") for n in names]
 
 
-def test_every_row_marked_frames_tested_has_its_comparison():
-    from ..interop.test_strict_rows import TESTED_HERE
+def _cases() -> list:
+    return [c for m in _row_modules() for c in [*getattr(m, "CASES", []), *getattr(m, "SHOWN", [])]
+            if hasattr(c, "entry")]
 
-    marked = {_name(r[0]) for r in APPLY if "frames tested (tests/interop/test_strict_rows.py)" in r[3]}
-    compared = {e for e, _, _ in _strict_cases()} | TESTED_HERE
-    assert marked == compared, (sorted(marked - compared), sorted(compared - marked))
+
+def test_a_compared_row_runs_the_command_the_row_names():
+    # each comparison runs one of the commands its row names (the words before the options)
+    rows = {_name(r[0]): r for r in APPLY}
+    for case in _cases():
+        row = rows[case.entry]
+        named = [[w for w in span.split()[1:] if not w.startswith("-") and not _placeholder(w)]
+                 for span in SPAN.findall(row[2])]
+        words = [w for w in case.args if not w.startswith("-")]
+        assert any(words[:len(n)] == n for n in named), (case.entry, row[2], case.args)
+
+
+def test_every_friendly_row_is_compared_with_the_sdk_entry():
+    from ..interop.row_cases import covered
+
+    compared = set().union(*(covered(m) for m in _row_modules()))
+    friendly = {_name(r[0]) for r in APPLY if r[2] != "missing"}
+    assert not compared - friendly, sorted(compared - friendly)  # a comparison of a row not claimed
+    print(f"{len(compared & friendly)} of {len(friendly)} friendly rows compared")
+    assert friendly <= compared, sorted(friendly - compared)

@@ -114,9 +114,28 @@ def test_set_mount_is_the_sdks_gravity_and_get_mount_gives_the_angles_back(lite6
     assert json.loads(lite6("--json", "get", "gravity").stdout)["gravity"] == pytest.approx(
         [math.cos(math.radians(30)), -0.5, 0.0], abs=1e-6)
     assert json.loads(lite6("--json", "get", "mount").stdout)["mount"] == {
-        "tilt": 90.0, "rotation": 30.0, "gravity": [0.866025, -0.5, 0.0], "from": "gravity direction"}
+        "tilt": 90.0, "rotation": 30.0, "gravity": [0.866025, -0.5, 0.0], "from": "Studio"}
     assert lite6("set", "mount", "0", "0").returncode == 0
     assert json.loads(lite6("--json", "get", "mount").stdout)["mount"]["tilt"] == 0.0
+
+
+def test_get_mount_without_a_studio_service_works_the_angles_out_from_gravity(tmp_path, monkeypatch):
+    # a controller whose Studio does not answer the mounting angles (HTTP 404): the angles that
+    # give the gravity vector, said so; a Studio answer that is not two numbers is refused
+    from lite6cli.sim import studio
+    from tests.helpers import private_env
+    from tests.inprocess import runner
+
+    run = runner(private_env(tmp_path))
+    assert run("set", "mount", "--tilt", "90", "--rotation", "30")[0] == 0
+    monkeypatch.setattr(studio, "answer", lambda ctl, path, body: (404, b'{"code": 1, "data": "no"}'))
+    code, out, err = run("--json", "get", "mount")
+    assert code == 0, err
+    assert json.loads(out)["mount"] == {"tilt": 90.0, "rotation": 30.0, "gravity": [0.866025, -0.5, 0.0],
+                                        "from": "gravity direction"}
+    monkeypatch.setattr(studio, "answer", lambda ctl, path, body: (200, b'{"code": 0, "data": ["x", 1e999]}'))
+    code, out, err = run("--json", "get", "mount")
+    assert code == 0 and json.loads(out)["mount"]["from"] == "gravity direction", err
 
 
 @pytest.mark.parametrize("args,message", [

@@ -77,7 +77,7 @@ def covered(module: Any) -> set[str]:
     own = getattr(module, "OWN_TESTS", {})
     for entry, test in own.items():
         assert callable(getattr(module, test, None)), f"{module.__name__}: no test {test} for {entry}"
-    return {c.entry for c in cases} | set(own)
+    return {c.entry for c in cases if isinstance(c, (Frames, Shown))} | set(own)
 
 
 def check_shown(sdk: Any, port: int, tmp_path: Any, case: Shown) -> None:

@@ -83,6 +83,10 @@ def test_each_sdk_entry_and_lite6_send_the_same_frame(sides):
             assert json.loads(env.stdout.getvalue())["values"] == list(expected[1]), entry
 
 
+# docs/COVERAGE.md's rows this file compares (tests/interop/row_cases.py)
+OWN_TESTS = {entry: "test_each_sdk_entry_and_lite6_send_the_same_frame" for entry, *_ in CASES}
+
+
 def test_an_exception_is_named_and_the_sdk_sees_the_same_code(sides):
     environ, cmd, _port = sides
     code, _raw = cmd.read_holding_registers(40, 1)

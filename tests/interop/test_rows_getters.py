@@ -87,6 +87,8 @@ CASES = [
            lambda c: [c.tgpio_addr_r16(a) for a in (0x0801, 0x0802, 0x0803)], "contains"),
     Frames("get_cgpio_state", ("gpio", "controller", "get"), lambda c: c.cgpio_get_state()),
     Frames("get_cgpio_digital", ("gpio", "controller", "inputs"), lambda c: c.cgpio_get_auxdigit(), "contains"),
+    Frames("get_cgpio_analog", ("gpio", "controller", "inputs"),
+           lambda c: (c.cgpio_get_analog1(), c.cgpio_get_analog2()), "contains"),
     Frames("get_cmd_mat_history_num", ("get", "cmd-mat-history"), lambda c: c.get_common_param(2)),
     Frames("get_fdb_mat_history_num", ("get", "fdb-mat-history"), lambda c: c.get_common_param(3)),
     Frames("get_cmdnum", ("get", "cmdnum"), lambda c: c.get_cmdnum()),
@@ -243,6 +245,8 @@ SHOWN = [
     Shown("get_tgpio_analog", ("gpio", "tool", "get"), lambda d: d["analog_volts"], _v("get_tgpio_analog"), tol=0.01),
     Shown("get_vacuum_gripper", ("vacuum", "status"), lambda d: int(d["object_held"]), _v("get_vacuum_gripper")),
     Shown("get_cgpio_digital", ("gpio", "controller", "inputs"), lambda d: d["inputs"][:8], _v("get_cgpio_digital")),
+    Shown("get_cgpio_analog", ("gpio", "controller", "inputs"), lambda d: d["analog_in_volts"],
+          _v("get_cgpio_analog"), tol=0.01),
     Shown("get_cgpio_state", ("gpio", "controller", "get"), _first8, _cgpio_state, tol=0.01),
     Shown("get_forward_kinematics", ("kin", "fk", *(str(v) for v in J_AT)), lambda d: d["pose"],
           _v("get_forward_kinematics", J_AT)),
@@ -290,6 +294,7 @@ OWN_TESTS = {
         "get_c38_error_info", "get_c60_error_info")},
     "get_servo_version": "test_info_versions_reads_and_shows_the_sdks_servo_versions",
     "get_trajectories": "test_traj_list_shows_the_sdks_get_trajectories",
+    "get_mount_direction": "test_get_mount_asks_studio_as_the_sdks_get_mount_direction",
 }
 
 
@@ -436,3 +441,49 @@ def test_traj_list_shows_the_sdks_get_trajectories(arm: Guarded, sim: Sim, tmp_p
         assert close([{"name": t["name"], "duration": t["seconds"]} for t in doc["trajectories"]], theirs, 1e-6)
     finally:
         sim.call(lambda c: [c.s.trajectories.pop(n, None) for n in names])
+
+
+# -- the mounting angles: Studio's HTTP service, as the SDK asks it -----------------------------------
+
+def test_get_mount_asks_studio_as_the_sdks_get_mount_direction(arm: Guarded, sim: Sim, tmp_path,  # noqa: F811
+                                                              monkeypatch):
+    # get_mount_direction() is a POST to Studio's HTTP service (port 18333), not the arm's protocol:
+    # the SDK's request goes on to the simulator's shifted Studio port; `lite6 get mount` must
+    # post the same body and show the same angles
+    import urllib.request
+
+    from lite6cli.protocol.ports import shifted
+    from lite6cli.sim import studio
+
+    studio_port = shifted(sim.port)["studio"]
+    got: list[tuple[str, bytes]] = []
+    answer = studio.answer
+    monkeypatch.setattr(studio, "answer", lambda ctl, path, body: got.append((path, body)) or answer(ctl, path, body))
+
+    class Forward:
+        """The SDK's HTTP session, its POSTs sent to the simulator's shifted Studio port."""
+
+        def post(self, url: str, data: str, timeout=None):
+            assert url == "http://127.0.0.1:18333/v2/api", url
+            req = urllib.request.Request(f"http://127.0.0.1:{studio_port}/v2/api", data=data.encode())
+            with urllib.request.urlopen(req, timeout=5) as rsp:
+                status, body = rsp.status, rsp.read()
+            return type("Reply", (), {"status_code": status, "json": staticmethod(lambda: json.loads(body))})()
+
+        def close(self) -> None:
+            pass
+
+    monkeypatch.setattr(arm.sdk._studio, "_Studio__session", Forward())
+    assert arm.set_mount_direction(30, 45) == 0  # tilted 30 deg, turned 45
+    try:
+        code, theirs = arm.get_mount_direction()
+        assert code == 0 and close(list(theirs), [30, 45], 1e-3), theirs
+        exit_code, doc, env = _lite6_json(sim, tmp_path, "get", "mount")
+        assert exit_code == 0, env.stderr.getvalue()
+        assert doc["mount"]["from"] == "Studio"
+        assert close([doc["mount"]["tilt"], doc["mount"]["rotation"]], list(theirs), 1e-3)
+        assert [p for p, _ in got] == ["/v2/api", "/v2/api"]
+        sdk_body, our_body = (json.loads(b) for _, b in got)
+        assert our_body == sdk_body == {"cmd": "XArm.xarm_mount_degrees", "args": [], "kwargs": {}}
+    finally:
+        assert arm.set_mount_direction(0, 0) == 0

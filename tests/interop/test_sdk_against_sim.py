@@ -807,7 +807,8 @@ def test_save_and_load_without_a_time_limit_end_on_the_feedback(arm: Guarded) ->
         inner._wait_feedback = original
     # the Python SDK gives up after half a second in state 2 (-1); the C++ SDK waits on: the frame
     assert waited == [(0, 0), (0, 0), (0, 1), (0, 0), (0, 0)]
-    assert joints_error(arm.angles, [20.0, 0.0, 10.0, 0.0, 0.0, 0.0]) <= ANG_TOL
+    # the report stream shows where the playback ended (a report may still be on its way)
+    assert wait_until(lambda: joints_error(arm.angles, [20.0, 0.0, 10.0, 0.0, 0.0, 0.0]) <= ANG_TOL, 5.0), arm.angles
     make_ready(arm)
 
 

@@ -12,6 +12,7 @@ import pytest
 from tests.helpers import private_env
 from tests.inprocess import invoke
 
+from .row_cases import Frames, check_frames
 from .sdk_frames import capture
 from .test_sdk_against_sim import Guarded, Sim, arm, make_ready, sim, wait_until  # noqa: F401 (the SDK on a simulator, as fixtures)
 from .test_sdk_commands import ours, same
@@ -19,9 +20,8 @@ from .test_sdk_commands import ours, same
 PI = math.pi
 POSE = [250.0, 50.0, 200.0, PI, 0.0, 0.0]
 
-# (SDK entry, lite6 arguments, the SDK call): tests/cli/test_coverage_table.py compares the frames
-# of each, and checks that every row docs/COVERAGE.md marks "frames tested" is here or below
-CASES = [
+# (SDK entry, lite6 arguments, the SDK call), checked by row_cases.check_frames
+CASES = [Frames(*case) for case in [
     # get_record_seconds: common info 50
     ("get_record_seconds", ("traj", "record", "seconds"), lambda c: c.get_common_info(50)),
     # get_is_moving: the SDK's get_state, moving is state 1
@@ -76,11 +76,24 @@ CASES = [
       "--check-from", "plan"),
      lambda c: c.move_circle_common([0, 20, 20, 0, 0, 0], [0, 40, 0, 0, 0, 0], 100, 2000, 0, 100, coord=1,
                                     is_axis_angle=True, only_check_type=2)),
-]
+]]
 
 
-# rows whose frames are compared by a test of their own in this file
-TESTED_HERE = {"move_arc_lines", "register_feedback_callback", "open_lite6_gripper", "close_lite6_gripper", "stop_lite6_gripper", "set_servo_attach", "set_mode"}
+@pytest.mark.parametrize("case", CASES, ids=[f"{c.entry}: {' '.join(c.args)}" for c in CASES])
+def test_frames(tmp_path, case):
+    check_frames(tmp_path, case)
+
+
+# rows compared by a test of their own in this file
+OWN_TESTS = {
+    "move_arc_lines": "test_move_lines_sends_the_sdks_move_arc_lines",
+    "register_feedback_callback": "test_the_feedback_stream_shows_the_frames_the_sdks_feedback_callback_gets",
+    "open_lite6_gripper": "test_the_lite6_gripper_rows_send_the_sdks_writes",
+    "close_lite6_gripper": "test_the_lite6_gripper_rows_send_the_sdks_writes",
+    "stop_lite6_gripper": "test_the_lite6_gripper_rows_send_the_sdks_writes",
+    "set_servo_attach": "test_set_servo_attach_is_enable_joint",
+    "set_mode": "test_mode_set_detection_param_is_set_modes_second_byte",
+}
 
 
 def _lite6_gripper(cmd, entry: str, sync: bool) -> None:
