@@ -22,6 +22,8 @@ BAUD_RATES = (4800, 9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600,
 # GET_COMMON_PARAM (233) types holding the tool's timeouts, ms (§6.12)
 TIMEOUT_PARAM = {"rtu": 4, "transparent": 5}
 TIMEOUT_REGISTER = {"rtu": "tgpio_mb_tiout", "transparent": "tgpio_com_tiout"}
+# the control box's RS-485 timeouts, ms: common parameters both ways (set 232, read 233; §6.12)
+BOX_TIMEOUT_PARAM = {"rtu": 24, "transparent": 25}
 MAX_TIMEOUT_MS = 0xFFFF  # a u16 on the wire
 
 READ_COILS, READ_DISCRETE, READ_HOLDING, READ_INPUT = 0x01, 0x02, 0x03, 0x04

@@ -17,6 +17,9 @@ TOOL_OUT_READBACK_ADDR = 0x0A18  # the output levels, same bits as 0x0A15
 TOOL_AI_ADDRS = (0x0A16, 0x0A17)  # AI0, AI1
 TOOL_BAUD_WRITE_ADDR, TOOL_BAUD_READ_ADDR = 0x1A0B, 0x0A0B  # tool RS-485 baud index (modbus_rtu.BAUD_RATES)
 TOOL_REBOOT_ADDR = 0x0607  # write 1: the end board's soft reboot, after a new baud rate
+# the control box's RS-485: the same two baud words on its own host id, and no reboot after a write
+BOX_HOST = 11
+BOX_COMM_ERROR = 111  # the controller's error when a control-box RS-485 device does not answer (100 + host)
 # firmware version words (major, minor, patch) of a board: the tool board on host 9, the base board
 # on host 10 (both via 128), each joint's servo by its id (via 102); a word of 1000 or more is no number
 VERSION_ADDRS = (0x0801, 0x0802, 0x0803)

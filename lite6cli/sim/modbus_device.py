@@ -30,13 +30,17 @@ def exchange(ctl: Any, frame: bytes, transparent: bool) -> bytes:
     """What the controller hands back for `frame` sent on the tool's bus: the device's reply
     (CRC included when transparent), or b"" with error 19 when nothing answered in time."""
     reply = _answer(ctl, frame, transparent)
-    if reply is None:
-        if not ctl.s.error_code:
-            ctl.s.error_code = TOOL_COMM_ERROR
-        ctl.stop(4)
-        ctl.changed()
-        return b""
-    return reply
+    return silence(ctl, TOOL_COMM_ERROR) if reply is None else reply
+
+
+def silence(ctl: Any, code: int) -> bytes:
+    """What the controller does when nothing answered on a bus: error `code` (unless the arm is
+    in error already), the arm stopped, an empty reply."""
+    if not ctl.s.error_code:
+        ctl.s.error_code = code
+    ctl.stop(4)
+    ctl.changed()
+    return b""
 
 
 def _answer(ctl: Any, frame: bytes, transparent: bool) -> bytes | None:

@@ -89,6 +89,10 @@ class IOState:
     # the Modbus-RTU device on the tool's RS-485 (sim/modbus_device.py, docs/PROTOCOL.md §6.15)
     tool_rtu_timeout: int = 100  # ms, register 123 (read back as common parameter 4)
     tool_tt_timeout: int = 100  # ms, register 240 (common parameter 5)
+    # the control box's RS-485 (host 11), nothing attached: its own rate and timeouts
+    box_baud_index: int = 11  # an index into modbus_rtu.BAUD_RATES, as the tool's: 2 Mbit/s
+    box_rtu_timeout: int = 100  # ms, common parameter 24
+    box_tt_timeout: int = 100  # ms, common parameter 25
     modbus_unit: int = 1
     modbus_baud_index: int = 11  # the device's own rate: 2 Mbit/s; another tool rate gets no reply
     modbus_holding: tuple[int, ...] = (0,) * 8
@@ -193,7 +197,8 @@ _INTS: dict[str, tuple[int, int]] = {
     "tool_outputs": (0, 0xFFFF), "tool_inputs": (0, 0xFFFF), "controller_outputs": (0, 0xFFFF),
     "controller_inputs": (0, 0xFFFF), "tool_baud_index": (0, 31), "object_present": (0, 1),
     "tool_rtu_timeout": (0, 0xFFFF), "tool_tt_timeout": (0, 0xFFFF), "modbus_unit": (1, 247),
-    "modbus_baud_index": (0, 12),
+    "modbus_baud_index": (0, 12), "box_baud_index": (0, 31),
+    "box_rtu_timeout": (0, 0x7FFFFFFF), "box_tt_timeout": (0, 0x7FFFFFFF),
     "estop_pressed": (0, 1),
 }
 # float fields that must be positive (the rest only finite, within ±_BIG; sim_time at least 0)

@@ -46,6 +46,17 @@ WORD = Integer(0, 0xFFFF)
 UNIT = Integer(*M.UNITS)
 
 
+def _box_option(fn):
+    return click.option("--control-box", "box", is_flag=True,
+                        help="The control box's RS-485 (host 11; the SDK's target='control_box') instead "
+                             "of the tool's.")(fn)
+
+
+def _port(box: bool) -> tuple[str, str]:
+    """The client's name of the port and the one shown."""
+    return ("box", "control box") if box else ("tool", "tool")
+
+
 def _unit_option(fn):
     fn = click.option("--unit", "-u", type=UNIT, default=1, show_default=True,
                       help="The device's slave address (1-247).")(fn)
@@ -68,63 +79,78 @@ def rs485_group() -> None:
     """The tool's RS-485 port: baud rate, timeout, raw frames."""
 
 
-@rs485_group.command("baud", epilog="\b\nExamples:\n  lite6 tool rs485 baud\n  lite6 tool rs485 baud 2000000")
+@rs485_group.command("baud", epilog="\b\nExamples:\n  lite6 tool rs485 baud\n  lite6 tool rs485 baud 2000000\n"
+                                    "  lite6 tool rs485 baud 115200 --control-box")
 @click.argument("rate", type=int, required=False)
+@_box_option
 @json_option
 @click.pass_obj
-def baud(env: Environment, rate: int | None) -> None:
+def baud(env: Environment, rate: int | None, box: bool) -> None:
     """Show the tool's RS-485 baud rate, or set it to RATE bit/s (4800 ... 2500000).
 
-    Setting it writes the rate's index and soft-reboots the end board, as the vendor SDK does.
+    Setting it writes the rate's index and soft-reboots the end board, as the vendor SDK does
+    (the control box's, --control-box: the index alone, no reboot).
     """
+    port, shown = _port(box)
     if rate is not None:
-        M.baud_index(rate)  # an unsupported rate is refused before connecting
+        M.baud_index(rate, f"the {shown}'s RS-485")  # an unsupported rate is refused before connecting
     arm = env.arm()
     if rate is None:
-        now = rs485.baud(arm)
-        data = {"baud": now, "index": None if now is None else M.BAUD_RATES.index(now)}
-        emit(env, data, lambda e, d: e.stdout.write(f"tool RS-485: {d['baud']} bit/s\n"))
+        now = rs485.baud(arm, port)
+        data = {"baud": now, "index": None if now is None else M.BAUD_RATES.index(now), "port": shown}
+        emit(env, data, lambda e, d: e.stdout.write(f"{shown} RS-485: {d['baud']} bit/s\n"))
         return
-    changed = rs485.set_baud(arm, rate)
-    data = {"baud": rate, "index": M.BAUD_RATES.index(rate), "changed": changed}
+    changed = rs485.set_baud(arm, rate, port)
+    data = {"baud": rate, "index": M.BAUD_RATES.index(rate), "changed": changed, "port": shown}
     emit(env, data, lambda e, d: e.stdout.write(
-        f"tool RS-485: {rate} bit/s{'' if changed else ' (unchanged)'}\n"))
+        f"{shown} RS-485: {rate} bit/s{'' if changed else ' (unchanged)'}\n"))
 
 
 @rs485_group.command("timeout", epilog="\b\nExamples:\n  lite6 tool rs485 timeout\n"
-                                       "  lite6 tool rs485 timeout 100\n  lite6 tool rs485 timeout 50 --transparent")
+                                       "  lite6 tool rs485 timeout 100\n  lite6 tool rs485 timeout 50 --transparent\n"
+                                       "  lite6 tool rs485 timeout 200 --control-box")
 @click.argument("ms", type=Integer(1, M.MAX_TIMEOUT_MS), required=False)
-@click.option("--transparent", is_flag=True, help="The transparent-transmission timeout (240) instead of Modbus-RTU's (123).")
+@click.option("--transparent", is_flag=True,
+              help="The transparent-transmission timeout (240; the control box's: common parameter 25) "
+                   "instead of Modbus-RTU's (123; 24).")
+@_box_option
 @json_option
 @click.pass_obj
-def timeout(env: Environment, ms: int | None, transparent: bool) -> None:
+def timeout(env: Environment, ms: int | None, transparent: bool, box: bool) -> None:
     """Show the tool's RS-485 reply timeout, or set it to MS milliseconds (1-65535)."""
     channel = "transparent" if transparent else "rtu"
+    port, shown = _port(box)
     arm = env.arm()
     if ms is not None:
-        rs485.set_timeout(arm, ms, channel)
+        rs485.set_timeout(arm, ms, channel, port)
     else:
-        ms = rs485.timeout(arm, channel)
-    emit(env, {"timeout_ms": ms, "channel": channel},
-         lambda e, d: e.stdout.write(f"tool RS-485 {channel} timeout: {d['timeout_ms']} ms\n"))
+        ms = rs485.timeout(arm, channel, port)
+    emit(env, {"timeout_ms": ms, "channel": channel, "port": shown},
+         lambda e, d: e.stdout.write(f"{shown} RS-485 {channel} timeout: {d['timeout_ms']} ms\n"))
 
 
 @rs485_group.command("send", context_settings=NUMBERS,
                      epilog="\b\nExamples:\n  lite6 tool rs485 send 01 03 00 00 00 02\n"
                             "  lite6 tool rs485 send --no-crc 01 03 00 00 00 02 c4 0b\n"
-                            "  lite6 tool rs485 send --rtu 01 03 00 00 00 02")
+                            "  lite6 tool rs485 send --rtu 01 03 00 00 00 02\n"
+                            "  lite6 tool rs485 send --rtu --min-reply 7 01 03 00 00 00 02\n"
+                            "  lite6 --dry-run tool rs485 send --control-box 01 03 00 00 00 02")
 @click.argument("hex_bytes", nargs=-1, required=True, metavar="HEX...")
 @click.option("--no-crc", is_flag=True, help="Send the bytes as typed (they carry their own CRC).")
 @click.option("--rtu", is_flag=True,
               help="Through the controller's Modbus-RTU channel (124) instead: it adds the CRC and checks "
                    "the reply's itself (the SDK's set_rs485_data default).")
+@_box_option
+@click.option("--min-reply", type=Integer(0, 0xFFFF), default=0, metavar="N",
+              help="Fail (exit 4) when the reply has fewer than N bytes (the SDK's min_res_len).")
 @json_option
 @click.pass_obj
-def send(env: Environment, hex_bytes: tuple[str, ...], no_crc: bool, rtu: bool) -> None:
+def send(env: Environment, hex_bytes: tuple[str, ...], no_crc: bool, rtu: bool, box: bool, min_reply: int) -> None:
     """Send raw bytes on the tool's RS-485 (transparent transmission) and show the reply.
 
     The Modbus CRC is appended unless --no-crc; the reply's CRC is checked. With --rtu the
-    controller frames the bytes (a Modbus-RTU request without its CRC) and its reply.
+    controller frames the bytes (a Modbus-RTU request without its CRC) and its reply. With
+    --control-box they go out on the control box's RS-485 instead.
     """
     if rtu and no_crc:
         raise BadInput("--rtu sends no CRC already (the controller adds it); drop --no-crc")
@@ -132,8 +158,9 @@ def send(env: Environment, hex_bytes: tuple[str, ...], no_crc: bool, rtu: bool) 
     if not no_crc and not rtu:
         frame = M.with_crc(frame)
     arm = env.arm()
-    reply = rs485.exchange(arm, frame, transparent=not rtu)
-    data = {"sent": M.hexs(frame), "reply": None if arm.dry_run else M.hexs(reply),
+    port, shown = _port(box)
+    reply = rs485.exchange(arm, frame, transparent=not rtu, port=port, min_reply=min_reply)
+    data = {"port": shown, "sent": M.hexs(frame), "reply": None if arm.dry_run else M.hexs(reply),
             "crc_ok": None if arm.dry_run or not reply or rtu else M.crc_ok(reply)}
 
     def human(e: Environment, d: dict) -> None:

@@ -228,17 +228,28 @@ def get_max_joint_velocity(ctl, p, call):
     return {"max_joint_velocity": ctl.max_joint_speed()}
 
 
+BOX_TIMEOUTS = {modbus_rtu.BOX_TIMEOUT_PARAM["rtu"]: "box_rtu_timeout",
+                modbus_rtu.BOX_TIMEOUT_PARAM["transparent"]: "box_tt_timeout"}
+
+
 @handles("set_common_param")
 def set_common_param(ctl, p, call):
-    ctl.s.settings.common_params[str(p["param_type"])] = bytes(p["value"]).hex()
+    kind, value = p["param_type"], bytes(p["value"])
+    if kind in BOX_TIMEOUTS:  # the control box's RS-485 timeouts (ms), kept with its bus
+        if len(value) < 4 or not 0 <= (ms := int.from_bytes(value[:4], "little", signed=True)) <= 0x7FFFFFFF:
+            raise Warn(12, "an RS-485 timeout is a non-negative i32 of milliseconds")
+        setattr(ctl.s.io, BOX_TIMEOUTS[kind], ms)
+        return
+    ctl.s.settings.common_params[str(kind)] = value.hex()
 
 
 @handles("get_common_param")
 def get_common_param(ctl, p, call):
     timeouts = {modbus_rtu.TIMEOUT_PARAM["rtu"]: ctl.s.io.tool_rtu_timeout,
-                modbus_rtu.TIMEOUT_PARAM["transparent"]: ctl.s.io.tool_tt_timeout}
+                modbus_rtu.TIMEOUT_PARAM["transparent"]: ctl.s.io.tool_tt_timeout,
+                **{k: getattr(ctl.s.io, name) for k, name in BOX_TIMEOUTS.items()}}
     kind = p["param_type"]
-    if kind in timeouts:  # the tool's RS-485 timeouts, set by 123 / 240
+    if kind in timeouts:  # the RS-485 timeouts: the tool's, set by 123 / 240; the control box's (24 / 25)
         return {"value": timeouts[kind].to_bytes(4, "big")}
     stored = ctl.s.settings.common_params.get(str(kind))
     raw = bytes.fromhex(stored) if stored else COMMON_DEFAULTS.get(kind, bytes(4))

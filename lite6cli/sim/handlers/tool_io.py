@@ -17,9 +17,13 @@ def _now_or_queued(ctl, call, sync, fn) -> None:
 
 @handles("tgpio_w16b", "tgpio_w32b")
 def tgpio_write(ctl, p, call):
-    if p["host_id"] != toolio.TOOL_HOST:
-        return  # control-box RS-485 devices are not modelled
     addr, value = p["addr"], int(p["value"])
+    if p["host_id"] == toolio.BOX_HOST:
+        if addr == toolio.TOOL_BAUD_WRITE_ADDR:  # the control box's RS-485 rate: no reboot needed
+            ctl.s.io.box_baud_index = value
+        return
+    if p["host_id"] != toolio.TOOL_HOST:
+        return  # other hosts' registers are not modelled
     if addr == toolio.TOOL_OUT_ADDR:
         _now_or_queued(ctl, call, p.get("sync", 0), lambda c: tool_io.write_tool_word(c, value))
     elif addr == toolio.TOOL_BAUD_WRITE_ADDR:
@@ -33,6 +37,8 @@ def tgpio_read(ctl, p, call):
     addr = p["addr"]
     if p["host_id"] == toolio.BASE_BOARD_HOST:
         return {"value": BASE_BOARD_VERSION.get(addr, 0)}
+    if p["host_id"] == toolio.BOX_HOST:
+        return {"value": io.box_baud_index if addr == toolio.TOOL_BAUD_READ_ADDR else 0}
     values = {
         toolio.TOOL_IN_ADDR: tool_io.tool_inputs(ctl) & 0x03,  # TI0, TI1; a Lite 6 has no TI3/TI4
         toolio.TOOL_IN2_ADDR: (tool_io.tool_inputs(ctl) >> 2) & 1,
@@ -57,10 +63,16 @@ def tool_timeouts(ctl, p, call):
 @handles("rs485_rtu", "rs485_agent")
 def rs485(ctl, p, call):
     # the tool's bus has the simulated Modbus-RTU device (docs/PROTOCOL.md §6.15); the
-    # control box's RS-485 (host 11) has nothing on it: an empty reply
+    # control box's RS-485 (host 11) has nothing on it: no reply, as the tool's bus without a
+    # device, with the control box's error (111); other hosts: an empty reply
     transparent = call.register != 124
     frame = bytes(p["data"] if transparent else p["rtu_frame"])
-    reply = modbus_device.exchange(ctl, frame, transparent) if p["host_id"] == toolio.TOOL_HOST else b""
+    if p["host_id"] == toolio.TOOL_HOST:
+        reply = modbus_device.exchange(ctl, frame, transparent)
+    elif p["host_id"] == toolio.BOX_HOST:
+        reply = modbus_device.silence(ctl, toolio.BOX_COMM_ERROR)
+    else:
+        reply = b""
     return {"host_id": p["host_id"], "data" if transparent else "rtu_reply": reply}
 
 
