@@ -16,11 +16,12 @@ def environ(tmp_path):
 
 
 def test_json_shapes(environ):
-    assert as_json(environ, "tool", "rs485", "baud")[0] == {"baud": 2000000, "index": 11}
-    assert as_json(environ, "tool", "rs485", "baud", "2000000")[0] == {"baud": 2000000, "index": 11, "changed": False}
-    assert as_json(environ, "tool", "rs485", "timeout")[0] == {"timeout_ms": 100, "channel": "rtu"}
+    assert as_json(environ, "tool", "rs485", "baud")[0] == {"baud": 2000000, "index": 11, "port": "tool"}
+    assert as_json(environ, "tool", "rs485", "baud", "2000000")[0] == \
+        {"baud": 2000000, "index": 11, "changed": False, "port": "tool"}
+    assert as_json(environ, "tool", "rs485", "timeout")[0] == {"timeout_ms": 100, "channel": "rtu", "port": "tool"}
     assert as_json(environ, "tool", "rs485", "timeout", "40", "--transparent")[0] == \
-        {"timeout_ms": 40, "channel": "transparent"}
+        {"timeout_ms": 40, "channel": "transparent", "port": "tool"}
     assert as_json(environ, "tool", "rs485", "timeout", "--transparent")[0]["timeout_ms"] == 40
     data, err = as_json(environ, "tool", "modbus", "write-holding", "1", "10", "0x14")
     assert data == {"unit": 1, "function": 16, "address": 1, "count": 2, "channel": "rtu",
@@ -35,11 +36,11 @@ def test_json_shapes(environ):
     assert as_json(environ, "tool", "modbus", "read-discrete", "0", "3", "-u", "1")[0]["values"] == [1, 0, 1]
     assert as_json(environ, "tool", "modbus", "write-single", "7", "65535")[0]["values"] == [65535]
     data, err = as_json(environ, "tool", "rs485", "send", "01", "04", "00", "00", "00", "01")
-    assert data == {"sent": "01 04 00 00 00 01 31 ca", "reply": "01 04 02 00 64 b8 db", "crc_ok": True}
+    assert data == {"port": "tool", "sent": "01 04 00 00 00 01 31 ca", "reply": "01 04 02 00 64 b8 db", "crc_ok": True}
     assert sent_registers(err) == [1, 241]
     # --rtu: through 124 without a CRC; the controller adds it and checks the reply's
     data, err = as_json(environ, "tool", "rs485", "send", "--rtu", "01", "04", "00", "00", "00", "01")
-    assert data == {"sent": "01 04 00 00 00 01", "reply": "01 04 02 00 64", "crc_ok": None}
+    assert data == {"port": "tool", "sent": "01 04 00 00 00 01", "reply": "01 04 02 00 64", "crc_ok": None}
     assert sent_registers(err) == [1, 124]
 
 
@@ -85,6 +86,9 @@ def test_another_baud_rate_gets_no_reply_until_set_back(environ):
     "tool modbus read-write 0 1 0 " + " ".join(["1"] * 122), "tool modbus read-write 0 1 65535 1 2",
     "tool rs485 params 248 9600", "tool rs485 params 1", "tool rs485 params 1 1234",
     "tool rs485 params --parity 1", "tool rs485 params 1 9600 --stop-bits 3", "tool rs485 params 1 9600 --parity 3",
+    "tool rs485 baud 1234 --control-box", "tool rs485 timeout 0 --control-box", "tool rs485 timeout 70000 --control-box",
+    "tool rs485 send --control-box zz", "tool rs485 send --control-box --rtu --no-crc 01 03",
+    "tool rs485 send --min-reply -1 01 03", "tool rs485 send --min-reply many 01 03", "tool rs485 send --min-reply 65536 01",
 ])
 def test_bad_input_is_exit_2_and_nothing_is_sent(environ, args):
     _, err = run(environ, *args.split(), code=2)
@@ -142,3 +146,53 @@ def test_params_usage_and_rate_refusal_name_what_they_are(environ):
     assert "tool's RS-485" not in err and "1234 bit/s" in err and sent_registers(err) == [], err
     _, err = run(environ, "tool", "rs485", "baud", "1234", code=2)
     assert "the tool's RS-485 does not support 1234 bit/s" in err
+
+
+def test_the_control_box_port_is_kept_apart_from_the_tools(environ):
+    # its own rate (host 11, no end-board reboot) and timeouts (common parameters 24 / 25)
+    assert as_json(environ, "tool", "rs485", "baud", "--control-box")[0] == \
+        {"baud": 2000000, "index": 11, "port": "control box"}
+    out, err = run(environ, "tool", "rs485", "baud", "115200", "--control-box")
+    assert out == "control box RS-485: 115200 bit/s\n"
+    assert sent_registers(err)[-3:] == [128, 127, 128] and "0b 1a 0b 00 00 a0 40" in err and "06 07" not in err
+    assert as_json(environ, "tool", "rs485", "baud", "--control-box")[0]["baud"] == 115200
+    assert as_json(environ, "tool", "rs485", "baud")[0]["baud"] == 2000000  # the tool's as it was
+    data, err = as_json(environ, "tool", "rs485", "timeout", "250", "--control-box")
+    assert data == {"timeout_ms": 250, "channel": "rtu", "port": "control box"} and sent_registers(err)[-1] == 232
+    run(environ, "tool", "rs485", "timeout", "90", "--control-box", "--transparent")
+    data, err = as_json(environ, "tool", "rs485", "timeout", "--control-box")
+    assert data["timeout_ms"] == 250 and sent_registers(err)[-1] == 233
+    assert as_json(environ, "tool", "rs485", "timeout", "--control-box", "--transparent")[0]["timeout_ms"] == 90
+    assert as_json(environ, "tool", "rs485", "timeout")[0]["timeout_ms"] == 100  # the tool's as it was
+    assert as_json(environ, "tool", "rs485", "timeout", "--transparent")[0]["timeout_ms"] == 100
+
+
+def test_nothing_answers_on_the_control_box_port(environ):
+    # nothing is attached there: no reply, the controller's error 111, exit 4 (as the tool's bus
+    # without its device gives 19); after `lite6 recover` the tool's device still answers
+    data, err = as_json(environ, "tool", "rs485", "send", "--control-box", "01", "03", "00", "00", "00", "02", code=4)
+    assert "no reply from the control box's RS-485 device at 2000000 bit/s: controller error 111" in data["error"]["message"]
+    assert "--control-box" in data["error"]["hint"]
+    assert "rs485_agent host_id=11" in err
+    _, err = run(environ, "tool", "rs485", "send", "--control-box", "--rtu", "01", "03", "00", "00", "00", "02", code=4)
+    assert "error 111" in err
+    run(environ, "recover")
+    assert as_json(environ, "tool", "rs485", "send", "--rtu", "01", "03", "00", "00", "00", "02")[0]["reply"] == \
+        "01 03 04 00 00 00 00"
+
+
+def test_min_reply_checks_the_replys_length(environ):
+    # the device's reply to a two-register read is 7 bytes (without its CRC through 124, 9 with it)
+    args = ("tool", "rs485", "send", "01", "03", "00", "00", "00", "02")
+    assert as_json(environ, *args[:3], "--rtu", "--min-reply", "7", *args[3:])[0]["reply"] == "01 03 04 00 00 00 00"
+    assert as_json(environ, *args[:3], "--min-reply", "9", *args[3:])[0]["crc_ok"] is True
+    data, _ = as_json(environ, *args[:3], "--rtu", "--min-reply", "8", *args[3:], code=4)
+    assert data["error"]["message"] == "the tool's RS-485 device replied 7 byte(s), fewer than the 8 expected"
+    assert as_json(environ, "errors")[0]["error_code"] == 0  # a short reply is no controller error
+
+
+def test_control_box_dry_run_shows_host_11(environ):
+    _, err = run(environ, "--dry-run", "tool", "rs485", "send", "--control-box", "--rtu", "01", "03", "00", "00", "00", "02")
+    assert "rs485_rtu host_id=11 rtu_frame=01 03 00 00 00 02" in err and sent_registers(err) == [124]
+    _, err = run(environ, "--dry-run", "tool", "rs485", "baud", "9600", "--control-box")
+    assert sent_registers(err) == [127] and "0b 1a 0b" in err
