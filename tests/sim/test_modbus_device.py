@@ -110,8 +110,31 @@ def test_a_silent_device_for_another_unit_a_bad_crc_and_the_control_box():
     assert transparent(w, good[:-1] + bytes([good[-1] ^ 1])) == b""
     assert w.ctl.s.error_code == 19
     w.ctl.s.error_code = 0
-    assert bytes(w("rs485_rtu", host_id=11, rtu_frame=good[:-2])["rtu_reply"]) == b""  # nothing on the box's bus
-    assert w.ctl.s.error_code == 0
+    # nothing on the control box's bus: no reply, and its own error (111, 100 + its host id)
+    assert bytes(w("rs485_rtu", host_id=11, rtu_frame=good[:-2])["rtu_reply"]) == b""
+    assert w.ctl.s.error_code == 111 and w.ctl.s.state == 4
+    w.ctl.s.error_code = 0
+    assert bytes(w("rs485_agent", host_id=11, data=good)["data"]) == b""
+    assert w.ctl.s.error_code == 111
+
+
+def test_the_control_box_bus_has_its_own_rate_and_timeouts():
+    w = Wire()
+    w("tgpio_w16b", host_id=11, addr=0x1A0B, value=5.0)  # 115200 there, no reboot needed
+    assert w("tgpio_r16b", host_id=11, addr=0x0A0B)["value"] == 5
+    assert w("tgpio_r16b", host_id=9, addr=0x0A0B)["value"] == 11  # the tool's at 2 Mbit/s still
+    w("set_common_param", param_type=24, value=(300).to_bytes(4, "little"))
+    w("set_common_param", param_type=25, value=(45).to_bytes(4, "little"))
+    assert bytes(w("get_common_param", param_type=24)["value"]) == (300).to_bytes(4, "big")
+    assert bytes(w("get_common_param", param_type=25)["value"]) == (45).to_bytes(4, "big")
+    assert bytes(w("get_common_param", param_type=4)["value"]) == (100).to_bytes(4, "big")  # the tool's
+    assert (w.ctl.s.io.box_baud_index, w.ctl.s.io.box_rtu_timeout, w.ctl.s.io.box_tt_timeout) == (5, 300, 45)
+    back = state_from_json(json.loads(json.dumps(w.ctl.s.to_json())))  # saved with the arm
+    assert (back.io.box_baud_index, back.io.box_rtu_timeout, back.io.box_tt_timeout) == (5, 300, 45)
+    rsp = w.raw("set_common_param", {"param_type": 24, "value": (-1).to_bytes(4, "little", signed=True)})
+    assert rsp.has_warning and w("get_error")["warn_code"] == 12 and w.ctl.s.io.box_rtu_timeout == 300
+    # the tool's device answers whatever the control box's bus is set to
+    assert rtu(w, M.read_request(1, M.READ_HOLDING, 0, 1)) == M.registers_reply(1, 3, [0])
 
 
 def test_the_device_is_saved_with_the_arm_and_checked_on_load():
