@@ -1,4 +1,5 @@
-"""`lite6 tool rs485 baud|timeout|send` and `lite6 tool modbus read-*|write-*`: the tool's RS-485.
+"""`lite6 tool rs485 baud|timeout|send` and `lite6 tool modbus read-*|write-*`: the tool's RS-485
+(baud, timeout and send also the control box's, `--control-box`).
 
 Modbus-RTU frames are built, CRC-checked and decoded by protocol/modbus_rtu.py and sent by
 client/rs485.py over the registers the vendor SDK uses (docs/PROTOCOL.md §6.15).
@@ -76,7 +77,7 @@ def command() -> None:
 @command.group("rs485", epilog="\b\nExamples:\n  lite6 tool rs485 baud\n  lite6 tool rs485 baud 2000000\n"
                                "  lite6 tool rs485 timeout 100\n  lite6 tool rs485 send 01 03 00 00 00 02")
 def rs485_group() -> None:
-    """The tool's RS-485 port: baud rate, timeout, raw frames."""
+    """The tool's RS-485 port (or the control box's, --control-box): baud rate, timeout, raw frames."""
 
 
 @rs485_group.command("baud", epilog="\b\nExamples:\n  lite6 tool rs485 baud\n  lite6 tool rs485 baud 2000000\n"
