@@ -505,15 +505,39 @@ class Arm:
             else:
                 self.set_tool_output(pin, level, now)
 
+    def vacuum(self, on: bool, now: bool = False, delay: float = 0.0, hardware_version: int = 1) -> None:
+        """The vacuum gripper on or off: its two outputs (toolio.VACUUM_PINS, TO0/TO1 or TO3/TO4), in
+        the SDK's order; with a delay, two delayed writes (143) instead, as the SDK sends them."""
+        pins = toolio.VACUUM_PINS[hardware_version]["outputs"]
+        for pin, level in zip(pins, toolio.GRIPPER_OUTPUTS["on" if on else "off"]):
+            if delay > 0:
+                self.call("delayed_tgpio_set", {"io": toolio.timed_tool_index(pin), "level": level, "delay": delay})
+            else:
+                self.set_tool_output(pin, level, now)
+
+    def tool_outputs(self) -> list[int]:
+        """The levels of TO0, TO1, TO2, TO3, TO4 (read back at 0x0A18)."""
+        word = self._tool_word(toolio.TOOL_OUT_READBACK_ADDR)
+        return [1 if word & bit else 0 for bit in toolio.TOOL_OUTPUT_BITS]
+
+    def vacuum_state(self, hardware_version: int = 1) -> dict[str, Any]:
+        """Suction on (its outputs read on/off's "on" levels) and the object sensor, read as the SDK's
+        get_vacuum_gripper reads them: the outputs (0x0A18) first, then the inputs (0x0A14)."""
+        pins = toolio.VACUUM_PINS[hardware_version]
+        outs = self.tool_outputs()
+        levels = [outs[p] for p in pins["outputs"]]
+        sensor = self.digital_input("tool", pins["sensor"])
+        return {"suction": tuple(levels) == toolio.GRIPPER_OUTPUTS["on"], "object_held": bool(sensor),
+                "outputs": levels}
+
     def digital_input(self, io: str, pin: int) -> int:
-        """The level of tool input TI<pin> (io "tool") or of controller input <pin> (io "controller")."""
+        """The level of tool input TI<pin> (io "tool": 0, 1, 2, and TI3/TI4 as 3, 4, the SDK's
+        numbering) or of controller input <pin> (io "controller")."""
         if io == "tool" and pin == 2:
             return self._tool_word(toolio.TOOL_IN2_ADDR) & 1  # TI2 has a word of its own (§6.8)
         if io == "tool":
-            word = self._tool_word(toolio.TOOL_IN_ADDR)
-        else:
-            word = self.call("cgpio_get_digit")["inputs"]
-        return (word >> pin) & 1
+            return 1 if self._tool_word(toolio.TOOL_IN_ADDR) & toolio.tool_input_bit(pin) else 0
+        return (self.call("cgpio_get_digit")["inputs"] >> pin) & 1
 
     def wait_tool_input(self, pin: int, level: int, timeout: float) -> bool:
         deadline = time.monotonic() + timeout

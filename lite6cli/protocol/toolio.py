@@ -40,6 +40,22 @@ TOOL_ANALOG_INPUTS = 2  # AI0, AI1 on the end effector (§6.8)
 
 # -- the Lite 6 gripper and vacuum gripper: (TO0, TO1) levels for each action (§11) ---------------
 GRIPPER_OUTPUTS = {"open": (1, 0), "close": (0, 1), "stop": (0, 0), "on": (1, 0), "off": (0, 1)}
+# the vacuum gripper by hardware version (the SDK's hardware_version): 1 plugged in, on TO0/TO1 with
+# its object sensor on TI0; 2 on the contact pins, TO3/TO4 with the sensor on TI3 (bit 2 of 0x0A14).
+# Outputs and input in the SDK's numbering (TO0, TO1, TI2, TO3/TI3, TO4/TI4 = 0-4); the outputs
+# take GRIPPER_OUTPUTS' levels for "on"/"off", written in this order
+VACUUM_PINS = {1: {"outputs": (0, 1), "sensor": 0}, 2: {"outputs": (3, 4), "sensor": 3}}
+VACUUM_VERSIONS = tuple(VACUUM_PINS)
+
+
+def timed_tool_index(pin: int) -> int:
+    """A tool output (0-4, TO2 aside) as delayed and position-triggered IO number it: 0-3 (§6.10)."""
+    return pin if pin < 2 else pin - 1
+
+
+def tool_input_bit(pin: int) -> int:
+    """The bit of tool input TI0, TI1, TI3 or TI4 (0, 1, 3, 4) in the 0x0A14 word (TI2 has 0x0A12)."""
+    return 1 << (pin if pin < 2 else pin - 1)
 
 # -- analog values: 12-bit raw words ----------------------------------------------------------------
 ANALOG_RAW_MAX = 4095

@@ -4,7 +4,8 @@ The Lite 6 gripper and vacuum gripper are driven only by the tool outputs
 TO0/TO1 (docs/PROTOCOL.md §11): TO0=1,TO1=0 opens the gripper / turns suction on,
 TO0=0,TO1=1 closes it / releases, both 0 stops. With suction on and an object
 under the cup (`object_present`, set by a test or `lite6 sim fault`), the
-vacuum sensor on TI0 reads 1.
+vacuum sensor on TI0 reads 1. The vacuum gripper on the contact pins (the SDK's
+hardware_version=2) is driven by TO3/TO4 the same way, and its sensor is TI3 (bit 2 of 0x0A14).
 """
 
 from __future__ import annotations
@@ -61,6 +62,15 @@ def tool_inputs(ctl: Controller) -> int:
     if io.gripper == "open" and io.object_present:
         word |= 0x01
     return word
+
+
+def contact_vacuum_sensor(ctl: Controller) -> int:
+    """The contact-pin vacuum gripper's sensor bit in the 0x0A14 word: set with TO3 on, TO4 off
+    (suction on) and an object under the cup, else 0 (toolio.VACUUM_PINS[2])."""
+    io, pins = ctl.s.io, toolio.VACUUM_PINS[2]
+    levels = tuple(1 if io.tool_outputs & toolio.TOOL_OUTPUT_BITS[p] else 0 for p in pins["outputs"])
+    held = levels == toolio.GRIPPER_OUTPUTS["on"] and io.object_present
+    return toolio.tool_input_bit(pins["sensor"]) if held else 0
 
 
 def gripper_status(ctl: Controller) -> dict[str, object]:

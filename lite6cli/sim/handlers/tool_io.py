@@ -34,7 +34,8 @@ def tgpio_read(ctl, p, call):
     if p["host_id"] == toolio.BASE_BOARD_HOST:
         return {"value": BASE_BOARD_VERSION.get(addr, 0)}
     values = {
-        toolio.TOOL_IN_ADDR: tool_io.tool_inputs(ctl) & 0x03,  # TI0, TI1; a Lite 6 has no TI3/TI4
+        # TI0, TI1; of TI3/TI4 (a Lite 6 has no such pins) only the contact-pin vacuum's sensor on TI3
+        toolio.TOOL_IN_ADDR: (tool_io.tool_inputs(ctl) & 0x03) | tool_io.contact_vacuum_sensor(ctl),
         toolio.TOOL_IN2_ADDR: (tool_io.tool_inputs(ctl) >> 2) & 1,
         toolio.TOOL_OUT_READBACK_ADDR: io.tool_outputs,
         toolio.TOOL_AI_ADDRS[0]: io.tool_analog[0],
