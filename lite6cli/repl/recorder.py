@@ -252,10 +252,10 @@ def _vacuum(on: bool) -> Handler:
             session.say("not recorded: a recording cannot hold `vacuum --delay` (record it without "
                         "--delay, or add a wait step to the recipe)")
             return
-        rec.add("vacuum", on, wait=p["wait"], timeout=p["wait_timeout"])
+        rec.add("vacuum", on, wait=p["wait"], timeout=p["wait_timeout"], hardware_version=p["hardware_version"])
 
     # --now: a recipe waits for each step, so its outputs switch when the step runs anyway
-    return Handler(write, reads=("wait", "wait_timeout", "delay"), ignores=("now", "check"))
+    return Handler(write, reads=("wait", "wait_timeout", "delay", "hardware_version"), ignores=("now", "check"))
 
 
 def _gpio(io: str) -> Handler:

@@ -55,7 +55,7 @@ def test_vacuum_switches_after_its_delay_whatever_the_motion(lite6, slow_sim):
     t0 = slow_sim.call(lambda c: c.now)
     r = lite6("-r", t, "--json", "vacuum", "on", "--delay", "4")
     assert r.returncode == 0, r.stderr
-    assert json.loads(r.stdout) == {"vacuum": "on", "now": False, "delay": 4.0}
+    assert json.loads(r.stdout) == {"vacuum": "on", "now": False, "delay": 4.0, "hardware_version": 1}
     assert slow_sim.call(lambda c: c.s.io.tool_outputs) == 0  # not yet
     wait_until(slow_sim, lambda c: c.s.io.tool_outputs == 0b01)  # TO0 on, TO1 off: suction
     assert slow_sim.call(lambda c: c.now) - t0 >= 4.0 - 0.01

@@ -98,17 +98,20 @@ def test_on_works_where_a_switch_is_expected_and_stays_text_elsewhere(write):
           - vacuum: on
           - vacuum: off
           - vacuum: {state: yes, wait: true, timeout: 2}
+          - vacuum: {state: on, hardware_version: 2}
           - gpio: {controller: 3, value: on}
           - move_line: {to: [0, 0, 10, 0, 0, 0], relative: yes}
           - set: {fence: on}
         """))
     assert plan.name == "no"
-    vac = [op.args for op in plan.steps[:3]]
-    assert vac == [{"on": True, "wait": False, "timeout": 3.0}, {"on": False, "wait": False, "timeout": 3.0},
-                   {"on": True, "wait": True, "timeout": 2.0}]
-    assert plan.steps[3].args["value"] == 1
-    assert plan.steps[4].args["relative"] is True
-    assert plan.steps[5].args["settings"][0][2] == {"on": 1}
+    vac = [op.args for op in plan.steps[:4]]
+    assert vac == [{"on": True, "wait": False, "timeout": 3.0, "hardware_version": 1},
+                   {"on": False, "wait": False, "timeout": 3.0, "hardware_version": 1},
+                   {"on": True, "wait": True, "timeout": 2.0, "hardware_version": 1},
+                   {"on": True, "wait": False, "timeout": 3.0, "hardware_version": 2}]  # TO3/TO4, TI3
+    assert plan.steps[4].args["value"] == 1
+    assert plan.steps[5].args["relative"] is True
+    assert plan.steps[6].args["settings"][0][2] == {"on": 1}
 
 
 def test_setup_and_set_use_the_settings_table(write):

@@ -78,6 +78,8 @@ CASES = [
     (HEAD + "  - gripper: clse\n", "r.yaml:7:14: gripper: expected open | close | stop, got clse (did you mean "
      "'close'?)"),
     (HEAD + "  - vacuum: maybe\n", "r.yaml:7:13: vacuum: expected on or off (true/false), got the text 'maybe'"),
+    (HEAD + "  - vacuum: {state: on, hardware_version: 3}\n",
+     "r.yaml:7:43: hardware_version = 3 is outside the allowed range 1 .. 2"),
     (HEAD + "  - wait: -1\n", "r.yaml:7:11: wait = -1 must be at least 0 seconds"),
     (HEAD + "  - wait: soon\n", "r.yaml:7:11: wait: expected a number, got the text 'soon'"),
     (HEAD + "  - wait: rows\n",

@@ -59,6 +59,7 @@ LINES = [
     ("set tcp-offset 0 0 60 0 0 0", {"set": {"tcp_offset": [0, 0, 60, 0, 0, 0]}}),
     ("set tcp-load 0.3 0 0 30", {"set": {"tcp_load": {"mass": 0.3, "center": [0, 0, 30]}}}),
     ("move line 0 0 -20 0 0 0 --tool", {"move_line": {"to": [0, 0, -20, 0, 0, 0], "tool": True}}),
+    ("vacuum on --hardware-version 2", {"vacuum": {"state": True, "hardware_version": 2}}),  # TO3/TO4
 ]
 START = [("move joint 0 10 40 0 30 0 --speed 120", {"move_joint": {"to": "p1", "speed": 120}}),
          ("move line 200 0 200 180 0 0 --speed 200", {"move_line": {"to": "p2", "speed": 200}})]
@@ -78,8 +79,9 @@ def test_every_recorded_command_and_recordable_action_is_recorded_and_reads_back
     assert recipe["steps"] == [step for _, step in START + LINES]
     plan = validate(path)  # the validator reads every recorded step back
     assert [op.action for op in plan.steps] == [next(iter(step)) for _, step in START + LINES]
-    assert plan.steps[3].args == {"on": True, "wait": False, "timeout": 3.0}
-    assert plan.steps[4].args == {"on": False, "wait": True, "timeout": 2.0}
+    assert plan.steps[3].args == {"on": True, "wait": False, "timeout": 3.0, "hardware_version": 1}
+    assert plan.steps[4].args == {"on": False, "wait": True, "timeout": 2.0, "hardware_version": 1}
+    assert plan.steps[-1].args == {"on": True, "wait": False, "timeout": 3.0, "hardware_version": 2}
     assert plan.steps[5].args == {"io": "controller", "pin": 3, "value": 1}
     assert plan.steps[8].args["settings"][0][1:3] == ("set_tcp_offset", {"offset": (0.0, 0.0, 60.0, 0.0, 0.0, 0.0)})
     recordable = {a.name for a in vocabulary.ACTIONS.values() if a.write is not vocabulary.NOT_RECORDABLE}
