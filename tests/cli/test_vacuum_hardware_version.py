@@ -75,3 +75,18 @@ def test_a_version_other_than_1_or_2_is_refused_before_anything_is_sent(lite6, s
         r = lite6("-r", t, *args)
         assert r.returncode == 2 and "--hardware-version" in r.stderr, (args, r.stderr)
     assert _outputs(served) == 0
+
+
+def test_a_recipes_vacuum_step_takes_the_hardware_version(lite6, served, tmp_path):
+    t = served.target
+    recipe = tmp_path / "contact.yaml"
+    recipe.write_text("version: 1\nname: contact-pin vacuum\nsteps:\n"
+                      "  - vacuum: {state: on, wait: true, timeout: 2, hardware_version: 2}\n")
+    assert lite6("-r", t, "enable").returncode == 0
+    assert lite6("sim", "object", "on", "--target", t).returncode == 0
+    r = lite6("-r", t, "run", str(recipe))
+    assert r.returncode == 0, r.stderr
+    assert _outputs(served) == TO[3]  # TO3 on, TO4 off, and TI3 read the object
+    assert lite6("sim", "object", "off", "--target", t).returncode == 0
+    r = lite6("-r", t, "run", str(recipe))
+    assert r.returncode == 4 and "TI3" in r.stderr, r.stderr
