@@ -506,9 +506,9 @@ class Arm:
                 self.set_tool_output(pin, level, now)
 
     def vacuum(self, on: bool, now: bool = False, delay: float = 0.0, hardware_version: int = 1) -> None:
-        """The vacuum gripper on or off: its two outputs (toolio.VACUUM_PINS, TO0/TO1 or TO3/TO4), in
+        """The vacuum gripper on or off: its two outputs (toolio.VACUUM_OUTPUTS: TO0/TO1 or TO3/TO4), in
         the SDK's order; with a delay, two delayed writes (143) instead, as the SDK sends them."""
-        pins = toolio.VACUUM_PINS[hardware_version]["outputs"]
+        pins = toolio.VACUUM_OUTPUTS[hardware_version]
         for pin, level in zip(pins, toolio.GRIPPER_OUTPUTS["on" if on else "off"]):
             if delay > 0:
                 self.call("delayed_tgpio_set", {"io": toolio.timed_tool_index(pin), "level": level, "delay": delay})
@@ -523,10 +523,9 @@ class Arm:
     def vacuum_state(self, hardware_version: int = 1) -> dict[str, Any]:
         """Suction on (its outputs read on/off's "on" levels) and the object sensor, read as the SDK's
         get_vacuum_gripper reads them: the outputs (0x0A18) first, then the inputs (0x0A14)."""
-        pins = toolio.VACUUM_PINS[hardware_version]
         outs = self.tool_outputs()
-        levels = [outs[p] for p in pins["outputs"]]
-        sensor = self.digital_input("tool", pins["sensor"])
+        levels = [outs[p] for p in toolio.VACUUM_OUTPUTS[hardware_version]]
+        sensor = self.digital_input("tool", toolio.VACUUM_SENSOR[hardware_version])
         return {"suction": tuple(levels) == toolio.GRIPPER_OUTPUTS["on"], "object_held": bool(sensor),
                 "outputs": levels}
 

@@ -44,8 +44,9 @@ GRIPPER_OUTPUTS = {"open": (1, 0), "close": (0, 1), "stop": (0, 0), "on": (1, 0)
 # its object sensor on TI0; 2 on the contact pins, TO3/TO4 with the sensor on TI3 (bit 2 of 0x0A14).
 # Outputs and input in the SDK's numbering (TO0, TO1, TI2, TO3/TI3, TO4/TI4 = 0-4); the outputs
 # take GRIPPER_OUTPUTS' levels for "on"/"off", written in this order
-VACUUM_PINS = {1: {"outputs": (0, 1), "sensor": 0}, 2: {"outputs": (3, 4), "sensor": 3}}
-VACUUM_VERSIONS = tuple(VACUUM_PINS)
+VACUUM_OUTPUTS: dict[int, tuple[int, int]] = {1: (0, 1), 2: (3, 4)}
+VACUUM_SENSOR: dict[int, int] = {1: 0, 2: 3}
+VACUUM_VERSIONS = tuple(VACUUM_OUTPUTS)
 
 
 def timed_tool_index(pin: int) -> int:

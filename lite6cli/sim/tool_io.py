@@ -66,11 +66,11 @@ def tool_inputs(ctl: Controller) -> int:
 
 def contact_vacuum_sensor(ctl: Controller) -> int:
     """The contact-pin vacuum gripper's sensor bit in the 0x0A14 word: set with TO3 on, TO4 off
-    (suction on) and an object under the cup, else 0 (toolio.VACUUM_PINS[2])."""
-    io, pins = ctl.s.io, toolio.VACUUM_PINS[2]
-    levels = tuple(1 if io.tool_outputs & toolio.TOOL_OUTPUT_BITS[p] else 0 for p in pins["outputs"])
+    (suction on) and an object under the cup, else 0 (toolio.VACUUM_OUTPUTS[2], VACUUM_SENSOR[2])."""
+    io = ctl.s.io
+    levels = tuple(1 if io.tool_outputs & toolio.TOOL_OUTPUT_BITS[p] else 0 for p in toolio.VACUUM_OUTPUTS[2])
     held = levels == toolio.GRIPPER_OUTPUTS["on"] and io.object_present
-    return toolio.tool_input_bit(pins["sensor"]) if held else 0
+    return toolio.tool_input_bit(toolio.VACUUM_SENSOR[2]) if held else 0
 
 
 def gripper_status(ctl: Controller) -> dict[str, object]:

@@ -60,7 +60,7 @@ def _on(*versions: int) -> int:
     """The 0x0A18 word with each version's vacuum on (its outputs at on's levels)."""
     word = 0
     for v in versions:
-        for pin, level in zip(toolio.VACUUM_PINS[v]["outputs"], toolio.GRIPPER_OUTPUTS["on"]):
+        for pin, level in zip(toolio.VACUUM_OUTPUTS[v], toolio.GRIPPER_OUTPUTS["on"]):
             word |= toolio.TOOL_OUTPUT_BITS[pin] if level else 0
     return word
 

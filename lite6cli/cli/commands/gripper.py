@@ -8,7 +8,7 @@ import click
 from ...app.env import Environment
 from ...app.output import emit
 from ...errors import BadInput, ControllerError
-from ...protocol.toolio import GRIPPER_OUTPUTS, VACUUM_PINS, VACUUM_VERSIONS
+from ...protocol.toolio import GRIPPER_OUTPUTS, VACUUM_OUTPUTS, VACUUM_SENSOR, VACUUM_VERSIONS
 from ..options import check_option, json_option, number
 
 
@@ -97,7 +97,7 @@ def _vacuum_check(env: Environment, what: str, on: bool, hardware_version: int) 
     """--check: the vacuum's two outputs now against the ones this would set; nothing written."""
     from ...app.converge import emit_check
 
-    pins = VACUUM_PINS[hardware_version]["outputs"]
+    pins = VACUUM_OUTPUTS[hardware_version]
 
     def levels(values) -> dict:
         return {f"TO{p}": v for p, v in zip(pins, values)}
@@ -129,7 +129,7 @@ def _vacuum(name: str, on: bool, examples: str):
             return _vacuum_check(env, f"vacuum {name}", on, hardware_version)
         arm = env.arm()
         arm.vacuum(on, now=now, delay=delay, hardware_version=hardware_version)
-        sensor = VACUUM_PINS[hardware_version]["sensor"]
+        sensor = VACUUM_SENSOR[hardware_version]
         # as the SDK: a delayed switch gets its delay on top of the wait
         if wait and not arm.dry_run and not arm.wait_tool_input(sensor, 1 if on else 0, wait_timeout + delay):
             raise ControllerError(f"the object sensor (TI{sensor}) did not read {'held' if on else 'released'} "

@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from ...errors import ControllerError
-from ...protocol.toolio import VACUUM_PINS, VACUUM_VERSIONS
+from ...protocol.toolio import VACUUM_SENSOR, VACUUM_VERSIONS
 from .. import fields as F
 from ..actions import Context, wait_input
 from ..loader import Map, Node, Scalar
@@ -63,7 +63,7 @@ def vacuum(ctx: Context, op: Op) -> None:
     version = a.get("hardware_version", 1)
     arm.vacuum(bool(a["on"]), hardware_version=version)
     if a["wait"]:  # the queue is empty: the suction is on now
-        sensor = VACUUM_PINS[version]["sensor"]
+        sensor = VACUUM_SENSOR[version]
         if not wait_input(ctx, "tool", sensor, int(a["on"]), a["timeout"]):
             raise ControllerError(f"the object sensor (TI{sensor}) did not read {'held' if a['on'] else 'released'} "
                                   f"within {a['timeout']:g} s", hint="check the suction cup and the object")
