@@ -59,6 +59,37 @@ def test_vacuum_senses_a_held_object_on_ti0():
     assert tool_read(w, 0x0A14) & 1 == 0
 
 
+TO3_ON, TO3_OFF, TO4_ON, TO4_OFF = 1028.0, 1024.0, 2056.0, 2048.0  # (mask 0x04 / 0x08 << 8) | level
+
+
+def test_the_contact_pin_vacuum_senses_on_ti3_with_to3_on_and_to4_off():
+    # the SDK's hardware_version=2: TO3/TO4 (bits 0x04, 0x08), the sensor on bit 2 of 0x0A14
+    w = Wire()
+    set_inputs(w.ctl, {"object_present": 1})
+    tool_write(w, TO3_ON)
+    tool_write(w, TO4_OFF)
+    assert tool_read(w, 0x0A18) == 0x04
+    assert tool_read(w, 0x0A14) == 0b100  # TI3 reads the object; TI0 does not (TO0/TO1 are off)
+    assert tool_read(w, 0x0A12) == 0  # nor does TI2
+    tool_write(w, TO4_ON)  # both on: not suction
+    assert tool_read(w, 0x0A14) == 0
+    tool_write(w, TO3_OFF)  # released
+    assert tool_read(w, 0x0A18) == 0x08 and tool_read(w, 0x0A14) == 0
+    tool_write(w, TO3_ON)
+    tool_write(w, TO4_OFF)
+    set_inputs(w.ctl, {"object_present": 0})
+    assert tool_read(w, 0x0A14) == 0  # suction on, nothing under the cup
+
+
+def test_the_contact_pin_vacuum_switches_by_delayed_io_2_and_3():
+    w = Wire()
+    set_inputs(w.ctl, {"object_present": 1})
+    w("delayed_tgpio_set", io=2, level=1, delay=0.0)  # TO3 (143 numbers TO0, TO1, TO3, TO4 as 0-3)
+    w("delayed_tgpio_set", io=3, level=0, delay=0.0)
+    tool_io.tick(w.ctl)
+    assert tool_read(w, 0x0A18) == 0x04 and tool_read(w, 0x0A14) == 0b100
+
+
 def test_tool_inputs_and_analog_set_by_a_test():
     w = Wire()
     set_inputs(w.ctl, {"tool_inputs": 0b10, "tool_analog": [1805, 100]})
