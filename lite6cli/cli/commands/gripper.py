@@ -87,7 +87,8 @@ def vacuum() -> None:
 def vacuum_status(env: Environment, hardware_version: int) -> None:
     """Suction on or off, and whether an object is held (TI0; TI3 with --hardware-version 2).
 
-    Reads as the SDK's get_vacuum_gripper: the tool outputs first, then the inputs."""
+    Reads as the SDK's get_vacuum_gripper: the tool outputs first, then the inputs; `outputs` in
+    --json are the version's two (TO0/TO1, or TO3/TO4)."""
     data = {**env.arm().vacuum_state(hardware_version), "hardware_version": hardware_version}
     emit(env, data, lambda e, d: e.stdout.write(
         f"suction {'on' if d['suction'] else 'off'}, object {'held' if d['object_held'] else 'not held'}\n"))
