@@ -13,7 +13,7 @@ from collections.abc import Callable, Sequence
 from ..errors import BadInput
 from ..records import Record
 from . import values as A
-from .motion_checks import check_relative, check_relative_joints
+from .motion_checks import check_joints_end, check_relative, check_relative_joints
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
@@ -26,10 +26,12 @@ if TYPE_CHECKING:
 class Move(Record):
     """A move whose values passed the checks, in wire units (rad, mm); nothing sent yet."""
 
-    __slots__ = ("kind", "target", "speed", "acc", "radius", "relative", "tool", "axis_angle", "motion_type")
+    __slots__ = ("kind", "target", "speed", "acc", "radius", "relative", "tool", "axis_angle", "motion_type",
+                 "joint")
 
     def __init__(self, kind: str, target: list[float], speed: float, acc: float, radius: float,
-                 relative: bool = False, tool: bool = False, axis_angle: bool = False, motion_type: int = 0):
+                 relative: bool = False, tool: bool = False, axis_angle: bool = False, motion_type: int = 0,
+                 joint: int | None = None):
         self.kind = kind  # "joint" or "line"
         self.target = target
         self.speed = speed
@@ -39,14 +41,28 @@ class Move(Record):
         self.tool = tool
         self.axis_angle = axis_angle
         self.motion_type = motion_type  # a line: 0 linear, 1 linear else joint, 2 joint (client/arm.py)
+        # a joint move of one joint (1-6), the SDK's set_servo_angle(servo_id=N, angle=X): absolute,
+        # the other joints are filled in from where the arm is when resolve() reads them; relative,
+        # they are 0 (the SDK's own fill-ins)
+        self.joint = joint
 
 
 def joint_move(units: Units, joints: Sequence[float], speed: float | None = None, acc: float | None = None,
-               radius: float | None = None, *, relative: bool = False) -> Move:
-    """Six joint angles as typed (degrees unless `units` says radians), checked; nothing sent."""
-    q = A.joints_to_wire(units, joints, relative=relative)
+               radius: float | None = None, *, relative: bool = False, joint: int | None = None) -> Move:
+    """Six joint angles as typed (degrees unless `units` says radians), checked; nothing sent. With
+    `joint` N (1-6): one angle, for that joint only (the others stay where the arm is; resolve())."""
+    if joint is not None:
+        if isinstance(joint, bool) or not isinstance(joint, int) or not 1 <= joint <= 6:
+            raise BadInput(f"--joint = {joint!r} must be a joint number, 1 to 6")
+        if len(joints) != 1:
+            raise BadInput(f"--joint {joint} takes one angle, got {len(joints)}")
+        six = [0.0] * 6  # placeholders inside every joint's range: only J{joint}'s value is checked
+        six[joint - 1] = joints[0]
+        q = A.joints_to_wire(units, six, relative=relative)
+    else:
+        q = A.joints_to_wire(units, joints, relative=relative)
     return Move("joint", q, A.joint_speed(units, speed), A.joint_acc(units, acc), A.radius(radius),
-                relative=relative)
+                relative=relative, joint=joint)
 
 
 def line_move(units: Units, pose: Sequence[float], speed: float | None = None, acc: float | None = None,
@@ -66,7 +82,13 @@ def line_move(units: Units, pose: Sequence[float], speed: float | None = None, a
 def resolve(arm: Arm, move: Move) -> list[float] | None:
     """Where a relative or tool-frame move ends, from where the arm is now, checked against the
     joint limits or the workspace (BadInput: nothing sent); the absolute target as it is; None
-    where it cannot be known (a dry run)."""
+    where it cannot be known (a dry run). A one-joint absolute move (Move.joint) reads the arm's
+    joints and takes them for the other five: its target is then all six."""
+    if move.joint is not None and not move.relative:
+        ends = arm.joints()
+        ends[move.joint - 1] = move.target[move.joint - 1]
+        move.target, move.joint = check_joints_end(ends), None
+        return move.target
     if not (move.relative or move.tool):
         return move.target
     if arm.dry_run:

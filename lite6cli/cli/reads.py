@@ -234,6 +234,23 @@ def show_value(env: Environment, what: str) -> None:
     emit(env, {what.replace("-", "_"): value, "units": units}, human)
 
 
+def show_joints(env: Environment, real: bool = False, joint: int | None = None) -> None:
+    """`lite6 get joints [--real] [--joint N]`: the SDK's get_servo_angle(servo_id, is_real). `real`
+    asks the measured positions (GET_JOINT_POS with num 1), `joint` shows that joint only (the same
+    request: the SDK picks it from the seven it reads)."""
+    if joint is None and not real:
+        show_value(env, "joints")
+        return
+    angles = _angles(env, env.arm().joints(real=real))
+    units = {"angles": A.angle_unit(env.units)}
+    if joint is None:
+        emit(env, {"joints": angles, "real": True, "units": units},
+             lambda e, d: e.stdout.write(f"{format_value(tuple(round(x, 4) for x in d['joints']))}\n"))
+        return
+    data = {"joint": joint, "angle": angles[joint - 1], "real": real, "units": units}
+    emit(env, data, lambda e, d: e.stdout.write(f"{format_value(round(d['angle'], 4))}\n"))
+
+
 def _columns(what: str, unit: str, keys: list[str]) -> tuple[tuple[str, ...], Callable[[str], str]]:
     """A table's header (each column with its unit) and its row labels."""
     if what == "limits":  # rows in mm (tcp) or the angle unit (joint), columns per s, s^2, s^3

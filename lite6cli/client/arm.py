@@ -248,7 +248,11 @@ class Arm:
     def state(self) -> int:
         return self.request("get_state").params["state"]
 
-    def joints(self) -> list[float]:
+    def joints(self, real: bool = False) -> list[float]:
+        """The six joint angles (rad). `real`: the measured positions, GET_JOINT_POS with num 1 (the
+        SDK's get_servo_angle(is_real=True) on fw >= 1.9.110); else the plain request."""
+        if real:
+            return list(self.request("get_joint_pos", {"num": 1}, variant=1).params["values"][:6])
         return list(self.request("get_joint_pos").params["joints"][:6])
 
     def pose(self) -> list[float]:

@@ -200,10 +200,19 @@ def _reached(session: ShellSession, params: Params, what: str) -> list[float] | 
 
 def _move_joint(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None:
     options = _options(p, radians, True)
+    joints = _deg(p["joints"], radians)
+    if p["only"] is not None:  # --joint N: one angle; a recipe step names all six
+        if p["relative"]:
+            joints = [joints[0] if n == p["only"] else 0.0 for n in range(1, 7)]
+        elif not p["wait"]:
+            session.say("not recorded: move joint --joint with --no-wait (where the others are is not known yet)")
+            return
+        else:
+            joints = session.where()[0]  # where the move ended: that joint moved, the others as they were
     if p["relative"]:
-        rec.add("move_joint", [rounded(v) for v in _deg(p["joints"], radians)], relative=True, **options)
+        rec.add("move_joint", [rounded(v) for v in joints], relative=True, **options)
         return
-    name = rec.pose_name("joints", _deg(p["joints"], radians), reserved=_saved(session))
+    name = rec.pose_name("joints", joints, reserved=_saved(session))
     rec.add("move_joint", name, **options)
 
 
@@ -285,7 +294,8 @@ def _set(rec: Recorder, session: ShellSession, p: Params, radians: bool) -> None
 QUEUE = ("wait", "wait_timeout")
 MOVE = (*QUEUE, "check_only", "check_from")
 HANDLERS: dict[str, Handler] = {
-    "move joint": Handler(_move_joint, ("joints", "speed", "acc", "radius", "relative"), MOVE),
+    "move joint": Handler(_move_joint, ("joints", "only", "speed", "acc", "radius", "relative", "wait"),
+                          ("wait_timeout", "check_only", "check_from")),
     "move line": Handler(_move_line, ("pose", "speed", "acc", "radius", "relative", "tool", "axis_angle", "wait",
                                       "motion_type"),
                          ("wait_timeout", "check_only", "check_from", "yes")),

@@ -127,8 +127,12 @@ def command() -> None:
 
 @command.command(context_settings=NUMBERS, epilog="\b\nExamples:\n  lite6 move joint 30 0 60 0 60 0\n"
                  "  lite6 move joint 10 0 0 0 0 0 --relative --speed 20\n"
-                 "  lite6 --radians move joint 0.5 0 1 0 1 0")
-@click.argument("joints", nargs=6, type=NUMBER, metavar="J1 J2 J3 J4 J5 J6")
+                 "  lite6 --radians move joint 0.5 0 1 0 1 0\n"
+                 "  lite6 move joint --joint 3 45     # J3 to 45, the others stay where they are")
+@click.argument("joints", nargs=-1, type=NUMBER, metavar="J1 J2 J3 J4 J5 J6 | --joint N ANGLE")
+@click.option("--joint", "only", type=click.IntRange(1, 6), metavar="N",
+              help="Move joint N (1-6) only: one angle (an offset with --relative); the other joints "
+                   "are read from the arm and sent as they are (the SDK's set_servo_angle(servo_id=N)).")
 @click.option("--speed", type=within(units.JOINT_SPEED_DEG), help="Joint speed, deg/s (default 20).")
 @click.option("--acc", type=within(units.JOINT_ACC_DEG), help="Joint acceleration, deg/s^2 (default 500).")
 @click.option("--radius", type=NUMBER, help="Blend radius in mm (queued moves flow into the next).")
@@ -136,9 +140,14 @@ def command() -> None:
 @check_option
 @motion_options
 @click.pass_obj
-def joint(env: Environment, joints, speed, acc, radius, relative, check_only, wait, wait_timeout) -> int | None:
+def joint(env: Environment, joints, only, speed, acc, radius, relative, check_only, wait, wait_timeout) -> int | None:
     """Joint-space move: every joint starts and arrives together."""
-    move = M.joint_move(env.units, joints, speed, acc, radius, relative=relative)
+    want = 1 if only is not None else 6
+    if len(joints) != want:
+        raise click.UsageError(f"--joint {only} takes 1 angle, got {len(joints)}" if only is not None else
+                               f"J1 J2 J3 J4 J5 J6 takes 6 values, got {len(joints)} "
+                               "(one joint: --joint N ANGLE)")
+    move = M.joint_move(env.units, joints, speed, acc, radius, relative=relative, joint=only)
     arm = env.arm()
     ask_first(env, check_only, wait, wait_timeout)
     M.resolve(arm, move)
