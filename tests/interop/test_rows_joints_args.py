@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import inspect
 import math
+import struct
 from types import SimpleNamespace
 
 import pytest
@@ -120,10 +121,10 @@ def test_frames(tmp_path, case):
     check_frames(tmp_path, case)
 
 
-def _pose(arm: Guarded, joints: list[float]) -> None:
-    if max(abs(a - b) for a, b in zip(_ok(arm.get_servo_angle())[:6], joints)) > 0.01:
-        make_ready(arm)
-        assert arm.set_servo_angle(angle=joints, speed=60, mvacc=500, wait=True, timeout=10) == 0
+def _pose(sdk: Guarded, joints: list[float]) -> None:
+    if max(abs(a - b) for a, b in zip(_ok(sdk.get_servo_angle())[:6], joints)) > 0.01:
+        make_ready(sdk)
+        assert sdk.set_servo_angle(angle=joints, speed=60, mvacc=500, wait=True, timeout=10) == 0
 
 
 @pytest.mark.parametrize("case", SHOWN, ids=[f"{c.entry}: {' '.join(c.args)}" for c in SHOWN])
@@ -135,8 +136,6 @@ def test_shown(arm: Guarded, sim: Sim, tmp_path, case):  # noqa: F811
 def test_the_sdk_cases_are_what_the_rows_say():
     # the SDK's own bodies choose as the docstring says: num 1 for is_real, and for one joint the
     # last angles before fw 2.4.101, +inf after
-    import struct
-
     (real,) = capture(lambda c: _get_servo_angle(c, is_real=True))
     assert real[6] == GET_JOINT_POS and real[7:] == b"\x01"
     (plain,) = capture(lambda c: _get_servo_angle(c, servo_id=3))
@@ -175,12 +174,7 @@ def test_one_joint_move_sends_the_arms_joints_and_ends_where_the_sdks_does(arm: 
     mark = sim.trace.mark()
     assert arm.set_servo_angle(servo_id=3, angle=45, speed=40, mvacc=400, wait=True, timeout=10) == 0
     sdk_q = [r[3] for r in sim.trace.since(mark)[0] if r[0] == MOVE_JOINT]
-    assert len(sdk_q) == 1 and sdk_q[0][:4] == struct_inf()  # J1: +inf, "keep it"
+    assert len(sdk_q) == 1 and sdk_q[0][:4] == struct.pack("<f", math.inf)  # J1: +inf, "keep it"
     sdk_end = _ok(arm.get_servo_angle())[:6]
     assert all(abs(a - b) < 0.01 for a, b in zip(sdk_end, ours_end)), (sdk_end, ours_end)
 
-
-def struct_inf() -> bytes:
-    import struct
-
-    return struct.pack("<f", math.inf)
