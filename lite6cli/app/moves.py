@@ -85,6 +85,14 @@ def resolve(arm: Arm, move: Move) -> list[float] | None:
     where it cannot be known (a dry run). A one-joint absolute move (Move.joint) reads the arm's
     joints and takes them for the other five: its target is then all six."""
     if move.joint is not None and not move.relative:
+        # the others are where the arm is, which is where it stays only when nothing is queued
+        # (the SDK's are where its last commanded move ends): while it moves, refuse
+        state = arm.request("get_state").params.get("state", 0)
+        queued = arm.request("get_cmdnum").params.get("cmdnum", 0)
+        if state == 1 or queued > 0:
+            raise BadInput(f"--joint {move.joint}: the arm is moving ({queued} motion command(s) queued), so "
+                           "where the other joints will be is not known: wait for it, or give all six "
+                           "angles (nothing moved; the arm was only read)")
         ends = arm.joints()
         ends[move.joint - 1] = move.target[move.joint - 1]
         move.target, move.joint = check_joints_end(ends), None

@@ -98,3 +98,4 @@ def test_the_end_and_the_scene_are_checked_before_the_move_is_sent(tmp_path):
     # the controller's check says it can (nothing moves), from the joints read
     doc, _ = traced_json(env, "move", "joint", "--joint", "4", "30", "--check-only")
     assert doc["can_move"] is True and _joints(run) == [10, 20, 30, 0, 10, -5]
+

@@ -14,6 +14,8 @@ older firmware's bytes whenever the SDK's last commanded angles are where the ar
 here with the SDK's own body on a 2.4.0 controller); on a 2.5.5 controller (the simulator) the SDK
 sends inf where lite6 sends the joints it read, and both end at the same joints (the test below).
 With relative=True both send zeros for the other joints (the SDK's relative body skips None).
+While the arm moves, where it is is not where its last commanded move ends: lite6 refuses the
+one-joint form then (exit 2) rather than send joints the SDK would not.
 
 The SDK's bodies run on a bare command object (`_sdk_body`), past their connection checks, with a
 six-axis arm connected in degrees: the SDK's own conversions, fill-ins and register choice.
@@ -178,3 +180,21 @@ def test_one_joint_move_sends_the_arms_joints_and_ends_where_the_sdks_does(arm: 
     sdk_end = _ok(arm.get_servo_angle())[:6]
     assert all(abs(a - b) < 0.01 for a, b in zip(sdk_end, ours_end)), (sdk_end, ours_end)
 
+
+
+def test_one_joint_is_refused_while_motion_is_queued(arm: Guarded, sim: Sim, tmp_path):  # noqa: F811
+    # the other joints come from where the arm is; while a move is under way that is not where they
+    # will be (the SDK's last commanded angles are where it ends): refused, exit 2, nothing queued
+    _pose(arm, J_AT)
+    assert arm.set_servo_angle(servo_id=1, angle=60, speed=2, mvacc=500, wait=False) == 0
+    assert wait_until(lambda: sim.call(lambda c: bool(c.current)), 5)
+    try:
+        mark = sim.trace.mark()
+        result, env = invoke(["-r", f"tcp://127.0.0.1:{sim.port}", "move", "joint", "--joint", "3", "45"],
+                             private_env(tmp_path))
+        assert result.exit_code == 2 and "the arm is moving" in env.stderr.getvalue(), env.stderr.getvalue()
+        assert MOVE_JOINT not in [r[0] for r in sim.trace.since(mark)[0]]
+        assert sim.call(lambda c: bool(c.current))  # still under way: nothing was stopped either
+    finally:
+        assert arm.set_state(4) == 0
+        make_ready(arm)

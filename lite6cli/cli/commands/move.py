@@ -132,7 +132,8 @@ def command() -> None:
 @click.argument("joints", nargs=-1, type=NUMBER, metavar="J1 J2 J3 J4 J5 J6 | --joint N ANGLE")
 @click.option("--joint", "only", type=click.IntRange(1, 6), metavar="N",
               help="Move joint N (1-6) only: one angle (an offset with --relative); the other joints "
-                   "are read from the arm and sent as they are (the SDK's set_servo_angle(servo_id=N)).")
+                   "are read from the arm and sent as they are (the SDK's set_servo_angle(servo_id=N)); "
+                   "refused while the arm moves.")
 @click.option("--speed", type=within(units.JOINT_SPEED_DEG), help="Joint speed, deg/s (default 20).")
 @click.option("--acc", type=within(units.JOINT_ACC_DEG), help="Joint acceleration, deg/s^2 (default 500).")
 @click.option("--radius", type=NUMBER, help="Blend radius in mm (queued moves flow into the next).")
