@@ -91,3 +91,33 @@ def check_shown(sdk: Any, port: int, tmp_path: Any, case: Shown) -> None:
     assert result.exit_code == 0, env.stderr.getvalue()
     mine, theirs = case.ours(json.loads(env.stdout.getvalue())), case.theirs(sdk)
     assert close(mine, theirs, case.tol), (case.entry, mine, theirs)
+
+
+def sdk_value(entry: str, *args: Any, **kwargs: Any) -> Callable[[Any], Any]:
+    """For `Shown.theirs`: the SDK entry's value (its code 0 asserted)."""
+    def call(sdk: Any) -> Any:
+        code, value = getattr(sdk, entry)(*args, **kwargs)
+        assert code == 0, (entry, code)
+        return value
+    return call
+
+
+class StudioForward:
+    """The SDK's Studio HTTP session (XArmAPI._studio's), its POSTs to the controller's port 18333
+    sent on to a simulator's shifted Studio port instead; the reply as the SDK reads it."""
+
+    def __init__(self, studio_port: int, path: str) -> None:
+        self.port, self.path = studio_port, path
+
+    def post(self, url: str, data: str, timeout: Any = None) -> Any:
+        import json
+        import urllib.request
+
+        assert url == f"http://127.0.0.1:18333{self.path}", url
+        req = urllib.request.Request(f"http://127.0.0.1:{self.port}{self.path}", data=data.encode())
+        with urllib.request.urlopen(req, timeout=5) as rsp:
+            status, body = rsp.status, rsp.read()
+        return type("Reply", (), {"status_code": status, "json": staticmethod(lambda: json.loads(body))})()
+
+    def close(self) -> None:
+        pass

@@ -24,7 +24,7 @@ from lite6cli.protocol import errorinfo
 from tests.helpers import private_env
 from tests.inprocess import invoke
 
-from .row_cases import Frames, Shown, check_frames, check_shown, close
+from .row_cases import Frames, Shown, StudioForward, check_frames, check_shown, close, sdk_value
 from .sdk_frames import capture
 from .test_sdk_against_sim import Guarded, Sim, arm, make_ready, sim, wait_until  # noqa: F401 (the SDK on a simulator, as fixtures)
 
@@ -202,13 +202,7 @@ def _ours_reduced(d):
             r["fence"], r["collision_rebound"]]
 
 
-def _v(entry: str, *args, **kwargs):
-    """The SDK entry's value (code 0 asserted)."""
-    def call(a):
-        code, value = getattr(a, entry)(*args, **kwargs)
-        assert code == 0, (entry, code)
-        return value
-    return call
+_v = sdk_value  # the SDK entry's value, code 0 asserted
 
 
 SHOWN = [
@@ -450,7 +444,6 @@ def test_get_mount_asks_studio_as_the_sdks_get_mount_direction(arm: Guarded, sim
     # get_mount_direction() is a POST to Studio's HTTP service (port 18333), not the arm's protocol:
     # the SDK's request goes on to the simulator's shifted Studio port; `lite6 get mount` must
     # post the same body and show the same angles
-    import urllib.request
 
     from lite6cli.protocol.ports import shifted
     from lite6cli.sim import studio
@@ -460,20 +453,8 @@ def test_get_mount_asks_studio_as_the_sdks_get_mount_direction(arm: Guarded, sim
     answer = studio.answer
     monkeypatch.setattr(studio, "answer", lambda ctl, path, body: got.append((path, body)) or answer(ctl, path, body))
 
-    class Forward:
-        """The SDK's HTTP session, its POSTs sent to the simulator's shifted Studio port."""
 
-        def post(self, url: str, data: str, timeout=None):
-            assert url == "http://127.0.0.1:18333/v2/api", url
-            req = urllib.request.Request(f"http://127.0.0.1:{studio_port}/v2/api", data=data.encode())
-            with urllib.request.urlopen(req, timeout=5) as rsp:
-                status, body = rsp.status, rsp.read()
-            return type("Reply", (), {"status_code": status, "json": staticmethod(lambda: json.loads(body))})()
-
-        def close(self) -> None:
-            pass
-
-    monkeypatch.setattr(arm.sdk._studio, "_Studio__session", Forward())
+    monkeypatch.setattr(arm.sdk._studio, "_Studio__session", StudioForward(studio_port, "/v2/api"))
     assert arm.set_mount_direction(30, 45) == 0  # tilted 30 deg, turned 45
     try:
         code, theirs = arm.get_mount_direction()

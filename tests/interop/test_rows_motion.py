@@ -34,7 +34,7 @@ import pytest
 from tests.helpers import private_env
 from tests.inprocess import invoke
 
-from .row_cases import Frames, Shown, check_frames
+from .row_cases import Frames, Shown, StudioForward, check_frames
 from .test_sdk_against_sim import Guarded, Sim, arm, make_ready, sdk_ports_shifted, sim, wait_until  # noqa: F401
 
 R = math.radians
@@ -410,7 +410,6 @@ def test_traj_delete_posts_the_sdks_studio_request(arm: Guarded, sim: Sim, tmp_p
     # delete_trajectory(name) is a POST to Studio's HTTP service on the controller (port 18333),
     # not the arm's protocol: the SDK's request is sent on to the simulator's Studio port, and the
     # request `lite6 traj delete` makes must be the same; each deletes its trajectory
-    import urllib.request
 
     from lite6cli.protocol.ports import shifted
     from lite6cli.sim import studio
@@ -420,22 +419,10 @@ def test_traj_delete_posts_the_sdks_studio_request(arm: Guarded, sim: Sim, tmp_p
     answer = studio.answer
     monkeypatch.setattr(studio, "answer", lambda ctl, path, body: got.append((path, body)) or answer(ctl, path, body))
 
-    class Forward:
-        """The SDK's HTTP session, its POSTs sent to the simulator's shifted Studio port."""
-
-        def post(self, url: str, data: str, timeout=None):
-            assert url == "http://127.0.0.1:18333/v2/api", url
-            req = urllib.request.Request(f"http://127.0.0.1:{studio_port}/v2/api", data=data.encode())
-            with urllib.request.urlopen(req, timeout=5) as rsp:
-                status, body = rsp.status, rsp.read()
-            return type("Reply", (), {"status_code": status, "json": staticmethod(lambda: json.loads(body))})()
-
-        def close(self) -> None:
-            pass
 
     sim.call(lambda c: c.s.trajectories.update({"sdk_gone.traj": [[0.0] * 6] * 10,
                                                 "ours_gone.traj": [[0.0] * 6] * 10}))
-    monkeypatch.setattr(arm.sdk._studio, "_Studio__session", Forward())
+    monkeypatch.setattr(arm.sdk._studio, "_Studio__session", StudioForward(studio_port, "/v2/api"))
     assert arm.delete_trajectory("sdk_gone.traj") == 0
     code, _, err = _lite6(sim.port, tmp_path, "traj", "delete", "ours_gone.traj")
     assert code == 0, err

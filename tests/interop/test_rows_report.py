@@ -156,6 +156,14 @@ def _simulation_on(a: Guarded, s: Sim) -> Iterator[None]:
         make_ready(a)
 
 
+def _back(a: Guarded, s: Sim) -> None:
+    """After a case that moved the arm: stop it, the simulator fast again, the arm back at JOINTS."""
+    s.set_speed(10.0)
+    _ok(a.set_state(4))
+    make_ready(a)
+    _ok(a.set_servo_angle(angle=JOINTS, speed=60, mvacc=500, wait=True, timeout=10))
+
+
 @contextlib.contextmanager
 def _queue(a: Guarded, s: Sim) -> Iterator[None]:
     """A slow joint move under way (state 1, moving) and two more queued behind it (the simulator's
@@ -168,10 +176,7 @@ def _queue(a: Guarded, s: Sim) -> Iterator[None]:
         assert wait_until(lambda: a.state == 1 and a.cmd_num == 3, SETTLE), (a.state, a.cmd_num)
         yield
     finally:
-        s.set_speed(10.0)
-        _ok(a.set_state(4))
-        make_ready(a)
-        _ok(a.set_servo_angle(angle=JOINTS, speed=60, mvacc=500, wait=True, timeout=10))
+        _back(a, s)
 
 
 @contextlib.contextmanager
@@ -200,10 +205,7 @@ def _joint_cruise(a: Guarded, s: Sim) -> Iterator[None]:
         assert _cruising(a, lambda: abs(abs(a.realtime_joint_speeds[0]) - 6) < 0.05), a.realtime_joint_speeds
         yield
     finally:
-        s.set_speed(10.0)
-        _ok(a.set_state(4))
-        make_ready(a)
-        _ok(a.set_servo_angle(angle=JOINTS, speed=60, mvacc=500, wait=True, timeout=10))
+        _back(a, s)
 
 
 @contextlib.contextmanager
@@ -215,9 +217,7 @@ def _line_cruise(a: Guarded, s: Sim) -> Iterator[None]:
         assert _cruising(a, lambda: abs(a.realtime_tcp_speed - 8) < 0.05), a.realtime_tcp_speed
         yield
     finally:
-        _ok(a.set_state(4))
-        make_ready(a)
-        _ok(a.set_servo_angle(angle=JOINTS, speed=60, mvacc=500, wait=True, timeout=10))
+        _back(a, s)
 
 
 SPECIAL: dict[str, Callable[[Guarded, Sim], Any]] = {

@@ -22,7 +22,7 @@ import pytest
 from tests.helpers import private_env
 from tests.inprocess import invoke
 
-from .row_cases import Frames, Shown, check_frames, check_shown
+from .row_cases import Frames, Shown, check_frames, check_shown, sdk_value
 from .sdk_frames import capture
 from .test_sdk_against_sim import Guarded, Sim, arm, make_ready, sim, wait_until  # noqa: F401 (the SDK on a simulator, as fixtures)
 from .test_sdk_commands import ours, same
@@ -93,13 +93,7 @@ BOX = {"box_baud_index": 5, "box_rtu_timeout": 53, "box_tt_timeout": 67,  # 1152
        "tool_baud_index": 11, "tool_rtu_timeout": 37, "tool_tt_timeout": 41}
 
 
-def _v(entry: str, *args, **kwargs):
-    """The SDK entry's value (code 0 asserted)."""
-    def call(a):
-        code, value = getattr(a, entry)(*args, **kwargs)
-        assert code == 0, (entry, code)
-        return value
-    return call
+_v = sdk_value  # the SDK entry's value, code 0 asserted
 
 
 SHOWN = [
