@@ -502,18 +502,18 @@ class Arm:
 
     def gripper(self, action: str, now: bool = False, delay: float = 0.0) -> None:
         """Lite 6 gripper / vacuum: two TO0/TO1 writes (docs/PROTOCOL.md §11); with a delay, two
-        delayed writes instead (143, which numbers TO0/TO1 as 0/1, §6.10), as the SDK sends them."""
-        for pin, level in enumerate(toolio.GRIPPER_OUTPUTS[action]):
-            if delay > 0:
-                self.call("delayed_tgpio_set", {"io": pin, "level": level, "delay": delay})
-            else:
-                self.set_tool_output(pin, level, now)
+        delayed writes instead (143), as the SDK sends them."""
+        self._switch_pair((0, 1), toolio.GRIPPER_OUTPUTS[action], now, delay)
 
     def vacuum(self, on: bool, now: bool = False, delay: float = 0.0, hardware_version: int = 1) -> None:
-        """The vacuum gripper on or off: its two outputs (toolio.VACUUM_OUTPUTS: TO0/TO1 or TO3/TO4), in
-        the SDK's order; with a delay, two delayed writes (143) instead, as the SDK sends them."""
-        pins = toolio.VACUUM_OUTPUTS[hardware_version]
-        for pin, level in zip(pins, toolio.GRIPPER_OUTPUTS["on" if on else "off"]):
+        """The vacuum gripper on or off: its two outputs (toolio.VACUUM_OUTPUTS: TO0/TO1 or TO3/TO4)."""
+        self._switch_pair(toolio.VACUUM_OUTPUTS[hardware_version], toolio.GRIPPER_OUTPUTS["on" if on else "off"],
+                          now, delay)
+
+    def _switch_pair(self, pins: tuple[int, int], levels: tuple[int, int], now: bool, delay: float) -> None:
+        """Two tool outputs set in the SDK's order; with a delay, two delayed writes (143, which
+        numbers the outputs without TO2, §6.10)."""
+        for pin, level in zip(pins, levels):
             if delay > 0:
                 self.call("delayed_tgpio_set", {"io": toolio.timed_tool_index(pin), "level": level, "delay": delay})
             else:

@@ -25,7 +25,8 @@ TOOL_COMM_ERRORS = (19, 28)  # what the controller raises when the tool's bus di
 PORTS = ("tool", "box")
 HOSTS = {"tool": toolio.TOOL_HOST, "box": toolio.BOX_HOST}
 COMM_ERRORS = {"tool": TOOL_COMM_ERRORS, "box": (toolio.BOX_COMM_ERROR,)}
-NAMES = {"tool": "the tool's", "box": "the control box's"}
+SHOWN = {"tool": "tool", "box": "control box"}  # how output names the port
+NAMES = {port: f"the {shown}'s" for port, shown in SHOWN.items()}
 FLAGS = {"tool": "", "box": " --control-box"}  # how `lite6 tool rs485 ...` names the port
 
 

@@ -99,3 +99,12 @@ def test_the_end_and_the_scene_are_checked_before_the_move_is_sent(tmp_path):
     doc, _ = traced_json(env, "move", "joint", "--joint", "4", "30", "--check-only")
     assert doc["can_move"] is True and _joints(run) == [10, 20, 30, 0, 10, -5]
 
+
+
+def test_a_dry_run_of_one_joint_says_the_others_are_not_read(tmp_path):
+    run = runner(private_env(tmp_path))
+    code, _, err = run("--dry-run", "move", "joint", "--joint", "3", "45")
+    assert code == 0, err
+    assert "the joints other than J3 are read from the arm when it runs" in err
+    code, _, err = run("--dry-run", "move", "joint", "--joint", "3", "5", "--relative")
+    assert code == 0 and "other than J3" not in err, err  # a relative one sends 0 for them, as meant

@@ -31,15 +31,16 @@ def gripper_status(env: Environment) -> None:
                                                        f"TO1={d['outputs'][1]})\n"))
 
 
-def _check(env: Environment, what: str, action: str) -> None:
-    """--check: the tool outputs now against the ones this would set (TO0/TO1); nothing written."""
+def _check(env: Environment, what: str, action: str, pins: tuple[int, int] = (0, 1)) -> None:
+    """--check: the two tool outputs now (TO0/TO1, or the vacuum's) against the ones this would
+    set; nothing written."""
     from ...app.converge import emit_check
 
-    def levels(pair) -> dict:
-        return {"TO0": pair[0], "TO1": pair[1]}
+    def levels(values) -> dict:
+        return {f"TO{p}": v for p, v in zip(pins, values)}
 
-    emit_check(env, what, None if env.dry_run else levels(env.arm().tool_io()["outputs"][:2]),
-               levels(GRIPPER_OUTPUTS[action]))
+    now = None if env.dry_run else levels([env.arm().tool_outputs()[p] for p in pins])
+    emit_check(env, what, now, levels(GRIPPER_OUTPUTS[action]))
 
 
 def _action(name: str, doc: str):
@@ -94,19 +95,6 @@ def vacuum_status(env: Environment, hardware_version: int) -> None:
         f"suction {'on' if d['suction'] else 'off'}, object {'held' if d['object_held'] else 'not held'}\n"))
 
 
-def _vacuum_check(env: Environment, what: str, on: bool, hardware_version: int) -> None:
-    """--check: the vacuum's two outputs now against the ones this would set; nothing written."""
-    from ...app.converge import emit_check
-
-    pins = VACUUM_OUTPUTS[hardware_version]
-
-    def levels(values) -> dict:
-        return {f"TO{p}": v for p, v in zip(pins, values)}
-
-    now = None if env.dry_run else levels([env.arm().tool_outputs()[p] for p in pins])
-    emit_check(env, what, now, levels(GRIPPER_OUTPUTS["on" if on else "off"]))
-
-
 def _vacuum(name: str, on: bool, examples: str):
     @vacuum.command(name, help=f"Suction {name}, after the queued motion unless --now or --delay; "
                     "--wait waits for the object sensor (TI0, or TI3 with --hardware-version 2).",
@@ -127,7 +115,7 @@ def _vacuum(name: str, on: bool, examples: str):
         if now and delay:
             raise BadInput("--now and --delay contradict each other: choose one")
         if check:
-            return _vacuum_check(env, f"vacuum {name}", on, hardware_version)
+            return _check(env, f"vacuum {name}", name, VACUUM_OUTPUTS[hardware_version])
         arm = env.arm()
         arm.vacuum(on, now=now, delay=delay, hardware_version=hardware_version)
         sensor = VACUUM_SENSOR[hardware_version]

@@ -152,6 +152,9 @@ def joint(env: Environment, joints, only, speed, acc, radius, relative, check_on
     arm = env.arm()
     ask_first(env, check_only, wait, wait_timeout)
     M.resolve(arm, move)
+    if arm.dry_run and only is not None and not relative:  # nothing was read: say what the zeros are
+        env.stderr.write(f"dry run: the joints other than J{only} are read from the arm when it runs; "
+                         "a dry run reads nothing, so they show as 0\n")
 
     def send(on: Arm, check: bool = False):
         return M.send(on, move, check_only=check)

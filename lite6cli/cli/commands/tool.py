@@ -55,7 +55,8 @@ def _box_option(fn):
 
 def _port(box: bool) -> tuple[str, str]:
     """The client's name of the port and the one shown."""
-    return ("box", "control box") if box else ("tool", "tool")
+    port = "box" if box else "tool"
+    return port, rs485.SHOWN[port]
 
 
 def _unit_option(fn):
